@@ -1,0 +1,99 @@
+"""A small benchmark harness: medians over repeated samples, compared with budgets."""
+
+from __future__ import annotations
+
+import statistics
+import time
+from collections.abc import Callable
+from dataclasses import dataclass, field
+from typing import Any
+
+__all__ = ["Benchmark", "Measurement", "measure", "format_table"]
+
+
+@dataclass(frozen=True)
+class Benchmark:
+    """One timed operation.
+
+    Parameters
+    ----------
+    name : str
+        Shown in the table (``guards.tick``).
+    run : callable
+        ``run(state)``: the operation timed.
+    budget : float
+        Largest acceptable median, seconds per call.
+    setup : callable, optional
+        ``setup() -> state``, not timed.
+    number : int
+        Calls of ``run`` in one sample; the sample time is divided by it.
+    repeat : int
+        Samples taken; the median is reported.
+    warmup : int
+        Untimed calls before sampling.
+    note : str
+        Printed beside the row (a growth curve, a size).
+    """
+
+    name: str
+    run: Callable[[Any], Any]
+    budget: float
+    setup: Callable[[], Any] = field(default=lambda: None)
+    number: int = 1
+    repeat: int = 15
+    warmup: int = 1
+    note: str = ""
+
+
+@dataclass(frozen=True)
+class Measurement:
+    """The result of one benchmark: median and spread of the per-call time."""
+
+    name: str
+    median: float
+    low: float
+    high: float
+    budget: float
+    note: str = ""
+
+    @property
+    def ratio(self) -> float:
+        """median / budget: below 1 is within budget."""
+        return self.median / self.budget
+
+    @property
+    def ok(self) -> bool:
+        return self.median <= self.budget
+
+
+def measure(bench: Benchmark) -> Measurement:
+    """Time ``bench`` and return its median per-call time."""
+    state = bench.setup()
+    for _ in range(bench.warmup):
+        bench.run(state)
+    samples = []
+    for _ in range(bench.repeat):
+        start = time.perf_counter()
+        for _ in range(bench.number):
+            bench.run(state)
+        samples.append((time.perf_counter() - start) / bench.number)
+    return Measurement(bench.name, statistics.median(samples), min(samples), max(samples),
+                       bench.budget, bench.note)
+
+
+def _seconds(value: float) -> str:
+    for unit, scale in (("s", 1.0), ("ms", 1e-3), ("µs", 1e-6), ("ns", 1e-9)):
+        if value >= scale:
+            return f"{value / scale:8.2f} {unit}"
+    return f"{value / 1e-9:8.2f} ns"
+
+
+def format_table(rows: list[Measurement]) -> str:
+    """The table printed by ``benchmarks/run.py``."""
+    width = max([len(r.name) for r in rows] + [9])
+    lines = [f"{'benchmark':<{width}}  {'median':>11}  {'min':>11}  {'budget':>11}  {'ratio':>6}  status"]
+    for r in rows:
+        status = "ok" if r.ok else "OVER"
+        lines.append(f"{r.name:<{width}}  {_seconds(r.median)}  {_seconds(r.low)}  "
+                     f"{_seconds(r.budget)}  {r.ratio:6.2f}  {status}" + (f"  {r.note}" if r.note else ""))
+    return "\n".join(lines)

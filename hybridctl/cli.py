@@ -1,0 +1,65 @@
+"""The ``hybridctl`` command line: the one place that joins automata, hybrid and verify.
+
+Each command lives in its own module under :mod:`hybridctl.commands` with two
+functions: ``configure(parser)`` adds its arguments (light: no heavy
+imports), ``run(args) -> int`` does the work and imports what it needs.
+Exit status: 0 success, 1 findings (lints, UNSAFE), 2 bad input, 3 unknown.
+"""
+
+from __future__ import annotations
+
+import argparse
+import importlib
+import sys
+from collections.abc import Sequence
+
+from automata.errors import HybridctlError
+from hybridctl import __version__
+
+__all__ = ["main", "COMMANDS"]
+
+# name -> (module, one-line help)
+COMMANDS: dict[str, tuple[str, str]] = {
+    "check": ("hybridctl.commands.check", "validate a spec and run its lints"),
+    "graph": ("hybridctl.commands.graph", "draw a spec's automaton as DOT or JSON"),
+    "simulate": ("hybridctl.commands.simulate", "simulate the supervisor over the robot"),
+    "verify": ("hybridctl.commands.verify", "check a trajectory for switching stability"),
+}
+
+
+def _parser() -> tuple[argparse.ArgumentParser, dict[str, object]]:
+    parser = argparse.ArgumentParser(
+        prog="hybridctl",
+        description="Hybrid-automaton supervisors for four-wheel-steered robots, and their verification.",
+    )
+    parser.add_argument("--version", action="version", version=f"hybridctl {__version__}")
+    sub = parser.add_subparsers(dest="command", metavar="COMMAND")
+    modules: dict[str, object] = {}
+    for name, (module_name, help_text) in COMMANDS.items():
+        try:
+            module = importlib.import_module(module_name)
+        except ModuleNotFoundError as exc:
+            if exc.name != module_name:
+                raise
+            continue
+        command = sub.add_parser(name, help=help_text, description=help_text)
+        module.configure(command)
+        modules[name] = module
+    return parser, modules
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    """Run the command line; return the exit status."""
+    parser, modules = _parser()
+    args = parser.parse_args(argv)
+    if args.command is None:
+        parser.print_help()
+        return 2
+    try:
+        return int(modules[args.command].run(args))
+    except HybridctlError as exc:
+        print(f"hybridctl {args.command}: error: {exc}", file=sys.stderr)
+        return 2
+    except KeyboardInterrupt:
+        print(f"hybridctl {args.command}: interrupted", file=sys.stderr)
+        return 130

@@ -1,0 +1,1 @@
+"""Spec files embedded in the hybridctl package (see README)."""

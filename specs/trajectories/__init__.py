@@ -1,0 +1,1 @@
+"""Example trajectories embedded in the hybridctl package."""
