@@ -82,6 +82,9 @@ class Guard:
         The tightening compiled into ``evaluate`` (0 for none).
     evaluate : callable
         ``evaluate(valuation) -> bool``.
+    tree : object, optional
+        The checked expression tree (:mod:`automata.guards`), hysteresis
+        applied; the lints and the verifier read it to build z3 constraints.
     """
 
     text: str
@@ -89,6 +92,7 @@ class Guard:
     variables: frozenset[str]
     evaluate: Callable[[Mapping[str, float]], bool] = field(compare=False, repr=False)
     hysteresis: float | Mapping[str, float] = 0.0
+    tree: Any = field(default=None, compare=False, repr=False)
 
     def __call__(self, valuation: Mapping[str, float]) -> bool:
         return self.evaluate(valuation)

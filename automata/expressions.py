@@ -1,0 +1,231 @@
+"""The checked form of guard expressions, and the ways to evaluate it.
+
+:mod:`automata.guards` turns spec text into these trees (constants folded,
+``not`` pushed onto the comparisons, hysteresis applied). Here they are
+compiled to closures (the fast path the supervisor calls every tick),
+walked directly (the reference path), or translated to z3 formulas (the
+lints and the verifier).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable, Mapping
+from dataclasses import dataclass
+from fractions import Fraction
+from operator import itemgetter
+from typing import Any, Union
+
+__all__ = ["Num", "Var", "Arith", "Call", "Compare", "Junction", "Truth", "Expr", "Cond",
+           "ARITH", "CMP", "CALL", "junction", "evaluate_number",
+           "cond_variables", "closure", "to_z3"]
+
+
+@dataclass(frozen=True)
+class Num:
+    """A constant."""
+    value: float
+
+
+@dataclass(frozen=True)
+class Var:
+    """A variable read from the valuation."""
+    name: str
+
+
+@dataclass(frozen=True)
+class Arith:
+    """``left op right`` with op in ``+ - * /``; ``-x`` is ``0 - x``."""
+    op: str
+    left: "Expr"
+    right: "Expr"
+
+
+@dataclass(frozen=True)
+class Call:
+    """``abs``, ``min`` or ``max`` of its arguments."""
+    function: str
+    args: tuple["Expr", ...]
+
+
+@dataclass(frozen=True)
+class Compare:
+    """One comparison ``left op right`` (chains are split into conjunctions)."""
+    op: str
+    left: "Expr"
+    right: "Expr"
+
+
+@dataclass(frozen=True)
+class Junction:
+    """``and`` / ``or`` of two or more conditions."""
+    op: str
+    items: tuple["Cond", ...]
+
+
+@dataclass(frozen=True)
+class Truth:
+    """A condition that folded to a constant."""
+    value: bool
+
+
+Expr = Union[Num, Var, Arith, Call]
+Cond = Union[Compare, Junction, Truth]
+
+ARITH: dict[str, Callable[[float, float], float]] = {
+    "+": lambda a, b: a + b, "-": lambda a, b: a - b,
+    "*": lambda a, b: a * b, "/": lambda a, b: a / b}
+CMP: dict[str, Callable[[float, float], bool]] = {
+    "<": lambda a, b: a < b, "<=": lambda a, b: a <= b, ">": lambda a, b: a > b,
+    ">=": lambda a, b: a >= b, "==": lambda a, b: a == b, "!=": lambda a, b: a != b}
+CALL: dict[str, Callable[..., float]] = {"abs": abs, "min": min, "max": max}
+
+
+
+def junction(op: str, items: list[Cond]) -> Cond:
+    flat: list[Cond] = []
+    for item in items:
+        flat.extend(item.items if isinstance(item, Junction) and item.op == op else (item,))
+    absorbing = op == "or"
+    if any(isinstance(i, Truth) and i.value is absorbing for i in flat):
+        return Truth(absorbing)
+    flat = [i for i in flat if not isinstance(i, Truth)]
+    if not flat:
+        return Truth(not absorbing)
+    return flat[0] if len(flat) == 1 else Junction(op, tuple(flat))
+
+
+def _expr_variables(expr: Expr) -> frozenset[str]:
+    if isinstance(expr, Var):
+        return frozenset((expr.name,))
+    parts = (expr.left, expr.right) if isinstance(expr, Arith) else getattr(expr, "args", ())
+    return frozenset().union(*(_expr_variables(p) for p in parts))
+
+
+def cond_variables(cond: Cond) -> frozenset[str]:
+    """Variables a condition reads."""
+    if isinstance(cond, Compare):
+        return _expr_variables(cond.left) | _expr_variables(cond.right)
+    if isinstance(cond, Junction):
+        return frozenset().union(*(cond_variables(c) for c in cond.items))
+    return frozenset()
+
+
+def evaluate_number(expr: Expr, valuation: Mapping[str, float]) -> float:
+    """Evaluate a numeric tree by walking it (the slow reference path)."""
+    if isinstance(expr, Num):
+        return expr.value
+    if isinstance(expr, Var):
+        return float(valuation[expr.name])
+    if isinstance(expr, Arith):
+        return ARITH[expr.op](evaluate_number(expr.left, valuation), evaluate_number(expr.right, valuation))
+    return CALL[expr.function](*(evaluate_number(a, valuation) for a in expr.args))
+
+
+# -- closures -----------------------------------------------------------------
+
+def _number_closure(expr: Expr) -> Callable[[Mapping[str, float]], float]:
+    if isinstance(expr, Num):
+        value = expr.value
+        return lambda v: value
+    if isinstance(expr, Var):
+        return itemgetter(expr.name)
+    if isinstance(expr, Call):
+        if expr.function == "abs" and isinstance(expr.args[0], Var):
+            name = expr.args[0].name
+            return lambda v: abs(v[name])
+        fn = CALL[expr.function]
+        args = tuple(_number_closure(a) for a in expr.args)
+        if expr.function == "abs":
+            arg = args[0]
+            return lambda v: abs(arg(v))
+        return lambda v: fn([a(v) for a in args])
+    op = ARITH[expr.op]
+    left, right = _number_closure(expr.left), _number_closure(expr.right)
+    return lambda v: op(left(v), right(v))
+
+
+_CONST_RIGHT: dict[str, Callable[[Callable, float], Callable[[Mapping[str, float]], bool]]] = {
+    "<": lambda f, c: lambda v: f(v) < c, "<=": lambda f, c: lambda v: f(v) <= c,
+    ">": lambda f, c: lambda v: f(v) > c, ">=": lambda f, c: lambda v: f(v) >= c,
+    "==": lambda f, c: lambda v: f(v) == c, "!=": lambda f, c: lambda v: f(v) != c}
+
+
+def closure(cond: Cond) -> Callable[[Mapping[str, float]], bool]:
+    if isinstance(cond, Truth):
+        value = cond.value
+        return lambda v: value
+    if isinstance(cond, Compare):
+        left = _number_closure(cond.left)
+        if isinstance(cond.right, Num):
+            return _CONST_RIGHT[cond.op](left, cond.right.value)
+        right, op = _number_closure(cond.right), CMP[cond.op]
+        return lambda v: op(left(v), right(v))
+    parts = [closure(c) for c in cond.items]
+    joined = parts[-1]
+    for part in reversed(parts[:-1]):
+        joined = _bind(cond.op, part, joined)
+    return joined
+
+
+def _bind(op: str, a: Callable, b: Callable) -> Callable[[Mapping[str, float]], bool]:
+    if op == "and":
+        return lambda v: a(v) and b(v)
+    return lambda v: a(v) or b(v)
+
+
+# -- z3 -----------------------------------------------------------------------
+
+def to_z3(cond: Cond, symbols: Mapping[str, Any], *, closed: bool = False, margin: float = 0.0) -> Any:
+    """The condition as a z3 formula over ``symbols`` (variable name -> z3 Real).
+
+    Parameters
+    ----------
+    cond : Cond
+        ``guard.tree``.
+    symbols : mapping
+        z3 arithmetic terms for the variables.
+    closed : bool
+        Build the topological closure: strict inequalities become non-strict
+        and ``!=`` becomes true.
+    margin : float
+        Tighten every inequality by this much more (a witness found with a
+        margin survives rounding to floats).
+    """
+    import z3
+
+    def num(expr: Expr) -> Any:
+        if isinstance(expr, Num):
+            exact = Fraction(expr.value)
+            return z3.Q(exact.numerator, exact.denominator)
+        if isinstance(expr, Var):
+            return symbols[expr.name]
+        if isinstance(expr, Arith):
+            a, b = num(expr.left), num(expr.right)
+            return {"+": a + b, "-": a - b, "*": a * b}[expr.op] if expr.op != "/" else a / b
+        args = [num(a) for a in expr.args]
+        if expr.function == "abs":
+            return z3.If(args[0] >= 0, args[0], -args[0])
+        best = args[0]
+        for a in args[1:]:
+            best = z3.If(a < best, a, best) if expr.function == "min" else z3.If(a > best, a, best)
+        return best
+
+    def walk(c: Cond) -> Any:
+        if isinstance(c, Truth):
+            return z3.BoolVal(c.value)
+        if isinstance(c, Junction):
+            parts = [walk(i) for i in c.items]
+            return z3.And(*parts) if c.op == "and" else z3.Or(*parts)
+        a, b = num(c.left), num(c.right)
+        op = c.op
+        if closed:
+            op = {"<": "<=", ">": ">="}.get(op, op)
+            if op == "!=":
+                return z3.BoolVal(True)
+        if margin and op in ("<", "<="):
+            b = b - margin
+        elif margin and op in (">", ">="):
+            b = b + margin
+        return {"<": a < b, "<=": a <= b, ">": a > b, ">=": a >= b, "==": a == b, "!=": a != b}[op]
+
+    return walk(cond)

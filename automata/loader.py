@@ -1,0 +1,345 @@
+"""Load a spec file: YAML to a checked :class:`~automata.model.Spec`.
+
+In the manner of sismic's YAML loader: load the text safely, check its
+structure (keys, types, "did you mean"), build the model, then validate what
+the structure cannot say (names that must exist, parameter cycles, guards).
+Every error is a :class:`~automata.errors.SpecError` located at
+``file:line: yaml.path``.
+
+Controller gains are not computed here: :attr:`Design.gain` imports
+python-control on first use (``hybridctl check`` forces them).
+"""
+
+from __future__ import annotations
+
+import difflib
+import keyword
+from collections.abc import Mapping
+from pathlib import Path
+from types import MappingProxyType
+from typing import Any
+
+from automata.errors import SpecError
+from automata.guards import FUNCTIONS, compile_guard
+from automata.linear import METHODS, MODELS, Design
+from automata.model import HybridAutomaton, Mode, Parameter, Spec, Transition, Variable
+from automata.parameters import resolve_parameters
+from automata.yamlsafe import MAX_BYTES, Document, load_yaml
+
+__all__ = ["load_spec", "FORMAT_VERSION"]
+
+FORMAT_VERSION = 1
+
+NUMBER = (int, float)
+# key -> accepted types, per section; required keys separately.
+_TOP = {"hybridctl": int, "name": str, "description": str, "variables": dict, "parameters": dict,
+        "supermodes": dict, "modes": dict, "initial": str, "transitions": list,
+        "planner": dict, "robot": dict, "simulation": dict}
+_VARIABLE = {"unit": str, "range": list, "description": str}
+_PARAMETER = {"value": (*NUMBER, str), "unit": str, "description": str}
+_MODE = {"description": str, "controller": str, "design": dict, "settings": dict,
+         "invariant": str, "min_dwell": NUMBER}
+_PLANNER_MODE = {"description": str, "invariant": str, "min_dwell": NUMBER}
+_DESIGN = {"model": str, "axes": list, "method": str, "poles": list, "q": list, "r": list}
+_TRANSITION = {"source": str, "target": str, "guard": str, "priority": int, "event": str,
+               "hysteresis": (*NUMBER, dict), "description": str}
+_PLANNER = {"name": str, "description": str, "supermodes": dict, "modes": dict,
+            "initial": str, "transitions": list}
+_RESERVED = frozenset(("pi", *FUNCTIONS))
+
+
+def load_spec(path_or_text: str | Path) -> Spec:
+    """Load and check a spec.
+
+    Parameters
+    ----------
+    path_or_text : str or Path
+        A path (a :class:`~pathlib.Path`, or a one-line string naming a file
+        or ending in ``.yaml``/``.yml``) or the YAML text itself.
+
+    Returns
+    -------
+    Spec
+
+    Raises
+    ------
+    SpecError
+        Located ``file:line: yaml.path``, one line first.
+
+    Examples
+    --------
+    >>> from hybridctl.resources import default_spec_path
+    >>> spec = load_spec(default_spec_path())               # doctest: +SKIP
+    >>> sorted(spec.automaton.modes)                        # doctest: +SKIP
+    ['q0', 'q1', 'q2', 'q3', 'q4']
+    """
+    text, source = _read(path_or_text)
+    return _Builder(load_yaml(text, source=source)).spec()
+
+
+def _read(path_or_text: str | Path) -> tuple[str, str]:
+    if isinstance(path_or_text, str) and ("\n" in path_or_text or not (
+            path_or_text.endswith((".yaml", ".yml")) or Path(path_or_text).is_file())):
+        return path_or_text, "<string>"
+    path = Path(path_or_text)
+    try:
+        size = path.stat().st_size
+        if size > MAX_BYTES:
+            raise SpecError(f"file too large: {size} bytes, the limit is {MAX_BYTES}", where=str(path))
+        return path.read_text(encoding="utf-8"), str(path)
+    except FileNotFoundError:
+        raise SpecError("no such spec file", where=str(path)) from None
+    except UnicodeDecodeError as exc:
+        raise SpecError(f"not UTF-8 text ({exc.reason} at byte {exc.start})", where=str(path)) from None
+    except OSError as exc:
+        raise SpecError(f"cannot read the spec: {exc.strerror or exc}", where=str(path)) from None
+
+
+def _kind(value: Any) -> str:
+    if isinstance(value, bool):
+        return f"a boolean ({str(value).lower()})"
+    names = {dict: "a mapping", list: "a list", str: "a string", int: "an integer",
+             float: "a number", type(None): "nothing (null)"}
+    shown = "" if isinstance(value, (dict, list, type(None))) else f" ({value!r})"
+    return names.get(type(value), type(value).__name__) + shown
+
+
+def _expected(types: type | tuple[type, ...]) -> str:
+    names = {dict: "a mapping", list: "a list", str: "a string", int: "an integer", float: "a number"}
+    kinds = types if isinstance(types, tuple) else (types,)
+    said = [names[k] for k in kinds if not (k is int and float in kinds)]
+    return " or ".join(dict.fromkeys(said))
+
+
+def _suggest(word: str, choices: Any) -> str:
+    close = difflib.get_close_matches(word, list(choices), n=1)
+    return f" (did you mean {close[0]!r}?)" if close else ""
+
+
+class _Builder:
+    """Checks and builds one spec document."""
+
+    def __init__(self, doc: Document) -> None:
+        self.doc = doc
+        self.variables: dict[str, Variable] = {}
+        self.constants: dict[str, float] = {}
+
+    def where(self, path: str) -> str:
+        return self.doc.where(path)
+
+    def fail(self, message: str, path: str) -> SpecError:
+        return SpecError(message, where=self.where(path) if path else self.doc.source)
+
+    def check_type(self, value: Any, types: type | tuple[type, ...], path: str) -> Any:
+        kinds = types if isinstance(types, tuple) else (types,)
+        if isinstance(value, bool) or not isinstance(value, kinds):
+            raise self.fail(f"expected {_expected(types)}, found {_kind(value)}", path)
+        return value
+
+    def section(self, value: Any, path: str, keys: Mapping[str, Any],
+                required: tuple[str, ...] = ()) -> dict[str, Any]:
+        """Check a mapping's keys and the types of their values."""
+        self.check_type(value, dict, path)
+        for key in value:
+            if key not in keys:
+                raise self.fail(f"unknown key {key!r}{_suggest(key, keys)}; expected one of "
+                                f"{', '.join(keys)}", f"{path}.{key}" if path else key)
+        for key in required:
+            if key not in value:
+                raise self.fail(f"missing key {key!r}", path)
+        for key, item in value.items():
+            self.check_type(item, keys[key], f"{path}.{key}" if path else key)
+        return value
+
+    def identifier(self, name: str, path: str, what: str) -> None:
+        if not name.isidentifier() or keyword.iskeyword(name):
+            raise self.fail(f"{what} name {name!r} is not an identifier (letters, digits, _)", path)
+        if name in _RESERVED:
+            raise self.fail(f"{what} name {name!r} is reserved ({', '.join(sorted(_RESERVED))})", path)
+
+    def number(self, value: Any, path: str, *, low: float | None = None, strict: bool = False) -> float:
+        self.check_type(value, NUMBER, path)
+        if low is not None and (value <= low if strict else value < low):
+            bound = f"> {low:g}" if strict else f">= {low:g}"
+            raise self.fail(f"expected a number {bound}, found {value!r}", path)
+        return float(value)
+
+    # -- sections ---------------------------------------------------------------
+
+    def spec(self) -> Spec:
+        top = self.doc.data
+        if top is None:
+            raise SpecError("the spec is empty; expected a mapping with keys name, variables, "
+                            "modes, initial, transitions", where=self.doc.source)
+        top = self.section(top, "", _TOP, ("name", "variables", "modes", "initial", "transitions"))
+        version = top.get("hybridctl", FORMAT_VERSION)
+        if version != FORMAT_VERSION:
+            raise self.fail(f"unsupported format version {version}; expected {FORMAT_VERSION}",
+                            "hybridctl")
+        self.build_variables(top["variables"])
+        parameters = self.build_parameters(top.get("parameters", {}))
+        automaton = self.automaton(top, "", top["name"], supervisor=True)
+        planner = None
+        if "planner" in top:
+            raw = self.section(top["planner"], "planner", _PLANNER, ("modes", "initial", "transitions"))
+            planner = self.automaton(raw, "planner", raw.get("name", "planner"), supervisor=False)
+        return Spec(name=top["name"], source=self.doc.source,
+                    variables=MappingProxyType(self.variables), parameters=MappingProxyType(parameters),
+                    automaton=automaton, planner=planner, robot=top.get("robot", {}),
+                    simulation=top.get("simulation", {}), description=top.get("description", "").strip(),
+                    lines=MappingProxyType(dict(self.doc.lines)))
+
+    def build_variables(self, raw: dict[str, Any]) -> None:
+        if not raw:
+            raise self.fail("no variables declared; guards need at least one", "variables")
+        for name, entry in raw.items():
+            path = f"variables.{name}"
+            self.identifier(name, path, "variable")
+            entry = self.section(entry, path, _VARIABLE, ("unit", "range"))
+            bounds = entry["range"]
+            if len(bounds) != 2:
+                raise self.fail(f"expected [low, high], found {len(bounds)} entries", f"{path}.range")
+            low = self.number(bounds[0], f"{path}.range[0]")
+            high = self.number(bounds[1], f"{path}.range[1]")
+            if not low < high:
+                raise self.fail(f"empty range: low {low:g} must be below high {high:g}", f"{path}.range")
+            self.variables[name] = Variable(name, entry["unit"], low, high, entry.get("description", ""))
+
+    def build_parameters(self, raw: dict[str, Any]) -> dict[str, Parameter]:
+        values: dict[str, tuple[float | str, str]] = {}
+        meta: dict[str, dict[str, Any]] = {}
+        for name, entry in raw.items():
+            path = f"parameters.{name}"
+            self.identifier(name, path, "parameter")
+            if name in self.variables:
+                raise self.fail(f"{name!r} is both a variable and a parameter", path)
+            if isinstance(entry, dict):
+                meta[name] = self.section(entry, path, _PARAMETER, ("value",))
+                values[name] = (entry["value"], f"{path}.value")
+            else:
+                meta[name] = {"value": self.check_type(entry, _PARAMETER["value"], path)}
+                values[name] = (entry, path)
+        self.constants = resolve_parameters(values, locate=self.where)
+        return {name: Parameter(name, str(meta[name]["value"]), self.constants[name],
+                                meta[name].get("unit", ""), meta[name].get("description", ""))
+                for name in raw}
+
+    def automaton(self, raw: dict[str, Any], prefix: str, name: str, *, supervisor: bool) -> HybridAutomaton:
+        at = (lambda key: f"{prefix}.{key}" if prefix else key)
+        if not raw["modes"]:
+            raise self.fail("no modes declared", at("modes"))
+        supermodes, member_of = self.build_supermodes(raw.get("supermodes", {}), raw["modes"], at)
+        modes = {mode: self.mode(mode, entry, at(f"modes.{mode}"), member_of.get(mode), supervisor)
+                 for mode, entry in raw["modes"].items()}
+        initial = raw["initial"]
+        if initial not in modes:
+            raise self.fail(f"initial mode {initial!r} is not a mode{_suggest(initial, modes)}; "
+                            f"expected one of {', '.join(modes)}", at("initial"))
+        transitions = tuple(self.transition(i, entry, at(f"transitions[{i}]"), modes)
+                            for i, entry in enumerate(raw["transitions"]))
+        return HybridAutomaton(name=name, modes=MappingProxyType(modes), transitions=transitions,
+                               initial=initial, supermodes=MappingProxyType(supermodes),
+                               description=str(raw.get("description", "")).strip())
+
+    def build_supermodes(self, raw: dict[str, Any], modes: dict[str, Any], at: Any
+                         ) -> tuple[dict[str, tuple[str, ...]], dict[str, str]]:
+        member_of: dict[str, str] = {}
+        out: dict[str, tuple[str, ...]] = {}
+        for group, members in raw.items():
+            path = at(f"supermodes.{group}")
+            if group in modes:
+                raise self.fail(f"supermode {group!r} has the name of a mode", path)
+            self.check_type(members, list, path)
+            for i, member in enumerate(members):
+                self.check_type(member, str, f"{path}[{i}]")
+                if member not in modes:
+                    raise self.fail(f"unknown mode {member!r} in supermode {group!r}"
+                                    f"{_suggest(member, modes)}", f"{path}[{i}]")
+                if member in member_of:
+                    raise self.fail(f"mode {member!r} is in two supermodes: {member_of[member]!r} "
+                                    f"and {group!r}", f"{path}[{i}]")
+                member_of[member] = group
+            out[group] = tuple(members)
+        return out, member_of
+
+    def mode(self, name: str, raw: Any, path: str, supermode: str | None, supervisor: bool) -> Mode:
+        if not name:
+            raise self.fail("empty mode name", path)
+        keys = _MODE if supervisor else _PLANNER_MODE
+        raw = self.section(raw if raw is not None else {}, path, keys,
+                           ("controller", "design") if supervisor else ())
+        invariant = None
+        if "invariant" in raw:
+            invariant = compile_guard(raw["invariant"], where=self.where(f"{path}.invariant"),
+                                      variables=self.variables, constants=self.constants)
+        return Mode(name=name, description=str(raw.get("description", "")).strip(), supermode=supermode,
+                    controller=raw.get("controller"),
+                    design=self.design(raw["design"], f"{path}.design") if "design" in raw else None,
+                    settings=MappingProxyType(raw.get("settings", {})), invariant=invariant,
+                    min_dwell=self.number(raw.get("min_dwell", 0.0), f"{path}.min_dwell", low=0.0),
+                    where=self.where(path))
+
+    def design(self, raw: dict[str, Any], path: str) -> Design:
+        raw = self.section(raw, path, _DESIGN, ("axes", "method"))
+        model = raw.get("model", MODELS[0])
+        if model not in MODELS:
+            raise self.fail(f"unknown error model {model!r}{_suggest(model, MODELS)}; "
+                            f"expected one of {', '.join(MODELS)}", f"{path}.model")
+        if raw["method"] not in METHODS:
+            raise self.fail(f"unknown design method {raw['method']!r}{_suggest(raw['method'], METHODS)}; "
+                            f"expected one of {', '.join(METHODS)}", f"{path}.method")
+        axes = raw["axes"]
+        for i, axis in enumerate(axes):
+            self.check_type(axis, str, f"{path}.axes[{i}]")
+        if not axes or len(set(axes)) != len(axes):
+            raise self.fail(f"expected distinct axis names, found {axes}", f"{path}.axes")
+        poles = None
+        if "poles" in raw:
+            poles = tuple(self.pole(p, f"{path}.poles[{i}]") for i, p in enumerate(raw["poles"]))
+        weights = {key: tuple(self.number(w, f"{path}.{key}[{i}]") for i, w in enumerate(raw[key]))
+                   for key in ("q", "r") if key in raw}
+        return Design(axes=tuple(axes), method=raw["method"], poles=poles, model=model,
+                      where=self.where(path), **weights)
+
+    def pole(self, value: Any, path: str) -> complex:
+        if isinstance(value, list):
+            if len(value) != 2:
+                raise self.fail(f"a complex pole is [real, imaginary], found {len(value)} entries", path)
+            return complex(self.number(value[0], f"{path}[0]"), self.number(value[1], f"{path}[1]"))
+        return complex(self.number(value, path))
+
+    def transition(self, index: int, raw: Any, path: str, modes: Mapping[str, Mode]) -> Transition:
+        raw = self.section(raw, path, _TRANSITION, ("source", "target"))
+        for end in ("source", "target"):
+            if raw[end] not in modes:
+                raise self.fail(f"unknown {end} mode {raw[end]!r}{_suggest(raw[end], modes)}; "
+                                f"expected one of {', '.join(modes)}", f"{path}.{end}")
+        priority = raw.get("priority", 1)
+        if priority < 1:
+            raise self.fail(f"priority must be 1 or more (1 is tried first), found {priority}",
+                            f"{path}.priority")
+        event = raw.get("event")
+        if event is not None:
+            self.identifier(event, f"{path}.event", "event")
+        hysteresis = self.hysteresis(raw.get("hysteresis", 0.0), f"{path}.hysteresis")
+        guard = None
+        if "guard" in raw:
+            guard = compile_guard(raw["guard"], where=self.where(f"{path}.guard"),
+                                  variables=self.variables, constants=self.constants,
+                                  hysteresis=hysteresis)
+        elif hysteresis:
+            raise self.fail("hysteresis without a guard has nothing to tighten", f"{path}.hysteresis")
+        return Transition(index=index, source=raw["source"], target=raw["target"], guard=guard,
+                          priority=priority, event=event, where=self.where(path))
+
+    def hysteresis(self, raw: Any, path: str) -> float | Mapping[str, float]:
+        if not isinstance(raw, dict):
+            return self.number(raw, path, low=0.0)
+        units = {v.unit for v in self.variables.values()}
+        out = {}
+        for unit, amount in raw.items():
+            if unit not in units:
+                raise self.fail(f"no variable has unit {unit!r}{_suggest(unit, units)}; "
+                                f"units are {', '.join(sorted(units))}", f"{path}.{unit}")
+            out[unit] = self.number(amount, f"{path}.{unit}", low=0.0)
+        return MappingProxyType(out)

@@ -1,0 +1,236 @@
+"""Safe YAML loading that remembers where every value stands.
+
+The text is composed into YAML nodes (never constructed by PyYAML), then
+turned into plain Python objects here: ``dict`` (string keys), ``list``,
+``str``, ``int``, ``float``, ``bool`` and ``None``. On the way the line of
+every YAML path is recorded (``modes.q1.design.poles -> 42``), so that later
+checks can say ``file:line: path``.
+
+The scalar rules follow the YAML 1.2 core schema, not YAML 1.1: only
+``true``/``false`` are booleans (``off``, ``no``, ``yes`` stay strings),
+``1e3`` is a float. Refused, each with a located message: files above a size
+limit, documents that expand to too many nodes (alias bombs) or nest too
+deeply, non-finite numbers (``.nan``, ``.inf``, ``1e999``), duplicate keys,
+non-scalar keys, tags outside the core schema, malformed YAML.
+"""
+
+from __future__ import annotations
+
+import math
+import re
+from collections.abc import Mapping
+from dataclasses import dataclass, field
+from typing import Any
+
+import yaml
+
+from automata.errors import SpecError
+from automata.model import Spec
+
+__all__ = ["Document", "load_yaml", "MAX_BYTES", "MAX_NODES", "MAX_DEPTH"]
+
+MAX_BYTES = 1 << 20
+MAX_NODES = 100_000
+MAX_DEPTH = 64
+
+_TAG = "tag:yaml.org,2002:"
+
+
+class _CoreResolver(yaml.resolver.BaseResolver):
+    """Implicit tags of the YAML 1.2 core schema."""
+
+    yaml_implicit_resolvers: dict = {}
+
+
+_CORE_RULES = (
+    ("null", r"^(?:~|null|Null|NULL|)$", list("~nN") + [""]),
+    ("bool", r"^(?:true|True|TRUE|false|False|FALSE)$", list("tTfF")),
+    ("int", r"^(?:[-+]?[0-9]+|0o[0-7]+|0x[0-9a-fA-F]+)$", list("-+0123456789")),
+    ("float", r"^(?:[-+]?(?:\.[0-9]+|[0-9]+(?:\.[0-9]*)?)(?:[eE][-+]?[0-9]+)?"
+              r"|[-+]?\.(?:inf|Inf|INF)|\.(?:nan|NaN|NAN))$", list("-+0123456789.")),
+)
+for _name, _pattern, _first in _CORE_RULES:
+    _CoreResolver.add_implicit_resolver(_TAG + _name, re.compile(_pattern), _first)
+
+_Parser = getattr(yaml, "CParser", None)
+if _Parser is not None:
+    class _Composer(_Parser, _CoreResolver):
+        def __init__(self, stream: str) -> None:
+            _Parser.__init__(self, stream)
+            _CoreResolver.__init__(self)
+else:  # pragma: no cover - PyYAML built without libyaml
+    class _Composer(yaml.reader.Reader, yaml.scanner.Scanner, yaml.parser.Parser,
+                    yaml.composer.Composer, _CoreResolver):
+        def __init__(self, stream: str) -> None:
+            yaml.reader.Reader.__init__(self, stream)
+            yaml.scanner.Scanner.__init__(self)
+            yaml.parser.Parser.__init__(self)
+            yaml.composer.Composer.__init__(self)
+            _CoreResolver.__init__(self)
+
+
+@dataclass(frozen=True)
+class Document:
+    """A loaded YAML document.
+
+    Parameters
+    ----------
+    data : object
+        Plain Python objects (dict, list, str, int, float, bool, None).
+    source : str
+        File path, or ``<string>``.
+    lines : mapping of str to int
+        YAML path (``modes.q1``, ``transitions[3].guard``) to its 1-based line.
+    """
+
+    data: Any
+    source: str
+    lines: Mapping[str, int] = field(default_factory=dict, repr=False)
+
+    # One locating rule for every file: that of Spec.
+    where = Spec.where
+
+
+def load_yaml(text: str, *, source: str = "<string>", max_bytes: int = MAX_BYTES,
+              max_nodes: int = MAX_NODES, max_depth: int = MAX_DEPTH) -> Document:
+    """Load one YAML document safely, recording the line of every path.
+
+    Parameters
+    ----------
+    text : str
+        The YAML text.
+    source : str
+        Named in error messages.
+    max_bytes, max_nodes, max_depth : int
+        Size of the text in UTF-8 bytes; nodes after alias expansion;
+        nesting depth. Larger documents are refused.
+
+    Returns
+    -------
+    Document
+
+    Raises
+    ------
+    SpecError
+        For any of the refusals listed in the module docstring.
+
+    Examples
+    --------
+    >>> doc = load_yaml("mode: off\\nx: [1, 2.5]\\n")
+    >>> doc.data, doc.lines["x[1]"]
+    ({'mode': 'off', 'x': [1, 2.5]}, 2)
+    """
+    size = len(text.encode("utf-8", errors="replace"))
+    if size > max_bytes:
+        raise SpecError(f"file too large: {size} bytes, the limit is {max_bytes}", where=source)
+    composer = _Composer(text)
+    try:
+        node = composer.get_single_node()
+    except yaml.MarkedYAMLError as exc:
+        mark = exc.problem_mark or exc.context_mark
+        line = f":{mark.line + 1}" if mark is not None else ""
+        problem = exc.problem or exc.context or "cannot parse"
+        raise SpecError(f"malformed YAML: {problem}", where=f"{source}{line}") from None
+    except yaml.YAMLError as exc:
+        raise SpecError(f"malformed YAML: {exc}", where=source) from None
+    except RecursionError:
+        raise SpecError("malformed YAML: nested too deeply", where=source) from None
+    finally:
+        composer.dispose()
+    builder = _Builder(source, max_nodes, max_depth)
+    data = None if node is None else builder.build(node, "", 0)
+    return Document(data, source, builder.lines)
+
+
+class _Builder:
+    """Turns composed nodes into plain objects, counting nodes and recording lines."""
+
+    def __init__(self, source: str, max_nodes: int, max_depth: int) -> None:
+        self.source = source
+        self.max_nodes = max_nodes
+        self.max_depth = max_depth
+        self.count = 0
+        self.lines: dict[str, int] = {}
+        self.open: set[int] = set()
+
+    def fail(self, message: str, node: yaml.Node, path: str) -> SpecError:
+        located = f"{self.source}:{node.start_mark.line + 1}"
+        return SpecError(message, where=f"{located}: {path}" if path else located)
+
+    def build(self, node: yaml.Node, path: str, depth: int) -> Any:
+        self.count += 1
+        if self.count > self.max_nodes:
+            raise self.fail(f"document expands to more than {self.max_nodes} nodes "
+                            "(an alias bomb?)", node, path)
+        if depth > self.max_depth:
+            raise self.fail(f"nested deeper than {self.max_depth} levels", node, path)
+        if path:
+            self.lines.setdefault(path, node.start_mark.line + 1)
+        if isinstance(node, yaml.ScalarNode):
+            return self.scalar(node, path)
+        if id(node) in self.open:
+            raise self.fail("recursive alias: a collection contains itself", node, path)
+        self.open.add(id(node))
+        if isinstance(node, yaml.MappingNode):
+            self.check_tag(node, path, "map")
+            out: Any = self.mapping(node, path, depth)
+        else:
+            self.check_tag(node, path, "seq")
+            out = [self.build(item, f"{path}[{i}]", depth + 1) for i, item in enumerate(node.value)]
+        self.open.discard(id(node))
+        return out
+
+    def check_tag(self, node: yaml.Node, path: str, *allowed: str) -> None:
+        if node.tag not in {_TAG + name for name in allowed}:
+            raise self.fail(f"tag {node.tag!r} is not allowed here; expected plain YAML", node, path)
+
+    def mapping(self, node: yaml.MappingNode, path: str, depth: int) -> dict[str, Any]:
+        out: dict[str, Any] = {}
+        first: dict[str, int] = {}
+        for key_node, value_node in node.value:
+            if not isinstance(key_node, yaml.ScalarNode):
+                raise self.fail("mapping keys must be plain scalars, found a "
+                                f"{'mapping' if isinstance(key_node, yaml.MappingNode) else 'list'}",
+                                key_node, path)
+            self.check_tag(key_node, path, "str", "int", "float", "bool", "null")
+            key = str(key_node.value)
+            child = f"{path}.{key}" if path else key
+            line = key_node.start_mark.line + 1
+            if key in first:
+                raise self.fail(f"duplicate key {key!r} (first at line {first[key]})", key_node, child)
+            first[key] = line
+            self.lines[child] = line
+            out[key] = self.build(value_node, child, depth + 1)
+        return out
+
+    def scalar(self, node: yaml.ScalarNode, path: str) -> Any:
+        kind = node.tag[len(_TAG):] if node.tag.startswith(_TAG) else None
+        text = node.value
+        if kind == "str":
+            return text
+        if kind == "null":
+            if not re.fullmatch(r"~|null|Null|NULL|", text):
+                raise self.fail(f"{text!r} is not null", node, path)
+            return None
+        if kind == "bool":
+            if text not in ("true", "True", "TRUE", "false", "False", "FALSE"):
+                raise self.fail(f"{text!r} is not a boolean; expected true or false", node, path)
+            return text.lower() == "true"
+        if kind == "int":
+            try:
+                return int(text, 0) if text.startswith(("0o", "0x")) else int(text, 10)
+            except ValueError:
+                raise self.fail(f"{text!r} is not an integer", node, path) from None
+        if kind == "float":
+            lowered = text.lower().lstrip("+-")
+            if lowered in (".inf", ".nan"):
+                raise self.fail(f"non-finite number {text!r}; expected a finite number", node, path)
+            try:
+                value = float(text)
+            except ValueError:
+                raise self.fail(f"{text!r} is not a number", node, path) from None
+            if not math.isfinite(value):
+                raise self.fail(f"non-finite number {text!r} (overflows a float); "
+                                "expected a finite number", node, path)
+            return value
+        raise self.fail(f"tag {node.tag!r} is not allowed here; expected plain YAML", node, path)
