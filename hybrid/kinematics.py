@@ -1,0 +1,191 @@
+"""Kinematics of a robot with independently steered wheels (seed 002 Appendix A, seed 003).
+
+Conventions (derived, see ``docs/robot-model.md``):
+
+* wheel i sits at ``p_i = (x_i, y_i) = l_i (cos γ_i, sin γ_i)`` in the vehicle frame;
+* ``β_i`` is the angle of the wheel plane from the vehicle x axis;
+* the body twist ``w = (vx, vy, ω)`` is expressed in the vehicle frame, ``ξ̇ = Rᵀ(θ) w``;
+* rolling row ``J1_i = [cos β_i, sin β_i, l_i sin(β_i − γ_i)]`` (rolling speed ``J1_i w``),
+  sliding row ``C1_i = [−sin β_i, cos β_i, l_i cos(β_i − γ_i)]`` (lateral slip ``C1_i w``);
+* for the control pair ``(i, j)``: ``Σ = C1_j × C1_i`` (the seed's Σ), so that
+  ``w = Σ η`` satisfies both sliding constraints; ``N = ∂Σ/∂(β_i, β_j)``;
+* the drift of ``ξ̈ = Rᵀ[Σ ν + N ζ η] + Rᵀ α_v`` is ``α_v = Σ3 η² (−Σ2, Σ1, 0)``.
+
+Scalar functions use the :mod:`math` module (small arrays are dominated by numpy
+overhead); ``sigma`` and ``sigma_derivative`` also accept numpy arrays of angles.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Sequence
+
+import numpy as np
+
+__all__ = [
+    "wrap_angle",
+    "sigma",
+    "sigma_derivative",
+    "alpha_v",
+    "delta",
+    "icr",
+    "wheel_velocities",
+    "wheel_states",
+    "wheel_angle_rates",
+    "rolling_rows",
+    "sliding_rows",
+]
+
+#: Below this speed (m/s) a wheel's direction of motion is undetermined.
+SPEED_EPS = 1e-12
+_HALF_PI = 0.5 * math.pi
+
+
+def wrap_angle(angle: float) -> float:
+    """Wrap an angle to (−π, π]."""
+    wrapped = math.remainder(angle, 2.0 * math.pi)
+    return math.pi if wrapped == -math.pi else wrapped
+
+
+def _trig(b1, b2):
+    if np.ndim(b1) == 0 and np.ndim(b2) == 0:
+        b1, b2 = float(b1), float(b2)
+        return math.cos(b1), math.sin(b1), math.cos(b2), math.sin(b2), False
+    b1, b2 = np.broadcast_arrays(np.asarray(b1, float), np.asarray(b2, float))
+    return np.cos(b1), np.sin(b1), np.cos(b2), np.sin(b2), True
+
+
+def sigma(b1, b2, p1: Sequence[float], p2: Sequence[float]) -> np.ndarray:
+    """Σ(β_c) for the control pair of wheels at ``p1 = (x1, y1)`` and ``p2 = (x2, y2)``.
+
+    Parameters
+    ----------
+    b1, b2 : float or array_like
+        Plane angles of the pair (rad).
+    p1, p2 : sequence of two floats
+        Wheel positions in the vehicle frame (m).
+
+    Returns
+    -------
+    numpy.ndarray
+        Shape (3,) for scalar angles, (3, ...) for arrays.
+    """
+    c1, s1, c2, s2, vec = _trig(b1, b2)
+    k1 = p1[0] * c1 + p1[1] * s1          # l1 cos(β1 − γ1)
+    k2 = p2[0] * c2 + p2[1] * s2
+    rows = (k1 * c2 - k2 * c1, k1 * s2 - k2 * s1, s1 * c2 - c1 * s2)
+    return np.stack(rows) if vec else np.array(rows)
+
+
+def sigma_derivative(b1, b2, p1: Sequence[float], p2: Sequence[float]) -> np.ndarray:
+    """N(β_c) = ∂Σ/∂β_c, columns (∂/∂β1, ∂/∂β2); shape (3, 2) (or (3, 2, ...))."""
+    c1, s1, c2, s2, vec = _trig(b1, b2)
+    k1 = p1[0] * c1 + p1[1] * s1
+    k2 = p2[0] * c2 + p2[1] * s2
+    d1 = p1[1] * c1 - p1[0] * s1          # −l1 sin(β1 − γ1) = ∂k1/∂β1
+    d2 = p2[1] * c2 - p2[0] * s2
+    cos12 = c1 * c2 + s1 * s2
+    rows = ((d1 * c2 + k2 * s1, -k1 * s2 - d2 * c1),
+            (d1 * s2 - k2 * c1, k1 * c2 - d2 * s1),
+            (cos12, -cos12))
+    if vec:
+        return np.stack([np.stack(r) for r in rows])
+    return np.array(rows)
+
+
+def alpha_v(sig: Sequence[float], eta: float) -> np.ndarray:
+    """Drift of the posture acceleration in the vehicle frame: ``Σ3 η² (−Σ2, Σ1, 0)``."""
+    scale = sig[2] * eta * eta
+    return np.array((-sig[1] * scale, sig[0] * scale, 0.0))
+
+
+def delta(sig: Sequence[float], n: np.ndarray, eta: float, theta: float) -> np.ndarray:
+    """δ(χ) = Rᵀ(θ) [Σ, N1 η, N2 η] (3x3), mapping (ν, ζ1, ζ2) to ξ̈ minus the drift."""
+    c, s = math.cos(theta), math.sin(theta)
+    cols = ((sig[0], sig[1], sig[2]), (n[0, 0] * eta, n[1, 0] * eta, n[2, 0] * eta),
+            (n[0, 1] * eta, n[1, 1] * eta, n[2, 1] * eta))
+    return np.array([[c * a[0] - s * a[1] for a in cols],
+                     [s * a[0] + c * a[1] for a in cols],
+                     [a[2] for a in cols]])
+
+
+def icr(sig: Sequence[float], *, tol: float = 1e-12) -> tuple[float, float] | None:
+    """Instantaneous centre of rotation in the vehicle frame, ``(−Σ2/Σ3, Σ1/Σ3)``.
+
+    Returns ``None`` when the ICR is at infinity (pure translation, ``|Σ3|`` at most
+    ``tol`` times ``|Σ|``) or undetermined (``Σ = 0``).
+    """
+    scale = math.sqrt(sig[0] * sig[0] + sig[1] * sig[1] + sig[2] * sig[2])
+    if scale == 0.0 or abs(sig[2]) <= tol * scale:
+        return None
+    return (float(-sig[1] / sig[2]), float(sig[0] / sig[2]))
+
+
+def wheel_velocities(twist: Sequence[float], xs: Sequence[float], ys: Sequence[float]):
+    """Rigid-body velocity ``(vx − ω y_i, vy + ω x_i)`` of each wheel centre: two lists."""
+    vx, vy, om = twist
+    return [vx - om * y for y in ys], [vy + om * x for x in xs]
+
+
+def wheel_states(twist: Sequence[float], xs: Sequence[float], ys: Sequence[float],
+                 current: Sequence[float] | None = None) -> tuple[np.ndarray, np.ndarray]:
+    """Plane angle and signed rolling speed of every wheel for a body twist.
+
+    The 180° rule: of the two plane angles that roll along the wheel's velocity,
+    the one nearest ``current`` (default 0, i.e. a value in (−π/2, π/2]) is kept and
+    the rolling speed is negative when the wheel rolls backwards. A wheel whose
+    centre does not move keeps its current angle, with speed 0.
+
+    Returns
+    -------
+    angles, speeds : numpy.ndarray
+        Shape (n,) each; ``angles[i] − current[i]`` lies in (−π/2, π/2].
+    """
+    ux, uy = wheel_velocities(twist, xs, ys)
+    n = len(xs)
+    angles = [0.0] * n
+    speeds = [0.0] * n
+    for i in range(n):
+        cur = 0.0 if current is None else float(current[i])
+        speed = math.hypot(ux[i], uy[i])
+        if speed <= SPEED_EPS:
+            angles[i] = cur
+            continue
+        d = wrap_angle(math.atan2(uy[i], ux[i]) - cur)
+        if d > _HALF_PI:
+            d, speed = d - math.pi, -speed
+        elif d <= -_HALF_PI:
+            d, speed = d + math.pi, -speed
+        angles[i] = cur + d
+        speeds[i] = speed
+    return np.array(angles), np.array(speeds)
+
+
+def wheel_angle_rates(twist: Sequence[float], twist_rate: Sequence[float],
+                      xs: Sequence[float], ys: Sequence[float]) -> np.ndarray:
+    """Time derivative of the wheel plane angles that follow the wheel velocities.
+
+    With ``u_i`` the velocity of wheel centre i, ``β̇_i = (u_x u̇_y − u_y u̇_x)/|u_i|²``
+    (independent of the 180° representative). Wheels at rest get rate 0.
+    """
+    ux, uy = wheel_velocities(twist, xs, ys)
+    ax, ay = wheel_velocities(twist_rate, xs, ys)
+    rates = []
+    for i in range(len(xs)):
+        sq = ux[i] * ux[i] + uy[i] * uy[i]
+        rates.append(0.0 if sq <= SPEED_EPS * SPEED_EPS else (ux[i] * ay[i] - uy[i] * ax[i]) / sq)
+    return np.array(rates)
+
+
+def rolling_rows(beta, xs, ys) -> np.ndarray:
+    """J1(β): rows ``[cos β_i, sin β_i, l_i sin(β_i − γ_i)]``, shape (n, 3)."""
+    b = np.asarray(beta, float)
+    c, s = np.cos(b), np.sin(b)
+    return np.column_stack((c, s, np.asarray(xs) * s - np.asarray(ys) * c))
+
+
+def sliding_rows(beta, xs, ys) -> np.ndarray:
+    """C1(β): rows ``[−sin β_i, cos β_i, l_i cos(β_i − γ_i)]``, shape (n, 3)."""
+    b = np.asarray(beta, float)
+    c, s = np.cos(b), np.sin(b)
+    return np.column_stack((-s, c, np.asarray(xs) * c + np.asarray(ys) * s))

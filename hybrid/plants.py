@@ -1,0 +1,206 @@
+"""Plants integrated by the simulator: the extended kinematic plant and the torque-level plant.
+
+State vector (both plants), length 10::
+
+    s = [X, Y, theta, beta1, beta2, beta3, beta4, vx, vy, omega]
+
+with ``(vx, vy, omega)`` the body twist in the vehicle frame (``ξ̇ = Rᵀ(θ) w``).
+``derivative(t, s, act)`` is the right-hand side for ``scipy.integrate.solve_ivp``.
+Realism (:class:`hybrid.realism.Realism`) and the robot's limits shape it:
+steering-rate limit and servo lag, drive-torque and wheel-speed limits, mass mismatch
+(the torque plant's masses differ from the controller's model) and wheel slip (the
+realized rigid-body motion follows slipping wheel speeds).
+"""
+
+from __future__ import annotations
+
+import abc
+import math
+from collections.abc import Sequence
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from hybrid import dynamics, kinematics as kin
+from hybrid.realism import Realism, SlipProcess
+
+__all__ = ["Actuation", "KinematicPlant", "TorquePlant", "make_state", "POSE", "BETA", "TWIST",
+           "STATE_SIZE"]
+
+POSE = slice(0, 3)
+BETA = slice(3, 7)
+TWIST = slice(7, 10)
+STATE_SIZE = 10
+
+
+def _vector(value, size: int, name: str) -> np.ndarray:
+    out = np.array(value, dtype=float).reshape(-1)
+    if out.shape != (size,):
+        raise ValueError(f"{name}: expected shape ({size},), found {np.shape(value)}")
+    return out
+
+
+@dataclass(frozen=True)
+class Actuation:
+    """Commands held over one control period (frozen).
+
+    Parameters
+    ----------
+    steering_rates : array_like, shape (4,)
+        Commanded β̇ (rad/s), used when there is no steering lag.
+    steering_angles : array_like, shape (4,)
+        Commanded wheel angles (rad), tracked by the lagged servo when
+        ``realism.steering_lag > 0``.
+    twist_rate : array_like, shape (3,)
+        Body-frame twist derivative (the kinematic plant integrates it; the torque
+        plant realizes it when ``torques`` is None).
+    torques : array_like, shape (4,), optional
+        Wheel drive torques (N m) for the torque plant.
+    """
+
+    steering_rates: np.ndarray = field(default_factory=lambda: np.zeros(4))
+    steering_angles: np.ndarray = field(default_factory=lambda: np.zeros(4))
+    twist_rate: np.ndarray = field(default_factory=lambda: np.zeros(3))
+    torques: np.ndarray | None = None
+
+    def __post_init__(self) -> None:
+        object.__setattr__(self, "steering_rates", _vector(self.steering_rates, 4, "steering_rates"))
+        object.__setattr__(self, "steering_angles", _vector(self.steering_angles, 4, "steering_angles"))
+        object.__setattr__(self, "twist_rate", _vector(self.twist_rate, 3, "twist_rate"))
+        if self.torques is not None:
+            object.__setattr__(self, "torques", _vector(self.torques, 4, "torques"))
+
+
+def make_state(pose: Sequence[float] = (0.0, 0.0, 0.0), beta: Sequence[float] = (0.0, 0.0, 0.0, 0.0),
+               twist: Sequence[float] = (0.0, 0.0, 0.0)) -> np.ndarray:
+    """The 10-vector ``[X, Y, θ, β1..β4, vx, vy, ω]``."""
+    return np.concatenate((_vector(pose, 3, "pose"), _vector(beta, 4, "beta"), _vector(twist, 3, "twist")))
+
+
+class _Plant(abc.ABC):
+    """Shared parts: steering servo, slip, sensor model, residual."""
+
+    def __init__(self, robot, realism: Realism | None = None) -> None:
+        self.robot = robot
+        self.realism = realism or Realism()
+        scale = 1.0 + self.realism.mass_mismatch
+        self.true_robot = robot if scale == 1.0 else robot.with_mass_scale(scale)
+        self.slip = SlipProcess(self.realism.slip, self.realism.slip_interval, self.realism.seed)
+        self._rng = np.random.default_rng(self.realism.seed)
+
+    def steering_rates(self, beta: np.ndarray, act: Actuation) -> np.ndarray:
+        """Realized β̇: commanded rates, or the lagged servo toward the commanded
+        angles, clipped to the steering-rate limit."""
+        lag = self.realism.steering_lag
+        if lag > 0.0:
+            error = np.remainder(act.steering_angles - beta + math.pi, 2.0 * math.pi) - math.pi
+            rates = error / lag
+        else:
+            rates = act.steering_rates
+        limit = self.robot.limits.steering_rate
+        return np.clip(rates, -limit, limit) if math.isfinite(limit) else rates
+
+    def pose_rate(self, t: float, s: np.ndarray) -> np.ndarray:
+        """ξ̇ = Rᵀ(θ) w, with w the rigid-body motion of the slipping wheels."""
+        twist = s[TWIST]
+        if self.realism.slip > 0.0:
+            angles, speeds = kin.wheel_states(twist, self.robot.xs, self.robot.ys, s[BETA])
+            twist, _ = self.robot.twist_from_wheels(angles, speeds * self.slip.factors(t))
+        c, sn = math.cos(s[2]), math.sin(s[2])
+        return np.array((c * twist[0] - sn * twist[1], sn * twist[0] + c * twist[1], twist[2]))
+
+    def derivative(self, t: float, s: np.ndarray, act: Actuation) -> np.ndarray:
+        """ds/dt (10,) under the actuation ``act`` held constant."""
+        beta = s[BETA]
+        rates = self.steering_rates(beta, act)
+        ds = np.empty(STATE_SIZE)
+        ds[POSE] = self.pose_rate(t, s)
+        ds[BETA] = rates
+        ds[TWIST] = self.twist_rate(s, rates, act)
+        return ds
+
+    @abc.abstractmethod
+    def twist_rate(self, s: np.ndarray, rates: np.ndarray, act: Actuation) -> np.ndarray:
+        """ẇ (3,) given the realized steering rates."""
+
+    def measure(self, s: np.ndarray, rng: np.random.Generator | None = None) -> np.ndarray:
+        """The measured state: position and heading with sensor noise, wheel angles
+        wrapped to (−π, π]. ``rng`` defaults to the plant's Generator (seeded by
+        ``realism.seed``)."""
+        out = np.array(s, dtype=float)
+        rng = self._rng if rng is None else rng
+        if self.realism.position_noise > 0.0:
+            out[0:2] += self.realism.position_noise * rng.standard_normal(2)
+        if self.realism.heading_noise > 0.0:
+            out[2] += self.realism.heading_noise * rng.standard_normal()
+        out[BETA] = np.remainder(out[BETA] + math.pi, 2.0 * math.pi) - math.pi
+        out[BETA][out[BETA] == -math.pi] = math.pi
+        return out
+
+    def no_slip_residual(self, s: np.ndarray) -> float:
+        """Largest lateral wheel velocity (m/s) at state ``s``: 0 when no wheel slides."""
+        return self.robot.no_slip_residual(s[BETA], s[TWIST])
+
+    def _over_speed(self, s: np.ndarray) -> np.ndarray:
+        """Per wheel: True where the rolling speed is at or above the limit."""
+        limit = self.robot.limits.wheel_speed
+        if not math.isfinite(limit):
+            return np.zeros(4, dtype=bool)
+        ux, uy = kin.wheel_velocities(s[TWIST], self.robot.xs, self.robot.ys)
+        return np.hypot(ux, uy) >= limit
+
+
+class KinematicPlant(_Plant):
+    """Extended kinematic plant (seed eq. 1): ``ξ̇ = Rᵀ w``, ``β̇`` = steering, ``ẇ`` = twist_rate.
+
+    When a wheel is at its speed limit, the part of ``twist_rate`` that would
+    speed the robot up further (along the twist) is removed.
+
+    Parameters
+    ----------
+    robot : hybrid.robot.Robot
+    realism : hybrid.realism.Realism, optional
+    """
+
+    def twist_rate(self, s: np.ndarray, rates: np.ndarray, act: Actuation) -> np.ndarray:
+        rate = act.twist_rate
+        twist = s[TWIST]
+        if np.any(self._over_speed(s)):
+            sq = float(twist @ twist)
+            along = float(rate @ twist)
+            if sq > 0.0 and along > 0.0:
+                rate = rate - (along / sq) * twist
+        return rate
+
+
+class TorquePlant(_Plant):
+    """Torque-level plant: the constrained Lagrangian dynamics of :mod:`hybrid.dynamics`.
+
+    ``act.torques`` are clipped to the drive-torque limit; a wheel at its speed limit
+    gets no torque that would speed it up. When ``act.torques`` is None the torques
+    are computed from ``act.twist_rate`` with the controller's model (the nominal
+    robot, so a mass mismatch shows). The plant's masses are the nominal ones times
+    ``1 + realism.mass_mismatch``.
+    """
+
+    def torques(self, s: np.ndarray, rates: np.ndarray, act: Actuation) -> np.ndarray:
+        """The drive torques (4,) actually applied at state ``s``."""
+        beta, twist = s[BETA], s[TWIST]
+        tau = act.torques
+        if tau is None:
+            tau = self.robot.drive_torques(beta, rates, twist, act.twist_rate)
+        limit = self.robot.limits.drive_torque
+        if math.isfinite(limit):
+            tau = np.clip(tau, -limit, limit)
+        over = self._over_speed(s)
+        if np.any(over):
+            rolling = kin.rolling_rows(beta, self.robot.xs, self.robot.ys) @ twist
+            tau = np.where(over & (tau * rolling > 0.0), 0.0, tau)
+        return tau
+
+    def twist_rate(self, s: np.ndarray, rates: np.ndarray, act: Actuation) -> np.ndarray:
+        return dynamics.acceleration(self.true_robot, s[BETA], rates, s[TWIST], self.torques(s, rates, act))
+
+    def kinetic_energy(self, s: np.ndarray) -> float:
+        """Kinetic energy (J) of the plant's robot at state ``s`` (steering frozen)."""
+        return dynamics.kinetic_energy(self.true_robot, s[BETA], s[TWIST])
