@@ -12,15 +12,23 @@ __all__ = ["DEFAULT_SPEC", "default_spec_path", "trajectory_path", "embedded_tra
 DEFAULT_SPEC = "field_robot.yaml"
 
 
+def _specs_folder() -> Path:
+    """``hybridctl.specs`` when installed; the source tree's ``specs/`` otherwise."""
+    try:
+        return Path(str(files("hybridctl.specs")))
+    except ModuleNotFoundError:
+        return Path(__file__).resolve().parent.parent / "specs"
+
+
 def default_spec_path() -> Path:
     """Path of the embedded default spec."""
-    return Path(str(files("hybridctl.specs") / DEFAULT_SPEC))
+    return _specs_folder() / DEFAULT_SPEC
 
 
 def embedded_trajectories() -> dict[str, Path]:
     """Name to path of every embedded example trajectory."""
-    folder = files("hybridctl.specs.trajectories")
-    return {Path(str(p)).stem: Path(str(p)) for p in folder.iterdir() if str(p).endswith(".yaml")}
+    folder = _specs_folder() / "trajectories"
+    return {p.stem: p for p in folder.iterdir() if p.suffix == ".yaml"}
 
 
 def trajectory_path(name: str) -> Path:
