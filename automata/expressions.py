@@ -144,33 +144,73 @@ def _number_closure(expr: Expr) -> Callable[[Mapping[str, float]], float]:
     return lambda v: op(left(v), right(v))
 
 
-_CONST_RIGHT: dict[str, Callable[[Callable, float], Callable[[Mapping[str, float]], bool]]] = {
-    "<": lambda f, c: lambda v: f(v) < c, "<=": lambda f, c: lambda v: f(v) <= c,
-    ">": lambda f, c: lambda v: f(v) > c, ">=": lambda f, c: lambda v: f(v) >= c,
-    "==": lambda f, c: lambda v: f(v) == c, "!=": lambda f, c: lambda v: f(v) != c}
+_Test = Callable[[Mapping[str, float]], bool]
+
+# Comparisons against a constant, the common case, fused into one closure
+# for the three usual left sides: a computed number f(v), a variable v[n]
+# and abs(v[n]).
+_AGAINST: dict[str, dict[str, Callable[[Any, float], _Test]]] = {
+    "f": {"<": lambda f, c: lambda v: f(v) < c, "<=": lambda f, c: lambda v: f(v) <= c,
+          ">": lambda f, c: lambda v: f(v) > c, ">=": lambda f, c: lambda v: f(v) >= c,
+          "==": lambda f, c: lambda v: f(v) == c, "!=": lambda f, c: lambda v: f(v) != c},
+    "var": {"<": lambda n, c: lambda v: v[n] < c, "<=": lambda n, c: lambda v: v[n] <= c,
+            ">": lambda n, c: lambda v: v[n] > c, ">=": lambda n, c: lambda v: v[n] >= c,
+            "==": lambda n, c: lambda v: v[n] == c, "!=": lambda n, c: lambda v: v[n] != c},
+    "abs": {"<": lambda n, c: lambda v: abs(v[n]) < c, "<=": lambda n, c: lambda v: abs(v[n]) <= c,
+            ">": lambda n, c: lambda v: abs(v[n]) > c, ">=": lambda n, c: lambda v: abs(v[n]) >= c,
+            "==": lambda n, c: lambda v: abs(v[n]) == c, "!=": lambda n, c: lambda v: abs(v[n]) != c},
+}
 
 
-def closure(cond: Cond) -> Callable[[Mapping[str, float]], bool]:
+def _compare(cond: Compare) -> _Test:
+    left = cond.left
+    if isinstance(cond.right, Num):
+        c = cond.right.value
+        if isinstance(left, Var):
+            return _AGAINST["var"][cond.op](left.name, c)
+        if isinstance(left, Call) and left.function == "abs" and isinstance(left.args[0], Var):
+            return _AGAINST["abs"][cond.op](left.args[0].name, c)
+        return _AGAINST["f"][cond.op](_number_closure(left), c)
+    f, g, op = _number_closure(left), _number_closure(cond.right), CMP[cond.op]
+    return lambda v: op(f(v), g(v))
+
+
+def _all(parts: list[_Test]) -> _Test:
+    if len(parts) == 1:
+        return parts[0]
+    if len(parts) == 2:
+        a, b = parts
+        return lambda v: a(v) and b(v)
+    if len(parts) == 3:
+        a, b, c = parts
+        return lambda v: a(v) and b(v) and c(v)
+    a, b, c, d = parts[:4]
+    rest = _all(parts[4:]) if len(parts) > 4 else None
+    if rest is None:
+        return lambda v: a(v) and b(v) and c(v) and d(v)
+    return lambda v: a(v) and b(v) and c(v) and d(v) and rest(v)
+
+
+def _any(parts: list[_Test]) -> _Test:
+    if len(parts) == 1:
+        return parts[0]
+    if len(parts) == 2:
+        a, b = parts
+        return lambda v: a(v) or b(v)
+    a, b = parts[:2]
+    rest = _any(parts[2:])
+    return lambda v: a(v) or b(v) or rest(v)
+
+
+def closure(cond: Cond) -> _Test:
+    """Compile a condition to a closure ``f(valuation) -> bool`` (the fast path)."""
     if isinstance(cond, Truth):
         value = cond.value
         return lambda v: value
     if isinstance(cond, Compare):
-        left = _number_closure(cond.left)
-        if isinstance(cond.right, Num):
-            return _CONST_RIGHT[cond.op](left, cond.right.value)
-        right, op = _number_closure(cond.right), CMP[cond.op]
-        return lambda v: op(left(v), right(v))
+        return _compare(cond)
     parts = [closure(c) for c in cond.items]
-    joined = parts[-1]
-    for part in reversed(parts[:-1]):
-        joined = _bind(cond.op, part, joined)
-    return joined
-
-
-def _bind(op: str, a: Callable, b: Callable) -> Callable[[Mapping[str, float]], bool]:
-    if op == "and":
-        return lambda v: a(v) and b(v)
-    return lambda v: a(v) or b(v)
+    return _all(parts) if cond.op == "and" else _any(parts)
 
 
 # -- z3 -----------------------------------------------------------------------
