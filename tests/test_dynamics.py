@@ -1,0 +1,225 @@
+"""Lagrangian dynamics and the torque plant against independent computations."""
+
+import math
+from pathlib import Path
+
+import numpy as np
+import pytest
+import yaml
+from hypothesis import given, settings, strategies as st
+from scipy.integrate import solve_ivp
+
+from hybrid import dynamics as dyn
+from hybrid.plants import BETA, TWIST, Actuation, TorquePlant, make_state
+from hybrid.realism import Realism
+from hybrid.robot import Robot
+
+SPEC = Path(__file__).resolve().parents[1] / "specs" / "field_robot.yaml"
+ROBOT = Robot.from_spec(yaml.safe_load(SPEC.read_text())["robot"])
+# an asymmetric robot: M has off-diagonal terms
+SKEW = Robot(xs=(0.7, -0.4, 0.5, -0.6), ys=(0.5, 0.3, -0.35, -0.45), frame_mass=90.0, wheel_mass=12.0)
+angle = st.floats(-1.3, 1.3)
+
+
+def rot(theta):
+    """R(θ): field frame to vehicle frame (seed 002)."""
+    c, s = math.cos(theta), math.sin(theta)
+    return np.array([[c, s, 0.0], [-s, c, 0.0], [0.0, 0.0, 1.0]])
+
+
+@pytest.mark.parametrize("robot", [ROBOT, SKEW])
+def test_mass_matrix_from_point_masses(robot):
+    """Hessian of T = ½ m_f |v|² + ½ I_f ω² + Σ ½ m_w |v + ω × p_i|² (the corrected M33)."""
+    def energy(w):
+        total = 0.5 * robot.frame_mass * (w[0] ** 2 + w[1] ** 2) + 0.5 * robot.frame_inertia * w[2] ** 2
+        for x, y in zip(robot.xs, robot.ys):
+            total += 0.5 * robot.wheel_mass * ((w[0] - w[2] * y) ** 2 + (w[1] + w[2] * x) ** 2)
+        return total
+
+    basis = np.eye(3)
+    hess = np.array([[energy(a + b) - energy(a) - energy(b) for b in basis] for a in basis])
+    np.testing.assert_allclose(dyn.mass_matrix(robot), hess, atol=1e-12)
+    assert dyn.mass_matrix(robot)[2, 2] == pytest.approx(
+        robot.frame_inertia + robot.wheel_mass * sum(length ** 2 for length in robot.l))
+
+
+def test_inertia_blocks():
+    np.testing.assert_allclose(dyn.steering_inertia(ROBOT), 0.08 * np.eye(4))
+    np.testing.assert_allclose(dyn.spin_inertia(ROBOT), 0.16 * np.eye(4))
+    np.testing.assert_allclose(dyn.coupling(ROBOT)[2], [0.08] * 4)
+    assert not np.any(dyn.coupling(ROBOT)[:2])
+
+
+@settings(max_examples=30, deadline=None)
+@given(st.floats(-3, 3), st.lists(st.floats(-2, 2), min_size=6, max_size=6))
+def test_inertial_force_matches_field_frame_lagrangian(theta, values):
+    """M ẇ − ad*_w(M w) equals R(θ) [d/dt ∂T/∂ξ̇ − ∂T/∂ξ] with T = ½ ξ̇ᵀ Rᵀ M R ξ̇."""
+    m = dyn.mass_matrix(SKEW)
+    w, w_rate = np.array(values[:3]), np.array(values[3:])
+    xi_dot = rot(theta).T @ w
+    h = 1e-6
+    d_rot = (rot(theta + h) - rot(theta - h)) / (2 * h)
+    xi_ddot = rot(theta).T @ (w_rate - d_rot @ xi_dot * w[2])
+
+    def momentum(th, xd):
+        return rot(th).T @ m @ rot(th) @ xd
+
+    def energy(th):
+        return 0.5 * xi_dot @ rot(th).T @ m @ rot(th) @ xi_dot
+
+    d_momentum = (momentum(theta + h * w[2], xi_dot + h * xi_ddot)
+                  - momentum(theta - h * w[2], xi_dot - h * xi_ddot)) / (2 * h)
+    lagrange = d_momentum - np.array([0.0, 0.0, (energy(theta + h) - energy(theta - h)) / (2 * h)])
+    np.testing.assert_allclose(dyn.inertial_force(SKEW, w, w_rate), rot(theta) @ lagrange, atol=1e-6)
+
+
+def test_e_maps_torques_to_the_body_wrench_with_matching_power():
+    beta = ROBOT.complete_angles(0.3, -0.2)
+    w = ROBOT.sigma(0.3, -0.2) * 0.6
+    tau = np.array([1.0, -2.0, 0.5, 3.0])
+    spin = ROBOT.J1(beta) @ w / ROBOT.wheel_radius
+    assert math.isclose(float((dyn.E_matrix(ROBOT, beta) @ tau) @ w), float(tau @ spin), rel_tol=1e-12)
+
+
+@settings(max_examples=30, deadline=None)
+@given(angle, angle)
+def test_h1_phi1_and_d(b1, b2):
+    beta = ROBOT.complete_angles(b1, b2)
+    sig, n = ROBOT.sigma(b1, b2), ROBOT.sigma_derivative(b1, b2)
+    d = dyn.D_matrix(ROBOT, beta)
+    np.testing.assert_allclose(d, d.T)
+    assert np.min(np.linalg.eigvalsh(d)) > 0
+    e = dyn.E_matrix(ROBOT, beta)
+    assert dyn.h1(ROBOT, beta, sig) == pytest.approx(sig @ (dyn.mass_matrix(ROBOT) + 0.16 * e @ e.T) @ sig)
+    np.testing.assert_allclose(dyn.phi1(ROBOT, beta, sig, n), sig @ d @ n)
+    if np.linalg.norm(sig) > 1e-3:
+        assert dyn.h1(ROBOT, beta, sig) > 0
+
+
+def test_distribute_is_sign_balanced():
+    b = np.array([0.5, -2.0, 1.5, 0.0])
+    tau = dyn.distribute(b, 8.0)
+    np.testing.assert_allclose(np.abs(tau[:3]), 2.0)
+    assert tau[3] == 0.0 and math.isclose(b @ tau, 8.0)
+    np.testing.assert_array_equal(np.sign(tau), np.sign(b))
+    np.testing.assert_array_equal(dyn.distribute(np.zeros(4), 5.0), 0.0)
+
+
+def _eta_rate(robot, pair, s, ds):
+    i, j = pair[0] - 1, pair[1] - 1
+    beta, w = s[BETA], s[TWIST]
+    sig = robot.sigma(beta[i], beta[j], pair)
+    sig_dot = robot.sigma_derivative(beta[i], beta[j], pair) @ ds[BETA][[i, j]]
+    sq = sig @ sig
+    return (ds[TWIST] @ sig + w @ sig_dot) / sq - 2 * (w @ sig) * (sig @ sig_dot) / sq ** 2
+
+
+def _pair_rates(robot, beta, pair, eta, zeta, nu):
+    i, j = pair[0] - 1, pair[1] - 1
+    sig = robot.sigma(beta[i], beta[j], pair)
+    rate = sig * nu + robot.sigma_derivative(beta[i], beta[j], pair) @ zeta * eta
+    rates = robot.wheel_angle_rates(beta, sig * eta, rate)
+    rates[[i, j]] = zeta
+    return rates
+
+
+@settings(max_examples=40, deadline=None)
+@given(angle, angle, st.floats(0.1, 2.0), st.floats(-2, 2), angle, angle,
+       st.sampled_from([(1, 2), (3, 4)]), st.sampled_from([ROBOT, SKEW]))
+def test_computed_torque_gives_eta_rate_nu(b1, b2, eta, nu, z1, z2, pair, robot):
+    sig = robot.sigma(b1, b2, pair)
+    if np.linalg.norm(sig) < 0.05:
+        return
+    beta = robot.complete_angles(b1, b2, pair)
+    zeta = np.array([z1, z2])
+    rates = _pair_rates(robot, beta, pair, eta, zeta, nu)
+    tau = robot.computed_torque(beta, eta, zeta, nu, pair)
+    s = make_state((0.0, 0.0, 0.3), beta, sig * eta)
+    ds = TorquePlant(robot).derivative(0.0, s, Actuation(steering_rates=rates, torques=tau))
+    assert abs(_eta_rate(robot, pair, s, ds) - nu) <= 1e-9
+
+
+def test_computed_torque_along_a_simulated_motion():
+    """Closed loop over 4 s: η(t) follows η0 + ∫ν and the wheels never slide."""
+    plant = TorquePlant(ROBOT)
+    pair, eta0 = (1, 2), 0.5
+
+    def nu(t):
+        return 0.2 * math.cos(t)
+
+    def zeta(t):
+        return np.array([0.3 * math.sin(0.8 * t), -0.2 * math.cos(0.5 * t)])
+
+    def rhs(t, s):
+        beta, w = s[BETA], s[TWIST]
+        eta = ROBOT.eta(beta, w, pair)
+        rates = _pair_rates(ROBOT, beta, pair, eta, zeta(t), nu(t))
+        tau = ROBOT.computed_torque(beta, eta, zeta(t), nu(t), pair)
+        return plant.derivative(t, s, Actuation(steering_rates=rates, torques=tau))
+
+    beta0 = ROBOT.complete_angles(0.2, -0.1)
+    s0 = make_state((0, 0, 0), beta0, ROBOT.sigma(0.2, -0.1) * eta0)
+    sol = solve_ivp(rhs, (0.0, 4.0), s0, rtol=1e-11, atol=1e-12)
+    end = sol.y[:, -1]
+    assert abs(ROBOT.eta(end[BETA], end[TWIST], pair) - (eta0 + 0.2 * math.sin(4.0))) <= 1e-8
+    assert max(plant.no_slip_residual(sol.y[:, k]) for k in range(sol.y.shape[1])) <= 1e-8
+
+
+@pytest.mark.parametrize("robot", [ROBOT, SKEW])
+@pytest.mark.parametrize("b1, b2, speed", [(0.3, -0.2, 0.8), (math.pi / 2, math.pi / 2, 0.6), (0.25, 0.25, 1.0)])
+def test_zero_torque_frozen_steering_conserves_energy(robot, b1, b2, speed):
+    if abs(b1 - math.pi / 2) < 1e-9:                    # cross driving: all wheels parallel
+        beta = np.full(4, b1)
+        w = np.array([0.0, speed, 0.0])
+    else:
+        beta = robot.complete_angles(b1, b2)
+        sig = robot.sigma(b1, b2)
+        w = sig / np.linalg.norm(sig) * speed
+    plant = TorquePlant(robot)
+    act = Actuation(torques=np.zeros(4))
+    s0 = make_state((0, 0, 0), beta, w)
+    sol = solve_ivp(lambda t, s: plant.derivative(t, s, act), (0.0, 20.0), s0, rtol=1e-10, atol=1e-12)
+    energies = [plant.kinetic_energy(sol.y[:, k]) for k in range(sol.y.shape[1])]
+    assert max(abs(e - energies[0]) for e in energies) <= 1e-8 * energies[0]
+    assert plant.no_slip_residual(sol.y[:, -1]) <= 1e-9
+
+
+@pytest.mark.parametrize("beta, w, rate", [
+    ([math.pi / 2] * 4, [0.0, 0.5, 0.0], [0.0, 0.4, 0.0]),            # cross driving
+    ([-0.7] * 4, [0.3 * math.cos(-0.7), 0.3 * math.sin(-0.7), 0.0], [0.2 * math.cos(-0.7), 0.2 * math.sin(-0.7), 0.0]),
+])
+def test_drive_torques_realize_the_twist_rate_in_translation(beta, w, rate):
+    tau = ROBOT.drive_torques(beta, np.zeros(4), w, rate)
+    np.testing.assert_allclose(np.abs(tau), np.abs(tau[0]))
+    ds = TorquePlant(ROBOT).derivative(0.0, make_state((0, 0, 0), beta, w),
+                                       Actuation(torques=tau))
+    np.testing.assert_allclose(ds[TWIST], rate, atol=1e-12)
+
+
+def test_drive_torques_with_turning_and_steering():
+    beta = ROBOT.complete_angles(0.3, -0.2)
+    sig, n = ROBOT.sigma(0.3, -0.2), ROBOT.sigma_derivative(0.3, -0.2)
+    zeta = np.array([0.2, 0.1])
+    w, rate = sig * 0.7, sig * 0.3 + n @ zeta * 0.7
+    rates = ROBOT.wheel_angle_rates(beta, w, rate)
+    tau = ROBOT.drive_torques(beta, rates, w, rate)
+    ds = TorquePlant(ROBOT).derivative(0.0, make_state((0, 0, 0), beta, w),
+                                       Actuation(steering_rates=rates, torques=tau))
+    np.testing.assert_allclose(ds[TWIST], rate, atol=1e-10)
+
+
+def test_mass_mismatch_scales_the_response():
+    beta = np.zeros(4)
+    w, rate = [0.5, 0.0, 0.0], [0.3, 0.0, 0.0]
+    tau = ROBOT.drive_torques(beta, np.zeros(4), w, rate)
+    plant = TorquePlant(ROBOT, Realism(mass_mismatch=0.1))
+    ds = plant.derivative(0.0, make_state((0, 0, 0), beta, w), Actuation(torques=tau))
+    assert ds[7] == pytest.approx(0.3 / 1.1, rel=1e-12)
+    assert plant.true_robot.frame_mass == pytest.approx(132.0)
+
+
+def test_kinetic_energy_with_steering_rates():
+    beta, w, rates = np.zeros(4), np.array([0.5, 0.0, 0.2]), np.array([0.1, 0.2, 0.0, -0.1])
+    base = dyn.kinetic_energy(ROBOT, beta, w)
+    full = dyn.kinetic_energy(ROBOT, beta, w, rates)
+    assert full - base == pytest.approx(0.2 * 0.08 * rates.sum() + 0.5 * 0.08 * rates @ rates)
