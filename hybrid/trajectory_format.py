@@ -1,0 +1,230 @@
+"""Reading trajectory files: YAML with lines, structure and value checks, then the plan.
+
+Every problem is a :class:`~automata.errors.TrajectoryError` located as
+``file:line: yaml.path``. Structure is checked first (unknown keys with a
+did-you-mean, types, finiteness, intervals), then semantics (at least two
+waypoints, no repeated waypoint, phases that fit their segments).
+"""
+
+from __future__ import annotations
+
+import difflib
+import math
+from dataclasses import replace
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from automata.errors import SpecError, TrajectoryError
+from automata.yamlsafe import Document, load_yaml
+from hybrid.trajectory import Interval, Leg, TrajectoryPlan, Waypoint
+
+__all__ = ["parse_trajectory", "FORMAT_VERSION", "DEFAULT_PHASE"]
+
+FORMAT_VERSION = 1
+DEFAULT_PHASE = 2.0            # s, startup and stop when `phases` omits them
+MIN_LEG = 1e-6                 # m, consecutive waypoints closer than this repeat
+TOP_KEYS = ("hybridctl_trajectory", "name", "description", "start", "waypoints", "phases", "speed")
+WAYPOINT_KEYS = ("x", "y", "heading", "speed", "time", "stop")
+START_KEYS = ("x", "y", "heading")
+PHASE_KEYS = ("startup", "stop")
+TANGENT = "tangent"
+
+
+def _suggest(word: str, choices: tuple[str, ...]) -> str:
+    close = difflib.get_close_matches(word, choices, n=1, cutoff=0.6)
+    return f"; did you mean {close[0]!r}?" if close else ""
+
+
+class _Reader:
+    """Checks values of one document, raising located errors."""
+
+    def __init__(self, doc: Document) -> None:
+        self.doc = doc
+
+    def fail(self, path: str, message: str) -> TrajectoryError:
+        return TrajectoryError(message, where=self.doc.where(path))
+
+    def mapping(self, value: Any, path: str, keys: tuple[str, ...], required: tuple[str, ...] = ()
+                ) -> dict[str, Any]:
+        if not isinstance(value, dict):
+            raise self.fail(path or "(document)", f"expected a mapping with keys {', '.join(keys)}, "
+                            f"found {_kind(value)}")
+        for key in value:
+            if key not in keys:
+                child = f"{path}.{key}" if path else key
+                raise self.fail(child, f"unknown key {key!r}{_suggest(key, keys)} "
+                                f"(expected one of {', '.join(keys)})")
+        for key in required:
+            if key not in value:
+                raise self.fail(path or "(document)", f"missing required key {key!r}")
+        return value
+
+    def number(self, value: Any, path: str) -> float:
+        if isinstance(value, bool) or not isinstance(value, (int, float)):
+            raise self.fail(path, f"expected a number, found {_kind(value)}")
+        if not math.isfinite(value):
+            raise self.fail(path, f"expected a finite number, found {value!r}")
+        return float(value)
+
+    def amount(self, value: Any, path: str, what: str, *, positive: bool) -> Interval:
+        """A number or ``[lo, hi]``, non-negative (or positive)."""
+        if isinstance(value, list):
+            if len(value) != 2:
+                raise self.fail(path, f"expected an interval [min, max] of two numbers, "
+                                f"found a list of {len(value)}")
+            lo, hi = (self.number(v, f"{path}[{i}]") for i, v in enumerate(value))
+            if lo > hi:
+                raise self.fail(path, f"interval [{lo:g}, {hi:g}] has min > max")
+            interval = Interval(lo, hi)
+        else:
+            interval = Interval.point(self.number(value, path))
+        if interval.lo < 0:
+            raise self.fail(path, f"negative {what} {interval}; expected a value >= 0")
+        if positive and interval.lo == 0:
+            raise self.fail(path, f"{what} {interval} must be positive")
+        return interval
+
+    def heading(self, value: Any, path: str) -> float | None:
+        if isinstance(value, str):
+            if value == TANGENT:
+                return None
+            close = difflib.get_close_matches(value, (TANGENT,), n=1, cutoff=0.5)
+            hint = f"; did you mean {close[0]!r}?" if close else ""
+            raise self.fail(path, f"unknown heading {value!r}{hint} "
+                            f"(expected a number in radians or {TANGENT!r})")
+        return self.number(value, path)
+
+    def text(self, value: Any, path: str) -> str:
+        if not isinstance(value, str):
+            raise self.fail(path, f"expected a string, found {_kind(value)}")
+        return value
+
+
+def _kind(value: Any) -> str:
+    if value is None:
+        return "nothing (null)"
+    if isinstance(value, (dict, list)):
+        return f"a {'mapping' if isinstance(value, dict) else 'list'}"
+    return f"{value!r} ({type(value).__name__})"
+
+
+def _document(path_or_text: str | Path) -> Document:
+    if isinstance(path_or_text, Path) or ("\n" not in path_or_text
+                                          and not path_or_text.lstrip().startswith("{")):
+        path = Path(path_or_text)
+        try:
+            text, source = path.read_text(encoding="utf-8"), str(path)
+        except (OSError, UnicodeDecodeError) as exc:
+            raise TrajectoryError(f"cannot read trajectory file: {exc.strerror or exc}",
+                                  where=str(path)) from None
+    else:
+        text, source = path_or_text, "<string>"
+    try:
+        return load_yaml(text, source=source)
+    except SpecError as exc:
+        raise TrajectoryError(exc.message, where=exc.where) from None
+
+
+def parse_trajectory(path_or_text: str | Path) -> TrajectoryPlan:
+    """Load a trajectory file; see :func:`hybrid.trajectory.load_trajectory`."""
+    doc = _document(path_or_text)
+    read = _Reader(doc)
+    top = read.mapping(doc.data, "", TOP_KEYS, required=("hybridctl_trajectory", "waypoints"))
+    version = top["hybridctl_trajectory"]
+    if isinstance(version, bool) or version != FORMAT_VERSION:
+        raise read.fail("hybridctl_trajectory", f"unsupported format version {version!r}; "
+                        f"expected {FORMAT_VERSION}")
+    default_name = Path(doc.source).stem if doc.source != "<string>" else "trajectory"
+    name = read.text(top.get("name", default_name), "name")
+    description = read.text(top.get("description", ""), "description")
+    default_speed = (read.amount(top["speed"], "speed", "speed", positive=True)
+                     if "speed" in top else None)
+    phases = read.mapping(top.get("phases", {}), "phases", PHASE_KEYS)
+    startup, stop = (read.amount(phases.get(key, DEFAULT_PHASE), f"phases.{key}", "duration",
+                                 positive=True) for key in PHASE_KEYS)
+    raw = top["waypoints"]
+    if not isinstance(raw, list):
+        raise read.fail("waypoints", f"expected a list of waypoints, found {_kind(raw)}")
+    if len(raw) < 2:
+        raise read.fail("waypoints", f"a trajectory needs at least two waypoints, found {len(raw)}")
+    waypoints, timing = [], []
+    for k, item in enumerate(raw):
+        path = f"waypoints[{k}]"
+        entry = read.mapping(item, path, WAYPOINT_KEYS, required=("x", "y"))
+        x, y = read.number(entry["x"], f"{path}.x"), read.number(entry["y"], f"{path}.y")
+        heading = read.heading(entry.get("heading", TANGENT), f"{path}.heading")
+        rest = (read.amount(entry["stop"], f"{path}.stop", "rest time", positive=False)
+                if "stop" in entry else None)
+        if rest is None and k in (0, len(raw) - 1):
+            rest = Interval(0.0, 0.0)
+        if "speed" in entry and "time" in entry:
+            raise read.fail(f"{path}.time", "give either speed or time for a leg, not both")
+        if k == 0:
+            for key in ("speed", "time"):
+                if key in entry:
+                    raise read.fail(f"{path}.{key}", f"the first waypoint starts the trajectory; "
+                                    f"{key} belongs to the waypoint a leg arrives at")
+        elif "time" in entry:
+            timing.append((None, read.amount(entry["time"], f"{path}.time", "duration",
+                                             positive=True)))
+        elif "speed" in entry:
+            timing.append((read.amount(entry["speed"], f"{path}.speed", "speed", positive=True),
+                           None))
+        elif default_speed is not None:
+            timing.append((default_speed, None))
+        else:
+            raise read.fail(path, "the leg into this waypoint needs speed: or time: "
+                            "(or give a top-level speed:)")
+        if k > 0 and math.hypot(x - waypoints[-1].x, y - waypoints[-1].y) < MIN_LEG:
+            raise read.fail(path, f"repeats waypoints[{k - 1}] at ({x:g}, {y:g}): a leg of zero "
+                            f"length has zero duration; to rest there use stop: on waypoints[{k - 1}]")
+        waypoints.append(Waypoint(x, y, heading, rest))
+    plan = _build(read, name, description, waypoints, timing, startup, stop)
+    start = top.get("start")
+    if start is not None:
+        entry = read.mapping(start, "start", START_KEYS, required=("x", "y"))
+        pose = (read.number(entry["x"], "start.x"), read.number(entry["y"], "start.y"),
+                read.number(entry["heading"], "start.heading") if "heading" in entry
+                else plan.start_pose[2])
+        plan = replace(plan, start_pose=pose)
+    return replace(plan, source=doc.source, lines=doc.lines)
+
+
+def _build(read: _Reader, name: str, description: str, waypoints: list[Waypoint],
+           timing: list[tuple[Interval | None, Interval | None]], startup: Interval,
+           stop: Interval) -> TrajectoryPlan:
+    """Fit the segments' geometry, then check that the phases fit."""
+    from hybrid.path import fit_segment
+
+    ends = [k for k, p in enumerate(waypoints) if p.stop is not None and k > 0]
+    legs, paths, first, arrival = [], [], 0, None
+    for number, last in enumerate(ends):
+        members = waypoints[first:last + 1]
+        geometry = fit_segment(np.array([(p.x, p.y) for p in members]),
+                               [p.heading for p in members], arrival=arrival)
+        if geometry.min_stretch < 0.2:
+            raise read.fail(f"waypoints[{first}]", f"the path from waypoints[{first}] to "
+                            f"waypoints[{last}] doubles back on itself (a cusp); "
+                            "add waypoints or a stop where it turns")
+        paths.append(geometry)
+        arrival = geometry.evaluate(geometry.length)[2]
+        for j, length in enumerate(geometry.leg_lengths):
+            speed, time = timing[first + j]
+            legs.append(Leg(first + j, length, speed, time, number, j == 0,
+                            j == len(members) - 2))
+        first = last
+    start_heading = paths[0].evaluate(0.0)[2]
+    plan = TrajectoryPlan(name=name, source="", start_pose=(waypoints[0].x, waypoints[0].y,
+                                                             start_heading),
+                          waypoints=tuple(waypoints), legs=tuple(legs), startup=startup,
+                          stop=stop, description=description, paths=tuple(paths))
+    for number, (first, last) in enumerate(plan.segments):
+        cruise = plan.cruise_duration(number)
+        if cruise.lo < 0:
+            raise read.fail(f"waypoints[{last}]", f"the segment waypoints[{first}]..[{last}] is "
+                            f"too short for phases startup {startup} s and stop {stop} s: its "
+                            f"constant_speed phase would last {cruise.lo:.3g} s; give its legs "
+                            "more time (a lower speed: or a longer time:) or shorten the phases")
+    return plan
