@@ -1,0 +1,191 @@
+"""Plants and realism: state layout, no-slip motion, limits, servo lag, slip, sensor noise."""
+
+import math
+from pathlib import Path
+
+import numpy as np
+import pytest
+import yaml
+from scipy.integrate import solve_ivp
+
+from automata import load_spec
+from automata.errors import SpecError
+from hybrid.plants import BETA, POSE, STATE_SIZE, TWIST, Actuation, KinematicPlant, TorquePlant, make_state
+from hybrid.realism import Realism, SlipProcess
+from hybrid.robot import Robot
+
+SPEC = Path(__file__).resolve().parents[1] / "specs" / "field_robot.yaml"
+TEXT = SPEC.read_text()
+ROBOT = Robot.from_spec(yaml.safe_load(TEXT)["robot"])
+FREE = Robot(xs=ROBOT.xs, ys=ROBOT.ys)                       # no limits
+
+
+def test_state_layout():
+    s = make_state((1.0, 2.0, 0.3), (0.1, 0.2, 0.3, 0.4), (0.5, 0.6, 0.7))
+    assert s.shape == (STATE_SIZE,)
+    np.testing.assert_array_equal(s[POSE], [1.0, 2.0, 0.3])
+    np.testing.assert_array_equal(s[BETA], [0.1, 0.2, 0.3, 0.4])
+    np.testing.assert_array_equal(s[TWIST], [0.5, 0.6, 0.7])
+
+
+def test_actuation_shapes():
+    act = Actuation(steering_rates=[1, 2, 3, 4], twist_rate=(0, 0, 1))
+    assert act.steering_rates.dtype == float and act.torques is None
+    with pytest.raises(ValueError, match=r"steering_rates: expected shape \(4,\), found \(3,\)"):
+        Actuation(steering_rates=[1, 2, 3])
+    with pytest.raises(ValueError, match=r"twist_rate: expected shape \(3,\)"):
+        Actuation(twist_rate=[1, 2])
+    with pytest.raises(ValueError, match=r"torques: expected shape \(4,\)"):
+        Actuation(torques=[1.0])
+
+
+def test_pose_rate_is_the_rotated_twist():
+    theta = 0.7
+    s = make_state((0, 0, theta), np.zeros(4), (0.5, 0.2, 0.1))
+    ds = KinematicPlant(FREE).derivative(0.0, s, Actuation(twist_rate=(0.1, 0.2, 0.3)))
+    c, sn = math.cos(theta), math.sin(theta)
+    np.testing.assert_allclose(ds[POSE], [c * 0.5 - sn * 0.2, sn * 0.5 + c * 0.2, 0.1])
+    np.testing.assert_allclose(ds[TWIST], [0.1, 0.2, 0.3])
+
+
+def test_no_slip_along_a_kinematic_motion():
+    plant = KinematicPlant(FREE)
+
+    def twist_rate(t):
+        return np.array([0.2 * math.cos(t), 0.3 * math.sin(0.5 * t), 0.2 * math.cos(0.7 * t)])
+
+    def rhs(t, s):
+        rate = twist_rate(t)
+        act = Actuation(steering_rates=FREE.wheel_angle_rates(s[BETA], s[TWIST], rate), twist_rate=rate)
+        return plant.derivative(t, s, act)
+
+    w0 = np.array([0.5, 0.1, 0.2])
+    s0 = make_state((0, 0, 0), FREE.wheel_states(*w0)[0], w0)
+    sol = solve_ivp(rhs, (0.0, 10.0), s0, rtol=1e-10, atol=1e-12, dense_output=True)
+    residuals = [plant.no_slip_residual(sol.sol(t)) for t in np.linspace(0, 10, 101)]
+    assert max(residuals) <= 1e-7
+    # the same motion without steering slides: the residual is a real measure
+    frozen = solve_ivp(lambda t, s: plant.derivative(t, s, Actuation(twist_rate=twist_rate(t))),
+                       (0.0, 2.0), s0, rtol=1e-8)
+    assert plant.no_slip_residual(frozen.y[:, -1]) > 1e-3
+
+
+def test_steering_rate_limit():
+    plant = KinematicPlant(ROBOT)
+    ds = plant.derivative(0.0, make_state(), Actuation(steering_rates=[5.0, -5.0, 1.0, -10.0]))
+    np.testing.assert_allclose(ds[BETA], [3.0, -3.0, 1.0, -3.0])
+
+
+def test_steering_lag_is_a_first_order_servo():
+    lag = 0.2
+    plant = KinematicPlant(FREE, Realism(steering_lag=lag))
+    target = np.array([0.3, -0.2, 0.1, 0.5])
+    act = Actuation(steering_angles=target, steering_rates=np.full(4, 100.0))
+    sol = solve_ivp(lambda t, s: plant.derivative(t, s, act), (0.0, 0.5), make_state(), rtol=1e-10, atol=1e-12)
+    np.testing.assert_allclose(sol.y[BETA, -1], target * (1 - math.exp(-0.5 / lag)), atol=1e-8)
+    wrapped = plant.steering_rates(np.array([3.0, 0, 0, 0]), Actuation(steering_angles=[-3.0, 0, 0, 0]))
+    assert wrapped[0] == pytest.approx((2 * math.pi - 6.0) / lag)       # the short way round
+
+
+def test_wheel_speed_limit_in_the_kinematic_plant():
+    plant = KinematicPlant(ROBOT)
+    fast = make_state(twist=(3.0, 0.0, 0.0))
+    ds = plant.derivative(0.0, fast, Actuation(twist_rate=(1.0, 0.5, 0.0)))
+    np.testing.assert_allclose(ds[TWIST], [0.0, 0.5, 0.0])
+    slow = make_state(twist=(1.0, 0.0, 0.0))
+    np.testing.assert_allclose(plant.derivative(0.0, slow, Actuation(twist_rate=(1.0, 0.5, 0.0)))[TWIST],
+                               [1.0, 0.5, 0.0])
+    braking = plant.derivative(0.0, fast, Actuation(twist_rate=(-1.0, 0.0, 0.0)))
+    np.testing.assert_allclose(braking[TWIST], [-1.0, 0.0, 0.0])
+
+
+def test_drive_torque_and_wheel_speed_limits_in_the_torque_plant():
+    plant = TorquePlant(ROBOT)
+    s = make_state(twist=(1.0, 0.0, 0.0))
+    np.testing.assert_allclose(plant.torques(s, np.zeros(4), Actuation(torques=[100, -100, 30, 0])),
+                               [60, -60, 30, 0])
+    fast = make_state(twist=(3.0, 0.0, 0.0))
+    np.testing.assert_allclose(plant.torques(fast, np.zeros(4), Actuation(torques=[10, -10, 10, -10])),
+                               [0, -10, 0, -10])
+
+
+def test_torque_plant_realizes_twist_rate_without_torques():
+    beta = np.zeros(4)
+    s = make_state(beta=beta, twist=(0.5, 0.0, 0.0))
+    ds = TorquePlant(FREE).derivative(0.0, s, Actuation(twist_rate=(0.4, 0.0, 0.0)))
+    np.testing.assert_allclose(ds[TWIST], [0.4, 0.0, 0.0], atol=1e-12)
+
+
+def test_slip_perturbs_the_motion_reproducibly():
+    s = make_state(beta=FREE.wheel_states(0.5, 0.0, 0.2)[0], twist=(0.5, 0.0, 0.2))
+    ideal = KinematicPlant(FREE).derivative(0.3, s, Actuation())
+    first = KinematicPlant(FREE, Realism(slip=0.1, seed=3)).derivative(0.3, s, Actuation())
+    again = KinematicPlant(FREE, Realism(slip=0.1, seed=3)).derivative(0.3, s, Actuation())
+    other = KinematicPlant(FREE, Realism(slip=0.1, seed=4)).derivative(0.3, s, Actuation())
+    np.testing.assert_array_equal(first, again)
+    assert not np.allclose(first[POSE], ideal[POSE]) and not np.allclose(first[POSE], other[POSE])
+    np.testing.assert_array_equal(first[TWIST], ideal[TWIST])
+
+
+def test_slip_process_statistics_and_piecewise_constancy():
+    slip = SlipProcess(std=0.05, interval=0.1, seed=1)
+    np.testing.assert_array_equal(slip.factors(0.01), slip.factors(0.09))
+    assert not np.array_equal(slip.factors(0.01), slip.factors(0.11))
+    draws = np.array([slip.factors(0.1 * k + 0.05) for k in range(-200, 800)])
+    assert abs(draws.mean() - 1.0) < 0.005 and abs(draws.std() - 0.05) < 0.005
+    np.testing.assert_array_equal(SlipProcess(0.0, 0.1, 0).factors(1.0), np.ones(4))
+
+
+def test_measure_adds_seeded_sensor_noise_and_wraps_angles():
+    plant = KinematicPlant(FREE, Realism(position_noise=0.02, heading_noise=0.01))
+    s = make_state((1.0, 2.0, 0.5), (4.0, -4.0, math.pi, 0.0), (0.1, 0.2, 0.3))
+    first = plant.measure(s, np.random.default_rng(7))
+    np.testing.assert_array_equal(first, plant.measure(s, np.random.default_rng(7)))
+    np.testing.assert_allclose(first[BETA], [4.0 - 2 * math.pi, 2 * math.pi - 4.0, math.pi, 0.0])
+    np.testing.assert_array_equal(first[TWIST], s[TWIST])
+    samples = np.array([plant.measure(s, None)[:3] for _ in range(4000)])
+    np.testing.assert_allclose(samples.std(axis=0), [0.02, 0.02, 0.01], rtol=0.06)
+    quiet = KinematicPlant(FREE).measure(s, np.random.default_rng(0))
+    np.testing.assert_array_equal(quiet[POSE], s[POSE])
+
+
+def test_realism_from_the_default_spec_is_ideal():
+    realism = Realism.from_spec(load_spec(SPEC))
+    assert realism == Realism() and realism.ideal
+    full = Realism.from_spec({"mass_mismatch": -0.2, "steering_lag": 0.1, "slip": 0.05,
+                              "sensor_noise": {"position": 0.01, "heading": 0.002}, "seed": 5})
+    assert (full.mass_mismatch, full.steering_lag, full.position_noise, full.seed) == (-0.2, 0.1, 0.01, 5)
+    assert not full.ideal
+
+
+BAD = [
+    ("steering_lag: 0.0", "steering_lag: -0.1", "simulation.realism.steering_lag", "expected a non-negative number"),
+    ("slip: 0.0 ", "slip: -1.0 ", "simulation.realism.slip", "expected a non-negative number"),
+    ("mass_mismatch: 0.0", "mass_mismatch: -1.0", "simulation.realism.mass_mismatch",
+     "expected a number greater than -1"),
+    ("mass_mismatch: 0.0", "mass_mismatch: heavy", "simulation.realism.mass_mismatch", "expected a number"),
+    ("seed: 0", "seed: 1.5", "simulation.realism.seed", "expected a non-negative integer, found 1.5"),
+    ("steering_lag: 0.0", "steering_lagg: 0.0", "simulation.realism.steering_lagg",
+     "unknown key 'steering_lagg' (did you mean 'steering_lag'?)"),
+    ("{position: 0.0, heading: 0.0}", "{position: 0.0, headin: 0.0}", "simulation.realism.sensor_noise.headin",
+     "unknown key 'headin' (did you mean 'heading'?)"),
+    ("{position: 0.0, heading: 0.0}", "{position: -0.1, heading: 0.0}", "simulation.realism.sensor_noise.position",
+     "expected a non-negative number"),
+    ("seed: 0", "seed: 0\n    slip_interval: 0.0", "simulation.realism.slip_interval", "expected a positive number"),
+]
+
+
+@pytest.mark.parametrize("old, new, path, message", BAD, ids=[b[2].rsplit(".", 1)[1] + ":" + b[3][:20] for b in BAD])
+def test_bad_realism_raises_located_spec_errors(old, new, path, message):
+    assert old in TEXT
+    spec = load_spec(TEXT.replace(old, new, 1))
+    with pytest.raises(SpecError) as info:
+        Realism.from_spec(spec)
+    assert message in info.value.message
+    assert info.value.where.startswith("<string>:") and info.value.where.endswith(f": {path}")
+
+
+def test_realism_plain_dict_errors():
+    with pytest.raises(SpecError, match="expected a finite number") as info:
+        Realism.from_spec({"slip": math.nan})
+    assert info.value.where == "simulation.realism.slip"
