@@ -1,0 +1,106 @@
+"""Shared pieces of the mode controllers: error coordinates and the control output.
+
+Every mode's controller works on the error model of its linear design
+(:class:`automata.linear.Design`): ``x = [e; e_dot]`` with ``e = xi_ref - xi``
+on the design's axes (field frame; the heading error wrapped to (−π, π]).
+The linear law ``u = -K x`` in error form asks for the posture acceleration
+
+    xi_ddot_desired = xi_ddot_ref + K x          (since e_ddot = xi_ddot_ref - xi_ddot),
+
+so that on the nominal plant ``x_dot = (A - B K) x``. Each controller turns
+that desired acceleration into a :class:`ControlOutput`: the body-frame twist
+rate and the four steering rates that realize it without wheel slip.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from hybrid.measurement import wrap_pi
+
+__all__ = ["ControlOutput", "AXIS_INDEX", "error_state", "body_to_field", "field_to_body",
+           "common_wheel_angle"]
+
+#: Position of a design axis in the posture ``xi = (X, Y, theta)``.
+AXIS_INDEX = {"x": 0, "y": 1, "theta": 2}
+
+
+@dataclass(frozen=True, eq=False)
+class ControlOutput:
+    """What a mode's controller asks of the robot for one tick.
+
+    Parameters
+    ----------
+    twist_rate : ndarray, shape (3,)
+        Desired body-frame twist derivative ``(vx_dot, vy_dot, omega_dot)``.
+    steering_rates : ndarray, shape (4,)
+        Wheel steering rates (rad/s) consistent with ``twist_rate``.
+    error : ndarray
+        The mode's error state ``x`` in its design's coordinates.
+    nu : float
+        Driving-rate input (``eta_dot``) of the tracking modes; the signed
+        acceleration along the wheels otherwise.
+    zeta : ndarray, shape (2,)
+        Steering rates of the control pair (tracking modes), else zeros.
+    singular : bool
+        The law met a singular configuration and used a regularized inverse.
+    follow_twist : bool
+        Let the supervisor correct slip drift by steering each moving wheel
+        toward the plane angle of its present velocity (False while the stop
+        controller turns the wheels at rest).
+    """
+
+    twist_rate: np.ndarray
+    steering_rates: np.ndarray
+    error: np.ndarray
+    nu: float = 0.0
+    zeta: np.ndarray = field(default_factory=lambda: np.zeros(2))
+    singular: bool = False
+    follow_twist: bool = True
+
+
+def field_to_body(theta: float, vector) -> np.ndarray:
+    """``R(theta) v`` for the planar part of ``v`` (the third entry is kept)."""
+    c, s = math.cos(theta), math.sin(theta)
+    out = np.array(vector, dtype=float)
+    out[0], out[1] = c * vector[0] + s * vector[1], -s * vector[0] + c * vector[1]
+    return out
+
+
+def body_to_field(theta: float, vector) -> np.ndarray:
+    """``R(theta)^T v`` for the planar part of ``v`` (the third entry is kept)."""
+    c, s = math.cos(theta), math.sin(theta)
+    out = np.array(vector, dtype=float)
+    out[0], out[1] = c * vector[0] - s * vector[1], s * vector[0] + c * vector[1]
+    return out
+
+
+def error_state(axes, pose, velocity, ref_pose, ref_velocity) -> np.ndarray:
+    """``x = [xi_ref - xi; xi_dot_ref - xi_dot]`` on ``axes`` (heading error wrapped).
+
+    Parameters
+    ----------
+    axes : sequence of str
+        Design axes (``x``, ``y``, ``theta``).
+    pose, velocity, ref_pose, ref_velocity : array_like, shape (3,)
+        Field-frame posture and posture rate of the robot and the reference.
+    """
+    n = len(axes)
+    x = np.empty(2 * n)
+    for k, axis in enumerate(axes):
+        i = AXIS_INDEX[axis]
+        e = float(ref_pose[i]) - float(pose[i])
+        x[k] = wrap_pi(e) if axis == "theta" else e
+        x[n + k] = float(ref_velocity[i]) - float(velocity[i])
+    return x
+
+
+
+def common_wheel_angle(beta) -> float:
+    """Mean plane angle of the wheels, modulo π (the circular mean of ``2 beta_i``, halved)."""
+    c = sum(math.cos(2.0 * float(b)) for b in beta)
+    s = sum(math.sin(2.0 * float(b)) for b in beta)
+    return 0.5 * math.atan2(s, c)

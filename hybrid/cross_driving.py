@@ -1,0 +1,142 @@
+"""Cross driving (mode q3; seed 002 §2.3): all wheels parallel, heading held.
+
+With all wheels parallel at the body angle ``beta`` and ``theta_dot = 0`` the
+robot is a translational double integrator on ``(X, Y)``. Σ/η cannot describe
+it (Σ vanishes at ``beta = ±π/2``, DESIGN.md), so the driving state is the
+signed speed ``v`` along the common wheel direction ``u`` and the common
+steering rate turns that direction:
+
+    d/dt (v u) = v_dot u + v beta_dot u_perp.
+
+A desired body-frame acceleration ``a`` (from the mode's design, ``a =
+xi_ddot_ref + K3 x3`` rotated into the body) splits into ``v_dot = a·u`` and
+``beta_dot = (a·u_perp) / v``. At low speed the sideways part is realized only
+as ``a·u_perp · v² / (v² + s²)`` (``s`` = ``settings.speed_floor``): a robot at
+rest cannot accelerate across its wheels, and the steering rate
+``(a·u_perp) v / (v² + s²)`` stays bounded — no division by zero. Any residual
+rotation (entering from q1/q2 with the wheels not yet parallel) decays as
+``omega_dot = -k_omega omega``; the wheels follow the moving ICR
+(``robot.wheel_angle_rates``), so they become parallel as ``omega → 0``.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from automata.errors import SpecError
+from hybrid.control_law import ControlOutput, common_wheel_angle, error_state, field_to_body
+
+__all__ = ["CrossDrivingController", "translation_law", "translation_settings"]
+
+_DIRECTION_EPS = 1e-9
+
+
+def translation_law(robot, pose, beta, twist, accel, *, speed_floor: float, omega_gain: float):
+    """Realize a field-frame translational acceleration with parallel wheels.
+
+    Parameters
+    ----------
+    robot : hybrid.robot.Robot
+        For the wheel geometry.
+    pose, beta, twist : array_like
+        ``(X, Y, theta)``, wheel plane angles, body twist.
+    accel : array_like, shape (2,)
+        Desired field-frame acceleration of the centre of mass.
+    speed_floor : float
+        ``s`` of the low-speed regularization (m/s).
+    omega_gain : float
+        Decay rate of a residual yaw rate (1/s).
+
+    Returns
+    -------
+    twist_rate : ndarray, shape (3,)
+    steering_rates : ndarray, shape (4,)
+    along : float
+        ``v_dot``, the acceleration along the wheels.
+    """
+    theta = float(pose[2])
+    vx, vy, w = float(twist[0]), float(twist[1]), float(twist[2])
+    a_body = field_to_body(theta, (float(accel[0]), float(accel[1]), 0.0))
+    # the body twist derivative that gives this field acceleration while yawing at w
+    ax, ay = float(a_body[0]) + w * vy, float(a_body[1]) - w * vx
+    speed = math.hypot(vx, vy)
+    if speed > _DIRECTION_EPS:
+        ux, uy = vx / speed, vy / speed
+    else:
+        angle = common_wheel_angle(beta)
+        ux, uy = math.cos(angle), math.sin(angle)
+    v = vx * ux + vy * uy
+    along = ax * ux + ay * uy
+    perp = (-ax * uy + ay * ux) * v * v / (v * v + speed_floor * speed_floor)
+    twist_rate = np.array([along * ux - perp * uy, along * uy + perp * ux, -omega_gain * w])
+    rates = np.array(robot.wheel_angle_rates(beta, twist, twist_rate), dtype=float)
+    return twist_rate, rates, along
+
+
+def translation_settings(mode, spec) -> tuple[float, float]:
+    """``(speed_floor, omega_gain)`` of a translational mode from its settings.
+
+    ``speed_floor`` defaults to 0.05 m/s; ``omega_gain`` to the design's
+    velocity gain on the x axis (``K[0, n]``).
+
+    Raises
+    ------
+    SpecError
+        If the design is not on the axes ``[x, y]`` or a setting is not a
+        positive finite number.
+    """
+    if mode.design is None or tuple(mode.design.axes) != ("x", "y"):
+        found = None if mode.design is None else list(mode.design.axes)
+        raise SpecError(f"controller {mode.controller!r} needs a design on axes [x, y], found {found}",
+                        where=spec.where(f"modes.{mode.name}.design"))
+    gain = mode.design.gain
+    values = {"speed_floor": 0.05, "omega_gain": float(gain[0, 2])}
+    for key in values:
+        if key in mode.settings:
+            values[key] = positive_setting(mode, spec, key)
+    return values["speed_floor"], values["omega_gain"]
+
+
+def positive_setting(mode, spec, key: str) -> float:
+    """The setting ``key`` of ``mode`` as a positive finite float (located SpecError otherwise)."""
+    value = mode.settings[key]
+    ok = isinstance(value, (int, float)) and not isinstance(value, bool) and math.isfinite(value) and value > 0
+    if not ok:
+        raise SpecError(f"setting {key!r} must be a positive number, found {value!r}",
+                        where=spec.where(f"modes.{mode.name}.settings.{key}"))
+    return float(value)
+
+
+class CrossDrivingController:
+    """Controller kind ``cross_driving`` (mode q3): track ``(X, Y)`` with ``theta_dot = 0``.
+
+    Parameters
+    ----------
+    mode : automata.model.Mode
+        Design on the axes ``[x, y]``; optional settings ``speed_floor`` (m/s)
+        and ``omega_gain`` (1/s).
+    robot : hybrid.robot.Robot
+        The controller's model of the robot.
+    spec : automata.model.Spec
+        For located errors.
+    """
+
+    def __init__(self, mode, robot, spec) -> None:
+        self.robot = robot
+        self.gain = mode.design.gain if mode.design is not None else None
+        self.speed_floor, self.omega_gain = translation_settings(mode, spec)
+
+    def enter(self, t, measurement, reference, *, initial: bool = False):
+        """No memory: the law depends on the present state only."""
+        return None
+
+    def command(self, t, measurement, reference, memory) -> ControlOutput:
+        """``a = xi_ddot_ref + K3 x3`` on (x, y), realized by :func:`translation_law`."""
+        x = error_state(("x", "y"), measurement.pose, measurement.velocity, reference.pose, reference.velocity)
+        accel = np.asarray(reference.acceleration[:2], dtype=float) + self.gain @ x
+        twist_rate, rates, along = translation_law(self.robot, measurement.pose, measurement.beta,
+                                                   measurement.twist, accel, speed_floor=self.speed_floor,
+                                                   omega_gain=self.omega_gain)
+        return ControlOutput(twist_rate, rates, x, along)

@@ -1,0 +1,210 @@
+"""The supervisor's inputs: what it measures of the robot and what it reads of the plan.
+
+Two frozen records, both plain numbers:
+
+* :class:`Measurement` — the robot's pose, wheel plane angles and body twist,
+  plus the valuation of the spec's variables that the guards read
+  (``beta1..beta4``, ``eta12``, ``eta34``, ``speed``, ``heading_error``,
+  ``beta_spread``). Built by :func:`measure` from a plant state.
+* :class:`ReferenceSample` — the reference at one tick: pose, velocity and
+  acceleration (field frame), the planner events raised since the previous
+  tick, and the rest/start poses the rest controllers need. Built by
+  :class:`ReferenceSampler` from a trajectory reference.
+
+Conventions (docs/runtime.md): a wheel plane angle is defined modulo π, so the
+guards see ``beta_i`` wrapped to (−π/2, π/2] — ``abs(beta_i) >= B`` then means
+"wheel i is near cross driving" whatever representative the plant carries.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Mapping
+from dataclasses import dataclass
+
+import numpy as np
+
+__all__ = ["Measurement", "ReferenceSample", "ReferenceSampler", "measure", "wrap_pi",
+           "wrap_half_pi", "beta_spread"]
+
+_TINY = 1e-9
+
+
+def wrap_pi(angle: float) -> float:
+    """Wrap an angle to (−π, π]."""
+    wrapped = math.fmod(angle + math.pi, 2.0 * math.pi)
+    if wrapped <= 0.0:
+        wrapped += 2.0 * math.pi
+    return wrapped - math.pi
+
+
+def wrap_half_pi(angle: float) -> float:
+    """Wrap a wheel plane angle (defined modulo π) to (−π/2, π/2]."""
+    wrapped = math.fmod(angle + 0.5 * math.pi, math.pi)
+    if wrapped <= 0.0:
+        wrapped += math.pi
+    return wrapped - 0.5 * math.pi
+
+
+def beta_spread(beta) -> float:
+    """Largest pairwise difference of wheel plane angles modulo π, in [0, π/2]."""
+    worst = 0.0
+    n = len(beta)
+    for i in range(n):
+        for j in range(i + 1, n):
+            d = abs(wrap_half_pi(float(beta[i]) - float(beta[j])))
+            worst = max(worst, d)
+    return worst
+
+
+@dataclass(frozen=True, eq=False)
+class Measurement:
+    """What the supervisor measures at one tick.
+
+    Parameters
+    ----------
+    pose : ndarray, shape (3,)
+        ``(X, Y, theta)`` in the field frame.
+    beta : ndarray, shape (4,)
+        Wheel plane angles as the plant carries them (not wrapped).
+    twist : ndarray, shape (3,)
+        Body twist ``(vx, vy, omega)`` in the vehicle frame.
+    variables : mapping of str to float
+        The valuation the guards read.
+    """
+
+    pose: np.ndarray
+    beta: np.ndarray
+    twist: np.ndarray
+    variables: Mapping[str, float]
+
+    @property
+    def velocity(self) -> np.ndarray:
+        """Field-frame posture rate ``xi_dot = R(theta)^T twist``."""
+        c, s = math.cos(self.pose[2]), math.sin(self.pose[2])
+        vx, vy, w = self.twist
+        return np.array([c * vx - s * vy, s * vx + c * vy, w])
+
+
+@dataclass(frozen=True, eq=False)
+class ReferenceSample:
+    """The reference at one tick.
+
+    Parameters
+    ----------
+    pose, velocity, acceleration : ndarray, shape (3,)
+        ``xi_ref``, ``xi_dot_ref``, ``xi_ddot_ref`` (field frame).
+    events : frozenset of str
+        Planner events raised since the previous tick (``start``, ``stop``).
+    rest_pose : ndarray, shape (3,)
+        Where the reference next comes to rest (the waypoint of the current
+        or next stop).
+    start_pose : ndarray or None
+        Where the reference is when it next starts moving, or started moving
+        if the planner has raised no event since (None: no further start).
+    start_direction : ndarray or None
+        Unit field-frame direction of the reference's first motion after that
+        start.
+    """
+
+    pose: np.ndarray
+    velocity: np.ndarray
+    acceleration: np.ndarray
+    events: frozenset[str] = frozenset()
+    rest_pose: np.ndarray | None = None
+    start_pose: np.ndarray | None = None
+    start_direction: np.ndarray | None = None
+
+    @classmethod
+    def at_rest(cls, pose) -> "ReferenceSample":
+        """A reference holding ``pose`` (for embedding and tests)."""
+        p = np.asarray(pose, dtype=float)
+        return cls(p, np.zeros(3), np.zeros(3), frozenset(), p, None, None)
+
+
+class ReferenceSampler:
+    """Samples a trajectory reference tick by tick.
+
+    Parameters
+    ----------
+    reference : object
+        Has ``pose(t)``, ``velocity(t)``, ``acceleration(t)`` (field-frame
+        (3,) arrays), ``events`` (tuple of ``(time, name)``) and ``duration``.
+    lookahead : float
+        Horizon (s) over which the first motion after a start is measured.
+    """
+
+    def __init__(self, reference, *, lookahead: float = 1.0) -> None:
+        self.reference = reference
+        self.events = tuple(sorted((float(t), str(e)) for t, e in reference.events))
+        self.duration = float(reference.duration)
+        starts = [t for t, e in self.events if e == "start"]
+        self._starts = starts
+        self._start_poses = [np.asarray(reference.pose(t), dtype=float) for t in starts]
+        self._start_dirs = [self._direction(t, lookahead) for t in starts]
+        # a start stays "the next start" until the planner's following event
+        self._start_until = [min([te for te, _ in self.events if te > ts + _TINY] + [self.duration])
+                             for ts in starts]
+        self._end_pose = np.asarray(reference.pose(self.duration), dtype=float)
+
+    def _direction(self, t_start: float, lookahead: float) -> np.ndarray | None:
+        later = [t for t, _ in self.events if t > t_start + _TINY]
+        horizon = min([lookahead] + [t - t_start for t in later[:1]])
+        p0 = np.asarray(self.reference.pose(t_start), dtype=float)
+        p1 = np.asarray(self.reference.pose(min(t_start + horizon, self.duration)), dtype=float)
+        d = p1[:2] - p0[:2]
+        norm = float(np.hypot(d[0], d[1]))
+        return d / norm if norm > _TINY else None
+
+    def sample(self, t: float, t_prev: float | None) -> ReferenceSample:
+        """The reference at ``t``; events in ``(t_prev, t]`` (all ``<= t`` when ``t_prev`` is None)."""
+        ref = self.reference
+        low = -math.inf if t_prev is None else t_prev
+        raised = frozenset(e for te, e in self.events if low < te <= t + _TINY)
+        k = next((i for i, until in enumerate(self._start_until) if until > t + _TINY), None)
+        if k is None:
+            rest, start_pose, start_dir = self._end_pose, None, None
+        else:
+            rest, start_pose, start_dir = self._start_poses[k], self._start_poses[k], self._start_dirs[k]
+        tc = min(max(t, 0.0), self.duration)
+        return ReferenceSample(np.asarray(ref.pose(tc), dtype=float),
+                               np.asarray(ref.velocity(tc), dtype=float),
+                               np.asarray(ref.acceleration(tc), dtype=float),
+                               raised, rest, start_pose, start_dir)
+
+
+def _eta(robot, b_first: float, b_second: float, pair: tuple[int, int], twist: np.ndarray) -> float:
+    sigma = robot.sigma(b_first, b_second, pair=pair)
+    norm2 = float(sigma @ sigma)
+    return float(twist @ sigma) / norm2 if norm2 > _TINY else 0.0
+
+
+def measure(state, reference: ReferenceSample, robot) -> Measurement:
+    """The supervisor's measurement of a plant state.
+
+    Parameters
+    ----------
+    state : array_like, shape (10,)
+        ``[X, Y, theta, beta1..beta4, vx, vy, omega]`` (twist in the vehicle frame).
+    reference : ReferenceSample
+        For ``heading_error``.
+    robot : hybrid.robot.Robot
+        For ``Sigma`` of the two wheel pairs.
+
+    Returns
+    -------
+    Measurement
+    """
+    s = np.asarray(state, dtype=float)
+    pose, beta, twist = s[0:3].copy(), s[3:7].copy(), s[7:10].copy()
+    b = [float(x) for x in beta]
+    variables = {
+        "beta1": wrap_half_pi(b[0]), "beta2": wrap_half_pi(b[1]),
+        "beta3": wrap_half_pi(b[2]), "beta4": wrap_half_pi(b[3]),
+        "eta12": _eta(robot, b[0], b[1], (1, 2), twist),
+        "eta34": _eta(robot, b[2], b[3], (3, 4), twist),
+        "speed": math.hypot(float(twist[0]), float(twist[1])),
+        "heading_error": wrap_pi(float(reference.pose[2]) - float(pose[2])),
+        "beta_spread": beta_spread(b),
+    }
+    return Measurement(pose, beta, twist, variables)

@@ -1,0 +1,223 @@
+"""The closed-loop simulator: the supervisor over a plant, with a zero-order hold.
+
+Every control period ``dt = 1 / simulation.control_rate`` the simulator samples
+the reference (and the planner events of the period), measures the plant
+(sensor noise from the realism options), asks the supervisor for a command,
+and holds that command while it integrates the plant to the next tick.
+
+Integration. The plant's right-hand side is smooth between ticks (the command
+is constant), so each hold segment is integrated by the classical fixed-step
+Runge–Kutta method of order 4 with ``substeps`` steps per period (default 1
+for the kinematic plant, 2 for the torque plant; more when the steering servo
+is fast: the step stays below the servo time constant). The local error is
+O(h⁵); ``tests/test_simulator.py`` compares whole runs with
+``scipy.integrate.solve_ivp`` (RK45, rtol 1e-9) on the same hold segments.
+A fixed step keeps the per-tick cost a few right-hand-side evaluations,
+which is what makes the run hundreds of times faster than real time
+(``benchmarks/bench_runtime.py``).
+
+The run ends at ``duration`` (default ``simulation.duration``), or earlier,
+once the reference has reached its end and the robot is at rest in a mode of
+kind ``stop``.
+"""
+
+from __future__ import annotations
+
+import math
+import sys
+from pathlib import Path
+
+import numpy as np
+
+from automata.errors import SimulationError
+from hybrid.measurement import ReferenceSampler, measure
+from hybrid.plants import KinematicPlant, TorquePlant, make_state
+from hybrid.realism import Realism
+from hybrid.rest import aligned_wheels, next_motion_direction
+from hybrid.result import SimulationResult, TraceRecorder
+from hybrid.robot import Robot
+from hybrid.supervisor import Supervisor
+
+__all__ = ["simulate", "rk4_segment", "PLANTS", "SETTLE_SPEED"]
+
+PLANTS = {"kinematic": KinematicPlant, "dynamic": TorquePlant}
+#: Speed (m/s) and yaw rate (rad/s) below which the robot counts as at rest.
+SETTLE_SPEED = 1e-3
+
+
+def rk4_segment(rhs, t0: float, s0: np.ndarray, dt: float, substeps: int) -> np.ndarray:
+    """Integrate ``ds/dt = rhs(t, s)`` from ``t0`` over ``dt`` by ``substeps`` RK4 steps."""
+    h = dt / substeps
+    s, t = s0, t0
+    for _ in range(substeps):
+        k1 = rhs(t, s)
+        k2 = rhs(t + 0.5 * h, s + (0.5 * h) * k1)
+        k3 = rhs(t + 0.5 * h, s + (0.5 * h) * k2)
+        k4 = rhs(t + h, s + h * k3)
+        s = s + (h / 6.0) * (k1 + 2.0 * k2 + 2.0 * k3 + k4)
+        t += h
+    return s
+
+
+def _load(spec, trajectory):
+    if isinstance(spec, (str, Path)):
+        from automata import load_spec
+
+        spec = load_spec(spec)
+    if isinstance(trajectory, (str, Path)):
+        from hybrid.trajectory import load_trajectory
+
+        trajectory = load_trajectory(trajectory)
+    return spec, trajectory
+
+
+def _positive(value, name: str, where: str) -> float:
+    ok = isinstance(value, (int, float)) and not isinstance(value, bool) and math.isfinite(value) and value > 0
+    if not ok:
+        raise SimulationError(f"{name} must be a positive number, found {value!r}", where=where)
+    return float(value)
+
+
+def simulate(spec, trajectory, *, plant: str | None = None, seed: int | None = None,
+             duration: float | None = None, progress: bool | None = None,
+             substeps: int | None = None, integrator: str = "rk4") -> SimulationResult:
+    """Simulate the spec's supervisor tracking a trajectory.
+
+    Parameters
+    ----------
+    spec : Spec, str or Path
+        The spec (loaded, or a path).
+    trajectory : TrajectoryPlan, str or Path
+        The plan (loaded, or a path); interval durations take their lower bounds.
+    plant : {"kinematic", "dynamic"}, optional
+        Default ``simulation.plant``. ``dynamic`` is the torque-level plant,
+        driven by the supervisor's drive torques.
+    seed : int, optional
+        Overrides ``simulation.realism.seed`` (sensor noise, slip).
+    duration : float, optional
+        Upper bound of simulated time (s); default ``simulation.duration``.
+    progress : bool, optional
+        Progress bar on stderr; default: only when stderr is a terminal.
+    substeps : int, optional
+        RK4 steps per control period (see the module notes).
+    integrator : {"rk4", "solve_ivp"}
+        ``solve_ivp`` integrates each hold segment with scipy's RK45 at
+        rtol 1e-9 (slow; for checking the fixed-step integrator).
+
+    Returns
+    -------
+    SimulationResult
+
+    Raises
+    ------
+    SimulationError
+        Unknown plant or integrator, non-positive duration or substeps.
+    SpecError
+        Bad spec sections (robot, realism, controllers), located.
+    """
+    spec, plan = _load(spec, trajectory)
+    plant_name = plant or spec.simulation.get("plant", "kinematic")
+    if plant_name not in PLANTS:
+        where = "--plant" if plant else spec.where("simulation.plant")
+        raise SimulationError(f"unknown plant {plant_name!r}; expected one of {sorted(PLANTS)}", where=where)
+    if integrator not in ("rk4", "solve_ivp"):
+        raise SimulationError(f"unknown integrator {integrator!r}; expected 'rk4' or 'solve_ivp'",
+                              where="integrator")
+    limit = duration if duration is not None else spec.simulation.get("duration", 60.0)
+    limit = _positive(limit, "duration", "duration" if duration is not None else spec.where("simulation.duration"))
+    robot = Robot.from_spec(spec)
+    realism = Realism.from_spec(spec)
+    if seed is not None:
+        if isinstance(seed, bool) or not isinstance(seed, int) or seed < 0:
+            raise SimulationError(f"seed must be a non-negative integer, found {seed!r}", where="--seed")
+        from dataclasses import replace
+
+        realism = replace(realism, seed=seed)
+    model = PLANTS[plant_name](robot, realism)
+    supervisor = Supervisor(spec, robot=robot, torques=plant_name == "dynamic")
+    dt = supervisor.dt
+    if substeps is None:
+        lag = realism.steering_lag
+        substeps = (2 if plant_name == "dynamic" else 1) if lag <= 0.0 else max(1, math.ceil(dt / lag))
+    elif isinstance(substeps, bool) or not isinstance(substeps, int) or substeps < 1:
+        raise SimulationError(f"substeps must be a positive integer, found {substeps!r}", where="substeps")
+
+    reference = plan.reference()
+    sampler = ReferenceSampler(reference)
+    state = _initial_state(plan, sampler, robot, supervisor)
+    recorder = TraceRecorder(robot)
+    bar = _Progress(limit, progress)
+    t, t_prev, n = 0.0, None, 0
+    stop_modes = {name for name, mode in spec.automaton.modes.items() if mode.controller == "stop"}
+    while True:
+        sample = sampler.sample(t, t_prev)
+        measured = measure(model.measure(state), sample, robot)
+        command = supervisor.step(t, measured, sample)
+        recorder.record(t, state, sample, command, measured)
+        if not np.all(np.isfinite(state)):
+            raise SimulationError(f"the simulation diverged at t = {t:.3f} s (non-finite state)",
+                                  where=plan.source)
+        completed = t >= sampler.duration and command.mode in stop_modes and _at_rest(state)
+        if completed or t >= limit - 1e-9:
+            break
+        act = command.actuation
+
+        def rhs(tt, s, act=act):
+            return model.derivative(tt, s, act)
+
+        state = _integrate(rhs, t, state, dt, substeps, integrator)
+        t_prev = t
+        n += 1
+        t = n * dt
+        bar.update(t)
+    bar.close()
+    return recorder.result(spec=spec, plan=plan, plant=plant_name, realism=realism,
+                           switches=supervisor.switches, planner_events=sampler.events,
+                           final_pose=reference.pose(sampler.duration), completed=completed)
+
+
+def _integrate(rhs, t, state, dt, substeps, integrator) -> np.ndarray:
+    if integrator == "rk4":
+        return rk4_segment(rhs, t, state, dt, substeps)
+    from scipy.integrate import solve_ivp
+
+    sol = solve_ivp(rhs, (t, t + dt), state, method="RK45", rtol=1e-9, atol=1e-12)
+    return sol.y[:, -1]
+
+
+def _at_rest(state: np.ndarray) -> bool:
+    return math.hypot(state[7], state[8]) < SETTLE_SPEED and abs(state[9]) < SETTLE_SPEED
+
+
+def _initial_state(plan, sampler, robot, supervisor) -> np.ndarray:
+    """At rest at the plan's start pose, wheels aligned toward the first motion."""
+    pose = np.asarray(plan.start_pose, dtype=float)
+    first = sampler.sample(0.0, None)
+    tol = getattr(supervisor.controller(supervisor.mode), "approach_tol", 0.1)
+    direction = next_motion_direction(pose, first, tol)
+    beta = np.zeros(4) if direction is None else aligned_wheels(pose, np.zeros(4), direction)
+    return make_state(pose, beta, (0.0, 0.0, 0.0))
+
+
+class _Progress:
+    """A one-line progress bar on stderr, shown only on a terminal."""
+
+    def __init__(self, total: float, enabled: bool | None) -> None:
+        self.total = total
+        self.enabled = sys.stderr.isatty() if enabled is None else bool(enabled)
+        self._shown = -1
+
+    def update(self, t: float) -> None:
+        if not self.enabled:
+            return
+        percent = min(100, int(100.0 * t / self.total))
+        if percent != self._shown:
+            self._shown = percent
+            filled = percent // 4
+            sys.stderr.write(f"\rsimulating [{'#' * filled}{'.' * (25 - filled)}] {percent:3d}%  t = {t:6.2f} s")
+            sys.stderr.flush()
+
+    def close(self) -> None:
+        if self.enabled:
+            sys.stderr.write("\n")
+            sys.stderr.flush()

@@ -1,0 +1,296 @@
+"""The supervisor: executes a spec's hybrid automaton over the robot, tick by tick.
+
+Each :meth:`Supervisor.step`:
+
+1. adds the planner events raised this tick to the pending events (an event
+   stays pending until a transition consumes it or the planner raises the
+   next event — so a ``start`` that arrives while the wheels are still
+   turning is not lost);
+2. once the current mode has been active for its ``min_dwell``, tries the
+   transitions out of it in priority order (ties by declaration order); the
+   first whose event is pending and whose guard holds (hysteresis is compiled
+   into the guard) fires — at most one switch per tick — and is recorded as a
+   :class:`SwitchEvent`;
+3. computes the mode's control output with the controller its ``controller``
+   kind names, then applies the actuator limits: a slip-drift correction of
+   the steering rates toward the wheel angles of the present twist, the
+   steering-rate limit, the wheel-speed limit, the drive-torque limit;
+4. integrates the commanded wheel angles from the commanded rates, so they
+   move by at most ``steering_rate / control_rate`` per tick and never step
+   by more than ``robot.limits.wheel_angle_step`` — across mode switches too
+   (bumpless).
+
+Plain numbers in and out, no I/O, no global state: two supervisors fed the
+same ticks give the same commands.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+
+from automata.errors import SpecError
+from hybrid.cross_driving import CrossDrivingController
+from hybrid.measurement import Measurement, ReferenceSample, measure
+from hybrid.plants import Actuation
+from hybrid.rest import StartController, StopController
+from hybrid.robot import Robot
+from hybrid.tracking import TrackingController
+
+__all__ = ["Supervisor", "Command", "SwitchEvent", "CONTROLLERS"]
+
+#: Controller kind (a mode's ``controller``) to its implementation.
+CONTROLLERS = {
+    "start": StartController,
+    "feedback_linearization": TrackingController,
+    "cross_driving": CrossDrivingController,
+    "stop": StopController,
+}
+
+#: Wheels slower than this (m/s) are not corrected toward their twist angle.
+_CORRECTION_SPEED = 0.01
+#: Time constant of the slip-drift correction, in control periods.
+_CORRECTION_TICKS = 5.0
+
+
+@dataclass(frozen=True)
+class SwitchEvent:
+    """One mode switch: when, from, to, and which transition fired."""
+
+    time: float
+    source: str
+    target: str
+    transition: int
+    guard: str
+    event: str | None
+    where: str
+
+    def to_dict(self) -> dict:
+        """JSON-ready form."""
+        return {"time": self.time, "from": self.source, "to": self.target, "transition": self.transition,
+                "guard": self.guard, "event": self.event, "where": self.where}
+
+
+@dataclass(frozen=True, eq=False)
+class Command:
+    """The supervisor's output for one control period.
+
+    Parameters
+    ----------
+    time : float
+        Tick time (s).
+    mode : str
+        The mode active after this tick's switch (if any).
+    nu : float
+        Driving input (``eta_dot`` in q1/q2, acceleration along the wheels otherwise).
+    zeta : ndarray, shape (2,)
+        Control-pair steering rates (q1/q2), else zeros.
+    steering_rates : ndarray, shape (4,)
+        Commanded wheel steering rates after limits (rad/s).
+    wheel_angles : ndarray, shape (4,)
+        Commanded wheel plane angles at the end of the period (rad).
+    wheel_speeds : ndarray, shape (4,)
+        Commanded signed rolling speeds at the end of the period (m/s).
+    twist_rate : ndarray, shape (3,)
+        Commanded body-frame twist derivative.
+    torques : ndarray or None
+        Wheel drive torques (N m) when the supervisor drives a torque plant.
+    error : ndarray
+        The active mode's error state ``x``.
+    lyapunov : float
+        ``V_j = x^T P_j x`` of the active mode.
+    singular : bool
+        The tracking law met a singular configuration this tick.
+    switch : SwitchEvent or None
+        The switch made this tick.
+    actuation : hybrid.plants.Actuation
+        The same commands as the plant takes them.
+    """
+
+    time: float
+    mode: str
+    nu: float
+    zeta: np.ndarray
+    steering_rates: np.ndarray
+    wheel_angles: np.ndarray
+    wheel_speeds: np.ndarray
+    twist_rate: np.ndarray
+    torques: np.ndarray | None
+    error: np.ndarray
+    lyapunov: float
+    singular: bool
+    switch: SwitchEvent | None
+    actuation: Actuation
+
+
+class Supervisor:
+    """The hybrid supervisor of a spec.
+
+    Parameters
+    ----------
+    spec : automata.model.Spec
+        The loaded spec.
+    robot : hybrid.robot.Robot, optional
+        The controller's robot model (default: from the spec).
+    torques : bool
+        Also compute drive torques (for the torque-level plant).
+
+    Raises
+    ------
+    SpecError
+        A mode without a known controller kind, a bad control rate, or an
+        infeasible controller design — located in the spec.
+
+    Examples
+    --------
+    >>> from hybrid.measurement import ReferenceSample
+    >>> sup = Supervisor.from_spec("specs/field_robot.yaml")
+    >>> ref = ReferenceSample.at_rest((0.0, 0.0, 0.0))
+    >>> sup.step(0.0, sup.measure([0.0] * 10, ref), ref).mode
+    'q4'
+    """
+
+    def __init__(self, spec, *, robot: Robot | None = None, torques: bool = False) -> None:
+        self.spec = spec
+        self.automaton = spec.automaton
+        self.robot = robot or Robot.from_spec(spec)
+        self.torques = bool(torques)
+        rate = spec.simulation.get("control_rate", 50.0)
+        if isinstance(rate, bool) or not isinstance(rate, (int, float)) or not math.isfinite(rate) or rate <= 0:
+            raise SpecError(f"control_rate must be a positive number (Hz), found {rate!r}",
+                            where=spec.where("simulation.control_rate"))
+        self.dt = 1.0 / float(rate)
+        self._controllers, self._lyapunov = {}, {}
+        for name, mode in self.automaton.modes.items():
+            kind = CONTROLLERS.get(mode.controller)
+            if kind is None:
+                raise SpecError(f"unknown controller kind {mode.controller!r}; expected one of "
+                                f"{sorted(CONTROLLERS)}", where=spec.where(f"modes.{name}.controller"))
+            self._controllers[name] = kind(mode, self.robot, spec)
+            self._lyapunov[name] = np.asarray(mode.design.lyapunov, dtype=float)
+        self._outgoing = {name: self.automaton.outgoing(name) for name in self.automaton.modes}
+        self.reset()
+
+    @classmethod
+    def from_spec(cls, path_or_spec, *, robot: Robot | None = None, torques: bool = False) -> Supervisor:
+        """Build from a spec path, spec text or a loaded Spec (keywords as for the constructor)."""
+        if isinstance(path_or_spec, (str, Path)):
+            from automata import load_spec
+
+            path_or_spec = load_spec(path_or_spec)
+        return cls(path_or_spec, robot=robot, torques=torques)
+
+    def reset(self) -> None:
+        """Back to the initial mode; forget events, memory and the wheel command."""
+        self._mode = self.automaton.initial
+        self._entered = 0.0
+        self._memory = None
+        self._started = False
+        self._pending: frozenset[str] = frozenset()
+        self._wheel_command: np.ndarray | None = None
+        self._switches: list[SwitchEvent] = []
+
+    @property
+    def mode(self) -> str:
+        """The active mode."""
+        return self._mode
+
+    @property
+    def switches(self) -> tuple[SwitchEvent, ...]:
+        """Every switch since the last reset, in order."""
+        return tuple(self._switches)
+
+    def controller(self, mode: str):
+        """The controller object running in ``mode``."""
+        return self._controllers[mode]
+
+    def measure(self, state, reference: ReferenceSample) -> Measurement:
+        """The measurement of a plant state (see :func:`hybrid.measurement.measure`)."""
+        return measure(state, reference, self.robot)
+
+    def _select(self, t: float, measurement: Measurement) -> SwitchEvent | None:
+        mode = self.automaton.modes[self._mode]
+        if t - self._entered < mode.min_dwell - 1e-9:
+            return None
+        valuation = measurement.variables
+        for tr in self._outgoing[self._mode]:
+            if tr.event is not None and tr.event not in self._pending:
+                continue
+            if tr.guard is None or tr.guard(valuation):
+                text = "" if tr.guard is None else tr.guard.text
+                return SwitchEvent(float(t), tr.source, tr.target, tr.index, text, tr.event, tr.where)
+        return None
+
+    def step(self, t: float, measurement: Measurement, reference: ReferenceSample) -> Command:
+        """One control tick.
+
+        Parameters
+        ----------
+        t : float
+            Tick time (s), increasing from call to call.
+        measurement : Measurement
+            The robot's state and the guard valuation (see :meth:`measure`).
+        reference : ReferenceSample
+            The reference at ``t`` and the planner events raised since the last tick.
+
+        Returns
+        -------
+        Command
+        """
+        if reference.events:
+            self._pending = frozenset(reference.events)
+        if not self._started:
+            self._started = True
+            self._entered = float(t)
+            self._memory = self._controllers[self._mode].enter(t, measurement, reference, initial=True)
+            self._wheel_command = np.array(measurement.beta, dtype=float)
+        switch = self._select(t, measurement)
+        if switch is not None:
+            self._switches.append(switch)
+            self._mode, self._entered = switch.target, float(t)
+            if switch.event is not None:
+                self._pending = self._pending - {switch.event}
+            self._memory = self._controllers[self._mode].enter(t, measurement, reference)
+        out = self._controllers[self._mode].command(t, measurement, reference, self._memory)
+        return self._actuate(t, measurement, out, switch)
+
+    def _actuate(self, t, measurement, out, switch) -> Command:
+        robot, limits, dt = self.robot, self.robot.limits, self.dt
+        beta, twist = measurement.beta, measurement.twist
+        twist_rate = np.asarray(out.twist_rate, dtype=float)
+        rates = np.array(out.steering_rates, dtype=float)
+        angles, speeds = robot.wheel_states(float(twist[0]), float(twist[1]), float(twist[2]), beta)
+        moving = (np.abs(speeds) > _CORRECTION_SPEED) & out.follow_twist
+        rates[moving] += (angles[moving] - beta[moving]) / (_CORRECTION_TICKS * dt)
+        if math.isfinite(limits.steering_rate):
+            rates = np.clip(rates, -limits.steering_rate, limits.steering_rate)
+        next_twist = twist + dt * twist_rate
+        if math.isfinite(limits.wheel_speed):
+            _, fast = robot.wheel_states(*(float(v) for v in next_twist), beta)
+            sq = float(twist @ twist)
+            along = float(twist_rate @ twist)
+            if np.max(np.abs(fast)) > limits.wheel_speed and sq > 0.0 and along > 0.0:
+                twist_rate = twist_rate - (along / sq) * twist
+                next_twist = twist + dt * twist_rate
+        step = rates * dt
+        if math.isfinite(limits.wheel_angle_step):
+            step = np.clip(step, -limits.wheel_angle_step, limits.wheel_angle_step)
+        self._wheel_command = self._wheel_command + step
+        wheel_angles = self._wheel_command.copy()
+        _, wheel_speeds = robot.wheel_states(*(float(v) for v in next_twist), wheel_angles)
+        torques = None
+        if self.torques:
+            torques = np.asarray(robot.drive_torques(beta, rates, twist, twist_rate), dtype=float)
+            peak = float(np.max(np.abs(torques)))
+            if math.isfinite(limits.drive_torque) and peak > limits.drive_torque:
+                torques = torques * (limits.drive_torque / peak)
+        x = np.asarray(out.error, dtype=float)
+        lyapunov = float(x @ self._lyapunov[self._mode] @ x)
+        actuation = Actuation(rates, wheel_angles, twist_rate, torques)
+        return Command(float(t), self._mode, float(out.nu), np.asarray(out.zeta, dtype=float), rates,
+                       wheel_angles, wheel_speeds, twist_rate, torques, x, lyapunov, bool(out.singular),
+                       switch, actuation)
+
