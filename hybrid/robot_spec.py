@@ -41,7 +41,7 @@ def check_keys(mapping: Any, allowed, path: str, where) -> None:
     for key in mapping:
         if key not in allowed:
             raise SpecError(f"unknown key {key!r}{suggest(key, allowed)}; expected one of: "
-                            f"{', '.join(allowed)}", where=where(f"{path}.{key}"))
+                            f"{', '.join(allowed)}", where=where(f"{path}.{key}" if path else str(key)))
 
 
 def number(value: Any, path: str, where, *, positive: bool = False, nonnegative: bool = False) -> float:
