@@ -27,7 +27,7 @@ import math
 from collections.abc import Callable, Mapping
 
 from automata.errors import GuardError
-from automata.expressions import (CMP, Arith, Call, Compare, Cond, Expr, Num, Var, closure,
+from automata.expressions import (CMP, Arith, Call, Compare, Cond, Expr, Num, Truth, Var, closure,
                                   cond_variables, evaluate_number, junction, to_z3)
 from automata.model import Guard, Variable
 
@@ -62,7 +62,10 @@ def _parse(text: str, where: str) -> ast.expr:
     try:
         return ast.parse(flat, mode="eval").body
     except SyntaxError as exc:
-        column = max(1, min(exc.offset or 1, len(flat) + 1))
+        if not exc.offset:  # the parser ran out of input
+            raise _error(flat, len(flat.rstrip()) + 1, "invalid syntax: the expression ends too early",
+                         where) from None
+        column = min(exc.offset, len(flat) + 1)
         raise _error(flat, column, f"invalid syntax ({exc.msg})", where) from None
 
 

@@ -1,0 +1,259 @@
+"""Guard compiler: allow-list, located errors, hysteresis, closures, z3 form."""
+
+from __future__ import annotations
+
+import math
+import operator
+
+import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+from automata.errors import GuardError
+from automata.guards import compile_guard, constant_value, referenced_names, to_z3
+from automata.model import Variable
+
+VARIABLES = {"x": Variable("x", "rad", -4.0, 4.0), "y": Variable("y", "rad", -4.0, 4.0),
+             "z": Variable("z", "rad", -4.0, 4.0), "w": Variable("w", "m/s", 0.0, 5.0)}
+CONSTANTS = {"p": 0.7, "q": -1.3}
+
+
+def guard(text, hysteresis=0.0):
+    return compile_guard(text, where="t.yaml:3: transitions[0].guard", variables=VARIABLES,
+                         constants=CONSTANTS, hysteresis=hysteresis)
+
+
+# -- an independent reference: expression trees rendered to text and evaluated directly --
+
+CMP = {"<": operator.lt, "<=": operator.le, ">": operator.gt, ">=": operator.ge,
+       "==": operator.eq, "!=": operator.ne}
+
+numbers = st.floats(min_value=-8.0, max_value=8.0, allow_nan=False).map(lambda v: round(v, 3))
+leaves = st.one_of(numbers.map(lambda v: ("num", v)), st.sampled_from(["x", "y", "z", "w"]).map(lambda n: ("var", n)),
+                   st.sampled_from(["p", "q", "pi"]).map(lambda n: ("par", n)))
+divisors = st.one_of(numbers.filter(lambda v: v != 0.0).map(lambda v: ("num", v)),
+                     st.sampled_from(["p", "q", "pi"]).map(lambda n: ("par", n)))
+
+
+def _extend(children):
+    return st.one_of(
+        st.tuples(st.sampled_from(["add", "sub", "mul"]), children, children),
+        st.tuples(st.just("div"), children, divisors),
+        st.tuples(st.sampled_from(["neg", "abs"]), children),
+        st.tuples(st.sampled_from(["min", "max"]), st.lists(children, min_size=2, max_size=3).map(tuple)),
+    )
+
+
+exprs = st.recursive(leaves, _extend, max_leaves=6)
+comparisons = st.integers(min_value=1, max_value=3).flatmap(
+    lambda k: st.tuples(st.just("cmp"), st.lists(st.sampled_from(list(CMP)), min_size=k, max_size=k).map(tuple),
+                        st.lists(exprs, min_size=k + 1, max_size=k + 1).map(tuple)))
+conditions = st.recursive(comparisons, lambda c: st.one_of(
+    st.tuples(st.sampled_from(["and", "or"]), st.lists(c, min_size=2, max_size=3).map(tuple)),
+    st.tuples(st.just("not"), c)), max_leaves=4)
+
+
+def render(tree) -> str:
+    kind = tree[0]
+    if kind == "num":
+        return f"({tree[1]!r})"
+    if kind in ("var", "par"):
+        return tree[1]
+    if kind in ("add", "sub", "mul", "div"):
+        sign = {"add": "+", "sub": "-", "mul": "*", "div": "/"}[kind]
+        return f"({render(tree[1])} {sign} {render(tree[2])})"
+    if kind == "neg":
+        return f"(-{render(tree[1])})"
+    if kind in ("abs", "min", "max"):
+        args = tree[1:] if kind == "abs" else tree[1]
+        return f"{kind}({', '.join(render(a) for a in args)})"
+    if kind == "cmp":
+        parts = [render(tree[2][0])]
+        for op, operand in zip(tree[1], tree[2][1:]):
+            parts += [op, render(operand)]
+        return "(" + " ".join(parts) + ")"
+    if kind == "not":
+        return f"(not {render(tree[1])})"
+    return "(" + f" {kind} ".join(render(c) for c in tree[1]) + ")"
+
+
+def value(tree, env):
+    kind = tree[0]
+    if kind == "num":
+        return tree[1]
+    if kind == "var":
+        return env[tree[1]]
+    if kind == "par":
+        return math.pi if tree[1] == "pi" else CONSTANTS[tree[1]]
+    if kind == "add":
+        return value(tree[1], env) + value(tree[2], env)
+    if kind == "sub":
+        return value(tree[1], env) - value(tree[2], env)
+    if kind == "mul":
+        return value(tree[1], env) * value(tree[2], env)
+    if kind == "div":
+        return value(tree[1], env) / value(tree[2], env)
+    if kind == "neg":
+        return -value(tree[1], env)
+    if kind == "abs":
+        return abs(value(tree[1], env))
+    return (min if kind == "min" else max)(value(a, env) for a in tree[1])
+
+
+def holds(tree, env, h=0.0, positive=True):
+    """Reference truth. With hysteresis h each inequality is tightened by h where it counts
+    positively and loosened by h under an odd number of ``not`` (so the guard always shrinks)."""
+    kind = tree[0]
+    if kind == "not":
+        return not holds(tree[1], env, h, not positive)
+    if kind in ("and", "or"):
+        results = [holds(c, env, h, positive) for c in tree[1]]
+        return all(results) if kind == "and" else any(results)
+    operands = [value(o, env) for o in tree[2]]
+    shift = h if positive else -h
+    for op, left, right in zip(tree[1], operands, operands[1:]):
+        if op in ("<", "<="):
+            right -= shift
+        elif op in (">", ">="):
+            right += shift
+        if not CMP[op](left, right):
+            return False
+    return True
+
+
+valuations = st.fixed_dictionaries({n: st.floats(min_value=-4.0, max_value=4.0, allow_nan=False)
+                                    for n in ("x", "y", "z", "w")})
+grid = st.fixed_dictionaries({n: st.integers(min_value=-32, max_value=32).map(lambda k: k / 8)
+                              for n in ("x", "y", "z", "w")})
+grid_numbers = st.integers(min_value=-32, max_value=32).map(lambda k: ("num", k / 8))
+grid_comparisons = st.tuples(st.just("cmp"), st.tuples(st.sampled_from(["<", "<=", ">", ">="])),
+                             st.tuples(st.one_of(grid_numbers, st.sampled_from(["x", "y", "z"]).map(lambda n: ("var", n))),
+                                       st.one_of(grid_numbers, st.sampled_from(["x", "y"]).map(lambda n: ("abs", ("var", n))))))
+grid_conditions = st.recursive(grid_comparisons, lambda c: st.one_of(
+    st.tuples(st.sampled_from(["and", "or"]), st.lists(c, min_size=2, max_size=3).map(tuple)),
+    st.tuples(st.just("not"), c)), max_leaves=5)
+
+
+@settings(max_examples=300, deadline=None)
+@given(conditions, valuations)
+def test_compiled_guards_agree_with_python_semantics(tree, env):
+    assert guard(render(tree))(env) is holds(tree, env)
+
+
+@settings(max_examples=200, deadline=None)
+@given(grid_conditions, grid, st.sampled_from([0.125, 0.25, 0.5]))
+def test_hysteresis_tightens_every_inequality_with_its_polarity(tree, env, h):
+    compiled = guard(render(tree), hysteresis=h)
+    assert compiled(env) is holds(tree, env, h)
+    # tightening shrinks the guard: where the tightened guard holds, the plain one holds
+    if compiled(env):
+        assert guard(render(tree))(env)
+
+
+@settings(max_examples=150, deadline=None)
+@given(grid_conditions, grid, st.sampled_from([0.0, 0.25]))
+def test_z3_form_agrees_with_the_closure(tree, env, h):
+    # on the grid of eighths float arithmetic is exact, so z3's rationals must agree exactly
+    import z3
+
+    compiled = guard(render(tree), hysteresis=h)
+    symbols = {n: z3.Real(n) for n in VARIABLES}
+    pinned = z3.substitute(to_z3(compiled.tree, symbols),
+                           *[(symbols[n], z3.Q(int(env[n] * 8), 8)) for n in VARIABLES])
+    truth = z3.simplify(pinned)
+    assert z3.is_true(truth) is compiled(env)
+
+
+def test_examples_and_folding():
+    g = guard("abs(x) < p and w >= 2 * p")
+    assert g({"x": 0.5, "w": 1.5, "y": 0, "z": 0}) is True
+    assert g({"x": 0.8, "w": 1.5}) is False
+    assert g.variables == frozenset({"x", "w"})
+    assert guard("0 < x < pi/2")({"x": 1.0}) is True
+    assert guard("0 < x < pi/2")({"x": 2.0}) is False
+    assert guard("not (x < 1 or y > 2)")({"x": 1.5, "y": 0.0}) is True
+    assert guard("p < 1")({}) is True  # constant guard folds
+    assert guard("min(x, y, -z) <= max(x, y) - 0.5")({"x": 1.0, "y": 2.0, "z": 3.0}) is True
+
+
+def test_hysteresis_example_of_the_contract():
+    g = guard("abs(x) < p", hysteresis=0.1)
+    assert g({"x": 0.59}) and not g({"x": 0.61})
+    g = guard("abs(x) >= p", hysteresis=0.1)
+    assert g({"x": 0.81}) and not g({"x": 0.79})
+    g = guard("not abs(x) >= p", hysteresis=0.1)  # same set as abs(x) < p: tightened the same way
+    assert g({"x": 0.59}) and not g({"x": 0.61})
+
+
+def test_hysteresis_by_unit_tightens_only_that_unit():
+    g = guard("abs(x) >= p and w >= 1", hysteresis={"rad": 0.2})
+    assert g({"x": 0.91, "w": 1.0}) and not g({"x": 0.89, "w": 1.0})
+    g = guard("abs(x) >= p and w >= 1", hysteresis={"m/s": 0.2})
+    assert g({"x": 0.71, "w": 1.21}) and not g({"x": 0.71, "w": 1.19})
+
+
+def test_closure_of_strict_inequalities_includes_the_boundary():
+    import z3
+
+    g = guard("x < 1 and y != 0")
+    s = {n: z3.Real(n) for n in VARIABLES}
+    solver = z3.Solver()
+    solver.add(to_z3(g.tree, s, closed=True), s["x"] == 1, s["y"] == 0)
+    assert solver.check() == z3.sat
+    solver = z3.Solver()
+    solver.add(to_z3(g.tree, s), s["x"] == 1)
+    assert solver.check() == z3.unsat
+
+
+BAD = [
+    # (text, column, message fragment)
+    ("bta < 1", 1, "unknown name 'bta'"),
+    ("x < pp", 5, "unknown name 'pp' (did you mean 'p'?)"),
+    ("sin(x) < 1", 1, "function 'sin' is not allowed"),
+    ("x.real < 1", 1, "attribute access is not allowed"),
+    ("x[0] < 1", 1, "indexing is not allowed"),
+    ("x ** 2 < 1", 1, "operator '**' is not allowed"),
+    ("x % 2 < 1", 1, "operator '%' is not allowed"),
+    ("x in y", 6, "comparison 'in' is not allowed"),
+    ("x < 1 and", 10, "invalid syntax: the expression ends too early"),
+    ("x <> 1", 3, "invalid syntax"),
+    ("(x < 1", 1, "'(' was never closed"),
+    ("x < 1, 2", 1, "a tuple is not allowed"),
+    ("x", 1, "expected a condition (a comparison), found a number"),
+    ("x < 1 and 2", 11, "expected a condition (a comparison), found a number"),
+    ("(x < 1) + 2 > 0", 2, "expected a number, found a condition"),
+    ("True", 1, "True is not allowed"),
+    ("x < 'a'", 5, "constant 'a' is not allowed"),
+    ("abs(x, y) < 1", 1, "abs() takes 1 argument, found 2"),
+    ("min(x) < 1", 1, "min() takes at least 2 arguments, found 1"),
+    ("max(x, key=y) < 1", 12, "max() takes no keyword arguments"),
+    ("x / y < 1", 5, "the divisor must be a constant"),
+    ("x / (p - 0.7) < 1", 6, "division by zero"),
+    ("x * 1e308 * 10 < 1 or 1e308 * 10 < x", 23, "the constant overflows"),
+    ("  ", 0, "empty expression"),
+    ("(lambda: 1)() < 2", 1, "function 'lambda' is not allowed"),
+    ("x if y else z < 1", 1, "a conditional expression is not allowed"),
+]
+
+
+@pytest.mark.parametrize("text, column, fragment", BAD, ids=[b[2][:28] for b in BAD])
+def test_errors_name_the_path_and_the_column(text, column, fragment):
+    with pytest.raises(GuardError) as info:
+        guard(text)
+    first = str(info.value).splitlines()[0]
+    assert first.startswith("t.yaml:3: transitions[0].guard: ")
+    assert fragment in first
+    if column:
+        assert f"column {column}:" in first
+        caret = str(info.value).splitlines()[2]
+        assert caret.index("^") - 4 == column - 1
+
+
+def test_constant_values_and_names():
+    assert constant_value("pi/2 - e", where="p", constants={"e": 0.5}) == pytest.approx(math.pi / 2 - 0.5)
+    assert constant_value("max(1, 2 * a)", where="p", constants={"a": 3.0}) == 6.0
+    assert referenced_names("pi/2 - e + abs(k)", where="p") == frozenset({"pi", "e", "k"})
+    with pytest.raises(GuardError, match="unknown name 'zz'"):
+        constant_value("zz + 1", where="p", constants={})
+    with pytest.raises(GuardError, match="expected a number, found a condition"):
+        constant_value("1 < 2", where="p", constants={})

@@ -1,0 +1,103 @@
+"""Safe YAML loading: core-schema scalars, recorded lines, and every refusal."""
+
+from __future__ import annotations
+
+import pytest
+
+from automata.errors import SpecError
+from automata.yamlsafe import load_yaml
+
+ROOT_SPEC = "specs/field_robot.yaml"
+
+
+def test_core_schema_scalars():
+    doc = load_yaml("a: off\nb: no\nc: yes\nd: true\ne: False\nf: 1e3\ng: 0x1f\nh: 0o17\n"
+                    "i: ~\nj: null\nk: '1'\nl: -2\nm: .5\nn: on\n")
+    assert doc.data == {"a": "off", "b": "no", "c": "yes", "d": True, "e": False, "f": 1000.0,
+                        "g": 31, "h": 15, "i": None, "j": None, "k": "1", "l": -2, "m": 0.5, "n": "on"}
+    assert isinstance(doc.data["l"], int) and isinstance(doc.data["f"], float)
+
+
+def test_keys_stay_strings():
+    assert load_yaml("off: 1\n1: 2\ntrue: 3\n").data == {"off": 1, "1": 2, "true": 3}
+
+
+def test_lines_of_paths():
+    doc = load_yaml("top:\n  list:\n    - 1\n    - {x: 2}\n  other: 3\n")
+    assert doc.lines["top"] == 1
+    assert doc.lines["top.list"] == 2
+    assert doc.lines["top.list[0]"] == 3
+    assert doc.lines["top.list[1].x"] == 4
+    assert doc.lines["top.other"] == 5
+    assert doc.where("top.list[1].x") == "<string>:4: top.list[1].x"
+    assert doc.where("top.list[7]") == "<string>:2: top.list[7]"
+
+
+def test_aliases_expand_to_copies():
+    doc = load_yaml("a: &x [1, 2]\nb: *x\n")
+    assert doc.data == {"a": [1, 2], "b": [1, 2]}
+    assert doc.data["a"] is not doc.data["b"]
+
+
+def test_default_spec_lines_match_the_file():
+    with open(ROOT_SPEC, encoding="utf-8") as handle:
+        text = handle.read()
+    doc = load_yaml(text, source=ROOT_SPEC)
+    lines = text.splitlines()
+    assert lines[doc.lines["initial"] - 1].startswith("initial:")
+    assert "source: q1, target: q3" in lines[doc.lines["transitions[5]"] - 1]
+    assert lines[doc.lines["modes.q1.design"] - 1].strip().startswith("design:")
+
+
+def _bomb(levels: int) -> str:
+    lines = ["a0: &a0 [x, x, x, x, x, x, x, x, x, x]"]
+    for i in range(1, levels):
+        refs = ", ".join([f"*a{i - 1}"] * 10)
+        lines.append(f"a{i}: &a{i} [{refs}]")
+    return "\n".join(lines) + "\n"
+
+
+BAD = [
+    # (text, expected line, message fragment)
+    ("a: .nan\n", 1, "non-finite number '.nan'"),
+    ("a: 1\nb: -.inf\n", 2, "non-finite number '-.inf'"),
+    ("a: 1e999\n", 1, "overflows a float"),
+    ("a: [1,\n", 2, "malformed YAML"),
+    ("a: 1\n  b: 2\n", 2, "malformed YAML"),
+    ("a: 1\nb: 2\na: 3\n", 3, "duplicate key 'a' (first at line 1)"),
+    ("a: !!python/object:os.system x\n", 1, "tag 'tag:yaml.org,2002:python/object:os.system' is not allowed"),
+    ("a: !custom 1\n", 1, "tag '!custom' is not allowed"),
+    ("a: !!int abc\n", 1, "'abc' is not an integer"),
+    ("a: !!float abc\n", 1, "'abc' is not a number"),
+    ("a: !!bool yes\n", 1, "'yes' is not a boolean"),
+    ("a: !!null x\n", 1, "'x' is not null"),
+    ("? [1]\n: 2\n", 1, "mapping keys must be plain scalars"),
+    ("a: &a [*a]\n", 1, "recursive alias"),
+    ("a: 1\n---\nb: 2\n", 2, "malformed YAML"),
+    ("a: " + "[" * 80 + "]" * 80 + "\n", 1, "nested deeper than 64 levels"),
+    (_bomb(9), 1, "more than 100000 nodes"),  # located at the expanded node
+]
+
+
+@pytest.mark.parametrize("text, line, fragment", BAD, ids=[b[2][:30] for b in BAD])
+def test_refusals_are_located(text, line, fragment):
+    with pytest.raises(SpecError) as info:
+        load_yaml(text, source="bad.yaml")
+    message = str(info.value)
+    assert message.startswith(f"bad.yaml:{line}")
+    assert fragment in message.splitlines()[0]
+
+
+def test_too_large_is_refused_before_parsing():
+    with pytest.raises(SpecError, match=r"file too large: 2001 bytes, the limit is 2000"):
+        load_yaml("#" * 2001, source="big.yaml", max_bytes=2000)
+
+
+def test_very_deep_nesting_does_not_crash():
+    with pytest.raises(SpecError, match="malformed YAML|nested"):
+        load_yaml("[" * 200_000, source="deep.yaml")
+
+
+def test_empty_document_is_none():
+    assert load_yaml("").data is None
+    assert load_yaml("# only a comment\n").data is None
