@@ -26,6 +26,7 @@ __all__ = [
     "wrap_angle",
     "sigma",
     "sigma_derivative",
+    "sigma_terms",
     "alpha_v",
     "delta",
     "icr",
@@ -47,12 +48,12 @@ def wrap_angle(angle: float) -> float:
     return math.pi if wrapped == -math.pi else wrapped
 
 
+_SCALARS = (float, int)
+
+
 def _trig(b1, b2):
-    if np.ndim(b1) == 0 and np.ndim(b2) == 0:
-        b1, b2 = float(b1), float(b2)
-        return math.cos(b1), math.sin(b1), math.cos(b2), math.sin(b2), False
     b1, b2 = np.broadcast_arrays(np.asarray(b1, float), np.asarray(b2, float))
-    return np.cos(b1), np.sin(b1), np.cos(b2), np.sin(b2), True
+    return np.cos(b1), np.sin(b1), np.cos(b2), np.sin(b2)
 
 
 def sigma(b1, b2, p1: Sequence[float], p2: Sequence[float]) -> np.ndarray:
@@ -70,16 +71,19 @@ def sigma(b1, b2, p1: Sequence[float], p2: Sequence[float]) -> np.ndarray:
     numpy.ndarray
         Shape (3,) for scalar angles, (3, ...) for arrays.
     """
-    c1, s1, c2, s2, vec = _trig(b1, b2)
+    if isinstance(b1, _SCALARS) and isinstance(b2, _SCALARS):
+        return np.array(sigma_terms(b1, b2, p1, p2)[0])
+    c1, s1, c2, s2 = _trig(b1, b2)
     k1 = p1[0] * c1 + p1[1] * s1          # l1 cos(β1 − γ1)
     k2 = p2[0] * c2 + p2[1] * s2
-    rows = (k1 * c2 - k2 * c1, k1 * s2 - k2 * s1, s1 * c2 - c1 * s2)
-    return np.stack(rows) if vec else np.array(rows)
+    return np.stack((k1 * c2 - k2 * c1, k1 * s2 - k2 * s1, s1 * c2 - c1 * s2))
 
 
 def sigma_derivative(b1, b2, p1: Sequence[float], p2: Sequence[float]) -> np.ndarray:
     """N(β_c) = ∂Σ/∂β_c, columns (∂/∂β1, ∂/∂β2); shape (3, 2) (or (3, 2, ...))."""
-    c1, s1, c2, s2, vec = _trig(b1, b2)
+    if isinstance(b1, _SCALARS) and isinstance(b2, _SCALARS):
+        return np.array(sigma_terms(b1, b2, p1, p2)[1])
+    c1, s1, c2, s2 = _trig(b1, b2)
     k1 = p1[0] * c1 + p1[1] * s1
     k2 = p2[0] * c2 + p2[1] * s2
     d1 = p1[1] * c1 - p1[0] * s1          # −l1 sin(β1 − γ1) = ∂k1/∂β1
@@ -88,9 +92,28 @@ def sigma_derivative(b1, b2, p1: Sequence[float], p2: Sequence[float]) -> np.nda
     rows = ((d1 * c2 + k2 * s1, -k1 * s2 - d2 * c1),
             (d1 * s2 - k2 * c1, k1 * c2 - d2 * s1),
             (cos12, -cos12))
-    if vec:
-        return np.stack([np.stack(r) for r in rows])
-    return np.array(rows)
+    return np.stack([np.stack(r) for r in rows])
+
+
+def sigma_terms(b1: float, b2: float, p1: Sequence[float], p2: Sequence[float]):
+    """Σ and N for scalar angles as plain tuples (one set of trigonometric calls).
+
+    Returns
+    -------
+    sig : tuple of 3 floats
+    n : tuple of 3 (∂/∂β1, ∂/∂β2) tuples
+    """
+    c1, s1, c2, s2 = math.cos(b1), math.sin(b1), math.cos(b2), math.sin(b2)
+    x1, y1 = p1
+    x2, y2 = p2
+    k1 = x1 * c1 + y1 * s1
+    k2 = x2 * c2 + y2 * s2
+    d1 = y1 * c1 - x1 * s1
+    d2 = y2 * c2 - x2 * s2
+    cos12 = c1 * c2 + s1 * s2
+    sig = (k1 * c2 - k2 * c1, k1 * s2 - k2 * s1, s1 * c2 - c1 * s2)
+    n = ((d1 * c2 + k2 * s1, -k1 * s2 - d2 * c1), (d1 * s2 - k2 * c1, k1 * c2 - d2 * s1), (cos12, -cos12))
+    return sig, n
 
 
 def alpha_v(sig: Sequence[float], eta: float) -> np.ndarray:
@@ -99,11 +122,14 @@ def alpha_v(sig: Sequence[float], eta: float) -> np.ndarray:
     return np.array((-sig[1] * scale, sig[0] * scale, 0.0))
 
 
-def delta(sig: Sequence[float], n: np.ndarray, eta: float, theta: float) -> np.ndarray:
-    """δ(χ) = Rᵀ(θ) [Σ, N1 η, N2 η] (3x3), mapping (ν, ζ1, ζ2) to ξ̈ minus the drift."""
+def delta(sig: Sequence[float], n, eta: float, theta: float) -> np.ndarray:
+    """δ(χ) = Rᵀ(θ) [Σ, N1 η, N2 η] (3x3), mapping (ν, ζ1, ζ2) to ξ̈ minus the drift.
+
+    ``n`` is N as a (3, 2) array or nested sequence.
+    """
     c, s = math.cos(theta), math.sin(theta)
-    cols = ((sig[0], sig[1], sig[2]), (n[0, 0] * eta, n[1, 0] * eta, n[2, 0] * eta),
-            (n[0, 1] * eta, n[1, 1] * eta, n[2, 1] * eta))
+    cols = ((sig[0], sig[1], sig[2]), (n[0][0] * eta, n[1][0] * eta, n[2][0] * eta),
+            (n[0][1] * eta, n[1][1] * eta, n[2][1] * eta))
     return np.array([[c * a[0] - s * a[1] for a in cols],
                      [s * a[0] + c * a[1] for a in cols],
                      [a[2] for a in cols]])

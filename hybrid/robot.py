@@ -26,6 +26,8 @@ from hybrid import dynamics, kinematics as kin
 
 __all__ = ["Robot", "Limits", "Singularity"]
 
+_PAIRS = {(i, j): (i - 1, j - 1) for i in range(1, 5) for j in range(1, 5) if i != j}
+
 
 @dataclass(frozen=True)
 class Limits:
@@ -147,9 +149,10 @@ class Robot:
         return tuple(math.atan2(y, x) for x, y in zip(self.xs, self.ys))
 
     def _pair(self, pair: Sequence[int]) -> tuple[int, int]:
-        if len(pair) != 2 or pair[0] == pair[1] or not all(k in (1, 2, 3, 4) for k in pair):
+        index = _PAIRS.get(pair if isinstance(pair, tuple) else tuple(pair))
+        if index is None:
             raise ValueError(f"pair must be two different wheel numbers in 1..4, got {tuple(pair)!r}")
-        return pair[0] - 1, pair[1] - 1
+        return index
 
     def _positions(self, pair):
         i, j = self._pair(pair)
@@ -253,8 +256,8 @@ class Robot:
     def delta(self, b1: float, b2: float, eta: float, theta: float,
               pair: Sequence[int] = (1, 2)) -> np.ndarray:
         """δ(χ) = Rᵀ(θ) [Σ, N1 η, N2 η], shape (3, 3): ``ξ̈ = δ [ν; ζ] + drift``."""
-        p1, p2 = self._positions(pair)
-        return kin.delta(kin.sigma(b1, b2, p1, p2), kin.sigma_derivative(b1, b2, p1, p2), eta, theta)
+        sig, n = kin.sigma_terms(float(b1), float(b2), *self._positions(pair))
+        return kin.delta(sig, n, eta, theta)
 
     def drift(self, b1: float, b2: float, eta: float, theta: float,
               pair: Sequence[int] = (1, 2)) -> np.ndarray:
