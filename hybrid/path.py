@@ -30,7 +30,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-__all__ = ["SegmentPath", "fit_segment", "wrap_angle"]
+__all__ = ["SegmentPath", "fit_segment", "quintic", "wrap_angle"]
 
 _NATURAL = ([(2, 0.0), (3, 0.0)], [(2, 0.0), (3, 0.0)])
 _SAMPLES = 16          # unwrap samples per spline piece
@@ -61,7 +61,7 @@ def _pieces(knots: np.ndarray, values: np.ndarray, ends: tuple[float, float] | N
     return tuple(tuple(float(c) for c in coeffs[:, j]) for j in range(coeffs.shape[1]))
 
 
-def _horner(c: Sequence[float], s: float) -> tuple[float, float, float, float]:
+def quintic(c: Sequence[float], s: float) -> tuple[float, float, float, float]:
     """Value and first three derivatives of c0 + c1 s + ... + c5 s⁵."""
     c0, c1, c2, c3, c4, c5 = c
     return (c0 + s * (c1 + s * (c2 + s * (c3 + s * (c4 + s * c5)))),
@@ -137,9 +137,9 @@ class SegmentPath:
         u = min(max(u, 0.0), knots[-1])
         j = min(bisect_right(knots, u) - 1, len(self.x) - 1)
         s = u - knots[j]
-        x, dx, ddx, dddx = _horner(self.x[j], s)
-        y, dy, ddy, dddy = _horner(self.y[j], s)
-        d, dd, ddd, _ = _horner(self.offset[j], s)
+        x, dx, ddx, dddx = quintic(self.x[j], s)
+        y, dy, ddy, dddy = quintic(self.y[j], s)
+        d, dd, ddd, _ = quintic(self.offset[j], s)
         if not self.tangent:
             return x, y, d, dx, dy, dd, ddx, ddy, ddd
         h = knots[j + 1] - knots[j]

@@ -26,7 +26,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from hybrid.path import SegmentPath, _horner
+from hybrid.path import SegmentPath, quintic
 from hybrid.trajectory import Phase, TrajectoryPlan
 
 __all__ = ["Reference", "smootherstep"]
@@ -164,7 +164,7 @@ class Reference:
                 taus = seg.taus
                 k = min(bisect_right(taus, tau) - 1, len(seg.cruise) - 1)
                 width = taus[k + 1] - taus[k]
-                big_u, d1, d2, _ = _horner(seg.cruise[k], (tau - taus[k]) / width)
+                big_u, d1, d2, _ = quintic(seg.cruise[k], (tau - taus[k]) / width)
                 d1 /= width
                 d2 /= width * width
                 du = d1 * dtau

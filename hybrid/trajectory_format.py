@@ -185,9 +185,12 @@ def parse_trajectory(path_or_text: str | Path) -> TrajectoryPlan:
     start = top.get("start")
     if start is not None:
         entry = read.mapping(start, "start", START_KEYS, required=("x", "y"))
+        heading = entry.get("heading", plan.start_pose[2])
+        if isinstance(heading, str):
+            raise read.fail("start.heading", f"expected the robot's heading in radians, found "
+                            f"{heading!r} ({TANGENT!r} applies to waypoints only)")
         pose = (read.number(entry["x"], "start.x"), read.number(entry["y"], "start.y"),
-                read.number(entry["heading"], "start.heading") if "heading" in entry
-                else plan.start_pose[2])
+                read.number(heading, "start.heading"))
         plan = replace(plan, start_pose=pose)
     return replace(plan, source=doc.source, lines=doc.lines)
 
@@ -222,7 +225,7 @@ def _build(read: _Reader, name: str, description: str, waypoints: list[Waypoint]
                           stop=stop, description=description, paths=tuple(paths))
     for number, (first, last) in enumerate(plan.segments):
         cruise = plan.cruise_duration(number)
-        if cruise.lo < 0:
+        if cruise.lo < -1e-9:
             raise read.fail(f"waypoints[{last}]", f"the segment waypoints[{first}]..[{last}] is "
                             f"too short for phases startup {startup} s and stop {stop} s: its "
                             f"constant_speed phase would last {cruise.lo:.3g} s; give its legs "

@@ -1,0 +1,230 @@
+"""The smooth reference: derivatives, continuity, rests, schedule, headings, wheel guards."""
+
+from __future__ import annotations
+
+import math
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from automata import load_spec
+from hybrid.path import fit_segment, wrap_angle
+from hybrid.reference import Reference, smootherstep
+from hybrid.robot import Robot
+from hybrid.trajectory import load_trajectory
+
+ROOT = Path(__file__).resolve().parents[1]
+EXAMPLES = sorted((ROOT / "specs" / "trajectories").glob("*.yaml"))
+SPEC = load_spec(ROOT / "specs" / "field_robot.yaml")
+
+
+@pytest.fixture(scope="module")
+def refs() -> dict[str, Reference]:
+    return {path.stem: load_trajectory(path).reference() for path in EXAMPLES}
+
+
+def _times(ref: Reference, n: int = 1500) -> np.ndarray:
+    return np.linspace(-0.5, ref.duration + 0.5, n)
+
+
+@pytest.mark.parametrize("name", [p.stem for p in EXAMPLES])
+def test_derivatives_match_central_differences(refs, name):
+    ref, h = refs[name], 1e-5
+    for t in _times(ref, 700):
+        pose, vel, acc = ref.state(t)
+        fd_vel = (ref.pose(t + h) - ref.pose(t - h)) / (2 * h)
+        fd_acc = (ref.velocity(t + h) - ref.velocity(t - h)) / (2 * h)
+        assert np.allclose(vel, fd_vel, atol=1e-6), t
+        assert np.allclose(acc, fd_acc, atol=1e-5), t
+
+
+@pytest.mark.parametrize("name", [p.stem for p in EXAMPLES])
+def test_continuous_at_every_join(refs, name):
+    """Pose, velocity and acceleration agree on both sides of every knot, phase boundary, rest."""
+    ref, eps = refs[name], 1e-9
+    joins = set(ref.arrivals) | {t for t, _ in ref.events} | {ref.duration}
+    for t in sorted(joins):
+        before, after = ref.state(t - eps), ref.state(t + eps)
+        for a, b in zip(before, after):
+            assert np.allclose(a, b, atol=1e-6), (t, a, b)
+
+
+@pytest.mark.parametrize("name", [p.stem for p in EXAMPLES])
+def test_reaches_each_waypoint_at_its_scheduled_time(refs, name):
+    ref = refs[name]
+    for point, t in zip(ref.plan.waypoints, ref.arrivals):
+        assert ref.pose(t)[:2] == pytest.approx([point.x, point.y], abs=1e-9)
+        if point.heading is not None:
+            assert wrap_angle(ref.pose(t)[2] - point.heading) == pytest.approx(0.0, abs=1e-9)
+
+
+@pytest.mark.parametrize("name", [p.stem for p in EXAMPLES])
+def test_at_rest_at_stops_and_outside_the_plan(refs, name):
+    ref = refs[name]
+    plan = ref.plan
+    for k, t in enumerate(ref.arrivals):
+        if plan.waypoints[k].stop is None:
+            assert np.linalg.norm(ref.velocity(t)[:2]) > 0.05
+            continue
+        for s in (t, t + 0.5 * plan.rest(k).lo):
+            assert np.allclose(ref.velocity(s), 0.0, atol=1e-12)
+            assert np.allclose(ref.acceleration(s), 0.0, atol=1e-12)
+    for t in (-3.0, ref.duration, ref.duration + 7.0):
+        assert np.allclose(ref.velocity(t), 0.0) and np.allclose(ref.acceleration(t), 0.0)
+    end = plan.waypoints[-1]
+    assert ref.pose(ref.duration + 7.0)[:2] == pytest.approx([end.x, end.y], abs=1e-12)
+
+
+@pytest.mark.parametrize("name", [p.stem for p in EXAMPLES])
+def test_moves_forward_along_the_path(refs, name):
+    """The time law is monotone: the distance driven (∫|v| dt) equals the path's arc length."""
+    from scipy.integrate import quad
+
+    ref = refs[name]
+    plan = ref.plan
+    for first, last in plan.segments:
+        t0, t1 = ref.arrivals[first] + plan.rest(first).lo, ref.arrivals[last]
+        breaks = [t for t in ref.arrivals if t0 < t < t1]
+        driven, _ = quad(lambda t: np.linalg.norm(ref.velocity(t)[:2]), t0, t1, points=breaks or None,
+                         limit=400, epsabs=1e-10)
+        assert driven == pytest.approx(sum(leg.length for leg in plan.legs[first:last]), rel=1e-6)
+
+
+def test_straight_speed_profile(refs):
+    ref = refs["straight"]
+    (t_start, _), (t_cruise, _), (t_stop, _) = ref.events
+    assert (t_start, t_cruise) == (0.0, 2.0)
+    speeds = [ref.velocity(t)[0] for t in np.linspace(t_cruise, t_stop, 50)]
+    assert speeds == pytest.approx([0.8] * 50, abs=1e-9)
+    # startup: speed = 0.8 * smootherstep(t / 2), strictly increasing
+    for t in np.linspace(0.0, 2.0, 21):
+        assert ref.velocity(t)[0] == pytest.approx(0.8 * smootherstep(t / 2.0)[1], abs=1e-9)
+    assert ref.pose(t_cruise)[0] == pytest.approx(0.8 * 1.0)          # half the phase at full speed
+    assert ref.duration == pytest.approx(10 / 0.8 + 2.0 + 1.0)
+
+
+def test_phase_at_events_between_next_stop(refs):
+    ref = refs["stop_start"]
+    assert ref.phase_at(-1.0).state == "stop" and ref.phase_at(0.0).state == "startup"
+    assert ref.phase_at(3.0).state == "constant_speed"
+    assert ref.phase_at(9.0).state == "stop" and ref.phase_at(10.0).state == "startup"
+    assert ref.phase_at(100.0).state == "stop"
+    assert ref.events_between(-math.inf, 0.0) == ("start",)
+    assert ref.events_between(0.0, 2.0) == ("cruise",)
+    assert ref.events_between(7.99, 10.0) == ("stop", "start")
+    assert ref.next_stop(1.0)[:2] == pytest.approx([4.0, 0.0])
+    assert ref.next_stop(10.5)[:2] == pytest.approx([8.0, 0.0])
+    assert ref.next_stop(50.0)[:2] == pytest.approx([8.0, 0.0])
+
+
+def test_tangent_heading_follows_the_velocity(refs):
+    ref = refs["s_curve"]
+    for t in np.linspace(0.5, ref.arrivals[-1] - 0.5, 300):
+        vel = ref.velocity(t)
+        assert wrap_angle(ref.pose(t)[2] - math.atan2(vel[1], vel[0])) == pytest.approx(0.0, abs=1e-9)
+
+
+def test_heading_is_unwrapped_and_continuous(refs):
+    ref = refs["field_survey"]
+    headings = np.array([ref.pose(t)[2] for t in _times(ref, 4000)])
+    assert np.max(np.abs(np.diff(headings))) < 0.05
+    assert headings[-1] == pytest.approx(math.pi, abs=1e-6)       # lane 2 driven back
+
+
+def test_given_heading_held_while_moving_sideways(refs):
+    ref = refs["sideways"]
+    start, end = ref.arrivals[1] + ref.plan.rest(1).lo, ref.arrivals[2]
+    for t in np.linspace(start, end, 50):
+        pose, vel, _ = ref.state(t)
+        assert pose[2] == pytest.approx(0.0, abs=1e-12) and vel[2] == pytest.approx(0.0, abs=1e-12)
+        assert vel[0] == pytest.approx(0.0, abs=1e-12)
+
+
+def test_mixed_heading_blends_given_into_tangent():
+    plan = load_trajectory("hybridctl_trajectory: 1\nspeed: 0.5\nwaypoints:\n"
+                           "  - {x: 0, y: 0, heading: 0.8}\n  - {x: 3, y: 0}\n  - {x: 6, y: 0, heading: -0.4}\n")
+    ref = plan.reference()
+    assert ref.pose(0.0)[2] == pytest.approx(0.8) and ref.pose(ref.duration)[2] == pytest.approx(-0.4)
+    assert ref.pose(ref.arrivals[1])[2] == pytest.approx(0.0, abs=1e-9)   # tangent of the x axis
+
+
+def test_heading_continuous_across_a_corner_stop():
+    plan = load_trajectory("hybridctl_trajectory: 1\nspeed: 0.5\nwaypoints:\n"
+                           "  - {x: 0, y: 0}\n  - {x: 3, y: 0, stop: 1}\n  - {x: 3, y: 3}\n")
+    ref = plan.reference()
+    t = ref.arrivals[1]
+    assert ref.pose(t + 0.5)[2] == pytest.approx(0.0, abs=1e-12)         # rest keeps the arrival heading
+    assert ref.pose(ref.duration)[2] == pytest.approx(math.pi / 2, abs=1e-9)
+
+
+def test_path_is_parametrized_by_arc_length():
+    segment = fit_segment(np.array([[0, 0], [3, 0], [5, 2], [5, 5]], float), [None] * 4)
+    assert segment.min_stretch > 0.9
+    fd = [(np.hypot(*np.subtract(segment.evaluate(u + 1e-6)[:2], segment.evaluate(u - 1e-6)[:2])) / 2e-6)
+          for u in np.linspace(0.1, segment.length - 0.1, 50)]
+    assert np.mean(fd) == pytest.approx(1.0, abs=0.02)
+    h = 1e-5
+    for u in np.linspace(0.2, segment.length - 0.2, 40):
+        a, b, c = (np.array(segment.evaluate(v)) for v in (u - h, u, u + h))
+        assert np.allclose((c[:3] - a[:3]) / (2 * h), b[3:6], atol=1e-6)
+        assert np.allclose((c[3:6] - a[3:6]) / (2 * h), b[6:9], atol=1e-5)
+
+
+def test_reference_needs_a_timed_plan(refs):
+    plan = load_trajectory(ROOT / "specs" / "trajectories" / "field_survey_intervals.yaml")
+    with pytest.raises(ValueError, match="timed plan"):
+        Reference(plan)
+    assert plan.reference(lambda iv: iv.hi).duration > plan.reference().duration
+
+
+def _guard_windows(ref: Reference, dt: float = 0.02) -> dict[str, float]:
+    """Seconds during which the reference's wheel angles make q1 / q2 invalid (and q3 valid)."""
+    robot, bound = Robot.from_spec(SPEC), SPEC.value("B")
+    out = {"q1_invalid": 0.0, "q2_invalid": 0.0, "cross": 0.0}
+    angles = None
+    for t in np.arange(0.0, ref.duration, dt):
+        pose, vel, _ = ref.state(t)
+        c, s = math.cos(pose[2]), math.sin(pose[2])
+        vx, vy = c * vel[0] + s * vel[1], -s * vel[0] + c * vel[1]      # body twist = R(θ) ξ̇
+        if math.hypot(vx, vy) + abs(vel[2]) < 1e-3:
+            continue
+        angles, _ = robot.wheel_states(vx, vy, vel[2], current_angles=angles)
+        # independent check of the wheel angle: atan2 of the wheel velocity, modulo π
+        x1, y1 = robot.xs[0], robot.ys[0]
+        direct = math.atan2(vy + vel[2] * x1, vx - vel[2] * y1)
+        assert wrap_angle(2 * (direct - angles[0])) == pytest.approx(0.0, abs=1e-9)
+        big = np.abs(angles) >= bound
+        q1_bad, q2_bad = big[0] and big[1], big[2] and big[3]
+        out["q1_invalid"] += dt * (q1_bad and not q2_bad)
+        out["q2_invalid"] += dt * (q2_bad and not q1_bad)
+        out["cross"] += dt * (q1_bad and q2_bad)
+    return out
+
+
+def test_s_curve_forces_q1_to_q2_and_back(refs):
+    windows = _guard_windows(refs["s_curve"])
+    assert windows["q1_invalid"] > 0.5 and windows["q2_invalid"] > 0.5
+    assert windows["cross"] == 0.0
+
+
+def test_default_forces_q1_to_q2(refs):
+    windows = _guard_windows(refs["default"])
+    assert windows["q1_invalid"] > 0.5 and windows["q2_invalid"] == 0.0
+
+
+def test_sideways_is_cross_driving(refs):
+    windows = _guard_windows(refs["sideways"])
+    assert windows["cross"] > 2.0 and windows["q1_invalid"] == windows["q2_invalid"] == 0.0
+
+
+@pytest.mark.parametrize("name", ["straight", "field_survey", "stop_start"])
+def test_tracking_examples_stay_in_q1(refs, name):
+    assert _guard_windows(refs[name]) == {"q1_invalid": 0.0, "q2_invalid": 0.0, "cross": 0.0}
+
+
+@pytest.mark.parametrize("name", [p.stem for p in EXAMPLES])
+def test_realistic_speeds(refs, name):
+    ref = refs[name]
+    speeds = [np.linalg.norm(ref.velocity(t)[:2]) for t in _times(ref)]
+    assert 0.3 <= max(speeds) <= 1.0
