@@ -1,0 +1,54 @@
+"""Trajectory reference at the control rate: pose + velocity + acceleration per tick.
+
+The supervisor calls the reference once per control tick (50 Hz in the default
+spec); one tick here is ``pose(t)``, ``velocity(t)`` and ``acceleration(t)``
+at a new ``t``, stepping through the whole default scenario so every branch
+(rests, startup, cruise, stop, each leg) is sampled. Loading (spline fitting)
+is measured too: it happens once per trajectory, and the verifier does it for
+every candidate plan.
+"""
+
+from __future__ import annotations
+
+import itertools
+from pathlib import Path
+
+import numpy as np
+
+from harness import Benchmark
+
+TRAJECTORIES = Path(__file__).resolve().parents[1] / "specs" / "trajectories"
+TICKS = 1000
+
+
+def _reference(name: str):
+    from hybrid.trajectory import load_trajectory
+
+    ref = load_trajectory(TRAJECTORIES / f"{name}.yaml").reference()
+    times = [float(t) for t in np.linspace(-0.5, ref.duration + 0.5, TICKS)]
+    return ref, itertools.cycle(times)
+
+
+def _tick(state) -> None:
+    ref, times = state
+    t = next(times)
+    ref.pose(t)
+    ref.velocity(t)
+    ref.acceleration(t)
+
+
+def _load(name: str):
+    from hybrid.trajectory import load_trajectory
+
+    return lambda _: load_trajectory(TRAJECTORIES / f"{name}.yaml").reference()
+
+
+BENCHMARKS = [
+    Benchmark(name="reference.tick.default", setup=lambda: _reference("default"), run=_tick,
+              budget=20e-6, number=TICKS, repeat=15, note="one tick: pose + velocity + acceleration"),
+    Benchmark(name="reference.tick.field_survey", setup=lambda: _reference("field_survey"),
+              run=_tick, budget=20e-6, number=TICKS, repeat=15,
+              note="one tick: pose + velocity + acceleration"),
+    Benchmark(name="reference.load.field_survey", run=_load("field_survey"), budget=0.25,
+              number=1, repeat=7, note="parse, fit 7 segments, build the reference"),
+]
