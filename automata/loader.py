@@ -140,15 +140,15 @@ class _Builder:
                 required: tuple[str, ...] = ()) -> dict[str, Any]:
         """Check a mapping's keys and the types of their values."""
         self.check_type(value, dict, path)
-        for key in value:
+        for key, item in value.items():  # in file order: the first problem is reported
+            child = f"{path}.{key}" if path else key
             if key not in keys:
                 raise self.fail(f"unknown key {key!r}{_suggest(key, keys)}; expected one of "
-                                f"{', '.join(keys)}", f"{path}.{key}" if path else key)
+                                f"{', '.join(keys)}", child)
+            self.check_type(item, keys[key], child)
         for key in required:
             if key not in value:
                 raise self.fail(f"missing key {key!r}", path)
-        for key, item in value.items():
-            self.check_type(item, keys[key], f"{path}.{key}" if path else key)
         return value
 
     def identifier(self, name: str, path: str, what: str) -> None:
