@@ -1,6 +1,7 @@
 """Lagrangian dynamics and the torque plant against independent computations."""
 
 import math
+from dataclasses import replace
 from pathlib import Path
 
 import numpy as np
@@ -12,10 +13,11 @@ from scipy.integrate import solve_ivp
 from hybrid import dynamics as dyn
 from hybrid.plants import BETA, TWIST, Actuation, TorquePlant, make_state
 from hybrid.realism import Realism
-from hybrid.robot import Robot
+from hybrid.robot import Limits, Robot
 
 SPEC = Path(__file__).resolve().parents[1] / "specs" / "field_robot.yaml"
 ROBOT = Robot.from_spec(yaml.safe_load(SPEC.read_text())["robot"])
+FREE = replace(ROBOT, limits=Limits())             # the default robot without actuator limits
 # an asymmetric robot: M has off-diagonal terms
 SKEW = Robot(xs=(0.7, -0.4, 0.5, -0.6), ys=(0.5, 0.3, -0.35, -0.45), frame_mass=90.0, wheel_mass=12.0)
 angle = st.floats(-1.3, 1.3)
@@ -125,7 +127,7 @@ def _pair_rates(robot, beta, pair, eta, zeta, nu):
 
 @settings(max_examples=40, deadline=None)
 @given(angle, angle, st.floats(0.1, 2.0), st.floats(-2, 2), angle, angle,
-       st.sampled_from([(1, 2), (3, 4)]), st.sampled_from([ROBOT, SKEW]))
+       st.sampled_from([(1, 2), (3, 4)]), st.sampled_from([FREE, SKEW]))
 def test_computed_torque_gives_eta_rate_nu(b1, b2, eta, nu, z1, z2, pair, robot):
     sig = robot.sigma(b1, b2, pair)
     if np.linalg.norm(sig) < 0.05:
