@@ -1,0 +1,179 @@
+"""``check_trajectory``: the library entry point of the verifier.
+
+Fast for a planner's inner loop: the certificates and gains of a spec are
+computed once and kept (per spec object, a few specs at a time), and on disk
+across processes (:mod:`verify.cache`).
+"""
+
+from __future__ import annotations
+
+import time
+from importlib import metadata
+from pathlib import Path
+
+from automata.errors import TrajectoryError, VerificationError
+from verify.concrete import Analysis, check_schedule
+from verify.penalties import Tolerance
+from verify.result import SAFE, UNSAFE, ModeSummary, PenaltySummary, VerificationResult
+
+__all__ = ["check_trajectory", "analysis_for", "load_inputs", "concrete_outcome"]
+
+_ANALYSES: dict[tuple[int, Tolerance], tuple[object, Analysis]] = {}
+_KEEP = 8
+
+
+def analysis_for(spec, *, tolerance: Tolerance | None = None) -> Analysis:
+    """The (cached) :class:`Analysis` of ``spec``."""
+    tolerance = tolerance or Tolerance()
+    key = (id(spec), tolerance)
+    hit = _ANALYSES.get(key)
+    if hit is not None and hit[0] is spec:
+        return hit[1]
+    analysis = Analysis.of(spec, tolerance=tolerance)
+    if len(_ANALYSES) >= _KEEP:
+        _ANALYSES.pop(next(iter(_ANALYSES)))
+    _ANALYSES[key] = (spec, analysis)
+    return analysis
+
+
+def load_inputs(spec, trajectory):
+    """Load a spec and a trajectory given as objects or paths; check they fit together.
+
+    Raises
+    ------
+    SpecError, TrajectoryError, VerificationError
+        Located messages for bad files or a spec without the verifier's modes.
+    """
+    from automata import load_spec
+    from hybrid.trajectory import load_trajectory
+
+    if isinstance(spec, (str, Path)):
+        spec = load_spec(spec)
+    if isinstance(trajectory, (str, Path)):
+        trajectory = load_trajectory(trajectory)
+    planner = spec.planner
+    if planner is None:
+        raise VerificationError("the spec declares no planner automaton", where=spec.where("planner"))
+    from hybrid.trajectory import STATES
+
+    for state in STATES:
+        if state not in planner.modes:
+            raise VerificationError(f"the trajectory's planner state {state!r} is not a mode of the "
+                                    f"spec's planner (modes: {sorted(planner.modes)})",
+                                    where=spec.where("planner.modes"))
+    for phase in trajectory.phases():
+        if phase.state not in planner.modes:
+            raise TrajectoryError(f"unknown planner state {phase.state!r}", where=trajectory.source)
+    missing = sorted(planner.events - spec.automaton.events - {"cruise"})
+    if missing:
+        raise VerificationError(f"planner events {missing} are not events of the supervisor",
+                                where=spec.where("transitions"))
+    return spec, trajectory
+
+
+def concrete_outcome(analysis: Analysis, plan):
+    """Predict the schedule of a timed plan and walk it: ``(schedule, outcome)``."""
+    from verify.schedule import predict_schedule
+
+    schedule = predict_schedule(analysis.spec, plan)
+    return schedule, check_schedule(analysis, schedule, initial_heading=plan.start_pose[2])
+
+
+def _summaries(analysis: Analysis, outcome) -> tuple[tuple[ModeSummary, ...], tuple[PenaltySummary, ...]]:
+    worst = {}
+    for act in outcome.activations:
+        best = worst.get(act.mode)
+        if best is None or act.abstraction.penalty > best.penalty:
+            worst[act.mode] = act.abstraction
+    modes = []
+    for name, cert in analysis.certificates.items():
+        ab = worst.get(name)
+        lo, hi = cert.p_range
+        modes.append(ModeSummary(name, lo, hi, cert.residual, cert.rate, cert.modal_rate,
+                                 ab.penalty if ab else 0.0, ab.t_penalty if ab else 0.0,
+                                 ab.alpha0 if ab else 0.0, ab.dwell if ab else 0.0,
+                                 ab.t_stable if ab else 0.0))
+    rises: dict[tuple[str, str], float] = {}
+    for step, act in zip(outcome.trace, outcome.activations[1:]):
+        key = (step.source, step.target)
+        rises[key] = max(rises.get(key, 0.0), act.abstraction.penalty)
+    penalties = tuple(PenaltySummary(p.index, p.source, p.target, p.event, p.gain, p.common_p, p.reason,
+                                     rises.get((p.source, p.target), 0.0)) for p in analysis.penalties)
+    return tuple(modes), penalties
+
+
+def _versions() -> tuple[tuple[str, str], ...]:
+    out = []
+    for name in ("z3-solver", "control", "numpy"):
+        try:
+            out.append((name, metadata.version(name)))
+        except metadata.PackageNotFoundError:
+            out.append((name, "missing"))
+    return tuple(out)
+
+
+def check_trajectory(spec, trajectory, *, symbolic: bool = False, synthesize: bool = False,
+                     tolerance: Tolerance | None = None, timeout: float = 10.0) -> VerificationResult:
+    """Decide whether a trajectory keeps the switched system stable.
+
+    Parameters
+    ----------
+    spec : Spec or path
+        The supervisor spec (with its planner automaton).
+    trajectory : TrajectoryPlan or path
+        The plan. A plan with interval durations is checked symbolically.
+    symbolic : bool
+        Use the z3 model (:mod:`verify.symbolic`) even for a timed plan.
+    synthesize : bool
+        On UNSAFE, compute the durations that would make it safe (:mod:`verify.synthesis`).
+    tolerance : Tolerance, optional
+        The settled box (default :class:`verify.penalties.Tolerance`).
+    timeout : float
+        Solver timeout (s) of the symbolic check; on timeout the verdict is UNKNOWN.
+
+    Returns
+    -------
+    VerificationResult
+
+    Examples
+    --------
+    >>> from verify import check_trajectory                        # doctest: +SKIP
+    >>> check_trajectory("specs/field_robot.yaml", "specs/trajectories/straight.yaml").verdict
+    'SAFE'
+    """
+    clock = time.perf_counter()
+    spec, plan = load_inputs(spec, trajectory)
+    analysis = analysis_for(spec, tolerance=tolerance)
+    timings = [("certificates", time.perf_counter() - clock)]
+    symbolic = symbolic or not plan.is_timed
+    invariant, notes = None, []
+    if symbolic:
+        from verify.symbolic import check_symbolic
+
+        t0 = time.perf_counter()
+        sym = check_symbolic(analysis, plan, timeout=timeout)
+        timings.append(("symbolic", time.perf_counter() - t0))
+        verdict, invariant, outcome = sym.verdict, sym.invariant, sym.outcome
+        notes.extend(sym.notes)
+        counterexample = sym.counterexample
+    else:
+        t0 = time.perf_counter()
+        _, outcome = concrete_outcome(analysis, plan)
+        timings.append(("concrete", time.perf_counter() - t0))
+        verdict = SAFE if outcome.safe else UNSAFE
+        counterexample = outcome.violations[0] if outcome.violations else None
+    fix = None
+    if synthesize and verdict == UNSAFE:
+        from verify.synthesis import synthesize_fix
+
+        t0 = time.perf_counter()
+        fix = synthesize_fix(analysis, plan)
+        timings.append(("synthesis", time.perf_counter() - t0))
+    modes, penalties = _summaries(analysis, outcome)
+    timings.append(("total", time.perf_counter() - clock))
+    return VerificationResult(
+        verdict=verdict, method="symbolic" if symbolic else "concrete", spec=spec.source,
+        trajectory=plan.source, level=analysis.level, modes=modes, penalties=penalties,
+        trace=outcome.trace, counterexample=counterexample, violations=outcome.violations,
+        invariant=invariant, fix=fix, timings=tuple(timings), versions=_versions(), notes=tuple(notes))
+

@@ -1,0 +1,178 @@
+"""The exact check of a timed trajectory against the three-state abstraction.
+
+Walk the predicted switches (:mod:`verify.schedule`) in time order, carrying a
+sound bound ``Lambda >= V_mode``:
+
+1. just before a switch at ``t`` the bound is the abstraction's value
+   (:meth:`ModeAbstraction.bound`: the chord while active, ``L`` once stabilized);
+2. a switch with a planner event (``start``, ``stop``: a reference change) taken
+   while the bound has not settled is a violation -- a :class:`Counterexample`
+   that says how much more dwell was needed;
+3. the target's entry bound is ``(sqrt(c Lambda) + sqrt(V_target(delta)))^2``
+   (:mod:`verify.penalties`); if it exceeds ``L`` a new activation begins with
+   ``dV = bound - L``, otherwise the target is entered stabilized.
+
+Uncontrolled axes: when a heading-controlling mode is left, the held heading is
+known up to the spread of its bound on ``e_theta``; when it is taken up again
+that uncertainty enters the step (both vertices are tried). The start line's
+origin is the robot's position at entry, known up to the spread of the bound on
+``e_x``, ``e_y`` then.
+"""
+
+from __future__ import annotations
+
+import itertools
+import math
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from verify.abstraction import ModeAbstraction, abstract_mode
+from verify.penalties import (Tolerance, axis_of, axis_spread, entry_bound, settled_level,
+                              shared_rows, step_value, transfer_gain, transition_penalties)
+from verify.references import reference_kind
+from verify.result import Counterexample, TraceStep
+
+__all__ = ["Analysis", "Outcome", "Activation", "check_schedule"]
+
+
+@dataclass(frozen=True, eq=False)
+class Analysis:
+    """Everything about a spec the checks reuse: certificates, level, gains.
+
+    Build with :meth:`of`; cheap to reuse across trajectories.
+    """
+
+    spec: object
+    certificates: dict
+    level: float
+    penalties: tuple
+    gains: dict = field(repr=False)
+
+    @classmethod
+    def of(cls, spec, *, tolerance: Tolerance | None = None, use_cache: bool = True) -> Analysis:
+        """Certify every mode of ``spec`` and precompute the transfer gains."""
+        from verify.cache import spec_certificates
+
+        certs = spec_certificates(spec, use_cache=use_cache)
+        level = settled_level(certs, tolerance or Tolerance())
+        penalties = transition_penalties(spec, certs)
+        gains = {}
+        for tr in spec.automaton.transitions:
+            gains[(tr.source, tr.target)] = transfer_gain(spec, certs, tr.source, tr.target)
+        return cls(spec, certs, level, penalties, gains)
+
+
+@dataclass(frozen=True)
+class Activation:
+    """One activation of a mode: when, why, and its abstraction constants."""
+
+    time: float
+    mode: str
+    entry: float
+    event: str | None
+    abstraction: ModeAbstraction
+
+    def bound(self, t: float) -> float:
+        return self.abstraction.bound(t - self.time)
+
+    def settled_at(self) -> float:
+        return self.time + self.abstraction.dwell
+
+
+@dataclass(frozen=True)
+class Outcome:
+    """What the walk found."""
+
+    trace: tuple[TraceStep, ...]
+    violations: tuple[Counterexample, ...]
+    activations: tuple[Activation, ...]
+
+    @property
+    def safe(self) -> bool:
+        return not self.violations
+
+
+_AXIS = {"x": 0, "y": 1, "theta": 2}
+
+
+def _step_candidates(analysis: Analysis, sw, held: dict, origin_eps: tuple[float, float]) -> list:
+    spec = analysis.spec
+    modes = spec.automaton.modes
+    tgt_names = modes[sw.target].design.state_names
+    src_start = reference_kind(modes[sw.source]) == "start"
+    (sp, sv), (tp, tv) = sw.source_ref, sw.target_ref
+    base = np.zeros(len(tgt_names))
+    choices = []                                        # (index, (offset, ...))
+    for k, j in shared_rows(spec, sw.source, sw.target):
+        name = tgt_names[k]
+        a = _AXIS[axis_of(name)]
+        rate = name.startswith("de_")
+        if j is not None:
+            diff = (tv[a] - sv[a]) if rate else (tp[a] - sp[a])
+            base[k] = math.remainder(diff, 2.0 * math.pi) if (a == 2 and not rate) else diff
+            if src_start and not rate and a < 2 and origin_eps[a] > 0.0:
+                choices.append((k, (-origin_eps[a], origin_eps[a])))
+        elif rate:
+            base[k] = tv[a]                             # held axes have zero rate
+        elif a == 2:
+            value, eps = held.get(2, (float(tp[2]), 0.0))
+            base[k] = math.remainder(float(tp[2]) - value, 2.0 * math.pi)
+            if eps > 0.0:
+                choices.append((k, (-eps, eps)))
+        # a reset position coordinate (start line) stays 0
+    if not choices:
+        return [base]
+    out = []
+    for combo in itertools.product(*(c for _, c in choices)):
+        d = base.copy()
+        for (k, _), off in zip(choices, combo):
+            d[k] += off
+        out.append(d)
+    return out
+
+
+def check_schedule(analysis: Analysis, schedule, *, initial_bound: float = 0.0,
+                   initial_heading: float | None = None) -> Outcome:
+    """Walk ``schedule`` and return its trace, violations and activations.
+
+    Parameters
+    ----------
+    analysis : Analysis
+    schedule : verify.schedule.Schedule
+    initial_bound : float
+        ``V`` of the initial mode at t = 0 (0: at rest on its hold point).
+    initial_heading : float, optional
+        The robot's heading at t = 0 (held by a mode without heading axis).
+    """
+    spec, certs, level = analysis.spec, analysis.certificates, analysis.level
+    modes = spec.automaton.modes
+    mode = schedule.initial
+    act = Activation(0.0, mode, initial_bound, None, abstract_mode(certs[mode], level, initial_bound))
+    held = {} if initial_heading is None else {2: (float(initial_heading), 0.0)}
+    origin_eps = (0.0, 0.0)
+    trace, violations, activations = [], [], [act]
+    for sw in schedule.switches:
+        t = sw.time
+        bound = act.bound(t)
+        settled = t >= act.settled_at() - 1e-12
+        state = "stabilized" if settled else ("entry" if t == act.time else "active")
+        if sw.event is not None and not settled:
+            step = TraceStep(t, sw.source, sw.target, sw.event, bound, state)
+            violations.append(Counterexample(sw.event, t, sw.source, state, act.settled_at() - t,
+                                             act.event, act.time, sw.transition,
+                                             tuple(trace) + (step,)))
+        if "theta" in modes[sw.source].design.axes and "theta" not in modes[sw.target].design.axes:
+            _, eps_theta = axis_spread(certs[sw.source], bound, "theta")
+            held[2] = (float(sw.source_ref[0][2]), eps_theta)
+        if reference_kind(modes[sw.target]) == "start":
+            origin_eps = (axis_spread(certs[sw.source], bound, "x")[0],
+                          axis_spread(certs[sw.source], bound, "y")[0])
+        candidates = _step_candidates(analysis, sw, held, origin_eps)
+        entry = entry_bound(analysis.gains[(sw.source, sw.target)], bound,
+                            step_value(certs[sw.target], candidates))
+        act = Activation(t, sw.target, entry, sw.event, abstract_mode(certs[sw.target], level, entry))
+        activations.append(act)
+        trace.append(TraceStep(t, sw.source, sw.target, sw.event, entry,
+                               "stabilized" if act.abstraction.dwell == 0.0 else "entry"))
+    return Outcome(tuple(trace), tuple(violations), tuple(activations))

@@ -1,0 +1,166 @@
+"""Typed, frozen, JSON-serializable results of the verifier."""
+
+from __future__ import annotations
+
+import json
+from dataclasses import asdict, dataclass, field
+
+__all__ = ["TraceStep", "Counterexample", "Invariant", "ModeSummary", "PenaltySummary", "Fix",
+           "VerificationResult", "SAFE", "UNSAFE", "UNKNOWN", "EXIT_CODES"]
+
+SAFE, UNSAFE, UNKNOWN = "SAFE", "UNSAFE", "UNKNOWN"
+EXIT_CODES = {SAFE: 0, UNSAFE: 1, UNKNOWN: 3}
+
+
+@dataclass(frozen=True)
+class TraceStep:
+    """One switch of a timed trace: time, modes, planner event, bound after the switch."""
+
+    time: float
+    source: str
+    target: str
+    event: str | None
+    bound: float
+    state: str
+
+
+@dataclass(frozen=True)
+class Counterexample:
+    """A reference change taken before the Lyapunov bound settled.
+
+    Parameters
+    ----------
+    event : str
+        The planner event that changed the reference too early (``start``).
+    time : float
+        When it happened (s).
+    mode : str
+        The active mode.
+    state : str
+        Its abstraction state (``entry`` or ``active``).
+    needed : float
+        How much more dwell the mode needed before the event (s).
+    cause_event : str or None
+        The event (or ``None`` for a guard switch) whose penalty started the activation.
+    cause_time : float
+        When that activation began.
+    transition : int
+        Index of the spec transition taken by ``event``.
+    trace : tuple of TraceStep
+        The timed trace up to and including the violation.
+    """
+
+    event: str
+    time: float
+    mode: str
+    state: str
+    needed: float
+    cause_event: str | None
+    cause_time: float
+    transition: int
+    trace: tuple[TraceStep, ...] = ()
+
+    def describe(self) -> str:
+        """One line for humans."""
+        cause = f"the {self.cause_event} at t = {self.cause_time:.3f} s" if self.cause_event else \
+            f"the switch into {self.mode} at t = {self.cause_time:.3f} s"
+        return (f"{self.event} at t = {self.time:.3f} s left {self.mode} in its {self.state} state "
+                f"({cause} raised V_{self.mode}); it needed {self.needed:.3f} s more dwell")
+
+
+@dataclass(frozen=True)
+class Invariant:
+    """An inductive invariant of the symbolic model, and its independent re-check."""
+
+    formula: str
+    variables: tuple[str, ...]
+    initiation: bool
+    consecution: bool
+    safety: bool
+
+    @property
+    def checked(self) -> bool:
+        return self.initiation and self.consecution and self.safety
+
+
+@dataclass(frozen=True)
+class ModeSummary:
+    """Certificate and abstraction constants of one mode."""
+
+    mode: str
+    p_min: float
+    p_max: float
+    residual: float
+    rate: float
+    modal_rate: float | None
+    penalty: float
+    t_penalty: float
+    alpha0: float
+    dwell: float
+    t_stable: float
+
+
+@dataclass(frozen=True)
+class PenaltySummary:
+    """Static penalty data of one spec transition."""
+
+    transition: int
+    source: str
+    target: str
+    event: str | None
+    gain: float
+    common_p: bool
+    reason: str
+    worst: float
+
+
+@dataclass(frozen=True)
+class Fix:
+    """Synthesized durations that make the trajectory safe (by duration key)."""
+
+    durations: tuple[tuple[str, float], ...]
+    minimum_rest: float
+    minimum_drive: float
+    note: str = ""
+
+
+@dataclass(frozen=True)
+class VerificationResult:
+    """The verdict and everything that supports it."""
+
+    verdict: str
+    method: str
+    spec: str
+    trajectory: str
+    level: float
+    modes: tuple[ModeSummary, ...] = ()
+    penalties: tuple[PenaltySummary, ...] = ()
+    trace: tuple[TraceStep, ...] = ()
+    counterexample: Counterexample | None = None
+    violations: tuple[Counterexample, ...] = ()
+    invariant: Invariant | None = None
+    fix: Fix | None = None
+    replay: str | None = None
+    timings: tuple[tuple[str, float], ...] = ()
+    versions: tuple[tuple[str, str], ...] = ()
+    notes: tuple[str, ...] = field(default=())
+
+    @property
+    def safe(self) -> bool:
+        return self.verdict == SAFE
+
+    @property
+    def exit_code(self) -> int:
+        """0 SAFE, 1 UNSAFE, 3 UNKNOWN."""
+        return EXIT_CODES[self.verdict]
+
+    def to_dict(self) -> dict:
+        """Plain data (lists, dicts, numbers, strings)."""
+        out = asdict(self)
+        out["timings"] = dict(self.timings)
+        out["versions"] = dict(self.versions)
+        return out
+
+    def to_json(self, **kwargs) -> str:
+        """JSON text of :meth:`to_dict`."""
+        return json.dumps(self.to_dict(), **kwargs)

@@ -1,0 +1,285 @@
+"""Predict the supervisor's mode sequence along a timed trajectory.
+
+How: a *nominal* run of the supervisor's discrete logic over the control
+grid (``1 / simulation.control_rate``), on the nominal closed loop:
+
+* in each mode the error obeys ``x' = (A_j - B_j K_j) x`` exactly (that is
+  what the feedback-linearizing and translation laws achieve on the nominal
+  plant), so the error is propagated by ``e^{(A_j - B_j K_j) dt}`` and the
+  robot's posture and velocity are the mode's reference minus the error
+  (:mod:`verify.references`); axes a mode does not control are held
+  (``q0``, ``q3``, ``q4`` keep ``theta`` with ``theta_dot = 0``);
+* the wheel plane angles follow from the body twist through
+  ``Robot.wheel_states`` (nearest representative to the present angles) in
+  the tracking modes, are parallel along the motion in the translation modes,
+  and at rest turn toward the next motion;
+* the guard valuation (``beta1..4``, ``eta12``, ``eta34``, ``speed``,
+  ``heading_error``, ``beta_spread``) is evaluated each tick and the spec's
+  transitions are tried as the runtime does: after ``min_dwell``, in priority
+  order, with the planner events of the plan pending until consumed or
+  replaced by the next one, at most one switch per tick.
+
+What it does not model (assumptions of a SAFE verdict): steering-rate limits
+(wheels reach their angles within a tick), actuator saturation, slip, noise.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from verify.references import ModeReference, reference_kind, start_speed
+
+__all__ = ["Switch", "Schedule", "predict_schedule"]
+
+_AXIS = {"x": 0, "y": 1, "theta": 2}
+_TINY = 1e-9
+_APPROACH = 0.1
+
+
+def _wrap_pi(a: float) -> float:
+    return (a + math.pi) % (2.0 * math.pi) - math.pi
+
+
+def _wrap_half_pi(a: float) -> float:
+    w = math.fmod(a + 0.5 * math.pi, math.pi)
+    if w <= 0.0:
+        w += math.pi
+    return w - 0.5 * math.pi
+
+
+def _spread(beta) -> float:
+    return max((abs(_wrap_half_pi(float(a) - float(b))) for i, a in enumerate(beta)
+                for b in beta[i + 1:]), default=0.0)
+
+
+@dataclass(frozen=True)
+class Switch:
+    """One predicted mode change.
+
+    Parameters
+    ----------
+    time : float
+        Tick of the switch (s).
+    source, target : str
+        Modes.
+    transition : int
+        Index of the spec transition taken.
+    event : str or None
+        The planner event it consumed.
+    source_ref, target_ref : tuple of ndarray
+        ``(pose, velocity)`` tracked by the source and the target controller at ``time``.
+    """
+
+    time: float
+    source: str
+    target: str
+    transition: int
+    event: str | None
+    source_ref: tuple[np.ndarray, np.ndarray]
+    target_ref: tuple[np.ndarray, np.ndarray]
+
+
+@dataclass(frozen=True)
+class Schedule:
+    """The predicted mode sequence of a timed trajectory.
+
+    Parameters
+    ----------
+    initial : str
+        The initial mode.
+    switches : tuple of Switch
+        In time order.
+    events : tuple of (float, str)
+        The plan's planner events.
+    duration : float
+        Time covered by the prediction (s).
+    dt : float
+        The control period used.
+    """
+
+    initial: str
+    switches: tuple[Switch, ...]
+    events: tuple[tuple[float, str], ...]
+    duration: float
+    dt: float
+
+    def sequence(self) -> tuple[str, ...]:
+        """The modes visited, in order."""
+        return (self.initial,) + tuple(s.target for s in self.switches)
+
+
+class _Runner:
+    """The nominal run; state at the present tick."""
+
+    def __init__(self, spec, plan, dt: float) -> None:
+        from scipy.linalg import expm
+
+        from hybrid.robot import Robot
+
+        self.spec, self.dt = spec, dt
+        self.automaton = spec.automaton
+        self.robot = Robot.from_spec(spec)
+        self.ref = plan.reference()
+        self.events = tuple(sorted(self.ref.events))
+        self.starts = [t for t, e in self.events if e == "start"]
+        self.phi = {}
+        self.axes = {}
+        for name, mode in self.automaton.modes.items():
+            self.phi[name] = expm(mode.design.closed_loop * dt)
+            self.axes[name] = [_AXIS[a] for a in mode.design.axes]
+        x0, y0, h0 = plan.start_pose
+        self.pose = np.array([x0, y0, h0], dtype=float)
+        self.vel = np.zeros(3)
+        self.beta = np.zeros(4)
+        self.mode = self.automaton.initial
+        self.entered = 0.0
+        self.memory = self._enter(self.mode, 0.0, initial=True)
+
+    def _next_start(self, t: float):
+        return next((s for s in self.starts if s > t + _TINY), None)
+
+    def _motion_direction(self, t: float) -> np.ndarray | None:
+        """Direction of the next motion: toward the next start pose if far, else along it."""
+        t_start = next((s for s in self.starts if s >= t - 2.0 * self.dt), None)
+        if t_start is None:
+            return None
+        p0 = self.ref.pose(t_start)
+        d = p0[:2] - self.pose[:2]
+        if math.hypot(*d) > _APPROACH:
+            return d / math.hypot(*d)
+        later = [s for s, _ in self.events if s > t_start + _TINY]
+        horizon = min([1.0] + [s - t_start for s in later[:1]])
+        d = self.ref.pose(min(t_start + horizon, self.ref.duration))[:2] - p0[:2]
+        norm = math.hypot(*d)
+        return d / norm if norm > _TINY else None
+
+    def _enter(self, name: str, t: float, *, initial: bool = False) -> ModeReference:
+        mode = self.automaton.modes[name]
+        kind = reference_kind(mode)
+        if kind == "hold":
+            point = self.pose if initial else self.ref.next_stop(t)
+            return ModeReference("hold", (float(point[0]), float(point[1])))
+        if kind == "start":
+            phi = float(self.pose[2]) + 0.5 * math.atan2(float(np.sum(np.sin(2 * self.beta))),
+                                                         float(np.sum(np.cos(2 * self.beta))))
+            d = np.array([math.cos(phi), math.sin(phi)])
+            toward = self._motion_direction(t)
+            if toward is None:
+                toward = self.ref.velocity(t)[:2]
+            if float(d @ toward) < 0.0:
+                d = -d
+            return ModeReference("start", (float(self.pose[0]), float(self.pose[1])),
+                                 (float(d[0]), float(d[1])), t,
+                                 start_speed(self.spec, mode, self.spec.robot))
+        return ModeReference("trajectory")
+
+    def valuation(self, t: float) -> dict[str, float]:
+        theta = float(self.pose[2])
+        c, s = math.cos(theta), math.sin(theta)
+        twist = np.array([c * self.vel[0] + s * self.vel[1], -s * self.vel[0] + c * self.vel[1],
+                          self.vel[2]])
+        b = self.beta
+        return {"beta1": _wrap_half_pi(b[0]), "beta2": _wrap_half_pi(b[1]),
+                "beta3": _wrap_half_pi(b[2]), "beta4": _wrap_half_pi(b[3]),
+                "eta12": self.robot.eta(b, twist, pair=(1, 2)),
+                "eta34": self.robot.eta(b, twist, pair=(3, 4)),
+                "speed": math.hypot(self.vel[0], self.vel[1]),
+                "heading_error": _wrap_pi(float(self.ref.pose(t)[2]) - theta),
+                "beta_spread": _spread(b)}
+
+    def advance(self, t: float) -> None:
+        """Propagate the nominal closed loop of the present mode from ``t`` to ``t + dt``."""
+        axes = self.axes[self.mode]
+        rp, rv = self.memory.at(t, self.ref)
+        x = np.concatenate([rp[axes] - self.pose[axes], rv[axes] - self.vel[axes]])
+        if 2 in axes:
+            x[axes.index(2)] = _wrap_pi(x[axes.index(2)])
+        x = self.phi[self.mode] @ x
+        rp, rv = self.memory.at(t + self.dt, self.ref)
+        m = len(axes)
+        self.pose[axes] = rp[axes] - x[:m]
+        self.vel[axes] = rv[axes] - x[m:]
+        if 2 not in axes:
+            self.vel[2] = 0.0
+        self._wheels(t + self.dt)
+
+    def _wheels(self, t: float) -> None:
+        theta = float(self.pose[2])
+        c, s = math.cos(theta), math.sin(theta)
+        vx, vy = c * self.vel[0] + s * self.vel[1], -s * self.vel[0] + c * self.vel[1]
+        moving = math.hypot(vx, vy) > 1e-6 or abs(self.vel[2]) > 1e-6
+        tracking = self.automaton.modes[self.mode].controller == "feedback_linearization"
+        if moving and tracking:
+            angles, _ = self.robot.wheel_states(vx, vy, float(self.vel[2]), self.beta)
+            self.beta = np.asarray(angles, dtype=float)
+        elif moving:
+            psi = math.atan2(vy, vx)
+            self.beta = np.array([b + _wrap_half_pi(psi - b) for b in self.beta])
+        elif reference_kind(self.automaton.modes[self.mode]) == "hold":
+            toward = self._motion_direction(t)
+            if toward is not None:
+                psi = math.atan2(float(toward[1]), float(toward[0])) - theta
+                self.beta = np.array([b + _wrap_half_pi(psi - b) for b in self.beta])
+
+    def switch(self, t: float, pending: frozenset[str]):
+        mode = self.automaton.modes[self.mode]
+        if t - self.entered < mode.min_dwell - 1e-9:
+            return None
+        valuation = None
+        for tr in self.automaton.outgoing(self.mode):
+            if tr.event is not None and tr.event not in pending:
+                continue
+            if tr.guard is not None:
+                valuation = valuation or self.valuation(t)
+                if not tr.guard(valuation):
+                    continue
+            return tr
+        return None
+
+
+def predict_schedule(spec, plan, *, dt: float | None = None, settle: float = 5.0) -> Schedule:
+    """Predict the supervisor's switches along a timed plan.
+
+    Parameters
+    ----------
+    spec : automata.model.Spec
+    plan : hybrid.trajectory.TrajectoryPlan
+        A timed plan (interval durations take their ``lo``).
+    dt : float, optional
+        Tick (s); default ``1 / simulation.control_rate`` (50 Hz).
+    settle : float
+        Seconds predicted after the reference's end.
+
+    Returns
+    -------
+    Schedule
+    """
+    if dt is None:
+        dt = 1.0 / float(spec.simulation.get("control_rate", 50.0))
+    run = _Runner(spec, plan, dt)
+    end = run.ref.duration + settle
+    events, k_event = run.events, 0
+    pending: frozenset[str] = frozenset()
+    switches = []
+    for k in range(int(math.ceil(end / dt)) + 1):
+        t = k * dt
+        raised = []
+        while k_event < len(events) and events[k_event][0] <= t + _TINY:
+            raised.append(events[k_event][1])
+            k_event += 1
+        if raised:
+            pending = frozenset(raised)
+        tr = run.switch(t, pending)
+        if tr is not None:
+            source_ref = run.memory.at(t, run.ref)
+            run.memory = run._enter(tr.target, t)
+            switches.append(Switch(t, tr.source, tr.target, tr.index, tr.event, source_ref,
+                                   run.memory.at(t, run.ref)))
+            run.mode, run.entered = tr.target, t
+            if tr.event is not None:
+                pending = pending - {tr.event}
+        run.advance(t)
+    return Schedule(spec.automaton.initial, tuple(switches), events, end, dt)
