@@ -89,15 +89,13 @@ def error_state(axes, pose, velocity, ref_pose, ref_velocity) -> np.ndarray:
         Field-frame posture and posture rate of the robot and the reference.
     """
     n = len(axes)
-    x = np.empty(2 * n)
+    x = [0.0] * (2 * n)
     for k, axis in enumerate(axes):
         i = AXIS_INDEX[axis]
         e = float(ref_pose[i]) - float(pose[i])
         x[k] = wrap_pi(e) if axis == "theta" else e
         x[n + k] = float(ref_velocity[i]) - float(velocity[i])
-    return x
-
-
+    return np.array(x)
 
 def common_wheel_angle(beta) -> float:
     """Mean plane angle of the wheels, modulo π (the circular mean of ``2 beta_i``, halved)."""

@@ -19,41 +19,42 @@ guards see ``beta_i`` wrapped to (−π/2, π/2] — ``abs(beta_i) >= B`` then m
 from __future__ import annotations
 
 import math
+from bisect import bisect_right
 from collections.abc import Mapping
 from dataclasses import dataclass
 
 import numpy as np
 
+from hybrid import kinematics as kin
+
 __all__ = ["Measurement", "ReferenceSample", "ReferenceSampler", "measure", "wrap_pi",
            "wrap_half_pi", "beta_spread"]
 
 _TINY = 1e-9
+_TWO_PI = 2.0 * math.pi
+_HALF_PI = 0.5 * math.pi
 
 
 def wrap_pi(angle: float) -> float:
     """Wrap an angle to (−π, π]."""
-    wrapped = math.fmod(angle + math.pi, 2.0 * math.pi)
-    if wrapped <= 0.0:
-        wrapped += 2.0 * math.pi
-    return wrapped - math.pi
+    wrapped = angle % _TWO_PI
+    return wrapped - _TWO_PI if wrapped > math.pi else wrapped
 
 
 def wrap_half_pi(angle: float) -> float:
     """Wrap a wheel plane angle (defined modulo π) to (−π/2, π/2]."""
-    wrapped = math.fmod(angle + 0.5 * math.pi, math.pi)
-    if wrapped <= 0.0:
-        wrapped += math.pi
-    return wrapped - 0.5 * math.pi
+    wrapped = angle % math.pi
+    return wrapped - math.pi if wrapped > _HALF_PI else wrapped
 
 
 def beta_spread(beta) -> float:
     """Largest pairwise difference of wheel plane angles modulo π, in [0, π/2]."""
+    w = [float(b) % math.pi for b in beta]
     worst = 0.0
-    n = len(beta)
-    for i in range(n):
-        for j in range(i + 1, n):
-            d = abs(wrap_half_pi(float(beta[i]) - float(beta[j])))
-            worst = max(worst, d)
+    for i in range(len(w)):
+        for j in range(i + 1, len(w)):
+            d = abs(w[i] - w[j])
+            worst = max(worst, min(d, math.pi - d))
     return worst
 
 
@@ -146,6 +147,7 @@ class ReferenceSampler:
         self._start_until = [min([te for te, _ in self.events if te > ts + _TINY] + [self.duration])
                              for ts in starts]
         self._end_pose = np.asarray(reference.pose(self.duration), dtype=float)
+        self._event_times = [te for te, _ in self.events]
 
     def _direction(self, t_start: float, lookahead: float) -> np.ndarray | None:
         later = [t for t, _ in self.events if t > t_start + _TINY]
@@ -159,24 +161,25 @@ class ReferenceSampler:
     def sample(self, t: float, t_prev: float | None) -> ReferenceSample:
         """The reference at ``t``; events in ``(t_prev, t]`` (all ``<= t`` when ``t_prev`` is None)."""
         ref = self.reference
-        low = -math.inf if t_prev is None else t_prev
-        raised = frozenset(e for te, e in self.events if low < te <= t + _TINY)
-        k = next((i for i, until in enumerate(self._start_until) if until > t + _TINY), None)
-        if k is None:
+        hi = bisect_right(self._event_times, t + _TINY)
+        lo = 0 if t_prev is None else bisect_right(self._event_times, t_prev + _TINY)
+        raised = frozenset(e for _, e in self.events[lo:hi]) if hi > lo else frozenset()
+        k = bisect_right(self._start_until, t + _TINY)
+        if k >= len(self._starts):
             rest, start_pose, start_dir = self._end_pose, None, None
         else:
             rest, start_pose, start_dir = self._start_poses[k], self._start_poses[k], self._start_dirs[k]
         tc = min(max(t, 0.0), self.duration)
-        return ReferenceSample(np.asarray(ref.pose(tc), dtype=float),
-                               np.asarray(ref.velocity(tc), dtype=float),
-                               np.asarray(ref.acceleration(tc), dtype=float),
-                               raised, rest, start_pose, start_dir)
+        return ReferenceSample(ref.pose(tc), ref.velocity(tc), ref.acceleration(tc), raised, rest,
+                               start_pose, start_dir)
 
 
-def _eta(robot, b_first: float, b_second: float, pair: tuple[int, int], twist: np.ndarray) -> float:
-    sigma = robot.sigma(b_first, b_second, pair=pair)
-    norm2 = float(sigma @ sigma)
-    return float(twist @ sigma) / norm2 if norm2 > _TINY else 0.0
+def _eta(xs, ys, i: int, j: int, b_first: float, b_second: float, twist) -> float:
+    sigma = kin.sigma(b_first, b_second, (xs[i], ys[i]), (xs[j], ys[j])).tolist()
+    norm2 = sigma[0] * sigma[0] + sigma[1] * sigma[1] + sigma[2] * sigma[2]
+    if norm2 <= _TINY:
+        return 0.0
+    return (twist[0] * sigma[0] + twist[1] * sigma[1] + twist[2] * sigma[2]) / norm2
 
 
 def measure(state, reference: ReferenceSample, robot) -> Measurement:
@@ -195,16 +198,18 @@ def measure(state, reference: ReferenceSample, robot) -> Measurement:
     -------
     Measurement
     """
-    s = np.asarray(state, dtype=float)
-    pose, beta, twist = s[0:3].copy(), s[3:7].copy(), s[7:10].copy()
-    b = [float(x) for x in beta]
+    s = np.array(state, dtype=float)
+    pose, beta, twist = s[0:3], s[3:7], s[7:10]
+    b = beta.tolist()
+    w = twist.tolist()
+    xs, ys = robot.xs, robot.ys
     variables = {
         "beta1": wrap_half_pi(b[0]), "beta2": wrap_half_pi(b[1]),
         "beta3": wrap_half_pi(b[2]), "beta4": wrap_half_pi(b[3]),
-        "eta12": _eta(robot, b[0], b[1], (1, 2), twist),
-        "eta34": _eta(robot, b[2], b[3], (3, 4), twist),
-        "speed": math.hypot(float(twist[0]), float(twist[1])),
-        "heading_error": wrap_pi(float(reference.pose[2]) - float(pose[2])),
+        "eta12": _eta(xs, ys, 0, 1, b[0], b[1], w),
+        "eta34": _eta(xs, ys, 2, 3, b[2], b[3], w),
+        "speed": math.hypot(w[0], w[1]),
+        "heading_error": wrap_pi(float(reference.pose[2]) - float(s[2])),
         "beta_spread": beta_spread(b),
     }
     return Measurement(pose, beta, twist, variables)

@@ -30,6 +30,7 @@ from pathlib import Path
 import numpy as np
 
 from automata.errors import SimulationError
+from hybrid.kinematics import wheel_velocities
 from hybrid.measurement import ReferenceSampler, measure
 from hybrid.plants import KinematicPlant, TorquePlant, make_state
 from hybrid.realism import Realism
@@ -41,6 +42,7 @@ from hybrid.supervisor import Supervisor
 __all__ = ["simulate", "rk4_segment", "PLANTS", "SETTLE_SPEED"]
 
 PLANTS = {"kinematic": KinematicPlant, "dynamic": TorquePlant}
+INTEGRATORS = ("auto", "rk4", "solve_ivp")
 #: Speed (m/s) and yaw rate (rad/s) below which the robot counts as at rest.
 SETTLE_SPEED = 1e-3
 
@@ -57,6 +59,42 @@ def rk4_segment(rhs, t0: float, s0: np.ndarray, dt: float, substeps: int) -> np.
         s = s + (h / 6.0) * (k1 + 2.0 * k2 + 2.0 * k3 + k4)
         t += h
     return s
+
+
+def exact_kinematic_segment(robot, s0: np.ndarray, act, dt: float) -> np.ndarray:
+    """The ideal kinematic plant over one hold segment, integrated exactly.
+
+    With the command held, ``beta`` and the twist are linear in time and the
+    heading quadratic; the position is the integral of ``R^T(theta) (vx, vy)``,
+    taken by 3-point Gauss–Legendre quadrature (exact for polynomials of
+    degree 5; the error of this smooth integrand is O(dt^7)). Valid for the
+    kinematic plant without steering lag or slip and below the wheel-speed
+    limit (the caller checks, else it integrates the plant's right-hand side).
+    """
+    rates = act.steering_rates
+    a = act.twist_rate
+    top = robot.limits.steering_rate
+    if math.isfinite(top):
+        rates = np.clip(rates, -top, top)
+    th0, vx0, vy0, w0 = float(s0[2]), float(s0[7]), float(s0[8]), float(s0[9])
+    ax, ay, aw = (float(v) for v in a)
+    x, y = float(s0[0]), float(s0[1])
+    for node, weight in _GAUSS3:
+        tau = node * dt
+        th = th0 + w0 * tau + 0.5 * aw * tau * tau
+        vx, vy = vx0 + ax * tau, vy0 + ay * tau
+        c, s = math.cos(th), math.sin(th)
+        x += weight * dt * (c * vx - s * vy)
+        y += weight * dt * (s * vx + c * vy)
+    out = np.empty(10)
+    out[0], out[1], out[2] = x, y, th0 + w0 * dt + 0.5 * aw * dt * dt
+    out[3:7] = s0[3:7] + dt * rates
+    out[7:10] = s0[7:10] + dt * np.asarray(a, dtype=float)
+    return out
+
+
+_GAUSS3 = tuple((0.5 + 0.5 * z, 0.5 * w) for z, w in ((-math.sqrt(0.6), 5.0 / 9.0), (0.0, 8.0 / 9.0),
+                                                      (math.sqrt(0.6), 5.0 / 9.0)))
 
 
 def _load(spec, trajectory):
@@ -80,7 +118,7 @@ def _positive(value, name: str, where: str) -> float:
 
 def simulate(spec, trajectory, *, plant: str | None = None, seed: int | None = None,
              duration: float | None = None, progress: bool | None = None,
-             substeps: int | None = None, integrator: str = "rk4") -> SimulationResult:
+             substeps: int | None = None, integrator: str = "auto") -> SimulationResult:
     """Simulate the spec's supervisor tracking a trajectory.
 
     Parameters
@@ -100,9 +138,10 @@ def simulate(spec, trajectory, *, plant: str | None = None, seed: int | None = N
         Progress bar on stderr; default: only when stderr is a terminal.
     substeps : int, optional
         RK4 steps per control period (see the module notes).
-    integrator : {"rk4", "solve_ivp"}
-        ``solve_ivp`` integrates each hold segment with scipy's RK45 at
-        rtol 1e-9 (slow; for checking the fixed-step integrator).
+    integrator : {"auto", "rk4", "solve_ivp"}
+        ``auto``: the exact hold-segment solution for the ideal kinematic
+        plant, else RK4; ``rk4``: always RK4; ``solve_ivp``: scipy's RK45 at
+        rtol 1e-10 on each segment (slow; for checking the other two).
 
     Returns
     -------
@@ -120,8 +159,8 @@ def simulate(spec, trajectory, *, plant: str | None = None, seed: int | None = N
     if plant_name not in PLANTS:
         where = "--plant" if plant else spec.where("simulation.plant")
         raise SimulationError(f"unknown plant {plant_name!r}; expected one of {sorted(PLANTS)}", where=where)
-    if integrator not in ("rk4", "solve_ivp"):
-        raise SimulationError(f"unknown integrator {integrator!r}; expected 'rk4' or 'solve_ivp'",
+    if integrator not in INTEGRATORS:
+        raise SimulationError(f"unknown integrator {integrator!r}; expected one of {list(INTEGRATORS)}",
                               where="integrator")
     limit = duration if duration is not None else spec.simulation.get("duration", 60.0)
     limit = _positive(limit, "duration", "duration" if duration is not None else spec.where("simulation.duration"))
@@ -142,6 +181,7 @@ def simulate(spec, trajectory, *, plant: str | None = None, seed: int | None = N
     elif isinstance(substeps, bool) or not isinstance(substeps, int) or substeps < 1:
         raise SimulationError(f"substeps must be a positive integer, found {substeps!r}", where="substeps")
 
+    advance = _stepper(model, robot, realism, integrator, substeps, dt)
     reference = plan.reference()
     sampler = ReferenceSampler(reference)
     state = _initial_state(plan, sampler, robot, supervisor)
@@ -160,12 +200,7 @@ def simulate(spec, trajectory, *, plant: str | None = None, seed: int | None = N
         completed = t >= sampler.duration and command.mode in stop_modes and _at_rest(state)
         if completed or t >= limit - 1e-9:
             break
-        act = command.actuation
-
-        def rhs(tt, s, act=act):
-            return model.derivative(tt, s, act)
-
-        state = _integrate(rhs, t, state, dt, substeps, integrator)
+        state = advance(t, state, command.actuation)
         t_prev = t
         n += 1
         t = n * dt
@@ -176,13 +211,33 @@ def simulate(spec, trajectory, *, plant: str | None = None, seed: int | None = N
                            final_pose=reference.pose(sampler.duration), completed=completed)
 
 
-def _integrate(rhs, t, state, dt, substeps, integrator) -> np.ndarray:
-    if integrator == "rk4":
-        return rk4_segment(rhs, t, state, dt, substeps)
-    from scipy.integrate import solve_ivp
+def _stepper(model, robot, realism, integrator: str, substeps: int, dt: float):
+    """``advance(t, state, actuation) -> state`` one control period later."""
+    exact = (integrator == "auto" and isinstance(model, KinematicPlant)
+             and realism.steering_lag == 0.0 and realism.slip == 0.0)
+    limit = robot.limits.wheel_speed
 
-    sol = solve_ivp(rhs, (t, t + dt), state, method="RK45", rtol=1e-9, atol=1e-12)
-    return sol.y[:, -1]
+    def rk4(t, state, act):
+        return rk4_segment(lambda tt, s: model.derivative(tt, s, act), t, state, dt, substeps)
+
+    def scipy(t, state, act):
+        from scipy.integrate import solve_ivp
+
+        sol = solve_ivp(lambda tt, s: model.derivative(tt, s, act), (t, t + dt), state,
+                        method="RK45", rtol=1e-10, atol=1e-12)
+        return sol.y[:, -1]
+
+    def fast(t, state, act):
+        out = exact_kinematic_segment(robot, state, act, dt)
+        if math.isfinite(limit):
+            ux, uy = wheel_velocities(out[7:10], robot.xs, robot.ys)
+            if max(math.hypot(a, b) for a, b in zip(ux, uy)) >= limit:
+                return rk4(t, state, act)
+        return out
+
+    if integrator == "solve_ivp":
+        return scipy
+    return fast if exact else rk4
 
 
 def _at_rest(state: np.ndarray) -> bool:

@@ -34,7 +34,7 @@ import numpy as np
 
 from automata.errors import SpecError
 from hybrid.cross_driving import CrossDrivingController
-from hybrid.measurement import Measurement, ReferenceSample, measure
+from hybrid.measurement import Measurement, ReferenceSample, measure, wrap_half_pi
 from hybrid.plants import Actuation
 from hybrid.rest import StartController, StopController
 from hybrid.robot import Robot
@@ -190,7 +190,7 @@ class Supervisor:
         self._memory = None
         self._started = False
         self._pending: frozenset[str] = frozenset()
-        self._wheel_command: np.ndarray | None = None
+        self._wheel_command: list[float] = []
         self._switches: list[SwitchEvent] = []
 
     @property
@@ -246,7 +246,7 @@ class Supervisor:
             self._started = True
             self._entered = float(t)
             self._memory = self._controllers[self._mode].enter(t, measurement, reference, initial=True)
-            self._wheel_command = np.array(measurement.beta, dtype=float)
+            self._wheel_command = np.asarray(measurement.beta, dtype=float).tolist()
         switch = self._select(t, measurement)
         if switch is not None:
             self._switches.append(switch)
@@ -259,38 +259,44 @@ class Supervisor:
 
     def _actuate(self, t, measurement, out, switch) -> Command:
         robot, limits, dt = self.robot, self.robot.limits, self.dt
-        beta, twist = measurement.beta, measurement.twist
-        twist_rate = np.asarray(out.twist_rate, dtype=float)
-        rates = np.array(out.steering_rates, dtype=float)
-        angles, speeds = robot.wheel_states(float(twist[0]), float(twist[1]), float(twist[2]), beta)
-        moving = (np.abs(speeds) > _CORRECTION_SPEED) & out.follow_twist
-        rates[moving] += (angles[moving] - beta[moving]) / (_CORRECTION_TICKS * dt)
-        if math.isfinite(limits.steering_rate):
-            rates = np.clip(rates, -limits.steering_rate, limits.steering_rate)
-        next_twist = twist + dt * twist_rate
+        xs, ys = robot.xs, robot.ys
+        beta = measurement.beta.tolist()
+        vx, vy, w = measurement.twist.tolist()
+        ax, ay, aw = np.asarray(out.twist_rate, dtype=float).tolist()
+        rates = np.asarray(out.steering_rates, dtype=float).tolist()
+        gain = 1.0 / (_CORRECTION_TICKS * dt)
+        top = limits.steering_rate
+        follow = out.follow_twist
+        for i in range(4):
+            ux, uy = vx - w * ys[i], vy + w * xs[i]
+            if follow and ux * ux + uy * uy > _CORRECTION_SPEED * _CORRECTION_SPEED:
+                rates[i] += wrap_half_pi(math.atan2(uy, ux) - beta[i]) * gain
+            rates[i] = min(top, max(-top, rates[i]))
         if math.isfinite(limits.wheel_speed):
-            _, fast = robot.wheel_states(*(float(v) for v in next_twist), beta)
-            sq = float(twist @ twist)
-            along = float(twist_rate @ twist)
-            if np.max(np.abs(fast)) > limits.wheel_speed and sq > 0.0 and along > 0.0:
-                twist_rate = twist_rate - (along / sq) * twist
-                next_twist = twist + dt * twist_rate
-        step = rates * dt
-        if math.isfinite(limits.wheel_angle_step):
-            step = np.clip(step, -limits.wheel_angle_step, limits.wheel_angle_step)
-        self._wheel_command = self._wheel_command + step
-        wheel_angles = self._wheel_command.copy()
-        _, wheel_speeds = robot.wheel_states(*(float(v) for v in next_twist), wheel_angles)
+            nx, ny, nw = vx + dt * ax, vy + dt * ay, w + dt * aw
+            fastest = max(math.hypot(nx - nw * ys[i], ny + nw * xs[i]) for i in range(4))
+            sq = vx * vx + vy * vy + w * w
+            along = ax * vx + ay * vy + aw * w
+            if fastest > limits.wheel_speed and sq > 0.0 and along > 0.0:
+                ax, ay, aw = ax - along / sq * vx, ay - along / sq * vy, aw - along / sq * w
+        twist_rate = np.array([ax, ay, aw])
+        nx, ny, nw = vx + dt * ax, vy + dt * ay, w + dt * aw
+        bound = limits.wheel_angle_step
+        command = [c + min(bound, max(-bound, r * dt)) for c, r in zip(self._wheel_command, rates)]
+        self._wheel_command = command
+        wheel_angles = np.array(command)
+        wheel_speeds = np.array([math.cos(command[i]) * (nx - nw * ys[i]) + math.sin(command[i]) * (ny + nw * xs[i])
+                                 for i in range(4)])
+        rates = np.array(rates)
         torques = None
         if self.torques:
-            torques = np.asarray(robot.drive_torques(beta, rates, twist, twist_rate), dtype=float)
+            torques = np.asarray(robot.drive_torques(measurement.beta, rates, measurement.twist, twist_rate),
+                                 dtype=float)
             peak = float(np.max(np.abs(torques)))
             if math.isfinite(limits.drive_torque) and peak > limits.drive_torque:
                 torques = torques * (limits.drive_torque / peak)
-        x = np.asarray(out.error, dtype=float)
+        x = out.error
         lyapunov = float(x @ self._lyapunov[self._mode] @ x)
         actuation = Actuation(rates, wheel_angles, twist_rate, torques)
-        return Command(float(t), self._mode, float(out.nu), np.asarray(out.zeta, dtype=float), rates,
-                       wheel_angles, wheel_speeds, twist_rate, torques, x, lyapunov, bool(out.singular),
-                       switch, actuation)
-
+        return Command(float(t), self._mode, float(out.nu), out.zeta, rates, wheel_angles, wheel_speeds,
+                       twist_rate, torques, x, lyapunov, bool(out.singular), switch, actuation)

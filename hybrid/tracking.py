@@ -27,15 +27,18 @@ inverse (flagged ``singular``) rather than producing NaN.
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 
 from automata.errors import SpecError
+from hybrid import kinematics as kin
 from hybrid.control_law import ControlOutput, error_state
 
 __all__ = ["TrackingController", "tracking_law"]
 
-#: Largest condition number of delta(chi) inverted exactly.
-MAX_CONDITION = 1e8
+#: Smallest Hadamard ratio |det M| / (|m1| |m2| |m3|) of [Sigma, N1 eta, N2 eta] inverted exactly.
+MIN_HADAMARD = 1e-8
 
 
 def tracking_law(robot, pair, gain, pose, beta, twist, ref_pose, ref_velocity, ref_acceleration):
@@ -60,30 +63,56 @@ def tracking_law(robot, pair, gain, pose, beta, twist, ref_pose, ref_velocity, r
         ``twist_rate = Sigma nu + N zeta eta`` (body frame); steering rates of
         the control pair from ``zeta``, of the other pair from the moving ICR
         (``robot.wheel_angle_rates``).
+
+    Notes
+    -----
+    ``delta u = target`` is solved as ``R(theta) delta u = [Sigma, N1 eta, N2 eta] u
+    = R(theta) target`` (the same system, rotated into the body frame) by
+    Cramer's rule; the test suite checks it against ``robot.delta``.
     """
     i, j = pair[0] - 1, pair[1] - 1
+    p1, p2 = (robot.xs[i], robot.ys[i]), (robot.xs[j], robot.ys[j])
     theta = float(pose[2])
     b1, b2 = float(beta[i]), float(beta[j])
-    sig = robot.sigma(b1, b2, pair=pair)
-    sq = float(sig @ sig)
-    eta = float(np.dot(twist, sig)) / sq if sq > 1e-12 else 0.0
-    c, s = np.cos(theta), np.sin(theta)
-    velocity = np.array([c * twist[0] - s * twist[1], s * twist[0] + c * twist[1], twist[2]])
+    sig = kin.sigma(b1, b2, p1, p2)
+    n_mat = kin.sigma_derivative(b1, b2, p1, p2)
+    s0, s1, s2 = sig.tolist()
+    sq = s0 * s0 + s1 * s1 + s2 * s2
+    vx, vy, w = (float(v) for v in twist)
+    eta = (vx * s0 + vy * s1 + w * s2) / sq if sq > 1e-12 else 0.0
+    c, s = math.cos(theta), math.sin(theta)
+    velocity = (c * vx - s * vy, s * vx + c * vy, w)
     x = error_state(("x", "y", "theta"), pose, velocity, ref_pose, ref_velocity)
-    target = np.asarray(ref_acceleration, dtype=float) + gain @ x - robot.drift(b1, b2, eta, theta, pair=pair)
-    delta = robot.delta(b1, b2, eta, theta, pair=pair)
-    singular = not np.isfinite(cond := np.linalg.cond(delta)) or cond > MAX_CONDITION
+    ax, ay, aw = (float(r) + a for r, a in zip(ref_acceleration, (gain @ x).tolist()))
+    # body-frame right-hand side R(theta) xi_ddot_desired - alpha_v, alpha_v = Sigma_3 eta^2 (-Sigma_2, Sigma_1, 0)
+    k = s2 * eta * eta
+    rhs = (c * ax + s * ay + k * s1, -s * ax + c * ay - k * s0, aw)
+    (n00, n01), (n10, n11), (n20, n21) = n_mat.tolist()
+    cols = ((s0, s1, s2), (n00 * eta, n10 * eta, n20 * eta), (n01 * eta, n11 * eta, n21 * eta))
+    det = _det(*cols)
+    scale = math.sqrt(sq) * math.hypot(*cols[1]) * math.hypot(*cols[2])
+    singular = not scale > 0.0 or abs(det) <= MIN_HADAMARD * scale
     if singular:
-        damping = 1e-3 * (1.0 + float(np.abs(delta).max()))
-        u = delta.T @ np.linalg.solve(delta @ delta.T + damping ** 2 * np.eye(3), target)
+        m = np.array(cols).T
+        damping = 1e-3 * (1.0 + float(np.abs(m).max()))
+        u = m.T @ np.linalg.solve(m @ m.T + damping ** 2 * np.eye(3), np.array(rhs))
+        nu, z1, z2 = float(u[0]), float(u[1]), float(u[2])
     else:
-        u = np.linalg.solve(delta, target)
-    nu, zeta = float(u[0]), u[1:3].copy()
-    n_mat = robot.sigma_derivative(b1, b2, pair=pair)
-    twist_rate = sig * nu + (n_mat @ zeta) * eta
-    rates = np.array(robot.wheel_angle_rates(beta, twist, twist_rate), dtype=float)
-    rates[i], rates[j] = zeta[0], zeta[1]
-    return ControlOutput(twist_rate, rates, x, nu, zeta, singular)
+        nu = _det(rhs, cols[1], cols[2]) / det
+        z1 = _det(cols[0], rhs, cols[2]) / det
+        z2 = _det(cols[0], cols[1], rhs) / det
+    twist_rate = np.array([s0 * nu + cols[1][0] * z1 + cols[2][0] * z2,
+                           s1 * nu + cols[1][1] * z1 + cols[2][1] * z2,
+                           s2 * nu + cols[1][2] * z1 + cols[2][2] * z2])
+    rates = kin.wheel_angle_rates((vx, vy, w), twist_rate, robot.xs, robot.ys)
+    rates[i], rates[j] = z1, z2
+    return ControlOutput(twist_rate, rates, x, nu, np.array([z1, z2]), singular)
+
+
+def _det(a, b, c) -> float:
+    """Determinant of the 3x3 matrix with columns a, b, c."""
+    return (a[0] * (b[1] * c[2] - b[2] * c[1]) - b[0] * (a[1] * c[2] - a[2] * c[1])
+            + c[0] * (a[1] * b[2] - a[2] * b[1]))
 
 
 class TrackingController:
