@@ -22,6 +22,7 @@ so ``v`` is the cruise speed.
 
 from __future__ import annotations
 
+import math
 from collections.abc import Callable, Mapping
 from dataclasses import dataclass, field, replace
 from pathlib import Path
@@ -44,6 +45,10 @@ class Interval:
 
     lo: float
     hi: float
+
+    def __post_init__(self) -> None:
+        if not (math.isfinite(self.lo) and math.isfinite(self.hi) and self.lo <= self.hi):
+            raise ValueError(f"an interval needs finite lo <= hi, got [{self.lo}, {self.hi}]")
 
     @classmethod
     def point(cls, value: float) -> Interval:

@@ -64,9 +64,12 @@ class _Reader:
     def number(self, value: Any, path: str) -> float:
         if isinstance(value, bool) or not isinstance(value, (int, float)):
             raise self.fail(path, f"expected a number, found {_kind(value)}")
-        if not math.isfinite(value):
-            raise self.fail(path, f"expected a finite number, found {value!r}")
-        return float(value)
+        try:
+            return float(value)      # the YAML loader already refuses .nan, .inf, 1e999
+        except OverflowError:
+            digits = str(value)
+            raise self.fail(path, f"integer of {len(digits)} digits overflows a float; "
+                            "expected a finite number") from None
 
     def amount(self, value: Any, path: str, what: str, *, positive: bool) -> Interval:
         """A number or ``[lo, hi]``, non-negative (or positive)."""

@@ -165,6 +165,12 @@ def test_interval_phases_contain_every_timed_choice(plans):
     assert lo[2].duration.lo == pytest.approx(word[2].duration.lo)
 
 
+def test_interval_refuses_reversed_or_non_finite_bounds():
+    for lo, hi in ((2.0, 1.0), (0.0, math.inf), (math.nan, 1.0)):
+        with pytest.raises(ValueError, match="finite lo <= hi"):
+            Interval(lo, hi)
+
+
 def test_span_is_exact():
     a, b = Interval(1.0, 2.0), Interval(-1.0, 3.0)
     assert span([(2.0, a), (-1.0, b)], 0.5) == Interval(2 - 3 + 0.5, 4 + 1 + 0.5)
@@ -215,6 +221,14 @@ BAD = [
      "waypoints[1].x", "non-finite number '.nan'; expected a finite number"),
     ("inf", HEAD + "speed: 0.5\nwaypoints:\n" + W0 + "  - {x: 3, y: .inf}\n", 5,
      "waypoints[1].y", "non-finite number '.inf'"),
+    ("huge integer", HEAD + "speed: 0.5\nwaypoints:\n" + W0 + "  - {x: 1" + "0" * 400 + ", y: 0}\n", 5,
+     "waypoints[1].x", "integer of 401 digits overflows a float"),
+    ("unknown heading word", HEAD + "speed: 0.5\nwaypoints:\n" + W0 + "  - {x: 3, y: 0, heading: north}\n",
+     5, "waypoints[1].heading", "unknown heading 'north' (expected a number in radians or 'tangent')"),
+    ("phases not a mapping", HEAD + "speed: 0.5\nphases: 2\nwaypoints:\n" + W0 + "  - {x: 3, y: 0}\n",
+     3, "phases", "expected a mapping with keys startup, stop, found 2 (int)"),
+    ("start not a mapping", HEAD + "speed: 0.5\nstart: [0, 0]\nwaypoints:\n" + W0 + "  - {x: 3, y: 0}\n",
+     3, "start", "expected a mapping with keys x, y, heading, found a list"),
     ("misspelled heading", HEAD + "speed: 0.5\nwaypoints:\n" + W0 + "  - {x: 3, y: 0, heading: tangnet}\n",
      5, "waypoints[1].heading", "unknown heading 'tangnet'; did you mean 'tangent'?"),
     ("heading not a number", HEAD + "speed: 0.5\nwaypoints:\n" + W0 + "  - {x: 3, y: 0, heading: [1]}\n",
