@@ -231,8 +231,8 @@ class TrajectoryPlan:
         """True when every duration is a point (a concrete timed trajectory)."""
         return all(v.is_point for v in self.durations().values())
 
-    def with_durations(self, choose: Callable[[Interval], float] | Mapping[str, float]
-                       ) -> TrajectoryPlan:
+    def with_durations(self, choose: Callable[[Interval], float] | Mapping[str, float], *,
+                       within: bool = True) -> TrajectoryPlan:
         """A timed copy of the plan, each interval fixed to one value.
 
         Parameters
@@ -243,11 +243,18 @@ class TrajectoryPlan:
             ``[L/hi, L/lo]``); or a mapping from the keys of
             :meth:`durations` to values in their own units. Keys not in the
             mapping take their interval's ``lo``.
+        within : bool
+            True: every value must lie in its interval. False: any valid
+            value (rests >= 0; times, speeds, phases > 0) is accepted, as a
+            planner retiming the plan needs; the segments must still fit
+            their startup and stop phases.
 
         Raises
         ------
         ValueError
-            If a chosen value lies outside its interval, or a key is unknown.
+            If a key is unknown, a value lies outside its interval (or, with
+            ``within=False``, is not a valid duration), or a segment becomes
+            too short for its phases.
         """
         known = self.durations()
         if isinstance(choose, Mapping):
@@ -260,18 +267,28 @@ class TrajectoryPlan:
             for leg in self.legs:
                 if leg.speed is not None:
                     values[leg.key] = leg.length / float(choose(leg.cruise))
+        point = {}
         for key, value in values.items():
             iv = known[key]
-            if not iv.lo - 1e-12 * max(1.0, abs(iv.hi)) <= value <= iv.hi + 1e-12 * max(1.0, abs(iv.hi)):
+            slack = 1e-12 * max(1.0, abs(iv.hi))
+            if within and not iv.lo - slack <= value <= iv.hi + slack:
                 raise ValueError(f"{key}: chosen value {value:g} lies outside {iv}")
-        point = {key: Interval.point(min(max(v, known[key].lo), known[key].hi))
-                 for key, v in values.items()}
+            least = 0.0 if key.endswith(".stop") and key.startswith("waypoints") else slack
+            if not (math.isfinite(value) and value >= least):
+                raise ValueError(f"{key}: {value:g} is not a valid "
+                                 f"{'rest time' if least == 0.0 else 'positive duration or speed'}")
+            point[key] = Interval.point(min(max(value, iv.lo), iv.hi) if within else value)
         waypoints = tuple(replace(p, stop=point[f"waypoints[{k}].stop"]) if p.stop is not None else p
                           for k, p in enumerate(self.waypoints))
         legs = tuple(replace(leg, time=point[leg.key]) if leg.time is not None
                      else replace(leg, speed=point[leg.key]) for leg in self.legs)
-        return replace(self, waypoints=waypoints, legs=legs,
-                       startup=point["phases.startup"], stop=point["phases.stop"])
+        timed = replace(self, waypoints=waypoints, legs=legs,
+                        startup=point["phases.startup"], stop=point["phases.stop"])
+        for number, (first, last) in enumerate(timed.segments):
+            if timed.cruise_duration(number).lo < -1e-9:
+                raise ValueError(f"waypoints[{first}]..[{last}]: too short for startup "
+                                 f"{timed.startup} s and stop {timed.stop} s with these durations")
+        return timed
 
     def leg_duration(self, index: int) -> Interval:
         """Exact range of the real duration of leg ``index`` (s)."""

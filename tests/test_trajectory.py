@@ -149,6 +149,20 @@ def test_interval_plan(plans):
         plan.events()
 
 
+def test_retiming_outside_the_intervals(plans):
+    plan = plans["field_survey_intervals"]
+    retimed = plan.with_durations({"waypoints[2].stop": 9.0, "phases.startup": 1.0}, within=False)
+    assert retimed.is_timed and retimed.waypoints[2].stop == Interval.point(9.0)
+    assert retimed.startup == Interval.point(1.0)
+    assert retimed.reference().duration > 0
+    with pytest.raises(ValueError, match="not a valid rest time"):
+        plan.with_durations({"waypoints[2].stop": -1.0}, within=False)
+    with pytest.raises(ValueError, match="not a valid positive duration or speed"):
+        plan.with_durations({"phases.stop": 0.0}, within=False)
+    with pytest.raises(ValueError, match="too short for startup"):
+        plan.with_durations({"phases.startup": 9.0}, within=False)
+
+
 def test_interval_phases_contain_every_timed_choice(plans):
     plan = plans["field_survey_intervals"]
     word = plan.phases()
