@@ -2,7 +2,8 @@
 
 Wheel numbering (seed 002): 1 front-left, 2 rear-left, 3 front-right, 4 rear-right;
 wheels 1 and 2 share the left side. The maths lives in :mod:`hybrid.kinematics` and
-:mod:`hybrid.dynamics`; the spec section is read by :mod:`hybrid.robot_spec`.
+:mod:`hybrid.dynamics`, the singularity report in :mod:`hybrid.singularity`; the spec
+section is read by :mod:`hybrid.robot_spec`.
 
 Examples
 --------
@@ -23,61 +24,12 @@ from typing import Any
 import numpy as np
 
 from hybrid import dynamics, kinematics as kin
+from hybrid.robot_spec import Limits
+from hybrid.singularity import Singularity, diagnose
 
 __all__ = ["Robot", "Limits", "Singularity"]
 
 _PAIRS = {(i, j): (i - 1, j - 1) for i in range(1, 5) for j in range(1, 5) if i != j}
-
-
-@dataclass(frozen=True)
-class Limits:
-    """Actuator limits; ``inf`` means no limit.
-
-    Parameters
-    ----------
-    steering_rate : float
-        Largest steering rate per wheel (rad/s).
-    wheel_speed : float
-        Largest rolling speed per wheel (m/s).
-    drive_torque : float
-        Largest drive torque per wheel (N m).
-    wheel_angle_step : float
-        Largest step of a commanded wheel angle at a mode switch (rad).
-    """
-
-    steering_rate: float = math.inf
-    wheel_speed: float = math.inf
-    drive_torque: float = math.inf
-    wheel_angle_step: float = math.inf
-
-
-@dataclass(frozen=True)
-class Singularity:
-    """Report on the singular configurations of the tracking model at one state.
-
-    Parameters
-    ----------
-    singular : bool
-        True when the tracking law cannot be applied (δ(χ) not invertible or Σ = 0).
-    reason : str
-        Human-readable reasons, ``""`` when regular.
-    flags : tuple of str
-        Machine-readable reasons: ``sigma_zero``, ``rest``, ``ill_conditioned``,
-        ``icr_on_wheel_<k>`` (singular) and ``pure_translation`` (informational).
-    sigma_norm : float
-        ``|Σ(β_c)|``.
-    condition : float
-        Condition number of δ(χ); ``inf`` when singular.
-    icr : tuple of float or None
-        ICR in the vehicle frame, None at infinity.
-    """
-
-    singular: bool
-    reason: str
-    flags: tuple[str, ...]
-    sigma_norm: float
-    condition: float
-    icr: tuple[float, float] | None
 
 
 @dataclass(frozen=True)
@@ -160,23 +112,71 @@ class Robot:
 
     # -- kinematics ---------------------------------------------------------------
     def sigma(self, b1, b2, pair: Sequence[int] = (1, 2)) -> np.ndarray:
-        """Σ(β_c) for the control pair (default wheels 1, 2): ``w = Σ η``; shape (3,)."""
+        """Σ(β_c): the admissible twist direction of the control pair, ``w = Σ η``.
+
+        Parameters
+        ----------
+        b1, b2 : float or array_like
+            Plane angles of the pair's first and second wheel (rad).
+        pair : sequence of two ints
+            Wheel numbers of the control pair: ``(1, 2)`` (mode q1) or ``(3, 4)`` (q2).
+
+        Returns
+        -------
+        numpy.ndarray
+            Shape (3,) (vehicle frame, (m, m, 1) per unit η), or (3, ...) for arrays.
+            Zero when the ICR lies on the line through the pair (``b1 = b2 = ±π/2``).
+
+        Raises
+        ------
+        ValueError
+            ``pair`` is not two different wheel numbers in 1..4.
+        """
         return kin.sigma(b1, b2, *self._positions(pair))
 
     def sigma_derivative(self, b1, b2, pair: Sequence[int] = (1, 2)) -> np.ndarray:
-        """N(β_c) = ∂Σ/∂β_c, shape (3, 2) (columns: ∂/∂b1, ∂/∂b2)."""
+        """N(β_c) = ∂Σ/∂β_c (the seed's (20), (21)).
+
+        Parameters
+        ----------
+        b1, b2 : float or array_like
+            Plane angles of the pair (rad).
+        pair : sequence of two ints
+            Control pair, as for :meth:`sigma`.
+
+        Returns
+        -------
+        numpy.ndarray
+            Shape (3, 2), columns ∂Σ/∂b1 and ∂Σ/∂b2 (or (3, 2, ...) for arrays).
+        """
         return kin.sigma_derivative(b1, b2, *self._positions(pair))
 
     def icr(self, b1: float, b2: float, pair: Sequence[int] = (1, 2)) -> tuple[float, float] | None:
-        """ICR in the vehicle frame for the pair's angles; None at infinity or undetermined."""
+        """The instantaneous centre of rotation ``(−Σ2/Σ3, Σ1/Σ3)`` in the vehicle frame (m).
+
+        Returns None at infinity (pure translation) or where Σ vanishes.
+        """
         return kin.icr(self.sigma(b1, b2, pair))
 
     def complete_angles(self, b1: float, b2: float, pair: Sequence[int] = (1, 2),
                         current: Sequence[float] | None = None) -> np.ndarray:
-        """All four plane angles: the pair's, and the others' from the ICR (180° rule).
+        """All four plane angles: the pair's, and the others' with their axles through the ICR.
 
-        Where Σ vanishes the other wheels are undetermined and keep ``current``
-        (default 0); :meth:`singularity` reports it.
+        Parameters
+        ----------
+        b1, b2 : float
+            Plane angles of the pair (rad).
+        pair : sequence of two ints
+            Control pair.
+        current : sequence of 4 floats, optional
+            Present angles of all wheels: the other wheels keep the representative
+            nearest them (180° rule); where Σ vanishes they are undetermined and keep
+            ``current`` (default 0) — :meth:`singularity` reports it.
+
+        Returns
+        -------
+        numpy.ndarray
+            Shape (4,), in wheel order.
         """
         i, j = self._pair(pair)
         sig = self.sigma(b1, b2, pair)
@@ -188,9 +188,21 @@ class Robot:
 
     def other_pair(self, b1: float, b2: float, pair: Sequence[int] = (1, 2),
                    current: Sequence[float] | None = None) -> np.ndarray:
-        """The two other wheels' plane angles from the ICR (each axle through it), shape (2,).
+        """The two other wheels' plane angles from the ICR (seed 003's compatibility condition).
 
-        ``current`` holds the present angles of those two wheels (in wheel order).
+        Parameters
+        ----------
+        b1, b2 : float
+            Plane angles of the pair (rad).
+        pair : sequence of two ints
+            Control pair.
+        current : sequence of 2 floats, optional
+            Present angles of the other two wheels, in wheel order (180° rule).
+
+        Returns
+        -------
+        numpy.ndarray
+            Shape (2,), in wheel order (wheels 3, 4 for pair (1, 2)).
         """
         i, j = self._pair(pair)
         others = [k for k in range(4) if k not in (i, j)]
@@ -202,18 +214,42 @@ class Robot:
 
     def wheel_states(self, vx: float, vy: float, omega: float,
                      current_angles: Sequence[float] | None = None) -> tuple[np.ndarray, np.ndarray]:
-        """Plane angles (rad) and signed rolling speeds (m/s) of the four wheels for a twist.
+        """Plane angles and signed rolling speeds of the four wheels for a body twist.
 
-        180° rule: each angle is the representative nearest ``current_angles``
-        (default: in (−π/2, π/2]); the rolling speed is negative for backward rolling.
+        Parameters
+        ----------
+        vx, vy, omega : float
+            Body twist in the vehicle frame (m/s, m/s, rad/s).
+        current_angles : sequence of 4 floats, optional
+            Present plane angles. 180° rule: each returned angle is the representative
+            nearest its current angle (default: in (−π/2, π/2]); the rolling speed is
+            negative when the wheel rolls backwards. A wheel whose centre is at rest
+            keeps its current angle, speed 0.
+
+        Returns
+        -------
+        angles : numpy.ndarray
+            Shape (4,), rad, wheel order 1 front-left, 2 rear-left, 3 front-right, 4 rear-right.
+        speeds : numpy.ndarray
+            Shape (4,), m/s.
         """
         return kin.wheel_states((vx, vy, omega), self.xs, self.ys, current_angles)
 
     def twist_from_wheels(self, angles: Sequence[float], speeds: Sequence[float]) -> tuple[np.ndarray, float]:
-        """Least-squares body twist from four wheel states, and the residual (m/s).
+        """Body twist from four wheel states by least squares (the inverse of :meth:`wheel_states`).
 
-        The residual is the norm of the wheel velocity vectors not explained by a
-        rigid-body motion: a slip measure, 0 for consistent wheels.
+        Parameters
+        ----------
+        angles, speeds : sequence of 4 floats
+            Plane angles (rad) and signed rolling speeds (m/s).
+
+        Returns
+        -------
+        twist : numpy.ndarray
+            Shape (3,), ``(vx, vy, omega)`` in the vehicle frame.
+        residual : float
+            Norm (m/s) of the wheel velocity vectors that no rigid-body motion explains:
+            a slip measure, 0 for consistent wheels.
         """
         b = np.asarray(angles, float)
         sp = np.asarray(speeds, float)
@@ -231,7 +267,7 @@ class Robot:
         return kin.sliding_rows(beta, self.xs, self.ys)
 
     def sliding_velocities(self, beta: Sequence[float], twist: Sequence[float]) -> np.ndarray:
-        """Lateral velocity of each wheel centre across its plane, ``C1(β) w`` (m/s)."""
+        """Lateral velocity of each wheel centre across its plane, ``C1(β) w`` (m/s), shape (4,)."""
         return self.C1(beta) @ np.asarray(twist, float)
 
     def no_slip_residual(self, beta: Sequence[float], twist: Sequence[float]) -> float:
@@ -239,7 +275,7 @@ class Robot:
         return float(np.max(np.abs(self.sliding_velocities(beta, twist))))
 
     def eta(self, beta: Sequence[float], twist: Sequence[float], pair: Sequence[int] = (1, 2)) -> float:
-        """Driving rate of a pair, ``w·Σ/|Σ|²``; 0 where ``|Σ|`` ≈ 0."""
+        """Driving rate of a pair, ``w·Σ/|Σ|²`` (1/s); 0 where ``|Σ|² < 1e-12``."""
         i, j = self._pair(pair)
         sig = self.sigma(beta[i], beta[j], pair)
         sq = float(sig @ sig)
@@ -247,21 +283,43 @@ class Robot:
 
     def wheel_angle_rates(self, beta: Sequence[float], twist: Sequence[float],
                           twist_rate: Sequence[float]) -> np.ndarray:
-        """β̇ (4,) keeping every wheel tangent to the moving ICR (``beta`` is not needed
-        by the formula, which is independent of the 180° representative; it is
-        accepted so callers pass the state they have)."""
+        """Steering rates that keep every wheel tangent to the moving ICR.
+
+        The time derivative of the angles of :meth:`wheel_states` along
+        ``twist(t)``: with ``u`` a wheel centre's velocity, ``β̇ = (u × u̇)/|u|²``.
+
+        Parameters
+        ----------
+        beta : sequence of 4 floats
+            Present plane angles (the rates do not depend on the 180° representative,
+            so they are not needed by the formula; accepted so callers pass their state).
+        twist, twist_rate : sequence of 3 floats
+            Body twist and its time derivative (vehicle frame).
+
+        Returns
+        -------
+        numpy.ndarray
+            Shape (4,), rad/s; 0 for a wheel whose centre is at rest.
+        """
         del beta
         return kin.wheel_angle_rates(twist, twist_rate, self.xs, self.ys)
 
     def delta(self, b1: float, b2: float, eta: float, theta: float,
               pair: Sequence[int] = (1, 2)) -> np.ndarray:
-        """δ(χ) = Rᵀ(θ) [Σ, N1 η, N2 η], shape (3, 3): ``ξ̈ = δ [ν; ζ] + drift``."""
+        """δ(χ) = Rᵀ(θ) [Σ, N1 η, N2 η], shape (3, 3).
+
+        The posture acceleration is ``ξ̈ = δ(χ) [ν; ζ1; ζ2] + drift`` (field frame),
+        with ``ν = η̇`` and ``ζ`` the pair's steering rates; ``det δ = η² det[Σ, N]``.
+        """
         sig, n = kin.sigma_terms(float(b1), float(b2), *self._positions(pair))
         return kin.delta(sig, n, eta, theta)
 
     def drift(self, b1: float, b2: float, eta: float, theta: float,
               pair: Sequence[int] = (1, 2)) -> np.ndarray:
-        """Drift term in the field frame, ``Rᵀ(θ) α_v`` with ``α_v = Σ3 η² (−Σ2, Σ1, 0)``."""
+        """Drift of the posture acceleration in the field frame, ``Rᵀ(θ) α_v``, shape (3,).
+
+        ``α_v = Σ3 η² (−Σ2, Σ1, 0)`` (vehicle frame): rotating the twist with the body.
+        """
         a = kin.alpha_v(self.sigma(b1, b2, pair), eta)
         c, s = math.cos(theta), math.sin(theta)
         return np.array((c * a[0] - s * a[1], s * a[0] + c * a[1], a[2]))
@@ -269,46 +327,55 @@ class Robot:
     def singularity(self, beta: Sequence[float], eta: float, theta: float = 0.0,
                     pair: Sequence[int] = (1, 2), *, sigma_tol: float = 1e-6,
                     eta_tol: float = 1e-6, max_condition: float = 1e8) -> Singularity:
-        """Report whether the tracking model of ``pair`` is singular at a state (never NaN)."""
-        i, j = self._pair(pair)
-        sig = self.sigma(beta[i], beta[j], pair)
-        norm = float(np.linalg.norm(sig))
-        flags, texts = [], []
-        if norm < sigma_tol:
-            flags.append("sigma_zero")
-            others = [k + 1 for k in range(4) if k not in (i, j)]
-            texts.append(f"Σ vanishes: the ICR lies on the line through wheels {i + 1} and {j + 1}, "
-                         f"wheels {others[0]} and {others[1]} are undetermined")
-        if abs(eta) < eta_tol:
-            flags.append("rest")
-            texts.append("η ≈ 0: at rest, δ(χ) loses rank")
-        centre = kin.icr(sig) if norm >= sigma_tol else None
-        if centre is None and norm >= sigma_tol:
-            flags.append("pure_translation")
-        for k in range(4):
-            if centre is not None and math.hypot(centre[0] - self.xs[k], centre[1] - self.ys[k]) < sigma_tol:
-                flags.append(f"icr_on_wheel_{k + 1}")
-                texts.append(f"the ICR lies on wheel {k + 1}: its plane angle is undetermined")
-        condition = math.inf
-        if "sigma_zero" not in flags and "rest" not in flags:
-            condition = float(np.linalg.cond(self.delta(beta[i], beta[j], eta, theta, pair)))
-            if not math.isfinite(condition) or condition > max_condition:
-                flags.append("ill_conditioned")
-                texts.append(f"δ(χ) is ill-conditioned (condition number {condition:.3g})")
-                condition = condition if math.isfinite(condition) else math.inf
-        return Singularity(bool(texts), "; ".join(texts), tuple(flags), norm, condition, centre)
+        """Report whether the tracking model of ``pair`` is singular at a state (never NaN).
+
+        See :func:`hybrid.singularity.diagnose` for the parameters.
+        """
+        return diagnose(self, beta, eta, theta, tuple(k + 1 for k in self._pair(pair)),
+                        sigma_tol=sigma_tol, eta_tol=eta_tol, max_condition=max_condition)
 
     # -- dynamics -----------------------------------------------------------------
     def drive_torques(self, beta: Sequence[float], beta_rates: Sequence[float], twist: Sequence[float],
                       twist_rate: Sequence[float], *, model: Robot | None = None) -> np.ndarray:
-        """Wheel torques (4,) realizing the component of ``twist_rate`` along the admissible
-        direction (the unit null vector of C1(β)), sign-balanced over the wheels.
+        """Wheel torques realizing the admissible part of a requested twist rate.
 
-        ``model`` is the robot model the controller believes in (default: this robot).
+        Parameters
+        ----------
+        beta, beta_rates : sequence of 4 floats
+            Plane angles (rad) and steering rates (rad/s).
+        twist, twist_rate : sequence of 3 floats
+            Body twist and the requested twist rate (vehicle frame).
+        model : Robot, optional
+            The robot model the controller believes in (default: this robot).
+
+        Returns
+        -------
+        numpy.ndarray
+            Shape (4,), N m, sign-balanced (equal magnitudes), realizing ``u·twist_rate``
+            along the unit null vector ``u`` of C1(β) — valid in cross driving too.
         """
         return dynamics.drive_torques(model or self, beta, beta_rates, twist, twist_rate)
 
     def computed_torque(self, beta: Sequence[float], eta: float, zeta: Sequence[float], nu: float,
                         pair: Sequence[int] = (1, 2)) -> np.ndarray:
-        """The seed's computed torque (22): torques (4,) that give ``η̇ = ν`` for ``pair``."""
+        """The seed's computed torque (22): wheel torques that give ``η̇ = ν``.
+
+        Parameters
+        ----------
+        beta : sequence of 4 floats
+            Plane angles; the other pair must follow the ICR.
+        eta : float
+            Driving rate of the pair (1/s).
+        zeta : sequence of 2 floats
+            Steering rates of the pair (rad/s).
+        nu : float
+            Desired η̇ (1/s²).
+        pair : sequence of two ints
+            Control pair.
+
+        Returns
+        -------
+        numpy.ndarray
+            Shape (4,), N m (zeros where ``Σᵀ E`` vanishes).
+        """
         return dynamics.computed_torque(self, beta, eta, zeta, nu, self._pair(pair))

@@ -5,11 +5,12 @@ from __future__ import annotations
 import difflib
 import math
 from collections.abc import Callable, Mapping
+from dataclasses import dataclass
 from typing import Any
 
 from automata.errors import SpecError
 
-__all__ = ["parse_robot", "locator", "number", "check_keys"]
+__all__ = ["Limits", "parse_robot", "locator", "number", "check_keys"]
 
 KINDS = ("four_wheel_steer",)
 ROBOT_KEYS = ("kind", "description", "wheel_radius", "frame_mass", "wheel_mass", "frame_inertia",
@@ -19,6 +20,28 @@ LIMIT_KEYS = ("steering_rate", "wheel_speed", "drive_torque", "wheel_angle_step"
 DEFAULT_NAMES = ("front_left", "rear_left", "front_right", "rear_right")
 #: Wheels closer than this (m) coincide.
 COINCIDE_TOL = 1e-6
+
+
+@dataclass(frozen=True)
+class Limits:
+    """Actuator limits; ``inf`` means no limit.
+
+    Parameters
+    ----------
+    steering_rate : float
+        Largest steering rate per wheel (rad/s).
+    wheel_speed : float
+        Largest rolling speed per wheel (m/s).
+    drive_torque : float
+        Largest drive torque per wheel (N m).
+    wheel_angle_step : float
+        Largest step of a commanded wheel angle at a mode switch (rad).
+    """
+
+    steering_rate: float = math.inf
+    wheel_speed: float = math.inf
+    drive_torque: float = math.inf
+    wheel_angle_step: float = math.inf
 
 
 def locator(spec: Any, prefix: str) -> tuple[Mapping[str, Any], Callable[[str], str]]:
@@ -88,8 +111,6 @@ def parse_robot(spec: Any) -> dict[str, Any]:
         A loaded spec (its ``robot`` section is read, errors are located with
         ``spec.where``) or the plain ``robot`` section.
     """
-    from hybrid.robot import Limits
-
     section, where = locator(spec, "robot")
     check_keys(section, ROBOT_KEYS, "robot", where)
     kind = section.get("kind", KINDS[0])
