@@ -1,0 +1,175 @@
+"""Cross driving (q3) and the rest controllers (q0 start, q4 stop)."""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+from pathlib import Path
+
+import numpy as np
+import pytest
+from scipy.integrate import solve_ivp
+from scipy.linalg import expm
+
+from automata import load_spec
+from automata.errors import SpecError
+from hybrid.control_law import body_to_field, error_state
+from hybrid.cross_driving import CrossDrivingController, translation_law
+from hybrid.measurement import ReferenceSample, measure
+from hybrid.rest import StartController, StopController, aligned_wheels, next_motion_direction
+from hybrid.robot import Robot
+
+SPEC = Path(__file__).resolve().parents[1] / "specs" / "field_robot.yaml"
+
+
+@pytest.fixture(scope="module")
+def spec():
+    return load_spec(SPEC)
+
+
+@pytest.fixture(scope="module")
+def robot(spec):
+    return Robot.from_spec(spec)
+
+
+def moving_state(robot, speed, angle, pose=(0.0, 0.0, 0.3)):
+    twist = (speed * math.cos(angle), speed * math.sin(angle), 0.0)
+    beta, _ = robot.wheel_states(*twist)
+    return np.concatenate([pose, beta, twist])
+
+
+def test_translation_law_realizes_the_field_acceleration(robot):
+    s = moving_state(robot, 0.6, 1.4)
+    accel = np.array([0.3, -0.2])
+    twist_rate, rates, along = translation_law(robot, s[0:3], s[3:7], s[7:10], accel,
+                                               speed_floor=1e-4, omega_gain=2.0)
+    realized = body_to_field(s[2], twist_rate)[:2]
+    np.testing.assert_allclose(realized, accel, atol=1e-7)
+    assert twist_rate[2] == 0.0
+    # all wheels turn together and stay parallel to the velocity
+    np.testing.assert_allclose(rates, rates[0], atol=1e-12)
+    np.testing.assert_allclose(rates, robot.wheel_angle_rates(s[3:7], s[7:10], twist_rate), atol=1e-12)
+    assert along == pytest.approx(float(np.dot(realized, body_to_field(s[2], s[7:10])[:2])) / 0.6)
+
+
+def test_translation_law_at_rest_has_no_division_by_zero(robot):
+    pose = np.array([0.0, 0.0, 0.0])
+    beta = np.full(4, 0.5 * math.pi)
+    twist_rate, rates, along = translation_law(robot, pose, beta, np.zeros(3), np.array([1.0, 2.0]),
+                                               speed_floor=0.05, omega_gain=2.0)
+    # at rest only the component along the wheels (the y axis) can be realized
+    np.testing.assert_allclose(twist_rate, [0.0, 2.0, 0.0], atol=1e-12)
+    assert along == pytest.approx(2.0)
+    np.testing.assert_array_equal(rates, np.zeros(4))
+    # slowly moving across: the steering rate is bounded by |a_perp| / (2 s)
+    slow = np.array([0.0, 1e-3, 0.0])
+    _, rates, _ = translation_law(robot, pose, beta, slow, np.array([5.0, 0.0]), speed_floor=0.05, omega_gain=2.0)
+    assert np.all(np.isfinite(rates)) and np.max(np.abs(rates)) <= 5.0 / (2 * 0.05) + 1e-9
+
+
+def test_residual_yaw_rate_decays(robot):
+    twist = np.array([0.0, 0.5, 0.2])
+    beta, _ = robot.wheel_states(*twist)
+    twist_rate, rates, _ = translation_law(robot, np.zeros(3), beta, twist, np.zeros(2),
+                                           speed_floor=0.05, omega_gain=3.0)
+    assert twist_rate[2] == pytest.approx(-0.6)
+    np.testing.assert_allclose(rates, robot.wheel_angle_rates(beta, twist, twist_rate), atol=1e-12)
+
+
+def test_cross_driving_error_follows_the_linear_closed_loop(spec, robot):
+    mode = spec.automaton.modes["q3"]
+    fast = dataclasses.replace(mode, settings={"speed_floor": 1e-9})
+    ctrl = CrossDrivingController(fast, robot, spec)
+
+    def ref(t):
+        return (np.array([0.1 + 0.2 * t, 1.0 + 0.5 * t, 0.3]), np.array([0.2, 0.5, 0.0]), np.zeros(3))
+
+    def rhs(t, s):
+        p, v, a = ref(t)
+        sample = ReferenceSample(p, v, a)
+        out = ctrl.command(t, measure(s, sample, robot), sample, None)
+        return np.concatenate([body_to_field(s[2], s[7:10]), out.steering_rates, out.twist_rate])
+
+    s0 = moving_state(robot, 0.5, 1.5)
+    sol = solve_ivp(rhs, (0.0, 4.0), s0, rtol=1e-10, atol=1e-12, dense_output=True)
+
+    def error(t):
+        s = sol.sol(t)
+        p, v, _ = ref(t)
+        return error_state(("x", "y"), s[0:3], body_to_field(s[2], s[7:10]), p, v)
+
+    x0 = error(0.0)
+    worst = max(np.abs(error(t) - expm(mode.design.closed_loop * t) @ x0).max() for t in np.linspace(0, 4, 21))
+    assert worst < 1e-5
+    assert abs(sol.y[2, -1] - 0.3) < 1e-9          # heading held
+
+
+def _sample_with_start(start_pose, direction):
+    zero = np.zeros(3)
+    return ReferenceSample(np.asarray(start_pose, float), zero, zero, frozenset({"start"}),
+                           np.asarray(start_pose, float), np.asarray(start_pose, float), np.asarray(direction, float))
+
+
+def test_next_motion_direction_and_alignment():
+    sample = _sample_with_start((0.0, 0.0, 0.0), (1.0, 0.0))
+    far = next_motion_direction(np.array([0.0, -1.0, 0.0]), sample, 0.1)
+    np.testing.assert_allclose(far, [0.0, 1.0])
+    near = next_motion_direction(np.array([0.0, -0.05, 0.0]), sample, 0.1)
+    np.testing.assert_allclose(near, [1.0, 0.0])
+    assert next_motion_direction(np.zeros(3), ReferenceSample.at_rest(np.zeros(3)), 0.1) is None
+    # heading pi/2, field direction +x: the wheels point at -pi/2 in the body, nearest representative
+    angles = aligned_wheels(np.array([0.0, 0.0, 0.5 * math.pi]), np.array([0.0, 3.0, -3.0, 1.5]), (1.0, 0.0))
+    np.testing.assert_allclose(np.remainder(angles + 0.5 * math.pi, math.pi), 0.0, atol=1e-12)
+    assert np.all(np.abs(angles - np.array([0.0, 3.0, -3.0, 1.5])) <= 0.5 * math.pi + 1e-12)
+
+
+def test_start_controller_drives_along_the_wheels_toward_the_next_motion(spec, robot):
+    mode = spec.automaton.modes["q0"]
+    ctrl = StartController(mode, robot, spec)
+    # the speed analogue of eta_ref = 2 n: 2 * 0.05 1/s * 1.0 m (wheels 1, 2 are 1 m apart)
+    assert ctrl.speed == pytest.approx(2.0 * spec.value("n") * 1.0)
+    sample = _sample_with_start((0.0, 0.0, 0.0), (1.0, 0.0))
+    state = np.concatenate([[0.0, -1.0, 0.0], np.full(4, -0.5 * math.pi), np.zeros(3)])
+    m = measure(state, sample, robot)
+    memory = ctrl.enter(0.0, m, sample)
+    np.testing.assert_allclose(memory.direction, (0.0, 1.0), atol=1e-12)   # flipped toward +y
+    out = ctrl.command(0.0, m, sample, memory)
+    # at rest on the line: accelerate along it by the velocity gain times the speed error
+    kd = mode.design.gain[1, 3]
+    np.testing.assert_allclose(body_to_field(0.0, out.twist_rate)[:2], [0.0, kd * ctrl.speed], atol=1e-12)
+
+
+def test_stop_controller_holds_then_aligns(spec, robot):
+    mode = spec.automaton.modes["q4"]
+    ctrl = StopController(mode, robot, spec)
+    rest = np.array([2.0, 0.0, 0.0])
+    sample = ReferenceSample(rest, np.zeros(3), np.zeros(3), frozenset({"stop"}), rest, None, None)
+    moving = moving_state(robot, 0.5, 0.0, pose=(1.5, 0.0, 0.0))
+    m = measure(moving, sample, robot)
+    assert ctrl.enter(0.0, m, sample) == (2.0, 0.0)
+    assert ctrl.enter(0.0, m, sample, initial=True) == (1.5, 0.0)
+    out = ctrl.command(0.0, m, sample, (2.0, 0.0))
+    np.testing.assert_allclose(out.error, [0.5, 0.0, -0.5, 0.0])
+    assert out.follow_twist
+    # at rest with a start ahead: brake, turn the wheels toward the next motion
+    ahead = _sample_with_start((2.0, 0.0, 0.0), (0.0, 1.0))
+    still = np.concatenate([[2.0, 0.0, 0.0], np.zeros(4), np.zeros(3)])
+    out = ctrl.command(1.0, measure(still, ahead, robot), ahead, (2.0, 0.0))
+    assert not out.follow_twist
+    np.testing.assert_allclose(out.steering_rates, np.full(4, 0.5 * math.pi / ctrl.align_time))
+    np.testing.assert_array_equal(out.twist_rate, np.zeros(3))
+
+
+def test_bad_rest_settings_are_located(spec, robot):
+    q4 = spec.automaton.modes["q4"]
+    with pytest.raises(SpecError, match=r"modes\.q4\.settings\.align_speed.*positive number"):
+        StopController(dataclasses.replace(q4, settings={"align_speed": -1}), robot, spec)
+    q0 = spec.automaton.modes["q0"]
+    with pytest.raises(SpecError, match=r"modes\.q0\.settings\.eta_ref_factor.*positive number"):
+        StartController(dataclasses.replace(q0, settings={"eta_ref_factor": "two"}), robot, spec)
+    q1 = spec.automaton.modes["q1"]
+    with pytest.raises(SpecError, match=r"modes\.q3\.design.*axes \[x, y\]"):
+        CrossDrivingController(dataclasses.replace(spec.automaton.modes["q3"], design=q1.design), robot, spec)
+    no_n = dataclasses.replace(spec, parameters={k: v for k, v in spec.parameters.items() if k != "n"})
+    with pytest.raises(SpecError, match=r"parameters.*needs the parameter 'n'"):
+        StartController(q0, robot, no_n)
