@@ -6,6 +6,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 import yaml
+from hypothesis import given, settings, strategies as st
 
 from automata import load_spec
 from automata.errors import SpecError
@@ -191,3 +192,30 @@ def test_eta_recovers_the_driving_rate():
     beta = ROBOT.complete_angles(0.3, -0.2)
     sig = ROBOT.sigma(0.3, -0.2)
     assert math.isclose(ROBOT.eta(beta, 0.7 * sig), 0.7)
+
+
+SPECIAL = [0.0, math.pi / 2, -math.pi / 2, math.pi, 1e-300]
+
+
+@settings(max_examples=80, deadline=None)
+@given(st.lists(st.one_of(st.sampled_from(SPECIAL), st.floats(-4.0, 4.0)), min_size=4, max_size=4),
+       st.sampled_from([0.0, 1e-300, 0.5]), st.sampled_from([(1, 2), (3, 4)]),
+       st.lists(st.sampled_from([0.0, 0.3, -1.0]), min_size=3, max_size=3))
+def test_nothing_returns_nan_at_special_configurations(beta, eta, pair, twist):
+    from hybrid import dynamics
+
+    i, j = pair[0] - 1, pair[1] - 1
+    b1, b2 = beta[i], beta[j]
+    report = ROBOT.singularity(beta, eta, 0.0, pair)
+    assert isinstance(report.singular, bool) and not math.isnan(report.condition)
+    assert not math.isnan(report.sigma_norm)
+    assert _finite(ROBOT.sigma(b1, b2, pair), ROBOT.sigma_derivative(b1, b2, pair),
+                   ROBOT.delta(b1, b2, eta, 0.3, pair), ROBOT.drift(b1, b2, eta, 0.3, pair),
+                   ROBOT.complete_angles(b1, b2, pair, beta), ROBOT.eta(beta, twist, pair),
+                   ROBOT.wheel_states(*twist, current_angles=beta), ROBOT.wheel_angle_rates(beta, twist, twist),
+                   ROBOT.twist_from_wheels(beta, [0.0, 1.0, 0.0, 1.0])[0],
+                   ROBOT.computed_torque(beta, eta, [0.1, 0.2], 0.3, pair),
+                   ROBOT.drive_torques(beta, [0.1, 0.0, 0.0, 0.0], twist, twist),
+                   dynamics.acceleration(ROBOT, beta, [0.1, 0.0, 0.0, 0.0], twist, [1.0, 0.0, 0.0, 0.0]))
+    centre = ROBOT.icr(b1, b2, pair)
+    assert centre is None or _finite(centre)
