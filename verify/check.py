@@ -75,7 +75,8 @@ def concrete_outcome(analysis: Analysis, plan):
     """Predict the schedule of a timed plan and walk it: ``(schedule, outcome)``."""
     from verify.schedule import predict_schedule
 
-    schedule = predict_schedule(analysis.spec, plan)
+    loops = {name: cert.closed_loop for name, cert in analysis.certificates.items()}
+    schedule = predict_schedule(analysis.spec, plan, closed_loops=loops)
     return schedule, check_schedule(analysis, schedule, initial_heading=plan.start_pose[2])
 
 

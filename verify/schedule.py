@@ -50,6 +50,20 @@ def _wrap_half_pi(a: float) -> float:
     return w - 0.5 * math.pi
 
 
+def _expm(m: np.ndarray) -> np.ndarray:
+    """``e^M`` by scaling and squaring of a 20-term Taylor series (numpy only)."""
+    norm = float(np.linalg.norm(m, 1))
+    squarings = max(0, int(math.ceil(math.log2(norm / 0.25)))) if norm > 0.25 else 0
+    a = m / 2.0 ** squarings
+    out, term = np.eye(m.shape[0]), np.eye(m.shape[0])
+    for k in range(1, 21):
+        term = term @ a / k
+        out = out + term
+    for _ in range(squarings):
+        out = out @ out
+    return out
+
+
 def _spread(beta) -> float:
     return max((abs(_wrap_half_pi(float(a) - float(b))) for i, a in enumerate(beta)
                 for b in beta[i + 1:]), default=0.0)
@@ -114,9 +128,7 @@ class Schedule:
 class _Runner:
     """The nominal run; state at the present tick."""
 
-    def __init__(self, spec, plan, dt: float) -> None:
-        from scipy.linalg import expm
-
+    def __init__(self, spec, plan, dt: float, closed_loops) -> None:
         from hybrid.robot import Robot
 
         self.spec, self.dt = spec, dt
@@ -128,7 +140,8 @@ class _Runner:
         self.phi = {}
         self.axes = {}
         for name, mode in self.automaton.modes.items():
-            self.phi[name] = expm(mode.design.closed_loop * dt)
+            acl = mode.design.closed_loop if closed_loops is None else closed_loops[name]
+            self.phi[name] = _expm(np.asarray(acl, dtype=float) * dt)
             self.axes[name] = [_AXIS[a] for a in mode.design.axes]
         x0, y0, h0 = plan.start_pose
         self.pose = np.array([x0, y0, h0], dtype=float)
@@ -240,7 +253,8 @@ class _Runner:
         return None
 
 
-def predict_schedule(spec, plan, *, dt: float | None = None, settle: float = 5.0) -> Schedule:
+def predict_schedule(spec, plan, *, dt: float | None = None, settle: float = 5.0,
+                     closed_loops=None) -> Schedule:
     """Predict the supervisor's switches along a timed plan.
 
     Parameters
@@ -252,6 +266,8 @@ def predict_schedule(spec, plan, *, dt: float | None = None, settle: float = 5.0
         Tick (s); default ``1 / simulation.control_rate`` (50 Hz).
     settle : float
         Seconds predicted after the reference's end.
+    closed_loops : mapping of str to ndarray, optional
+        ``A - B K`` per mode (the certificates'); default: from the modes' designs.
 
     Returns
     -------
@@ -259,7 +275,7 @@ def predict_schedule(spec, plan, *, dt: float | None = None, settle: float = 5.0
     """
     if dt is None:
         dt = 1.0 / float(spec.simulation.get("control_rate", 50.0))
-    run = _Runner(spec, plan, dt)
+    run = _Runner(spec, plan, dt, closed_loops)
     end = run.ref.duration + settle
     events, k_event = run.events, 0
     pending: frozenset[str] = frozenset()

@@ -28,23 +28,8 @@ _ROUNDS = 40
 
 
 def retimed(plan, values):
-    """A timed copy of ``plan`` with the given durations, also outside the plan's intervals.
-
-    ``values`` maps keys of :meth:`TrajectoryPlan.durations` to values in their own
-    units (s; m/s for a leg given by speed); missing keys take their interval's ``lo``.
-    """
-    from dataclasses import replace
-
-    from hybrid.trajectory import Interval
-
-    known = plan.durations()
-    point = {key: Interval.point(float(values.get(key, iv.lo))) for key, iv in known.items()}
-    waypoints = tuple(replace(p, stop=point[f"waypoints[{k}].stop"]) if p.stop is not None else p
-                      for k, p in enumerate(plan.waypoints))
-    legs = tuple(replace(leg, time=point[leg.key]) if leg.time is not None
-                 else replace(leg, speed=point[leg.key]) for leg in plan.legs)
-    return replace(plan, waypoints=waypoints, legs=legs, startup=point["phases.startup"],
-                   stop=point["phases.stop"])
+    """A timed copy of ``plan`` with the given durations, also outside the plan's intervals."""
+    return plan.with_durations(values, within=False)
 
 
 def _outcome(analysis, plan, values):

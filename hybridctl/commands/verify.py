@@ -1,0 +1,64 @@
+"""``hybridctl verify TRAJECTORY``: check a trajectory for switching stability.
+
+Exit status: 0 SAFE, 1 UNSAFE, 2 bad input (printed by :func:`hybridctl.cli.main`),
+3 UNKNOWN (the solver timed out or gave up: never read as SAFE).
+"""
+
+from __future__ import annotations
+
+import argparse
+
+__all__ = ["configure", "run"]
+
+
+def configure(parser: argparse.ArgumentParser) -> None:
+    """Add the arguments of ``verify`` (no heavy imports)."""
+    parser.add_argument("trajectory", metavar="TRAJECTORY",
+                        help="trajectory file, or the name of an embedded one (default, straight, ...)")
+    parser.add_argument("--spec", metavar="SPEC", help="spec file (default: the embedded default spec)")
+    parser.add_argument("--json", action="store_true",
+                        help="print verdict, trace, invariant, timings and solver versions as JSON")
+    parser.add_argument("--symbolic", action="store_true",
+                        help="use the z3 model (automatic when durations are intervals)")
+    parser.add_argument("--explain", action="store_true", help="print the timed trace and notes")
+    parser.add_argument("--replay", action="store_true",
+                        help="replay a counterexample in the simulator: real or spurious")
+    parser.add_argument("--no-fix", action="store_true", help="do not synthesize a fix when UNSAFE")
+    parser.add_argument("--timeout", type=float, default=10.0, metavar="S",
+                        help="solver timeout in seconds (default 10); on timeout: UNKNOWN, exit 3")
+
+
+def _trajectory(value: str):
+    from pathlib import Path
+
+    path = Path(value)
+    if path.exists() or path.suffix in (".yaml", ".yml"):
+        return path
+    from hybridctl.resources import trajectory_path
+
+    return trajectory_path(value)
+
+
+def run(args: argparse.Namespace) -> int:
+    """Run ``verify``; return the exit status."""
+    import dataclasses
+
+    from hybridctl.commands.check import spec_argument
+    from verify.check import check_trajectory
+
+    spec = spec_argument(args.spec)
+    result = check_trajectory(spec, _trajectory(args.trajectory), symbolic=args.symbolic,
+                              synthesize=not args.no_fix, timeout=args.timeout)
+    if args.replay and result.counterexample is not None:
+        from hybrid.simulator import simulate
+        from verify.replay import replay_counterexample
+
+        result = dataclasses.replace(result, replay=replay_counterexample(
+            spec, result.trajectory, result.counterexample, simulate=simulate).describe())
+    if args.json:
+        print(result.to_json(indent=2))
+    else:
+        from verify.report import format_report
+
+        print(format_report(result, explain=args.explain))
+    return result.exit_code
