@@ -26,6 +26,7 @@ seed's ``h1 η̇ + Φ1 ζ η = Σᵀ E τ``.
 
 from __future__ import annotations
 
+import functools
 from collections.abc import Sequence
 
 import numpy as np
@@ -40,13 +41,17 @@ __all__ = ["mass_matrix", "steering_inertia", "spin_inertia", "coupling", "E_mat
 BAUMGARTE = 20.0
 
 
+@functools.lru_cache(maxsize=32)
 def mass_matrix(robot) -> np.ndarray:
-    """M (3x3) of the seed's (14) with the corrected ``M33 = I_f + m_w Σ l_i²``."""
+    """M (3x3, read-only, cached per robot) of the seed's (14) with the corrected
+    ``M33 = I_f + m_w Σ l_i²``."""
     m = robot.frame_mass + 4.0 * robot.wheel_mass
     sx = robot.wheel_mass * sum(robot.xs)                  # m_w Σ l_i cos γ_i
     sy = robot.wheel_mass * sum(robot.ys)                  # m_w Σ l_i sin γ_i
     inertia = robot.frame_inertia + robot.wheel_mass * sum(x * x + y * y for x, y in zip(robot.xs, robot.ys))
-    return np.array([[m, 0.0, -sy], [0.0, m, sx], [-sy, sx, inertia]])
+    out = np.array([[m, 0.0, -sy], [0.0, m, sx], [-sy, sx, inertia]])
+    out.setflags(write=False)
+    return out
 
 
 def steering_inertia(robot) -> np.ndarray:
