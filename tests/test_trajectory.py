@@ -137,9 +137,9 @@ def test_interval_plan(plans):
     assert low.is_timed and high.is_timed
     assert low.reference().duration < high.reference().duration
     chosen = plan.with_durations({"phases.startup": 2.5, "waypoints[2].stop": 5.0,
-                                  "waypoints[5].speed": 0.6})
+                                  "waypoints[2].speed": 0.6})
     assert chosen.startup == Interval.point(2.5) and chosen.waypoints[2].stop == Interval.point(5.0)
-    assert chosen.legs[4].speed == Interval.point(0.6)
+    assert chosen.legs[1].speed == Interval.point(0.6)
     assert chosen.waypoints[1].stop == Interval.point(2.0)       # not mapped: lo
     with pytest.raises(ValueError, match="outside"):
         plan.with_durations({"phases.startup": 9.0})
@@ -160,7 +160,7 @@ def test_retiming_outside_the_intervals(plans):
     with pytest.raises(ValueError, match="not a valid positive duration or speed"):
         plan.with_durations({"phases.stop": 0.0}, within=False)
     with pytest.raises(ValueError, match="too short for startup"):
-        plan.with_durations({"phases.startup": 9.0}, within=False)
+        plan.with_durations({"phases.startup": 20.0}, within=False)
 
 
 def test_interval_phases_contain_every_timed_choice(plans):
