@@ -5,6 +5,7 @@
   valuation (wheels turned a little, driving at 0.5 m/s). Every guard is
   called (no early exit at the first enabled one).
 * ``guards.all``: every guard of the automaton in one call, a bound on any tick.
+* ``spec.load``: loading and checking the default spec (guards compiled, no gains).
 * ``cli.help``: wall time of ``python -m hybridctl --help`` (a subprocess).
 """
 
@@ -45,6 +46,12 @@ def _all(state) -> None:
             guard(valuation)
 
 
+def _load(_state) -> None:
+    from automata.loader import load_spec
+
+    load_spec(ROOT / "specs" / "field_robot.yaml")
+
+
 def _help(_state) -> None:
     subprocess.run([sys.executable, "-m", "hybridctl", "--help"], cwd=ROOT, check=True,
                    stdout=subprocess.DEVNULL)
@@ -55,6 +62,8 @@ BENCHMARKS = [
               note="guards out of one mode, modes in turn"),
     Benchmark(name="guards.all", setup=_guards, run=_all, budget=5e-6, number=2000, repeat=15,
               note="all 10 guards of the supervisor"),
+    Benchmark(name="spec.load", run=_load, budget=0.05, number=5, repeat=7,
+              note="specs/field_robot.yaml"),
     Benchmark(name="cli.help", run=_help, budget=0.3, number=1, repeat=7,
               note="python -m hybridctl --help, wall"),
 ]

@@ -70,6 +70,11 @@ def test_check_json(specs, capsys):
     assert set(report["findings"][0]["witness"]) >= {"beta1", "eta12"}
     assert main(["check", "--json"]) == 0
     assert json.loads(capsys.readouterr().out)["findings"] == []
+    assert main(["check", "--json", str(specs["guard"])]) == 2
+    captured = capsys.readouterr()
+    report = json.loads(captured.out)
+    assert report["valid"] is False and "unknown name 'paralel_tol'" in report["error"]
+    assert captured.err.startswith("hybridctl check: error: ")
 
 
 def test_check_validates_the_robot_section_when_the_runtime_has_it(tmp_path, capsys):

@@ -44,16 +44,27 @@ def _check_robot(spec) -> bool:
     return True
 
 
-def run(args: argparse.Namespace) -> int:
-    """Run ``check``; return the exit status."""
-    from automata.lints import lint_spec
-
-    spec = spec_argument(args.spec)
+def _validate(value: str | None):
+    """Load the spec, force every design and check the robot; raise on invalid input."""
+    spec = spec_argument(value)
     for mode in spec.automaton.modes.values():
         if mode.design is not None:
             mode.design.gain  # noqa: B018 - forces the design, raising SpecError if it fails
             mode.design.lyapunov  # noqa: B018
-    robot_checked = _check_robot(spec)
+    return spec, _check_robot(spec)
+
+
+def run(args: argparse.Namespace) -> int:
+    """Run ``check``; return the exit status."""
+    from automata.errors import HybridctlError
+    from automata.lints import lint_spec
+
+    try:
+        spec, robot_checked = _validate(args.spec)
+    except HybridctlError as exc:
+        if args.json:  # a JSON answer on stdout too; the CLI prints the error and exits 2
+            print(json.dumps({"valid": False, "error": str(exc), "findings": []}, indent=2, sort_keys=True))
+        raise
     findings = lint_spec(spec)
     if args.json:
         print(json.dumps({"spec": spec.name, "source": spec.source, "valid": True,
