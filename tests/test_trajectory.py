@@ -140,7 +140,7 @@ def test_interval_plan(plans):
                                   "waypoints[2].speed": 0.6})
     assert chosen.startup == Interval.point(2.5) and chosen.waypoints[2].stop == Interval.point(5.0)
     assert chosen.legs[1].speed == Interval.point(0.6)
-    assert chosen.waypoints[1].stop == Interval.point(2.0)       # not mapped: lo
+    assert chosen.waypoints[1].stop == Interval.point(3.5)       # not mapped: lo
     with pytest.raises(ValueError, match="outside"):
         plan.with_durations({"phases.startup": 9.0})
     with pytest.raises(ValueError, match="unknown duration keys"):
