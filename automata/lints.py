@@ -98,7 +98,8 @@ def lint_automaton(automaton: HybridAutomaton, variables: Mapping[str, Variable]
                 found.extend(_overlap(solver, first, second))
     for t in automaton.transitions:
         for back in automaton.transitions:
-            if back.source == t.target and back.target == t.source and t.index < back.index:
+            if (t.source != t.target and back.source == t.target and back.target == t.source
+                    and t.index < back.index):
                 found.extend(_chattering(solver, automaton, t, back))
     return tuple(found)
 

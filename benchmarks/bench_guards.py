@@ -61,7 +61,7 @@ BENCHMARKS = [
     Benchmark(name="guards.tick", setup=_guards, run=_tick, budget=5e-6, number=10_000, repeat=15,
               note="guards out of one mode, modes in turn"),
     Benchmark(name="guards.all", setup=_guards, run=_all, budget=5e-6, number=2000, repeat=15,
-              note="all 10 guards of the supervisor"),
+              note="every guard of the supervisor"),
     Benchmark(name="spec.load", run=_load, budget=0.05, number=5, repeat=7,
               note="specs/field_robot.yaml"),
     Benchmark(name="cli.help", run=_help, budget=0.3, number=1, repeat=7,

@@ -141,3 +141,11 @@ def test_finding_text_and_json():
     assert f.to_dict() == {"code": "overlap", "where": "f.yaml:3: transitions[1]", "message": "two guards",
                            "witness": {"x": 1.0, "y": 0.5}}
     assert Finding("no-exit", "m", "stuck").to_dict()["witness"] is None
+
+
+def test_self_loops_do_not_chatter_with_themselves():
+    variables = {"x": Variable("x", "m", -2.0, 2.0)}
+    g = compile_guard("x > 1", where="g", variables=variables, constants={})
+    modes = {"a": Mode("a")}
+    loops = (Transition(0, "a", "a", g, priority=1), Transition(1, "a", "a", g, priority=2))
+    assert lint_automaton(HybridAutomaton("loop", modes, loops, "a"), variables) == ()
