@@ -56,7 +56,9 @@ def format_report(result: VerificationResult, *, explain: bool = False) -> str:
         inv = result.invariant
         lines.append(f"inductive invariant (re-checked: initiation {inv.initiation}, consecution "
                      f"{inv.consecution}, safety {inv.safety}):")
-        lines.append(f"  {inv.formula}")
+        text = inv.formula if explain or len(inv.formula) <= 400 else \
+            f"{inv.formula[:400]} ... ({len(inv.formula)} characters; --explain or --json for all)"
+        lines.append(f"  {text}")
     if result.replay is not None:
         lines.append(f"replay: {result.replay}")
     if explain:
