@@ -4,6 +4,8 @@
   not exist (automata built in code; the loader refuses these in files).
 * ``unreachable``: no path of transitions leads from the initial mode to it.
 * ``no-exit``: a mode without any transition out of it.
+* ``never-enabled``: a guard (hysteresis applied) that cannot hold anywhere
+  inside the variables' ranges: its transition never fires.
 * ``overlap``: two transitions out of one mode with the same priority whose
   guards can hold together inside the variables' ranges (decided by z3; the
   witness is a valuation that satisfies both compiled guards). Two
@@ -38,8 +40,8 @@ class Finding:
     Parameters
     ----------
     code : str
-        ``unknown-mode``, ``unreachable``, ``no-exit``, ``overlap``,
-        ``chattering`` or ``undecided``.
+        ``unknown-mode``, ``unreachable``, ``no-exit``, ``never-enabled``,
+        ``overlap``, ``chattering`` or ``undecided``.
     where : str
         Location (``file:line: transitions[3]``).
     message : str
@@ -92,6 +94,8 @@ def lint_automaton(automaton: HybridAutomaton, variables: Mapping[str, Variable]
     by_source: dict[str, list[Transition]] = {}
     for t in automaton.transitions:
         by_source.setdefault(t.source, []).append(t)
+    for t in automaton.transitions:
+        found.extend(_never_enabled(solver, t))
     for outgoing in by_source.values():
         for i, first in enumerate(outgoing):
             for second in outgoing[i + 1:]:
@@ -147,9 +151,9 @@ class _Solver:
                 self.symbols[name] = z3.Real(name)
         return to_z3(t.guard.tree, self.symbols, closed=closed, margin=margin)
 
-    def witness(self, pair: tuple[Transition, Transition], *, closed: bool = False,
+    def witness(self, pair: tuple[Transition, ...], *, closed: bool = False,
                 margin: float = 0.0) -> tuple[str, dict[str, float] | None]:
-        """Whether both guards of ``pair`` can hold: ``("sat", valuation)``,
+        """Whether all guards of ``pair`` can hold together: ``("sat", valuation)``,
         ``("unsat", None)`` or ``("unknown", None)``."""
         import z3
 
@@ -186,6 +190,19 @@ def _q(value: float) -> Any:
 
     exact = Fraction(value)
     return z3.Q(exact.numerator, exact.denominator)
+
+
+def _never_enabled(solver: _Solver, t: Transition) -> list[Finding]:
+    if t.guard is None:
+        return []
+    verdict, _ = solver.witness((t,))
+    edge = f"transition {t.index} ({t.source} -> {t.target})"
+    if verdict == "unknown":
+        return [Finding("undecided", t.where, f"z3 could not decide whether the guard of {edge} can hold")]
+    if verdict == "sat":
+        return []
+    return [Finding("never-enabled", t.where, f"the guard of {edge} cannot hold inside the variables' "
+                                              "ranges; the transition never fires")]
 
 
 def _overlap(solver: _Solver, first: Transition, second: Transition) -> list[Finding]:

@@ -149,3 +149,21 @@ def test_self_loops_do_not_chatter_with_themselves():
     modes = {"a": Mode("a")}
     loops = (Transition(0, "a", "a", g, priority=1), Transition(1, "a", "a", g, priority=2))
     assert lint_automaton(HybridAutomaton("loop", modes, loops, "a"), variables) == ()
+
+
+@pytest.mark.parametrize("text, hysteresis, dead", [
+    ("x > 1 and x < 0", 0.0, True),
+    ("x > 2.5", 0.0, True),                  # outside the range of x
+    ("abs(x) < 0.1", 0.0, False),
+    ("abs(x) < 0.1", 0.2, True),             # the hysteresis leaves nothing
+    ("x * x < 0", 0.0, True),
+])
+def test_never_enabled_guards(text, hysteresis, dead):
+    variables = {"x": Variable("x", "m", -2.0, 2.0)}
+    g = compile_guard(text, where="g", variables=variables, constants={}, hysteresis=hysteresis)
+    modes = {"a": Mode("a"), "b": Mode("b", min_dwell=1.0)}
+    transitions = (Transition(0, "a", "b", g, where="t[0]"), Transition(1, "b", "a", where="t[1]"))
+    found = lint_automaton(HybridAutomaton("n", modes, transitions, "a"), variables)
+    assert [f.code for f in found] == (["never-enabled"] if dead else [])
+    if dead:
+        assert found[0].where == "t[0]" and "transition 0 (a -> b)" in found[0].message
