@@ -228,3 +228,55 @@ def test_realistic_speeds(refs, name):
     ref = refs[name]
     speeds = [np.linalg.norm(ref.velocity(t)[:2]) for t in _times(ref)]
     assert 0.3 <= max(speeds) <= 1.0
+
+
+def _random_plan_text(data) -> str:
+    from hypothesis import strategies as st
+
+    n = data.draw(st.integers(2, 6))
+    points = [(0.0, 0.0)]
+    for _ in range(n - 1):
+        step = data.draw(st.floats(1.0, 4.0))
+        turn = data.draw(st.floats(-1.2, 1.2))
+        angle = (math.atan2(points[-1][1] - points[-2][1], points[-1][0] - points[-2][0])
+                 if len(points) > 1 else 0.0) + turn
+        points.append((points[-1][0] + step * math.cos(angle), points[-1][1] + step * math.sin(angle)))
+    lines = ["hybridctl_trajectory: 1", "phases: {startup: 1.0, stop: 1.0}", "waypoints:"]
+    for k, (x, y) in enumerate(points):
+        keys = [f"x: {x!r}", f"y: {y!r}"]
+        if data.draw(st.booleans()):
+            keys.append(f"heading: {data.draw(st.floats(-3.0, 3.0))!r}")
+        if k > 0:
+            keys.append(f"speed: {data.draw(st.floats(0.3, 1.0))!r}")
+            if data.draw(st.booleans()):
+                keys.append(f"stop: {data.draw(st.floats(0.0, 2.0))!r}")
+        lines.append("  - {" + ", ".join(keys) + "}")
+    return "\n".join(lines) + "\n"
+
+
+def test_random_plans_are_smooth_and_on_schedule():
+    hypothesis = pytest.importorskip("hypothesis")
+    from hypothesis import HealthCheck, given, settings
+    from hypothesis import strategies as st
+
+    from automata.errors import TrajectoryError
+
+    @settings(max_examples=30, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+    @given(st.data())
+    def check(data):
+        try:
+            ref = load_trajectory(_random_plan_text(data)).reference()
+        except TrajectoryError as error:          # a cusp or a segment too short: refused, located
+            assert "waypoints" in error.where
+            hypothesis.assume(False)
+        for point, t in zip(ref.plan.waypoints, ref.arrivals):
+            assert ref.pose(t)[:2] == pytest.approx([point.x, point.y], abs=1e-8)
+            if point.stop is not None:
+                assert np.allclose(ref.velocity(t), 0.0, atol=1e-12)
+        h = 1e-5
+        for t in np.linspace(0.0, ref.duration, 60):
+            _, vel, acc = ref.state(t)
+            assert np.allclose(vel, (ref.pose(t + h) - ref.pose(t - h)) / (2 * h), atol=1e-5)
+            assert np.allclose(acc, (ref.velocity(t + h) - ref.velocity(t - h)) / (2 * h), atol=1e-4)
+
+    check()
