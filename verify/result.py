@@ -48,6 +48,8 @@ class Counterexample:
         Index of the spec transition taken by ``event``.
     trace : tuple of TraceStep
         The timed trace up to and including the violation.
+    durations : tuple of (str, float)
+        The plan's durations of this run, when solved by the symbolic check.
     """
 
     event: str
@@ -59,6 +61,7 @@ class Counterexample:
     cause_time: float
     transition: int
     trace: tuple[TraceStep, ...] = ()
+    durations: tuple[tuple[str, float], ...] = ()
 
     def describe(self) -> str:
         """One line for humans."""

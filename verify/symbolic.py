@@ -278,4 +278,7 @@ def _concretize(analysis, plan, model: Model, notes: list) -> SymbolicOutcome:
         notes.append(f"symbolic counterexample {values} not confirmed by the concrete check")
         return SymbolicOutcome(UNKNOWN, None, None, model.outcome, tuple(notes))
     notes.append("counterexample durations: " + ", ".join(f"{k} = {x:.4g}" for k, x in sorted(values.items())))
-    return SymbolicOutcome(UNSAFE, None, confirmed.violations[0], confirmed, tuple(notes))
+    from dataclasses import replace
+
+    counterexample = replace(confirmed.violations[0], durations=tuple(sorted(values.items())))
+    return SymbolicOutcome(UNSAFE, None, counterexample, confirmed, tuple(notes))
