@@ -19,9 +19,10 @@ cross driving where Σ of both pairs can vanish). Kane's equation along ``u`` wi
     (uᵀ D u) a = uᵀ E τ − bias,   D = M + E J_φ Eᵀ,
     bias = uᵀ D ẇ⊥ + uᵀ E J_φ Ėᵀ w − uᵀ ad*_w(M w)
 
-``ad*_w p = (ω p_y, −ω p_x, v_y p_x − v_x p_y)`` is the rigid-body (SE(2)) term that
-vanishes along admissible motions for a symmetric ``M``. For ``u = Σ/|Σ|`` this is the
-seed's ``h1 η̇ + Φ1 ζ η = Σᵀ E τ``.
+``ad*_w p = (ω p_y, −ω p_x, v_y p_x − v_x p_y)`` is the rigid-body (SE(2)) term; since
+``wᵀ ad*_w p = 0`` it vanishes along admissible motions and acts only on a twist that
+has left the null space (slip). For ``u = Σ/|Σ|`` this is the seed's
+``h1 η̇ + Φ1 ζ η = Σᵀ E τ`` (``Ėᵀ w = 0`` when the wheels follow the ICR).
 """
 
 from __future__ import annotations
@@ -156,9 +157,9 @@ def computed_torque(robot, beta, eta: float, zeta: Sequence[float], nu: float,
                     pair: tuple[int, int]) -> np.ndarray:
     """The seed's computed torque (22) for the pair (zero-based indices).
 
-    ``L = h1 ν + Φ1 ζ η − η² Σᵀ ad*_Σ(M Σ)`` (the last term is 0 for a symmetric M),
-    distributed with ``H_i = sign(a_i)/Σ|a_j|``, ``a = Σᵀ E``; then ``η̇ = ν`` when the
-    other pair follows the ICR.
+    ``L = h1 ν + Φ1 ζ η`` distributed with ``H_i = sign(a_i)/Σ|a_j|``, ``a = Σᵀ E``; then
+    ``η̇ = ν`` when the other pair follows the ICR. (The rigid-body term
+    ``Σᵀ ad*_Σ(·)`` of the general equation vanishes identically along Σ.)
     """
     i, j = pair
     p1, p2 = (robot.xs[i], robot.ys[i]), (robot.xs[j], robot.ys[j])
@@ -166,8 +167,7 @@ def computed_torque(robot, beta, eta: float, zeta: Sequence[float], nu: float,
     n = kin.sigma_derivative(beta[i], beta[j], p1, p2)
     e = E_matrix(robot, beta)
     d = D_matrix(robot, beta, e)
-    force = (float(sig @ d @ sig) * nu + float(sig @ d @ n @ np.asarray(zeta, float)) * eta
-             - eta * eta * float(sig @ ad_star(sig, mass_matrix(robot) @ sig)))
+    force = float(sig @ d @ sig) * nu + float(sig @ d @ n @ np.asarray(zeta, float)) * eta
     return distribute(sig @ e, force)
 
 

@@ -225,3 +225,58 @@ def test_kinetic_energy_with_steering_rates():
     base = dyn.kinetic_energy(ROBOT, beta, w)
     full = dyn.kinetic_energy(ROBOT, beta, w, rates)
     assert full - base == pytest.approx(0.2 * 0.08 * rates.sum() + 0.5 * 0.08 * rates @ rates)
+
+
+def _multiplier_acceleration(robot, theta, beta, beta_rates, w, tau):
+    """Independent method: Lagrange multipliers in q = (X, Y, θ, φ1..φ4) with β prescribed.
+
+    T = ½ ξ̇ᵀ Rᵀ M R ξ̇ + ½ I_w |φ̇|², constraints J1(β) R ξ̇ − r φ̇ = 0 and C1(β) R ξ̇ = 0;
+    the (redundant) KKT system is solved by least squares. Returns the body twist rate.
+    """
+    m = dyn.mass_matrix(robot)
+
+    def mass(th):
+        out = np.zeros((7, 7))
+        out[:3, :3] = rot(th).T @ m @ rot(th)
+        out[3:, 3:] = robot.wheel_inertia * np.eye(4)
+        return out
+
+    def constraints(th, b):
+        a = np.zeros((8, 7))
+        a[:4, :3] = robot.J1(b) @ rot(th)
+        a[:4, 3:] = -robot.wheel_radius * np.eye(4)
+        a[4:, :3] = robot.C1(b) @ rot(th)
+        return a
+
+    xi_dot = rot(theta).T @ w
+    q_dot = np.concatenate((xi_dot, robot.J1(beta) @ w / robot.wheel_radius))
+    h = 1e-6
+    d_mass = (mass(theta + h) - mass(theta - h)) / (2 * h)
+    d_energy = 0.5 * q_dot @ d_mass @ q_dot                     # ∂T/∂θ
+    th_rate = w[2]
+    d_constraints = (constraints(theta + h * th_rate, beta + h * beta_rates)
+                     - constraints(theta - h * th_rate, beta - h * beta_rates)) / (2 * h)
+    rhs = np.concatenate((np.concatenate(([0.0, 0.0, 0.0], tau)) - d_mass * th_rate @ q_dot
+                          + np.array([0, 0, d_energy, 0, 0, 0, 0]), -d_constraints @ q_dot))
+    a = constraints(theta, beta)
+    kkt = np.block([[mass(theta), a.T], [a, np.zeros((8, 8))]])
+    q_ddot = np.linalg.lstsq(kkt, rhs, rcond=1e-12)[0][:7]
+    d_rot = (rot(theta + h) - rot(theta - h)) / (2 * h)
+    return rot(theta) @ q_ddot[:3] + d_rot @ xi_dot * th_rate
+
+
+@settings(max_examples=25, deadline=None)
+@given(angle, angle, st.floats(-3, 3), st.floats(0.2, 1.5), angle, angle,
+       st.lists(st.floats(-5, 5), min_size=4, max_size=4), st.sampled_from([FREE, SKEW]))
+def test_torque_plant_matches_lagrange_multipliers(b1, b2, theta, eta, z1, z2, tau, robot):
+    sig = robot.sigma(b1, b2)
+    if np.linalg.norm(sig) < 0.1:
+        return
+    beta = robot.complete_angles(b1, b2)
+    w = sig * eta
+    rate = robot.sigma_derivative(b1, b2) @ np.array([z1, z2]) * eta
+    rates = robot.wheel_angle_rates(beta, w, rate)            # the wheels follow the ICR
+    ds = TorquePlant(robot).derivative(0.0, make_state((0.0, 0.0, theta), beta, w),
+                                       Actuation(steering_rates=rates, torques=tau))
+    expected = _multiplier_acceleration(robot, theta, beta, rates, w, np.array(tau))
+    np.testing.assert_allclose(ds[TWIST], expected, atol=1e-6 * max(1.0, np.max(np.abs(expected))))
