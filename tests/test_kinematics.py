@@ -220,3 +220,14 @@ def test_wrap_angle():
     assert kin.wrap_angle(math.pi) == math.pi
     assert kin.wrap_angle(-math.pi) == math.pi
     assert math.isclose(kin.wrap_angle(3 * math.pi / 2), -math.pi / 2)
+
+
+@settings(max_examples=30, deadline=None)
+@given(st.floats(-3.1, 3.1))
+def test_sigma_with_parallel_wheels(b):
+    """DESIGN.md: all wheels parallel at β gives Σ = (x1 − x2) cos β (cos β, sin β, 0)."""
+    expected = (ROBOT.xs[0] - ROBOT.xs[1]) * math.cos(b) * np.array([math.cos(b), math.sin(b), 0.0])
+    np.testing.assert_allclose(ROBOT.sigma(b, b), expected, atol=1e-15)
+    if abs(math.cos(b)) > 1e-3:                  # the other pair follows, parallel (mod π)
+        others = ROBOT.complete_angles(b, b)[2:]
+        np.testing.assert_allclose(np.sin(others - b), 0.0, atol=1e-12)
