@@ -32,7 +32,6 @@ import numpy as np
 
 __all__ = ["SegmentPath", "fit_segment", "quintic", "wrap_angle"]
 
-_NATURAL = ([(2, 0.0), (3, 0.0)], [(2, 0.0), (3, 0.0)])
 _SAMPLES = 16          # unwrap samples per spline piece
 _REFITS = 8            # arc-length reparametrization sweeps (converges in ~4)
 _TWO_PI = 2.0 * math.pi
@@ -46,19 +45,48 @@ def wrap_angle(angle: float) -> float:
 
 def _pieces(knots: np.ndarray, values: np.ndarray, ends: tuple[float, float] | None = None
             ) -> tuple[tuple[float, ...], ...]:
-    """Ascending coefficients (c0..c5) of the quintic spline, per piece.
+    """Ascending coefficients (c0..c5) per piece of the interpolating quintic spline.
 
-    With ``ends`` the first derivatives at both ends are clamped to them and
-    the second derivatives vanish; without, the ends are natural.
+    The spline is C⁴ at the interior knots. With ``ends`` the first
+    derivatives at both ends are clamped to them and the second derivatives
+    vanish; without, the ends are natural (second and third derivatives
+    vanish). Solved as one linear system in the normalized coefficients
+    ``a_i = c_i h^i`` of each piece (small: six unknowns per piece).
     """
-    from scipy.interpolate import PPoly, make_interp_spline
+    widths = np.diff(knots)
+    pieces = len(widths)
+    rows = np.zeros((6 * pieces, 6 * pieces))
+    rhs = np.zeros(6 * pieces)
 
-    bc = _NATURAL if ends is None else ([(1, ends[0]), (2, 0.0)], [(1, ends[1]), (2, 0.0)])
-    spline = PPoly.from_spline(make_interp_spline(knots, values, k=5, bc_type=bc))
-    # PPoly.x repeats the outer knots; keep the pieces of positive width.
-    keep = np.diff(spline.x) > 0
-    coeffs = spline.c[::-1, keep]
-    return tuple(tuple(float(c) for c in coeffs[:, j]) for j in range(coeffs.shape[1]))
+    def derivative(order: int, at_end: bool) -> np.ndarray:
+        """Row of d^order/dσ^order of Σ a_i σ^i at σ = 0 or 1."""
+        row = np.zeros(6)
+        for i in range(order, 6):
+            if at_end or i == order:
+                row[i] = math.factorial(i) / math.factorial(i - order)
+        return row
+
+    r = 0
+    for j in range(pieces):
+        rows[r, 6 * j:6 * j + 6], rhs[r] = derivative(0, False), values[j]
+        rows[r + 1, 6 * j:6 * j + 6], rhs[r + 1] = derivative(0, True), values[j + 1]
+        r += 2
+    for j in range(1, pieces):
+        for order in range(1, 5):
+            rows[r, 6 * (j - 1):6 * j] = derivative(order, True) / widths[j - 1] ** order
+            rows[r, 6 * j:6 * j + 6] = -derivative(order, False) / widths[j] ** order
+            r += 1
+    first, last = widths[0], widths[-1]
+    conditions = ([(1, ends[0], False), (2, 0.0, False), (1, ends[1], True), (2, 0.0, True)]
+                  if ends is not None else
+                  [(2, 0.0, False), (3, 0.0, False), (2, 0.0, True), (3, 0.0, True)])
+    for order, value, at_end in conditions:
+        j, h = (pieces - 1, last) if at_end else (0, first)
+        rows[r, 6 * j:6 * j + 6], rhs[r] = derivative(order, at_end) / h ** order, value
+        r += 1
+    normalized = np.linalg.solve(rows, rhs).reshape(pieces, 6)
+    scale = widths[:, None] ** np.arange(6)
+    return tuple(tuple(float(c) for c in row) for row in normalized / scale)
 
 
 def quintic(c: Sequence[float], s: float) -> tuple[float, float, float, float]:

@@ -171,6 +171,27 @@ def test_path_is_parametrized_by_arc_length():
         assert np.allclose((c[3:6] - a[3:6]) / (2 * h), b[6:9], atol=1e-5)
 
 
+@pytest.mark.parametrize("clamped", [False, True])
+def test_quintic_spline_matches_scipy(clamped):
+    """The own C⁴ quintic spline solve against scipy's B-spline interpolation."""
+    from scipy.interpolate import make_interp_spline
+
+    from hybrid.path import _pieces, quintic
+
+    knots = np.array([0.0, 0.7, 2.1, 2.5, 4.0, 6.2])
+    values = np.array([0.3, -1.0, 0.4, 2.0, 1.1, -0.5])
+    ends = (0.8, -0.3) if clamped else None
+    bc = (([(1, 0.8), (2, 0.0)], [(1, -0.3), (2, 0.0)]) if clamped
+          else ([(2, 0.0), (3, 0.0)], [(2, 0.0), (3, 0.0)]))
+    spline = make_interp_spline(knots, values, k=5, bc_type=bc)
+    pieces = _pieces(knots, values, ends)
+    for u in np.linspace(0.0, 6.2, 97):
+        j = min(np.searchsorted(knots, u, "right") - 1, len(pieces) - 1)
+        ours = quintic(pieces[j], u - knots[j])
+        theirs = [float(spline(u, nu=d)) for d in range(4)]
+        assert ours == pytest.approx(theirs, abs=1e-9)
+
+
 def test_reference_needs_a_timed_plan(refs):
     plan = load_trajectory(ROOT / "specs" / "trajectories" / "field_survey_intervals.yaml")
     with pytest.raises(ValueError, match="timed plan"):
