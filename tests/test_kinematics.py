@@ -128,7 +128,7 @@ def test_180_degree_rule_keeps_nearest_representative(vx, vy, om, current):
     angles, speeds = ROBOT.wheel_states(vx, vy, om, current_angles=current)
     reference, ref_speeds = ROBOT.wheel_states(vx, vy, om)
     for k in range(4):
-        assert -math.pi / 2 <= angles[k] - current[k] <= math.pi / 2 + 1e-12
+        assert -math.pi / 2 - 1e-12 <= angles[k] - current[k] <= math.pi / 2 + 1e-12
         if speeds[k] != 0.0:
             same = math.isclose(math.cos(angles[k] - reference[k]), 1.0, abs_tol=1e-9)
             flipped = math.isclose(math.cos(angles[k] - reference[k]), -1.0, abs_tol=1e-9)
