@@ -14,7 +14,8 @@
   touch (a valuation on the boundary of both), with no hysteresis on either
   guard and no ``min_dwell`` on either mode: the supervisor may switch back
   and forth every tick.
-* ``undecided``: z3 gave up on one of the questions above.
+* ``undecided``: z3 gave up on one of the questions above, or a guard built
+  in code carries no expression tree (``Guard.tree`` is None).
 """
 
 from __future__ import annotations
@@ -157,6 +158,8 @@ class _Solver:
         ``("unsat", None)`` or ``("unknown", None)``."""
         import z3
 
+        if any(t.guard is not None and t.guard.tree is None for t in pair):
+            return "unknown", None  # a guard built in code without its expression tree
         solver = z3.Solver()
         solver.set("timeout", Z3_TIMEOUT_MS)
         solver.add(*(self.formula(t, closed=closed, margin=margin) for t in pair))

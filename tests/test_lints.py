@@ -167,3 +167,14 @@ def test_never_enabled_guards(text, hysteresis, dead):
     assert [f.code for f in found] == (["never-enabled"] if dead else [])
     if dead:
         assert found[0].where == "t[0]" and "transition 0 (a -> b)" in found[0].message
+
+
+def test_guards_without_a_tree_are_undecided_not_a_crash():
+    from automata.model import Guard
+
+    opaque = Guard(text="x > 0", where="g", variables=frozenset({"x"}), evaluate=lambda v: v["x"] > 0)
+    modes = {"a": Mode("a"), "b": Mode("b")}
+    transitions = (Transition(0, "a", "b", opaque, where="t[0]"), Transition(1, "a", "b", where="t[1]"),
+                   Transition(2, "b", "a", event="back", where="t[2]"))
+    found = lint_automaton(HybridAutomaton("o", modes, transitions, "a"), {"x": Variable("x", "m", -1.0, 1.0)})
+    assert [f.code for f in found] == ["undecided", "undecided"]
