@@ -13,7 +13,7 @@ from automata.errors import SpecError
 __all__ = ["Limits", "parse_robot", "locator", "number", "check_keys"]
 
 KINDS = ("four_wheel_steer",)
-ROBOT_KEYS = ("kind", "description", "wheel_radius", "frame_mass", "wheel_mass", "frame_inertia",
+ROBOT_KEYS = ("kind", "wheel_radius", "frame_mass", "wheel_mass", "frame_inertia",
               "wheel_inertia", "wheels", "limits")
 WHEEL_KEYS = ("name", "x", "y", "l", "gamma")
 LIMIT_KEYS = ("steering_rate", "wheel_speed", "drive_torque", "wheel_angle_step")
