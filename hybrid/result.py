@@ -41,6 +41,8 @@ COLUMNS = (("t", "mode", "x", "y", "theta", "x_ref", "y_ref", "theta_ref", "e_x"
            + tuple(f"steering_rate{i}" for i in range(1, 5)) + tuple(f"wheel_speed{i}" for i in range(1, 5))
            + tuple(f"torque{i}" for i in range(1, 5)) + ("V", "slip"))
 
+#: The reference counts as acquired once a driving mode tracks it this closely (m).
+ACQUIRED_M = 0.05
 #: Tolerance of the Branicky comparison, absolute and relative.
 BRANICKY_ATOL = 1e-9
 BRANICKY_RTOL = 1e-9
@@ -145,11 +147,11 @@ class SimulationResult:
         finite = bool(all(np.all(np.isfinite(col)) for col in numeric))
         modes = tr["mode"]
         driving = np.array([self._kind(m) not in ("start", "stop") for m in modes])
-        tracking = np.array([self._kind(m) == "feedback_linearization" for m in modes])
-        acquired = np.argmax(tracking) if tracking.any() else len(modes)
+        e_pos = tr["e_pos"]
+        close = driving & (e_pos <= ACQUIRED_M)
+        acquired = int(np.argmax(close)) if close.any() else len(modes)
         after = driving.copy()
         after[:acquired] = False
-        e_pos = tr["e_pos"]
         final = len(tr["t"]) - 1
         dx = float(self.final_pose[0] - tr["x"][final])
         dy = float(self.final_pose[1] - tr["y"][final])
@@ -175,6 +177,7 @@ class SimulationResult:
             "final_heading_error_rad": abs(heading),
             "final_speed_m_s": float(tr["speed"][final]),
             "max_tracking_error_m": float(np.max(e_pos)),
+            "acquired_at_s": float(tr["t"][acquired]) if acquired < len(modes) else None,
             "tracking_error_bound_m": float(np.max(e_pos[after])) if after.any() else None,
             "max_heading_error_rad": float(np.max(np.abs(tr["e_theta"]))),
             "max_steering_rate_rad_s": float(np.max(np.abs(rates))),
@@ -204,7 +207,7 @@ class SimulationResult:
             f"final error     {100 * s['final_position_error_m']:.2f} cm, "
             f"{math.degrees(s['final_heading_error_rad']):.2f} deg, speed {s['final_speed_m_s']:.4f} m/s",
             f"tracking error  max {s['max_tracking_error_m']:.3f} m"
-            + (f", after acquisition {bound:.3f} m" if bound is not None else ""),
+            + (f", after acquisition (t = {s['acquired_at_s']:.2f} s) {bound:.3f} m" if bound is not None else ""),
             f"actuators       steering rate {s['max_steering_rate_rad_s']:.2f} rad/s, wheel-angle step "
             f"{s['max_wheel_angle_step_rad']:.3f} rad, wheel speed {s['max_wheel_speed_m_s']:.2f} m/s, "
             f"torque {s['max_torque_nm']:.1f} N m",

@@ -12,13 +12,16 @@ Each :meth:`Supervisor.step`:
    into the guard) fires — at most one switch per tick — and is recorded as a
    :class:`SwitchEvent`;
 3. computes the mode's control output with the controller its ``controller``
-   kind names, then applies the actuator limits: a slip-drift correction of
-   the steering rates toward the wheel angles of the present twist, the
-   steering-rate limit, the wheel-speed limit, the drive-torque limit;
-4. integrates the commanded wheel angles from the commanded rates, so they
-   move by at most ``steering_rate / control_rate`` per tick and never step
-   by more than ``robot.limits.wheel_angle_step`` — across mode switches too
-   (bumpless).
+   kind names, then applies the actuator limits (wheel speed, steering rate,
+   drive torque);
+4. turns the controller's steering into wheel-angle commands for the end of
+   the hold: a moving wheel is commanded to the plane angle of its velocity
+   under the held twist rate (the zero-order-hold discretization of the
+   controller's steering rates, which keeps the wheels tangent to the ICR at
+   every tick and removes slip drift), a wheel at rest turns at the
+   controller's rate. Commands move by at most ``steering_rate /
+   control_rate`` per tick and never by more than
+   ``robot.limits.wheel_angle_step`` — across mode switches too (bumpless).
 
 Plain numbers in and out, no I/O, no global state: two supervisors fed the
 same ticks give the same commands.
@@ -34,7 +37,7 @@ import numpy as np
 
 from automata.errors import SpecError
 from hybrid.cross_driving import CrossDrivingController
-from hybrid.measurement import Measurement, ReferenceSample, measure, wrap_half_pi
+from hybrid.measurement import Measurement, ReferenceSample, measure, wrap_half_pi, wrap_pi
 from hybrid.plants import Actuation
 from hybrid.rest import StartController, StopController
 from hybrid.robot import Robot
@@ -50,10 +53,8 @@ CONTROLLERS = {
     "stop": StopController,
 }
 
-#: Wheels slower than this (m/s) are not corrected toward their twist angle.
-_CORRECTION_SPEED = 0.01
-#: Time constant of the slip-drift correction, in control periods.
-_CORRECTION_TICKS = 5.0
+#: Wheels faster than this (m/s) are steered to end each hold tangent to their velocity.
+_TANGENT_SPEED = 0.01
 
 
 @dataclass(frozen=True)
@@ -264,14 +265,6 @@ class Supervisor:
         vx, vy, w = measurement.twist.tolist()
         ax, ay, aw = np.asarray(out.twist_rate, dtype=float).tolist()
         rates = np.asarray(out.steering_rates, dtype=float).tolist()
-        gain = 1.0 / (_CORRECTION_TICKS * dt)
-        top = limits.steering_rate
-        follow = out.follow_twist
-        for i in range(4):
-            ux, uy = vx - w * ys[i], vy + w * xs[i]
-            if follow and ux * ux + uy * uy > _CORRECTION_SPEED * _CORRECTION_SPEED:
-                rates[i] += wrap_half_pi(math.atan2(uy, ux) - beta[i]) * gain
-            rates[i] = min(top, max(-top, rates[i]))
         if math.isfinite(limits.wheel_speed):
             nx, ny, nw = vx + dt * ax, vy + dt * ay, w + dt * aw
             fastest = max(math.hypot(nx - nw * ys[i], ny + nw * xs[i]) for i in range(4))
@@ -281,9 +274,20 @@ class Supervisor:
                 ax, ay, aw = ax - along / sq * vx, ay - along / sq * vy, aw - along / sq * w
         twist_rate = np.array([ax, ay, aw])
         nx, ny, nw = vx + dt * ax, vy + dt * ay, w + dt * aw
-        bound = limits.wheel_angle_step
-        command = [c + min(bound, max(-bound, r * dt)) for c, r in zip(self._wheel_command, rates)]
-        self._wheel_command = command
+        top, bound = limits.steering_rate, limits.wheel_angle_step
+        follow = out.follow_twist
+        command = self._wheel_command
+        for i in range(4):
+            ux, uy = nx - nw * ys[i], ny + nw * xs[i]
+            if follow and ux * ux + uy * uy > _TANGENT_SPEED * _TANGENT_SPEED:
+                # where the wheel must point at the end of the hold: along its velocity then
+                change = wrap_half_pi(math.atan2(uy, ux) - beta[i])
+                rates[i] = min(top, max(-top, change / dt))
+                target = beta[i] + change
+            else:
+                rates[i] = min(top, max(-top, rates[i]))
+                target = command[i] + rates[i] * dt
+            command[i] += min(bound, max(-bound, wrap_pi(target - command[i])))
         wheel_angles = np.array(command)
         wheel_speeds = np.array([math.cos(command[i]) * (nx - nw * ys[i]) + math.sin(command[i]) * (ny + nw * xs[i])
                                  for i in range(4)])
