@@ -54,9 +54,14 @@ def _error(text: str, column: int, message: str, where: str) -> GuardError:
     return GuardError(f"column {column}: {message}\n    {text}\n    {caret}", where=where)
 
 
+def _flat(text: str) -> str:
+    """The expression on one line without surrounding blanks; columns count in this text."""
+    return text.replace("\n", " ").replace("\r", " ").replace("\t", " ").strip()
+
+
 def _parse(text: str, where: str) -> ast.expr:
-    flat = text.replace("\n", " ").replace("\r", " ").replace("\t", " ")
-    if not flat.strip():
+    flat = _flat(text)
+    if not flat:
         raise GuardError("empty expression; expected a condition such as 'abs(beta1) < B'",
                          where=where)
     try:
@@ -67,6 +72,8 @@ def _parse(text: str, where: str) -> ast.expr:
                          where) from None
         column = min(exc.offset, len(flat) + 1)
         raise _error(flat, column, f"invalid syntax ({exc.msg})", where) from None
+    except (RecursionError, MemoryError):
+        raise GuardError("the expression is nested too deeply", where=where) from None
 
 
 def referenced_names(text: str, *, where: str) -> frozenset[str]:
@@ -87,7 +94,7 @@ class _Checker:
 
     def __init__(self, text: str, where: str, variables: Mapping[str, Variable],
                  constants: Mapping[str, float]) -> None:
-        self.text = text.replace("\n", " ").replace("\r", " ").replace("\t", " ")
+        self.text = _flat(text)
         self.where = where
         self.variables = variables
         self.constants = {"pi": math.pi, **constants}
@@ -261,7 +268,10 @@ def compile_guard(text: str, *, where: str, variables: Mapping[str, Variable],
     (True, False)
     """
     checker = _Checker(text, where, variables, constants)
-    tree = checker.condition(_parse(text, where), False, _tightener(hysteresis, variables))
+    try:
+        tree = checker.condition(_parse(text, where), False, _tightener(hysteresis, variables))
+    except RecursionError:
+        raise GuardError("the expression is nested too deeply", where=where) from None
     return Guard(text=text, where=where, variables=cond_variables(tree),
                  evaluate=closure(tree), hysteresis=hysteresis, tree=tree)
 
@@ -275,7 +285,10 @@ def constant_value(text: str, *, where: str, constants: Mapping[str, float]) -> 
         If the text reads unknown names, is a condition, or uses anything not allowed.
     """
     checker = _Checker(text, where, {}, constants)
-    expr = checker.number(_parse(text, where))
+    try:
+        expr = checker.number(_parse(text, where))
+    except RecursionError:
+        raise GuardError("the expression is nested too deeply", where=where) from None
     return expr.value if isinstance(expr, Num) else evaluate_number(expr, {})
 
 

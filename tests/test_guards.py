@@ -173,6 +173,7 @@ def test_examples_and_folding():
     assert guard("0 < x < pi/2")({"x": 2.0}) is False
     assert guard("not (x < 1 or y > 2)")({"x": 1.5, "y": 0.0}) is True
     assert guard("p < 1")({}) is True  # constant guard folds
+    assert guard("  x < 1\n  and y > 0 ")({"x": 0.0, "y": 1.0}) is True  # blanks and line breaks
     assert guard("min(x, y, -z) <= max(x, y) - 0.5")({"x": 1.0, "y": 2.0, "z": 3.0}) is True
 
 
@@ -231,6 +232,9 @@ BAD = [
     ("x / (p - 0.7) < 1", 6, "division by zero"),
     ("x * 1e308 * 10 < 1 or 1e308 * 10 < x", 23, "the constant overflows"),
     ("  ", 0, "empty expression"),
+    ("  x <> 1", 3, "invalid syntax"),  # columns count in the stripped expression
+    ("-" * 5000 + "x < 1", 0, "the expression is nested too deeply"),
+    ("(" * 300 + "x" + ")" * 300 + " < 1", 0, "too many nested parentheses"),
     ("(lambda: 1)() < 2", 1, "function 'lambda' is not allowed"),
     ("x if y else z < 1", 1, "a conditional expression is not allowed"),
 ]

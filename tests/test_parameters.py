@@ -62,3 +62,8 @@ def test_cycle_in_a_spec_file_is_located_at_its_line():
     line = int(message.split(":")[1])
     assert "cycle: a -> n -> a" in message or "cycle: n -> a -> n" in message
     assert "{value: 2 * a," in lines[line - 1] or "{value: n / 2," in lines[line - 1]
+
+
+def test_deeply_nested_parameter_is_refused():
+    with pytest.raises(GuardError, match="nested too deeply"):
+        resolve_parameters({"a": ("-" * 5000 + "1", "a")})
