@@ -1,0 +1,48 @@
+"""Shared fixtures of the verifier's tests: the real spec, the example trajectories, a private cache."""
+
+from __future__ import annotations
+
+import os
+import tempfile
+from functools import lru_cache
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parent.parent
+SPEC = ROOT / "specs" / "field_robot.yaml"
+TRAJECTORIES = ROOT / "specs" / "trajectories"
+
+os.environ.setdefault("HYBRIDCTL_CACHE_DIR", tempfile.mkdtemp(prefix="hybridctl-test-cache-"))
+
+
+@lru_cache(maxsize=None)
+def spec():
+    from automata import load_spec
+
+    return load_spec(SPEC)
+
+
+@lru_cache(maxsize=None)
+def analysis():
+    from verify.check import analysis_for
+
+    return analysis_for(spec())
+
+
+def plan(name: str):
+    from hybrid.trajectory import load_trajectory
+
+    return load_trajectory(TRAJECTORIES / f"{name}.yaml")
+
+
+def examples() -> list[str]:
+    return sorted(p.stem for p in TRAJECTORIES.glob("*.yaml"))
+
+
+def spec_text(**replace: str) -> str:
+    """The default spec's text with substrings replaced (``old=new`` given as a dict)."""
+    text = SPEC.read_text()
+    for old, new in replace.items():
+        if old not in text:
+            raise KeyError(old)
+        text = text.replace(old, new)
+    return text
