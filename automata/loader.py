@@ -77,9 +77,19 @@ def load_spec(path_or_text: str | Path) -> Spec:
     return _Builder(load_yaml(text, source=source)).spec()
 
 
+def _names_a_file(text: str) -> bool:
+    if "\n" in text:
+        return False
+    if text.endswith((".yaml", ".yml")):
+        return True
+    try:
+        return Path(text).is_file()
+    except (OSError, ValueError):  # too long for a file name, or a NUL byte
+        return False
+
+
 def _read(path_or_text: str | Path) -> tuple[str, str]:
-    if isinstance(path_or_text, str) and ("\n" in path_or_text or not (
-            path_or_text.endswith((".yaml", ".yml")) or Path(path_or_text).is_file())):
+    if isinstance(path_or_text, str) and not _names_a_file(path_or_text):
         return path_or_text, "<string>"
     path = Path(path_or_text)
     try:

@@ -289,3 +289,11 @@ def test_file_errors(tmp_path):
 def test_guard_errors_are_guard_errors():
     with pytest.raises(GuardError):
         load_spec(TEXT.replace("guard: \"beta_spread <= parallel_tol\"", "guard: \"beta_spread <= sin(1)\""))
+
+
+def test_one_line_flow_text_is_text_not_a_path():
+    flow = ("{name: tiny, variables: {x: {unit: m, range: [0, 1]}}, modes: {a: {controller: stop, "
+            "design: {axes: [x], method: place, poles: [-1, -2]}}}, initial: a, transitions: []" + " " * 400 + "}")
+    assert load_spec(flow).name == "tiny"
+    with pytest.raises(SpecError, match="missing key 'name'"):
+        load_spec("{variables: {}}")
