@@ -8,8 +8,9 @@ from __future__ import annotations
 
 import argparse
 import json
+from pathlib import Path
 
-__all__ = ["configure", "run"]
+__all__ = ["configure", "run", "spec_argument"]
 
 
 def configure(parser: argparse.ArgumentParser) -> None:
@@ -27,8 +28,6 @@ def spec_argument(value: str | None):
         from hybridctl.resources import default_spec_path
 
         return load_spec(default_spec_path())
-    from pathlib import Path
-
     return load_spec(Path(value))
 
 
