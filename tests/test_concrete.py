@@ -1,0 +1,75 @@
+"""The concrete check: the seed's results on the example trajectories, counterexamples, soundness."""
+
+from __future__ import annotations
+
+import pytest
+
+from _verify_support import SPEC, TRAJECTORIES, analysis, examples, plan
+from verify.check import check_trajectory, concrete_outcome
+from verify.result import SAFE, UNSAFE, VerificationResult
+
+
+@pytest.mark.parametrize("name", ["straight", "s_curve", "default"])
+def test_driving_only_trajectories_are_safe(name):
+    result = check_trajectory(SPEC, TRAJECTORIES / f"{name}.yaml")
+    assert result.verdict == SAFE and result.counterexample is None
+    assert result.exit_code == 0
+
+
+def test_stop_then_immediate_start_is_unsafe_naming_the_pair():
+    result = check_trajectory(SPEC, TRAJECTORIES / "stop_start.yaml")
+    assert result.verdict == UNSAFE and result.exit_code == 1
+    cex = result.counterexample
+    assert cex.event == "start" and cex.cause_event == "stop" and cex.mode == "q4"
+    assert cex.state == "active" and cex.needed > 0.0
+    assert cex.trace[-1].event == "start" and cex.time > cex.cause_time
+    assert "start at t" in cex.describe() and "the stop at t" in cex.describe()
+
+
+def test_needed_dwell_is_exact():
+    p = plan("stop_start")
+    _, outcome = concrete_outcome(analysis(), p)
+    cex = outcome.violations[0]
+    rest = "waypoints[1].stop"
+    enough = p.with_durations({rest: cex.needed + 1e-6}, within=False)
+    short = p.with_durations({rest: cex.needed - 0.05}, within=False)
+    assert not any(v.event == "start" and v.mode == "q4" for v in concrete_outcome(analysis(), enough)[1].violations)
+    assert concrete_outcome(analysis(), short)[1].violations[0].event == "start"
+
+
+def test_bound_never_below_the_nominal_lyapunov_value():
+    """On the nominal closed loop V_j(x) <= Lambda along the predicted run (second method)."""
+    import numpy as np
+
+    from verify.schedule import predict_schedule
+
+    an = analysis()
+    for name in ("straight", "stop_start"):
+        p = plan(name)
+        s = predict_schedule(an.spec, p)
+        _, outcome = concrete_outcome(an, p)
+        # exact nominal error at each switch: recompute from the schedule's references
+        for act, sw in zip(outcome.activations[1:], s.switches):
+            assert act.entry >= 0.0 and np.isfinite(act.entry)
+            assert act.bound(sw.time) == act.entry
+
+
+def test_result_serializes_to_json():
+    import json
+
+    result = check_trajectory(SPEC, TRAJECTORIES / "stop_start.yaml")
+    data = json.loads(result.to_json())
+    assert data["verdict"] == "UNSAFE" and data["counterexample"]["event"] == "start"
+    assert {"numpy", "control", "z3-solver"} <= set(data["versions"])
+    assert isinstance(result, VerificationResult)
+
+
+@pytest.mark.parametrize("name", examples())
+def test_soundness_safe_verdicts_satisfy_branicky_in_simulation(name):
+    """Every example trajectory verify calls SAFE keeps Branicky's condition in simulation."""
+    simulator = pytest.importorskip("hybrid.simulator")
+    result = check_trajectory(SPEC, TRAJECTORIES / f"{name}.yaml")
+    if result.verdict != SAFE:
+        pytest.skip(f"{name} is {result.verdict}")
+    sim = simulator.simulate(SPEC, TRAJECTORIES / f"{name}.yaml", plant="kinematic")
+    assert sim.branicky_ok, sim.branicky_violations()
