@@ -3,11 +3,11 @@
 The trace has one row per control tick (the plant's true state at the tick,
 before the command is applied, and the command computed there):
 
-``t, mode, x, y, theta, x_ref, y_ref, theta_ref, e_x, e_y, e_theta, e_pos,
-eta12, eta34, speed, beta1..4, beta_cmd1..4, steering_rate1..4,
-wheel_speed1..4, torque1..4, V, slip``
+``t, mode, x, y, theta, vx, vy, omega, x_ref, y_ref, theta_ref, e_x, e_y,
+e_theta, e_pos, eta12, eta34, speed, beta1..4, beta_cmd1..4,
+steering_rate1..4, wheel_speed1..4, torque1..4, V, slip``
 
-with ``e = xi_ref - xi`` (the heading error wrapped), ``e_pos`` its planar
+with ``(vx, vy, omega)`` the body twist, ``e = xi_ref - xi`` (the heading error wrapped), ``e_pos`` its planar
 norm, ``wheel_speed_i`` the signed rolling speeds, ``torque_i`` the commanded
 drive torques (0 for the kinematic plant), ``V = x^T P_j x`` of the active
 mode ``j`` (``P_j = mode.design.lyapunov``) and ``slip`` the largest lateral
@@ -35,8 +35,8 @@ import numpy as np
 
 __all__ = ["SimulationResult", "TraceRecorder", "COLUMNS"]
 
-COLUMNS = (("t", "mode", "x", "y", "theta", "x_ref", "y_ref", "theta_ref", "e_x", "e_y", "e_theta", "e_pos",
-            "eta12", "eta34", "speed")
+COLUMNS = (("t", "mode", "x", "y", "theta", "vx", "vy", "omega", "x_ref", "y_ref", "theta_ref",
+            "e_x", "e_y", "e_theta", "e_pos", "eta12", "eta34", "speed")
            + tuple(f"beta{i}" for i in range(1, 5)) + tuple(f"beta_cmd{i}" for i in range(1, 5))
            + tuple(f"steering_rate{i}" for i in range(1, 5)) + tuple(f"wheel_speed{i}" for i in range(1, 5))
            + tuple(f"torque{i}" for i in range(1, 5)) + ("V", "slip"))
@@ -284,6 +284,7 @@ class TraceRecorder:
         e[:, 2] = np.remainder(e[:, 2] + math.pi, 2.0 * math.pi) - math.pi
         out = {"t": np.array(self._t), "mode": np.array(self._modes, dtype=object),
                "x": s[:, 0], "y": s[:, 1], "theta": s[:, 2],
+               "vx": twist[:, 0], "vy": twist[:, 1], "omega": twist[:, 2],
                "x_ref": ref[:, 0], "y_ref": ref[:, 1], "theta_ref": ref[:, 2],
                "e_x": e[:, 0], "e_y": e[:, 1], "e_theta": e[:, 2], "e_pos": np.hypot(e[:, 0], e[:, 1]),
                "eta12": eta[:, 0], "eta34": eta[:, 1], "speed": np.hypot(twist[:, 0], twist[:, 1]),

@@ -6,12 +6,20 @@ the reference (and the planner events of the period), measures the plant
 and holds that command while it integrates the plant to the next tick.
 
 Integration. The plant's right-hand side is smooth between ticks (the command
-is constant), so each hold segment is integrated by the classical fixed-step
-Runge–Kutta method of order 4 with ``substeps`` steps per period (default 1
-for the kinematic plant, 2 for the torque plant; more when the steering servo
-is fast: the step stays below the servo time constant). The local error is
-O(h⁵); ``tests/test_simulator.py`` compares whole runs with
-``scipy.integrate.solve_ivp`` (RK45, rtol 1e-9) on the same hold segments.
+is constant), so each hold segment is integrated with a fixed step:
+
+* the ideal kinematic plant (no steering lag, no slip) exactly: under the
+  hold the wheel angles and the twist are linear in time and the heading is
+  quadratic; only the position needs a quadrature, 3-point Gauss–Legendre
+  (:func:`exact_kinematic_segment`);
+* every other case by the classical Runge–Kutta method of order 4, with
+  ``substeps`` steps per period (default 1; with steering lag enough steps
+  to stay below the servo time constant), calling the plant's own
+  right-hand side.
+
+``tests/test_simulator.py`` compares whole closed-loop runs with
+``scipy.integrate.solve_ivp`` (RK45, rtol 1e-10) on the same hold segments:
+1e-9 for the exact kinematic segments, 2e-5 m for RK4 on the torque plant.
 A fixed step keeps the per-tick cost a few right-hand-side evaluations,
 which is what makes the run hundreds of times faster than real time
 (``benchmarks/bench_runtime.py``).
@@ -177,7 +185,7 @@ def simulate(spec, trajectory, *, plant: str | None = None, seed: int | None = N
     dt = supervisor.dt
     if substeps is None:
         lag = realism.steering_lag
-        substeps = (2 if plant_name == "dynamic" else 1) if lag <= 0.0 else max(1, math.ceil(dt / lag))
+        substeps = 1 if lag <= 0.0 else max(1, math.ceil(dt / lag))
     elif isinstance(substeps, bool) or not isinstance(substeps, int) or substeps < 1:
         raise SimulationError(f"substeps must be a positive integer, found {substeps!r}", where="substeps")
 

@@ -31,6 +31,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from functools import cached_property
 from pathlib import Path
 
 import numpy as np
@@ -107,8 +108,6 @@ class Command:
         The tracking law met a singular configuration this tick.
     switch : SwitchEvent or None
         The switch made this tick.
-    actuation : hybrid.plants.Actuation
-        The same commands as the plant takes them.
     """
 
     time: float
@@ -124,7 +123,11 @@ class Command:
     lyapunov: float
     singular: bool
     switch: SwitchEvent | None
-    actuation: Actuation
+
+    @cached_property
+    def actuation(self) -> Actuation:
+        """The same commands as the plants take them (:class:`hybrid.plants.Actuation`)."""
+        return Actuation(self.steering_rates, self.wheel_angles, self.twist_rate, self.torques)
 
 
 class Supervisor:
@@ -267,7 +270,9 @@ class Supervisor:
         rates = np.asarray(out.steering_rates, dtype=float).tolist()
         if math.isfinite(limits.wheel_speed):
             nx, ny, nw = vx + dt * ax, vy + dt * ay, w + dt * aw
-            fastest = max(math.hypot(nx - nw * ys[i], ny + nw * xs[i]) for i in range(4))
+            fastest = 0.0
+            for i in range(4):
+                fastest = max(fastest, math.hypot(nx - nw * ys[i], ny + nw * xs[i]))
             sq = vx * vx + vy * vy + w * w
             along = ax * vx + ay * vy + aw * w
             if fastest > limits.wheel_speed and sq > 0.0 and along > 0.0:
@@ -301,6 +306,5 @@ class Supervisor:
                 torques = torques * (limits.drive_torque / peak)
         x = out.error
         lyapunov = float(x @ self._lyapunov[self._mode] @ x)
-        actuation = Actuation(rates, wheel_angles, twist_rate, torques)
         return Command(float(t), self._mode, float(out.nu), out.zeta, rates, wheel_angles, wheel_speeds,
-                       twist_rate, torques, x, lyapunov, bool(out.singular), switch, actuation)
+                       twist_rate, torques, x, lyapunov, bool(out.singular), switch)

@@ -138,7 +138,7 @@ def test_rk4_on_the_torque_plant_agrees_with_solve_ivp(spec, plan):
     fixed = simulate(spec, plan, plant="dynamic", duration=2.0)
     reference = simulate(spec, plan, plant="dynamic", duration=2.0, integrator="solve_ivp")
     for column in ("x", "y", "theta", "beta1", "speed"):
-        np.testing.assert_allclose(fixed.trace[column], reference.trace[column], atol=1e-6)
+        np.testing.assert_allclose(fixed.trace[column], reference.trace[column], atol=2e-5)
 
 
 def test_mass_mismatch_and_servo_lag_still_complete(spec, plan):

@@ -1,0 +1,94 @@
+"""The runtime's speed: one supervisor tick, and the default scenario against real time.
+
+* ``supervisor.step``: one :meth:`hybrid.supervisor.Supervisor.step` (guards,
+  controller, limits, command), replaying the measurements and reference
+  samples recorded along the default scenario (all five modes), in order.
+  Budget 50 µs.
+* ``simulate.kinematic`` / ``simulate.dynamic``: the default scenario (the
+  embedded spec and trajectory, 20 s of simulated time) on the kinematic and
+  on the torque-level plant, in **seconds per simulated second**: each sample
+  simulates the 20 s once and the harness divides by ``number = 20``.
+  Budgets 1/200 (200 x real time) and 1/50 (50 x real time), one core.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+from harness import Benchmark
+
+ROOT = Path(__file__).resolve().parent.parent
+WINDOW = 20                      # simulated seconds per scenario run
+
+
+def _inputs():
+    """Spec, plan, and the (t, measurement, sample) of every tick of the default scenario."""
+    from automata import load_spec
+    from hybrid.measurement import ReferenceSampler, measure
+    from hybrid.simulator import simulate
+    from hybrid.trajectory import load_trajectory
+
+    spec = load_spec(ROOT / "specs" / "field_robot.yaml")
+    plan = load_trajectory(ROOT / "specs" / "trajectories" / "default.yaml")
+    result = simulate(spec, plan)
+    sampler = ReferenceSampler(plan.reference())
+    from hybrid.robot import Robot
+
+    robot = Robot.from_spec(spec)
+    tr = result.trace
+    names = ("x", "y", "theta", "beta1", "beta2", "beta3", "beta4", "vx", "vy", "omega")
+    ticks, previous = [], None
+    for k, t in enumerate(tr["t"]):
+        t = float(t)
+        sample = sampler.sample(t, previous)
+        ticks.append((t, measure([tr[c][k] for c in names], sample, robot), sample))
+        previous = t
+    return spec, plan, ticks
+
+
+def _step_setup():
+    from hybrid.supervisor import Supervisor
+
+    spec, _, ticks = _inputs()
+    return {"sup": Supervisor(spec), "ticks": ticks, "k": 0}
+
+
+def _step(state) -> None:
+    ticks, k = state["ticks"], state["k"]
+    if k == len(ticks):
+        state["sup"].reset()
+        k = 0
+    t, measured, sample = ticks[k]
+    state["sup"].step(t, measured, sample)
+    state["k"] = k + 1
+
+
+def _scenario_setup(plant: str):
+    def setup():
+        from automata import load_spec
+        from hybrid.trajectory import load_trajectory
+
+        spec = load_spec(ROOT / "specs" / "field_robot.yaml")
+        plan = load_trajectory(ROOT / "specs" / "trajectories" / "default.yaml")
+        return {"spec": spec, "plan": plan, "plant": plant, "calls": 0}
+
+    return setup
+
+
+def _scenario(state) -> None:
+    """Simulate the 20 s window on every WINDOW-th call (the harness divides by number = WINDOW)."""
+    if state["calls"] % WINDOW == 0:
+        from hybrid.simulator import simulate
+
+        simulate(state["spec"], state["plan"], plant=state["plant"], duration=float(WINDOW))
+    state["calls"] += 1
+
+
+BENCHMARKS = [
+    Benchmark(name="supervisor.step", setup=_step_setup, run=_step, budget=50e-6, number=1000, repeat=15,
+              warmup=1000, note="replays the default scenario's ticks"),
+    Benchmark(name="simulate.kinematic", setup=_scenario_setup("kinematic"), run=_scenario, budget=1.0 / 200,
+              number=WINDOW, repeat=5, warmup=WINDOW, note="s per simulated s (200x real time)"),
+    Benchmark(name="simulate.dynamic", setup=_scenario_setup("dynamic"), run=_scenario, budget=1.0 / 50,
+              number=WINDOW, repeat=3, warmup=WINDOW, note="s per simulated s (50x real time)"),
+]
