@@ -38,11 +38,11 @@ def examples() -> list[str]:
     return sorted(p.stem for p in TRAJECTORIES.glob("*.yaml"))
 
 
-def spec_text(**replace: str) -> str:
-    """The default spec's text with substrings replaced (``old=new`` given as a dict)."""
+def spec_text(replace: dict[str, str]) -> str:
+    """The default spec's text with each ``old`` substring (which must occur) replaced once by ``new``."""
     text = SPEC.read_text()
     for old, new in replace.items():
         if old not in text:
             raise KeyError(old)
-        text = text.replace(old, new)
+        text = text.replace(old, new, 1)
     return text

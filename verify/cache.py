@@ -29,7 +29,7 @@ from pathlib import Path
 
 import numpy as np
 
-from automata.errors import VerificationError
+from automata.errors import SpecError, VerificationError
 from automata.linear import Design
 from verify.certificates import Certificate, certify
 
@@ -137,7 +137,8 @@ def spec_certificates(spec, *, use_cache: bool = True) -> dict[str, Certificate]
     Raises
     ------
     VerificationError
-        If a mode has no linear design, or its loop has no Lyapunov certificate.
+        If a mode has no linear design, or its loop has no Lyapunov certificate (also when
+        the design itself fails: non-Hurwitz poles, a failed LQR).
     """
     certs = {}
     for name, mode in spec.automaton.modes.items():
@@ -145,5 +146,9 @@ def spec_certificates(spec, *, use_cache: bool = True) -> dict[str, Certificate]
         if mode.design is None:
             raise VerificationError(f"mode {name} has no linear design: no Lyapunov certificate",
                                     where=where)
-        certs[name] = design_certificate(mode.design, mode=name, where=where, use_cache=use_cache)
+        try:
+            certs[name] = design_certificate(mode.design, mode=name, where=where, use_cache=use_cache)
+        except SpecError as exc:
+            raise VerificationError(f"mode {name}: {exc.message}: no stable closed loop A - B K, so no "
+                                    "Lyapunov function P > 0 exists", where=exc.where) from None
     return certs

@@ -1,0 +1,90 @@
+"""``hybridctl verify``: exit codes, reports, JSON, and located errors for bad input."""
+
+from __future__ import annotations
+
+import json
+
+import pytest
+import z3
+
+from _verify_support import TRAJECTORIES, spec_text
+from hybridctl.cli import main
+
+
+def _run(capsys, *argv):
+    code = main(["verify", *argv])
+    out = capsys.readouterr()
+    return code, out.out, out.err
+
+
+def test_safe_exits_0_with_the_report(capsys):
+    code, out, _ = _run(capsys, str(TRAJECTORIES / "straight.yaml"), "--explain")
+    assert code == 0 and "verdict: SAFE" in out
+    assert "P eigenvalues" in out and "T_stable" in out and "timed trace" in out
+
+
+def test_unsafe_exits_1_with_counterexample_and_fix(capsys):
+    code, out, _ = _run(capsys, "stop_start")
+    assert code == 1 and "verdict: UNSAFE" in out
+    assert "counterexample: start at t" in out and "synthesized fix: waypoints[1].stop" in out
+
+
+def test_json_has_verdict_trace_invariant_timings_versions(capsys):
+    code, out, _ = _run(capsys, "straight", "--json", "--symbolic")
+    data = json.loads(out)
+    assert code == 0 and data["verdict"] == "SAFE" and data["method"] == "symbolic"
+    assert data["trace"] and data["invariant"]["safety"] is True
+    assert "total" in data["timings"] and set(data["versions"]) >= {"z3-solver", "control"}
+
+
+def test_unknown_exits_3(capsys, monkeypatch):
+    monkeypatch.setattr(z3.Fixedpoint, "query", lambda self, *q: z3.unknown)
+    code, out, _ = _run(capsys, "straight", "--symbolic")
+    assert code == 3 and "verdict: UNKNOWN" in out
+
+
+BAD_TRAJECTORIES = {
+    "stop: [3, 1]": "min > max",
+    "stop: -1": "negative rest time",
+    "stop: .inf": "non-finite",
+    "stop: .nan": "non-finite",
+}
+
+
+@pytest.mark.parametrize("text, message", BAD_TRAJECTORIES.items())
+def test_bad_durations_are_located_errors(tmp_path, capsys, text, message):
+    path = tmp_path / "bad.yaml"
+    path.write_text(f"hybridctl_trajectory: 1\nwaypoints:\n  - {{x: 0, y: 0}}\n"
+                    f"  - {{x: 3, y: 0, speed: 0.5, {text}}}\n")
+    code, _, err = _run(capsys, str(path))
+    assert code == 2 and f"{path}:4: waypoints[1].stop" in err and message in err
+
+
+BAD_SPECS = {
+    "non_hurwitz": ({"poles: [-1.2, -1.2, -1.2, -1.8, -1.8, -1.8]}\n    min_dwell: 0.2\n  q2":
+                     "poles: [1.2, -1.2, -1.2, -1.8, -1.8, -1.8]}\n    min_dwell: 0.2\n  q2"},
+                    "modes.q1.design.poles", "no Lyapunov function"),
+    "unknown_planner_state": ({"    startup: {description: reference leaves the waypoint; the supervisor starts}\n": "",
+                               "    - {source: stop, target: startup, event: start}\n"
+                               "    - {source: startup, target: constant_speed, event: cruise}\n":
+                               "    - {source: stop, target: constant_speed, event: start}\n"},
+                              "planner.modes", "planner state 'startup' is not a mode"),
+    "event_not_in_supervisor": ({"{source: q4, target: q0, event: start,": "{source: q4, target: q0, event: begin,"},
+                                "transitions", "planner events ['start'] are not events of the supervisor"),
+}
+
+
+@pytest.mark.parametrize("name", BAD_SPECS)
+def test_bad_specs_are_located_errors(tmp_path, capsys, name):
+    replace, where, message = BAD_SPECS[name]
+    path = tmp_path / f"{name}.yaml"
+    path.write_text(spec_text(replace))
+    code, _, err = _run(capsys, "straight", "--spec", str(path))
+    assert code == 2 and where in err and message in err and str(path) in err
+
+
+def test_missing_trajectory_is_a_located_error(capsys):
+    code, _, err = _run(capsys, "no_such_trajectory")
+    assert code == 2 and "no embedded trajectory 'no_such_trajectory'" in err
+    code, _, err = _run(capsys, "missing.yaml")
+    assert code == 2 and "missing.yaml" in err
