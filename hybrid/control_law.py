@@ -48,9 +48,13 @@ class ControlOutput:
     singular : bool
         The law met a singular configuration and used a regularized inverse.
     follow_twist : bool
-        Let the supervisor correct slip drift by steering each moving wheel
-        toward the plane angle of its present velocity (False while the stop
-        controller turns the wheels at rest).
+        Let the supervisor steer each moving wheel to end the hold tangent to
+        its velocity (False while the stop controller turns the wheels at rest).
+    pair : tuple of int or None
+        The control pair of a tracking law (its drive torques are the seed's
+        computed torque (22) for that pair), else None.
+    eta : float
+        The pair's driving rate (tracking laws).
     """
 
     twist_rate: np.ndarray
@@ -60,6 +64,8 @@ class ControlOutput:
     zeta: np.ndarray = field(default_factory=lambda: np.zeros(2))
     singular: bool = False
     follow_twist: bool = True
+    pair: tuple[int, int] | None = None
+    eta: float = 0.0
 
 
 def field_to_body(theta: float, vector) -> np.ndarray:

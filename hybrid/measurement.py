@@ -51,10 +51,17 @@ def beta_spread(beta) -> float:
     """Largest pairwise difference of wheel plane angles modulo π, in [0, π/2]."""
     w = [float(b) % math.pi for b in beta]
     worst = 0.0
-    for i in range(len(w)):
-        for j in range(i + 1, len(w)):
-            d = abs(w[i] - w[j])
-            worst = max(worst, min(d, math.pi - d))
+    n = len(w)
+    for i in range(n):
+        wi = w[i]
+        for j in range(i + 1, n):
+            d = wi - w[j]
+            if d < 0.0:
+                d = -d
+            if d > _HALF_PI:
+                d = math.pi - d
+            if d > worst:
+                worst = d
     return worst
 
 
@@ -130,7 +137,8 @@ class ReferenceSampler:
     ----------
     reference : object
         Has ``pose(t)``, ``velocity(t)``, ``acceleration(t)`` (field-frame
-        (3,) arrays), ``events`` (tuple of ``(time, name)``) and ``duration``.
+        (3,) arrays; or all three at once from ``state(t)``), ``events``
+        (tuple of ``(time, name)``) and ``duration``.
     lookahead : float
         Horizon (s) over which the first motion after a start is measured.
     """
@@ -170,8 +178,14 @@ class ReferenceSampler:
         else:
             rest, start_pose, start_dir = self._start_poses[k], self._start_poses[k], self._start_dirs[k]
         tc = min(max(t, 0.0), self.duration)
-        return ReferenceSample(ref.pose(tc), ref.velocity(tc), ref.acceleration(tc), raised, rest,
-                               start_pose, start_dir)
+        pose, velocity, acceleration = self._state(tc)
+        return ReferenceSample(pose, velocity, acceleration, raised, rest, start_pose, start_dir)
+
+    def _state(self, t: float):
+        ref = self.reference
+        if hasattr(ref, "state"):
+            return ref.state(t)
+        return ref.pose(t), ref.velocity(t), ref.acceleration(t)
 
 
 def _eta(xs, ys, i: int, j: int, b_first: float, b_second: float, twist) -> float:

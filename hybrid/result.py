@@ -251,28 +251,28 @@ class TraceRecorder:
         self.robot = robot
         self._t: list[float] = []
         self._modes: list[str] = []
-        self._states: list[np.ndarray] = []
-        self._refs: list[np.ndarray] = []
-        self._commands: list[np.ndarray] = []
+        self._states: list[list[float]] = []
+        self._refs: list[list[float]] = []
+        self._commands: list[tuple[float, ...]] = []
         self._eta: list[tuple[float, float]] = []
 
     def record(self, t: float, state, reference, command, measured) -> None:
         """Store the tick: true state, reference pose, command, measured driving rates."""
         self._t.append(float(t))
         self._modes.append(command.mode)
-        self._states.append(np.array(state, dtype=float))
-        self._refs.append(np.asarray(reference.pose, dtype=float))
-        torques = command.torques if command.torques is not None else _ZERO4
-        self._commands.append(np.concatenate((command.wheel_angles, command.steering_rates, torques,
-                                              (command.lyapunov,))))
+        self._states.append(state.tolist())
+        self._refs.append(reference.pose.tolist())
+        torques = _ZERO4 if command.torques is None else command.torques.tolist()
+        self._commands.append((*command.wheel_angles.tolist(), *command.steering_rates.tolist(), *torques,
+                               command.lyapunov))
         v = measured.variables
         self._eta.append((v["eta12"], v["eta34"]))
 
     def trace(self) -> dict[str, np.ndarray]:
         """The trace columns (:data:`COLUMNS`)."""
-        s = np.array(self._states).reshape(-1, 10)
-        ref = np.array(self._refs).reshape(-1, 3)
-        cmd = np.array(self._commands).reshape(-1, 13)
+        s = np.array(self._states, dtype=float).reshape(-1, 10)
+        ref = np.array(self._refs, dtype=float).reshape(-1, 3)
+        cmd = np.array(self._commands, dtype=float).reshape(-1, 13)
         eta = np.array(self._eta).reshape(-1, 2)
         beta, twist = s[:, 3:7], s[:, 7:10]
         xs, ys = np.asarray(self.robot.xs), np.asarray(self.robot.ys)
@@ -319,4 +319,4 @@ class TraceRecorder:
             kinds=MappingProxyType({name: str(m.controller) for name, m in modes.items()}))
 
 
-_ZERO4 = np.zeros(4)
+_ZERO4 = (0.0, 0.0, 0.0, 0.0)

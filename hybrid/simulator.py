@@ -235,9 +235,12 @@ def _stepper(model, robot, realism, integrator: str, substeps: int, dt: float):
                         method="RK45", rtol=1e-10, atol=1e-12)
         return sol.y[:, -1]
 
+    reach = max(math.hypot(x, y) for x, y in zip(robot.xs, robot.ys))
+
     def fast(t, state, act):
         out = exact_kinematic_segment(robot, state, act, dt)
-        if math.isfinite(limit):
+        if math.isfinite(limit) and math.hypot(out[7], out[8]) + abs(out[9]) * reach >= limit:
+            # a wheel may reach its speed limit in this hold: the plant's own right-hand side decides
             ux, uy = wheel_velocities(out[7:10], robot.xs, robot.ys)
             if max(math.hypot(a, b) for a, b in zip(ux, uy)) >= limit:
                 return rk4(t, state, act)

@@ -298,7 +298,9 @@ class Supervisor:
                                  for i in range(4)])
         rates = np.array(rates)
         torques = None
-        if self.torques:
+        if self.torques and out.pair is not None:
+            torques = np.asarray(robot.computed_torque(measurement.beta, out.eta, out.zeta, out.nu, out.pair))
+        elif self.torques:
             torques = np.asarray(robot.drive_torques(measurement.beta, rates, measurement.twist, twist_rate),
                                  dtype=float)
             peak = float(np.max(np.abs(torques)))

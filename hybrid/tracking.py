@@ -106,7 +106,7 @@ def tracking_law(robot, pair, gain, pose, beta, twist, ref_pose, ref_velocity, r
                            s2 * nu + cols[1][2] * z1 + cols[2][2] * z2])
     rates = kin.wheel_angle_rates((vx, vy, w), twist_rate, robot.xs, robot.ys)
     rates[i], rates[j] = z1, z2
-    return ControlOutput(twist_rate, rates, x, nu, np.array([z1, z2]), singular)
+    return ControlOutput(twist_rate, rates, x, nu, np.array([z1, z2]), singular, pair=tuple(pair), eta=eta)
 
 
 def _det(a, b, c) -> float:
