@@ -37,21 +37,22 @@ def test_needed_dwell_is_exact():
     assert concrete_outcome(analysis(), short)[1].violations[0].event == "start"
 
 
-def test_bound_never_below_the_nominal_lyapunov_value():
-    """On the nominal closed loop V_j(x) <= Lambda along the predicted run (second method)."""
-    import numpy as np
-
+@pytest.mark.parametrize("name", ["straight", "stop_start", "default", "sideways"])
+def test_bound_dominates_the_nominal_lyapunov_value(name):
+    """Second method: V_j of the nominal run's exact error never exceeds the bound at a switch."""
     from verify.schedule import predict_schedule
 
     an = analysis()
-    for name in ("straight", "stop_start"):
-        p = plan(name)
-        s = predict_schedule(an.spec, p)
-        _, outcome = concrete_outcome(an, p)
-        # exact nominal error at each switch: recompute from the schedule's references
-        for act, sw in zip(outcome.activations[1:], s.switches):
-            assert act.entry >= 0.0 and np.isfinite(act.entry)
-            assert act.bound(sw.time) == act.entry
+    p = plan(name)
+    schedule = predict_schedule(an.spec, p)
+    _, outcome = concrete_outcome(an, p)
+    previous = outcome.activations[0]
+    for sw, act in zip(schedule.switches, outcome.activations[1:]):
+        before = an.certificates[sw.source].value(sw.error_before)
+        after = an.certificates[sw.target].value(sw.error_after)
+        assert before <= previous.bound(sw.time) * (1 + 1e-6) + 1e-12
+        assert after <= act.entry * (1 + 1e-6) + 1e-12
+        previous = act
 
 
 def test_result_serializes_to_json():

@@ -85,6 +85,8 @@ class Switch:
         The planner event it consumed.
     source_ref, target_ref : tuple of ndarray
         ``(pose, velocity)`` tracked by the source and the target controller at ``time``.
+    error_before, error_after : ndarray
+        The nominal run's error state in the source's and in the target's coordinates.
     """
 
     time: float
@@ -94,6 +96,8 @@ class Switch:
     event: str | None
     source_ref: tuple[np.ndarray, np.ndarray]
     target_ref: tuple[np.ndarray, np.ndarray]
+    error_before: np.ndarray
+    error_after: np.ndarray
 
 
 @dataclass(frozen=True)
@@ -203,14 +207,19 @@ class _Runner:
                 "heading_error": _wrap_pi(float(self.ref.pose(t)[2]) - theta),
                 "beta_spread": _spread(b)}
 
-    def advance(self, t: float) -> None:
-        """Propagate the nominal closed loop of the present mode from ``t`` to ``t + dt``."""
+    def error(self, t: float) -> np.ndarray:
+        """The present mode's error state ``[e; e_dot]`` of the nominal run at ``t``."""
         axes = self.axes[self.mode]
         rp, rv = self.memory.at(t, self.ref)
         x = np.concatenate([rp[axes] - self.pose[axes], rv[axes] - self.vel[axes]])
         if 2 in axes:
             x[axes.index(2)] = _wrap_pi(x[axes.index(2)])
-        x = self.phi[self.mode] @ x
+        return x
+
+    def advance(self, t: float) -> None:
+        """Propagate the nominal closed loop of the present mode from ``t`` to ``t + dt``."""
+        axes = self.axes[self.mode]
+        x = self.phi[self.mode] @ self.error(t)
         rp, rv = self.memory.at(t + self.dt, self.ref)
         m = len(axes)
         self.pose[axes] = rp[axes] - x[:m]
@@ -290,11 +299,11 @@ def predict_schedule(spec, plan, *, dt: float | None = None, settle: float = 5.0
             pending = frozenset(raised)
         tr = run.switch(t, pending)
         if tr is not None:
-            source_ref = run.memory.at(t, run.ref)
+            source_ref, before = run.memory.at(t, run.ref), run.error(t)
             run.memory = run._enter(tr.target, t)
-            switches.append(Switch(t, tr.source, tr.target, tr.index, tr.event, source_ref,
-                                   run.memory.at(t, run.ref)))
             run.mode, run.entered = tr.target, t
+            switches.append(Switch(t, tr.source, tr.target, tr.index, tr.event, source_ref,
+                                   run.memory.at(t, run.ref), before, run.error(t)))
             if tr.event is not None:
                 pending = pending - {tr.event}
         run.advance(t)

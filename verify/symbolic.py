@@ -74,7 +74,9 @@ def _requirements(analysis, plan):
     from verify.check import concrete_outcome
 
     reference_events = analysis.spec.automaton.events
-    variants = [plan.with_durations(lambda iv: iv.lo), plan.with_durations(lambda iv: iv.hi)]
+    variants = [plan.with_durations(lambda iv: iv.lo)]
+    if not plan.is_timed:
+        variants.append(plan.with_durations(lambda iv: iv.hi))
     req, lag, outcome0 = {}, {}, None
     for timed in variants:
         schedule, outcome = concrete_outcome(analysis, timed)
