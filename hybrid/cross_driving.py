@@ -3,8 +3,9 @@
 With all wheels parallel at the body angle ``beta`` and ``theta_dot = 0`` the
 robot is a translational double integrator on ``(X, Y)``. Σ/η cannot describe
 it (Σ vanishes at ``beta = ±π/2``, DESIGN.md), so the driving state is the
-signed speed ``v`` along the common wheel direction ``u`` and the common
-steering rate turns that direction:
+signed speed ``v`` along the common wheel direction ``u`` (the direction of
+the velocity above ``speed_floor``, the wheels' mean plane angle below it) and
+the common steering rate turns that direction:
 
     d/dt (v u) = v_dot u + v beta_dot u_perp.
 
@@ -29,9 +30,6 @@ from automata.errors import SpecError
 from hybrid.control_law import ControlOutput, common_wheel_angle, error_state, field_to_body
 
 __all__ = ["CrossDrivingController", "translation_law", "translation_settings"]
-
-_DIRECTION_EPS = 1e-9
-
 
 def translation_law(robot, pose, beta, twist, accel, *, speed_floor: float, omega_gain: float):
     """Realize a field-frame translational acceleration with parallel wheels.
@@ -62,9 +60,10 @@ def translation_law(robot, pose, beta, twist, accel, *, speed_floor: float, omeg
     # the body twist derivative that gives this field acceleration while yawing at w
     ax, ay = float(a_body[0]) + w * vy, float(a_body[1]) - w * vx
     speed = math.hypot(vx, vy)
-    if speed > _DIRECTION_EPS:
+    if speed > speed_floor:
         ux, uy = vx / speed, vy / speed
     else:
+        # slower than the floor: the wheels, not a residual velocity, say where the robot can go
         angle = common_wheel_angle(beta)
         ux, uy = math.cos(angle), math.sin(angle)
     v = vx * ux + vy * uy

@@ -17,7 +17,8 @@ their own reference:
   ``xi_dot_ref = 0``: on entry by a transition, the waypoint where the
   reference comes to rest (a step in the reference, as in the seed's Fig. 5);
   on reset, the present position. Once slower than ``settings.align_speed``
-  and with a further start planned, the robot brakes and turns all wheels
+  and with a further start planned, the robot brakes to rest (time constant
+  ``settings.align_time``) and turns all wheels
   parallel toward the next motion, so that the ``start`` guard
   (``beta_spread <= parallel_tol``) can hold.
 
@@ -128,7 +129,7 @@ class StopController:
     Parameters
     ----------
     mode : automata.model.Mode
-        Design on ``[x, y]``; settings ``align_speed`` (m/s, default 0.02),
+        Design on ``[x, y]``; settings ``align_speed`` (m/s, default 0.01),
         ``align_time`` (s, default 0.1: time constant of the wheel alignment),
         ``approach_tol`` (m, default 0.1), ``speed_floor``, ``omega_gain``.
     robot : hybrid.robot.Robot
@@ -141,7 +142,7 @@ class StopController:
         self.robot = robot
         self.speed_floor, self.omega_gain = translation_settings(mode, spec)
         self.gain = mode.design.gain
-        defaults = {"align_speed": 0.02, "align_time": 0.1, "approach_tol": 0.1}
+        defaults = {"align_speed": 0.01, "align_time": 0.1, "approach_tol": 0.1}
         for key, value in defaults.items():
             setattr(self, key, positive_setting(mode, spec, key) if key in mode.settings else value)
 
@@ -158,7 +159,7 @@ class StopController:
         if direction is not None and measurement.variables["speed"] < self.align_speed:
             target = aligned_wheels(measurement.pose, measurement.beta, direction)
             rates = (target - measurement.beta) / self.align_time
-            return ControlOutput(-self.omega_gain * measurement.twist, rates, x, 0.0, follow_twist=False)
+            return ControlOutput(-measurement.twist / self.align_time, rates, x, 0.0, follow_twist=False)
         accel = self.gain @ x
         twist_rate, rates, along = translation_law(self.robot, measurement.pose, measurement.beta,
                                                    measurement.twist, accel, speed_floor=self.speed_floor,

@@ -24,7 +24,8 @@ A fixed step keeps the per-tick cost a few right-hand-side evaluations,
 which is what makes the run hundreds of times faster than real time
 (``benchmarks/bench_runtime.py``).
 
-The run ends at ``duration`` (default ``simulation.duration``), or earlier,
+The run ends at ``duration`` (default ``simulation.duration``, at least the
+plan's duration plus 10 s), or earlier,
 once the reference has reached its end and the robot is at rest in a mode of
 kind ``stop``.
 """
@@ -53,6 +54,8 @@ PLANTS = {"kinematic": KinematicPlant, "dynamic": TorquePlant}
 INTEGRATORS = ("auto", "rk4", "solve_ivp")
 #: Speed (m/s) and yaw rate (rad/s) below which the robot counts as at rest.
 SETTLE_SPEED = 1e-3
+#: Without an explicit duration a run lasts at least the plan plus this (s).
+SETTLE_ALLOWANCE = 10.0
 
 
 def rk4_segment(rhs, t0: float, s0: np.ndarray, dt: float, substeps: int) -> np.ndarray:
@@ -141,7 +144,9 @@ def simulate(spec, trajectory, *, plant: str | None = None, seed: int | None = N
     seed : int, optional
         Overrides ``simulation.realism.seed`` (sensor noise, slip).
     duration : float, optional
-        Upper bound of simulated time (s); default ``simulation.duration``.
+        Upper bound of simulated time (s); default ``simulation.duration``,
+        but at least the plan's duration plus ``SETTLE_ALLOWANCE`` (a spec's
+        bound never cuts a longer plan short).
     progress : bool, optional
         Progress bar on stderr; default: only when stderr is a terminal.
     substeps : int, optional
@@ -192,6 +197,8 @@ def simulate(spec, trajectory, *, plant: str | None = None, seed: int | None = N
     advance = _stepper(model, robot, realism, integrator, substeps, dt)
     reference = plan.reference()
     sampler = ReferenceSampler(reference)
+    if duration is None:
+        limit = max(limit, sampler.duration + SETTLE_ALLOWANCE)
     state = _initial_state(plan, sampler, robot, supervisor)
     recorder = TraceRecorder(robot)
     bar = _Progress(limit, progress)

@@ -279,7 +279,8 @@ class Supervisor:
                 ax, ay, aw = ax - along / sq * vx, ay - along / sq * vy, aw - along / sq * w
         twist_rate = np.array([ax, ay, aw])
         nx, ny, nw = vx + dt * ax, vy + dt * ay, w + dt * aw
-        top, bound = limits.steering_rate, limits.wheel_angle_step
+        top = limits.steering_rate
+        bound = min(limits.wheel_angle_step, top * dt)
         follow = out.follow_twist
         command = self._wheel_command
         for i in range(4):
