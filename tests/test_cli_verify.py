@@ -88,3 +88,15 @@ def test_missing_trajectory_is_a_located_error(capsys):
     assert code == 2 and "no embedded trajectory 'no_such_trajectory'" in err
     code, _, err = _run(capsys, "missing.yaml")
     assert code == 2 and "missing.yaml" in err
+
+
+def test_composition_export(tmp_path, capsys):
+    out = tmp_path / "product.json"
+    code, _, _ = _run(capsys, "stop_start", "--no-fix", "--composition", str(out))
+    data = json.loads(out.read_text())
+    assert code == 1 and data["error_reachable"] and data["initial"] == "q4.stabilized|stop"
+    dot = tmp_path / "product.dot"
+    assert _run(capsys, "straight", "--composition", str(dot))[0] == 0
+    assert dot.read_text().startswith("digraph")
+    code, _, err = _run(capsys, "straight", "--composition", str(tmp_path / "product.png"))
+    assert code == 2 and "must end in .json or .dot" in err

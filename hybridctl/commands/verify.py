@@ -24,6 +24,8 @@ def configure(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--replay", action="store_true",
                         help="replay a counterexample in the simulator: real or spurious")
     parser.add_argument("--no-fix", action="store_true", help="do not synthesize a fix when UNSAFE")
+    parser.add_argument("--composition", metavar="FILE",
+                        help="write the abstraction x planner composition (.json or .dot)")
     parser.add_argument("--timeout", type=float, default=10.0, metavar="S",
                         help="solver timeout in seconds (default 10); on timeout: UNKNOWN, exit 3")
 
@@ -37,6 +39,24 @@ def _trajectory(value: str):
     from hybridctl.resources import trajectory_path
 
     return trajectory_path(value)
+
+
+def _export(spec, trajectory, target: str) -> None:
+    """Write the composition, with each mode's constants from this trajectory's worst activation."""
+    from pathlib import Path
+
+    from automata.errors import VerificationError
+    from verify.check import analysis_for, concrete_outcome, load_inputs
+    from verify.composition import composition, composition_dot, composition_json, worst_abstractions
+
+    path = Path(target)
+    if path.suffix not in (".json", ".dot"):
+        raise VerificationError(f"composition file must end in .json or .dot, found {path.name!r}")
+    spec, plan = load_inputs(spec, trajectory)
+    analysis = analysis_for(spec)
+    timed = plan if plan.is_timed else plan.with_durations(lambda iv: iv.lo)
+    product = composition(analysis, worst_abstractions(analysis, concrete_outcome(analysis, timed)[1]))
+    path.write_text(composition_json(product) if path.suffix == ".json" else composition_dot(product))
 
 
 def run(args: argparse.Namespace) -> int:
@@ -55,6 +75,8 @@ def run(args: argparse.Namespace) -> int:
 
         result = dataclasses.replace(result, replay=replay_counterexample(
             spec, result.trajectory, result.counterexample, simulate=simulate).describe())
+    if args.composition:
+        _export(spec, result.trajectory, args.composition)
     if args.json:
         print(result.to_json(indent=2))
     else:
