@@ -194,3 +194,44 @@ def test_bad_simulation_options(spec, plan):
         simulate(spec, plan, integrator="euler")
     with pytest.raises(SimulationError, match=r"substeps.*positive integer"):
         simulate(spec, plan, substeps=0)
+
+
+@pytest.mark.parametrize("name", sorted(p.stem for p in (ROOT / "specs" / "trajectories").glob("*.yaml")))
+def test_every_example_trajectory_completes(spec, name):
+    result = simulate(spec, ROOT / "specs" / "trajectories" / f"{name}.yaml")
+    s = result.summary()
+    assert s["completed"] and s["finite"]
+    assert s["final_position_error_m"] <= 0.05 and s["final_heading_error_rad"] <= math.radians(2.0)
+    assert s["dwell_ok"]
+    # wheel commands never move faster than the steering-rate limit allows
+    limits = spec.robot["limits"]
+    step = min(limits["wheel_angle_step"], limits["steering_rate"] / spec.simulation["control_rate"])
+    assert s["max_wheel_angle_step_rad"] <= step + 1e-12
+
+
+def test_sideways_plan_cross_drives_between_two_rests(spec):
+    s = simulate(spec, ROOT / "specs" / "trajectories" / "sideways.yaml").summary()
+    modes = s["modes_visited"]
+    k = modes.index("q3")
+    assert modes[k - 1] == "q0" and modes[k + 1] == "q4"     # starts sideways, cross drives, stops
+    assert s["max_slip_m_s"] < 2e-3
+
+
+def test_progress_bar_only_when_asked(spec, plan, capsys):
+    simulate(spec, plan, duration=0.5, progress=True)
+    err = capsys.readouterr().err
+    assert "simulating [" in err and "100%" in err
+    simulate(spec, plan, duration=0.5)
+    assert capsys.readouterr().err == ""          # stderr is not a terminal under pytest
+
+
+def test_figures(default_run, tmp_path):
+    pytest.importorskip("matplotlib")
+    from hybrid.plotting import plot_result
+    from hybrid.robot import Robot
+
+    files = plot_result(default_run, tmp_path, fmt="svg", robot=Robot.from_spec(load_spec(SPEC)))
+    assert [f.name for f in files] == ["path.svg", "signals.svg"]
+    assert all(f.read_text(encoding="utf-8").lstrip().startswith("<?xml") for f in files)
+    with pytest.raises(SimulationError, match=r"--format.*unknown figure format 'bmp'"):
+        plot_result(default_run, tmp_path, fmt="bmp")

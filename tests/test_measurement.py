@@ -1,0 +1,104 @@
+"""The supervisor's inputs: guard valuation from a plant state, reference samples and their events."""
+
+from __future__ import annotations
+
+import itertools
+import math
+from pathlib import Path
+
+import numpy as np
+import pytest
+from hypothesis import given
+from hypothesis import strategies as st
+
+from automata import load_spec
+from hybrid.measurement import ReferenceSampler, beta_spread, measure, wrap_half_pi, wrap_pi, ReferenceSample
+from hybrid.robot import Robot
+from hybrid.trajectory import load_trajectory
+
+ROOT = Path(__file__).resolve().parents[1]
+SPEC = ROOT / "specs" / "field_robot.yaml"
+angles = st.floats(min_value=-20.0, max_value=20.0, allow_nan=False)
+
+
+@pytest.fixture(scope="module")
+def robot():
+    return Robot.from_spec(load_spec(SPEC))
+
+
+@given(angles)
+def test_wraps_keep_the_angle_modulo_their_period(a):
+    w = wrap_pi(a)
+    assert -math.pi < w <= math.pi and math.isclose(math.cos(w), math.cos(a), abs_tol=1e-9)
+    assert math.isclose(math.sin(w), math.sin(a), abs_tol=1e-9)
+    h = wrap_half_pi(a)
+    assert -0.5 * math.pi < h <= 0.5 * math.pi + 1e-12
+    assert math.isclose(abs(math.sin(h - a)), 0.0, abs_tol=1e-9)          # equal modulo pi
+
+
+@given(st.lists(angles, min_size=4, max_size=4))
+def test_beta_spread_is_the_largest_pairwise_difference_modulo_pi(beta):
+    def brute(a, b):
+        return min(abs(a - b - k * math.pi) for k in range(-20, 21))
+
+    expected = max(brute(a, b) for a, b in itertools.combinations(beta, 2))
+    assert beta_spread(beta) == pytest.approx(expected, abs=1e-9)
+    assert 0.0 <= beta_spread(beta) <= 0.5 * math.pi + 1e-12
+
+
+def test_valuation_of_a_driving_state(robot):
+    twist = np.array([0.4, 0.1, 0.3])
+    beta, _ = robot.wheel_states(*twist)
+    beta = beta + np.array([math.pi, 0.0, -math.pi, 0.0])         # other representatives of the planes
+    state = np.concatenate([[1.0, 2.0, 0.5], beta, twist])
+    ref = ReferenceSample.at_rest((0.0, 0.0, 0.5 + 2 * math.pi + 0.1))
+    m = measure(state, ref, robot)
+    v = m.variables
+    for i in range(4):
+        assert v[f"beta{i + 1}"] == pytest.approx(wrap_half_pi(beta[i]))
+    # eta of each pair: the twist is Sigma * eta exactly
+    for name, pair in (("eta12", (1, 2)), ("eta34", (3, 4))):
+        i, j = pair[0] - 1, pair[1] - 1
+        sigma = robot.sigma(beta[i], beta[j], pair=pair)
+        np.testing.assert_allclose(sigma * v[name], twist, atol=1e-9)
+        assert v[name] == pytest.approx(robot.eta(beta, twist, pair))
+    assert v["speed"] == pytest.approx(math.hypot(0.4, 0.1))
+    assert v["heading_error"] == pytest.approx(0.1)
+    assert v["beta_spread"] == pytest.approx(beta_spread(beta))
+    np.testing.assert_allclose(m.velocity[:2], [0.4 * math.cos(0.5) - 0.1 * math.sin(0.5),
+                                                0.4 * math.sin(0.5) + 0.1 * math.cos(0.5)])
+
+
+def test_eta_is_zero_where_sigma_vanishes(robot):
+    state = np.concatenate([[0.0, 0.0, 0.0], np.full(4, 0.5 * math.pi), [0.0, 0.3, 0.0]])
+    v = measure(state, ReferenceSample.at_rest(np.zeros(3)), robot).variables
+    assert v["eta12"] == 0.0 and v["eta34"] == 0.0 and v["beta_spread"] == 0.0
+
+
+def test_sampler_events_windows_and_start_poses():
+    plan = load_trajectory(ROOT / "specs" / "trajectories" / "stop_start.yaml")
+    ref = plan.reference()
+    sampler = ReferenceSampler(ref)
+    starts = [t for t, e in ref.events if e == "start"]
+    assert len(starts) >= 2
+    first = sampler.sample(0.0, None)
+    assert "start" in first.events
+    np.testing.assert_allclose(first.start_pose, ref.pose(starts[0]))
+    # each event is raised in exactly one tick of a 50 Hz run
+    dt, seen, t_prev = 0.02, [], None
+    for k in range(int(ref.duration / dt) + 2):
+        s = sampler.sample(k * dt, t_prev)
+        seen.extend(s.events)
+        t_prev = k * dt
+    assert seen == [e for _, e in ref.events]
+    # during the first stop the next start (and rest pose) is the second one
+    stop_time = next(t for t, e in ref.events if e == "stop")
+    mid = sampler.sample(stop_time + 0.1, stop_time + 0.08)
+    np.testing.assert_allclose(mid.start_pose, ref.pose(starts[1]))
+    np.testing.assert_allclose(mid.rest_pose, ref.pose(starts[1]))
+    d = mid.start_direction
+    assert d is not None and math.isclose(float(np.hypot(*d)), 1.0)
+    # after the last start, no start is planned; the rest pose is the end of the plan
+    end = sampler.sample(ref.duration, ref.duration - dt)
+    assert end.start_pose is None and end.start_direction is None
+    np.testing.assert_allclose(end.rest_pose, ref.pose(ref.duration))
