@@ -304,6 +304,7 @@ class Supervisor:
         elif self.torques:
             torques = np.asarray(robot.drive_torques(measurement.beta, rates, measurement.twist, twist_rate),
                                  dtype=float)
+        if torques is not None:
             peak = float(np.max(np.abs(torques)))
             if math.isfinite(limits.drive_torque) and peak > limits.drive_torque:
                 torques = torques * (limits.drive_torque / peak)

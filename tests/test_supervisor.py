@@ -203,3 +203,18 @@ def test_infeasible_design_is_located():
 
 def test_control_period_comes_from_the_spec(spec):
     assert Supervisor(spec).dt == pytest.approx(1.0 / spec.simulation["control_rate"])
+
+
+def test_torques_are_scaled_into_the_limit(spec, robot):
+    """A violent demand (a reference 10 m ahead) in q1 and q3: torques stay within drive_torque."""
+    for mode in ("q1", "q3"):
+        sup = Supervisor(starting_in(spec, mode), torques=True)
+        far = ReferenceSample(np.array([10.0, 0.0, 0.0]), np.array([0.5, 0.0, 0.0]), np.zeros(3))
+        cmd = sup.step(0.0, measure(driving_state(robot), far, robot), far)
+        assert cmd.mode == mode
+        assert np.max(np.abs(cmd.torques)) == pytest.approx(robot.limits.drive_torque)
+        # scaling keeps the direction of the unlimited torques
+        unlimited = Supervisor(starting_in(spec, mode), robot=dataclasses.replace(
+            robot, limits=dataclasses.replace(robot.limits, drive_torque=float("inf"))), torques=True)
+        raw = unlimited.step(0.0, measure(driving_state(robot), far, robot), far).torques
+        np.testing.assert_allclose(cmd.torques, raw * robot.limits.drive_torque / np.max(np.abs(raw)))
