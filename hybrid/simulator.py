@@ -82,14 +82,10 @@ def exact_kinematic_segment(robot, s0: np.ndarray, act, dt: float) -> np.ndarray
     kinematic plant without steering lag or slip and below the wheel-speed
     limit (the caller checks, else it integrates the plant's right-hand side).
     """
-    rates = act.steering_rates
-    a = act.twist_rate
     top = robot.limits.steering_rate
-    if math.isfinite(top):
-        rates = np.clip(rates, -top, top)
-    th0, vx0, vy0, w0 = float(s0[2]), float(s0[7]), float(s0[8]), float(s0[9])
-    ax, ay, aw = (float(v) for v in a)
-    x, y = float(s0[0]), float(s0[1])
+    rates = [min(top, max(-top, r)) for r in act.steering_rates.tolist()]
+    x, y, th0, b1, b2, b3, b4, vx0, vy0, w0 = s0.tolist()
+    ax, ay, aw = act.twist_rate.tolist()
     for node, weight in _GAUSS3:
         tau = node * dt
         th = th0 + w0 * tau + 0.5 * aw * tau * tau
@@ -97,11 +93,9 @@ def exact_kinematic_segment(robot, s0: np.ndarray, act, dt: float) -> np.ndarray
         c, s = math.cos(th), math.sin(th)
         x += weight * dt * (c * vx - s * vy)
         y += weight * dt * (s * vx + c * vy)
-    out = np.empty(10)
-    out[0], out[1], out[2] = x, y, th0 + w0 * dt + 0.5 * aw * dt * dt
-    out[3:7] = s0[3:7] + dt * rates
-    out[7:10] = s0[7:10] + dt * np.asarray(a, dtype=float)
-    return out
+    return np.array([x, y, th0 + w0 * dt + 0.5 * aw * dt * dt,
+                     b1 + dt * rates[0], b2 + dt * rates[1], b3 + dt * rates[2], b4 + dt * rates[3],
+                     vx0 + dt * ax, vy0 + dt * ay, w0 + dt * aw])
 
 
 _GAUSS3 = tuple((0.5 + 0.5 * z, 0.5 * w) for z, w in ((-math.sqrt(0.6), 5.0 / 9.0), (0.0, 8.0 / 9.0),
