@@ -54,6 +54,15 @@ def test_prediction_agrees_with_the_simulator(name):
         assert abs(a.time - b.time) <= 0.1
 
 
+@pytest.mark.parametrize("name", ["default", "sideways", "field_survey"])
+def test_strided_prediction_matches_the_exact_one(name):
+    exact = predict_schedule(spec(), plan(name))
+    for stride in (5, 10):
+        fast = predict_schedule(spec(), plan(name), stride=stride)
+        assert [(w.time, w.source, w.target) for w in fast.switches] == \
+            [(w.time, w.source, w.target) for w in exact.switches]
+
+
 def test_matrix_exponential_against_scipy():
     from scipy.linalg import expm
 

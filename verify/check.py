@@ -8,6 +8,7 @@ across processes (:mod:`verify.cache`).
 from __future__ import annotations
 
 import time
+from functools import lru_cache
 from importlib import metadata
 from pathlib import Path
 
@@ -71,12 +72,15 @@ def load_inputs(spec, trajectory):
     return spec, trajectory
 
 
-def concrete_outcome(analysis: Analysis, plan):
-    """Predict the schedule of a timed plan and walk it: ``(schedule, outcome)``."""
+def concrete_outcome(analysis: Analysis, plan, *, stride: int = 1):
+    """Predict the schedule of a timed plan and walk it: ``(schedule, outcome)``.
+
+    ``stride``: see :func:`verify.schedule.predict_schedule` (1: exact tick semantics).
+    """
     from verify.schedule import predict_schedule
 
     loops = {name: cert.closed_loop for name, cert in analysis.certificates.items()}
-    schedule = predict_schedule(analysis.spec, plan, closed_loops=loops)
+    schedule = predict_schedule(analysis.spec, plan, closed_loops=loops, stride=stride)
     return schedule, check_schedule(analysis, schedule, initial_heading=plan.start_pose[2])
 
 
@@ -103,6 +107,7 @@ def _summaries(analysis: Analysis, outcome) -> tuple[tuple[ModeSummary, ...], tu
     return tuple(modes), penalties
 
 
+@lru_cache(maxsize=1)
 def _versions() -> tuple[tuple[str, str], ...]:
     out = []
     for name in ("z3-solver", "control", "numpy"):
@@ -114,7 +119,8 @@ def _versions() -> tuple[tuple[str, str], ...]:
 
 
 def check_trajectory(spec, trajectory, *, symbolic: bool = False, synthesize: bool = False,
-                     tolerance: Tolerance | None = None, timeout: float = 10.0) -> VerificationResult:
+                     tolerance: Tolerance | None = None, timeout: float = 10.0,
+                     stride: int = 1) -> VerificationResult:
     """Decide whether a trajectory keeps the switched system stable.
 
     Parameters
@@ -131,6 +137,10 @@ def check_trajectory(spec, trajectory, *, symbolic: bool = False, synthesize: bo
         The settled box (default :class:`verify.penalties.Tolerance`).
     timeout : float
         Solver timeout (s) of the symbolic check; on timeout the verdict is UNKNOWN.
+    stride : int
+        Guard-evaluation stride of the schedule prediction of the concrete check
+        (:func:`verify.schedule.predict_schedule`): 1, the default, is exact; 5 is about
+        four times faster and misses only guard windows shorter than 0.1 s.
 
     Returns
     -------
@@ -159,7 +169,7 @@ def check_trajectory(spec, trajectory, *, symbolic: bool = False, synthesize: bo
         counterexample = sym.counterexample
     else:
         t0 = time.perf_counter()
-        _, outcome = concrete_outcome(analysis, plan)
+        _, outcome = concrete_outcome(analysis, plan, stride=stride)
         timings.append(("concrete", time.perf_counter() - t0))
         verdict = SAFE if outcome.safe else UNSAFE
         counterexample = outcome.violations[0] if outcome.violations else None

@@ -129,6 +129,36 @@ class Schedule:
         return (self.initial,) + tuple(s.target for s in self.switches)
 
 
+class _Valuation(dict):
+    """The supervisor's variables of the nominal state, computed when a guard reads them."""
+
+    def __init__(self, run: _Runner, t: float) -> None:
+        super().__init__()
+        self.run, self.t = run, t
+
+    def _twist(self) -> np.ndarray:
+        theta, vel = float(self.run.pose[2]), self.run.vel
+        c, s = math.cos(theta), math.sin(theta)
+        return np.array([c * vel[0] + s * vel[1], -s * vel[0] + c * vel[1], vel[2]])
+
+    def __missing__(self, name: str) -> float:
+        run, b = self.run, self.run.beta
+        if name.startswith("beta") and name[4:].isdigit():
+            value = _wrap_half_pi(b[int(name[4:]) - 1])
+        elif name in ("eta12", "eta34"):
+            value = run.robot.eta(b, self._twist(), pair=(int(name[3]), int(name[4])))
+        elif name == "speed":
+            value = math.hypot(run.vel[0], run.vel[1])
+        elif name == "heading_error":
+            value = _wrap_pi(float(run.ref.pose(self.t)[2]) - float(run.pose[2]))
+        elif name == "beta_spread":
+            value = _spread(b)
+        else:
+            raise KeyError(name)
+        self[name] = value
+        return value
+
+
 class _Runner:
     """The nominal run; state at the present tick."""
 
@@ -193,19 +223,9 @@ class _Runner:
                                  start_speed(self.spec, mode, self.spec.robot))
         return ModeReference("trajectory")
 
-    def valuation(self, t: float) -> dict[str, float]:
-        theta = float(self.pose[2])
-        c, s = math.cos(theta), math.sin(theta)
-        twist = np.array([c * self.vel[0] + s * self.vel[1], -s * self.vel[0] + c * self.vel[1],
-                          self.vel[2]])
-        b = self.beta
-        return {"beta1": _wrap_half_pi(b[0]), "beta2": _wrap_half_pi(b[1]),
-                "beta3": _wrap_half_pi(b[2]), "beta4": _wrap_half_pi(b[3]),
-                "eta12": self.robot.eta(b, twist, pair=(1, 2)),
-                "eta34": self.robot.eta(b, twist, pair=(3, 4)),
-                "speed": math.hypot(self.vel[0], self.vel[1]),
-                "heading_error": _wrap_pi(float(self.ref.pose(t)[2]) - theta),
-                "beta_spread": _spread(b)}
+    def valuation(self, t: float) -> _Valuation:
+        """The guard valuation of the nominal run at ``t`` (each variable computed on first read)."""
+        return _Valuation(self, t)
 
     def error(self, t: float) -> np.ndarray:
         """The present mode's error state ``[e; e_dot]`` of the nominal run at ``t``."""
@@ -216,10 +236,20 @@ class _Runner:
             x[axes.index(2)] = _wrap_pi(x[axes.index(2)])
         return x
 
-    def advance(self, t: float) -> None:
-        """Propagate the nominal closed loop of the present mode from ``t`` to ``t + dt``."""
+    def snapshot(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        return self.pose.copy(), self.vel.copy(), self.beta.copy()
+
+    def restore(self, state) -> None:
+        self.pose, self.vel, self.beta = (a.copy() for a in state)
+
+    def advance(self, t: float, ticks: int = 1) -> None:
+        """Propagate the nominal closed loop of the present mode from ``t`` by ``ticks`` ticks."""
         axes = self.axes[self.mode]
-        x = self.phi[self.mode] @ self.error(t)
+        key = (self.mode, ticks)
+        if key not in self.phi:
+            self.phi[key] = np.linalg.matrix_power(self.phi[self.mode], ticks)
+        x = self.phi[key] @ self.error(t)
+        t = t + (ticks - 1) * self.dt
         rp, rv = self.memory.at(t + self.dt, self.ref)
         m = len(axes)
         self.pose[axes] = rp[axes] - x[:m]
@@ -255,7 +285,7 @@ class _Runner:
             if tr.event is not None and tr.event not in pending:
                 continue
             if tr.guard is not None:
-                valuation = valuation or self.valuation(t)
+                valuation = self.valuation(t) if valuation is None else valuation
                 if not tr.guard(valuation):
                     continue
             return tr
@@ -263,7 +293,7 @@ class _Runner:
 
 
 def predict_schedule(spec, plan, *, dt: float | None = None, settle: float = 5.0,
-                     closed_loops=None) -> Schedule:
+                     closed_loops=None, stride: int = 1) -> Schedule:
     """Predict the supervisor's switches along a timed plan.
 
     Parameters
@@ -277,6 +307,12 @@ def predict_schedule(spec, plan, *, dt: float | None = None, settle: float = 5.0
         Seconds predicted after the reference's end.
     closed_loops : mapping of str to ndarray, optional
         ``A - B K`` per mode (the certificates'); default: from the modes' designs.
+    stride : int
+        1 (default): the guards are tried every tick, as the runtime does. ``n > 1``: tried
+        every ``n`` ticks and at every event and dwell-expiry tick; when a switch is found,
+        the last stride is redone tick by tick, so its tick is exact -- but a guard window
+        shorter than ``n`` ticks between two tries is missed (a faster, approximate
+        prediction for a planner's inner loop).
 
     Returns
     -------
@@ -287,9 +323,12 @@ def predict_schedule(spec, plan, *, dt: float | None = None, settle: float = 5.0
     run = _Runner(spec, plan, dt, closed_loops)
     end = run.ref.duration + settle
     events, k_event = run.events, 0
+    event_ticks = [int(math.ceil((te - _TINY) / dt)) for te, _ in events]
+    last = int(math.ceil(end / dt))
     pending: frozenset[str] = frozenset()
     switches = []
-    for k in range(int(math.ceil(end / dt)) + 1):
+    k, exact_until, checked = 0, 0, None
+    while k <= last:
         t = k * dt
         raised = []
         while k_event < len(events) and events[k_event][0] <= t + _TINY:
@@ -297,7 +336,7 @@ def predict_schedule(spec, plan, *, dt: float | None = None, settle: float = 5.0
             k_event += 1
         if raised:
             pending = frozenset(raised)
-        tr = run.switch(t, pending)
+        tr = None if checked == (k, pending) else run.switch(t, pending)
         if tr is not None:
             source_ref, before = run.memory.at(t, run.ref), run.error(t)
             run.memory = run._enter(tr.target, t)
@@ -306,5 +345,30 @@ def predict_schedule(spec, plan, *, dt: float | None = None, settle: float = 5.0
                                    run.memory.at(t, run.ref), before, run.error(t)))
             if tr.event is not None:
                 pending = pending - {tr.event}
-        run.advance(t)
+        ticks = 1 if k < exact_until else _coarse(run, k, stride, last, event_ticks[k_event:], dt)
+        if ticks > 1:
+            saved = run.snapshot()
+            run.advance(t, ticks)
+            if run.switch((k + ticks) * dt, pending) is not None:
+                run.restore(saved)
+                exact_until, ticks = k + ticks, 1
+                run.advance(t)
+            else:
+                checked = (k + ticks, pending)
+        else:
+            run.advance(t)
+        k += ticks
     return Schedule(spec.automaton.initial, tuple(switches), events, end, dt)
+
+
+def _coarse(run: _Runner, k: int, stride: int, last: int, event_ticks: list[int], dt: float) -> int:
+    """How many ticks to take at once from tick ``k``: up to ``stride``, never past an event,
+    the dwell expiry of the present mode, or the end."""
+    ticks = min(stride, last + 1 - k)
+    if event_ticks:
+        ticks = min(ticks, max(1, event_ticks[0] - k))
+    dwell = run.automaton.modes[run.mode].min_dwell
+    expiry = int(math.ceil((run.entered + dwell - 1e-9) / dt))
+    if expiry > k:
+        ticks = min(ticks, expiry - k)
+    return max(1, ticks)
