@@ -107,6 +107,22 @@ def _summaries(analysis: Analysis, outcome) -> tuple[tuple[ModeSummary, ...], tu
     return tuple(modes), penalties
 
 
+def _untaken(spec, schedule) -> list[str]:
+    """Notes on planner events the predicted supervisor never took (it stayed put)."""
+    taken = [s.event for s in schedule.switches if s.event is not None]
+    raised = [(t, e) for t, e in schedule.events if e in spec.automaton.events]
+    missing = []
+    for t, e in raised:
+        if e in taken:
+            taken.remove(e)
+        else:
+            missing.append(f"{e} at t = {t:.3f} s")
+    if not missing:
+        return []
+    return ["the predicted supervisor never took the planner event(s) " + ", ".join(missing)
+            + " (a guard stayed false): the reference moved on without it"]
+
+
 @lru_cache(maxsize=1)
 def _versions() -> tuple[tuple[str, str], ...]:
     out = []
@@ -169,8 +185,9 @@ def check_trajectory(spec, trajectory, *, symbolic: bool = False, synthesize: bo
         counterexample = sym.counterexample
     else:
         t0 = time.perf_counter()
-        _, outcome = concrete_outcome(analysis, plan, stride=stride)
+        schedule, outcome = concrete_outcome(analysis, plan, stride=stride)
         timings.append(("concrete", time.perf_counter() - t0))
+        notes.extend(_untaken(spec, schedule))
         verdict = SAFE if outcome.safe else UNSAFE
         counterexample = outcome.violations[0] if outcome.violations else None
     fix = None
