@@ -74,3 +74,13 @@ def test_soundness_safe_verdicts_satisfy_branicky_in_simulation(name):
         pytest.skip(f"{name} is {result.verdict}")
     sim = simulator.simulate(SPEC, TRAJECTORIES / f"{name}.yaml", plant="kinematic")
     assert sim.branicky_ok, sim.branicky_violations()
+
+
+def test_untaken_planner_events_are_noted(tmp_path):
+    from _verify_support import spec_text
+
+    path = tmp_path / "stuck.yaml"
+    path.write_text(spec_text({'guard: "beta_spread <= parallel_tol"': 'guard: "beta_spread <= -1.0"'}))
+    result = check_trajectory(path, TRAJECTORIES / "straight.yaml")
+    assert any("never took the planner event(s) start at t = 0.000 s" in n for n in result.notes)
+    assert all(s.source == "q4" for s in result.trace) or not result.trace
