@@ -131,9 +131,13 @@ class CrossDrivingController:
         """No memory: the law depends on the present state only."""
         return None
 
+    def error(self, t, measurement, reference, memory):
+        """The error state ``x3`` (axes x, y) of a measurement."""
+        return error_state(("x", "y"), measurement.pose, measurement.velocity, reference.pose, reference.velocity)
+
     def command(self, t, measurement, reference, memory) -> ControlOutput:
         """``a = xi_ddot_ref + K3 x3`` on (x, y), realized by :func:`translation_law`."""
-        x = error_state(("x", "y"), measurement.pose, measurement.velocity, reference.pose, reference.velocity)
+        x = self.error(t, measurement, reference, memory)
         accel = np.asarray(reference.acceleration[:2], dtype=float) + self.gain @ x
         twist_rate, rates, along = translation_law(self.robot, measurement.pose, measurement.beta,
                                                    measurement.twist, accel, speed_floor=self.speed_floor,

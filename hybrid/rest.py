@@ -109,13 +109,17 @@ class StartController:
             d = (-d[0], -d[1])
         return StartMemory((float(measurement.pose[0]), float(measurement.pose[1])), d, float(t), self.speed)
 
-    def command(self, t, measurement, reference, memory: StartMemory) -> ControlOutput:
-        """Track the line with the cross-driving law."""
+    def error(self, t, measurement, reference, memory: StartMemory):
+        """The error state ``x0`` against the line along the wheels."""
         s = memory.speed * (t - memory.time)
         dx, dy = memory.direction
         ref_pose = (memory.origin[0] + dx * s, memory.origin[1] + dy * s, 0.0)
         ref_vel = (dx * memory.speed, dy * memory.speed, 0.0)
-        x = error_state(("x", "y"), measurement.pose, measurement.velocity, ref_pose, ref_vel)
+        return error_state(("x", "y"), measurement.pose, measurement.velocity, ref_pose, ref_vel)
+
+    def command(self, t, measurement, reference, memory: StartMemory) -> ControlOutput:
+        """Track the line with the cross-driving law."""
+        x = self.error(t, measurement, reference, memory)
         accel = self.gain @ x
         twist_rate, rates, along = translation_law(self.robot, measurement.pose, measurement.beta,
                                                    measurement.twist, accel, speed_floor=self.speed_floor,
@@ -151,10 +155,13 @@ class StopController:
         point = measurement.pose if initial or reference.rest_pose is None else reference.rest_pose
         return (float(point[0]), float(point[1]))
 
+    def error(self, t, measurement, reference, memory: tuple[float, float]):
+        """The error state ``x4`` against the hold point (``xi_dot_ref = 0``)."""
+        return error_state(("x", "y"), measurement.pose, measurement.velocity, (memory[0], memory[1], 0.0), _ZERO3)
+
     def command(self, t, measurement, reference, memory: tuple[float, float]) -> ControlOutput:
         """Brake toward the hold point; at rest, align the wheels for the next start."""
-        hold = (memory[0], memory[1], 0.0)
-        x = error_state(("x", "y"), measurement.pose, measurement.velocity, hold, _ZERO3)
+        x = self.error(t, measurement, reference, memory)
         direction = next_motion_direction(measurement.pose, reference, self.approach_tol)
         if direction is not None and measurement.variables["speed"] < self.align_speed:
             target = aligned_wheels(measurement.pose, measurement.beta, direction)

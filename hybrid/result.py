@@ -10,7 +10,8 @@ steering_rate1..4, wheel_speed1..4, torque1..4, V, slip``
 with ``(vx, vy, omega)`` the body twist, ``e = xi_ref - xi`` (the heading error wrapped), ``e_pos`` its planar
 norm, ``wheel_speed_i`` the signed rolling speeds, ``torque_i`` the commanded
 drive torques (0 for the kinematic plant), ``V = x^T P_j x`` of the active
-mode ``j`` (``P_j = mode.design.lyapunov``) and ``slip`` the largest lateral
+mode ``j`` (``P_j = mode.design.lyapunov``, ``x`` of the true state, not of the
+noisy measurement the controller saw) and ``slip`` the largest lateral
 wheel velocity (the no-slip residual).
 
 Branicky's condition (DESIGN.md §Verification, seed Appendix B) as checked
@@ -256,15 +257,16 @@ class TraceRecorder:
         self._commands: list[tuple[float, ...]] = []
         self._eta: list[tuple[float, float]] = []
 
-    def record(self, t: float, state, reference, command, measured) -> None:
-        """Store the tick: true state, reference pose, command, measured driving rates."""
+    def record(self, t: float, state, reference, command, measured, lyapunov: float) -> None:
+        """Store the tick: true state, reference pose, command, measured driving rates and
+        ``V_j`` of the true state."""
         self._t.append(float(t))
         self._modes.append(command.mode)
         self._states.append(state.tolist())
         self._refs.append(reference.pose.tolist())
         torques = _ZERO4 if command.torques is None else command.torques.tolist()
         self._commands.append((*command.wheel_angles.tolist(), *command.steering_rates.tolist(), *torques,
-                               command.lyapunov))
+                               lyapunov))
         v = measured.variables
         self._eta.append((v["eta12"], v["eta34"]))
 

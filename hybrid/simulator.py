@@ -197,12 +197,17 @@ def simulate(spec, trajectory, *, plant: str | None = None, seed: int | None = N
     recorder = TraceRecorder(robot)
     bar = _Progress(limit, progress)
     t, t_prev, n = 0.0, None, 0
+    noisy = realism.position_noise > 0.0 or realism.heading_noise > 0.0
     stop_modes = {name for name, mode in spec.automaton.modes.items() if mode.controller == "stop"}
     while True:
         sample = sampler.sample(t, t_prev)
-        measured = measure(model.measure(state), sample, robot)
+        seen = model.measure(state)
+        measured = measure(seen, sample, robot)
         command = supervisor.step(t, measured, sample)
-        recorder.record(t, state, sample, command, measured)
+        true_v = command.lyapunov
+        if noisy:
+            true_v = supervisor.lyapunov(t, measure(state, sample, robot), sample)
+        recorder.record(t, state, sample, command, measured, true_v)
         if not np.all(np.isfinite(state)):
             raise SimulationError(f"the simulation diverged at t = {t:.3f} s (non-finite state)",
                                   where=plan.source)

@@ -211,6 +211,13 @@ class Supervisor:
         """The controller object running in ``mode``."""
         return self._controllers[mode]
 
+    def lyapunov(self, t: float, measurement: Measurement, reference: ReferenceSample) -> float:
+        """``V_j = x^T P_j x`` of the active mode for ``measurement`` (e.g. the true state
+        when the controller sees a noisy one), without changing the supervisor."""
+        controller = self._controllers[self._mode]
+        x = controller.error(t, measurement, reference, self._memory)
+        return float(x @ self._lyapunov[self._mode] @ x)
+
     def measure(self, state, reference: ReferenceSample) -> Measurement:
         """The measurement of a plant state (see :func:`hybrid.measurement.measure`)."""
         return measure(state, reference, self.robot)

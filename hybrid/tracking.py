@@ -151,6 +151,11 @@ class TrackingController:
         """No memory: the law depends on the present state only."""
         return None
 
+    def error(self, t, measurement, reference, memory):
+        """The error state ``x1`` (axes x, y, theta) of a measurement."""
+        return error_state(("x", "y", "theta"), measurement.pose, measurement.velocity, reference.pose,
+                           reference.velocity)
+
     def command(self, t, measurement, reference, memory) -> ControlOutput:
         """The law at one tick (see :func:`tracking_law`)."""
         return tracking_law(self.robot, self.pair, self.gain, measurement.pose, measurement.beta,

@@ -218,3 +218,16 @@ def test_torques_are_scaled_into_the_limit(spec, robot):
             robot, limits=dataclasses.replace(robot.limits, drive_torque=float("inf"))), torques=True)
         raw = unlimited.step(0.0, measure(driving_state(robot), far, robot), far).torques
         np.testing.assert_allclose(cmd.torques, raw * robot.limits.drive_torque / np.max(np.abs(raw)))
+
+
+def test_lyapunov_of_another_measurement_leaves_the_supervisor_alone(spec, robot):
+    sup = Supervisor(starting_in(spec, "q3"))
+    ref = ReferenceSample(np.array([1.0, 0.5, 0.0]), np.array([0.3, 0.0, 0.0]), np.zeros(3))
+    m = measure(driving_state(robot, (0.2, 0.0, 0.0)), ref, robot)
+    cmd = sup.step(0.0, m, ref)
+    assert sup.lyapunov(0.0, m, ref) == pytest.approx(cmd.lyapunov)
+    shifted = measure(np.concatenate([[0.1, 0.0, 0.0], m.beta, m.twist]), ref, robot)
+    p = spec.automaton.modes["q3"].design.lyapunov
+    x = cmd.error - np.array([0.1, 0.0, 0.0, 0.0])
+    assert sup.lyapunov(0.0, shifted, ref) == pytest.approx(float(x @ p @ x))
+    assert sup.mode == "q3" and sup.switches == ()
