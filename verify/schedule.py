@@ -184,6 +184,8 @@ class _Runner:
         self.mode = self.automaton.initial
         self.entered = 0.0
         self.memory = self._enter(self.mode, 0.0, initial=True)
+        self.outgoing = {m: self.automaton.outgoing(m) for m in self.automaton.modes}
+        self.known: tuple[float, np.ndarray] | None = None     # (t, error at t) after an advance
 
     def _next_start(self, t: float):
         return next((s for s in self.starts if s > t + _TINY), None)
@@ -241,6 +243,7 @@ class _Runner:
 
     def restore(self, state) -> None:
         self.pose, self.vel, self.beta = (a.copy() for a in state)
+        self.known = None
 
     def advance(self, t: float, ticks: int = 1) -> None:
         """Propagate the nominal closed loop of the present mode from ``t`` by ``ticks`` ticks."""
@@ -248,12 +251,15 @@ class _Runner:
         key = (self.mode, ticks)
         if key not in self.phi:
             self.phi[key] = np.linalg.matrix_power(self.phi[self.mode], ticks)
-        x = self.phi[key] @ self.error(t)
+        known = self.known
+        reuse = known is not None and abs(known[0] - t) < 1e-9
+        x = self.phi[key] @ (known[1] if reuse else self.error(t))
         t = t + (ticks - 1) * self.dt
         rp, rv = self.memory.at(t + self.dt, self.ref)
         m = len(axes)
         self.pose[axes] = rp[axes] - x[:m]
         self.vel[axes] = rv[axes] - x[m:]
+        self.known = (t + self.dt, x)
         if 2 not in axes:
             self.vel[2] = 0.0
         self._wheels(t + self.dt)
@@ -281,7 +287,7 @@ class _Runner:
         if t - self.entered < mode.min_dwell - 1e-9:
             return None
         valuation = None
-        for tr in self.automaton.outgoing(self.mode):
+        for tr in self.outgoing[self.mode]:
             if tr.event is not None and tr.event not in pending:
                 continue
             if tr.guard is not None:
@@ -339,7 +345,7 @@ def predict_schedule(spec, plan, *, dt: float | None = None, settle: float = 5.0
         tr = None if checked == (k, pending) else run.switch(t, pending)
         if tr is not None:
             source_ref, before = run.memory.at(t, run.ref), run.error(t)
-            run.memory = run._enter(tr.target, t)
+            run.memory, run.known = run._enter(tr.target, t), None
             run.mode, run.entered = tr.target, t
             switches.append(Switch(t, tr.source, tr.target, tr.index, tr.event, source_ref,
                                    run.memory.at(t, run.ref), before, run.error(t)))
