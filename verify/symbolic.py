@@ -30,7 +30,7 @@ replays them; unconfirmed or timed out: UNKNOWN, never SAFE.
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 from verify.result import SAFE, UNKNOWN, UNSAFE, Invariant
 
@@ -279,8 +279,7 @@ def _concretize(analysis, plan, model: Model, notes: list) -> SymbolicOutcome:
     if confirmed.safe:
         notes.append(f"symbolic counterexample {values} not confirmed by the concrete check")
         return SymbolicOutcome(UNKNOWN, None, None, model.outcome, tuple(notes))
-    notes.append("counterexample durations: " + ", ".join(f"{k} = {x:.4g}" for k, x in sorted(values.items())))
-    from dataclasses import replace
-
+    notes.append("counterexample durations: "
+                 + ", ".join(f"{k} = {x:.4g}" for k, x in sorted(values.items())))
     counterexample = replace(confirmed.violations[0], durations=tuple(sorted(values.items())))
     return SymbolicOutcome(UNSAFE, None, counterexample, confirmed, tuple(notes))
