@@ -50,8 +50,12 @@ def format_report(result: VerificationResult, *, explain: bool = False) -> str:
     if result.fix is not None:
         fix = result.fix
         lines.append("synthesized fix: " + ", ".join(f"{k} = {v:.3f}" for k, v in fix.durations))
-        lines.append(f"  minimum rest {fix.minimum_rest:.3f} s, minimum constant-speed phase "
-                     f"{fix.minimum_drive:.3f} s ({fix.note})")
+        parts = []
+        if fix.minimum_rest > 0.0:
+            parts.append(f"minimum rest {fix.minimum_rest:.3f} s")
+        if fix.minimum_drive > 0.0:
+            parts.append(f"minimum constant-speed phase {fix.minimum_drive:.3f} s")
+        lines.append(f"  {', '.join(parts)} ({fix.note})")
     if result.invariant is not None:
         inv = result.invariant
         lines.append(f"inductive invariant (re-checked: initiation {inv.initiation}, consecution "
