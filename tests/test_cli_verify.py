@@ -100,3 +100,30 @@ def test_composition_export(tmp_path, capsys):
     assert dot.read_text().startswith("digraph")
     code, _, err = _run(capsys, "straight", "--composition", str(tmp_path / "product.png"))
     assert code == 2 and "must end in .json or .dot" in err
+
+
+def test_spec_without_planner(tmp_path, capsys):
+    from _verify_support import SPEC
+
+    text = SPEC.read_text()
+    start, end = text.index("# The trajectory planner"), text.index("# The robot (seed 002")
+    path = tmp_path / "no_planner.yaml"
+    path.write_text(text[:start] + text[end:])
+    code, _, err = _run(capsys, "straight", "--spec", str(path))
+    assert code == 2 and "planner: the spec declares no planner automaton" in err
+
+
+def test_mode_without_design_has_no_certificate():
+    from dataclasses import replace
+    from types import MappingProxyType
+
+    from _verify_support import spec
+    from automata.errors import VerificationError
+    from verify.cache import spec_certificates
+
+    base = spec()
+    modes = dict(base.automaton.modes)
+    modes["q0"] = replace(modes["q0"], design=None)
+    broken = replace(base, automaton=replace(base.automaton, modes=MappingProxyType(modes)))
+    with pytest.raises(VerificationError, match="mode q0 has no linear design"):
+        spec_certificates(broken)

@@ -12,7 +12,7 @@ from functools import lru_cache
 from importlib import metadata
 from pathlib import Path
 
-from automata.errors import TrajectoryError, VerificationError
+from automata.errors import VerificationError
 from verify.concrete import Analysis, check_schedule
 from verify.penalties import Tolerance
 from verify.result import SAFE, UNSAFE, ModeSummary, PenaltySummary, VerificationResult
@@ -62,9 +62,6 @@ def load_inputs(spec, trajectory):
             raise VerificationError(f"the trajectory's planner state {state!r} is not a mode of the "
                                     f"spec's planner (modes: {sorted(planner.modes)})",
                                     where=spec.where("planner.modes"))
-    for phase in trajectory.phases():
-        if phase.state not in planner.modes:
-            raise TrajectoryError(f"unknown planner state {phase.state!r}", where=trajectory.source)
     missing = sorted(planner.events - spec.automaton.events - {"cruise"})
     if missing:
         raise VerificationError(f"planner events {missing} are not events of the supervisor",
