@@ -19,10 +19,12 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from automata.errors import SpecError
+
 from hybrid.measurement import wrap_pi
 
 __all__ = ["ControlOutput", "AXIS_INDEX", "error_state", "body_to_field", "field_to_body",
-           "common_wheel_angle"]
+           "common_wheel_angle", "positive_setting"]
 
 #: Position of a design axis in the posture ``xi = (X, Y, theta)``.
 AXIS_INDEX = {"x": 0, "y": 1, "theta": 2}
@@ -108,3 +110,13 @@ def common_wheel_angle(beta) -> float:
     c = sum(math.cos(2.0 * float(b)) for b in beta)
     s = sum(math.sin(2.0 * float(b)) for b in beta)
     return 0.5 * math.atan2(s, c)
+
+
+def positive_setting(mode, spec, key: str) -> float:
+    """The setting ``key`` of ``mode`` as a positive finite float (located SpecError otherwise)."""
+    value = mode.settings[key]
+    ok = isinstance(value, (int, float)) and not isinstance(value, bool) and math.isfinite(value) and value > 0
+    if not ok:
+        raise SpecError(f"setting {key!r} must be a positive number, found {value!r}",
+                        where=spec.where(f"modes.{mode.name}.settings.{key}"))
+    return float(value)

@@ -27,7 +27,8 @@ import math
 import numpy as np
 
 from automata.errors import SpecError
-from hybrid.control_law import ControlOutput, common_wheel_angle, error_state, field_to_body
+from hybrid.control_law import (ControlOutput, common_wheel_angle, error_state, field_to_body,
+                                positive_setting)
 
 __all__ = ["CrossDrivingController", "translation_law", "translation_settings"]
 
@@ -96,16 +97,6 @@ def translation_settings(mode, spec) -> tuple[float, float]:
         if key in mode.settings:
             values[key] = positive_setting(mode, spec, key)
     return values["speed_floor"], values["omega_gain"]
-
-
-def positive_setting(mode, spec, key: str) -> float:
-    """The setting ``key`` of ``mode`` as a positive finite float (located SpecError otherwise)."""
-    value = mode.settings[key]
-    ok = isinstance(value, (int, float)) and not isinstance(value, bool) and math.isfinite(value) and value > 0
-    if not ok:
-        raise SpecError(f"setting {key!r} must be a positive number, found {value!r}",
-                        where=spec.where(f"modes.{mode.name}.settings.{key}"))
-    return float(value)
 
 
 class CrossDrivingController:

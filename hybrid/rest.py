@@ -35,8 +35,8 @@ from dataclasses import dataclass
 import numpy as np
 
 from automata.errors import SpecError
-from hybrid.control_law import ControlOutput, common_wheel_angle, error_state
-from hybrid.cross_driving import positive_setting, translation_law, translation_settings
+from hybrid.control_law import ControlOutput, common_wheel_angle, error_state, positive_setting
+from hybrid.cross_driving import translation_law, translation_settings
 from hybrid.measurement import wrap_half_pi
 
 __all__ = ["StartController", "StopController", "next_motion_direction", "aligned_wheels"]

@@ -48,7 +48,8 @@ from hybrid.result import SimulationResult, TraceRecorder
 from hybrid.robot import Robot
 from hybrid.supervisor import Supervisor
 
-__all__ = ["simulate", "rk4_segment", "PLANTS", "SETTLE_SPEED"]
+__all__ = ["simulate", "rk4_segment", "exact_kinematic_segment", "PLANTS", "INTEGRATORS", "SETTLE_SPEED",
+           "SETTLE_ALLOWANCE"]
 
 PLANTS = {"kinematic": KinematicPlant, "dynamic": TorquePlant}
 INTEGRATORS = ("auto", "rk4", "solve_ivp")
