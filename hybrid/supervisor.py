@@ -302,8 +302,8 @@ class Supervisor:
                 target = command[i] + rates[i] * dt
             command[i] += min(bound, max(-bound, wrap_pi(target - command[i])))
         wheel_angles = np.array(command)
-        wheel_speeds = np.array([math.cos(command[i]) * (nx - nw * ys[i]) + math.sin(command[i]) * (ny + nw * xs[i])
-                                 for i in range(4)])
+        wheel_speeds = np.array([math.cos(c) * (nx - nw * y) + math.sin(c) * (ny + nw * x)
+                                 for c, x, y in zip(command, xs, ys)])
         rates = np.array(rates)
         torques = None
         if self.torques and out.pair is not None:
