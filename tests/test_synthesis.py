@@ -31,6 +31,8 @@ def test_minimum_rest_after_a_stop():
     assert _safe(p, values)
     assert not _safe(p, dict(values, **{"waypoints[1].stop": 0.9 * rest}))
     assert "10% below is UNSAFE" in fix.note
+    dwells = dict(fix.dwells)
+    assert dwells["q4"] > 0.0 and rest + p.stop.lo >= dwells["q4"] - 0.02   # the stop phase covers q4's dwell
 
 
 def test_minimum_drive_after_a_start():

@@ -56,6 +56,8 @@ def format_report(result: VerificationResult, *, explain: bool = False) -> str:
         if fix.minimum_drive > 0.0:
             parts.append(f"minimum constant-speed phase {fix.minimum_drive:.3f} s")
         lines.append(f"  {', '.join(parts)} ({fix.note})")
+        lines.append("  minimum dwell per mode before a reference change: "
+                     + ", ".join(f"{m} {d:.3f} s" for m, d in fix.dwells))
     if result.invariant is not None:
         inv = result.invariant
         lines.append(f"inductive invariant (re-checked: initiation {inv.initiation}, consecution "

@@ -119,11 +119,25 @@ class PenaltySummary:
 
 @dataclass(frozen=True)
 class Fix:
-    """Synthesized durations that make the trajectory safe (by duration key)."""
+    """Synthesized durations that make the trajectory safe.
+
+    Parameters
+    ----------
+    durations : tuple of (str, float)
+        The raised durations by key (``waypoints[1].stop``; a leg's ``time`` or ``speed``).
+    minimum_rest, minimum_drive : float
+        The largest synthesized rest and constant-speed phase among them (s; 0: none raised).
+    dwells : tuple of (str, float)
+        Per mode, the real-time dwell its activations need before a reference change
+        (the abstraction's ``T_stable - T_penalty``) in the fixed plan.
+    note : str
+        The result of the 10 %-below check.
+    """
 
     durations: tuple[tuple[str, float], ...]
     minimum_rest: float
     minimum_drive: float
+    dwells: tuple[tuple[str, float], ...] = ()
     note: str = ""
 
 

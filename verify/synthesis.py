@@ -145,7 +145,7 @@ def synthesize_fix(analysis, plan) -> Fix:
     -------
     Fix
         The changed durations, the minimum rest and constant-speed durations
-        among them, and a note on the 10 %-below check.
+        among them, the minimum dwell per mode, and a note on the 10 %-below check.
     """
     values, changed = minimal_durations(analysis, plan)
     timed = retimed(plan, values)
@@ -153,5 +153,8 @@ def synthesize_fix(analysis, plan) -> Fix:
     drives = [timed.cruise_duration(seg).lo for k, (kind, seg) in changed.items() if kind == "drive"]
     below = {key: _below(analysis, plan, values, key, kind) for key, (kind, _) in changed.items()}
     note = "; ".join(f"{key}: 10% below is {'UNSAFE' if bad else 'still SAFE'}" for key, bad in below.items())
+    dwells: dict[str, float] = {}
+    for act in _outcome(analysis, plan, values)[1].activations:
+        dwells[act.mode] = max(dwells.get(act.mode, 0.0), act.abstraction.dwell)
     return Fix(tuple(sorted((k, values[k]) for k in changed)), max(rests, default=0.0),
-               max(drives, default=0.0), note)
+               max(drives, default=0.0), tuple(sorted(dwells.items())), note)
