@@ -231,3 +231,15 @@ def test_lyapunov_of_another_measurement_leaves_the_supervisor_alone(spec, robot
     x = cmd.error - np.array([0.1, 0.0, 0.0, 0.0])
     assert sup.lyapunov(0.0, shifted, ref) == pytest.approx(float(x @ p @ x))
     assert sup.mode == "q3" and sup.switches == ()
+
+
+def test_wheel_speed_commands_roll_with_the_next_twist(spec, robot):
+    sup = Supervisor(starting_in(spec, "q1"))
+    state = driving_state(robot, (0.5, 0.05, 0.2))
+    ref = ReferenceSample(np.array([0.1, 0.0, 0.05]), np.array([0.5, 0.0, 0.2]), np.zeros(3))
+    cmd = sup.step(0.0, measure(state, ref, robot), ref)
+    next_twist = state[7:10] + sup.dt * cmd.twist_rate
+    np.testing.assert_allclose(cmd.wheel_speeds, robot.J1(cmd.wheel_angles) @ next_twist, atol=1e-12)
+    # the commanded angles are the planes of the wheel velocities at the end of the hold
+    angles, _ = robot.wheel_states(*next_twist, cmd.wheel_angles)
+    np.testing.assert_allclose(cmd.wheel_angles, angles, atol=1e-12)
