@@ -6,6 +6,7 @@ import json
 
 import numpy as np
 import pytest
+from hypothesis import given, settings, strategies as st
 from scipy.linalg import expm, solve_continuous_lyapunov
 
 from _verify_support import analysis, spec
@@ -109,3 +110,17 @@ def test_cache_entries_are_revalidated(tmp_path, monkeypatch):
     assert cache_dir() == tmp_path
     monkeypatch.setenv("HYBRIDCTL_CACHE_DIR", "off")
     assert cache_dir() is None
+
+
+@settings(max_examples=15, deadline=None)
+@given(st.floats(0.3, 3.0), st.floats(0.3, 3.0), st.floats(1e-6, 0.9))
+def test_random_designs_bounds_and_chords_are_sound(p1, p2, ratio):
+    if abs(p1 - p2) < 1e-3:
+        p2 = p1 + 0.5
+    design = Design(axes=("x",), method="place", poles=(-p1, -p2))
+    _, b = design.matrices
+    cert = certify(design.closed_loop, b, design.gain, mode="m")
+    assert _sample_bound(cert, np.random.default_rng(int(1e3 * p1)), n=60) <= 1.0
+    tau = cert.chord_time(ratio)
+    s = np.linspace(0.0, tau, 400)
+    assert np.all(cert.envelope(s) <= (1.0 - (1.0 - ratio) * s / tau) * (1 + 2e-9))
