@@ -135,9 +135,10 @@ class TrackingController:
     """
 
     def __init__(self, mode, robot, spec) -> None:
-        pair = tuple(mode.settings.get("pair", (1, 2)))
+        given = mode.settings.get("pair", [1, 2])
+        pair = tuple(given) if isinstance(given, (list, tuple)) else None
         if pair not in ((1, 2), (3, 4)):
-            raise SpecError(f"pair must be two wheels on one side ([1, 2] or [3, 4]), found {list(pair)}",
+            raise SpecError(f"pair must be two wheels on one side ([1, 2] or [3, 4]), found {given!r}",
                             where=spec.where(f"modes.{mode.name}.settings.pair"))
         if mode.design is None or tuple(mode.design.axes) != ("x", "y", "theta"):
             found = None if mode.design is None else list(mode.design.axes)

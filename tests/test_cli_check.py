@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import json
 import os
+import re
 import subprocess
 import sys
 from pathlib import Path
@@ -117,3 +118,64 @@ def test_help_on_every_command():
     for command in ("check", "graph"):
         result = _run(command, "--help")
         assert result.returncode == 0 and "usage: hybridctl " + command in result.stdout
+
+
+# (old text, new text, the located start of the message): each is accepted by the loader but
+# rejected by the runtime that reads it, so ``check`` must reject it as ``simulate`` would.
+RUNTIME_CASES = [
+    ("steering_lag: 0.0", "steering_lag: -1",
+     ":133: simulation.realism.steering_lag: expected a non-negative number, found -1.0"),
+    ("    seed: 0\n", "    seed: 0\n    slip_interval: 0\n",
+     ": simulation.realism.slip_interval: expected a positive number, found 0.0"),
+    ("    seed: 0\n", "    seed: 0\n    slipp: 0.1\n",
+     ": simulation.realism.slipp: unknown key 'slipp' (did you mean 'slip'?)"),
+    ("mass_mismatch: 0.0", "mass_mismatch: -1.5",
+     ":132: simulation.realism.mass_mismatch: expected a number greater than -1, found -1.5"),
+    ("control_rate: 50.0", "control_rate: 0",
+     ":127: simulation.control_rate: control_rate must be a positive number (Hz), found 0"),
+    ("trajectory: default ", "trajectory: nosuch ",
+     ":130: simulation.trajectory: no embedded trajectory 'nosuch'"),
+    ("settings: {pair: [3, 4]}", "settings: {pair: [1, 3]}",
+     ": modes.q2.settings.pair: pair must be two wheels on one side ([1, 2] or [3, 4]), found [1, 3]"),
+    ("settings: {pair: [1, 2]}", "settings: {pair: 5}",
+     ": modes.q1.settings.pair: pair must be two wheels on one side ([1, 2] or [3, 4]), found 5"),
+    ("settings: {eta_ref_factor: 2.0}", "settings: {eta_ref_factor: -2.0}",
+     ": modes.q0.settings.eta_ref_factor: setting 'eta_ref_factor' must be a positive number, found -2.0"),
+    ("controller: cross_driving", "controller: cross_drive",
+     ": modes.q3.controller: unknown controller kind 'cross_drive'"),
+    ("{name: front_left, x: 0.5, y: 0.4}", "{name: front_left, x: 0.5, y: 0.4, l: 1.0}",
+     ": robot.wheels[0]: give the wheel position as x and y, or as l and gamma (exactly one pair)"),
+]
+
+
+@pytest.mark.parametrize(("old", "new", "message"), RUNTIME_CASES, ids=[re.search(r"[a-z_]+\.[\w.\[\]]+", c[2]).group() for c in RUNTIME_CASES])
+def test_check_validates_what_the_runtime_reads(tmp_path, capsys, old, new, message):
+    assert old in TEXT
+    path = tmp_path / "bad.yaml"
+    path.write_text(TEXT.replace(old, new, 1), encoding="utf-8")
+    assert main(["check", str(path)]) == 2
+    captured = capsys.readouterr()
+    first = captured.err.splitlines()[0]
+    assert first.startswith(f"hybridctl check: error: {path}:"), first
+    assert message in first, first
+    assert "Traceback" not in captured.err and captured.out == ""
+    # ``simulate`` rejects the same spec with the same message, before writing anything
+    assert main(["simulate", str(path), "--duration", "0.1"]) == 2
+    assert message in capsys.readouterr().err.splitlines()[0]
+
+
+def test_check_subprocess_rejects_a_negative_steering_lag(tmp_path):
+    path = tmp_path / "lag.yaml"
+    path.write_text(TEXT.replace("steering_lag: 0.0", "steering_lag: -1"), encoding="utf-8")
+    bad = _run("check", str(path))
+    assert bad.returncode == 2 and "Traceback" not in bad.stderr and bad.stdout == ""
+    assert bad.stderr.startswith(f"hybridctl check: error: {path}:133: simulation.realism.steering_lag:")
+
+
+def test_check_accepts_polar_wheels_and_the_full_realism_section(tmp_path, capsys):
+    text = TEXT.replace("{name: front_left, x: 0.5, y: 0.4}", "{name: front_left, l: 0.64031242, gamma: 0.67474094}")
+    text = text.replace("    seed: 0\n", "    seed: 3\n    slip_interval: 0.2\n")
+    path = tmp_path / "polar.yaml"
+    path.write_text(text, encoding="utf-8")
+    assert main(["check", str(path)]) == 0
+    assert capsys.readouterr().out.endswith(": ok\n")

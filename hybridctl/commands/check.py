@@ -1,5 +1,9 @@
 """``hybridctl check [SPEC]``: validate a spec, design every mode, run the lints.
 
+Everything the runtime reads is validated by the runtime's own parsers: the
+robot section, the control rate, every mode's controller settings, the
+realism options and the embedded trajectory ``simulation.trajectory`` names.
+
 Exit status: 0 clean, 1 lint findings, 2 invalid spec (the error printed by
 :func:`hybridctl.cli.main`).
 """
@@ -31,26 +35,33 @@ def spec_argument(value: str | None):
     return load_spec(Path(value))
 
 
-def _check_robot(spec) -> bool:
-    """Validate the robot section with the runtime's robot model, if it is installed."""
-    try:
-        from hybrid.robot import Robot
-    except ModuleNotFoundError as exc:
-        if exc.name != "hybrid.robot":
-            raise
-        return False
-    Robot.from_spec(spec)
-    return True
+def _check_runtime(spec) -> None:
+    """Validate what the runtime reads from the spec, with the runtime's own parsers.
+
+    The robot section (:meth:`hybrid.robot.Robot.from_spec`), the control rate and
+    every mode's controller settings (constructing the :class:`~hybrid.supervisor.Supervisor`),
+    the realism options (:meth:`hybrid.realism.Realism.from_spec`) and the embedded
+    trajectory ``simulation.trajectory`` names (loaded as ``hybridctl simulate`` would).
+    """
+    from hybrid.realism import Realism
+    from hybrid.robot import Robot
+    from hybrid.supervisor import Supervisor
+    from hybridctl.commands.simulate import trajectory_argument
+
+    Supervisor(spec, robot=Robot.from_spec(spec))
+    Realism.from_spec(spec)
+    trajectory_argument(spec, None)
 
 
 def _validate(value: str | None):
-    """Load the spec, force every design and check the robot; raise on invalid input."""
+    """Load the spec, force every design and check what the runtime reads; raise on invalid input."""
     spec = spec_argument(value)
     for mode in spec.automaton.modes.values():
         if mode.design is not None:
             mode.design.gain  # noqa: B018 - forces the design, raising SpecError if it fails
             mode.design.lyapunov  # noqa: B018
-    return spec, _check_robot(spec)
+    _check_runtime(spec)
+    return spec
 
 
 def run(args: argparse.Namespace) -> int:
@@ -59,7 +70,7 @@ def run(args: argparse.Namespace) -> int:
     from automata.lints import lint_spec
 
     try:
-        spec, robot_checked = _validate(args.spec)
+        spec = _validate(args.spec)
     except HybridctlError as exc:
         if args.json:  # a JSON answer on stdout too; the CLI prints the error and exits 2
             print(json.dumps({"valid": False, "error": str(exc), "findings": []}, indent=2, sort_keys=True))
@@ -67,7 +78,6 @@ def run(args: argparse.Namespace) -> int:
     findings = lint_spec(spec)
     if args.json:
         print(json.dumps({"spec": spec.name, "source": spec.source, "valid": True,
-                          "robot_checked": robot_checked,
                           "modes": len(spec.automaton.modes),
                           "transitions": len(spec.automaton.transitions),
                           "findings": [f.to_dict() for f in findings]}, indent=2, sort_keys=True))

@@ -18,7 +18,7 @@ from __future__ import annotations
 
 import argparse
 
-__all__ = ["configure", "run"]
+__all__ = ["configure", "run", "trajectory_argument"]
 
 
 def configure(parser: argparse.ArgumentParser) -> None:
@@ -36,7 +36,8 @@ def configure(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--duration", type=float, metavar="S", help="upper bound of simulated time (s)")
 
 
-def _trajectory(spec, value: str | None):
+def trajectory_argument(spec, value: str | None):
+    """Load the trajectory file ``value``, or the embedded one the spec's ``simulation.trajectory`` names."""
     from hybrid.trajectory import load_trajectory
 
     if value is not None:
@@ -105,7 +106,7 @@ def run(args: argparse.Namespace) -> int:
     for mode in spec.automaton.modes.values():
         if mode.design is not None:
             mode.design.gain  # noqa: B018 - an infeasible design fails here, before any output
-    plan = _trajectory(spec, args.trajectory)
+    plan = trajectory_argument(spec, args.trajectory)
     robot = Robot.from_spec(spec)
     result = simulate(spec, plan, plant=args.plant, seed=args.seed, duration=args.duration)
     if args.out:
