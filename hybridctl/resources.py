@@ -1,4 +1,4 @@
-"""The spec and trajectory files embedded in the package."""
+"""The spec, trajectory and wheel-set files embedded in the package."""
 
 from __future__ import annotations
 
@@ -7,7 +7,8 @@ from pathlib import Path
 
 from automata.errors import HybridctlError
 
-__all__ = ["DEFAULT_SPEC", "default_spec_path", "trajectory_path", "embedded_trajectories"]
+__all__ = ["DEFAULT_SPEC", "default_spec_path", "trajectory_path", "embedded_trajectories", "wheelset_path",
+           "embedded_wheelsets"]
 
 DEFAULT_SPEC = "field_robot.yaml"
 
@@ -25,15 +26,33 @@ def default_spec_path() -> Path:
     return _specs_folder() / DEFAULT_SPEC
 
 
+def _embedded(folder: str) -> dict[str, Path]:
+    """Name (file stem) to path of every YAML file in the embedded folder ``folder``."""
+    return {p.stem: p for p in (_specs_folder() / folder).iterdir() if p.suffix == ".yaml"}
+
+
+def _named(folder: str, what: str, name: str) -> Path:
+    known = _embedded(folder)
+    if name not in known:
+        raise HybridctlError(f"no embedded {what} {name!r}; expected one of {sorted(known)}")
+    return known[name]
+
+
 def embedded_trajectories() -> dict[str, Path]:
     """Name to path of every embedded example trajectory."""
-    folder = _specs_folder() / "trajectories"
-    return {p.stem: p for p in folder.iterdir() if p.suffix == ".yaml"}
+    return _embedded("trajectories")
 
 
 def trajectory_path(name: str) -> Path:
     """Path of the embedded trajectory ``name`` (``default``, ``s_curve``, ...)."""
-    known = embedded_trajectories()
-    if name not in known:
-        raise HybridctlError(f"no embedded trajectory {name!r}; expected one of {sorted(known)}")
-    return known[name]
+    return _named("trajectories", "trajectory", name)
+
+
+def embedded_wheelsets() -> dict[str, Path]:
+    """Name to path of every embedded wheel set (seed 000's robot types)."""
+    return _embedded("wheelsets")
+
+
+def wheelset_path(name: str) -> Path:
+    """Path of the embedded wheel set ``name`` (``tricycle``, ``differential``, ...)."""
+    return _named("wheelsets", "wheel set", name)

@@ -1,0 +1,57 @@
+"""Packaging: every folder of embedded files under ``specs/`` ships in the wheel, and the
+package finds every embedded spec, trajectory and wheel set."""
+
+from __future__ import annotations
+
+import tomllib
+from fnmatch import fnmatch
+from pathlib import Path
+
+import pytest
+
+from automata.errors import HybridctlError
+from hybridctl import resources
+
+ROOT = Path(__file__).resolve().parent.parent
+PROJECT = tomllib.loads((ROOT / "pyproject.toml").read_text(encoding="utf-8"))
+SETUPTOOLS = PROJECT["tool"]["setuptools"]
+
+
+def _shipped() -> set[Path]:
+    """The data files under ``specs/`` that the package configuration puts in the wheel."""
+    out = set()
+    for package, folder in SETUPTOOLS["package-dir"].items():
+        assert package in SETUPTOOLS["packages"], package
+        assert (ROOT / folder / "__init__.py").is_file(), folder
+        patterns = SETUPTOOLS["package-data"].get(package, [])
+        out |= {p for p in (ROOT / folder).iterdir() if any(fnmatch(p.name, pat) for pat in patterns)}
+    return out
+
+
+def test_every_embedded_data_file_is_packaged():
+    data = {p for p in (ROOT / "specs").rglob("*") if p.suffix in (".yaml", ".json")}
+    assert {p.relative_to(ROOT) for p in data - _shipped()} == set()
+    assert any(p.parent.name == "wheelsets" for p in data)
+
+
+def test_license_is_an_spdx_expression_and_the_backend_supports_it():
+    assert PROJECT["project"]["license"] == "MIT"
+    assert "setuptools>=77" in PROJECT["build-system"]["requires"]
+
+
+def test_embedded_names():
+    assert {"tricycle", "differential", "omnidirectional"} <= set(resources.embedded_wheelsets())
+    assert resources.wheelset_path("tricycle") == ROOT / "specs" / "wheelsets" / "tricycle.yaml"
+    assert "default" in resources.embedded_trajectories()
+    assert resources.trajectory_path("s_curve").name == "s_curve.yaml"
+    assert resources.default_spec_path().is_file()
+
+
+@pytest.mark.parametrize(("lookup", "message"), [
+    (resources.wheelset_path, "no embedded wheel set 'unicycle'; expected one of ['differential',"),
+    (resources.trajectory_path, "no embedded trajectory 'unicycle'; expected one of ['default',"),
+])
+def test_unknown_embedded_names(lookup, message):
+    with pytest.raises(HybridctlError) as info:
+        lookup("unicycle")
+    assert str(info.value).startswith(message)
