@@ -30,7 +30,7 @@ from automata.errors import SpecError
 from hybrid.control_law import (ControlOutput, common_wheel_angle, error_state, field_to_body,
                                 positive_setting)
 
-__all__ = ["CrossDrivingController", "translation_law", "translation_settings"]
+__all__ = ["CrossDrivingController", "TranslationController", "translation_law", "translation_settings"]
 
 def translation_law(robot, pose, beta, twist, accel, *, speed_floor: float, omega_gain: float):
     """Realize a field-frame translational acceleration with parallel wheels.
@@ -99,7 +99,27 @@ def translation_settings(mode, spec) -> tuple[float, float]:
     return values["speed_floor"], values["omega_gain"]
 
 
-class CrossDrivingController:
+class TranslationController:
+    """Base of the controllers that drive with parallel wheels (q0, q3, q4).
+
+    Reads the settings of :func:`translation_settings` and realizes a desired
+    field acceleration with :func:`translation_law`.
+    """
+
+    def __init__(self, mode, robot, spec) -> None:
+        self.robot = robot
+        self.speed_floor, self.omega_gain = translation_settings(mode, spec)
+        self.gain = mode.design.gain
+
+    def realize(self, measurement, accel, x) -> ControlOutput:
+        """The output that realizes the field acceleration ``accel``, reporting the error ``x``."""
+        twist_rate, rates, along = translation_law(self.robot, measurement.pose, measurement.beta,
+                                                   measurement.twist, accel, speed_floor=self.speed_floor,
+                                                   omega_gain=self.omega_gain)
+        return ControlOutput(twist_rate, rates, x, along)
+
+
+class CrossDrivingController(TranslationController):
     """Controller kind ``cross_driving`` (mode q3): track ``(X, Y)`` with ``theta_dot = 0``.
 
     Parameters
@@ -113,11 +133,6 @@ class CrossDrivingController:
         For located errors.
     """
 
-    def __init__(self, mode, robot, spec) -> None:
-        self.robot = robot
-        self.gain = mode.design.gain if mode.design is not None else None
-        self.speed_floor, self.omega_gain = translation_settings(mode, spec)
-
     def enter(self, t, measurement, reference, *, initial: bool = False):
         """No memory: the law depends on the present state only."""
         return None
@@ -130,7 +145,4 @@ class CrossDrivingController:
         """``a = xi_ddot_ref + K3 x3`` on (x, y), realized by :func:`translation_law`."""
         x = self.error(t, measurement, reference, memory)
         accel = np.asarray(reference.acceleration[:2], dtype=float) + self.gain @ x
-        twist_rate, rates, along = translation_law(self.robot, measurement.pose, measurement.beta,
-                                                   measurement.twist, accel, speed_floor=self.speed_floor,
-                                                   omega_gain=self.omega_gain)
-        return ControlOutput(twist_rate, rates, x, along)
+        return self.realize(measurement, accel, x)

@@ -4,32 +4,18 @@ from __future__ import annotations
 
 import dataclasses
 import math
-from pathlib import Path
 
 import numpy as np
 import pytest
 from scipy.integrate import solve_ivp
 from scipy.linalg import expm
 
-from automata import load_spec
 from automata.errors import SpecError
 from hybrid.control_law import body_to_field, error_state
 from hybrid.cross_driving import CrossDrivingController, translation_law
 from hybrid.measurement import ReferenceSample, measure
+from hybrid.mode_reference import ModeReference
 from hybrid.rest import StartController, StopController, aligned_wheels, next_motion_direction
-from hybrid.robot import Robot
-
-SPEC = Path(__file__).resolve().parents[1] / "specs" / "field_robot.yaml"
-
-
-@pytest.fixture(scope="module")
-def spec():
-    return load_spec(SPEC)
-
-
-@pytest.fixture(scope="module")
-def robot(spec):
-    return Robot.from_spec(spec)
 
 
 def moving_state(robot, speed, angle, pose=(0.0, 0.0, 0.3)):
@@ -146,15 +132,16 @@ def test_stop_controller_holds_then_aligns(spec, robot):
     sample = ReferenceSample(rest, np.zeros(3), np.zeros(3), frozenset({"stop"}), rest, None, None)
     moving = moving_state(robot, 0.5, 0.0, pose=(1.5, 0.0, 0.0))
     m = measure(moving, sample, robot)
-    assert ctrl.enter(0.0, m, sample) == (2.0, 0.0)
-    assert ctrl.enter(0.0, m, sample, initial=True) == (1.5, 0.0)
-    out = ctrl.command(0.0, m, sample, (2.0, 0.0))
+    hold = ModeReference.hold((2.0, 0.0))
+    assert ctrl.enter(0.0, m, sample) == hold
+    assert ctrl.enter(0.0, m, sample, initial=True) == ModeReference.hold((1.5, 0.0))
+    out = ctrl.command(0.0, m, sample, hold)
     np.testing.assert_allclose(out.error, [0.5, 0.0, -0.5, 0.0])
     assert out.follow_twist
     # at rest with a start ahead: brake, turn the wheels toward the next motion
     ahead = _sample_with_start((2.0, 0.0, 0.0), (0.0, 1.0))
     still = np.concatenate([[2.0, 0.0, 0.0], np.zeros(4), np.zeros(3)])
-    out = ctrl.command(1.0, measure(still, ahead, robot), ahead, (2.0, 0.0))
+    out = ctrl.command(1.0, measure(still, ahead, robot), ahead, hold)
     assert not out.follow_twist
     np.testing.assert_allclose(out.steering_rates, np.full(4, 0.5 * math.pi / ctrl.align_time))
     np.testing.assert_array_equal(out.twist_rate, np.zeros(3))

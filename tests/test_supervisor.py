@@ -11,20 +11,9 @@ import pytest
 from automata import load_spec
 from automata.errors import SpecError
 from hybrid.measurement import Measurement, ReferenceSample, measure
-from hybrid.robot import Robot
 from hybrid.supervisor import Supervisor
 
 SPEC = Path(__file__).resolve().parents[1] / "specs" / "field_robot.yaml"
-
-
-@pytest.fixture(scope="module")
-def spec():
-    return load_spec(SPEC)
-
-
-@pytest.fixture(scope="module")
-def robot(spec):
-    return Robot.from_spec(spec)
 
 
 def starting_in(spec, mode):

@@ -4,30 +4,15 @@ from __future__ import annotations
 
 import dataclasses
 import math
-from pathlib import Path
 
 import numpy as np
 import pytest
 from scipy.integrate import solve_ivp
 from scipy.linalg import expm
 
-from automata import load_spec
 from automata.errors import SpecError
 from hybrid.control_law import body_to_field, error_state
-from hybrid.robot import Robot
 from hybrid.tracking import TrackingController, tracking_law
-
-SPEC = Path(__file__).resolve().parents[1] / "specs" / "field_robot.yaml"
-
-
-@pytest.fixture(scope="module")
-def spec():
-    return load_spec(SPEC)
-
-
-@pytest.fixture(scope="module")
-def robot(spec):
-    return Robot.from_spec(spec)
 
 
 def reference(t: float):

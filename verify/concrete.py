@@ -30,7 +30,6 @@ import numpy as np
 from verify.abstraction import ModeAbstraction, abstract_mode
 from verify.penalties import (Tolerance, axis_of, axis_spread, entry_bound, settled_level,
                               shared_rows, step_value, transfer_gain, transition_penalties)
-from verify.references import reference_kind
 from verify.result import Counterexample, TraceStep
 
 __all__ = ["Analysis", "Outcome", "Activation", "check_schedule"]
@@ -96,11 +95,18 @@ class Outcome:
 _AXIS = {"x": 0, "y": 1, "theta": 2}
 
 
+def _starts_line(mode) -> bool:
+    """Whether ``mode`` tracks the start line (:mod:`hybrid.mode_reference`)."""
+    from hybrid.mode_reference import reference_kind
+
+    return reference_kind(mode) == "start"
+
+
 def _step_candidates(analysis: Analysis, sw, held: dict, origin_eps: tuple[float, float]) -> list:
     spec = analysis.spec
     modes = spec.automaton.modes
     tgt_names = modes[sw.target].design.state_names
-    src_start = reference_kind(modes[sw.source]) == "start"
+    src_start = _starts_line(modes[sw.source])
     (sp, sv), (tp, tv) = sw.source_ref, sw.target_ref
     base = np.zeros(len(tgt_names))
     choices = []                                        # (index, (offset, ...))
@@ -165,7 +171,7 @@ def check_schedule(analysis: Analysis, schedule, *, initial_bound: float = 0.0,
         if "theta" in modes[sw.source].design.axes and "theta" not in modes[sw.target].design.axes:
             _, eps_theta = axis_spread(certs[sw.source], bound, "theta")
             held[2] = (float(sw.source_ref[0][2]), eps_theta)
-        if reference_kind(modes[sw.target]) == "start":
+        if _starts_line(modes[sw.target]):
             origin_eps = (axis_spread(certs[sw.source], bound, "x")[0],
                           axis_spread(certs[sw.source], bound, "y")[0])
         candidates = _step_candidates(analysis, sw, held, origin_eps)

@@ -98,9 +98,9 @@ def shared_rows(spec, source: str, target: str) -> list[tuple[int, int | None]]:
     """Per target coordinate: its index and the source coordinate it copies (None: not shared).
 
     A target whose controller resets its position error on entry (the start line,
-    :func:`verify.references.resets_position`) shares only the rate coordinates.
+    :func:`hybrid.mode_reference.resets_position`) shares only the rate coordinates.
     """
-    from verify.references import resets_position
+    from hybrid.mode_reference import resets_position
 
     modes = spec.automaton.modes
     src = modes[source].design.state_names
@@ -171,10 +171,10 @@ def transition_penalties(spec, certs: Mapping[str, Certificate],
     """The static penalty data of every transition of ``spec.automaton``.
 
     ``reference_kind(mode) -> str`` names the reference a mode's controller tracks
-    (default: :func:`verify.references.reference_kind`).
+    (default: :func:`hybrid.mode_reference.reference_kind`).
     """
     if reference_kind is None:
-        from verify.references import reference_kind
+        from hybrid.mode_reference import reference_kind
     out = []
     modes = spec.automaton.modes
     for tr in spec.automaton.transitions:

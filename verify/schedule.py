@@ -7,7 +7,7 @@ grid (``1 / simulation.control_rate``), on the nominal closed loop:
   what the feedback-linearizing and translation laws achieve on the nominal
   plant), so the error is propagated by ``e^{(A_j - B_j K_j) dt}`` and the
   robot's posture and velocity are the mode's reference minus the error
-  (:mod:`verify.references`); axes a mode does not control are held
+  (:mod:`hybrid.mode_reference`); axes a mode does not control are held
   (``q0``, ``q3``, ``q4`` keep ``theta`` with ``theta_dot = 0``);
 * the wheel plane angles follow from the body twist through
   ``Robot.wheel_states`` (nearest representative to the present angles) in
@@ -29,8 +29,6 @@ import math
 from dataclasses import dataclass
 
 import numpy as np
-
-from verify.references import ModeReference, reference_kind, start_speed
 
 __all__ = ["Switch", "Schedule", "predict_schedule"]
 
@@ -163,11 +161,13 @@ class _Runner:
     """The nominal run; state at the present tick."""
 
     def __init__(self, spec, plan, dt: float, closed_loops) -> None:
+        from hybrid.mode_reference import reference_kind
         from hybrid.robot import Robot
 
         self.spec, self.dt = spec, dt
         self.automaton = spec.automaton
         self.robot = Robot.from_spec(spec)
+        self.kinds = {name: reference_kind(mode) for name, mode in self.automaton.modes.items()}
         self.ref = plan.reference()
         self.events = tuple(sorted(self.ref.events))
         self.starts = [t for t, e in self.events if e == "start"]
@@ -205,24 +205,19 @@ class _Runner:
         norm = math.hypot(*d)
         return d / norm if norm > _TINY else None
 
-    def _enter(self, name: str, t: float, *, initial: bool = False) -> ModeReference:
-        mode = self.automaton.modes[name]
-        kind = reference_kind(mode)
+    def _enter(self, name: str, t: float, *, initial: bool = False):
+        """The :class:`hybrid.mode_reference.ModeReference` mode ``name`` tracks from ``t``."""
+        from hybrid.mode_reference import ModeReference, start_line, start_speed
+
+        kind = self.kinds[name]
         if kind == "hold":
-            point = self.pose if initial else self.ref.next_stop(t)
-            return ModeReference("hold", (float(point[0]), float(point[1])))
+            return ModeReference.hold(self.pose if initial else self.ref.next_stop(t))
         if kind == "start":
-            phi = float(self.pose[2]) + 0.5 * math.atan2(float(np.sum(np.sin(2 * self.beta))),
-                                                         float(np.sum(np.cos(2 * self.beta))))
-            d = np.array([math.cos(phi), math.sin(phi)])
             toward = self._motion_direction(t)
             if toward is None:
                 toward = self.ref.velocity(t)[:2]
-            if float(d @ toward) < 0.0:
-                d = -d
-            return ModeReference("start", (float(self.pose[0]), float(self.pose[1])),
-                                 (float(d[0]), float(d[1])), t,
-                                 start_speed(self.spec, mode, self.spec.robot))
+            return start_line(self.pose, self.beta, toward, t,
+                              start_speed(self.robot, self.spec, self.automaton.modes[name]))
         return ModeReference("trajectory")
 
     def valuation(self, t: float) -> _Valuation:
@@ -276,7 +271,7 @@ class _Runner:
         elif moving:
             psi = math.atan2(vy, vx)
             self.beta = np.array([b + _wrap_half_pi(psi - b) for b in self.beta])
-        elif reference_kind(self.automaton.modes[self.mode]) == "hold":
+        elif self.kinds[self.mode] == "hold":
             toward = self._motion_direction(t)
             if toward is not None:
                 psi = math.atan2(float(toward[1]), float(toward[0])) - theta

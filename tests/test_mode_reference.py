@@ -1,0 +1,89 @@
+"""What each controller kind tracks: one statement for the runtime and the verifier."""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+
+import numpy as np
+import pytest
+
+from _verify_support import plan, spec_text
+from automata import load_spec
+from automata.errors import SpecError
+from hybrid.mode_reference import ModeReference, reference_kind, resets_position, start_line, start_speed
+from hybrid.rest import StartController
+from hybrid.robot import Robot
+
+# wheel 1 at (0.5, 0.4) and wheel 2 at (-0.5, 0.4), written in polar form (l, gamma)
+POLAR = {"{name: front_left, x: 0.5, y: 0.4}": "{name: front_left, l: 0.6403124237, gamma: 0.6747409422}",
+         "{name: rear_left, x: -0.5, y: 0.4}": "{name: rear_left, l: 0.6403124237, gamma: 2.4668517114}"}
+
+
+def test_kinds_of_the_default_modes(spec):
+    kinds = {name: reference_kind(mode) for name, mode in spec.automaton.modes.items()}
+    assert kinds == {"q0": "start", "q1": "trajectory", "q2": "trajectory", "q3": "trajectory", "q4": "hold"}
+    assert [name for name, mode in spec.automaton.modes.items() if resets_position(mode)] == ["q0"]
+
+
+def test_start_speed_is_f_n_l12_for_cartesian_and_polar_wheels(spec, robot):
+    q0 = spec.automaton.modes["q0"]
+    w1, w2 = spec.robot["wheels"][:2]
+    l12 = math.dist((w1["x"], w1["y"]), (w2["x"], w2["y"]))
+    assert start_speed(robot, spec, q0) == pytest.approx(2.0 * spec.value("n") * l12, rel=1e-12)
+    assert start_speed(robot, spec, q0) == StartController(q0, robot, spec).speed
+    polar = load_spec(spec_text(POLAR))
+    assert "x" not in polar.robot["wheels"][0]
+    assert start_speed(Robot.from_spec(polar), polar, polar.automaton.modes["q0"]) == pytest.approx(
+        start_speed(robot, spec, q0), rel=1e-9)
+    tripled = dataclasses.replace(q0, settings={"eta_ref_factor": 3})
+    assert start_speed(robot, spec, tripled) == pytest.approx(1.5 * start_speed(robot, spec, q0))
+
+
+def test_start_speed_errors_are_located(spec, robot):
+    q0 = spec.automaton.modes["q0"]
+    with pytest.raises(SpecError, match=r"modes\.q0\.settings\.eta_ref_factor.*positive number"):
+        start_speed(robot, spec, dataclasses.replace(q0, settings={"eta_ref_factor": 0}))
+    no_n = dataclasses.replace(spec, parameters={k: v for k, v in spec.parameters.items() if k != "n"})
+    with pytest.raises(SpecError, match=r"parameters.*needs the parameter 'n'"):
+        start_speed(robot, no_n, q0)
+
+
+def test_start_line_points_toward_the_next_motion_and_integrates_its_velocity():
+    pose, beta = (1.0, 2.0, 0.5), np.full(4, 0.3)
+    ahead = start_line(pose, beta, (math.cos(0.8), math.sin(0.8)), 4.0, 0.2)
+    behind = start_line(pose, beta + math.pi, (-math.cos(0.8), -math.sin(0.8)), 4.0, 0.2)
+    assert ahead.kind == "start" and ahead.point == (1.0, 2.0) and ahead.time == 4.0
+    np.testing.assert_allclose(ahead.direction, (math.cos(0.8), math.sin(0.8)), atol=1e-12)
+    np.testing.assert_allclose(behind.direction, (-math.cos(0.8), -math.sin(0.8)), atol=1e-12)
+    p0, v0 = ahead.pose_velocity(4.0, heading=0.7)
+    np.testing.assert_allclose(p0, (1.0, 2.0, 0.7))                     # zero position error at entry
+    h = 1e-3
+    p1, _ = ahead.pose_velocity(6.0)
+    p2, _ = ahead.pose_velocity(6.0 + h)
+    np.testing.assert_allclose((p2 - p1) / h, v0, atol=1e-9)
+    assert math.hypot(v0[0], v0[1]) == pytest.approx(0.2) and v0[2] == 0.0
+
+
+def test_hold_and_trajectory_against_a_plan():
+    reference = plan("straight").reference()
+    pose, velocity, _ = reference.state(3.0)
+    hold = ModeReference.hold((5.0, -1.0, 9.0))
+    assert hold == ModeReference("hold", (5.0, -1.0))
+    hp, hv = hold.at(3.0, reference)
+    np.testing.assert_allclose(hp, (5.0, -1.0, pose[2]))                 # heading entry: the plan's
+    assert np.all(hv == 0.0)
+    tp, tv = ModeReference("trajectory").at(3.0, reference)
+    np.testing.assert_array_equal(tp, pose)
+    np.testing.assert_array_equal(tv, velocity)
+    with pytest.raises(ValueError, match="no pose of its own"):
+        ModeReference("trajectory").pose_velocity(3.0)
+
+
+def test_verifier_predicts_the_same_schedule_with_polar_wheels(spec):
+    from verify.schedule import predict_schedule
+
+    polar = load_spec(spec_text(POLAR))
+    cartesian = predict_schedule(spec, plan("sideways"))
+    assert "q0" in cartesian.sequence()
+    assert predict_schedule(polar, plan("sideways")).sequence() == cartesian.sequence()
