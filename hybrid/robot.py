@@ -192,10 +192,8 @@ class Robot:
 
         Parameters
         ----------
-        b1, b2 : float
-            Plane angles of the pair (rad).
-        pair : sequence of two ints
-            Control pair.
+        b1, b2, pair
+            As for :meth:`complete_angles`.
         current : sequence of 2 floats, optional
             Present angles of the other two wheels, in wheel order (180° rule).
 
