@@ -4,7 +4,8 @@ Generic: nothing here knows what the automata model. A transition whose
 event label both automata use fires jointly with a transition of the other
 automaton carrying the same label; every other transition (no event, or an
 event only one automaton knows) fires alone while the other automaton stays.
-Guards of a joint step are conjoined. Only modes reachable from the pair of
+Guards of a joint step are conjoined (their expression trees too, so the
+lints and z3 decide on the product). Only modes reachable from the pair of
 initial modes are built (syntactic reachability: guards are not evaluated).
 
 ``sinks`` names modes of the first automaton that absorb: every product mode
@@ -19,6 +20,7 @@ from __future__ import annotations
 from collections import deque
 from types import MappingProxyType
 
+from automata.expressions import junction
 from automata.model import Guard, HybridAutomaton, Mode, Transition
 
 __all__ = ["synchronized_product", "product_name", "SEPARATOR"]
@@ -34,9 +36,10 @@ def product_name(first: str, second: str) -> str:
 def _conjoin(a: Guard | None, b: Guard | None) -> Guard | None:
     if a is None or b is None:
         return a if b is None else b
+    tree = None if a.tree is None or b.tree is None else junction("and", [a.tree, b.tree])
     return Guard(text=f"({a.text}) and ({b.text})", where=f"{a.where} & {b.where}",
                  variables=a.variables | b.variables,
-                 evaluate=lambda v, a=a, b=b: a(v) and b(v))
+                 evaluate=lambda v, a=a, b=b: a(v) and b(v), tree=tree)
 
 
 def synchronized_product(first: HybridAutomaton, second: HybridAutomaton, *,

@@ -195,17 +195,21 @@ def _q(value: float) -> Any:
     return z3.Q(exact.numerator, exact.denominator)
 
 
+def _decide(verdict: str, where: str, question: str, found: Finding, *, on: str = "sat") -> list[Finding]:
+    """The finding of one z3 query: ``undecided`` on ``unknown``, ``found`` on the verdict ``on``."""
+    if verdict == "unknown":
+        return [Finding("undecided", where, f"z3 could not decide whether {question}")]
+    return [found] if verdict == on else []
+
+
 def _never_enabled(solver: _Solver, t: Transition) -> list[Finding]:
     if t.guard is None:
         return []
     verdict, _ = solver.witness((t,))
     edge = f"transition {t.index} ({t.source} -> {t.target})"
-    if verdict == "unknown":
-        return [Finding("undecided", t.where, f"z3 could not decide whether the guard of {edge} can hold")]
-    if verdict == "sat":
-        return []
-    return [Finding("never-enabled", t.where, f"the guard of {edge} cannot hold inside the variables' "
-                                              "ranges; the transition never fires")]
+    return _decide(verdict, t.where, f"the guard of {edge} can hold",
+                   Finding("never-enabled", t.where, f"the guard of {edge} cannot hold inside the variables' "
+                                                     "ranges; the transition never fires"), on="unsat")
 
 
 def _overlap(solver: _Solver, first: Transition, second: Transition) -> list[Finding]:
@@ -218,12 +222,9 @@ def _overlap(solver: _Solver, first: Transition, second: Transition) -> list[Fin
     verdict, witness = solver.search((first, second))
     pair = f"transitions {first.index} ({first.source} -> {first.target}) and {second.index} " \
            f"({second.source} -> {second.target})"
-    if verdict == "unknown":
-        return [Finding("undecided", second.where, f"z3 could not decide whether {pair} overlap")]
-    if verdict == "unsat":
-        return []
-    return [Finding("overlap", second.where, f"{pair} have priority {first.priority} and their guards "
-                                             "can hold together; the declaration order decides", witness)]
+    return _decide(verdict, second.where, f"{pair} overlap",
+                   Finding("overlap", second.where, f"{pair} have priority {first.priority} and their guards "
+                                                    "can hold together; the declaration order decides", witness))
 
 
 def _chattering(solver: _Solver, automaton: HybridAutomaton, there: Transition,
@@ -237,12 +238,9 @@ def _chattering(solver: _Solver, automaton: HybridAutomaton, there: Transition,
         return []
     verdict, witness = solver.witness((there, back), closed=True)
     pair = f"{there.source} -> {there.target} (transition {there.index}) and back (transition {back.index})"
-    if verdict == "unknown":
-        return [Finding("undecided", back.where, f"z3 could not decide whether {pair} touch")]
-    if verdict == "unsat":
-        return []
-    return [Finding("chattering", back.where, f"{pair}: the guard boundaries touch and neither has "
-                                              "hysteresis nor its mode a min_dwell", witness)]
+    return _decide(verdict, back.where, f"{pair} touch",
+                   Finding("chattering", back.where, f"{pair}: the guard boundaries touch and neither has "
+                                                     "hysteresis nor its mode a min_dwell", witness))
 
 
 def _has_hysteresis(hysteresis: float | Mapping[str, float]) -> bool:
