@@ -22,11 +22,6 @@ DEFAULT = ROOT / "specs" / "trajectories" / "default.yaml"
 
 
 @pytest.fixture(scope="module")
-def spec():
-    return load_spec(SPEC)
-
-
-@pytest.fixture(scope="module")
 def plan():
     return load_trajectory(DEFAULT)
 
