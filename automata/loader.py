@@ -24,7 +24,7 @@ from automata.guards import FUNCTIONS, compile_guard
 from automata.linear import METHODS, MODELS, Design
 from automata.model import HybridAutomaton, Mode, Parameter, Spec, Transition, Variable
 from automata.parameters import resolve_parameters
-from automata.yamlsafe import MAX_BYTES, Document, load_yaml
+from automata.yamlsafe import Document, load_yaml, read_file
 
 __all__ = ["load_spec", "FORMAT_VERSION"]
 
@@ -91,18 +91,7 @@ def _names_a_file(text: str) -> bool:
 def _read(path_or_text: str | Path) -> tuple[str, str]:
     if isinstance(path_or_text, str) and not _names_a_file(path_or_text):
         return path_or_text, "<string>"
-    path = Path(path_or_text)
-    try:
-        size = path.stat().st_size
-        if size > MAX_BYTES:
-            raise SpecError(f"file too large: {size} bytes, the limit is {MAX_BYTES}", where=str(path))
-        return path.read_text(encoding="utf-8"), str(path)
-    except FileNotFoundError:
-        raise SpecError("no such spec file", where=str(path)) from None
-    except UnicodeDecodeError as exc:
-        raise SpecError(f"not UTF-8 text ({exc.reason} at byte {exc.start})", where=str(path)) from None
-    except OSError as exc:
-        raise SpecError(f"cannot read the spec: {exc.strerror or exc}", where=str(path)) from None
+    return read_file(path_or_text, what="spec"), str(path_or_text)
 
 
 def _kind(value: Any) -> str:

@@ -20,6 +20,7 @@ import math
 import re
 from collections.abc import Mapping
 from dataclasses import dataclass, field
+from pathlib import Path
 from typing import Any
 
 import yaml
@@ -27,7 +28,7 @@ import yaml
 from automata.errors import SpecError
 from automata.model import Spec
 
-__all__ = ["Document", "load_yaml", "MAX_BYTES", "MAX_NODES", "MAX_DEPTH"]
+__all__ = ["Document", "load_yaml", "read_file", "MAX_BYTES", "MAX_NODES", "MAX_DEPTH"]
 
 MAX_BYTES = 1 << 20
 MAX_NODES = 100_000
@@ -89,6 +90,36 @@ class Document:
 
     # One locating rule for every file: that of Spec.
     where = Spec.where
+
+
+def read_file(path: str | Path, *, what: str) -> str:
+    """The UTF-8 text of the file ``path``, refusing files above :data:`MAX_BYTES` before reading.
+
+    Parameters
+    ----------
+    path : str or Path
+        The file.
+    what : str
+        What the file holds, for the messages (``"spec"``, ``"trajectory"``, ``"wheel-set"``).
+
+    Raises
+    ------
+    SpecError
+        Located at the path: no such file, not readable (a directory, no permission),
+        too large, not UTF-8.
+    """
+    path = Path(path)
+    try:
+        size = path.stat().st_size
+        if size > MAX_BYTES:
+            raise SpecError(f"file too large: {size} bytes, the limit is {MAX_BYTES}", where=str(path))
+        return path.read_text(encoding="utf-8")
+    except FileNotFoundError:
+        raise SpecError(f"no such {what} file", where=str(path)) from None
+    except UnicodeDecodeError as exc:
+        raise SpecError(f"not UTF-8 text ({exc.reason} at byte {exc.start})", where=str(path)) from None
+    except OSError as exc:
+        raise SpecError(f"cannot read the {what}: {exc.strerror or exc}", where=str(path)) from None
 
 
 def load_yaml(text: str, *, source: str = "<string>", max_bytes: int = MAX_BYTES,

@@ -17,7 +17,7 @@ from typing import Any
 import numpy as np
 
 from automata.errors import SpecError, TrajectoryError
-from automata.yamlsafe import Document, load_yaml
+from automata.yamlsafe import Document, load_yaml, read_file
 from hybrid.trajectory import Interval, Leg, TrajectoryPlan, Waypoint
 
 __all__ = ["parse_trajectory", "FORMAT_VERSION", "DEFAULT_PHASE"]
@@ -114,17 +114,12 @@ def _kind(value: Any) -> str:
 
 
 def _document(path_or_text: str | Path) -> Document:
-    if isinstance(path_or_text, Path) or ("\n" not in path_or_text
-                                          and not path_or_text.lstrip().startswith("{")):
-        path = Path(path_or_text)
-        try:
-            text, source = path.read_text(encoding="utf-8"), str(path)
-        except (OSError, UnicodeDecodeError) as exc:
-            raise TrajectoryError(f"cannot read trajectory file: {exc.strerror or exc}",
-                                  where=str(path)) from None
-    else:
-        text, source = path_or_text, "<string>"
     try:
+        if isinstance(path_or_text, Path) or ("\n" not in path_or_text
+                                              and not path_or_text.lstrip().startswith("{")):
+            text, source = read_file(path_or_text, what="trajectory"), str(path_or_text)
+        else:
+            text, source = path_or_text, "<string>"
         return load_yaml(text, source=source)
     except SpecError as exc:
         raise TrajectoryError(exc.message, where=exc.where) from None

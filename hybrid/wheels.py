@@ -33,7 +33,6 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
-from pathlib import Path
 from typing import Any
 
 import numpy as np
@@ -173,15 +172,16 @@ def load_wheelset(source: Any) -> WheelSet:
     Raises
     ------
     automata.errors.SpecError
-        Unknown wheel kind or key, missing or bad number, located ``file:line: path``.
+        Unreadable file, unknown wheel kind or key, missing or bad number, located
+        ``file:line: path``.
     """
-    from automata.yamlsafe import load_yaml
+    from automata.yamlsafe import load_yaml, read_file
 
     if isinstance(source, dict):
         data, where, name = source, (lambda path: path), "wheelset"
     else:
         text, name = (source, "<string>") if isinstance(source, str) and "\n" in source else \
-            (Path(source).read_text(encoding="utf-8"), str(source))
+            (read_file(source, what="wheel-set"), str(source))
         doc = load_yaml(text, source=name)
         data, where = doc.data, doc.where
     if not isinstance(data, dict):

@@ -311,7 +311,7 @@ def test_bad_input(text, line, path, message):
 
 def test_unreadable_file(tmp_path):
     missing = tmp_path / "missing.yaml"
-    with pytest.raises(TrajectoryError, match="cannot read trajectory file") as caught:
+    with pytest.raises(TrajectoryError, match="no such trajectory file") as caught:
         load_trajectory(missing)
     assert caught.value.where == str(missing)
 

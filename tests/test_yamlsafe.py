@@ -5,7 +5,7 @@ from __future__ import annotations
 import pytest
 
 from automata.errors import SpecError
-from automata.yamlsafe import load_yaml
+from automata.yamlsafe import MAX_BYTES, load_yaml, read_file
 
 ROOT_SPEC = "specs/field_robot.yaml"
 
@@ -101,3 +101,27 @@ def test_very_deep_nesting_does_not_crash():
 def test_empty_document_is_none():
     assert load_yaml("").data is None
     assert load_yaml("# only a comment\n").data is None
+
+
+@pytest.mark.parametrize(("make", "message"), [
+    (lambda d: d / "missing.yaml", "no such wheel-set file"),
+    (lambda d: d, "cannot read the wheel-set: Is a directory"),
+    (lambda d: _write(d / "latin.yaml", "name: caf\xe9\n".encode("latin-1")), "not UTF-8 text (invalid continuation byte at byte 9)"),
+    (lambda d: _write(d / "big.yaml", b"#" * (MAX_BYTES + 1)), f"file too large: {MAX_BYTES + 1} bytes, the limit is {MAX_BYTES}"),
+])
+def test_read_file_refusals_name_the_file(tmp_path, make, message):
+    path = make(tmp_path)
+    with pytest.raises(SpecError) as info:
+        read_file(path, what="wheel-set")
+    assert info.value.where == str(path)
+    assert str(info.value) == f"{path}: {message}"
+
+
+def test_read_file_reads_utf8_text(tmp_path):
+    path = _write(tmp_path / "ok.yaml", "name: café\n".encode("utf-8"))
+    assert read_file(str(path), what="spec") == "name: café\n"
+
+
+def _write(path, data: bytes):
+    path.write_bytes(data)
+    return path
