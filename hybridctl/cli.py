@@ -24,11 +24,19 @@ COMMANDS: dict[str, tuple[str, str]] = {
     "graph": ("hybridctl.commands.graph", "draw a spec's automaton as DOT or JSON"),
     "simulate": ("hybridctl.commands.simulate", "simulate the supervisor over the robot"),
     "verify": ("hybridctl.commands.verify", "check a trajectory for switching stability"),
+    "mobility": ("hybridctl.commands.mobility", "degrees of mobility, steerability, maneuverability of a wheel set"),
 }
 
 
+class _Parser(argparse.ArgumentParser):
+    """A usage error prints its one-line message first, then the usage, and exits 2."""
+
+    def error(self, message: str):
+        self.exit(2, f"{self.prog}: error: {message}\n{self.format_usage()}")
+
+
 def _parser() -> tuple[argparse.ArgumentParser, dict[str, object]]:
-    parser = argparse.ArgumentParser(
+    parser = _Parser(
         prog="hybridctl",
         description="Hybrid-automaton supervisors for four-wheel-steered robots, and their verification.",
     )
@@ -49,9 +57,12 @@ def _parser() -> tuple[argparse.ArgumentParser, dict[str, object]]:
 
 
 def main(argv: Sequence[str] | None = None) -> int:
-    """Run the command line; return the exit status."""
+    """Run the command line; return the exit status (usage errors too: 2)."""
     parser, modules = _parser()
-    args = parser.parse_args(argv)
+    try:
+        args = parser.parse_args(argv)
+    except SystemExit as exc:  # --help, --version, a usage error: the status, not an exit
+        return exc.code if isinstance(exc.code, int) else 0
     if args.command is None:
         parser.print_help()
         return 2

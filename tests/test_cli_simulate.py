@@ -42,16 +42,38 @@ def test_default_run_writes_everything(default_out):
     assert not [p for p in folder.parent.iterdir() if p.name.startswith(".")]
 
 
-def test_rerun_replaces_the_output_directory(tmp_path, capsys):
+def test_rerun_replaces_a_previous_output_directory(tmp_path, capsys):
     folder = tmp_path / "out"
     folder.mkdir()
-    (folder / "stale.txt").write_text("old", encoding="utf-8")
+    (folder / "path.png").write_bytes(b"old figure")  # a previous run with --plot --format png
+    (folder / "summary.json").write_text("{}", encoding="utf-8")
     args = ["simulate", str(SPEC), "--trajectory", str(TRAJECTORIES / "straight.yaml"), "--out", str(folder),
             "--format", "svg", "--plot", "--duration", "3"]
     assert main(args) == 0
     assert sorted(p.name for p in folder.iterdir()) == ["path.svg", "signals.svg", "summary.json", "trace.csv"]
     assert "modes visited" in capsys.readouterr().out
     assert [p.name for p in tmp_path.iterdir()] == ["out"]
+
+
+def test_a_directory_of_other_files_is_never_replaced(tmp_path, capsys, monkeypatch):
+    folder = tmp_path / "notes"
+    folder.mkdir()
+    (folder / "thesis.tex").write_text("precious", encoding="utf-8")
+    (folder / "trace.csv").mkdir()  # an output name, but a directory
+    args = ["simulate", "--trajectory", str(TRAJECTORIES / "straight.yaml"), "--duration", "0.5", "--out"]
+    assert main([*args, str(folder)]) == 2
+    assert capsys.readouterr().err.splitlines()[0] == (
+        f"hybridctl simulate: error: --out: {str(folder)!r} holds files that are not a simulation's output "
+        "(thesis.tex, trace.csv); not replacing it")
+    assert (folder / "thesis.tex").read_text(encoding="utf-8") == "precious"
+    monkeypatch.chdir(folder)
+    assert main([*args, "."]) == 2  # the working directory is a directory of other files too
+    assert "'.' holds files that are not a simulation's output" in capsys.readouterr().err
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["notes"]
+    assert main([*args, "/"]) == 2
+    assert "cannot write into the root directory" in capsys.readouterr().err
+    assert main([*args, ""]) == 2
+    assert "--out: expected a directory name, found an empty one" in capsys.readouterr().err
 
 
 def _bad_spec(tmp_path, old: str, new: str) -> Path:
@@ -112,7 +134,6 @@ def test_output_parent_must_exist(tmp_path, capsys):
 
 
 def test_unknown_plant_is_rejected_by_the_parser(capsys):
-    with pytest.raises(SystemExit) as exc:
-        main(["simulate", "--plant", "wheelbarrow"])
-    assert exc.value.code == 2
-    assert "wheelbarrow" in capsys.readouterr().err
+    assert main(["simulate", "--plant", "wheelbarrow"]) == 2
+    first = capsys.readouterr().err.splitlines()[0]
+    assert first.startswith("hybridctl simulate: error: argument --plant: invalid choice: 'wheelbarrow'")

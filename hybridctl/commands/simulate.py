@@ -9,7 +9,8 @@ embedded default spec and the embedded trajectory its
 figures (``path.png``, ``signals.png``). Everything is written into a
 temporary directory beside ``DIR`` and moved into place only when complete:
 on an error nothing is left behind, and an existing ``DIR`` is replaced only
-by a complete new one.
+by a complete new one — and only when it holds nothing but a previous run's
+files (``OUTPUTS``): a directory of other files is refused (exit 2), untouched.
 
 Exit status: 0 success, 2 bad input (located message on stderr).
 """
@@ -18,7 +19,11 @@ from __future__ import annotations
 
 import argparse
 
-__all__ = ["configure", "run", "trajectory_argument"]
+__all__ = ["configure", "run", "trajectory_argument", "OUTPUTS"]
+
+FORMATS = ("png", "svg")
+#: The files ``--out DIR`` may hold: a directory holding anything else is never replaced.
+OUTPUTS = frozenset({"trace.csv", "summary.json"} | {f"{stem}.{fmt}" for stem in ("path", "signals") for fmt in FORMATS})
 
 
 def configure(parser: argparse.ArgumentParser) -> None:
@@ -28,7 +33,7 @@ def configure(parser: argparse.ArgumentParser) -> None:
                         help="trajectory file (default: the embedded one named by simulation.trajectory)")
     parser.add_argument("--out", metavar="DIR", help="write trace.csv, summary.json (and figures) into DIR")
     parser.add_argument("--plot", action="store_true", help="also draw the figures (needs --out)")
-    parser.add_argument("--format", choices=("png", "svg"), default="png", help="figure format (default png)")
+    parser.add_argument("--format", choices=FORMATS, default="png", help="figure format (default png)")
     parser.add_argument("--json", action="store_true", help="print the summary as JSON")
     parser.add_argument("--plant", choices=("kinematic", "dynamic"),
                         help="plant model (default: simulation.plant of the spec)")
@@ -55,8 +60,33 @@ def trajectory_argument(spec, value: str | None):
     return load_trajectory(known[name])
 
 
-def _write(result, out: str, *, plot: bool, fmt: str, robot) -> None:
-    """Write the outputs into a temporary sibling of ``out``, then move it into place."""
+def _target(out: str):
+    """The output directory ``out``, checked before the run: its parent exists, and it is new
+    or holds nothing but the files of a previous run (never a directory of other files)."""
+    import os
+    from pathlib import Path
+
+    from automata.errors import SimulationError
+
+    if not out:
+        raise SimulationError("expected a directory name, found an empty one", where="--out")
+    target = Path(os.path.abspath(out))  # "." and ".." resolved, symbolic links kept
+    if not target.name:
+        raise SimulationError("cannot write into the root directory; name a new directory", where="--out")
+    if not target.parent.is_dir():
+        raise SimulationError(f"the parent directory of the output {out!r} does not exist", where="--out")
+    if target.exists() and not target.is_dir():
+        raise SimulationError(f"{out!r} exists and is not a directory", where="--out")
+    if target.is_dir():
+        others = sorted(p.name for p in target.iterdir() if p.name not in OUTPUTS or not p.is_file())
+        if others:
+            raise SimulationError(f"{out!r} holds files that are not a simulation's output ({', '.join(others[:3])}"
+                                  f"{', ...' if len(others) > 3 else ''}); not replacing it", where="--out")
+    return target
+
+
+def _write(result, target, *, plot: bool, fmt: str, robot) -> None:
+    """Write the outputs into a temporary sibling of ``target``, then move it into place."""
     import os
     import shutil
     import tempfile
@@ -64,17 +94,15 @@ def _write(result, out: str, *, plot: bool, fmt: str, robot) -> None:
 
     from automata.errors import SimulationError
 
-    target = Path(out)
-    parent = target.resolve().parent
-    if not parent.is_dir():
-        raise SimulationError(f"the parent directory of the output {str(target)!r} does not exist", where="--out")
-    if target.exists() and not target.is_dir():
-        raise SimulationError(f"{str(target)!r} exists and is not a directory", where="--out")
-    staging = Path(tempfile.mkdtemp(prefix=f".{target.name}.", dir=parent))
+    parent = target.parent
+    try:
+        staging = Path(tempfile.mkdtemp(prefix=f".{target.name}.", dir=parent))
+    except OSError as exc:
+        raise SimulationError(f"cannot write here: {exc.strerror or exc}", where=str(target)) from None
     umask = os.umask(0)
     os.umask(umask)
-    os.chmod(staging, 0o777 & ~umask)
     try:
+        os.chmod(staging, 0o777 & ~umask)
         result.to_csv(staging / "trace.csv")
         (staging / "summary.json").write_text(result.to_json() + "\n", encoding="utf-8")
         if plot:
@@ -83,11 +111,20 @@ def _write(result, out: str, *, plot: bool, fmt: str, robot) -> None:
             plot_result(result, staging, fmt=fmt, robot=robot)
         if target.exists():
             retired = Path(tempfile.mkdtemp(prefix=f".{target.name}.old.", dir=parent))
-            target.rename(retired / target.name)
-            staging.rename(target)
-            shutil.rmtree(retired, ignore_errors=True)
+            try:
+                target.rename(retired / target.name)
+                try:
+                    staging.rename(target)
+                except OSError:
+                    (retired / target.name).rename(target)  # the previous output stays
+                    raise
+            finally:
+                shutil.rmtree(retired, ignore_errors=True)
         else:
             staging.rename(target)
+    except OSError as exc:
+        shutil.rmtree(staging, ignore_errors=True)
+        raise SimulationError(f"cannot write the output: {exc.strerror or exc}", where=str(target)) from None
     except BaseException:
         shutil.rmtree(staging, ignore_errors=True)
         raise
@@ -106,10 +143,11 @@ def run(args: argparse.Namespace) -> int:
     for mode in spec.automaton.modes.values():
         if mode.design is not None:
             mode.design.gain  # noqa: B018 - an infeasible design fails here, before any output
+    target = None if args.out is None else _target(args.out)
     plan = trajectory_argument(spec, args.trajectory)
     robot = Robot.from_spec(spec)
     result = simulate(spec, plan, plant=args.plant, seed=args.seed, duration=args.duration)
-    if args.out:
-        _write(result, args.out, plot=args.plot, fmt=args.format, robot=robot)
+    if target is not None:
+        _write(result, target, plot=args.plot, fmt=args.format, robot=robot)
     print(result.to_json() if args.json else result.text())
     return 0

@@ -26,8 +26,38 @@ def configure(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--no-fix", action="store_true", help="do not synthesize a fix when UNSAFE")
     parser.add_argument("--composition", metavar="FILE",
                         help="write the abstraction x planner composition (.json or .dot)")
-    parser.add_argument("--timeout", type=float, default=10.0, metavar="S",
+    parser.add_argument("--timeout", type=_seconds, default=10.0, metavar="S",
                         help="solver timeout in seconds (default 10); on timeout: UNKNOWN, exit 3")
+
+
+def _seconds(value: str) -> float:
+    """A positive finite number of seconds (argparse type: a usage error otherwise)."""
+    import math
+
+    try:
+        seconds = float(value)
+    except ValueError:
+        seconds = math.nan
+    if not (math.isfinite(seconds) and seconds > 0.0):
+        raise argparse.ArgumentTypeError(f"expected a positive number of seconds, found {value!r}")
+    return seconds
+
+
+def _composition_path(target: str):
+    """The ``--composition`` file, checked before the verification runs."""
+    from pathlib import Path
+
+    from automata.errors import VerificationError
+
+    path = Path(target)
+    if path.suffix not in (".json", ".dot"):
+        raise VerificationError(f"composition file must end in .json or .dot, found {path.name!r}",
+                                where="--composition")
+    if not path.absolute().parent.is_dir():
+        raise VerificationError(f"the parent directory of {target!r} does not exist", where="--composition")
+    if path.is_dir():
+        raise VerificationError(f"{target!r} is a directory", where="--composition")
+    return path
 
 
 def _trajectory(value: str):
@@ -41,22 +71,17 @@ def _trajectory(value: str):
     return trajectory_path(value)
 
 
-def _export(spec, trajectory, target: str) -> None:
+def _export(spec, trajectory, path) -> None:
     """Write the composition, with each mode's constants from this trajectory's worst activation."""
-    from pathlib import Path
-
-    from automata.errors import VerificationError
+    from hybridctl.commands.graph import write_atomically
     from verify.check import analysis_for, concrete_outcome, load_inputs
     from verify.composition import composition, composition_dot, composition_json, worst_abstractions
 
-    path = Path(target)
-    if path.suffix not in (".json", ".dot"):
-        raise VerificationError(f"composition file must end in .json or .dot, found {path.name!r}")
     spec, plan = load_inputs(spec, trajectory)
     analysis = analysis_for(spec)
     timed = plan if plan.is_timed else plan.with_durations(lambda iv: iv.lo)
     product = composition(analysis, worst_abstractions(analysis, concrete_outcome(analysis, timed)[1]))
-    path.write_text(composition_json(product) if path.suffix == ".json" else composition_dot(product))
+    write_atomically(path, composition_json(product) if path.suffix == ".json" else composition_dot(product))
 
 
 def run(args: argparse.Namespace) -> int:
@@ -67,6 +92,7 @@ def run(args: argparse.Namespace) -> int:
     from verify.check import check_trajectory
 
     spec = spec_argument(args.spec)
+    composition = None if args.composition is None else _composition_path(args.composition)
     result = check_trajectory(spec, _trajectory(args.trajectory), symbolic=args.symbolic,
                               synthesize=not args.no_fix, timeout=args.timeout)
     if args.replay and result.counterexample is not None:
@@ -75,8 +101,8 @@ def run(args: argparse.Namespace) -> int:
 
         result = dataclasses.replace(result, replay=replay_counterexample(
             spec, result.trajectory, result.counterexample, simulate=simulate).describe())
-    if args.composition:
-        _export(spec, result.trajectory, args.composition)
+    if composition is not None:
+        _export(spec, result.trajectory, composition)
     if args.json:
         print(result.to_json(indent=2))
     else:
