@@ -9,12 +9,9 @@
   The note prints the growth curve (waypoints: time).
 * ``verify.predict.10wp``: prediction of the supervisor's schedule on the
   nominal closed loop (the part of ``check_trajectory`` that is not the check).
-* ``verify.check.10wp``: ``check_trajectory(spec, plan, stride=5)`` end to end
-  in-process, warm (certificates cached; guards tried every 0.1 s and at every
-  event and dwell expiry, the switch tick then found exactly; identical
-  schedules to the exact prediction on all example trajectories) -- the
-  planner's inner-loop setting; ``verify.check.10wp.exact``: the same with the
-  default ``stride=1`` (guards every tick, as the runtime).
+* ``verify.check.10wp``: ``check_trajectory(spec, plan)`` end to end in-process,
+  warm (certificates cached): the exact prediction (guards tried at every tick,
+  as the runtime) plus the check -- the planner's inner-loop setting.
 * ``verify.symbolic.default``: the z3 check of the default spec with its
   planner on the default trajectory (Spacer plus the invariant re-check).
 * ``verify.cli``: wall time of ``python -m hybridctl verify default`` (a subprocess,
@@ -99,11 +96,11 @@ def _predict(state):
     return predict_schedule(spec, plan, closed_loops=loops)
 
 
-def _end_to_end(state, stride: int = 1):
+def _end_to_end(state):
     from verify.check import check_trajectory
 
     spec, _, plan, _, _ = state
-    return check_trajectory(spec, plan, stride=stride)
+    return check_trajectory(spec, plan)
 
 
 def _symbolic_setup():
@@ -132,11 +129,9 @@ BENCHMARKS = [
     Benchmark(name="verify.concrete.10000wp",
               setup=lambda: (lambda p: (p[1], _tiled(p[3], 1111)))(_prepared()), run=_check,
               budget=2.0, number=1, repeat=5, note=_growth()),
-    Benchmark(name="verify.predict.10wp", setup=_prepared, run=_predict, budget=0.5, number=1, repeat=5),
-    Benchmark(name="verify.check.10wp", setup=_prepared, run=lambda s: _end_to_end(s, 5),
-              budget=0.020, number=1, repeat=15),
-    Benchmark(name="verify.check.10wp.exact", setup=_prepared, run=_end_to_end, budget=0.150,
-              number=1, repeat=5),
+    Benchmark(name="verify.predict.10wp", setup=_prepared, run=_predict, budget=0.020, number=1, repeat=15),
+    Benchmark(name="verify.check.10wp", setup=_prepared, run=_end_to_end, budget=0.020,
+              number=1, repeat=15),
     Benchmark(name="verify.symbolic.default", setup=_symbolic_setup, run=_symbolic, budget=2.0,
               number=1, repeat=5),
     Benchmark(name="verify.cli", run=_cli, budget=1.5, number=1, repeat=5, warmup=1),

@@ -6,6 +6,7 @@ import numpy as np
 import pytest
 
 from _verify_support import plan, spec
+from verify.nominal import follow, guard_array, reference_grid
 from verify.schedule import _expm, predict_schedule
 
 
@@ -54,13 +55,46 @@ def test_prediction_agrees_with_the_simulator(name):
         assert abs(a.time - b.time) <= 0.1
 
 
-@pytest.mark.parametrize("name", ["default", "sideways", "field_survey"])
-def test_strided_prediction_matches_the_exact_one(name):
-    exact = predict_schedule(spec(), plan(name))
-    for stride in (5, 10):
-        fast = predict_schedule(spec(), plan(name), stride=stride)
-        assert [(w.time, w.source, w.target) for w in fast.switches] == \
-            [(w.time, w.source, w.target) for w in exact.switches]
+@pytest.mark.parametrize("name", ["default", "field_survey", "s_curve", "sideways"])
+def test_reference_grid_equals_the_scalar_reference(name):
+    ref = plan(name).with_durations(lambda iv: iv.lo).reference()
+    times = np.arange(0.0, ref.duration + 1.0, 0.02)
+    pose, vel = reference_grid(ref, times)
+    for t, p, v in zip(times, pose, vel):
+        sp, sv, _ = ref.state(float(t))
+        np.testing.assert_allclose(p, sp, rtol=0, atol=1e-12)
+        np.testing.assert_allclose(v, sv, rtol=0, atol=1e-12)
+
+
+def test_wheel_chain_equals_wheel_states_tick_by_tick():
+    from hybrid.robot import Robot
+
+    robot = Robot.from_spec(spec())
+    rng = np.random.default_rng(3)
+    twists = np.cumsum(rng.normal(scale=0.3, size=(400, 3)), axis=0) * [0.1, 0.1, 0.05]
+    twists[100:120] = 0.0                                   # at rest: wheels keep their angles
+    beta, sequential = np.array([0.3, -0.2, 3.0, 0.1]), []
+    for vx, vy, om in twists:
+        if max(abs(vx), abs(vy), abs(om)) > 0.0:
+            beta = np.asarray(robot.wheel_states(vx, vy, om, beta)[0])
+        sequential.append(beta)
+    ux = twists[:, :1] - twists[:, 2:] * np.asarray(robot.ys)
+    uy = twists[:, 1:2] + twists[:, 2:] * np.asarray(robot.xs)
+    chained = follow(np.array([0.3, -0.2, 3.0, 0.1]), np.arctan2(uy, ux), np.hypot(ux, uy) > 1e-12)
+    np.testing.assert_allclose(chained, np.array(sequential), rtol=0, atol=1e-9)
+
+
+def test_guard_arrays_equal_the_compiled_guards():
+    rng = np.random.default_rng(5)
+    n = 2000
+    values = {name: rng.uniform(-2.0, 2.0, n) for name in spec().variables}
+    values["beta1"][:50] = spec().value("B")                 # on the thresholds
+    for tr in spec().automaton.transitions:
+        if tr.guard is None:
+            continue
+        vector = guard_array(tr.guard.tree, values, n)
+        scalar = [tr.guard({k: float(v[i]) for k, v in values.items()}) for i in range(n)]
+        assert vector.tolist() == scalar, tr.guard.text
 
 
 def test_matrix_exponential_against_scipy():

@@ -69,15 +69,12 @@ def load_inputs(spec, trajectory):
     return spec, trajectory
 
 
-def concrete_outcome(analysis: Analysis, plan, *, stride: int = 1):
-    """Predict the schedule of a timed plan and walk it: ``(schedule, outcome)``.
-
-    ``stride``: see :func:`verify.schedule.predict_schedule` (1: exact tick semantics).
-    """
+def concrete_outcome(analysis: Analysis, plan):
+    """Predict the schedule of a timed plan and walk it: ``(schedule, outcome)``."""
     from verify.schedule import predict_schedule
 
     loops = {name: cert.closed_loop for name, cert in analysis.certificates.items()}
-    schedule = predict_schedule(analysis.spec, plan, closed_loops=loops, stride=stride)
+    schedule = predict_schedule(analysis.spec, plan, closed_loops=loops)
     return schedule, check_schedule(analysis, schedule, initial_heading=plan.start_pose[2])
 
 
@@ -132,8 +129,7 @@ def _versions() -> tuple[tuple[str, str], ...]:
 
 
 def check_trajectory(spec, trajectory, *, symbolic: bool = False, synthesize: bool = False,
-                     tolerance: Tolerance | None = None, timeout: float = 10.0,
-                     stride: int = 1) -> VerificationResult:
+                     tolerance: Tolerance | None = None, timeout: float = 10.0) -> VerificationResult:
     """Decide whether a trajectory keeps the switched system stable.
 
     Parameters
@@ -150,10 +146,6 @@ def check_trajectory(spec, trajectory, *, symbolic: bool = False, synthesize: bo
         The settled box (default :class:`verify.penalties.Tolerance`).
     timeout : float
         Solver timeout (s) of the symbolic check; on timeout the verdict is UNKNOWN.
-    stride : int
-        Guard-evaluation stride of the schedule prediction of the concrete check
-        (:func:`verify.schedule.predict_schedule`): 1, the default, is exact; 5 is about
-        four times faster and misses only guard windows shorter than 0.1 s.
 
     Returns
     -------
@@ -182,7 +174,7 @@ def check_trajectory(spec, trajectory, *, symbolic: bool = False, synthesize: bo
         counterexample = sym.counterexample
     else:
         t0 = time.perf_counter()
-        schedule, outcome = concrete_outcome(analysis, plan, stride=stride)
+        schedule, outcome = concrete_outcome(analysis, plan)
         timings.append(("concrete", time.perf_counter() - t0))
         notes.extend(_untaken(spec, schedule))
         verdict = SAFE if outcome.safe else UNSAFE

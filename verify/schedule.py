@@ -30,6 +30,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from verify.nominal import follow, guard_array, reference_grid, wrap_half_pi, wrap_pi
+
 __all__ = ["Switch", "Schedule", "predict_schedule"]
 
 _AXIS = {"x": 0, "y": 1, "theta": 2}
@@ -60,11 +62,6 @@ def _expm(m: np.ndarray) -> np.ndarray:
     for _ in range(squarings):
         out = out @ out
     return out
-
-
-def _spread(beta) -> float:
-    return max((abs(_wrap_half_pi(float(a) - float(b))) for i, a in enumerate(beta)
-                for b in beta[i + 1:]), default=0.0)
 
 
 @dataclass(frozen=True)
@@ -128,39 +125,30 @@ class Schedule:
 
 
 class _Valuation(dict):
-    """The supervisor's variables of the nominal state, computed when a guard reads them."""
+    """The supervisor's variables of the nominal state at one tick, computed when a guard reads them."""
 
-    def __init__(self, run: _Runner, t: float) -> None:
+    def __init__(self, run: _Runner, k: int) -> None:
         super().__init__()
-        self.run, self.t = run, t
-
-    def _twist(self) -> np.ndarray:
-        theta, vel = float(self.run.pose[2]), self.run.vel
-        c, s = math.cos(theta), math.sin(theta)
-        return np.array([c * vel[0] + s * vel[1], -s * vel[0] + c * vel[1], vel[2]])
+        self.run, self.k = run, k
 
     def __missing__(self, name: str) -> float:
-        run, b = self.run, self.run.beta
-        if name.startswith("beta") and name[4:].isdigit():
-            value = _wrap_half_pi(b[int(name[4:]) - 1])
-        elif name in ("eta12", "eta34"):
-            value = run.robot.eta(b, self._twist(), pair=(int(name[3]), int(name[4])))
-        elif name == "speed":
-            value = math.hypot(run.vel[0], run.vel[1])
-        elif name == "heading_error":
-            value = _wrap_pi(float(run.ref.pose(self.t)[2]) - float(run.pose[2]))
-        elif name == "beta_spread":
-            value = _spread(b)
-        else:
-            raise KeyError(name)
+        run = self.run
+        value = float(run.values((name,), run.pose[None], run.vel[None], run.beta[None],
+                                 np.array([self.k]))[name][0])
         self[name] = value
         return value
 
 
-class _Runner:
-    """The nominal run; state at the present tick."""
+def _body(pose: np.ndarray, vel: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Body twist ``(vx, vy, omega)`` of rows of field-frame poses and velocities."""
+    c, s = np.cos(pose[:, 2]), np.sin(pose[:, 2])
+    return c * vel[:, 0] + s * vel[:, 1], -s * vel[:, 0] + c * vel[:, 1], vel[:, 2]
 
-    def __init__(self, spec, plan, dt: float, closed_loops) -> None:
+
+class _Runner:
+    """The nominal run: the state at the present tick and the stretches between ticks."""
+
+    def __init__(self, spec, plan, reference, dt: float, closed_loops, last: int) -> None:
         from hybrid.mode_reference import reference_kind
         from hybrid.robot import Robot
 
@@ -168,15 +156,17 @@ class _Runner:
         self.automaton = spec.automaton
         self.robot = Robot.from_spec(spec)
         self.kinds = {name: reference_kind(mode) for name, mode in self.automaton.modes.items()}
-        self.ref = plan.reference()
+        self.ref = reference
+        self.grid = reference_grid(self.ref, np.arange(last + 2) * dt)
         self.events = tuple(sorted(self.ref.events))
         self.starts = [t for t, e in self.events if e == "start"]
-        self.phi = {}
-        self.axes = {}
+        self.loops, self.powers, self.axes = {}, {}, {}
         for name, mode in self.automaton.modes.items():
             acl = mode.design.closed_loop if closed_loops is None else closed_loops[name]
-            self.phi[name] = _expm(np.asarray(acl, dtype=float) * dt)
+            self.loops[name] = np.asarray(acl, dtype=float)
+            self.powers[name] = _powers(self.loops[name], dt)
             self.axes[name] = [_AXIS[a] for a in mode.design.axes]
+        self.approach: dict[float, tuple[np.ndarray, np.ndarray | None]] = {}
         x0, y0, h0 = plan.start_pose
         self.pose = np.array([x0, y0, h0], dtype=float)
         self.vel = np.zeros(3)
@@ -185,25 +175,36 @@ class _Runner:
         self.entered = 0.0
         self.memory = self._enter(self.mode, 0.0, initial=True)
         self.outgoing = {m: self.automaton.outgoing(m) for m in self.automaton.modes}
-        self.known: tuple[float, np.ndarray] | None = None     # (t, error at t) after an advance
+        self.x: np.ndarray | None = None            # the present mode's error at the present tick
 
-    def _next_start(self, t: float):
-        return next((s for s in self.starts if s > t + _TINY), None)
+    def _start(self, t_start: float) -> tuple[np.ndarray, np.ndarray | None]:
+        """Start pose of the motion starting at ``t_start``, and its unit direction (None: none)."""
+        if t_start not in self.approach:
+            p0 = self.ref.pose(t_start)[:2]
+            later = [s for s, _ in self.events if s > t_start + _TINY]
+            horizon = min([1.0] + [s - t_start for s in later[:1]])
+            d = self.ref.pose(min(t_start + horizon, self.ref.duration))[:2] - p0
+            norm = math.hypot(*d)
+            self.approach[t_start] = (p0, d / norm if norm > _TINY else None)
+        return self.approach[t_start]
 
-    def _motion_direction(self, t: float) -> np.ndarray | None:
-        """Direction of the next motion: toward the next start pose if far, else along it."""
-        t_start = next((s for s in self.starts if s >= t - 2.0 * self.dt), None)
-        if t_start is None:
-            return None
-        p0 = self.ref.pose(t_start)
-        d = p0[:2] - self.pose[:2]
-        if math.hypot(*d) > _APPROACH:
-            return d / math.hypot(*d)
-        later = [s for s, _ in self.events if s > t_start + _TINY]
-        horizon = min([1.0] + [s - t_start for s in later[:1]])
-        d = self.ref.pose(min(t_start + horizon, self.ref.duration))[:2] - p0[:2]
-        norm = math.hypot(*d)
-        return d / norm if norm > _TINY else None
+    def _toward(self, position: np.ndarray, times: np.ndarray) -> np.ndarray:
+        """Per row the field direction of the next motion: toward the next start pose if far
+        (more than 0.1 m), else along the motion; NaN rows where there is none."""
+        out = np.full((len(times), 2), np.nan)
+        which = np.searchsorted(self.starts, times - 2.0 * self.dt, side="left")
+        for i in np.unique(which):
+            if i >= len(self.starts):
+                continue
+            rows = which == i
+            p0, along = self._start(self.starts[i])
+            d = p0[None, :] - position[rows]
+            norm = np.hypot(d[:, 0], d[:, 1])
+            far = norm > _APPROACH
+            out[np.flatnonzero(rows)[far]] = d[far] / norm[far, None]
+            if along is not None:
+                out[np.flatnonzero(rows)[~far]] = along
+        return out
 
     def _enter(self, name: str, t: float, *, initial: bool = False):
         """The :class:`hybrid.mode_reference.ModeReference` mode ``name`` tracks from ``t``."""
@@ -213,16 +214,12 @@ class _Runner:
         if kind == "hold":
             return ModeReference.hold(self.pose if initial else self.ref.next_stop(t))
         if kind == "start":
-            toward = self._motion_direction(t)
-            if toward is None:
+            toward = self._toward(self.pose[None, :2], np.array([t]))[0]
+            if np.isnan(toward[0]):
                 toward = self.ref.velocity(t)[:2]
             return start_line(self.pose, self.beta, toward, t,
                               start_speed(self.robot, self.spec, self.automaton.modes[name]))
         return ModeReference("trajectory")
-
-    def valuation(self, t: float) -> _Valuation:
-        """The guard valuation of the nominal run at ``t`` (each variable computed on first read)."""
-        return _Valuation(self, t)
 
     def error(self, t: float) -> np.ndarray:
         """The present mode's error state ``[e; e_dot]`` of the nominal run at ``t``."""
@@ -233,68 +230,151 @@ class _Runner:
             x[axes.index(2)] = _wrap_pi(x[axes.index(2)])
         return x
 
-    def snapshot(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-        return self.pose.copy(), self.vel.copy(), self.beta.copy()
+    def values(self, names, pose, vel, beta, ticks) -> dict[str, np.ndarray]:
+        """The supervisor's variables ``names`` on rows of states at the given ticks."""
+        out = {}
+        for name in names:
+            if name.startswith("beta") and name[4:].isdigit():
+                out[name] = wrap_half_pi(beta[:, int(name[4:]) - 1])
+            elif name in ("eta12", "eta34"):
+                i, j = int(name[3]), int(name[4])
+                sig = np.asarray(self.robot.sigma(beta[:, i - 1], beta[:, j - 1], pair=(i, j)))
+                sq = np.sum(sig * sig, axis=0)
+                dot = sum(w * s for w, s in zip(_body(pose, vel), sig))
+                out[name] = np.where(sq < 1e-12, 0.0, dot / np.where(sq < 1e-12, 1.0, sq))
+            elif name == "speed":
+                out[name] = np.hypot(vel[:, 0], vel[:, 1])
+            elif name == "heading_error":
+                out[name] = wrap_pi(self.grid[0][ticks, 2] - pose[:, 2])
+            elif name == "beta_spread":
+                pairs = [wrap_half_pi(beta[:, a] - beta[:, b]) for a in range(4) for b in range(a + 1, 4)]
+                out[name] = np.max(np.abs(pairs), axis=0)
+            else:
+                raise KeyError(name)
+        return out
 
-    def restore(self, state) -> None:
-        self.pose, self.vel, self.beta = (a.copy() for a in state)
-        self.known = None
+    def _tracked(self, ticks: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """``(pose, velocity)`` rows the present mode tracks at the given ticks."""
+        pose, vel = self.grid[0][ticks].copy(), self.grid[1][ticks].copy()
+        memory = self.memory
+        if memory.kind == "trajectory":
+            return pose, vel
+        direction, speed = np.asarray(memory.direction), memory.speed if memory.kind == "start" else 0.0
+        s = speed * (ticks * self.dt - memory.time)
+        pose[:, :2] = np.asarray(memory.point)[None, :] + (direction[None, :] * s[:, None] if speed else 0.0)
+        vel[:] = 0.0
+        vel[:, :2] = direction * speed
+        return pose, vel
 
-    def advance(self, t: float, ticks: int = 1) -> None:
-        """Propagate the nominal closed loop of the present mode from ``t`` by ``ticks`` ticks."""
-        axes = self.axes[self.mode]
-        key = (self.mode, ticks)
-        if key not in self.phi:
-            self.phi[key] = np.linalg.matrix_power(self.phi[self.mode], ticks)
-        known = self.known
-        reuse = known is not None and abs(known[0] - t) < 1e-9
-        x = self.phi[key] @ (known[1] if reuse else self.error(t))
-        t = t + (ticks - 1) * self.dt
-        rp, rv = self.memory.at(t + self.dt, self.ref)
-        m = len(axes)
-        self.pose[axes] = rp[axes] - x[:m]
-        self.vel[axes] = rv[axes] - x[m:]
-        self.known = (t + self.dt, x)
-        if 2 not in axes:
-            self.vel[2] = 0.0
-        self._wheels(t + self.dt)
+    def _propagate(self, n: int) -> np.ndarray:
+        """``Phi^1 .. Phi^n`` of the present mode, shape (n, dim, dim)."""
+        powers = self.powers[self.mode]
+        if len(powers) < n:
+            powers = self.powers[self.mode] = _powers(self.loops[self.mode], self.dt, n)
+        return powers[:n]
 
-    def _wheels(self, t: float) -> None:
-        theta = float(self.pose[2])
-        c, s = math.cos(theta), math.sin(theta)
-        vx, vy = c * self.vel[0] + s * self.vel[1], -s * self.vel[0] + c * self.vel[1]
-        moving = math.hypot(vx, vy) > 1e-6 or abs(self.vel[2]) > 1e-6
-        tracking = self.automaton.modes[self.mode].controller == "feedback_linearization"
-        if moving and tracking:
-            angles, _ = self.robot.wheel_states(vx, vy, float(self.vel[2]), self.beta)
-            self.beta = np.asarray(angles, dtype=float)
-        elif moving:
-            psi = math.atan2(vy, vx)
-            self.beta = np.array([b + _wrap_half_pi(psi - b) for b in self.beta])
-        elif self.kinds[self.mode] == "hold":
-            toward = self._motion_direction(t)
-            if toward is not None:
-                psi = math.atan2(float(toward[1]), float(toward[0])) - theta
-                self.beta = np.array([b + _wrap_half_pi(psi - b) for b in self.beta])
+    def _wheels(self, pose: np.ndarray, vel: np.ndarray, times: np.ndarray) -> np.ndarray:
+        """Wheel plane angles at rows of states (from the present ones, by the 180-degree rule)."""
+        from hybrid.kinematics import SPEED_EPS
 
-    def switch(self, t: float, pending: frozenset[str]):
+        vx, vy, om = _body(pose, vel)
+        moving = (np.hypot(vx, vy) > 1e-6) | (np.abs(om) > 1e-6)
+        wheels = len(self.beta)
+        if self.automaton.modes[self.mode].controller == "feedback_linearization":
+            ux = vx[:, None] - om[:, None] * np.asarray(self.robot.ys)[None, :]
+            uy = vy[:, None] + om[:, None] * np.asarray(self.robot.xs)[None, :]
+            return follow(self.beta, np.arctan2(uy, ux), moving[:, None] & (np.hypot(ux, uy) > SPEED_EPS))
+        target = np.repeat(np.arctan2(vy, vx)[:, None], wheels, axis=1)
+        update = np.repeat(moving[:, None], wheels, axis=1)
+        if self.kinds[self.mode] == "hold" and not moving.all():
+            toward = self._toward(pose[:, :2], times)
+            rest = ~moving & ~np.isnan(toward[:, 0])
+            target[rest] = (np.arctan2(toward[rest, 1], toward[rest, 0]) - pose[rest, 2])[:, None]
+            update |= rest[:, None]
+        return follow(self.beta, target, update)
+
+    def _fires(self, names_trs, pose, vel, beta, ticks) -> np.ndarray:
+        """Rows where some enabled transition of the present mode may fire."""
         mode = self.automaton.modes[self.mode]
-        if t - self.entered < mode.min_dwell - 1e-9:
+        fire = ticks * self.dt - self.entered >= mode.min_dwell - 1e-9
+        if not fire.any():
+            return fire
+        names, trs = names_trs
+        values = self.values(names, pose, vel, beta, ticks)
+        hit = np.zeros(len(ticks), dtype=bool)
+        for tr in trs:
+            hit |= True if tr.guard is None else guard_array(tr.guard.tree, values, len(ticks))
+        return fire & hit
+
+    def stretch(self, k: int, end: int, pending: frozenset[str]) -> int:
+        """Advance the present mode from tick ``k`` to the first tick in ``(k, end)`` where a
+        transition may fire, else to ``end``; returns that tick."""
+        axes, m = self.axes[self.mode], len(self.axes[self.mode])
+        if self.x is None:
+            self.x = self.error(k * self.dt)
+        n = end - k
+        xs = self._propagate(n) @ self.x
+        ticks = np.arange(k + 1, end + 1)
+        rp, rv = self._tracked(ticks)
+        pose, vel = np.tile(self.pose, (n, 1)), np.tile(self.vel, (n, 1))
+        pose[:, axes] = rp[:, axes] - xs[:, :m]
+        vel[:, axes] = rv[:, axes] - xs[:, m:]
+        if 2 not in axes:
+            vel[:, 2] = 0.0
+        beta = self._wheels(pose, vel, ticks * self.dt)
+        trs = [tr for tr in self.outgoing[self.mode] if tr.event is None or tr.event in pending]
+        names = sorted(set().union(*(tr.guard.variables for tr in trs if tr.guard is not None)))
+        row = n - 1
+        if trs and n > 1:
+            hits = np.flatnonzero(self._fires((names, trs), pose[:-1], vel[:-1], beta[:-1], ticks[:-1]))
+            row = int(hits[0]) if len(hits) else row
+        self.pose, self.vel, self.beta, self.x = pose[row], vel[row], beta[row], xs[row]
+        return k + 1 + row
+
+    def switch(self, k: int, pending: frozenset[str]):
+        """The transition the supervisor takes at tick ``k`` (None: it stays)."""
+        mode = self.automaton.modes[self.mode]
+        if k * self.dt - self.entered < mode.min_dwell - 1e-9:
             return None
         valuation = None
         for tr in self.outgoing[self.mode]:
             if tr.event is not None and tr.event not in pending:
                 continue
             if tr.guard is not None:
-                valuation = self.valuation(t) if valuation is None else valuation
+                valuation = _Valuation(self, k) if valuation is None else valuation
                 if not tr.guard(valuation):
                     continue
             return tr
         return None
 
 
+_POWERS: dict[tuple[bytes, float], np.ndarray] = {}
+
+
+def _powers(loop: np.ndarray, dt: float, n: int = 256) -> np.ndarray:
+    """``Phi^1 .. Phi^m`` (m >= n), ``Phi = e^{loop dt}``, shape (m, dim, dim); kept per loop and tick."""
+    key = (loop.tobytes(), dt)
+    powers = _POWERS.get(key)
+    if powers is None:
+        powers = _expm(loop * dt)[None]
+    while len(powers) < n:
+        powers = np.concatenate([powers, powers @ powers[-1]])
+    if len(_POWERS) >= 64:
+        _POWERS.pop(next(iter(_POWERS)))
+    _POWERS[key] = powers
+    return powers
+
+
+def _tick_of(t: float, dt: float) -> int:
+    """The first tick ``k`` with ``k dt >= t - 1e-9`` (where an event at ``t`` is raised)."""
+    k = max(0, int(math.ceil((t - _TINY) / dt)) - 1)
+    while k * dt + _TINY < t:
+        k += 1
+    return k
+
+
 def predict_schedule(spec, plan, *, dt: float | None = None, settle: float = 5.0,
-                     closed_loops=None, stride: int = 1) -> Schedule:
+                     closed_loops=None) -> Schedule:
     """Predict the supervisor's switches along a timed plan.
 
     Parameters
@@ -308,12 +388,6 @@ def predict_schedule(spec, plan, *, dt: float | None = None, settle: float = 5.0
         Seconds predicted after the reference's end.
     closed_loops : mapping of str to ndarray, optional
         ``A - B K`` per mode (the certificates'); default: from the modes' designs.
-    stride : int
-        1 (default): the guards are tried every tick, as the runtime does. ``n > 1``: tried
-        every ``n`` ticks and at every event and dwell-expiry tick; when a switch is found,
-        the last stride is redone tick by tick, so its tick is exact -- but a guard window
-        shorter than ``n`` ticks between two tries is missed (a faster, approximate
-        prediction for a planner's inner loop).
 
     Returns
     -------
@@ -321,55 +395,32 @@ def predict_schedule(spec, plan, *, dt: float | None = None, settle: float = 5.0
     """
     if dt is None:
         dt = 1.0 / float(spec.simulation.get("control_rate", 50.0))
-    run = _Runner(spec, plan, dt, closed_loops)
-    end = run.ref.duration + settle
-    events, k_event = run.events, 0
-    event_ticks = [int(math.ceil((te - _TINY) / dt)) for te, _ in events]
+    reference = plan.reference()
+    end = reference.duration + settle
     last = int(math.ceil(end / dt))
+    run = _Runner(spec, plan, reference, dt, closed_loops, last)
+    events = run.events
+    event_ticks = [_tick_of(te, dt) for te, _ in events]
     pending: frozenset[str] = frozenset()
-    switches = []
-    k, exact_until, checked = 0, 0, None
-    while k <= last:
+    switches, k, k_event = [], 0, 0
+    while True:
         t = k * dt
         raised = []
-        while k_event < len(events) and events[k_event][0] <= t + _TINY:
+        while k_event < len(events) and event_ticks[k_event] <= k:
             raised.append(events[k_event][1])
             k_event += 1
         if raised:
             pending = frozenset(raised)
-        tr = None if checked == (k, pending) else run.switch(t, pending)
+        tr = run.switch(k, pending)
         if tr is not None:
             source_ref, before = run.memory.at(t, run.ref), run.error(t)
-            run.memory, run.known = run._enter(tr.target, t), None
+            run.memory, run.x = run._enter(tr.target, t), None
             run.mode, run.entered = tr.target, t
             switches.append(Switch(t, tr.source, tr.target, tr.index, tr.event, source_ref,
                                    run.memory.at(t, run.ref), before, run.error(t)))
             if tr.event is not None:
                 pending = pending - {tr.event}
-        ticks = 1 if k < exact_until else _coarse(run, k, stride, last, event_ticks[k_event:], dt)
-        if ticks > 1:
-            saved = run.snapshot()
-            run.advance(t, ticks)
-            if run.switch((k + ticks) * dt, pending) is not None:
-                run.restore(saved)
-                exact_until, ticks = k + ticks, 1
-                run.advance(t)
-            else:
-                checked = (k + ticks, pending)
-        else:
-            run.advance(t)
-        k += ticks
+        if k >= last:
+            break
+        k = run.stretch(k, min(event_ticks[k_event] if k_event < len(events) else last, last), pending)
     return Schedule(spec.automaton.initial, tuple(switches), events, end, dt)
-
-
-def _coarse(run: _Runner, k: int, stride: int, last: int, event_ticks: list[int], dt: float) -> int:
-    """How many ticks to take at once from tick ``k``: up to ``stride``, never past an event,
-    the dwell expiry of the present mode, or the end."""
-    ticks = min(stride, last + 1 - k)
-    if event_ticks:
-        ticks = min(ticks, max(1, event_ticks[0] - k))
-    dwell = run.automaton.modes[run.mode].min_dwell
-    expiry = int(math.ceil((run.entered + dwell - 1e-9) / dt))
-    if expiry > k:
-        ticks = min(ticks, expiry - k)
-    return max(1, ticks)
