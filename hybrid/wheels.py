@@ -41,7 +41,9 @@ from automata.errors import SpecError
 from hybrid import kinematics as kin
 from hybrid.robot_spec import check_keys, number, suggest
 
-__all__ = ["Wheel", "WheelSet", "Degrees", "load_wheelset", "KINDS"]
+__all__ = ["Wheel", "WheelSet", "Degrees", "load_wheelset", "KINDS", "FORMAT_VERSION"]
+
+FORMAT_VERSION = 1
 
 KINDS = ("fixed", "steered", "castor", "swedish", "spherical")
 _KEYS = {"fixed": ("angle",), "steered": ("angle",), "castor": ("angle", "offset"),
@@ -187,6 +189,10 @@ def load_wheelset(source: Any) -> WheelSet:
     if not isinstance(data, dict):
         raise SpecError(f"expected a mapping with a wheels list, found {type(data).__name__}", where=name)
     check_keys(data, ("hybridctl_wheelset", "name", "description", "wheels"), "", where)
+    version = data.get("hybridctl_wheelset", FORMAT_VERSION)
+    if isinstance(version, bool) or version != FORMAT_VERSION:
+        raise SpecError(f"unsupported wheel-set format {version!r}; expected {FORMAT_VERSION}",
+                        where=where("hybridctl_wheelset"))
     wheels = data.get("wheels")
     if not isinstance(wheels, list) or not wheels:
         raise SpecError(f"expected a non-empty list of wheels, found {wheels!r}", where=where("wheels"))

@@ -120,6 +120,10 @@ BAD = [
     ("name: t", "nam: t", "<string>:2: nam", "unknown key 'nam' (did you mean 'name'?)"),
     ("wheels:\n  - {kind: fixed, x: 0.0, y: 0.2, angle: 0.0}\n", "wheels: []\n", "wheels",
      "expected a non-empty list of wheels"),
+    ("hybridctl_wheelset: 1", "hybridctl_wheelset: 2", "<string>:1: hybridctl_wheelset",
+     "unsupported wheel-set format 2; expected 1"),
+    ("hybridctl_wheelset: 1", "hybridctl_wheelset: true", "<string>:1: hybridctl_wheelset",
+     "unsupported wheel-set format True; expected 1"),
 ]
 
 
