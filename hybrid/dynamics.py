@@ -13,7 +13,8 @@ the seed's (17).
 
 Generalization of (17): the admissible twists are ``w = u s`` with ``u`` the unit
 null vector of C1(β) (the smallest right singular vector, so the model also holds in
-cross driving where Σ of both pairs can vanish). Kane's equation along ``u`` with
+cross driving where Σ of both pairs can vanish; :func:`null_direction` computes it in
+closed form from the 3x3 Gram matrix ``C1ᵀ C1``). Kane's equation along ``u`` with
 ``ẇ = ẇ⊥ + u a`` (``ẇ⊥`` keeps the sliding constraints, Baumgarte-stabilized) gives::
 
     (uᵀ D u) a = uᵀ E τ − bias,   D = M + E J_φ Eᵀ,
@@ -27,7 +28,7 @@ has left the null space (slip). For ``u = Σ/|Σ|`` this is the seed's
 
 from __future__ import annotations
 
-import functools
+import math
 from collections.abc import Sequence
 
 import numpy as np
@@ -35,24 +36,21 @@ import numpy as np
 from hybrid import kinematics as kin
 
 __all__ = ["mass_matrix", "steering_inertia", "spin_inertia", "coupling", "E_matrix", "D_matrix",
-           "h1", "phi1", "ad_star", "inertial_force", "constrained_terms", "acceleration",
+           "h1", "phi1", "ad_star", "inertial_force", "null_direction", "constrained_terms", "acceleration",
            "drive_torques", "computed_torque", "kinetic_energy", "distribute", "BAUMGARTE"]
 
 #: Rate (1/s) at which a violation of the sliding constraints is driven back to zero.
 BAUMGARTE = 20.0
+#: Relative size below which an eigenvalue gap or eigenvalue of C1ᵀ C1 counts as zero.
+_EIGEN_TOL = 1e-10
+_THIRD_TURN = 2.0 * math.pi / 3.0
 
 
-@functools.lru_cache(maxsize=32)
 def mass_matrix(robot) -> np.ndarray:
-    """M (3x3, read-only, cached per robot) of the seed's (14) with the corrected
-    ``M33 = I_f + m_w Σ l_i²``."""
-    m = robot.frame_mass + 4.0 * robot.wheel_mass
-    sx = robot.wheel_mass * sum(robot.xs)                  # m_w Σ l_i cos γ_i
-    sy = robot.wheel_mass * sum(robot.ys)                  # m_w Σ l_i sin γ_i
-    inertia = robot.frame_inertia + robot.wheel_mass * sum(x * x + y * y for x, y in zip(robot.xs, robot.ys))
-    out = np.array([[m, 0.0, -sy], [0.0, m, sx], [-sy, sx, inertia]])
-    out.setflags(write=False)
-    return out
+    """M (3x3) of the seed's (14) with the corrected ``M33 = I_f + m_w Σ l_i²``
+    (entries from ``robot.inertia_terms``)."""
+    m, sx, sy, izz = robot.inertia_terms
+    return np.array([[m, 0.0, -sy], [0.0, m, sx], [-sy, sx, izz]])
 
 
 def steering_inertia(robot) -> np.ndarray:
@@ -104,53 +102,208 @@ def inertial_force(robot, w: Sequence[float], w_rate: Sequence[float]) -> np.nda
     return m @ np.asarray(w_rate, float) - ad_star(w, m @ np.asarray(w, float))
 
 
-def constrained_terms(robot, beta, beta_rates, w, *, baumgarte: float = BAUMGARTE):
-    """Terms of the reduced equation: ``(u, uᵀDu, b = Eᵀu, ẇ⊥, bias)``.
+def null_direction(rows) -> tuple[float, float, float]:
+    """Unit right singular vector of the smallest singular value of an (n, 3) matrix.
 
-    ``ẇ⊥`` is the least-norm twist rate with ``C1 ẇ⊥ = β̇ ⊙ (J1 w) − k C1 w``, i.e.
-    ``d/dt (C1 w) = −k C1 w``.
+    The closed form that replaces an SVD of C1(β) in :func:`constrained_terms`: the
+    eigenvector of the smallest eigenvalue of the Gram matrix ``G = rowsᵀ rows``. For a
+    rank-2 C1 it is the unit null vector (the admissible twist direction), for
+    inconsistent wheels (rank 3) the least-sliding direction, as the SVD's. The sign
+    is arbitrary, as an SVD's; every use in this module is invariant under ``u → −u``.
+
+    Parameters
+    ----------
+    rows : sequence of (float, float, float)
+        The matrix rows, e.g. the sliding rows C1_i.
+
+    Returns
+    -------
+    tuple of 3 floats
+        A unit vector, never NaN for finite rows (where the smallest singular value
+        is repeated, some unit vector of that singular subspace).
     """
-    w = np.asarray(w, float)
-    rates = np.asarray(beta_rates, float)
-    c1 = kin.sliding_rows(beta, robot.xs, robot.ys)
-    j1 = kin.rolling_rows(beta, robot.xs, robot.ys)
-    _, sv, vt = np.linalg.svd(c1)
-    u = vt[2]
-    slide = c1 @ w
-    rhs = rates * (j1 @ w) - baumgarte * slide
-    w_perp = np.zeros(3)
-    for k in range(2):                                         # rank-2 pseudo-inverse of C1
-        if sv[k] > 1e-12:
-            w_perp += vt[k] * (float((c1 @ vt[k]) @ rhs) / (sv[k] * sv[k]))
-    e = j1.T / robot.wheel_radius
-    d = D_matrix(robot, beta, e)
-    m = mass_matrix(robot)
-    b = e.T @ u
-    spin_rate_drift = rates * slide / robot.wheel_radius       # Ėᵀ w (dJ1_i/dβ_i = C1_i)
-    bias = (u @ d @ w_perp + robot.wheel_inertia * (b @ spin_rate_drift) - u @ ad_star(w, m @ w))
-    return u, float(u @ d @ u), b, w_perp, float(bias)
+    return _gram_eigen(_gram(rows))[0]
+
+
+def _gram(rows):
+    """The six entries ``(g00, g01, g02, g11, g12, g22)`` of ``rowsᵀ rows``."""
+    g00 = g01 = g02 = g11 = g12 = g22 = 0.0
+    for a, b, c in rows:
+        g00 += a * a
+        g01 += a * b
+        g02 += a * c
+        g11 += b * b
+        g12 += b * c
+        g22 += c * c
+    return g00, g01, g02, g11, g12, g22
+
+
+def _shifted_adjugate(g, lam):
+    """Adjugate entries ``(A00, A01, A02, A11, A12, A22)`` of ``G − λI`` and ``det(G − λI)``."""
+    g00, g01, g02, g11, g12, g22 = g
+    d0, d1, d2 = g00 - lam, g11 - lam, g22 - lam
+    a00, a01, a02 = d1 * d2 - g12 * g12, g02 * g12 - g01 * d2, g01 * g12 - g02 * d1
+    a11, a12, a22 = d0 * d2 - g02 * g02, g01 * g02 - d0 * g12, d0 * d1 - g01 * g01
+    return (a00, a01, a02, a11, a12, a22), d0 * a00 + g01 * a01 + g02 * a02
+
+
+def _gram_eigen(g):
+    """``(u, λ1, λ2, λ3)``: eigenvalues of the symmetric G (descending) and a unit
+    eigenvector ``u`` of the smallest.
+
+    The eigenvalues by the trigonometric solution of the characteristic cubic; λ3
+    polished by one Newton step on ``det(G − λI)`` (the arccosine loses accuracy as
+    λ2 → λ3). ``adj(G − λ3 I) = (λ1 − λ3)(λ2 − λ3) u uᵀ``: ``u`` is its column of
+    largest diagonal entry, normalized. Accuracy ~ ε (λ1 / (λ2 − λ3))²; where
+    λ2 ≈ λ3 the column is noise and ``u`` is a unit vector orthogonal to the
+    dominant eigenvector instead.
+    """
+    g00, g01, g02, g11, g12, g22 = g
+    q = (g00 + g11 + g22) / 3.0
+    a, b, c = g00 - q, g11 - q, g22 - q
+    p = math.sqrt((a * a + b * b + c * c + 2.0 * (g01 * g01 + g02 * g02 + g12 * g12)) / 6.0)
+    if p <= _EIGEN_TOL * abs(q):
+        return (0.0, 0.0, 1.0), q, q, q                         # G = q I: every direction
+    det = a * (b * c - g12 * g12) - g01 * (g01 * c - g12 * g02) + g02 * (g01 * g12 - b * g02)
+    phi = math.acos(min(1.0, max(-1.0, det / (2.0 * p * p * p)))) / 3.0
+    l1 = q + 2.0 * p * math.cos(phi)
+    l3 = q + 2.0 * p * math.cos(phi + _THIRD_TURN)
+    adj, f = _shifted_adjugate(g, l3)
+    slope = adj[0] + adj[3] + adj[5]                            # −d/dλ det(G − λI)
+    if slope > 0.0:
+        l3 += f / slope
+        adj, _ = _shifted_adjugate(g, l3)
+    l2 = 3.0 * q - l1 - l3
+    a00, a01, a02, a11, a12, a22 = adj
+    if a00 >= a11 and a00 >= a22:
+        col, best = (a00, a01, a02), a00
+    elif a11 >= a22:
+        col, best = (a01, a11, a12), a11
+    else:
+        col, best = (a02, a12, a22), a22
+    if best <= _EIGEN_TOL * l1 * l1:
+        col = _orthogonal((g00 - l3, g01, g02), (g01, g11 - l3, g12), (g02, g12, g22 - l3))
+    norm = math.sqrt(col[0] * col[0] + col[1] * col[1] + col[2] * col[2])
+    return (col[0] / norm, col[1] / norm, col[2] / norm), l1, l2, l3
+
+
+def _orthogonal(*rows):
+    """A vector orthogonal to the longest of ``rows`` (``e_z`` if all vanish)."""
+    row = max(rows, key=lambda r: r[0] * r[0] + r[1] * r[1] + r[2] * r[2])
+    x, y, z = abs(row[0]), abs(row[1]), abs(row[2])
+    if x + y + z == 0.0:
+        return 0.0, 0.0, 1.0
+    if x <= y and x <= z:                                       # row × e_x
+        return 0.0, row[2], -row[1]
+    if y <= z:                                                  # row × e_y
+        return -row[2], 0.0, row[0]
+    return row[1], -row[0], 0.0                                 # row × e_z
+
+
+def _pinv_rank2(g, u, l1, l2, l3, v):
+    """``Σ_{k=1,2} v_k v_kᵀ v / λ_k``: the pseudo-inverse of G with its smallest
+    eigenvalue dropped (the rank-2 pseudo-inverse of C1ᵀ C1) applied to ``v``.
+
+    Solves with ``H = G + (λ1 − λ3) u uᵀ`` (eigenvalues λ1, λ2, λ1) and removes the
+    ``u`` part, ``H⁻¹ v − u (u·v)/λ1``; rank ≤ 1 (λ2 ≈ 0): ``G v / λ1²``.
+    """
+    g00, g01, g02, g11, g12, g22 = g
+    if l2 <= _EIGEN_TOL * l1:
+        s = 1.0 / (l1 * l1)
+        return ((g00 * v[0] + g01 * v[1] + g02 * v[2]) * s, (g01 * v[0] + g11 * v[1] + g12 * v[2]) * s,
+                (g02 * v[0] + g12 * v[1] + g22 * v[2]) * s)
+    k = l1 - l3
+    u0, u1, u2 = u
+    h00, h01, h02 = g00 + k * u0 * u0, g01 + k * u0 * u1, g02 + k * u0 * u2
+    h11, h12, h22 = g11 + k * u1 * u1, g12 + k * u1 * u2, g22 + k * u2 * u2
+    a00, a01, a02 = h11 * h22 - h12 * h12, h02 * h12 - h01 * h22, h01 * h12 - h02 * h11
+    a11, a12, a22 = h00 * h22 - h02 * h02, h01 * h02 - h00 * h12, h00 * h11 - h01 * h01
+    inv = 1.0 / (h00 * a00 + h01 * a01 + h02 * a02)
+    along = (u0 * v[0] + u1 * v[1] + u2 * v[2]) / l1
+    return ((a00 * v[0] + a01 * v[1] + a02 * v[2]) * inv - u0 * along,
+            (a01 * v[0] + a11 * v[1] + a12 * v[2]) * inv - u1 * along,
+            (a02 * v[0] + a12 * v[1] + a22 * v[2]) * inv - u2 * along)
+
+
+def _floats(values) -> list[float]:
+    return values.tolist() if isinstance(values, np.ndarray) else [float(v) for v in values]
+
+
+def _wheel_rows(robot, beta):
+    """Sliding rows C1_i and rolling rows J1_i (plain tuples) at ``beta``."""
+    sliding, rolling = [], []
+    for b, x, y in zip(_floats(beta), robot.xs, robot.ys):
+        c, s = math.cos(b), math.sin(b)
+        sliding.append((-s, c, x * c + y * s))
+        rolling.append((c, s, x * s - y * c))
+    return sliding, rolling
+
+
+def _mass_times(robot, v):
+    """``M v`` for a 3-vector (plain floats)."""
+    m, sx, sy, izz = robot.inertia_terms
+    return m * v[0] - sy * v[2], m * v[1] + sx * v[2], sx * v[1] - sy * v[0] + izz * v[2]
+
+
+def constrained_terms(robot, beta, beta_rates, w, *, baumgarte: float = BAUMGARTE):
+    """Terms of the reduced equation: ``(u, uᵀDu, b = Eᵀu, ẇ⊥, bias)``, plain floats.
+
+    ``u`` is :func:`null_direction` of C1(β) (tuple of 3), ``b`` a tuple of 4, ``ẇ⊥``
+    (tuple of 3) the rank-2 least-norm twist rate with ``C1 ẇ⊥ = β̇ ⊙ (J1 w) − k C1 w``,
+    i.e. ``d/dt (C1 w) = −k C1 w``.
+    """
+    vx, vy, om = _floats(w)
+    rates = _floats(beta_rates)
+    sliding, rolling = _wheel_rows(robot, beta)
+    gram = _gram(sliding)
+    u, l1, l2, l3 = _gram_eigen(gram)
+    inv_r = 1.0 / robot.wheel_radius
+    iw = robot.wheel_inertia
+    g0 = g1 = g2 = drift = 0.0
+    slides = []
+    for (c0, c1, c2), (j0, j1, j2), rate in zip(sliding, rolling, rates):
+        slide = c0 * vx + c1 * vy + c2 * om
+        rhs = rate * (j0 * vx + j1 * vy + j2 * om) - baumgarte * slide
+        g0, g1, g2 = g0 + c0 * rhs, g1 + c1 * rhs, g2 + c2 * rhs
+        slides.append(slide)
+    w_perp = _pinv_rank2(gram, u, l1, l2, l3, (g0, g1, g2))
+    b = tuple((j0 * u[0] + j1 * u[1] + j2 * u[2]) * inv_r for j0, j1, j2 in rolling)
+    mu = _mass_times(robot, u)
+    duu = mu[0] * u[0] + mu[1] * u[1] + mu[2] * u[2]
+    coupled = mu[0] * w_perp[0] + mu[1] * w_perp[1] + mu[2] * w_perp[2]
+    for bi, (j0, j1, j2), rate, slide in zip(b, rolling, rates, slides):
+        duu += iw * bi * bi
+        # uᵀ E J_φ Eᵀ ẇ⊥ and the spin-rate drift Ėᵀ w (dJ1_i/dβ_i = C1_i)
+        coupled += iw * bi * ((j0 * w_perp[0] + j1 * w_perp[1] + j2 * w_perp[2]) + rate * slide) * inv_r
+    p0, p1, p2 = _mass_times(robot, (vx, vy, om))
+    rigid = u[0] * om * p1 - u[1] * om * p0 + u[2] * (vy * p0 - vx * p1)      # u · ad*_w(M w)
+    return u, duu, b, w_perp, coupled - rigid
 
 
 def acceleration(robot, beta, beta_rates, w, torques, *, baumgarte: float = BAUMGARTE) -> np.ndarray:
     """Body twist rate ẇ (3,) of the torque-driven robot (Kane's equation along u)."""
     u, duu, b, w_perp, bias = constrained_terms(robot, beta, beta_rates, w, baumgarte=baumgarte)
-    a = (float(b @ np.asarray(torques, float)) - bias) / duu
-    return w_perp + u * a
+    tau = _floats(torques)
+    a = (b[0] * tau[0] + b[1] * tau[1] + b[2] * tau[2] + b[3] * tau[3] - bias) / duu
+    return np.array((w_perp[0] + u[0] * a, w_perp[1] + u[1] * a, w_perp[2] + u[2] * a))
 
 
-def distribute(b: np.ndarray, force: float) -> np.ndarray:
+def distribute(b, force: float) -> np.ndarray:
     """Sign-balanced torques: ``τ_i = sign(b_i) F / Σ|b_j|`` so that ``b·τ = F`` with the
     smallest largest |τ_i|; zeros when ``b`` vanishes."""
-    total = float(np.sum(np.abs(b)))
+    b = _floats(b)
+    total = sum(abs(v) for v in b)
     if total < 1e-12:
         return np.zeros(len(b))
-    return np.sign(b) * (force / total)
+    f = force / total
+    return np.array([f if v > 0.0 else -f if v < 0.0 else 0.0 for v in b])
 
 
 def drive_torques(robot, beta, beta_rates, w, w_rate) -> np.ndarray:
     """Torques (4,) realizing ``u·ẇ`` of the requested twist rate (see module doc)."""
     u, duu, b, _, bias = constrained_terms(robot, beta, beta_rates, w)
-    return distribute(b, duu * float(u @ np.asarray(w_rate, float)) + bias)
+    r0, r1, r2 = _floats(w_rate)
+    return distribute(b, duu * (u[0] * r0 + u[1] * r1 + u[2] * r2) + bias)
 
 
 def computed_torque(robot, beta, eta: float, zeta: Sequence[float], nu: float,
@@ -162,13 +315,23 @@ def computed_torque(robot, beta, eta: float, zeta: Sequence[float], nu: float,
     ``Σᵀ ad*_Σ(·)`` of the general equation vanishes identically along Σ.)
     """
     i, j = pair
-    p1, p2 = (robot.xs[i], robot.ys[i]), (robot.xs[j], robot.ys[j])
-    sig = kin.sigma(beta[i], beta[j], p1, p2)
-    n = kin.sigma_derivative(beta[i], beta[j], p1, p2)
-    e = E_matrix(robot, beta)
-    d = D_matrix(robot, beta, e)
-    force = float(sig @ d @ sig) * nu + float(sig @ d @ n @ np.asarray(zeta, float)) * eta
-    return distribute(sig @ e, force)
+    angles = _floats(beta)
+    sig, (n0, n1, n2) = kin.sigma_terms(angles[i], angles[j], (robot.xs[i], robot.ys[i]),
+                                        (robot.xs[j], robot.ys[j]))
+    z0, z1 = _floats(zeta)
+    nz = (n0[0] * z0 + n0[1] * z1, n1[0] * z0 + n1[1] * z1, n2[0] * z0 + n2[1] * z1)     # N ζ
+    _, rolling = _wheel_rows(robot, angles)
+    inv_r, iw = 1.0 / robot.wheel_radius, robot.wheel_inertia
+    ms = _mass_times(robot, sig)
+    h = ms[0] * sig[0] + ms[1] * sig[1] + ms[2] * sig[2]                 # Σᵀ D Σ
+    phi = ms[0] * nz[0] + ms[1] * nz[1] + ms[2] * nz[2]                  # Σᵀ D N ζ
+    a = []
+    for j0, j1, j2 in rolling:
+        ai = (j0 * sig[0] + j1 * sig[1] + j2 * sig[2]) * inv_r
+        h += iw * ai * ai
+        phi += iw * ai * (j0 * nz[0] + j1 * nz[1] + j2 * nz[2]) * inv_r
+        a.append(ai)
+    return distribute(a, h * float(nu) + phi * float(eta))
 
 
 def kinetic_energy(robot, beta, w, beta_rates=None) -> float:

@@ -31,6 +31,11 @@ POSE = slice(0, 3)
 BETA = slice(3, 7)
 TWIST = slice(7, 10)
 STATE_SIZE = 10
+_TWO_PI = 2.0 * math.pi
+
+
+def _floats(values) -> list[float]:
+    return values.tolist() if isinstance(values, np.ndarray) else [float(v) for v in values]
 
 
 def _vector(value, size: int, name: str) -> np.ndarray:
@@ -88,40 +93,44 @@ class _Plant(abc.ABC):
         self.slip = SlipProcess(self.realism.slip, self.realism.slip_interval, self.realism.seed)
         self._rng = np.random.default_rng(self.realism.seed)
 
-    def steering_rates(self, beta: np.ndarray, act: Actuation) -> np.ndarray:
+    def steering_rates(self, beta, act: Actuation) -> np.ndarray:
         """Realized β̇: commanded rates, or the lagged servo toward the commanded
         angles, clipped to the steering-rate limit."""
+        return np.array(self._steering(_floats(beta), act))
+
+    def _steering(self, beta: list[float], act: Actuation) -> list[float]:
         lag = self.realism.steering_lag
         if lag > 0.0:
-            error = np.remainder(act.steering_angles - beta + math.pi, 2.0 * math.pi) - math.pi
-            rates = error / lag
+            rates = [((a - b + math.pi) % _TWO_PI - math.pi) / lag
+                     for a, b in zip(act.steering_angles.tolist(), beta)]
         else:
-            rates = act.steering_rates
-        limit = self.robot.limits.steering_rate
-        return np.clip(rates, -limit, limit) if math.isfinite(limit) else rates
+            rates = act.steering_rates.tolist()
+        top = self.robot.limits.steering_rate
+        return [min(top, max(-top, r)) for r in rates] if math.isfinite(top) else rates
 
     def pose_rate(self, t: float, s: np.ndarray) -> np.ndarray:
         """ξ̇ = Rᵀ(θ) w, with w the rigid-body motion of the slipping wheels."""
-        twist = s[TWIST]
+        values = _floats(s)
+        return np.array(self._pose_rate(t, values[2], values[BETA], values[TWIST]))
+
+    def _pose_rate(self, t: float, theta: float, beta: list[float], twist: list[float]):
         if self.realism.slip > 0.0:
-            angles, speeds = kin.wheel_states(twist, self.robot.xs, self.robot.ys, s[BETA])
-            twist, _ = self.robot.twist_from_wheels(angles, speeds * self.slip.factors(t))
-        c, sn = math.cos(s[2]), math.sin(s[2])
-        return np.array((c * twist[0] - sn * twist[1], sn * twist[0] + c * twist[1], twist[2]))
+            angles, speeds = kin.wheel_states(twist, self.robot.xs, self.robot.ys, beta)
+            twist = self.robot.twist_from_wheels(angles, speeds * self.slip.factors(t))[0].tolist()
+        c, sn = math.cos(theta), math.sin(theta)
+        return c * twist[0] - sn * twist[1], sn * twist[0] + c * twist[1], twist[2]
 
     def derivative(self, t: float, s: np.ndarray, act: Actuation) -> np.ndarray:
         """ds/dt (10,) under the actuation ``act`` held constant."""
-        beta = s[BETA]
-        rates = self.steering_rates(beta, act)
-        ds = np.empty(STATE_SIZE)
-        ds[POSE] = self.pose_rate(t, s)
-        ds[BETA] = rates
-        ds[TWIST] = self.twist_rate(s, rates, act)
-        return ds
+        values = _floats(s)
+        beta, twist = values[BETA], values[TWIST]
+        rates = self._steering(beta, act)
+        return np.array((*self._pose_rate(t, values[2], beta, twist), *rates,
+                         *self._twist_rate(beta, twist, rates, act)))
 
     @abc.abstractmethod
-    def twist_rate(self, s: np.ndarray, rates: np.ndarray, act: Actuation) -> np.ndarray:
-        """ẇ (3,) given the realized steering rates."""
+    def _twist_rate(self, beta: list[float], twist: list[float], rates: list[float], act: Actuation):
+        """ẇ (3 floats) given the realized steering rates."""
 
     def measure(self, s: np.ndarray, rng: np.random.Generator | None = None) -> np.ndarray:
         """The measured state: position and heading with sensor noise, wheel angles
@@ -141,13 +150,14 @@ class _Plant(abc.ABC):
         """Largest lateral wheel velocity (m/s) at state ``s``: 0 when no wheel slides."""
         return self.robot.no_slip_residual(s[BETA], s[TWIST])
 
-    def _over_speed(self, s: np.ndarray) -> np.ndarray:
-        """Per wheel: True where the rolling speed is at or above the limit."""
+    def _over_speed(self, twist: list[float]) -> list[bool] | None:
+        """Per wheel: True where the rolling speed is at or above the limit; None if none is."""
         limit = self.robot.limits.wheel_speed
         if not math.isfinite(limit):
-            return np.zeros(4, dtype=bool)
-        ux, uy = kin.wheel_velocities(s[TWIST], self.robot.xs, self.robot.ys)
-        return np.hypot(ux, uy) >= limit
+            return None
+        vx, vy, om = twist
+        over = [math.hypot(vx - om * y, vy + om * x) >= limit for x, y in zip(self.robot.xs, self.robot.ys)]
+        return over if any(over) else None
 
 
 class KinematicPlant(_Plant):
@@ -162,14 +172,13 @@ class KinematicPlant(_Plant):
     realism : hybrid.realism.Realism, optional
     """
 
-    def twist_rate(self, s: np.ndarray, rates: np.ndarray, act: Actuation) -> np.ndarray:
-        rate = act.twist_rate
-        twist = s[TWIST]
-        if np.any(self._over_speed(s)):
-            sq = float(twist @ twist)
-            along = float(rate @ twist)
+    def _twist_rate(self, beta, twist, rates, act):
+        rate = act.twist_rate.tolist()
+        if self._over_speed(twist) is not None:
+            sq = twist[0] * twist[0] + twist[1] * twist[1] + twist[2] * twist[2]
+            along = rate[0] * twist[0] + rate[1] * twist[1] + rate[2] * twist[2]
             if sq > 0.0 and along > 0.0:
-                rate = rate - (along / sq) * twist
+                return [r - (along / sq) * v for r, v in zip(rate, twist)]
         return rate
 
 
@@ -183,23 +192,32 @@ class TorquePlant(_Plant):
     ``1 + realism.mass_mismatch``.
     """
 
-    def torques(self, s: np.ndarray, rates: np.ndarray, act: Actuation) -> np.ndarray:
+    def torques(self, s: np.ndarray, rates, act: Actuation) -> np.ndarray:
         """The drive torques (4,) actually applied at state ``s``."""
-        beta, twist = s[BETA], s[TWIST]
-        tau = act.torques
-        if tau is None:
-            tau = self.robot.drive_torques(beta, rates, twist, act.twist_rate)
-        limit = self.robot.limits.drive_torque
-        if math.isfinite(limit):
-            tau = np.clip(tau, -limit, limit)
-        over = self._over_speed(s)
-        if np.any(over):
-            rolling = kin.rolling_rows(beta, self.robot.xs, self.robot.ys) @ twist
-            tau = np.where(over & (tau * rolling > 0.0), 0.0, tau)
+        values = _floats(s)
+        return np.array(self._torques(values[BETA], values[TWIST], _floats(rates), act))
+
+    def _torques(self, beta: list[float], twist: list[float], rates: list[float], act: Actuation) -> list[float]:
+        if act.torques is None:
+            tau = self.robot.drive_torques(beta, rates, twist, act.twist_rate).tolist()
+        else:
+            tau = act.torques.tolist()
+        top = self.robot.limits.drive_torque
+        if math.isfinite(top):
+            tau = [min(top, max(-top, v)) for v in tau]
+        over = self._over_speed(twist)
+        if over is not None:
+            vx, vy, om = twist
+            for i, (b, x, y) in enumerate(zip(beta, self.robot.xs, self.robot.ys)):
+                c, sn = math.cos(b), math.sin(b)
+                rolling = c * vx + sn * vy + om * (x * sn - y * c)          # J1_i w
+                if over[i] and tau[i] * rolling > 0.0:
+                    tau[i] = 0.0
         return tau
 
-    def twist_rate(self, s: np.ndarray, rates: np.ndarray, act: Actuation) -> np.ndarray:
-        return dynamics.acceleration(self.true_robot, s[BETA], rates, s[TWIST], self.torques(s, rates, act))
+    def _twist_rate(self, beta, twist, rates, act):
+        return dynamics.acceleration(self.true_robot, beta, rates, twist,
+                                     self._torques(beta, twist, rates, act)).tolist()
 
     def kinetic_energy(self, s: np.ndarray) -> float:
         """Kinetic energy (J) of the plant's robot at state ``s`` (steering frozen)."""

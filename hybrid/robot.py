@@ -19,6 +19,7 @@ from __future__ import annotations
 import math
 from collections.abc import Sequence
 from dataclasses import dataclass, field, replace
+from functools import cached_property
 from typing import Any
 
 import numpy as np
@@ -99,6 +100,15 @@ class Robot:
     def gamma(self) -> tuple[float, ...]:
         """Directions γ_i of the wheels from the centre of mass (rad)."""
         return tuple(math.atan2(y, x) for x, y in zip(self.xs, self.ys))
+
+    @cached_property
+    def inertia_terms(self) -> tuple[float, float, float, float]:
+        """``(m, s_x, s_y, M33)`` (cached): the mass matrix is
+        ``M = [[m, 0, −s_y], [0, m, s_x], [−s_y, s_x, M33]]`` with ``m = m_f + 4 m_w``,
+        ``s_x = m_w Σ x_i``, ``s_y = m_w Σ y_i``, ``M33 = I_f + m_w Σ l_i²``."""
+        mw = self.wheel_mass
+        return (self.frame_mass + 4.0 * mw, mw * sum(self.xs), mw * sum(self.ys),
+                self.frame_inertia + mw * sum(x * x + y * y for x, y in zip(self.xs, self.ys)))
 
     def _pair(self, pair: Sequence[int]) -> tuple[int, int]:
         index = _PAIRS.get(pair if isinstance(pair, tuple) else tuple(pair))

@@ -280,3 +280,105 @@ def test_torque_plant_matches_lagrange_multipliers(b1, b2, theta, eta, z1, z2, t
                                        Actuation(steering_rates=rates, torques=tau))
     expected = _multiplier_acceleration(robot, theta, beta, rates, w, np.array(tau))
     np.testing.assert_allclose(ds[TWIST], expected, atol=1e-6 * max(1.0, np.max(np.abs(expected))))
+
+
+def _svd_terms(robot, beta, rates, w, k=dyn.BAUMGARTE):
+    """The SVD method: u = smallest right singular vector, ẇ⊥ by the rank-2 pseudo-inverse."""
+    c1, j1 = robot.C1(beta), robot.J1(beta)
+    _, sv, vt = np.linalg.svd(c1)
+    slide = c1 @ w
+    rhs = rates * (j1 @ w) - k * slide
+    w_perp = sum(vt[m] * ((c1 @ vt[m]) @ rhs) / sv[m] ** 2 for m in range(2))
+    e = dyn.E_matrix(robot, beta)
+    u = vt[2]
+    d = dyn.D_matrix(robot, beta, e)
+    bias = (u @ d @ w_perp + robot.wheel_inertia * (e.T @ u) @ (rates * slide / robot.wheel_radius)
+            - u @ dyn.ad_star(w, dyn.mass_matrix(robot) @ w))
+    return u, u @ d @ u, e.T @ u, w_perp, bias
+
+
+def _special_angles():
+    half = math.pi / 2
+    return [np.full(4, half), np.full(4, -half), np.zeros(4), np.full(4, 0.4), np.array([half, half, 0.3, -0.3]),
+            np.array([half, half + math.pi, -half, half]), ROBOT.complete_angles(half, half),
+            ROBOT.complete_angles(1e-300, -1e-300), ROBOT.complete_angles(0.3, -0.2) + 1e-9,
+            np.array([0.0, math.pi, 0.0, math.pi])]
+
+
+@settings(max_examples=150, deadline=None)
+@given(st.lists(st.floats(-4, 4), min_size=4, max_size=4), st.sampled_from([ROBOT, SKEW]),
+       st.sampled_from(["free", "consistent", "perturbed"]), st.floats(-12, -1))
+def test_null_direction_matches_the_svd(angles, robot, kind, scale):
+    """Random, ICR-consistent and slightly inconsistent wheel angles: u = ±(smallest right singular vector)."""
+    beta = np.array(angles)
+    if kind != "free":
+        beta = robot.complete_angles(angles[0] % 3 - 1.5, angles[1] % 3 - 1.5)
+        if kind == "perturbed":
+            beta = beta + 10.0 ** scale * np.array(angles)
+    c1 = robot.C1(beta)
+    u = np.array(dyn.null_direction(c1.tolist()))
+    _, sv, vt = np.linalg.svd(c1)
+    assert abs(np.linalg.norm(u) - 1.0) <= 1e-14
+    # the Gram matrix squares the conditioning: (σ1² / (σ2² − σ3²))² (about 10 for ICR-consistent wheels)
+    assert _distance(u, vt[2]) <= 1e-13 * (sv[0] ** 2 / (sv[1] ** 2 - sv[2] ** 2)) ** 2
+
+
+def _distance(u, v):
+    """Distance of two unit vectors up to sign."""
+    return min(np.linalg.norm(u - v), np.linalg.norm(u + v))
+
+
+@pytest.mark.parametrize("k", range(10))
+def test_null_direction_at_special_configurations(k):
+    """Cross driving, Σ = 0 of a pair, wheels at 0 and π, near-singular: the SVD's null vector, never NaN."""
+    beta = _special_angles()[k]
+    c1 = ROBOT.C1(beta)
+    u = np.array(dyn.null_direction(c1.tolist()))
+    _, sv, vt = np.linalg.svd(c1)
+    assert np.all(np.isfinite(u)) and abs(np.linalg.norm(u) - 1.0) <= 1e-14
+    assert np.linalg.norm(c1 @ u) <= sv[2] + 1e-12
+    assert _distance(u, vt[2]) <= 1e-12
+
+
+@pytest.mark.parametrize("singular", [(2.0, 2.0, 0.5), (2.0, 2.0 * (1 + 1e-9), 1e-7), (3.0, 1.0, 1.0),
+                                      (3.0, 1.0, 1.0 - 1e-13), (2.0, 1e-9, 0.0), (1.0, 0.0, 0.0),
+                                      (1.0, 1.0, 1.0), (0.0, 0.0, 0.0)])
+def test_null_direction_with_repeated_singular_values(singular):
+    """σ1 = σ2, σ2 ≈ σ3 (where the arccosine loses accuracy), rank 1, G ∝ I, zero."""
+    rng = np.random.default_rng(7)
+    left, _ = np.linalg.qr(rng.standard_normal((4, 3)))
+    right, _ = np.linalg.qr(rng.standard_normal((3, 3)))
+    rows = left @ np.diag(singular) @ right.T
+    u = np.array(dyn.null_direction(rows.tolist()))
+    assert np.all(np.isfinite(u)) and abs(np.linalg.norm(u) - 1.0) <= 1e-12
+    # u lies in the right singular subspace of the smallest singular value
+    assert np.linalg.norm(rows @ u) <= singular[2] + 1e-9 * max(1.0, singular[0])
+    if singular[1] - singular[2] > 1e-6 * singular[0]:
+        assert _distance(u, right[:, 2]) <= 1e-12
+
+
+@settings(max_examples=60, deadline=None)
+@given(st.lists(st.floats(-4, 4), min_size=4, max_size=4), st.lists(st.floats(-2, 2), min_size=4, max_size=4),
+       st.lists(st.floats(-2, 2), min_size=3, max_size=3), st.sampled_from([FREE, SKEW]), st.booleans())
+def test_constrained_terms_match_the_svd_method(angles, rates, w, robot, consistent):
+    beta = robot.complete_angles(angles[0] % 3 - 1.5, angles[1] % 3 - 1.5) if consistent else np.array(angles)
+    rates, w = np.array(rates), np.array(w)
+    u, duu, b, w_perp, bias = dyn.constrained_terms(robot, beta, rates, w)
+    ref_u, ref_duu, ref_b, ref_perp, ref_bias = _svd_terms(robot, beta, rates, w)
+    sign = 1.0 if np.dot(u, ref_u) > 0 else -1.0
+    np.testing.assert_allclose(np.array(u) * sign, ref_u, atol=1e-12)
+    assert duu == pytest.approx(ref_duu, rel=1e-12)
+    np.testing.assert_allclose(np.array(b) * sign, ref_b, atol=1e-11)
+    np.testing.assert_allclose(w_perp, ref_perp, atol=1e-11 * max(1.0, np.max(np.abs(ref_perp))))
+    assert bias * sign == pytest.approx(ref_bias, rel=1e-10, abs=1e-10)
+
+
+@pytest.mark.parametrize("k", range(10))
+def test_plant_and_torques_are_finite_at_special_configurations(k):
+    beta = _special_angles()[k]
+    w, rates = np.array([0.3, -0.2, 0.1]), np.array([0.1, -0.2, 0.3, 0.0])
+    acc = dyn.acceleration(ROBOT, beta, rates, w, [1.0, -2.0, 0.5, 3.0])
+    u, duu, b, w_perp, bias = _svd_terms(ROBOT, beta, rates, w)
+    expected = w_perp + u * ((b @ np.array([1.0, -2.0, 0.5, 3.0]) - bias) / duu)
+    np.testing.assert_allclose(acc, expected, atol=1e-11)
+    assert np.all(np.isfinite(ROBOT.drive_torques(beta, rates, w, [0.1, 0.2, 0.3])))
