@@ -187,7 +187,8 @@ def load_wheelset(source: Any) -> WheelSet:
         doc = load_yaml(text, source=name)
         data, where = doc.data, doc.where
     if not isinstance(data, dict):
-        raise SpecError(f"expected a mapping with a wheels list, found {type(data).__name__}", where=name)
+        found = "nothing (an empty file)" if data is None else type(data).__name__
+        raise SpecError(f"expected a mapping with a wheels list, found {found}", where=name)
     check_keys(data, ("hybridctl_wheelset", "name", "description", "wheels"), "", where)
     version = data.get("hybridctl_wheelset", FORMAT_VERSION)
     if isinstance(version, bool) or version != FORMAT_VERSION:
