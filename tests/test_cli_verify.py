@@ -41,6 +41,13 @@ def test_unknown_exits_3(capsys, monkeypatch):
     monkeypatch.setattr(z3.Fixedpoint, "query", lambda self, *q: z3.unknown)
     code, out, _ = _run(capsys, "straight", "--symbolic")
     assert code == 3 and "verdict: UNKNOWN" in out
+    assert "why: solver gave up: " in out
+
+
+def test_genuine_interval_plan_without_violation_is_unknown_and_says_why(capsys):
+    code, out, _ = _run(capsys, str(TRAJECTORIES / "field_survey_intervals.yaml"))
+    assert code == 3 and "verdict: UNKNOWN" in out
+    assert "why: interval plan" in out and "not bounded soundly" in out
 
 
 BAD_TRAJECTORIES = {

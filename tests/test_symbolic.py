@@ -2,13 +2,14 @@
 
 from __future__ import annotations
 
+import numpy as np
 import pytest
 import z3
 
 from _verify_support import SPEC, TRAJECTORIES, analysis, examples, plan
 from verify.check import check_trajectory, concrete_outcome
 from verify.result import SAFE, UNKNOWN, UNSAFE
-from verify.symbolic import check_symbolic, symbolic_model
+from verify.symbolic import check_symbolic, samples, symbolic_model
 
 
 @pytest.mark.parametrize("name", [n for n in examples() if plan(n).is_timed])
@@ -32,21 +33,62 @@ def test_invariant_recheck_is_independent_and_can_fail():
     assert not inv.initiation and not inv.safety and not inv.checked
 
 
-def test_interval_plans_are_checked_symbolically():
-    for name in [n for n in examples() if not plan(n).is_timed]:
-        result = check_trajectory(SPEC, TRAJECTORIES / f"{name}.yaml")
-        assert result.method == "symbolic" and result.verdict in (SAFE, UNSAFE)
-        assert any("interval plan" in n for n in result.notes)
-        if result.verdict == UNSAFE:
-            # the solved durations replay as UNSAFE in the concrete check
-            cex = result.counterexample
-            timed = plan(name).with_durations(dict(cex.durations), within=False)
-            assert not concrete_outcome(analysis(), timed)[1].safe
-            for key, value in cex.durations:
-                iv = plan(name).durations()[key]
-                if key.endswith(".speed"):
-                    continue
-                assert iv.lo - 1e-9 <= value <= iv.hi + 1e-9
+INTERVALS = [n for n in examples() if not plan(n).is_timed]
+
+
+def _inside(p, durations) -> bool:
+    box = p.durations()
+    return all(box[k].lo - 1e-9 <= v <= box[k].hi + 1e-9 for k, v in durations)
+
+
+@pytest.mark.parametrize("name", INTERVALS)
+def test_genuine_interval_plans_are_never_called_safe(name):
+    result = check_trajectory(SPEC, TRAJECTORIES / f"{name}.yaml")
+    assert result.method == "symbolic" and result.verdict in (UNKNOWN, UNSAFE)
+    assert any("interval plan" in n and "not bounded soundly" in n for n in result.notes)
+    if result.verdict == UNKNOWN:
+        # Spacer's invariant of the sampled model is still re-checked independently
+        assert result.invariant is not None and result.invariant.checked
+
+
+@pytest.mark.parametrize("name", INTERVALS)
+def test_unsafe_interval_verdicts_are_confirmed_inside_the_box(name):
+    result = check_trajectory(SPEC, TRAJECTORIES / f"{name}.yaml")
+    if result.verdict != UNSAFE:
+        pytest.skip(f"{name} is {result.verdict}")
+    cex = result.counterexample
+    assert _inside(plan(name), cex.durations)
+    timed = plan(name).with_durations(dict(cex.durations))
+    replay = concrete_outcome(analysis(), timed)[1]
+    assert not replay.safe and replay.violations[0].event == cex.event
+    assert replay.violations[0].time == pytest.approx(cex.time)
+
+
+@pytest.mark.parametrize("name", INTERVALS)
+def test_random_timed_plans_in_the_box_agree_symbolically_and_concretely(name):
+    """Points of the box are timed plans: there the symbolic model is exact (SAFE allowed)."""
+    rng = np.random.default_rng(11)
+    for _ in range(2):
+        timed = plan(name).with_durations(lambda iv: float(rng.uniform(iv.lo, iv.hi)))
+        concrete = check_trajectory(SPEC, timed)
+        symbolic = check_trajectory(SPEC, timed, symbolic=True)
+        assert symbolic.verdict == concrete.verdict
+        if symbolic.verdict == SAFE:
+            assert symbolic.invariant.checked
+
+
+def test_samples_cover_the_box_corners_and_stay_inside():
+    p = plan("stop_start_intervals")
+    free = [k for k, iv in p.durations().items() if not iv.is_point]
+    drawn = samples(p)
+    for timed in drawn:
+        assert timed.is_timed
+        assert _inside(p, [(k, iv.lo) for k, iv in timed.durations().items()])
+    corners = {tuple(timed.durations()[k].lo for k in free) for timed in drawn}
+    every = {tuple(v) for v in np.array(np.meshgrid(*[[p.durations()[k].lo, p.durations()[k].hi]
+                                                       for k in free])).reshape(len(free), -1).T}
+    assert every <= {tuple(round(x, 12) for x in c) for c in corners}
+    assert samples(plan("straight")) == [plan("straight")]
 
 
 def test_solver_timeout_is_unknown_never_safe(monkeypatch):

@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from verify.result import VerificationResult
+from verify.result import UNKNOWN, VerificationResult
 
 __all__ = ["format_report"]
 
@@ -42,6 +42,8 @@ def format_report(result: VerificationResult, *, explain: bool = False) -> str:
     lines += ["", "penalties (c: gain of V across the switch on shared coordinates):"]
     lines += _penalties(result)
     lines += ["", f"verdict: {result.verdict}"]
+    if result.verdict == UNKNOWN and not explain:
+        lines += [f"  why: {n}" for n in result.notes]
     cex = result.counterexample
     if cex is not None:
         lines.append(f"counterexample: {cex.describe()}")

@@ -16,21 +16,28 @@ supervisor: ``start``, ``stop``). At the end of phase ``k``
   otherwise ``c := 0``;
 * ``cruise`` only advances ``c``.
 
-``R_j`` and ``lag_k`` come from concrete walks of the plan with every duration
-at ``lo`` and at ``hi`` (the larger requirement, the smaller lag): exact for a
-timed plan; for genuine intervals this assumes the requirements are monotone
-in the durations between those extremes (stated in the result's notes).
+``R_j`` and ``lag_k`` come from concrete walks of timed plans (the larger
+requirement, the smaller lag). For a timed plan that is the plan itself and the
+model is exact. For genuine intervals they come from sampled plans in the box
+(all vertices when there are few free durations, else the extremes and
+one-at-a-time flips; the centre; seeded interior points) -- the requirements
+between the samples are not bounded, so a model without reachable error is
+*not* a proof for the whole box: the verdict is then UNKNOWN, never SAFE.
+A violation, however, is always confirmed on a timed plan inside the box (the
+solved durations, or a sampled plan), so UNSAFE stays sound.
 
-Spacer answers: unreachable (SAFE) with an interpretation of the location
-predicates -- the inductive invariant, re-checked by independent z3 queries
-(initiation, consecution, safety) -- or reachable (UNSAFE), in which case a
-plain z3 query solves the durations of a violating run and the concrete check
-replays them; unconfirmed or timed out: UNKNOWN, never SAFE.
+Spacer answers: unreachable (SAFE for a timed plan) with an interpretation of
+the location predicates -- the inductive invariant, re-checked by independent
+z3 queries (initiation, consecution, safety) -- or reachable (UNSAFE), in which
+case a plain z3 query solves the durations of a violating run and the concrete
+check replays them; unconfirmed or timed out: UNKNOWN, never SAFE.
 """
 
 from __future__ import annotations
 
 from dataclasses import dataclass, replace
+
+import numpy as np
 
 from verify.result import SAFE, UNKNOWN, UNSAFE, Invariant
 
@@ -69,18 +76,51 @@ def _boxes(plan) -> dict[str, tuple[float, float]]:
     return boxes
 
 
-def _requirements(analysis, plan):
-    """``(penalized, R, lag, outcome)`` from concrete walks at the lo and hi extremes."""
+_VERTICES = 6      # every vertex of the box up to this many free durations
+_INTERIOR = 16     # seeded interior samples of a genuine interval plan
+
+
+def samples(plan, *, interior: int = _INTERIOR, seed: int = 0) -> list:
+    """Timed plans inside the box of ``plan`` the requirements are taken from.
+
+    ``[plan]`` for a timed plan. Otherwise: every vertex of the box of free
+    durations (up to ``2**6``), or the all-lo and all-hi plans with each free
+    duration flipped to its other end; the centre; ``interior`` seeded uniform
+    points. Durations are sampled as durations (a speed leg by its duration).
+    """
+    if plan.is_timed:
+        return [plan]
+    boxes = _boxes(plan)
+    free = sorted(k for k, (lo, hi) in boxes.items() if hi > lo)
+    unit = np.array([[0.0] * len(free), [1.0] * len(free), [0.5] * len(free)])
+    if len(free) <= _VERTICES:
+        corners = (np.arange(2 ** len(free))[:, None] >> np.arange(len(free))) & 1
+    else:
+        flips = np.eye(len(free))
+        corners = np.vstack([flips, 1.0 - flips])
+    rng = np.random.default_rng(seed)
+    unit = np.vstack([unit, corners, rng.uniform(size=(interior, len(free)))])
+    speeds = {leg.key: leg.length for leg in plan.legs if leg.speed is not None}
+    out = []
+    for row in unit:
+        values = {}
+        for key, x in zip(free, row):
+            lo, hi = boxes[key]
+            duration = lo + float(x) * (hi - lo)
+            values[key] = speeds[key] / duration if key in speeds else duration
+        out.append(plan.with_durations(values))
+    return out
+
+
+def _requirements(analysis, plans):
+    """``(penalized, R, lag, outcomes)`` from the concrete walks of timed ``plans``."""
     from verify.check import concrete_outcome
 
     reference_events = analysis.spec.automaton.events
-    variants = [plan.with_durations(lambda iv: iv.lo)]
-    if not plan.is_timed:
-        variants.append(plan.with_durations(lambda iv: iv.hi))
-    req, lag, outcome0 = {}, {}, None
-    for timed in variants:
+    req, lag, outcomes = {}, {}, []
+    for timed in plans:
         schedule, outcome = concrete_outcome(analysis, timed)
-        outcome0 = outcome0 or outcome
+        outcomes.append(outcome)
         events = timed.events()
         switch_at = {}
         switches = list(schedule.switches)
@@ -95,8 +135,8 @@ def _requirements(analysis, plan):
             before = [a for a in outcome.activations if a.time < switch_at[nxt] - 1e-12]
             r = max(0.0, before[-1].settled_at() - t_j) if before else 0.0
             req[j] = max(req.get(j, 0.0), r)
-    penalized = [k for k, (_, e) in enumerate(variants[0].events()) if e in reference_events]
-    return penalized, req, lag, outcome0
+    penalized = [k for k, (_, e) in enumerate(plans[0].events()) if e in reference_events]
+    return penalized, req, lag, outcomes
 
 
 @dataclass(frozen=True, eq=False)
@@ -116,14 +156,19 @@ class Model:
     clauses: list
     violations: list
     outcome: object
+    sampled: tuple = ()
 
     @property
     def args(self) -> list:
         return [self.variables[k] for k in self.names]
 
 
-def symbolic_model(analysis, plan) -> Model:
-    """Build the :class:`Model` of ``plan`` for z3."""
+def symbolic_model(analysis, plan, plans=None) -> Model:
+    """Build the :class:`Model` of ``plan`` for z3.
+
+    ``plans``: the timed plans the requirements are taken from (default :func:`samples`);
+    ``Model.sampled`` keeps ``(timed plan, outcome)`` of each.
+    """
     import z3
 
     boxes = _boxes(plan)
@@ -133,7 +178,8 @@ def symbolic_model(analysis, plan) -> Model:
     c, c2 = z3.Real("c"), z3.Real("c_next")
     box = z3.And([z3.And(v[k] >= lo, v[k] <= hi) for k, (lo, hi) in boxes.items()])
     terms = _duration_terms(plan)
-    penalized, req, lag, outcome = _requirements(analysis, plan)
+    plans = samples(plan) if plans is None else plans
+    penalized, req, lag, outcomes = _requirements(analysis, plans)
     sorts = [z3.RealSort()] * (len(names) + 1) + [z3.BoolSort()]
     preds = [z3.Function(f"L{k}", *sorts) for k in range(len(terms) + 1)]
     clauses = [("init", 0, box, preds[0](c, *args), c == 0)]
@@ -150,7 +196,8 @@ def symbolic_model(analysis, plan) -> Model:
         else:
             clauses.append(("step", k, here, preds[k + 1](c2, *args), c2 == c + dur))
             clock = clock + dur
-    return Model(preds, names, v, (c, c2), box, clauses, violations, outcome)
+    return Model(preds, names, v, (c, c2), box, clauses, violations, outcomes[0],
+                 tuple(zip(plans, outcomes)))
 
 
 def _fixedpoint(model: Model, timeout: float):
@@ -229,6 +276,9 @@ def _recheck(model: Model, interp) -> Invariant:
 def check_symbolic(analysis, plan, *, timeout: float = 10.0) -> SymbolicOutcome:
     """Decide the plan for every duration in its intervals.
 
+    SAFE only for a timed plan (whose model is exact); a genuine interval plan is
+    UNSAFE with a confirmed counterexample inside its box, or UNKNOWN.
+
     Parameters
     ----------
     analysis : verify.concrete.Analysis
@@ -240,21 +290,37 @@ def check_symbolic(analysis, plan, *, timeout: float = 10.0) -> SymbolicOutcome:
 
     model = symbolic_model(analysis, plan)
     notes = [] if plan.is_timed else [
-        "interval plan: settle requirements taken from the all-lo and all-hi plans "
-        "(assumed monotone in the durations between them)"]
+        f"interval plan: settle requirements are the worst over {len(model.sampled)} sampled timed "
+        "plans in the box (vertices or extremes, centre, seeded interior points); between the "
+        "samples they are not bounded soundly, so SAFE is not claimed for the whole box"]
     fp, err = _fixedpoint(model, timeout)
     answer = fp.query(err())
     if answer == z3.unsat:
         interp = _interpretation(fp.get_answer(), model.predicates)
         invariant = _recheck(model, interp)
-        if invariant.checked:
+        if not invariant.checked:
+            notes.append("Spacer's invariant failed the independent re-check")
+        elif plan.is_timed:
             return SymbolicOutcome(SAFE, invariant, None, model.outcome, tuple(notes))
-        notes.append("Spacer's invariant failed the independent re-check")
-        return SymbolicOutcome(UNKNOWN, invariant, None, model.outcome, tuple(notes))
+        else:
+            notes.append("no violation reachable with the sampled requirements (invariant re-checked); "
+                         "fix the durations and check the timed plan for a SAFE verdict")
+        return _sampled(model, notes, invariant)
     if answer == z3.unknown:
         notes.append(f"solver gave up: {fp.reason_unknown()}")
-        return SymbolicOutcome(UNKNOWN, None, None, model.outcome, tuple(notes))
+        return _sampled(model, notes, None)
     return _concretize(analysis, plan, model, notes)
+
+
+def _sampled(model: Model, notes: list, invariant) -> SymbolicOutcome:
+    """UNSAFE from the first sampled timed plan that violates, else UNKNOWN."""
+    for timed, outcome in model.sampled:
+        if not outcome.safe:
+            values = tuple(sorted((k, iv.lo) for k, iv in timed.durations().items()))
+            notes.append("counterexample: a sampled timed plan in the box")
+            return SymbolicOutcome(UNSAFE, None, replace(outcome.violations[0], durations=values),
+                                   outcome, tuple(notes))
+    return SymbolicOutcome(UNKNOWN, invariant, None, model.outcome, tuple(notes))
 
 
 def _concretize(analysis, plan, model: Model, notes: list) -> SymbolicOutcome:
@@ -267,7 +333,7 @@ def _concretize(analysis, plan, model: Model, notes: list) -> SymbolicOutcome:
     solver.add(model.box, z3.Or(model.violations) if model.violations else z3.BoolVal(False))
     if solver.check() != z3.sat:
         notes.append("Spacer found error reachable but no durations were solved")
-        return SymbolicOutcome(UNKNOWN, None, None, model.outcome, tuple(notes))
+        return _sampled(model, notes, None)
     found = solver.model()
     values = {key: float(found.eval(model.variables[key], model_completion=True).as_fraction())
               for key in model.names}
@@ -278,7 +344,7 @@ def _concretize(analysis, plan, model: Model, notes: list) -> SymbolicOutcome:
     _, confirmed = concrete_outcome(analysis, timed)
     if confirmed.safe:
         notes.append(f"symbolic counterexample {values} not confirmed by the concrete check")
-        return SymbolicOutcome(UNKNOWN, None, None, model.outcome, tuple(notes))
+        return _sampled(model, notes, None)
     notes.append("counterexample durations: "
                  + ", ".join(f"{k} = {x:.4g}" for k, x in sorted(values.items())))
     counterexample = replace(confirmed.violations[0], durations=tuple(sorted(values.items())))
