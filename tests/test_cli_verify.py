@@ -7,7 +7,7 @@ import json
 import pytest
 import z3
 
-from _verify_support import TRAJECTORIES, spec_text
+from _verify_support import SPEC, TRAJECTORIES, spec_text
 from hybridctl.cli import main
 
 
@@ -134,3 +134,24 @@ def test_mode_without_design_has_no_certificate():
     broken = replace(base, automaton=replace(base.automaton, modes=MappingProxyType(modes)))
     with pytest.raises(VerificationError, match="mode q0 has no linear design"):
         spec_certificates(broken)
+
+
+def test_fill_cache_lets_a_cold_verify_skip_the_design(tmp_path, monkeypatch):
+    from automata import load_spec
+    from automata.linear import Design
+    from verify.cache import fill_cache, spec_certificates
+
+    monkeypatch.setenv("HYBRIDCTL_CACHE_DIR", str(tmp_path))
+    spec = load_spec(SPEC)
+    assert fill_cache(spec) == len(spec.automaton.modes)
+    fresh = load_spec(SPEC)
+
+    def designed_again(self):
+        raise AssertionError("K or P computed again despite the filled cache")
+
+    monkeypatch.setattr(Design, "gain", property(designed_again))
+    monkeypatch.setattr(Design, "lyapunov", property(designed_again))
+    certs = spec_certificates(fresh)
+    assert set(certs) == set(fresh.automaton.modes)
+    monkeypatch.setenv("HYBRIDCTL_CACHE_DIR", "off")
+    assert fill_cache(fresh) == 0

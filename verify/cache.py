@@ -33,7 +33,7 @@ from automata.errors import SpecError, VerificationError
 from automata.linear import Design
 from verify.certificates import Certificate, certify
 
-__all__ = ["cache_dir", "design_key", "design_certificate", "spec_certificates"]
+__all__ = ["cache_dir", "design_key", "design_certificate", "spec_certificates", "fill_cache"]
 
 
 def cache_dir() -> Path | None:
@@ -152,3 +152,26 @@ def spec_certificates(spec, *, use_cache: bool = True) -> dict[str, Certificate]
             raise VerificationError(f"mode {name}: {exc.message}: no stable closed loop A - B K, so no "
                                     "Lyapunov function P > 0 exists", where=exc.where) from None
     return certs
+
+
+def fill_cache(spec) -> int:
+    """Store the certificate of every mode of ``spec`` that has one; the number stored.
+
+    For commands that design the modes anyway (``hybridctl check`` imports
+    python-control to compute ``K`` and ``P``): with their results cached, the
+    first ``hybridctl verify`` of the spec needs no python-control import. A mode
+    without a design or without a certificate is skipped (reporting it is the
+    caller's business); nothing is stored when caching is off.
+    """
+    if cache_dir() is None:
+        return 0
+    stored = 0
+    for name, mode in spec.automaton.modes.items():
+        if mode.design is None:
+            continue
+        try:
+            design_certificate(mode.design, mode=name, where=spec.where(f"modes.{name}.design"))
+        except (SpecError, VerificationError):
+            continue
+        stored += 1
+    return stored
