@@ -139,12 +139,12 @@ def run(args: argparse.Namespace) -> int:
 
     if args.plot and not args.out:
         raise SimulationError("--plot needs --out DIR to write the figures into", where="--plot")
+    target = None if args.out is None else _target(args.out)
     spec = spec_argument(args.spec)
+    plan = trajectory_argument(spec, args.trajectory)
     for mode in spec.automaton.modes.values():
         if mode.design is not None:
             mode.design.gain  # noqa: B018 - an infeasible design fails here, before any output
-    target = None if args.out is None else _target(args.out)
-    plan = trajectory_argument(spec, args.trajectory)
     robot = Robot.from_spec(spec)
     result = simulate(spec, plan, plant=args.plant, seed=args.seed, duration=args.duration)
     if target is not None:
