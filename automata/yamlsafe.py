@@ -120,6 +120,8 @@ def read_file(path: str | Path, *, what: str) -> str:
         raise SpecError(f"not UTF-8 text ({exc.reason} at byte {exc.start})", where=str(path)) from None
     except OSError as exc:
         raise SpecError(f"cannot read the {what}: {exc.strerror or exc}", where=str(path)) from None
+    except ValueError as exc:  # a NUL byte in the name
+        raise SpecError(f"cannot read the {what}: {exc}", where=repr(str(path))) from None
 
 
 def load_yaml(text: str, *, source: str = "<string>", max_bytes: int = MAX_BYTES,

@@ -117,6 +117,12 @@ def test_read_file_refusals_name_the_file(tmp_path, make, message):
     assert str(info.value) == f"{path}: {message}"
 
 
+def test_read_file_refuses_a_name_with_a_nul_byte():
+    with pytest.raises(SpecError) as info:
+        read_file("a\x00b.yaml", what="spec")
+    assert str(info.value) == "'a\\x00b.yaml': cannot read the spec: embedded null byte"
+
+
 def test_read_file_reads_utf8_text(tmp_path):
     path = _write(tmp_path / "ok.yaml", "name: café\n".encode("utf-8"))
     assert read_file(str(path), what="spec") == "name: café\n"
