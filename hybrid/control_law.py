@@ -21,6 +21,7 @@ import numpy as np
 
 from automata.errors import SpecError
 
+from hybrid.kinematics import as_floats
 from hybrid.measurement import wrap_pi
 
 __all__ = ["ControlOutput", "AXIS_INDEX", "error_state", "body_to_field", "field_to_body",
@@ -96,14 +97,16 @@ def error_state(axes, pose, velocity, ref_pose, ref_velocity) -> np.ndarray:
     pose, velocity, ref_pose, ref_velocity : array_like, shape (3,)
         Field-frame posture and posture rate of the robot and the reference.
     """
+    pose, velocity, ref_pose, ref_velocity = (as_floats(pose), as_floats(velocity), as_floats(ref_pose),
+                                              as_floats(ref_velocity))
     n = len(axes)
     x = [0.0] * (2 * n)
     for k, axis in enumerate(axes):
         i = AXIS_INDEX[axis]
-        e = float(ref_pose[i]) - float(pose[i])
+        e = ref_pose[i] - pose[i]
         x[k] = wrap_pi(e) if axis == "theta" else e
-        x[n + k] = float(ref_velocity[i]) - float(velocity[i])
-    return np.array(x)
+        x[n + k] = ref_velocity[i] - velocity[i]
+    return np.array(x, dtype=float)
 
 def common_wheel_angle(beta) -> float:
     """Mean plane angle of the wheels, modulo π (the circular mean of ``2 beta_i``, halved)."""

@@ -225,20 +225,6 @@ def _pinv_rank2(g, u, l1, l2, l3, v):
             (a02 * v[0] + a12 * v[1] + a22 * v[2]) * inv - u2 * along)
 
 
-def _floats(values) -> list[float]:
-    return values.tolist() if isinstance(values, np.ndarray) else [float(v) for v in values]
-
-
-def _wheel_rows(robot, beta):
-    """Sliding rows C1_i and rolling rows J1_i (plain tuples) at ``beta``."""
-    sliding, rolling = [], []
-    for b, x, y in zip(_floats(beta), robot.xs, robot.ys):
-        c, s = math.cos(b), math.sin(b)
-        sliding.append((-s, c, x * c + y * s))
-        rolling.append((c, s, x * s - y * c))
-    return sliding, rolling
-
-
 def _mass_times(robot, v):
     """``M v`` for a 3-vector (plain floats)."""
     m, sx, sy, izz = robot.inertia_terms
@@ -252,38 +238,41 @@ def constrained_terms(robot, beta, beta_rates, w, *, baumgarte: float = BAUMGART
     (tuple of 3) the rank-2 least-norm twist rate with ``C1 ẇ⊥ = β̇ ⊙ (J1 w) − k C1 w``,
     i.e. ``d/dt (C1 w) = −k C1 w``.
     """
-    vx, vy, om = _floats(w)
-    rates = _floats(beta_rates)
-    sliding, rolling = _wheel_rows(robot, beta)
+    vx, vy, om = kin.as_floats(w)
+    sliding, rolling, drifts = [], [], []
+    g0 = g1 = g2 = 0.0                                          # C1ᵀ (β̇ ⊙ J1 w − k C1 w)
+    for b, x, y, rate in zip(kin.as_floats(beta), robot.xs, robot.ys, kin.as_floats(beta_rates)):
+        c, s = math.cos(b), math.sin(b)
+        k, h = x * c + y * s, x * s - y * c
+        slide = -s * vx + c * vy + k * om                       # C1_i w
+        rhs = rate * (c * vx + s * vy + h * om) - baumgarte * slide
+        g0, g1, g2 = g0 - s * rhs, g1 + c * rhs, g2 + k * rhs
+        sliding.append((-s, c, k))
+        rolling.append((c, s, h))
+        drifts.append(rate * slide)                             # (Ėᵀ w)_i r, as dJ1_i/dβ_i = C1_i
     gram = _gram(sliding)
     u, l1, l2, l3 = _gram_eigen(gram)
-    inv_r = 1.0 / robot.wheel_radius
-    iw = robot.wheel_inertia
-    g0 = g1 = g2 = drift = 0.0
-    slides = []
-    for (c0, c1, c2), (j0, j1, j2), rate in zip(sliding, rolling, rates):
-        slide = c0 * vx + c1 * vy + c2 * om
-        rhs = rate * (j0 * vx + j1 * vy + j2 * om) - baumgarte * slide
-        g0, g1, g2 = g0 + c0 * rhs, g1 + c1 * rhs, g2 + c2 * rhs
-        slides.append(slide)
-    w_perp = _pinv_rank2(gram, u, l1, l2, l3, (g0, g1, g2))
-    b = tuple((j0 * u[0] + j1 * u[1] + j2 * u[2]) * inv_r for j0, j1, j2 in rolling)
-    mu = _mass_times(robot, u)
-    duu = mu[0] * u[0] + mu[1] * u[1] + mu[2] * u[2]
-    coupled = mu[0] * w_perp[0] + mu[1] * w_perp[1] + mu[2] * w_perp[2]
-    for bi, (j0, j1, j2), rate, slide in zip(b, rolling, rates, slides):
+    p0, p1, p2 = _pinv_rank2(gram, u, l1, l2, l3, (g0, g1, g2))
+    u0, u1, u2 = u
+    inv_r, iw = 1.0 / robot.wheel_radius, robot.wheel_inertia
+    m0, m1, m2 = _mass_times(robot, u)
+    duu = m0 * u0 + m1 * u1 + m2 * u2
+    coupled = m0 * p0 + m1 * p1 + m2 * p2
+    b = []
+    for (j0, j1, j2), drift in zip(rolling, drifts):
+        bi = (j0 * u0 + j1 * u1 + j2 * u2) * inv_r
         duu += iw * bi * bi
-        # uᵀ E J_φ Eᵀ ẇ⊥ and the spin-rate drift Ėᵀ w (dJ1_i/dβ_i = C1_i)
-        coupled += iw * bi * ((j0 * w_perp[0] + j1 * w_perp[1] + j2 * w_perp[2]) + rate * slide) * inv_r
-    p0, p1, p2 = _mass_times(robot, (vx, vy, om))
-    rigid = u[0] * om * p1 - u[1] * om * p0 + u[2] * (vy * p0 - vx * p1)      # u · ad*_w(M w)
-    return u, duu, b, w_perp, coupled - rigid
+        coupled += iw * bi * ((j0 * p0 + j1 * p1 + j2 * p2) + drift) * inv_r   # uᵀEJ_φ(Eᵀẇ⊥ + Ėᵀw)
+        b.append(bi)
+    q0, q1, q2 = _mass_times(robot, (vx, vy, om))
+    rigid = u0 * om * q1 - u1 * om * q0 + u2 * (vy * q0 - vx * q1)          # u · ad*_w(M w)
+    return u, duu, tuple(b), (p0, p1, p2), coupled - rigid
 
 
 def acceleration(robot, beta, beta_rates, w, torques, *, baumgarte: float = BAUMGARTE) -> np.ndarray:
     """Body twist rate ẇ (3,) of the torque-driven robot (Kane's equation along u)."""
     u, duu, b, w_perp, bias = constrained_terms(robot, beta, beta_rates, w, baumgarte=baumgarte)
-    tau = _floats(torques)
+    tau = kin.as_floats(torques)
     a = (b[0] * tau[0] + b[1] * tau[1] + b[2] * tau[2] + b[3] * tau[3] - bias) / duu
     return np.array((w_perp[0] + u[0] * a, w_perp[1] + u[1] * a, w_perp[2] + u[2] * a))
 
@@ -291,7 +280,7 @@ def acceleration(robot, beta, beta_rates, w, torques, *, baumgarte: float = BAUM
 def distribute(b, force: float) -> np.ndarray:
     """Sign-balanced torques: ``τ_i = sign(b_i) F / Σ|b_j|`` so that ``b·τ = F`` with the
     smallest largest |τ_i|; zeros when ``b`` vanishes."""
-    b = _floats(b)
+    b = kin.as_floats(b)
     total = sum(abs(v) for v in b)
     if total < 1e-12:
         return np.zeros(len(b))
@@ -302,7 +291,7 @@ def distribute(b, force: float) -> np.ndarray:
 def drive_torques(robot, beta, beta_rates, w, w_rate) -> np.ndarray:
     """Torques (4,) realizing ``u·ẇ`` of the requested twist rate (see module doc)."""
     u, duu, b, _, bias = constrained_terms(robot, beta, beta_rates, w)
-    r0, r1, r2 = _floats(w_rate)
+    r0, r1, r2 = kin.as_floats(w_rate)
     return distribute(b, duu * (u[0] * r0 + u[1] * r1 + u[2] * r2) + bias)
 
 
@@ -315,18 +304,19 @@ def computed_torque(robot, beta, eta: float, zeta: Sequence[float], nu: float,
     ``Σᵀ ad*_Σ(·)`` of the general equation vanishes identically along Σ.)
     """
     i, j = pair
-    angles = _floats(beta)
+    angles = kin.as_floats(beta)
     sig, (n0, n1, n2) = kin.sigma_terms(angles[i], angles[j], (robot.xs[i], robot.ys[i]),
                                         (robot.xs[j], robot.ys[j]))
-    z0, z1 = _floats(zeta)
+    z0, z1 = kin.as_floats(zeta)
     nz = (n0[0] * z0 + n0[1] * z1, n1[0] * z0 + n1[1] * z1, n2[0] * z0 + n2[1] * z1)     # N ζ
-    _, rolling = _wheel_rows(robot, angles)
     inv_r, iw = 1.0 / robot.wheel_radius, robot.wheel_inertia
     ms = _mass_times(robot, sig)
     h = ms[0] * sig[0] + ms[1] * sig[1] + ms[2] * sig[2]                 # Σᵀ D Σ
     phi = ms[0] * nz[0] + ms[1] * nz[1] + ms[2] * nz[2]                  # Σᵀ D N ζ
     a = []
-    for j0, j1, j2 in rolling:
+    for b, x, y in zip(angles, robot.xs, robot.ys):
+        c, s = math.cos(b), math.sin(b)
+        j0, j1, j2 = c, s, x * s - y * c                                 # J1_i
         ai = (j0 * sig[0] + j1 * sig[1] + j2 * sig[2]) * inv_r
         h += iw * ai * ai
         phi += iw * ai * (j0 * nz[0] + j1 * nz[1] + j2 * nz[2]) * inv_r

@@ -23,6 +23,7 @@ from collections.abc import Sequence
 import numpy as np
 
 __all__ = [
+    "as_floats",
     "wrap_angle",
     "sigma",
     "sigma_derivative",
@@ -40,6 +41,15 @@ __all__ = [
 #: Below this speed (m/s) a wheel's direction of motion is undetermined.
 SPEED_EPS = 1e-12
 _HALF_PI = 0.5 * math.pi
+
+
+def as_floats(values):
+    """A numpy vector as a list of Python floats; lists and tuples as they are.
+
+    The runtime's per-tick arithmetic on 3- and 4-vectors is faster on plain floats
+    than through numpy.
+    """
+    return values.tolist() if isinstance(values, np.ndarray) else values
 
 
 def wrap_angle(angle: float) -> float:
@@ -149,7 +159,7 @@ def icr(sig: Sequence[float], *, tol: float = 1e-12) -> tuple[float, float] | No
 
 def wheel_velocities(twist: Sequence[float], xs: Sequence[float], ys: Sequence[float]):
     """Rigid-body velocity ``(vx − ω y_i, vy + ω x_i)`` of each wheel centre: two lists."""
-    vx, vy, om = twist
+    vx, vy, om = as_floats(twist)
     return [vx - om * y for y in ys], [vy + om * x for x in xs]
 
 

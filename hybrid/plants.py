@@ -34,8 +34,11 @@ STATE_SIZE = 10
 _TWO_PI = 2.0 * math.pi
 
 
-def _floats(values) -> list[float]:
-    return values.tolist() if isinstance(values, np.ndarray) else [float(v) for v in values]
+def _clip(values: list[float], top: float) -> list[float]:
+    """Each value clipped to [−top, top] (unchanged when ``top`` is infinite)."""
+    if not math.isfinite(top):
+        return values
+    return [top if v > top else -top if v < -top else v for v in values]
 
 
 def _vector(value, size: int, name: str) -> np.ndarray:
@@ -96,7 +99,7 @@ class _Plant(abc.ABC):
     def steering_rates(self, beta, act: Actuation) -> np.ndarray:
         """Realized β̇: commanded rates, or the lagged servo toward the commanded
         angles, clipped to the steering-rate limit."""
-        return np.array(self._steering(_floats(beta), act))
+        return np.array(self._steering(kin.as_floats(beta), act))
 
     def _steering(self, beta: list[float], act: Actuation) -> list[float]:
         lag = self.realism.steering_lag
@@ -105,12 +108,11 @@ class _Plant(abc.ABC):
                      for a, b in zip(act.steering_angles.tolist(), beta)]
         else:
             rates = act.steering_rates.tolist()
-        top = self.robot.limits.steering_rate
-        return [min(top, max(-top, r)) for r in rates] if math.isfinite(top) else rates
+        return _clip(rates, self.robot.limits.steering_rate)
 
     def pose_rate(self, t: float, s: np.ndarray) -> np.ndarray:
         """ξ̇ = Rᵀ(θ) w, with w the rigid-body motion of the slipping wheels."""
-        values = _floats(s)
+        values = kin.as_floats(s)
         return np.array(self._pose_rate(t, values[2], values[BETA], values[TWIST]))
 
     def _pose_rate(self, t: float, theta: float, beta: list[float], twist: list[float]):
@@ -122,7 +124,7 @@ class _Plant(abc.ABC):
 
     def derivative(self, t: float, s: np.ndarray, act: Actuation) -> np.ndarray:
         """ds/dt (10,) under the actuation ``act`` held constant."""
-        values = _floats(s)
+        values = kin.as_floats(s)
         beta, twist = values[BETA], values[TWIST]
         rates = self._steering(beta, act)
         return np.array((*self._pose_rate(t, values[2], beta, twist), *rates,
@@ -194,17 +196,15 @@ class TorquePlant(_Plant):
 
     def torques(self, s: np.ndarray, rates, act: Actuation) -> np.ndarray:
         """The drive torques (4,) actually applied at state ``s``."""
-        values = _floats(s)
-        return np.array(self._torques(values[BETA], values[TWIST], _floats(rates), act))
+        values = kin.as_floats(s)
+        return np.array(self._torques(values[BETA], values[TWIST], kin.as_floats(rates), act))
 
     def _torques(self, beta: list[float], twist: list[float], rates: list[float], act: Actuation) -> list[float]:
         if act.torques is None:
             tau = self.robot.drive_torques(beta, rates, twist, act.twist_rate).tolist()
         else:
             tau = act.torques.tolist()
-        top = self.robot.limits.drive_torque
-        if math.isfinite(top):
-            tau = [min(top, max(-top, v)) for v in tau]
+        tau = _clip(tau, self.robot.limits.drive_torque)
         over = self._over_speed(twist)
         if over is not None:
             vx, vy, om = twist

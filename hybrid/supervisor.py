@@ -56,6 +56,7 @@ CONTROLLERS = {
 
 #: Wheels faster than this (m/s) are steered to end each hold tangent to their velocity.
 _TANGENT_SPEED = 0.01
+_TANGENT_SQ = _TANGENT_SPEED * _TANGENT_SPEED
 
 
 @dataclass(frozen=True)
@@ -216,7 +217,7 @@ class Supervisor:
         when the controller sees a noisy one), without changing the supervisor."""
         controller = self._controllers[self._mode]
         x = controller.error(t, measurement, reference, self._memory)
-        return float(x @ self._lyapunov[self._mode] @ x)
+        return float(x.dot(self._lyapunov[self._mode]).dot(x))
 
     def measure(self, state, reference: ReferenceSample) -> Measurement:
         """The measurement of a plant state (see :func:`hybrid.measurement.measure`)."""
@@ -275,14 +276,11 @@ class Supervisor:
         vx, vy, w = measurement.twist.tolist()
         ax, ay, aw = np.asarray(out.twist_rate, dtype=float).tolist()
         rates = np.asarray(out.steering_rates, dtype=float).tolist()
-        if math.isfinite(limits.wheel_speed):
+        sq = vx * vx + vy * vy + w * w
+        along = ax * vx + ay * vy + aw * w
+        if sq > 0.0 and along > 0.0 and math.isfinite(limits.wheel_speed):
             nx, ny, nw = vx + dt * ax, vy + dt * ay, w + dt * aw
-            fastest = 0.0
-            for i in range(4):
-                fastest = max(fastest, math.hypot(nx - nw * ys[i], ny + nw * xs[i]))
-            sq = vx * vx + vy * vy + w * w
-            along = ax * vx + ay * vy + aw * w
-            if fastest > limits.wheel_speed and sq > 0.0 and along > 0.0:
+            if any(math.hypot(nx - nw * y, ny + nw * x) > limits.wheel_speed for x, y in zip(xs, ys)):
                 ax, ay, aw = ax - along / sq * vx, ay - along / sq * vy, aw - along / sq * w
         twist_rate = np.array([ax, ay, aw])
         nx, ny, nw = vx + dt * ax, vy + dt * ay, w + dt * aw
@@ -290,20 +288,26 @@ class Supervisor:
         bound = min(limits.wheel_angle_step, top * dt)
         follow = out.follow_twist
         command = self._wheel_command
+        speeds = []
         for i in range(4):
             ux, uy = nx - nw * ys[i], ny + nw * xs[i]
-            if follow and ux * ux + uy * uy > _TANGENT_SPEED * _TANGENT_SPEED:
+            if follow and ux * ux + uy * uy > _TANGENT_SQ:
                 # where the wheel must point at the end of the hold: along its velocity then
                 change = wrap_half_pi(math.atan2(uy, ux) - beta[i])
-                rates[i] = min(top, max(-top, change / dt))
+                rate = change / dt
                 target = beta[i] + change
             else:
-                rates[i] = min(top, max(-top, rates[i]))
-                target = command[i] + rates[i] * dt
-            command[i] += min(bound, max(-bound, wrap_pi(target - command[i])))
+                rate, target = rates[i], None
+            rate = top if rate > top else -top if rate < -top else rate
+            rates[i] = rate
+            if target is None:
+                target = command[i] + rate * dt
+            step = wrap_pi(target - command[i])
+            angle = command[i] + (bound if step > bound else -bound if step < -bound else step)
+            command[i] = angle
+            speeds.append(math.cos(angle) * ux + math.sin(angle) * uy)
         wheel_angles = np.array(command)
-        wheel_speeds = np.array([math.cos(c) * (nx - nw * y) + math.sin(c) * (ny + nw * x)
-                                 for c, x, y in zip(command, xs, ys)])
+        wheel_speeds = np.array(speeds)
         rates = np.array(rates)
         torques = None
         if self.torques and out.pair is not None:
@@ -316,6 +320,6 @@ class Supervisor:
             if math.isfinite(limits.drive_torque) and peak > limits.drive_torque:
                 torques = torques * (limits.drive_torque / peak)
         x = out.error
-        lyapunov = float(x @ self._lyapunov[self._mode] @ x)
+        lyapunov = float(x.dot(self._lyapunov[self._mode]).dot(x))
         return Command(float(t), self._mode, float(out.nu), out.zeta, rates, wheel_angles, wheel_speeds,
                        twist_rate, torques, x, lyapunov, bool(out.singular), switch)

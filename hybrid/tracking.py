@@ -71,23 +71,21 @@ def tracking_law(robot, pair, gain, pose, beta, twist, ref_pose, ref_velocity, r
     Cramer's rule; the test suite checks it against ``robot.delta``.
     """
     i, j = pair[0] - 1, pair[1] - 1
-    p1, p2 = (robot.xs[i], robot.ys[i]), (robot.xs[j], robot.ys[j])
-    theta = float(pose[2])
-    b1, b2 = float(beta[i]), float(beta[j])
-    sig = kin.sigma(b1, b2, p1, p2)
-    n_mat = kin.sigma_derivative(b1, b2, p1, p2)
-    s0, s1, s2 = sig.tolist()
+    pose, beta = kin.as_floats(pose), kin.as_floats(beta)
+    theta = pose[2]
+    (s0, s1, s2), n_mat = kin.sigma_terms(beta[i], beta[j], (robot.xs[i], robot.ys[i]),
+                                          (robot.xs[j], robot.ys[j]))
     sq = s0 * s0 + s1 * s1 + s2 * s2
-    vx, vy, w = (float(v) for v in twist)
+    vx, vy, w = kin.as_floats(twist)
     eta = (vx * s0 + vy * s1 + w * s2) / sq if sq > 1e-12 else 0.0
     c, s = math.cos(theta), math.sin(theta)
     velocity = (c * vx - s * vy, s * vx + c * vy, w)
     x = error_state(("x", "y", "theta"), pose, velocity, ref_pose, ref_velocity)
-    ax, ay, aw = (float(r) + a for r, a in zip(ref_acceleration, (gain @ x).tolist()))
+    ax, ay, aw = (r + a for r, a in zip(kin.as_floats(ref_acceleration), (gain @ x).tolist()))
     # body-frame right-hand side R(theta) xi_ddot_desired - alpha_v, alpha_v = Sigma_3 eta^2 (-Sigma_2, Sigma_1, 0)
     k = s2 * eta * eta
     rhs = (c * ax + s * ay + k * s1, -s * ax + c * ay - k * s0, aw)
-    (n00, n01), (n10, n11), (n20, n21) = n_mat.tolist()
+    (n00, n01), (n10, n11), (n20, n21) = n_mat
     cols = ((s0, s1, s2), (n00 * eta, n10 * eta, n20 * eta), (n01 * eta, n11 * eta, n21 * eta))
     det = _det(*cols)
     scale = math.sqrt(sq) * math.hypot(*cols[1]) * math.hypot(*cols[2])
@@ -101,12 +99,12 @@ def tracking_law(robot, pair, gain, pose, beta, twist, ref_pose, ref_velocity, r
         nu = _det(rhs, cols[1], cols[2]) / det
         z1 = _det(cols[0], rhs, cols[2]) / det
         z2 = _det(cols[0], cols[1], rhs) / det
-    twist_rate = np.array([s0 * nu + cols[1][0] * z1 + cols[2][0] * z2,
-                           s1 * nu + cols[1][1] * z1 + cols[2][1] * z2,
-                           s2 * nu + cols[1][2] * z1 + cols[2][2] * z2])
+    twist_rate = (s0 * nu + cols[1][0] * z1 + cols[2][0] * z2, s1 * nu + cols[1][1] * z1 + cols[2][1] * z2,
+                  s2 * nu + cols[1][2] * z1 + cols[2][2] * z2)
     rates = kin.wheel_angle_rates((vx, vy, w), twist_rate, robot.xs, robot.ys)
     rates[i], rates[j] = z1, z2
-    return ControlOutput(twist_rate, rates, x, nu, np.array([z1, z2]), singular, pair=tuple(pair), eta=eta)
+    return ControlOutput(np.array(twist_rate), rates, x, nu, np.array([z1, z2]), singular, pair=tuple(pair),
+                         eta=eta)
 
 
 def _det(a, b, c) -> float:
