@@ -160,7 +160,7 @@ def test_check_validates_what_the_runtime_reads(tmp_path, capsys, old, new, mess
     assert message in first, first
     assert "Traceback" not in captured.err and captured.out == ""
     # ``simulate`` rejects the same spec with the same message, before writing anything
-    assert main(["simulate", str(path), "--duration", "0.1"]) == 2
+    assert main(["simulate", str(path)]) == 2
     assert message in capsys.readouterr().err.splitlines()[0]
 
 
