@@ -6,8 +6,8 @@ import numpy as np
 import pytest
 
 from _verify_support import plan, spec
-from verify.nominal import follow, guard_array, reference_grid
-from verify.schedule import _expm, predict_schedule
+from verify.nominal import expm, follow, guard_array, reference_grid
+from verify.schedule import predict_schedule
 
 
 def test_straight_line_is_start_track_stop():
@@ -103,4 +103,16 @@ def test_matrix_exponential_against_scipy():
     rng = np.random.default_rng(0)
     for scale in (0.01, 1.0, 20.0):
         m = rng.normal(size=(6, 6)) * scale
-        np.testing.assert_allclose(_expm(m), expm(m), rtol=1e-10, atol=1e-12)
+        np.testing.assert_allclose(expm(m), expm(m), rtol=1e-10, atol=1e-12)
+
+
+def test_stretch_boundaries_do_not_change_the_schedule(monkeypatch):
+    import verify.schedule as schedule
+
+    whole = predict_schedule(spec(), plan("field_survey"))
+    monkeypatch.setattr(schedule, "_STRETCH", 7)
+    pieces = predict_schedule(spec(), plan("field_survey"))
+    assert [(w.time, w.source, w.target, w.transition) for w in pieces.switches] == \
+        [(w.time, w.source, w.target, w.transition) for w in whole.switches]
+    for a, b in zip(pieces.switches, whole.switches):
+        np.testing.assert_allclose(a.error_after, b.error_after, rtol=0, atol=1e-9)

@@ -8,6 +8,9 @@ computed at once with numpy instead of tick by tick:
   :class:`hybrid.reference.Reference` at many times (the same formulas as its
   scalar evaluation: the warped time law, the quintic cruise law, the quintic
   arc-length path; tested equal to it);
+* :func:`powers` -- ``Phi^1 .. Phi^m`` of ``Phi = e^{(A - B K) dt}`` (:func:`expm`,
+  numpy only), kept per closed loop and tick, so a stretch of errors is one
+  product ``Phi^k x``;
 * :func:`follow` -- the 180-degree rule of the wheel plane angles along a
   stretch (each new angle is the representative of its target nearest the
   previous angle): since consecutive angles agree modulo pi, the chain is a
@@ -23,7 +26,7 @@ import math
 
 import numpy as np
 
-__all__ = ["reference_grid", "follow", "wrap_half_pi", "wrap_pi", "guard_array"]
+__all__ = ["reference_grid", "expm", "powers", "follow", "wrap_half_pi", "wrap_pi", "guard_array"]
 
 _TWO_PI = 2.0 * math.pi
 
@@ -114,6 +117,37 @@ def reference_grid(reference, times: np.ndarray) -> tuple[np.ndarray, np.ndarray
         if moving.any():
             pose[rows[moving]], vel[rows[moving]] = _segment(seg, s[moving])
     return pose, vel
+
+
+def expm(m: np.ndarray) -> np.ndarray:
+    """``e^M`` by scaling and squaring of a 20-term Taylor series (numpy only)."""
+    norm = float(np.linalg.norm(m, 1))
+    squarings = max(0, int(math.ceil(math.log2(norm / 0.25)))) if norm > 0.25 else 0
+    a = m / 2.0 ** squarings
+    out, term = np.eye(m.shape[0]), np.eye(m.shape[0])
+    for k in range(1, 21):
+        term = term @ a / k
+        out = out + term
+    for _ in range(squarings):
+        out = out @ out
+    return out
+
+
+_POWERS: dict[tuple[bytes, float], np.ndarray] = {}
+
+
+def powers(loop: np.ndarray, dt: float, n: int = 256) -> np.ndarray:
+    """``Phi^1 .. Phi^m`` (m >= n), ``Phi = e^{loop dt}``, shape (m, dim, dim); kept per loop and tick."""
+    key = (loop.tobytes(), dt)
+    table = _POWERS.get(key)
+    if table is None:
+        table = expm(loop * dt)[None]
+    while len(table) < n:
+        table = np.concatenate([table, table @ table[-1]])
+    if len(_POWERS) >= 64:
+        _POWERS.pop(next(iter(_POWERS)))
+    _POWERS[key] = table
+    return table
 
 
 def follow(start: np.ndarray, target: np.ndarray, update: np.ndarray) -> np.ndarray:

@@ -19,6 +19,12 @@ grid (``1 / simulation.control_rate``), on the nominal closed loop:
   order, with the planner events of the plan pending until consumed or
   replaced by the next one, at most one switch per tick.
 
+Tick-exact but computed by *stretches*: from the present tick to the next
+planner event, the states of all ticks are computed at once
+(:mod:`verify.nominal`) and every enabled guard is evaluated on all of them;
+the stretch ends at the first tick after the dwell where one holds, and there
+the spec's compiled guards decide the switch.
+
 What it does not model (assumptions of a SAFE verdict): steering-rate limits
 (wheels reach their angles within a tick), actuator saturation, slip, noise.
 """
@@ -30,38 +36,14 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from verify.nominal import follow, guard_array, reference_grid, wrap_half_pi, wrap_pi
+from verify.nominal import follow, guard_array, powers, reference_grid, wrap_half_pi, wrap_pi
 
 __all__ = ["Switch", "Schedule", "predict_schedule"]
 
 _AXIS = {"x": 0, "y": 1, "theta": 2}
 _TINY = 1e-9
 _APPROACH = 0.1
-
-
-def _wrap_pi(a: float) -> float:
-    return (a + math.pi) % (2.0 * math.pi) - math.pi
-
-
-def _wrap_half_pi(a: float) -> float:
-    w = math.fmod(a + 0.5 * math.pi, math.pi)
-    if w <= 0.0:
-        w += math.pi
-    return w - 0.5 * math.pi
-
-
-def _expm(m: np.ndarray) -> np.ndarray:
-    """``e^M`` by scaling and squaring of a 20-term Taylor series (numpy only)."""
-    norm = float(np.linalg.norm(m, 1))
-    squarings = max(0, int(math.ceil(math.log2(norm / 0.25)))) if norm > 0.25 else 0
-    a = m / 2.0 ** squarings
-    out, term = np.eye(m.shape[0]), np.eye(m.shape[0])
-    for k in range(1, 21):
-        term = term @ a / k
-        out = out + term
-    for _ in range(squarings):
-        out = out @ out
-    return out
+_STRETCH = 2048      # ticks computed at once at most (bounds the memory of the powers of Phi)
 
 
 @dataclass(frozen=True)
@@ -164,7 +146,7 @@ class _Runner:
         for name, mode in self.automaton.modes.items():
             acl = mode.design.closed_loop if closed_loops is None else closed_loops[name]
             self.loops[name] = np.asarray(acl, dtype=float)
-            self.powers[name] = _powers(self.loops[name], dt)
+            self.powers[name] = powers(self.loops[name], dt)
             self.axes[name] = [_AXIS[a] for a in mode.design.axes]
         self.approach: dict[float, tuple[np.ndarray, np.ndarray | None]] = {}
         x0, y0, h0 = plan.start_pose
@@ -227,7 +209,7 @@ class _Runner:
         rp, rv = self.memory.at(t, self.ref)
         x = np.concatenate([rp[axes] - self.pose[axes], rv[axes] - self.vel[axes]])
         if 2 in axes:
-            x[axes.index(2)] = _wrap_pi(x[axes.index(2)])
+            x[axes.index(2)] = wrap_pi(x[axes.index(2)])
         return x
 
     def values(self, names, pose, vel, beta, ticks) -> dict[str, np.ndarray]:
@@ -268,10 +250,10 @@ class _Runner:
 
     def _propagate(self, n: int) -> np.ndarray:
         """``Phi^1 .. Phi^n`` of the present mode, shape (n, dim, dim)."""
-        powers = self.powers[self.mode]
-        if len(powers) < n:
-            powers = self.powers[self.mode] = _powers(self.loops[self.mode], self.dt, n)
-        return powers[:n]
+        table = self.powers[self.mode]
+        if len(table) < n:
+            table = self.powers[self.mode] = powers(self.loops[self.mode], self.dt, n)
+        return table[:n]
 
     def _wheels(self, pose: np.ndarray, vel: np.ndarray, times: np.ndarray) -> np.ndarray:
         """Wheel plane angles at rows of states (from the present ones, by the 180-degree rule)."""
@@ -348,23 +330,6 @@ class _Runner:
         return None
 
 
-_POWERS: dict[tuple[bytes, float], np.ndarray] = {}
-
-
-def _powers(loop: np.ndarray, dt: float, n: int = 256) -> np.ndarray:
-    """``Phi^1 .. Phi^m`` (m >= n), ``Phi = e^{loop dt}``, shape (m, dim, dim); kept per loop and tick."""
-    key = (loop.tobytes(), dt)
-    powers = _POWERS.get(key)
-    if powers is None:
-        powers = _expm(loop * dt)[None]
-    while len(powers) < n:
-        powers = np.concatenate([powers, powers @ powers[-1]])
-    if len(_POWERS) >= 64:
-        _POWERS.pop(next(iter(_POWERS)))
-    _POWERS[key] = powers
-    return powers
-
-
 def _tick_of(t: float, dt: float) -> int:
     """The first tick ``k`` with ``k dt >= t - 1e-9`` (where an event at ``t`` is raised)."""
     k = max(0, int(math.ceil((t - _TINY) / dt)) - 1)
@@ -422,5 +387,6 @@ def predict_schedule(spec, plan, *, dt: float | None = None, settle: float = 5.0
                 pending = pending - {tr.event}
         if k >= last:
             break
-        k = run.stretch(k, min(event_ticks[k_event] if k_event < len(events) else last, last), pending)
+        stop = event_ticks[k_event] if k_event < len(events) else last
+        k = run.stretch(k, min(stop, last, k + _STRETCH), pending)
     return Schedule(spec.automaton.initial, tuple(switches), events, end, dt)
