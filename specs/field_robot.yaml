@@ -70,23 +70,35 @@ modes:
 initial: q4
 
 # Transitions out of one mode are tried in ascending priority (1 first); the
-# first whose guard holds (and whose event, if any, has been raised) fires.
-# hysteresis h tightens every inequality of the guard by h; min_dwell of the
-# source mode must have passed before any transition out of it fires.
+# first whose guard holds (and whose event, if any, is pending) fires.
+# hysteresis {rad: h} tightens every comparison that reads an angle by h;
+# min_dwell of the source mode must have passed before any transition out of
+# it fires.
+#
+# Validity of the tracking modes: det[Sigma, N1, N2] of the pair (1, 2) is
+# -((p1 - p2).u(beta1))((p1 - p2).u(beta2)), for this robot -cos(beta1)
+# cos(beta2): the law of q1 is singular when EITHER wheel of its pair is at
+# +-pi/2. So q1 is valid while abs(beta1) < B and abs(beta2) < B (q2 likewise
+# with beta3, beta4), it is entered only when valid and left as soon as
+# abs(beta1) >= B or abs(beta2) >= B: to q2 if q2 is valid (priority 2), else
+# to q3 (priority 3). With the hysteresis, q1 stays only while both
+# abs(beta1), abs(beta2) < B + 0.05, i.e. abs(cos(beta1) cos(beta2)) >
+# sin(e_beta - 0.05)^2. Cross driving q3 needs the heading condition
+# abs(heading_error) < a on every entry (seed 002 sec. 2.3).
 transitions:
   - {source: q4, target: q0, event: start, guard: "beta_spread <= parallel_tol", priority: 1}
-  - {source: q0, target: q3, priority: 1, guard: "speed >= v_go and (abs(beta1) >= B or abs(beta2) >= B) and (abs(beta3) >= B or abs(beta4) >= B)"}
-  - {source: q0, target: q1, priority: 2, guard: "abs(eta12) >= n and (abs(beta1) < B or abs(beta2) < B)"}
-  - {source: q0, target: q2, priority: 3, guard: "abs(eta34) >= n and (abs(beta3) < B or abs(beta4) < B)"}
+  - {source: q0, target: q3, priority: 1, guard: "speed >= v_go and (abs(beta1) >= B or abs(beta2) >= B) and (abs(beta3) >= B or abs(beta4) >= B) and abs(heading_error) < a"}
+  - {source: q0, target: q1, priority: 2, guard: "abs(eta12) >= n and abs(beta1) < B and abs(beta2) < B"}
+  - {source: q0, target: q2, priority: 3, guard: "abs(eta34) >= n and abs(beta3) < B and abs(beta4) < B"}
   - {source: q1, target: q4, event: stop, priority: 1}
-  - {source: q1, target: q3, priority: 2, hysteresis: 0.05, guard: "abs(beta1) >= B and abs(beta2) >= B and (abs(beta3) >= B or abs(beta4) >= B) and abs(heading_error) < a"}
-  - {source: q1, target: q2, priority: 3, hysteresis: 0.05, guard: "abs(beta1) >= B and abs(beta2) >= B and (abs(beta3) < B or abs(beta4) < B) and abs(eta34) >= n"}
+  - {source: q1, target: q2, priority: 2, hysteresis: {rad: 0.05}, guard: "(abs(beta1) >= B or abs(beta2) >= B) and abs(beta3) < B and abs(beta4) < B"}
+  - {source: q1, target: q3, priority: 3, hysteresis: {rad: 0.05}, guard: "(abs(beta1) >= B or abs(beta2) >= B) and abs(heading_error) < a"}
   - {source: q2, target: q4, event: stop, priority: 1}
-  - {source: q2, target: q3, priority: 2, hysteresis: 0.05, guard: "abs(beta3) >= B and abs(beta4) >= B and (abs(beta1) >= B or abs(beta2) >= B) and abs(heading_error) < a"}
-  - {source: q2, target: q1, priority: 3, hysteresis: 0.05, guard: "abs(beta3) >= B and abs(beta4) >= B and (abs(beta1) < B or abs(beta2) < B) and abs(eta12) >= n"}
+  - {source: q2, target: q1, priority: 2, hysteresis: {rad: 0.05}, guard: "(abs(beta3) >= B or abs(beta4) >= B) and abs(beta1) < B and abs(beta2) < B"}
+  - {source: q2, target: q3, priority: 3, hysteresis: {rad: 0.05}, guard: "(abs(beta3) >= B or abs(beta4) >= B) and abs(heading_error) < a"}
   - {source: q3, target: q4, event: stop, priority: 1}
-  - {source: q3, target: q1, priority: 2, hysteresis: 0.05, guard: "(abs(beta1) < B or abs(beta2) < B) and abs(eta12) >= n"}
-  - {source: q3, target: q2, priority: 3, hysteresis: 0.05, guard: "(abs(beta3) < B or abs(beta4) < B) and abs(eta34) >= n"}
+  - {source: q3, target: q1, priority: 2, hysteresis: {rad: 0.05}, guard: "abs(eta12) >= n and abs(beta1) < B and abs(beta2) < B"}
+  - {source: q3, target: q2, priority: 3, hysteresis: {rad: 0.05}, guard: "abs(eta34) >= n and abs(beta3) < B and abs(beta4) < B"}
 
 # The trajectory planner, in the same language: its transitions are the
 # events the supervisor synchronizes on.
