@@ -116,3 +116,20 @@ def test_stretch_boundaries_do_not_change_the_schedule(monkeypatch):
         [(w.time, w.source, w.target, w.transition) for w in whole.switches]
     for a, b in zip(pieces.switches, whole.switches):
         np.testing.assert_allclose(a.error_after, b.error_after, rtol=0, atol=1e-9)
+
+
+def test_opaque_guards_are_tried_by_their_closures():
+    """A guard without an expression tree (built in code) is evaluated row by row: same schedule."""
+    import dataclasses
+
+    from automata.model import Guard
+
+    base = spec()
+    transitions = tuple(
+        dataclasses.replace(tr, guard=Guard(text=tr.guard.text, where=tr.guard.where,
+                                            variables=tr.guard.variables, evaluate=tr.guard.evaluate))
+        if tr.guard is not None else tr for tr in base.automaton.transitions)
+    opaque = dataclasses.replace(base, automaton=dataclasses.replace(base.automaton, transitions=transitions))
+    a = predict_schedule(base, plan("sideways"))
+    b = predict_schedule(opaque, plan("sideways"))
+    assert [(w.time, w.transition) for w in a.switches] == [(w.time, w.transition) for w in b.switches]

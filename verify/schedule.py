@@ -285,7 +285,12 @@ class _Runner:
         values = self.values(names, pose, vel, beta, ticks)
         hit = np.zeros(len(ticks), dtype=bool)
         for tr in trs:
-            hit |= True if tr.guard is None else guard_array(tr.guard.tree, values, len(ticks))
+            if tr.guard is None:
+                return fire
+            if tr.guard.tree is not None:
+                hit |= guard_array(tr.guard.tree, values, len(ticks))
+            else:                               # an opaque guard: its closure, row by row
+                hit |= [tr.guard({k: float(v[i]) for k, v in values.items()}) for i in range(len(ticks))]
         return fire & hit
 
     def stretch(self, k: int, end: int, pending: frozenset[str]) -> int:
