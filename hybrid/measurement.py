@@ -35,20 +35,35 @@ _TWO_PI = 2.0 * math.pi
 _HALF_PI = 0.5 * math.pi
 
 
-def wrap_pi(angle: float) -> float:
-    """Wrap an angle to (−π, π]."""
+def wrap_pi(angle):
+    """Wrap an angle to (−π, π] (a float, or an array elementwise)."""
     wrapped = angle % _TWO_PI
-    return wrapped - _TWO_PI if wrapped > math.pi else wrapped
+    if isinstance(wrapped, float):
+        return wrapped - _TWO_PI if wrapped > math.pi else wrapped
+    return np.where(wrapped > math.pi, wrapped - _TWO_PI, wrapped)
 
 
-def wrap_half_pi(angle: float) -> float:
-    """Wrap a wheel plane angle (defined modulo π) to (−π/2, π/2]."""
+def wrap_half_pi(angle):
+    """Wrap a wheel plane angle (defined modulo π) to (−π/2, π/2] (a float, or an array elementwise)."""
     wrapped = angle % math.pi
-    return wrapped - math.pi if wrapped > _HALF_PI else wrapped
+    if isinstance(wrapped, float):
+        return wrapped - math.pi if wrapped > _HALF_PI else wrapped
+    return np.where(wrapped > _HALF_PI, wrapped - math.pi, wrapped)
 
 
-def beta_spread(beta) -> float:
-    """Largest pairwise difference of wheel plane angles modulo π, in [0, π/2]."""
+def beta_spread(beta):
+    """Largest pairwise difference of wheel plane angles modulo π, in [0, π/2].
+
+    ``beta`` is one set of angles, or an array of shape (n, w): then the spread of each row.
+    """
+    if isinstance(beta, np.ndarray) and beta.ndim == 2:
+        m = beta % math.pi
+        out = np.zeros(len(beta))
+        for i in range(m.shape[1]):
+            for j in range(i + 1, m.shape[1]):
+                d = np.abs(m[:, i] - m[:, j])
+                out = np.maximum(out, np.where(d > _HALF_PI, math.pi - d, d))
+        return out
     w = [float(b) % math.pi for b in beta]
     worst = 0.0
     n = len(w)

@@ -2,10 +2,12 @@
 
 Each :meth:`Supervisor.step`:
 
-1. adds the planner events raised this tick to the pending events (an event
-   stays pending until a transition consumes it or the planner raises the
-   next event — so a ``start`` that arrives while the wheels are still
-   turning is not lost);
+1. the planner events raised this tick that some transition of the
+   automaton uses (``automaton.events``) replace the pending events; other
+   planner events (``cruise``) are ignored. An event stays pending until a
+   transition consumes it or the planner raises the next such event — so a
+   ``start`` that arrives while the wheels are still turning is not lost,
+   not even to a ``cruise`` raised before the start is taken;
 2. once the current mode has been active for its ``min_dwell``, tries the
    transitions out of it in priority order (ties by declaration order); the
    first whose event is pending and whose guard holds (hysteresis is compiled
@@ -177,6 +179,7 @@ class Supervisor:
             self._controllers[name] = kind(mode, self.robot, spec)
             self._lyapunov[name] = np.asarray(mode.design.lyapunov, dtype=float)
         self._outgoing = {name: self.automaton.outgoing(name) for name in self.automaton.modes}
+        self._events = frozenset(self.automaton.events)
         self.reset()
 
     @classmethod
@@ -252,8 +255,9 @@ class Supervisor:
         -------
         Command
         """
-        if reference.events:
-            self._pending = frozenset(reference.events)
+        raised = self._events.intersection(reference.events) if reference.events else None
+        if raised:
+            self._pending = raised
         if not self._started:
             self._started = True
             self._entered = float(t)

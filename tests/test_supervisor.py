@@ -69,29 +69,46 @@ def test_start_waits_for_parallel_wheels_and_stays_pending(spec, robot):
     assert cmd.switch.transition == 0 and cmd.switch.where.endswith(": transitions[0]")
 
 
-def test_a_later_event_supersedes_a_pending_one(spec, robot):
+def test_events_no_transition_uses_are_ignored(spec, robot):
+    # cruise labels no supervisor transition: a pending start survives it and is taken later
+    assert "cruise" not in spec.automaton.events and "cruise" in spec.planner.events
     sup = Supervisor(spec)
     crooked = np.zeros(10)
     crooked[3:7] = [0.0, 0.3, 0.0, 0.0]
     ahead = sample(events=["start"], start=(1.0, 0.0, 0.0))
     sup.step(0.0, measure(crooked, ahead, robot), ahead)
     cruise = sample(events=["cruise"], start=(1.0, 0.0, 0.0))
-    assert sup.step(0.02, measure(np.zeros(10), cruise, robot), cruise).mode == "q4"
+    cmd = sup.step(0.02, measure(np.zeros(10), cruise, robot), cruise)
+    assert cmd.mode == "q0" and cmd.switch.event == "start"
+
+
+def test_a_later_event_supersedes_a_pending_one(spec, robot):
+    sup = Supervisor(spec)
+    crooked = np.zeros(10)
+    crooked[3:7] = [0.0, 0.3, 0.0, 0.0]
+    ahead = sample(events=["start"], start=(1.0, 0.0, 0.0))
+    sup.step(0.0, measure(crooked, ahead, robot), ahead)
+    stop = sample(events=["stop"], start=(1.0, 0.0, 0.0))
+    assert sup.step(0.02, measure(np.zeros(10), stop, robot), stop).mode == "q4"
+    quiet = sample(start=(1.0, 0.0, 0.0))
+    assert sup.step(0.04, measure(np.zeros(10), quiet, robot), quiet).mode == "q4"
 
 
 def test_priority_picks_the_first_enabled_transition(spec, robot):
     b = spec.value("B")
     base = measure(driving_state(robot), sample(), robot)
-    both = with_variables(base, beta1=b + 0.1, beta2=b + 0.1, beta3=0.5, beta4=b + 0.1, eta34=0.5,
+    both = with_variables(base, beta1=b + 0.1, beta2=0.3, beta3=0.5, beta4=0.5, eta34=0.5,
                           heading_error=0.0)
     sup = settled_in(spec, robot, "q1")
-    assert sup.step(1.0, both, sample()).mode == "q3"          # q3 (priority 2) before q2 (priority 3)
+    assert sup.step(1.0, both, sample()).mode == "q2"          # q2 (priority 2) before q3 (priority 3)
     sup = settled_in(spec, robot, "q1")
     cmd = sup.step(1.0, both, sample(events=["stop"]))
     assert cmd.mode == "q4" and cmd.switch.event == "stop"    # the stop event (priority 1) first
     sup = settled_in(spec, robot, "q1")
-    only_q2 = with_variables(both, heading_error=0.5)
-    assert sup.step(1.0, only_q2, sample()).mode == "q2"
+    only_q3 = with_variables(both, beta4=b + 0.1)
+    assert sup.step(1.0, only_q3, sample()).mode == "q3"
+    sup = settled_in(spec, robot, "q1")
+    assert sup.step(1.0, with_variables(only_q3, heading_error=0.5), sample()).mode == "q1"  # q3 needs the heading
 
 
 def test_min_dwell_blocks_early_switches(spec, robot):
