@@ -377,7 +377,8 @@ def predict_schedule(spec, plan, *, dt: float | None = None, settle: float = 5.0
         t = k * dt
         raised = []
         while k_event < len(events) and event_ticks[k_event] <= k:
-            raised.append(events[k_event][1])
+            if events[k_event][1] in spec.automaton.events:  # as the supervisor: others are ignored
+                raised.append(events[k_event][1])
             k_event += 1
         if raised:
             pending = frozenset(raised)
