@@ -15,7 +15,8 @@ from hybridctl.cli import main
 
 ROOT = Path(__file__).resolve().parent.parent
 TEXT = (ROOT / "specs" / "field_robot.yaml").read_text(encoding="utf-8")
-OVERLAP = TEXT.replace("{source: q0, target: q1, priority: 2,", "{source: q0, target: q1, priority: 1,")
+OVERLAP = TEXT.replace("{source: q0, target: q2, priority: 3,", "{source: q0, target: q2, priority: 2,")
+assert OVERLAP != TEXT
 BAD_GUARD = TEXT.replace('guard: "beta_spread <= parallel_tol"', 'guard: "beta_spread <= paralel_tol"')
 BAD_POLES = TEXT.replace("poles: [-1.2, -1.2, -1.8, -1.8]}\n    settings", "poles: [-1.2, -1.8]}\n    settings")
 
@@ -124,17 +125,17 @@ def test_help_on_every_command():
 # rejected by the runtime that reads it, so ``check`` must reject it as ``simulate`` would.
 RUNTIME_CASES = [
     ("steering_lag: 0.0", "steering_lag: -1",
-     ":133: simulation.realism.steering_lag: expected a non-negative number, found -1.0"),
+     ": simulation.realism.steering_lag: expected a non-negative number, found -1.0"),
     ("    seed: 0\n", "    seed: 0\n    slip_interval: 0\n",
      ": simulation.realism.slip_interval: expected a positive number, found 0.0"),
     ("    seed: 0\n", "    seed: 0\n    slipp: 0.1\n",
      ": simulation.realism.slipp: unknown key 'slipp' (did you mean 'slip'?)"),
     ("mass_mismatch: 0.0", "mass_mismatch: -1.5",
-     ":132: simulation.realism.mass_mismatch: expected a number greater than -1, found -1.5"),
+     ": simulation.realism.mass_mismatch: expected a number greater than -1, found -1.5"),
     ("control_rate: 50.0", "control_rate: 0",
-     ":127: simulation.control_rate: control_rate must be a positive number (Hz), found 0"),
+     ": simulation.control_rate: control_rate must be a positive number (Hz), found 0"),
     ("trajectory: default ", "trajectory: nosuch ",
-     ":130: simulation.trajectory: no embedded trajectory 'nosuch'"),
+     ": simulation.trajectory: no embedded trajectory 'nosuch'"),
     ("settings: {pair: [3, 4]}", "settings: {pair: [1, 3]}",
      ": modes.q2.settings.pair: pair must be two wheels on one side ([1, 2] or [3, 4]), found [1, 3]"),
     ("settings: {pair: [1, 2]}", "settings: {pair: 5}",
@@ -156,8 +157,7 @@ def test_check_validates_what_the_runtime_reads(tmp_path, capsys, old, new, mess
     assert main(["check", str(path)]) == 2
     captured = capsys.readouterr()
     first = captured.err.splitlines()[0]
-    assert first.startswith(f"hybridctl check: error: {path}:"), first
-    assert message in first, first
+    assert re.match(rf"hybridctl check: error: {re.escape(str(path))}:\d+{re.escape(message)}", first), first
     assert "Traceback" not in captured.err and captured.out == ""
     # ``simulate`` rejects the same spec with the same message, before writing anything
     assert main(["simulate", str(path)]) == 2
@@ -169,7 +169,8 @@ def test_check_subprocess_rejects_a_negative_steering_lag(tmp_path):
     path.write_text(TEXT.replace("steering_lag: 0.0", "steering_lag: -1"), encoding="utf-8")
     bad = _run("check", str(path))
     assert bad.returncode == 2 and "Traceback" not in bad.stderr and bad.stdout == ""
-    assert bad.stderr.startswith(f"hybridctl check: error: {path}:133: simulation.realism.steering_lag:")
+    line = TEXT[:TEXT.index("steering_lag: 0.0")].count("\n") + 1
+    assert bad.stderr.startswith(f"hybridctl check: error: {path}:{line}: simulation.realism.steering_lag:")
 
 
 def test_check_accepts_polar_wheels_and_the_full_realism_section(tmp_path, capsys):
