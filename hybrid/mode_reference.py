@@ -26,8 +26,11 @@ import numpy as np
 
 from automata.errors import SpecError
 from hybrid.control_law import common_wheel_angle, positive_setting
+from hybrid.measurement import beta_spread, wrap_half_pi, wrap_pi
 
-__all__ = ["ModeReference", "reference_kind", "resets_position", "start_speed", "start_line"]
+__all__ = ["ModeReference", "reference_kind", "resets_position", "start_speed", "start_line",
+           "RestSettings", "next_motion_direction", "aligned_wheels", "initial_wheels", "stop_aligns",
+           "beta_spread", "wrap_half_pi", "wrap_pi"]
 
 _KINDS = {"stop": "hold", "start": "start"}
 
@@ -65,6 +68,96 @@ def start_speed(robot, spec, mode) -> float:
     factor = positive_setting(mode, spec, "eta_ref_factor") if "eta_ref_factor" in mode.settings else 2.0
     wheelbase = math.hypot(robot.xs[0] - robot.xs[1], robot.ys[0] - robot.ys[1])
     return factor * spec.value("n") * wheelbase
+
+
+@dataclass(frozen=True)
+class RestSettings:
+    """The rest modes' alignment settings (``settings`` of a ``start`` or ``stop`` mode).
+
+    Parameters
+    ----------
+    align_speed : float
+        m/s (default 0.01): below it a ``stop`` mode brakes to rest and aligns the wheels.
+    align_time : float
+        s (default 0.1): time constant of that braking and of the wheel alignment.
+    approach_tol : float
+        m (default 0.1): farther than this from the next start pose, the next
+        motion points toward it (see :func:`next_motion_direction`).
+    """
+
+    align_speed: float = 0.01
+    align_time: float = 0.1
+    approach_tol: float = 0.1
+
+    @classmethod
+    def of(cls, mode, spec) -> RestSettings:
+        """The settings of ``mode`` (defaults where absent).
+
+        Raises
+        ------
+        SpecError
+            If a present setting is not a positive number (located).
+        """
+        values = {key: positive_setting(mode, spec, key) for key in ("align_speed", "align_time", "approach_tol")
+                  if key in mode.settings}
+        return cls(**values)
+
+
+def next_motion_direction(pose, reference, approach_tol: float):
+    """Unit field-frame direction of the robot's next motion, or None if no start is planned.
+
+    Toward ``reference.start_pose`` when farther than ``approach_tol`` from it,
+    else ``reference.start_direction`` (the reference's first motion after that start).
+
+    Parameters
+    ----------
+    pose : array_like, shape (>=2,) or (n, >=2)
+        Position(s); for rows the result has shape (n, 2), NaN where near and no direction.
+    reference : object
+        Has ``start_pose`` (None: no further start) and ``start_direction``
+        (:class:`hybrid.measurement.ReferenceSample`).
+    approach_tol : float
+    """
+    if reference.start_pose is None:
+        return None
+    p = np.asarray(pose, dtype=float)
+    d = np.asarray(reference.start_pose[:2], dtype=float) - p[..., :2]
+    if p.ndim == 1:
+        norm = math.hypot(float(d[0]), float(d[1]))
+        return d / norm if norm > approach_tol else reference.start_direction
+    norm = np.hypot(d[:, 0], d[:, 1])
+    along = (np.full(2, np.nan) if reference.start_direction is None
+             else np.asarray(reference.start_direction, dtype=float))
+    far = norm > approach_tol
+    return np.where(far[:, None], d / np.where(far, norm, 1.0)[:, None], along[None, :])
+
+
+def aligned_wheels(pose, beta, direction) -> np.ndarray:
+    """Wheel plane angles parallel to a field direction, each the representative nearest ``beta``."""
+    psi = math.atan2(float(direction[1]), float(direction[0])) - float(pose[2])
+    return np.array([float(b) + wrap_half_pi(psi - float(b)) for b in beta])
+
+
+def initial_wheels(pose, reference, approach_tol: float, wheels: int = 4) -> np.ndarray:
+    """The wheel angles of a robot at rest at ``pose`` at t = 0: aligned toward the first motion.
+
+    ``reference`` as for :func:`next_motion_direction` (its sample at t = 0);
+    all zero when no start is planned.
+    """
+    direction = next_motion_direction(pose, reference, approach_tol)
+    zeros = np.zeros(wheels)
+    return zeros if direction is None else aligned_wheels(pose, zeros, direction)
+
+
+def stop_aligns(speed: float, direction, settings: RestSettings) -> bool:
+    """Whether a ``stop`` mode brakes and aligns the wheels instead of holding its point.
+
+    It does once slower than ``align_speed`` with a further start planned
+    (``direction`` not None): it then brakes the twist with time constant
+    ``align_time`` and turns the wheels toward ``direction`` at rate
+    ``(target - beta) / align_time``; the position is no longer controlled.
+    """
+    return direction is not None and speed < settings.align_speed
 
 
 def start_line(pose, beta, toward, time: float, speed: float) -> ModeReference:
