@@ -30,33 +30,12 @@ the reference's first motion after that start.
 
 from __future__ import annotations
 
-import math
-
-import numpy as np
-
 from hybrid.control_law import ControlOutput, error_state, positive_setting
 from hybrid.cross_driving import TranslationController
-from hybrid.measurement import wrap_half_pi
-from hybrid.mode_reference import ModeReference, start_line, start_speed
+from hybrid.mode_reference import (ModeReference, RestSettings, aligned_wheels, next_motion_direction,
+                                   start_line, start_speed, stop_aligns)
 
-__all__ = ["StartController", "StopController", "next_motion_direction", "aligned_wheels"]
-
-
-def next_motion_direction(pose, reference, approach_tol: float) -> np.ndarray | None:
-    """Unit field-frame direction of the robot's next motion, or None if no start is planned."""
-    if reference.start_pose is None:
-        return None
-    d = np.asarray(reference.start_pose[:2], dtype=float) - np.asarray(pose[:2], dtype=float)
-    norm = math.hypot(float(d[0]), float(d[1]))
-    if norm > approach_tol:
-        return d / norm
-    return reference.start_direction
-
-
-def aligned_wheels(pose, beta, direction) -> np.ndarray:
-    """Wheel plane angles parallel to a field direction, each the representative nearest ``beta``."""
-    psi = math.atan2(float(direction[1]), float(direction[0])) - float(pose[2])
-    return np.array([float(b) + wrap_half_pi(psi - float(b)) for b in beta])
+__all__ = ["StartController", "StopController"]
 
 
 class _RestController(TranslationController):
@@ -116,9 +95,9 @@ class StopController(_RestController):
 
     def __init__(self, mode, robot, spec) -> None:
         super().__init__(mode, robot, spec)
-        defaults = {"align_speed": 0.01, "align_time": 0.1, "approach_tol": 0.1}
-        for key, value in defaults.items():
-            setattr(self, key, positive_setting(mode, spec, key) if key in mode.settings else value)
+        self.rest = RestSettings.of(mode, spec)
+        self.align_speed, self.align_time, self.approach_tol = (self.rest.align_speed, self.rest.align_time,
+                                                                self.rest.approach_tol)
 
     def enter(self, t, measurement, reference, *, initial: bool = False) -> ModeReference:
         """The hold point: the present position on reset, else where the reference comes to rest."""
@@ -129,7 +108,7 @@ class StopController(_RestController):
         """Brake toward the hold point; at rest, align the wheels for the next start."""
         x = self.error(t, measurement, reference, memory)
         direction = next_motion_direction(measurement.pose, reference, self.approach_tol)
-        if direction is not None and measurement.variables["speed"] < self.align_speed:
+        if stop_aligns(measurement.variables["speed"], direction, self.rest):
             target = aligned_wheels(measurement.pose, measurement.beta, direction)
             rates = (target - measurement.beta) / self.align_time
             return ControlOutput(-measurement.twist / self.align_time, rates, x, 0.0, follow_twist=False)

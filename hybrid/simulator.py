@@ -43,7 +43,7 @@ from hybrid.kinematics import wheel_velocities
 from hybrid.measurement import ReferenceSampler, measure
 from hybrid.plants import KinematicPlant, TorquePlant, make_state
 from hybrid.realism import Realism
-from hybrid.rest import aligned_wheels, next_motion_direction
+from hybrid.mode_reference import RestSettings, initial_wheels
 from hybrid.result import SimulationResult, TraceRecorder
 from hybrid.robot import Robot
 from hybrid.supervisor import Supervisor
@@ -265,10 +265,8 @@ def _at_rest(state: np.ndarray) -> bool:
 def _initial_state(plan, sampler, robot, supervisor) -> np.ndarray:
     """At rest at the plan's start pose, wheels aligned toward the first motion."""
     pose = np.asarray(plan.start_pose, dtype=float)
-    first = sampler.sample(0.0, None)
-    tol = getattr(supervisor.controller(supervisor.mode), "approach_tol", 0.1)
-    direction = next_motion_direction(pose, first, tol)
-    beta = np.zeros(4) if direction is None else aligned_wheels(pose, np.zeros(4), direction)
+    tol = RestSettings.of(supervisor.spec.automaton.modes[supervisor.mode], supervisor.spec).approach_tol
+    beta = initial_wheels(pose, sampler.sample(0.0, None), tol)
     return make_state(pose, beta, (0.0, 0.0, 0.0))
 
 

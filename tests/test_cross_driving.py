@@ -15,7 +15,8 @@ from hybrid.control_law import body_to_field, error_state
 from hybrid.cross_driving import CrossDrivingController, translation_law
 from hybrid.measurement import ReferenceSample, measure
 from hybrid.mode_reference import ModeReference
-from hybrid.rest import StartController, StopController, aligned_wheels, next_motion_direction
+from hybrid.mode_reference import aligned_wheels, next_motion_direction
+from hybrid.rest import StartController, StopController
 
 
 def moving_state(robot, speed, angle, pose=(0.0, 0.0, 0.3)):
