@@ -34,7 +34,7 @@ from types import MappingProxyType
 
 import numpy as np
 
-__all__ = ["SimulationResult", "TraceRecorder", "COLUMNS"]
+__all__ = ["SimulationResult", "TraceRecorder", "COLUMNS", "goal_tolerance"]
 
 COLUMNS = (("t", "mode", "x", "y", "theta", "vx", "vy", "omega", "x_ref", "y_ref", "theta_ref",
             "e_x", "e_y", "e_theta", "e_pos", "eta12", "eta34", "speed")
@@ -47,6 +47,36 @@ ACQUIRED_M = 0.05
 #: Tolerance of the Branicky comparison, absolute and relative.
 BRANICKY_ATOL = 1e-9
 BRANICKY_RTOL = 1e-9
+#: Default of ``simulation.goal_tolerance``: final position (m) and heading (rad) error of a completed run.
+GOAL_TOLERANCE = {"position": 0.05, "heading": 0.035}
+
+
+def goal_tolerance(spec) -> dict[str, float]:
+    """``simulation.goal_tolerance`` of a spec with its defaults (:data:`GOAL_TOLERANCE`).
+
+    Raises
+    ------
+    SpecError
+        Not a mapping, an unknown key, or a value that is not a positive number — located.
+    """
+    from automata.errors import SpecError
+
+    given = spec.simulation.get("goal_tolerance")
+    if given is None:
+        return dict(GOAL_TOLERANCE)
+    if not isinstance(given, Mapping):
+        raise SpecError(f"goal_tolerance must be a mapping {{position: m, heading: rad}}, found {given!r}",
+                        where=spec.where("simulation.goal_tolerance"))
+    out = dict(GOAL_TOLERANCE)
+    for key, value in given.items():
+        where = spec.where(f"simulation.goal_tolerance.{key}")
+        if key not in GOAL_TOLERANCE:
+            raise SpecError(f"unknown goal_tolerance key {key!r}; expected one of {sorted(GOAL_TOLERANCE)}",
+                            where=where)
+        if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value) or value <= 0:
+            raise SpecError(f"goal_tolerance.{key} must be a positive number, found {value!r}", where=where)
+        out[key] = float(value)
+    return out
 
 
 @dataclass(frozen=True, eq=False)
@@ -70,13 +100,18 @@ class SimulationResult:
     final_pose : ndarray, shape (3,)
         Where the reference comes to rest at its end.
     completed : bool
-        The run ended at rest after the reference's end (not at the time limit).
+        The run ended at rest after the reference's end (not at the time limit);
+        the summary's ``completed`` also asks for the goal and every event taken.
     limits : mapping of str to float
         The robot's actuator limits.
     dwell : mapping of str to float
         ``min_dwell`` of each mode.
     kinds : mapping of str to str
         Controller kind of each mode.
+    goal_tolerance : mapping of str to float
+        Largest final ``position`` (m) and ``heading`` (rad) error of a completed run.
+    supervisor_events : frozenset of str
+        The events the supervisor's transitions use (the others it ignores).
     """
 
     spec_name: str
@@ -92,6 +127,8 @@ class SimulationResult:
     limits: Mapping[str, float] = field(default_factory=dict)
     dwell: Mapping[str, float] = field(default_factory=dict)
     kinds: Mapping[str, str] = field(default_factory=dict)
+    goal_tolerance: Mapping[str, float] = field(default_factory=lambda: dict(GOAL_TOLERANCE))
+    supervisor_events: frozenset = frozenset()
 
     # -- checks ---------------------------------------------------------------------
     @property
@@ -140,6 +177,21 @@ class SimulationResult:
                 bad.append({"mode": s.source, "time": s.time, "stay": stay})
         return bad
 
+    def untaken_events(self) -> list[dict]:
+        """Planner events the supervisor uses that no switch took before the next such event
+        was raised (which replaces it) or the run ended — e.g. a ``start`` never acted on."""
+        t = self.trace["t"]
+        raised = sorted((float(te), e) for te, e in self.planner_events if e in self.supervisor_events)
+        ticks = [int(np.searchsorted(t, te - 1e-9)) for te, _ in raised]
+        taken = [(int(np.searchsorted(t, s.time - 1e-9)), s.event) for s in self.switches if s.event is not None]
+        out = []
+        for k, ((te, e), tick) in enumerate(zip(raised, ticks)):
+            later = [nxt for nxt in ticks[k + 1:] if nxt > tick]
+            end = later[0] if later else len(t)
+            if tick >= len(t) or not any(e == ev and tick <= at < end for at, ev in taken):
+                out.append({"time": te, "event": e})
+        return out
+
     # -- summary --------------------------------------------------------------------
     def summary(self) -> dict:
         """JSON-ready key figures of the run."""
@@ -163,12 +215,18 @@ class SimulationResult:
         torques = np.column_stack([tr[f"torque{i}"] for i in range(1, 5)])
         wheel_speeds = np.column_stack([tr[f"wheel_speed{i}"] for i in range(1, 5)])
         span = float(tr["t"][final] - tr["t"][0])
+        untaken = self.untaken_events()
+        tol = self.goal_tolerance
+        on_goal = math.hypot(dx, dy) <= tol["position"] and abs(heading) <= tol["heading"]
         return {
             "spec": self.spec_name,
             "trajectory": self.trajectory_name,
             "plant": self.plant,
             "realism": dict(self.realism),
-            "completed": self.completed,
+            "completed": bool(self.completed and on_goal and not untaken),
+            "at_rest": self.completed,
+            "goal_tolerance": dict(tol),
+            "untaken_events": untaken,
             "duration_s": span,
             "modes_visited": list(self.modes_visited),
             "switches": len(self.switches),
@@ -202,7 +260,8 @@ class SimulationResult:
         bound = s["tracking_error_bound_m"]
         lines = [
             f"simulated {s['spec']} on {s['trajectory']} ({s['plant']} plant): {s['duration_s']:.2f} s, "
-            + ("completed at rest" if s["completed"] else "stopped at the time limit"),
+            + ("completed at rest" if s["completed"] else "at rest but NOT completed" if s["at_rest"]
+               else "stopped at the time limit"),
             f"modes visited   {' -> '.join(s['modes_visited'])}",
             f"switches        {s['switches']} ({s['switch_rate_per_s']:.2f}/s), dwell respected: {s['dwell_ok']}",
             f"final error     {100 * s['final_position_error_m']:.2f} cm, "
@@ -217,6 +276,9 @@ class SimulationResult:
                       f"V {v['V_entry']:.4g} -> {v['V_exit']:.4g}" for v in s["branicky_violations"]),
             f"finite          {s['finite']}",
         ]
+        if s["untaken_events"]:
+            lines.append("untaken events  "
+                         + ", ".join(f"{e['event']} at {e['time']:.2f} s" for e in s["untaken_events"]))
         return "\n".join(lines)
 
     # -- output ---------------------------------------------------------------------
@@ -318,7 +380,8 @@ class TraceRecorder:
             limits=MappingProxyType({k: float(getattr(limits, k)) for k in
                                      ("steering_rate", "wheel_speed", "drive_torque", "wheel_angle_step")}),
             dwell=MappingProxyType({name: float(m.min_dwell) for name, m in modes.items()}),
-            kinds=MappingProxyType({name: str(m.controller) for name, m in modes.items()}))
+            kinds=MappingProxyType({name: str(m.controller) for name, m in modes.items()}),
+            goal_tolerance=MappingProxyType(goal_tolerance(spec)), supervisor_events=spec.automaton.events)
 
 
 _ZERO4 = (0.0, 0.0, 0.0, 0.0)

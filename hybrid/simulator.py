@@ -44,7 +44,7 @@ from hybrid.measurement import ReferenceSampler, measure
 from hybrid.plants import KinematicPlant, TorquePlant, make_state
 from hybrid.realism import Realism
 from hybrid.mode_reference import RestSettings, initial_wheels
-from hybrid.result import SimulationResult, TraceRecorder
+from hybrid.result import SimulationResult, TraceRecorder, goal_tolerance
 from hybrid.robot import Robot
 from hybrid.supervisor import Supervisor
 
@@ -174,6 +174,7 @@ def simulate(spec, trajectory, *, plant: str | None = None, seed: int | None = N
     limit = _positive(limit, "duration", "duration" if duration is not None else spec.where("simulation.duration"))
     robot = Robot.from_spec(spec)
     realism = Realism.from_spec(spec)
+    goal_tolerance(spec)  # a bad simulation.goal_tolerance is refused before the run
     if seed is not None:
         if isinstance(seed, bool) or not isinstance(seed, int) or seed < 0:
             raise SimulationError(f"seed must be a non-negative integer, found {seed!r}", where="--seed")

@@ -1,0 +1,119 @@
+"""The run summary: ``completed`` asks for the goal within ``simulation.goal_tolerance`` and every
+supervisor event taken; ``untaken_events`` lists the planner events the supervisor never acted on."""
+
+from __future__ import annotations
+
+import dataclasses
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from automata import load_spec
+from automata.errors import SpecError
+from hybrid.result import GOAL_TOLERANCE, goal_tolerance
+from hybrid.simulator import simulate
+from hybrid.trajectory import load_trajectory
+
+SPEC = Path(__file__).resolve().parents[1] / "specs" / "field_robot.yaml"
+
+#: The reviewer's plan: a rest of 0 s and a 0.3 s startup put ``cruise`` before the wheels are
+#: parallel, which used to drop the pending ``start`` of the second segment.
+LOST_START = """
+hybridctl_trajectory: 1
+name: lost-start
+speed: 0.6
+phases: {startup: 0.3, stop: 0.6}
+waypoints:
+  - {x: 0.0, y: 0.0}
+  - {x: 2.0, y: 0.0}
+  - {x: 2.8, y: 0.25}
+  - {x: 3.2, y: 0.7, stop: 0.0}
+  - {x: 3.2, y: 4.0, stop: 1.0}
+"""
+
+#: Start heading pi/2 with the path along x: only cross driving could follow it, and q3 needs
+#: abs(heading_error) < a, so the robot must not report success.
+SIDEWAYS_START = """
+hybridctl_trajectory: 1
+name: sideways-start
+start: {x: 0.0, y: 0.0, heading: 1.5707963267948966}
+speed: 0.5
+waypoints:
+  - {x: 0.0, y: 0.0}
+  - {x: 6.0, y: 0.0, stop: 1.0}
+"""
+
+
+@pytest.fixture(scope="module")
+def lost_start(spec):
+    return simulate(spec, load_trajectory(LOST_START))
+
+
+def test_a_start_raised_before_cruise_is_still_taken(lost_start):
+    s = lost_start.summary()
+    starts = [e["time"] for e in s["planner_events"] if e["event"] == "start"]
+    taken = [e["time"] for e in s["events"] if e["event"] == "start"]
+    assert len(starts) == 2 and len(taken) == 2
+    assert all(a <= b < a + 3.0 for a, b in zip(starts, taken))
+    assert s["untaken_events"] == [] and s["completed"] and s["at_rest"]
+    assert s["final_position_error_m"] <= GOAL_TOLERANCE["position"]
+
+
+def test_an_untaken_start_is_listed_and_the_run_not_completed(lost_start):
+    second = [k for k, sw in enumerate(lost_start.switches) if sw.event == "start"][1]
+    dropped = dataclasses.replace(lost_start, switches=lost_start.switches[:second])
+    s = dropped.summary()
+    start = [e for e in s["planner_events"] if e["event"] == "start"][1]
+    assert {"time": start["time"], "event": "start"} in s["untaken_events"]
+    assert s["at_rest"] and not s["completed"]
+    assert "untaken events  start at" in dropped.text() and "NOT completed" in dropped.text()
+
+
+def test_completed_needs_the_goal_within_the_tolerance(lost_start):
+    pose = np.asarray(lost_start.final_pose, dtype=float)
+    s = lost_start.summary()
+    for offset, key in (((0.06, 0.0, 0.0), "position"), ((0.0, 0.0, 0.04), "heading")):
+        off = dataclasses.replace(lost_start, final_pose=pose + np.array(offset)).summary()
+        assert off["at_rest"] and not off["completed"], key
+        loose = dataclasses.replace(lost_start, final_pose=pose + np.array(offset),
+                                    goal_tolerance={**GOAL_TOLERANCE, key: 0.2})
+        assert loose.summary()["completed"], key
+    assert s["goal_tolerance"] == GOAL_TOLERANCE
+
+
+def test_a_sideways_start_is_not_cross_driven_and_not_reported_as_success(spec):
+    result = simulate(spec, load_trajectory(SIDEWAYS_START), duration=15.0)
+    s = result.summary()
+    assert "q3" not in s["modes_visited"] and not s["completed"]
+    assert s["final_position_error_m"] > GOAL_TOLERANCE["position"]
+
+
+def test_goal_tolerance_of_the_default_spec(spec):
+    assert spec.simulation["goal_tolerance"] == GOAL_TOLERANCE == goal_tolerance(spec)
+
+
+def _spec_with(tolerance: str):
+    text = SPEC.read_text(encoding="utf-8")
+    old = "goal_tolerance: {position: 0.05, heading: 0.035}"
+    assert old in text
+    return load_spec(text.replace(old, f"goal_tolerance: {tolerance}"))
+
+
+def test_goal_tolerance_defaults_and_overrides():
+    assert goal_tolerance(_spec_with("null")) == GOAL_TOLERANCE
+    assert goal_tolerance(_spec_with("{position: 0.1}")) == {**GOAL_TOLERANCE, "position": 0.1}
+
+
+@pytest.mark.parametrize("tolerance, message", [
+    ("[0.05, 0.035]", "goal_tolerance must be a mapping"),
+    ("{distance: 0.05}", "unknown goal_tolerance key 'distance'"),
+    ("{position: 0}", "goal_tolerance.position must be a positive number"),
+    ("{heading: small}", "goal_tolerance.heading must be a positive number"),
+    ("{heading: true}", "goal_tolerance.heading must be a positive number"),
+])
+def test_bad_goal_tolerance_is_refused_before_the_run(tolerance, message):
+    spec = _spec_with(tolerance)
+    with pytest.raises(SpecError, match=message) as info:
+        simulate(spec, load_trajectory(SIDEWAYS_START))
+    assert "simulation.goal_tolerance" in str(info.value)
