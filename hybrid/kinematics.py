@@ -204,12 +204,14 @@ def wheel_angle_rates(twist: Sequence[float], twist_rate: Sequence[float],
     With ``u_i`` the velocity of wheel centre i, ``β̇_i = (u_x u̇_y − u_y u̇_x)/|u_i|²``
     (independent of the 180° representative). Wheels at rest get rate 0.
     """
-    ux, uy = wheel_velocities(twist, xs, ys)
-    ax, ay = wheel_velocities(twist_rate, xs, ys)
+    vx, vy, om = as_floats(twist)
+    ax, ay, aw = as_floats(twist_rate)
     rates = []
-    for i in range(len(xs)):
-        sq = ux[i] * ux[i] + uy[i] * uy[i]
-        rates.append(0.0 if sq <= SPEED_EPS * SPEED_EPS else (ux[i] * ay[i] - uy[i] * ax[i]) / sq)
+    for x, y in zip(xs, ys):
+        ux, uy = vx - om * y, vy + om * x                   # the wheel centre's velocity ...
+        dx, dy = ax - aw * y, ay + aw * x                   # ... and its rate
+        sq = ux * ux + uy * uy
+        rates.append(0.0 if sq <= SPEED_EPS * SPEED_EPS else (ux * dy - uy * dx) / sq)
     return np.array(rates)
 
 

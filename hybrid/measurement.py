@@ -66,13 +66,9 @@ def beta_spread(beta):
         return out
     w = [float(b) % math.pi for b in beta]
     worst = 0.0
-    n = len(w)
-    for i in range(n):
-        wi = w[i]
-        for j in range(i + 1, n):
-            d = wi - w[j]
-            if d < 0.0:
-                d = -d
+    for i, wi in enumerate(w):
+        for wj in w[i + 1:]:
+            d = abs(wi - wj)
             if d > _HALF_PI:
                 d = math.pi - d
             if d > worst:
@@ -204,7 +200,7 @@ class ReferenceSampler:
 
 
 def _eta(xs, ys, i: int, j: int, b_first: float, b_second: float, twist) -> float:
-    sigma = kin.sigma(b_first, b_second, (xs[i], ys[i]), (xs[j], ys[j])).tolist()
+    sigma = kin.sigma_terms(b_first, b_second, (xs[i], ys[i]), (xs[j], ys[j]))[0]
     norm2 = sigma[0] * sigma[0] + sigma[1] * sigma[1] + sigma[2] * sigma[2]
     if norm2 <= _TINY:
         return 0.0

@@ -29,7 +29,7 @@ from hybrid.control_law import common_wheel_angle, positive_setting
 from hybrid.measurement import beta_spread, wrap_half_pi, wrap_pi
 
 __all__ = ["ModeReference", "reference_kind", "resets_position", "start_speed", "start_line",
-           "RestSettings", "next_motion_direction", "aligned_wheels", "initial_wheels", "stop_aligns",
+           "RestSettings", "next_motion_direction", "aligned_wheels", "initial_wheels", "stop_aligns", "align_command",
            "beta_spread", "wrap_half_pi", "wrap_pi"]
 
 _KINDS = {"stop": "hold", "start": "start"}
@@ -158,6 +158,18 @@ def stop_aligns(speed: float, direction, settings: RestSettings) -> bool:
     ``(target - beta) / align_time``; the position is no longer controlled.
     """
     return direction is not None and speed < settings.align_speed
+
+
+def align_command(pose, beta, twist, direction, settings: RestSettings) -> tuple[np.ndarray, np.ndarray]:
+    """``(twist_rate, steering_rates)`` of a ``stop`` mode that aligns (see :func:`stop_aligns`).
+
+    The twist is braked, ``-twist / align_time``; each wheel turns toward its
+    representative of ``direction`` nearest its present angle, at
+    ``(target - beta) / align_time``.
+    """
+    target = aligned_wheels(pose, beta, direction)
+    return (-np.asarray(twist, dtype=float) / settings.align_time,
+            (target - np.asarray(beta, dtype=float)) / settings.align_time)
 
 
 def start_line(pose, beta, toward, time: float, speed: float) -> ModeReference:

@@ -42,7 +42,9 @@ def _clip(values: list[float], top: float) -> list[float]:
 
 
 def _vector(value, size: int, name: str) -> np.ndarray:
-    out = np.array(value, dtype=float).reshape(-1)
+    out = np.array(value, dtype=float)
+    if out.ndim != 1:
+        out = out.reshape(-1)
     if out.shape != (size,):
         raise ValueError(f"{name}: expected shape ({size},), found {np.shape(value)}")
     return out
@@ -144,8 +146,8 @@ class _Plant(abc.ABC):
             out[0:2] += self.realism.position_noise * rng.standard_normal(2)
         if self.realism.heading_noise > 0.0:
             out[2] += self.realism.heading_noise * rng.standard_normal()
-        out[BETA] = np.remainder(out[BETA] + math.pi, 2.0 * math.pi) - math.pi
-        out[BETA][out[BETA] == -math.pi] = math.pi
+        wrapped = [(b + math.pi) % _TWO_PI - math.pi for b in out[BETA].tolist()]
+        out[BETA] = [math.pi if b == -math.pi else b for b in wrapped]
         return out
 
     def no_slip_residual(self, s: np.ndarray) -> float:

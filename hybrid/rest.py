@@ -32,7 +32,7 @@ from __future__ import annotations
 
 from hybrid.control_law import ControlOutput, error_state, positive_setting
 from hybrid.cross_driving import TranslationController
-from hybrid.mode_reference import (ModeReference, RestSettings, aligned_wheels, next_motion_direction,
+from hybrid.mode_reference import (ModeReference, RestSettings, align_command, next_motion_direction,
                                    start_line, start_speed, stop_aligns)
 
 __all__ = ["StartController", "StopController"]
@@ -109,7 +109,7 @@ class StopController(_RestController):
         x = self.error(t, measurement, reference, memory)
         direction = next_motion_direction(measurement.pose, reference, self.approach_tol)
         if stop_aligns(measurement.variables["speed"], direction, self.rest):
-            target = aligned_wheels(measurement.pose, measurement.beta, direction)
-            rates = (target - measurement.beta) / self.align_time
-            return ControlOutput(-measurement.twist / self.align_time, rates, x, 0.0, follow_twist=False)
+            twist_rate, rates = align_command(measurement.pose, measurement.beta, measurement.twist, direction,
+                                              self.rest)
+            return ControlOutput(twist_rate, rates, x, 0.0, follow_twist=False)
         return self.realize(measurement, self.gain @ x, x)

@@ -84,7 +84,7 @@ def exact_kinematic_segment(robot, s0: np.ndarray, act, dt: float) -> np.ndarray
     limit (the caller checks, else it integrates the plant's right-hand side).
     """
     top = robot.limits.steering_rate
-    rates = [min(top, max(-top, r)) for r in act.steering_rates.tolist()]
+    rates = [top if r > top else -top if r < -top else r for r in act.steering_rates.tolist()]
     x, y, th0, b1, b2, b3, b4, vx0, vy0, w0 = s0.tolist()
     ax, ay, aw = act.twist_rate.tolist()
     for node, weight in _GAUSS3:
@@ -210,7 +210,7 @@ def simulate(spec, trajectory, *, plant: str | None = None, seed: int | None = N
         if noisy:
             true_v = supervisor.lyapunov(t, measure(state, sample, robot), sample)
         recorder.record(t, state, sample, command, measured, true_v)
-        if not np.all(np.isfinite(state)):
+        if not np.isfinite(state).all():
             raise SimulationError(f"the simulation diverged at t = {t:.3f} s (non-finite state)",
                                   where=plan.source)
         completed = t >= sampler.duration and command.mode in stop_modes and _at_rest(state)

@@ -33,16 +33,16 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from types import SimpleNamespace
 
 import numpy as np
 
-from verify.nominal import follow, guard_array, powers, reference_grid, wrap_half_pi, wrap_pi
+from verify.nominal import follow, guard_array, powers, reference_grid
 
 __all__ = ["Switch", "Schedule", "predict_schedule"]
 
 _AXIS = {"x": 0, "y": 1, "theta": 2}
 _TINY = 1e-9
-_APPROACH = 0.1
 _STRETCH = 2048      # ticks computed at once at most (bounds the memory of the powers of Phi)
 
 
@@ -131,7 +131,7 @@ class _Runner:
     """The nominal run: the state at the present tick and the stretches between ticks."""
 
     def __init__(self, spec, plan, reference, dt: float, closed_loops, last: int) -> None:
-        from hybrid.mode_reference import reference_kind
+        from hybrid.mode_reference import RestSettings, initial_wheels, reference_kind
         from hybrid.robot import Robot
 
         self.spec, self.dt = spec, dt
@@ -149,11 +149,15 @@ class _Runner:
             self.powers[name] = powers(self.loops[name], dt)
             self.axes[name] = [_AXIS[a] for a in mode.design.axes]
         self.approach: dict[float, tuple[np.ndarray, np.ndarray | None]] = {}
+        self.rest = {name: RestSettings.of(mode, spec) for name, mode in self.automaton.modes.items()
+                     if self.kinds[name] != "trajectory"}
         x0, y0, h0 = plan.start_pose
         self.pose = np.array([x0, y0, h0], dtype=float)
         self.vel = np.zeros(3)
-        self.beta = np.zeros(4)
         self.mode = self.automaton.initial
+        first = self._next_start(0)
+        tol = self.rest[self.mode].approach_tol if self.mode in self.rest else 0.1
+        self.beta = initial_wheels(self.pose, first, tol, len(self.robot.xs))
         self.entered = 0.0
         self.memory = self._enter(self.mode, 0.0, initial=True)
         self.outgoing = {m: self.automaton.outgoing(m) for m in self.automaton.modes}
@@ -170,22 +174,24 @@ class _Runner:
             self.approach[t_start] = (p0, d / norm if norm > _TINY else None)
         return self.approach[t_start]
 
+    def _next_start(self, i: int) -> SimpleNamespace:
+        """The ``i``-th planned start as the rest controllers read it (``start_pose`` None: none)."""
+        if i >= len(self.starts):
+            return SimpleNamespace(start_pose=None, start_direction=None)
+        p0, along = self._start(self.starts[i])
+        return SimpleNamespace(start_pose=p0, start_direction=along)
+
     def _toward(self, position: np.ndarray, times: np.ndarray) -> np.ndarray:
-        """Per row the field direction of the next motion: toward the next start pose if far
-        (more than 0.1 m), else along the motion; NaN rows where there is none."""
+        """Per row the field direction of the next motion
+        (:func:`hybrid.mode_reference.next_motion_direction`); NaN rows where there is none."""
+        from hybrid.mode_reference import next_motion_direction
+
         out = np.full((len(times), 2), np.nan)
         which = np.searchsorted(self.starts, times - 2.0 * self.dt, side="left")
+        tol = self.rest[self.mode].approach_tol if self.mode in self.rest else 0.1
         for i in np.unique(which):
-            if i >= len(self.starts):
-                continue
-            rows = which == i
-            p0, along = self._start(self.starts[i])
-            d = p0[None, :] - position[rows]
-            norm = np.hypot(d[:, 0], d[:, 1])
-            far = norm > _APPROACH
-            out[np.flatnonzero(rows)[far]] = d[far] / norm[far, None]
-            if along is not None:
-                out[np.flatnonzero(rows)[~far]] = along
+            if i < len(self.starts):
+                out[which == i] = next_motion_direction(position[which == i], self._next_start(i), tol)
         return out
 
     def _enter(self, name: str, t: float, *, initial: bool = False):
@@ -205,6 +211,8 @@ class _Runner:
 
     def error(self, t: float) -> np.ndarray:
         """The present mode's error state ``[e; e_dot]`` of the nominal run at ``t``."""
+        from hybrid.mode_reference import wrap_pi
+
         axes = self.axes[self.mode]
         rp, rv = self.memory.at(t, self.ref)
         x = np.concatenate([rp[axes] - self.pose[axes], rv[axes] - self.vel[axes]])
@@ -214,6 +222,8 @@ class _Runner:
 
     def values(self, names, pose, vel, beta, ticks) -> dict[str, np.ndarray]:
         """The supervisor's variables ``names`` on rows of states at the given ticks."""
+        from hybrid.mode_reference import beta_spread, wrap_half_pi, wrap_pi
+
         out = {}
         for name in names:
             if name.startswith("beta") and name[4:].isdigit():
@@ -229,8 +239,7 @@ class _Runner:
             elif name == "heading_error":
                 out[name] = wrap_pi(self.grid[0][ticks, 2] - pose[:, 2])
             elif name == "beta_spread":
-                pairs = [wrap_half_pi(beta[:, a] - beta[:, b]) for a in range(4) for b in range(a + 1, 4)]
-                out[name] = np.max(np.abs(pairs), axis=0)
+                out[name] = beta_spread(beta)
             else:
                 raise KeyError(name)
         return out
