@@ -77,17 +77,22 @@ class RestSettings:
     Parameters
     ----------
     align_speed : float
-        m/s (default 0.01): below it a ``stop`` mode brakes to rest and aligns the wheels.
+        m/s (default 0.01): below it (and within ``align_position_tol`` of its hold
+        point) a ``stop`` mode brakes to rest and aligns the wheels.
     align_time : float
         s (default 0.1): time constant of that braking and of the wheel alignment.
     approach_tol : float
         m (default 0.1): farther than this from the next start pose, the next
         motion points toward it (see :func:`next_motion_direction`).
+    align_position_tol : float
+        m (default 0.002): a ``stop`` mode keeps its linear law until its
+        position error is at most this (see :func:`stop_aligns`).
     """
 
     align_speed: float = 0.01
     align_time: float = 0.1
     approach_tol: float = 0.1
+    align_position_tol: float = 0.002
 
     @classmethod
     def of(cls, mode, spec) -> RestSettings:
@@ -98,8 +103,8 @@ class RestSettings:
         SpecError
             If a present setting is not a positive number (located).
         """
-        values = {key: positive_setting(mode, spec, key) for key in ("align_speed", "align_time", "approach_tol")
-                  if key in mode.settings}
+        keys = ("align_speed", "align_time", "approach_tol", "align_position_tol")
+        values = {key: positive_setting(mode, spec, key) for key in keys if key in mode.settings}
         return cls(**values)
 
 
@@ -149,15 +154,20 @@ def initial_wheels(pose, reference, approach_tol: float, wheels: int = 4) -> np.
     return zeros if direction is None else aligned_wheels(pose, zeros, direction)
 
 
-def stop_aligns(speed: float, direction, settings: RestSettings) -> bool:
+def stop_aligns(speed: float, direction, settings: RestSettings, *, position_error: float) -> bool:
     """Whether a ``stop`` mode brakes and aligns the wheels instead of holding its point.
 
-    It does once slower than ``align_speed`` with a further start planned
-    (``direction`` not None): it then brakes the twist with time constant
-    ``align_time`` and turns the wheels toward ``direction`` at rate
-    ``(target - beta) / align_time``; the position is no longer controlled.
+    It does with a further start planned (``direction`` not None) once both
+    ``speed < align_speed`` and ``position_error <= align_position_tol``
+    (``position_error`` = ``|e_xy|``, the distance to the hold point): it then
+    brakes the twist with time constant ``align_time`` and turns the wheels
+    toward ``direction`` at rate ``(target - beta) / align_time``; the
+    position is no longer controlled. Until then the linear law holds the
+    point, so ``V_q4`` is left at most ``max eig(P) (align_position_tol^2 +
+    align_speed^2)`` and in practice near ``P``'s form at the slow pole.
     """
-    return direction is not None and speed < settings.align_speed
+    return (direction is not None and speed < settings.align_speed
+            and position_error <= settings.align_position_tol)
 
 
 def align_command(pose, beta, twist, direction, settings: RestSettings) -> tuple[np.ndarray, np.ndarray]:

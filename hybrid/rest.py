@@ -18,10 +18,12 @@ verifier reads the same statement):
   ``xi_dot_ref = 0``: on entry by a transition, the waypoint where the
   reference comes to rest (a step in the reference, as in the seed's Fig. 5);
   on reset, the present position. Once slower than ``settings.align_speed``
-  and with a further start planned, the robot brakes to rest (time constant
+  and within ``settings.align_position_tol`` of the hold point, with a
+  further start planned, the robot brakes to rest (time constant
   ``settings.align_time``) and turns all wheels
   parallel toward the next motion, so that the ``start`` guard
-  (``beta_spread <= parallel_tol``) can hold.
+  (``beta_spread <= parallel_tol``) can hold (rule:
+  :func:`hybrid.mode_reference.stop_aligns`).
 
 The next motion's direction: toward the pose where the reference next starts
 if the robot is farther than ``settings.approach_tol`` from it, else along
@@ -29,6 +31,8 @@ the reference's first motion after that start.
 """
 
 from __future__ import annotations
+
+import math
 
 from hybrid.control_law import ControlOutput, error_state, positive_setting
 from hybrid.cross_driving import TranslationController
@@ -87,6 +91,7 @@ class StopController(_RestController):
     ----------
     mode : automata.model.Mode
         Design on ``[x, y]``; settings ``align_speed`` (m/s, default 0.01),
+        ``align_position_tol`` (m, default 0.002),
         ``align_time`` (s, default 0.1: time constant of the wheel alignment),
         ``approach_tol`` (m, default 0.1), ``speed_floor``, ``omega_gain``.
     robot, spec
@@ -108,7 +113,8 @@ class StopController(_RestController):
         """Brake toward the hold point; at rest, align the wheels for the next start."""
         x = self.error(t, measurement, reference, memory)
         direction = next_motion_direction(measurement.pose, reference, self.approach_tol)
-        if stop_aligns(measurement.variables["speed"], direction, self.rest):
+        if stop_aligns(measurement.variables["speed"], direction, self.rest,
+                       position_error=math.hypot(float(x[0]), float(x[1]))):
             twist_rate, rates = align_command(measurement.pose, measurement.beta, measurement.twist, direction,
                                               self.rest)
             return ControlOutput(twist_rate, rates, x, 0.0, follow_twist=False)

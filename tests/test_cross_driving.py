@@ -148,10 +148,33 @@ def test_stop_controller_holds_then_aligns(spec, robot):
     np.testing.assert_array_equal(out.twist_rate, np.zeros(3))
 
 
+def test_stop_controller_keeps_holding_until_the_position_is_settled(spec, robot):
+    mode = spec.automaton.modes["q4"]
+    ctrl = StopController(mode, robot, spec)
+    tol = ctrl.rest.align_position_tol
+    assert 0.0 < tol <= 0.005
+    hold = ModeReference.hold((2.0, 0.0))
+    ahead = _sample_with_start((2.0, 0.0, 0.0), (0.0, 1.0))
+    for offset, aligns in ((0.9 * tol, True), (1.1 * tol, False), (0.05, False)):
+        still = np.concatenate([[2.0 - offset, 0.0, 0.0], np.zeros(4), np.zeros(3)])
+        m = measure(still, ahead, robot)
+        assert m.variables["speed"] < ctrl.align_speed
+        out = ctrl.command(1.0, m, ahead, hold)
+        assert out.follow_twist is not aligns, offset
+        if not aligns:  # the linear law: accelerate toward the hold point with K x
+            np.testing.assert_allclose(body_to_field(0.0, out.twist_rate)[:2],
+                                       (mode.design.gain @ out.error)[:2], atol=1e-12)
+    loose = StopController(dataclasses.replace(mode, settings={"align_position_tol": 0.1}), robot, spec)
+    still = np.concatenate([[1.95, 0.0, 0.0], np.zeros(4), np.zeros(3)])
+    assert not loose.command(1.0, measure(still, ahead, robot), ahead, hold).follow_twist
+
+
 def test_bad_rest_settings_are_located(spec, robot):
     q4 = spec.automaton.modes["q4"]
     with pytest.raises(SpecError, match=r"modes\.q4\.settings\.align_speed.*positive number"):
         StopController(dataclasses.replace(q4, settings={"align_speed": -1}), robot, spec)
+    with pytest.raises(SpecError, match=r"modes\.q4\.settings\.align_position_tol.*positive number"):
+        StopController(dataclasses.replace(q4, settings={"align_position_tol": 0}), robot, spec)
     q0 = spec.automaton.modes["q0"]
     with pytest.raises(SpecError, match=r"modes\.q0\.settings\.eta_ref_factor.*positive number"):
         StartController(dataclasses.replace(q0, settings={"eta_ref_factor": "two"}), robot, spec)
