@@ -277,12 +277,50 @@ class _Runner:
             return follow(self.beta, np.arctan2(uy, ux), moving[:, None] & (np.hypot(ux, uy) > SPEED_EPS))
         target = np.repeat(np.arctan2(vy, vx)[:, None], wheels, axis=1)
         update = np.repeat(moving[:, None], wheels, axis=1)
-        if self.kinds[self.mode] == "hold" and not moving.all():
-            toward = self._toward(pose[:, :2], times)
-            rest = ~moving & ~np.isnan(toward[:, 0])
-            target[rest] = (np.arctan2(toward[rest, 1], toward[rest, 0]) - pose[rest, 2])[:, None]
-            update |= rest[:, None]
         return follow(self.beta, target, update)
+
+    def _stop(self, k: int, pose, vel, xs, rp, rv, ticks) -> np.ndarray:
+        """A ``stop`` mode's stretch, as :class:`hybrid.rest.StopController` runs it: the linear
+        law until :func:`~hybrid.mode_reference.stop_aligns` holds at some tick, from then on the
+        twist braked and the wheels turned by :func:`~hybrid.mode_reference.align_command` (one
+        hold per tick). Rewrites the rows of ``pose``, ``vel``, ``xs`` after that tick; returns
+        the wheel angles."""
+        from hybrid.mode_reference import align_command, stop_aligns
+
+        rest, dt, n = self.rest[self.mode], self.dt, len(ticks)
+        axes, m = self.axes[self.mode], len(self.axes[self.mode])
+        beta = self._wheels(pose, vel, ticks * dt)
+        at = np.vstack([self.pose[None], pose[:-1]]), np.vstack([self.vel[None], vel[:-1]])
+        toward = self._toward(at[0][:, :2], (ticks - 1) * dt)
+        speed = np.hypot(at[1][:, 0], at[1][:, 1]).tolist()
+        e = np.vstack([self.x[None], xs[:-1]])
+        gap = np.hypot(e[:, 0], e[:, 1]).tolist()
+        a = next((i for i in range(n) if stop_aligns(speed[i], None if np.isnan(toward[i, 0]) else toward[i],
+                                                     rest, position_error=gap[i])), None)
+        if a is None:
+            return beta
+        p_a, v_a = at[0][a].copy(), at[1][a].copy()
+        r = 1.0 - dt / rest.align_time                  # the braked twist under the hold: linear in time
+        rj = r ** np.arange(1, n - a + 1)
+        vel[a:] = v_a[None, :] * rj[:, None]
+        pose[a:] = p_a[None, :] + (dt * 0.5 * (1.0 + r) * (1.0 - rj) / (1.0 - r))[:, None] * v_a[None, :]
+        xs[a:, :m] = rp[a:][:, axes] - pose[a:][:, axes]
+        xs[a:, m:] = rv[a:][:, axes] - vel[a:][:, axes]
+        states = np.vstack([p_a[None], pose[a:-1]])     # the states the supervisor reads, ticks k+a .. end-1
+        toward = self._toward(states[:, :2], (ticks[a:] - 1) * dt)
+        b = self.beta.copy() if a == 0 else beta[a - 1].copy()
+        top = self.robot.limits.steering_rate
+        for i in range(n - a):
+            if np.isnan(toward[i, 0]):
+                beta[a + i:] = b
+                break
+            _, rates = align_command(states[i], b, np.zeros(3), toward[i], rest)
+            b = b + dt * np.clip(rates, -top, top)
+            beta[a + i] = b
+            if i and float(np.max(np.abs(rates))) < 1e-12 and float(np.max(np.abs(states[i] - states[i - 1]))) < 1e-12:
+                beta[a + i:] = b
+                break
+        return beta
 
     def _fires(self, names_trs, pose, vel, beta, ticks) -> np.ndarray:
         """Rows where some enabled transition of the present mode may fire."""
@@ -317,7 +355,10 @@ class _Runner:
         vel[:, axes] = rv[:, axes] - xs[:, m:]
         if 2 not in axes:
             vel[:, 2] = 0.0
-        beta = self._wheels(pose, vel, ticks * self.dt)
+        if self.automaton.modes[self.mode].controller == "stop":
+            beta = self._stop(k, pose, vel, xs, rp, rv, ticks)
+        else:
+            beta = self._wheels(pose, vel, ticks * self.dt)
         trs = [tr for tr in self.outgoing[self.mode] if tr.event is None or tr.event in pending]
         names = sorted(set().union(*(tr.guard.variables for tr in trs if tr.guard is not None)))
         row = n - 1
