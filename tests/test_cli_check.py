@@ -134,6 +134,8 @@ RUNTIME_CASES = [
      ": simulation.realism.mass_mismatch: expected a number greater than -1, found -1.5"),
     ("control_rate: 50.0", "control_rate: 0",
      ": simulation.control_rate: control_rate must be a positive number (Hz), found 0"),
+    ("goal_tolerance: {position: 0.05,", "goal_tolerance: {position: 0,",
+     ": simulation.goal_tolerance.position: goal_tolerance.position must be a positive number, found 0"),
     ("trajectory: default ", "trajectory: nosuch ",
      ": simulation.trajectory: no embedded trajectory 'nosuch'"),
     ("settings: {pair: [3, 4]}", "settings: {pair: [1, 3]}",

@@ -2,7 +2,8 @@
 
 Everything the runtime reads is validated by the runtime's own parsers: the
 robot section, the control rate, every mode's controller settings, the
-realism options and the embedded trajectory ``simulation.trajectory`` names.
+realism options, the goal tolerance and the embedded trajectory
+``simulation.trajectory`` names.
 
 Exit status: 0 clean, 1 lint findings, 2 invalid spec (the error printed by
 :func:`hybridctl.cli.main`).
@@ -40,16 +41,19 @@ def _check_runtime(spec) -> None:
 
     The robot section (:meth:`hybrid.robot.Robot.from_spec`), the control rate and
     every mode's controller settings (constructing the :class:`~hybrid.supervisor.Supervisor`),
-    the realism options (:meth:`hybrid.realism.Realism.from_spec`) and the embedded
+    the realism options (:meth:`hybrid.realism.Realism.from_spec`), the goal tolerance
+    (:func:`hybrid.result.goal_tolerance`) and the embedded
     trajectory ``simulation.trajectory`` names (loaded as ``hybridctl simulate`` would).
     """
     from hybrid.realism import Realism
+    from hybrid.result import goal_tolerance
     from hybrid.robot import Robot
     from hybrid.supervisor import Supervisor
     from hybridctl.commands.simulate import trajectory_argument
 
     Supervisor(spec, robot=Robot.from_spec(spec))
     Realism.from_spec(spec)
+    goal_tolerance(spec)
     trajectory_argument(spec, None)
 
 
