@@ -26,21 +26,9 @@ import math
 
 import numpy as np
 
-__all__ = ["reference_grid", "expm", "powers", "follow", "wrap_half_pi", "wrap_pi", "guard_array"]
+__all__ = ["reference_grid", "expm", "powers", "follow", "guard_array"]
 
 _TWO_PI = 2.0 * math.pi
-
-
-def wrap_pi(a):
-    """Angles wrapped to ``[-pi, pi)`` (arrays)."""
-    return (a + math.pi) % _TWO_PI - math.pi
-
-
-def wrap_half_pi(a):
-    """Angles wrapped to ``(-pi/2, pi/2]`` (arrays)."""
-    w = np.fmod(np.asarray(a, dtype=float) + 0.5 * math.pi, math.pi)
-    w = np.where(w <= 0.0, w + math.pi, w)
-    return w - 0.5 * math.pi
 
 
 def _quintic(c: np.ndarray, s: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
@@ -168,6 +156,8 @@ def follow(start: np.ndarray, target: np.ndarray, update: np.ndarray) -> np.ndar
         ``angle_k = angle_{k-1} + wrap_half_pi(target_k - angle_{k-1})`` where
         ``update``, else ``angle_{k-1}``.
     """
+    from hybrid.mode_reference import wrap_half_pi
+
     n = target.shape[0]
     rows = np.where(update, np.arange(n)[:, None], -1)
     last = np.maximum.accumulate(rows, axis=0)
