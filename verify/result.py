@@ -1,15 +1,79 @@
-"""Typed, frozen, JSON-serializable results of the verifier."""
+"""Typed, frozen results of the verifier: the predicted schedule, and the JSON-serializable verdict."""
 
 from __future__ import annotations
 
 import json
 from dataclasses import asdict, dataclass, field
+from typing import TYPE_CHECKING
 
-__all__ = ["TraceStep", "Counterexample", "Invariant", "ModeSummary", "PenaltySummary", "Fix",
+if TYPE_CHECKING:
+    import numpy as np
+
+__all__ = ["Switch", "Schedule", "TraceStep", "Counterexample", "Invariant", "ModeSummary", "PenaltySummary", "Fix",
            "VerificationResult", "SAFE", "UNSAFE", "UNKNOWN", "EXIT_CODES"]
 
 SAFE, UNSAFE, UNKNOWN = "SAFE", "UNSAFE", "UNKNOWN"
 EXIT_CODES = {SAFE: 0, UNSAFE: 1, UNKNOWN: 3}
+
+
+@dataclass(frozen=True)
+class Switch:
+    """One predicted mode change.
+
+    Parameters
+    ----------
+    time : float
+        Tick of the switch (s).
+    source, target : str
+        Modes.
+    transition : int
+        Index of the spec transition taken.
+    event : str or None
+        The planner event it consumed.
+    source_ref, target_ref : tuple of ndarray
+        ``(pose, velocity)`` tracked by the source and the target controller at ``time``.
+    error_before, error_after : ndarray
+        The nominal run's error state in the source's and in the target's coordinates.
+    """
+
+    time: float
+    source: str
+    target: str
+    transition: int
+    event: str | None
+    source_ref: tuple[np.ndarray, np.ndarray]
+    target_ref: tuple[np.ndarray, np.ndarray]
+    error_before: np.ndarray
+    error_after: np.ndarray
+
+
+@dataclass(frozen=True)
+class Schedule:
+    """The predicted mode sequence of a timed trajectory.
+
+    Parameters
+    ----------
+    initial : str
+        The initial mode.
+    switches : tuple of Switch
+        In time order.
+    events : tuple of (float, str)
+        The plan's planner events.
+    duration : float
+        Time covered by the prediction (s).
+    dt : float
+        The control period used.
+    """
+
+    initial: str
+    switches: tuple[Switch, ...]
+    events: tuple[tuple[float, str], ...]
+    duration: float
+    dt: float
+
+    def sequence(self) -> tuple[str, ...]:
+        """The modes visited, in order."""
+        return (self.initial,) + tuple(s.target for s in self.switches)
 
 
 @dataclass(frozen=True)

@@ -32,78 +32,18 @@ What it does not model (assumptions of a SAFE verdict): steering-rate limits
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
 from types import SimpleNamespace
 
 import numpy as np
 
 from verify.nominal import follow, guard_array, powers, reference_grid
+from verify.result import Schedule, Switch
 
 __all__ = ["Switch", "Schedule", "predict_schedule"]
 
 _AXIS = {"x": 0, "y": 1, "theta": 2}
 _TINY = 1e-9
 _STRETCH = 2048      # ticks computed at once at most (bounds the memory of the powers of Phi)
-
-
-@dataclass(frozen=True)
-class Switch:
-    """One predicted mode change.
-
-    Parameters
-    ----------
-    time : float
-        Tick of the switch (s).
-    source, target : str
-        Modes.
-    transition : int
-        Index of the spec transition taken.
-    event : str or None
-        The planner event it consumed.
-    source_ref, target_ref : tuple of ndarray
-        ``(pose, velocity)`` tracked by the source and the target controller at ``time``.
-    error_before, error_after : ndarray
-        The nominal run's error state in the source's and in the target's coordinates.
-    """
-
-    time: float
-    source: str
-    target: str
-    transition: int
-    event: str | None
-    source_ref: tuple[np.ndarray, np.ndarray]
-    target_ref: tuple[np.ndarray, np.ndarray]
-    error_before: np.ndarray
-    error_after: np.ndarray
-
-
-@dataclass(frozen=True)
-class Schedule:
-    """The predicted mode sequence of a timed trajectory.
-
-    Parameters
-    ----------
-    initial : str
-        The initial mode.
-    switches : tuple of Switch
-        In time order.
-    events : tuple of (float, str)
-        The plan's planner events.
-    duration : float
-        Time covered by the prediction (s).
-    dt : float
-        The control period used.
-    """
-
-    initial: str
-    switches: tuple[Switch, ...]
-    events: tuple[tuple[float, str], ...]
-    duration: float
-    dt: float
-
-    def sequence(self) -> tuple[str, ...]:
-        """The modes visited, in order."""
-        return (self.initial,) + tuple(s.target for s in self.switches)
 
 
 class _Valuation(dict):
