@@ -29,6 +29,7 @@ __all__ = ["ControlOutput", "AXIS_INDEX", "error_state", "body_to_field", "field
 
 #: Position of a design axis in the posture ``xi = (X, Y, theta)``.
 AXIS_INDEX = {"x": 0, "y": 1, "theta": 2}
+_THETA = AXIS_INDEX["theta"]
 
 
 @dataclass(frozen=True, eq=False)
@@ -97,16 +98,13 @@ def error_state(axes, pose, velocity, ref_pose, ref_velocity) -> np.ndarray:
     pose, velocity, ref_pose, ref_velocity : array_like, shape (3,)
         Field-frame posture and posture rate of the robot and the reference.
     """
-    pose, velocity, ref_pose, ref_velocity = (as_floats(pose), as_floats(velocity), as_floats(ref_pose),
-                                              as_floats(ref_velocity))
-    n = len(axes)
-    x = [0.0] * (2 * n)
-    for k, axis in enumerate(axes):
-        i = AXIS_INDEX[axis]
-        e = ref_pose[i] - pose[i]
-        x[k] = wrap_pi(e) if axis == "theta" else e
-        x[n + k] = ref_velocity[i] - velocity[i]
+    pose, ref_pose = as_floats(pose), as_floats(ref_pose)
+    velocity, ref_velocity = as_floats(velocity), as_floats(ref_velocity)
+    index = [AXIS_INDEX[axis] for axis in axes]
+    x = [wrap_pi(ref_pose[i] - pose[i]) if i == _THETA else ref_pose[i] - pose[i] for i in index]
+    x += [ref_velocity[i] - velocity[i] for i in index]
     return np.array(x, dtype=float)
+
 
 def common_wheel_angle(beta) -> float:
     """Mean plane angle of the wheels, modulo π (the circular mean of ``2 beta_i``, halved)."""

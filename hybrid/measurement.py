@@ -31,6 +31,7 @@ __all__ = ["Measurement", "ReferenceSample", "ReferenceSampler", "measure", "wra
            "wrap_half_pi", "beta_spread"]
 
 _TINY = 1e-9
+_NO_EVENTS: frozenset[str] = frozenset()
 _TWO_PI = 2.0 * math.pi
 _HALF_PI = 0.5 * math.pi
 
@@ -182,7 +183,7 @@ class ReferenceSampler:
         ref = self.reference
         hi = bisect_right(self._event_times, t + _TINY)
         lo = 0 if t_prev is None else bisect_right(self._event_times, t_prev + _TINY)
-        raised = frozenset(e for _, e in self.events[lo:hi]) if hi > lo else frozenset()
+        raised = frozenset(e for _, e in self.events[lo:hi]) if hi > lo else _NO_EVENTS
         k = bisect_right(self._start_until, t + _TINY)
         if k >= len(self._starts):
             rest, start_pose, start_dir = self._end_pose, None, None

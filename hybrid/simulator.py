@@ -82,6 +82,8 @@ def exact_kinematic_segment(robot, s0: np.ndarray, act, dt: float) -> np.ndarray
     degree 5; the error of this smooth integrand is O(dt^7)). Valid for the
     kinematic plant without steering lag or slip and below the wheel-speed
     limit (the caller checks, else it integrates the plant's right-hand side).
+    ``act`` is the held :class:`~hybrid.plants.Actuation` or the supervisor's
+    ``Command`` (only ``steering_rates`` and ``twist_rate`` are read).
     """
     top = robot.limits.steering_rate
     rates = [top if r > top else -top if r < -top else r for r in act.steering_rates.tolist()]
@@ -216,7 +218,7 @@ def simulate(spec, trajectory, *, plant: str | None = None, seed: int | None = N
         completed = t >= sampler.duration and command.mode in stop_modes and _at_rest(state)
         if completed or t >= limit - 1e-9:
             break
-        state = advance(t, state, command.actuation)
+        state = advance(t, state, command)
         t_prev = t
         n += 1
         t = n * dt
@@ -228,30 +230,32 @@ def simulate(spec, trajectory, *, plant: str | None = None, seed: int | None = N
 
 
 def _stepper(model, robot, realism, integrator: str, substeps: int, dt: float):
-    """``advance(t, state, actuation) -> state`` one control period later."""
+    """``advance(t, state, command) -> state`` one control period later (the command held)."""
     exact = (integrator == "auto" and isinstance(model, KinematicPlant)
              and realism.steering_lag == 0.0 and realism.slip == 0.0)
     limit = robot.limits.wheel_speed
 
-    def rk4(t, state, act):
+    def rk4(t, state, command):
+        act = command.actuation
         return rk4_segment(lambda tt, s: model.derivative(tt, s, act), t, state, dt, substeps)
 
-    def scipy(t, state, act):
+    def scipy(t, state, command):
         from scipy.integrate import solve_ivp
 
+        act = command.actuation
         sol = solve_ivp(lambda tt, s: model.derivative(tt, s, act), (t, t + dt), state,
                         method="RK45", rtol=1e-10, atol=1e-12)
         return sol.y[:, -1]
 
     reach = max(math.hypot(x, y) for x, y in zip(robot.xs, robot.ys))
 
-    def fast(t, state, act):
-        out = exact_kinematic_segment(robot, state, act, dt)
+    def fast(t, state, command):
+        out = exact_kinematic_segment(robot, state, command, dt)
         if math.isfinite(limit) and math.hypot(out[7], out[8]) + abs(out[9]) * reach >= limit:
             # a wheel may reach its speed limit in this hold: the plant's own right-hand side decides
             ux, uy = wheel_velocities(out[7:10], robot.xs, robot.ys)
             if max(math.hypot(a, b) for a, b in zip(ux, uy)) >= limit:
-                return rk4(t, state, act)
+                return rk4(t, state, command)
         return out
 
     if integrator == "solve_ivp":
