@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+from types import SimpleNamespace
+
 import pytest
 
 from _verify_support import SPEC, TRAJECTORIES
@@ -10,8 +12,16 @@ from verify.replay import replay_counterexample
 
 
 class _FakeRun:
-    def __init__(self, violations):
+    """A simulated run with given Branicky breaks and V values at the reference changes."""
+
+    def __init__(self, violations, changes=()):
         self._v = violations
+        self.trace = {"t": [0.02 * k for k in range(1001)], "V": [0.0] * 1001}
+        self.switches = []
+        for event, source, t, v in changes:
+            k = round(t / 0.02)
+            self.trace["V"][k - 1] = v
+            self.switches.append(SimpleNamespace(event=event, source=source, target="q0", time=t))
 
     def branicky_violations(self):
         return self._v
@@ -34,10 +44,27 @@ def test_label_follows_branicky_in_the_injected_simulator():
     assert fine.label == "spurious" and "spurious" in fine.describe()
 
 
+def test_label_is_real_when_v_exceeds_the_settled_level_at_a_reference_change():
+    """SAFE claims V_source <= L at every reference change: a run with more is real, Branicky or not."""
+    from _verify_support import analysis
+    from verify.replay import LEVEL_RTOL
+
+    result = check_trajectory(SPEC, TRAJECTORIES / "stop_start.yaml")
+    cex = result.counterexample
+    level = analysis().level
+    high = replay_counterexample(SPEC, TRAJECTORIES / "stop_start.yaml", cex, simulate=lambda spec, plan, *, plant:
+                                 _FakeRun([], [("start", "q4", cex.time, 6.8 * level)]))
+    assert high.label == "real" and high.at_counterexample and not high.violations
+    assert high.above_level[0][:2] == ("start", "q4") and "6.8 L" in high.describe()
+    within = replay_counterexample(SPEC, TRAJECTORIES / "stop_start.yaml", cex, simulate=lambda spec, plan, *, plant:
+                                   _FakeRun([], [("start", "q4", cex.time, level * (1.0 + 0.5 * LEVEL_RTOL))]))
+    assert within.label == "spurious"
+
+
 def test_replay_in_the_real_simulator():
     simulator = pytest.importorskip("hybrid.simulator")
     result = check_trajectory(SPEC, TRAJECTORIES / "stop_start.yaml")
     replay = replay_counterexample(SPEC, TRAJECTORIES / "stop_start.yaml", result.counterexample,
                                    simulate=simulator.simulate)
     assert replay.label in ("real", "spurious")
-    assert (replay.label == "real") == bool(replay.violations)
+    assert (replay.label == "real") == bool(replay.violations or replay.above_level)

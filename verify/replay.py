@@ -2,10 +2,15 @@
 
 The abstraction is conservative: a counterexample says the Lyapunov *bound*
 had not settled when the reference changed. Replaying the run in the
-simulator shows what the system does: the counterexample is **real** when the
-simulated trace breaks Branicky's condition (on some exit from a mode, ``V_j``
-above its value at that mode's entry: ``SimulationResult.branicky_ok`` is
-False), and **spurious** when it does not (only the abstraction breaks).
+simulator shows what the system does. What SAFE claims is that at every
+reference change (a switch labelled with a planner event, ``start`` or
+``stop``) the source mode's ``V_j`` is at most the settled level ``L``; so the
+counterexample is **real** when the simulated trace breaks that claim
+(``V_source > L (1 + LEVEL_RTOL)`` at some reference change, see
+:func:`reference_change_levels`) or breaks Branicky's per-visit condition (on
+some exit from a mode, ``V_j`` above its value at that mode's entry:
+``SimulationResult.branicky_ok`` is False), and **spurious** when it breaks
+neither (only the abstraction's bound had not settled).
 
 The simulator is passed in (``simulate=hybrid.simulator.simulate``): the
 verifier does not import the runtime's simulator (import direction).
@@ -15,7 +20,32 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-__all__ = ["Replay", "replay_counterexample"]
+import numpy as np
+
+__all__ = ["Replay", "replay_counterexample", "reference_change_levels", "LEVEL_RTOL"]
+
+#: Relative tolerance on ``L`` when a simulated ``V`` at a reference change is compared with it.
+LEVEL_RTOL = 1e-3
+
+
+def reference_change_levels(result) -> list[tuple[str, str, float, float]]:
+    """``(event, source, time, V_source)`` at every event-labelled switch of a simulated run.
+
+    ``V_source`` is the trace's ``V`` (of the active mode) at the last tick
+    before the switch, the source mode's value when the reference changed.
+
+    Parameters
+    ----------
+    result : hybrid.result.SimulationResult
+        Has ``trace`` (``t``, ``V``) and ``switches``.
+    """
+    t, v = np.asarray(result.trace["t"]), np.asarray(result.trace["V"])
+    out = []
+    for s in result.switches:
+        k = int(np.searchsorted(t, s.time - 1e-9))
+        if s.event is not None and k > 0:
+            out.append((s.event, s.source, float(s.time), float(v[k - 1])))
+    return out
 
 
 @dataclass(frozen=True)
@@ -29,25 +59,39 @@ class Replay:
     violations : tuple of tuple
         ``(mode, entry time, exit time, V at entry, V at exit)`` of every Branicky break.
     at_counterexample : bool
-        A break in the counterexample's mode that ends within a second of its time.
+        A break (of either kind) in the counterexample's mode within a second of its time.
     plant : str
         The plant simulated.
+    above_level : tuple of tuple
+        ``(event, source mode, time, V_source)`` of every reference change with
+        ``V_source > L (1 + LEVEL_RTOL)``.
+    level : float
+        The settled level ``L``.
     """
 
     label: str
     violations: tuple[tuple[str, float, float, float, float], ...]
     at_counterexample: bool
     plant: str
+    above_level: tuple[tuple[str, str, float, float], ...] = ()
+    level: float = float("nan")
 
     def describe(self) -> str:
         """One line for humans."""
         if self.label == "spurious":
-            return (f"spurious: the simulated run ({self.plant} plant) satisfies Branicky's condition; "
-                    "only the abstraction's bound had not settled")
-        first = self.violations[0]
+            return (f"spurious: the simulated run ({self.plant} plant) has V <= L at every reference change "
+                    "and satisfies Branicky's condition; only the abstraction's bound had not settled")
         where = " at the counterexample" if self.at_counterexample else ""
-        return (f"real: Branicky's condition breaks in simulation{where} ({len(self.violations)} visit(s); "
-                f"first {first[0]} {first[1]:.2f}-{first[2]:.2f} s, V {first[3]:.4g} -> {first[4]:.4g})")
+        parts = []
+        if self.above_level:
+            event, mode, t, v = self.above_level[0]
+            parts.append(f"{len(self.above_level)} reference change(s) with V above L = {self.level:.4g} "
+                         f"(first {event} from {mode} at {t:.2f} s, V_{mode} = {v:.4g} = {v / self.level:.3g} L)")
+        if self.violations:
+            first = self.violations[0]
+            parts.append(f"Branicky's condition breaks in {len(self.violations)} visit(s) (first {first[0]} "
+                         f"{first[1]:.2f}-{first[2]:.2f} s, V {first[3]:.4g} -> {first[4]:.4g})")
+        return f"real{where} ({self.plant} plant): " + "; ".join(parts)
 
 
 def replay_counterexample(spec, trajectory, counterexample, *, simulate, plant: str = "kinematic") -> Replay:
@@ -64,15 +108,18 @@ def replay_counterexample(spec, trajectory, counterexample, *, simulate, plant: 
     plant : str
         The plant to simulate (default: the nominal kinematic one).
     """
-    from verify.check import load_inputs
+    from verify.check import analysis_for, load_inputs
 
     spec, plan = load_inputs(spec, trajectory)
     if counterexample.durations:
         plan = plan.with_durations(dict(counterexample.durations), within=False)
     elif not plan.is_timed:
         plan = plan.with_durations(lambda iv: iv.lo)
+    level = analysis_for(spec).level
     result = simulate(spec, plan, plant=plant)
     found = tuple((v["mode"], float(v["entry_time"]), float(v["exit_time"]), float(v["V_entry"]),
                    float(v["V_exit"])) for v in result.branicky_violations())
-    near = any(v[0] == counterexample.mode and abs(v[2] - counterexample.time) <= 1.0 for v in found)
-    return Replay("real" if found else "spurious", found, near, plant)
+    above = tuple(r for r in reference_change_levels(result) if r[3] > level * (1.0 + LEVEL_RTOL))
+    near = (any(v[0] == counterexample.mode and abs(v[2] - counterexample.time) <= 1.0 for v in found)
+            or any(r[1] == counterexample.mode and abs(r[2] - counterexample.time) <= 1.0 for r in above))
+    return Replay("real" if found or above else "spurious", found, near, plant, above, level)
