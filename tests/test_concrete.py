@@ -66,13 +66,21 @@ def test_result_serializes_to_json():
 
 
 @pytest.mark.parametrize("name", examples())
-def test_soundness_safe_verdicts_satisfy_branicky_in_simulation(name):
-    """Every example trajectory verify calls SAFE keeps Branicky's condition in simulation."""
+def test_soundness_safe_verdicts_hold_in_simulation(name):
+    """Every example trajectory verify calls SAFE has, in simulation (nominal kinematic plant),
+    V of the source mode at most L at every reference change -- what SAFE claims -- and keeps
+    Branicky's per-visit condition."""
     simulator = pytest.importorskip("hybrid.simulator")
+    from verify.replay import LEVEL_RTOL, reference_change_levels
+
     result = check_trajectory(SPEC, TRAJECTORIES / f"{name}.yaml")
     if result.verdict != SAFE:
         pytest.skip(f"{name} is {result.verdict}")
     sim = simulator.simulate(SPEC, TRAJECTORIES / f"{name}.yaml", plant="kinematic")
+    changes = reference_change_levels(sim)
+    assert changes, "a SAFE plan has reference changes (at least its final stop)"
+    level = analysis().level
+    assert all(v <= level * (1.0 + LEVEL_RTOL) for _, _, _, v in changes), (level, changes)
     assert sim.branicky_ok, sim.branicky_violations()
 
 
