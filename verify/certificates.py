@@ -142,7 +142,8 @@ class Certificate:
         Both bounds are convex in ``t`` (exponentials), but their minimum is not: it has
         one kink where they cross (at most one crossing, since their logarithms are
         lines). On each side of the kink the difference between the chord and the
-        active bound is convex, so the chord dominates iff it dominates at both ends of
+        active bound is concave (a line minus a convex function), so its minimum over
+        the piece is at an end: the chord dominates iff it dominates at both ends of
         each piece, i.e. at the kink. Dominance grows with ``tau``; bisect between the
         settle time and the Lyapunov-rate chord (which always dominates, by convexity).
         """
