@@ -44,7 +44,7 @@ def test_automaton_of_the_abstraction():
     edges = {(t.source, t.target, t.event) for t in auto.transitions}
     assert ("q1.active", ERROR, "stop") in edges and ("q1.entry", ERROR, "stop") in edges
     assert ("q1.stabilized", "q4.entry", "stop") in edges
-    assert ("q1.active", "q3.entry", "switch5") in edges            # guard switches carry Lambda
+    assert ("q1.active", "q3.entry", "switch6") in edges            # guard switches carry Lambda
     internal = [t for t in auto.transitions if t.source == "q1.entry" and t.target == "q1.active"][0]
     ab = abstractions["q1"]
     assert internal.guard({"T": ab.t_penalty}) and not internal.guard({"T": 0.99 * ab.t_penalty})

@@ -22,8 +22,9 @@ def test_networkx_view_of_the_supervisor():
     assert g.graph["initial"] == "q4" and g.graph["supermodes"]["Rest"] == ["q0", "q4"]
     assert g.nodes["q1"]["supermode"] == "Driving" and g.nodes["q1"]["controller"] == "feedback_linearization"
     assert g.nodes["q4"]["initial"] is True and g.nodes["q1"]["min_dwell"] == 0.2
-    edge = g.edges["q1", "q3", 5]
-    assert edge["priority"] == 2 and edge["hysteresis"] == 0.05 and edge["guard"].startswith("abs(beta1) >= B")
+    edge = g.edges["q1", "q3", 6]
+    assert edge["priority"] == 3 and edge["hysteresis"] == {"rad": 0.05}
+    assert edge["guard"].startswith("(abs(beta1) >= B or abs(beta2) >= B)")
     assert g.edges["q1", "q4", 4]["event"] == "stop" and g.edges["q1", "q4", 4]["guard"] is None
     assert sorted(g.successors("q1")) == ["q2", "q3", "q4"]
 
@@ -73,7 +74,7 @@ def test_json_is_stable_and_complete():
     assert data == graph_data(SPEC.automaton)
     assert [m["name"] for m in data["modes"]] == ["q0", "q1", "q2", "q3", "q4"]
     assert [t["index"] for t in data["transitions"]] == list(range(13))
-    assert data["transitions"][5]["hysteresis"] == 0.05
+    assert data["transitions"][5]["hysteresis"] == {"rad": 0.05}
     assert text == json.dumps(data, sort_keys=True, indent=2, ensure_ascii=False) + "\n"
     planner = json.loads(to_json(SPEC.planner))
     assert planner["initial"] == "stop" and [t["event"] for t in planner["transitions"]] == ["start", "cruise", "stop"]

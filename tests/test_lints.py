@@ -24,13 +24,13 @@ def test_default_spec_is_clean():
 
 
 def test_planted_overlap_is_found_with_a_witness_that_satisfies_both_guards():
-    spec = load_spec(TEXT.replace("{source: q0, target: q1, priority: 2,", "{source: q0, target: q1, priority: 1,"))
+    spec = load_spec(TEXT.replace("{source: q0, target: q2, priority: 3,", "{source: q0, target: q2, priority: 2,"))
     found = lint_spec(spec)
     assert [f.code for f in found] == ["overlap"]
     finding = found[0]
-    assert "transitions 1 (q0 -> q3) and 2 (q0 -> q1) have priority 1" in finding.message
-    assert re.match(r"<string>:\d+: transitions\[2\]$", finding.where)
-    first, second = spec.automaton.transitions[1], spec.automaton.transitions[2]
+    assert "transitions 2 (q0 -> q1) and 3 (q0 -> q2) have priority 2" in finding.message
+    assert re.match(r"<string>:\d+: transitions\[3\]$", finding.where)
+    first, second = spec.automaton.transitions[2], spec.automaton.transitions[3]
     assert first.guard(finding.witness) and second.guard(finding.witness)
     assert set(finding.witness) == first.guard.variables | second.guard.variables
     assert _in_range(spec, finding.witness)
@@ -77,14 +77,14 @@ def _closed(text):
 
 def test_planted_chattering_is_found():
     text = TEXT.replace("    min_dwell: 0.2\n", "").replace(
-        "{source: q1, target: q3, priority: 2, hysteresis: 0.05,", "{source: q1, target: q3, priority: 2,").replace(
-        "{source: q3, target: q1, priority: 2, hysteresis: 0.05,", "{source: q3, target: q1, priority: 2,")
+        "{source: q1, target: q3, priority: 3, hysteresis: {rad: 0.05},", "{source: q1, target: q3, priority: 3,").replace(
+        "{source: q3, target: q1, priority: 2, hysteresis: {rad: 0.05},", "{source: q3, target: q1, priority: 2,")
     spec = load_spec(text)
     found = lint_spec(spec)
     assert [f.code for f in found] == ["chattering"]
     finding = found[0]
-    assert "q1 -> q3 (transition 5) and back (transition 11)" in finding.message
-    there, back = spec.automaton.transitions[5], spec.automaton.transitions[11]
+    assert "q1 -> q3 (transition 6) and back (transition 11)" in finding.message
+    there, back = spec.automaton.transitions[6], spec.automaton.transitions[11]
     constants = {n: p.value for n, p in spec.parameters.items()}
     for t in (there, back):
         closed = compile_guard(_closed(t.guard.text), where="closure", variables=spec.variables, constants=constants)

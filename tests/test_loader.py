@@ -31,7 +31,7 @@ def test_default_spec_loads():
     assert dict(auto.modes["q1"].settings) == {"pair": [1, 2]}
     assert auto.modes["q1"].min_dwell == 0.2 and auto.modes["q0"].min_dwell == 0.0
     assert auto.events == frozenset({"start", "stop"})
-    assert [t.target for t in auto.outgoing("q1")] == ["q4", "q3", "q2"]
+    assert [t.target for t in auto.outgoing("q1")] == ["q4", "q2", "q3"]
     assert set(spec.variables) == {"beta1", "beta2", "beta3", "beta4", "eta12", "eta34", "speed",
                                    "heading_error", "beta_spread"}
     assert spec.variables["speed"].unit == "m/s" and spec.variables["speed"].high == 5.0
@@ -56,14 +56,18 @@ def test_designs_are_built_not_computed():
 
 def test_guards_are_compiled_with_parameters_and_hysteresis():
     spec = load_spec(SPEC)
-    t = spec.automaton.transitions[5]  # q1 -> q3, hysteresis 0.05
+    t = spec.automaton.transitions[6]  # q1 -> q3, hysteresis {rad: 0.05}
     b = spec.value("B")
-    assert t.guard.hysteresis == 0.05
-    on = {"beta1": b + 0.06, "beta2": -(b + 0.06), "beta3": b + 0.06, "beta4": 0.0, "heading_error": 0.0}
+    assert t.guard.hysteresis == {"rad": 0.05}
+    on = {"beta1": b + 0.06, "beta2": 0.0, "heading_error": 0.0}
     assert t.guard(on) is True
     assert t.guard({**on, "beta1": b + 0.04}) is False  # inside the hysteresis band
+    assert t.guard({**on, "beta1": 0.0, "beta2": -(b + 0.06)}) is True
     assert t.guard({**on, "heading_error": spec.value("a") - 0.04}) is False
-    assert t.where.endswith("transitions[5]") and t.guard.where.endswith("transitions[5].guard")
+    assert t.where.endswith("transitions[6]") and t.guard.where.endswith("transitions[6].guard")
+    entry = spec.automaton.transitions[11]  # q3 -> q1: {rad: 0.05} leaves the rate threshold n (1/s) alone
+    assert entry.guard({"eta12": spec.value("n"), "beta1": b - 0.06, "beta2": 0.0}) is True
+    assert entry.guard({"eta12": spec.value("n"), "beta1": b - 0.04, "beta2": 0.0}) is False
     assert spec.automaton.transitions[4].guard is None and spec.automaton.transitions[4].event == "stop"
 
 
@@ -199,9 +203,9 @@ CASES = [
      "transitions[2].priority", "expected an integer, found a number (2.5)", "priority: 2.5"),
     ("event-identifier", "event: start, guard", "event: 'go now', guard", "transitions[0].event",
      "event name 'go now' is not an identifier", "event: 'go now'"),
-    ("hysteresis-negative", "hysteresis: 0.05", "hysteresis: -0.05", "transitions[5].hysteresis",
+    ("hysteresis-negative", "hysteresis: {rad: 0.05}", "hysteresis: -0.05", "transitions[5].hysteresis",
      "expected a number >= 0, found -0.05", "hysteresis: -0.05"),
-    ("hysteresis-unit", "hysteresis: 0.05", "hysteresis: {deg: 0.05}", "transitions[5].hysteresis.deg",
+    ("hysteresis-unit", "hysteresis: {rad: 0.05}", "hysteresis: {deg: 0.05}", "transitions[5].hysteresis.deg",
      "no variable has unit 'deg'", "hysteresis: {deg"),
     ("hysteresis-no-guard", "{source: q1, target: q4, event: stop, priority: 1}",
      "{source: q1, target: q4, event: stop, priority: 1, hysteresis: 0.1}", "transitions[4].hysteresis",

@@ -45,7 +45,7 @@ def test_default_spec_lines_match_the_file():
     doc = load_yaml(text, source=ROOT_SPEC)
     lines = text.splitlines()
     assert lines[doc.lines["initial"] - 1].startswith("initial:")
-    assert "source: q1, target: q3" in lines[doc.lines["transitions[5]"] - 1]
+    assert "source: q1, target: q2" in lines[doc.lines["transitions[5]"] - 1]
     assert lines[doc.lines["modes.q1.design"] - 1].strip().startswith("design:")
 
 
