@@ -13,7 +13,10 @@ sound bound ``Lambda >= V_mode``:
    ``dV = bound - L``, otherwise the target is entered stabilized.
 
 Uncontrolled axes: when a heading-controlling mode is left, the held heading is
-known up to the spread of its bound on ``e_theta``; when it is taken up again
+known up to the spread of its bound on ``e_theta`` plus the turn of the yaw rate
+left at exit (at most ``|theta_dot_ref| +`` the spread on ``de_theta``), which
+the modes without heading axis decay (``Analysis.yaw_drift``,
+:func:`verify.penalties.yaw_drift`); when it is taken up again
 that uncertainty enters the step (both vertices are tried). The start line's
 origin is the robot's position at entry, known up to the spread of the bound on
 ``e_x``, ``e_y`` then.
@@ -29,7 +32,7 @@ import numpy as np
 
 from verify.abstraction import ModeAbstraction, abstract_mode
 from verify.penalties import (Tolerance, axis_of, axis_spread, entry_bound, settled_level,
-                              shared_rows, step_value, transfer_gain, transition_penalties)
+                              shared_rows, step_value, transfer_gain, transition_penalties, yaw_drift)
 from verify.result import Counterexample, TraceStep
 
 __all__ = ["Analysis", "Outcome", "Activation", "check_schedule"]
@@ -47,6 +50,7 @@ class Analysis:
     level: float
     penalties: tuple
     gains: dict = field(repr=False)
+    yaw_drift: float = 0.0                  # s: heading turned per rad/s of yaw rate left (penalties.yaw_drift)
 
     @classmethod
     def of(cls, spec, *, tolerance: Tolerance | None = None, use_cache: bool = True) -> Analysis:
@@ -59,7 +63,8 @@ class Analysis:
         gains = {}
         for tr in spec.automaton.transitions:
             gains[(tr.source, tr.target)] = transfer_gain(spec, certs, tr.source, tr.target)
-        return cls(spec, certs, level, penalties, gains)
+        drift = yaw_drift(spec, 1.0 / float(spec.simulation.get("control_rate", 50.0)))
+        return cls(spec, certs, level, penalties, gains, drift)
 
 
 @dataclass(frozen=True)
@@ -169,8 +174,11 @@ def check_schedule(analysis: Analysis, schedule, *, initial_bound: float = 0.0,
                                              act.event, act.time, sw.transition,
                                              tuple(trace) + (step,)))
         if "theta" in modes[sw.source].design.axes and "theta" not in modes[sw.target].design.axes:
-            _, eps_theta = axis_spread(certs[sw.source], bound, "theta")
-            held[2] = (float(sw.source_ref[0][2]), eps_theta)
+            # held heading: theta_ref - e_theta at exit, then the yaw rate left, theta_dot_ref - de_theta,
+            # decays in the modes without heading axis and turns the robot by at most yaw_drift |omega|
+            eps_e, eps_de = axis_spread(certs[sw.source], bound, "theta")
+            omega = abs(float(sw.source_ref[1][2])) + eps_de
+            held[2] = (float(sw.source_ref[0][2]), eps_e + analysis.yaw_drift * omega)
         if _starts_line(modes[sw.target]):
             origin_eps = (axis_spread(certs[sw.source], bound, "x")[0],
                           axis_spread(certs[sw.source], bound, "y")[0])

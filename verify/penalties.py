@@ -40,7 +40,7 @@ import numpy as np
 from verify.certificates import Certificate
 
 __all__ = ["Tolerance", "TransitionPenalty", "settled_level", "shared_rows", "transfer_gain",
-           "transition_penalties", "step_value", "entry_bound", "axis_of", "axis_spread"]
+           "transition_penalties", "step_value", "entry_bound", "axis_of", "axis_spread", "yaw_drift"]
 
 _COMMON_P_TOL = 1e-9
 
@@ -198,6 +198,37 @@ def step_value(target: Certificate, candidates: Sequence[np.ndarray]) -> float:
 def entry_bound(gain: float, source_bound: float, step: float) -> float:
     """``(sqrt(c * bound) + sqrt(step))^2``: sound bound of ``V_j`` just after the switch."""
     return (math.sqrt(max(gain, 0.0) * max(source_bound, 0.0)) + math.sqrt(max(step, 0.0))) ** 2
+
+
+def yaw_drift(spec, dt: float) -> float:
+    """Seconds ``s`` such that a robot leaving the heading-controlling modes with yaw rate
+    ``omega`` turns by at most ``s |omega|`` until a heading-controlling mode takes over.
+
+    The modes without a heading axis decay the yaw rate, ``omega_dot = -k omega``
+    (:func:`hybrid.mode_reference.yaw_gain`), under the zero-order hold of the control
+    period ``dt``: per tick ``omega <- (1 - k dt) omega`` and the heading moves by
+    ``dt omega (1 - k dt / 2)``, so over any chain of such modes the turn is at most
+    ``|omega| dt |1 - k dt / 2| / (1 - |1 - k dt|)`` with the worst ``k`` (``|omega| / k``
+    when ``k dt <= 1``); infinite when some ``k dt >= 2`` (the decay does not converge).
+    A ``stop`` mode's brake-and-align phase decays the twist with ``k = 1 / align_time``
+    (:class:`hybrid.mode_reference.RestSettings`); it counts too. 0 when every mode
+    controls the heading.
+    """
+    from hybrid.mode_reference import RestSettings, yaw_gain
+
+    worst = 0.0
+    for mode in spec.automaton.modes.values():
+        if mode.design is None or "theta" in mode.design.axes:
+            continue
+        gains = [yaw_gain(mode, spec)]
+        if mode.controller == "stop":
+            gains.append(1.0 / RestSettings.of(mode, spec).align_time)
+        for k in gains:
+            kd = k * dt
+            if kd >= 2.0:
+                return math.inf
+            worst = max(worst, dt * abs(1.0 - 0.5 * kd) / (1.0 - abs(1.0 - kd)))
+    return worst
 
 
 def axis_spread(cert: Certificate, bound: float, axis: str) -> tuple[float, float]:

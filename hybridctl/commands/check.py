@@ -65,6 +65,9 @@ def _validate(value: str | None):
             mode.design.gain  # noqa: B018 - forces the design, raising SpecError if it fails
             mode.design.lyapunov  # noqa: B018
     _check_runtime(spec)
+    from verify.cache import fill_cache
+
+    fill_cache(spec)  # python-control is loaded now: spare the first `hybridctl verify` its import
     return spec
 
 

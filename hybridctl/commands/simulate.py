@@ -147,6 +147,9 @@ def run(args: argparse.Namespace) -> int:
             mode.design.gain  # noqa: B018 - an infeasible design fails here, before any output
     robot = Robot.from_spec(spec)
     result = simulate(spec, plan, plant=args.plant, seed=args.seed, duration=args.duration)
+    from verify.cache import fill_cache
+
+    fill_cache(spec)  # the run designed every mode: spare the first `hybridctl verify` python-control
     if target is not None:
         _write(result, target, plot=args.plot, fmt=args.format, robot=robot)
     print(result.to_json() if args.json else result.text())
