@@ -225,9 +225,8 @@ def measure(state, reference: ReferenceSample, robot) -> Measurement:
     Measurement
     """
     s = np.array(state, dtype=float)
-    pose, beta, twist = s[0:3], s[3:7], s[7:10]
-    b = beta.tolist()
-    w = twist.tolist()
+    values = s.tolist()
+    b, w = values[3:7], values[7:10]
     xs, ys = robot.xs, robot.ys
     variables = {
         "beta1": wrap_half_pi(b[0]), "beta2": wrap_half_pi(b[1]),
@@ -235,7 +234,7 @@ def measure(state, reference: ReferenceSample, robot) -> Measurement:
         "eta12": _eta(xs, ys, 0, 1, b[0], b[1], w),
         "eta34": _eta(xs, ys, 2, 3, b[2], b[3], w),
         "speed": math.hypot(w[0], w[1]),
-        "heading_error": wrap_pi(float(reference.pose[2]) - float(s[2])),
+        "heading_error": wrap_pi(float(reference.pose[2]) - values[2]),
         "beta_spread": beta_spread(b),
     }
-    return Measurement(pose, beta, twist, variables)
+    return Measurement(s[0:3], s[3:7], s[7:10], variables)

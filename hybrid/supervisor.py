@@ -40,6 +40,7 @@ import numpy as np
 
 from automata.errors import SpecError
 from hybrid.cross_driving import CrossDrivingController
+from hybrid.kinematics import as_floats
 from hybrid.measurement import Measurement, ReferenceSample, measure, wrap_half_pi, wrap_pi
 from hybrid.plants import Actuation
 from hybrid.rest import StartController, StopController
@@ -278,7 +279,7 @@ class Supervisor:
         xs, ys = robot.xs, robot.ys
         beta = measurement.beta.tolist()
         vx, vy, w = measurement.twist.tolist()
-        ax, ay, aw = np.asarray(out.twist_rate, dtype=float).tolist()
+        ax, ay, aw = as_floats(out.twist_rate)
         rates = np.asarray(out.steering_rates, dtype=float).tolist()
         sq = vx * vx + vy * vy + w * w
         along = ax * vx + ay * vy + aw * w
