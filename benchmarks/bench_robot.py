@@ -48,5 +48,5 @@ BENCHMARKS = [
               run=lambda p: p[0].derivative(0.0, p[1], p[2]), budget=50e-6, number=1000, repeat=15),
     Benchmark(name="robot.torque_plant_rhs", setup=lambda: _plant("TorquePlant"),
               run=lambda p: p[0].derivative(0.0, p[1], p[2]), budget=200e-6, number=300, repeat=15,
-              note="SVD of C1 and the reduced Lagrangian equation"),
+              note="closed-form null vector of C1 and the reduced Lagrangian equation"),
 ]
