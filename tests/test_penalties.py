@@ -78,3 +78,38 @@ def test_step_value_takes_the_worst_vertex():
     a, b = np.array([0.1, 0, 0, 0]), np.array([0, 0, -0.5, 0])
     assert step_value(cert, [a, b]) == max(cert.value(a), cert.value(b))
     assert step_value(cert, []) == 0.0
+
+
+def test_yaw_drift_is_the_turn_of_the_decaying_yaw_rate_under_the_hold():
+    """yaw_drift against the tick-by-tick turn of omega_dot = -k omega (k: the slowest heading-free mode)."""
+    from hybrid.mode_reference import yaw_gain
+    from verify.penalties import yaw_drift
+
+    s = spec()
+    dt = 1.0 / s.simulation["control_rate"]
+    k = min(yaw_gain(m, s) for m in s.automaton.modes.values() if "theta" not in m.design.axes)
+    omega, turn = 1.0, 0.0
+    for _ in range(20000):                       # the exact hold segment: theta quadratic, omega linear
+        turn += dt * omega - 0.5 * k * omega * dt * dt
+        omega *= 1.0 - k * dt
+    assert math.isclose(yaw_drift(s, dt), turn, rel_tol=1e-9)
+    assert yaw_drift(s, 2.5 / k) == math.inf    # k dt >= 2: the decay does not converge
+
+
+def test_yaw_drift_widens_the_held_heading_at_a_cross_driving_takeover():
+    """sideways: q1 is left at 7.5 s and takes the heading up again at 21.72 s (after q4, q0, q3,
+    q4, q0, which hold it); that entry bound grows with the yaw drift (0: the e_theta spread alone)."""
+    import dataclasses
+
+    from _verify_support import plan
+    from verify.concrete import check_schedule
+    from verify.schedule import predict_schedule
+
+    a = analysis()
+    schedule = predict_schedule(a.spec, plan("sideways"))
+    entry = {}
+    for drift in (0.0, a.yaw_drift, 10 * a.yaw_drift):
+        out = check_schedule(dataclasses.replace(a, yaw_drift=drift), schedule, initial_heading=0.0)
+        entry[drift] = [act.entry for act in out.activations if act.mode == "q1"][-1]
+    assert a.yaw_drift > 0.0
+    assert entry[0.0] < entry[a.yaw_drift] < entry[10 * a.yaw_drift]
