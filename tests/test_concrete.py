@@ -92,3 +92,51 @@ def test_untaken_planner_events_are_noted(tmp_path):
     result = check_trajectory(path, TRAJECTORIES / "straight.yaml")
     assert any("never took the planner event(s) start at t = 0.000 s" in n for n in result.notes)
     assert all(s.source == "q4" for s in result.trace) or not result.trace
+
+
+_Q4_DESIGN = "    controller: stop\n    design: {model: double_integrator, axes: [x, y], method: place, poles: [-1.2, -1.2, -1.8, -1.8]}\n"
+
+
+def _q4_settings(tmp_path, settings: str):
+    from _verify_support import spec_text
+
+    path = tmp_path / "align.yaml"
+    path.write_text(spec_text({_Q4_DESIGN: _Q4_DESIGN + f"    settings: {settings}\n"}))
+    return path
+
+
+def test_align_floor_bounds_v_over_the_states_q4_can_freeze(tmp_path):
+    """The floor dominates V_q4 on sampled states of the align set (|e| <= tol + v t_align, |de| <= v)
+    and is attained to within the cross term's slack; larger settings give a larger floor."""
+    import numpy as np
+
+    from automata import load_spec
+    from verify.concrete import Analysis
+
+    a = analysis()
+    floor = a.floors["q4"]
+    p_big = a.certificates["q4"].lyapunov
+    p, s = 0.002 + 0.01 * 0.1, 0.01                   # the defaults of hybrid.mode_reference.RestSettings
+    rng = np.random.default_rng(3)
+    u, w = rng.uniform(0, 2 * np.pi, (2, 4000))
+    rp, rs = np.sqrt(rng.uniform(0, 1, (2, 4000)))
+    x = np.column_stack([p * rp * np.cos(u), p * rp * np.sin(u), s * rs * np.cos(w), s * rs * np.sin(w)])
+    values = np.einsum("ij,jk,ik->i", x, p_big, x)
+    assert values.max() <= floor and values.max() >= 0.9 * floor
+    assert floor < a.level                            # the default spec can restart safely
+    wide = Analysis.of(load_spec(_q4_settings(tmp_path, "{align_speed: 0.05, align_position_tol: 0.01}")))
+    assert wide.floors["q4"] > wide.level > 0.0
+
+
+def test_restart_from_a_stop_whose_align_floor_exceeds_L_is_refused(tmp_path):
+    """q4 frozen above L: no rest makes a restart safe -- a located VerificationError, never SAFE;
+    a plan without a restart is still checked."""
+    from automata.errors import VerificationError
+
+    path = _q4_settings(tmp_path, "{align_speed: 0.05, align_position_tol: 0.01}")
+    with pytest.raises(VerificationError) as info:
+        check_trajectory(path, TRAJECTORIES / "field_survey.yaml")
+    message = str(info.value)
+    assert "align_position_tol" in message and "no rest makes the start" in message
+    assert "modes.q4" in message
+    assert check_trajectory(path, TRAJECTORIES / "straight.yaml").verdict == SAFE

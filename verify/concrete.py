@@ -31,7 +31,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from verify.abstraction import ModeAbstraction, abstract_mode
-from verify.penalties import (Tolerance, axis_of, axis_spread, entry_bound, settled_level,
+from verify.penalties import (Tolerance, align_floor, axis_of, axis_spread, entry_bound, settled_level,
                               shared_rows, step_value, transfer_gain, transition_penalties, yaw_drift)
 from verify.result import Counterexample, TraceStep
 
@@ -51,6 +51,7 @@ class Analysis:
     penalties: tuple
     gains: dict = field(repr=False)
     yaw_drift: float = 0.0                  # s: heading turned per rad/s of yaw rate left (penalties.yaw_drift)
+    floors: dict = field(default_factory=dict)  # V a stop mode leaves once it aligns (penalties.align_floor)
 
     @classmethod
     def of(cls, spec, *, tolerance: Tolerance | None = None, use_cache: bool = True) -> Analysis:
@@ -64,7 +65,9 @@ class Analysis:
         for tr in spec.automaton.transitions:
             gains[(tr.source, tr.target)] = transfer_gain(spec, certs, tr.source, tr.target)
         drift = yaw_drift(spec, 1.0 / float(spec.simulation.get("control_rate", 50.0)))
-        return cls(spec, certs, level, penalties, gains, drift)
+        floors = {name: align_floor(spec, certs[name], mode) for name, mode in spec.automaton.modes.items()
+                  if mode.controller == "stop"}
+        return cls(spec, certs, level, penalties, gains, drift, floors)
 
 
 @dataclass(frozen=True)
@@ -143,6 +146,22 @@ def _step_candidates(analysis: Analysis, sw, held: dict, origin_eps: tuple[float
     return out
 
 
+def _refuse_floor(analysis: Analysis, sw, act: Activation) -> None:
+    """A reference change out of a stop mode whose align floor exceeds ``L`` cannot be safe."""
+    floor = analysis.floors.get(sw.source, 0.0)
+    if floor <= analysis.level:
+        return
+    from automata.errors import VerificationError
+
+    spec = analysis.spec
+    raise VerificationError(
+        f"mode {sw.source} stops controlling the position once within align_position_tol and slower than "
+        f"align_speed; V_{sw.source} may then stay at {floor:.4g} > L = {analysis.level:.4g} "
+        f"({floor / analysis.level:.3g} L), so no rest makes the {sw.event} at t = {sw.time:.3f} s safe "
+        f"(entered at {act.time:.3f} s); lower settings.align_position_tol or settings.align_speed",
+        where=spec.where(f"modes.{sw.source}.settings"))
+
+
 def check_schedule(analysis: Analysis, schedule, *, initial_bound: float = 0.0,
                    initial_heading: float | None = None) -> Outcome:
     """Walk ``schedule`` and return its trace, violations and activations.
@@ -166,6 +185,8 @@ def check_schedule(analysis: Analysis, schedule, *, initial_bound: float = 0.0,
     for sw in schedule.switches:
         t = sw.time
         bound = act.bound(t)
+        if sw.event is not None and act is not activations[0]:
+            _refuse_floor(analysis, sw, act)
         settled = t >= act.settled_at() - 1e-12
         state = "stabilized" if settled else ("entry" if t == act.time else "active")
         if sw.event is not None and not settled:

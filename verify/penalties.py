@@ -40,7 +40,8 @@ import numpy as np
 from verify.certificates import Certificate
 
 __all__ = ["Tolerance", "TransitionPenalty", "settled_level", "shared_rows", "transfer_gain",
-           "transition_penalties", "step_value", "entry_bound", "axis_of", "axis_spread", "yaw_drift"]
+           "transition_penalties", "step_value", "entry_bound", "axis_of", "axis_spread", "yaw_drift",
+           "align_floor"]
 
 _COMMON_P_TOL = 1e-9
 
@@ -229,6 +230,35 @@ def yaw_drift(spec, dt: float) -> float:
                 return math.inf
             worst = max(worst, dt * abs(1.0 - 0.5 * kd) / (1.0 - abs(1.0 - kd)))
     return worst
+
+
+def align_floor(spec, cert: Certificate, mode) -> float:
+    """The largest ``V`` a ``stop`` mode can leave once it stops controlling the position.
+
+    It aligns the wheels (:func:`hybrid.mode_reference.stop_aligns`) only within
+    ``align_position_tol`` of its hold point and slower than ``align_speed``; then it
+    brakes the twist with time constant ``align_time`` (under the hold the robot
+    rolls at most ``align_speed align_time`` further), so its error stays in
+    ``|e_xy| <= p = align_position_tol + align_speed align_time``, ``|de_xy| <= s =
+    align_speed``. Over that set ``V = e'Ae + 2e'Bde + de'Cde <= lmax(A) p^2 +
+    2 |B| p s + lmax(C) s^2`` (``P = [[A, B], [B', C]]``), the bound returned.
+    0 for a mode of another kind.
+    """
+    from hybrid.mode_reference import RestSettings
+
+    if mode.controller != "stop":
+        return 0.0
+    rest = RestSettings.of(mode, spec)
+    p = rest.align_position_tol + rest.align_speed * rest.align_time
+    s = rest.align_speed
+    names = cert.state_names
+    pos = [names.index(n) for n in ("e_x", "e_y")]
+    rate = [names.index(n) for n in ("de_x", "de_y")]
+    big_p = cert.lyapunov
+    a, b, c = big_p[np.ix_(pos, pos)], big_p[np.ix_(pos, rate)], big_p[np.ix_(rate, rate)]
+    bound = (float(np.linalg.eigvalsh(a)[-1]) * p * p + 2.0 * float(np.linalg.norm(b, 2)) * p * s
+             + float(np.linalg.eigvalsh(c)[-1]) * s * s)
+    return bound * (1.0 + 1e-9)
 
 
 def axis_spread(cert: Certificate, bound: float, axis: str) -> tuple[float, float]:
