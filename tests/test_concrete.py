@@ -140,3 +140,15 @@ def test_restart_from_a_stop_whose_align_floor_exceeds_L_is_refused(tmp_path):
     assert "align_position_tol" in message and "no rest makes the start" in message
     assert "modes.q4" in message
     assert check_trajectory(path, TRAJECTORIES / "straight.yaml").verdict == SAFE
+
+
+def test_safe_verdict_lists_its_assumptions_in_the_notes():
+    result = check_trajectory(SPEC, TRAJECTORIES / "straight.yaml")
+    assert result.verdict == SAFE
+    note = next(n for n in result.notes if n.startswith("SAFE assumes"))
+    a = analysis()
+    for part in ("zero-order hold", "1/50 s", "speed_floor", "nominal plant", f"{a.yaw_drift:.3g} s",
+                 f"q4 {a.floors['q4']:.3g}"):
+        assert part in note, part
+    unsafe = check_trajectory(SPEC, TRAJECTORIES / "stop_start.yaml", synthesize=False)
+    assert not any(n.startswith("SAFE assumes") for n in unsafe.notes)

@@ -101,6 +101,22 @@ def _summaries(analysis: Analysis, outcome) -> tuple[tuple[ModeSummary, ...], tu
     return tuple(modes), penalties
 
 
+def _assumptions(analysis) -> str:
+    """What a SAFE verdict assumes beyond the model (docs/verification.md, section 6), with this spec's numbers."""
+    spec = analysis.spec
+    rate = float(spec.simulation.get("control_rate", 50.0))
+    floors = ", ".join(f"{m} {v:.3g} ({v / analysis.level:.2g} L)" for m, v in sorted(analysis.floors.items()))
+    return ("SAFE assumes: the nominal plant (no mismatch, slip, noise, saturation or steering lag); the "
+            f"closed loops as continuous x' = (A - BK) x, while the runtime holds each command for 1/{rate:g} s "
+            "(zero-order hold) and the translation modes (cross_driving, start, stop) attenuate the acceleration "
+            "across the motion below settings.speed_floor by v^2 / (v^2 + speed_floor^2): in simulation both "
+            "let V rise slightly within a visit (about 1e-7, far below L), which the claim -- V <= L at every "
+            "reference change -- does not exclude; the predicted mode sequence; the heading held by the "
+            f"heading-free modes known up to the e_theta spread plus a yaw-rate turn of at most "
+            f"{analysis.yaw_drift:.3g} s x |omega at exit|; the stop modes' align floor (V once they stop "
+            f"controlling the position) {floors or 'none'}, below L")
+
+
 def _untaken(spec, schedule) -> list[str]:
     """Notes on planner events the predicted supervisor never took (it stayed put)."""
     taken = [s.event for s in schedule.switches if s.event is not None]
@@ -179,6 +195,8 @@ def check_trajectory(spec, trajectory, *, symbolic: bool = False, synthesize: bo
         notes.extend(_untaken(spec, schedule))
         verdict = SAFE if outcome.safe else UNSAFE
         counterexample = outcome.violations[0] if outcome.violations else None
+    if verdict == SAFE:
+        notes.append(_assumptions(analysis))
     fix = None
     if synthesize and verdict == UNSAFE:
         from verify.synthesis import synthesize_fix
