@@ -8,11 +8,18 @@ grid (``1 / simulation.control_rate``), on the nominal closed loop:
   plant), so the error is propagated by ``e^{(A_j - B_j K_j) dt}`` and the
   robot's posture and velocity are the mode's reference minus the error
   (:mod:`hybrid.mode_reference`); axes a mode does not control are held
-  (``q0``, ``q3``, ``q4`` keep ``theta`` with ``theta_dot = 0``);
+  (``q0``, ``q3``, ``q4`` keep ``theta`` with ``theta_dot = 0``; the runtime
+  decays the yaw rate there, a drift the concrete check bounds:
+  :func:`verify.penalties.yaw_drift`);
 * the wheel plane angles follow from the body twist through
   ``Robot.wheel_states`` (nearest representative to the present angles) in
-  the tracking modes, are parallel along the motion in the translation modes,
-  and at rest turn toward the next motion;
+  the tracking modes and are parallel along the motion in the translation
+  modes; at t = 0 they are aligned toward the first motion
+  (:func:`hybrid.mode_reference.initial_wheels`, as the simulator starts); a
+  ``stop`` mode, from the tick where
+  :func:`hybrid.mode_reference.stop_aligns` holds, brakes and turns them by
+  :func:`hybrid.mode_reference.align_command`, one hold per tick, as
+  :class:`hybrid.rest.StopController` does;
 * the guard valuation (``beta1..4``, ``eta12``, ``eta34``, ``speed``,
   ``heading_error``, ``beta_spread``) is evaluated each tick and the spec's
   transitions are tried as the runtime does: after ``min_dwell``, in priority
