@@ -78,7 +78,7 @@ class _Runner:
     """The nominal run: the state at the present tick and the stretches between ticks."""
 
     def __init__(self, spec, plan, reference, dt: float, closed_loops, last: int) -> None:
-        from hybrid.mode_reference import RestSettings, initial_wheels, reference_kind
+        from hybrid.mode_reference import RestSettings, initial_wheels, reference_kind, yaw_gain
         from hybrid.robot import Robot
 
         self.spec, self.dt = spec, dt
@@ -98,6 +98,8 @@ class _Runner:
         self.approach: dict[float, tuple[np.ndarray, np.ndarray | None]] = {}
         self.rest = {name: RestSettings.of(mode, spec) for name, mode in self.automaton.modes.items()
                      if self.kinds[name] != "trajectory"}
+        self.yaw = {name: yaw_gain(mode, spec) for name, mode in self.automaton.modes.items()
+                    if "theta" not in mode.design.axes}
         x0, y0, h0 = plan.start_pose
         self.pose = np.array([x0, y0, h0], dtype=float)
         self.vel = np.zeros(3)
@@ -217,14 +219,9 @@ class _Runner:
 
         vx, vy, om = _body(pose, vel)
         moving = (np.hypot(vx, vy) > 1e-6) | (np.abs(om) > 1e-6)
-        wheels = len(self.beta)
-        if self.automaton.modes[self.mode].controller == "feedback_linearization":
-            ux = vx[:, None] - om[:, None] * np.asarray(self.robot.ys)[None, :]
-            uy = vy[:, None] + om[:, None] * np.asarray(self.robot.xs)[None, :]
-            return follow(self.beta, np.arctan2(uy, ux), moving[:, None] & (np.hypot(ux, uy) > SPEED_EPS))
-        target = np.repeat(np.arctan2(vy, vx)[:, None], wheels, axis=1)
-        update = np.repeat(moving[:, None], wheels, axis=1)
-        return follow(self.beta, target, update)
+        ux = vx[:, None] - om[:, None] * np.asarray(self.robot.ys)[None, :]
+        uy = vy[:, None] + om[:, None] * np.asarray(self.robot.xs)[None, :]
+        return follow(self.beta, np.arctan2(uy, ux), moving[:, None] & (np.hypot(ux, uy) > SPEED_EPS))
 
     def _stop(self, k: int, pose, vel, xs, rp, rv, ticks) -> np.ndarray:
         """A ``stop`` mode's stretch, as :class:`hybrid.rest.StopController` runs it: the linear
@@ -300,8 +297,12 @@ class _Runner:
         pose, vel = np.tile(self.pose, (n, 1)), np.tile(self.vel, (n, 1))
         pose[:, axes] = rp[:, axes] - xs[:, :m]
         vel[:, axes] = rv[:, axes] - xs[:, m:]
-        if 2 not in axes:
-            vel[:, 2] = 0.0
+        if 2 not in axes:                       # the heading-free modes decay the yaw rate under the hold
+            r = 1.0 - self.yaw[self.mode] * self.dt
+            rj = r ** np.arange(1, n + 1)
+            omega = float(self.vel[2])
+            vel[:, 2] = omega * rj
+            pose[:, 2] = self.pose[2] + self.dt * omega * 0.5 * (1.0 + r) * np.cumsum(np.concatenate([[1.0], rj[:-1]]))
         if self.automaton.modes[self.mode].controller == "stop":
             beta = self._stop(k, pose, vel, xs, rp, rv, ticks)
         else:
