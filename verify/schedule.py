@@ -7,14 +7,13 @@ grid (``1 / simulation.control_rate``), on the nominal closed loop:
   what the feedback-linearizing and translation laws achieve on the nominal
   plant), so the error is propagated by ``e^{(A_j - B_j K_j) dt}`` and the
   robot's posture and velocity are the mode's reference minus the error
-  (:mod:`hybrid.mode_reference`); axes a mode does not control are held
-  (``q0``, ``q3``, ``q4`` keep ``theta`` with ``theta_dot = 0``; the runtime
-  decays the yaw rate there, a drift the concrete check bounds:
-  :func:`verify.penalties.yaw_drift`);
-* the wheel plane angles follow from the body twist through
-  ``Robot.wheel_states`` (nearest representative to the present angles) in
-  the tracking modes and are parallel along the motion in the translation
-  modes; at t = 0 they are aligned toward the first motion
+  (:mod:`hybrid.mode_reference`); in the modes without heading axis (``q0``,
+  ``q3``, ``q4``) the yaw rate decays as their controllers make it,
+  ``omega_dot = -k omega`` under the hold (:func:`hybrid.mode_reference.yaw_gain`;
+  the concrete check bounds the drift soundly, :func:`verify.penalties.yaw_drift`);
+* each wheel plane angle follows the wheel's velocity (``Robot.wheel_states``,
+  nearest representative to the present angle: parallel along the motion in
+  the translation modes once the yaw rate has decayed); at t = 0 they are aligned toward the first motion
   (:func:`hybrid.mode_reference.initial_wheels`, as the simulator starts); a
   ``stop`` mode, from the tick where
   :func:`hybrid.mode_reference.stop_aligns` holds, brakes and turns them by
