@@ -87,3 +87,52 @@ def test_verifier_predicts_the_same_schedule_with_polar_wheels(spec):
     cartesian = predict_schedule(spec, plan("sideways"))
     assert "q0" in cartesian.sequence()
     assert predict_schedule(polar, plan("sideways")).sequence() == cartesian.sequence()
+
+
+def test_angle_helpers_take_arrays_equal_to_their_scalar_values():
+    """One copy of wrap_pi / wrap_half_pi / beta_spread for the runtime (floats) and the verifier (arrays)."""
+    import math
+
+    import numpy as np
+
+    from hybrid import mode_reference as mr
+
+    rng = np.random.default_rng(7)
+    angles = np.concatenate([rng.uniform(-20, 20, 500), [math.pi, -math.pi, 0.5 * math.pi, -0.5 * math.pi, 0.0]])
+    assert np.array_equal(mr.wrap_pi(angles), [mr.wrap_pi(float(a)) for a in angles])
+    assert np.array_equal(mr.wrap_half_pi(angles), [mr.wrap_half_pi(float(a)) for a in angles])
+    assert mr.wrap_pi(math.pi) == math.pi and mr.wrap_half_pi(-0.5 * math.pi) == 0.5 * math.pi
+    rows = rng.uniform(-7, 7, (300, 4))
+    rows[:50, 1:] = rows[:50, :1] + math.pi * rng.integers(-2, 3, (50, 3))     # parallel modulo pi
+    spread = mr.beta_spread(rows)
+    assert np.array_equal(spread, [mr.beta_spread(list(r)) for r in rows])
+    assert np.all(spread[:50] < 1e-12) and np.all((spread >= 0) & (spread <= 0.5 * math.pi))
+
+
+def test_initial_wheels_and_the_stop_alignment_rules():
+    import math
+    from types import SimpleNamespace
+
+    import numpy as np
+
+    from hybrid.mode_reference import RestSettings, align_command, initial_wheels, next_motion_direction, stop_aligns
+
+    start = SimpleNamespace(start_pose=np.array([0.0, 2.0, 0.0]), start_direction=np.array([1.0, 0.0]))
+    pose = np.array([0.0, 0.0, 0.25])
+    beta = initial_wheels(pose, start, 0.1)                # far from the start pose: toward it (+y)
+    assert np.allclose(np.cos(beta + 0.25) * 1.0, 0.0, atol=1e-12)
+    near = initial_wheels(np.array([0.0, 1.95, 0.0]), start, 0.1)
+    assert np.allclose(near, 0.0)                           # near: along the first motion (+x)
+    rows = next_motion_direction(np.array([[0.0, 0.0], [0.0, 1.95]]), start, 0.1)
+    assert np.allclose(rows, [[0.0, 1.0], [1.0, 0.0]])
+    assert next_motion_direction(pose, SimpleNamespace(start_pose=None, start_direction=None), 0.1) is None
+    assert np.all(initial_wheels(pose, SimpleNamespace(start_pose=None, start_direction=None), 0.1) == 0.0)
+    rest = RestSettings()
+    assert stop_aligns(0.5 * rest.align_speed, (1.0, 0.0), rest, position_error=0.5 * rest.align_position_tol)
+    assert not stop_aligns(0.5 * rest.align_speed, None, rest, position_error=0.0)
+    assert not stop_aligns(2.0 * rest.align_speed, (1.0, 0.0), rest, position_error=0.0)
+    assert not stop_aligns(0.0, (1.0, 0.0), rest, position_error=2.0 * rest.align_position_tol)
+    twist_rate, rates = align_command(np.zeros(3), np.array([0.1, -0.1, math.pi, 0.0]), np.array([0.01, 0.0, 0.02]),
+                                      (1.0, 0.0), rest)
+    assert np.allclose(twist_rate, [-0.1, 0.0, -0.2])
+    assert np.allclose(rates, [-1.0, 1.0, 0.0, 0.0])       # each wheel to its nearest parallel representative
