@@ -124,6 +124,31 @@ def _positive(value, name: str, where: str) -> float:
     return float(value)
 
 
+SIMULATION_KEYS = ("control_rate", "plant", "duration", "trajectory", "realism", "goal_tolerance")
+
+
+def simulation_settings(spec, *, plant: str | None = None, duration: float | None = None) -> tuple[str, float]:
+    """The plant name and the duration bound of a run, checked (``hybridctl check`` calls this too).
+
+    Raises
+    ------
+    SpecError
+        An unknown key of the ``simulation`` section.
+    SimulationError
+        An unknown plant, a non-positive duration (located at the option or the spec key).
+    """
+    from hybrid.robot_spec import check_keys
+
+    check_keys(spec.simulation, SIMULATION_KEYS, "simulation", spec.where)
+    plant_name = plant or spec.simulation.get("plant", "kinematic")
+    if plant_name not in PLANTS:
+        where = "--plant" if plant else spec.where("simulation.plant")
+        raise SimulationError(f"unknown plant {plant_name!r}; expected one of {sorted(PLANTS)}", where=where)
+    limit = duration if duration is not None else spec.simulation.get("duration", 60.0)
+    return plant_name, _positive(limit, "duration",
+                                 "duration" if duration is not None else spec.where("simulation.duration"))
+
+
 def simulate(spec, trajectory, *, plant: str | None = None, seed: int | None = None,
              duration: float | None = None, progress: bool | None = None,
              substeps: int | None = None, integrator: str = "auto") -> SimulationResult:
@@ -165,15 +190,10 @@ def simulate(spec, trajectory, *, plant: str | None = None, seed: int | None = N
         Bad spec sections (robot, realism, controllers), located.
     """
     spec, plan = _load(spec, trajectory)
-    plant_name = plant or spec.simulation.get("plant", "kinematic")
-    if plant_name not in PLANTS:
-        where = "--plant" if plant else spec.where("simulation.plant")
-        raise SimulationError(f"unknown plant {plant_name!r}; expected one of {sorted(PLANTS)}", where=where)
+    plant_name, limit = simulation_settings(spec, plant=plant, duration=duration)
     if integrator not in INTEGRATORS:
         raise SimulationError(f"unknown integrator {integrator!r}; expected one of {list(INTEGRATORS)}",
                               where="integrator")
-    limit = duration if duration is not None else spec.simulation.get("duration", 60.0)
-    limit = _positive(limit, "duration", "duration" if duration is not None else spec.where("simulation.duration"))
     robot = Robot.from_spec(spec)
     realism = Realism.from_spec(spec)
     goal_tolerance(spec)  # a bad simulation.goal_tolerance is refused before the run

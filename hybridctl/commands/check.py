@@ -39,7 +39,8 @@ def spec_argument(value: str | None):
 def _check_runtime(spec) -> None:
     """Validate what the runtime reads from the spec, with the runtime's own parsers.
 
-    The robot section (:meth:`hybrid.robot.Robot.from_spec`), the control rate and
+    The keys of the simulation section, its plant and duration
+    (:func:`hybrid.simulator.simulation_settings`), the robot section (:meth:`hybrid.robot.Robot.from_spec`), the control rate and
     every mode's controller settings (constructing the :class:`~hybrid.supervisor.Supervisor`),
     the realism options (:meth:`hybrid.realism.Realism.from_spec`), the goal tolerance
     (:func:`hybrid.result.goal_tolerance`) and the embedded
@@ -48,9 +49,11 @@ def _check_runtime(spec) -> None:
     from hybrid.realism import Realism
     from hybrid.result import goal_tolerance
     from hybrid.robot import Robot
+    from hybrid.simulator import simulation_settings
     from hybrid.supervisor import Supervisor
     from hybridctl.commands.simulate import trajectory_argument
 
+    simulation_settings(spec)
     Supervisor(spec, robot=Robot.from_spec(spec))
     Realism.from_spec(spec)
     goal_tolerance(spec)
