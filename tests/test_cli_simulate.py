@@ -125,6 +125,19 @@ def test_plot_needs_an_output_directory(capsys):
     assert "--plot needs --out" in capsys.readouterr().err
 
 
+def test_plot_without_matplotlib_is_refused_before_the_run(tmp_path, capsys, monkeypatch):
+    import importlib.util
+
+    real = importlib.util.find_spec
+    monkeypatch.setattr(importlib.util, "find_spec",
+                        lambda name, *a: None if name == "matplotlib" else real(name, *a))
+    out = tmp_path / "out"
+    assert main(["simulate", "--out", str(out), "--plot"]) == 2
+    err = capsys.readouterr().err
+    assert "--plot: --plot needs matplotlib" in err and "hybridctl[plot]" in err
+    assert not out.exists()
+
+
 def test_output_parent_must_exist(tmp_path, capsys):
     out = tmp_path / "missing" / "out"
     assert main(["simulate", "--trajectory", str(TRAJECTORIES / "straight.yaml"), "--duration", "0.5",

@@ -18,6 +18,7 @@ Exit status: 0 success, 2 bad input (located message on stderr).
 from __future__ import annotations
 
 import argparse
+import importlib.util
 
 __all__ = ["configure", "run", "trajectory_argument", "OUTPUTS"]
 
@@ -139,6 +140,9 @@ def run(args: argparse.Namespace) -> int:
 
     if args.plot and not args.out:
         raise SimulationError("--plot needs --out DIR to write the figures into", where="--plot")
+    if args.plot and importlib.util.find_spec("matplotlib") is None:
+        raise SimulationError("--plot needs matplotlib, which is not installed; "
+                              "install it with: python3 -m pip install 'hybridctl[plot]'", where="--plot")
     target = None if args.out is None else _target(args.out)
     spec = spec_argument(args.spec)
     plan = trajectory_argument(spec, args.trajectory)
