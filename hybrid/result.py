@@ -20,7 +20,12 @@ visit's last tick is at most ``V_j`` at its first tick (the entry, evaluated
 just after the switch into ``j``): each switch out of ``j`` happens from the
 "stabilized" state of the seed's three-state abstraction. Visits still open
 at the end, and the initial mode's visit if it is left at the first tick, are
-not judged.
+not judged. Rises smaller than ``simulation.branicky_tolerance`` (absolute, in
+units of ``V``; default :data:`BRANICKY_TOLERANCE`) are not violations: the
+certificates are continuous-time, the runtime holds each command for one
+control tick, and near the reference that hold keeps ``V`` at a small floor
+(rises of 1e-7 to 1e-6 seen with the default spec, errors of about a
+millimetre). Real disturbances (slip, mismatch, lag) rise above it.
 """
 
 from __future__ import annotations
@@ -34,7 +39,7 @@ from types import MappingProxyType
 
 import numpy as np
 
-__all__ = ["SimulationResult", "TraceRecorder", "COLUMNS", "goal_tolerance"]
+__all__ = ["SimulationResult", "TraceRecorder", "COLUMNS", "goal_tolerance", "branicky_tolerance"]
 
 COLUMNS = (("t", "mode", "x", "y", "theta", "vx", "vy", "omega", "x_ref", "y_ref", "theta_ref",
             "e_x", "e_y", "e_theta", "e_pos", "eta12", "eta34", "speed")
@@ -44,8 +49,9 @@ COLUMNS = (("t", "mode", "x", "y", "theta", "vx", "vy", "omega", "x_ref", "y_ref
 
 #: The reference counts as acquired once a driving mode tracks it this closely (m).
 ACQUIRED_M = 0.05
-#: Tolerance of the Branicky comparison, absolute and relative.
-BRANICKY_ATOL = 1e-9
+#: Default of ``simulation.branicky_tolerance``: rises of ``V_j`` within a visit below it are no violation.
+BRANICKY_TOLERANCE = 1e-6
+#: Relative rounding guard of the Branicky comparison.
 BRANICKY_RTOL = 1e-9
 #: Default of ``simulation.goal_tolerance``: final position (m) and heading (rad) error of a completed run.
 GOAL_TOLERANCE = {"position": 0.05, "heading": 0.035}
@@ -77,6 +83,23 @@ def goal_tolerance(spec) -> dict[str, float]:
             raise SpecError(f"goal_tolerance.{key} must be a positive number, found {value!r}", where=where)
         out[key] = float(value)
     return out
+
+
+def branicky_tolerance(spec) -> float:
+    """``simulation.branicky_tolerance`` of a spec (default :data:`BRANICKY_TOLERANCE`).
+
+    Raises
+    ------
+    SpecError
+        A value that is not a non-negative number — located.
+    """
+    from automata.errors import SpecError
+
+    value = spec.simulation.get("branicky_tolerance", BRANICKY_TOLERANCE)
+    if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value) or value < 0:
+        raise SpecError(f"branicky_tolerance must be a non-negative number (units of V), found {value!r}",
+                        where=spec.where("simulation.branicky_tolerance"))
+    return float(value)
 
 
 @dataclass(frozen=True, eq=False)
@@ -112,6 +135,8 @@ class SimulationResult:
         Largest final ``position`` (m) and ``heading`` (rad) error of a completed run.
     supervisor_events : frozenset of str
         The events the supervisor's transitions use (the others it ignores).
+    branicky_tolerance : float
+        Rises of ``V_j`` within a visit up to this are not Branicky violations.
     """
 
     spec_name: str
@@ -129,6 +154,7 @@ class SimulationResult:
     kinds: Mapping[str, str] = field(default_factory=dict)
     goal_tolerance: Mapping[str, float] = field(default_factory=lambda: dict(GOAL_TOLERANCE))
     supervisor_events: frozenset = frozenset()
+    branicky_tolerance: float = BRANICKY_TOLERANCE
 
     # -- checks ---------------------------------------------------------------------
     @property
@@ -156,7 +182,7 @@ class SimulationResult:
             if end is None or end - 1 < start:
                 continue
             v_in, v_out = float(v[start]), float(v[end - 1])
-            if v_out > v_in * (1.0 + BRANICKY_RTOL) + BRANICKY_ATOL:
+            if v_out > v_in * (1.0 + BRANICKY_RTOL) + self.branicky_tolerance:
                 bad.append({"mode": visit["mode"], "entry_time": float(t[start]), "exit_time": float(t[end - 1]),
                             "V_entry": v_in, "V_exit": v_out})
         return bad
@@ -381,7 +407,8 @@ class TraceRecorder:
                                      ("steering_rate", "wheel_speed", "drive_torque", "wheel_angle_step")}),
             dwell=MappingProxyType({name: float(m.min_dwell) for name, m in modes.items()}),
             kinds=MappingProxyType({name: str(m.controller) for name, m in modes.items()}),
-            goal_tolerance=MappingProxyType(goal_tolerance(spec)), supervisor_events=spec.automaton.events)
+            goal_tolerance=MappingProxyType(goal_tolerance(spec)), supervisor_events=spec.automaton.events,
+            branicky_tolerance=branicky_tolerance(spec))
 
 
 _ZERO4 = (0.0, 0.0, 0.0, 0.0)

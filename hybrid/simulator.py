@@ -44,7 +44,7 @@ from hybrid.measurement import ReferenceSampler, measure
 from hybrid.plants import KinematicPlant, TorquePlant, make_state
 from hybrid.realism import Realism
 from hybrid.mode_reference import RestSettings, initial_wheels
-from hybrid.result import SimulationResult, TraceRecorder, goal_tolerance
+from hybrid.result import SimulationResult, TraceRecorder, branicky_tolerance, goal_tolerance
 from hybrid.robot import Robot
 from hybrid.supervisor import Supervisor
 
@@ -124,7 +124,8 @@ def _positive(value, name: str, where: str) -> float:
     return float(value)
 
 
-SIMULATION_KEYS = ("control_rate", "plant", "duration", "trajectory", "realism", "goal_tolerance")
+SIMULATION_KEYS = ("control_rate", "plant", "duration", "trajectory", "realism", "goal_tolerance",
+                   "branicky_tolerance")
 
 
 def simulation_settings(spec, *, plant: str | None = None, duration: float | None = None) -> tuple[str, float]:
@@ -197,6 +198,7 @@ def simulate(spec, trajectory, *, plant: str | None = None, seed: int | None = N
     robot = Robot.from_spec(spec)
     realism = Realism.from_spec(spec)
     goal_tolerance(spec)  # a bad simulation.goal_tolerance is refused before the run
+    branicky_tolerance(spec)
     if seed is not None:
         if isinstance(seed, bool) or not isinstance(seed, int) or seed < 0:
             raise SimulationError(f"seed must be a non-negative integer, found {seed!r}", where="--seed")

@@ -136,6 +136,8 @@ RUNTIME_CASES = [
      ": simulation.control_rate: control_rate must be a positive number (Hz), found 0"),
     ("goal_tolerance: {position: 0.05,", "goal_tolerance: {position: 0,",
      ": simulation.goal_tolerance.position: goal_tolerance.position must be a positive number, found 0"),
+    ("branicky_tolerance: 1.0e-6", "branicky_tolerance: -1.0e-6",
+     ": simulation.branicky_tolerance: branicky_tolerance must be a non-negative number (units of V), found -1e-06"),
     ("plant: kinematic", "plant: kinematc",
      ": simulation.plant: unknown plant 'kinematc'; expected one of ['dynamic', 'kinematic']"),
     ("duration: 40.0", "duration: -3", ": simulation.duration: duration must be a positive number, found -3"),

@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+from pathlib import Path
+
 import pytest
 
 from _verify_support import SPEC, TRAJECTORIES, analysis, examples, plan
@@ -65,18 +67,24 @@ def test_result_serializes_to_json():
     assert isinstance(result, VerificationResult)
 
 
-@pytest.mark.parametrize("name", examples())
-def test_soundness_safe_verdicts_hold_in_simulation(name):
+#: Trajectories found in review that stress the claim: slow tight turns, a lane change through
+#: cross driving, a restart after an arc, a start followed at once by a cruise.
+SOUNDNESS_CASES = Path(__file__).parent / "data" / "soundness"
+
+
+@pytest.mark.parametrize("path", [TRAJECTORIES / f"{name}.yaml" for name in examples()]
+                         + sorted(SOUNDNESS_CASES.glob("*.yaml")), ids=lambda p: p.stem)
+def test_soundness_safe_verdicts_hold_in_simulation(path):
     """Every example trajectory verify calls SAFE has, in simulation (nominal kinematic plant),
     V of the source mode at most L at every reference change -- what SAFE claims -- and keeps
-    Branicky's per-visit condition."""
+    Branicky's per-visit condition (up to the spec's branicky_tolerance)."""
     simulator = pytest.importorskip("hybrid.simulator")
     from verify.replay import LEVEL_RTOL, reference_change_levels
 
-    result = check_trajectory(SPEC, TRAJECTORIES / f"{name}.yaml")
+    result = check_trajectory(SPEC, path)
     if result.verdict != SAFE:
-        pytest.skip(f"{name} is {result.verdict}")
-    sim = simulator.simulate(SPEC, TRAJECTORIES / f"{name}.yaml", plant="kinematic")
+        pytest.skip(f"{path.stem} is {result.verdict}")
+    sim = simulator.simulate(SPEC, path, plant="kinematic")
     changes = reference_change_levels(sim)
     assert changes, "a SAFE plan has reference changes (at least its final stop)"
     level = analysis().level

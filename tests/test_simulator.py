@@ -111,6 +111,19 @@ def test_branicky_check_detects_a_rising_lyapunov_value(default_run):
     assert bad.branicky_violations()[0]["mode"] == "q1"
 
 
+@pytest.mark.parametrize("rise, ok", [(0.5, True), (2.0, False)])
+def test_branicky_tolerance_bounds_the_rises_it_forgives(default_run, rise, ok):
+    """A rise of half the tolerance is the control tick's hold; twice the tolerance is a violation."""
+    import dataclasses
+
+    visit = next(v for v in default_run.visits() if v["mode"] == "q1")
+    v = np.array(default_run.trace["V"])
+    v[visit["exit"] - 1] = v[visit["entry"]] + rise * default_run.branicky_tolerance
+    tampered = dataclasses.replace(default_run, trace=dict(default_run.trace, V=v))
+    assert default_run.branicky_tolerance == 1e-6
+    assert tampered.branicky_ok is ok
+
+
 def test_lyapunov_column_is_the_active_mode_quadratic_form(default_run, spec):
     tr = default_run.trace
     k = int(np.argmax(tr["mode"] == "q1")) + 40

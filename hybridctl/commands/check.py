@@ -47,7 +47,7 @@ def _check_runtime(spec) -> None:
     trajectory ``simulation.trajectory`` names (loaded as ``hybridctl simulate`` would).
     """
     from hybrid.realism import Realism
-    from hybrid.result import goal_tolerance
+    from hybrid.result import branicky_tolerance, goal_tolerance
     from hybrid.robot import Robot
     from hybrid.simulator import simulation_settings
     from hybrid.supervisor import Supervisor
@@ -57,6 +57,7 @@ def _check_runtime(spec) -> None:
     Supervisor(spec, robot=Robot.from_spec(spec))
     Realism.from_spec(spec)
     goal_tolerance(spec)
+    branicky_tolerance(spec)
     trajectory_argument(spec, None)
 
 
