@@ -71,6 +71,11 @@ def _tiled(schedule, copies: int):
     return dataclasses.replace(schedule, switches=switches, duration=period * copies)
 
 
+def _tiled_10000():
+    _, analysis, _, schedule, _ = _prepared()
+    return analysis, _tiled(schedule, 1111)
+
+
 def _check(state):
     from verify.concrete import check_schedule
 
@@ -126,9 +131,8 @@ def _cli(_state) -> None:
 BENCHMARKS = [
     Benchmark(name="verify.concrete.10wp", setup=lambda: _prepared()[1::2], run=_check, budget=0.020,
               number=20, repeat=15),
-    Benchmark(name="verify.concrete.10000wp",
-              setup=lambda: (lambda p: (p[1], _tiled(p[3], 1111)))(_prepared()), run=_check,
-              budget=2.0, number=1, repeat=5, note=_growth()),
+    Benchmark(name="verify.concrete.10000wp", setup=_tiled_10000, run=_check,
+              budget=2.0, number=1, repeat=5, note=_growth),
     Benchmark(name="verify.predict.10wp", setup=_prepared, run=_predict, budget=0.020, number=1, repeat=15),
     Benchmark(name="verify.check.10wp", setup=_prepared, run=_end_to_end, budget=0.020,
               number=1, repeat=15),

@@ -31,8 +31,9 @@ class Benchmark:
         Samples taken; the median is reported.
     warmup : int
         Untimed calls before sampling.
-    note : str
-        Printed beside the row (a growth curve, a size).
+    note : str or callable
+        Printed beside the row (a growth curve, a size); a callable
+        ``note() -> str`` is called only when the benchmark is measured.
     """
 
     name: str
@@ -42,7 +43,7 @@ class Benchmark:
     number: int = 1
     repeat: int = 15
     warmup: int = 1
-    note: str = ""
+    note: str | Callable[[], str] = ""
 
 
 @dataclass(frozen=True)
@@ -63,6 +64,7 @@ class Measurement:
 
     @property
     def ok(self) -> bool:
+        """Whether the median is within budget."""
         return self.median <= self.budget
 
 
@@ -77,8 +79,9 @@ def measure(bench: Benchmark) -> Measurement:
         for _ in range(bench.number):
             bench.run(state)
         samples.append((time.perf_counter() - start) / bench.number)
+    note = bench.note() if callable(bench.note) else bench.note
     return Measurement(bench.name, statistics.median(samples), min(samples), max(samples),
-                       bench.budget, bench.note)
+                       bench.budget, note)
 
 
 def _seconds(value: float) -> str:
