@@ -30,17 +30,13 @@ from dataclasses import dataclass
 
 import numpy as np
 
-__all__ = ["SegmentPath", "fit_segment", "quintic", "wrap_angle"]
+from hybrid.kinematics import wrap_angle
+
+__all__ = ["SegmentPath", "fit_segment", "quintic"]
 
 _SAMPLES = 16          # unwrap samples per spline piece
 _REFITS = 8            # arc-length reparametrization sweeps (converges in ~4)
 _TWO_PI = 2.0 * math.pi
-
-
-def wrap_angle(angle: float) -> float:
-    """Wrap an angle to (−π, π]."""
-    wrapped = math.remainder(angle, _TWO_PI)
-    return math.pi if wrapped == -math.pi else wrapped
 
 
 def _pieces(knots: np.ndarray, values: np.ndarray, ends: tuple[float, float] | None = None

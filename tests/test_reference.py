@@ -9,7 +9,8 @@ import numpy as np
 import pytest
 
 from automata import load_spec
-from hybrid.path import fit_segment, wrap_angle
+from hybrid.kinematics import wrap_angle
+from hybrid.path import fit_segment
 from hybrid.reference import Reference, smootherstep
 from hybrid.robot import Robot
 from hybrid.trajectory import load_trajectory
