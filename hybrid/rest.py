@@ -101,8 +101,6 @@ class StopController(_RestController):
     def __init__(self, mode, robot, spec) -> None:
         super().__init__(mode, robot, spec)
         self.rest = RestSettings.of(mode, spec)
-        self.align_speed, self.align_time, self.approach_tol = (self.rest.align_speed, self.rest.align_time,
-                                                                self.rest.approach_tol)
 
     def enter(self, t, measurement, reference, *, initial: bool = False) -> ModeReference:
         """The hold point: the present position on reset, else where the reference comes to rest."""
@@ -112,7 +110,7 @@ class StopController(_RestController):
     def command(self, t, measurement, reference, memory: ModeReference) -> ControlOutput:
         """Brake toward the hold point; at rest, align the wheels for the next start."""
         x = self.error(t, measurement, reference, memory)
-        direction = next_motion_direction(measurement.pose, reference, self.approach_tol)
+        direction = next_motion_direction(measurement.pose, reference, self.rest.approach_tol)
         if stop_aligns(measurement.variables["speed"], direction, self.rest,
                        position_error=math.hypot(float(x[0]), float(x[1]))):
             twist_rate, rates = align_command(measurement.pose, measurement.beta, measurement.twist, direction,

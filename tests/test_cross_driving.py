@@ -144,7 +144,7 @@ def test_stop_controller_holds_then_aligns(spec, robot):
     still = np.concatenate([[2.0, 0.0, 0.0], np.zeros(4), np.zeros(3)])
     out = ctrl.command(1.0, measure(still, ahead, robot), ahead, hold)
     assert not out.follow_twist
-    np.testing.assert_allclose(out.steering_rates, np.full(4, 0.5 * math.pi / ctrl.align_time))
+    np.testing.assert_allclose(out.steering_rates, np.full(4, 0.5 * math.pi / ctrl.rest.align_time))
     np.testing.assert_array_equal(out.twist_rate, np.zeros(3))
 
 
@@ -158,7 +158,7 @@ def test_stop_controller_keeps_holding_until_the_position_is_settled(spec, robot
     for offset, aligns in ((0.9 * tol, True), (1.1 * tol, False), (0.05, False)):
         still = np.concatenate([[2.0 - offset, 0.0, 0.0], np.zeros(4), np.zeros(3)])
         m = measure(still, ahead, robot)
-        assert m.variables["speed"] < ctrl.align_speed
+        assert m.variables["speed"] < ctrl.rest.align_speed
         out = ctrl.command(1.0, m, ahead, hold)
         assert out.follow_twist is not aligns, offset
         if not aligns:  # the linear law: accelerate toward the hold point with K x
