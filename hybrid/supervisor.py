@@ -220,7 +220,10 @@ class Supervisor:
         """``V_j = x^T P_j x`` of the active mode for ``measurement`` (e.g. the true state
         when the controller sees a noisy one), without changing the supervisor."""
         controller = self._controllers[self._mode]
-        x = controller.error(t, measurement, reference, self._memory)
+        return self._v(controller.error(t, measurement, reference, self._memory))
+
+    def _v(self, x: np.ndarray) -> float:
+        """``x^T P_j x`` of the active mode ``j``."""
         return float(x.dot(self._lyapunov[self._mode]).dot(x))
 
     def measure(self, state, reference: ReferenceSample) -> Measurement:
@@ -324,7 +327,5 @@ class Supervisor:
             peak = float(np.max(np.abs(torques)))
             if math.isfinite(limits.drive_torque) and peak > limits.drive_torque:
                 torques = torques * (limits.drive_torque / peak)
-        x = out.error
-        lyapunov = float(x.dot(self._lyapunov[self._mode]).dot(x))
         return Command(float(t), self._mode, float(out.nu), out.zeta, rates, wheel_angles, wheel_speeds,
-                       twist_rate, torques, x, lyapunov, bool(out.singular), switch)
+                       twist_rate, torques, out.error, self._v(out.error), bool(out.singular), switch)
