@@ -19,18 +19,7 @@ SPEC = Path(__file__).resolve().parents[1] / "specs" / "field_robot.yaml"
 
 #: The reviewer's plan: a rest of 0 s and a 0.3 s startup put ``cruise`` before the wheels are
 #: parallel, which used to drop the pending ``start`` of the second segment.
-LOST_START = """
-hybridctl_trajectory: 1
-name: lost-start
-speed: 0.6
-phases: {startup: 0.3, stop: 0.6}
-waypoints:
-  - {x: 0.0, y: 0.0}
-  - {x: 2.0, y: 0.0}
-  - {x: 2.8, y: 0.25}
-  - {x: 3.2, y: 0.7, stop: 0.0}
-  - {x: 3.2, y: 4.0, stop: 1.0}
-"""
+LOST_START = Path(__file__).resolve().parent / "data" / "soundness" / "lost_start.yaml"
 
 #: Start heading pi/2 with the path along x: only cross driving could follow it, and q3 needs
 #: abs(heading_error) < a, so the robot must not report success.

@@ -56,12 +56,18 @@ def test_initial_mode_reset_and_rest(spec):
     assert sup.mode == spec.automaton.initial
 
 
-def test_start_waits_for_parallel_wheels_and_stays_pending(spec, robot):
+def start_pending(spec, robot):
+    """A supervisor still in q4 at t = 0, the ``start`` it got there pending: its wheels were not parallel."""
     sup = Supervisor(spec)
     ahead = sample(events=["start"], start=(1.0, 0.0, 0.0))
     crooked = np.zeros(10)
     crooked[3:7] = [0.0, 0.3, 0.0, 0.0]
     assert sup.step(0.0, measure(crooked, ahead, robot), ahead).mode == "q4"
+    return sup
+
+
+def test_start_waits_for_parallel_wheels_and_stays_pending(spec, robot):
+    sup = start_pending(spec, robot)
     quiet = sample(start=(1.0, 0.0, 0.0))
     cmd = sup.step(0.02, measure(np.zeros(10), quiet, robot), quiet)
     assert cmd.mode == "q0"
@@ -72,22 +78,14 @@ def test_start_waits_for_parallel_wheels_and_stays_pending(spec, robot):
 def test_events_no_transition_uses_are_ignored(spec, robot):
     # cruise labels no supervisor transition: a pending start survives it and is taken later
     assert "cruise" not in spec.automaton.events and "cruise" in spec.planner.events
-    sup = Supervisor(spec)
-    crooked = np.zeros(10)
-    crooked[3:7] = [0.0, 0.3, 0.0, 0.0]
-    ahead = sample(events=["start"], start=(1.0, 0.0, 0.0))
-    sup.step(0.0, measure(crooked, ahead, robot), ahead)
+    sup = start_pending(spec, robot)
     cruise = sample(events=["cruise"], start=(1.0, 0.0, 0.0))
     cmd = sup.step(0.02, measure(np.zeros(10), cruise, robot), cruise)
     assert cmd.mode == "q0" and cmd.switch.event == "start"
 
 
 def test_a_later_event_supersedes_a_pending_one(spec, robot):
-    sup = Supervisor(spec)
-    crooked = np.zeros(10)
-    crooked[3:7] = [0.0, 0.3, 0.0, 0.0]
-    ahead = sample(events=["start"], start=(1.0, 0.0, 0.0))
-    sup.step(0.0, measure(crooked, ahead, robot), ahead)
+    sup = start_pending(spec, robot)
     stop = sample(events=["stop"], start=(1.0, 0.0, 0.0))
     assert sup.step(0.02, measure(np.zeros(10), stop, robot), stop).mode == "q4"
     quiet = sample(start=(1.0, 0.0, 0.0))
