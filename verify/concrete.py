@@ -32,7 +32,7 @@ import numpy as np
 
 from verify.abstraction import ModeAbstraction, abstract_mode
 from verify.penalties import (Tolerance, align_floor, axis_of, axis_spread, entry_bound, settled_level,
-                              shared_rows, step_value, transfer_gain, transition_penalties, yaw_drift)
+                              shared_rows, step_value, transition_penalties, yaw_drift)
 from verify.result import Counterexample, TraceStep
 
 __all__ = ["Analysis", "Outcome", "Activation", "check_schedule"]
@@ -61,9 +61,7 @@ class Analysis:
         certs = spec_certificates(spec, use_cache=use_cache)
         level = settled_level(certs, tolerance or Tolerance())
         penalties = transition_penalties(spec, certs)
-        gains = {}
-        for tr in spec.automaton.transitions:
-            gains[(tr.source, tr.target)] = transfer_gain(spec, certs, tr.source, tr.target)
+        gains = {(p.source, p.target): p.gain for p in penalties}
         drift = yaw_drift(spec, 1.0 / float(spec.simulation.get("control_rate", 50.0)))
         floors = {name: align_floor(spec, certs[name], mode) for name, mode in spec.automaton.modes.items()
                   if mode.controller == "stop"}
