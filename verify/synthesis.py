@@ -21,21 +21,22 @@ from __future__ import annotations
 
 from verify.result import Fix
 
-__all__ = ["synthesize_fix", "minimal_durations", "retimed"]
+__all__ = ["synthesize_fix"]
 
 _BISECT = 0.005
 _ROUNDS = 40
 
 
-def retimed(plan, values):
+def _retimed(plan, values):
     """A timed copy of ``plan`` with the given durations, also outside the plan's intervals."""
     return plan.with_durations(values, within=False)
 
 
 def _outcome(analysis, plan, values):
+    """``(timed plan, outcome of its concrete walk)``."""
     from verify.check import concrete_outcome
 
-    timed = retimed(plan, values)
+    timed = _retimed(plan, values)
     return timed, concrete_outcome(analysis, timed)[1]
 
 
@@ -45,7 +46,7 @@ def _event_index(timed, violation) -> int:
     return best[-1]
 
 
-def _violates(outcome, timed, index: int) -> bool:
+def _violates(timed, outcome, index: int) -> bool:
     return any(_event_index(timed, v) == index for v in outcome.violations)
 
 
@@ -60,42 +61,36 @@ def _knob(timed, index: int) -> tuple[str, str, int]:
     return leg.key, "drive", segment
 
 
-def _leg_time(timed, key: str, value: float) -> float:
+def _leg_convert(timed, key: str, x: float) -> float:
+    """A leg's duration from its value (``time`` or ``speed``), and back: the map is its own inverse."""
     leg = next(leg for leg in timed.legs if leg.key == key)
-    return value if leg.time is not None else leg.length / value
-
-
-def _leg_value(timed, key: str, duration: float) -> float:
-    leg = next(leg for leg in timed.legs if leg.key == key)
-    return duration if leg.time is not None else leg.length / duration
+    return x if leg.time is not None else leg.length / x
 
 
 def _repair(analysis, plan, values, violation):
-    timed = retimed(plan, values)
+    timed = _retimed(plan, values)
     index = _event_index(timed, violation)
     key, kind, segment = _knob(timed, index)
     if kind == "rest":
         trial = dict(values, **{key: values[key] + violation.needed + 1e-6})
-        while _violates(*reversed(_outcome(analysis, plan, trial)), index):
+        while _violates(*_outcome(analysis, plan, trial), index):
             trial[key] += 0.01
         return trial, key, kind, segment
-    low = _leg_time(timed, key, values[key])
+    low = _leg_convert(timed, key, values[key])
     high = low + violation.needed
     while True:
-        trial = dict(values, **{key: _leg_value(timed, key, high)})
-        t2, out = _outcome(analysis, plan, trial)
-        if not _violates(out, t2, index):
+        trial = dict(values, **{key: _leg_convert(timed, key, high)})
+        if not _violates(*_outcome(analysis, plan, trial), index):
             break
         low, high = high, high + max(violation.needed, 0.05)
     while high - low > _BISECT * high:
         mid = 0.5 * (low + high)
-        trial = dict(values, **{key: _leg_value(timed, key, mid)})
-        t2, out = _outcome(analysis, plan, trial)
-        low, high = (low, mid) if not _violates(out, t2, index) else (mid, high)
-    return dict(values, **{key: _leg_value(timed, key, high)}), key, kind, segment
+        trial = dict(values, **{key: _leg_convert(timed, key, mid)})
+        low, high = (low, mid) if not _violates(*_outcome(analysis, plan, trial), index) else (mid, high)
+    return dict(values, **{key: _leg_convert(timed, key, high)}), key, kind, segment
 
 
-def minimal_durations(analysis, plan):
+def _minimal_durations(analysis, plan):
     """Repair the violations of a timed plan in time order.
 
     Returns
@@ -104,13 +99,15 @@ def minimal_durations(analysis, plan):
         Every duration key of the plan (:meth:`TrajectoryPlan.durations`) with its value.
     changed : dict
         ``key -> (kind, segment)`` of the durations that were raised.
+    timed, outcome
+        The timed plan of ``values`` and its (safe) concrete walk.
     """
     values = {key: iv.lo for key, iv in plan.durations().items()}
     changed = {}
     for _ in range(_ROUNDS):
-        _, outcome = _outcome(analysis, plan, values)
+        timed, outcome = _outcome(analysis, plan, values)
         if outcome.safe:
-            return values, changed
+            return values, changed, timed, outcome
         values, key, kind, segment = _repair(analysis, plan, values, outcome.violations[0])
         changed[key] = (kind, segment)
     from automata.errors import VerificationError
@@ -120,15 +117,15 @@ def minimal_durations(analysis, plan):
 
 def _below(analysis, plan, values, key, kind) -> bool:
     """True when 10 % less rest, or a 10 % shorter constant-speed phase, is UNSAFE."""
-    timed = retimed(plan, values)
+    timed = _retimed(plan, values)
     if kind == "rest":
         trial = dict(values, **{key: 0.9 * values[key]})
     else:
         segment = next(s for s, (first, last) in enumerate(timed.segments)
                        if timed.legs[last - 1].key == key)
         cruise = timed.cruise_duration(segment).lo
-        duration = _leg_time(timed, key, values[key]) - 0.1 * cruise
-        trial = dict(values, **{key: _leg_value(timed, key, duration)})
+        duration = _leg_convert(timed, key, values[key]) - 0.1 * cruise
+        trial = dict(values, **{key: _leg_convert(timed, key, duration)})
     return not _outcome(analysis, plan, trial)[1].safe
 
 
@@ -147,14 +144,13 @@ def synthesize_fix(analysis, plan) -> Fix:
         The changed durations, the minimum rest and constant-speed durations
         among them, the minimum dwell per mode, and a note on the 10 %-below check.
     """
-    values, changed = minimal_durations(analysis, plan)
-    timed = retimed(plan, values)
+    values, changed, timed, outcome = _minimal_durations(analysis, plan)
     rests = [values[k] for k, (kind, _) in changed.items() if kind == "rest"]
     drives = [timed.cruise_duration(seg).lo for k, (kind, seg) in changed.items() if kind == "drive"]
     below = {key: _below(analysis, plan, values, key, kind) for key, (kind, _) in changed.items()}
     note = "; ".join(f"{key}: 10% below is {'UNSAFE' if bad else 'still SAFE'}" for key, bad in below.items())
     dwells: dict[str, float] = {}
-    for act in _outcome(analysis, plan, values)[1].activations:
+    for act in outcome.activations:
         dwells[act.mode] = max(dwells.get(act.mode, 0.0), act.abstraction.dwell)
     return Fix(tuple(sorted((k, values[k]) for k in changed)), max(rests, default=0.0),
                max(drives, default=0.0), tuple(sorted(dwells.items())), note)
