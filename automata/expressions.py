@@ -17,7 +17,7 @@ from typing import Any, Union
 
 __all__ = ["Num", "Var", "Arith", "Call", "Compare", "Junction", "Truth", "Expr", "Cond",
            "ARITH", "CMP", "CALL", "junction", "evaluate_number",
-           "cond_variables", "closure", "to_z3"]
+           "cond_variables", "closure", "to_z3", "z3_rational"]
 
 
 @dataclass(frozen=True)
@@ -80,8 +80,8 @@ CMP: dict[str, Callable[[float, float], bool]] = {
 CALL: dict[str, Callable[..., float]] = {"abs": abs, "min": min, "max": max}
 
 
-
 def junction(op: str, items: list[Cond]) -> Cond:
+    """``op`` (``"and"``/``"or"``) of ``items``: nested same-op junctions flattened, constants folded."""
     flat: list[Cond] = []
     for item in items:
         flat.extend(item.items if isinstance(item, Junction) and item.op == op else (item,))
@@ -215,6 +215,14 @@ def closure(cond: Cond) -> _Test:
 
 # -- z3 -----------------------------------------------------------------------
 
+def z3_rational(value: float) -> Any:
+    """The float ``value`` as the exact z3 rational it stands for (no decimal rounding)."""
+    import z3
+
+    exact = Fraction(value)
+    return z3.Q(exact.numerator, exact.denominator)
+
+
 def to_z3(cond: Cond, symbols: Mapping[str, Any], *, closed: bool = False, margin: float = 0.0) -> Any:
     """The condition as a z3 formula over ``symbols`` (variable name -> z3 Real).
 
@@ -235,13 +243,11 @@ def to_z3(cond: Cond, symbols: Mapping[str, Any], *, closed: bool = False, margi
 
     def num(expr: Expr) -> Any:
         if isinstance(expr, Num):
-            exact = Fraction(expr.value)
-            return z3.Q(exact.numerator, exact.denominator)
+            return z3_rational(expr.value)
         if isinstance(expr, Var):
             return symbols[expr.name]
         if isinstance(expr, Arith):
-            a, b = num(expr.left), num(expr.right)
-            return {"+": a + b, "-": a - b, "*": a * b}[expr.op] if expr.op != "/" else a / b
+            return ARITH[expr.op](num(expr.left), num(expr.right))
         args = [num(a) for a in expr.args]
         if expr.function == "abs":
             return z3.If(args[0] >= 0, args[0], -args[0])
@@ -266,6 +272,6 @@ def to_z3(cond: Cond, symbols: Mapping[str, Any], *, closed: bool = False, margi
             b = b - margin
         elif margin and op in (">", ">="):
             b = b + margin
-        return {"<": a < b, "<=": a <= b, ">": a > b, ">=": a >= b, "==": a == b, "!=": a != b}[op]
+        return CMP[op](a, b)
 
     return walk(cond)

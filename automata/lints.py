@@ -25,7 +25,7 @@ from dataclasses import dataclass
 from fractions import Fraction
 from typing import Any
 
-from automata.expressions import Truth, to_z3
+from automata.expressions import Truth, to_z3, z3_rational
 from automata.model import HybridAutomaton, Spec, Transition, Variable
 
 __all__ = ["Finding", "lint_spec", "lint_automaton", "Z3_TIMEOUT_MS"]
@@ -166,7 +166,7 @@ class _Solver:
         names = sorted(set().union(*(t.guard.variables for t in pair if t.guard is not None)))
         for name in names:
             var, symbol = self.variables[name], self.symbols[name]
-            solver.add(symbol >= _q(var.low), symbol <= _q(var.high))
+            solver.add(symbol >= z3_rational(var.low), symbol <= z3_rational(var.high))
         verdict = solver.check()
         if verdict != z3.sat:
             return ("unsat" if verdict == z3.unsat else "unknown"), None
@@ -186,13 +186,6 @@ class _Solver:
         if verdict == "sat":
             return verdict, values
         return self.witness(pair)
-
-
-def _q(value: float) -> Any:
-    import z3
-
-    exact = Fraction(value)
-    return z3.Q(exact.numerator, exact.denominator)
 
 
 def _decide(verdict: str, where: str, question: str, found: Finding, *, on: str = "sat") -> list[Finding]:
