@@ -25,6 +25,7 @@ import ast
 import difflib
 import math
 from collections.abc import Callable, Mapping
+from typing import Any
 
 from automata.errors import GuardError
 from automata.expressions import (CMP, Arith, Call, Compare, Cond, Expr, Num, Truth, Var, closure,
@@ -230,6 +231,16 @@ def _tightener(hysteresis: float | Mapping[str, float],
     return tighten
 
 
+def _checked(text: str, where: str, variables: Mapping[str, Variable], constants: Mapping[str, float],
+             build: Callable[[_Checker, ast.expr], Any]) -> Any:
+    """``build(checker, parsed text)``, a too deep expression reported as a GuardError."""
+    checker = _Checker(text, where, variables, constants)
+    try:
+        return build(checker, _parse(text, where))
+    except RecursionError:
+        raise GuardError("the expression is nested too deeply", where=where) from None
+
+
 def compile_guard(text: str, *, where: str, variables: Mapping[str, Variable],
                   constants: Mapping[str, float],
                   hysteresis: float | Mapping[str, float] = 0.0) -> Guard:
@@ -267,11 +278,8 @@ def compile_guard(text: str, *, where: str, variables: Mapping[str, Variable],
     >>> g({"x": 0.85}), g({"x": 0.95})
     (True, False)
     """
-    checker = _Checker(text, where, variables, constants)
-    try:
-        tree = checker.condition(_parse(text, where), False, _tightener(hysteresis, variables))
-    except RecursionError:
-        raise GuardError("the expression is nested too deeply", where=where) from None
+    tighten = _tightener(hysteresis, variables)
+    tree = _checked(text, where, variables, constants, lambda c, node: c.condition(node, False, tighten))
     return Guard(text=text, where=where, variables=cond_variables(tree),
                  evaluate=closure(tree), hysteresis=hysteresis, tree=tree)
 
@@ -284,11 +292,7 @@ def constant_value(text: str, *, where: str, constants: Mapping[str, float]) -> 
     GuardError
         If the text reads unknown names, is a condition, or uses anything not allowed.
     """
-    checker = _Checker(text, where, {}, constants)
-    try:
-        expr = checker.number(_parse(text, where))
-    except RecursionError:
-        raise GuardError("the expression is nested too deeply", where=where) from None
-    return expr.value if isinstance(expr, Num) else evaluate_number(expr, {})
+    # With no variables every subtree folds, so the checked tree is one Num.
+    return _checked(text, where, {}, constants, lambda c, node: c.number(node)).value
 
 
