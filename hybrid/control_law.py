@@ -23,6 +23,7 @@ from automata.errors import SpecError
 
 from hybrid.kinematics import as_floats
 from hybrid.measurement import wrap_pi
+from hybrid.robot_spec import is_finite_number
 
 __all__ = ["ControlOutput", "AXIS_INDEX", "error_state", "body_to_field", "field_to_body",
            "common_wheel_angle", "positive_setting"]
@@ -116,8 +117,7 @@ def common_wheel_angle(beta) -> float:
 def positive_setting(mode, spec, key: str) -> float:
     """The setting ``key`` of ``mode`` as a positive finite float (located SpecError otherwise)."""
     value = mode.settings[key]
-    ok = isinstance(value, (int, float)) and not isinstance(value, bool) and math.isfinite(value) and value > 0
-    if not ok:
+    if not (is_finite_number(value) and value > 0):
         raise SpecError(f"setting {key!r} must be a positive number, found {value!r}",
                         where=spec.where(f"modes.{mode.name}.settings.{key}"))
     return float(value)

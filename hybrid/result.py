@@ -66,6 +66,7 @@ def goal_tolerance(spec) -> dict[str, float]:
         Not a mapping, an unknown key, or a value that is not a positive number — located.
     """
     from automata.errors import SpecError
+    from hybrid.robot_spec import is_finite_number
 
     given = spec.simulation.get("goal_tolerance")
     if given is None:
@@ -79,7 +80,7 @@ def goal_tolerance(spec) -> dict[str, float]:
         if key not in GOAL_TOLERANCE:
             raise SpecError(f"unknown goal_tolerance key {key!r}; expected one of {sorted(GOAL_TOLERANCE)}",
                             where=where)
-        if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value) or value <= 0:
+        if not (is_finite_number(value) and value > 0):
             raise SpecError(f"goal_tolerance.{key} must be a positive number, found {value!r}", where=where)
         out[key] = float(value)
     return out
@@ -94,9 +95,10 @@ def branicky_tolerance(spec) -> float:
         A value that is not a non-negative number — located.
     """
     from automata.errors import SpecError
+    from hybrid.robot_spec import is_finite_number
 
     value = spec.simulation.get("branicky_tolerance", BRANICKY_TOLERANCE)
-    if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value) or value < 0:
+    if not (is_finite_number(value) and value >= 0):
         raise SpecError(f"branicky_tolerance must be a non-negative number (units of V), found {value!r}",
                         where=spec.where("simulation.branicky_tolerance"))
     return float(value)

@@ -10,7 +10,7 @@ from typing import Any
 
 from automata.errors import SpecError
 
-__all__ = ["Limits", "parse_robot", "locator", "number", "check_keys"]
+__all__ = ["Limits", "parse_robot", "locator", "number", "check_keys", "is_finite_number"]
 
 KINDS = ("four_wheel_steer",)
 ROBOT_KEYS = ("kind", "wheel_radius", "frame_mass", "wheel_mass", "frame_inertia",
@@ -65,6 +65,11 @@ def check_keys(mapping: Any, allowed, path: str, where) -> None:
         if key not in allowed:
             raise SpecError(f"unknown key {key!r}{suggest(key, allowed)}; expected one of: "
                             f"{', '.join(allowed)}", where=where(f"{path}.{key}" if path else str(key)))
+
+
+def is_finite_number(value: Any) -> bool:
+    """True for a finite int or float (a bool is not a number here)."""
+    return isinstance(value, (int, float)) and not isinstance(value, bool) and math.isfinite(value)
 
 
 def number(value: Any, path: str, where, *, positive: bool = False, nonnegative: bool = False) -> float:

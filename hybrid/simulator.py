@@ -46,6 +46,7 @@ from hybrid.realism import Realism
 from hybrid.mode_reference import RestSettings, initial_wheels
 from hybrid.result import SimulationResult, TraceRecorder, branicky_tolerance, goal_tolerance
 from hybrid.robot import Robot
+from hybrid.robot_spec import check_keys, is_finite_number
 from hybrid.supervisor import Supervisor
 
 __all__ = ["simulate", "rk4_segment", "exact_kinematic_segment", "PLANTS", "INTEGRATORS", "SETTLE_SPEED",
@@ -118,8 +119,7 @@ def _load(spec, trajectory):
 
 
 def _positive(value, name: str, where: str) -> float:
-    ok = isinstance(value, (int, float)) and not isinstance(value, bool) and math.isfinite(value) and value > 0
-    if not ok:
+    if not (is_finite_number(value) and value > 0):
         raise SimulationError(f"{name} must be a positive number, found {value!r}", where=where)
     return float(value)
 
@@ -138,8 +138,6 @@ def simulation_settings(spec, *, plant: str | None = None, duration: float | Non
     SimulationError
         An unknown plant, a non-positive duration (located at the option or the spec key).
     """
-    from hybrid.robot_spec import check_keys
-
     check_keys(spec.simulation, SIMULATION_KEYS, "simulation", spec.where)
     plant_name = plant or spec.simulation.get("plant", "kinematic")
     if plant_name not in PLANTS:

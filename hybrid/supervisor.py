@@ -45,6 +45,7 @@ from hybrid.measurement import Measurement, ReferenceSample, measure, wrap_half_
 from hybrid.plants import Actuation
 from hybrid.rest import StartController, StopController
 from hybrid.robot import Robot
+from hybrid.robot_spec import is_finite_number
 from hybrid.tracking import TrackingController
 
 __all__ = ["Supervisor", "Command", "SwitchEvent", "CONTROLLERS"]
@@ -167,7 +168,7 @@ class Supervisor:
         self.robot = robot or Robot.from_spec(spec)
         self.torques = bool(torques)
         rate = spec.simulation.get("control_rate", 50.0)
-        if isinstance(rate, bool) or not isinstance(rate, (int, float)) or not math.isfinite(rate) or rate <= 0:
+        if not (is_finite_number(rate) and rate > 0):
             raise SpecError(f"control_rate must be a positive number (Hz), found {rate!r}",
                             where=spec.where("simulation.control_rate"))
         self.dt = 1.0 / float(rate)
