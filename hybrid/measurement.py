@@ -180,7 +180,6 @@ class ReferenceSampler:
 
     def sample(self, t: float, t_prev: float | None) -> ReferenceSample:
         """The reference at ``t``; events in ``(t_prev, t]`` (all ``<= t`` when ``t_prev`` is None)."""
-        ref = self.reference
         hi = bisect_right(self._event_times, t + _TINY)
         lo = 0 if t_prev is None else bisect_right(self._event_times, t_prev + _TINY)
         raised = frozenset(e for _, e in self.events[lo:hi]) if hi > lo else _NO_EVENTS
