@@ -15,14 +15,18 @@ import argparse
 import json
 from pathlib import Path
 
-__all__ = ["configure", "run", "spec_argument"]
+__all__ = ["configure", "run", "add_spec_argument", "spec_argument"]
 
 
 def configure(parser: argparse.ArgumentParser) -> None:
     """Add the arguments of ``check`` (no heavy imports)."""
-    parser.add_argument("spec", nargs="?", metavar="SPEC",
-                        help="spec file (default: the embedded default spec)")
+    add_spec_argument(parser)
     parser.add_argument("--json", action="store_true", help="print the result as JSON")
+
+
+def add_spec_argument(parser: argparse.ArgumentParser) -> None:
+    """Add the optional positional ``SPEC`` that :func:`spec_argument` loads."""
+    parser.add_argument("spec", nargs="?", metavar="SPEC", help="spec file (default: the embedded default spec)")
 
 
 def spec_argument(value: str | None):

@@ -13,8 +13,9 @@ __all__ = ["configure", "run", "write_atomically"]
 
 def configure(parser: argparse.ArgumentParser) -> None:
     """Add the arguments of ``graph`` (no heavy imports)."""
-    parser.add_argument("spec", nargs="?", metavar="SPEC",
-                        help="spec file (default: the embedded default spec)")
+    from hybridctl.commands.check import add_spec_argument
+
+    add_spec_argument(parser)
     parser.add_argument("--format", choices=("dot", "json"), default="dot", help="output format (default: dot)")
     parser.add_argument("--planner", action="store_true", help="draw the planner automaton instead")
     parser.add_argument("-o", "--output", metavar="FILE", help="write to FILE instead of standard output")

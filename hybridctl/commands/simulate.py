@@ -29,7 +29,9 @@ OUTPUTS = frozenset({"trace.csv", "summary.json"} | {f"{stem}.{fmt}" for stem in
 
 def configure(parser: argparse.ArgumentParser) -> None:
     """Add the arguments of ``simulate`` (no heavy imports)."""
-    parser.add_argument("spec", nargs="?", metavar="SPEC", help="spec file (default: the embedded default spec)")
+    from hybridctl.commands.check import add_spec_argument
+
+    add_spec_argument(parser)
     parser.add_argument("--trajectory", metavar="FILE",
                         help="trajectory file (default: the embedded one named by simulation.trajectory)")
     parser.add_argument("--out", metavar="DIR", help="write trace.csv, summary.json (and figures) into DIR")
