@@ -50,6 +50,7 @@ __all__ = ["Switch", "Schedule", "predict_schedule"]
 _AXIS = {"x": 0, "y": 1, "theta": 2}
 _TINY = 1e-9
 _STRETCH = 2048      # ticks computed at once at most (bounds the memory of the powers of Phi)
+_SETTLE = 5.0        # seconds predicted after the reference's end
 
 
 class _Valuation(dict):
@@ -212,17 +213,17 @@ class _Runner:
             table = self.powers[self.mode] = powers(self.loops[self.mode], self.dt, n)
         return table[:n]
 
-    def _wheels(self, pose: np.ndarray, vel: np.ndarray, times: np.ndarray) -> np.ndarray:
+    def _wheels(self, pose: np.ndarray, vel: np.ndarray) -> np.ndarray:
         """Wheel plane angles at rows of states (from the present ones, by the 180-degree rule)."""
-        from hybrid.kinematics import SPEED_EPS
+        from hybrid.kinematics import SPEED_EPS, wheel_velocities
 
-        vx, vy, om = _body(pose, vel)
+        twist = _body(pose, vel)
+        vx, vy, om = twist
         moving = (np.hypot(vx, vy) > 1e-6) | (np.abs(om) > 1e-6)
-        ux = vx[:, None] - om[:, None] * np.asarray(self.robot.ys)[None, :]
-        uy = vy[:, None] + om[:, None] * np.asarray(self.robot.xs)[None, :]
+        ux, uy = (np.column_stack(u) for u in wheel_velocities(twist, self.robot.xs, self.robot.ys))
         return follow(self.beta, np.arctan2(uy, ux), moving[:, None] & (np.hypot(ux, uy) > SPEED_EPS))
 
-    def _stop(self, k: int, pose, vel, xs, rp, rv, ticks) -> np.ndarray:
+    def _stop(self, pose, vel, xs, rp, rv, ticks) -> np.ndarray:
         """A ``stop`` mode's stretch, as :class:`hybrid.rest.StopController` runs it: the linear
         law until :func:`~hybrid.mode_reference.stop_aligns` holds at some tick, from then on the
         twist braked and the wheels turned by :func:`~hybrid.mode_reference.align_command` (one
@@ -232,7 +233,7 @@ class _Runner:
 
         rest, dt, n = self.rest[self.mode], self.dt, len(ticks)
         axes, m = self.axes[self.mode], len(self.axes[self.mode])
-        beta = self._wheels(pose, vel, ticks * dt)
+        beta = self._wheels(pose, vel)
         at = np.vstack([self.pose[None], pose[:-1]]), np.vstack([self.vel[None], vel[:-1]])
         toward = self._toward(at[0][:, :2], (ticks - 1) * dt)
         speed = np.hypot(at[1][:, 0], at[1][:, 1]).tolist()
@@ -303,9 +304,9 @@ class _Runner:
             vel[:, 2] = omega * rj
             pose[:, 2] = self.pose[2] + self.dt * omega * 0.5 * (1.0 + r) * np.cumsum(np.concatenate([[1.0], rj[:-1]]))
         if self.automaton.modes[self.mode].controller == "stop":
-            beta = self._stop(k, pose, vel, xs, rp, rv, ticks)
+            beta = self._stop(pose, vel, xs, rp, rv, ticks)
         else:
-            beta = self._wheels(pose, vel, ticks * self.dt)
+            beta = self._wheels(pose, vel)
         trs = [tr for tr in self.outgoing[self.mode] if tr.event is None or tr.event in pending]
         names = sorted(set().union(*(tr.guard.variables for tr in trs if tr.guard is not None)))
         row = n - 1
@@ -340,8 +341,7 @@ def _tick_of(t: float, dt: float) -> int:
     return k
 
 
-def predict_schedule(spec, plan, *, dt: float | None = None, settle: float = 5.0,
-                     closed_loops=None) -> Schedule:
+def predict_schedule(spec, plan, *, closed_loops=None) -> Schedule:
     """Predict the supervisor's switches along a timed plan.
 
     Parameters
@@ -349,21 +349,18 @@ def predict_schedule(spec, plan, *, dt: float | None = None, settle: float = 5.0
     spec : automata.model.Spec
     plan : hybrid.trajectory.TrajectoryPlan
         A timed plan (interval durations take their ``lo``).
-    dt : float, optional
-        Tick (s); default ``1 / simulation.control_rate`` (50 Hz).
-    settle : float
-        Seconds predicted after the reference's end.
     closed_loops : mapping of str to ndarray, optional
         ``A - B K`` per mode (the certificates'); default: from the modes' designs.
 
     Returns
     -------
     Schedule
+        Over the control grid ``dt = 1 / simulation.control_rate`` (default 50 Hz), until 5 s
+        after the reference's end.
     """
-    if dt is None:
-        dt = 1.0 / float(spec.simulation.get("control_rate", 50.0))
+    dt = 1.0 / float(spec.simulation.get("control_rate", 50.0))
     reference = plan.reference()
-    end = reference.duration + settle
+    end = reference.duration + _SETTLE
     last = int(math.ceil(end / dt))
     run = _Runner(spec, plan, reference, dt, closed_loops, last)
     events = run.events
