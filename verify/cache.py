@@ -104,9 +104,16 @@ def _store(path: Path, key: str, cert: Certificate) -> None:
         pass                                   # a read-only cache only costs speed
 
 
-def design_certificate(design: Design, *, mode: str = "", where: str | None = None,
-                       use_cache: bool = True) -> Certificate:
+def design_certificate(design: Design, *, mode: str = "", where: str | None = None) -> Certificate:
     """The checked certificate of one design, from the cache when a valid entry exists.
+
+    Parameters
+    ----------
+    design : automata.linear.Design
+    mode : str
+        The mode's name, for the certificate and error messages.
+    where : str, optional
+        Location of error messages (default ``design.where``).
 
     Raises
     ------
@@ -115,7 +122,7 @@ def design_certificate(design: Design, *, mode: str = "", where: str | None = No
     VerificationError
         If the closed loop has no Lyapunov certificate.
     """
-    folder = cache_dir() if use_cache else None
+    folder = cache_dir()
     key = design_key(design)
     path = None if folder is None else folder / f"cert-{key[:32]}.json"
     if path is not None and path.exists():
@@ -131,7 +138,7 @@ def design_certificate(design: Design, *, mode: str = "", where: str | None = No
     return cert
 
 
-def spec_certificates(spec, *, use_cache: bool = True) -> dict[str, Certificate]:
+def spec_certificates(spec) -> dict[str, Certificate]:
     """Certificates of every mode of ``spec.automaton``, by mode name.
 
     Raises
@@ -147,7 +154,7 @@ def spec_certificates(spec, *, use_cache: bool = True) -> dict[str, Certificate]
             raise VerificationError(f"mode {name} has no linear design: no Lyapunov certificate",
                                     where=where)
         try:
-            certs[name] = design_certificate(mode.design, mode=name, where=where, use_cache=use_cache)
+            certs[name] = design_certificate(mode.design, mode=name, where=where)
         except SpecError as exc:
             raise VerificationError(f"mode {name}: {exc.message}: no stable closed loop A - B K, so no "
                                     "Lyapunov function P > 0 exists", where=exc.where) from None

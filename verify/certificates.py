@@ -88,11 +88,6 @@ class Certificate:
     modal_gain: float | None = None
 
     @property
-    def eigenvalues(self) -> np.ndarray:
-        """Eigenvalues of ``A - B K``."""
-        return np.linalg.eigvals(self.closed_loop)
-
-    @property
     def p_range(self) -> tuple[float, float]:
         """``(lambda_min(P), lambda_max(P))``."""
         lam = np.linalg.eigvalsh(self.lyapunov)

@@ -13,7 +13,7 @@ from importlib import metadata
 from pathlib import Path
 
 from automata.errors import VerificationError
-from verify.concrete import Analysis, check_schedule
+from verify.concrete import Analysis, check_schedule, worst_abstractions
 from verify.penalties import Tolerance
 from verify.result import SAFE, UNSAFE, ModeSummary, PenaltySummary, VerificationResult
 
@@ -79,19 +79,13 @@ def concrete_outcome(analysis: Analysis, plan):
 
 
 def _summaries(analysis: Analysis, outcome) -> tuple[tuple[ModeSummary, ...], tuple[PenaltySummary, ...]]:
-    worst = {}
-    for act in outcome.activations:
-        best = worst.get(act.mode)
-        if best is None or act.abstraction.penalty > best.penalty:
-            worst[act.mode] = act.abstraction
+    worst = worst_abstractions(analysis, outcome)
     modes = []
     for name, cert in analysis.certificates.items():
-        ab = worst.get(name)
+        ab = worst[name]
         lo, hi = cert.p_range
-        modes.append(ModeSummary(name, lo, hi, cert.residual, cert.rate, cert.modal_rate,
-                                 ab.penalty if ab else 0.0, ab.t_penalty if ab else 0.0,
-                                 ab.alpha0 if ab else 0.0, ab.dwell if ab else 0.0,
-                                 ab.t_stable if ab else 0.0))
+        modes.append(ModeSummary(name, lo, hi, cert.residual, cert.rate, cert.modal_rate, ab.penalty,
+                                 ab.t_penalty, ab.alpha0, ab.dwell, ab.t_stable))
     rises: dict[tuple[str, str], float] = {}
     for step, act in zip(outcome.trace, outcome.activations[1:]):
         key = (step.source, step.target)

@@ -18,20 +18,10 @@ import json
 
 from automata.compose import synchronized_product
 from automata.graph import graph_data, to_dot
-from verify.abstraction import ERROR, ModeAbstraction, abstract_mode, abstraction_automaton
+from verify.abstraction import ERROR, ModeAbstraction, abstraction_automaton
+from verify.concrete import worst_abstractions
 
 __all__ = ["composition", "composition_json", "composition_dot", "worst_abstractions"]
-
-
-def worst_abstractions(analysis, outcome=None) -> dict[str, ModeAbstraction]:
-    """Per mode the abstraction of its largest activation in ``outcome`` (else not entered)."""
-    out = {name: abstract_mode(cert, analysis.level, analysis.level)
-           for name, cert in analysis.certificates.items()}
-    if outcome is not None:
-        for act in outcome.activations:
-            if act.abstraction.penalty > out[act.mode].penalty:
-                out[act.mode] = act.abstraction
-    return out
 
 
 def composition(analysis, abstractions: dict[str, ModeAbstraction] | None = None):

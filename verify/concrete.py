@@ -35,7 +35,7 @@ from verify.penalties import (Tolerance, align_floor, axis_of, axis_spread, entr
                               shared_rows, step_value, transition_penalties, yaw_drift)
 from verify.result import Counterexample, TraceStep
 
-__all__ = ["Analysis", "Outcome", "Activation", "check_schedule"]
+__all__ = ["Analysis", "Outcome", "Activation", "check_schedule", "worst_abstractions"]
 
 
 @dataclass(frozen=True, eq=False)
@@ -54,11 +54,11 @@ class Analysis:
     floors: dict = field(default_factory=dict)  # V a stop mode leaves once it aligns (penalties.align_floor)
 
     @classmethod
-    def of(cls, spec, *, tolerance: Tolerance | None = None, use_cache: bool = True) -> Analysis:
+    def of(cls, spec, *, tolerance: Tolerance | None = None) -> Analysis:
         """Certify every mode of ``spec`` and precompute the transfer gains."""
         from verify.cache import spec_certificates
 
-        certs = spec_certificates(spec, use_cache=use_cache)
+        certs = spec_certificates(spec)
         level = settled_level(certs, tolerance or Tolerance())
         penalties = transition_penalties(spec, certs)
         gains = {(p.source, p.target): p.gain for p in penalties}
@@ -96,6 +96,17 @@ class Outcome:
     @property
     def safe(self) -> bool:
         return not self.violations
+
+
+def worst_abstractions(analysis: Analysis, outcome: Outcome | None = None) -> dict[str, ModeAbstraction]:
+    """Per mode the abstraction of its largest activation in ``outcome`` (else: not entered, no penalty)."""
+    out = {name: abstract_mode(cert, analysis.level, analysis.level)
+           for name, cert in analysis.certificates.items()}
+    if outcome is not None:
+        for act in outcome.activations:
+            if act.abstraction.penalty > out[act.mode].penalty:
+                out[act.mode] = act.abstraction
+    return out
 
 
 _AXIS = {"x": 0, "y": 1, "theta": 2}
@@ -160,23 +171,20 @@ def _refuse_floor(analysis: Analysis, sw, act: Activation) -> None:
         where=spec.where(f"modes.{sw.source}.settings"))
 
 
-def check_schedule(analysis: Analysis, schedule, *, initial_bound: float = 0.0,
-                   initial_heading: float | None = None) -> Outcome:
+def check_schedule(analysis: Analysis, schedule, *, initial_heading: float | None = None) -> Outcome:
     """Walk ``schedule`` and return its trace, violations and activations.
 
     Parameters
     ----------
     analysis : Analysis
     schedule : verify.schedule.Schedule
-    initial_bound : float
-        ``V`` of the initial mode at t = 0 (0: at rest on its hold point).
     initial_heading : float, optional
         The robot's heading at t = 0 (held by a mode without heading axis).
     """
     spec, certs, level = analysis.spec, analysis.certificates, analysis.level
     modes = spec.automaton.modes
     mode = schedule.initial
-    act = Activation(0.0, mode, initial_bound, None, abstract_mode(certs[mode], level, initial_bound))
+    act = Activation(0.0, mode, 0.0, None, abstract_mode(certs[mode], level, 0.0))   # at rest on its hold point
     held = {} if initial_heading is None else {2: (float(initial_heading), 0.0)}
     origin_eps = (0.0, 0.0)
     trace, violations, activations = [], [], [act]
