@@ -84,19 +84,19 @@ def synchronized_product(first: HybridAutomaton, second: HybridAutomaton, *,
     modes: dict[str, Mode] = {}
     transitions: list[Transition] = []
     start = (first.initial, second.initial)
-    queue, seen = deque([start]), {start}
+    # One queue entry per product mode: the pairs a sink merges are all the same mode.
+    queue, seen = deque([start]), {key(*start)}
 
-    def visit(src: tuple[str, str], dst: tuple[str, str], guard, event, where) -> None:
+    def visit(src: tuple[str, str], dst: tuple[str, str], guard: Guard | None, event: str | None,
+              where: str) -> None:
         transitions.append(Transition(len(transitions), key(*src), key(*dst), guard, 1, event, where))
-        if dst not in seen and key(*dst) not in modes:
-            seen.add(dst)
+        if key(*dst) not in seen:
+            seen.add(key(*dst))
             queue.append(dst)
 
     while queue:
         ma, mb = queue.popleft()
         node = key(ma, mb)
-        if node in modes:
-            continue
         mode_a = first.modes[ma]
         modes[node] = Mode(node, description=mode_a.description if ma in sinks else
                            f"{mode_a.description} / {second.modes[mb].description}".strip(" /"),
