@@ -24,7 +24,7 @@ from __future__ import annotations
 import ast
 import difflib
 import math
-from collections.abc import Callable, Mapping
+from collections.abc import Callable, Iterable, Mapping
 from typing import Any
 
 from automata.errors import GuardError
@@ -32,7 +32,7 @@ from automata.expressions import (CMP, Arith, Call, Compare, Cond, Expr, Num, Tr
                                   cond_variables, evaluate_number, junction, to_z3)
 from automata.model import Guard, Variable
 
-__all__ = ["compile_guard", "constant_value", "referenced_names", "to_z3", "FUNCTIONS"]
+__all__ = ["compile_guard", "constant_value", "referenced_names", "did_you_mean", "to_z3", "FUNCTIONS"]
 
 FUNCTIONS = ("abs", "min", "max")
 _ALLOWED = "numbers, variables, parameters, pi, + - * /, comparisons, and/or/not, abs, min, max"
@@ -42,6 +42,12 @@ _NEGATE = {"<": ">=", "<=": ">", ">": "<=", ">=": "<", "==": "!=", "!=": "=="}
 _MIRROR = {"<": ">", "<=": ">=", ">": "<", ">=": "<=", "==": "==", "!=": "!="}
 _CMP_AST = {ast.Lt: "<", ast.LtE: "<=", ast.Gt: ">", ast.GtE: ">=", ast.Eq: "==", ast.NotEq: "!="}
 _BIN_AST = {ast.Add: "+", ast.Sub: "-", ast.Mult: "*", ast.Div: "/"}
+
+
+def did_you_mean(word: str, choices: Iterable[str]) -> str:
+    """`` (did you mean 'x'?)`` naming the closest of ``choices`` to ``word``, or ``""``."""
+    close = difflib.get_close_matches(word, list(choices), n=1)
+    return f" (did you mean {close[0]!r}?)" if close else ""
 
 
 def _column(text: str, node: ast.AST) -> int:
@@ -113,9 +119,7 @@ class _Checker:
                 return Var(node.id)
             if node.id in self.constants:
                 return Num(float(self.constants[node.id]))
-            known = sorted(self.variables) + sorted(self.constants)
-            close = difflib.get_close_matches(node.id, known, n=1)
-            hint = f" (did you mean {close[0]!r}?)" if close else ""
+            hint = did_you_mean(node.id, sorted(self.variables) + sorted(self.constants))
             raise self.fail(node, f"unknown name {node.id!r}{hint}; expected a variable or a parameter")
         if isinstance(node, ast.UnaryOp) and isinstance(node.op, (ast.USub, ast.UAdd)):
             operand = self.number(node.operand)

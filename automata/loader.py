@@ -12,7 +12,6 @@ python-control on first use (``hybridctl check`` forces them).
 
 from __future__ import annotations
 
-import difflib
 import keyword
 from collections.abc import Mapping
 from pathlib import Path
@@ -20,7 +19,7 @@ from types import MappingProxyType
 from typing import Any
 
 from automata.errors import SpecError
-from automata.guards import FUNCTIONS, compile_guard
+from automata.guards import FUNCTIONS, compile_guard, did_you_mean
 from automata.linear import METHODS, MODELS, Design
 from automata.model import HybridAutomaton, Mode, Parameter, Spec, Transition, Variable
 from automata.parameters import resolve_parameters
@@ -94,25 +93,21 @@ def _read(path_or_text: str | Path) -> tuple[str, str]:
     return read_file(path_or_text, what="spec"), str(path_or_text)
 
 
+_TYPE_NAMES = {dict: "a mapping", list: "a list", str: "a string", int: "an integer", float: "a number",
+               type(None): "nothing (null)"}
+
+
 def _kind(value: Any) -> str:
     if isinstance(value, bool):
         return f"a boolean ({str(value).lower()})"
-    names = {dict: "a mapping", list: "a list", str: "a string", int: "an integer",
-             float: "a number", type(None): "nothing (null)"}
     shown = "" if isinstance(value, (dict, list, type(None))) else f" ({value!r})"
-    return names.get(type(value), type(value).__name__) + shown
+    return _TYPE_NAMES.get(type(value), type(value).__name__) + shown
 
 
 def _expected(types: type | tuple[type, ...]) -> str:
-    names = {dict: "a mapping", list: "a list", str: "a string", int: "an integer", float: "a number"}
     kinds = types if isinstance(types, tuple) else (types,)
-    said = [names[k] for k in kinds if not (k is int and float in kinds)]
+    said = [_TYPE_NAMES[k] for k in kinds if not (k is int and float in kinds)]
     return " or ".join(dict.fromkeys(said))
-
-
-def _suggest(word: str, choices: Any) -> str:
-    close = difflib.get_close_matches(word, list(choices), n=1)
-    return f" (did you mean {close[0]!r}?)" if close else ""
 
 
 class _Builder:
@@ -142,7 +137,7 @@ class _Builder:
         for key, item in value.items():  # in file order: the first problem is reported
             child = f"{path}.{key}" if path else key
             if key not in keys:
-                raise self.fail(f"unknown key {key!r}{_suggest(key, keys)}; expected one of "
+                raise self.fail(f"unknown key {key!r}{did_you_mean(key, keys)}; expected one of "
                                 f"{', '.join(keys)}", child)
             self.check_type(item, keys[key], child)
         for key in required:
@@ -232,7 +227,7 @@ class _Builder:
                  for mode, entry in raw["modes"].items()}
         initial = raw["initial"]
         if initial not in modes:
-            raise self.fail(f"initial mode {initial!r} is not a mode{_suggest(initial, modes)}; "
+            raise self.fail(f"initial mode {initial!r} is not a mode{did_you_mean(initial, modes)}; "
                             f"expected one of {', '.join(modes)}", at("initial"))
         transitions = tuple(self.transition(i, entry, at(f"transitions[{i}]"), modes)
                             for i, entry in enumerate(raw["transitions"]))
@@ -253,7 +248,7 @@ class _Builder:
                 self.check_type(member, str, f"{path}[{i}]")
                 if member not in modes:
                     raise self.fail(f"unknown mode {member!r} in supermode {group!r}"
-                                    f"{_suggest(member, modes)}", f"{path}[{i}]")
+                                    f"{did_you_mean(member, modes)}", f"{path}[{i}]")
                 if member in member_of:
                     raise self.fail(f"mode {member!r} is in two supermodes: {member_of[member]!r} "
                                     f"and {group!r}", f"{path}[{i}]")
@@ -282,10 +277,10 @@ class _Builder:
         raw = self.section(raw, path, _DESIGN, ("axes", "method"))
         model = raw.get("model", MODELS[0])
         if model not in MODELS:
-            raise self.fail(f"unknown error model {model!r}{_suggest(model, MODELS)}; "
+            raise self.fail(f"unknown error model {model!r}{did_you_mean(model, MODELS)}; "
                             f"expected one of {', '.join(MODELS)}", f"{path}.model")
         if raw["method"] not in METHODS:
-            raise self.fail(f"unknown design method {raw['method']!r}{_suggest(raw['method'], METHODS)}; "
+            raise self.fail(f"unknown design method {raw['method']!r}{did_you_mean(raw['method'], METHODS)}; "
                             f"expected one of {', '.join(METHODS)}", f"{path}.method")
         axes = raw["axes"]
         for i, axis in enumerate(axes):
@@ -311,7 +306,7 @@ class _Builder:
         raw = self.section(raw, path, _TRANSITION, ("source", "target"))
         for end in ("source", "target"):
             if raw[end] not in modes:
-                raise self.fail(f"unknown {end} mode {raw[end]!r}{_suggest(raw[end], modes)}; "
+                raise self.fail(f"unknown {end} mode {raw[end]!r}{did_you_mean(raw[end], modes)}; "
                                 f"expected one of {', '.join(modes)}", f"{path}.{end}")
         priority = raw.get("priority", 1)
         if priority < 1:
@@ -338,7 +333,7 @@ class _Builder:
         out = {}
         for unit, amount in raw.items():
             if unit not in units:
-                raise self.fail(f"no variable has unit {unit!r}{_suggest(unit, units)}; "
+                raise self.fail(f"no variable has unit {unit!r}{did_you_mean(unit, units)}; "
                                 f"units are {', '.join(sorted(units))}", f"{path}.{unit}")
             out[unit] = self.number(amount, f"{path}.{unit}", low=0.0)
         return MappingProxyType(out)
