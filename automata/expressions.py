@@ -185,9 +185,9 @@ def _all(parts: list[_Test]) -> _Test:
         a, b, c = parts
         return lambda v: a(v) and b(v) and c(v)
     a, b, c, d = parts[:4]
-    rest = _all(parts[4:]) if len(parts) > 4 else None
-    if rest is None:
+    if len(parts) == 4:
         return lambda v: a(v) and b(v) and c(v) and d(v)
+    rest = _all(parts[4:])
     return lambda v: a(v) and b(v) and c(v) and d(v) and rest(v)
 
 
