@@ -33,7 +33,7 @@ from automata.errors import SpecError, VerificationError
 from automata.linear import Design
 from verify.certificates import Certificate, certify
 
-__all__ = ["cache_dir", "design_key", "design_certificate", "spec_certificates", "fill_cache"]
+__all__ = ["cache_dir", "design_certificate", "spec_certificates", "fill_cache"]
 
 
 def cache_dir() -> Path | None:
@@ -52,7 +52,7 @@ def _control_version() -> str:
         return "unknown"
 
 
-def design_key(design: Design) -> str:
+def _design_key(design: Design) -> str:
     """A hash of everything ``K`` and ``P`` of ``design`` depend on."""
     poles = None if design.poles is None else [[complex(p).real, complex(p).imag] for p in design.poles]
     data = {"model": design.model, "axes": list(design.axes), "method": design.method, "poles": poles,
@@ -123,7 +123,7 @@ def design_certificate(design: Design, *, mode: str = "", where: str | None = No
         If the closed loop has no Lyapunov certificate.
     """
     folder = cache_dir()
-    key = design_key(design)
+    key = _design_key(design)
     path = None if folder is None else folder / f"cert-{key[:32]}.json"
     if path is not None and path.exists():
         cached = _load(path, design, key, mode, where or design.where)
@@ -164,8 +164,8 @@ def spec_certificates(spec) -> dict[str, Certificate]:
 def fill_cache(spec) -> int:
     """Store the certificate of every mode of ``spec`` that has one; the number stored.
 
-    For commands that design the modes anyway (``hybridctl check`` imports
-    python-control to compute ``K`` and ``P``): with their results cached, the
+    For commands that design the modes anyway (``hybridctl check`` and
+    ``hybridctl simulate`` import python-control to compute ``K`` and ``P``): with their results cached, the
     first ``hybridctl verify`` of the spec needs no python-control import. A mode
     without a design or without a certificate is skipped (reporting it is the
     caller's business); nothing is stored when caching is off.

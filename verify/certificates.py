@@ -35,7 +35,7 @@ import numpy as np
 
 from automata.errors import VerificationError
 
-__all__ = ["Certificate", "certify", "RESIDUAL_TOLERANCE"]
+__all__ = ["Certificate", "certify"]
 
 RESIDUAL_TOLERANCE = 1e-9
 _SAFETY = 1.0 + 1e-9          # inflation of computed bounds against rounding

@@ -24,7 +24,15 @@ _KEEP = 8
 
 
 def analysis_for(spec, *, tolerance: Tolerance | None = None) -> Analysis:
-    """The (cached) :class:`Analysis` of ``spec``."""
+    """The (cached) :class:`Analysis` of ``spec``.
+
+    Parameters
+    ----------
+    spec : automata.model.Spec
+        Kept per object (the last few specs).
+    tolerance : Tolerance, optional
+        The settled box (default :class:`verify.penalties.Tolerance`).
+    """
     tolerance = tolerance or Tolerance()
     key = (id(spec), tolerance)
     hit = _ANALYSES.get(key)
@@ -46,7 +54,7 @@ def load_inputs(spec, trajectory):
         Located messages for bad files or a spec without the verifier's modes.
     """
     from automata import load_spec
-    from hybrid.trajectory import load_trajectory
+    from hybrid.trajectory import STATES, load_trajectory
 
     if isinstance(spec, (str, Path)):
         spec = load_spec(spec)
@@ -55,8 +63,6 @@ def load_inputs(spec, trajectory):
     planner = spec.planner
     if planner is None:
         raise VerificationError("the spec declares no planner automaton", where=spec.where("planner"))
-    from hybrid.trajectory import STATES
-
     for state in STATES:
         if state not in planner.modes:
             raise VerificationError(f"the trajectory's planner state {state!r} is not a mode of the "
