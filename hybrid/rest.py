@@ -34,7 +34,7 @@ from __future__ import annotations
 
 import math
 
-from hybrid.control_law import ControlOutput, error_state, positive_setting
+from hybrid.control_law import ControlOutput, error_state
 from hybrid.cross_driving import TranslationController
 from hybrid.mode_reference import (ModeReference, RestSettings, align_command, next_motion_direction,
                                    start_line, start_speed, stop_aligns)
@@ -43,7 +43,12 @@ __all__ = ["StartController", "StopController"]
 
 
 class _RestController(TranslationController):
-    """Shared by q0 and q4: the error against the mode's own :class:`ModeReference`."""
+    """Shared by q0 and q4: the mode's :class:`RestSettings`, and the error against its own
+    :class:`ModeReference`."""
+
+    def __init__(self, mode, robot, spec) -> None:
+        super().__init__(mode, robot, spec)
+        self.rest = RestSettings.of(mode, spec)
 
     def error(self, t, measurement, reference, memory: ModeReference):
         """The error state on ``(x, y)`` against the memory's reference (its heading is not used)."""
@@ -58,7 +63,8 @@ class StartController(_RestController):
     ----------
     mode : automata.model.Mode
         Design on ``[x, y]``; settings ``eta_ref_factor`` (default 2),
-        ``approach_tol`` (m, default 0.1), ``speed_floor``, ``omega_gain``.
+        ``approach_tol`` (m, default 0.1; read, like every :class:`RestSettings`
+        key, by :meth:`RestSettings.of`), ``speed_floor``, ``omega_gain``.
     robot : hybrid.robot.Robot
         The controller's model of the robot.
     spec : automata.model.Spec
@@ -68,12 +74,10 @@ class StartController(_RestController):
     def __init__(self, mode, robot, spec) -> None:
         super().__init__(mode, robot, spec)
         self.speed = start_speed(robot, spec, mode)
-        self.approach_tol = (positive_setting(mode, spec, "approach_tol")
-                             if "approach_tol" in mode.settings else 0.1)
 
     def enter(self, t, measurement, reference, *, initial: bool = False) -> ModeReference:
         """Fix the reference line along the wheels, pointing toward the next motion."""
-        toward = next_motion_direction(measurement.pose, reference, self.approach_tol)
+        toward = next_motion_direction(measurement.pose, reference, self.rest.approach_tol)
         if toward is None:
             toward = reference.velocity[:2]
         return start_line(measurement.pose, measurement.beta, toward, t, self.speed)
@@ -97,10 +101,6 @@ class StopController(_RestController):
     robot, spec
         As for :class:`StartController` (``spec`` for located errors).
     """
-
-    def __init__(self, mode, robot, spec) -> None:
-        super().__init__(mode, robot, spec)
-        self.rest = RestSettings.of(mode, spec)
 
     def enter(self, t, measurement, reference, *, initial: bool = False) -> ModeReference:
         """The hold point: the present position on reset, else where the reference comes to rest."""

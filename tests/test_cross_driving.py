@@ -178,6 +178,8 @@ def test_bad_rest_settings_are_located(spec, robot):
     q0 = spec.automaton.modes["q0"]
     with pytest.raises(SpecError, match=r"modes\.q0\.settings\.eta_ref_factor.*positive number"):
         StartController(dataclasses.replace(q0, settings={"eta_ref_factor": "two"}), robot, spec)
+    with pytest.raises(SpecError, match=r"modes\.q0\.settings\.approach_tol.*positive number"):
+        StartController(dataclasses.replace(q0, settings={"approach_tol": -0.1}), robot, spec)
     q1 = spec.automaton.modes["q1"]
     with pytest.raises(SpecError, match=r"modes\.q3\.design.*axes \[x, y\]"):
         CrossDrivingController(dataclasses.replace(spec.automaton.modes["q3"], design=q1.design), robot, spec)
