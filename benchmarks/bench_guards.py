@@ -19,6 +19,7 @@ from pathlib import Path
 from harness import Benchmark
 
 ROOT = Path(__file__).resolve().parent.parent
+SPEC = ROOT / "specs" / "field_robot.yaml"
 VALUATION = {"beta1": 0.21, "beta2": -0.12, "beta3": 0.25, "beta4": -0.1, "eta12": 0.8,
              "eta34": 0.75, "speed": 0.5, "heading_error": 0.03, "beta_spread": 0.37}
 
@@ -26,7 +27,7 @@ VALUATION = {"beta1": 0.21, "beta2": -0.12, "beta3": 0.25, "beta4": -0.1, "eta12
 def _guards():
     from automata.loader import load_spec
 
-    spec = load_spec(ROOT / "specs" / "field_robot.yaml")
+    spec = load_spec(SPEC)
     automaton = spec.automaton
     per_mode = [tuple(t.guard for t in automaton.outgoing(m) if t.guard is not None)
                 for m in automaton.modes]
@@ -49,7 +50,7 @@ def _all(state) -> None:
 def _load(_state) -> None:
     from automata.loader import load_spec
 
-    load_spec(ROOT / "specs" / "field_robot.yaml")
+    load_spec(SPEC)
 
 
 def _help(_state) -> None:

@@ -21,19 +21,24 @@ ROOT = Path(__file__).resolve().parent.parent
 WINDOW = 20                      # simulated seconds per scenario run
 
 
-def _inputs():
-    """Spec, plan, and the (t, measurement, sample) of every tick of the default scenario."""
+def _scenario_inputs():
+    """The default scenario: the embedded spec and its default trajectory."""
     from automata import load_spec
-    from hybrid.measurement import ReferenceSampler, measure
-    from hybrid.simulator import simulate
     from hybrid.trajectory import load_trajectory
 
-    spec = load_spec(ROOT / "specs" / "field_robot.yaml")
-    plan = load_trajectory(ROOT / "specs" / "trajectories" / "default.yaml")
+    return (load_spec(ROOT / "specs" / "field_robot.yaml"),
+            load_trajectory(ROOT / "specs" / "trajectories" / "default.yaml"))
+
+
+def _inputs():
+    """Spec, plan, and the (t, measurement, sample) of every tick of the default scenario."""
+    from hybrid.measurement import ReferenceSampler, measure
+    from hybrid.robot import Robot
+    from hybrid.simulator import simulate
+
+    spec, plan = _scenario_inputs()
     result = simulate(spec, plan)
     sampler = ReferenceSampler(plan.reference())
-    from hybrid.robot import Robot
-
     robot = Robot.from_spec(spec)
     tr = result.trace
     names = ("x", "y", "theta", "beta1", "beta2", "beta3", "beta4", "vx", "vy", "omega")
@@ -65,11 +70,7 @@ def _step(state) -> None:
 
 def _scenario_setup(plant: str):
     def setup():
-        from automata import load_spec
-        from hybrid.trajectory import load_trajectory
-
-        spec = load_spec(ROOT / "specs" / "field_robot.yaml")
-        plan = load_trajectory(ROOT / "specs" / "trajectories" / "default.yaml")
+        spec, plan = _scenario_inputs()
         return {"spec": spec, "plan": plan, "plant": plant, "calls": 0}
 
     return setup
