@@ -105,7 +105,7 @@ class _Runner:
         self.vel = np.zeros(3)
         self.mode = self.automaton.initial
         first = self._next_start(0)
-        tol = self.rest[self.mode].approach_tol if self.mode in self.rest else 0.1
+        tol = RestSettings.of(self.automaton.modes[self.mode], spec).approach_tol     # as the simulator
         self.beta = initial_wheels(self.pose, first, tol, len(self.robot.xs))
         self.entered = 0.0
         self.memory = self._enter(self.mode, 0.0, initial=True)
@@ -130,14 +130,15 @@ class _Runner:
         p0, along = self._start(self.starts[i])
         return SimpleNamespace(start_pose=p0, start_direction=along)
 
-    def _toward(self, position: np.ndarray, times: np.ndarray) -> np.ndarray:
-        """Per row the field direction of the next motion
-        (:func:`hybrid.mode_reference.next_motion_direction`); NaN rows where there is none."""
+    def _toward(self, position: np.ndarray, times: np.ndarray, mode: str) -> np.ndarray:
+        """Per row the field direction of the next motion as the rest mode ``mode`` reads it
+        (:func:`hybrid.mode_reference.next_motion_direction` with its ``approach_tol``); NaN rows
+        where there is none."""
         from hybrid.mode_reference import next_motion_direction
 
         out = np.full((len(times), 2), np.nan)
         which = np.searchsorted(self.starts, times - 2.0 * self.dt, side="left")
-        tol = self.rest[self.mode].approach_tol if self.mode in self.rest else 0.1
+        tol = self.rest[mode].approach_tol
         for i in np.unique(which):
             if i < len(self.starts):
                 out[which == i] = next_motion_direction(position[which == i], self._next_start(i), tol)
@@ -151,7 +152,7 @@ class _Runner:
         if kind == "hold":
             return ModeReference.hold(self.pose if initial else self.ref.next_stop(t))
         if kind == "start":
-            toward = self._toward(self.pose[None, :2], np.array([t]))[0]
+            toward = self._toward(self.pose[None, :2], np.array([t]), name)[0]
             if np.isnan(toward[0]):
                 toward = self.ref.velocity(t)[:2]
             return start_line(self.pose, self.beta, toward, t,
@@ -235,7 +236,7 @@ class _Runner:
         axes, m = self.axes[self.mode], len(self.axes[self.mode])
         beta = self._wheels(pose, vel)
         at = np.vstack([self.pose[None], pose[:-1]]), np.vstack([self.vel[None], vel[:-1]])
-        toward = self._toward(at[0][:, :2], (ticks - 1) * dt)
+        toward = self._toward(at[0][:, :2], (ticks - 1) * dt, self.mode)
         speed = np.hypot(at[1][:, 0], at[1][:, 1]).tolist()
         e = np.vstack([self.x[None], xs[:-1]])
         gap = np.hypot(e[:, 0], e[:, 1]).tolist()
@@ -251,7 +252,7 @@ class _Runner:
         xs[a:, :m] = rp[a:][:, axes] - pose[a:][:, axes]
         xs[a:, m:] = rv[a:][:, axes] - vel[a:][:, axes]
         states = np.vstack([p_a[None], pose[a:-1]])     # the states the supervisor reads, ticks k+a .. end-1
-        toward = self._toward(states[:, :2], (ticks[a:] - 1) * dt)
+        toward = self._toward(states[:, :2], (ticks[a:] - 1) * dt, self.mode)
         b = self.beta.copy() if a == 0 else beta[a - 1].copy()
         top = self.robot.limits.steering_rate
         for i in range(n - a):
