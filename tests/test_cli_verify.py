@@ -93,6 +93,7 @@ def test_bad_specs_are_located_errors(tmp_path, capsys, name):
 def test_missing_trajectory_is_a_located_error(capsys):
     code, _, err = _run(capsys, "no_such_trajectory")
     assert code == 2 and "no embedded trajectory 'no_such_trajectory'" in err
+    assert err.startswith("hybridctl verify: error: TRAJECTORY: no embedded trajectory")
     code, _, err = _run(capsys, "missing.yaml")
     assert code == 2 and "missing.yaml" in err
 

@@ -61,14 +61,19 @@ def _composition_path(target: str):
 
 
 def _trajectory(value: str):
+    """The trajectory file ``value``, or the embedded trajectory of that name (located at ``TRAJECTORY``)."""
     from pathlib import Path
 
     path = Path(value)
     if path.exists() or path.suffix in (".yaml", ".yml"):
         return path
+    from automata.errors import HybridctlError, TrajectoryError
     from hybridctl.resources import trajectory_path
 
-    return trajectory_path(value)
+    try:
+        return trajectory_path(value)
+    except HybridctlError as exc:
+        raise TrajectoryError(exc.message, where="TRAJECTORY") from None
 
 
 def _export(spec, trajectory, path) -> None:
