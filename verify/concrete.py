@@ -79,9 +79,11 @@ class Activation:
     abstraction: ModeAbstraction
 
     def bound(self, t: float) -> float:
+        """The abstraction's bound ``Lambda`` of this activation at time ``t``."""
         return self.abstraction.bound(t - self.time)
 
     def settled_at(self) -> float:
+        """When the bound is back at ``L`` (the stabilized state is entered)."""
         return self.time + self.abstraction.dwell
 
 
@@ -95,6 +97,7 @@ class Outcome:
 
     @property
     def safe(self) -> bool:
+        """No violation."""
         return not self.violations
 
 

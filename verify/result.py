@@ -147,6 +147,7 @@ class Invariant:
 
     @property
     def checked(self) -> bool:
+        """Initiation, consecution and safety all re-checked."""
         return self.initiation and self.consecution and self.safety
 
 
@@ -207,7 +208,37 @@ class Fix:
 
 @dataclass(frozen=True)
 class VerificationResult:
-    """The verdict and everything that supports it."""
+    """The verdict and everything that supports it.
+
+    Parameters
+    ----------
+    verdict : str
+        ``SAFE``, ``UNSAFE`` or ``UNKNOWN``.
+    method : str
+        ``"concrete"`` or ``"symbolic"``.
+    spec, trajectory : str
+        Sources of the inputs.
+    level : float
+        The settled level ``L``.
+    modes, penalties : tuple
+        Per mode and per transition the constants of the report.
+    trace : tuple of TraceStep
+        The timed trace of the walk.
+    counterexample : Counterexample or None
+        The first violation (UNSAFE).
+    violations : tuple of Counterexample
+        All violations of the walk.
+    invariant : Invariant or None
+        The symbolic check's re-checked inductive invariant.
+    fix : Fix or None
+        Synthesized durations (UNSAFE, when asked).
+    replay : str or None
+        The replay label's description (set by the CLI's ``--replay``).
+    timings, versions : tuple of (str, ...)
+        Seconds per stage; solver and library versions.
+    notes : tuple of str
+        Assumptions of a SAFE verdict, reasons of an UNKNOWN one, untaken events.
+    """
 
     verdict: str
     method: str
@@ -228,6 +259,7 @@ class VerificationResult:
 
     @property
     def safe(self) -> bool:
+        """The verdict is SAFE."""
         return self.verdict == SAFE
 
     @property

@@ -160,6 +160,7 @@ class Model:
 
     @property
     def args(self) -> list:
+        """The z3 duration variables, in the order of ``names``."""
         return [self.variables[k] for k in self.names]
 
 
