@@ -89,6 +89,9 @@ class _Runner:
         self.grid = reference_grid(self.ref, np.arange(last + 2) * dt)
         self.events = tuple(sorted(self.ref.events))
         self.starts = [t for t, e in self.events if e == "start"]
+        # a start stays "the next start" until the planner's following event (hybrid.measurement.ReferenceSampler)
+        self.until = [min([te for te, _ in self.events if te > ts + _TINY] + [reference.duration])
+                      for ts in self.starts]
         self.loops, self.powers, self.axes = {}, {}, {}
         for name, mode in self.automaton.modes.items():
             acl = mode.design.closed_loop if closed_loops is None else closed_loops[name]
@@ -137,7 +140,7 @@ class _Runner:
         from hybrid.mode_reference import next_motion_direction
 
         out = np.full((len(times), 2), np.nan)
-        which = np.searchsorted(self.starts, times - 2.0 * self.dt, side="left")
+        which = np.searchsorted(self.until, times + _TINY, side="right")
         tol = self.rest[mode].approach_tol
         for i in np.unique(which):
             if i < len(self.starts):
