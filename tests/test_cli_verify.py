@@ -78,6 +78,12 @@ BAD_SPECS = {
                               "planner.modes", "planner state 'startup' is not a mode"),
     "event_not_in_supervisor": ({"{source: q4, target: q0, event: start,": "{source: q4, target: q0, event: begin,"},
                                 "transitions", "planner events ['start'] are not events of the supervisor"),
+    "zero_control_rate": ({"control_rate: 50.0": "control_rate: 0"},     # was a ZeroDivisionError traceback
+                          "simulation.control_rate", "control_rate must be a positive number (Hz), found 0"),
+    "negative_control_rate": ({"control_rate: 50.0": "control_rate: -5"},     # the predictor never ended
+                              "simulation.control_rate", "control_rate must be a positive number (Hz), found -5"),
+    "text_control_rate": ({"control_rate: 50.0": "control_rate: fast"},
+                          "simulation.control_rate", "control_rate must be a positive number (Hz), found 'fast'"),
 }
 
 

@@ -13,7 +13,7 @@ from importlib import metadata
 from pathlib import Path
 
 from automata.errors import VerificationError
-from verify.concrete import Analysis, check_schedule, worst_abstractions
+from verify.concrete import Analysis, check_schedule, control_period, worst_abstractions
 from verify.penalties import Tolerance
 from verify.result import SAFE, UNSAFE, ModeSummary, PenaltySummary, VerificationResult
 
@@ -104,7 +104,7 @@ def _summaries(analysis: Analysis, outcome) -> tuple[tuple[ModeSummary, ...], tu
 def _assumptions(analysis) -> str:
     """What a SAFE verdict assumes beyond the model (docs/verification.md, section 6), with this spec's numbers."""
     spec = analysis.spec
-    rate = float(spec.simulation.get("control_rate", 50.0))
+    rate = 1.0 / control_period(spec)
     floors = ", ".join(f"{m} {v:.3g} ({v / analysis.level:.2g} L)" for m, v in sorted(analysis.floors.items()))
     return ("SAFE assumes: the nominal plant (no mismatch, slip, noise, saturation or steering lag); the "
             f"closed loops as continuous x' = (A - BK) x, while the runtime holds each command for 1/{rate:g} s "

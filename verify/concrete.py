@@ -35,7 +35,25 @@ from verify.penalties import (Tolerance, align_floor, axis_of, axis_spread, entr
                               shared_rows, step_value, transition_penalties, yaw_drift)
 from verify.result import Counterexample, TraceStep
 
-__all__ = ["Analysis", "Outcome", "Activation", "check_schedule", "worst_abstractions"]
+__all__ = ["Analysis", "Outcome", "Activation", "check_schedule", "worst_abstractions", "control_period"]
+
+
+def control_period(spec) -> float:
+    """``dt = 1 / simulation.control_rate`` (default 50 Hz): the supervisor's tick.
+
+    Raises
+    ------
+    SpecError
+        If ``control_rate`` is not a positive finite number (located), as the runtime's
+        supervisor rejects it.
+    """
+    from automata.errors import SpecError
+
+    rate = spec.simulation.get("control_rate", 50.0)
+    if isinstance(rate, bool) or not isinstance(rate, (int, float)) or not math.isfinite(rate) or rate <= 0:
+        raise SpecError(f"control_rate must be a positive number (Hz), found {rate!r}",
+                        where=spec.where("simulation.control_rate"))
+    return 1.0 / float(rate)
 
 
 @dataclass(frozen=True, eq=False)
@@ -62,7 +80,7 @@ class Analysis:
         level = settled_level(certs, tolerance or Tolerance())
         penalties = transition_penalties(spec, certs)
         gains = {(p.source, p.target): p.gain for p in penalties}
-        drift = yaw_drift(spec, 1.0 / float(spec.simulation.get("control_rate", 50.0)))
+        drift = yaw_drift(spec, control_period(spec))
         floors = {name: align_floor(spec, certs[name], mode) for name, mode in spec.automaton.modes.items()
                   if mode.controller == "stop"}
         return cls(spec, certs, level, penalties, gains, drift, floors)

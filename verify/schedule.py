@@ -362,7 +362,9 @@ def predict_schedule(spec, plan, *, closed_loops=None) -> Schedule:
         Over the control grid ``dt = 1 / simulation.control_rate`` (default 50 Hz), until 5 s
         after the reference's end.
     """
-    dt = 1.0 / float(spec.simulation.get("control_rate", 50.0))
+    from verify.concrete import control_period
+
+    dt = control_period(spec)
     reference = plan.reference()
     end = reference.duration + _SETTLE
     last = int(math.ceil(end / dt))
