@@ -31,7 +31,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from verify.abstraction import ModeAbstraction, abstract_mode
-from verify.penalties import (Tolerance, align_floor, axis_of, axis_spread, entry_bound, settled_level,
+from verify.penalties import (AXIS_INDEX, Tolerance, align_floor, axis_of, axis_spread, entry_bound, settled_level,
                               shared_rows, step_value, transition_penalties, yaw_drift)
 from verify.result import Counterexample, TraceStep
 
@@ -130,9 +130,6 @@ def worst_abstractions(analysis: Analysis, outcome: Outcome | None = None) -> di
     return out
 
 
-_AXIS = {"x": 0, "y": 1, "theta": 2}
-
-
 def _starts_line(mode) -> bool:
     """Whether ``mode`` tracks the start line (:mod:`hybrid.mode_reference`)."""
     from hybrid.mode_reference import reference_kind
@@ -150,7 +147,7 @@ def _step_candidates(analysis: Analysis, sw, held: dict, origin_eps: tuple[float
     choices = []                                        # (index, (offset, ...))
     for k, j in shared_rows(spec, sw.source, sw.target):
         name = tgt_names[k]
-        a = _AXIS[axis_of(name)]
+        a = AXIS_INDEX[axis_of(name)]
         rate = name.startswith("de_")
         if j is not None:
             diff = (tv[a] - sv[a]) if rate else (tp[a] - sp[a])

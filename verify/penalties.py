@@ -41,7 +41,7 @@ from verify.certificates import Certificate
 
 __all__ = ["Tolerance", "TransitionPenalty", "settled_level", "shared_rows", "transfer_gain",
            "transition_penalties", "step_value", "entry_bound", "axis_of", "axis_spread", "yaw_drift",
-           "align_floor"]
+           "align_floor", "AXIS_INDEX"]
 
 _COMMON_P_TOL = 1e-9
 
@@ -74,6 +74,10 @@ class Tolerance:
         if angular:
             return self.heading_rate if rate else self.heading
         return self.speed if rate else self.position
+
+
+#: Index of an axis in a pose ``(x, y, theta)``.
+AXIS_INDEX = {"x": 0, "y": 1, "theta": 2}
 
 
 def axis_of(state_name: str) -> str:

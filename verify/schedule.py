@@ -43,11 +43,11 @@ from types import SimpleNamespace
 import numpy as np
 
 from verify.nominal import follow, guard_array, powers, reference_grid
+from verify.penalties import AXIS_INDEX
 from verify.result import Schedule, Switch
 
 __all__ = ["Switch", "Schedule", "predict_schedule"]
 
-_AXIS = {"x": 0, "y": 1, "theta": 2}
 _TINY = 1e-9
 _STRETCH = 2048      # ticks computed at once at most (bounds the memory of the powers of Phi)
 _SETTLE = 5.0        # seconds predicted after the reference's end
@@ -97,7 +97,7 @@ class _Runner:
             acl = mode.design.closed_loop if closed_loops is None else closed_loops[name]
             self.loops[name] = np.asarray(acl, dtype=float)
             self.powers[name] = powers(self.loops[name], dt)
-            self.axes[name] = [_AXIS[a] for a in mode.design.axes]
+            self.axes[name] = [AXIS_INDEX[a] for a in mode.design.axes]
         self.approach: dict[float, tuple[np.ndarray, np.ndarray | None]] = {}
         self.rest = {name: RestSettings.of(mode, spec) for name, mode in self.automaton.modes.items()
                      if self.kinds[name] != "trajectory"}
