@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 from _verify_support import plan, spec
-from verify.nominal import expm, follow, guard_array, reference_grid
+from verify.nominal import expm, follow, guard_array
 from verify.schedule import predict_schedule
 
 
@@ -53,17 +53,6 @@ def test_prediction_agrees_with_the_simulator(name):
         [(w.source, w.target) for w in simulated.switches]
     for a, b in zip(predicted.switches, simulated.switches):
         assert abs(a.time - b.time) <= 0.1
-
-
-@pytest.mark.parametrize("name", ["default", "field_survey", "s_curve", "sideways"])
-def test_reference_grid_equals_the_scalar_reference(name):
-    ref = plan(name).with_durations(lambda iv: iv.lo).reference()
-    times = np.arange(0.0, ref.duration + 1.0, 0.02)
-    pose, vel = reference_grid(ref, times)
-    for t, p, v in zip(times, pose, vel):
-        sp, sv, _ = ref.state(float(t))
-        np.testing.assert_allclose(p, sp, rtol=0, atol=1e-12)
-        np.testing.assert_allclose(v, sv, rtol=0, atol=1e-12)
 
 
 def test_wheel_chain_equals_wheel_states_tick_by_tick():

@@ -4,10 +4,6 @@ Between two ticks where something discrete can happen (an event, a switch),
 the nominal run is a fixed linear recursion, so a stretch of ticks is
 computed at once with numpy instead of tick by tick:
 
-* :func:`reference_grid` -- ``xi_ref`` and ``xi_dot_ref`` of a
-  :class:`hybrid.reference.Reference` at many times (the same formulas as its
-  scalar evaluation: the warped time law, the quintic cruise law, the quintic
-  arc-length path; tested equal to it);
 * :func:`powers` -- ``Phi^1 .. Phi^m`` of ``Phi = e^{(A - B K) dt}`` (:func:`expm`,
   numpy only), kept per closed loop and tick, so a stretch of errors is one
   product ``Phi^k x``;
@@ -26,86 +22,7 @@ import math
 
 import numpy as np
 
-__all__ = ["reference_grid", "expm", "powers", "follow", "guard_array"]
-
-_TWO_PI = 2.0 * math.pi
-
-
-def _quintic(c: np.ndarray, s: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """Value, first and second derivative of rows ``c`` (n, 6) of ascending coefficients at ``s``."""
-    c0, c1, c2, c3, c4, c5 = c.T
-    return (c0 + s * (c1 + s * (c2 + s * (c3 + s * (c4 + s * c5)))),
-            c1 + s * (2 * c2 + s * (3 * c3 + s * (4 * c4 + s * 5 * c5))),
-            2 * c2 + s * (6 * c3 + s * (12 * c4 + s * 20 * c5)))
-
-
-def _path(path, u: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """Pose (n, 3) and its derivative in arc length (n, 3) of a ``SegmentPath``."""
-    knots = np.asarray(path.knots)
-    u = np.clip(u, 0.0, knots[-1])
-    j = np.minimum(np.searchsorted(knots, u, side="right") - 1, len(path.x) - 1)
-    s = u - knots[j]
-    x, dx, ddx = _quintic(np.asarray(path.x)[j], s)
-    y, dy, ddy = _quintic(np.asarray(path.y)[j], s)
-    d, dd, _ = _quintic(np.asarray(path.offset)[j], s)
-    if not path.tangent:
-        return np.column_stack((x, y, d)), np.column_stack((dx, dy, dd))
-    unwrap = np.asarray(path.unwrap)
-    samples = unwrap.shape[1]
-    h = knots[j + 1] - knots[j]
-    near = unwrap[j, np.minimum(np.floor(s / h * (samples - 1) + 0.5).astype(int), samples - 1)]
-    raw = np.arctan2(dy, dx)
-    phi = raw + _TWO_PI * np.round((near - raw) / _TWO_PI)
-    dphi = (dx * ddy - dy * ddx) / (dx * dx + dy * dy)
-    return np.column_stack((x, y, phi + d + path.shift)), np.column_stack((dx, dy, dphi + dd))
-
-
-def _smootherstep(x: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    x2 = x * x
-    return x2 * x2 * (2.5 - 3.0 * x + x2), x2 * x * (10.0 - 15.0 * x + 6.0 * x2)
-
-
-def _segment(seg, s: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """Pose and velocity along one driving segment at local times ``0 <= s < duration``."""
-    ts, td, total = seg.startup, seg.stop, seg.duration
-    tau, rate = s - 0.5 * ts, np.ones_like(s)
-    up, down = s < ts, s > total - td
-    i, r = _smootherstep(s[up] / ts)
-    tau[up], rate[up] = ts * i, r
-    i, r = _smootherstep((total - s[down]) / td)
-    tau[down], rate[down] = total - 0.5 * ts - 0.5 * td - td * i, r
-    taus = np.asarray(seg.taus)
-    k = np.minimum(np.searchsorted(taus, tau, side="right") - 1, len(seg.cruise) - 1)
-    width = taus[k + 1] - taus[k]
-    big_u, d1, _ = _quintic(np.asarray(seg.cruise)[k], (tau - taus[k]) / width)
-    pose, tangent = _path(seg.path, big_u)
-    return pose, tangent * (d1 / width * rate)[:, None]
-
-
-def reference_grid(reference, times: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """``(pose, velocity)``, (n, 3) each, of a timed plan's reference at ``times``.
-
-    Parameters
-    ----------
-    reference : hybrid.reference.Reference
-    times : ndarray
-        Increasing times (s).
-    """
-    times = np.asarray(times, dtype=float)
-    pose = np.tile(np.asarray(reference._first[:3]), (len(times), 1))
-    vel = np.zeros((len(times), 3))
-    which = np.searchsorted(np.asarray(reference._starts), times, side="right") - 1
-    for i, seg in enumerate(reference._segments):
-        rows = np.flatnonzero(which == i)
-        if not len(rows):
-            continue
-        s = times[rows] - seg.t0
-        moving = s < seg.duration
-        pose[rows[~moving]] = reference._holds[i][:3]
-        if moving.any():
-            pose[rows[moving]], vel[rows[moving]] = _segment(seg, s[moving])
-    return pose, vel
-
+__all__ = ["expm", "powers", "follow", "guard_array"]
 
 def expm(m: np.ndarray) -> np.ndarray:
     """``e^M`` by scaling and squaring of a 20-term Taylor series (numpy only)."""

@@ -42,7 +42,7 @@ from types import SimpleNamespace
 
 import numpy as np
 
-from verify.nominal import follow, guard_array, powers, reference_grid
+from verify.nominal import follow, guard_array, powers
 from verify.penalties import AXIS_INDEX
 from verify.result import Schedule, Switch
 
@@ -86,7 +86,7 @@ class _Runner:
         self.robot = Robot.from_spec(spec)
         self.kinds = {name: reference_kind(mode) for name, mode in self.automaton.modes.items()}
         self.ref = reference
-        self.grid = reference_grid(self.ref, np.arange(last + 2) * dt)
+        self.grid = self.ref.states(np.arange(last + 2) * dt)
         self.events = tuple(sorted(self.ref.events))
         self.starts = [t for t, e in self.events if e == "start"]
         # a start stays "the next start" until the planner's following event (hybrid.measurement.ReferenceSampler)
