@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import json
+from pathlib import Path
 
 import pytest
 import z3
@@ -162,3 +163,20 @@ def test_fill_cache_lets_a_cold_verify_skip_the_design(tmp_path, monkeypatch):
     assert set(certs) == set(fresh.automaton.modes)
     monkeypatch.setenv("HYBRIDCTL_CACHE_DIR", "off")
     assert fill_cache(fresh) == 0
+
+
+def test_a_warm_cache_spares_verify_python_control(tmp_path):
+    """After `hybridctl check` filled the certificate cache, a verification imports no python-control."""
+    import os
+    import subprocess
+    import sys
+
+    root = Path(__file__).resolve().parents[1]
+    env = dict(os.environ, HYBRIDCTL_CACHE_DIR=str(tmp_path / "cache"), PYTHONPATH=str(root))
+    subprocess.run([sys.executable, "-m", "hybridctl", "check"], env=env, check=True, capture_output=True)
+    probe = ("import sys; from verify import check_trajectory; "
+             f"r = check_trajectory({str(root / 'specs' / 'field_robot.yaml')!r}, "
+             f"{str(root / 'specs' / 'trajectories' / 'default.yaml')!r}); "
+             "print(r.verdict, 'control' in sys.modules)")
+    out = subprocess.run([sys.executable, "-c", probe], env=env, check=True, capture_output=True, text=True)
+    assert out.stdout.split() == ["SAFE", "False"]
