@@ -128,6 +128,20 @@ class Design:
         acl = self.closed_loop
         return np.asarray(control.lyap(acl.T, np.eye(self.n_states)), dtype=float)
 
+    def adopt(self, gain: np.ndarray, lyapunov: np.ndarray) -> None:
+        """Take ``K`` and ``P`` computed earlier (a checked cache entry) instead of computing them.
+
+        The caller vouches that they are this design's solution (the verifier's
+        certificate cache re-checks poles, residual and ``P > 0`` first); values
+        already computed are kept. Spares python-control's import.
+        """
+        shape = (self.n_inputs, self.n_states)
+        if np.shape(gain) != shape or np.shape(lyapunov) != (self.n_states, self.n_states):
+            raise ValueError(f"expected K {shape} and P {(self.n_states,) * 2}, "
+                             f"found {np.shape(gain)} and {np.shape(lyapunov)}")
+        self.__dict__.setdefault("gain", np.asarray(gain, dtype=float))
+        self.__dict__.setdefault("lyapunov", np.asarray(lyapunov, dtype=float))
+
     def _place(self, a: np.ndarray, b: np.ndarray) -> np.ndarray:
         where = f"{self.where}.poles"
         if self.poles is None:

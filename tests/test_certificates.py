@@ -124,3 +124,16 @@ def test_random_designs_bounds_and_chords_are_sound(p1, p2, ratio):
     tau = cert.chord_time(ratio)
     s = np.linspace(0.0, tau, 400)
     assert np.all(cert.envelope(s) <= (1.0 - (1.0 - ratio) * s / tau) * (1 + 2e-9))
+
+
+def test_design_adopts_a_checked_solution_and_refuses_wrong_shapes():
+    import numpy as np
+
+    from automata.linear import Design
+
+    fresh = Design(axes=("x",), method="place", poles=(-1.0, -2.0))
+    solved = Design(axes=("x",), method="place", poles=(-1.0, -2.0))
+    fresh.adopt(solved.gain, solved.lyapunov)
+    assert np.array_equal(fresh.gain, solved.gain) and np.array_equal(fresh.lyapunov, solved.lyapunov)
+    with pytest.raises(ValueError, match=r"expected K \(1, 2\)"):
+        Design(axes=("x",), method="place", poles=(-1.0, -2.0)).adopt(np.zeros((2, 2)), np.eye(2))

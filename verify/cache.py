@@ -128,11 +128,9 @@ def design_certificate(design: Design, *, mode: str = "", where: str | None = No
     if path is not None and path.exists():
         cached = _load(path, design, key, mode, where or design.where)
         if cached is not None:
-            # The entry passed the checks above: let Design's cached properties hold it, so
-            # later readers of design.gain (settings defaults of the controllers) need no
-            # python-control either. Design.gain/.lyapunov are functools.cached_property.
-            design.__dict__.setdefault("gain", cached.gain)
-            design.__dict__.setdefault("lyapunov", cached.lyapunov)
+            # checked above: later readers of design.gain (the controllers' settings
+            # defaults) then need no python-control either
+            design.adopt(cached.gain, cached.lyapunov)
             return cached
     a, b = design.matrices
     k = design.gain
