@@ -1,0 +1,236 @@
+"""The closed loop the robot runs: the supervisor over a plant, command held for one period.
+
+One implementation of a run, shared by :func:`hybrid.simulator.simulate` (which
+records it) and by the verifier (which certifies it): every control period
+``dt = 1 / simulation.control_rate`` the loop samples the reference and the
+planner events of the period, measures the plant (sensor noise from the realism
+options), asks the :class:`~hybrid.supervisor.Supervisor` for a command, and
+holds that command while it integrates the plant to the next tick.
+
+Integration. The plant's right-hand side is smooth between ticks (the command
+is constant), so each hold segment is integrated with a fixed step:
+
+* the ideal kinematic plant (no steering lag, no slip) exactly: under the
+  hold the wheel angles and the twist are linear in time and the heading is
+  quadratic; only the position needs a quadrature, 3-point Gauss–Legendre
+  (:func:`exact_kinematic_segment`);
+* every other case by the classical Runge–Kutta method of order 4, with
+  ``substeps`` steps per period (default 1; with steering lag enough steps
+  to stay below the servo time constant), calling the plant's own
+  right-hand side.
+
+Plain numbers, no I/O.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Iterator
+from dataclasses import dataclass
+
+import numpy as np
+
+from automata.errors import SimulationError
+from hybrid.kinematics import wheel_velocities
+from hybrid.measurement import Measurement, ReferenceSample, ReferenceSampler, measure
+from hybrid.mode_reference import RestSettings, initial_wheels
+from hybrid.plants import KinematicPlant, TorquePlant, make_state
+from hybrid.realism import Realism
+from hybrid.robot import Robot
+from hybrid.supervisor import Command, Supervisor
+
+__all__ = ["ClosedLoop", "Tick", "rk4_segment", "exact_kinematic_segment", "PLANTS", "INTEGRATORS",
+           "SETTLE_SPEED"]
+
+PLANTS = {"kinematic": KinematicPlant, "dynamic": TorquePlant}
+INTEGRATORS = ("auto", "rk4", "solve_ivp")
+#: Speed (m/s) and yaw rate (rad/s) below which the robot counts as at rest.
+SETTLE_SPEED = 1e-3
+
+
+@dataclass(frozen=True, eq=False)
+class Tick:
+    """One control tick of a run: the plant state, what the supervisor saw, what it commanded."""
+
+    time: float
+    state: np.ndarray
+    reference: ReferenceSample
+    measured: Measurement
+    command: Command
+
+
+def rk4_segment(rhs, t0: float, s0: np.ndarray, dt: float, substeps: int) -> np.ndarray:
+    """Integrate ``ds/dt = rhs(t, s)`` from ``t0`` over ``dt`` by ``substeps`` RK4 steps."""
+    h = dt / substeps
+    s, t = s0, t0
+    for _ in range(substeps):
+        k1 = rhs(t, s)
+        k2 = rhs(t + 0.5 * h, s + (0.5 * h) * k1)
+        k3 = rhs(t + 0.5 * h, s + (0.5 * h) * k2)
+        k4 = rhs(t + h, s + h * k3)
+        s = s + (h / 6.0) * (k1 + 2.0 * k2 + 2.0 * k3 + k4)
+        t += h
+    return s
+
+
+def exact_kinematic_segment(robot, s0: np.ndarray, act, dt: float) -> np.ndarray:
+    """The ideal kinematic plant over one hold segment, integrated exactly.
+
+    With the command held, ``beta`` and the twist are linear in time and the
+    heading quadratic; the position is the integral of ``R^T(theta) (vx, vy)``,
+    taken by 3-point Gauss–Legendre quadrature (exact for polynomials of
+    degree 5; the error of this smooth integrand is O(dt^7)). Valid for the
+    kinematic plant without steering lag or slip and below the wheel-speed
+    limit (the caller checks, else it integrates the plant's right-hand side).
+    ``act`` is the held :class:`~hybrid.plants.Actuation` or the supervisor's
+    ``Command`` (only ``steering_rates`` and ``twist_rate`` are read).
+    """
+    top = robot.limits.steering_rate
+    rates = [top if r > top else -top if r < -top else r for r in act.steering_rates.tolist()]
+    x, y, th0, b1, b2, b3, b4, vx0, vy0, w0 = s0.tolist()
+    ax, ay, aw = act.twist_rate.tolist()
+    for node, weight in _GAUSS3:
+        tau = node * dt
+        th = th0 + w0 * tau + 0.5 * aw * tau * tau
+        vx, vy = vx0 + ax * tau, vy0 + ay * tau
+        c, s = math.cos(th), math.sin(th)
+        x += weight * dt * (c * vx - s * vy)
+        y += weight * dt * (s * vx + c * vy)
+    return np.array([x, y, th0 + w0 * dt + 0.5 * aw * dt * dt,
+                     b1 + dt * rates[0], b2 + dt * rates[1], b3 + dt * rates[2], b4 + dt * rates[3],
+                     vx0 + dt * ax, vy0 + dt * ay, w0 + dt * aw])
+
+
+_GAUSS3 = tuple((0.5 + 0.5 * z, 0.5 * w) for z, w in ((-math.sqrt(0.6), 5.0 / 9.0), (0.0, 8.0 / 9.0),
+                                                      (math.sqrt(0.6), 5.0 / 9.0)))
+
+
+class ClosedLoop:
+    """The supervisor of a spec over a plant, tracking one plan.
+
+    Parameters
+    ----------
+    spec : automata.model.Spec
+    plan : hybrid.trajectory.TrajectoryPlan
+        Interval durations take their lower bounds.
+    plant : {"kinematic", "dynamic"}
+        ``dynamic`` is the torque-level plant, driven by the supervisor's drive torques.
+    realism : Realism, optional
+        Plant imperfections (default: none, the nominal plant).
+    substeps : int, optional
+        RK4 steps per control period (default: 1, more with steering lag).
+    integrator : {"auto", "rk4", "solve_ivp"}
+        ``auto``: the exact hold-segment solution for the ideal kinematic plant,
+        else RK4; ``solve_ivp``: scipy's RK45 at rtol 1e-10 (for checking the others).
+
+    Raises
+    ------
+    SimulationError
+        Unknown plant or integrator, bad substeps.
+    SpecError
+        Bad spec sections (robot, controllers), located.
+    """
+
+    def __init__(self, spec, plan, *, plant: str = "kinematic", realism: Realism | None = None,
+                 substeps: int | None = None, integrator: str = "auto") -> None:
+        if plant not in PLANTS:
+            raise SimulationError(f"unknown plant {plant!r}; expected one of {sorted(PLANTS)}", where="plant")
+        if integrator not in INTEGRATORS:
+            raise SimulationError(f"unknown integrator {integrator!r}; expected one of {list(INTEGRATORS)}",
+                                  where="integrator")
+        self.spec, self.plan, self.plant = spec, plan, plant
+        self.realism = realism if realism is not None else Realism()
+        self.robot = Robot.from_spec(spec)
+        self.model = PLANTS[plant](self.robot, self.realism)
+        self.supervisor = Supervisor(spec, robot=self.robot, torques=plant == "dynamic")
+        self.dt = self.supervisor.dt
+        if substeps is None:
+            lag = self.realism.steering_lag
+            substeps = 1 if lag <= 0.0 else max(1, math.ceil(self.dt / lag))
+        elif isinstance(substeps, bool) or not isinstance(substeps, int) or substeps < 1:
+            raise SimulationError(f"substeps must be a positive integer, found {substeps!r}", where="substeps")
+        self._advance = self._stepper(integrator, substeps)
+        self.reference = plan.reference()
+        self.sampler = ReferenceSampler(self.reference)
+        self._stop_modes = frozenset(name for name, mode in spec.automaton.modes.items()
+                                     if mode.controller == "stop")
+        self.completed = False
+
+    def initial_state(self) -> np.ndarray:
+        """At rest at the plan's start pose, wheels aligned toward the first motion."""
+        pose = np.asarray(self.plan.start_pose, dtype=float)
+        sup = self.supervisor
+        tol = RestSettings.of(self.spec.automaton.modes[sup.mode], self.spec).approach_tol
+        beta = initial_wheels(pose, self.sampler.sample(0.0, None), tol)
+        return make_state(pose, beta, (0.0, 0.0, 0.0))
+
+    def ticks(self, limit: float) -> Iterator[Tick]:
+        """Run from the initial state until ``limit`` (s) or completion; one :class:`Tick` per period.
+
+        Completion: the reference has reached its end and the robot is at rest in a
+        mode of kind ``stop`` (then :attr:`completed` is True).
+
+        Raises
+        ------
+        SimulationError
+            The plant state became non-finite (located at the plan).
+        """
+        self.supervisor.reset()
+        self.completed = False
+        state = self.initial_state()
+        model, supervisor, sampler, robot = self.model, self.supervisor, self.sampler, self.robot
+        t, t_prev, n, dt = 0.0, None, 0, self.dt
+        while True:
+            sample = sampler.sample(t, t_prev)
+            measured = measure(model.measure(state), sample, robot)
+            command = supervisor.step(t, measured, sample)
+            if not np.isfinite(state).all():
+                raise SimulationError(f"the simulation diverged at t = {t:.3f} s (non-finite state)",
+                                      where=self.plan.source)
+            yield Tick(t, state, sample, measured, command)
+            self.completed = (t >= sampler.duration and command.mode in self._stop_modes
+                              and _at_rest(state))
+            if self.completed or t >= limit - 1e-9:
+                return
+            state = self._advance(t, state, command)
+            t_prev = t
+            n += 1
+            t = n * dt
+
+    def _stepper(self, integrator: str, substeps: int):
+        """``advance(t, state, command) -> state`` one control period later (the command held)."""
+        model, robot, realism, dt = self.model, self.robot, self.realism, self.dt
+        exact = (integrator == "auto" and isinstance(model, KinematicPlant)
+                 and realism.steering_lag == 0.0 and realism.slip == 0.0)
+        limit = robot.limits.wheel_speed
+
+        def rk4(t, state, command):
+            act = command.actuation
+            return rk4_segment(lambda tt, s: model.derivative(tt, s, act), t, state, dt, substeps)
+
+        def scipy(t, state, command):
+            from scipy.integrate import solve_ivp
+
+            act = command.actuation
+            sol = solve_ivp(lambda tt, s: model.derivative(tt, s, act), (t, t + dt), state,
+                            method="RK45", rtol=1e-10, atol=1e-12)
+            return sol.y[:, -1]
+
+        reach = max(math.hypot(x, y) for x, y in zip(robot.xs, robot.ys))
+
+        def fast(t, state, command):
+            out = exact_kinematic_segment(robot, state, command, dt)
+            if math.isfinite(limit) and math.hypot(out[7], out[8]) + abs(out[9]) * reach >= limit:
+                # a wheel may reach its speed limit in this hold: the plant's own right-hand side decides
+                ux, uy = wheel_velocities(out[7:10], robot.xs, robot.ys)
+                if max(math.hypot(a, b) for a, b in zip(ux, uy)) >= limit:
+                    return rk4(t, state, command)
+            return out
+
+        if integrator == "solve_ivp":
+            return scipy
+        return fast if exact else rk4
+
+
+def _at_rest(state: np.ndarray) -> bool:
+    return math.hypot(state[7], state[8]) < SETTLE_SPEED and abs(state[9]) < SETTLE_SPEED
