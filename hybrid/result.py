@@ -39,6 +39,8 @@ from types import MappingProxyType
 
 import numpy as np
 
+from hybrid.outcome import branicky_violations, goal_errors, untaken_events, visits
+
 __all__ = ["SimulationResult", "TraceRecorder", "COLUMNS", "goal_tolerance", "branicky_tolerance"]
 
 COLUMNS = (("t", "mode", "x", "y", "theta", "vx", "vy", "omega", "x_ref", "y_ref", "theta_ref",
@@ -51,8 +53,6 @@ COLUMNS = (("t", "mode", "x", "y", "theta", "vx", "vy", "omega", "x_ref", "y_ref
 ACQUIRED_M = 0.05
 #: Default of ``simulation.branicky_tolerance``: rises of ``V_j`` within a visit below it are no violation.
 BRANICKY_TOLERANCE = 1e-6
-#: Relative rounding guard of the Branicky comparison.
-BRANICKY_RTOL = 1e-9
 #: Default of ``simulation.goal_tolerance``: final position (m) and heading (rad) error of a completed run.
 GOAL_TOLERANCE = {"position": 0.05, "heading": 0.035}
 
@@ -166,28 +166,11 @@ class SimulationResult:
 
     def visits(self) -> list[dict]:
         """Per visit: mode, entry and exit tick indices (exit None while still open)."""
-        t = self.trace["t"]
-        entries = [(self.initial_mode, 0)] + [(s.target, int(np.searchsorted(t, s.time - 1e-9)))
-                                              for s in self.switches]
-        out = []
-        for k, (mode, start) in enumerate(entries):
-            end = entries[k + 1][1] if k + 1 < len(entries) else None
-            out.append({"mode": mode, "entry": start, "exit": end})
-        return out
+        return visits(self.trace["t"], self.initial_mode, self.switches)
 
     def branicky_violations(self) -> list[dict]:
         """Visits that end with ``V_j`` above its entry value (see the module notes)."""
-        v, t = self.trace["V"], self.trace["t"]
-        bad = []
-        for visit in self.visits():
-            start, end = visit["entry"], visit["exit"]
-            if end is None or end - 1 < start:
-                continue
-            v_in, v_out = float(v[start]), float(v[end - 1])
-            if v_out > v_in * (1.0 + BRANICKY_RTOL) + self.branicky_tolerance:
-                bad.append({"mode": visit["mode"], "entry_time": float(t[start]), "exit_time": float(t[end - 1]),
-                            "V_entry": v_in, "V_exit": v_out})
-        return bad
+        return branicky_violations(self.trace["t"], self.trace["V"], self.visits(), self.branicky_tolerance)
 
     @property
     def branicky_ok(self) -> bool:
@@ -208,17 +191,7 @@ class SimulationResult:
     def untaken_events(self) -> list[dict]:
         """Planner events the supervisor uses that no switch took before the next such event
         was raised (which replaces it) or the run ended — e.g. a ``start`` never acted on."""
-        t = self.trace["t"]
-        raised = sorted((float(te), e) for te, e in self.planner_events if e in self.supervisor_events)
-        ticks = [int(np.searchsorted(t, te - 1e-9)) for te, _ in raised]
-        taken = [(int(np.searchsorted(t, s.time - 1e-9)), s.event) for s in self.switches if s.event is not None]
-        out = []
-        for k, ((te, e), tick) in enumerate(zip(raised, ticks)):
-            later = [nxt for nxt in ticks[k + 1:] if nxt > tick]
-            end = later[0] if later else len(t)
-            if tick >= len(t) or not any(e == ev and tick <= at < end for at, ev in taken):
-                out.append({"time": te, "event": e})
-        return out
+        return untaken_events(self.trace["t"], self.planner_events, self.switches, self.supervisor_events)
 
     # -- summary --------------------------------------------------------------------
     def summary(self) -> dict:
@@ -234,9 +207,7 @@ class SimulationResult:
         after = driving.copy()
         after[:acquired] = False
         final = len(tr["t"]) - 1
-        dx = float(self.final_pose[0] - tr["x"][final])
-        dy = float(self.final_pose[1] - tr["y"][final])
-        heading = math.remainder(float(self.final_pose[2] - tr["theta"][final]), 2.0 * math.pi)
+        position, heading = goal_errors(self.final_pose, (tr["x"][final], tr["y"][final], tr["theta"][final]))
         betas = np.column_stack([tr[f"beta_cmd{i}"] for i in range(1, 5)])
         steps = np.abs(np.diff(betas, axis=0)) if len(betas) > 1 else np.zeros((1, 4))
         rates = np.column_stack([tr[f"steering_rate{i}"] for i in range(1, 5)])
@@ -245,7 +216,7 @@ class SimulationResult:
         span = float(tr["t"][final] - tr["t"][0])
         untaken = self.untaken_events()
         tol = self.goal_tolerance
-        on_goal = math.hypot(dx, dy) <= tol["position"] and abs(heading) <= tol["heading"]
+        on_goal = position <= tol["position"] and heading <= tol["heading"]
         return {
             "spec": self.spec_name,
             "trajectory": self.trajectory_name,
@@ -260,8 +231,8 @@ class SimulationResult:
             "switches": len(self.switches),
             "switch_rate_per_s": len(self.switches) / span if span > 0 else 0.0,
             "dwell_ok": not self.dwell_violations(),
-            "final_position_error_m": math.hypot(dx, dy),
-            "final_heading_error_rad": abs(heading),
+            "final_position_error_m": position,
+            "final_heading_error_rad": heading,
             "final_speed_m_s": float(tr["speed"][final]),
             "max_tracking_error_m": float(np.max(e_pos)),
             "acquired_at_s": float(tr["t"][acquired]) if acquired < len(modes) else None,

@@ -65,7 +65,12 @@ _TANGENT_SQ = _TANGENT_SPEED * _TANGENT_SPEED
 
 @dataclass(frozen=True)
 class SwitchEvent:
-    """One mode switch: when, from, to, and which transition fired."""
+    """One mode switch: when, from, to, which transition fired, and the error it left.
+
+    ``error_before`` is the left mode's error state at the switch tick and
+    ``lyapunov_before`` its ``V_source = x^T P_source x`` (the value Branicky's
+    condition and the verifier compare at exit).
+    """
 
     time: float
     source: str
@@ -74,11 +79,14 @@ class SwitchEvent:
     guard: str
     event: str | None
     where: str
+    error_before: tuple[float, ...] = ()
+    lyapunov_before: float = 0.0
 
     def to_dict(self) -> dict:
         """JSON-ready form."""
         return {"time": self.time, "from": self.source, "to": self.target, "transition": self.transition,
-                "guard": self.guard, "event": self.event, "where": self.where}
+                "guard": self.guard, "event": self.event, "where": self.where,
+                "V_before": self.lyapunov_before}
 
 
 @dataclass(frozen=True, eq=False)
@@ -231,7 +239,7 @@ class Supervisor:
         """The measurement of a plant state (see :func:`hybrid.measurement.measure`)."""
         return measure(state, reference, self.robot)
 
-    def _select(self, t: float, measurement: Measurement) -> SwitchEvent | None:
+    def _select(self, t: float, measurement: Measurement, reference: ReferenceSample) -> SwitchEvent | None:
         mode = self.automaton.modes[self._mode]
         if t - self._entered < mode.min_dwell - 1e-9:
             return None
@@ -241,7 +249,9 @@ class Supervisor:
                 continue
             if tr.guard is None or tr.guard(valuation):
                 text = "" if tr.guard is None else tr.guard.text
-                return SwitchEvent(float(t), tr.source, tr.target, tr.index, text, tr.event, tr.where)
+                x = self._controllers[self._mode].error(t, measurement, reference, self._memory)
+                return SwitchEvent(float(t), tr.source, tr.target, tr.index, text, tr.event, tr.where,
+                                   tuple(x.tolist()), self._v(x))
         return None
 
     def step(self, t: float, measurement: Measurement, reference: ReferenceSample) -> Command:
@@ -268,7 +278,7 @@ class Supervisor:
             self._entered = float(t)
             self._memory = self._controllers[self._mode].enter(t, measurement, reference, initial=True)
             self._wheel_command = np.asarray(measurement.beta, dtype=float).tolist()
-        switch = self._select(t, measurement)
+        switch = self._select(t, measurement, reference)
         if switch is not None:
             self._switches.append(switch)
             self._mode, self._entered = switch.target, float(t)

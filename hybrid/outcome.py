@@ -1,0 +1,70 @@
+"""The judgement of a run: visits, Branicky's condition, untaken planner events, goal errors.
+
+Pure functions of a run's tick times, values of ``V`` and switches, shared by
+:class:`hybrid.result.SimulationResult` and the verifier (which runs the same
+loop and must judge it by the same rules).
+
+Branicky's condition (DESIGN.md §Verification, seed Appendix B): for every
+visit of a mode ``j`` that ends in a switch, ``V_j`` at the visit's last tick is
+at most ``V_j`` at its first tick (the entry, evaluated just after the switch
+into ``j``), up to an absolute ``tolerance`` in units of ``V``. Visits still
+open at the end, and a visit left at its first tick, are not judged.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Sequence
+
+import numpy as np
+
+__all__ = ["visits", "branicky_violations", "untaken_events", "goal_errors", "BRANICKY_RTOL"]
+
+#: Relative rounding guard of the Branicky comparison.
+BRANICKY_RTOL = 1e-9
+
+
+def visits(times: np.ndarray, initial: str, switches: Sequence) -> list[dict]:
+    """Per visit: mode, entry and exit tick indices (exit None while still open)."""
+    entries = [(initial, 0)] + [(s.target, int(np.searchsorted(times, s.time - 1e-9))) for s in switches]
+    out = []
+    for k, (mode, start) in enumerate(entries):
+        end = entries[k + 1][1] if k + 1 < len(entries) else None
+        out.append({"mode": mode, "entry": start, "exit": end})
+    return out
+
+
+def branicky_violations(times: np.ndarray, v: np.ndarray, runs: list[dict], tolerance: float) -> list[dict]:
+    """Visits (of :func:`visits`) that end with ``V_j`` above its entry value plus ``tolerance``."""
+    bad = []
+    for visit in runs:
+        start, end = visit["entry"], visit["exit"]
+        if end is None or end - 1 < start:
+            continue
+        v_in, v_out = float(v[start]), float(v[end - 1])
+        if v_out > v_in * (1.0 + BRANICKY_RTOL) + tolerance:
+            bad.append({"mode": visit["mode"], "entry_time": float(times[start]),
+                        "exit_time": float(times[end - 1]), "V_entry": v_in, "V_exit": v_out})
+    return bad
+
+
+def untaken_events(times: np.ndarray, planner_events: Sequence, switches: Sequence,
+                   supervisor_events: frozenset) -> list[dict]:
+    """Planner events the supervisor uses that no switch took before the next such event was
+    raised (which replaces it) or the run ended -- e.g. a ``start`` never acted on."""
+    raised = sorted((float(te), e) for te, e in planner_events if e in supervisor_events)
+    ticks = [int(np.searchsorted(times, te - 1e-9)) for te, _ in raised]
+    taken = [(int(np.searchsorted(times, s.time - 1e-9)), s.event) for s in switches if s.event is not None]
+    out = []
+    for k, ((te, e), tick) in enumerate(zip(raised, ticks)):
+        later = [nxt for nxt in ticks[k + 1:] if nxt > tick]
+        end = later[0] if later else len(times)
+        if tick >= len(times) or not any(e == ev and tick <= at < end for at, ev in taken):
+            out.append({"time": te, "event": e})
+    return out
+
+
+def goal_errors(goal, pose) -> tuple[float, float]:
+    """``(position error (m), |heading error| (rad))`` of a final ``pose`` against the ``goal`` pose."""
+    dx, dy = float(goal[0]) - float(pose[0]), float(goal[1]) - float(pose[1])
+    return math.hypot(dx, dy), abs(math.remainder(float(goal[2]) - float(pose[2]), 2.0 * math.pi))

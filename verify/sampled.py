@@ -1,0 +1,188 @@
+"""Sampled-data certificates: the closed loop as the runtime executes it, held for one period.
+
+The supervisor computes its input at ``t_k = k T`` and holds it for
+``T = 1 / control_rate``. For the error model ``x' = A x + B u`` with
+``u = -K x_k`` held over the period,
+
+    x(t_k + tau) = M(tau) x_k,   M(tau) = e^{A tau} - (int_0^tau e^{A s} ds) B K,
+
+and ``Phi = M(T)`` is the per-tick transition. Both come from the exponential of
+the augmented matrix ``[[A, B], [0, 0]] tau`` (exact for any linear model).
+
+For a mode with continuous-time certificate ``P`` (``V = x^T P x``, the value the
+runtime reports) this module certifies the held loop:
+
+* ``P_d`` solves ``Phi^T P_d Phi - P_d = -I`` (``scipy.linalg.solve_discrete_lyapunov``
+  on ``Phi^T``, the same equation as ``control.dlyap(Phi.T, I)``); its residual and
+  ``P_d > 0`` are re-checked;
+* per tick, in ``P_d``: ``V_d(x_{k+1}) <= rho V_d(x_k)``,
+  ``rho = lambda_max(P_d^{-1/2} Phi^T P_d Phi P_d^{-1/2}) < 1``; in ``P`` itself
+  ``V(x_{k+1}) <= rho_p V(x_k)`` (``rho_p`` may exceed 1: ``P`` is a certificate of
+  the continuous loop, not of the held one);
+* ``V <= c_up V_d`` and ``V_d <= c_down V`` (generalized eigenvalues), so
+  ``V(x_{k+n}) <= V(x_k) * envelope(n)`` with
+  ``envelope(n) = min(rho_p^n, c_up c_down rho^n)`` -- sound for every ``n``;
+* between ticks ``V(x(t_k + tau)) <= mu V(x_k)`` for ``tau`` in ``[0, T]``:
+  ``mu = max_tau lambda_max(P^{-1/2} M(tau)^T P M(tau) P^{-1/2})``, evaluated on a grid of
+  ``tau`` plus a Lipschitz margin (``|d/dtau M(tau)| <= e^{|A| T} |A - B K|``).
+
+These bounds hold for the linear error model under the hold. The nonlinear loop
+departs from it (the heading turns during a hold, the held feed-forward lags the
+reference, actuators saturate); the concrete check (:mod:`verify.concrete`)
+therefore runs the loop itself and carries every departure, measured on the run,
+instead of assuming it away.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from automata.errors import VerificationError
+
+__all__ = ["SampledCertificate", "certify_sampled", "held_transition"]
+
+RESIDUAL_TOLERANCE = 1e-9
+_SAFETY = 1.0 + 1e-9
+_GRID = 64
+
+
+def held_transition(a: np.ndarray, b: np.ndarray, k: np.ndarray, tau: float) -> np.ndarray:
+    """``M(tau) = e^{A tau} - (int_0^tau e^{A s} ds) B K``: the error ``tau`` after a tick."""
+    from scipy.linalg import expm
+
+    n, m = b.shape
+    aug = np.zeros((n + m, n + m))
+    aug[:n, :n], aug[:n, n:] = a, b
+    e = expm(aug * tau)
+    return e[:n, :n] - e[:n, n:] @ k
+
+
+def _sym_half(p: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    lam, u = np.linalg.eigh(p)
+    return u @ np.diag(np.sqrt(lam)) @ u.T, u @ np.diag(1.0 / np.sqrt(lam)) @ u.T
+
+
+def _factor(half: np.ndarray, inv_half: np.ndarray, m: np.ndarray) -> float:
+    """``lambda_max(P^{-1/2} M^T P M P^{-1/2})`` = ``|P^{1/2} M P^{-1/2}|_2^2``."""
+    return float(np.linalg.norm(half @ m @ inv_half, 2)) ** 2
+
+
+@dataclass(frozen=True, eq=False)
+class SampledCertificate:
+    """The certificate of one mode's closed loop held at the control period.
+
+    Parameters
+    ----------
+    mode : str
+    period : float
+        ``T`` (s).
+    phi : ndarray
+        ``Phi = M(T)``.
+    lyapunov : ndarray
+        ``P`` (continuous-time, the runtime's ``V``).
+    discrete_lyapunov : ndarray
+        ``P_d``.
+    residual : float
+        Relative residual of the discrete Lyapunov equation.
+    rho, rho_p : float
+        Per-tick factors in ``P_d`` and in ``P``.
+    c_up, c_down : float
+        ``V <= c_up V_d``, ``V_d <= c_down V``.
+    mu : float
+        Intersample factor in ``P``.
+    """
+
+    mode: str
+    period: float
+    phi: np.ndarray = field(repr=False)
+    lyapunov: np.ndarray = field(repr=False)
+    discrete_lyapunov: np.ndarray = field(repr=False)
+    residual: float
+    rho: float
+    rho_p: float
+    c_up: float
+    c_down: float
+    mu: float
+
+    def envelope(self, n: int | np.ndarray) -> float | np.ndarray:
+        """``sup V(x_{k+n}) / V(x_k)`` of the held linear loop (``n`` ticks), a sound bound."""
+        n = np.asarray(n, dtype=float)
+        modal = self.c_up * self.c_down * self.rho ** n
+        direct = self.rho_p ** n if self.rho_p < 1.0 else np.inf
+        return np.minimum(np.minimum(modal, direct), np.where(n == 0, 1.0, np.inf)) * _SAFETY
+
+    def ticks_to(self, ratio: float) -> int:
+        """Fewest ticks ``n`` with ``envelope(n) <= ratio`` (``0 < ratio``); 0 when ``ratio >= 1``."""
+        if ratio * (1.0 - 1e-12) >= _SAFETY:
+            return 0
+        target = math.log(ratio / _SAFETY)
+        counts = [math.ceil((target - math.log(self.c_up * self.c_down)) / math.log(self.rho))]
+        if self.rho_p < 1.0:
+            counts.append(math.ceil(target / math.log(self.rho_p)))
+        n = max(1, min(counts))
+        while n > 1 and float(self.envelope(n - 1)) <= ratio:   # rounding of the logarithms
+            n -= 1
+        while float(self.envelope(n)) > ratio:
+            n += 1
+        return n
+
+
+def certify_sampled(a: np.ndarray, b: np.ndarray, k: np.ndarray, p: np.ndarray, period: float, *,
+                    mode: str = "", where: str | None = None) -> SampledCertificate:
+    """Certify the loop ``x' = A x - B K x_k`` held for ``period`` against ``V = x^T P x``.
+
+    Parameters
+    ----------
+    a, b, k : ndarray
+        The error model and the gain (``u = -K x``).
+    p : ndarray
+        The mode's continuous-time Lyapunov matrix.
+    period : float
+        The control period ``T`` (s).
+    mode, where : str
+        Names for the certificate and the error messages.
+
+    Raises
+    ------
+    VerificationError
+        The held loop is not stable at this period (``Phi`` not Schur: the control rate is
+        too low for the gains), or ``P_d`` fails its residual or positivity check.
+    """
+    from scipy.linalg import solve_discrete_lyapunov
+
+    label = f"mode {mode}: " if mode else ""
+    a, b, k, p = (np.asarray(m, dtype=float) for m in (a, b, k, p))
+    n = a.shape[0]
+    phi = held_transition(a, b, k, period)
+    radius = float(np.max(np.abs(np.linalg.eigvals(phi))))
+    if not math.isfinite(radius) or radius >= 1.0:
+        raise VerificationError(
+            f"{label}the closed loop held for T = {period:.4g} s is unstable (spectral radius of Phi "
+            f"{radius:.6g}, expected < 1): raise simulation.control_rate or lower the gains", where=where)
+    pd = np.asarray(solve_discrete_lyapunov(phi.T, np.eye(n)), dtype=float)
+    pd = 0.5 * (pd + pd.T)
+    res = phi.T @ pd @ phi - pd + np.eye(n)
+    residual = float(np.linalg.norm(res) / (math.sqrt(n) + np.linalg.norm(phi) ** 2 * np.linalg.norm(pd)))
+    if not residual <= RESIDUAL_TOLERANCE:
+        raise VerificationError(f"{label}discrete Lyapunov residual {residual:.3g} exceeds "
+                                f"{RESIDUAL_TOLERANCE:g}", where=where)
+    if np.linalg.eigvalsh(pd)[0] <= 0.0:
+        raise VerificationError(f"{label}P_d is not positive definite", where=where)
+    pd_half, pd_inv = _sym_half(pd)
+    p_half, p_inv = _sym_half(p)
+    rho = _factor(pd_half, pd_inv, phi)
+    rho_p = _factor(p_half, p_inv, phi)
+    c_up = float(np.linalg.eigvalsh(pd_inv @ p @ pd_inv)[-1])
+    c_down = float(np.linalg.eigvalsh(p_inv @ pd @ p_inv)[-1])
+    taus = np.linspace(0.0, period, _GRID + 1)
+    grid = max(_factor(p_half, p_inv, held_transition(a, b, k, float(tau))) for tau in taus)
+    acl = a - b @ k
+    lipschitz = (float(np.linalg.norm(p_half, 2) * np.linalg.norm(p_inv, 2)) * math.exp(np.linalg.norm(a, 2) * period)
+                 * float(np.linalg.norm(acl, 2)))
+    mu = (math.sqrt(grid) + lipschitz * period / (2.0 * _GRID)) ** 2
+    return SampledCertificate(mode=mode, period=period, phi=phi, lyapunov=p, discrete_lyapunov=pd,
+                              residual=residual, rho=rho * _SAFETY, rho_p=rho_p * _SAFETY, c_up=c_up * _SAFETY,
+                              c_down=c_down * _SAFETY, mu=mu * _SAFETY)
