@@ -190,6 +190,8 @@ class Supervisor:
             self._lyapunov[name] = np.asarray(mode.design.lyapunov, dtype=float)
         self._outgoing = {name: self.automaton.outgoing(name) for name in self.automaton.modes}
         self._events = frozenset(self.automaton.events)
+        #: When a list, every tick whose guards were tried appends ``(t, transitions tried, valuation)``.
+        self.decisions: list | None = None
         self.reset()
 
     @classmethod
@@ -244,9 +246,19 @@ class Supervisor:
         if t - self._entered < mode.min_dwell - 1e-9:
             return None
         valuation = measurement.variables
+        tried = [] if self.decisions is not None else None
+        switch = self._first(t, valuation, measurement, reference, tried)
+        if tried:
+            self.decisions.append((float(t), tuple(tried), valuation))
+        return switch
+
+    def _first(self, t, valuation, measurement, reference, tried) -> SwitchEvent | None:
+        """The first transition out of the active mode that fires (``tried`` collects those tried)."""
         for tr in self._outgoing[self._mode]:
             if tr.event is not None and tr.event not in self._pending:
                 continue
+            if tried is not None:
+                tried.append(tr)
             if tr.guard is None or tr.guard(valuation):
                 text = "" if tr.guard is None else tr.guard.text
                 x = self._controllers[self._mode].error(t, measurement, reference, self._memory)

@@ -13,9 +13,9 @@ from importlib import metadata
 from pathlib import Path
 
 from automata.errors import VerificationError
-from verify.concrete import Analysis, check_schedule, control_period, worst_abstractions
+from verify.concrete import Analysis, check_run, control_period, worst_abstractions
 from verify.penalties import Tolerance
-from verify.result import SAFE, UNSAFE, ModeSummary, PenaltySummary, VerificationResult
+from verify.result import SAFE, UNKNOWN, UNSAFE, ModeSummary, PenaltySummary, Schedule, Switch, VerificationResult
 
 __all__ = ["check_trajectory", "analysis_for", "load_inputs", "concrete_outcome"]
 
@@ -75,23 +75,25 @@ def load_inputs(spec, trajectory):
     return spec, trajectory
 
 
-def concrete_outcome(analysis: Analysis, plan):
-    """Predict the schedule of a timed plan and walk it: ``(schedule, outcome)``."""
-    from verify.schedule import predict_schedule
+def concrete_outcome(analysis: Analysis, plan, *, plant: str = "kinematic"):
+    """Run the loop on a timed plan and judge the run: ``(schedule, outcome)``."""
+    from verify.run import nominal_run
 
-    loops = {name: cert.closed_loop for name, cert in analysis.certificates.items()}
-    schedule = predict_schedule(analysis.spec, plan, closed_loops=loops)
-    return schedule, check_schedule(analysis, schedule, initial_heading=plan.start_pose[2])
+    run = nominal_run(analysis.spec, plan, plant=plant)
+    switches = tuple(Switch(s.time, s.source, s.target, s.transition, s.event, s.lyapunov_before,
+                            float(run.lyapunov[run.tick(s.time)])) for s in run.switches)
+    schedule = Schedule(run.initial, switches, tuple(sorted(run.planner_events)), float(run.times[-1]), run.dt)
+    return schedule, check_run(analysis, run)
 
 
 def _summaries(analysis: Analysis, outcome) -> tuple[tuple[ModeSummary, ...], tuple[PenaltySummary, ...]]:
     worst = worst_abstractions(analysis, outcome)
     modes = []
     for name, cert in analysis.certificates.items():
-        ab = worst[name]
+        ab, held = worst[name], analysis.sampled[name]
         lo, hi = cert.p_range
         modes.append(ModeSummary(name, lo, hi, cert.residual, cert.rate, cert.modal_rate, ab.penalty,
-                                 ab.t_penalty, ab.alpha0, ab.dwell, ab.t_stable))
+                                 ab.t_penalty, ab.alpha0, ab.dwell, ab.t_stable, held.rho_p, held.mu))
     rises: dict[tuple[str, str], float] = {}
     for step, act in zip(outcome.trace, outcome.activations[1:]):
         key = (step.source, step.target)
@@ -101,36 +103,15 @@ def _summaries(analysis: Analysis, outcome) -> tuple[tuple[ModeSummary, ...], tu
     return tuple(modes), penalties
 
 
-def _assumptions(analysis) -> str:
-    """What a SAFE verdict assumes beyond the model (docs/verification.md, section 6), with this spec's numbers."""
-    spec = analysis.spec
-    rate = 1.0 / control_period(spec)
-    floors = ", ".join(f"{m} {v:.3g} ({v / analysis.level:.2g} L)" for m, v in sorted(analysis.floors.items()))
-    return ("SAFE assumes: the nominal plant (no mismatch, slip, noise, saturation or steering lag); the "
-            f"closed loops as continuous x' = (A - BK) x, while the runtime holds each command for 1/{rate:g} s "
-            "(zero-order hold) and the translation modes (cross_driving, start, stop) attenuate the acceleration "
-            "across the motion below settings.speed_floor by v^2 / (v^2 + speed_floor^2): in simulation both "
-            "let V rise slightly within a visit (about 1e-7, far below L), which the claim -- V <= L at every "
-            "reference change -- does not exclude; the predicted mode sequence; the heading held by the "
-            f"heading-free modes known up to the e_theta spread plus a yaw-rate turn of at most "
-            f"{analysis.yaw_drift:.3g} s x |omega at exit|; the stop modes' align floor (V once they stop "
-            f"controlling the position) {floors or 'none'}, below L")
-
-
-def _untaken(spec, schedule) -> list[str]:
-    """Notes on planner events the predicted supervisor never took (it stayed put)."""
-    taken = [s.event for s in schedule.switches if s.event is not None]
-    raised = [(t, e) for t, e in schedule.events if e in spec.automaton.events]
-    missing = []
-    for t, e in raised:
-        if e in taken:
-            taken.remove(e)
-        else:
-            missing.append(f"{e} at t = {t:.3f} s")
-    if not missing:
-        return []
-    return ["the predicted supervisor never took the planner event(s) " + ", ".join(missing)
-            + " (a guard stayed false): the reference moved on without it"]
+def _assumptions(analysis, plant: str) -> str:
+    """What a SAFE verdict covers and assumes (docs/verification.md, section 6), with this spec's numbers."""
+    rate = 1.0 / control_period(analysis.spec)
+    worst_mu = max(c.mu for c in analysis.sampled.values())
+    return (f"SAFE covers the loop as executed: the runtime's supervisor, controllers and actuator limits, "
+            f"held for 1/{rate:g} s, over the nominal {plant} plant, with V_j <= L at every reference change "
+            f"and at most {worst_mu:.6g} L between ticks; it assumes the nominal plant (no mass mismatch, slip, "
+            "noise or steering lag), this machine's floating-point results for guards decided farther than "
+            "1e-9 (relative) from their thresholds, and the plan's durations as given")
 
 
 @lru_cache(maxsize=1)
@@ -145,7 +126,8 @@ def _versions() -> tuple[tuple[str, str], ...]:
 
 
 def check_trajectory(spec, trajectory, *, symbolic: bool = False, synthesize: bool = False,
-                     tolerance: Tolerance | None = None, timeout: float = 10.0) -> VerificationResult:
+                     tolerance: Tolerance | None = None, timeout: float = 10.0,
+                     plant: str | None = None) -> VerificationResult:
     """Decide whether a trajectory keeps the switched system stable.
 
     Parameters
@@ -162,6 +144,9 @@ def check_trajectory(spec, trajectory, *, symbolic: bool = False, synthesize: bo
         The settled box (default :class:`verify.penalties.Tolerance`).
     timeout : float
         Solver timeout (s) of the symbolic check; on timeout the verdict is UNKNOWN.
+    plant : {"kinematic", "dynamic"}, optional
+        The nominal plant the loop is run over (default: the spec's ``simulation.plant``,
+        else ``kinematic``).
 
     Returns
     -------
@@ -175,6 +160,7 @@ def check_trajectory(spec, trajectory, *, symbolic: bool = False, synthesize: bo
     """
     clock = time.perf_counter()
     spec, plan = load_inputs(spec, trajectory)
+    plant = plant or spec.simulation.get("plant", "kinematic")
     analysis = analysis_for(spec, tolerance=tolerance)
     timings = [("certificates", time.perf_counter() - clock)]
     symbolic = symbolic or not plan.is_timed
@@ -190,19 +176,20 @@ def check_trajectory(spec, trajectory, *, symbolic: bool = False, synthesize: bo
         counterexample = sym.counterexample
     else:
         t0 = time.perf_counter()
-        schedule, outcome = concrete_outcome(analysis, plan)
+        _, outcome = concrete_outcome(analysis, plan, plant=plant)
         timings.append(("concrete", time.perf_counter() - t0))
-        notes.extend(_untaken(spec, schedule))
-        verdict = SAFE if outcome.safe else UNSAFE
         counterexample = outcome.violations[0] if outcome.violations else None
+        verdict = UNSAFE if outcome.violations else UNKNOWN if outcome.undecided else SAFE
+        notes.extend(outcome.undecided)
+        notes.extend(outcome.saturated)
     if verdict == SAFE:
-        notes.append(_assumptions(analysis))
+        notes.append(_assumptions(analysis, plant))
     fix = None
     if synthesize and verdict == UNSAFE:
         from verify.synthesis import synthesize_fix
 
         t0 = time.perf_counter()
-        fix = synthesize_fix(analysis, plan)
+        fix = synthesize_fix(analysis, plan, plant=plant)
         timings.append(("synthesis", time.perf_counter() - t0))
     modes, penalties = _summaries(analysis, outcome)
     timings.append(("total", time.perf_counter() - clock))
@@ -211,4 +198,3 @@ def check_trajectory(spec, trajectory, *, symbolic: bool = False, synthesize: bo
         trajectory=plan.source, level=analysis.level, modes=modes, penalties=penalties,
         trace=outcome.trace, counterexample=counterexample, violations=outcome.violations,
         invariant=invariant, fix=fix, timings=tuple(timings), versions=_versions(), notes=tuple(notes))
-

@@ -1,41 +1,52 @@
-"""The exact check of a timed trajectory against the three-state abstraction.
+"""The exact check of a timed trajectory: the executed loop against its certificates.
 
-Walk the predicted switches (:mod:`verify.schedule`) in time order, carrying a
-sound bound ``Lambda >= V_mode``:
+The run is the runtime's own (:func:`verify.run.nominal_run`), so its switch
+ticks and its values of ``V_j`` at the ticks are the ones the robot produces on
+the nominal plant. The check carries, through every visit of a mode ``j``, a
+bound ``Lambda >= V_j`` built from the mode's sampled-data certificate
+(:mod:`verify.sampled`):
 
-1. just before a switch at ``t`` the bound is the abstraction's value
-   (:meth:`ModeAbstraction.bound`: the chord while active, ``L`` once stabilized);
-2. a switch with a planner event (``start``, ``stop``: a reference change) taken
-   while the bound has not settled is a violation -- a :class:`Counterexample`
-   that says how much more dwell was needed;
-3. the target's entry bound is ``(sqrt(c Lambda) + sqrt(V_target(delta)))^2``
-   (:mod:`verify.penalties`); if it exceeds ``L`` a new activation begins with
-   ``dV = bound - L``, otherwise the target is entered stabilized.
+1. at the entry tick ``a`` the bound is the run's ``V_j`` there (the penalty of
+   the switch, exact); from there ``Lambda_k = V_anchor * envelope(k - anchor) +
+   floor``, the certificate's decay of the held linear loop, with ``floor =
+   FLOOR * L`` for the rounding of the hold;
+2. where the run leaves that envelope (``V_k > Lambda_k``: the nonlinear loop is
+   not the certified linear one there -- a saturated actuator, the heading turning
+   within a hold, the stop mode's align phase) the bound is re-anchored at the
+   run's value: a *departure*; so ``Lambda_k >= V_k`` at every tick, measured,
+   not assumed;
+3. the three states of the seed's abstraction follow: *entry* at the switch
+   tick while ``Lambda > L``, *active* while ``Lambda > L``, *stabilized* once
+   ``Lambda <= L`` for the rest of the visit;
+4. a switch that consumes a planner event (``start``, ``stop``: a reference
+   change) from entry or active is a violation: a :class:`Counterexample` with
+   the dwell the certificate still asked for.
 
-Uncontrolled axes: when a heading-controlling mode is left, the held heading is
-known up to the spread of its bound on ``e_theta`` plus the turn of the yaw rate
-left at exit (at most ``|theta_dot_ref| +`` the spread on ``de_theta``), which
-the modes without heading axis decay (``Analysis.yaw_drift``,
-:func:`verify.penalties.yaw_drift`); when it is taken up again
-that uncertainty enters the step (both vertices are tried). The start line's
-origin is the robot's position at entry, known up to the spread of the bound on
-``e_x``, ``e_y`` then.
+A SAFE verdict needs more than settled reference changes (:func:`check_run`):
+every actuator limit the supervisor applied falls where the run stays inside
+its certificate's envelope for the rest of that visit (the saturated loop
+certified on this run), every planner event the supervisor uses is taken, the
+robot comes to rest on the goal, Branicky's condition holds on every visit, and
+no guard the supervisor tried was decided within rounding of its threshold
+(:mod:`verify.margins`; else UNKNOWN).
 """
 
 from __future__ import annotations
 
-import itertools
 import math
 from dataclasses import dataclass, field
 
 import numpy as np
 
-from verify.abstraction import ModeAbstraction, abstract_mode
-from verify.penalties import (AXIS_INDEX, Tolerance, align_floor, axis_of, axis_spread, entry_bound, settled_level,
-                              shared_rows, step_value, transition_penalties, yaw_drift)
+from verify.abstraction import ModeAbstraction
+from verify.margins import REACH, guard_margins
+from verify.penalties import Tolerance, settled_level, transition_penalties
 from verify.result import Counterexample, TraceStep
 
-__all__ = ["Analysis", "Outcome", "Activation", "check_schedule", "worst_abstractions", "control_period"]
+__all__ = ["Analysis", "Outcome", "Activation", "check_run", "worst_abstractions", "control_period", "FLOOR"]
+
+#: The bound's floor, as a fraction of ``L``: room for the rounding and the hold near zero error.
+FLOOR = 1e-3
 
 
 def control_period(spec) -> float:
@@ -58,71 +69,79 @@ def control_period(spec) -> float:
 
 @dataclass(frozen=True, eq=False)
 class Analysis:
-    """Everything about a spec the checks reuse: certificates, level, gains.
+    """Everything about a spec the checks reuse: certificates (continuous and held), level, gains.
 
     Build with :meth:`of`; cheap to reuse across trajectories.
     """
 
     spec: object
     certificates: dict
+    sampled: dict
     level: float
     penalties: tuple
     gains: dict = field(repr=False)
-    yaw_drift: float = 0.0                  # s: heading turned per rad/s of yaw rate left (penalties.yaw_drift)
-    floors: dict = field(default_factory=dict)  # V a stop mode leaves once it aligns (penalties.align_floor)
 
     @classmethod
     def of(cls, spec, *, tolerance: Tolerance | None = None) -> Analysis:
-        """Certify every mode of ``spec`` and precompute the transfer gains."""
+        """Certify every mode of ``spec``, continuous and held at the control period."""
         from verify.cache import spec_certificates
+        from verify.sampled import certify_sampled
 
         certs = spec_certificates(spec)
+        dt = control_period(spec)
+        sampled = {}
+        for name, cert in certs.items():
+            design = spec.automaton.modes[name].design
+            a, b = design.matrices
+            sampled[name] = certify_sampled(a, b, cert.gain, cert.lyapunov, dt, mode=name,
+                                            where=spec.where(f"modes.{name}.design"))
         level = settled_level(certs, tolerance or Tolerance())
         penalties = transition_penalties(spec, certs)
         gains = {(p.source, p.target): p.gain for p in penalties}
-        drift = yaw_drift(spec, control_period(spec))
-        floors = {name: align_floor(spec, certs[name], mode) for name, mode in spec.automaton.modes.items()
-                  if mode.controller == "stop"}
-        return cls(spec, certs, level, penalties, gains, drift, floors)
+        return cls(spec, certs, sampled, level, penalties, gains)
 
 
 @dataclass(frozen=True)
 class Activation:
-    """One activation of a mode: when, why, and its abstraction constants."""
+    """One visit of a mode: when, why, its entry bound and when its bound settled.
+
+    ``settled`` is the time from which ``Lambda <= L`` held to the end of the visit
+    (``inf``: never); ``departures`` counts the ticks where the run left the
+    certificate's envelope.
+    """
 
     time: float
     mode: str
     entry: float
     event: str | None
     abstraction: ModeAbstraction
-
-    def bound(self, t: float) -> float:
-        """The abstraction's bound ``Lambda`` of this activation at time ``t``."""
-        return self.abstraction.bound(t - self.time)
+    settled: float = math.inf
+    departures: int = 0
 
     def settled_at(self) -> float:
         """When the bound is back at ``L`` (the stabilized state is entered)."""
-        return self.time + self.abstraction.dwell
+        return self.settled
 
 
 @dataclass(frozen=True)
 class Outcome:
-    """What the walk found."""
+    """What the check found on one run."""
 
     trace: tuple[TraceStep, ...]
     violations: tuple[Counterexample, ...]
     activations: tuple[Activation, ...]
+    undecided: tuple[str, ...] = ()
+    saturated: tuple[str, ...] = ()
 
     @property
     def safe(self) -> bool:
-        """No violation."""
+        """No violation (undecided guards aside)."""
         return not self.violations
 
 
 def worst_abstractions(analysis: Analysis, outcome: Outcome | None = None) -> dict[str, ModeAbstraction]:
     """Per mode the abstraction of its largest activation in ``outcome`` (else: not entered, no penalty)."""
-    out = {name: abstract_mode(cert, analysis.level, analysis.level)
-           for name, cert in analysis.certificates.items()}
+    out = {name: ModeAbstraction(name, analysis.level, 0.0, 0.0) for name in analysis.certificates}
     if outcome is not None:
         for act in outcome.activations:
             if act.abstraction.penalty > out[act.mode].penalty:
@@ -130,108 +149,166 @@ def worst_abstractions(analysis: Analysis, outcome: Outcome | None = None) -> di
     return out
 
 
-def _starts_line(mode) -> bool:
-    """Whether ``mode`` tracks the start line (:mod:`hybrid.mode_reference`)."""
-    from hybrid.mode_reference import reference_kind
+def _visit_bounds(cert, values: np.ndarray, errors: list, level: float) -> tuple[np.ndarray, np.ndarray]:
+    """``Lambda`` along one visit's values of ``V`` (errors ``x``) and the anchor tick of each.
 
-    return reference_kind(mode) == "start"
+    From each anchor the bound is the certificate's :meth:`~verify.sampled.SampledCertificate.bound_from`
+    its error, plus the floor; where the run exceeds it, the next anchor starts (a departure).
+    """
+    floor = FLOOR * level
+    n = len(values)
+    bounds, anchors = np.empty(n), np.empty(n, dtype=int)
+    anchor = 0
+    while anchor < n:
+        ahead = cert.bound_from(errors[anchor], np.arange(n - anchor)) + floor
+        ahead[0] = max(ahead[0], float(values[anchor]) + floor)
+        over = np.flatnonzero(values[anchor:] > ahead)
+        stop = anchor + int(over[0]) if len(over) else n
+        bounds[anchor:stop], anchors[anchor:stop] = ahead[:stop - anchor], anchor
+        anchor = stop
+    return bounds, anchors
 
 
-def _step_candidates(analysis: Analysis, sw, held: dict, origin_eps: tuple[float, float]) -> list:
+def _ticks_below(cert, x: np.ndarray, level: float) -> int:
+    """Ticks from a state with error ``x`` until the certificate's bound is at most ``level``."""
+    target = level * (1.0 - FLOOR)
+    horizon = 256
+    while horizon <= 1 << 22:
+        below = np.flatnonzero(cert.bound_from(x, np.arange(horizon)) <= target)
+        if len(below):
+            return int(below[0])
+        horizon *= 4
+    return cert.ticks_to(target / max(float(x @ cert.lyapunov @ x), 1e-300))
+
+
+def _undecided(run) -> tuple[str, ...]:
+    """Notes on guards the supervisor tried within :data:`REACH` of a threshold."""
+    by_transition: dict[int, tuple] = {}
+    for t, tried, valuation in run.decisions:
+        for tr in tried:
+            if tr.guard is not None and tr.guard.tree is not None:
+                entry = by_transition.setdefault(tr.index, (tr, [], []))
+                entry[1].append(t)
+                entry[2].append(valuation)
+    notes = []
+    for index, (tr, times, rows) in sorted(by_transition.items()):
+        values = {name: np.array([row[name] for row in rows], dtype=float) for name in tr.guard.variables}
+        margin = guard_margins(tr.guard.tree, values, len(rows))
+        close = np.flatnonzero(margin < REACH)
+        if len(close):
+            k = int(close[0])
+            notes.append(f"guard {tr.guard.text!r} of transition {index} ({tr.source} -> {tr.target}, "
+                         f"{tr.where}) was decided within {margin[k]:.2g} (relative) of its threshold at "
+                         f"t = {times[k]:.3f} s: another machine's rounding may switch on another tick")
+    return tuple(notes)
+
+
+def _limits(run, visit_of, departed_after) -> tuple[list[Counterexample], list[str]]:
+    """Actuator limits the run met: violations where the loop left its envelope afterwards, else notes."""
+    out, notes, seen = [], [], set()
+    for t, mode, limit in run.saturation:
+        k = run.tick(t)
+        key = (limit.actuator, visit_of[k])
+        if key in seen:
+            continue
+        seen.add(key)
+        text = (f"{limit.actuator} limit in {mode} at t = {t:.3f} s"
+                + (f" (wheel {limit.wheel + 1})" if limit.wheel is not None else "")
+                + f": demanded {limit.demanded:.4g}, allowed {limit.allowed:.4g}")
+        if departed_after[k]:
+            out.append(Counterexample("saturation", t, mode, "active", 0.0, None, t, -1, kind="actuator",
+                                      actuator=limit.actuator, wheel=limit.wheel, demanded=limit.demanded,
+                                      allowed=limit.allowed,
+                                      detail=text + f" (robot.limits.{limit.actuator}); the saturated loop "
+                                      "left its certificate's envelope afterwards"))
+        else:
+            notes.append(text + "; the run stayed inside the certificate's envelope")
+    return out, notes
+
+
+def _vacuous(analysis, run) -> list[Counterexample]:
+    """No SAFE without the goal: untaken planner events, a run that does not end at rest on the goal,
+    Branicky's condition broken."""
+    from hybrid.outcome import branicky_violations, goal_errors, untaken_events, visits
+    from hybrid.result import branicky_tolerance, goal_tolerance
+
     spec = analysis.spec
-    modes = spec.automaton.modes
-    tgt_names = modes[sw.target].design.state_names
-    src_start = _starts_line(modes[sw.source])
-    (sp, sv), (tp, tv) = sw.source_ref, sw.target_ref
-    base = np.zeros(len(tgt_names))
-    choices = []                                        # (index, (offset, ...))
-    for k, j in shared_rows(spec, sw.source, sw.target):
-        name = tgt_names[k]
-        a = AXIS_INDEX[axis_of(name)]
-        rate = name.startswith("de_")
-        if j is not None:
-            diff = (tv[a] - sv[a]) if rate else (tp[a] - sp[a])
-            base[k] = math.remainder(diff, 2.0 * math.pi) if (a == 2 and not rate) else diff
-            if src_start and not rate and a < 2 and origin_eps[a] > 0.0:
-                choices.append((k, (-origin_eps[a], origin_eps[a])))
-        elif rate:
-            base[k] = tv[a]                             # held axes have zero rate
-        elif a == 2:
-            value, eps = held.get(2, (float(tp[2]), 0.0))
-            base[k] = math.remainder(float(tp[2]) - value, 2.0 * math.pi)
-            if eps > 0.0:
-                choices.append((k, (-eps, eps)))
-        # a reset position coordinate (start line) stays 0
-    if not choices:
-        return [base]
     out = []
-    for combo in itertools.product(*(c for _, c in choices)):
-        d = base.copy()
-        for (k, _), off in zip(choices, combo):
-            d[k] += off
-        out.append(d)
+    for miss in untaken_events(run.times, run.planner_events, run.switches, spec.automaton.events):
+        out.append(Counterexample(miss["event"], miss["time"], run.modes[run.tick(miss["time"])], "", 0.0,
+                                  None, miss["time"], -1, kind="untaken",
+                                  detail=f"the supervisor never took the planner's {miss['event']} at t = "
+                                  f"{miss['time']:.3f} s (its guard stayed false before the next event)"))
+    position, heading = goal_errors(run.goal, run.final_pose)
+    tol = goal_tolerance(spec)
+    end = float(run.times[-1])
+    if not run.completed or position > tol["position"] or heading > tol["heading"]:
+        why = "did not come to rest in a stop mode" if not run.completed else "stopped off the goal"
+        out.append(Counterexample("goal", end, run.modes[-1], "", 0.0, None, end, -1, kind="goal",
+                                  detail=f"the robot {why}: final position error {position:.4g} m "
+                                  f"(tolerance {tol['position']:g}), heading {heading:.4g} rad "
+                                  f"(tolerance {tol['heading']:g}) at t = {end:.3f} s"))
+    runs = visits(run.times, run.initial, run.switches)
+    for bad in branicky_violations(run.times, run.lyapunov, runs, branicky_tolerance(spec)):
+        out.append(Counterexample("branicky", bad["exit_time"], bad["mode"], "", 0.0, None, bad["entry_time"],
+                                  -1, kind="branicky",
+                                  detail=f"V_{bad['mode']} rose from {bad['V_entry']:.4g} at entry "
+                                  f"(t = {bad['entry_time']:.3f} s) to {bad['V_exit']:.4g} at exit"))
     return out
 
 
-def _refuse_floor(analysis: Analysis, sw, act: Activation) -> None:
-    """A reference change out of a stop mode whose align floor exceeds ``L`` cannot be safe."""
-    floor = analysis.floors.get(sw.source, 0.0)
-    if floor <= analysis.level:
-        return
-    from automata.errors import VerificationError
-
-    spec = analysis.spec
-    raise VerificationError(
-        f"mode {sw.source} stops controlling the position once within align_position_tol and slower than "
-        f"align_speed; V_{sw.source} may then stay at {floor:.4g} > L = {analysis.level:.4g} "
-        f"({floor / analysis.level:.3g} L), so no rest makes the {sw.event} at t = {sw.time:.3f} s safe "
-        f"(entered at {act.time:.3f} s); lower settings.align_position_tol or settings.align_speed",
-        where=spec.where(f"modes.{sw.source}.settings"))
-
-
-def check_schedule(analysis: Analysis, schedule, *, initial_heading: float | None = None) -> Outcome:
-    """Walk ``schedule`` and return its trace, violations and activations.
+def check_run(analysis: Analysis, run) -> Outcome:
+    """Judge one :class:`~verify.run.NominalRun`: trace, violations, activations.
 
     Parameters
     ----------
     analysis : Analysis
-    schedule : verify.schedule.Schedule
-    initial_heading : float, optional
-        The robot's heading at t = 0 (held by a mode without heading axis).
+    run : verify.run.NominalRun
     """
-    spec, certs, level = analysis.spec, analysis.certificates, analysis.level
-    modes = spec.automaton.modes
-    mode = schedule.initial
-    act = Activation(0.0, mode, 0.0, None, abstract_mode(certs[mode], level, 0.0))   # at rest on its hold point
-    held = {} if initial_heading is None else {2: (float(initial_heading), 0.0)}
-    origin_eps = (0.0, 0.0)
-    trace, violations, activations = [], [], [act]
-    for sw in schedule.switches:
-        t = sw.time
-        bound = act.bound(t)
-        if sw.event is not None and act is not activations[0]:
-            _refuse_floor(analysis, sw, act)
-        settled = t >= act.settled_at() - 1e-12
-        state = "stabilized" if settled else ("entry" if t == act.time else "active")
-        if sw.event is not None and not settled:
-            step = TraceStep(t, sw.source, sw.target, sw.event, bound, state)
-            violations.append(Counterexample(sw.event, t, sw.source, state, act.settled_at() - t,
-                                             act.event, act.time, sw.transition,
-                                             tuple(trace) + (step,)))
-        if "theta" in modes[sw.source].design.axes and "theta" not in modes[sw.target].design.axes:
-            # held heading: theta_ref - e_theta at exit, then the yaw rate left, theta_dot_ref - de_theta,
-            # decays in the modes without heading axis and turns the robot by at most yaw_drift |omega|
-            eps_e, eps_de = axis_spread(certs[sw.source], bound, "theta")
-            omega = abs(float(sw.source_ref[1][2])) + eps_de
-            held[2] = (float(sw.source_ref[0][2]), eps_e + analysis.yaw_drift * omega)
-        if _starts_line(modes[sw.target]):
-            origin_eps = (axis_spread(certs[sw.source], bound, "x")[0],
-                          axis_spread(certs[sw.source], bound, "y")[0])
-        candidates = _step_candidates(analysis, sw, held, origin_eps)
-        entry = entry_bound(analysis.gains[(sw.source, sw.target)], bound,
-                            step_value(certs[sw.target], candidates))
-        act = Activation(t, sw.target, entry, sw.event, abstract_mode(certs[sw.target], level, entry))
+    from hybrid.outcome import visits
+
+    level, dt = analysis.level, run.dt
+    runs = visits(run.times, run.initial, run.switches)
+    n = len(run.times)
+    visit_of = np.zeros(n, dtype=int)
+    departed_after = np.zeros(n, dtype=bool)
+    trace, violations, activations = [], [], []
+    for index, visit in enumerate(runs):
+        mode, a, b = visit["mode"], visit["entry"], visit["exit"]
+        switch_out = run.switches[index] if b is not None else None
+        end = b if b is not None else n
+        values, errors = run.lyapunov[a:end], list(run.errors[a:end])
+        if switch_out is not None:                      # the left mode's V at the switch tick closes the visit
+            values = np.append(values, switch_out.lyapunov_before)
+            errors.append(np.asarray(switch_out.error_before))
+        visit_of[a:end] = index
+        cert = analysis.sampled[mode]
+        bounds, anchors = _visit_bounds(cert, values, errors, level)
+        moved = np.flatnonzero(anchors[1:] != anchors[:-1]) + 1
+        if len(moved):
+            departed_after[a:a + int(moved[-1])] = True
+        above = np.flatnonzero(bounds > level)
+        first = int(above[-1]) + 1 if len(above) else 0           # Lambda <= L from here to the visit's end
+        settled = float(run.times[a]) + first * dt if first < len(values) else math.inf
+        entry = float(bounds[0])
+        dwell = (settled - float(run.times[a])) if math.isfinite(settled) else _ticks_below(cert, errors[0], level) * dt
+        cause = run.switches[index - 1] if index > 0 else None
+        act = Activation(float(run.times[a]), mode, entry, cause.event if cause else None,
+                         ModeAbstraction(mode, level, max(0.0, entry - level), max(0.0, dwell)),
+                         settled, len(moved))
         activations.append(act)
-        trace.append(TraceStep(t, sw.source, sw.target, sw.event, entry,
-                               "stabilized" if act.abstraction.dwell == 0.0 else "entry"))
-    return Outcome(tuple(trace), tuple(violations), tuple(activations))
+        if cause is not None:
+            trace.append(TraceStep(cause.time, cause.source, mode, cause.event, entry,
+                                   "stabilized" if entry <= level else "entry"))
+        if switch_out is not None and switch_out.event is not None and bounds[-1] > level:
+            state = "entry" if b == a else "active"
+            needed = max(dt, _ticks_below(cert, errors[int(anchors[-1])], level) * dt
+                         - (len(values) - 1 - int(anchors[-1])) * dt)
+            step = TraceStep(switch_out.time, mode, switch_out.target, switch_out.event, float(bounds[-1]), state)
+            violations.append(Counterexample(switch_out.event, switch_out.time, mode, state, needed,
+                                             act.event, act.time, switch_out.transition,
+                                             tuple(trace) + (step,)))
+    limits, saturated = _limits(run, visit_of, departed_after)
+    violations.extend(limits)
+    violations.extend(_vacuous(analysis, run))
+    return Outcome(tuple(trace), tuple(violations), tuple(activations), _undecided(run), tuple(saturated))

@@ -14,10 +14,14 @@ event on, the driving modes track the trajectory), and (b) the coordinates of
 theta_dot_ref(t)``; ``theta_held`` is known up to the heading error that the
 bound of the last heading-controlling mode allowed when it was left).
 
-The P-norm triangle inequality gives a sound entry bound
+The concrete check does not predict this jump: it runs the loop and reads
+``V_j`` at the switch tick (:mod:`verify.concrete`). What stays here is the
+static part a report shows per transition: the *transfer gain*
 
-    V_j(x_j) <= ( sqrt(c_ij V_i(x_i)) + sqrt(V_j(delta)) )^2,
-    c_ij = max_x V_j(Pi x) / V_i(x)  (a generalized eigenvalue).
+    c_ij = max_x V_j(Pi x) / V_i(x)  (a generalized eigenvalue),
+
+whether the two controllers track different references, and which axes the
+target controls that the source does not.
 
 *Common-P construction.* The seed argues that the driving modes share their
 error coordinates, so with one P for all of them the penalty is zero. That is
@@ -26,13 +30,13 @@ coordinates) and ``delta = 0`` -- which :func:`transition_penalties` checks
 rather than assumes. In the default spec ``q1`` and ``q2`` have equal designs
 (``c = 1``), and ``q3``'s P is the ``(x, y)`` block of ``q1``'s (the designs
 decouple per axis), so ``c_13 = c_31 = 1``; what remains of ``q3 -> q1/q2`` is
-the heading part of ``delta``, computed per switch.
+the heading part of ``delta``, measured per switch on the run.
 """
 
 from __future__ import annotations
 
 import math
-from collections.abc import Mapping, Sequence
+from collections.abc import Mapping
 from dataclasses import dataclass
 
 import numpy as np
@@ -40,8 +44,7 @@ import numpy as np
 from verify.certificates import Certificate
 
 __all__ = ["Tolerance", "TransitionPenalty", "settled_level", "shared_rows", "transfer_gain",
-           "transition_penalties", "step_value", "entry_bound", "axis_of", "axis_spread", "yaw_drift",
-           "align_floor", "AXIS_INDEX"]
+           "transition_penalties", "axis_of"]
 
 _COMMON_P_TOL = 1e-9
 
@@ -74,10 +77,6 @@ class Tolerance:
         if angular:
             return self.heading_rate if rate else self.heading
         return self.speed if rate else self.position
-
-
-#: Index of an axis in a pose ``(x, y, theta)``.
-AXIS_INDEX = {"x": 0, "y": 1, "theta": 2}
 
 
 def axis_of(state_name: str) -> str:
@@ -189,88 +188,3 @@ def transition_penalties(spec, certs: Mapping[str, Certificate],
         out.append(TransitionPenalty(tr.index, tr.source, tr.target, tr.event, gain, new,
                                      gain <= 1.0 + _COMMON_P_TOL and not new, step))
     return tuple(out)
-
-
-def step_value(target: Certificate, candidates: Sequence[np.ndarray]) -> float:
-    """``max_k V_target(delta_k)``: the worst reference/new-axis step among candidates.
-
-    The step is affine in the uncertain held values, ``V`` is convex, so the
-    maximum over an interval box is attained at a vertex: pass the vertices.
-    """
-    return max((target.value(d) for d in candidates), default=0.0)
-
-
-def entry_bound(gain: float, source_bound: float, step: float) -> float:
-    """``(sqrt(c * bound) + sqrt(step))^2``: sound bound of ``V_j`` just after the switch."""
-    return (math.sqrt(max(gain, 0.0) * max(source_bound, 0.0)) + math.sqrt(max(step, 0.0))) ** 2
-
-
-def yaw_drift(spec, dt: float) -> float:
-    """Seconds ``s`` such that a robot leaving the heading-controlling modes with yaw rate
-    ``omega`` turns by at most ``s |omega|`` until a heading-controlling mode takes over.
-
-    The modes without a heading axis decay the yaw rate, ``omega_dot = -k omega``
-    (:func:`hybrid.mode_reference.yaw_gain`), under the zero-order hold of the control
-    period ``dt``: per tick ``omega <- (1 - k dt) omega`` and the heading moves by
-    ``dt omega (1 - k dt / 2)``, so over any chain of such modes the turn is at most
-    ``|omega| dt |1 - k dt / 2| / (1 - |1 - k dt|)`` with the worst ``k`` (``|omega| / k``
-    when ``k dt <= 1``); infinite when some ``k dt >= 2`` (the decay does not converge).
-    A ``stop`` mode's brake-and-align phase decays the twist with ``k = 1 / align_time``
-    (:class:`hybrid.mode_reference.RestSettings`); it counts too. 0 when every mode
-    controls the heading.
-    """
-    from hybrid.mode_reference import RestSettings, yaw_gain
-
-    worst = 0.0
-    for mode in spec.automaton.modes.values():
-        if mode.design is None or "theta" in mode.design.axes:
-            continue
-        gains = [yaw_gain(mode, spec)]
-        if mode.controller == "stop":
-            gains.append(1.0 / RestSettings.of(mode, spec).align_time)
-        for k in gains:
-            kd = k * dt
-            if kd >= 2.0:
-                return math.inf
-            worst = max(worst, dt * abs(1.0 - 0.5 * kd) / (1.0 - abs(1.0 - kd)))
-    return worst
-
-
-def align_floor(spec, cert: Certificate, mode) -> float:
-    """The largest ``V`` a ``stop`` mode can leave once it stops controlling the position.
-
-    It aligns the wheels (:func:`hybrid.mode_reference.stop_aligns`) only within
-    ``align_position_tol`` of its hold point and slower than ``align_speed``; then it
-    brakes the twist with time constant ``align_time`` (under the hold the robot
-    rolls at most ``align_speed align_time`` further), so its error stays in
-    ``|e_xy| <= p = align_position_tol + align_speed align_time``, ``|de_xy| <= s =
-    align_speed``. Over that set ``V = e'Ae + 2e'Bde + de'Cde <= lmax(A) p^2 +
-    2 |B| p s + lmax(C) s^2`` (``P = [[A, B], [B', C]]``), the bound returned.
-    0 for a mode of another kind.
-    """
-    from hybrid.mode_reference import RestSettings
-
-    if mode.controller != "stop":
-        return 0.0
-    rest = RestSettings.of(mode, spec)
-    p = rest.align_position_tol + rest.align_speed * rest.align_time
-    s = rest.align_speed
-    names = cert.state_names
-    pos = [names.index(n) for n in ("e_x", "e_y")]
-    rate = [names.index(n) for n in ("de_x", "de_y")]
-    big_p = cert.lyapunov
-    a, b, c = big_p[np.ix_(pos, pos)], big_p[np.ix_(pos, rate)], big_p[np.ix_(rate, rate)]
-    bound = (float(np.linalg.eigvalsh(a)[-1]) * p * p + 2.0 * float(np.linalg.norm(b, 2)) * p * s
-             + float(np.linalg.eigvalsh(c)[-1]) * s * s)
-    return bound * (1.0 + 1e-9)
-
-
-def axis_spread(cert: Certificate, bound: float, axis: str) -> tuple[float, float]:
-    """``(|e_axis| max, |de_axis| max)`` on the level set ``{V <= bound}``."""
-    inv = np.linalg.inv(cert.lyapunov)
-    names = cert.state_names
-    out = []
-    for name in (f"e_{axis}", f"de_{axis}"):
-        k = names.index(name) if name in names else None
-        out.append(0.0 if k is None else math.sqrt(max(bound, 0.0) * float(inv[k, k])))
-    return out[0], out[1]

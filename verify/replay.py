@@ -20,7 +20,6 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-import numpy as np
 
 __all__ = ["Replay", "replay_counterexample", "reference_change_levels", "LEVEL_RTOL"]
 
@@ -31,21 +30,16 @@ LEVEL_RTOL = 1e-3
 def reference_change_levels(result) -> list[tuple[str, str, float, float]]:
     """``(event, source, time, V_source)`` at every event-labelled switch of a simulated run.
 
-    ``V_source`` is the trace's ``V`` (of the active mode) at the last tick
-    before the switch, the source mode's value when the reference changed.
+    ``V_source`` is the source mode's value at the switch tick (the switch records it),
+    when the reference changed.
 
     Parameters
     ----------
     result : hybrid.result.SimulationResult
         Has ``trace`` (``t``, ``V``) and ``switches``.
     """
-    t, v = np.asarray(result.trace["t"]), np.asarray(result.trace["V"])
-    out = []
-    for s in result.switches:
-        k = int(np.searchsorted(t, s.time - 1e-9))
-        if s.event is not None and k > 0:
-            out.append((s.event, s.source, float(s.time), float(v[k - 1])))
-    return out
+    return [(s.event, s.source, float(s.time), float(s.lyapunov_before))
+            for s in result.switches if s.event is not None]
 
 
 @dataclass(frozen=True)

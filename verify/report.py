@@ -9,11 +9,12 @@ __all__ = ["format_report"]
 
 def _modes(result: VerificationResult) -> list[str]:
     lines = [f"{'mode':<5} {'P eigenvalues':>21}  {'residual':>9}  {'rate r':>7}  {'modal mu':>8}  "
-             f"{'dV':>9}  {'alpha0':>9}  {'dwell':>7}  {'T_stable':>9}"]
+             f"{'tick rho':>8}  {'mu_hold':>8}  {'dV':>9}  {'alpha0':>9}  {'dwell':>7}  {'T_stable':>9}"]
     for m in result.modes:
         modal = f"{m.modal_rate:8.3f}" if m.modal_rate is not None else "       -"
         lines.append(f"{m.mode:<5} [{m.p_min:8.4f}, {m.p_max:8.4f}]  {m.residual:9.1e}  {m.rate:7.4f}  "
-                     f"{modal}  {m.penalty:9.4g}  {m.alpha0:9.4g}  {m.dwell:6.3f}s  {m.t_stable:9.4g}")
+                     f"{modal}  {m.tick_factor:8.5f}  {m.intersample:8.5f}  {m.penalty:9.4g}  {m.alpha0:9.4g}  "
+                     f"{m.dwell:6.3f}s  {m.t_stable:9.4g}")
     return lines
 
 

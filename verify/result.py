@@ -1,13 +1,9 @@
-"""Typed, frozen results of the verifier: the predicted schedule, and the JSON-serializable verdict."""
+"""Typed, frozen results of the verifier: the verified run's schedule, and the JSON-serializable verdict."""
 
 from __future__ import annotations
 
 import json
 from dataclasses import asdict, dataclass, field
-from typing import TYPE_CHECKING
-
-if TYPE_CHECKING:
-    import numpy as np
 
 __all__ = ["Switch", "Schedule", "TraceStep", "Counterexample", "Invariant", "ModeSummary", "PenaltySummary", "Fix",
            "VerificationResult", "SAFE", "UNSAFE", "UNKNOWN", "EXIT_CODES"]
@@ -18,7 +14,7 @@ EXIT_CODES = {SAFE: 0, UNSAFE: 1, UNKNOWN: 3}
 
 @dataclass(frozen=True)
 class Switch:
-    """One predicted mode change.
+    """One switch of the verified run (the runtime's own).
 
     Parameters
     ----------
@@ -30,10 +26,8 @@ class Switch:
         Index of the spec transition taken.
     event : str or None
         The planner event it consumed.
-    source_ref, target_ref : tuple of ndarray
-        ``(pose, velocity)`` tracked by the source and the target controller at ``time``.
-    error_before, error_after : ndarray
-        The nominal run's error state in the source's and in the target's coordinates.
+    lyapunov_before, lyapunov_after : float
+        ``V_source`` and ``V_target`` at the switch tick.
     """
 
     time: float
@@ -41,15 +35,13 @@ class Switch:
     target: str
     transition: int
     event: str | None
-    source_ref: tuple[np.ndarray, np.ndarray]
-    target_ref: tuple[np.ndarray, np.ndarray]
-    error_before: np.ndarray
-    error_after: np.ndarray
+    lyapunov_before: float
+    lyapunov_after: float
 
 
 @dataclass(frozen=True)
 class Schedule:
-    """The predicted mode sequence of a timed trajectory.
+    """The mode sequence of the verified run of a timed trajectory.
 
     Parameters
     ----------
@@ -60,7 +52,7 @@ class Schedule:
     events : tuple of (float, str)
         The plan's planner events.
     duration : float
-        Time covered by the prediction (s).
+        Time covered by the run (s).
     dt : float
         The control period used.
     """
@@ -90,18 +82,29 @@ class TraceStep:
 
 @dataclass(frozen=True)
 class Counterexample:
-    """A reference change taken before the Lyapunov bound settled.
+    """Why a trajectory is not SAFE: one violation found on the verified run.
+
+    ``kind`` says which:
+
+    * ``dwell`` -- a reference change (``start``, ``stop``) taken before the active
+      mode's Lyapunov bound settled;
+    * ``actuator`` -- an actuator limit the supervisor applied, after which the loop
+      left its certificate (``actuator``, ``wheel``, ``demanded``, ``allowed``);
+    * ``untaken`` -- a planner event the supervisor never took;
+    * ``goal`` -- the run did not come to rest on the goal;
+    * ``branicky`` -- a visit left its mode with ``V_j`` above its entry value.
 
     Parameters
     ----------
     event : str
-        The planner event that changed the reference too early (``start``).
+        The planner event that changed the reference too early (``start``), or the kind's
+        subject (``saturation``, ``goal``, ...).
     time : float
         When it happened (s).
     mode : str
         The active mode.
     state : str
-        Its abstraction state (``entry`` or ``active``).
+        Its abstraction state (``entry`` or ``active``) for a ``dwell`` violation.
     needed : float
         How much more dwell the mode needed before the event (s).
     cause_event : str or None
@@ -109,11 +112,21 @@ class Counterexample:
     cause_time : float
         When that activation began.
     transition : int
-        Index of the spec transition taken by ``event``.
+        Index of the spec transition taken by ``event`` (-1: none).
     trace : tuple of TraceStep
         The timed trace up to and including the violation.
     durations : tuple of (str, float)
         The plan's durations of this run, when solved by the symbolic check.
+    kind : str
+        See above.
+    actuator : str or None
+        ``wheel_speed``, ``steering_rate``, ``wheel_angle_step`` or ``drive_torque``.
+    wheel : int or None
+        The wheel (0-based) of an actuator violation, if one.
+    demanded, allowed : float or None
+        What the controller asked for and the limit.
+    detail : str
+        One sentence on the violation.
     """
 
     event: str
@@ -126,9 +139,17 @@ class Counterexample:
     transition: int
     trace: tuple[TraceStep, ...] = ()
     durations: tuple[tuple[str, float], ...] = ()
+    kind: str = "dwell"
+    actuator: str | None = None
+    wheel: int | None = None
+    demanded: float | None = None
+    allowed: float | None = None
+    detail: str = ""
 
     def describe(self) -> str:
         """One line for humans."""
+        if self.kind != "dwell":
+            return self.detail
         cause = f"the {self.cause_event} at t = {self.cause_time:.3f} s" if self.cause_event else \
             f"the switch into {self.mode} at t = {self.cause_time:.3f} s"
         return (f"{self.event} at t = {self.time:.3f} s left {self.mode} in its {self.state} state "
@@ -153,7 +174,12 @@ class Invariant:
 
 @dataclass(frozen=True)
 class ModeSummary:
-    """Certificate and abstraction constants of one mode."""
+    """Certificate and abstraction constants of one mode.
+
+    ``rate``, ``modal_rate``: the continuous-time certificate's decay rates (a comparison);
+    ``tick_factor``, ``intersample``: the held loop's ``rho_p`` and ``mu`` (:mod:`verify.sampled`),
+    the ones the check uses.
+    """
 
     mode: str
     p_min: float
@@ -166,6 +192,8 @@ class ModeSummary:
     alpha0: float
     dwell: float
     t_stable: float
+    tick_factor: float = 0.0
+    intersample: float = 0.0
 
 
 @dataclass(frozen=True)

@@ -22,6 +22,12 @@ runtime reports) this module certifies the held loop:
 * ``V <= c_up V_d`` and ``V_d <= c_down V`` (generalized eigenvalues), so
   ``V(x_{k+n}) <= V(x_k) * envelope(n)`` with
   ``envelope(n) = min(rho_p^n, c_up c_down rho^n)`` -- sound for every ``n``;
+* from a known state, tighter: with ``Phi = S D S^{-1}`` (when ``S`` is well conditioned),
+  ``V(x_{k+n})^(1/2) <= sum_i |d_i|^n |P^{1/2} s_i| |(S^{-1} x_k)_i| + n e (r + e)^(n-1) V(x_k)^(1/2)``
+  (the triangle inequality over the modes of ``Phi_0 = S D S^{-1}``; ``e`` is the rounding
+  ``|Phi - Phi_0|`` in the ``P``-norm and ``r = rho_p^(1/2)``, from
+  ``Phi^n - Phi_0^n = sum_j Phi_0^j (Phi - Phi_0) Phi^(n-1-j)``;
+  :meth:`SampledCertificate.bound_from` keeps the smaller of the two);
 * between ticks ``V(x(t_k + tau)) <= mu V(x_k)`` for ``tau`` in ``[0, T]``:
   ``mu = max_tau lambda_max(P^{-1/2} M(tau)^T P M(tau) P^{-1/2})``, evaluated on a grid of
   ``tau`` plus a Lipschitz margin (``|d/dtau M(tau)| <= e^{|A| T} |A - B K|``).
@@ -47,13 +53,20 @@ __all__ = ["SampledCertificate", "certify_sampled", "held_transition"]
 RESIDUAL_TOLERANCE = 1e-9
 _SAFETY = 1.0 + 1e-9
 _GRID = 64
+_MAX_CONDITION = 1e8          # eigenvector matrices worse than this are not used
 
 
 def held_transition(a: np.ndarray, b: np.ndarray, k: np.ndarray, tau: float) -> np.ndarray:
-    """``M(tau) = e^{A tau} - (int_0^tau e^{A s} ds) B K``: the error ``tau`` after a tick."""
+    """``M(tau) = e^{A tau} - (int_0^tau e^{A s} ds) B K``: the error ``tau`` after a tick.
+
+    Exact in closed form when ``A^2 = 0`` (the double integrator: ``e^{A tau} = I + A tau``,
+    the integral ``I tau + A tau^2 / 2``), else from the exponential of the augmented matrix.
+    """
+    n, m = b.shape
+    if not np.any(a @ a):
+        return np.eye(n) + a * tau - (np.eye(n) * tau + a * (0.5 * tau * tau)) @ b @ k
     from scipy.linalg import expm
 
-    n, m = b.shape
     aug = np.zeros((n + m, n + m))
     aug[:n, :n], aug[:n, n:] = a, b
     e = expm(aug * tau)
@@ -93,6 +106,9 @@ class SampledCertificate:
         ``V <= c_up V_d``, ``V_d <= c_down V``.
     mu : float
         Intersample factor in ``P``.
+    modes : tuple or None
+        ``(|d_i|, |P^{1/2} s_i|, S^{-1}, e)`` of the modal bound (None: ``Phi`` too close to
+        defective, the bound is not used).
     """
 
     mode: str
@@ -106,6 +122,22 @@ class SampledCertificate:
     c_up: float
     c_down: float
     mu: float
+    modes: tuple | None = field(default=None, repr=False)
+
+    def bound_from(self, x: np.ndarray, n: np.ndarray) -> np.ndarray:
+        """Upper bounds of ``V(x_{k+n})`` for the ticks ``n`` after a tick with error ``x``."""
+        x = np.asarray(x, dtype=float)
+        value = float(x @ self.lyapunov @ x)
+        out = value * self.envelope(n)
+        if self.modes is not None:
+            size, norms, s_inv, eps = self.modes
+            n = np.asarray(n, dtype=float)
+            weights = norms * np.abs(s_inv @ x)
+            root = np.exp(n[:, None] * np.log(size)[None, :]) @ weights
+            r = math.sqrt(self.rho_p) + eps
+            root = root + n * eps * r ** np.maximum(n - 1.0, 0.0) * math.sqrt(value)
+            out = np.minimum(out, root ** 2 * _SAFETY)
+        return out
 
     def envelope(self, n: int | np.ndarray) -> float | np.ndarray:
         """``sup V(x_{k+n}) / V(x_k)`` of the held linear loop (``n`` ticks), a sound bound."""
@@ -185,4 +217,15 @@ def certify_sampled(a: np.ndarray, b: np.ndarray, k: np.ndarray, p: np.ndarray, 
     mu = (math.sqrt(grid) + lipschitz * period / (2.0 * _GRID)) ** 2
     return SampledCertificate(mode=mode, period=period, phi=phi, lyapunov=p, discrete_lyapunov=pd,
                               residual=residual, rho=rho * _SAFETY, rho_p=rho_p * _SAFETY, c_up=c_up * _SAFETY,
-                              c_down=c_down * _SAFETY, mu=mu * _SAFETY)
+                              c_down=c_down * _SAFETY, mu=mu * _SAFETY, modes=_modes(phi, p_half, p_inv))
+
+
+def _modes(phi: np.ndarray, p_half: np.ndarray, p_inv: np.ndarray) -> tuple | None:
+    """``(|d_i|, |P^{1/2} s_i|, S^{-1}, e)`` of ``Phi_0 = S D S^{-1}``, ``e = |Phi - Phi_0|`` in the P-norm."""
+    d, s = np.linalg.eig(phi)
+    if not np.all(np.isfinite(s)) or np.linalg.cond(s) > _MAX_CONDITION or np.max(np.abs(d)) >= 1.0:
+        return None
+    s_inv = np.linalg.inv(s)
+    rounding = phi - s @ np.diag(d) @ s_inv
+    eps = float(np.linalg.norm(p_half @ rounding @ p_inv, 2)) * _SAFETY + 1e-15
+    return np.abs(d), np.linalg.norm(p_half @ s, axis=0), s_inv, eps

@@ -1,156 +1,207 @@
-"""Synthesis: the smallest rests and drives that make a trajectory safe.
+"""Synthesis: the smallest rests and drives that make a trajectory safe, checked as a threshold.
 
-Each violation of the concrete check names a planner event that came too
-early and how much more dwell the active mode needed:
+Each violation of the concrete check names what to lengthen:
 
-* a ``start`` too early after a stop: the rest at that waypoint is too short.
-  The stop's penalty does not depend on the rest, and lengthening the rest
-  delays the start by the same amount, so the minimum rest is the present rest
-  plus the missing dwell (closed form, then confirmed by a re-check);
-* a ``stop`` too early after a start: the drive of that segment is too short.
-  Lengthening its last leg also slows it and moves the guard switches, so the
-  minimum leg duration is found by bisection (to 0.5 %) between the present one
-  (unsafe) and the first safe one found by adding the missing dwell.
+* a ``start`` too early after a stop (``dwell``): the rest at that waypoint;
+* a ``stop`` too early after a start (``dwell``): the last leg of that drive;
+* an actuator limit that broke the certificate (``actuator``): every leg of the
+  drive under way, slowed by one common factor (the largest speeds, the
+  shortest leg times, that stay inside the limits);
+* an untaken event, a missed goal or Branicky's condition: no duration is
+  changed (the fix is in the spec or the plan's geometry); the :class:`Fix`
+  says so.
 
-Violations are repaired in time order until the check passes. The result is
-verified: SAFE with the synthesized values, and UNSAFE with each of them 10 %
-below (rests: 10 % less rest; drives: a 10 % shorter constant-speed phase).
+A knob is raised from its present value in growing steps until that violation
+is gone, then bisected down to one control period. Violations are repaired in
+time order until the check passes. The result is then checked as a threshold:
+every value of each raised knob from its minimum ``r*`` up to ``r* + horizon``,
+on the grid of the control period, must be SAFE; where one is not, ``r*`` moves
+past it and the scan repeats. The :class:`Fix` reports ``r*`` and the SAFE set
+found on that grid (between grid points the verdict is not claimed).
 """
 
 from __future__ import annotations
 
+import math
+
+from automata.errors import HybridctlError, VerificationError
 from verify.result import Fix
 
-__all__ = ["synthesize_fix"]
+__all__ = ["synthesize_fix", "HORIZON"]
 
-_BISECT = 0.005
-_ROUNDS = 40
-
-
-def _retimed(plan, values):
-    """A timed copy of ``plan`` with the given durations, also outside the plan's intervals."""
-    return plan.with_durations(values, within=False)
+#: Default span (s) above each synthesized minimum that the threshold scan covers.
+HORIZON = 0.5
+_ROUNDS = 24
 
 
-def _outcome(analysis, plan, values):
-    """``(timed plan, outcome of its concrete walk)``."""
-    from verify.check import concrete_outcome
+class _Search:
+    """The durations being repaired and the concrete check of each trial."""
 
-    timed = _retimed(plan, values)
-    return timed, concrete_outcome(analysis, timed)[1]
+    def __init__(self, analysis, plan, plant: str) -> None:
+        from verify.check import concrete_outcome
+
+        self.analysis, self.plan, self.plant = analysis, plan, plant
+        self.check = concrete_outcome
+        self.dt = analysis.sampled[next(iter(analysis.sampled))].period
+        self.values = {key: iv.lo for key, iv in plan.durations().items()}
+        self.timed = plan.with_durations(self.values, within=False)
+        self.runs = 0
+
+    def outcome(self, values):
+        """``(timed plan, outcome)`` of the plan with ``values``."""
+        timed = self.plan.with_durations(values, within=False)
+        self.runs += 1
+        return timed, self.check(self.analysis, timed, plant=self.plant)[1]
+
+    def knobs(self, violation) -> dict[str, float] | None:
+        """Per duration key the factor it grows with (1 for rests); None: no duration fixes it."""
+        timed = self.timed
+        if violation.kind == "dwell":
+            phase = timed.schedule()[_event_index(timed, violation)][1]       # the phase the event ends
+            if phase.state == "stop":
+                return {f"waypoints[{phase.waypoint}].stop": 1.0}
+            segment = next(s for s, (_, last) in enumerate(timed.segments) if last == phase.waypoint)
+            return {timed.legs[timed.segments[segment][1] - 1].key: 1.0}
+        if violation.kind == "actuator":
+            current = None
+            for t0, phase in timed.schedule():
+                if t0 > violation.time + 1e-9:
+                    break
+                current = phase
+            if current is None or (current.state == "stop" and current.leg is None):
+                return None
+            segment = next(s for s, (_, last) in enumerate(timed.segments) if last == current.waypoint)
+            first, last = timed.segments[segment]
+            return {leg.key: 1.0 for leg in timed.legs[first:last]}
+        return None
+
+    def scaled(self, knobs: dict[str, float], x: float) -> dict[str, float]:
+        """The values with each knob's duration raised by ``x`` (rests: seconds; legs: a factor ``1 + x``)."""
+        out = dict(self.values)
+        for key in knobs:
+            out[key] = _grow(self.timed, key, self.values[key], x)
+        return out
+
+
+def _grow(timed, key: str, value: float, x: float) -> float:
+    """A duration ``key`` raised by ``x``: a rest by ``x`` s, a leg's time by the factor ``1 + x``
+    (its speed divided by it)."""
+    if key.endswith(".stop"):
+        return value + x
+    leg = next(leg for leg in timed.legs if leg.key == key)
+    return value * (1.0 + x) if leg.time is not None else value / (1.0 + x)
 
 
 def _event_index(timed, violation) -> int:
-    events = timed.events()
-    best = [k for k, (t, e) in enumerate(events) if e == violation.event and t <= violation.time + 1e-6]
-    return best[-1]
+    """Index in ``timed.events()`` of the planner event a violation took (the last raised before it)."""
+    return max(k for k, (t, e) in enumerate(timed.events()) if e == violation.event and t <= violation.time + 1e-6)
 
 
-def _violates(timed, outcome, index: int) -> bool:
-    return any(_event_index(timed, v) == index for v in outcome.violations)
+def _violates(trial, violation, index: int | None) -> bool:
+    """The repaired violation is still there: a dwell one at the same planner event, an actuator one of
+    the same actuator anywhere."""
+    timed, outcome = trial
+    if index is None:
+        return any(v.kind == violation.kind and v.actuator == violation.actuator for v in outcome.violations)
+    return any(v.kind == "dwell" and v.event == violation.event and _event_index(timed, v) == index
+               for v in outcome.violations)
 
 
-def _knob(timed, index: int) -> tuple[str, str, int]:
-    """``(key, kind, segment)`` of the duration that delays event ``index``."""
-    timeline = timed.schedule()
-    phase = timeline[index][1]                      # the phase the event ends
-    if phase.state == "stop":
-        return f"waypoints[{phase.waypoint}].stop", "rest", -1
-    segment = next(s for s, (first, last) in enumerate(timed.segments) if last == phase.waypoint)
-    leg = timed.legs[timed.segments[segment][1] - 1]
-    return leg.key, "drive", segment
-
-
-def _leg_convert(timed, key: str, x: float) -> float:
-    """A leg's duration from its value (``time`` or ``speed``), and back: the map is its own inverse."""
-    leg = next(leg for leg in timed.legs if leg.key == key)
-    return x if leg.time is not None else leg.length / x
-
-
-def _repair(analysis, plan, values, violation):
-    timed = _retimed(plan, values)
-    index = _event_index(timed, violation)
-    key, kind, segment = _knob(timed, index)
-    if kind == "rest":
-        trial = dict(values, **{key: values[key] + violation.needed + 1e-6})
-        while _violates(*_outcome(analysis, plan, trial), index):
-            trial[key] += 0.01
-        return trial, key, kind, segment
-    low = _leg_convert(timed, key, values[key])
-    high = low + violation.needed
-    while True:
-        trial = dict(values, **{key: _leg_convert(timed, key, high)})
-        if not _violates(*_outcome(analysis, plan, trial), index):
-            break
-        low, high = high, high + max(violation.needed, 0.05)
-    while high - low > _BISECT * high:
-        mid = 0.5 * (low + high)
-        trial = dict(values, **{key: _leg_convert(timed, key, mid)})
-        low, high = (low, mid) if not _violates(*_outcome(analysis, plan, trial), index) else (mid, high)
-    return dict(values, **{key: _leg_convert(timed, key, high)}), key, kind, segment
-
-
-def _minimal_durations(analysis, plan):
-    """Repair the violations of a timed plan in time order.
-
-    Returns
-    -------
-    values : dict
-        Every duration key of the plan (:meth:`TrajectoryPlan.durations`) with its value.
-    changed : dict
-        ``key -> (kind, segment)`` of the durations that were raised.
-    timed, outcome
-        The timed plan of ``values`` and its (safe) concrete walk.
-    """
-    values = {key: iv.lo for key, iv in plan.durations().items()}
-    changed = {}
+def _repair(search: _Search, violation) -> tuple[dict[str, float], list[str]] | None:
+    knobs = search.knobs(violation)
+    if knobs is None:
+        return None
+    rest = all(key.endswith(".stop") for key in knobs)
+    index = _event_index(search.timed, violation) if violation.kind == "dwell" else None
+    step = max(violation.needed, search.dt) if rest else 0.05
+    low, high = 0.0, step
     for _ in range(_ROUNDS):
-        timed, outcome = _outcome(analysis, plan, values)
-        if outcome.safe:
-            return values, changed, timed, outcome
-        values, key, kind, segment = _repair(analysis, plan, values, outcome.violations[0])
-        changed[key] = (kind, segment)
-    from automata.errors import VerificationError
-
-    raise VerificationError(f"no safe durations found within {_ROUNDS} repairs", where=plan.source)
-
-
-def _below(analysis, plan, values, key, kind) -> bool:
-    """True when 10 % less rest, or a 10 % shorter constant-speed phase, is UNSAFE."""
-    timed = _retimed(plan, values)
-    if kind == "rest":
-        trial = dict(values, **{key: 0.9 * values[key]})
+        if not _violates(search.outcome(search.scaled(knobs, high)), violation, index):
+            break
+        low, high, step = high, high + step, 2.0 * step
     else:
-        segment = next(s for s, (first, last) in enumerate(timed.segments)
-                       if timed.legs[last - 1].key == key)
-        cruise = timed.cruise_duration(segment).lo
-        duration = _leg_convert(timed, key, values[key]) - 0.1 * cruise
-        trial = dict(values, **{key: _leg_convert(timed, key, duration)})
-    return not _outcome(analysis, plan, trial)[1].safe
+        raise VerificationError(f"no duration of {sorted(knobs)} up to {high:.3g} removes the {violation.kind} "
+                                f"violation at t = {violation.time:.3f} s", where=search.plan.source)
+    resolution = search.dt if rest else 0.005
+    while high - low > resolution:
+        mid = 0.5 * (low + high)
+        low, high = (low, mid) if not _violates(search.outcome(search.scaled(knobs, mid)), violation, index) \
+            else (mid, high)
+    search.values = search.scaled(knobs, high)
+    return search.values, list(knobs)
 
 
-def synthesize_fix(analysis, plan) -> Fix:
-    """The smallest rests and drives that make ``plan`` SAFE, verified.
+def _threshold(search: _Search, changed: dict[str, str], horizon: float) -> list[str]:
+    """Scan every raised rest ``r*`` .. ``r* + horizon`` on the control grid; move ``r*`` past UNSAFE points."""
+    notes = []
+    for key, kind in changed.items():
+        if kind != "rest":
+            notes.append(f"{key}: minimum by bisection to 0.5 % (drives are not scanned)")
+            continue
+        steps = max(1, int(math.ceil(horizon / search.dt)))
+        for _ in range(_ROUNDS):
+            base = search.values[key]
+            bad = [j for j in range(steps + 1)
+                   if not search.outcome(dict(search.values, **{key: base + j * search.dt}))[1].safe]
+            if not bad:
+                notes.append(f"{key}: SAFE at every {search.dt:g} s from {base:.3f} s to {base + steps * search.dt:.3f} s")
+                break
+            search.values[key] = base + (bad[-1] + 1) * search.dt
+        else:
+            raise VerificationError(f"{key}: no threshold found within {_ROUNDS} scans", where=search.plan.source)
+    return notes
+
+
+def synthesize_fix(analysis, plan, *, plant: str = "kinematic", horizon: float = HORIZON) -> Fix:
+    """The smallest rests and drives that make ``plan`` SAFE, checked as a threshold.
 
     Parameters
     ----------
     analysis : verify.concrete.Analysis
     plan : hybrid.trajectory.TrajectoryPlan
         A timed plan (intervals take their ``lo``).
+    plant : {"kinematic", "dynamic"}
+        The nominal plant of the concrete check.
+    horizon : float
+        Span (s) above each synthesized minimum rest that must be SAFE on the control grid.
 
     Returns
     -------
     Fix
-        The changed durations, the minimum rest and constant-speed durations
-        among them, the minimum dwell per mode, and a note on the 10 %-below check.
+        The changed durations, the minimum rest and constant-speed durations among them,
+        the dwell per mode in the fixed plan, and what the threshold scan found (or why no
+        duration fixes the violation).
     """
-    values, changed, timed, outcome = _minimal_durations(analysis, plan)
-    rests = [values[k] for k, (kind, _) in changed.items() if kind == "rest"]
-    drives = [timed.cruise_duration(seg).lo for k, (kind, seg) in changed.items() if kind == "drive"]
-    below = {key: _below(analysis, plan, values, key, kind) for key, (kind, _) in changed.items()}
-    note = "; ".join(f"{key}: 10% below is {'UNSAFE' if bad else 'still SAFE'}" for key, bad in below.items())
+    search = _Search(analysis, plan, plant)
+    changed: dict[str, str] = {}
+    try:
+        for _ in range(_ROUNDS):
+            timed, outcome = search.outcome(search.values)
+            search.timed = timed
+            if outcome.safe:
+                break
+            violation = outcome.violations[0]
+            repaired = _repair(search, violation)
+            if repaired is None:
+                return Fix((), 0.0, 0.0, (), f"no duration fixes the {violation.kind} violation: "
+                           f"{violation.describe()}")
+            for key in repaired[1]:
+                changed[key] = "rest" if key.endswith(".stop") else "drive"
+        else:
+            raise VerificationError(f"no safe durations found within {_ROUNDS} repairs", where=plan.source)
+        notes = _threshold(search, changed, horizon)
+        timed, outcome = search.outcome(search.values)
+    except HybridctlError as exc:
+        return Fix((), 0.0, 0.0, (), f"synthesis failed: {exc}")
+    rests = [search.values[k] for k, kind in changed.items() if kind == "rest"]
+    segments = {s for k, kind in changed.items() if kind == "drive"
+                for s, (first, last) in enumerate(timed.segments)
+                if any(leg.key == k for leg in timed.legs[first:last])}
+    drives = [timed.cruise_duration(s).lo for s in segments]
     dwells: dict[str, float] = {}
     for act in outcome.activations:
-        dwells[act.mode] = max(dwells.get(act.mode, 0.0), act.abstraction.dwell)
-    return Fix(tuple(sorted((k, values[k]) for k in changed)), max(rests, default=0.0),
-               max(drives, default=0.0), tuple(sorted(dwells.items())), note)
+        if math.isfinite(act.abstraction.dwell):
+            dwells[act.mode] = max(dwells.get(act.mode, 0.0), act.abstraction.dwell)
+    return Fix(tuple(sorted((k, search.values[k]) for k in changed)), max(rests, default=0.0),
+               max(drives, default=0.0), tuple(sorted(dwells.items())),
+               "; ".join(notes) + f" ({search.runs} runs of the loop)")

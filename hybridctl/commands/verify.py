@@ -28,6 +28,8 @@ def configure(parser: argparse.ArgumentParser) -> None:
                         help="write the abstraction x planner composition (.json or .dot)")
     parser.add_argument("--timeout", type=_seconds, default=10.0, metavar="S",
                         help="solver timeout in seconds (default 10); on timeout: UNKNOWN, exit 3")
+    parser.add_argument("--plant", choices=("kinematic", "dynamic"),
+                        help="the nominal plant the loop is verified on (default: the spec's simulation.plant)")
 
 
 def _seconds(value: str) -> float:
@@ -99,13 +101,14 @@ def run(args: argparse.Namespace) -> int:
     spec = spec_argument(args.spec)
     composition = None if args.composition is None else _composition_path(args.composition)
     result = check_trajectory(spec, _trajectory(args.trajectory), symbolic=args.symbolic,
-                              synthesize=not args.no_fix, timeout=args.timeout)
+                              synthesize=not args.no_fix, timeout=args.timeout, plant=args.plant)
     if args.replay and result.counterexample is not None:
         from hybrid.simulator import simulate
         from verify.replay import replay_counterexample
 
         result = dataclasses.replace(result, replay=replay_counterexample(
-            spec, result.trajectory, result.counterexample, simulate=simulate).describe())
+            spec, result.trajectory, result.counterexample, simulate=simulate,
+            plant=args.plant or spec.simulation.get("plant", "kinematic")).describe())
     if composition is not None:
         _export(spec, result.trajectory, composition)
     if args.json:
