@@ -1,8 +1,8 @@
 """What each controller kind tracks: the trajectory, a hold point or the start line.
 
 One statement of the references, read by the runtime's rest controllers
-(:mod:`hybrid.rest`) and by the verifier (which predicts the mode sequence
-and the reference steps at the switches from them):
+(:mod:`hybrid.rest`) and by the verifier's report of the transitions (which
+ones step the reference):
 
 * ``feedback_linearization``, ``cross_driving`` -- kind ``"trajectory"``: the
   trajectory reference ``(xi_ref(t), xi_dot_ref(t))``;
@@ -29,8 +29,7 @@ from hybrid.control_law import common_wheel_angle, positive_setting
 from hybrid.measurement import beta_spread, wrap_half_pi, wrap_pi
 
 __all__ = ["ModeReference", "reference_kind", "resets_position", "start_speed", "start_line",
-           "RestSettings", "next_motion_direction", "aligned_wheels", "initial_wheels", "stop_aligns", "align_command", "yaw_gain",
-           "beta_spread", "wrap_half_pi", "wrap_pi"]
+           "RestSettings", "next_motion_direction", "aligned_wheels", "initial_wheels", "stop_aligns", "align_command"]
 
 _KINDS = {"stop": "hold", "start": "start"}
 
@@ -168,18 +167,6 @@ def stop_aligns(speed: float, direction, settings: RestSettings, *, position_err
     """
     return (direction is not None and speed < settings.align_speed
             and position_error <= settings.align_position_tol)
-
-
-def yaw_gain(mode, spec) -> float:
-    """``k_omega`` of a mode that holds the heading (``start``, ``stop``, ``cross_driving``).
-
-    Its controller decays the yaw rate as ``omega_dot = -k_omega omega``
-    (``settings.omega_gain``, by default the design's velocity gain on x): the
-    setting as :func:`hybrid.cross_driving.translation_settings` reads it.
-    """
-    from hybrid.cross_driving import translation_settings
-
-    return translation_settings(mode, spec)[1]
 
 
 def align_command(pose, beta, twist, direction, settings: RestSettings) -> tuple[np.ndarray, np.ndarray]:

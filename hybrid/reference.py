@@ -188,16 +188,6 @@ class Reference:
         """ξ̈_ref(t): m/s², m/s², rad/s²."""
         return np.array(self._evaluate(t)[6:9])
 
-    def states(self, times) -> tuple[np.ndarray, np.ndarray]:
-        """``(pose, velocity)``, arrays (n, 3), at many increasing ``times`` in one vectorized call.
-
-        The same values as :meth:`state` at each time (to rounding), for a whole
-        stretch of control ticks at once.
-        """
-        from hybrid.reference_grid import states
-
-        return states(self, times)
-
     def state(self, t: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """``(pose, velocity, acceleration)`` at ``t`` in one evaluation."""
         out = self._evaluate(t)

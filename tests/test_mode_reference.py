@@ -80,13 +80,14 @@ def test_hold_and_trajectory_against_a_plan():
         ModeReference("trajectory").pose_velocity(3.0)
 
 
-def test_verifier_predicts_the_same_schedule_with_polar_wheels(spec):
-    from verify.schedule import predict_schedule
+def test_verifier_runs_the_same_schedule_with_polar_wheels(spec):
+    from verify.run import nominal_run
 
     polar = load_spec(spec_text(POLAR))
-    cartesian = predict_schedule(spec, plan("sideways"))
-    assert "q0" in cartesian.sequence()
-    assert predict_schedule(polar, plan("sideways")).sequence() == cartesian.sequence()
+    cartesian = nominal_run(spec, plan("sideways"))
+    assert "q0" in cartesian.modes
+    assert [(s.time, s.target) for s in nominal_run(polar, plan("sideways")).switches] == \
+        [(s.time, s.target) for s in cartesian.switches]
 
 
 def test_angle_helpers_take_arrays_equal_to_their_scalar_values():

@@ -302,15 +302,3 @@ def test_random_plans_are_smooth_and_on_schedule():
             assert np.allclose(acc, (ref.velocity(t + h) - ref.velocity(t - h)) / (2 * h), atol=1e-4)
 
     check()
-
-
-@pytest.mark.parametrize("path", EXAMPLES, ids=lambda p: p.stem)
-def test_states_on_a_grid_equal_the_scalar_reference(path):
-    """The vectorized evaluation (Reference.states) gives the scalar state at every tick."""
-    ref = load_trajectory(path).with_durations(lambda iv: iv.lo).reference()
-    times = np.arange(-0.5, ref.duration + 1.0, 0.02)
-    pose, vel = ref.states(times)
-    for t, p, v in zip(times, pose, vel):
-        sp, sv, _ = ref.state(float(t))
-        np.testing.assert_allclose(p, sp, rtol=0, atol=1e-12)
-        np.testing.assert_allclose(v, sv, rtol=0, atol=1e-12)

@@ -19,9 +19,8 @@ class _FakeRun:
         self.trace = {"t": [0.02 * k for k in range(1001)], "V": [0.0] * 1001}
         self.switches = []
         for event, source, t, v in changes:
-            k = round(t / 0.02)
-            self.trace["V"][k - 1] = v
-            self.switches.append(SimpleNamespace(event=event, source=source, target="q0", time=t))
+            self.switches.append(SimpleNamespace(event=event, source=source, target="q0", time=t,
+                                                 lyapunov_before=v))
 
     def branicky_violations(self):
         return self._v
@@ -66,5 +65,6 @@ def test_replay_in_the_real_simulator():
     result = check_trajectory(SPEC, TRAJECTORIES / "stop_start.yaml")
     replay = replay_counterexample(SPEC, TRAJECTORIES / "stop_start.yaml", result.counterexample,
                                    simulate=simulator.simulate)
-    assert replay.label in ("real", "spurious")
-    assert (replay.label == "real") == bool(replay.violations or replay.above_level)
+    # the verified run is the nominal simulation: the reference change above L is there too
+    assert replay.label == "real" and replay.above_level
+    assert replay.above_level[0][:2] == ("start", "q4") and replay.above_level[0][3] > replay.level

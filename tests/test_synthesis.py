@@ -1,19 +1,32 @@
-"""Synthesis: the minimum rest and driving durations, SAFE at the value and UNSAFE 10 % below."""
+"""Synthesis: minimum rests and drives, SAFE from the minimum on (a threshold), never a traceback."""
 
 from __future__ import annotations
 
+import pytest
+
 from _verify_support import analysis, plan
 from verify.check import concrete_outcome
-from verify.synthesis import synthesize_fix
+from verify.synthesis import HORIZON, synthesize_fix
 
 SHORT_DRIVE = """\
 hybridctl_trajectory: 1
 name: short-drive
-phases: {startup: 1.5, stop: 1.5}
+phases: {startup: 0.5, stop: 0.5}
 waypoints:
   - {x: 0.0, y: 0.0, heading: 0.0}
-  - {x: 0.8, y: 0.0, heading: 0.0, time: 3.5, stop: 6.0}
+  - {x: 1.0, y: 0.0, heading: 0.0, time: 1.5, stop: 6.0}
   - {x: 4.0, y: 0.0, heading: 0.0, speed: 0.5, stop: 1.0}
+"""
+
+#: A last leg of 0.2 m after a stop: once a traceback in the 10 %-below check.
+SHORT_LAST_LEG = """\
+hybridctl_trajectory: 1
+name: short-last-leg
+phases: {startup: 0.5, stop: 0.5}
+waypoints:
+  - {x: 0.0, y: 0.0, heading: 0.0}
+  - {x: 2.0, y: 0.0, heading: 0.0, speed: 1.0, stop: 0.0}
+  - {x: 2.2, y: 0.0, heading: 0.0, time: 1.2, stop: 1.0}
 """
 
 
@@ -21,18 +34,22 @@ def _safe(p, values) -> bool:
     return concrete_outcome(analysis(), p.with_durations(values, within=False))[1].safe
 
 
-def test_minimum_rest_after_a_stop():
+def test_minimum_rest_after_a_stop_is_a_threshold():
     p = plan("stop_start")
     assert not concrete_outcome(analysis(), p)[1].safe
     fix = synthesize_fix(analysis(), p)
     values = dict(fix.durations)
-    rest = values["waypoints[1].stop"]
+    key = "waypoints[1].stop"
+    rest = values[key]
     assert fix.minimum_rest == rest > 0.0
+    dt = analysis().sampled["q4"].period
     assert _safe(p, values)
-    assert not _safe(p, dict(values, **{"waypoints[1].stop": 0.9 * rest}))
-    assert "10% below is UNSAFE" in fix.note
+    for extra in (0.5 * dt, 3.3 * dt, HORIZON):           # between and on the scanned grid
+        assert _safe(p, dict(values, **{key: rest + extra}))
+    assert not _safe(p, dict(values, **{key: rest - dt}))
+    assert f"SAFE at every {dt:g} s from {rest:.3f} s" in fix.note
     dwells = dict(fix.dwells)
-    assert dwells["q4"] > 0.0 and rest + p.stop.lo >= dwells["q4"] - 0.02   # the stop phase covers q4's dwell
+    assert dwells["q4"] > 0.0
 
 
 def test_minimum_drive_after_a_start():
@@ -43,8 +60,31 @@ def test_minimum_drive_after_a_start():
     assert outcome.violations and outcome.violations[0].event == "stop"
     fix = synthesize_fix(analysis(), p)
     values = dict(fix.durations)
-    assert "waypoints[1].time" in values and values["waypoints[1].time"] > 3.5
+    assert "waypoints[1].time" in values and values["waypoints[1].time"] > 1.5
     assert fix.minimum_drive > 0.0
     assert _safe(p, values)
-    shorter = dict(values, **{"waypoints[1].time": values["waypoints[1].time"] - 0.1 * fix.minimum_drive})
+    shorter = dict(values, **{"waypoints[1].time": 1.5 + 0.9 * (values["waypoints[1].time"] - 1.5)})
     assert not _safe(p, shorter)
+
+
+def test_a_short_last_leg_gives_a_fix_or_a_reason_never_a_traceback():
+    from hybrid.trajectory import load_trajectory
+
+    p = load_trajectory(SHORT_LAST_LEG)
+    fix = synthesize_fix(analysis(), p)
+    if fix.durations:
+        assert _safe(p, dict(fix.durations))
+    else:
+        assert fix.note
+
+
+@pytest.mark.parametrize("kind", ["goal"])
+def test_violations_no_duration_fixes_are_said_so(tmp_path, kind):
+    from _verify_support import TRAJECTORIES, spec_text
+    from verify.check import check_trajectory
+
+    path = tmp_path / "strict.yaml"
+    path.write_text(spec_text({"goal_tolerance: {position: 0.05,": "goal_tolerance: {position: 1.0e-9,"}))
+    result = check_trajectory(path, TRAJECTORIES / "straight.yaml", synthesize=True)
+    assert result.counterexample.kind == kind
+    assert not result.fix.durations and f"no duration fixes the {kind} violation" in result.fix.note

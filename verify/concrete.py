@@ -106,8 +106,8 @@ class Activation:
     """One visit of a mode: when, why, its entry bound and when its bound settled.
 
     ``settled`` is the time from which ``Lambda <= L`` held to the end of the visit
-    (``inf``: never); ``departures`` counts the ticks where the run left the
-    certificate's envelope.
+    (``inf``: not within the visit, which was left first); ``departures`` counts the
+    ticks where the run left the certificate's envelope.
     """
 
     time: float
@@ -119,19 +119,25 @@ class Activation:
     departures: int = 0
 
     def settled_at(self) -> float:
-        """When the bound is back at ``L`` (the stabilized state is entered)."""
-        return self.settled
+        """When the bound is back at ``L``: as observed, else as the certificate predicts from entry."""
+        return self.settled if math.isfinite(self.settled) else self.time + self.abstraction.dwell
 
 
 @dataclass(frozen=True)
 class Outcome:
-    """What the check found on one run."""
+    """What the check found on one run.
+
+    ``bounds`` holds ``Lambda`` of the active mode at every tick of the run (after the
+    tick's switch); ``undecided`` and ``saturated`` are notes on guards decided within
+    rounding and on actuator limits the certified loop absorbed.
+    """
 
     trace: tuple[TraceStep, ...]
     violations: tuple[Counterexample, ...]
     activations: tuple[Activation, ...]
     undecided: tuple[str, ...] = ()
     saturated: tuple[str, ...] = ()
+    bounds: np.ndarray | None = field(default=None, repr=False)
 
     @property
     def safe(self) -> bool:
@@ -272,6 +278,7 @@ def check_run(analysis: Analysis, run) -> Outcome:
     n = len(run.times)
     visit_of = np.zeros(n, dtype=int)
     departed_after = np.zeros(n, dtype=bool)
+    along = np.empty(n)
     trace, violations, activations = [], [], []
     for index, visit in enumerate(runs):
         mode, a, b = visit["mode"], visit["entry"], visit["exit"]
@@ -284,6 +291,7 @@ def check_run(analysis: Analysis, run) -> Outcome:
         visit_of[a:end] = index
         cert = analysis.sampled[mode]
         bounds, anchors = _visit_bounds(cert, values, errors, level)
+        along[a:end] = bounds[:end - a]
         moved = np.flatnonzero(anchors[1:] != anchors[:-1]) + 1
         if len(moved):
             departed_after[a:a + int(moved[-1])] = True
@@ -311,4 +319,4 @@ def check_run(analysis: Analysis, run) -> Outcome:
     limits, saturated = _limits(run, visit_of, departed_after)
     violations.extend(limits)
     violations.extend(_vacuous(analysis, run))
-    return Outcome(tuple(trace), tuple(violations), tuple(activations), _undecided(run), tuple(saturated))
+    return Outcome(tuple(trace), tuple(violations), tuple(activations), _undecided(run), tuple(saturated), along)

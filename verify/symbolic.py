@@ -302,7 +302,7 @@ def check_symbolic(analysis, plan, *, timeout: float = 10.0) -> SymbolicOutcome:
         if not invariant.checked:
             notes.append("Spacer's invariant failed the independent re-check")
         elif plan.is_timed:
-            return SymbolicOutcome(SAFE, invariant, None, model.outcome, tuple(notes))
+            return _timed(model, invariant, notes)
         else:
             notes.append("no violation reachable with the sampled requirements (invariant re-checked); "
                          "fix the durations and check the timed plan for a SAFE verdict")
@@ -311,6 +311,19 @@ def check_symbolic(analysis, plan, *, timeout: float = 10.0) -> SymbolicOutcome:
         notes.append(f"solver gave up: {fp.reason_unknown()}")
         return _sampled(model, notes, None)
     return _concretize(analysis, plan, model, notes)
+
+
+def _timed(model: Model, invariant, notes: list) -> SymbolicOutcome:
+    """A timed plan without reachable error: SAFE only if its run also passes what the model does not
+    carry (actuator limits, goal, untaken events, Branicky, guards decided by rounding)."""
+    outcome = model.outcome
+    if outcome.violations:
+        notes.append("no dwell violation reachable, but the concrete check of the run found "
+                     f"{len(outcome.violations)} violation(s) the timing model does not carry")
+        return SymbolicOutcome(UNSAFE, invariant, outcome.violations[0], outcome, tuple(notes))
+    if outcome.undecided:
+        return SymbolicOutcome(UNKNOWN, invariant, None, outcome, tuple(notes) + outcome.undecided)
+    return SymbolicOutcome(SAFE, invariant, None, outcome, tuple(notes))
 
 
 def _sampled(model: Model, notes: list, invariant) -> SymbolicOutcome:

@@ -31,7 +31,9 @@ __all__ = ["synthesize_fix", "HORIZON"]
 
 #: Default span (s) above each synthesized minimum that the threshold scan covers.
 HORIZON = 0.5
-_ROUNDS = 24
+#: The search lengthens a rest by at most this (s), a drive by at most this factor.
+MOST_REST, MOST_SLOWDOWN = 60.0, 8.0
+_ROUNDS, _SCANS = 24, 4
 
 
 class _Search:
@@ -114,14 +116,14 @@ def _repair(search: _Search, violation) -> tuple[dict[str, float], list[str]] | 
     rest = all(key.endswith(".stop") for key in knobs)
     index = _event_index(search.timed, violation) if violation.kind == "dwell" else None
     step = max(violation.needed, search.dt) if rest else 0.05
-    low, high = 0.0, step
-    for _ in range(_ROUNDS):
-        if not _violates(search.outcome(search.scaled(knobs, high)), violation, index):
-            break
-        low, high, step = high, high + step, 2.0 * step
-    else:
-        raise VerificationError(f"no duration of {sorted(knobs)} up to {high:.3g} removes the {violation.kind} "
-                                f"violation at t = {violation.time:.3f} s", where=search.plan.source)
+    most = MOST_REST if rest else MOST_SLOWDOWN - 1.0
+    low, high = 0.0, min(step, most)
+    while _violates(search.outcome(search.scaled(knobs, high)), violation, index):
+        if high >= most:
+            limit = f"{most:g} s more rest" if rest else f"{MOST_SLOWDOWN:g} times slower"
+            raise VerificationError(f"no duration of {sorted(knobs)} up to {limit} removes the {violation.kind} "
+                                    f"violation at t = {violation.time:.3f} s", where=search.plan.source)
+        low, high, step = high, min(high + step, most), 2.0 * step
     resolution = search.dt if rest else 0.005
     while high - low > resolution:
         mid = 0.5 * (low + high)
@@ -139,7 +141,7 @@ def _threshold(search: _Search, changed: dict[str, str], horizon: float) -> list
             notes.append(f"{key}: minimum by bisection to 0.5 % (drives are not scanned)")
             continue
         steps = max(1, int(math.ceil(horizon / search.dt)))
-        for _ in range(_ROUNDS):
+        for _ in range(_SCANS):
             base = search.values[key]
             bad = [j for j in range(steps + 1)
                    if not search.outcome(dict(search.values, **{key: base + j * search.dt}))[1].safe]
@@ -148,7 +150,7 @@ def _threshold(search: _Search, changed: dict[str, str], horizon: float) -> list
                 break
             search.values[key] = base + (bad[-1] + 1) * search.dt
         else:
-            raise VerificationError(f"{key}: no threshold found within {_ROUNDS} scans", where=search.plan.source)
+            raise VerificationError(f"{key}: no threshold found within {_SCANS} scans", where=search.plan.source)
     return notes
 
 

@@ -1,0 +1,78 @@
+"""The verifier's run is the runtime's: same switches on the same ticks, same V, on every example.
+
+:func:`verify.run.nominal_run` executes :class:`hybrid.loop.ClosedLoop`, the loop
+:func:`hybrid.simulator.simulate` records, so the predicted schedule is not a
+prediction: switch ticks, events and ``V`` agree exactly (not within a tick), on
+both plants, saturated plans included.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from _verify_support import examples, plan, spec
+
+_FAST = """hybridctl_trajectory: 1
+name: beyond-the-wheel-speed-limit
+speed: 5.0
+phases: {startup: 1.0, stop: 1.0}
+waypoints:
+  - {x: 0.0, y: 0.0, heading: tangent}
+  - {x: 20.0, y: 0.0}
+"""
+
+
+def _timed(name):
+    timed = plan(name)
+    return timed if timed.is_timed else timed.with_durations(lambda iv: iv.lo)
+
+
+def _same(run, sim):
+    assert [(s.time, s.source, s.target, s.transition, s.event) for s in run.switches] == \
+        [(s.time, s.source, s.target, s.transition, s.event) for s in sim.switches]
+    assert len(run.times) == len(sim.trace["t"])
+    np.testing.assert_array_equal(run.lyapunov, sim.trace["V"])
+    assert list(run.modes) == list(sim.trace["mode"])
+
+
+@pytest.mark.parametrize("name", examples())
+def test_the_verified_run_is_the_simulated_one(name):
+    from hybrid.simulator import simulate
+    from verify.run import nominal_run
+
+    timed = _timed(name)
+    _same(nominal_run(spec(), timed), simulate(spec(), timed, plant="kinematic"))
+
+
+@pytest.mark.parametrize("name", ["straight", "stop_start"])
+def test_the_verified_run_is_the_simulated_one_on_the_torque_plant(name):
+    from hybrid.simulator import simulate
+    from verify.run import nominal_run
+
+    timed = _timed(name)
+    _same(nominal_run(spec(), timed, plant="dynamic"), simulate(spec(), timed, plant="dynamic"))
+
+
+def test_a_saturated_run_is_the_simulated_one(tmp_path):
+    from hybrid.simulator import simulate
+    from hybrid.trajectory import load_trajectory
+    from verify.run import nominal_run
+
+    timed = load_trajectory(_FAST)
+    sim = simulate(spec(), timed, plant="kinematic")
+    assert sim.summary()["max_wheel_speed_m_s"] <= spec().robot["limits"]["wheel_speed"] + 1e-9
+    _same(nominal_run(spec(), timed), sim)
+
+
+def test_the_run_records_the_left_mode_s_v_at_each_switch():
+    """lyapunov_before is x^T P x of the left mode's error at the switch tick, from the design's P."""
+    from verify.run import nominal_run
+
+    run = nominal_run(spec(), _timed("stop_start"))
+    modes = spec().automaton.modes
+    for s in run.switches:
+        x = np.asarray(s.error_before)
+        assert s.lyapunov_before == pytest.approx(float(x @ np.asarray(modes[s.source].design.lyapunov) @ x),
+                                                  rel=1e-12, abs=1e-15)
+    assert run.completed and run.tick(run.switches[-1].time) < len(run.times)
