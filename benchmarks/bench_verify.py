@@ -1,17 +1,15 @@
 """The verifier's budgets.
 
-* ``verify.concrete.10wp``: the exact check (walk of the predicted switches against
-  the abstraction, :func:`verify.concrete.check_schedule`) of a 10-waypoint
-  trajectory, certificates and schedule prepared (a planner's inner loop
-  re-checks timings on a known path).
-* ``verify.concrete.10000wp``: the same check on 10 000 waypoints: the
-  predicted schedule of the 10-waypoint plan tiled 1 111 times (time-shifted).
-  The note prints the growth curve (waypoints: time).
-* ``verify.predict.10wp``: prediction of the supervisor's schedule on the
-  nominal closed loop (the part of ``check_trajectory`` that is not the check).
+* ``verify.walk.10wp``: the check of an executed run (:func:`verify.concrete.check_run`:
+  the sampled-data bound along every visit, counterexamples, guard margins) of a
+  10-waypoint trajectory, the run prepared.
+* ``verify.walk.10000wp``: the same check on 10 000 waypoints: the run of the
+  10-waypoint plan tiled 1 111 times (time-shifted). The note prints the growth
+  curve (waypoints: time).
+* ``verify.run.10wp``: the runtime's closed loop on the nominal plant
+  (:func:`verify.run.nominal_run`), the part of ``check_trajectory`` that is not the check.
 * ``verify.check.10wp``: ``check_trajectory(spec, plan)`` end to end in-process,
-  warm (certificates cached): the exact prediction (guards tried at every tick,
-  as the runtime) plus the check -- the planner's inner-loop setting.
+  warm (certificates cached): the run plus the check -- the planner's inner-loop setting.
 * ``verify.symbolic.default``: the z3 check of the default spec with its
   planner on the default trajectory (Spacer plus the invariant re-check).
 * ``verify.cli``: wall time of ``python -m hybridctl verify default`` (a subprocess,
@@ -54,57 +52,68 @@ def _prepared():
     from automata import load_spec
     from hybrid.trajectory import load_trajectory
     from verify.check import analysis_for
-    from verify.schedule import predict_schedule
+    from verify.run import nominal_run
 
     spec = load_spec(SPEC)
     analysis = analysis_for(spec)
     plan = load_trajectory(TEN)
-    loops = {n: c.closed_loop for n, c in analysis.certificates.items()}
-    schedule = predict_schedule(spec, plan, closed_loops=loops)
-    return spec, analysis, plan, schedule, loops
+    return spec, analysis, plan, nominal_run(spec, plan)
 
 
-def _tiled(schedule, copies: int):
-    period = schedule.duration
-    switches = tuple(dataclasses.replace(s, time=s.time + k * period)
-                     for k in range(copies) for s in schedule.switches)
-    return dataclasses.replace(schedule, switches=switches, duration=period * copies)
+def _tiled(run, copies: int):
+    """The run repeated ``copies`` times, each copy shifted by the run's span."""
+    import numpy as np
+
+    period = float(run.times[-1]) + run.dt
+    shift = lambda k, items: tuple(dataclasses.replace(s, time=s.time + k * period) for s in items)
+    return dataclasses.replace(
+        run, times=np.concatenate([run.times + k * period for k in range(copies)]),
+        modes=run.modes * copies, lyapunov=np.tile(run.lyapunov, copies), errors=run.errors * copies,
+        switches=sum((shift(k, run.switches) for k in range(copies)), ()),
+        planner_events=tuple((t + k * period, e) for k in range(copies) for t, e in run.planner_events),
+        decisions=tuple((t + k * period, tried, v) for k in range(copies) for t, tried, v in run.decisions),
+        saturation=tuple((t + k * period, m, s) for k in range(copies) for t, m, s in run.saturation))
+
+
+def _walk_10():
+    _, analysis, _, run = _prepared()
+    return analysis, run
 
 
 def _tiled_10000():
-    _, analysis, _, schedule, _ = _prepared()
-    return analysis, _tiled(schedule, 1111)
+    _, analysis, _, run = _prepared()
+    return analysis, _tiled(run, 1111)
 
 
 def _check(state):
-    from verify.concrete import check_schedule
+    from verify.concrete import check_run
 
-    analysis, schedule = state
-    return check_schedule(analysis, schedule)
+    analysis, run = state
+    return check_run(analysis, run)
 
 
 def _growth() -> str:
-    _, analysis, _, schedule, _ = _prepared()
+    _, analysis, _, run = _prepared()
     points = []
     for copies in (1, 10, 100, 1111):
-        tiled = _tiled(schedule, copies)
+        tiled = _tiled(run, copies)
         start = time.perf_counter()
         _check((analysis, tiled))
         points.append(f"{9 * copies + 1}wp {1e3 * (time.perf_counter() - start):.1f}ms")
     return "growth " + ", ".join(points)
 
 
-def _predict(state):
-    from verify.schedule import predict_schedule
+def _run(state):
+    from verify.run import nominal_run
 
-    spec, _, plan, _, loops = state
-    return predict_schedule(spec, plan, closed_loops=loops)
+    spec, _, plan, _ = state
+    return nominal_run(spec, plan)
 
 
 def _end_to_end(state):
     from verify.check import check_trajectory
 
-    spec, _, plan, _, _ = state
+    spec, _, plan, _ = state
     return check_trajectory(spec, plan)
 
 
@@ -129,11 +138,10 @@ def _cli(_state) -> None:
 
 
 BENCHMARKS = [
-    Benchmark(name="verify.concrete.10wp", setup=lambda: _prepared()[1::2], run=_check, budget=0.020,
-              number=20, repeat=15),
-    Benchmark(name="verify.concrete.10000wp", setup=_tiled_10000, run=_check,
-              budget=2.0, number=1, repeat=5, note=_growth),
-    Benchmark(name="verify.predict.10wp", setup=_prepared, run=_predict, budget=0.020, number=1, repeat=15),
+    Benchmark(name="verify.walk.10wp", setup=_walk_10, run=_check, budget=0.020, number=5, repeat=15),
+    Benchmark(name="verify.walk.10000wp", setup=_tiled_10000, run=_check,
+              budget=2.0, number=1, repeat=3, note=_growth),
+    Benchmark(name="verify.run.10wp", setup=_prepared, run=_run, budget=0.020, number=1, repeat=15),
     Benchmark(name="verify.check.10wp", setup=_prepared, run=_end_to_end, budget=0.020,
               number=1, repeat=15),
     Benchmark(name="verify.symbolic.default", setup=_symbolic_setup, run=_symbolic, budget=2.0,

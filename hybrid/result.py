@@ -39,7 +39,8 @@ from types import MappingProxyType
 
 import numpy as np
 
-from hybrid.outcome import branicky_violations, goal_errors, untaken_events, visits
+from hybrid.outcome import (BRANICKY_TOLERANCE, GOAL_TOLERANCE, branicky_tolerance, branicky_violations, goal_errors,
+                            goal_tolerance, untaken_events, visits)
 
 __all__ = ["SimulationResult", "TraceRecorder", "COLUMNS", "goal_tolerance", "branicky_tolerance"]
 
@@ -51,59 +52,6 @@ COLUMNS = (("t", "mode", "x", "y", "theta", "vx", "vy", "omega", "x_ref", "y_ref
 
 #: The reference counts as acquired once a driving mode tracks it this closely (m).
 ACQUIRED_M = 0.05
-#: Default of ``simulation.branicky_tolerance``: rises of ``V_j`` within a visit below it are no violation.
-BRANICKY_TOLERANCE = 1e-6
-#: Default of ``simulation.goal_tolerance``: final position (m) and heading (rad) error of a completed run.
-GOAL_TOLERANCE = {"position": 0.05, "heading": 0.035}
-
-
-def goal_tolerance(spec) -> dict[str, float]:
-    """``simulation.goal_tolerance`` of a spec with its defaults (:data:`GOAL_TOLERANCE`).
-
-    Raises
-    ------
-    SpecError
-        Not a mapping, an unknown key, or a value that is not a positive number — located.
-    """
-    from automata.errors import SpecError
-    from hybrid.robot_spec import is_finite_number
-
-    given = spec.simulation.get("goal_tolerance")
-    if given is None:
-        return dict(GOAL_TOLERANCE)
-    if not isinstance(given, Mapping):
-        raise SpecError(f"goal_tolerance must be a mapping {{position: m, heading: rad}}, found {given!r}",
-                        where=spec.where("simulation.goal_tolerance"))
-    out = dict(GOAL_TOLERANCE)
-    for key, value in given.items():
-        where = spec.where(f"simulation.goal_tolerance.{key}")
-        if key not in GOAL_TOLERANCE:
-            raise SpecError(f"unknown goal_tolerance key {key!r}; expected one of {sorted(GOAL_TOLERANCE)}",
-                            where=where)
-        if not (is_finite_number(value) and value > 0):
-            raise SpecError(f"goal_tolerance.{key} must be a positive number, found {value!r}", where=where)
-        out[key] = float(value)
-    return out
-
-
-def branicky_tolerance(spec) -> float:
-    """``simulation.branicky_tolerance`` of a spec (default :data:`BRANICKY_TOLERANCE`).
-
-    Raises
-    ------
-    SpecError
-        A value that is not a non-negative number — located.
-    """
-    from automata.errors import SpecError
-    from hybrid.robot_spec import is_finite_number
-
-    value = spec.simulation.get("branicky_tolerance", BRANICKY_TOLERANCE)
-    if not (is_finite_number(value) and value >= 0):
-        raise SpecError(f"branicky_tolerance must be a non-negative number (units of V), found {value!r}",
-                        where=spec.where("simulation.branicky_tolerance"))
-    return float(value)
-
-
 @dataclass(frozen=True, eq=False)
 class SimulationResult:
     """A finished simulation (frozen).

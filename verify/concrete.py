@@ -235,8 +235,8 @@ def _limits(run, visit_of, departed_after) -> tuple[list[Counterexample], list[s
 def _vacuous(analysis, run) -> list[Counterexample]:
     """No SAFE without the goal: untaken planner events, a run that does not end at rest on the goal,
     Branicky's condition broken."""
-    from hybrid.outcome import branicky_violations, goal_errors, untaken_events, visits
-    from hybrid.result import branicky_tolerance, goal_tolerance
+    from hybrid.outcome import (branicky_tolerance, branicky_violations, goal_errors, goal_tolerance,
+                                untaken_events, visits)
 
     spec = analysis.spec
     out = []
