@@ -5,12 +5,13 @@ Heavy modules load on first use, so ``import hybrid`` stays cheap.
 
 from importlib import import_module
 
-__all__ = ["Robot", "Supervisor", "Command", "load_trajectory", "simulate", "SimulationResult"]
+__all__ = ["Robot", "Supervisor", "Command", "Saturation", "load_trajectory", "simulate", "SimulationResult"]
 
 _HOME = {
     "Robot": "hybrid.robot",
     "Supervisor": "hybrid.supervisor",
     "Command": "hybrid.supervisor",
+    "Saturation": "hybrid.supervisor",
     "load_trajectory": "hybrid.trajectory",
     "simulate": "hybrid.simulator",
     "SimulationResult": "hybrid.result",

@@ -15,40 +15,43 @@ rate and the four steering rates that realize it without wheel slip.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, field
-
+from operator import mul
 import numpy as np
 
 from automata.errors import SpecError
 
 from hybrid.kinematics import as_floats
 from hybrid.measurement import wrap_pi
+from hybrid.records import FloatVector, FrozenRecord
 from hybrid.robot_spec import is_finite_number
 
-__all__ = ["ControlOutput", "AXIS_INDEX", "error_state", "body_to_field", "field_to_body",
-           "common_wheel_angle", "positive_setting"]
+__all__ = ["ControlOutput", "AXIS_INDEX", "error_state", "error_values", "axis_positions", "field_velocity",
+           "gain_rows", "gain_times",
+           "body_to_field", "field_to_body", "common_wheel_angle", "positive_setting"]
 
 #: Position of a design axis in the posture ``xi = (X, Y, theta)``.
 AXIS_INDEX = {"x": 0, "y": 1, "theta": 2}
 _THETA = AXIS_INDEX["theta"]
 
 
-@dataclass(frozen=True, eq=False)
-class ControlOutput:
-    """What a mode's controller asks of the robot for one tick.
+class ControlOutput(FrozenRecord):
+    """What a mode's controller asks of the robot for one tick (frozen).
+
+    The vector fields are kept as the floats the controller computed and read
+    as numpy arrays (:mod:`hybrid.records`); the supervisor reads the floats.
 
     Parameters
     ----------
-    twist_rate : ndarray, shape (3,)
+    twist_rate : sequence of float, shape (3,)
         Desired body-frame twist derivative ``(vx_dot, vy_dot, omega_dot)``.
-    steering_rates : ndarray, shape (4,)
+    steering_rates : sequence of float, shape (4,)
         Wheel steering rates (rad/s) consistent with ``twist_rate``.
-    error : ndarray
+    error : sequence of float
         The mode's error state ``x`` in its design's coordinates.
     nu : float
         Driving-rate input (``eta_dot``) of the tracking modes; the signed
         acceleration along the wheels otherwise.
-    zeta : ndarray, shape (2,)
+    zeta : sequence of float, shape (2,)
         Steering rates of the control pair (tracking modes), else zeros.
     singular : bool
         The law met a singular configuration and used a regularized inverse.
@@ -62,15 +65,17 @@ class ControlOutput:
         The pair's driving rate (tracking laws).
     """
 
-    twist_rate: np.ndarray
-    steering_rates: np.ndarray
-    error: np.ndarray
-    nu: float = 0.0
-    zeta: np.ndarray = field(default_factory=lambda: np.zeros(2))
-    singular: bool = False
-    follow_twist: bool = True
-    pair: tuple[int, int] | None = None
-    eta: float = 0.0
+    twist_rate = FloatVector()
+    steering_rates = FloatVector()
+    error = FloatVector()
+    zeta = FloatVector()
+
+    def __init__(self, twist_rate, steering_rates, error, nu: float = 0.0, zeta=(0.0, 0.0),
+                 singular: bool = False, follow_twist: bool = True, pair: tuple[int, int] | None = None,
+                 eta: float = 0.0) -> None:
+        d = self.__dict__
+        d["_twist_rate"], d["_steering_rates"], d["_error"], d["_zeta"] = twist_rate, steering_rates, error, zeta
+        d["nu"], d["singular"], d["follow_twist"], d["pair"], d["eta"] = nu, singular, follow_twist, pair, eta
 
 
 def field_to_body(theta: float, vector) -> np.ndarray:
@@ -99,12 +104,50 @@ def error_state(axes, pose, velocity, ref_pose, ref_velocity) -> np.ndarray:
     pose, velocity, ref_pose, ref_velocity : array_like, shape (3,)
         Field-frame posture and posture rate of the robot and the reference.
     """
-    pose, ref_pose = as_floats(pose), as_floats(ref_pose)
-    velocity, ref_velocity = as_floats(velocity), as_floats(ref_velocity)
-    index = [AXIS_INDEX[axis] for axis in axes]
-    x = [wrap_pi(ref_pose[i] - pose[i]) if i == _THETA else ref_pose[i] - pose[i] for i in index]
+    return np.array(error_values(axis_positions(axes), as_floats(pose), as_floats(velocity),
+                                 as_floats(ref_pose), as_floats(ref_velocity)), dtype=float)
+
+
+def axis_positions(axes) -> tuple[int, ...]:
+    """The positions in the posture ``(X, Y, theta)`` of design axes (:data:`AXIS_INDEX`)."""
+    return tuple(AXIS_INDEX[axis] for axis in axes)
+
+
+def error_values(index, pose, velocity, ref_pose, ref_velocity) -> list[float]:
+    """:func:`error_state` on sequences of floats, ``index`` from :func:`axis_positions` (the tick path)."""
+    x = [ref_pose[i] - pose[i] for i in index]
+    if _THETA in index:
+        k = index.index(_THETA)
+        x[k] = wrap_pi(x[k])
     x += [ref_velocity[i] - velocity[i] for i in index]
-    return np.array(x, dtype=float)
+    return x
+
+
+def gain_rows(gain) -> tuple[tuple[float, ...], ...]:
+    """A design's gain matrix ``K`` as rows of floats (for :func:`gain_times`)."""
+    return tuple(tuple(row) for row in np.asarray(gain, dtype=float).tolist())
+
+
+def gain_times(rows, x) -> list[float]:
+    """``K x`` for ``K`` as rows of floats (:func:`gain_rows`) and ``x`` a sequence of floats.
+
+    Each entry is summed left to right (unrolled for the designs' 4- and 6-vectors).
+    """
+    if len(x) == 6:
+        x0, x1, x2, x3, x4, x5 = x
+        return [k0 * x0 + k1 * x1 + k2 * x2 + k3 * x3 + k4 * x4 + k5 * x5 for k0, k1, k2, k3, k4, k5 in rows]
+    if len(x) == 4:
+        x0, x1, x2, x3 = x
+        return [k0 * x0 + k1 * x1 + k2 * x2 + k3 * x3 for k0, k1, k2, k3 in rows]
+    return [sum(map(mul, row, x)) for row in rows]
+
+
+def field_velocity(values) -> tuple[float, float, float]:
+    """``xi_dot = R(theta)^T twist`` of a measured state ``values`` (10 floats,
+    :attr:`hybrid.measurement.Measurement.values`)."""
+    theta, vx, vy, w = values[2], values[7], values[8], values[9]
+    c, s = math.cos(theta), math.sin(theta)
+    return (c * vx - s * vy, s * vx + c * vy, w)
 
 
 def common_wheel_angle(beta) -> float:

@@ -27,10 +27,15 @@ import math
 import numpy as np
 
 from automata.errors import SpecError
-from hybrid.control_law import (ControlOutput, common_wheel_angle, error_state, field_to_body,
-                                positive_setting)
+from hybrid import kinematics as kin
+from hybrid.control_law import (ControlOutput, axis_positions, common_wheel_angle, error_state, error_values,
+                                field_velocity, gain_rows, gain_times, positive_setting)
 
-__all__ = ["CrossDrivingController", "TranslationController", "translation_law", "translation_settings"]
+__all__ = ["CrossDrivingController", "TranslationController", "translation_law", "translation_values",
+           "translation_settings"]
+
+#: Posture positions of the translational design axes (x, y).
+XY = axis_positions(("x", "y"))
 
 def translation_law(robot, pose, beta, twist, accel, *, speed_floor: float, omega_gain: float):
     """Realize a field-frame translational acceleration with parallel wheels.
@@ -55,11 +60,18 @@ def translation_law(robot, pose, beta, twist, accel, *, speed_floor: float, omeg
     along : float
         ``v_dot``, the acceleration along the wheels.
     """
-    theta = float(pose[2])
-    vx, vy, w = float(twist[0]), float(twist[1]), float(twist[2])
-    a_body = field_to_body(theta, (float(accel[0]), float(accel[1]), 0.0))
+    twist_rate, rates, along = translation_values(robot, float(pose[2]), kin.as_floats(beta), kin.as_floats(twist),
+                                                  kin.as_floats(accel), speed_floor, omega_gain)
+    return np.array(twist_rate), np.array(rates, dtype=float), along
+
+
+def translation_values(robot, theta: float, beta, twist, accel, speed_floor: float, omega_gain: float):
+    """:func:`translation_law` on floats (the tick path): ``(twist_rate, steering_rates, along)`` as a
+    3-tuple, a list of 4 and a float; ``beta``, ``twist``, ``accel`` sequences of floats."""
+    vx, vy, w = twist
+    c, s = math.cos(theta), math.sin(theta)
     # the body twist derivative that gives this field acceleration while yawing at w
-    ax, ay = float(a_body[0]) + w * vy, float(a_body[1]) - w * vx
+    ax, ay = (c * accel[0] + s * accel[1]) + w * vy, (-s * accel[0] + c * accel[1]) - w * vx
     speed = math.hypot(vx, vy)
     if speed > speed_floor:
         ux, uy = vx / speed, vy / speed
@@ -70,9 +82,8 @@ def translation_law(robot, pose, beta, twist, accel, *, speed_floor: float, omeg
     v = vx * ux + vy * uy
     along = ax * ux + ay * uy
     perp = (-ax * uy + ay * ux) * v * v / (v * v + speed_floor * speed_floor)
-    twist_rate = np.array([along * ux - perp * uy, along * uy + perp * ux, -omega_gain * w])
-    rates = np.array(robot.wheel_angle_rates(beta, twist, twist_rate), dtype=float)
-    return twist_rate, rates, along
+    twist_rate = (along * ux - perp * uy, along * uy + perp * ux, -omega_gain * w)
+    return twist_rate, kin.wheel_angle_rate_values(twist, twist_rate, robot.xs, robot.ys), along
 
 
 def translation_settings(mode, spec) -> tuple[float, float]:
@@ -110,12 +121,13 @@ class TranslationController:
         self.robot = robot
         self.speed_floor, self.omega_gain = translation_settings(mode, spec)
         self.gain = mode.design.gain
+        self._gain_rows = gain_rows(self.gain)
 
     def realize(self, measurement, accel, x) -> ControlOutput:
-        """The output that realizes the field acceleration ``accel``, reporting the error ``x``."""
-        twist_rate, rates, along = translation_law(self.robot, measurement.pose, measurement.beta,
-                                                   measurement.twist, accel, speed_floor=self.speed_floor,
-                                                   omega_gain=self.omega_gain)
+        """The output that realizes the field acceleration ``accel`` (2 floats), reporting the error ``x``."""
+        v = measurement.values
+        twist_rate, rates, along = translation_values(self.robot, v[2], v[3:7], v[7:10], accel, self.speed_floor,
+                                                      self.omega_gain)
         return ControlOutput(twist_rate, rates, x, along)
 
 
@@ -143,6 +155,7 @@ class CrossDrivingController(TranslationController):
 
     def command(self, t, measurement, reference, memory) -> ControlOutput:
         """``a = xi_ddot_ref + K3 x3`` on (x, y), realized by :func:`translation_law`."""
-        x = self.error(t, measurement, reference, memory)
-        accel = np.asarray(reference.acceleration[:2], dtype=float) + self.gain @ x
-        return self.realize(measurement, accel, x)
+        v, r = measurement.values, reference.values
+        x = error_values(XY, v[0:3], field_velocity(v), r[0:3], r[3:6])
+        kx, ky = gain_times(self._gain_rows, x)
+        return self.realize(measurement, (r[6] + kx, r[7] + ky), x)

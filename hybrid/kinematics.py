@@ -34,6 +34,7 @@ __all__ = [
     "wheel_velocities",
     "wheel_states",
     "wheel_angle_rates",
+    "wheel_angle_rate_values",
     "rolling_rows",
     "sliding_rows",
 ]
@@ -204,15 +205,21 @@ def wheel_angle_rates(twist: Sequence[float], twist_rate: Sequence[float],
     With ``u_i`` the velocity of wheel centre i, ``β̇_i = (u_x u̇_y − u_y u̇_x)/|u_i|²``
     (independent of the 180° representative). Wheels at rest get rate 0.
     """
-    vx, vy, om = as_floats(twist)
-    ax, ay, aw = as_floats(twist_rate)
+    return np.array(wheel_angle_rate_values(as_floats(twist), as_floats(twist_rate), xs, ys))
+
+
+def wheel_angle_rate_values(twist: Sequence[float], twist_rate: Sequence[float],
+                            xs: Sequence[float], ys: Sequence[float]) -> list[float]:
+    """:func:`wheel_angle_rates` of float sequences, as a list (the tick path)."""
+    vx, vy, om = twist
+    ax, ay, aw = twist_rate
     rates = []
     for x, y in zip(xs, ys):
         ux, uy = vx - om * y, vy + om * x                   # the wheel centre's velocity ...
         dx, dy = ax - aw * y, ay + aw * x                   # ... and its rate
         sq = ux * ux + uy * uy
         rates.append(0.0 if sq <= SPEED_EPS * SPEED_EPS else (ux * dy - uy * dx) / sq)
-    return np.array(rates)
+    return rates
 
 
 def rolling_rows(beta, xs, ys) -> np.ndarray:

@@ -22,6 +22,7 @@ import math
 from bisect import bisect_right
 from collections.abc import Mapping
 from dataclasses import dataclass
+from functools import cached_property
 
 import numpy as np
 
@@ -98,6 +99,11 @@ class Measurement:
     twist: np.ndarray
     variables: Mapping[str, float]
 
+    @cached_property
+    def values(self) -> tuple[float, ...]:
+        """The measured state as 10 floats ``(X, Y, theta, beta1..beta4, vx, vy, omega)`` (read by the tick)."""
+        return (*kin.as_floats(self.pose), *kin.as_floats(self.beta), *kin.as_floats(self.twist))
+
     @property
     def velocity(self) -> np.ndarray:
         """Field-frame posture rate ``xi_dot = R(theta)^T twist``."""
@@ -135,6 +141,11 @@ class ReferenceSample:
     start_pose: np.ndarray | None = None
     start_direction: np.ndarray | None = None
 
+    @cached_property
+    def values(self) -> tuple[float, ...]:
+        """``pose``, ``velocity``, ``acceleration`` as 9 floats (the tick path reads these)."""
+        return (*kin.as_floats(self.pose), *kin.as_floats(self.velocity), *kin.as_floats(self.acceleration))
+
     @classmethod
     def at_rest(cls, pose) -> "ReferenceSample":
         """A reference holding ``pose`` (for embedding and tests)."""
@@ -149,7 +160,8 @@ class ReferenceSampler:
     ----------
     reference : object
         Has ``pose(t)``, ``velocity(t)``, ``acceleration(t)`` (field-frame
-        (3,) arrays; or all three at once from ``state(t)``), ``events``
+        (3,) arrays; or all three at once from ``state(t)``, or as 9 floats
+        from ``values(t)``, as :class:`hybrid.reference.Reference`), ``events``
         (tuple of ``(time, name)``) and ``duration``.
     lookahead : float
         Horizon (s) over which the first motion after a start is measured.
@@ -168,6 +180,7 @@ class ReferenceSampler:
                              for ts in starts]
         self._end_pose = np.asarray(reference.pose(self.duration), dtype=float)
         self._event_times = [te for te, _ in self.events]
+        self._values = callable(getattr(reference, "values", None))
 
     def _direction(self, t_start: float, lookahead: float) -> np.ndarray | None:
         later = [t for t, _ in self.events if t > t_start + _TINY]
@@ -189,14 +202,18 @@ class ReferenceSampler:
         else:
             rest, start_pose, start_dir = self._start_poses[k], self._start_poses[k], self._start_dirs[k]
         tc = min(max(t, 0.0), self.duration)
-        pose, velocity, acceleration = self._state(tc)
-        return ReferenceSample(pose, velocity, acceleration, raised, rest, start_pose, start_dir)
-
-    def _state(self, t: float):
         ref = self.reference
+        if self._values:
+            values = ref.values(tc)
+            out = ReferenceSample(np.array(values[0:3]), np.array(values[3:6]), np.array(values[6:9]), raised, rest,
+                                  start_pose, start_dir)
+            out.__dict__["values"] = values          # the cached floats of ReferenceSample.values
+            return out
         if hasattr(ref, "state"):
-            return ref.state(t)
-        return ref.pose(t), ref.velocity(t), ref.acceleration(t)
+            pose, velocity, acceleration = ref.state(tc)
+        else:
+            pose, velocity, acceleration = ref.pose(tc), ref.velocity(tc), ref.acceleration(tc)
+        return ReferenceSample(pose, velocity, acceleration, raised, rest, start_pose, start_dir)
 
 
 def _eta(xs, ys, i: int, j: int, b_first: float, b_second: float, twist) -> float:
@@ -233,7 +250,9 @@ def measure(state, reference: ReferenceSample, robot) -> Measurement:
         "eta12": _eta(xs, ys, 0, 1, b[0], b[1], w),
         "eta34": _eta(xs, ys, 2, 3, b[2], b[3], w),
         "speed": math.hypot(w[0], w[1]),
-        "heading_error": wrap_pi(float(reference.pose[2]) - values[2]),
+        "heading_error": wrap_pi(reference.values[2] - values[2]),
         "beta_spread": beta_spread(b),
     }
-    return Measurement(s[0:3], s[3:7], s[7:10], variables)
+    out = Measurement(s[0:3], s[3:7], s[7:10], variables)
+    out.__dict__["values"] = values                  # the cached floats of Measurement.values
+    return out

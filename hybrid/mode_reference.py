@@ -255,14 +255,24 @@ class ModeReference:
         ValueError
             For kind ``"trajectory"``, whose pose is the plan's (see :meth:`at`).
         """
+        values = self.values(t, heading=heading)
+        return np.array(values[0:3]), np.array(values[3:6])
+
+    def values(self, t: float, *, heading: float = 0.0) -> tuple[float, ...]:
+        """:meth:`pose_velocity` as 6 floats ``(x, y, heading, x_dot, y_dot, 0)`` (the tick path).
+
+        Raises
+        ------
+        ValueError
+            For kind ``"trajectory"``.
+        """
         if self.kind == "hold":
-            return np.array([self.point[0], self.point[1], heading]), np.zeros(3)
+            return (self.point[0], self.point[1], heading, 0.0, 0.0, 0.0)
         if self.kind != "start":
             raise ValueError(f"a {self.kind!r} reference has no pose of its own")
         s = self.speed * (t - self.time)
         dx, dy = self.direction
-        return (np.array([self.point[0] + dx * s, self.point[1] + dy * s, heading]),
-                np.array([dx * self.speed, dy * self.speed, 0.0]))
+        return (self.point[0] + dx * s, self.point[1] + dy * s, heading, dx * self.speed, dy * self.speed, 0.0)
 
     def at(self, t: float, reference) -> tuple[np.ndarray, np.ndarray]:
         """``(pose, velocity)`` tracked at time ``t`` against a trajectory reference.

@@ -203,6 +203,11 @@ class Reference:
         out = self._evaluate(t)
         return np.array(out[0:3]), np.array(out[3:6]), np.array(out[6:9])
 
+    def values(self, t: float) -> tuple[float, ...]:
+        """:meth:`state` at ``t`` as 9 floats ``(x, y, theta, x_dot, y_dot, theta_dot, x_ddot, y_ddot,
+        theta_ddot)`` (no arrays: the simulator's tick reads these)."""
+        return self._evaluate(t)
+
     def phase_at(self, t: float) -> Phase:
         """The planner phase at ``t`` (an event at ``t`` has already happened)."""
         return self._phases[max(bisect_right(self._phase_times, t) - 1, 0)]

@@ -34,8 +34,10 @@ from __future__ import annotations
 
 import math
 
-from hybrid.control_law import ControlOutput, error_state
-from hybrid.cross_driving import TranslationController
+import numpy as np
+
+from hybrid.control_law import ControlOutput, error_values, field_velocity, gain_times
+from hybrid.cross_driving import XY, TranslationController
 from hybrid.mode_reference import (ModeReference, RestSettings, align_command, next_motion_direction,
                                    start_line, start_speed, stop_aligns)
 
@@ -52,8 +54,13 @@ class _RestController(TranslationController):
 
     def error(self, t, measurement, reference, memory: ModeReference):
         """The error state on ``(x, y)`` against the memory's reference (its heading is not used)."""
-        ref_pose, ref_vel = memory.pose_velocity(t)
-        return error_state(("x", "y"), measurement.pose, measurement.velocity, ref_pose, ref_vel)
+        return np.array(self._error(t, measurement, memory))
+
+    @staticmethod
+    def _error(t, measurement, memory: ModeReference) -> list[float]:
+        """:meth:`error` as a list of floats (the tick path)."""
+        v, ref = measurement.values, memory.values(t)
+        return error_values(XY, v[0:3], field_velocity(v), ref[0:3], ref[3:6])
 
 
 class StartController(_RestController):
@@ -84,8 +91,8 @@ class StartController(_RestController):
 
     def command(self, t, measurement, reference, memory: ModeReference) -> ControlOutput:
         """Track the line with the cross-driving law."""
-        x = self.error(t, measurement, reference, memory)
-        return self.realize(measurement, self.gain @ x, x)
+        x = self._error(t, measurement, memory)
+        return self.realize(measurement, gain_times(self._gain_rows, x), x)
 
 
 class StopController(_RestController):
@@ -109,11 +116,11 @@ class StopController(_RestController):
 
     def command(self, t, measurement, reference, memory: ModeReference) -> ControlOutput:
         """Brake toward the hold point; at rest, align the wheels for the next start."""
-        x = self.error(t, measurement, reference, memory)
+        x = self._error(t, measurement, memory)
         direction = next_motion_direction(measurement.pose, reference, self.rest.approach_tol)
         if stop_aligns(measurement.variables["speed"], direction, self.rest,
-                       position_error=math.hypot(float(x[0]), float(x[1]))):
+                       position_error=math.hypot(x[0], x[1])):
             twist_rate, rates = align_command(measurement.pose, measurement.beta, measurement.twist, direction,
                                               self.rest)
             return ControlOutput(twist_rate, rates, x, 0.0, follow_twist=False)
-        return self.realize(measurement, self.gain @ x, x)
+        return self.realize(measurement, gain_times(self._gain_rows, x), x)

@@ -39,6 +39,8 @@ from types import MappingProxyType
 
 import numpy as np
 
+from hybrid.records import floats_of
+
 __all__ = ["SimulationResult", "TraceRecorder", "COLUMNS", "goal_tolerance", "branicky_tolerance"]
 
 COLUMNS = (("t", "mode", "x", "y", "theta", "vx", "vy", "omega", "x_ref", "y_ref", "theta_ref",
@@ -353,10 +355,10 @@ class TraceRecorder:
         self._t.append(float(t))
         self._modes.append(command.mode)
         self._states.append(state.tolist())
-        self._refs.append(reference.pose.tolist())
-        torques = _ZERO4 if command.torques is None else command.torques.tolist()
-        self._commands.append((*command.wheel_angles.tolist(), *command.steering_rates.tolist(), *torques,
-                               lyapunov))
+        self._refs.append(reference.values[0:3])
+        torques = floats_of(command, "torques")
+        self._commands.append((*floats_of(command, "wheel_angles"), *floats_of(command, "steering_rates"),
+                               *(_ZERO4 if torques is None else torques), lyapunov))
         v = measured.variables
         self._eta.append((v["eta12"], v["eta34"]))
 

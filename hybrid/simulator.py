@@ -47,7 +47,8 @@ from hybrid.mode_reference import RestSettings, initial_wheels
 from hybrid.result import SimulationResult, TraceRecorder, branicky_tolerance, goal_tolerance
 from hybrid.robot import Robot
 from hybrid.robot_spec import check_keys, is_finite_number
-from hybrid.supervisor import Supervisor
+from hybrid.records import floats_of
+from hybrid.supervisor import InputError, Supervisor
 
 __all__ = ["simulate", "rk4_segment", "exact_kinematic_segment", "PLANTS", "INTEGRATORS", "SETTLE_SPEED",
            "SETTLE_ALLOWANCE"]
@@ -87,9 +88,9 @@ def exact_kinematic_segment(robot, s0: np.ndarray, act, dt: float) -> np.ndarray
     ``Command`` (only ``steering_rates`` and ``twist_rate`` are read).
     """
     top = robot.limits.steering_rate
-    rates = [top if r > top else -top if r < -top else r for r in act.steering_rates.tolist()]
+    rates = [top if r > top else -top if r < -top else r for r in floats_of(act, "steering_rates")]
     x, y, th0, b1, b2, b3, b4, vx0, vy0, w0 = s0.tolist()
-    ax, ay, aw = act.twist_rate.tolist()
+    ax, ay, aw = floats_of(act, "twist_rate")
     for node, weight in _GAUSS3:
         tau = node * dt
         th = th0 + w0 * tau + 0.5 * aw * tau * tau
@@ -227,14 +228,14 @@ def simulate(spec, trajectory, *, plant: str | None = None, seed: int | None = N
         sample = sampler.sample(t, t_prev)
         seen = model.measure(state)
         measured = measure(seen, sample, robot)
-        command = supervisor.step(t, measured, sample)
+        try:
+            command = supervisor.step(t, measured, sample)
+        except InputError as err:       # a non-finite or absurd state: the closed loop has diverged
+            raise SimulationError(f"the simulation diverged at t = {t:.3f} s ({err})", where=plan.source) from err
         true_v = command.lyapunov
         if noisy:
             true_v = supervisor.lyapunov(t, measure(state, sample, robot), sample)
         recorder.record(t, state, sample, command, measured, true_v)
-        if not np.isfinite(state).all():
-            raise SimulationError(f"the simulation diverged at t = {t:.3f} s (non-finite state)",
-                                  where=plan.source)
         completed = t >= sampler.duration and command.mode in stop_modes and _at_rest(state)
         if completed or t >= limit - 1e-9:
             break

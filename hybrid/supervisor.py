@@ -15,7 +15,8 @@ Each :meth:`Supervisor.step`:
    :class:`SwitchEvent`;
 3. computes the mode's control output with the controller its ``controller``
    kind names, then applies the actuator limits (wheel speed, steering rate,
-   drive torque);
+   drive torque) and reports each limit that changed the command as a
+   :class:`Saturation`;
 4. turns the controller's steering into wheel-angle commands for the end of
    the hold: a moving wheel is commanded to the plane angle of its velocity
    under the held twist rate (the zero-order-hold discretization of the
@@ -26,7 +27,15 @@ Each :meth:`Supervisor.step`:
    ``robot.limits.wheel_angle_step`` — across mode switches too (bumpless).
 
 Plain numbers in and out, no I/O, no global state: two supervisors fed the
-same ticks give the same commands.
+same ticks give the same commands. A measurement or reference with a
+component that is not a finite number of magnitude at most ``1e12`` is
+refused (:class:`InputError`, a ``ValueError``) before anything changes.
+
+The tick works on plain floats (``Measurement.values``,
+``ReferenceSample.values``, the controllers' float outputs): numpy arrays of
+three or four entries cost more to build than the arithmetic. The
+:class:`Command`'s vector fields are numpy arrays built when first read
+(:mod:`hybrid.records`).
 """
 
 from __future__ import annotations
@@ -34,21 +43,25 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 from functools import cached_property
+from operator import mul
 from pathlib import Path
 
 import numpy as np
 
 from automata.errors import SpecError
+from hybrid.control_law import gain_times
 from hybrid.cross_driving import CrossDrivingController
 from hybrid.kinematics import as_floats
-from hybrid.measurement import Measurement, ReferenceSample, measure, wrap_half_pi, wrap_pi
+from hybrid.measurement import Measurement, ReferenceSample, measure
 from hybrid.plants import Actuation
+from hybrid.records import FloatVector, FrozenRecord, floats_of, storage_name
 from hybrid.rest import StartController, StopController
 from hybrid.robot import Robot
 from hybrid.robot_spec import is_finite_number
 from hybrid.tracking import TrackingController
 
-__all__ = ["Supervisor", "Command", "SwitchEvent", "CONTROLLERS"]
+__all__ = ["Supervisor", "Command", "Saturation", "SwitchEvent", "InputError", "CONTROLLERS", "ACTUATORS",
+           "MAX_INPUT", "SATURATION_TOL"]
 
 #: Controller kind (a mode's ``controller``) to its implementation.
 CONTROLLERS = {
@@ -61,6 +74,70 @@ CONTROLLERS = {
 #: Wheels faster than this (m/s) are steered to end each hold tangent to their velocity.
 _TANGENT_SPEED = 0.01
 _TANGENT_SQ = _TANGENT_SPEED * _TANGENT_SPEED
+#: The actuator kinds a :class:`Saturation` names, in the order the tick applies their limits.
+ACTUATORS = ("wheel_speed", "steering_rate", "wheel_angle_step", "drive_torque")
+#: A limit is reported only when the demand exceeds it by more than this relative amount.
+SATURATION_TOL = 1e-9
+#: Largest magnitude of an input component that :meth:`Supervisor.step` accepts.
+MAX_INPUT = 1e12
+_INF = math.inf
+_PI, _HALF_PI, _TWO_PI = math.pi, 0.5 * math.pi, 2.0 * math.pi
+_TWIST_RATE, _STEERING_RATES, _ZETA, _ERROR = (storage_name(f) for f in ("twist_rate", "steering_rates", "zeta",
+                                                                         "error"))
+atan2, cos, sin, hypot = math.atan2, math.cos, math.sin, math.hypot
+
+
+class InputError(ValueError):
+    """A measurement or reference component given to :meth:`Supervisor.step` is not a finite
+    number of magnitude at most :data:`MAX_INPUT`."""
+
+
+@dataclass(frozen=True)
+class Saturation:
+    """One actuator limit that changed a tick's command.
+
+    Parameters
+    ----------
+    actuator : str
+        Which limit (:data:`ACTUATORS`):
+
+        * ``"wheel_speed"`` -- the wheel would roll faster than
+          ``limits.wheel_speed`` (m/s) at the end of the hold under the
+          controller's twist rate, and the part of the twist rate along the
+          twist was removed;
+        * ``"steering_rate"`` -- the wheel's steering rate, or the step of its
+          angle command in one period divided by the period, exceeded
+          ``limits.steering_rate`` (rad/s);
+        * ``"wheel_angle_step"`` -- the step of the wheel's angle command
+          exceeded ``limits.wheel_angle_step`` (rad), and that limit, not the
+          steering rate, bound the step (``wheel_angle_step < steering_rate *
+          dt``);
+        * ``"drive_torque"`` -- the wheel's drive torque exceeded
+          ``limits.drive_torque`` (N m) and all four torques were scaled into
+          the limit.
+    wheel : int or None
+        The wheel, 0..3 (the four limits above are per wheel: one entry per
+        wheel beyond its limit); None is reserved for a limit of the whole
+        robot.
+    demanded : float
+        The magnitude demanded before the limit (units of the limit).
+    allowed : float
+        The limit.
+    """
+
+    actuator: str
+    wheel: int | None
+    demanded: float
+    allowed: float
+
+    def to_dict(self) -> dict:
+        """JSON-ready form."""
+        return {"actuator": self.actuator, "wheel": self.wheel, "demanded": self.demanded, "allowed": self.allowed}
+
+
+def _beyond(demanded: float, allowed: float) -> bool:
+    """Whether ``demanded`` exceeds the limit ``allowed`` by more than :data:`SATURATION_TOL` (relative)."""
+    return demanded > allowed * (1.0 + SATURATION_TOL)
 
 
 @dataclass(frozen=True)
@@ -81,9 +158,11 @@ class SwitchEvent:
                 "guard": self.guard, "event": self.event, "where": self.where}
 
 
-@dataclass(frozen=True, eq=False)
-class Command:
-    """The supervisor's output for one control period.
+class Command(FrozenRecord):
+    """The supervisor's output for one control period (frozen).
+
+    The vector fields are numpy arrays, built from the tick's floats when
+    first read (:mod:`hybrid.records`).
 
     Parameters
     ----------
@@ -113,26 +192,37 @@ class Command:
         The tracking law met a singular configuration this tick.
     switch : SwitchEvent or None
         The switch made this tick.
+    saturation : tuple of Saturation
+        The actuator limits that changed this tick's command, in the order
+        of :data:`ACTUATORS` and by wheel; empty when none did.
     """
 
-    time: float
-    mode: str
-    nu: float
-    zeta: np.ndarray
-    steering_rates: np.ndarray
-    wheel_angles: np.ndarray
-    wheel_speeds: np.ndarray
-    twist_rate: np.ndarray
-    torques: np.ndarray | None
-    error: np.ndarray
-    lyapunov: float
-    singular: bool
-    switch: SwitchEvent | None
+    zeta = FloatVector()
+    steering_rates = FloatVector()
+    wheel_angles = FloatVector()
+    wheel_speeds = FloatVector()
+    twist_rate = FloatVector()
+    torques = FloatVector()
+    error = FloatVector()
+
+    def __init__(self, time: float, mode: str, nu: float, zeta, steering_rates, wheel_angles, wheel_speeds,
+                 twist_rate, torques, error, lyapunov: float, singular: bool, switch: SwitchEvent | None,
+                 saturation: tuple[Saturation, ...] = ()) -> None:
+        d = self.__dict__
+        d["time"], d["mode"], d["nu"], d["lyapunov"], d["singular"] = time, mode, nu, lyapunov, singular
+        d["switch"], d["saturation"] = switch, saturation
+        d["_zeta"], d["_steering_rates"], d["_wheel_angles"] = zeta, steering_rates, wheel_angles
+        d["_wheel_speeds"], d["_twist_rate"], d["_torques"], d["_error"] = wheel_speeds, twist_rate, torques, error
+
+    def __repr__(self) -> str:
+        return (f"Command(time={self.time!r}, mode={self.mode!r}, lyapunov={self.lyapunov!r}, "
+                f"saturation={self.saturation!r})")
 
     @cached_property
     def actuation(self) -> Actuation:
         """The same commands as the plants take them (:class:`hybrid.plants.Actuation`)."""
-        return Actuation(self.steering_rates, self.wheel_angles, self.twist_rate, self.torques)
+        return Actuation(floats_of(self, "steering_rates"), floats_of(self, "wheel_angles"),
+                         floats_of(self, "twist_rate"), floats_of(self, "torques"))
 
 
 class Supervisor:
@@ -179,7 +269,11 @@ class Supervisor:
                 raise SpecError(f"unknown controller kind {mode.controller!r}; expected one of "
                                 f"{sorted(CONTROLLERS)}", where=spec.where(f"modes.{name}.controller"))
             self._controllers[name] = kind(mode, self.robot, spec)
-            self._lyapunov[name] = np.asarray(mode.design.lyapunov, dtype=float)
+            # columns of P: x^T P x = sum_j (x . P[:, j]) x_j on plain floats
+            self._lyapunov[name] = tuple(map(tuple, np.asarray(mode.design.lyapunov, dtype=float).T.tolist()))
+        limits = self.robot.limits
+        self._limits = (float(limits.wheel_speed), float(limits.steering_rate), float(limits.wheel_angle_step),
+                        float(limits.drive_torque))
         self._outgoing = {name: self.automaton.outgoing(name) for name in self.automaton.modes}
         self._events = frozenset(self.automaton.events)
         self.reset()
@@ -223,9 +317,10 @@ class Supervisor:
         controller = self._controllers[self._mode]
         return self._v(controller.error(t, measurement, reference, self._memory))
 
-    def _v(self, x: np.ndarray) -> float:
-        """``x^T P_j x`` of the active mode ``j``."""
-        return float(x.dot(self._lyapunov[self._mode]).dot(x))
+    def _v(self, x) -> float:
+        """``x^T P_j x`` of the active mode ``j`` (``x`` a sequence of floats or an array)."""
+        x = as_floats(x)
+        return sum(map(mul, gain_times(self._lyapunov[self._mode], x), x))
 
     def measure(self, state, reference: ReferenceSample) -> Measurement:
         """The measurement of a plant state (see :func:`hybrid.measurement.measure`)."""
@@ -259,7 +354,21 @@ class Supervisor:
         Returns
         -------
         Command
+            With the limits that changed it in ``saturation``.
+
+        Raises
+        ------
+        InputError
+            A ``ValueError``: a component of the measurement (``pose``,
+            ``beta``, ``twist``, ``variables``) or of the reference (``pose``,
+            ``velocity``, ``acceleration``) is NaN, infinite or of magnitude
+            beyond :data:`MAX_INPUT`; the message names it. The supervisor is
+            left as it was.
         """
+        values, ref_values, variables = measurement.values, reference.values, measurement.variables
+        # one call over every input: not <= for NaN, inf, or any component beyond the bound
+        if not math.hypot(*values, *ref_values, *variables.values()) <= MAX_INPUT:
+            _check_inputs(measurement, reference)
         raised = self._events.intersection(reference.events) if reference.events else None
         if raised:
             self._pending = raised
@@ -267,7 +376,7 @@ class Supervisor:
             self._started = True
             self._entered = float(t)
             self._memory = self._controllers[self._mode].enter(t, measurement, reference, initial=True)
-            self._wheel_command = np.asarray(measurement.beta, dtype=float).tolist()
+            self._wheel_command = list(values[3:7])
         switch = self._select(t, measurement)
         if switch is not None:
             self._switches.append(switch)
@@ -276,57 +385,112 @@ class Supervisor:
                 self._pending = self._pending - {switch.event}
             self._memory = self._controllers[self._mode].enter(t, measurement, reference)
         out = self._controllers[self._mode].command(t, measurement, reference, self._memory)
-        return self._actuate(t, measurement, out, switch)
+        return self._actuate(t, values, out, switch)
 
-    def _actuate(self, t, measurement, out, switch) -> Command:
-        robot, limits, dt = self.robot, self.robot.limits, self.dt
-        xs, ys = robot.xs, robot.ys
-        beta = measurement.beta.tolist()
-        vx, vy, w = measurement.twist.tolist()
-        ax, ay, aw = as_floats(out.twist_rate)
-        rates = np.asarray(out.steering_rates, dtype=float).tolist()
+    def _actuate(self, t, values, out, switch) -> Command:
+        """Apply the actuator limits to the controller's output ``out``; record each that acted."""
+        dt = self.dt
+        top_speed, top, angle_step, top_torque = self._limits
+        xs, ys = self.robot.xs, self.robot.ys
+        vectors = out.__dict__                   # the output's floats (ControlOutput, hybrid.records)
+        ax, ay, aw = as_floats(vectors[_TWIST_RATE])
+        rates = list(as_floats(vectors[_STEERING_RATES]))
+        beta = values[3:7]
+        vx, vy, w = values[7:10]
+        saturation = []
         sq = vx * vx + vy * vy + w * w
         along = ax * vx + ay * vy + aw * w
-        if sq > 0.0 and along > 0.0 and math.isfinite(limits.wheel_speed):
+        if sq > 0.0 and along > 0.0 and top_speed < _INF:
             nx, ny, nw = vx + dt * ax, vy + dt * ay, w + dt * aw
-            if any(math.hypot(nx - nw * y, ny + nw * x) > limits.wheel_speed for x, y in zip(xs, ys)):
+            demanded = [hypot(nx - nw * y, ny + nw * x) for x, y in zip(xs, ys)]
+            if max(demanded) > top_speed:
                 ax, ay, aw = ax - along / sq * vx, ay - along / sq * vy, aw - along / sq * w
-        twist_rate = np.array([ax, ay, aw])
+                saturation += [Saturation("wheel_speed", i, v, top_speed) for i, v in enumerate(demanded)
+                               if _beyond(v, top_speed)]
         nx, ny, nw = vx + dt * ax, vy + dt * ay, w + dt * aw
-        top = limits.steering_rate
-        bound = min(limits.wheel_angle_step, top * dt)
+        rate_step = top * dt
+        bound = angle_step if angle_step < rate_step else rate_step
         follow = out.follow_twist
         command = self._wheel_command
-        speeds = []
+        speeds = [0.0, 0.0, 0.0, 0.0]
+        steering = stepping = None
         for i in range(4):
             ux, uy = nx - nw * ys[i], ny + nw * xs[i]
+            previous = command[i]
             if follow and ux * ux + uy * uy > _TANGENT_SQ:
                 # where the wheel must point at the end of the hold: along its velocity then
-                change = wrap_half_pi(math.atan2(uy, ux) - beta[i])
+                change = (atan2(uy, ux) - beta[i]) % _PI            # wrap_half_pi, inlined
+                if change > _HALF_PI:
+                    change -= _PI
                 rate = change / dt
                 target = beta[i] + change
+                demand = abs(rate)
+                rate = top if rate > top else -top if rate < -top else rate
             else:
-                rate, target = rates[i], None
-            rate = top if rate > top else -top if rate < -top else rate
+                rate = rates[i]
+                demand = abs(rate)
+                rate = top if rate > top else -top if rate < -top else rate
+                target = previous + rate * dt
             rates[i] = rate
-            if target is None:
-                target = command[i] + rate * dt
-            step = wrap_pi(target - command[i])
-            angle = command[i] + (bound if step > bound else -bound if step < -bound else step)
+            step = (target - previous) % _TWO_PI                     # wrap_pi, inlined
+            if step > _PI:
+                step -= _TWO_PI
+            angle = previous + (bound if step > bound else -bound if step < -bound else step)
             command[i] = angle
-            speeds.append(math.cos(angle) * ux + math.sin(angle) * uy)
-        wheel_angles = np.array(command)
-        wheel_speeds = np.array(speeds)
-        rates = np.array(rates)
+            speeds[i] = cos(angle) * ux + sin(angle) * uy
+            if demand > top or abs(step) > bound:
+                # a limit acted: which one (the steering rate also bounds a step unless the angle step is smaller)
+                if angle_step < rate_step:
+                    if _beyond(demand, top):
+                        steering = (steering or []) + [Saturation("steering_rate", i, demand, top)]
+                    if _beyond(abs(step), angle_step):
+                        stepping = (stepping or []) + [Saturation("wheel_angle_step", i, abs(step), angle_step)]
+                else:
+                    demand = max(demand, abs(step) / dt)
+                    if _beyond(demand, top):
+                        steering = (steering or []) + [Saturation("steering_rate", i, demand, top)]
+        if steering:
+            saturation += steering
+        if stepping:
+            saturation += stepping
         torques = None
-        if self.torques and out.pair is not None:
-            torques = np.asarray(robot.computed_torque(measurement.beta, out.eta, out.zeta, out.nu, out.pair))
-        elif self.torques:
-            torques = np.asarray(robot.drive_torques(measurement.beta, rates, measurement.twist, twist_rate),
-                                 dtype=float)
-        if torques is not None:
-            peak = float(np.max(np.abs(torques)))
-            if math.isfinite(limits.drive_torque) and peak > limits.drive_torque:
-                torques = torques * (limits.drive_torque / peak)
-        return Command(float(t), self._mode, float(out.nu), out.zeta, rates, wheel_angles, wheel_speeds,
-                       twist_rate, torques, out.error, self._v(out.error), bool(out.singular), switch)
+        if self.torques:
+            if out.pair is not None:
+                torques = self.robot.computed_torque(beta, out.eta, as_floats(vectors[_ZETA]), out.nu,
+                                                     out.pair).tolist()
+            else:
+                torques = self.robot.drive_torques(beta, rates, values[7:10], (ax, ay, aw)).tolist()
+            peak = max(map(abs, torques))
+            if top_torque < _INF and peak > top_torque:
+                saturation += [Saturation("drive_torque", i, abs(v), top_torque) for i, v in enumerate(torques)
+                               if _beyond(abs(v), top_torque)]
+                scale = top_torque / peak
+                torques = [v * scale for v in torques]
+        error = as_floats(vectors[_ERROR])
+        return Command(t, self._mode, out.nu, vectors[_ZETA], rates, tuple(command), speeds, (ax, ay, aw), torques,
+                       error, self._v(error), out.singular, switch, tuple(saturation) if saturation else ())
+
+
+#: The components of the inputs of a tick, named for :class:`InputError`.
+_MEASURED = (("pose", ("X", "Y", "theta")), ("beta", ("beta1", "beta2", "beta3", "beta4")),
+             ("twist", ("vx", "vy", "omega")))
+_REFERENCED = (("pose", ("x", "y", "theta")), ("velocity", ("x_dot", "y_dot", "theta_dot")),
+               ("acceleration", ("x_ddot", "y_ddot", "theta_ddot")))
+
+
+def _check_inputs(measurement: Measurement, reference: ReferenceSample) -> None:
+    """Raise :class:`InputError` for the first input component that is not a finite number of
+    magnitude at most :data:`MAX_INPUT` (the slow path of :meth:`Supervisor.step`'s check)."""
+    found = []
+    for owner, record, fields in (("measurement", measurement, _MEASURED), ("reference", reference, _REFERENCED)):
+        for field, names in fields:
+            values = as_floats(getattr(record, field))
+            found += [(f"{owner}.{field}[{k}] ({name})", v) for k, (name, v) in enumerate(zip(names, values))]
+    found += [(f"measurement.variables[{name!r}]", v) for name, v in measurement.variables.items()]
+    for label, value in found:
+        value = float(value)
+        if not math.isfinite(value):
+            raise InputError(f"Supervisor.step: {label} is {value}; expected a finite number")
+        if abs(value) > MAX_INPUT:
+            raise InputError(f"Supervisor.step: {label} is {value:g}, beyond the plausible magnitude "
+                             f"{MAX_INPUT:g}; expected a finite number of magnitude at most {MAX_INPUT:g}")

@@ -27,18 +27,19 @@ inverse (flagged ``singular``) rather than producing NaN.
 
 from __future__ import annotations
 
-import math
+from math import cos, hypot, sin, sqrt
 
 import numpy as np
 
 from automata.errors import SpecError
 from hybrid import kinematics as kin
-from hybrid.control_law import ControlOutput, error_state
+from hybrid.control_law import ControlOutput, axis_positions, error_state, error_values, gain_rows, gain_times
 
 __all__ = ["TrackingController", "tracking_law"]
 
 #: Smallest Hadamard ratio |det M| / (|m1| |m2| |m3|) of [Sigma, N1 eta, N2 eta] inverted exactly.
 MIN_HADAMARD = 1e-8
+_AXES = axis_positions(("x", "y", "theta"))
 
 
 def tracking_law(robot, pair, gain, pose, beta, twist, ref_pose, ref_velocity, ref_acceleration):
@@ -50,8 +51,8 @@ def tracking_law(robot, pair, gain, pose, beta, twist, ref_pose, ref_velocity, r
         The controller's model of the robot.
     pair : tuple of int
         The control pair, ``(1, 2)`` or ``(3, 4)``.
-    gain : ndarray, shape (3, 6)
-        ``K1`` of the mode's design (axes x, y, theta).
+    gain : array_like, shape (3, 6)
+        ``K1`` of the mode's design (axes x, y, theta); an ndarray or rows of floats.
     pose, beta, twist : array_like
         ``(X, Y, theta)``, the four wheel plane angles, the body twist.
     ref_pose, ref_velocity, ref_acceleration : array_like, shape (3,)
@@ -68,49 +69,47 @@ def tracking_law(robot, pair, gain, pose, beta, twist, ref_pose, ref_velocity, r
     -----
     ``delta u = target`` is solved as ``R(theta) delta u = [Sigma, N1 eta, N2 eta] u
     = R(theta) target`` (the same system, rotated into the body frame) by
-    Cramer's rule; the test suite checks it against ``robot.delta``.
+    Cramer's rule; the test suite checks it against ``robot.delta``. Plain
+    floats throughout (3-vectors are cheaper in :mod:`math` than in numpy).
     """
     i, j = pair[0] - 1, pair[1] - 1
     pose, beta = kin.as_floats(pose), kin.as_floats(beta)
     theta = pose[2]
-    (s0, s1, s2), n_mat = kin.sigma_terms(beta[i], beta[j], (robot.xs[i], robot.ys[i]),
-                                          (robot.xs[j], robot.ys[j]))
+    xs, ys = robot.xs, robot.ys
+    (s0, s1, s2), ((n00, n01), (n10, n11), (n20, n21)) = kin.sigma_terms(beta[i], beta[j], (xs[i], ys[i]),
+                                                                         (xs[j], ys[j]))
     sq = s0 * s0 + s1 * s1 + s2 * s2
     vx, vy, w = kin.as_floats(twist)
     eta = (vx * s0 + vy * s1 + w * s2) / sq if sq > 1e-12 else 0.0
-    c, s = math.cos(theta), math.sin(theta)
-    velocity = (c * vx - s * vy, s * vx + c * vy, w)
-    x = error_state(("x", "y", "theta"), pose, velocity, ref_pose, ref_velocity)
-    ax, ay, aw = (r + a for r, a in zip(kin.as_floats(ref_acceleration), (gain @ x).tolist()))
+    c, s = cos(theta), sin(theta)
+    x = error_values(_AXES, pose, (c * vx - s * vy, s * vx + c * vy, w), kin.as_floats(ref_pose),
+                     kin.as_floats(ref_velocity))
+    ra0, ra1, ra2 = kin.as_floats(ref_acceleration)
+    k0, k1, k2 = gain_times(kin.as_floats(gain), x)
+    ax, ay, aw = ra0 + k0, ra1 + k1, ra2 + k2
     # body-frame right-hand side R(theta) xi_ddot_desired - alpha_v, alpha_v = Sigma_3 eta^2 (-Sigma_2, Sigma_1, 0)
     k = s2 * eta * eta
-    rhs = (c * ax + s * ay + k * s1, -s * ax + c * ay - k * s0, aw)
-    (n00, n01), (n10, n11), (n20, n21) = n_mat
-    cols = ((s0, s1, s2), (n00 * eta, n10 * eta, n20 * eta), (n01 * eta, n11 * eta, n21 * eta))
-    det = _det(*cols)
-    scale = math.sqrt(sq) * math.hypot(*cols[1]) * math.hypot(*cols[2])
+    r0, r1, r2 = c * ax + s * ay + k * s1, -s * ax + c * ay - k * s0, aw
+    # columns [Sigma, N1 eta, N2 eta] = (s, a, b); Cramer's rule, determinants expanded along the first row
+    a0, a1, a2 = n00 * eta, n10 * eta, n20 * eta
+    b0, b1, b2 = n01 * eta, n11 * eta, n21 * eta
+    minor = a1 * b2 - a2 * b1
+    det = s0 * minor - a0 * (s1 * b2 - s2 * b1) + b0 * (s1 * a2 - s2 * a1)
+    scale = sqrt(sq) * hypot(a0, a1, a2) * hypot(b0, b1, b2)
     singular = not scale > 0.0 or abs(det) <= MIN_HADAMARD * scale
     if singular:
-        m = np.array(cols).T
+        m = np.array(((s0, a0, b0), (s1, a1, b1), (s2, a2, b2)))
         damping = 1e-3 * (1.0 + float(np.abs(m).max()))
-        u = m.T @ np.linalg.solve(m @ m.T + damping ** 2 * np.eye(3), np.array(rhs))
+        u = m.T @ np.linalg.solve(m @ m.T + damping ** 2 * np.eye(3), np.array((r0, r1, r2)))
         nu, z1, z2 = float(u[0]), float(u[1]), float(u[2])
     else:
-        nu = _det(rhs, cols[1], cols[2]) / det
-        z1 = _det(cols[0], rhs, cols[2]) / det
-        z2 = _det(cols[0], cols[1], rhs) / det
-    twist_rate = (s0 * nu + cols[1][0] * z1 + cols[2][0] * z2, s1 * nu + cols[1][1] * z1 + cols[2][1] * z2,
-                  s2 * nu + cols[1][2] * z1 + cols[2][2] * z2)
-    rates = kin.wheel_angle_rates((vx, vy, w), twist_rate, robot.xs, robot.ys)
+        nu = (r0 * minor - a0 * (r1 * b2 - r2 * b1) + b0 * (r1 * a2 - r2 * a1)) / det
+        z1 = (s0 * (r1 * b2 - r2 * b1) - r0 * (s1 * b2 - s2 * b1) + b0 * (s1 * r2 - s2 * r1)) / det
+        z2 = (s0 * (a1 * r2 - a2 * r1) - a0 * (s1 * r2 - s2 * r1) + r0 * (s1 * a2 - s2 * a1)) / det
+    twist_rate = (s0 * nu + a0 * z1 + b0 * z2, s1 * nu + a1 * z1 + b1 * z2, s2 * nu + a2 * z1 + b2 * z2)
+    rates = kin.wheel_angle_rate_values((vx, vy, w), twist_rate, xs, ys)
     rates[i], rates[j] = z1, z2
-    return ControlOutput(np.array(twist_rate), rates, x, nu, np.array([z1, z2]), singular, pair=tuple(pair),
-                         eta=eta)
-
-
-def _det(a, b, c) -> float:
-    """Determinant of the 3x3 matrix with columns a, b, c."""
-    return (a[0] * (b[1] * c[2] - b[2] * c[1]) - b[0] * (a[1] * c[2] - a[2] * c[1])
-            + c[0] * (a[1] * b[2] - a[2] * b[1]))
+    return ControlOutput(twist_rate, rates, x, nu, (z1, z2), singular, pair=tuple(pair), eta=eta)
 
 
 class TrackingController:
@@ -145,6 +144,7 @@ class TrackingController:
         self.pair = pair
         self.robot = robot
         self.gain = mode.design.gain
+        self._gain_rows = gain_rows(self.gain)
 
     def enter(self, t, measurement, reference, *, initial: bool = False):
         """No memory: the law depends on the present state only."""
@@ -157,5 +157,5 @@ class TrackingController:
 
     def command(self, t, measurement, reference, memory) -> ControlOutput:
         """The law at one tick (see :func:`tracking_law`)."""
-        return tracking_law(self.robot, self.pair, self.gain, measurement.pose, measurement.beta,
-                            measurement.twist, reference.pose, reference.velocity, reference.acceleration)
+        v, r = measurement.values, reference.values
+        return tracking_law(self.robot, self.pair, self._gain_rows, v[0:3], v[3:7], v[7:10], r[0:3], r[3:6], r[6:9])

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import dataclasses
+import math
 from pathlib import Path
 
 import numpy as np
@@ -247,3 +248,202 @@ def test_wheel_speed_commands_roll_with_the_next_twist(spec, robot):
     # the commanded angles are the planes of the wheel velocities at the end of the hold
     angles, _ = robot.wheel_states(*next_twist, cmd.wheel_angles)
     np.testing.assert_allclose(cmd.wheel_angles, angles, atol=1e-12)
+
+
+# -- saturation report ----------------------------------------------------------------------------------------
+
+def limited(robot, **limits):
+    """``robot`` with some of its actuator limits replaced."""
+    return dataclasses.replace(robot, limits=dataclasses.replace(robot.limits, **limits))
+
+
+def kinds(cmd):
+    return {(s.actuator, s.wheel) for s in cmd.saturation}
+
+
+def test_saturation_wheel_speed(spec, robot):
+    """Near the wheel-speed limit, a demand to speed up loses its part along the twist: one entry per fast wheel."""
+    sup = Supervisor(starting_in(spec, "q3"))
+    state = driving_state(robot, (2.99, 0.0, 0.0))
+    far = ReferenceSample(np.array([10.0, 0.0, 0.0]), np.array([3.5, 0.0, 0.0]), np.zeros(3))
+    cmd = sup.step(0.0, measure(state, far, robot), far)
+    assert cmd.mode == "q3"
+    assert kinds(cmd) == {("wheel_speed", i) for i in range(4)}
+    unlimited = Supervisor(starting_in(spec, "q3"), robot=limited(robot, wheel_speed=float("inf")))
+    raw = unlimited.step(0.0, measure(state, far, robot), far)
+    assert raw.saturation == ()
+    next_twist = state[7:10] + sup.dt * raw.twist_rate
+    xs, ys = np.array(robot.xs), np.array(robot.ys)
+    speeds = np.hypot(next_twist[0] - next_twist[2] * ys, next_twist[1] + next_twist[2] * xs)
+    for s in cmd.saturation:
+        assert s.allowed == robot.limits.wheel_speed and s.demanded == pytest.approx(speeds[s.wheel], rel=1e-12)
+        assert s.demanded > s.allowed
+    # the limit removed the twist rate's part along the twist (the controller asked to speed up)
+    assert float(raw.twist_rate @ state[7:10]) > 0.0
+    assert abs(float(cmd.twist_rate @ state[7:10])) <= 1e-12
+
+
+def crooked_q3(spec, robot, beta, *, robot_model=None):
+    """A q3 supervisor moving straight ahead at 0.5 m/s, its wheels at ``beta``: they are steered along the motion."""
+    sup = Supervisor(starting_in(spec, "q3"), robot=robot_model or robot)
+    state = np.concatenate([[0.0, 0.0, 0.0], beta, [0.5, 0.0, 0.0]])
+    ref = ReferenceSample(np.zeros(3), np.array([0.5, 0.0, 0.0]), np.zeros(3))
+    return sup, sup.step(0.0, measure(state, ref, robot), ref)
+
+
+def test_saturation_steering_rate(spec, robot):
+    """Wheels 0.5 rad off the motion must turn 0.5 rad in one period: 25 rad/s demanded, 3 allowed."""
+    sup, cmd = crooked_q3(spec, robot, [0.5, -0.5, 0.0, 0.0])
+    top = robot.limits.steering_rate
+    assert kinds(cmd) == {("steering_rate", 0), ("steering_rate", 1)}
+    for s in cmd.saturation:
+        assert s.allowed == top and s.demanded == pytest.approx(0.5 / sup.dt, rel=1e-6)
+        assert abs(cmd.steering_rates[s.wheel]) == top
+    # the steering rate, not the larger angle-step limit, bounded the step: no wheel_angle_step entry
+    assert robot.limits.wheel_angle_step > top * sup.dt
+
+
+def test_saturation_wheel_angle_step(spec, robot):
+    """With an angle-step limit below steering_rate * dt it, not the rate, bounds the step; both are reported
+    when both acted, and only it when the rate is within its limit."""
+    tight = limited(robot, wheel_angle_step=0.01)
+    sup, cmd = crooked_q3(spec, robot, [0.5, 0.03, 0.0, 0.0], robot_model=tight)
+    assert kinds(cmd) == {("steering_rate", 0), ("wheel_angle_step", 0), ("wheel_angle_step", 1)}
+    step = {s.wheel: s for s in cmd.saturation if s.actuator == "wheel_angle_step"}
+    assert step[1].allowed == 0.01 and step[1].demanded == pytest.approx(0.03, rel=1e-6)
+    assert step[0].demanded == pytest.approx(0.5, rel=1e-6)      # the angle command steps toward the motion
+    np.testing.assert_allclose(np.abs(cmd.wheel_angles - [0.5, 0.03, 0.0, 0.0])[:2], 0.01, rtol=1e-12)
+    assert [s.actuator for s in cmd.saturation] == ["steering_rate", "wheel_angle_step", "wheel_angle_step"]
+
+
+def test_saturation_drive_torque(spec, robot):
+    """The violent demand of test_torques_are_scaled_into_the_limit: each wheel beyond 60 N m is reported with
+    its unlimited torque."""
+    far = ReferenceSample(np.array([10.0, 0.0, 0.0]), np.array([0.5, 0.0, 0.0]), np.zeros(3))
+    for mode in ("q1", "q3"):
+        m = measure(driving_state(robot), far, robot)
+        cmd = Supervisor(starting_in(spec, mode), torques=True).step(0.0, m, far)
+        free = limited(robot, drive_torque=float("inf"))
+        raw = Supervisor(starting_in(spec, mode), robot=free, torques=True).step(0.0, m, far).torques
+        over = {i for i in range(4) if abs(raw[i]) > robot.limits.drive_torque}
+        torque = [s for s in cmd.saturation if s.actuator == "drive_torque"]
+        assert over and {s.wheel for s in torque} == over
+        for s in torque:
+            assert s.allowed == robot.limits.drive_torque and s.demanded == pytest.approx(abs(raw[s.wheel]))
+
+
+def test_saturation_reports_only_limits_that_acted(spec, robot):
+    """A demand at the limit (within the relative 1e-9) is no saturation; at rest nothing saturates."""
+    sup, cmd = crooked_q3(spec, robot, [0.0, 0.0, 0.0, 0.0])
+    assert cmd.saturation == ()
+    ref = sample()
+    assert Supervisor(spec).step(0.0, measure(np.zeros(10), ref, robot), ref).saturation == ()
+    demand = 0.5 / sup.dt                          # wheel 1 must turn 0.5 rad in one period
+    for factor in (1.0 + 1e-10, 1.0 - 1e-10):      # at the limit, or beyond it by less than the relative 1e-9
+        edge = limited(robot, steering_rate=demand * factor, wheel_angle_step=1.0)
+        assert crooked_q3(spec, robot, [0.5, 0.0, 0.0, 0.0], robot_model=edge)[1].saturation == ()
+    beyond = limited(robot, steering_rate=demand * (1.0 - 1e-8), wheel_angle_step=1.0)
+    assert kinds(crooked_q3(spec, robot, [0.5, 0.0, 0.0, 0.0], robot_model=beyond)[1]) == {("steering_rate", 0)}
+
+
+def test_saturation_is_exported():
+    import hybrid
+    from hybrid.supervisor import Saturation
+
+    assert hybrid.Saturation is Saturation and "Saturation" in hybrid.__all__
+    s = Saturation("drive_torque", 2, 70.0, 60.0)
+    assert s.to_dict() == {"actuator": "drive_torque", "wheel": 2, "demanded": 70.0, "allowed": 60.0}
+    with pytest.raises(dataclasses.FrozenInstanceError):
+        s.wheel = 1
+
+
+# -- the default scenario against commands frozen before the float rewrite of the tick ---------------------------
+
+FROZEN = Path(__file__).resolve().parent / "data" / "default_scenario_ticks.npz"
+EVERY = 10          # the frozen file keeps every 10th tick
+STATE = ("x", "y", "theta", "beta1", "beta2", "beta3", "beta4", "vx", "vy", "omega")
+TRACE = STATE + ("beta_cmd1", "beta_cmd2", "beta_cmd3", "beta_cmd4", "steering_rate1", "steering_rate2",
+                 "steering_rate3", "steering_rate4", "torque1", "torque2", "torque3", "torque4", "V")
+
+
+def command_row(c):
+    """A command's fields as one row (the layout of the frozen file)."""
+    tq = np.zeros(4) if c.torques is None else c.torques
+    err = np.pad(np.asarray(c.error, float), (0, 6 - len(c.error)), constant_values=np.nan)
+    return np.concatenate([[c.time, c.nu, c.lyapunov, float(c.singular)], c.zeta, c.steering_rates, c.wheel_angles,
+                           c.wheel_speeds, c.twist_rate, tq, err])
+
+
+@pytest.mark.parametrize("plant", ["kinematic", "dynamic"])
+def test_default_scenario_replays_the_frozen_commands(spec, robot, plant):
+    """The default scenario (simulated, then its ticks replayed through a fresh supervisor) gives the trace and
+    the commands recorded by the numpy implementation of the tick (to 1e-12), and on the nominal plant no
+    actuator limit ever acts."""
+    from hybrid.measurement import ReferenceSampler
+    from hybrid.simulator import simulate
+    from hybrid.trajectory import load_trajectory
+
+    frozen = np.load(FROZEN)
+    plan = load_trajectory(SPEC.parent / "trajectories" / "default.yaml")
+    trace = simulate(spec, plan, plant=plant).trace
+    assert list(trace["mode"]) == list(frozen[f"{plant}_modes"])
+    np.testing.assert_allclose(np.column_stack([trace[c] for c in TRACE])[::EVERY], frozen[f"{plant}_trace"],
+                               rtol=1e-12, atol=1e-12)
+    sup = Supervisor(spec, robot=robot, torques=plant == "dynamic")
+    sampler = ReferenceSampler(plan.reference())
+    rows, previous = [], None
+    for k, t in enumerate(trace["t"]):
+        t = float(t)
+        ref = sampler.sample(t, previous)
+        cmd = sup.step(t, measure([trace[c][k] for c in STATE], ref, robot), ref)
+        assert cmd.saturation == (), (t, cmd.saturation)
+        rows.append(command_row(cmd))
+        previous = t
+    np.testing.assert_allclose(np.array(rows)[::EVERY], frozen[f"{plant}_commands"], rtol=1e-12, atol=1e-12)
+
+
+# -- inputs that are not finite numbers ---------------------------------------------------------------------------
+
+@pytest.mark.parametrize(("where", "index", "label"), [
+    ("state", 1, r"measurement\.pose\[1\] \(Y\)"),
+    ("state", 5, r"measurement\.beta\[2\] \(beta3\)"),
+    ("state", 9, r"measurement\.twist\[2\] \(omega\)"),
+    ("pose", 2, r"reference\.pose\[2\] \(theta\)"),
+    ("velocity", 0, r"reference\.velocity\[0\] \(x_dot\)"),
+    ("acceleration", 1, r"reference\.acceleration\[1\] \(y_ddot\)"),
+])
+@pytest.mark.parametrize("bad", [float("nan"), float("inf"), -float("inf"), 3e12])
+def test_non_finite_or_absurd_input_is_a_located_value_error(spec, robot, where, index, label, bad):
+    from hybrid.supervisor import InputError
+
+    sup = settled_in(spec, robot, "q1")
+    state = driving_state(robot)
+    vectors = {"pose": np.zeros(3), "velocity": np.array([0.5, 0.0, 0.2]), "acceleration": np.zeros(3)}
+    if where == "state":
+        state[index] = bad
+    else:
+        vectors[where][index] = bad
+    ref = ReferenceSample(vectors["pose"], vectors["velocity"], vectors["acceleration"])
+    m = Measurement(state[0:3], state[3:7], state[7:10], measure(driving_state(robot), ref, robot).variables)
+    before = (sup.mode, sup.switches, list(sup._wheel_command))
+    expected = "finite number" if math.isfinite(bad) else r"is -?(nan|inf); expected a finite number"
+    with pytest.raises(ValueError, match=label + ".*" + expected) as info:
+        sup.step(1.0, m, ref)
+    assert isinstance(info.value, InputError)
+    assert (sup.mode, sup.switches, list(sup._wheel_command)) == before
+
+
+@pytest.mark.parametrize("bad", [float("nan"), 2e12])
+def test_non_finite_guard_variable_is_a_located_value_error(spec, robot, bad):
+    m = with_variables(measure(driving_state(robot), sample(), robot), eta12=bad)
+    with pytest.raises(ValueError, match=r"measurement\.variables\['eta12'\] is "):
+        settled_in(spec, robot, "q1").step(1.0, m, sample())
+
+
+def test_large_but_plausible_inputs_pass(spec, robot):
+    """Components near the bound (whose norm exceeds it) are accepted: only a component beyond 1e12 is refused."""
+    state = driving_state(robot)
+    state[0:2] = 0.9e12
+    ref = ReferenceSample(np.array([0.9e12, 0.9e12, 0.0]), np.array([0.5, 0.0, 0.2]), np.zeros(3))
+    cmd = settled_in(spec, robot, "q1").step(1.0, measure(state, ref, robot), ref)
+    assert np.isfinite(cmd.twist_rate).all()

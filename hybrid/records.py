@@ -1,0 +1,80 @@
+"""Frozen per-tick records whose vector fields are kept as floats and read as numpy arrays.
+
+The runtime's tick (controller output, supervisor command) works on 3- and
+4-vectors, where building numpy arrays costs more than the arithmetic. A
+record built on that path stores its vectors as the tuples of floats it
+computed; a user who reads a vector field gets a numpy array, built on the
+first read and cached. The tick path itself reads the stored floats with
+:func:`floats_of`, without building an array.
+
+* :class:`FrozenRecord` -- base of such records: attributes cannot be set or
+  deleted after construction (as a frozen dataclass).
+* :class:`FloatVector` -- the descriptor of one vector field; the record's
+  ``__init__`` stores the given values (a sequence of floats, an array, or
+  None) under the field's :func:`storage_name`.
+"""
+
+from __future__ import annotations
+
+from dataclasses import FrozenInstanceError
+
+import numpy as np
+
+__all__ = ["FrozenRecord", "FloatVector", "floats_of", "storage_name"]
+
+_MISSING = object()
+_EMPTY: dict = {}
+
+
+def storage_name(field: str) -> str:
+    """Where a record keeps the values of its vector field ``field``."""
+    return "_" + field
+
+
+class FloatVector:
+    """A record's vector field: stored as given, read as a float ndarray (or None), cached.
+
+    Non-data descriptor: after the first read the array sits in the instance
+    ``__dict__`` and later reads do not reach the descriptor.
+    """
+
+    __slots__ = ("name", "key")
+
+    def __set_name__(self, owner, name: str) -> None:
+        self.name, self.key = name, storage_name(name)
+
+    def __get__(self, obj, owner=None):
+        if obj is None:
+            return self
+        raw = obj.__dict__[self.key]
+        value = None if raw is None else np.asarray(raw, dtype=float)
+        obj.__dict__[self.name] = value
+        return value
+
+
+class FrozenRecord:
+    """Base of the float-backed records: no attribute can be set or deleted after ``__init__``.
+
+    Subclasses fill ``self.__dict__`` in their ``__init__`` (vector fields under
+    :func:`storage_name`).
+    """
+
+    def __setattr__(self, name: str, value) -> None:
+        raise FrozenInstanceError(f"cannot assign to field {name!r}")
+
+    def __delattr__(self, name: str) -> None:
+        raise FrozenInstanceError(f"cannot delete field {name!r}")
+
+
+def floats_of(record, field: str):
+    """The values of vector field ``field`` of ``record`` as a sequence of floats (None stays None).
+
+    For a :class:`FrozenRecord` built on the tick path these are its stored
+    floats (no array is built); for any other object (an
+    :class:`hybrid.plants.Actuation`, a record built from arrays) the
+    attribute's values as a list.
+    """
+    raw = getattr(record, "__dict__", _EMPTY).get(storage_name(field), _MISSING)
+    if raw is _MISSING:
+        raw = getattr(record, field)
+    return raw.tolist() if isinstance(raw, np.ndarray) else raw
