@@ -32,6 +32,7 @@ __all__ = ["ControlOutput", "AXIS_INDEX", "error_state", "error_values", "axis_p
 #: Position of a design axis in the posture ``xi = (X, Y, theta)``.
 AXIS_INDEX = {"x": 0, "y": 1, "theta": 2}
 _THETA = AXIS_INDEX["theta"]
+_XY, _XYT = (0, 1), (0, 1, 2)
 
 
 class ControlOutput(FrozenRecord):
@@ -115,6 +116,12 @@ def axis_positions(axes) -> tuple[int, ...]:
 
 def error_values(index, pose, velocity, ref_pose, ref_velocity) -> list[float]:
     """:func:`error_state` on sequences of floats, ``index`` from :func:`axis_positions` (the tick path)."""
+    if index == _XY:                                   # the designs' two cases, written out
+        return [ref_pose[0] - pose[0], ref_pose[1] - pose[1], ref_velocity[0] - velocity[0],
+                ref_velocity[1] - velocity[1]]
+    if index == _XYT:
+        return [ref_pose[0] - pose[0], ref_pose[1] - pose[1], wrap_pi(ref_pose[2] - pose[2]),
+                ref_velocity[0] - velocity[0], ref_velocity[1] - velocity[1], ref_velocity[2] - velocity[2]]
     x = [ref_pose[i] - pose[i] for i in index]
     if _THETA in index:
         k = index.index(_THETA)

@@ -37,6 +37,7 @@ from hybrid import kinematics as kin
 
 __all__ = ["mass_matrix", "steering_inertia", "spin_inertia", "coupling", "E_matrix", "D_matrix",
            "h1", "phi1", "ad_star", "inertial_force", "null_direction", "constrained_terms", "acceleration",
+           "acceleration_values",
            "drive_torques", "computed_torque", "kinetic_energy", "distribute", "BAUMGARTE"]
 
 #: Rate (1/s) at which a violation of the sliding constraints is driven back to zero.
@@ -271,10 +272,16 @@ def constrained_terms(robot, beta, beta_rates, w, *, baumgarte: float = BAUMGART
 
 def acceleration(robot, beta, beta_rates, w, torques, *, baumgarte: float = BAUMGARTE) -> np.ndarray:
     """Body twist rate ẇ (3,) of the torque-driven robot (Kane's equation along u)."""
+    return np.array(acceleration_values(robot, beta, beta_rates, w, torques, baumgarte=baumgarte))
+
+
+def acceleration_values(robot, beta, beta_rates, w, torques, *,
+                        baumgarte: float = BAUMGARTE) -> tuple[float, float, float]:
+    """:func:`acceleration` as a tuple of floats (the plant's right-hand side)."""
     u, duu, b, w_perp, bias = constrained_terms(robot, beta, beta_rates, w, baumgarte=baumgarte)
     tau = kin.as_floats(torques)
     a = (b[0] * tau[0] + b[1] * tau[1] + b[2] * tau[2] + b[3] * tau[3] - bias) / duu
-    return np.array((w_perp[0] + u[0] * a, w_perp[1] + u[1] * a, w_perp[2] + u[2] * a))
+    return (w_perp[0] + u[0] * a, w_perp[1] + u[1] * a, w_perp[2] + u[2] * a)
 
 
 def distribute(b, force: float) -> np.ndarray:

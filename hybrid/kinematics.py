@@ -106,23 +106,25 @@ def sigma_derivative(b1, b2, p1: Sequence[float], p2: Sequence[float]) -> np.nda
     return np.stack([np.stack(r) for r in rows])
 
 
-def sigma_terms(b1: float, b2: float, p1: Sequence[float], p2: Sequence[float]):
+def sigma_terms(b1: float, b2: float, p1: Sequence[float], p2: Sequence[float], *, derivative: bool = True):
     """Σ and N for scalar angles as plain tuples (one set of trigonometric calls).
 
     Returns
     -------
     sig : tuple of 3 floats
-    n : tuple of 3 (∂/∂β1, ∂/∂β2) tuples
+    n : tuple of 3 (∂/∂β1, ∂/∂β2) tuples, or None when ``derivative`` is False
     """
     c1, s1, c2, s2 = math.cos(b1), math.sin(b1), math.cos(b2), math.sin(b2)
     x1, y1 = p1
     x2, y2 = p2
     k1 = x1 * c1 + y1 * s1
     k2 = x2 * c2 + y2 * s2
+    sig = (k1 * c2 - k2 * c1, k1 * s2 - k2 * s1, s1 * c2 - c1 * s2)
+    if not derivative:
+        return sig, None
     d1 = y1 * c1 - x1 * s1
     d2 = y2 * c2 - x2 * s2
     cos12 = c1 * c2 + s1 * s2
-    sig = (k1 * c2 - k2 * c1, k1 * s2 - k2 * s1, s1 * c2 - c1 * s2)
     n = ((d1 * c2 + k2 * s1, -k1 * s2 - d2 * c1), (d1 * s2 - k2 * c1, k1 * c2 - d2 * s1), (cos12, -cos12))
     return sig, n
 

@@ -21,12 +21,12 @@ from __future__ import annotations
 import math
 from bisect import bisect_right
 from collections.abc import Mapping
-from dataclasses import dataclass
 from functools import cached_property
 
 import numpy as np
 
 from hybrid import kinematics as kin
+from hybrid.records import FloatVector, FrozenRecord
 
 __all__ = ["Measurement", "ReferenceSample", "ReferenceSampler", "measure", "wrap_pi",
            "wrap_half_pi", "beta_spread"]
@@ -67,6 +67,15 @@ def beta_spread(beta):
                 out = np.maximum(out, np.where(d > _HALF_PI, math.pi - d, d))
         return out
     w = [float(b) % math.pi for b in beta]
+    if len(w) == 4:                                    # the 4WS robot: the six pairs unrolled (the tick's case)
+        a, b, c, d = w
+        worst = 0.0
+        for e in (abs(a - b), abs(a - c), abs(a - d), abs(b - c), abs(b - d), abs(c - d)):
+            if e > _HALF_PI:
+                e = math.pi - e
+            if e > worst:
+                worst = e
+        return worst
     worst = 0.0
     for i, wi in enumerate(w):
         for wj in w[i + 1:]:
@@ -78,9 +87,8 @@ def beta_spread(beta):
     return worst
 
 
-@dataclass(frozen=True, eq=False)
-class Measurement:
-    """What the supervisor measures at one tick.
+class Measurement(FrozenRecord):
+    """What the supervisor measures at one tick (frozen).
 
     Parameters
     ----------
@@ -92,12 +100,27 @@ class Measurement:
         Body twist ``(vx, vy, omega)`` in the vehicle frame.
     variables : mapping of str to float
         The valuation the guards read.
+
+    A measurement built from floats (:meth:`of_values`, as :func:`measure`
+    does) builds the three arrays when first read.
     """
 
-    pose: np.ndarray
-    beta: np.ndarray
-    twist: np.ndarray
-    variables: Mapping[str, float]
+    pose = FloatVector()
+    beta = FloatVector()
+    twist = FloatVector()
+
+    def __init__(self, pose, beta, twist, variables: Mapping[str, float]) -> None:
+        d = self.__dict__
+        d["pose"], d["beta"], d["twist"], d["variables"] = pose, beta, twist, variables
+
+    @classmethod
+    def of_values(cls, values, variables: Mapping[str, float]) -> Measurement:
+        """A measurement from the 10 floats of :attr:`values` and the guard valuation."""
+        out = cls.__new__(cls)
+        d = out.__dict__
+        d["values"], d["_pose"], d["_beta"], d["_twist"] = values, values[0:3], values[3:7], values[7:10]
+        d["variables"] = variables
+        return out
 
     @cached_property
     def values(self) -> tuple[float, ...]:
@@ -107,19 +130,20 @@ class Measurement:
     @property
     def velocity(self) -> np.ndarray:
         """Field-frame posture rate ``xi_dot = R(theta)^T twist``."""
-        c, s = math.cos(self.pose[2]), math.sin(self.pose[2])
-        vx, vy, w = self.twist
-        return np.array([c * vx - s * vy, s * vx + c * vy, w])
+        v = self.values
+        c, s = math.cos(v[2]), math.sin(v[2])
+        return np.array([c * v[7] - s * v[8], s * v[7] + c * v[8], v[9]])
 
 
-@dataclass(frozen=True, eq=False)
-class ReferenceSample:
-    """The reference at one tick.
+class ReferenceSample(FrozenRecord):
+    """The reference at one tick (frozen).
 
     Parameters
     ----------
     pose, velocity, acceleration : ndarray, shape (3,)
-        ``xi_ref``, ``xi_dot_ref``, ``xi_ddot_ref`` (field frame).
+        ``xi_ref``, ``xi_dot_ref``, ``xi_ddot_ref`` (field frame). A sample
+        built from floats (:meth:`of_values`, as :class:`ReferenceSampler`
+        does) builds these arrays when first read.
     events : frozenset of str
         Planner events raised since the previous tick (``start``, ``stop``).
     rest_pose : ndarray, shape (3,)
@@ -133,21 +157,35 @@ class ReferenceSample:
         start.
     """
 
-    pose: np.ndarray
-    velocity: np.ndarray
-    acceleration: np.ndarray
-    events: frozenset[str] = frozenset()
-    rest_pose: np.ndarray | None = None
-    start_pose: np.ndarray | None = None
-    start_direction: np.ndarray | None = None
+    pose = FloatVector()
+    velocity = FloatVector()
+    acceleration = FloatVector()
+
+    def __init__(self, pose, velocity, acceleration, events: frozenset[str] = frozenset(), rest_pose=None,
+                 start_pose=None, start_direction=None) -> None:
+        d = self.__dict__
+        d["pose"], d["velocity"], d["acceleration"] = pose, velocity, acceleration
+        d["events"], d["rest_pose"], d["start_pose"], d["start_direction"] = (events, rest_pose, start_pose,
+                                                                              start_direction)
+
+    @classmethod
+    def of_values(cls, values, events: frozenset[str] = frozenset(), rest_pose=None, start_pose=None,
+                  start_direction=None) -> ReferenceSample:
+        """A sample from the 9 floats of :attr:`values` (its arrays are built when first read)."""
+        out = cls.__new__(cls)
+        d = out.__dict__
+        d["values"], d["_pose"], d["_velocity"], d["_acceleration"] = values, values[0:3], values[3:6], values[6:9]
+        d["events"], d["rest_pose"], d["start_pose"], d["start_direction"] = (events, rest_pose, start_pose,
+                                                                              start_direction)
+        return out
 
     @cached_property
     def values(self) -> tuple[float, ...]:
-        """``pose``, ``velocity``, ``acceleration`` as 9 floats (the tick path reads these)."""
+        """``pose``, ``velocity``, ``acceleration`` as 9 floats (read by the tick)."""
         return (*kin.as_floats(self.pose), *kin.as_floats(self.velocity), *kin.as_floats(self.acceleration))
 
     @classmethod
-    def at_rest(cls, pose) -> "ReferenceSample":
+    def at_rest(cls, pose) -> ReferenceSample:
         """A reference holding ``pose`` (for embedding and tests)."""
         p = np.asarray(pose, dtype=float)
         return cls(p, np.zeros(3), np.zeros(3), frozenset(), p, None, None)
@@ -204,11 +242,7 @@ class ReferenceSampler:
         tc = min(max(t, 0.0), self.duration)
         ref = self.reference
         if self._values:
-            values = ref.values(tc)
-            out = ReferenceSample(np.array(values[0:3]), np.array(values[3:6]), np.array(values[6:9]), raised, rest,
-                                  start_pose, start_dir)
-            out.__dict__["values"] = values          # the cached floats of ReferenceSample.values
-            return out
+            return ReferenceSample.of_values(ref.values(tc), raised, rest, start_pose, start_dir)
         if hasattr(ref, "state"):
             pose, velocity, acceleration = ref.state(tc)
         else:
@@ -217,7 +251,7 @@ class ReferenceSampler:
 
 
 def _eta(xs, ys, i: int, j: int, b_first: float, b_second: float, twist) -> float:
-    sigma = kin.sigma_terms(b_first, b_second, (xs[i], ys[i]), (xs[j], ys[j]))[0]
+    sigma = kin.sigma_terms(b_first, b_second, (xs[i], ys[i]), (xs[j], ys[j]), derivative=False)[0]
     norm2 = sigma[0] * sigma[0] + sigma[1] * sigma[1] + sigma[2] * sigma[2]
     if norm2 <= _TINY:
         return 0.0
@@ -240,8 +274,7 @@ def measure(state, reference: ReferenceSample, robot) -> Measurement:
     -------
     Measurement
     """
-    s = np.array(state, dtype=float)
-    values = s.tolist()
+    values = np.asarray(state, dtype=float).tolist()
     b, w = values[3:7], values[7:10]
     xs, ys = robot.xs, robot.ys
     variables = {
@@ -253,6 +286,4 @@ def measure(state, reference: ReferenceSample, robot) -> Measurement:
         "heading_error": wrap_pi(reference.values[2] - values[2]),
         "beta_spread": beta_spread(b),
     }
-    out = Measurement(s[0:3], s[3:7], s[7:10], variables)
-    out.__dict__["values"] = values                  # the cached floats of Measurement.values
-    return out
+    return Measurement.of_values(values, variables)

@@ -18,6 +18,7 @@ import abc
 import math
 from collections.abc import Sequence
 from dataclasses import dataclass, field
+from functools import cached_property
 
 import numpy as np
 
@@ -80,6 +81,12 @@ class Actuation:
         if self.torques is not None:
             object.__setattr__(self, "torques", _vector(self.torques, 4, "torques"))
 
+    @cached_property
+    def values(self) -> tuple[list[float], list[float], list[float], list[float] | None]:
+        """The four commands as lists of floats (the right-hand sides read these, several times per hold)."""
+        return (self.steering_rates.tolist(), self.steering_angles.tolist(), self.twist_rate.tolist(),
+                None if self.torques is None else self.torques.tolist())
+
 
 def make_state(pose: Sequence[float] = (0.0, 0.0, 0.0), beta: Sequence[float] = (0.0, 0.0, 0.0, 0.0),
                twist: Sequence[float] = (0.0, 0.0, 0.0)) -> np.ndarray:
@@ -97,6 +104,7 @@ class _Plant(abc.ABC):
         self.true_robot = robot if scale == 1.0 else robot.with_mass_scale(scale)
         self.slip = SlipProcess(self.realism.slip, self.realism.slip_interval, self.realism.seed)
         self._rng = np.random.default_rng(self.realism.seed)
+        self._reach = max(math.hypot(x, y) for x, y in zip(robot.xs, robot.ys))
 
     def steering_rates(self, beta, act: Actuation) -> np.ndarray:
         """Realized β̇: commanded rates, or the lagged servo toward the commanded
@@ -107,9 +115,9 @@ class _Plant(abc.ABC):
         lag = self.realism.steering_lag
         if lag > 0.0:
             rates = [((a - b + math.pi) % _TWO_PI - math.pi) / lag
-                     for a, b in zip(act.steering_angles.tolist(), beta)]
+                     for a, b in zip(act.values[1], beta)]
         else:
-            rates = act.steering_rates.tolist()
+            rates = act.values[0]
         return _clip(rates, self.robot.limits.steering_rate)
 
     def pose_rate(self, t: float, s: np.ndarray) -> np.ndarray:
@@ -140,15 +148,17 @@ class _Plant(abc.ABC):
         """The measured state: position and heading with sensor noise, wheel angles
         wrapped to (−π, π]. ``rng`` defaults to the plant's Generator (seeded by
         ``realism.seed``)."""
-        out = np.array(s, dtype=float)
+        values = s.tolist() if isinstance(s, np.ndarray) else [float(v) for v in s]
         rng = self._rng if rng is None else rng
         if self.realism.position_noise > 0.0:
-            out[0:2] += self.realism.position_noise * rng.standard_normal(2)
+            z = rng.standard_normal(2).tolist()
+            values[0] += self.realism.position_noise * z[0]
+            values[1] += self.realism.position_noise * z[1]
         if self.realism.heading_noise > 0.0:
-            out[2] += self.realism.heading_noise * rng.standard_normal()
-        wrapped = [(b + math.pi) % _TWO_PI - math.pi for b in out[BETA].tolist()]
-        out[BETA] = [math.pi if b == -math.pi else b for b in wrapped]
-        return out
+            values[2] += self.realism.heading_noise * float(rng.standard_normal())
+        wrapped = [(b + math.pi) % _TWO_PI - math.pi for b in values[BETA]]
+        values[BETA] = [math.pi if b == -math.pi else b for b in wrapped]
+        return np.array(values, dtype=float)
 
     def no_slip_residual(self, s: np.ndarray) -> float:
         """Largest lateral wheel velocity (m/s) at state ``s``: 0 when no wheel slides."""
@@ -160,6 +170,8 @@ class _Plant(abc.ABC):
         if not math.isfinite(limit):
             return None
         vx, vy, om = twist
+        if (math.hypot(vx, vy) + abs(om) * self._reach) * (1.0 + 1e-12) < limit:
+            return None                    # |u_i| <= |v| + |omega| |p_i|: no wheel is near the limit
         over = [math.hypot(vx - om * y, vy + om * x) >= limit for x, y in zip(self.robot.xs, self.robot.ys)]
         return over if any(over) else None
 
@@ -177,7 +189,7 @@ class KinematicPlant(_Plant):
     """
 
     def _twist_rate(self, beta, twist, rates, act):
-        rate = act.twist_rate.tolist()
+        rate = act.values[2]
         if self._over_speed(twist) is not None:
             sq = twist[0] * twist[0] + twist[1] * twist[1] + twist[2] * twist[2]
             along = rate[0] * twist[0] + rate[1] * twist[1] + rate[2] * twist[2]
@@ -203,9 +215,9 @@ class TorquePlant(_Plant):
 
     def _torques(self, beta: list[float], twist: list[float], rates: list[float], act: Actuation) -> list[float]:
         if act.torques is None:
-            tau = self.robot.drive_torques(beta, rates, twist, act.twist_rate).tolist()
+            tau = self.robot.drive_torques(beta, rates, twist, act.values[2]).tolist()
         else:
-            tau = act.torques.tolist()
+            tau = list(act.values[3])             # a copy: wheels at their speed limit are zeroed below
         tau = _clip(tau, self.robot.limits.drive_torque)
         over = self._over_speed(twist)
         if over is not None:
@@ -218,8 +230,8 @@ class TorquePlant(_Plant):
         return tau
 
     def _twist_rate(self, beta, twist, rates, act):
-        return dynamics.acceleration(self.true_robot, beta, rates, twist,
-                                     self._torques(beta, twist, rates, act)).tolist()
+        return dynamics.acceleration_values(self.true_robot, beta, rates, twist,
+                                            self._torques(beta, twist, rates, act))
 
     def kinetic_energy(self, s: np.ndarray) -> float:
         """Kinetic energy (J) of the plant's robot at state ``s`` (steering frozen)."""

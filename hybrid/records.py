@@ -22,8 +22,6 @@ import numpy as np
 
 __all__ = ["FrozenRecord", "FloatVector", "floats_of", "storage_name"]
 
-_MISSING = object()
-_EMPTY: dict = {}
 
 
 def storage_name(field: str) -> str:
@@ -74,7 +72,8 @@ def floats_of(record, field: str):
     :class:`hybrid.plants.Actuation`, a record built from arrays) the
     attribute's values as a list.
     """
-    raw = getattr(record, "__dict__", _EMPTY).get(storage_name(field), _MISSING)
-    if raw is _MISSING:
+    try:
+        raw = record.__dict__["_" + field]                   # storage_name(field), inlined: the tick calls this
+    except (AttributeError, KeyError):
         raw = getattr(record, field)
     return raw.tolist() if isinstance(raw, np.ndarray) else raw

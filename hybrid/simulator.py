@@ -87,9 +87,14 @@ def exact_kinematic_segment(robot, s0: np.ndarray, act, dt: float) -> np.ndarray
     ``act`` is the held :class:`~hybrid.plants.Actuation` or the supervisor's
     ``Command`` (only ``steering_rates`` and ``twist_rate`` are read).
     """
+    return np.array(_exact_segment_values(robot, s0.tolist(), act, dt))
+
+
+def _exact_segment_values(robot, s0: list[float], act, dt: float) -> list[float]:
+    """:func:`exact_kinematic_segment` on the state as 10 floats (the simulator's tick)."""
     top = robot.limits.steering_rate
     rates = [top if r > top else -top if r < -top else r for r in floats_of(act, "steering_rates")]
-    x, y, th0, b1, b2, b3, b4, vx0, vy0, w0 = s0.tolist()
+    x, y, th0, b1, b2, b3, b4, vx0, vy0, w0 = s0
     ax, ay, aw = floats_of(act, "twist_rate")
     for node, weight in _GAUSS3:
         tau = node * dt
@@ -98,9 +103,9 @@ def exact_kinematic_segment(robot, s0: np.ndarray, act, dt: float) -> np.ndarray
         c, s = math.cos(th), math.sin(th)
         x += weight * dt * (c * vx - s * vy)
         y += weight * dt * (s * vx + c * vy)
-    return np.array([x, y, th0 + w0 * dt + 0.5 * aw * dt * dt,
-                     b1 + dt * rates[0], b2 + dt * rates[1], b3 + dt * rates[2], b4 + dt * rates[3],
-                     vx0 + dt * ax, vy0 + dt * ay, w0 + dt * aw])
+    return [x, y, th0 + w0 * dt + 0.5 * aw * dt * dt,
+            b1 + dt * rates[0], b2 + dt * rates[1], b3 + dt * rates[2], b4 + dt * rates[3],
+            vx0 + dt * ax, vy0 + dt * ay, w0 + dt * aw]
 
 
 _GAUSS3 = tuple((0.5 + 0.5 * z, 0.5 * w) for z, w in ((-math.sqrt(0.6), 5.0 / 9.0), (0.0, 8.0 / 9.0),
@@ -271,13 +276,13 @@ def _stepper(model, robot, realism, integrator: str, substeps: int, dt: float):
     reach = max(math.hypot(x, y) for x, y in zip(robot.xs, robot.ys))
 
     def fast(t, state, command):
-        out = exact_kinematic_segment(robot, state, command, dt)
+        out = _exact_segment_values(robot, state.tolist(), command, dt)
         if math.isfinite(limit) and math.hypot(out[7], out[8]) + abs(out[9]) * reach >= limit:
             # a wheel may reach its speed limit in this hold: the plant's own right-hand side decides
             ux, uy = wheel_velocities(out[7:10], robot.xs, robot.ys)
             if max(math.hypot(a, b) for a, b in zip(ux, uy)) >= limit:
                 return rk4(t, state, command)
-        return out
+        return np.array(out)
 
     if integrator == "solve_ivp":
         return scipy

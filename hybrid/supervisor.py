@@ -274,7 +274,12 @@ class Supervisor:
         limits = self.robot.limits
         self._limits = (float(limits.wheel_speed), float(limits.steering_rate), float(limits.wheel_angle_step),
                         float(limits.drive_torque))
-        self._outgoing = {name: self.automaton.outgoing(name) for name in self.automaton.modes}
+        self._reach = max(math.hypot(x, y) for x, y in zip(self.robot.xs, self.robot.ys))
+        # per mode: the dwell threshold, then (transition, event, guard evaluator) in priority order
+        self._outgoing = {name: (mode.min_dwell - 1e-9,
+                                 tuple((tr, tr.event, None if tr.guard is None else tr.guard.evaluate)
+                                       for tr in self.automaton.outgoing(name)))
+                          for name, mode in self.automaton.modes.items()}
         self._events = frozenset(self.automaton.events)
         self.reset()
 
@@ -327,14 +332,14 @@ class Supervisor:
         return measure(state, reference, self.robot)
 
     def _select(self, t: float, measurement: Measurement) -> SwitchEvent | None:
-        mode = self.automaton.modes[self._mode]
-        if t - self._entered < mode.min_dwell - 1e-9:
+        dwell, outgoing = self._outgoing[self._mode]
+        if t - self._entered < dwell:
             return None
         valuation = measurement.variables
-        for tr in self._outgoing[self._mode]:
-            if tr.event is not None and tr.event not in self._pending:
+        for tr, event, holds in outgoing:
+            if event is not None and event not in self._pending:
                 continue
-            if tr.guard is None or tr.guard(valuation):
+            if holds is None or holds(valuation):
                 text = "" if tr.guard is None else tr.guard.text
                 return SwitchEvent(float(t), tr.source, tr.target, tr.index, text, tr.event, tr.where)
         return None
@@ -402,8 +407,10 @@ class Supervisor:
         along = ax * vx + ay * vy + aw * w
         if sq > 0.0 and along > 0.0 and top_speed < _INF:
             nx, ny, nw = vx + dt * ax, vy + dt * ay, w + dt * aw
-            demanded = [hypot(nx - nw * y, ny + nw * x) for x, y in zip(xs, ys)]
-            if max(demanded) > top_speed:
+            # |u_i| <= |v| + |omega| |p_i|: only a robot near the limit needs the wheels' speeds
+            fast = (hypot(nx, ny) + abs(nw) * self._reach) * (1.0 + 1e-12) > top_speed
+            demanded = [hypot(nx - nw * y, ny + nw * x) for x, y in zip(xs, ys)] if fast else ()
+            if fast and max(demanded) > top_speed:
                 ax, ay, aw = ax - along / sq * vx, ay - along / sq * vy, aw - along / sq * w
                 saturation += [Saturation("wheel_speed", i, v, top_speed) for i, v in enumerate(demanded)
                                if _beyond(v, top_speed)]

@@ -35,7 +35,7 @@ from automata.errors import SpecError
 from hybrid import kinematics as kin
 from hybrid.control_law import ControlOutput, axis_positions, error_state, error_values, gain_rows, gain_times
 
-__all__ = ["TrackingController", "tracking_law"]
+__all__ = ["TrackingController", "tracking_law", "tracking_values"]
 
 #: Smallest Hadamard ratio |det M| / (|m1| |m2| |m3|) of [Sigma, N1 eta, N2 eta] inverted exactly.
 MIN_HADAMARD = 1e-8
@@ -72,21 +72,30 @@ def tracking_law(robot, pair, gain, pose, beta, twist, ref_pose, ref_velocity, r
     Cramer's rule; the test suite checks it against ``robot.delta``. Plain
     floats throughout (3-vectors are cheaper in :mod:`math` than in numpy).
     """
+    values = (*kin.as_floats(pose), *kin.as_floats(beta), *kin.as_floats(twist))
+    reference = (*kin.as_floats(ref_pose), *kin.as_floats(ref_velocity), *kin.as_floats(ref_acceleration))
+    return tracking_values(robot, tuple(pair), gain_rows(gain), values, reference)
+
+
+def tracking_values(robot, pair, rows, values, reference) -> ControlOutput:
+    """:func:`tracking_law` on floats (the tick path).
+
+    ``rows``: ``K1`` as rows of floats (:func:`hybrid.control_law.gain_rows`);
+    ``values``: the state as 10 floats ``(X, Y, theta, beta1..beta4, vx, vy,
+    omega)``; ``reference``: 9 floats ``(xi_ref, xi_dot_ref, xi_ddot_ref)``.
+    """
     i, j = pair[0] - 1, pair[1] - 1
-    pose, beta = kin.as_floats(pose), kin.as_floats(beta)
-    theta = pose[2]
+    theta = values[2]
     xs, ys = robot.xs, robot.ys
-    (s0, s1, s2), ((n00, n01), (n10, n11), (n20, n21)) = kin.sigma_terms(beta[i], beta[j], (xs[i], ys[i]),
-                                                                         (xs[j], ys[j]))
+    (s0, s1, s2), ((n00, n01), (n10, n11), (n20, n21)) = kin.sigma_terms(values[3 + i], values[3 + j],
+                                                                         (xs[i], ys[i]), (xs[j], ys[j]))
     sq = s0 * s0 + s1 * s1 + s2 * s2
-    vx, vy, w = kin.as_floats(twist)
+    vx, vy, w = values[7], values[8], values[9]
     eta = (vx * s0 + vy * s1 + w * s2) / sq if sq > 1e-12 else 0.0
     c, s = cos(theta), sin(theta)
-    x = error_values(_AXES, pose, (c * vx - s * vy, s * vx + c * vy, w), kin.as_floats(ref_pose),
-                     kin.as_floats(ref_velocity))
-    ra0, ra1, ra2 = kin.as_floats(ref_acceleration)
-    k0, k1, k2 = gain_times(kin.as_floats(gain), x)
-    ax, ay, aw = ra0 + k0, ra1 + k1, ra2 + k2
+    x = error_values(_AXES, values, (c * vx - s * vy, s * vx + c * vy, w), reference, reference[3:6])
+    k0, k1, k2 = gain_times(rows, x)
+    ax, ay, aw = reference[6] + k0, reference[7] + k1, reference[8] + k2
     # body-frame right-hand side R(theta) xi_ddot_desired - alpha_v, alpha_v = Sigma_3 eta^2 (-Sigma_2, Sigma_1, 0)
     k = s2 * eta * eta
     r0, r1, r2 = c * ax + s * ay + k * s1, -s * ax + c * ay - k * s0, aw
@@ -109,7 +118,7 @@ def tracking_law(robot, pair, gain, pose, beta, twist, ref_pose, ref_velocity, r
     twist_rate = (s0 * nu + a0 * z1 + b0 * z2, s1 * nu + a1 * z1 + b1 * z2, s2 * nu + a2 * z1 + b2 * z2)
     rates = kin.wheel_angle_rate_values((vx, vy, w), twist_rate, xs, ys)
     rates[i], rates[j] = z1, z2
-    return ControlOutput(twist_rate, rates, x, nu, (z1, z2), singular, pair=tuple(pair), eta=eta)
+    return ControlOutput(twist_rate, rates, x, nu, (z1, z2), singular, True, pair, eta)
 
 
 class TrackingController:
@@ -157,5 +166,4 @@ class TrackingController:
 
     def command(self, t, measurement, reference, memory) -> ControlOutput:
         """The law at one tick (see :func:`tracking_law`)."""
-        v, r = measurement.values, reference.values
-        return tracking_law(self.robot, self.pair, self._gain_rows, v[0:3], v[3:7], v[7:10], r[0:3], r[3:6], r[6:9])
+        return tracking_values(self.robot, self.pair, self._gain_rows, measurement.values, reference.values)
