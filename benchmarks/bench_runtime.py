@@ -3,12 +3,14 @@
 * ``supervisor.step``: one :meth:`hybrid.supervisor.Supervisor.step` (guards,
   controller, limits, command), replaying the measurements and reference
   samples recorded along the default scenario (all five modes), in order.
-  Budget 50 µs.
+  Budget 8 µs: the verifier runs this tick over the nominal plant at the
+  control rate, so it is kept on plain floats (no small numpy arrays).
 * ``simulate.kinematic`` / ``simulate.dynamic``: the default scenario (the
   embedded spec and trajectory, 20 s of simulated time) on the kinematic and
   on the torque-level plant, in **seconds per simulated second**: each sample
   simulates the 20 s once and the harness divides by ``number = 20``.
-  Budgets 1/200 (200 x real time) and 1/50 (50 x real time), one core.
+  Budgets 1 ms (1000 x real time) and 3.33 ms (300 x real time) per
+  simulated second, one core.
 """
 
 from __future__ import annotations
@@ -86,10 +88,10 @@ def _scenario(state) -> None:
 
 
 BENCHMARKS = [
-    Benchmark(name="supervisor.step", setup=_step_setup, run=_step, budget=50e-6, number=1000, repeat=15,
+    Benchmark(name="supervisor.step", setup=_step_setup, run=_step, budget=8e-6, number=1000, repeat=15,
               warmup=1000, note="replays the default scenario's ticks"),
-    Benchmark(name="simulate.kinematic", setup=_scenario_setup("kinematic"), run=_scenario, budget=1.0 / 200,
-              number=WINDOW, repeat=5, warmup=WINDOW, note="s per simulated s (200x real time)"),
-    Benchmark(name="simulate.dynamic", setup=_scenario_setup("dynamic"), run=_scenario, budget=1.0 / 50,
-              number=WINDOW, repeat=3, warmup=WINDOW, note="s per simulated s (50x real time)"),
+    Benchmark(name="simulate.kinematic", setup=_scenario_setup("kinematic"), run=_scenario, budget=1.0 / 1000,
+              number=WINDOW, repeat=5, warmup=WINDOW, note="s per simulated s (1000x real time)"),
+    Benchmark(name="simulate.dynamic", setup=_scenario_setup("dynamic"), run=_scenario, budget=1.0 / 300,
+              number=WINDOW, repeat=3, warmup=WINDOW, note="s per simulated s (300x real time)"),
 ]

@@ -81,6 +81,20 @@ class Actuation:
         if self.torques is not None:
             object.__setattr__(self, "torques", _vector(self.torques, 4, "torques"))
 
+    @classmethod
+    def of_values(cls, steering_rates, steering_angles, twist_rate, torques=None) -> Actuation:
+        """An actuation from sequences of floats of the right lengths (4, 4, 3, 4 or None), unchecked:
+        the supervisor's command (:attr:`hybrid.supervisor.Command.actuation`)."""
+        out = cls.__new__(cls)
+        d = out.__dict__
+        d["steering_rates"], d["steering_angles"] = np.array(steering_rates, dtype=float), np.array(steering_angles,
+                                                                                                      dtype=float)
+        d["twist_rate"] = np.array(twist_rate, dtype=float)
+        d["torques"] = None if torques is None else np.array(torques, dtype=float)
+        d["values"] = (list(steering_rates), list(steering_angles), list(twist_rate),
+                       None if torques is None else list(torques))
+        return out
+
     @cached_property
     def values(self) -> tuple[list[float], list[float], list[float], list[float] | None]:
         """The four commands as lists of floats (the right-hand sides read these, several times per hold)."""

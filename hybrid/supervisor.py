@@ -221,8 +221,8 @@ class Command(FrozenRecord):
     @cached_property
     def actuation(self) -> Actuation:
         """The same commands as the plants take them (:class:`hybrid.plants.Actuation`)."""
-        return Actuation(floats_of(self, "steering_rates"), floats_of(self, "wheel_angles"),
-                         floats_of(self, "twist_rate"), floats_of(self, "torques"))
+        return Actuation.of_values(floats_of(self, "steering_rates"), floats_of(self, "wheel_angles"),
+                                   floats_of(self, "twist_rate"), floats_of(self, "torques"))
 
 
 class Supervisor:

@@ -1,0 +1,60 @@
+"""Float-backed records: the tick's floats stored, numpy arrays for users, frozen."""
+
+from __future__ import annotations
+
+import dataclasses
+
+import numpy as np
+import pytest
+
+from hybrid.control_law import ControlOutput
+from hybrid.measurement import Measurement, ReferenceSample, measure
+from hybrid.records import floats_of
+from hybrid.supervisor import Supervisor
+
+
+def test_command_fields_are_arrays_for_users_and_floats_for_the_tick(spec, robot):
+    ref = ReferenceSample.at_rest((0.0, 0.0, 0.0))
+    cmd = Supervisor(spec).step(0.0, measure(np.zeros(10), ref, robot), ref)
+    for name, size in (("zeta", 2), ("steering_rates", 4), ("wheel_angles", 4), ("wheel_speeds", 4),
+                       ("twist_rate", 3), ("error", 4)):
+        value = getattr(cmd, name)
+        assert isinstance(value, np.ndarray) and value.shape == (size,) and value.dtype == float, name
+        assert getattr(cmd, name) is value                          # built once
+        assert list(floats_of(cmd, name)) == value.tolist()
+    assert cmd.torques is None and floats_of(cmd, "torques") is None
+    with pytest.raises(dataclasses.FrozenInstanceError):
+        cmd.mode = "q1"
+    with pytest.raises(dataclasses.FrozenInstanceError):
+        del cmd.time
+    act = cmd.actuation
+    np.testing.assert_array_equal(act.steering_rates, cmd.steering_rates)
+    assert act.values[0] == cmd.steering_rates.tolist()
+
+
+def test_measurement_and_reference_sample_from_floats_or_arrays(spec, robot):
+    state = np.arange(10, dtype=float) / 10.0
+    ref = ReferenceSample.of_values(tuple(range(9)), frozenset({"stop"}))
+    assert isinstance(ref.pose, np.ndarray) and ref.acceleration.tolist() == [6.0, 7.0, 8.0]
+    assert ref.events == {"stop"} and ref.rest_pose is None
+    m = measure(state, ref, robot)
+    np.testing.assert_array_equal(np.concatenate([m.pose, m.beta, m.twist]), state)
+    assert list(m.values) == state.tolist()
+    given = Measurement(state[0:3], state[3:7], state[7:10], m.variables)
+    assert np.shares_memory(given.pose, state)                                    # stored as given
+    assert given.values == tuple(state.tolist())
+    np.testing.assert_allclose(given.velocity, m.velocity)
+    arrays = ReferenceSample(np.ones(3), np.zeros(3), np.zeros(3))
+    assert arrays.values == (1.0, 1.0, 1.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
+    with pytest.raises(dataclasses.FrozenInstanceError):
+        arrays.pose = np.zeros(3)
+
+
+def test_floats_of_reads_any_object_with_array_attributes():
+    out = ControlOutput(np.array([1.0, 2.0, 3.0]), [0.0] * 4, [0.5, 0.5])
+    assert floats_of(out, "twist_rate") == [1.0, 2.0, 3.0] and out.zeta.tolist() == [0.0, 0.0]
+
+    class Plain:
+        twist_rate = np.array([4.0, 5.0, 6.0])
+
+    assert floats_of(Plain(), "twist_rate") == [4.0, 5.0, 6.0]
