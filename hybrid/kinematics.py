@@ -34,6 +34,7 @@ __all__ = [
     "wheel_velocities",
     "wheel_states",
     "wheel_angle_rates",
+    "wheel_angle_rate_values",
     "rolling_rows",
     "sliding_rows",
 ]
@@ -105,23 +106,25 @@ def sigma_derivative(b1, b2, p1: Sequence[float], p2: Sequence[float]) -> np.nda
     return np.stack([np.stack(r) for r in rows])
 
 
-def sigma_terms(b1: float, b2: float, p1: Sequence[float], p2: Sequence[float]):
+def sigma_terms(b1: float, b2: float, p1: Sequence[float], p2: Sequence[float], *, derivative: bool = True):
     """Σ and N for scalar angles as plain tuples (one set of trigonometric calls).
 
     Returns
     -------
     sig : tuple of 3 floats
-    n : tuple of 3 (∂/∂β1, ∂/∂β2) tuples
+    n : tuple of 3 (∂/∂β1, ∂/∂β2) tuples, or None when ``derivative`` is False
     """
     c1, s1, c2, s2 = math.cos(b1), math.sin(b1), math.cos(b2), math.sin(b2)
     x1, y1 = p1
     x2, y2 = p2
     k1 = x1 * c1 + y1 * s1
     k2 = x2 * c2 + y2 * s2
+    sig = (k1 * c2 - k2 * c1, k1 * s2 - k2 * s1, s1 * c2 - c1 * s2)
+    if not derivative:
+        return sig, None
     d1 = y1 * c1 - x1 * s1
     d2 = y2 * c2 - x2 * s2
     cos12 = c1 * c2 + s1 * s2
-    sig = (k1 * c2 - k2 * c1, k1 * s2 - k2 * s1, s1 * c2 - c1 * s2)
     n = ((d1 * c2 + k2 * s1, -k1 * s2 - d2 * c1), (d1 * s2 - k2 * c1, k1 * c2 - d2 * s1), (cos12, -cos12))
     return sig, n
 
@@ -204,15 +207,21 @@ def wheel_angle_rates(twist: Sequence[float], twist_rate: Sequence[float],
     With ``u_i`` the velocity of wheel centre i, ``β̇_i = (u_x u̇_y − u_y u̇_x)/|u_i|²``
     (independent of the 180° representative). Wheels at rest get rate 0.
     """
-    vx, vy, om = as_floats(twist)
-    ax, ay, aw = as_floats(twist_rate)
+    return np.array(wheel_angle_rate_values(as_floats(twist), as_floats(twist_rate), xs, ys))
+
+
+def wheel_angle_rate_values(twist: Sequence[float], twist_rate: Sequence[float],
+                            xs: Sequence[float], ys: Sequence[float]) -> list[float]:
+    """:func:`wheel_angle_rates` of float sequences, as a list (the tick path)."""
+    vx, vy, om = twist
+    ax, ay, aw = twist_rate
     rates = []
     for x, y in zip(xs, ys):
         ux, uy = vx - om * y, vy + om * x                   # the wheel centre's velocity ...
         dx, dy = ax - aw * y, ay + aw * x                   # ... and its rate
         sq = ux * ux + uy * uy
         rates.append(0.0 if sq <= SPEED_EPS * SPEED_EPS else (ux * dy - uy * dx) / sq)
-    return np.array(rates)
+    return rates
 
 
 def rolling_rows(beta, xs, ys) -> np.ndarray:

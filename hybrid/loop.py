@@ -36,8 +36,9 @@ from hybrid.measurement import Measurement, ReferenceSample, ReferenceSampler, m
 from hybrid.mode_reference import RestSettings, initial_wheels
 from hybrid.plants import KinematicPlant, TorquePlant, make_state
 from hybrid.realism import Realism
+from hybrid.records import floats_of
 from hybrid.robot import Robot
-from hybrid.supervisor import Command, Supervisor
+from hybrid.supervisor import Command, InputError, Supervisor
 
 __all__ = ["ClosedLoop", "Tick", "rk4_segment", "exact_kinematic_segment", "PLANTS", "INTEGRATORS",
            "SETTLE_SPEED"]
@@ -85,10 +86,15 @@ def exact_kinematic_segment(robot, s0: np.ndarray, act, dt: float) -> np.ndarray
     ``act`` is the held :class:`~hybrid.plants.Actuation` or the supervisor's
     ``Command`` (only ``steering_rates`` and ``twist_rate`` are read).
     """
+    return np.array(_exact_segment_values(robot, s0.tolist(), act, dt))
+
+
+def _exact_segment_values(robot, s0: list[float], act, dt: float) -> list[float]:
+    """:func:`exact_kinematic_segment` on the state as 10 floats (the loop's tick)."""
     top = robot.limits.steering_rate
-    rates = [top if r > top else -top if r < -top else r for r in act.steering_rates.tolist()]
-    x, y, th0, b1, b2, b3, b4, vx0, vy0, w0 = s0.tolist()
-    ax, ay, aw = act.twist_rate.tolist()
+    rates = [top if r > top else -top if r < -top else r for r in floats_of(act, "steering_rates")]
+    x, y, th0, b1, b2, b3, b4, vx0, vy0, w0 = s0
+    ax, ay, aw = floats_of(act, "twist_rate")
     for node, weight in _GAUSS3:
         tau = node * dt
         th = th0 + w0 * tau + 0.5 * aw * tau * tau
@@ -96,9 +102,9 @@ def exact_kinematic_segment(robot, s0: np.ndarray, act, dt: float) -> np.ndarray
         c, s = math.cos(th), math.sin(th)
         x += weight * dt * (c * vx - s * vy)
         y += weight * dt * (s * vx + c * vy)
-    return np.array([x, y, th0 + w0 * dt + 0.5 * aw * dt * dt,
-                     b1 + dt * rates[0], b2 + dt * rates[1], b3 + dt * rates[2], b4 + dt * rates[3],
-                     vx0 + dt * ax, vy0 + dt * ay, w0 + dt * aw])
+    return [x, y, th0 + w0 * dt + 0.5 * aw * dt * dt,
+            b1 + dt * rates[0], b2 + dt * rates[1], b3 + dt * rates[2], b4 + dt * rates[3],
+            vx0 + dt * ax, vy0 + dt * ay, w0 + dt * aw]
 
 
 _GAUSS3 = tuple((0.5 + 0.5 * z, 0.5 * w) for z, w in ((-math.sqrt(0.6), 5.0 / 9.0), (0.0, 8.0 / 9.0),
@@ -183,10 +189,11 @@ class ClosedLoop:
         while True:
             sample = sampler.sample(t, t_prev)
             measured = measure(model.measure(state), sample, robot)
-            command = supervisor.step(t, measured, sample)
-            if not np.isfinite(state).all():
-                raise SimulationError(f"the simulation diverged at t = {t:.3f} s (non-finite state)",
-                                      where=self.plan.source)
+            try:
+                command = supervisor.step(t, measured, sample)
+            except InputError as err:       # a non-finite or absurd state: the closed loop has diverged
+                raise SimulationError(f"the simulation diverged at t = {t:.3f} s ({err})",
+                                      where=self.plan.source) from err
             yield Tick(t, state, sample, measured, command)
             self.completed = (t >= sampler.duration and command.mode in self._stop_modes
                               and _at_rest(state))
@@ -219,13 +226,13 @@ class ClosedLoop:
         reach = max(math.hypot(x, y) for x, y in zip(robot.xs, robot.ys))
 
         def fast(t, state, command):
-            out = exact_kinematic_segment(robot, state, command, dt)
+            out = _exact_segment_values(robot, state.tolist(), command, dt)
             if math.isfinite(limit) and math.hypot(out[7], out[8]) + abs(out[9]) * reach >= limit:
                 # a wheel may reach its speed limit in this hold: the plant's own right-hand side decides
                 ux, uy = wheel_velocities(out[7:10], robot.xs, robot.ys)
                 if max(math.hypot(a, b) for a, b in zip(ux, uy)) >= limit:
                     return rk4(t, state, command)
-            return out
+            return np.array(out)
 
         if integrator == "solve_ivp":
             return scipy

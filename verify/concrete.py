@@ -47,6 +47,8 @@ __all__ = ["Analysis", "Outcome", "Activation", "check_run", "worst_abstractions
 
 #: The bound's floor, as a fraction of ``L``: room for the rounding and the hold near zero error.
 FLOOR = 1e-3
+#: Seconds after an actuator limit in which a departure from the certificate counts against it.
+AFTERMATH = 1.0
 
 
 def control_period(spec) -> float:
@@ -209,26 +211,37 @@ def _undecided(run) -> tuple[str, ...]:
     return tuple(notes)
 
 
-def _limits(run, visit_of, departed_after) -> tuple[list[Counterexample], list[str]]:
-    """Actuator limits the run met: violations where the loop left its envelope afterwards, else notes."""
-    out, notes, seen = [], [], set()
-    for t, mode, limit in run.saturation:
+def _limits(spec, run, visit_of, departed) -> tuple[list[Counterexample], list[str]]:
+    """Actuator limits the run met: violations where the loop left its certificate within
+    :data:`AFTERMATH` s after the limit (same visit), else notes. A steering limit met at rest,
+    or by a rest mode (``start``, ``stop``: turning the wheels toward the next motion is part of
+    their law, :func:`hybrid.mode_reference.reference_kind`), is a note: the run carries its delay."""
+    from hybrid.mode_reference import reference_kind
+
+    tracking = {name for name, mode in spec.automaton.modes.items() if reference_kind(mode) == "trajectory"}
+    out, notes, reported, noted = [], [], set(), set()
+    window = max(1, int(round(AFTERMATH / run.dt)))
+    for t, mode, limit, moving in run.saturation:
         k = run.tick(t)
         key = (limit.actuator, visit_of[k])
-        if key in seen:
+        at_rest = limit.actuator in ("steering_rate", "wheel_angle_step") and (not moving or mode not in tracking)
+        end = min(len(visit_of), k + 1 + window)
+        harmful = not at_rest and bool((departed[k + 1:end] & (visit_of[k + 1:end] == visit_of[k])).any())
+        if key in (reported if harmful else noted):
             continue
-        seen.add(key)
+        (reported if harmful else noted).add(key)
         text = (f"{limit.actuator} limit in {mode} at t = {t:.3f} s"
                 + (f" (wheel {limit.wheel + 1})" if limit.wheel is not None else "")
                 + f": demanded {limit.demanded:.4g}, allowed {limit.allowed:.4g}")
-        if departed_after[k]:
-            out.append(Counterexample("saturation", t, mode, "active", 0.0, None, t, -1, kind="actuator",
-                                      actuator=limit.actuator, wheel=limit.wheel, demanded=limit.demanded,
-                                      allowed=limit.allowed,
-                                      detail=text + f" (robot.limits.{limit.actuator}); the saturated loop "
-                                      "left its certificate's envelope afterwards"))
-        else:
-            notes.append(text + "; the run stayed inside the certificate's envelope")
+        if not harmful:
+            notes.append(text + ("; wheels turned at rest or by a rest mode's alignment" if at_rest else
+                                 "; the run stayed inside the certificate's envelope afterwards"))
+            continue
+        out.append(Counterexample("saturation", t, mode, "active", 0.0, None, t, -1, kind="actuator",
+                                  actuator=limit.actuator, wheel=limit.wheel, demanded=limit.demanded,
+                                  allowed=limit.allowed,
+                                  detail=text + f" (robot.limits.{limit.actuator}); the saturated loop left "
+                                  f"its certificate's envelope within {AFTERMATH:g} s"))
     return out, notes
 
 
@@ -277,7 +290,7 @@ def check_run(analysis: Analysis, run) -> Outcome:
     runs = visits(run.times, run.initial, run.switches)
     n = len(run.times)
     visit_of = np.zeros(n, dtype=int)
-    departed_after = np.zeros(n, dtype=bool)
+    departed = np.zeros(n, dtype=bool)
     along = np.empty(n)
     trace, violations, activations = [], [], []
     for index, visit in enumerate(runs):
@@ -293,8 +306,7 @@ def check_run(analysis: Analysis, run) -> Outcome:
         bounds, anchors = _visit_bounds(cert, values, errors, level)
         along[a:end] = bounds[:end - a]
         moved = np.flatnonzero(anchors[1:] != anchors[:-1]) + 1
-        if len(moved):
-            departed_after[a:a + int(moved[-1])] = True
+        departed[a + moved[moved < end - a]] = True
         above = np.flatnonzero(bounds > level)
         first = int(above[-1]) + 1 if len(above) else 0           # Lambda <= L from here to the visit's end
         settled = float(run.times[a]) + first * dt if first < len(values) else math.inf
@@ -316,7 +328,7 @@ def check_run(analysis: Analysis, run) -> Outcome:
             violations.append(Counterexample(switch_out.event, switch_out.time, mode, state, needed,
                                              act.event, act.time, switch_out.transition,
                                              tuple(trace) + (step,)))
-    limits, saturated = _limits(run, visit_of, departed_after)
+    limits, saturated = _limits(analysis.spec, run, visit_of, departed)
     violations.extend(limits)
     violations.extend(_vacuous(analysis, run))
     return Outcome(tuple(trace), tuple(violations), tuple(activations), _undecided(run), tuple(saturated), along)

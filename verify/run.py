@@ -13,6 +13,7 @@ predicted switch ticks *are* the simulated ones.
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
 import numpy as np
@@ -47,8 +48,10 @@ class NominalRun:
         Every switch (with the left mode's error and ``V``).
     planner_events : tuple of (float, str)
         The reference's planner events.
-    saturation : tuple of (float, str, Saturation)
-        ``(time, mode, limit)`` of every actuator limit the supervisor applied.
+    saturation : tuple of (float, str, Saturation, bool)
+        ``(time, mode, limit, moving)`` of every actuator limit the supervisor applied;
+        ``moving``: the robot was not at rest then (speed or yaw rate above
+        :data:`hybrid.loop.SETTLE_SPEED`).
     decisions : tuple
         ``(time, transitions tried, valuation)`` of every tick whose guards were tried.
     completed : bool
@@ -98,7 +101,7 @@ def nominal_run(spec, plan, *, plant: str = "kinematic") -> NominalRun:
     SimulationError
         Unknown plant, or the run diverged (non-finite state).
     """
-    from hybrid.loop import ClosedLoop
+    from hybrid.loop import SETTLE_SPEED, ClosedLoop
 
     loop = ClosedLoop(spec, plan, plant=plant)
     supervisor = loop.supervisor
@@ -110,8 +113,10 @@ def nominal_run(spec, plan, *, plant: str = "kinematic") -> NominalRun:
         modes.append(command.mode)
         values.append(command.lyapunov)
         errors.append(command.error)
-        for limit in getattr(command, "saturation", ()):
-            saturation.append((tick.time, command.mode, limit))
+        if command.saturation:
+            state = tick.state
+            moving = math.hypot(state[7], state[8]) >= SETTLE_SPEED or abs(state[9]) >= SETTLE_SPEED
+            saturation.extend((tick.time, command.mode, limit, moving) for limit in command.saturation)
     state = tick.state
     return NominalRun(plant=plant, dt=loop.dt, times=np.asarray(times), modes=tuple(modes),
                       lyapunov=np.asarray(values, dtype=float), errors=tuple(errors),
