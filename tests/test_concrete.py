@@ -132,8 +132,9 @@ def test_a_stop_mode_frozen_above_l_cannot_restart_safely(tmp_path):
     path = tmp_path / "align.yaml"
     path.write_text(spec_text({design: design + "    settings: {align_speed: 0.5, align_position_tol: 0.5}\n"}))
     result = check_trajectory(path, TRAJECTORIES / "stop_start.yaml", synthesize=True)
-    assert result.verdict == UNSAFE and result.counterexample.event == "start"
-    assert result.fix is not None and not result.fix.durations and "synthesis failed" in result.fix.note
+    assert result.verdict == UNSAFE
+    assert any(v.kind == "dwell" and v.event == "start" and v.mode == "q4" for v in result.violations)
+    assert result.fix is not None and not result.fix.durations
 
 
 def test_safe_verdict_states_what_it_covers():
@@ -153,3 +154,31 @@ def test_the_dynamic_plant_is_verified_on_request():
     assert result.verdict == SAFE
     assert "nominal dynamic plant" in next(n for n in result.notes if n.startswith("SAFE covers"))
     assert math.isfinite(result.level)
+
+
+BEYOND_LIMITS = """\
+hybridctl_trajectory: 1
+name: beyond-the-wheel-speed-limit
+speed: 5.0
+phases: {startup: 1.0, stop: 1.0}
+waypoints:
+  - {x: 0.0, y: 0.0, heading: tangent}
+  - {x: 20.0, y: 0.0}
+"""
+
+
+def test_a_plan_beyond_the_wheel_speed_limit_is_unsafe_with_its_fix():
+    """20 m at 5 m/s with a 3 m/s wheel-speed limit: the first violation is the actuator's; the fix
+    is the largest leg speed inside the limits, and it is SAFE."""
+    from hybrid.trajectory import load_trajectory
+
+    p = load_trajectory(BEYOND_LIMITS)
+    result = check_trajectory(SPEC, p, synthesize=True)
+    assert result.verdict == UNSAFE
+    cex = result.counterexample
+    assert cex.kind == "actuator" and cex.actuator == "wheel_speed" and cex.mode == "q1"
+    assert cex.demanded > cex.allowed == spec().robot["limits"]["wheel_speed"]
+    assert "robot.limits.wheel_speed" in cex.describe()
+    speed = dict(result.fix.durations)["waypoints[1].speed"]
+    assert 1.0 < speed < 3.0
+    assert concrete_outcome(analysis(), p.with_durations({"waypoints[1].speed": speed}, within=False))[1].safe

@@ -331,4 +331,5 @@ def check_run(analysis: Analysis, run) -> Outcome:
     limits, saturated = _limits(analysis.spec, run, visit_of, departed)
     violations.extend(limits)
     violations.extend(_vacuous(analysis, run))
+    violations.sort(key=lambda v: v.time)
     return Outcome(tuple(trace), tuple(violations), tuple(activations), _undecided(run), tuple(saturated), along)

@@ -72,8 +72,8 @@ class _Search:
                 current = phase
             if current is None or (current.state == "stop" and current.leg is None):
                 return None
-            segment = next(s for s, (_, last) in enumerate(timed.segments) if last == current.waypoint)
-            first, last = timed.segments[segment]
+            end = 0 if current.state == "startup" else 1       # startup names the waypoint it leaves
+            first, last = next(seg for seg in timed.segments if seg[end] == current.waypoint)
             return {leg.key: 1.0 for leg in timed.legs[first:last]}
         return None
 
