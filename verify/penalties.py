@@ -164,9 +164,9 @@ class TransitionPenalty:
         if self.gain > 1.0 + _COMMON_P_TOL:
             parts.append(f"V_{self.target} exceeds V_{self.source} on shared coordinates by x{self.gain:.3g}")
         if self.new_axes:
-            parts.append(f"new axes {', '.join(self.new_axes)} bounded from the held state")
+            parts.append(f"new axes {', '.join(self.new_axes)} (measured per switch on the run)")
         if self.reference_step:
-            parts.append("reference step (computed per switch from the trajectory)")
+            parts.append("reference step (measured per switch on the run)")
         return "; ".join(parts) or "common P: zero penalty"
 
 
