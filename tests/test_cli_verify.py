@@ -30,6 +30,25 @@ def test_unsafe_exits_1_with_counterexample_and_fix(capsys):
     assert "counterexample: start at t" in out and "synthesized fix: waypoints[1].stop" in out
 
 
+def test_a_plan_beyond_the_limits_names_the_actuator_in_json(tmp_path, capsys):
+    from test_concrete import BEYOND_LIMITS
+
+    path = tmp_path / "fast.yaml"
+    path.write_text(BEYOND_LIMITS)
+    code, out, _ = _run(capsys, str(path), "--json", "--no-fix")
+    data = json.loads(out)
+    assert code == 1 and data["verdict"] == "UNSAFE"
+    cex = data["counterexample"]
+    assert cex["kind"] == "actuator" and cex["actuator"] == "wheel_speed" and cex["demanded"] > cex["allowed"]
+
+
+def test_the_plant_option_verifies_on_the_torque_plant(capsys):
+    code, out, _ = _run(capsys, "straight", "--plant", "dynamic", "--explain")
+    assert code == 0 and "nominal dynamic plant" in out
+    code, _, err = _run(capsys, "straight", "--plant", "wheels")
+    assert code == 2 and "invalid choice" in err
+
+
 def test_json_has_verdict_trace_invariant_timings_versions(capsys):
     code, out, _ = _run(capsys, "straight", "--json", "--symbolic")
     data = json.loads(out)
