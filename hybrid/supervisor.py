@@ -82,6 +82,7 @@ SATURATION_TOL = 1e-9
 MAX_INPUT = 1e12
 _INF = math.inf
 _PI, _HALF_PI, _TWO_PI = math.pi, 0.5 * math.pi, 2.0 * math.pi
+_WHEELS = (0, 1, 2, 3)
 _TWIST_RATE, _STEERING_RATES, _ZETA, _ERROR = (storage_name(f) for f in ("twist_rate", "steering_rates", "zeta",
                                                                          "error"))
 atan2, cos, sin, hypot = math.atan2, math.cos, math.sin, math.hypot
@@ -419,43 +420,56 @@ class Supervisor:
         bound = angle_step if angle_step < rate_step else rate_step
         follow = out.follow_twist
         command = self._wheel_command
-        speeds = [0.0, 0.0, 0.0, 0.0]
+        speeds = []
         steering = stepping = None
-        for i in range(4):
-            ux, uy = nx - nw * ys[i], ny + nw * xs[i]
-            previous = command[i]
+        for i, x, y, b, previous in zip(_WHEELS, xs, ys, beta, command):
+            ux, uy = nx - nw * y, ny + nw * x
             if follow and ux * ux + uy * uy > _TANGENT_SQ:
                 # where the wheel must point at the end of the hold: along its velocity then
-                change = (atan2(uy, ux) - beta[i]) % _PI            # wrap_half_pi, inlined
+                change = (atan2(uy, ux) - b) % _PI                   # wrap_half_pi, inlined
                 if change > _HALF_PI:
                     change -= _PI
                 rate = change / dt
-                target = beta[i] + change
-                demand = abs(rate)
-                rate = top if rate > top else -top if rate < -top else rate
+                target = b + change
             else:
                 rate = rates[i]
-                demand = abs(rate)
-                rate = top if rate > top else -top if rate < -top else rate
+                target = None
+            if rate > top:
+                demand, rate = rate, top
+            elif rate < -top:
+                demand, rate = -rate, -top
+            else:
+                demand = None                                       # within the limit
+            if target is None:
                 target = previous + rate * dt
             rates[i] = rate
             step = (target - previous) % _TWO_PI                     # wrap_pi, inlined
             if step > _PI:
                 step -= _TWO_PI
-            angle = previous + (bound if step > bound else -bound if step < -bound else step)
+            if step > bound:
+                angle = previous + bound
+            elif step < -bound:
+                angle = previous - bound
+            elif demand is None:
+                angle = previous + step
+                command[i] = angle
+                speeds.append(cos(angle) * ux + sin(angle) * uy)
+                continue
+            else:
+                angle = previous + step
             command[i] = angle
-            speeds[i] = cos(angle) * ux + sin(angle) * uy
-            if demand > top or abs(step) > bound:
-                # a limit acted: which one (the steering rate also bounds a step unless the angle step is smaller)
-                if angle_step < rate_step:
-                    if _beyond(demand, top):
-                        steering = (steering or []) + [Saturation("steering_rate", i, demand, top)]
-                    if _beyond(abs(step), angle_step):
-                        stepping = (stepping or []) + [Saturation("wheel_angle_step", i, abs(step), angle_step)]
-                else:
-                    demand = max(demand, abs(step) / dt)
-                    if _beyond(demand, top):
-                        steering = (steering or []) + [Saturation("steering_rate", i, demand, top)]
+            speeds.append(cos(angle) * ux + sin(angle) * uy)
+            # a limit acted: which one (the steering rate also bounds a step unless the angle step is smaller)
+            demand = 0.0 if demand is None else demand
+            if angle_step < rate_step:
+                if _beyond(demand, top):
+                    steering = (steering or []) + [Saturation("steering_rate", i, demand, top)]
+                if _beyond(abs(step), angle_step):
+                    stepping = (stepping or []) + [Saturation("wheel_angle_step", i, abs(step), angle_step)]
+            else:
+                demand = max(demand, abs(step) / dt)
+                if _beyond(demand, top):
+                    steering = (steering or []) + [Saturation("steering_rate", i, demand, top)]
         if steering:
             saturation += steering
         if stepping:

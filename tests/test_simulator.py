@@ -243,3 +243,23 @@ def test_figures(default_run, tmp_path):
     assert all(f.read_text(encoding="utf-8").lstrip().startswith("<?xml") for f in files)
     with pytest.raises(SimulationError, match=r"--format.*unknown figure format 'bmp'"):
         plot_result(default_run, tmp_path, fmt="bmp")
+
+
+def test_a_diverged_run_is_a_located_simulation_error(monkeypatch):
+    """A state the supervisor refuses (here a NaN speed from t = 0.5 s) ends the run with a located error."""
+    from hybrid.plants import KinematicPlant
+
+    real = KinematicPlant.measure
+    ticks = []
+
+    def broken(self, s, rng=None):
+        out = real(self, s, rng)
+        ticks.append(len(ticks))
+        if len(ticks) > 25:
+            out[7] = math.nan
+        return out
+
+    monkeypatch.setattr(KinematicPlant, "measure", broken)
+    with pytest.raises(SimulationError, match=r"default\.yaml.*diverged at t = 0\.500 s "
+                                              r"\(Supervisor\.step: measurement\.twist\[0\] \(vx\) is nan"):
+        simulate(SPEC, DEFAULT, duration=2.0)
