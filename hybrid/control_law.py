@@ -66,6 +66,7 @@ class ControlOutput(FrozenRecord):
         The pair's driving rate (tracking laws).
     """
 
+    _fields = ("twist_rate", "steering_rates", "error", "nu", "zeta", "singular", "follow_twist", "pair", "eta")
     twist_rate = FloatVector()
     steering_rates = FloatVector()
     error = FloatVector()

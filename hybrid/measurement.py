@@ -105,6 +105,7 @@ class Measurement(FrozenRecord):
     does) builds the three arrays when first read.
     """
 
+    _fields = ("pose", "beta", "twist", "variables")
     pose = FloatVector()
     beta = FloatVector()
     twist = FloatVector()
@@ -157,6 +158,7 @@ class ReferenceSample(FrozenRecord):
         start.
     """
 
+    _fields = ("pose", "velocity", "acceleration", "events", "rest_pose", "start_pose", "start_direction")
     pose = FloatVector()
     velocity = FloatVector()
     acceleration = FloatVector()

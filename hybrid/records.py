@@ -57,6 +57,12 @@ class FrozenRecord:
     :func:`storage_name`).
     """
 
+    #: The public fields, in constructor order (for ``repr``).
+    _fields: tuple[str, ...] = ()
+
+    def __repr__(self) -> str:
+        return f"{type(self).__name__}(" + ", ".join(f"{n}={getattr(self, n)!r}" for n in self._fields) + ")"
+
     def __setattr__(self, name: str, value) -> None:
         raise FrozenInstanceError(f"cannot assign to field {name!r}")
 

@@ -85,7 +85,7 @@ _PI, _HALF_PI, _TWO_PI = math.pi, 0.5 * math.pi, 2.0 * math.pi
 _WHEELS = (0, 1, 2, 3)
 _TWIST_RATE, _STEERING_RATES, _ZETA, _ERROR = (storage_name(f) for f in ("twist_rate", "steering_rates", "zeta",
                                                                          "error"))
-atan2, cos, sin, hypot = math.atan2, math.cos, math.sin, math.hypot
+_atan2, _cos, _sin, _hypot = math.atan2, math.cos, math.sin, math.hypot      # the tick's calls
 
 
 class InputError(ValueError):
@@ -198,6 +198,8 @@ class Command(FrozenRecord):
         of :data:`ACTUATORS` and by wheel; empty when none did.
     """
 
+    _fields = ("time", "mode", "nu", "zeta", "steering_rates", "wheel_angles", "wheel_speeds", "twist_rate", "torques",
+               "error", "lyapunov", "singular", "switch", "saturation")
     zeta = FloatVector()
     steering_rates = FloatVector()
     wheel_angles = FloatVector()
@@ -215,9 +217,6 @@ class Command(FrozenRecord):
         d["_zeta"], d["_steering_rates"], d["_wheel_angles"] = zeta, steering_rates, wheel_angles
         d["_wheel_speeds"], d["_twist_rate"], d["_torques"], d["_error"] = wheel_speeds, twist_rate, torques, error
 
-    def __repr__(self) -> str:
-        return (f"Command(time={self.time!r}, mode={self.mode!r}, lyapunov={self.lyapunov!r}, "
-                f"saturation={self.saturation!r})")
 
     @cached_property
     def actuation(self) -> Actuation:
@@ -409,8 +408,8 @@ class Supervisor:
         if sq > 0.0 and along > 0.0 and top_speed < _INF:
             nx, ny, nw = vx + dt * ax, vy + dt * ay, w + dt * aw
             # |u_i| <= |v| + |omega| |p_i|: only a robot near the limit needs the wheels' speeds
-            fast = (hypot(nx, ny) + abs(nw) * self._reach) * (1.0 + 1e-12) > top_speed
-            demanded = [hypot(nx - nw * y, ny + nw * x) for x, y in zip(xs, ys)] if fast else ()
+            fast = (_hypot(nx, ny) + abs(nw) * self._reach) * (1.0 + 1e-12) > top_speed
+            demanded = [_hypot(nx - nw * y, ny + nw * x) for x, y in zip(xs, ys)] if fast else ()
             if fast and max(demanded) > top_speed:
                 ax, ay, aw = ax - along / sq * vx, ay - along / sq * vy, aw - along / sq * w
                 saturation += [Saturation("wheel_speed", i, v, top_speed) for i, v in enumerate(demanded)
@@ -426,7 +425,7 @@ class Supervisor:
             ux, uy = nx - nw * y, ny + nw * x
             if follow and ux * ux + uy * uy > _TANGENT_SQ:
                 # where the wheel must point at the end of the hold: along its velocity then
-                change = (atan2(uy, ux) - b) % _PI                   # wrap_half_pi, inlined
+                change = (_atan2(uy, ux) - b) % _PI                   # wrap_half_pi, inlined
                 if change > _HALF_PI:
                     change -= _PI
                 rate = change / dt
@@ -453,12 +452,12 @@ class Supervisor:
             elif demand is None:
                 angle = previous + step
                 command[i] = angle
-                speeds.append(cos(angle) * ux + sin(angle) * uy)
+                speeds.append(_cos(angle) * ux + _sin(angle) * uy)
                 continue
             else:
                 angle = previous + step
             command[i] = angle
-            speeds.append(cos(angle) * ux + sin(angle) * uy)
+            speeds.append(_cos(angle) * ux + _sin(angle) * uy)
             # a limit acted: which one (the steering rate also bounds a step unless the angle step is smaller)
             demand = 0.0 if demand is None else demand
             if angle_step < rate_step:
