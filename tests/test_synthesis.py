@@ -47,7 +47,7 @@ def test_minimum_rest_after_a_stop_is_a_threshold():
     for extra in (0.5 * dt, 3.3 * dt, HORIZON):           # between and on the scanned grid
         assert _safe(p, dict(values, **{key: rest + extra}))
     assert not _safe(p, dict(values, **{key: rest - dt}))
-    assert f"SAFE at every {dt:g} s from {rest:.3f} s" in fix.note
+    assert f"SAFE at every {dt:g} s of duration from {rest:.3f} s" in fix.note
     dwells = dict(fix.dwells)
     assert dwells["q4"] > 0.0
 
@@ -65,6 +65,9 @@ def test_minimum_drive_after_a_start():
     assert _safe(p, values)
     shorter = dict(values, **{"waypoints[1].time": 1.5 + 0.9 * (values["waypoints[1].time"] - 1.5)})
     assert not _safe(p, shorter)
+    longer = values["waypoints[1].time"] + 0.37
+    assert _safe(p, dict(values, **{"waypoints[1].time": longer}))
+    assert "waypoints[1].time: SAFE at every 0.02 s of duration" in fix.note
 
 
 def test_a_short_last_leg_gives_a_fix_or_a_reason_never_a_traceback():

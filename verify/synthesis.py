@@ -12,11 +12,12 @@ Each violation of the concrete check names what to lengthen:
   says so.
 
 A knob is raised from its present value in growing steps until that violation
-is gone, then bisected down to one control period. Violations are repaired in
-time order until the check passes. The result is then checked as a threshold:
-every value of each raised knob from its minimum ``r*`` up to ``r* + horizon``,
-on the grid of the control period, must be SAFE; where one is not, ``r*`` moves
-past it and the scan repeats. The :class:`Fix` reports ``r*`` and the SAFE set
+is gone, then bisected down to one control period (rests) or 0.5 % (legs).
+Violations are repaired in time order until the check passes. The result is
+then checked as a threshold: every duration of each raised knob (a rest, a
+leg) from its minimum ``r*`` up to ``r* + horizon``, on the grid of the control
+period, must be SAFE; where one is not, ``r*`` moves past it and the scan
+repeats. The :class:`Fix` reports ``r*`` and the SAFE set
 found on that grid (between grid points the verdict is not claimed).
 """
 
@@ -133,22 +134,31 @@ def _repair(search: _Search, violation) -> tuple[dict[str, float], list[str]] | 
     return search.values, list(knobs)
 
 
+def _duration_value(timed, key: str, duration: float) -> float:
+    """The value of duration key ``key`` that makes it last ``duration`` s (a leg's speed: its length over it)."""
+    if key.endswith(".stop"):
+        return duration
+    leg = next(leg for leg in timed.legs if leg.key == key)
+    return duration if leg.time is not None else leg.length / duration
+
+
 def _threshold(search: _Search, changed: dict[str, str], horizon: float) -> list[str]:
-    """Scan every raised rest ``r*`` .. ``r* + horizon`` on the control grid; move ``r*`` past UNSAFE points."""
+    """Scan every raised duration ``r*`` .. ``r* + horizon`` on the control grid (a rest's seconds, a
+    leg's duration); move ``r*`` past UNSAFE points."""
     notes = []
-    for key, kind in changed.items():
-        if kind != "rest":
-            notes.append(f"{key}: minimum by bisection to 0.5 % (drives are not scanned)")
-            continue
-        steps = max(1, int(math.ceil(horizon / search.dt)))
+    steps = max(1, int(math.ceil(horizon / search.dt)))
+    for key in changed:
+        timed = search.timed
         for _ in range(_SCANS):
-            base = search.values[key]
+            base = _duration_value(timed, key, search.values[key])          # the map is its own inverse
             bad = [j for j in range(steps + 1)
-                   if not search.outcome(dict(search.values, **{key: base + j * search.dt}))[1].safe]
+                   if not search.outcome(dict(search.values, **{key: _duration_value(
+                       timed, key, base + j * search.dt)}))[1].safe]
             if not bad:
-                notes.append(f"{key}: SAFE at every {search.dt:g} s from {base:.3f} s to {base + steps * search.dt:.3f} s")
+                notes.append(f"{key}: SAFE at every {search.dt:g} s of duration from {base:.3f} s to "
+                             f"{base + steps * search.dt:.3f} s")
                 break
-            search.values[key] = base + (bad[-1] + 1) * search.dt
+            search.values[key] = _duration_value(timed, key, base + (bad[-1] + 1) * search.dt)
         else:
             raise VerificationError(f"{key}: no threshold found within {_SCANS} scans", where=search.plan.source)
     return notes
@@ -165,7 +175,7 @@ def synthesize_fix(analysis, plan, *, plant: str = "kinematic", horizon: float =
     plant : {"kinematic", "dynamic"}
         The nominal plant of the concrete check.
     horizon : float
-        Span (s) above each synthesized minimum rest that must be SAFE on the control grid.
+        Span (s) above each synthesized minimum duration that must be SAFE on the control grid.
 
     Returns
     -------
