@@ -14,8 +14,9 @@ from verify.replay import replay_counterexample
 class _FakeRun:
     """A simulated run with given Branicky breaks and V values at the reference changes."""
 
-    def __init__(self, violations, changes=()):
+    def __init__(self, violations, changes=(), completed=True):
         self._v = violations
+        self._completed = completed
         self.trace = {"t": [0.02 * k for k in range(1001)], "V": [0.0] * 1001}
         self.switches = []
         for event, source, t, v in changes:
@@ -24,6 +25,9 @@ class _FakeRun:
 
     def branicky_violations(self):
         return self._v
+
+    def summary(self):
+        return {"completed": self._completed}
 
 
 def test_label_follows_branicky_in_the_injected_simulator():
@@ -68,3 +72,11 @@ def test_replay_in_the_real_simulator():
     # the verified run is the nominal simulation: the reference change above L is there too
     assert replay.label == "real" and replay.above_level
     assert replay.above_level[0][:2] == ("start", "q4") and replay.above_level[0][3] > replay.level
+
+
+def test_label_is_real_when_the_simulated_run_misses_the_goal():
+    result = check_trajectory(SPEC, TRAJECTORIES / "stop_start.yaml")
+    cex = result.counterexample
+    missed = replay_counterexample(SPEC, TRAJECTORIES / "stop_start.yaml", cex,
+                                   simulate=lambda spec, plan, *, plant: _FakeRun([], completed=False))
+    assert missed.label == "real" and missed.missed_goal and "does not complete" in missed.describe()

@@ -61,6 +61,8 @@ class Replay:
         ``V_source > L (1 + LEVEL_RTOL)``.
     level : float
         The settled level ``L``.
+    missed_goal : bool
+        The simulated run does not complete: it misses the goal or leaves a planner event untaken.
     """
 
     label: str
@@ -69,18 +71,22 @@ class Replay:
     plant: str
     above_level: tuple[tuple[str, str, float, float], ...] = ()
     level: float = float("nan")
+    missed_goal: bool = False
 
     def describe(self) -> str:
         """One line for humans."""
         if self.label == "spurious":
-            return (f"spurious: the simulated run ({self.plant} plant) has V <= L at every reference change "
-                    "and satisfies Branicky's condition; only the abstraction's bound had not settled")
+            return (f"spurious: the simulated run ({self.plant} plant) has V <= L at every reference change, "
+                    "completes on the goal and satisfies Branicky's condition; only the abstraction's bound "
+                    "had not settled")
         where = " at the counterexample" if self.at_counterexample else ""
         parts = []
         if self.above_level:
             event, mode, t, v = self.above_level[0]
             parts.append(f"{len(self.above_level)} reference change(s) with V above L = {self.level:.4g} "
                          f"(first {event} from {mode} at {t:.2f} s, V_{mode} = {v:.4g} = {v / self.level:.3g} L)")
+        if self.missed_goal:
+            parts.append("the run does not complete (goal missed or a planner event untaken)")
         if self.violations:
             first = self.violations[0]
             parts.append(f"Branicky's condition breaks in {len(self.violations)} visit(s) (first {first[0]} "
@@ -114,6 +120,8 @@ def replay_counterexample(spec, trajectory, counterexample, *, simulate, plant: 
     found = tuple((v["mode"], float(v["entry_time"]), float(v["exit_time"]), float(v["V_entry"]),
                    float(v["V_exit"])) for v in result.branicky_violations())
     above = tuple(r for r in reference_change_levels(result) if r[3] > level * (1.0 + LEVEL_RTOL))
+    missed = not result.summary()["completed"]
     near = (any(v[0] == counterexample.mode and abs(v[2] - counterexample.time) <= 1.0 for v in found)
-            or any(r[1] == counterexample.mode and abs(r[2] - counterexample.time) <= 1.0 for r in above))
-    return Replay("real" if found or above else "spurious", found, near, plant, above, level)
+            or any(r[1] == counterexample.mode and abs(r[2] - counterexample.time) <= 1.0 for r in above)
+            or (missed and counterexample.kind in ("goal", "untaken")))
+    return Replay("real" if found or above or missed else "spurious", found, near, plant, above, level, missed)
