@@ -15,6 +15,7 @@ __all__ = [
     "TrajectoryError",
     "SimulationError",
     "VerificationError",
+    "CampaignError",
 ]
 
 
@@ -54,3 +55,7 @@ class SimulationError(HybridctlError):
 
 class VerificationError(HybridctlError):
     """A verification question cannot be answered for the given input."""
+
+
+class CampaignError(HybridctlError):
+    """A campaign file is malformed, or a campaign cannot be run or resumed as asked."""

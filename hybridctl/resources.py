@@ -8,7 +8,7 @@ from pathlib import Path
 from automata.errors import HybridctlError
 
 __all__ = ["DEFAULT_SPEC", "default_spec_path", "trajectory_path", "embedded_trajectories", "wheelset_path",
-           "embedded_wheelsets"]
+           "embedded_wheelsets", "embedded_campaigns"]
 
 DEFAULT_SPEC = "field_robot.yaml"
 
@@ -56,3 +56,8 @@ def embedded_wheelsets() -> dict[str, Path]:
 def wheelset_path(name: str) -> Path:
     """Path of the embedded wheel set ``name`` (``tricycle``, ``differential``, ...)."""
     return _named("wheelsets", "wheel set", name)
+
+
+def embedded_campaigns() -> dict[str, Path]:
+    """Name to path of every embedded campaign (``margins``)."""
+    return _embedded("campaigns")

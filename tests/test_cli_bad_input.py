@@ -53,6 +53,7 @@ SLOTS = {
     "verify": lambda f: ["verify", f],
     "verify --spec": lambda f: ["verify", "straight", "--spec", f],
     "mobility": lambda f: ["mobility", f],
+    "campaign": lambda f: ["campaign", f],
 }
 GENERIC = ("missing", "directory", "empty", "garbage", "list", "huge", "unreadable")
 

@@ -2,6 +2,10 @@
 
 Exit status: 0 SAFE, 1 UNSAFE, 2 bad input (printed by :func:`hybridctl.cli.main`),
 3 UNKNOWN (the solver timed out or gave up: never read as SAFE).
+
+Several TRAJECTORY arguments, a directory or a glob verify a batch of plans
+on the campaign executors (:mod:`hybridctl.batch_verify`: one JSON line per
+plan and a summary; exit status the worst verdict, 2 > 3 > 1 > 0).
 """
 
 from __future__ import annotations
@@ -13,8 +17,9 @@ __all__ = ["configure", "run"]
 
 def configure(parser: argparse.ArgumentParser) -> None:
     """Add the arguments of ``verify`` (no heavy imports)."""
-    parser.add_argument("trajectory", metavar="TRAJECTORY",
-                        help="trajectory file, or the name of an embedded one (default, straight, ...)")
+    parser.add_argument("trajectory", metavar="TRAJECTORY", nargs="+",
+                        help="trajectory file, or the name of an embedded one (default, straight, ...); "
+                             "several, a directory or a glob: a batch (one JSON line per plan)")
     parser.add_argument("--spec", metavar="SPEC", help="spec file (default: the embedded default spec)")
     parser.add_argument("--json", action="store_true",
                         help="print verdict, trace, invariant, timings and solver versions as JSON")
@@ -28,6 +33,9 @@ def configure(parser: argparse.ArgumentParser) -> None:
                         help="write the abstraction x planner composition (.json or .dot)")
     parser.add_argument("--timeout", type=_seconds, default=10.0, metavar="S",
                         help="solver timeout in seconds (default 10); on timeout: UNKNOWN, exit 3")
+    from hybridctl.commands.campaign import add_executor_arguments
+
+    add_executor_arguments(parser)  # used by a batch of plans
 
 
 def _seconds(value: str) -> float:
@@ -93,6 +101,12 @@ def run(args: argparse.Namespace) -> int:
     """Run ``verify``; return the exit status."""
     import dataclasses
 
+    from hybridctl.batch_verify import is_batch, run_batch
+
+    values = args.trajectory if isinstance(args.trajectory, list) else [args.trajectory]
+    if is_batch(values):
+        return run_batch(args, values)
+    args.trajectory = values[0]
     from hybridctl.commands.check import spec_argument
     from verify.check import check_trajectory
 

@@ -1,0 +1,1 @@
+"""Campaigns embedded in the hybridctl package, for ``hybridctl campaign NAME`` (``margins``)."""
