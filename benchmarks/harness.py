@@ -21,8 +21,9 @@ class Benchmark:
         Shown in the table (``guards.tick``).
     run : callable
         ``run(state)``: the operation timed.
-    budget : float
-        Largest acceptable median, seconds per call.
+    budget : float or callable
+        Largest acceptable median, seconds per call; a callable ``budget(state) -> float``
+        is called after ``setup`` (a budget relative to a baseline measured there).
     setup : callable, optional
         ``setup() -> state``, not timed.
     number : int
@@ -38,7 +39,7 @@ class Benchmark:
 
     name: str
     run: Callable[[Any], Any]
-    budget: float
+    budget: float | Callable[[Any], float]
     setup: Callable[[], Any] = field(default=lambda: None)
     number: int = 1
     repeat: int = 15
@@ -80,8 +81,9 @@ def measure(bench: Benchmark) -> Measurement:
             bench.run(state)
         samples.append((time.perf_counter() - start) / bench.number)
     note = bench.note() if callable(bench.note) else bench.note
+    budget = bench.budget(state) if callable(bench.budget) else bench.budget
     return Measurement(bench.name, statistics.median(samples), min(samples), max(samples),
-                       bench.budget, note)
+                       budget, note)
 
 
 def _seconds(value: float) -> str:

@@ -175,3 +175,15 @@ def test_batch_verify_refuses_single_plan_options_and_empty_patterns(tmp_path, c
     assert "--explain: --explain checks one plan" in capsys.readouterr().err
     assert main(["verify", str(tmp_path / "*.yaml")]) == 2
     assert "TRAJECTORY: pattern" in capsys.readouterr().err
+
+
+def test_the_shipped_margins_campaign_loads_and_is_small():
+    from hybrid.campaign import load_campaign
+    from hybridctl.resources import default_spec_path, embedded_campaigns, embedded_trajectories
+
+    campaign = load_campaign(embedded_campaigns()["margins"], default_spec=default_spec_path(),
+                             embedded=embedded_trajectories())
+    assert campaign.sweep == "separate" and campaign.plant == "dynamic"
+    assert {d.name for d in campaign.grids} >= {"realism.mass_mismatch", "realism.steering_lag", "realism.slip",
+                                                 "realism.sensor_noise.position", "limits.steering_rate"}
+    assert campaign.total <= 500

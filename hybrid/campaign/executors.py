@@ -11,9 +11,10 @@ chunk's result as it completes, on one of:
 * ``serial`` — this process, one chunk after the other (replays, tests).
 
 The task function must be importable by the workers (a module-level
-function); its job argument is sent once per worker (Dask: scattered), the
-chunks one by one. Workers ignore Ctrl-C: an interrupt reaches the caller,
-which stops handing out work and shuts the workers down.
+function); its job argument is sent with each chunk (Dask: scattered once to
+every worker). Workers ignore Ctrl-C: an interrupt reaches the caller, which
+stops handing out work and stops the workers (local worker processes are
+terminated: the chunks they were running are lost, the finished ones kept).
 """
 
 from __future__ import annotations
@@ -37,7 +38,7 @@ def default_workers() -> int:
         return os.cpu_count() or 1
 
 
-def chunked(items: Sequence, workers: int, *, per_worker: int = 8, largest: int = 8) -> list[list]:
+def chunked(items: Sequence, workers: int, *, per_worker: int = 16, largest: int = 4) -> list[list]:
     """``items`` cut into consecutive chunks: about ``per_worker`` chunks per worker, none above ``largest``."""
     size = max(1, min(largest, len(items) // max(1, workers * per_worker)))
     return [list(items[k:k + size]) for k in range(0, len(items), size)]
@@ -96,8 +97,12 @@ def _local(fn, job, chunks, workers: int):
             done, _ = wait(pending, return_when=FIRST_COMPLETED)
             for future in done:
                 yield pending.pop(future), future.result()
-    finally:
-        pool.shutdown(wait=True, cancel_futures=True)
+    except BaseException:  # Ctrl-C, or the consumer gave up: the running chunks' rows are not wanted
+        for process in list((getattr(pool, "_processes", None) or {}).values()):
+            process.terminate()
+        pool.shutdown(wait=False, cancel_futures=True)
+        raise
+    pool.shutdown(wait=True)
 
 
 def dask_client(workers: int, scheduler: str | None):
