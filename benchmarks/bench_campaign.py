@@ -8,6 +8,8 @@
 * ``campaign.local2``: a 200-run campaign of short runs (2 s of simulated time
   each) on 2 local worker processes, pool start included. Budget: the serial
   time of the same campaign (measured in the setup) / 1.8 (speed-up >= 1.8).
+  The note adds a control: the speed-up of two pure-Python loops on two
+  processes, i.e. what the machine gives two workers at that moment.
 * ``campaign.dask2``: the same campaign on a dask.distributed LocalCluster
   of 2 single-threaded worker processes, started in the setup (the
   ``--scheduler`` path). Budget: 1.3 x the local median. The note also gives
@@ -109,11 +111,34 @@ def _map(job, executor: str, **kw) -> int:
     return sum(len(rows) for _, rows in execute(run_chunk, job, chunks, executor=executor, **kw))
 
 
+def _spin(n: int) -> int:
+    """Pure-Python work for the control measurement."""
+    total = 0
+    for i in range(n):
+        total += i * i
+    return total
+
+
+def _control() -> float:
+    """Speed-up of two pure-Python loops on 2 processes: what the machine gives two workers now
+    (1 on a machine whose cores other jobs keep busy, 2 on an idle one)."""
+    from concurrent.futures import ProcessPoolExecutor
+
+    n = 4_000_000
+    start = time.perf_counter()
+    _spin(n), _spin(n)
+    serial = time.perf_counter() - start
+    with ProcessPoolExecutor(2) as pool:
+        start = time.perf_counter()
+        list(pool.map(_spin, [n, n]))
+        return serial / (time.perf_counter() - start)
+
+
 def _local_setup():
     job = _job(2.0, 100)
     assert job.campaign.total == 200
     _map(job, "serial")  # warm
-    state = {"job": job, "serial": _best(lambda: _map(job, "serial"), 2), "times": []}
+    state = {"job": job, "serial": _best(lambda: _map(job, "serial"), 2), "times": [], "control": _control()}
     _STATE["local"] = state
     return state
 
@@ -126,7 +151,8 @@ def _local_run(state) -> None:
 
 def _local_note() -> str:
     s = _STATE["local"]
-    return f"speed-up on 2 workers = {s['serial'] / statistics.median(s['times']):.2f} (serial {s['serial']:.2f} s)"
+    return (f"speed-up on 2 workers = {s['serial'] / statistics.median(s['times']):.2f} (serial {s['serial']:.2f} s; "
+            f"control: 2 pure-Python loops speed up {s['control']:.2f})")
 
 
 def _dask_setup():

@@ -164,7 +164,8 @@ def test_rows_replay_alone_and_match_every_executor(small):
     row = _rows(serial)[4]
     assert row["p.limits.steering_rate"] == 1.5 and row["p.initial.y"] == 0.1
     assert row["p.realism.mass_mismatch"] is None
-    assert isinstance(row["completed"], bool) and row["max_v_over_l"] is not None
+    assert isinstance(row["completed"], bool)
+    assert row["max_v_over_l"] is None  # within 4 s the only reference change is the start at t = 0
     assert row["error"] is None and row["duration_s"] == pytest.approx(4.0)
 
 

@@ -71,7 +71,8 @@ def execute(fn: Callable[[Any, list], Any], job: Any, chunks: Sequence[list], *,
     Raises
     ------
     CampaignError
-        An unknown executor, dask missing, a scheduler that cannot be reached.
+        An unknown executor, dask missing, a scheduler that cannot be reached (raised by
+        this call, before any chunk runs; a Dask cluster is started or joined here).
     """
     if scheduler is not None:
         executor = "dask"
@@ -84,7 +85,8 @@ def execute(fn: Callable[[Any, list], Any], job: Any, chunks: Sequence[list], *,
         return ((chunk, fn(job, chunk)) for chunk in chunks)
     if executor == "local":
         return _local(fn, job, chunks, workers)
-    return _dask(fn, job, chunks, workers, scheduler)
+    client, cluster = dask_client(workers, scheduler)  # now, not on the first result: errors come first
+    return _dask(fn, job, chunks, client, cluster)
 
 
 def _local(fn, job, chunks, workers: int):
@@ -125,8 +127,7 @@ def dask_client(workers: int, scheduler: str | None):
     return Client(cluster), cluster
 
 
-def _dask(fn, job, chunks, workers: int, scheduler: str | None):
-    client, cluster = dask_client(workers, scheduler)
+def _dask(fn, job, chunks, client, cluster):
     futures = []
     try:
         from distributed import as_completed

@@ -24,7 +24,7 @@ from pathlib import Path
 
 from automata.errors import CampaignError
 
-__all__ = ["RowWriter", "prepare", "columns", "OUTPUTS", "read_rows"]
+__all__ = ["RowWriter", "prepare", "create", "columns", "OUTPUTS", "read_rows"]
 
 #: The files a campaign folder may hold (besides figures); a folder holding others is never reused.
 OUTPUTS = frozenset({"campaign.json", "runs.jsonl", "runs.csv", "summary.json", "summary.txt"})
@@ -54,12 +54,12 @@ def _identity(campaign) -> dict:
 
 
 def prepare(out: str | Path, campaign, *, resume: bool) -> dict[int, dict]:
-    """Check the folder ``out`` before any run and return the rows already there (``{}`` unless resuming).
+    """Check the folder ``out`` before any run (writing nothing); return the rows already there.
 
-    A new folder is created (its parent must exist). Without ``resume`` an
-    existing folder is reused only when it holds nothing but a campaign's
-    outputs (they are removed). With ``resume`` the folder must hold the rows of
-    the same campaign file and seed.
+    A new folder needs an existing parent. Without ``resume`` an existing folder
+    may hold nothing but a campaign's outputs (:func:`create` removes them); with
+    ``resume`` it must hold the rows of the same campaign file and seed, which
+    are returned (``{}`` otherwise).
 
     Raises
     ------
@@ -74,12 +74,28 @@ def prepare(out: str | Path, campaign, *, resume: bool) -> dict[int, dict]:
     if resume:
         return _resumed(target, campaign)
     if target.is_dir():
-        others = sorted(p.name for p in target.iterdir()
-                        if not p.is_file() or (p.name not in OUTPUTS and p.suffix not in FIGURE_SUFFIXES))
+        others = sorted(p.name for p in target.iterdir() if not _output(p))
         if others:
             raise CampaignError(f"{str(out)!r} holds files that are not a campaign's output "
                                 f"({', '.join(others[:3])}{', ...' if len(others) > 3 else ''}); not reusing it",
                                 where="--out")
+    return {}
+
+
+def _output(path: Path) -> bool:
+    """A file a campaign writes (its outputs, figures, a temporary file left by an interrupt)."""
+    name = path.name
+    return path.is_file() and (name in OUTPUTS or path.suffix in FIGURE_SUFFIXES
+                               or (name.startswith(".") and name.endswith(".tmp")))
+
+
+def create(out: str | Path, campaign, *, resume: bool) -> Path:
+    """Make the folder checked by :func:`prepare` ready: created, or emptied of a previous campaign's
+    outputs (kept when resuming); ``campaign.json`` written."""
+    target = Path(out)
+    if resume:
+        return target
+    if target.is_dir():
         for p in target.iterdir():
             p.unlink()
     else:
@@ -88,7 +104,7 @@ def prepare(out: str | Path, campaign, *, resume: bool) -> dict[int, dict]:
         except OSError as exc:
             raise CampaignError(f"cannot create the folder: {exc.strerror or exc}", where="--out") from None
     (target / "campaign.json").write_text(json.dumps(_identity(campaign)) + "\n", encoding="utf-8")
-    return {}
+    return target
 
 
 def _resumed(target: Path, campaign) -> dict[int, dict]:

@@ -1,8 +1,8 @@
 """Figures of a campaign: success rate and error percentiles against each swept option (matplotlib).
 
 One figure per swept option, ``sweep_<option>.png``: above, the success rate
-with its Clopper–Pearson interval; below, p50/p95/p99 of the final and of
-the largest tracking error, against the option's grid values (or the centres
+with its Clopper–Pearson interval; below, p50/p95/p99 of the final error and
+of the tracking error after acquisition (``tracking_error_bound_m``), against the option's grid values (or the centres
 of its bins). matplotlib loads here, with the Agg backend.
 """
 
@@ -40,7 +40,7 @@ def plot_campaign(summary: dict, folder, *, fmt: str = "png") -> list[Path]:
         top.set_ylim(-0.05, 1.05)
         top.set_ylabel("success rate")
         top.set_title(f"{summary['campaign']}: {name} ({100 * summary['confidence']:g}% Clopper-Pearson)")
-        for metric, style in (("final_position_error_m", "-"), ("max_tracking_error_m", "--")):
+        for metric, style in (("final_position_error_m", "-"), ("tracking_error_bound_m", "--")):
             for q, marker in (("p50", "o"), ("p95", "s"), ("p99", "^")):
                 ys = [g["metrics"][metric][q] for g in groups]
                 pts = [(a, b) for a, b in zip(x, ys) if b is not None]

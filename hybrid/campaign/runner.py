@@ -12,7 +12,7 @@ every event taken — :meth:`hybrid.result.SimulationResult.summary`), the final
 and the largest position error, the error bound after acquisition, Branicky's
 condition and its number of violations, ``max_v_over_l`` (``V_j`` of the
 active mode at the last tick before each planner ``start`` and ``stop``, the
-reference changes, divided by ``L``; empty without ``L``), the actuator peaks,
+reference changes after the first tick, divided by ``L``; empty without ``L``), the actuator peaks,
 the switches, the simulated time, and ``wall_s``. A run the simulator refuses
 (it diverged) gives a row with ``error`` and ``completed`` false.
 """
@@ -163,8 +163,11 @@ def metrics(result, level: float | None) -> dict:
 
 
 def max_v_over_l(result, level: float) -> float | None:
-    """Largest ``V_j / L`` at the last tick before a reference change (None: no change in the run)."""
+    """Largest ``V_j / L`` at the last tick before a reference change (None: no change in the run).
+
+    Changes at the first tick (the plan's start at t = 0) are left out: no mode was active before them.
+    """
     t, v = result.trace["t"], result.trace["V"]
     ticks = [int(np.searchsorted(t, te - 1e-9)) for te, e in result.planner_events if e in REFERENCE_CHANGES]
-    ticks = [max(k - 1, 0) for k in ticks if k < len(t)]
+    ticks = [k - 1 for k in ticks if 0 < k < len(t)]  # at the first tick no mode was active before
     return float(max(v[k] for k in ticks) / level) if ticks else None

@@ -27,7 +27,7 @@ import numpy as np
 
 __all__ = ["clopper_pearson", "percentiles", "summarize", "format_summary", "ERROR_METRICS", "BINS"]
 
-ERROR_METRICS = ("final_position_error_m", "max_tracking_error_m", "max_v_over_l")
+ERROR_METRICS = ("final_position_error_m", "max_tracking_error_m", "tracking_error_bound_m", "max_v_over_l")
 QUANTILES = (50, 95, 99)
 BINS = 8
 

@@ -46,11 +46,11 @@ def add_executor_arguments(parser: argparse.ArgumentParser) -> None:
                         help="run on an existing Dask cluster (tcp://HOST:PORT); implies --executor dask")
 
 
-def replay_command(campaign, run: int, seed: int | None = None) -> str:
-    """The one command that replays run ``run`` of ``campaign``."""
+def replay_command(name: str, run: int, seed: int | None = None) -> str:
+    """The one command that replays run ``run`` of the campaign ``name`` (a file or an embedded name)."""
     import shlex
 
-    return (f"hybridctl campaign {shlex.quote(campaign.source)} --run {run}"
+    return (f"hybridctl campaign {shlex.quote(name)} --run {run}"
             + (f" --seed {seed}" if seed is not None else ""))
 
 
@@ -160,18 +160,19 @@ def run(args: argparse.Namespace) -> int:
     if args.run is not None:
         return _replay(args, campaign, job)
     from hybrid.campaign.executors import chunked, default_workers, execute
-    from hybrid.campaign.output import RowWriter, columns, prepare
+    from hybrid.campaign.output import RowWriter, columns, create, prepare
     from hybrid.campaign.runner import run_chunk
     from hybrid.campaign.summary import format_summary, summarize
 
     if args.workers is not None and args.workers < 1:  # before --out is touched
         raise CampaignError(f"expected a positive number of workers, found {args.workers}", where="--workers")
     out = Path(args.out or f"campaign-{campaign.name}")
-    done = prepare(out, campaign, resume=args.resume)
+    done = prepare(out, campaign, resume=args.resume)  # checks only: nothing is written before the executor runs
     missing = [k for k in range(campaign.total) if k not in done]
     workers = default_workers() if args.workers is None else args.workers
     results = execute(run_chunk, job, chunked(missing, workers), executor=args.executor, workers=workers,
                       scheduler=args.scheduler)
+    create(out, campaign, resume=args.resume)
     writer = RowWriter(out, columns(campaign), done)
     bar = _Bar(campaign.total, len(done))
     seed = args.seed
@@ -184,13 +185,16 @@ def run(args: argparse.Namespace) -> int:
         results.close()
         bar.close()
         writer.close()
-        resume = f"hybridctl campaign {campaign.source} --out {out} --resume" + (f" --seed {seed}" if seed is not None else "")
+        import shlex
+
+        resume = (f"hybridctl campaign {shlex.quote(args.campaign)} --out {shlex.quote(str(out))} --resume"
+                  + (f" --seed {seed}" if seed is not None else ""))
         print(f"hybridctl campaign: interrupted after {len(writer.rows)} of {campaign.total} runs; the rows so far "
               f"are in {out / 'runs.csv'} and {out / 'runs.jsonl'}; resume with:\n  {resume}", file=sys.stderr)
         return 130
     bar.close()
     writer.close(ordered=True)
-    summary = summarize(campaign, list(writer.rows.values()), replay=lambda k: replay_command(campaign, k, seed))
+    summary = summarize(campaign, list(writer.rows.values()), replay=lambda k: replay_command(args.campaign, k, seed))
     text = format_summary(summary)
     (out / "summary.json").write_text(json.dumps(summary, indent=2, allow_nan=False) + "\n", encoding="utf-8")
     (out / "summary.txt").write_text(text + "\n", encoding="utf-8")
