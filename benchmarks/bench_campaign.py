@@ -1,19 +1,29 @@
 """The campaign executors' budgets (``python benchmarks/run.py campaign``); the ratios are in the notes.
 
+Each benchmark times a *pair* — a baseline and the thing measured, in
+alternating order in every sample, so both see the same machine (shared
+machines change speed from one second to the next). The table's median is
+of the pair; the budget is ``median(baseline) x (1 + allowed ratio)``, so the
+row is within budget exactly when the pair's measured part is within its
+allowed ratio of the baseline (up to the medians). The notes give the ratio
+itself, from the medians of the two parts.
+
 * ``campaign.overhead``: 8 runs of a small campaign (the default spec on the
-  ``straight`` plan with slip, 6 s each) through :func:`hybrid.campaign.runner.run_chunk`
-  in this process — plan, perturbed spec, simulation, row — against the same
-  8 simulations called directly (``simulate`` on the same perturbed inputs),
-  measured in the setup. Budget: 1.05 x the direct runs (overhead <= 5 %).
+  ``straight`` plan with slip, 6 s each) through
+  :func:`hybrid.campaign.runner.run_chunk` in this process — plan, perturbed
+  spec, simulation, row — against the same 8 simulations called directly
+  (``simulate`` on the same perturbed inputs). Allowed: campaign <= 1.05 x
+  direct (overhead <= 5 %).
 * ``campaign.local2``: a 200-run campaign of short runs (2 s of simulated time
-  each) on 2 local worker processes, pool start included. Budget: the serial
-  time of the same campaign (measured in the setup) / 1.8 (speed-up >= 1.8).
-  The note adds a control: the speed-up of two pure-Python loops on two
+  each) on 2 local worker processes, pool start included, against the same
+  campaign in this process. Allowed: local <= serial / 1.8 (speed-up >= 1.8).
+  The note adds a control: the speed-up of two CPU-bound loops on two
   processes, i.e. what the machine gives two workers at that moment.
 * ``campaign.dask2``: the same campaign on a dask.distributed LocalCluster
   of 2 single-threaded worker processes, started in the setup (the
-  ``--scheduler`` path). Budget: 1.3 x the local median. The note also gives
-  the time with the cluster's start (``--executor dask``). Skipped without dask.
+  ``--scheduler`` path), against the local executor. Allowed: dask <= 1.3 x
+  local. The note also gives the time with the cluster's start
+  (``--executor dask``). Skipped without dask.
 """
 
 from __future__ import annotations
@@ -71,36 +81,44 @@ def _direct(job, indices) -> None:
         simulate(run_spec, run_plan_, seed=plan.seed, duration=campaign.duration, progress=False)
 
 
-def _best(fn, repeat: int) -> float:
-    times = []
-    for _ in range(repeat):
-        start = time.perf_counter()
-        fn()
-        times.append(time.perf_counter() - start)
-    return statistics.median(times)
+def _timed(fn) -> float:
+    start = time.perf_counter()
+    fn()
+    return time.perf_counter() - start
+
+
+def _pair(state) -> None:
+    """One sample: baseline and measured part, in alternating order."""
+    first = len(state["base"]) % 2 == 0
+    for part in (("base", "measured") if first else ("measured", "base")):
+        state[part].append(_timed(state[f"run_{part}"]))
+
+
+def _budget(allowed: float):
+    return lambda state: statistics.median(state["base"]) * (1.0 + allowed)
+
+
+def _ratio(name: str) -> float:
+    s = _STATE[name]
+    return statistics.median(s["measured"]) / statistics.median(s["base"])
 
 
 def _overhead_setup():
+    from hybrid.campaign.runner import run_chunk
+
     job = _job(6.0, 4)
     indices = list(range(8))
     _direct(job, indices)  # warm
-    state = {"job": job, "indices": indices, "direct": _best(lambda: _direct(job, indices), 7), "times": []}
+    state = {"base": [], "measured": [], "run_base": lambda: _direct(job, indices),
+             "run_measured": lambda: run_chunk(job, indices)}
     _STATE["overhead"] = state
     return state
 
 
-def _overhead_run(state) -> None:
-    from hybrid.campaign.runner import run_chunk
-
-    start = time.perf_counter()
-    run_chunk(state["job"], state["indices"])
-    state["times"].append(time.perf_counter() - start)
-
-
 def _overhead_note() -> str:
-    s = _STATE["overhead"]
-    ratio = statistics.median(s["times"]) / s["direct"]
-    return f"campaign / direct = {ratio:.3f} (overhead {100 * (ratio - 1):+.1f} %, direct {s['direct'] / 8:.3f} s/run)"
+    ratio = _ratio("overhead")
+    per_run = statistics.median(_STATE["overhead"]["base"]) / 8
+    return f"campaign / direct = {ratio:.3f} (overhead {100 * (ratio - 1):+.1f} %, direct {per_run:.3f} s/run)"
 
 
 def _map(job, executor: str, **kw) -> int:
@@ -111,48 +129,40 @@ def _map(job, executor: str, **kw) -> int:
     return sum(len(rows) for _, rows in execute(run_chunk, job, chunks, executor=executor, **kw))
 
 
-def _spin(n: int) -> int:
-    """Pure-Python work for the control measurement."""
-    total = 0
-    for i in range(n):
-        total += i * i
-    return total
-
-
 def _control() -> float:
-    """Speed-up of two pure-Python loops on 2 processes: what the machine gives two workers now
-    (1 on a machine whose cores other jobs keep busy, 2 on an idle one)."""
+    """Speed-up of two CPU-bound loops (``sum(range(n))``) on 2 processes: what the machine gives
+    two workers now (1 on a machine whose cores other jobs keep busy, 2 on an idle one)."""
     from concurrent.futures import ProcessPoolExecutor
 
-    n = 4_000_000
-    start = time.perf_counter()
-    _spin(n), _spin(n)
-    serial = time.perf_counter() - start
+    work = [range(40_000_000)] * 2
     with ProcessPoolExecutor(2) as pool:
-        start = time.perf_counter()
-        list(pool.map(_spin, [n, n]))
-        return serial / (time.perf_counter() - start)
+        list(pool.map(sum, [range(10)] * 2))  # workers started
+        serial = _timed(lambda: list(map(sum, work)))
+        return serial / _timed(lambda: list(pool.map(sum, work)))
+
+
+def _campaign_job():
+    if "job" not in _STATE:
+        job = _job(2.0, 100)
+        assert job.campaign.total == 200
+        _map(job, "serial")  # warm
+        _STATE["job"] = job
+    return _STATE["job"]
 
 
 def _local_setup():
-    job = _job(2.0, 100)
-    assert job.campaign.total == 200
-    _map(job, "serial")  # warm
-    state = {"job": job, "serial": _best(lambda: _map(job, "serial"), 2), "times": [], "control": _control()}
+    job = _campaign_job()
+    state = {"base": [], "measured": [], "run_base": lambda: _map(job, "serial"),
+             "run_measured": lambda: _map(job, "local", workers=2), "control": [_control()]}
     _STATE["local"] = state
     return state
 
 
-def _local_run(state) -> None:
-    start = time.perf_counter()
-    _map(state["job"], "local", workers=2)
-    state["times"].append(time.perf_counter() - start)
-
-
 def _local_note() -> str:
     s = _STATE["local"]
-    return (f"speed-up on 2 workers = {s['serial'] / statistics.median(s['times']):.2f} (serial {s['serial']:.2f} s; "
-            f"control: 2 pure-Python loops speed up {s['control']:.2f})")
+    s["control"].append(_control())
+    return (f"speed-up on 2 workers = {1 / _ratio('local'):.2f} (serial {statistics.median(s['base']):.2f} s; "
+            f"control: 2 CPU-bound loops speed up {min(s['control']):.2f} to {max(s['control']):.2f})")
 
 
 def _dask_setup():
@@ -160,46 +170,37 @@ def _dask_setup():
 
     from distributed import Client, LocalCluster
 
-    local = _STATE["local"] if "local" in _STATE else _local_setup()
-    job = local["job"]
-    while len(local["times"]) < 3:  # the local median, when only this benchmark runs
-        _local_run(local)
-    start = time.perf_counter()
-    _map(job, "dask", workers=2)
-    with_start = time.perf_counter() - start
+    job = _campaign_job()
+    with_start = _timed(lambda: _map(job, "dask", workers=2))
     cluster = LocalCluster(n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None,
                            silence_logs=logging.ERROR)
-    client = Client(cluster)
-    client.close()
-    state = {"job": job, "cluster": cluster, "with_start": with_start, "times": []}
+    Client(cluster).close()
     _map(job, "dask", scheduler=cluster.scheduler_address)  # warm the workers
+    state = {"base": [], "measured": [], "run_base": lambda: _map(job, "local", workers=2),
+             "run_measured": lambda: _map(job, "dask", scheduler=cluster.scheduler_address),
+             "cluster": cluster, "with_start": with_start}
     _STATE["dask"] = state
     return state
 
 
-def _dask_run(state) -> None:
-    start = time.perf_counter()
-    _map(state["job"], "dask", scheduler=state["cluster"].scheduler_address)
-    state["times"].append(time.perf_counter() - start)
-
-
 def _dask_budget(state) -> float:
     state["cluster"].close()
-    return 1.3 * statistics.median(_STATE["local"]["times"])
+    return _budget(1.3)(state)
 
 
 def _dask_note() -> str:
-    s, local = _STATE["dask"], statistics.median(_STATE["local"]["times"])
-    return (f"dask / local = {statistics.median(s['times']) / local:.2f}; with the cluster's start "
-            f"(--executor dask) {s['with_start']:.2f} s = {s['with_start'] / local:.2f} x local")
+    s = _STATE["dask"]
+    local = statistics.median(s["base"])
+    return (f"dask / local = {_ratio('dask'):.2f}; with the cluster's start (--executor dask) "
+            f"{s['with_start']:.2f} s = {s['with_start'] / local:.2f} x local")
 
 
 BENCHMARKS = [
-    Benchmark("campaign.overhead", _overhead_run, budget=lambda s: 1.05 * s["direct"], setup=_overhead_setup,
-              repeat=7, warmup=0, note=_overhead_note),
-    Benchmark("campaign.local2", _local_run, budget=lambda s: s["serial"] / 1.8, setup=_local_setup,
-              repeat=3, warmup=0, note=_local_note),
+    Benchmark("campaign.overhead", _pair, budget=_budget(1.05), setup=_overhead_setup, repeat=9, warmup=0,
+              note=_overhead_note),
+    Benchmark("campaign.local2", _pair, budget=_budget(1 / 1.8), setup=_local_setup, repeat=5, warmup=0,
+              note=_local_note),
 ]
 if importlib.util.find_spec("distributed") is not None:
-    BENCHMARKS.append(Benchmark("campaign.dask2", _dask_run, budget=_dask_budget, setup=_dask_setup,
-                                repeat=3, warmup=0, note=_dask_note))
+    BENCHMARKS.append(Benchmark("campaign.dask2", _pair, budget=_dask_budget, setup=_dask_setup,
+                                repeat=5, warmup=0, note=_dask_note))
