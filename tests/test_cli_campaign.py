@@ -187,3 +187,17 @@ def test_the_shipped_margins_campaign_loads_and_is_small():
     assert {d.name for d in campaign.grids} >= {"realism.mass_mismatch", "realism.steering_lag", "realism.slip",
                                                  "realism.sensor_noise.position", "limits.steering_rate"}
     assert campaign.total <= 500
+
+
+def test_the_campaign_schema_admits_the_shipped_and_tested_campaigns_and_rejects_bad_ones():
+    jsonschema = pytest.importorskip("jsonschema")
+    from automata.yamlsafe import load_yaml
+    from hybridctl.resources import embedded_campaigns
+
+    validator = jsonschema.Draft202012Validator(
+        json.loads((ROOT / "specs" / "campaign.schema.json").read_text(encoding="utf-8")))
+    for text in (embedded_campaigns()["margins"].read_text(encoding="utf-8"), CAMPAIGN):
+        assert list(validator.iter_errors(load_yaml(text).data)) == []
+    for old, new in (("runs: 2", "runs: 0"), ("realism.slip:", "realism.slipp:"), ("seed: 5\n", ""),
+                     ("{uniform: [0.0, 0.03]}", "{uniform: [0.0]}"), ("runs: 2", "runs: 2\nsweeps: product")):
+        assert list(validator.iter_errors(load_yaml(CAMPAIGN.replace(old, new)).data)), (old, new)

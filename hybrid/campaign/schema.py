@@ -26,6 +26,7 @@ spec's values) or one corner; each level runs ``runs`` times on each
 trajectory, every run with the random options drawn from its own stream.
 The options and their ranges are those of :mod:`hybrid.campaign.targets`.
 Every error is a located :class:`~automata.errors.CampaignError`.
+``specs/campaign.schema.json`` describes the same format for editors.
 """
 
 from __future__ import annotations
