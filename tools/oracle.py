@@ -34,7 +34,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-__all__ = ["OracleVerdict", "TOLERANCE", "settled_level", "check", "judge"]
+__all__ = ["OracleVerdict", "TOLERANCE", "CLAIM_PREFIXES", "settled_level", "check", "judge"]
 
 #: The settled box: position (m), speed (m/s), heading (rad), heading rate (rad/s).
 TOLERANCE = {"position": 0.05, "speed": 0.05, "heading": 0.05, "heading_rate": 0.05}
@@ -42,6 +42,8 @@ TOLERANCE = {"position": 0.05, "speed": 0.05, "heading": 0.05, "heading_rate": 0
 RTOL = 1e-9
 #: Relative disagreement of the recomputed and the recorded ``V`` reported as info.
 V_AGREEMENT = 1e-6
+#: How the findings on the SAFE claim itself begin (the others are about the goal).
+CLAIM_PREFIXES = ("V above L", "untaken", "Branicky")
 _TINY = 1e-9
 
 
@@ -65,6 +67,12 @@ class OracleVerdict:
     findings: tuple[str, ...]
     switch_ticks: tuple[tuple[int, str, str], ...]
     info: tuple[str, ...] = ()
+
+    @property
+    def claim_findings(self) -> tuple[str, ...]:
+        """The findings against what SAFE claims itself (``V`` at the reference changes, events
+        taken, Branicky), without those on the goal (completion, final pose)."""
+        return tuple(f for f in self.findings if f.startswith(CLAIM_PREFIXES))
 
 
 def settled_level(spec, tolerance: dict[str, float] | None = None) -> float:

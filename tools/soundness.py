@@ -1,0 +1,271 @@
+"""The soundness corpus: the verifier and the oracle over random valid plans.
+
+``python -m tools.soundness --count 300 --seed 1 --plant kinematic|dynamic|both [--jobs N] [--json out.json]``
+
+For each plan of :func:`tools.plans.generate` it calls
+``verify.check_trajectory(spec, plan, synthesize=True)`` (with ``plant=`` on
+each requested plant if the function takes that keyword, else once) and
+:func:`tools.oracle.check` on each requested plant, and counts:
+
+* the verdicts SAFE / UNSAFE / UNKNOWN;
+* **contradicted**: SAFE but the oracle has a finding (must be 0; each is
+  listed with its seed, index and finding); ``on_claim`` counts those with a
+  finding on what SAFE claims itself (:attr:`tools.oracle.OracleVerdict.claim_findings`:
+  ``V`` above ``L`` at a reference change, an untaken event, Branicky), not
+  only on the goal (completion, final pose);
+* **crashes**: an exception other than the project's located errors
+  (:class:`automata.errors.HybridctlError`), listed; located errors are
+  counted apart (the generator's plans are valid, so they are suspect too);
+* **schedule mismatches**: the verifier's predicted switches
+  (``VerificationResult.trace``: time, source, target, as control ticks)
+  against the simulated ones; ``modes`` counts those whose mode sequence
+  differs, not only a tick;
+* **fixes** of UNSAFE plans (``VerificationResult.fix``): the fixed plan
+  re-verified (``fix not SAFE``) and judged by the oracle (``fix
+  contradicted``), then every changed duration scaled by ``1 + 0.05 k``,
+  ``k = 1..8`` (a changed speed divided by it: a longer leg) and re-verified:
+  **non-monotone** when one of them is UNSAFE again above the synthesized
+  minimum.
+
+The exit status is 1 when a SAFE plan is contradicted or anything crashed, else 0.
+"""
+
+from __future__ import annotations
+
+import argparse
+import inspect
+import json
+import os
+import sys
+import time
+import traceback
+from collections import Counter
+from concurrent.futures import ProcessPoolExecutor
+from pathlib import Path
+
+from automata.errors import HybridctlError
+from tools import oracle
+from tools.plans import DEFAULT_SPEC, generate
+
+__all__ = ["run_plan", "run_corpus", "tally", "main", "SCALES"]
+
+#: Factors of the monotonicity scan.
+SCALES = tuple(1.0 + 0.05 * k for k in range(1, 9))
+_SPECS: dict[str, object] = {}
+
+
+def _spec(path: str):
+    if path not in _SPECS:
+        from automata import load_spec
+
+        _SPECS[path] = load_spec(path)
+    return _SPECS[path]
+
+
+def _verify(spec, plan, plant: str | None):
+    from verify import check_trajectory
+
+    if plant is not None and "plant" in inspect.signature(check_trajectory).parameters:
+        return check_trajectory(spec, plan, synthesize=True, plant=plant)
+    return check_trajectory(spec, plan, synthesize=True)
+
+
+def _takes_plant() -> bool:
+    from verify import check_trajectory
+
+    return "plant" in inspect.signature(check_trajectory).parameters
+
+
+def _failure(stage: str, plant: str | None, exc: BaseException) -> dict:
+    return {"stage": stage, "plant": plant, "located": isinstance(exc, HybridctlError),
+            "error": f"{type(exc).__name__}: {exc}",
+            "where": "".join(traceback.format_tb(exc.__traceback__)[-2:]).strip()}
+
+
+def _predicted(result, dt: float) -> list[tuple[int, str, str]] | None:
+    steps = getattr(result, "trace", None)
+    if steps is None:
+        return None
+    out = []
+    for step in steps:
+        when, source, target = (getattr(step, key, None) for key in ("time", "source", "target"))
+        if when is None or source is None or target is None:
+            return None
+        out.append((round(float(when) / dt), str(source), str(target)))
+    return out
+
+
+def _scaled(plan, durations: dict[str, float], factor: float):
+    values = {key: value / factor if key.endswith(".speed") else value * factor
+              for key, value in durations.items()}
+    return plan.with_durations(values, within=False)
+
+
+def _scan_fix(spec, plan, result, plant: str | None, plants: list[str], failures: list[dict]) -> dict | None:
+    """Re-verify and judge the synthesized fix, then the scaled fixes (see the module notes)."""
+    fix = getattr(result, "fix", None)
+    durations = dict(getattr(fix, "durations", ()) or ())
+    if not durations:
+        return None
+    out = {"durations": durations, "fixed": None, "fix_findings": {}, "unsafe_scales": []}
+    try:
+        fixed = _scaled(plan, durations, 1.0)
+        out["fixed"] = getattr(_verify(spec, fixed, plant), "verdict", None)
+        if out["fixed"] == "SAFE":
+            for name in plants if plant is None else [plant]:
+                verdict = oracle.check(spec, fixed, plant=name)
+                if not verdict.ok:
+                    out["fix_findings"][name] = {"findings": list(verdict.findings),
+                                                 "claim": list(verdict.claim_findings), "info": list(verdict.info)}
+        for factor in SCALES:
+            if getattr(_verify(spec, _scaled(plan, durations, factor), plant), "verdict", None) == "UNSAFE":
+                out["unsafe_scales"].append(round(factor, 2))
+    except Exception as exc:  # noqa: BLE001 - every failure is counted, located or not
+        failures.append(_failure("fix", plant, exc))
+    return out
+
+
+def run_plan(job: tuple) -> dict:
+    """Verify and judge one plan: ``job = (spec_path, plants, plan)`` with a :class:`tools.plans.Plan`."""
+    spec_path, plants, item = job
+    clock = time.perf_counter()
+    spec = _spec(spec_path)
+    record = {"name": item.name, "seed": item.seed, "index": item.index, "categories": list(item.categories),
+              "rejected": item.rejected, "verify": {}, "oracle": {}, "failures": []}
+    failures = record["failures"]
+    try:
+        from hybrid.trajectory import load_trajectory
+
+        plan = load_trajectory(item.yaml)
+    except Exception as exc:  # noqa: BLE001
+        failures.append(_failure("load", None, exc))
+        return record
+    dt = 1.0 / float(spec.simulation.get("control_rate", 50.0))
+    for plant in plants if _takes_plant() else [None]:
+        key = plant or "any"
+        try:
+            result = _verify(spec, plan, plant)
+        except Exception as exc:  # noqa: BLE001
+            failures.append(_failure("verify", plant, exc))
+            continue
+        entry = {"verdict": getattr(result, "verdict", None), "switches": _predicted(result, dt)}
+        counter = getattr(result, "counterexample", None)
+        entry["counterexample"] = counter.describe() if hasattr(counter, "describe") else None
+        if entry["verdict"] == "UNSAFE":
+            entry["fix"] = _scan_fix(spec, plan, result, plant, plants, failures)
+        record["verify"][key] = entry
+    for plant in plants:
+        try:
+            verdict = oracle.check(spec, plan, plant=plant)
+        except Exception as exc:  # noqa: BLE001
+            failures.append(_failure("oracle", plant, exc))
+            continue
+        record["oracle"][plant] = {"ok": verdict.ok, "findings": list(verdict.findings),
+                                   "claim": list(verdict.claim_findings), "info": list(verdict.info),
+                                   "switches": [list(s) for s in verdict.switch_ticks]}
+    record["seconds"] = time.perf_counter() - clock
+    return record
+
+
+def run_corpus(seed: int, count: int, plants: list[str], *, jobs: int | None = None,
+               spec: str | Path = DEFAULT_SPEC) -> list[dict]:
+    """The records of :func:`run_plan` for ``generate(seed, count)``, in order."""
+    jobs_list = [(str(spec), plants, item) for item in generate(seed, count, spec=spec)]
+    workers = jobs or os.cpu_count() or 1
+    if workers == 1:
+        return [run_plan(job) for job in jobs_list]
+    with ProcessPoolExecutor(max_workers=workers) as pool:
+        return list(pool.map(run_plan, jobs_list, chunksize=1))
+
+
+def tally(records: list[dict], plants: list[str]) -> dict:
+    """Counts per plant, and the listed contradictions, crashes and non-monotone fixes."""
+    out = {"plans": len(records), "rejected_drafts": sum(r["rejected"] for r in records), "plants": {},
+           "crashes": [], "located_errors": [], "contradicted": [], "fix_contradicted": [], "non_monotone": []}
+    for record in records:
+        for failure in record["failures"]:
+            listed = dict(failure, seed=record["seed"], index=record["index"])
+            out["located_errors" if failure["located"] else "crashes"].append(listed)
+    for plant in plants:
+        counts = Counter()
+        for record in records:
+            entry = record["verify"].get(plant) or record["verify"].get("any")
+            judged = record["oracle"].get(plant)
+            if entry is None:
+                continue
+            counts[entry["verdict"]] += 1
+            if judged is None:
+                continue
+            counts["oracle_fail"] += not judged["ok"]
+            tag = {"seed": record["seed"], "index": record["index"], "plant": plant}
+            if entry["verdict"] == "SAFE" and not judged["ok"]:
+                counts["on_claim"] += bool(judged["claim"])
+                out["contradicted"].append(dict(tag, findings=judged["findings"], info=judged["info"]))
+            predicted = entry["switches"]
+            simulated = [tuple(s) for s in judged["switches"]]
+            if predicted is not None and predicted != simulated:
+                counts["mismatches"] += 1
+                counts["mode_mismatches"] += [s[1:] for s in predicted] != [s[1:] for s in simulated]
+            fix = entry.get("fix")
+            if fix is None or (plant != plants[0] and "any" in record["verify"]):
+                continue
+            counts["fixes"] += 1
+            counts["fix_not_safe"] += fix["fixed"] != "SAFE"
+            for name, judged_fix in fix["fix_findings"].items():
+                counts["fix_on_claim"] += bool(judged_fix["claim"])
+                out["fix_contradicted"].append(dict(tag, plant=name, durations=fix["durations"], **judged_fix))
+            if fix["unsafe_scales"]:
+                counts["non_monotone"] += 1
+                out["non_monotone"].append(dict(tag, durations=fix["durations"], scales=fix["unsafe_scales"]))
+        out["plants"][plant] = dict(counts)
+    return out
+
+
+def report(counts: dict, plants: list[str], seed: int, seconds: float) -> str:
+    """The compact table of :func:`tally`."""
+    columns = ("SAFE", "UNSAFE", "UNKNOWN", "contradicted", "on_claim", "oracle_fail", "mismatches",
+               "mode_mismatches", "fixes", "fix_not_safe", "fix_contra", "fix_on_claim", "non_monotone")
+    lines = [f"soundness corpus: {counts['plans']} plans, seed {seed}, {seconds:.1f} s, "
+             f"{counts['rejected_drafts']} drafts refused by the loader",
+             f"{'plant':<10}" + "".join(f"{c:>{len(c) + 2}}" for c in columns)]
+    for plant in plants:
+        row = dict(counts["plants"][plant])
+        row["contradicted"] = sum(1 for c in counts["contradicted"] if c["plant"] == plant)
+        row["fix_contra"] = sum(1 for c in counts["fix_contradicted"] if c["plant"] == plant)
+        lines.append(f"{plant:<10}" + "".join(f"{row.get(c, 0):>{len(c) + 2}}" for c in columns))
+    lines.append(f"crashes {len(counts['crashes'])}, located errors {len(counts['located_errors'])}; "
+                 "on_claim: a finding on V at a reference change, an untaken event or Branicky (not only the goal)")
+    for label in ("contradicted", "fix_contradicted", "crashes", "located_errors", "non_monotone"):
+        for item in counts[label]:
+            what = item.get("findings") or item.get("error") or item.get("scales")
+            if isinstance(what, list) and len(what) > 3:
+                what = what[:3] + [f"(+{len(what) - 3} more)"]
+            lines.append(f"  {label}: seed {item['seed']} index {item['index']} ({item.get('plant')}): {what}")
+    return "\n".join(lines)
+
+
+def main(argv: list[str] | None = None) -> int:
+    """The command line (see the module notes)."""
+    parser = argparse.ArgumentParser(prog="python -m tools.soundness", description=__doc__.splitlines()[0])
+    parser.add_argument("--count", type=int, default=300)
+    parser.add_argument("--seed", type=int, default=1)
+    parser.add_argument("--plant", choices=("kinematic", "dynamic", "both"), default="kinematic")
+    parser.add_argument("--jobs", type=int, default=None, help="worker processes (default: os.cpu_count())")
+    parser.add_argument("--spec", default=str(DEFAULT_SPEC))
+    parser.add_argument("--json", dest="json_path", default=None, help="write counts and records here")
+    args = parser.parse_args(argv)
+    plants = ["kinematic", "dynamic"] if args.plant == "both" else [args.plant]
+    clock = time.perf_counter()
+    records = run_corpus(args.seed, args.count, plants, jobs=args.jobs, spec=args.spec)
+    seconds = time.perf_counter() - clock
+    counts = tally(records, plants)
+    print(report(counts, plants, args.seed, seconds))
+    if args.json_path:
+        payload = {"seed": args.seed, "count": args.count, "plants": plants, "seconds": seconds,
+                   "counts": counts, "records": records}
+        Path(args.json_path).write_text(json.dumps(payload, indent=1, default=str), encoding="utf-8")
+    return 1 if counts["contradicted"] or counts["crashes"] else 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
