@@ -102,7 +102,8 @@ def judge(spec, plan, result) -> OracleVerdict:
     level = settled_level(spec)
     ticks = [0] + [_tick(t, s.time) for s in result.switches]
     modes = [result.initial_mode] + [s.target for s in result.switches]
-    runs = _visit_values(spec, plan, tr, ticks, modes)
+    reference = plan.reference()
+    runs = _visit_values(spec, plan, reference, tr, ticks, modes)
     findings, info = [], []
 
     def before(k: int) -> tuple[str, float]:
@@ -132,7 +133,7 @@ def judge(spec, plan, result) -> OracleVerdict:
             findings.append(f"V above L at {event} t={t[at]:.3f} (taken {switch.source}->{switch.target}): "
                             f"V_{mode} = {v:.4g} = {v / level:.3g} L")
     summary = result.summary()
-    findings += _goal(plan, result, summary)
+    findings += _goal(plan, reference, result, summary)
     findings += [f"Branicky broken in {b['mode']} t={b['entry_time']:.3f}..{b['exit_time']:.3f}: "
                  f"V {b['V_entry']:.4g} -> {b['V_exit']:.4g}" for b in summary["branicky_violations"]]
     info += _side_checks(tr, ticks, runs, level)
@@ -145,17 +146,16 @@ def _tick(t: np.ndarray, time: float) -> int:
     return int(np.searchsorted(t, time - _TINY))
 
 
-def _visit_values(spec, plan, tr, ticks: list[int], modes: list[str]) -> list[np.ndarray]:
+def _visit_values(spec, plan, reference, tr, ticks: list[int], modes: list[str]) -> list[np.ndarray]:
     """``V_j`` of each visit over its ticks, entry to the next visit's entry (inclusive)."""
     t = np.asarray(tr["t"], dtype=float)
     theta = np.asarray(tr["theta"], dtype=float)
     c, s = np.cos(theta), np.sin(theta)
     pose = np.column_stack([tr["x"], tr["y"], theta])
     velocity = np.column_stack([c * tr["vx"] - s * tr["vy"], s * tr["vx"] + c * tr["vy"], tr["omega"]])
-    reference = plan.reference()
-    times = np.clip(t, 0.0, reference.duration)
-    ref_pose = np.array([reference.pose(float(u)) for u in times]).reshape(-1, 3)
-    ref_vel = np.array([reference.velocity(float(u)) for u in times]).reshape(-1, 3)
+    states = [reference.state(float(u)) for u in np.clip(t, 0.0, reference.duration)]
+    ref_pose = np.array([state[0] for state in states]).reshape(-1, 3)
+    ref_vel = np.array([state[1] for state in states]).reshape(-1, 3)
     schedule = plan.schedule()
     out = []
     for n, (entry, name) in enumerate(zip(ticks, modes)):
@@ -167,7 +167,7 @@ def _visit_values(spec, plan, tr, ticks: list[int], modes: list[str]) -> list[np
             goal_pose[:, :2] = pose[0, :2] if n == 0 else _hold_point(plan, schedule, t[entry])
             goal_vel[:] = 0.0
         elif mode.controller == "start":
-            origin, direction, speed = _start_line(spec, mode, plan, schedule, tr, entry, pose, ref_vel)
+            origin, direction, speed = _start_line(spec, mode, plan, reference, schedule, tr, entry, pose, ref_vel)
             goal_pose[:, :2] = origin + np.outer(speed * (t[span] - t[entry]), direction)
             goal_vel[:, :2] = speed * direction
         index = [{"x": 0, "y": 1, "theta": 2}[axis] for axis in mode.design.axes]
@@ -187,7 +187,7 @@ def _hold_point(plan, schedule, time: float) -> np.ndarray:
     return np.array([w.x, w.y])
 
 
-def _start_line(spec, mode, plan, schedule, tr, entry: int, pose, ref_vel):
+def _start_line(spec, mode, plan, reference, schedule, tr, entry: int, pose, ref_vel):
     """Origin, unit direction and speed ``v0 = f n l12`` of a start mode's line entered at tick ``entry``."""
     t0 = float(tr["t"][entry])
     wheels = spec.robot["wheels"]
@@ -200,12 +200,12 @@ def _start_line(spec, mode, plan, schedule, tr, entry: int, pose, ref_vel):
     toward = ref_vel[entry, :2]
     events = [start for start, _ in schedule[1:]]
     for start, phase in schedule[1:]:
-        until = min([e for e in events if e > start + _TINY] + [plan.reference().duration])
+        until = min([e for e in events if e > start + _TINY] + [reference.duration])
         if phase.state == "startup" and until > t0 + _TINY:
             w = plan.waypoints[phase.waypoint]
             toward = np.array([w.x, w.y]) - pose[entry, :2]
             if math.hypot(*toward) <= float(mode.settings.get("approach_tol", 0.1)):
-                ahead = plan.reference().pose(min(start + min(1.0, until - start), plan.reference().duration))
+                ahead = reference.pose(min(start + min(1.0, until - start), reference.duration))
                 toward = np.asarray(ahead[:2]) - np.array([w.x, w.y])
             break
     if float(direction @ toward) < 0.0:
@@ -213,14 +213,14 @@ def _start_line(spec, mode, plan, schedule, tr, entry: int, pose, ref_vel):
     return pose[entry, :2], direction, speed
 
 
-def _goal(plan, result, summary) -> list[str]:
+def _goal(plan, reference, result, summary) -> list[str]:
     out = []
     if not summary["completed"]:
         state = ("at rest" if summary["at_rest"] else "stopped at the time limit")
         out.append(f"not completed ({state}): final error {summary['final_position_error_m']:.4f} m, "
                    f"{summary['final_heading_error_rad']:.4f} rad")
     last = plan.waypoints[-1]
-    goal_heading = plan.reference().pose(plan.reference().duration)[2]
+    goal_heading = reference.pose(reference.duration)[2]
     tr = result.trace
     miss = math.hypot(last.x - tr["x"][-1], last.y - tr["y"][-1])
     turn = abs(math.remainder(goal_heading - tr["theta"][-1], 2.0 * math.pi))

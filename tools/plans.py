@@ -140,8 +140,9 @@ def _draft(rng, limit: float) -> tuple[list[dict], dict, float | None]:
             turn = math.pi if rng.random() < 0.3 else float(rng.uniform(math.pi / 4, math.pi))
             direction += turn * (1 if rng.random() < 0.5 else -1)
         elif not at_rest:
-            short = length < 0.3 or points[-1].get("_len", 1.0) < 0.3
-            direction += float(rng.uniform(-1, 1)) * (0.03 if short else 0.4)
+            lengths = [p["_len"] for p in points[1:] if p["_seg"] == segment] + [length]
+            uneven = min(lengths) < 0.3 or max(lengths) > 4.0 * min(lengths)
+            direction += float(rng.uniform(-1, 1)) * (0.03 if uneven else 0.4)
         if at_rest:
             segment += i > 1
             style = _heading_style(rng) if i > 1 else style
@@ -197,14 +198,14 @@ def _fit(points: list[dict], phases: dict, default_speed: float | None) -> None:
             phases["stop"] = max(0.3, math.floor(phases["stop"] * scale * 100) / 100)
             need = _FIT_MARGIN * (a * phases["startup"] + b * phases["stop"])
         have = sum(_cruise(p, default_speed) for p in legs)
-        if have >= need:
-            continue
-        factor = need / have
-        for p in legs:
-            if "time" in p:
-                p["time"] = round(p["time"] * factor + 5e-4, 3)
-            else:
-                p["speed"] = max(MIN_SPEED, math.floor(p.get("speed", default_speed) / factor * 1000) / 1000)
+        while have < need:  # the legs slowed to MIN_SPEED take less than their share: again
+            factor = need / have
+            for p in legs:
+                if "time" in p:
+                    p["time"] = round(p["time"] * factor + 5e-4, 3)
+                else:
+                    p["speed"] = max(MIN_SPEED, math.floor(p.get("speed", default_speed) / factor * 1000) / 1000)
+            have = sum(_cruise(p, default_speed) for p in legs)
 
 
 def _yaml(name: str, points: list[dict], phases: dict, default_speed: float | None) -> str:

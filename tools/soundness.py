@@ -12,17 +12,20 @@ each requested plant if the function takes that keyword, else once) and
   listed with its seed, index and finding); ``on_claim`` counts those with a
   finding on what SAFE claims itself (:attr:`tools.oracle.OracleVerdict.claim_findings`:
   ``V`` above ``L`` at a reference change, an untaken event, Branicky), not
-  only on the goal (completion, final pose);
+  only on the goal (completion, final pose); ``on_claim_unsat`` those of a
+  run without actuator saturation (the oracle's ``info``), i.e. inside what
+  SAFE assumes (docs/verification.md §6: no saturation);
 * **crashes**: an exception other than the project's located errors
   (:class:`automata.errors.HybridctlError`), listed; located errors are
   counted apart (the generator's plans are valid, so they are suspect too);
 * **schedule mismatches**: the verifier's predicted switches
   (``VerificationResult.trace``: time, source, target, as control ticks)
-  against the simulated ones; ``modes`` counts those whose mode sequence
-  differs, not only a tick;
+  against the simulated ones; ``mode_mismatches`` counts those whose mode
+  sequence differs, not only a tick;
 * **fixes** of UNSAFE plans (``VerificationResult.fix``): the fixed plan
-  re-verified (``fix not SAFE``) and judged by the oracle (``fix
-  contradicted``), then every changed duration scaled by ``1 + 0.05 k``,
+  re-verified (``fix_not_safe``) and, when SAFE, judged by the oracle
+  (``fix_contra``, ``fix_on_claim``, ``fix_on_claim_unsat`` as above; an
+  invalid fix, such as a negative speed, is a crash of stage ``fix``), then every changed duration scaled by ``1 + 0.05 k``,
   ``k = 1..8`` (a changed speed divided by it: a longer leg) and re-verified:
   **non-monotone** when one of them is UNSAFE again above the synthesized
   minimum.
@@ -148,7 +151,8 @@ def run_plan(job: tuple) -> dict:
         except Exception as exc:  # noqa: BLE001
             failures.append(_failure("verify", plant, exc))
             continue
-        entry = {"verdict": getattr(result, "verdict", None), "switches": _predicted(result, dt)}
+        entry = {"verdict": getattr(result, "verdict", None), "switches": _predicted(result, dt),
+                 "notes": [str(note) for note in getattr(result, "notes", ())]}
         counter = getattr(result, "counterexample", None)
         entry["counterexample"] = counter.describe() if hasattr(counter, "describe") else None
         if entry["verdict"] == "UNSAFE":
@@ -173,9 +177,22 @@ def run_corpus(seed: int, count: int, plants: list[str], *, jobs: int | None = N
     jobs_list = [(str(spec), plants, item) for item in generate(seed, count, spec=spec)]
     workers = jobs or os.cpu_count() or 1
     if workers == 1:
-        return [run_plan(job) for job in jobs_list]
+        return _progress(map(run_plan, jobs_list), count)
     with ProcessPoolExecutor(max_workers=workers) as pool:
-        return list(pool.map(run_plan, jobs_list, chunksize=1))
+        return _progress(pool.map(run_plan, jobs_list, chunksize=1), count)
+
+
+def _progress(records, count: int) -> list[dict]:
+    """Collect the records, with a counter on stderr when it is a terminal."""
+    out, shown = [], sys.stderr.isatty()
+    for record in records:
+        out.append(record)
+        if shown:
+            sys.stderr.write(f"\r{len(out)}/{count} plans")
+            sys.stderr.flush()
+    if shown:
+        sys.stderr.write("\n")
+    return out
 
 
 def tally(records: list[dict], plants: list[str]) -> dict:
@@ -200,6 +217,7 @@ def tally(records: list[dict], plants: list[str]) -> dict:
             tag = {"seed": record["seed"], "index": record["index"], "plant": plant}
             if entry["verdict"] == "SAFE" and not judged["ok"]:
                 counts["on_claim"] += bool(judged["claim"])
+                counts["on_claim_unsat"] += bool(judged["claim"]) and not _saturated(judged["info"])
                 out["contradicted"].append(dict(tag, findings=judged["findings"], info=judged["info"]))
             predicted = entry["switches"]
             simulated = [tuple(s) for s in judged["switches"]]
@@ -213,6 +231,7 @@ def tally(records: list[dict], plants: list[str]) -> dict:
             counts["fix_not_safe"] += fix["fixed"] != "SAFE"
             for name, judged_fix in fix["fix_findings"].items():
                 counts["fix_on_claim"] += bool(judged_fix["claim"])
+                counts["fix_on_claim_unsat"] += bool(judged_fix["claim"]) and not _saturated(judged_fix["info"])
                 out["fix_contradicted"].append(dict(tag, plant=name, durations=fix["durations"], **judged_fix))
             if fix["unsafe_scales"]:
                 counts["non_monotone"] += 1
@@ -221,10 +240,15 @@ def tally(records: list[dict], plants: list[str]) -> dict:
     return out
 
 
+def _saturated(info: list[str]) -> bool:
+    return any("at its limit" in line for line in info)
+
+
 def report(counts: dict, plants: list[str], seed: int, seconds: float) -> str:
     """The compact table of :func:`tally`."""
-    columns = ("SAFE", "UNSAFE", "UNKNOWN", "contradicted", "on_claim", "oracle_fail", "mismatches",
-               "mode_mismatches", "fixes", "fix_not_safe", "fix_contra", "fix_on_claim", "non_monotone")
+    columns = ("SAFE", "UNSAFE", "UNKNOWN", "contradicted", "on_claim", "on_claim_unsat", "oracle_fail",
+               "mismatches", "mode_mismatches", "fixes", "fix_not_safe", "fix_contra", "fix_on_claim",
+               "fix_on_claim_unsat", "non_monotone")
     lines = [f"soundness corpus: {counts['plans']} plans, seed {seed}, {seconds:.1f} s, "
              f"{counts['rejected_drafts']} drafts refused by the loader",
              f"{'plant':<10}" + "".join(f"{c:>{len(c) + 2}}" for c in columns)]
@@ -234,13 +258,15 @@ def report(counts: dict, plants: list[str], seed: int, seconds: float) -> str:
         row["fix_contra"] = sum(1 for c in counts["fix_contradicted"] if c["plant"] == plant)
         lines.append(f"{plant:<10}" + "".join(f"{row.get(c, 0):>{len(c) + 2}}" for c in columns))
     lines.append(f"crashes {len(counts['crashes'])}, located errors {len(counts['located_errors'])}; "
-                 "on_claim: a finding on V at a reference change, an untaken event or Branicky (not only the goal)")
+                 "on_claim: a finding on V at a reference change, an untaken event or Branicky (not only the goal); "
+                 "_unsat: on a run without actuator saturation (inside the verifier's assumptions)")
     for label in ("contradicted", "fix_contradicted", "crashes", "located_errors", "non_monotone"):
         for item in counts[label]:
             what = item.get("findings") or item.get("error") or item.get("scales")
             if isinstance(what, list) and len(what) > 3:
                 what = what[:3] + [f"(+{len(what) - 3} more)"]
-            lines.append(f"  {label}: seed {item['seed']} index {item['index']} ({item.get('plant')}): {what}")
+            where = item.get("plant") or item.get("stage")
+            lines.append(f"  {label}: seed {item['seed']} index {item['index']} ({where}): {what}")
     return "\n".join(lines)
 
 
