@@ -25,7 +25,7 @@ each requested plant if the function takes that keyword, else once) and
 * **fixes** of UNSAFE plans (``VerificationResult.fix``): the fixed plan
   re-verified (``fix_not_safe``) and, when SAFE, judged by the oracle
   (``fix_contra``, ``fix_on_claim``, ``fix_on_claim_unsat`` as above; an
-  invalid fix, such as a negative speed, is a crash of stage ``fix``), then every changed duration scaled by ``1 + 0.05 k``,
+  ``invalid_fix``: a fix that is no valid plan, such as a negative speed), then every changed duration scaled by ``1 + 0.05 k``,
   ``k = 1..8`` (a changed speed divided by it: a longer leg) and re-verified:
   **non-monotone** when one of them is UNSAFE again above the synthesized
   minimum.
@@ -47,6 +47,7 @@ from concurrent.futures import ProcessPoolExecutor
 from pathlib import Path
 
 from automata.errors import HybridctlError
+from hybrid.trajectory import load_trajectory
 from tools import oracle
 from tools.plans import DEFAULT_SPEC, generate
 
@@ -65,12 +66,12 @@ def _spec(path: str):
     return _SPECS[path]
 
 
-def _verify(spec, plan, plant: str | None):
+def _verify(spec, plan, plant: str | None, *, synthesize: bool = True):
+    """``check_trajectory``; ``plant=`` only when not None (see :func:`_takes_plant`)."""
     from verify import check_trajectory
 
-    if plant is not None and "plant" in inspect.signature(check_trajectory).parameters:
-        return check_trajectory(spec, plan, synthesize=True, plant=plant)
-    return check_trajectory(spec, plan, synthesize=True)
+    extra = {} if plant is None else {"plant": plant}
+    return check_trajectory(spec, plan, synthesize=synthesize, **extra)
 
 
 def _takes_plant() -> bool:
@@ -110,10 +111,14 @@ def _scan_fix(spec, plan, result, plant: str | None, plants: list[str], failures
     durations = dict(getattr(fix, "durations", ()) or ())
     if not durations:
         return None
-    out = {"durations": durations, "fixed": None, "fix_findings": {}, "unsafe_scales": []}
+    out = {"durations": durations, "fixed": None, "fix_findings": {}, "unsafe_scales": [], "invalid": None}
     try:
         fixed = _scaled(plan, durations, 1.0)
-        out["fixed"] = getattr(_verify(spec, fixed, plant), "verdict", None)
+    except ValueError as exc:  # the fix itself is no valid plan (a negative speed, say)
+        out["invalid"] = str(exc)
+        return out
+    try:
+        out["fixed"] = getattr(_verify(spec, fixed, plant, synthesize=False), "verdict", None)
         if out["fixed"] == "SAFE":
             for name in plants if plant is None else [plant]:
                 verdict = oracle.check(spec, fixed, plant=name)
@@ -121,7 +126,8 @@ def _scan_fix(spec, plan, result, plant: str | None, plants: list[str], failures
                     out["fix_findings"][name] = {"findings": list(verdict.findings),
                                                  "claim": list(verdict.claim_findings), "info": list(verdict.info)}
         for factor in SCALES:
-            if getattr(_verify(spec, _scaled(plan, durations, factor), plant), "verdict", None) == "UNSAFE":
+            scaled = _verify(spec, _scaled(plan, durations, factor), plant, synthesize=False)
+            if getattr(scaled, "verdict", None) == "UNSAFE":
                 out["unsafe_scales"].append(round(factor, 2))
     except Exception as exc:  # noqa: BLE001 - every failure is counted, located or not
         failures.append(_failure("fix", plant, exc))
@@ -137,8 +143,6 @@ def run_plan(job: tuple) -> dict:
               "rejected": item.rejected, "verify": {}, "oracle": {}, "failures": []}
     failures = record["failures"]
     try:
-        from hybrid.trajectory import load_trajectory
-
         plan = load_trajectory(item.yaml)
     except Exception as exc:  # noqa: BLE001
         failures.append(_failure("load", None, exc))
@@ -198,7 +202,8 @@ def _progress(records, count: int) -> list[dict]:
 def tally(records: list[dict], plants: list[str]) -> dict:
     """Counts per plant, and the listed contradictions, crashes and non-monotone fixes."""
     out = {"plans": len(records), "rejected_drafts": sum(r["rejected"] for r in records), "plants": {},
-           "crashes": [], "located_errors": [], "contradicted": [], "fix_contradicted": [], "non_monotone": []}
+           "crashes": [], "located_errors": [], "contradicted": [], "fix_contradicted": [], "invalid_fixes": [],
+           "non_monotone": []}
     for record in records:
         for failure in record["failures"]:
             listed = dict(failure, seed=record["seed"], index=record["index"])
@@ -219,22 +224,28 @@ def tally(records: list[dict], plants: list[str]) -> dict:
                 counts["on_claim"] += bool(judged["claim"])
                 counts["on_claim_unsat"] += bool(judged["claim"]) and not _saturated(judged["info"])
                 out["contradicted"].append(dict(tag, findings=judged["findings"], info=judged["info"]))
-            predicted = entry["switches"]
+            predicted = None if entry["switches"] is None else [tuple(s) for s in entry["switches"]]
             simulated = [tuple(s) for s in judged["switches"]]
             if predicted is not None and predicted != simulated:
                 counts["mismatches"] += 1
                 counts["mode_mismatches"] += [s[1:] for s in predicted] != [s[1:] for s in simulated]
             fix = entry.get("fix")
-            if fix is None or (plant != plants[0] and "any" in record["verify"]):
+            if fix is None:
                 continue
             counts["fixes"] += 1
+            if fix["invalid"] is not None:
+                counts["invalid_fix"] += 1
+                if plant == plants[0] or "any" not in record["verify"]:
+                    out["invalid_fixes"].append(dict(tag, durations=fix["durations"], error=fix["invalid"]))
+                continue
             counts["fix_not_safe"] += fix["fixed"] != "SAFE"
-            for name, judged_fix in fix["fix_findings"].items():
+            counts["non_monotone"] += bool(fix["unsafe_scales"])
+            judged_fix = fix["fix_findings"].get(plant)
+            if judged_fix is not None:
                 counts["fix_on_claim"] += bool(judged_fix["claim"])
                 counts["fix_on_claim_unsat"] += bool(judged_fix["claim"]) and not _saturated(judged_fix["info"])
-                out["fix_contradicted"].append(dict(tag, plant=name, durations=fix["durations"], **judged_fix))
-            if fix["unsafe_scales"]:
-                counts["non_monotone"] += 1
+                out["fix_contradicted"].append(dict(tag, durations=fix["durations"], **judged_fix))
+            if fix["unsafe_scales"] and (plant == plants[0] or "any" not in record["verify"]):
                 out["non_monotone"].append(dict(tag, durations=fix["durations"], scales=fix["unsafe_scales"]))
         out["plants"][plant] = dict(counts)
     return out
@@ -247,7 +258,7 @@ def _saturated(info: list[str]) -> bool:
 def report(counts: dict, plants: list[str], seed: int, seconds: float) -> str:
     """The compact table of :func:`tally`."""
     columns = ("SAFE", "UNSAFE", "UNKNOWN", "contradicted", "on_claim", "on_claim_unsat", "oracle_fail",
-               "mismatches", "mode_mismatches", "fixes", "fix_not_safe", "fix_contra", "fix_on_claim",
+               "mismatches", "mode_mismatches", "fixes", "invalid_fix", "fix_not_safe", "fix_contra", "fix_on_claim",
                "fix_on_claim_unsat", "non_monotone")
     lines = [f"soundness corpus: {counts['plans']} plans, seed {seed}, {seconds:.1f} s, "
              f"{counts['rejected_drafts']} drafts refused by the loader",
@@ -260,7 +271,7 @@ def report(counts: dict, plants: list[str], seed: int, seconds: float) -> str:
     lines.append(f"crashes {len(counts['crashes'])}, located errors {len(counts['located_errors'])}; "
                  "on_claim: a finding on V at a reference change, an untaken event or Branicky (not only the goal); "
                  "_unsat: on a run without actuator saturation (inside the verifier's assumptions)")
-    for label in ("contradicted", "fix_contradicted", "crashes", "located_errors", "non_monotone"):
+    for label in ("contradicted", "fix_contradicted", "crashes", "located_errors", "invalid_fixes", "non_monotone"):
         for item in counts[label]:
             what = item.get("findings") or item.get("error") or item.get("scales")
             if isinstance(what, list) and len(what) > 3:
