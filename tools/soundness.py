@@ -22,13 +22,16 @@ each requested plant if the function takes that keyword, else once) and
   (``VerificationResult.trace``: time, source, target, as control ticks)
   against the simulated ones; ``mode_mismatches`` counts those whose mode
   sequence differs, not only a tick;
-* **fixes** of UNSAFE plans (``VerificationResult.fix``): the fixed plan
+* **fixes** of UNSAFE plans (``VerificationResult.fix``; ``invalid_fix``: a
+  fix that is no valid plan, such as a negative speed): the fixed plan
   re-verified (``fix_not_safe``) and, when SAFE, judged by the oracle
-  (``fix_contra``, ``fix_on_claim``, ``fix_on_claim_unsat`` as above; an
-  ``invalid_fix``: a fix that is no valid plan, such as a negative speed), then every changed duration scaled by ``1 + 0.05 k``,
-  ``k = 1..8`` (a changed speed divided by it: a longer leg) and re-verified:
-  **non-monotone** when one of them is UNSAFE again above the synthesized
-  minimum.
+  (``fix_contra``, ``fix_on_claim``, ``fix_on_claim_unsat`` as above); then
+  every changed duration scaled by ``1 + 0.05 k``, ``k = 1..8`` (a changed
+  speed divided by it: a longer leg) and re-verified: **non-monotone** when
+  one of them is UNSAFE again above the synthesized minimum.
+
+A run of 300 plans takes about 13 minutes on two workers (a few plans with
+very slow synthesized legs dominate); the tests run a fixed-seed sample.
 
 The exit status is 1 when a SAFE plan is contradicted or anything crashed, else 0.
 """
