@@ -11,6 +11,17 @@ ROOT = Path(__file__).resolve().parent.parent
 SPEC = ROOT / "specs" / "field_robot.yaml"
 TRAJECTORIES = ROOT / "specs" / "trajectories"
 
+#: 20 m at 5 m/s: beyond the default robot's 3 m/s wheel-speed limit.
+BEYOND_LIMITS = """\
+hybridctl_trajectory: 1
+name: beyond-the-wheel-speed-limit
+speed: 5.0
+phases: {startup: 1.0, stop: 1.0}
+waypoints:
+  - {x: 0.0, y: 0.0, heading: tangent}
+  - {x: 20.0, y: 0.0}
+"""
+
 os.environ.setdefault("HYBRIDCTL_CACHE_DIR", tempfile.mkdtemp(prefix="hybridctl-test-cache-"))
 
 

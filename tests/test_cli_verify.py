@@ -31,7 +31,7 @@ def test_unsafe_exits_1_with_counterexample_and_fix(capsys):
 
 
 def test_a_plan_beyond_the_limits_names_the_actuator_in_json(tmp_path, capsys):
-    from test_concrete import BEYOND_LIMITS
+    from _verify_support import BEYOND_LIMITS
 
     path = tmp_path / "fast.yaml"
     path.write_text(BEYOND_LIMITS)

@@ -8,7 +8,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from _verify_support import SPEC, TRAJECTORIES, analysis, examples, plan, spec, spec_text
+from _verify_support import BEYOND_LIMITS, SPEC, TRAJECTORIES, analysis, examples, plan, spec, spec_text
 from verify.check import check_trajectory, concrete_outcome
 from verify.result import SAFE, UNKNOWN, UNSAFE, VerificationResult
 
@@ -154,17 +154,6 @@ def test_the_dynamic_plant_is_verified_on_request():
     assert result.verdict == SAFE
     assert "nominal dynamic plant" in next(n for n in result.notes if n.startswith("SAFE covers"))
     assert math.isfinite(result.level)
-
-
-BEYOND_LIMITS = """\
-hybridctl_trajectory: 1
-name: beyond-the-wheel-speed-limit
-speed: 5.0
-phases: {startup: 1.0, stop: 1.0}
-waypoints:
-  - {x: 0.0, y: 0.0, heading: tangent}
-  - {x: 20.0, y: 0.0}
-"""
 
 
 def test_a_plan_beyond_the_wheel_speed_limit_is_unsafe_with_its_fix():

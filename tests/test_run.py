@@ -11,16 +11,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from _verify_support import examples, plan, spec
-
-_FAST = """hybridctl_trajectory: 1
-name: beyond-the-wheel-speed-limit
-speed: 5.0
-phases: {startup: 1.0, stop: 1.0}
-waypoints:
-  - {x: 0.0, y: 0.0, heading: tangent}
-  - {x: 20.0, y: 0.0}
-"""
+from _verify_support import BEYOND_LIMITS, examples, plan, spec
 
 
 def _timed(name):
@@ -59,7 +50,7 @@ def test_a_saturated_run_is_the_simulated_one(tmp_path):
     from hybrid.trajectory import load_trajectory
     from verify.run import nominal_run
 
-    timed = load_trajectory(_FAST)
+    timed = load_trajectory(BEYOND_LIMITS)
     sim = simulate(spec(), timed, plant="kinematic")
     assert sim.summary()["max_wheel_speed_m_s"] <= spec().robot["limits"]["wheel_speed"] + 1e-9
     _same(nominal_run(spec(), timed), sim)
