@@ -1,0 +1,97 @@
+"""Sampled-data certificates: the held loop against independent computations."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from _verify_support import analysis, spec
+from verify.sampled import certify_sampled, held_transition
+
+
+def _design(mode="q1"):
+    design = spec().automaton.modes[mode].design
+    a, b = design.matrices
+    return a, b, np.asarray(design.gain), np.asarray(design.lyapunov)
+
+
+@pytest.mark.parametrize("tau", [0.0, 0.007, 0.02, 0.35])
+def test_held_transition_is_the_exponential_of_the_augmented_matrix(tau):
+    """Closed form (A^2 = 0) against scipy's expm of [[A, B], [0, 0]] tau."""
+    from scipy.linalg import expm
+
+    a, b, k, _ = _design()
+    n, m = b.shape
+    aug = np.zeros((n + m, n + m))
+    aug[:n, :n], aug[:n, n:] = a, b
+    e = expm(aug * tau)
+    np.testing.assert_allclose(held_transition(a, b, k, tau), e[:n, :n] - e[:n, n:] @ k, rtol=0, atol=1e-13)
+
+
+def test_held_transition_matches_integrating_the_held_loop():
+    """Second method: x' = A x - B K x0 integrated by solve_ivp over one period."""
+    from scipy.integrate import solve_ivp
+
+    a, b, k, _ = _design()
+    x0 = np.random.default_rng(5).normal(size=a.shape[0])
+    u = -k @ x0
+    sol = solve_ivp(lambda t, x: a @ x + b @ u, (0.0, 0.02), x0, rtol=1e-12, atol=1e-14)
+    np.testing.assert_allclose(held_transition(a, b, k, 0.02) @ x0, sol.y[:, -1], rtol=0, atol=1e-10)
+
+
+def test_discrete_lyapunov_matrix_agrees_with_python_control():
+    import control
+
+    cert = analysis().sampled["q1"]
+    phi = cert.phi
+    np.testing.assert_allclose(cert.discrete_lyapunov, control.dlyap(phi.T, np.eye(len(phi))), rtol=1e-9)
+    assert cert.residual < 1e-12 and cert.rho < 1.0
+
+
+@pytest.mark.parametrize("mode", ["q0", "q1", "q4"])
+def test_per_tick_and_state_bounds_hold_on_sampled_runs(mode):
+    cert = analysis().sampled[mode]
+    p, phi = cert.lyapunov, cert.phi
+    rng = np.random.default_rng(7)
+    ticks = np.arange(400)
+    for _ in range(40):
+        x0 = rng.normal(size=len(phi)) * rng.uniform(0.01, 3.0)
+        xs = [x0]
+        for _ in ticks[1:]:
+            xs.append(phi @ xs[-1])
+        values = np.array([x @ p @ x for x in xs])
+        v0 = values[0]
+        assert np.all(values <= v0 * cert.envelope(ticks) * (1 + 1e-12))
+        assert np.all(values <= cert.bound_from(x0, ticks) * (1 + 1e-12))
+        assert np.all(values[1:] <= cert.rho_p * values[:-1] * (1 + 1e-12))
+    assert cert.ticks_to(0.01) == int(np.argmax(cert.envelope(np.arange(1000)) <= 0.01))
+
+
+def test_the_state_bound_is_tight_where_the_worst_case_is_not():
+    """From an actual error the modal bound stays near the true V; the worst-case envelope does not."""
+    cert = analysis().sampled["q1"]
+    x0 = np.array([0.3, -0.2, 0.1, 0.0, 0.0, 0.0])
+    xn = np.linalg.matrix_power(cert.phi, 200) @ x0
+    true = xn @ cert.lyapunov @ xn
+    assert cert.bound_from(x0, np.array([200]))[0] <= 3.0 * true
+    assert (x0 @ cert.lyapunov @ x0) * cert.envelope(200) > 3.0 * true
+
+
+def test_intersample_factor_bounds_v_between_ticks():
+    """The exact worst ratio V(M(tau) x) / V(x) (a generalized eigenvalue) at random tau stays below mu."""
+    from scipy.linalg import eigh
+
+    a, b, k, p = _design("q3")
+    cert = analysis().sampled["q3"]
+    taus = np.random.default_rng(9).uniform(0.0, cert.period, 300)
+    worst = max(float(eigh(m.T @ p @ m, p, eigvals_only=True)[-1])
+                for m in (held_transition(a, b, k, float(tau)) for tau in taus))
+    assert worst <= cert.mu < worst + 0.01
+
+
+def test_a_rate_too_low_for_the_gains_is_refused():
+    from automata.errors import VerificationError
+
+    a, b, k, p = _design()
+    with pytest.raises(VerificationError, match="unstable.*raise simulation.control_rate"):
+        certify_sampled(a, b, k, p, 2.0, mode="q1")
