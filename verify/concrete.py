@@ -177,6 +177,29 @@ def _visit_bounds(cert, values: np.ndarray, errors: list, level: float) -> tuple
     return bounds, anchors
 
 
+def _raised(analysis, run, along: np.ndarray, exits: dict, found: list, activations: list) -> list[Counterexample]:
+    """Planner events raised while the active mode's bound was above ``L`` (the supervisor may take
+    them later, when it has settled): a ``dwell`` violation at the raise, unless the switch that
+    takes the event is one already."""
+    level, out = analysis.level, []
+    raised = sorted((t, e) for t, e in run.planner_events if e in analysis.spec.automaton.events)
+    for i, (t, event) in enumerate(raised):
+        k = run.tick(t)
+        mode, bound, error = exits.get(k, (run.modes[k], float(along[k]), run.errors[k]))
+        if k == 0 or bound <= level:
+            continue
+        until = raised[i + 1][0] if i + 1 < len(raised) else math.inf
+        if any(v.kind == "dwell" and v.event == event and t - 1e-9 <= v.time < until for v in found):
+            continue
+        needed = max(run.dt, _ticks_below(analysis.sampled[mode], np.asarray(error), level) * run.dt)
+        act = [a for a in activations if a.time <= t + 1e-9 and a.mode == mode][-1]
+        out.append(Counterexample(event, float(run.times[k]), mode, "active", needed, act.event, act.time, -1,
+                                  (TraceStep(float(run.times[k]), mode, mode, event, bound, "active"),),
+                                  detail=f"the planner raised {event} at t = {float(run.times[k]):.3f} s with "
+                                  f"{mode} still active"))
+    return out
+
+
 def _ticks_below(cert, x: np.ndarray, level: float) -> int:
     """Ticks from a state with error ``x`` until the certificate's bound is at most ``level``."""
     target = level * (1.0 - FLOOR)
@@ -292,6 +315,7 @@ def check_run(analysis: Analysis, run) -> Outcome:
     visit_of = np.zeros(n, dtype=int)
     departed = np.zeros(n, dtype=bool)
     along = np.empty(n)
+    exits: dict[int, tuple] = {}            # switch tick -> (left mode, its bound there, its error there)
     trace, violations, activations = [], [], []
     for index, visit in enumerate(runs):
         mode, a, b = visit["mode"], visit["entry"], visit["exit"]
@@ -320,6 +344,8 @@ def check_run(analysis: Analysis, run) -> Outcome:
         if cause is not None:
             trace.append(TraceStep(cause.time, cause.source, mode, cause.event, entry,
                                    "stabilized" if entry <= level else "entry"))
+        if switch_out is not None:
+            exits[b] = (mode, float(bounds[-1]), errors[-1])
         if switch_out is not None and switch_out.event is not None and bounds[-1] > level:
             state = "entry" if b == a else "active"
             needed = max(dt, _ticks_below(cert, errors[int(anchors[-1])], level) * dt
@@ -328,6 +354,7 @@ def check_run(analysis: Analysis, run) -> Outcome:
             violations.append(Counterexample(switch_out.event, switch_out.time, mode, state, needed,
                                              act.event, act.time, switch_out.transition,
                                              tuple(trace) + (step,)))
+    violations.extend(_raised(analysis, run, along, exits, violations, activations))
     limits, saturated = _limits(analysis.spec, run, visit_of, departed)
     violations.extend(limits)
     violations.extend(_vacuous(analysis, run))
