@@ -17,7 +17,9 @@ non-scalar keys, tags outside the core schema, malformed YAML.
 from __future__ import annotations
 
 import math
+import os
 import re
+import stat
 from collections.abc import Mapping
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -28,7 +30,7 @@ import yaml
 from automata.errors import SpecError
 from automata.model import Spec
 
-__all__ = ["Document", "load_yaml", "read_file", "MAX_BYTES", "MAX_NODES", "MAX_DEPTH"]
+__all__ = ["Document", "load_yaml", "read_file", "decode", "MAX_BYTES", "MAX_NODES", "MAX_DEPTH"]
 
 MAX_BYTES = 1 << 20
 MAX_NODES = 100_000
@@ -92,8 +94,14 @@ class Document:
     where = Spec.where
 
 
-def read_file(path: str | Path, *, what: str) -> str:
-    """The UTF-8 text of the file ``path``, refusing files above :data:`MAX_BYTES` before reading.
+def read_file(path: str | Path, *, what: str, max_bytes: int = MAX_BYTES) -> str:
+    """The UTF-8 text of the regular file ``path``, read with a bounded amount of work.
+
+    The file is checked with :func:`os.stat` before it is opened (only regular
+    files are read: a FIFO without a writer, a device such as ``/dev/zero``, a
+    directory are refused), opened with ``O_NONBLOCK``, and at most
+    ``max_bytes + 1`` bytes are read, so a file that grows while it is read is
+    refused too.
 
     Parameters
     ----------
@@ -101,27 +109,70 @@ def read_file(path: str | Path, *, what: str) -> str:
         The file.
     what : str
         What the file holds, for the messages (``"spec"``, ``"trajectory"``, ``"wheel-set"``).
+    max_bytes : int
+        The size limit (default :data:`MAX_BYTES`).
 
     Raises
     ------
     SpecError
-        Located at the path: no such file, not readable (a directory, no permission),
-        too large, not UTF-8.
+        Located at the path: no such file, not a regular file, not readable (no
+        permission, a name too long), too large, not UTF-8 (located by line and column).
     """
-    path = Path(path)
+    where = str(path)
     try:
-        size = path.stat().st_size
-        if size > MAX_BYTES:
-            raise SpecError(f"file too large: {size} bytes, the limit is {MAX_BYTES}", where=str(path))
-        return path.read_text(encoding="utf-8")
+        if "\0" in where:
+            raise SpecError(f"cannot read the {what}: found a NUL character in the file name; "
+                            "expected a path without one", where=repr(where))
+        info = os.stat(path)
+        if not stat.S_ISREG(info.st_mode):
+            kind = _FILE_KINDS.get(stat.S_IFMT(info.st_mode), "not a regular file")
+            raise SpecError(f"cannot read the {what}: found {kind}; expected a regular file", where=where)
+        if info.st_size > max_bytes:
+            raise SpecError(f"file too large: found {info.st_size} bytes, the limit is {max_bytes}", where=where)
+        fd = os.open(path, os.O_RDONLY | getattr(os, "O_NONBLOCK", 0) | getattr(os, "O_NOCTTY", 0))
+        with os.fdopen(fd, "rb") as handle:
+            if not stat.S_ISREG(os.fstat(handle.fileno()).st_mode):   # replaced since the stat
+                raise SpecError(f"cannot read the {what}: found not a regular file; expected a regular file",
+                                where=where)
+            data = handle.read(max_bytes + 1)
     except FileNotFoundError:
-        raise SpecError(f"no such {what} file", where=str(path)) from None
-    except UnicodeDecodeError as exc:
-        raise SpecError(f"not UTF-8 text ({exc.reason} at byte {exc.start})", where=str(path)) from None
+        raise SpecError(f"no such {what} file (expected an existing file)",
+                        where=_short(where)) from None
     except OSError as exc:
-        raise SpecError(f"cannot read the {what}: {exc.strerror or exc}", where=str(path)) from None
-    except ValueError as exc:  # a NUL byte in the name
-        raise SpecError(f"cannot read the {what}: {exc}", where=repr(str(path))) from None
+        raise SpecError(f"cannot read the {what}: {exc.strerror or exc}; expected a readable file",
+                        where=_short(where)) from None
+    if len(data) > max_bytes:
+        raise SpecError(f"file too large: found more than {max_bytes} bytes, the limit is {max_bytes}",
+                        where=where)
+    return decode(data, where)
+
+
+_FILE_KINDS = {stat.S_IFDIR: "a directory", stat.S_IFIFO: "a FIFO (named pipe)", stat.S_IFCHR: "a character device",
+               stat.S_IFBLK: "a block device", stat.S_IFSOCK: "a socket"}
+
+
+def _short(where: str) -> str:
+    """A path for a message: very long names are shortened in the middle."""
+    return where if len(where) <= 120 else f"{where[:60]}...({len(where)} characters)...{where[-40:]}"
+
+
+def decode(data: bytes, source: str) -> str:
+    """UTF-8 text of ``data``; invalid bytes are located by line and column.
+
+    Raises
+    ------
+    SpecError
+        ``source:line:column``, the offending bytes found, UTF-8 expected.
+    """
+    try:
+        return data.decode("utf-8")
+    except UnicodeDecodeError as exc:
+        before = data[:exc.start]
+        line = before.count(b"\n") + 1
+        column = len(before) - (before.rfind(b"\n") + 1) + 1
+        found = data[exc.start:exc.end]
+        raise SpecError(f"not UTF-8 text: found the byte(s) {found.hex(' ')} at column {column} "
+                        f"({exc.reason}); expected UTF-8", where=f"{source}:{line}") from None
 
 
 def load_yaml(text: str, *, source: str = "<string>", max_bytes: int = MAX_BYTES,
@@ -155,16 +206,20 @@ def load_yaml(text: str, *, source: str = "<string>", max_bytes: int = MAX_BYTES
     """
     size = len(text.encode("utf-8", errors="replace"))
     if size > max_bytes:
-        raise SpecError(f"file too large: {size} bytes, the limit is {max_bytes}", where=source)
+        raise SpecError(f"file too large: found {size} bytes, the limit is {max_bytes}", where=source)
+    _check_characters(text, source)
     composer = _Composer(text)
     try:
         node = composer.get_single_node()
+    except yaml.reader.ReaderError as exc:  # pragma: no cover - _check_characters finds these first
+        raise SpecError(f"malformed YAML: found the character {exc.character!r}; expected printable text",
+                        where=source) from None
     except yaml.MarkedYAMLError as exc:
         mark = exc.problem_mark or exc.context_mark
         line = f":{mark.line + 1}" if mark is not None else ""
         problem = exc.problem or exc.context or "cannot parse"
         raise SpecError(f"malformed YAML: {problem}", where=f"{source}{line}") from None
-    except yaml.YAMLError as exc:
+    except yaml.YAMLError as exc:  # the C reader's ReaderError carries no mark
         raise SpecError(f"malformed YAML: {exc}", where=source) from None
     except RecursionError:
         raise SpecError("malformed YAML: nested too deeply", where=source) from None
@@ -173,6 +228,25 @@ def load_yaml(text: str, *, source: str = "<string>", max_bytes: int = MAX_BYTES
     builder = _Builder(source, max_nodes, max_depth)
     data = None if node is None else builder.build(node, "", 0)
     return Document(data, source, builder.lines)
+
+
+# What YAML 1.1/1.2 accept in a stream: tab, line breaks, printable ASCII, NEL, and
+# printable Unicode outside the surrogates and the two non-characters.
+_NON_PRINTABLE = re.compile("[^\x09\x0A\x0D\x20-\x7E\x85\xA0-\uD7FF\uE000-\uFFFD\U00010000-\U0010FFFF]")
+
+
+def _check_characters(text: str, source: str) -> None:
+    """Refuse characters YAML does not allow, located ``source:line:column``."""
+    bad = _NON_PRINTABLE.search(text)
+    if bad is None:
+        return
+    before = text[:bad.start()]
+    line = before.count("\n") + 1
+    column = bad.start() - (before.rfind("\n") + 1) + 1
+    code = ord(bad.group())
+    name = "a NUL byte" if code == 0 else f"the control character U+{code:04X}"
+    raise SpecError(f"column {column}: found {name}; expected printable text (YAML allows tab, "
+                    "line breaks and printable characters)", where=f"{source}:{line}")
 
 
 class _Builder:

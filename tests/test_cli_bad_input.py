@@ -29,7 +29,7 @@ GARBAGE = b"\x89PNG\r\n\x1a\n" + bytes(range(256)) * 8
 # kind of bad file -> (file name, content or None for "do not create", fragment of the message)
 FILES = {
     "missing": ("missing.yaml", None, "no such"),
-    "directory": ("folder.yaml", "dir", "Is a directory"),
+    "directory": ("folder.yaml", "dir", "found a directory; expected a regular file"),
     "empty": ("empty.yaml", b"", "expected a mapping"),
     "garbage": ("garbage.yaml", GARBAGE, "not UTF-8 text"),
     "list": ("list.yaml", b"- 1\n- 2\n", "expected a mapping"),

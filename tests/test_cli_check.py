@@ -49,7 +49,7 @@ def test_subprocess_exit_codes(specs):
         assert "Traceback" not in bad.stderr
         assert bad.stderr.startswith(f"hybridctl check: error: {specs[name]}:")
     missing = _run("check", "no/such.yaml")
-    assert missing.returncode == 2 and missing.stderr.strip() == "hybridctl check: error: no/such.yaml: no such spec file"
+    assert missing.returncode == 2 and missing.stderr.strip() == "hybridctl check: error: no/such.yaml: no such spec file (expected an existing file)"
 
 
 def test_in_process_exit_codes_and_messages(specs, capsys):

@@ -267,22 +267,22 @@ def test_every_loader_message_has_a_case():
     assert not missing, missing
 
 
-FILE_FRAGMENTS = ["no such spec file", "cannot read the spec:", "not UTF-8 text (", "file too large:",
+FILE_FRAGMENTS = ["no such spec file", "cannot read the spec:", "not UTF-8 text:", "file too large:",
                   "the spec is empty; expected a mapping with keys name, variables,"]
 
 
 def test_file_errors(tmp_path):
-    with pytest.raises(SpecError, match=r"^missing\.yaml: no such spec file$"):
+    with pytest.raises(SpecError, match=r"^missing\.yaml: no such spec file \(expected an existing file\)$"):
         load_spec("missing.yaml")
     with pytest.raises(SpecError, match="cannot read the spec"):
         load_spec(tmp_path)
     latin = tmp_path / "latin.yaml"
     latin.write_bytes("name: caf\xe9\n".encode("latin-1"))
-    with pytest.raises(SpecError, match=r"latin\.yaml: not UTF-8 text"):
+    with pytest.raises(SpecError, match=r"latin\.yaml:1: not UTF-8 text: found the byte\(s\) e9 at column 10"):
         load_spec(latin)
     big = tmp_path / "big.yaml"
     big.write_text("#" * (1 << 20 + 1) + "\n", encoding="utf-8")
-    with pytest.raises(SpecError, match=r"big\.yaml: file too large: \d+ bytes, the limit is 1048576"):
+    with pytest.raises(SpecError, match=r"big\.yaml: file too large: found \d+ bytes, the limit is 1048576"):
         load_spec(big)
     with pytest.raises(SpecError, match=r"^<string>: the spec is empty"):
         load_spec("# nothing\n")

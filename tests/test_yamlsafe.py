@@ -89,7 +89,7 @@ def test_refusals_are_located(text, line, fragment):
 
 
 def test_too_large_is_refused_before_parsing():
-    with pytest.raises(SpecError, match=r"file too large: 2001 bytes, the limit is 2000"):
+    with pytest.raises(SpecError, match=r"file too large: found 2001 bytes, the limit is 2000"):
         load_yaml("#" * 2001, source="big.yaml", max_bytes=2000)
 
 
@@ -104,10 +104,9 @@ def test_empty_document_is_none():
 
 
 @pytest.mark.parametrize(("make", "message"), [
-    (lambda d: d / "missing.yaml", "no such wheel-set file"),
-    (lambda d: d, "cannot read the wheel-set: Is a directory"),
-    (lambda d: _write(d / "latin.yaml", "name: caf\xe9\n".encode("latin-1")), "not UTF-8 text (invalid continuation byte at byte 9)"),
-    (lambda d: _write(d / "big.yaml", b"#" * (MAX_BYTES + 1)), f"file too large: {MAX_BYTES + 1} bytes, the limit is {MAX_BYTES}"),
+    (lambda d: d / "missing.yaml", "no such wheel-set file (expected an existing file)"),
+    (lambda d: d, "cannot read the wheel-set: found a directory; expected a regular file"),
+    (lambda d: _write(d / "big.yaml", b"#" * (MAX_BYTES + 1)), f"file too large: found {MAX_BYTES + 1} bytes, the limit is {MAX_BYTES}"),
 ])
 def test_read_file_refusals_name_the_file(tmp_path, make, message):
     path = make(tmp_path)
@@ -120,7 +119,8 @@ def test_read_file_refusals_name_the_file(tmp_path, make, message):
 def test_read_file_refuses_a_name_with_a_nul_byte():
     with pytest.raises(SpecError) as info:
         read_file("a\x00b.yaml", what="spec")
-    assert str(info.value) == "'a\\x00b.yaml': cannot read the spec: embedded null byte"
+    assert str(info.value) == ("'a\\x00b.yaml': cannot read the spec: found a NUL character in the file name; "
+                               "expected a path without one")
 
 
 def test_read_file_reads_utf8_text(tmp_path):
@@ -131,3 +131,53 @@ def test_read_file_reads_utf8_text(tmp_path):
 def _write(path, data: bytes):
     path.write_bytes(data)
     return path
+
+
+def test_invalid_utf8_is_located_by_line_and_column(tmp_path):
+    path = _write(tmp_path / "latin.yaml", "a: 1\nname: caf\xe9\n".encode("latin-1"))
+    with pytest.raises(SpecError) as info:
+        read_file(path, what="spec")
+    assert str(info.value) == (f"{path}:2: not UTF-8 text: found the byte(s) e9 at column 10 "
+                               "(invalid continuation byte); expected UTF-8")
+
+
+@pytest.mark.parametrize(("text", "line", "column", "found"), [
+    ("a: 1\nb: x\x00y\n", 2, 5, "a NUL byte"),
+    ("a: \x07\n", 1, 4, "the control character U+0007"),
+    ("a: 1\n\n  \x1b[2J\n", 3, 3, "the control character U+001B"),
+])
+def test_control_characters_are_located(text, line, column, found):
+    with pytest.raises(SpecError) as info:
+        load_yaml(text, source="f.yaml")
+    assert str(info.value) == (f"f.yaml:{line}: column {column}: found {found}; expected printable text "
+                               "(YAML allows tab, line breaks and printable characters)")
+
+
+@pytest.mark.parametrize("device", ["/dev/zero", "/dev/urandom", "/dev/null"])
+def test_devices_are_refused_without_reading(device):
+    with pytest.raises(SpecError) as info:
+        read_file(device, what="spec")
+    assert str(info.value) == f"{device}: cannot read the spec: found a character device; expected a regular file"
+
+
+def test_a_fifo_without_a_writer_does_not_block(tmp_path):
+    import os
+
+    fifo = tmp_path / "pipe.yaml"
+    os.mkfifo(fifo)
+    with pytest.raises(SpecError, match=r"pipe\.yaml: cannot read the trajectory: found a FIFO \(named pipe\); "
+                                        r"expected a regular file$"):
+        read_file(fifo, what="trajectory")
+
+
+def test_a_name_too_long_is_a_located_error(tmp_path):
+    path = tmp_path / ("x" * 300 + ".yaml")
+    with pytest.raises(SpecError, match=r"cannot read the spec: File name too long; expected a readable file$") as info:
+        read_file(path, what="spec")
+    assert "(308 characters)" not in str(info.value) and "characters)..." in str(info.value)
+
+
+def test_reading_stops_after_the_limit(tmp_path):
+    path = _write(tmp_path / "big.yaml", b"#" * 101)
+    with pytest.raises(SpecError, match="file too large: found 101 bytes, the limit is 100"):
+        read_file(path, what="spec", max_bytes=100)
