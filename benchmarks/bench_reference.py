@@ -43,6 +43,19 @@ def _load(name: str):
     return lambda _: load_trajectory(TRAJECTORIES / f"{name}.yaml").reference()
 
 
+def _waypoints(n: int):
+    """A gently winding path of ``n`` waypoints 0.5 m apart (one driving segment)."""
+    u = np.linspace(0.0, 0.5 * (n - 1), n)
+    return np.column_stack([u, 0.3 * np.sin(u)]), [None] * n
+
+
+def _fit(state) -> None:
+    from hybrid.path import fit_segment
+
+    points, headings = state
+    fit_segment(points, headings)
+
+
 BENCHMARKS = [
     Benchmark(name="reference.tick.default", setup=lambda: _reference("default"), run=_tick,
               budget=20e-6, number=TICKS, repeat=15, note="one tick: pose + velocity + acceleration"),
@@ -51,4 +64,8 @@ BENCHMARKS = [
               note="one tick: pose + velocity + acceleration"),
     Benchmark(name="reference.load.field_survey", run=_load("field_survey"), budget=0.25,
               number=1, repeat=7, note="parse, fit 7 segments, build the reference"),
+    Benchmark(name="path.fit.1000_waypoints", setup=lambda: _waypoints(1000), run=_fit, budget=1.0,
+              number=1, repeat=5, note="banded quintic spline + arc-length refits, one segment"),
+    Benchmark(name="path.fit.10000_waypoints", setup=lambda: _waypoints(10_000), run=_fit, budget=5.0,
+              number=1, repeat=3, note="linear in n: about ten times the 1,000-point fit"),
 ]

@@ -39,6 +39,20 @@ _REFITS = 8            # arc-length reparametrization sweeps (converges in ~4)
 _TWO_PI = 2.0 * math.pi
 
 
+def _derivative_rows() -> np.ndarray:
+    """``rows[order, at_end]``: d^order/dσ^order of Σ a_i σ^i at σ = 0 (``at_end`` 0) or 1."""
+    rows = np.zeros((5, 2, 6))
+    for order in range(5):
+        for i in range(order, 6):
+            rows[order, 1, i] = math.factorial(i) / math.factorial(i - order)
+        rows[order, 0, order] = math.factorial(order)
+    return rows
+
+
+_DERIVATIVE = _derivative_rows()
+_BAND = 7              # lower and upper bandwidth of the ordered spline system
+
+
 def _pieces(knots: np.ndarray, values: np.ndarray, ends: tuple[float, float] | None = None
             ) -> tuple[tuple[float, ...], ...]:
     """Ascending coefficients (c0..c5) per piece of the interpolating quintic spline.
@@ -46,41 +60,51 @@ def _pieces(knots: np.ndarray, values: np.ndarray, ends: tuple[float, float] | N
     The spline is C⁴ at the interior knots. With ``ends`` the first
     derivatives at both ends are clamped to them and the second derivatives
     vanish; without, the ends are natural (second and third derivatives
-    vanish). Solved as one linear system in the normalized coefficients
-    ``a_i = c_i h^i`` of each piece (small: six unknowns per piece).
+    vanish). The unknowns are the normalized coefficients ``a_i = c_i h^i`` of
+    each piece (six per piece); the rows are ordered start conditions, then per
+    piece its two interpolation rows and the four continuity rows to the next
+    piece, then the end conditions — a banded system (bandwidth 7 either
+    side) solved in O(n) time and memory by :func:`scipy.linalg.solve_banded`.
+
+    Raises
+    ------
+    numpy.linalg.LinAlgError
+        The system is singular (knot spacings that under- or overflow).
     """
+    from scipy.linalg import solve_banded
+
     widths = np.diff(knots)
     pieces = len(widths)
-    rows = np.zeros((6 * pieces, 6 * pieces))
-    rhs = np.zeros(6 * pieces)
+    size = 6 * pieces
+    band = np.zeros((2 * _BAND + 1, size))
+    rhs = np.zeros(size)
+    columns = np.arange(6)
 
-    def derivative(order: int, at_end: bool) -> np.ndarray:
-        """Row of d^order/dσ^order of Σ a_i σ^i at σ = 0 or 1."""
-        row = np.zeros(6)
-        for i in range(order, 6):
-            if at_end or i == order:
-                row[i] = math.factorial(i) / math.factorial(i - order)
-        return row
+    def put(rows: np.ndarray, piece: np.ndarray, coefficients: np.ndarray) -> None:
+        """Row ``rows[m]`` gets ``coefficients[m]`` in the six columns of ``piece[m]``."""
+        cols = 6 * piece[:, None] + columns
+        band[_BAND + rows[:, None] - cols, cols] = coefficients
 
-    r = 0
-    for j in range(pieces):
-        rows[r, 6 * j:6 * j + 6], rhs[r] = derivative(0, False), values[j]
-        rows[r + 1, 6 * j:6 * j + 6], rhs[r + 1] = derivative(0, True), values[j + 1]
-        r += 2
-    for j in range(1, pieces):
-        for order in range(1, 5):
-            rows[r, 6 * (j - 1):6 * j] = derivative(order, True) / widths[j - 1] ** order
-            rows[r, 6 * j:6 * j + 6] = -derivative(order, False) / widths[j] ** order
-            r += 1
-    first, last = widths[0], widths[-1]
-    conditions = ([(1, ends[0], False), (2, 0.0, False), (1, ends[1], True), (2, 0.0, True)]
-                  if ends is not None else
-                  [(2, 0.0, False), (3, 0.0, False), (2, 0.0, True), (3, 0.0, True)])
-    for order, value, at_end in conditions:
-        j, h = (pieces - 1, last) if at_end else (0, first)
-        rows[r, 6 * j:6 * j + 6], rhs[r] = derivative(order, at_end) / h ** order, value
-        r += 1
-    normalized = np.linalg.solve(rows, rhs).reshape(pieces, 6)
+    orders = (1, 2) if ends is not None else (2, 3)
+    values_at = (ends[0], 0.0, ends[1], 0.0) if ends is not None else (0.0, 0.0, 0.0, 0.0)
+    first, last = np.array([0]), np.array([pieces - 1])
+    for k, order in enumerate(orders):
+        put(np.array([k]), first, _DERIVATIVE[order, 0][None] / widths[0] ** order)
+        put(np.array([size - 2 + k]), last, _DERIVATIVE[order, 1][None] / widths[-1] ** order)
+    rhs[[0, 1, size - 2, size - 1]] = values_at
+    piece = np.arange(pieces)
+    base = 2 + 6 * piece
+    put(base, piece, np.broadcast_to(_DERIVATIVE[0, 0], (pieces, 6)))
+    put(base + 1, piece, np.broadcast_to(_DERIVATIVE[0, 1], (pieces, 6)))
+    rhs[base], rhs[base + 1] = values[:-1], values[1:]
+    inner = piece[:-1]
+    for order in range(1, 5):
+        row = base[:-1] + 1 + order
+        put(row, inner, _DERIVATIVE[order, 1][None] / widths[:-1, None] ** order)
+        put(row, inner + 1, -_DERIVATIVE[order, 0][None] / widths[1:, None] ** order)
+    normalized = solve_banded((_BAND, _BAND), band, rhs, check_finite=False).reshape(pieces, 6)
+    if not np.all(np.isfinite(normalized)):
+        raise np.linalg.LinAlgError("the spline system has no finite solution")
     scale = widths[:, None] ** np.arange(6)
     return tuple(tuple(float(c) for c in row) for row in normalized / scale)
 
@@ -94,16 +118,24 @@ def quintic(c: Sequence[float], s: float) -> tuple[float, float, float, float]:
             6 * c3 + s * (24 * c4 + s * 60 * c5))
 
 
-def _piece_lengths(knots: np.ndarray, xs, ys) -> np.ndarray:
-    nodes, weights = np.polynomial.legendre.leggauss(16)
-    out = np.empty(len(xs))
-    for j, (cx, cy) in enumerate(zip(xs, ys)):
-        h = knots[j + 1] - knots[j]
-        s = 0.5 * h * (nodes + 1.0)
-        dx = np.polyval(np.polyder(cx[::-1]), s)
-        dy = np.polyval(np.polyder(cy[::-1]), s)
-        out[j] = 0.5 * h * float(np.dot(weights, np.hypot(dx, dy)))
+def _derivative_at(coefficients: np.ndarray, s: np.ndarray) -> np.ndarray:
+    """First derivative of each piece's quintic (rows of ``coefficients``) at its row of ``s`` (Horner)."""
+    c = np.asarray(coefficients)
+    out = 5.0 * c[:, 5, None]
+    for i in (4, 3, 2, 1):
+        out = out * s + i * c[:, i, None]
     return out
+
+
+_NODES, _WEIGHTS = np.polynomial.legendre.leggauss(16)
+
+
+def _piece_lengths(knots: np.ndarray, xs, ys) -> np.ndarray:
+    """Arc length of every piece (16-point Gauss-Legendre), all pieces at once."""
+    h = np.diff(knots)[:, None]
+    s = 0.5 * h * (_NODES + 1.0)
+    speed = np.hypot(_derivative_at(xs, s), _derivative_at(ys, s))
+    return 0.5 * h[:, 0] * (speed @ _WEIGHTS)
 
 
 @dataclass(frozen=True)
@@ -209,15 +241,10 @@ def fit_segment(points: np.ndarray, headings: Sequence[float | None], *,
         if converged:
             break
     xs, ys = _pieces(knots, points[:, 0], ends_x), _pieces(knots, points[:, 1], ends_y)
-    fraction = np.linspace(0.0, 1.0, _SAMPLES)
-    raw, stretch = [], []
-    for j, (cx, cy) in enumerate(zip(xs, ys)):
-        s = fraction * (knots[j + 1] - knots[j])
-        dx = np.polyval(np.polyder(cx[::-1]), s)
-        dy = np.polyval(np.polyder(cy[::-1]), s)
-        raw.append(np.arctan2(dy, dx))
-        stretch.append(np.hypot(dx, dy))
-    phi = np.unwrap(np.concatenate(raw)).reshape(len(xs), _SAMPLES)
+    s = np.linspace(0.0, 1.0, _SAMPLES) * np.diff(knots)[:, None]
+    dx, dy = _derivative_at(xs, s), _derivative_at(ys, s)
+    stretch = np.hypot(dx, dy)
+    phi = np.unwrap(np.arctan2(dy, dx).ravel()).reshape(len(xs), _SAMPLES)
     unwrap = tuple(tuple(float(v) for v in row) for row in phi)
     phi_at = np.append(phi[:, 0], phi[-1, -1])            # tangent angle at each knot
     given = list(headings)
