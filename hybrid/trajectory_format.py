@@ -30,6 +30,13 @@ WAYPOINT_KEYS = ("x", "y", "heading", "speed", "time", "stop")
 START_KEYS = ("x", "y", "heading")
 PHASE_KEYS = ("startup", "stop")
 TANGENT = "tangent"
+# The documented ranges (docs/trajectories.md): a value outside is refused, located.
+MAX_COORDINATE = 1e6           # m, |x| and |y| of waypoints and the start
+MAX_HEADING = 1e4              # rad, |heading|
+SPEED_RANGE = (1e-4, 100.0)    # m/s
+DURATION_RANGE = (1e-3, 86_400.0)  # s: leg times, startup and stop phases; rests may be 0
+MAX_PLAN_DURATION = 86_400.0   # s, the whole plan (upper bounds of intervals)
+MAX_WAYPOINTS = 10_000
 
 
 def _suggest(word: str, choices: tuple[str, ...]) -> str:
@@ -61,18 +68,23 @@ class _Reader:
                 raise self.fail(path or "(document)", f"missing required key {key!r}")
         return value
 
-    def number(self, value: Any, path: str) -> float:
+    def number(self, value: Any, path: str, limit: float | None = None, unit: str = "") -> float:
+        """A finite number, with ``|value| <= limit`` when a limit is given."""
         if isinstance(value, bool) or not isinstance(value, (int, float)):
             raise self.fail(path, f"expected a number, found {_kind(value)}")
         try:
-            return float(value)      # the YAML loader already refuses .nan, .inf, 1e999
+            number = float(value)      # the YAML loader already refuses .nan, .inf, 1e999
         except OverflowError:
             digits = str(value)
             raise self.fail(path, f"integer of {len(digits)} digits overflows a float; "
                             "expected a finite number") from None
+        if limit is not None and not abs(number) <= limit:
+            raise self.fail(path, f"found {number:g}{unit}, expected a value in [{-limit:g}, {limit:g}]{unit}")
+        return number
 
-    def amount(self, value: Any, path: str, what: str, *, positive: bool) -> Interval:
-        """A number or ``[lo, hi]``, non-negative (or positive)."""
+    def amount(self, value: Any, path: str, what: str, *, positive: bool,
+               bounds: tuple[float, float] = DURATION_RANGE, unit: str = " s") -> Interval:
+        """A number or ``[lo, hi]``, non-negative (or positive), within ``bounds`` (0 allowed when not positive)."""
         if isinstance(value, list):
             if len(value) != 2:
                 raise self.fail(path, f"expected an interval [min, max] of two numbers, "
@@ -87,6 +99,11 @@ class _Reader:
             raise self.fail(path, f"negative {what} {interval}; expected a value >= 0")
         if positive and interval.lo == 0:
             raise self.fail(path, f"{what} {interval} must be positive")
+        low, high = bounds
+        for end in (interval.lo, interval.hi):
+            if not (low <= end <= high or (end == 0 and not positive)):
+                raise self.fail(path, f"{what} out of range: found {end:g}{unit}, expected a value in "
+                                f"[{low:g}, {high:g}]{unit}" + ("" if positive else " or 0"))
         return interval
 
     def heading(self, value: Any, path: str) -> float | None:
@@ -97,7 +114,7 @@ class _Reader:
             hint = f"; did you mean {close[0]!r}?" if close else ""
             raise self.fail(path, f"unknown heading {value!r}{hint} "
                             f"(expected a number in radians or {TANGENT!r})")
-        return self.number(value, path)
+        return self.number(value, path, MAX_HEADING, " rad")
 
     def text(self, value: Any, path: str) -> str:
         if not isinstance(value, str):
@@ -137,7 +154,8 @@ def parse_trajectory(path_or_text: str | Path) -> TrajectoryPlan:
     default_name = Path(doc.source).stem if doc.source != "<string>" else "trajectory"
     name = read.text(top.get("name", default_name), "name")
     description = read.text(top.get("description", ""), "description")
-    default_speed = (read.amount(top["speed"], "speed", "speed", positive=True)
+    default_speed = (read.amount(top["speed"], "speed", "speed", positive=True,
+                                 bounds=SPEED_RANGE, unit=" m/s")
                      if "speed" in top else None)
     phases = read.mapping(top.get("phases", {}), "phases", PHASE_KEYS)
     startup, stop = (read.amount(phases.get(key, DEFAULT_PHASE), f"phases.{key}", "duration",
@@ -147,11 +165,13 @@ def parse_trajectory(path_or_text: str | Path) -> TrajectoryPlan:
         raise read.fail("waypoints", f"expected a list of waypoints, found {_kind(raw)}")
     if len(raw) < 2:
         raise read.fail("waypoints", f"a trajectory needs at least two waypoints, found {len(raw)}")
+    if len(raw) > MAX_WAYPOINTS:
+        raise read.fail("waypoints", f"too many waypoints: found {len(raw)}, the limit is {MAX_WAYPOINTS}")
     waypoints, timing = [], []
     for k, item in enumerate(raw):
         path = f"waypoints[{k}]"
         entry = read.mapping(item, path, WAYPOINT_KEYS, required=("x", "y"))
-        x, y = read.number(entry["x"], f"{path}.x"), read.number(entry["y"], f"{path}.y")
+        x, y = (read.number(entry[key], f"{path}.{key}", MAX_COORDINATE, " m") for key in ("x", "y"))
         heading = read.heading(entry.get("heading", TANGENT), f"{path}.heading")
         rest = (read.amount(entry["stop"], f"{path}.stop", "rest time", positive=False)
                 if "stop" in entry else None)
@@ -168,8 +188,8 @@ def parse_trajectory(path_or_text: str | Path) -> TrajectoryPlan:
             timing.append((None, read.amount(entry["time"], f"{path}.time", "duration",
                                              positive=True)))
         elif "speed" in entry:
-            timing.append((read.amount(entry["speed"], f"{path}.speed", "speed", positive=True),
-                           None))
+            timing.append((read.amount(entry["speed"], f"{path}.speed", "speed", positive=True,
+                                       bounds=SPEED_RANGE, unit=" m/s"), None))
         elif default_speed is not None:
             timing.append((default_speed, None))
         else:
@@ -187,8 +207,9 @@ def parse_trajectory(path_or_text: str | Path) -> TrajectoryPlan:
         if isinstance(heading, str):
             raise read.fail("start.heading", f"expected the robot's heading in radians, found "
                             f"{heading!r} ({TANGENT!r} applies to waypoints only)")
-        pose = (read.number(entry["x"], "start.x"), read.number(entry["y"], "start.y"),
-                read.number(heading, "start.heading"))
+        pose = (read.number(entry["x"], "start.x", MAX_COORDINATE, " m"),
+                read.number(entry["y"], "start.y", MAX_COORDINATE, " m"),
+                read.number(heading, "start.heading", MAX_HEADING, " rad"))
         plan = replace(plan, start_pose=pose)
     return replace(plan, source=doc.source, lines=doc.lines)
 
@@ -203,8 +224,16 @@ def _build(read: _Reader, name: str, description: str, waypoints: list[Waypoint]
     legs, paths, first, arrival = [], [], 0, None
     for number, last in enumerate(ends):
         members = waypoints[first:last + 1]
-        geometry = fit_segment(np.array([(p.x, p.y) for p in members]),
-                               [p.heading for p in members], arrival=arrival)
+        try:
+            with np.errstate(all="raise"):
+                geometry = fit_segment(np.array([(p.x, p.y) for p in members]),
+                                       [p.heading for p in members], arrival=arrival)
+        except (np.linalg.LinAlgError, FloatingPointError, ValueError, OverflowError,
+                ZeroDivisionError) as exc:
+            raise read.fail(f"waypoints[{first}]", f"cannot fit the path from waypoints[{first}] to "
+                            f"waypoints[{last}]: found {type(exc).__name__} ({exc}); expected waypoints "
+                            "whose spacing and extent a spline can follow (move them apart, "
+                            "or closer to the origin)") from None
         if geometry.min_stretch < 0.2:
             raise read.fail(f"waypoints[{first}]", f"the path from waypoints[{first}] to "
                             f"waypoints[{last}] doubles back on itself (a cusp); "
@@ -221,6 +250,12 @@ def _build(read: _Reader, name: str, description: str, waypoints: list[Waypoint]
                                                              start_heading),
                           waypoints=tuple(waypoints), legs=tuple(legs), startup=startup,
                           stop=stop, description=description, paths=tuple(paths))
+    total = sum(plan.leg_duration(k).hi for k in range(len(plan.legs))) \
+        + sum(plan.rest(k).hi for k in range(len(plan.waypoints)))
+    if not total <= MAX_PLAN_DURATION:
+        raise read.fail("waypoints", f"the plan would last {total:.6g} s (legs at their speeds, rests "
+                        f"and phases), the limit is {MAX_PLAN_DURATION:g} s; expected a shorter plan "
+                        "(split it, or raise the speeds)")
     for number, (first, last) in enumerate(plan.segments):
         cruise = plan.cruise_duration(number)
         if cruise.lo < -1e-9:
