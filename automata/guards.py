@@ -66,10 +66,17 @@ def _flat(text: str) -> str:
     return text.replace("\n", " ").replace("\r", " ").replace("\t", " ").strip()
 
 
+MAX_LENGTH = 2000   # characters of one expression
+
+
 def _parse(text: str, where: str) -> ast.expr:
     flat = _flat(text)
     if not flat:
         raise GuardError("empty expression; expected a condition such as 'abs(beta1) < B'",
+                         where=where)
+    if len(flat) > MAX_LENGTH:
+        raise GuardError(f"expression too long: found {len(flat)} characters, the limit is {MAX_LENGTH}; "
+                         "expected a condition of a few terms (name sub-expressions as parameters)",
                          where=where)
     try:
         return ast.parse(flat, mode="eval").body
@@ -284,8 +291,12 @@ def compile_guard(text: str, *, where: str, variables: Mapping[str, Variable],
     """
     tighten = _tightener(hysteresis, variables)
     tree = _checked(text, where, variables, constants, lambda c, node: c.condition(node, False, tighten))
+    try:
+        evaluate = closure(tree)
+    except RecursionError:
+        raise GuardError("the expression is nested too deeply", where=where) from None
     return Guard(text=text, where=where, variables=cond_variables(tree),
-                 evaluate=closure(tree), hysteresis=hysteresis, tree=tree)
+                 evaluate=evaluate, hysteresis=hysteresis, tree=tree)
 
 
 def constant_value(text: str, *, where: str, constants: Mapping[str, float]) -> float:

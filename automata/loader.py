@@ -45,6 +45,8 @@ _TRANSITION = {"source": str, "target": str, "guard": str, "priority": int, "eve
 _PLANNER = {"name": str, "description": str, "supermodes": dict, "modes": dict,
             "initial": str, "transitions": list}
 _RESERVED = frozenset(("pi", *FUNCTIONS))
+#: Documented ranges of the simulation numbers that size a run: (low, high, unit).
+SIMULATION_RANGES = {"control_rate": (1.0, 10_000.0, "Hz"), "duration": (1e-3, 86_400.0, "s")}
 
 
 def load_spec(path_or_text: str | Path) -> Spec:
@@ -177,11 +179,26 @@ class _Builder:
         if "planner" in top:
             raw = self.section(top["planner"], "planner", _PLANNER, ("modes", "initial", "transitions"))
             planner = self.automaton(raw, "planner", raw.get("name", "planner"), supervisor=False)
+        self.simulation_ranges(top.get("simulation", {}))
         return Spec(name=top["name"], source=self.doc.source,
                     variables=MappingProxyType(self.variables), parameters=MappingProxyType(parameters),
                     automaton=automaton, planner=planner, robot=top.get("robot", {}),
                     simulation=top.get("simulation", {}), description=top.get("description", "").strip(),
                     lines=MappingProxyType(dict(self.doc.lines)))
+
+    def simulation_ranges(self, raw: Any) -> None:
+        """Numbers of the ``simulation`` section that size the work lie in :data:`SIMULATION_RANGES`.
+
+        Types and the remaining keys are checked where they are used (the simulator,
+        the verifier); a number out of range here would make them run away.
+        """
+        if not isinstance(raw, dict):
+            return
+        for key, (low, high, unit) in SIMULATION_RANGES.items():
+            value = raw.get(key)
+            if isinstance(value, NUMBER) and not isinstance(value, bool) and not low <= value <= high:
+                raise self.fail(f"{key} out of range: found {value:g} {unit}, expected a value in "
+                                f"[{low:g}, {high:g}] {unit}", f"simulation.{key}")
 
     def build_variables(self, raw: dict[str, Any]) -> None:
         if not raw:

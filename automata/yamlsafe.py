@@ -37,6 +37,7 @@ MAX_NODES = 100_000
 MAX_DEPTH = 64
 
 _TAG = "tag:yaml.org,2002:"
+_LARGEST_INT = int(1.7976931348623157e308)   # every integer a float can hold; larger ones are refused
 
 
 class _CoreResolver(yaml.resolver.BaseResolver):
@@ -325,9 +326,13 @@ class _Builder:
             return text.lower() == "true"
         if kind == "int":
             try:
-                return int(text, 0) if text.startswith(("0o", "0x")) else int(text, 10)
+                value = int(text, 0) if text.startswith(("0o", "0x")) else int(text, 10)
             except ValueError:
                 raise self.fail(f"{text!r} is not an integer", node, path) from None
+            if abs(value) > _LARGEST_INT:
+                raise self.fail(f"integer of {len(str(abs(value)))} digits overflows a float; "
+                                "expected a finite number", node, path)
+            return value
         if kind == "float":
             lowered = text.lower().lstrip("+-")
             if lowered in (".inf", ".nan"):

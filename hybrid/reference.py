@@ -26,6 +26,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from automata.errors import TrajectoryError
+
 from hybrid.path import SegmentPath, quintic
 from hybrid.trajectory import Phase, TrajectoryPlan
 
@@ -124,7 +126,13 @@ class Reference:
         segments, arrivals = [], [0.0]
         for number, (first, last) in enumerate(plan.segments):
             leg_times = [plan.leg_duration(j).lo for j in range(first, last)]
-            segment = _build_segment(t, plan.paths[number], leg_times, startup, stop)
+            try:
+                segment = _build_segment(t, plan.paths[number], leg_times, startup, stop)
+            except (ZeroDivisionError, OverflowError, ValueError, FloatingPointError) as exc:
+                raise TrajectoryError(f"cannot time the segment waypoints[{first}]..[{last}]: found "
+                                      f"{type(exc).__name__} ({exc}) from leg times {min(leg_times):.3g}.."
+                                      f"{max(leg_times):.3g} s; expected legs that last long enough to "
+                                      "be told apart", where=plan.where(f"waypoints[{first}]")) from None
             segments.append(segment)
             arrivals.extend(t + float(s) for s in np.cumsum(leg_times))
             t += segment.duration + plan.rest(last).lo

@@ -233,7 +233,7 @@ BAD = [
     ("x * 1e308 * 10 < 1 or 1e308 * 10 < x", 23, "the constant overflows"),
     ("  ", 0, "empty expression"),
     ("  x <> 1", 3, "invalid syntax"),  # columns count in the stripped expression
-    ("-" * 5000 + "x < 1", 0, "the expression is nested too deeply"),
+    ("-" * 1990 + "x < 1", 0, "the expression is nested too deeply"),
     ("(" * 300 + "x" + ")" * 300 + " < 1", 0, "too many nested parentheses"),
     ("(lambda: 1)() < 2", 1, "function 'lambda' is not allowed"),
     ("x if y else z < 1", 1, "a conditional expression is not allowed"),
@@ -261,3 +261,15 @@ def test_constant_values_and_names():
         constant_value("zz + 1", where="p", constants={})
     with pytest.raises(GuardError, match="expected a number, found a condition"):
         constant_value("1 < 2", where="p", constants={})
+
+
+def test_an_enormous_expression_is_refused_before_parsing():
+    from automata.guards import MAX_LENGTH
+
+    text = " and ".join(["abs(x) < 1"] * 400)
+    with pytest.raises(GuardError) as info:
+        compile_guard(text, where="f.yaml:3: transitions[0].guard", constants={},
+                      variables={"x": Variable("x", "rad", -3.0, 3.0)})
+    assert str(info.value) == (f"f.yaml:3: transitions[0].guard: expression too long: found {len(text)} "
+                               f"characters, the limit is {MAX_LENGTH}; expected a condition of a few terms "
+                               "(name sub-expressions as parameters)")

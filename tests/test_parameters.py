@@ -66,4 +66,4 @@ def test_cycle_in_a_spec_file_is_located_at_its_line():
 
 def test_deeply_nested_parameter_is_refused():
     with pytest.raises(GuardError, match="nested too deeply"):
-        resolve_parameters({"a": ("-" * 5000 + "1", "a")})
+        resolve_parameters({"a": ("-" * 1990 + "1", "a")})

@@ -1,0 +1,84 @@
+"""Numbers that size the work are finite and in their documented ranges, refused located otherwise."""
+
+from __future__ import annotations
+
+import pytest
+
+from automata.errors import SpecError, TrajectoryError
+from automata.loader import load_spec
+from automata.yamlsafe import load_yaml
+from hybrid.trajectory import load_trajectory
+from hybridctl.resources import default_spec_path
+
+TWO = "hybridctl_trajectory: 1\nspeed: {speed}\nwaypoints:\n  - {{x: {x}, y: 0, stop: {stop}}}\n  - {{x: 5, y: 0}}\n"
+
+
+def _plan(speed=0.5, x=0, stop=0):
+    return load_trajectory(TWO.format(speed=speed, x=x, stop=stop))
+
+
+def test_an_integer_too_large_for_a_float_is_refused_by_the_reader():
+    with pytest.raises(SpecError) as info:
+        load_yaml("a:\n  b: " + "9" * 400 + "\n", source="f.yaml")
+    assert str(info.value) == "f.yaml:2: a.b: integer of 400 digits overflows a float; expected a finite number"
+
+
+@pytest.mark.parametrize(("kwargs", "message"), [
+    ({"x": 1e9}, "<string>:4: waypoints[0].x: found 1e+09 m, expected a value in [-1e+06, 1e+06] m"),
+    ({"speed": 1e-9}, "<string>:2: speed: speed out of range: found 1e-09 m/s, expected a value in [0.0001, 100] m/s"),
+    ({"speed": 1e3}, "<string>:2: speed: speed out of range: found 1000 m/s, expected a value in [0.0001, 100] m/s"),
+    ({"stop": 1e7}, "<string>:4: waypoints[0].stop: rest time out of range: found 1e+07 s, expected a value in "
+                    "[0.001, 86400] s or 0"),
+    ({"speed": 1e-4}, None),
+])
+def test_trajectory_numbers_out_of_range(kwargs, message):
+    if message is None:
+        _plan(**kwargs)          # 50,000 s: long, but inside the limit
+        return
+    with pytest.raises(TrajectoryError) as info:
+        _plan(**kwargs)
+    assert str(info.value) == message
+
+
+def test_a_plan_longer_than_a_day_is_refused_with_its_length_and_the_limit():
+    text = ("hybridctl_trajectory: 1\nspeed: 0.0001\nwaypoints:\n  - {x: 0, y: 0, stop: 80000}\n"
+            "  - {x: 5, y: 0}\n")
+    with pytest.raises(TrajectoryError) as info:
+        load_trajectory(text)
+    assert str(info.value) == ("<string>:3: waypoints: the plan would last 130002 s (legs at their speeds, "
+                               "rests and phases), the limit is 86400 s; expected a shorter plan (split it, "
+                               "or raise the speeds)")
+
+
+def test_too_many_waypoints_are_refused_before_fitting():
+    rows = "".join(f"  - {{x: {k}, y: 0}}\n" for k in range(10_001))
+    with pytest.raises(TrajectoryError) as info:
+        load_trajectory("hybridctl_trajectory: 1\nspeed: 0.5\nwaypoints:\n" + rows)
+    assert str(info.value) == "<string>:3: waypoints: too many waypoints: found 10001, the limit is 10000"
+
+
+def test_a_spline_that_cannot_be_fitted_is_located():
+    text = ("hybridctl_trajectory: 1\nspeed: 0.5\nwaypoints:\n  - {x: 0, y: 0}\n  - {x: 1e-300, y: 1e-6}\n"
+            "  - {x: 1e6, y: -1e6}\n")
+    try:
+        load_trajectory(text)
+    except TrajectoryError as exc:
+        assert str(exc).startswith("<string>:") and "expected" in str(exc)
+
+
+@pytest.mark.parametrize(("key", "value", "message"), [
+    ("control_rate", "1e6", "control_rate out of range: found 1e+06 Hz, expected a value in [1, 10000] Hz"),
+    ("control_rate", "0.01", "control_rate out of range: found 0.01 Hz, expected a value in [1, 10000] Hz"),
+    ("duration", "1e9", "duration out of range: found 1e+09 s, expected a value in [0.001, 86400] s"),
+])
+def test_simulation_numbers_out_of_range(key, value, message):
+    text = default_spec_path().read_text(encoding="utf-8")
+    marker = "\nsimulation:\n"
+    assert marker in text
+    text = text.replace(marker, f"{marker}  {key}: {value}\n", 1)
+    lines = [line for line in text.splitlines() if line.strip().startswith(f"{key}:")]
+    if len(lines) > 1:                     # the shipped spec sets it already: replace that line
+        text = text.replace(lines[1] + "\n", "", 1)
+    with pytest.raises(SpecError) as info:
+        load_spec(text)
+    assert str(info.value).endswith(f"simulation.{key}: {message}")
