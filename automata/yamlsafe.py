@@ -56,7 +56,10 @@ _CORE_RULES = (
 for _name, _pattern, _first in _CORE_RULES:
     _CoreResolver.add_implicit_resolver(_TAG + _name, re.compile(_pattern), _first)
 
-_Parser = getattr(yaml, "CParser", None)
+try:  # libyaml's parser and composer (PyYAML does not export it at the top level)
+    from yaml._yaml import CParser as _Parser
+except ImportError:  # pragma: no cover - PyYAML built without libyaml
+    _Parser = None
 if _Parser is not None:
     class _Composer(_Parser, _CoreResolver):
         def __init__(self, stream: str) -> None:

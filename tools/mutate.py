@@ -22,6 +22,9 @@ from typing import Any
 
 import yaml
 
+_LOADER = getattr(yaml, "CSafeLoader", yaml.SafeLoader)
+_DUMPER = getattr(yaml, "CSafeDumper", yaml.SafeDumper)
+
 __all__ = ["Case", "make_case", "SOURCES", "ROOT"]
 
 ROOT = Path(__file__).resolve().parent.parent
@@ -79,12 +82,16 @@ class Case:
     data: bytes
 
 
-def _paths(node: Any, prefix: tuple = ()) -> list[tuple]:
-    out = []
+def _paths(node: Any, prefix: tuple = (), leaves: bool = False) -> list[tuple]:
+    """Every path into ``node`` (only those of scalars with ``leaves``), depth first."""
+    out: list[tuple] = []
     items = node.items() if isinstance(node, dict) else enumerate(node) if isinstance(node, list) else ()
     for key, value in items:
-        out.append(prefix + (key,))
-        out.extend(_paths(value, prefix + (key,)))
+        inner = isinstance(value, (dict, list))
+        if not (leaves and inner):
+            out.append(prefix + (key,))
+        if inner:
+            out.extend(_paths(value, prefix + (key,), leaves))
     return out
 
 
@@ -133,7 +140,7 @@ class _Mutator:
         parent[key] = value
 
     def leaf(self) -> tuple | None:
-        paths = [p for p in _paths(self.tree) if not isinstance(_parent(self.tree, p)[0][p[-1]], (dict, list))]
+        paths = _paths(self.tree, leaves=True)
         return self.rng.choice(paths) if paths else None
 
     def apply(self, op: str) -> str:
@@ -190,7 +197,7 @@ class _Mutator:
         return "noop"
 
     def dump(self) -> str:
-        text = yaml.safe_dump(self.tree, sort_keys=False, allow_unicode=True, width=1 << 30)
+        text = yaml.dump(self.tree, Dumper=_DUMPER, sort_keys=False, allow_unicode=True, width=1 << 30)
         for token, raw in self.raw.items():
             text = text.replace(f"'{token}'", raw).replace(token, raw)
         return text
@@ -267,7 +274,7 @@ def make_case(seed: int, index: int) -> Case:
     style = rng.random()
     text = original
     if style < 0.6:
-        mutator = _Mutator(rng, kind, yaml.safe_load(original))
+        mutator = _Mutator(rng, kind, yaml.load(original, Loader=_LOADER))
         ops = [mutator.apply(rng.choice(tree_ops)) for _ in range(rng.randint(1, 3))]
         text = mutator.dump()
     if style >= 0.6 or rng.random() < 0.1:
