@@ -189,14 +189,16 @@ class _Builder:
     def simulation_ranges(self, raw: Any) -> None:
         """Numbers of the ``simulation`` section that size the work lie in :data:`SIMULATION_RANGES`.
 
-        Types and the remaining keys are checked where they are used (the simulator,
-        the verifier); a number out of range here would make them run away.
+        Types, signs and the remaining keys are checked where they are used (the
+        simulator, the verifier: "must be a positive number"); a positive number out of
+        range here would make them run away.
         """
         if not isinstance(raw, dict):
             return
         for key, (low, high, unit) in SIMULATION_RANGES.items():
             value = raw.get(key)
-            if isinstance(value, NUMBER) and not isinstance(value, bool) and not low <= value <= high:
+            if isinstance(value, NUMBER) and not isinstance(value, bool) and value > 0 \
+                    and not low <= value <= high:
                 raise self.fail(f"{key} out of range: found {value:g} {unit}, expected a value in "
                                 f"[{low:g}, {high:g}] {unit}", f"simulation.{key}")
 

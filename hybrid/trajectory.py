@@ -227,6 +227,12 @@ class TrajectoryPlan:
         return out
 
     @property
+    def longest_duration(self) -> float:
+        """Upper bound of the plan's duration (s): every leg, rest and phase at the top of its interval."""
+        return (sum(self.leg_duration(k).hi for k in range(len(self.legs)))
+                + sum(self.rest(k).hi for k in range(len(self.waypoints))))
+
+    @property
     def is_timed(self) -> bool:
         """True when every duration is a point (a concrete timed trajectory)."""
         return all(v.is_point for v in self.durations().values())

@@ -250,8 +250,7 @@ def _build(read: _Reader, name: str, description: str, waypoints: list[Waypoint]
                                                              start_heading),
                           waypoints=tuple(waypoints), legs=tuple(legs), startup=startup,
                           stop=stop, description=description, paths=tuple(paths))
-    total = sum(plan.leg_duration(k).hi for k in range(len(plan.legs))) \
-        + sum(plan.rest(k).hi for k in range(len(plan.waypoints)))
+    total = plan.longest_duration
     if not total <= MAX_PLAN_DURATION:
         raise read.fail("waypoints", f"the plan would last {total:.6g} s (legs at their speeds, rests "
                         f"and phases), the limit is {MAX_PLAN_DURATION:g} s; expected a shorter plan "

@@ -75,9 +75,38 @@ def load_inputs(spec, trajectory):
     return spec, trajectory
 
 
+#: Control ticks one prediction may take (about 11 h of plan at 50 Hz; a few seconds of work).
+MAX_TICKS = 2_000_000
+
+
+def tick_budget(spec, plan, *, max_ticks: int = MAX_TICKS) -> int:
+    """The control ticks a prediction of ``plan`` needs, refused above ``max_ticks`` before any work.
+
+    Raises
+    ------
+    VerificationError
+        Located at the trajectory: the ticks needed (duration × control rate) and the limit.
+    """
+    rate = 1.0 / control_period(spec)
+    ticks = plan.longest_duration * rate
+    if not ticks <= max_ticks:
+        raise VerificationError(f"the prediction would need {ticks:.3g} control ticks ({plan.longest_duration:.6g} s "
+                                f"at {rate:g} Hz), the limit is {max_ticks}; expected a shorter plan or a "
+                                "lower simulation.control_rate", where=plan.where("waypoints"))
+    return int(ticks)
+
+
 def concrete_outcome(analysis: Analysis, plan):
-    """Predict the schedule of a timed plan and walk it: ``(schedule, outcome)``."""
+    """Predict the schedule of a timed plan and walk it: ``(schedule, outcome)``.
+
+    Raises
+    ------
+    VerificationError
+        When the prediction would take more than :data:`MAX_TICKS` control ticks.
+    """
     from verify.schedule import predict_schedule
+
+    tick_budget(analysis.spec, plan)
 
     loops = {name: cert.closed_loop for name, cert in analysis.certificates.items()}
     schedule = predict_schedule(analysis.spec, plan, closed_loops=loops)

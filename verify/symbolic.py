@@ -35,6 +35,7 @@ check replays them; unconfirmed or timed out: UNKNOWN, never SAFE.
 
 from __future__ import annotations
 
+import time
 from dataclasses import dataclass, replace
 
 import numpy as np
@@ -112,13 +113,29 @@ def samples(plan, *, interior: int = _INTERIOR, seed: int = 0) -> list:
     return out
 
 
-def _requirements(analysis, plans):
-    """``(penalized, R, lag, outcomes)`` from the concrete walks of timed ``plans``."""
+class _OutOfTime(Exception):
+    """The time limit passed while the sampled plans were walked; ``walked``: ``(plan, outcome)`` so far."""
+
+    def __init__(self, walked: list, total: int) -> None:
+        super().__init__(f"{len(walked)} of {total}")
+        self.walked, self.total = walked, total
+
+
+def _requirements(analysis, plans, deadline: float | None = None):
+    """``(penalized, R, lag, outcomes)`` from the concrete walks of timed ``plans``.
+
+    Raises
+    ------
+    _OutOfTime
+        When ``deadline`` (``time.monotonic()``) passes before the last walk.
+    """
     from verify.check import concrete_outcome
 
     reference_events = analysis.spec.automaton.events
     req, lag, outcomes = {}, {}, []
     for timed in plans:
+        if deadline is not None and time.monotonic() > deadline:
+            raise _OutOfTime(list(zip(plans, outcomes)), len(plans))
         schedule, outcome = concrete_outcome(analysis, timed)
         outcomes.append(outcome)
         events = timed.events()
@@ -164,11 +181,12 @@ class Model:
         return [self.variables[k] for k in self.names]
 
 
-def symbolic_model(analysis, plan, plans=None) -> Model:
+def symbolic_model(analysis, plan, plans=None, deadline: float | None = None) -> Model:
     """Build the :class:`Model` of ``plan`` for z3.
 
     ``plans``: the timed plans the requirements are taken from (default :func:`samples`);
-    ``Model.sampled`` keeps ``(timed plan, outcome)`` of each.
+    ``Model.sampled`` keeps ``(timed plan, outcome)`` of each. ``deadline``
+    (``time.monotonic()``): stop walking the samples once it has passed.
     """
     import z3
 
@@ -180,7 +198,7 @@ def symbolic_model(analysis, plan, plans=None) -> Model:
     box = z3.And([z3.And(v[k] >= lo, v[k] <= hi) for k, (lo, hi) in boxes.items()])
     terms = _duration_terms(plan)
     plans = samples(plan) if plans is None else plans
-    penalized, req, lag, outcomes = _requirements(analysis, plans)
+    penalized, req, lag, outcomes = _requirements(analysis, plans, deadline)
     sorts = [z3.RealSort()] * (len(names) + 1) + [z3.BoolSort()]
     preds = [z3.Function(f"L{k}", *sorts) for k in range(len(terms) + 1)]
     clauses = [("init", 0, box, preds[0](c, *args), c == 0)]
@@ -285,16 +303,29 @@ def check_symbolic(analysis, plan, *, timeout: float = 10.0) -> SymbolicOutcome:
     analysis : verify.concrete.Analysis
     plan : hybrid.trajectory.TrajectoryPlan
     timeout : float
-        Seconds for Spacer; on timeout the verdict is UNKNOWN.
+        Seconds for the whole check (walking the sampled plans, then Spacer); on
+        timeout the verdict is UNKNOWN (UNSAFE when a plan walked so far violates).
     """
     import z3
 
-    model = symbolic_model(analysis, plan)
+    deadline = time.monotonic() + timeout
+    try:
+        model = symbolic_model(analysis, plan, deadline=deadline)
+    except _OutOfTime as late:
+        note = (f"time limit of {timeout:g} s reached after walking {len(late.walked)} of the "
+                f"{late.total} sampled timed plans; raise --timeout for an answer")
+        if not late.walked:
+            from verify.check import concrete_outcome
+
+            first = plan if plan.is_timed else samples(plan)[0]
+            late.walked.append((first, concrete_outcome(analysis, first)[1]))
+        stub = Model([], [], {}, (), None, [], [], late.walked[0][1], tuple(late.walked))
+        return _sampled(stub, [note], None)
     notes = [] if plan.is_timed else [
         f"interval plan: settle requirements are the worst over {len(model.sampled)} sampled timed "
         "plans in the box (vertices or extremes, centre, seeded interior points); between the "
         "samples they are not bounded soundly, so SAFE is not claimed for the whole box"]
-    fp, err = _fixedpoint(model, timeout)
+    fp, err = _fixedpoint(model, max(0.1, deadline - time.monotonic()))
     answer = fp.query(err())
     if answer == z3.unsat:
         interp = _interpretation(fp.get_answer(), model.predicates)

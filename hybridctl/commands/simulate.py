@@ -11,6 +11,12 @@ temporary directory beside ``DIR`` and moved into place only when complete:
 on an error nothing is left behind, and an existing ``DIR`` is replaced only
 by a complete new one — and only when it holds nothing but a previous run's
 files (``OUTPUTS``): a directory of other files is refused (exit 2), untouched.
+What ``DIR`` holds is recorded before the run and compared again at the
+moment of the swap: a file written into it (or a ``DIR`` created) during the
+run makes the swap refuse (exit 2) and leaves ``DIR`` as it is. SIGTERM or
+SIGINT while writing removes the staging directory (exit 143, or the usual
+interrupt); during
+the swap itself they wait until it is done.
 
 Exit status: 0 success, 2 bad input (located message on stderr).
 """
@@ -65,7 +71,13 @@ def trajectory_argument(spec, value: str | None):
 
 def _target(out: str):
     """The output directory ``out``, checked before the run: its parent exists, and it is new
-    or holds nothing but the files of a previous run (never a directory of other files)."""
+    or holds nothing but the files of a previous run (never a directory of other files).
+
+    Returns
+    -------
+    (Path, dict or None)
+        The absolute path and :func:`_snapshot` of what it holds now (None: it does not exist).
+    """
     import os
     from pathlib import Path
 
@@ -85,11 +97,103 @@ def _target(out: str):
         if others:
             raise SimulationError(f"{out!r} holds files that are not a simulation's output ({', '.join(others[:3])}"
                                   f"{', ...' if len(others) > 3 else ''}); not replacing it", where="--out")
-    return target
+    return target, _snapshot(target)
 
 
-def _write(result, target, *, plot: bool, fmt: str, robot) -> None:
-    """Write the outputs into a temporary sibling of ``target``, then move it into place."""
+def _snapshot(folder) -> dict | None:
+    """What ``folder`` holds: ``{"": directory identity, name: (inode, size, mtime_ns, mode)}``, None if absent."""
+    import os
+
+    try:
+        info = os.lstat(folder)
+        entries = {entry.name: entry.stat(follow_symlinks=False) for entry in os.scandir(folder)}
+    except FileNotFoundError:
+        return None
+    except NotADirectoryError:
+        return {"": ("not a directory",)}
+    out = {"": (info.st_dev, info.st_ino)}
+    out.update({name: (e.st_ino, e.st_size, e.st_mtime_ns, e.st_mode) for name, e in entries.items()})
+    return out
+
+
+class _Terminated(BaseException):
+    """SIGTERM arrived while the outputs were written."""
+
+    def __init__(self, signum: int) -> None:
+        super().__init__(signum)
+        self.signum = signum
+
+
+class _Signals:
+    """SIGTERM raises :class:`_Terminated` and SIGINT ``KeyboardInterrupt`` while writing, but wait while ``critical``
+    (between the two renames of the swap) so that the swap is never left half done."""
+
+    def __init__(self) -> None:
+        self.critical, self.pending, self.saved = False, None, {}
+
+    def __enter__(self):
+        import signal
+        import threading
+
+        if threading.current_thread() is threading.main_thread():
+            for signum in (signal.SIGTERM, signal.SIGINT):
+                self.saved[signum] = signal.signal(signum, self._handle)
+        return self
+
+    def _handle(self, signum, frame) -> None:
+        if self.critical:
+            self.pending = signum
+        else:
+            self._raise(signum)
+
+    @staticmethod
+    def _raise(signum: int) -> None:
+        import signal
+
+        if signum == signal.SIGINT:
+            raise KeyboardInterrupt
+        raise _Terminated(signum)
+
+    def settle(self) -> None:
+        """Leave the critical section; a signal that waited is raised now."""
+        self.critical = False
+        if self.pending is not None:
+            self._raise(self.pending)
+
+    def __exit__(self, *exc) -> None:
+        import signal
+
+        for signum, handler in self.saved.items():
+            signal.signal(signum, handler)
+
+
+def _changed(before: dict | None, target) -> str | None:
+    """What differs between the pre-run snapshot ``before`` and ``target`` now, or None."""
+    now = _snapshot(target)
+    if now == before:
+        return None
+    if before is None:
+        return "it was created during the run"
+    if now is None:
+        return "it was removed during the run"
+    if now.get("") != before.get(""):
+        return "it was replaced during the run"
+    added = sorted(set(now) - set(before))
+    if added:
+        return f"{', '.join(added[:3])}{', ...' if len(added) > 3 else ''} appeared in it during the run"
+    altered = sorted(name for name in now if now[name] != before.get(name))
+    removed = sorted(set(before) - set(now))
+    return f"{', '.join((altered + removed)[:3])} changed in it during the run"
+
+
+def _write(result, target, before, *, plot: bool, fmt: str, robot) -> None:
+    """Write the outputs into a temporary sibling of ``target``, then swap it into place.
+
+    Nothing this run did not create is deleted or overwritten: at the swap ``target``
+    must hold exactly what it held before the run (:func:`_snapshot`), else the swap is
+    refused (exit 2) and ``target`` is left as it is. SIGTERM or SIGINT while writing
+    removes the staging directory (exit 128 + signal); during the swap they wait for it.
+    """
     import os
     import shutil
     import tempfile
@@ -98,39 +202,95 @@ def _write(result, target, *, plot: bool, fmt: str, robot) -> None:
     from automata.errors import SimulationError
 
     parent = target.parent
-    try:
-        staging = Path(tempfile.mkdtemp(prefix=f".{target.name}.", dir=parent))
-    except OSError as exc:
-        raise SimulationError(f"cannot write here: {exc.strerror or exc}", where=str(target)) from None
-    umask = os.umask(0)
-    os.umask(umask)
-    try:
-        os.chmod(staging, 0o777 & ~umask)
-        result.to_csv(staging / "trace.csv")
-        (staging / "summary.json").write_text(result.to_json() + "\n", encoding="utf-8")
-        if plot:
-            from hybrid.plotting import plot_result
+    with _Signals() as signals:
+        try:
+            staging = Path(tempfile.mkdtemp(prefix=f".{target.name}.", dir=parent))
+        except OSError as exc:
+            raise SimulationError(f"cannot write here: {exc.strerror or exc}", where=str(target)) from None
+        swapped = False
+        try:
+            umask = os.umask(0)
+            os.umask(umask)
+            os.chmod(staging, 0o777 & ~umask)
+            result.to_csv(staging / "trace.csv")
+            (staging / "summary.json").write_text(result.to_json() + "\n", encoding="utf-8")
+            if plot:
+                from hybrid.plotting import plot_result
 
-            plot_result(result, staging, fmt=fmt, robot=robot)
-        if target.exists():
-            retired = Path(tempfile.mkdtemp(prefix=f".{target.name}.old.", dir=parent))
-            try:
-                target.rename(retired / target.name)
-                try:
-                    staging.rename(target)
-                except OSError:
-                    (retired / target.name).rename(target)  # the previous output stays
-                    raise
-            finally:
-                shutil.rmtree(retired, ignore_errors=True)
-        else:
-            staging.rename(target)
-    except OSError as exc:
-        shutil.rmtree(staging, ignore_errors=True)
-        raise SimulationError(f"cannot write the output: {exc.strerror or exc}", where=str(target)) from None
-    except BaseException:
-        shutil.rmtree(staging, ignore_errors=True)
+                plot_result(result, staging, fmt=fmt, robot=robot)
+            signals.critical = True
+            _swap(staging, target, before)
+            swapped = True
+            signals.settle()
+        except OSError as exc:
+            shutil.rmtree(staging, ignore_errors=True)
+            raise SimulationError(f"cannot write the output: {exc.strerror or exc}", where=str(target)) from None
+        except _Terminated as stop:
+            import sys
+
+            shutil.rmtree(staging, ignore_errors=True)
+            state = "holds the complete new output" if swapped else "was left as it was"
+            print(f"hybridctl simulate: terminated (signal {stop.signum}) while writing; "
+                  f"{str(target)!r} {state}", file=sys.stderr)
+            raise SystemExit(128 + stop.signum) from None
+        except BaseException:
+            shutil.rmtree(staging, ignore_errors=True)
+            raise
+
+
+def _swap(staging, target, before) -> None:
+    """Move ``staging`` to ``target``, retiring a previous output that is exactly ``before``."""
+    import os
+    import tempfile
+    from pathlib import Path
+
+    from automata.errors import SimulationError
+
+    def refuse(why: str) -> SimulationError:
+        return SimulationError(f"not replacing {str(target)!r}: {why}; the run's output was not written "
+                               "(expected the directory as it was when the run started)", where="--out")
+
+    why = _changed(before, target)
+    if why is not None:
+        raise refuse(why)
+    if before is None:
+        if os.path.lexists(target):              # appeared since the check: never rename over it
+            raise refuse("it was created during the run")
+        staging.rename(target)
+        return
+    retired = Path(tempfile.mkdtemp(prefix=f".{target.name}.old.", dir=target.parent))
+    old = retired / target.name
+    target.rename(old)
+    why = _changed(before, old)                   # nothing can enter it under its retired name
+    if why is not None:
+        old.rename(target)
+        os.rmdir(retired)
+        raise refuse(why)
+    try:
+        staging.rename(target)
+    except OSError:
+        old.rename(target)                        # the previous output stays
+        os.rmdir(retired)
         raise
+    for name, identity in before.items():        # only the files of the snapshot, each unchanged
+        if name and _snapshot_entry(old / name) == identity:
+            os.unlink(old / name)
+    try:
+        os.rmdir(old)
+        os.rmdir(retired)
+    except OSError:
+        raise SimulationError(f"the output was written, but files appeared in the previous {target.name!r} "
+                              f"while it was replaced; they were kept in {str(old)!r}", where="--out") from None
+
+
+def _snapshot_entry(path):
+    import os
+
+    try:
+        e = os.lstat(path)
+    except FileNotFoundError:
+        return None
+    return (e.st_ino, e.st_size, e.st_mtime_ns, e.st_mode)
 
 
 def run(args: argparse.Namespace) -> int:
@@ -145,7 +305,7 @@ def run(args: argparse.Namespace) -> int:
     if args.plot and importlib.util.find_spec("matplotlib") is None:
         raise SimulationError("--plot needs matplotlib, which is not installed; "
                               "install it with: python3 -m pip install 'hybridctl[plot]'", where="--plot")
-    target = None if args.out is None else _target(args.out)
+    target, before = (None, None) if args.out is None else _target(args.out)
     spec = spec_argument(args.spec)
     plan = trajectory_argument(spec, args.trajectory)
     for mode in spec.automaton.modes.values():
@@ -157,6 +317,6 @@ def run(args: argparse.Namespace) -> int:
 
     fill_cache(spec)  # the run designed every mode: spare the first `hybridctl verify` python-control
     if target is not None:
-        _write(result, target, plot=args.plot, fmt=args.format, robot=robot)
+        _write(result, target, before, plot=args.plot, fmt=args.format, robot=robot)
     print(result.to_json() if args.json else result.text())
     return 0
