@@ -134,10 +134,21 @@ def _special(kind: str, name: str, folder: str) -> str:
     return name
 
 
+def _warm_up() -> None:
+    """Import and exercise the library once (python-control, z3, the certificate cache), so that
+    a case's time limit measures the case, not the worker's start."""
+    for kind, source in (("trajectory", "specs/trajectories/straight.yaml"),
+                         ("trajectory", "specs/trajectories/stop_start_intervals.yaml"),
+                         ("spec", "specs/field_robot.yaml"), ("wheelset", "specs/wheelsets/tricycle.yaml")):
+        run_case(kind, str(ROOT / source))
+
+
 def _worker(conn, memory: int, cache: str) -> None:
     _limit_worker(memory)
     os.environ["HYBRIDCTL_CACHE_DIR"] = cache
     folder = tempfile.mkdtemp(prefix="hybridctl-fuzz-")
+    _warm_up()
+    conn.send("ready")
     while True:
         try:
             task = conn.recv()
@@ -145,13 +156,13 @@ def _worker(conn, memory: int, cache: str) -> None:
             return
         if task is None:
             return
-        seed, index = task
+        seed, index, light = task
         if isinstance(index, tuple):
             kind, name = index
             path = _special(kind, name, folder)
         else:
-            case = make_case(seed, index)
-            kind, path = case.kind, os.path.join(folder, f"case.yaml")
+            case = make_case(seed, index, light=light)
+            kind, path = case.kind, os.path.join(folder, "case.yaml")
             with open(path, "wb") as handle:
                 handle.write(case.data)
         conn.send(run_case(kind, path))
@@ -171,6 +182,8 @@ class _Pool:
         process = self.context.Process(target=_worker, args=(theirs, self.memory, self.cache), daemon=True)
         process.start()
         theirs.close()
+        if not ours.poll(300) or ours.recv() != "ready":
+            raise RuntimeError("a fuzz worker did not start")
         return {"process": process, "conn": ours, "task": None, "deadline": 0.0}
 
     def run(self, tasks):
@@ -230,8 +243,10 @@ class _Pool:
 
 
 def run_library(cases: int, seed: int, *, jobs: int = 2, timeout: float = TIMEOUT, memory: int = MEMORY,
-                specials: bool = True) -> dict:
+                specials: bool = True, light: bool = False) -> dict:
     """Run ``cases`` seeded cases (and the special paths) through the library.
+
+    ``light``: smaller waypoint-count mutations (:func:`tools.mutate.make_case`), for the test suite.
 
     Returns
     -------
@@ -239,16 +254,16 @@ def run_library(cases: int, seed: int, *, jobs: int = 2, timeout: float = TIMEOU
         ``counts`` (outcome -> number), ``failures`` (outcome -> list of
         ``(case, detail)``), ``seconds``.
     """
-    tasks = [(seed, (kind, name)) for kind in ("spec", "trajectory", "wheelset") for name in SPECIALS] \
+    tasks = [(seed, (kind, name), light) for kind in ("spec", "trajectory", "wheelset") for name in SPECIALS] \
         if specials else []
-    tasks += [(seed, index) for index in range(cases)]
+    tasks += [(seed, index, light) for index in range(cases)]
     counts = collections.Counter({name: 0 for name in OUTCOMES})
     failures: dict = collections.defaultdict(list)
     warned = 0
     began = time.monotonic()
     pool = _Pool(jobs, timeout, memory)
     try:
-        for (task_seed, index), outcome, detail, _ in pool.run(tasks):
+        for (_, index, _), outcome, detail, _ in pool.run(tasks):
             counts[outcome] += 1
             warned += detail.startswith("warnings:")
             if outcome not in ("accepted", "located error"):

@@ -47,6 +47,8 @@ GUARDS = (
     "sqrt(-1) > 0", "beta1 " + "+ beta1 " * 5000 + "> 0", "abs(abs(abs(abs(eta12)))) >= n" * 1,
     "eta12 >= 2 ** 10000", "exp(1e308) > 0", "\x00", "a.b > 0", "[1] > 0", "lambda: 1",
 )
+WAYPOINT_COUNTS = (100, 1000, 3000, 12000)    # 12,000: above the loader's limit of 10,000
+LIGHT_COUNTS = (100, 300, 1000, 2000)
 MODE_NAMES = ("q1x", "if", "None", "\u00fcn\u00efc\u00f6de", "a" * 300, "q 1", "1q", "", "pi", "abs")
 HOT = {  # paths whose extreme values drive work: rates, durations, counts
     "spec": ("simulation.control_rate", "simulation.duration", "simulation.realism.slip",
@@ -122,8 +124,8 @@ def _resolve(tree: Any, dotted: str) -> tuple | None:
 
 
 class _Mutator:
-    def __init__(self, rng: random.Random, kind: str, tree: Any) -> None:
-        self.rng, self.kind, self.tree, self.raw = rng, kind, tree, {}
+    def __init__(self, rng: random.Random, kind: str, tree: Any, light: bool = False) -> None:
+        self.rng, self.kind, self.tree, self.raw, self.light = rng, kind, tree, {}, light
 
     def value(self, choices) -> Any:
         return self.rng.choice(choices)
@@ -182,7 +184,7 @@ class _Mutator:
             self.tree["modes"] = {(new if k == old else k): v for k, v in modes.items()}
             return f"rename_mode {old} -> {_short(new)}"
         if op == "waypoints" and isinstance(self.tree, dict):
-            count = rng.choice((100, 1000, 3000, 12000))
+            count = rng.choice(LIGHT_COUNTS if self.light else WAYPOINT_COUNTS)
             step = rng.choice((0.01, 1.0, 1e-4, 1e5))
             self.tree["waypoints"] = [{"x": round(k * step, 6), "y": round(((k % 7) - 3) * step * 0.1, 6),
                                        "speed": 0.5} for k in range(count)]
@@ -249,13 +251,16 @@ def _byte_op(rng: random.Random, data: bytes) -> tuple[bytes, str]:
     return bytes(flipped), f"flip {count} bits"
 
 
-def make_case(seed: int, index: int) -> Case:
+def make_case(seed: int, index: int, *, light: bool = False) -> Case:
     """The case ``index`` of the sequence ``seed`` (deterministic, independent of hash seeds).
 
     Parameters
     ----------
     seed, index : int
         The sequence and the position in it.
+    light : bool
+        Waypoint-count mutations draw from :data:`LIGHT_COUNTS` instead of
+        :data:`WAYPOINT_COUNTS` (the same cases otherwise; for the test suite).
 
     Returns
     -------
@@ -274,7 +279,7 @@ def make_case(seed: int, index: int) -> Case:
     style = rng.random()
     text = original
     if style < 0.6:
-        mutator = _Mutator(rng, kind, yaml.load(original, Loader=_LOADER))
+        mutator = _Mutator(rng, kind, yaml.load(original, Loader=_LOADER), light)
         ops = [mutator.apply(rng.choice(tree_ops)) for _ in range(rng.randint(1, 3))]
         text = mutator.dump()
     if style >= 0.6 or rng.random() < 0.1:

@@ -326,7 +326,11 @@ def check_symbolic(analysis, plan, *, timeout: float = 10.0) -> SymbolicOutcome:
         "plans in the box (vertices or extremes, centre, seeded interior points); between the "
         "samples they are not bounded soundly, so SAFE is not claimed for the whole box"]
     fp, err = _fixedpoint(model, max(0.1, deadline - time.monotonic()))
-    answer = fp.query(err())
+    try:
+        answer = fp.query(err())
+    except z3.Z3Exception as exc:      # Spacer cancelled at its timeout raises instead of answering unknown
+        notes.append(f"solver gave up: {exc} (time limit of {timeout:g} s)")
+        return _sampled(model, notes, None)
     if answer == z3.unsat:
         interp = _interpretation(fp.get_answer(), model.predicates)
         invariant = _recheck(model, interp)
