@@ -144,14 +144,16 @@ class _Builder:
             self.check_type(item, keys[key], child)
         for key in required:
             if key not in value:
-                raise self.fail(f"missing key {key!r}", path)
+                raise self.fail(f"missing key {key!r}; expected the keys {', '.join(required)}", path)
         return value
 
     def identifier(self, name: str, path: str, what: str) -> None:
         if not name.isidentifier() or keyword.iskeyword(name):
-            raise self.fail(f"{what} name {name!r} is not an identifier (letters, digits, _)", path)
+            raise self.fail(f"{what} name {name!r} is not an identifier (letters, digits, _); expected "
+                            "a name that starts with a letter or _ and is not a Python keyword", path)
         if name in _RESERVED:
-            raise self.fail(f"{what} name {name!r} is reserved ({', '.join(sorted(_RESERVED))})", path)
+            raise self.fail(f"{what} name {name!r} is reserved ({', '.join(sorted(_RESERVED))}); "
+                            "expected another name", path)
 
     def number(self, value: Any, path: str, *, low: float | None = None, strict: bool = False) -> float:
         self.check_type(value, NUMBER, path)
@@ -261,23 +263,24 @@ class _Builder:
         for group, members in raw.items():
             path = at(f"supermodes.{group}")
             if group in modes:
-                raise self.fail(f"supermode {group!r} has the name of a mode", path)
+                raise self.fail(f"supermode {group!r} has the name of a mode; expected a name of its own", path)
             self.check_type(members, list, path)
             for i, member in enumerate(members):
                 self.check_type(member, str, f"{path}[{i}]")
                 if member not in modes:
                     raise self.fail(f"unknown mode {member!r} in supermode {group!r}"
-                                    f"{did_you_mean(member, modes)}", f"{path}[{i}]")
+                                    f"{did_you_mean(member, modes)}; expected one of {', '.join(modes)}",
+                                    f"{path}[{i}]")
                 if member in member_of:
                     raise self.fail(f"mode {member!r} is in two supermodes: {member_of[member]!r} "
-                                    f"and {group!r}", f"{path}[{i}]")
+                                    f"and {group!r}; expected one supermode per mode", f"{path}[{i}]")
                 member_of[member] = group
             out[group] = tuple(members)
         return out, member_of
 
     def mode(self, name: str, raw: Any, path: str, supermode: str | None, supervisor: bool) -> Mode:
         if not name:
-            raise self.fail("empty mode name", path)
+            raise self.fail("empty mode name; expected an identifier", path)
         keys = _MODE if supervisor else _PLANNER_MODE
         raw = self.section(raw if raw is not None else {}, path, keys,
                            ("controller", "design") if supervisor else ())

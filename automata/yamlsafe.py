@@ -308,7 +308,8 @@ class _Builder:
             child = f"{path}.{key}" if path else key
             line = key_node.start_mark.line + 1
             if key in first:
-                raise self.fail(f"duplicate key {key!r} (first at line {first[key]})", key_node, child)
+                raise self.fail(f"duplicate key {key!r} (first at line {first[key]}); expected each key "
+                                "once in a mapping", key_node, child)
             first[key] = line
             self.lines[child] = line
             out[key] = self.build(value_node, child, depth + 1)

@@ -65,7 +65,8 @@ class _Reader:
                                 f"(expected one of {', '.join(keys)})")
         for key in required:
             if key not in value:
-                raise self.fail(path or "(document)", f"missing required key {key!r}")
+                raise self.fail(path or "(document)", f"missing required key {key!r} (expected the keys "
+                                f"{', '.join(required)})")
         return value
 
     def number(self, value: Any, path: str, limit: float | None = None, unit: str = "") -> float:
@@ -178,7 +179,8 @@ def parse_trajectory(path_or_text: str | Path) -> TrajectoryPlan:
         if rest is None and k in (0, len(raw) - 1):
             rest = Interval(0.0, 0.0)
         if "speed" in entry and "time" in entry:
-            raise read.fail(f"{path}.time", "give either speed or time for a leg, not both")
+            raise read.fail(f"{path}.time", "give either speed or time for a leg, not both "
+                            "(found both; expected one)")
         if k == 0:
             for key in ("speed", "time"):
                 if key in entry:

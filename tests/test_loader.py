@@ -228,7 +228,7 @@ CASES = [
      "planner.transitions[0].target", "unknown target mode 'start_up' (did you mean 'startup'?)", "start_up"),
     ("planner-empty-mode-name", "    stop: {description: reference at rest at a waypoint}",
      "    \"\": {description: x}\n    stop: {description: reference at rest at a waypoint}", "planner.modes.",
-     "empty mode name", "\"\": {description: x}"),
+     "empty mode name; expected an identifier", "\"\": {description: x}"),
     ("planner-no-modes", "  modes:\n    stop: {description: reference at rest at a waypoint}\n"
      "    startup: {description: reference leaves the waypoint; the supervisor starts}\n"
      "    constant_speed: {description: reference moves along the spline at its leg speed}\n",

@@ -47,7 +47,8 @@ TIMEOUT = 10.0
 MEMORY = 1 << 30
 SPECIALS = ("/dev/zero", "/dev/urandom", "<fifo>", "<directory>", "<long-name>")
 OUTCOMES = ("accepted", "located error", "unlocated error", "uncaught", "hang", "memory")
-_LOCATED = re.compile(r"\bfound\b|\bexpected\b|\blimit\b|\bneeds?\b|\bmust\b", re.IGNORECASE)
+# A clean message says what was found or what was expected (the limit, what is needed or may be used).
+_LOCATED = re.compile(r"\bfound\b|\bexpected\b|\blimit\b|\bneeds?\b|\bmust\b|\bmay use\b", re.IGNORECASE)
 _STATE: dict = {}
 
 
