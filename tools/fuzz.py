@@ -173,7 +173,8 @@ class _Pool:
     """Worker processes with a per-case deadline: a late worker is killed and replaced."""
 
     def __init__(self, jobs: int, timeout: float, memory: int) -> None:
-        self.context = multiprocessing.get_context("fork")
+        # spawn, not fork: a worker starts small (RLIMIT_AS counts the address space a fork inherits)
+        self.context = multiprocessing.get_context("spawn")
         self.timeout, self.memory = timeout, memory
         self.cache = tempfile.mkdtemp(prefix="hybridctl-fuzz-cache-")
         self.workers = [self._start() for _ in range(jobs)]
