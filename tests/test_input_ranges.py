@@ -82,3 +82,27 @@ def test_simulation_numbers_out_of_range(key, value, message):
     with pytest.raises(SpecError) as info:
         load_spec(text)
     assert str(info.value).endswith(f"simulation.{key}: {message}")
+
+
+def test_a_prediction_above_the_tick_budget_is_refused_before_any_work():
+    from automata.errors import VerificationError
+    from verify import check_trajectory
+
+    plan = load_trajectory("hybridctl_trajectory: 1\nspeed: 0.5\nwaypoints:\n  - {x: 0, y: 0, stop: 50000}\n"
+                           "  - {x: 5, y: 0}\n")
+    with pytest.raises(VerificationError) as info:
+        check_trajectory(load_spec(default_spec_path()), plan)
+    assert str(info.value) == ("<string>:3: waypoints: the prediction would need 2.5e+06 control ticks "
+                               "(50012 s at 50 Hz), the limit is 2000000; expected a shorter plan or a lower "
+                               "simulation.control_rate")
+
+
+def test_the_symbolic_check_honours_its_timeout_while_walking_the_samples():
+    from verify.check import analysis_for
+    from verify.symbolic import check_symbolic
+
+    spec = load_spec(default_spec_path())
+    plan = load_trajectory(default_spec_path().parent / "trajectories" / "stop_start_intervals.yaml")
+    outcome = check_symbolic(analysis_for(spec), plan, timeout=0.0)
+    assert outcome.verdict in ("UNKNOWN", "UNSAFE")
+    assert any(note.startswith("time limit of 0 s reached after walking") for note in outcome.notes)
