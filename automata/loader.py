@@ -45,6 +45,8 @@ _TRANSITION = {"source": str, "target": str, "guard": str, "priority": int, "eve
 _PLANNER = {"name": str, "description": str, "supermodes": dict, "modes": dict,
             "initial": str, "transitions": list}
 _RESERVED = frozenset(("pi", *FUNCTIONS))
+#: Largest magnitude of a parameter's value: thresholds and gains of a robot, far from overflow.
+MAX_PARAMETER = 1e9
 #: Documented ranges of the simulation numbers that size a run: (low, high, unit).
 SIMULATION_RANGES = {"control_rate": (1.0, 10_000.0, "Hz"), "duration": (1e-3, 86_400.0, "s")}
 
@@ -235,6 +237,10 @@ class _Builder:
                 meta[name] = {"value": self.check_type(entry, _PARAMETER["value"], path)}
                 values[name] = (entry, path)
         self.constants = resolve_parameters(values, locate=self.where)
+        for name, value in self.constants.items():
+            if not abs(value) <= MAX_PARAMETER:
+                raise self.fail(f"parameter {name!r} out of range: found {value:g}, expected a value in "
+                                f"[{-MAX_PARAMETER:g}, {MAX_PARAMETER:g}]", values[name][1])
         return {name: Parameter(name, str(meta[name]["value"]), self.constants[name],
                                 meta[name].get("unit", ""), meta[name].get("description", ""))
                 for name in raw}

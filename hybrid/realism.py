@@ -13,6 +13,8 @@ Read from ``spec.simulation["realism"]``::
 
 from __future__ import annotations
 
+import math
+
 from dataclasses import dataclass, field
 from typing import Any
 
@@ -23,6 +25,10 @@ from hybrid.robot_spec import check_keys, locator, number
 __all__ = ["Realism", "SlipProcess"]
 
 _KEYS = ("mass_mismatch", "steering_lag", "slip", "slip_interval", "sensor_noise", "seed")
+#: Documented ranges (low, high, unit): beyond them the plant's numbers overflow, not a robot.
+RANGES = {"mass_mismatch": (-1.0, 10.0, ""), "steering_lag": (0.0, 10.0, " s"), "slip": (0.0, 10.0, ""),
+          "slip_interval": (1e-3, 3600.0, " s"), "position_noise": (0.0, 100.0, " m"),
+          "heading_noise": (0.0, math.pi, " rad")}
 
 
 @dataclass(frozen=True)
@@ -86,6 +92,12 @@ class Realism:
         for key in ("position", "heading"):
             if key in noise:
                 out[f"{key}_noise"] = number(noise[key], f"{path}.sensor_noise.{key}", where, nonnegative=True)
+        for key, (low, high, unit) in RANGES.items():
+            value = out.get(key)
+            if value is not None and not low <= value <= high:
+                yaml_path = f"{path}.sensor_noise.{key[:-6]}" if key.endswith("_noise") else f"{path}.{key}"
+                raise SpecError(f"{key} out of range: found {value:g}{unit}, expected a value in "
+                                f"[{low:g}, {high:g}]{unit}", where=where(yaml_path))
         if "seed" in section:
             seed = section["seed"]
             if isinstance(seed, bool) or not isinstance(seed, int) or seed < 0:

@@ -106,3 +106,28 @@ def test_the_symbolic_check_honours_its_timeout_while_walking_the_samples():
     outcome = check_symbolic(analysis_for(spec), plan, timeout=0.0)
     assert outcome.verdict in ("UNKNOWN", "UNSAFE")
     assert any(note.startswith("time limit of 0 s reached after walking") for note in outcome.notes)
+
+
+def _spec_with(old: str, new: str) -> str:
+    text = default_spec_path().read_text(encoding="utf-8")
+    assert old in text
+    return text.replace(old, new, 1)
+
+
+def test_a_parameter_out_of_range_is_refused():
+    import re
+
+    text = default_spec_path().read_text(encoding="utf-8")
+    match = re.search(r"\n  n: \{value: ([^,}]+)", text)
+    assert match, "the shipped spec no longer declares n as {value: ...}"
+    with pytest.raises(SpecError, match=r"parameters\.n\.value: parameter 'n' out of range: found -1e\+308, "
+                                        r"expected a value in \[-1e\+09, 1e\+09\]$"):
+        load_spec(text.replace(match.group(0), match.group(0).replace(match.group(1), "-1e308"), 1))
+
+
+def test_realism_out_of_range_is_refused():
+    from hybrid.realism import Realism
+
+    with pytest.raises(SpecError, match=r"simulation\.realism\.sensor_noise\.heading: heading_noise out of range: "
+                                        r"found 1e\+308 rad, expected a value in \[0, 3\.14159\] rad$"):
+        Realism.from_spec({"sensor_noise": {"heading": 1e308}})
