@@ -131,3 +131,12 @@ def test_realism_out_of_range_is_refused():
     with pytest.raises(SpecError, match=r"simulation\.realism\.sensor_noise\.heading: heading_noise out of range: "
                                         r"found 1e\+308 rad, expected a value in \[0, 3\.14159\] rad$"):
         Realism.from_spec({"sensor_noise": {"heading": 1e308}})
+
+
+def test_an_unknown_design_axis_is_a_located_error_of_the_verifier():
+    from verify import check_trajectory
+
+    text = _spec_with("axes: [x, y, theta]", "axes: [x, '', theta]")
+    with pytest.raises(SpecError, match=r"modes\.q\d\.design\.axes\[1\]: unknown design axis ''; "
+                                        r"expected one of x, y, theta$"):
+        check_trajectory(load_spec(text), default_spec_path().parent / "trajectories" / "straight.yaml")

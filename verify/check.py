@@ -38,11 +38,30 @@ def analysis_for(spec, *, tolerance: Tolerance | None = None) -> Analysis:
     hit = _ANALYSES.get(key)
     if hit is not None and hit[0] is spec:
         return hit[1]
+    _check_axes(spec)
     analysis = Analysis.of(spec, tolerance=tolerance)
     if len(_ANALYSES) >= _KEEP:
         _ANALYSES.pop(next(iter(_ANALYSES)))
     _ANALYSES[key] = (spec, analysis)
     return analysis
+
+
+def _check_axes(spec) -> None:
+    """Every design axis is one the verifier's error coordinates know (x, y, theta).
+
+    Raises
+    ------
+    SpecError
+        Located at ``modes.<name>.design.axes[i]``.
+    """
+    from automata.errors import SpecError
+    from verify.penalties import AXIS_INDEX
+
+    for name, mode in spec.automaton.modes.items():
+        for i, axis in enumerate(mode.design.axes if mode.design is not None else ()):
+            if axis not in AXIS_INDEX:
+                raise SpecError(f"unknown design axis {axis!r}; expected one of {', '.join(AXIS_INDEX)}",
+                                where=spec.where(f"modes.{name}.design.axes[{i}]"))
 
 
 def load_inputs(spec, trajectory):
