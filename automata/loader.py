@@ -199,6 +199,9 @@ class _Builder:
         """
         if not isinstance(raw, dict):
             return
+        for key in ("plant", "trajectory"):       # names: looked up in tables downstream
+            if key in raw:
+                self.check_type(raw[key], str, f"simulation.{key}")
         for key, (low, high, unit) in SIMULATION_RANGES.items():
             value = raw.get(key)
             if isinstance(value, NUMBER) and not isinstance(value, bool) and value > 0 \

@@ -140,3 +140,12 @@ def test_an_unknown_design_axis_is_a_located_error_of_the_verifier():
     with pytest.raises(SpecError, match=r"modes\.q\d\.design\.axes\[1\]: unknown design axis ''; "
                                         r"expected one of x, y, theta$"):
         check_trajectory(load_spec(text), default_spec_path().parent / "trajectories" / "straight.yaml")
+
+
+def test_the_plant_name_must_be_a_string():
+    text = _spec_with("\nsimulation:\n", "\nsimulation:\n  plant: {}\n")
+    text_lines = [line for line in text.splitlines() if line.strip().startswith("plant:")]
+    if len(text_lines) > 1:
+        text = text.replace(text_lines[1] + "\n", "", 1)
+    with pytest.raises(SpecError, match=r"simulation\.plant: expected a string, found a mapping$"):
+        load_spec(text)
