@@ -45,6 +45,10 @@ _TRANSITION = {"source": str, "target": str, "guard": str, "priority": int, "eve
 _PLANNER = {"name": str, "description": str, "supermodes": dict, "modes": dict,
             "initial": str, "transitions": list}
 _RESERVED = frozenset(("pi", *FUNCTIONS))
+#: Largest magnitude of a parameter's value: thresholds and gains of a robot, far from overflow.
+MAX_PARAMETER = 1e9
+#: Documented ranges of the simulation numbers that size a run: (low, high, unit).
+SIMULATION_RANGES = {"control_rate": (1.0, 10_000.0, "Hz"), "duration": (1e-3, 86_400.0, "s")}
 
 
 def load_spec(path_or_text: str | Path) -> Spec:
@@ -142,14 +146,16 @@ class _Builder:
             self.check_type(item, keys[key], child)
         for key in required:
             if key not in value:
-                raise self.fail(f"missing key {key!r}", path)
+                raise self.fail(f"missing key {key!r}; expected the keys {', '.join(required)}", path)
         return value
 
     def identifier(self, name: str, path: str, what: str) -> None:
         if not name.isidentifier() or keyword.iskeyword(name):
-            raise self.fail(f"{what} name {name!r} is not an identifier (letters, digits, _)", path)
+            raise self.fail(f"{what} name {name!r} is not an identifier (letters, digits, _); expected "
+                            "a name that starts with a letter or _ and is not a Python keyword", path)
         if name in _RESERVED:
-            raise self.fail(f"{what} name {name!r} is reserved ({', '.join(sorted(_RESERVED))})", path)
+            raise self.fail(f"{what} name {name!r} is reserved ({', '.join(sorted(_RESERVED))}); "
+                            "expected another name", path)
 
     def number(self, value: Any, path: str, *, low: float | None = None, strict: bool = False) -> float:
         self.check_type(value, NUMBER, path)
@@ -177,11 +183,31 @@ class _Builder:
         if "planner" in top:
             raw = self.section(top["planner"], "planner", _PLANNER, ("modes", "initial", "transitions"))
             planner = self.automaton(raw, "planner", raw.get("name", "planner"), supervisor=False)
+        self.simulation_ranges(top.get("simulation", {}))
         return Spec(name=top["name"], source=self.doc.source,
                     variables=MappingProxyType(self.variables), parameters=MappingProxyType(parameters),
                     automaton=automaton, planner=planner, robot=top.get("robot", {}),
                     simulation=top.get("simulation", {}), description=top.get("description", "").strip(),
                     lines=MappingProxyType(dict(self.doc.lines)))
+
+    def simulation_ranges(self, raw: Any) -> None:
+        """Numbers of the ``simulation`` section that size the work lie in :data:`SIMULATION_RANGES`.
+
+        Types, signs and the remaining keys are checked where they are used (the
+        simulator, the verifier: "must be a positive number"); a positive number out of
+        range here would make them run away.
+        """
+        if not isinstance(raw, dict):
+            return
+        for key in ("plant", "trajectory"):       # names: looked up in tables downstream
+            if key in raw:
+                self.check_type(raw[key], str, f"simulation.{key}")
+        for key, (low, high, unit) in SIMULATION_RANGES.items():
+            value = raw.get(key)
+            if isinstance(value, NUMBER) and not isinstance(value, bool) and value > 0 \
+                    and not low <= value <= high:
+                raise self.fail(f"{key} out of range: found {value:g} {unit}, expected a value in "
+                                f"[{low:g}, {high:g}] {unit}", f"simulation.{key}")
 
     def build_variables(self, raw: dict[str, Any]) -> None:
         if not raw:
@@ -214,6 +240,10 @@ class _Builder:
                 meta[name] = {"value": self.check_type(entry, _PARAMETER["value"], path)}
                 values[name] = (entry, path)
         self.constants = resolve_parameters(values, locate=self.where)
+        for name, value in self.constants.items():
+            if not abs(value) <= MAX_PARAMETER:
+                raise self.fail(f"parameter {name!r} out of range: found {value:g}, expected a value in "
+                                f"[{-MAX_PARAMETER:g}, {MAX_PARAMETER:g}]", values[name][1])
         return {name: Parameter(name, str(meta[name]["value"]), self.constants[name],
                                 meta[name].get("unit", ""), meta[name].get("description", ""))
                 for name in raw}
@@ -242,23 +272,24 @@ class _Builder:
         for group, members in raw.items():
             path = at(f"supermodes.{group}")
             if group in modes:
-                raise self.fail(f"supermode {group!r} has the name of a mode", path)
+                raise self.fail(f"supermode {group!r} has the name of a mode; expected a name of its own", path)
             self.check_type(members, list, path)
             for i, member in enumerate(members):
                 self.check_type(member, str, f"{path}[{i}]")
                 if member not in modes:
                     raise self.fail(f"unknown mode {member!r} in supermode {group!r}"
-                                    f"{did_you_mean(member, modes)}", f"{path}[{i}]")
+                                    f"{did_you_mean(member, modes)}; expected one of {', '.join(modes)}",
+                                    f"{path}[{i}]")
                 if member in member_of:
                     raise self.fail(f"mode {member!r} is in two supermodes: {member_of[member]!r} "
-                                    f"and {group!r}", f"{path}[{i}]")
+                                    f"and {group!r}; expected one supermode per mode", f"{path}[{i}]")
                 member_of[member] = group
             out[group] = tuple(members)
         return out, member_of
 
     def mode(self, name: str, raw: Any, path: str, supermode: str | None, supervisor: bool) -> Mode:
         if not name:
-            raise self.fail("empty mode name", path)
+            raise self.fail("empty mode name; expected an identifier", path)
         keys = _MODE if supervisor else _PLANNER_MODE
         raw = self.section(raw if raw is not None else {}, path, keys,
                            ("controller", "design") if supervisor else ())

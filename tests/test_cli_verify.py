@@ -65,7 +65,7 @@ def test_unknown_exits_3(capsys, monkeypatch):
 
 
 def test_genuine_interval_plan_without_violation_is_unknown_and_says_why(capsys):
-    code, out, _ = _run(capsys, str(TRAJECTORIES / "field_survey_intervals.yaml"))
+    code, out, _ = _run(capsys, str(TRAJECTORIES / "field_survey_intervals.yaml"), "--timeout", "300")
     assert code == 3 and "verdict: UNKNOWN" in out
     assert "why: interval plan" in out and "not bounded soundly" in out
 

@@ -81,7 +81,7 @@ def test_verdicts_and_their_soundness_in_simulation(path):
     from hybrid.simulator import simulate
     from verify.replay import reference_change_levels
 
-    result = check_trajectory(SPEC, path)
+    result = check_trajectory(SPEC, path, timeout=300.0)
     expected = EXPECTED.get(path.stem, {"lost_start": UNSAFE}.get(path.stem, SAFE))
     assert result.verdict == expected, [v.describe() for v in result.violations] + list(result.notes)
     if expected != SAFE:

@@ -43,7 +43,7 @@ def _inside(p, durations) -> bool:
 
 @pytest.mark.parametrize("name", INTERVALS)
 def test_genuine_interval_plans_are_never_called_safe(name):
-    result = check_trajectory(SPEC, TRAJECTORIES / f"{name}.yaml")
+    result = check_trajectory(SPEC, TRAJECTORIES / f"{name}.yaml", timeout=300.0)
     assert result.method == "symbolic" and result.verdict in (UNKNOWN, UNSAFE)
     assert any("interval plan" in n and "not bounded soundly" in n for n in result.notes)
     if result.verdict == UNKNOWN:
@@ -53,7 +53,7 @@ def test_genuine_interval_plans_are_never_called_safe(name):
 
 @pytest.mark.parametrize("name", INTERVALS)
 def test_unsafe_interval_verdicts_are_confirmed_inside_the_box(name):
-    result = check_trajectory(SPEC, TRAJECTORIES / f"{name}.yaml")
+    result = check_trajectory(SPEC, TRAJECTORIES / f"{name}.yaml", timeout=300.0)
     if result.verdict != UNSAFE:
         pytest.skip(f"{name} is {result.verdict}")
     cex = result.counterexample

@@ -38,11 +38,30 @@ def analysis_for(spec, *, tolerance: Tolerance | None = None) -> Analysis:
     hit = _ANALYSES.get(key)
     if hit is not None and hit[0] is spec:
         return hit[1]
+    _check_axes(spec)
     analysis = Analysis.of(spec, tolerance=tolerance)
     if len(_ANALYSES) >= _KEEP:
         _ANALYSES.pop(next(iter(_ANALYSES)))
     _ANALYSES[key] = (spec, analysis)
     return analysis
+
+
+def _check_axes(spec) -> None:
+    """Every design axis is one the runtime's controllers know (x, y, theta).
+
+    Raises
+    ------
+    SpecError
+        Located at ``modes.<name>.design.axes[i]``.
+    """
+    from automata.errors import SpecError
+    from hybrid.control_law import AXIS_INDEX
+
+    for name, mode in spec.automaton.modes.items():
+        for i, axis in enumerate(mode.design.axes if mode.design is not None else ()):
+            if axis not in AXIS_INDEX:
+                raise SpecError(f"unknown design axis {axis!r}; expected one of {', '.join(AXIS_INDEX)}",
+                                where=spec.where(f"modes.{name}.design.axes[{i}]"))
 
 
 def load_inputs(spec, trajectory):
@@ -75,10 +94,38 @@ def load_inputs(spec, trajectory):
     return spec, trajectory
 
 
-def concrete_outcome(analysis: Analysis, plan, *, plant: str = "kinematic"):
-    """Run the loop on a timed plan and judge the run: ``(schedule, outcome)``."""
+#: Control ticks one run may take by default (2,000 s of plan at 50 Hz, a few seconds of work).
+MAX_TICKS = 100_000
+
+
+def tick_budget(spec, plan, *, max_ticks: int = MAX_TICKS) -> int:
+    """The control ticks a run of ``plan`` needs, refused above ``max_ticks`` before any work.
+
+    Raises
+    ------
+    VerificationError
+        Located at the trajectory: the ticks needed (duration × control rate) and the limit.
+    """
+    rate = 1.0 / control_period(spec)
+    ticks = plan.longest_duration * rate
+    if not ticks <= max_ticks:
+        raise VerificationError(f"the run would need {ticks:.3g} control ticks ({plan.longest_duration:.6g} s "
+                                f"at {rate:g} Hz), the limit is {max_ticks}; expected a shorter plan or a "
+                                "lower simulation.control_rate", where=plan.where("waypoints"))
+    return int(ticks)
+
+
+def concrete_outcome(analysis: Analysis, plan, *, plant: str = "kinematic", max_ticks: int = MAX_TICKS):
+    """Run the loop on a timed plan and judge the run: ``(schedule, outcome)``.
+
+    Raises
+    ------
+    VerificationError
+        When the run would take more than ``max_ticks`` control ticks.
+    """
     from verify.run import nominal_run
 
+    tick_budget(analysis.spec, plan, max_ticks=max_ticks)
     run = nominal_run(analysis.spec, plan, plant=plant)
     switches = tuple(Switch(s.time, s.source, s.target, s.transition, s.event, s.lyapunov_before,
                             float(run.lyapunov[run.tick(s.time)])) for s in run.switches)
@@ -127,7 +174,7 @@ def _versions() -> tuple[tuple[str, str], ...]:
 
 def check_trajectory(spec, trajectory, *, symbolic: bool = False, synthesize: bool = False,
                      tolerance: Tolerance | None = None, timeout: float = 10.0,
-                     plant: str | None = None) -> VerificationResult:
+                     plant: str | None = None, max_ticks: int = MAX_TICKS) -> VerificationResult:
     """Decide whether a trajectory keeps the switched system stable.
 
     Parameters
@@ -147,6 +194,8 @@ def check_trajectory(spec, trajectory, *, symbolic: bool = False, synthesize: bo
     plant : {"kinematic", "dynamic"}, optional
         The nominal plant the loop is run over (default: the spec's ``simulation.plant``,
         else ``kinematic``).
+    max_ticks : int
+        Largest run (control ticks) a timed plan may need; larger plans are refused before any work.
 
     Returns
     -------
@@ -176,7 +225,7 @@ def check_trajectory(spec, trajectory, *, symbolic: bool = False, synthesize: bo
         counterexample = sym.counterexample
     else:
         t0 = time.perf_counter()
-        _, outcome = concrete_outcome(analysis, plan, plant=plant)
+        _, outcome = concrete_outcome(analysis, plan, plant=plant, max_ticks=max_ticks)
         timings.append(("concrete", time.perf_counter() - t0))
         counterexample = outcome.violations[0] if outcome.violations else None
         verdict = UNSAFE if outcome.violations else UNKNOWN if outcome.undecided else SAFE

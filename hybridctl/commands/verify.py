@@ -33,6 +33,8 @@ def configure(parser: argparse.ArgumentParser) -> None:
                         help="write the abstraction x planner composition (.json or .dot)")
     parser.add_argument("--timeout", type=_seconds, default=10.0, metavar="S",
                         help="solver timeout in seconds (default 10); on timeout: UNKNOWN, exit 3")
+    parser.add_argument("--max-ticks", type=_count, default=None, metavar="N",
+                        help="largest run in control ticks (default 100000: 2000 s of plan at 50 Hz)")
     parser.add_argument("--plant", choices=("kinematic", "dynamic"),
                         help="the nominal plant the loop is verified on (default: the spec's simulation.plant)")
     from hybridctl.commands.campaign import add_executor_arguments
@@ -51,6 +53,17 @@ def _seconds(value: str) -> float:
     if not (math.isfinite(seconds) and seconds > 0.0):
         raise argparse.ArgumentTypeError(f"expected a positive number of seconds, found {value!r}")
     return seconds
+
+
+def _count(value: str) -> int:
+    """A positive integer (argparse type: a usage error otherwise)."""
+    try:
+        count = int(value)
+    except ValueError:
+        count = 0
+    if count < 1:
+        raise argparse.ArgumentTypeError(f"expected a positive integer, found {value!r}")
+    return count
 
 
 def _composition_path(target: str):
@@ -115,7 +128,8 @@ def run(args: argparse.Namespace) -> int:
     spec = spec_argument(args.spec)
     composition = None if args.composition is None else _composition_path(args.composition)
     result = check_trajectory(spec, _trajectory(args.trajectory), symbolic=args.symbolic,
-                              synthesize=not args.no_fix, timeout=args.timeout, plant=args.plant)
+                              synthesize=not args.no_fix, timeout=args.timeout, plant=args.plant,
+                              **({} if args.max_ticks is None else {"max_ticks": args.max_ticks}))
     if args.replay and result.counterexample is not None:
         from hybrid.simulator import simulate
         from verify.replay import replay_counterexample
