@@ -72,7 +72,7 @@ def _tiled(run, copies: int):
         switches=sum((shift(k, run.switches) for k in range(copies)), ()),
         planner_events=tuple((t + k * period, e) for k in range(copies) for t, e in run.planner_events),
         decisions=tuple((t + k * period, tried, v) for k in range(copies) for t, tried, v in run.decisions),
-        saturation=tuple((t + k * period, m, s) for k in range(copies) for t, m, s in run.saturation))
+        saturation=tuple((t + k * period, *rest) for k in range(copies) for t, *rest in run.saturation))
 
 
 def _walk_10():
