@@ -49,6 +49,7 @@ __all__ = ["Analysis", "Outcome", "Activation", "check_run", "worst_abstractions
 FLOOR = 1e-3
 #: Seconds after an actuator limit in which a departure from the certificate counts against it.
 AFTERMATH = 1.0
+_WINDOW = 256                 # ticks of the bound computed at once
 
 
 def control_period(spec) -> float:
@@ -166,14 +167,18 @@ def _visit_bounds(cert, values: np.ndarray, errors: list, level: float) -> tuple
     floor = FLOOR * level
     n = len(values)
     bounds, anchors = np.empty(n), np.empty(n, dtype=int)
-    anchor = 0
-    while anchor < n:
-        ahead = cert.bound_from(errors[anchor], np.arange(n - anchor)) + floor
-        ahead[0] = max(ahead[0], float(values[anchor]) + floor)
-        over = np.flatnonzero(values[anchor:] > ahead)
-        stop = anchor + int(over[0]) if len(over) else n
-        bounds[anchor:stop], anchors[anchor:stop] = ahead[:stop - anchor], anchor
-        anchor = stop
+    anchor, start = 0, 0                       # the present anchor, and the first tick not yet bounded
+    while start < n:
+        stop = min(n, start + _WINDOW)         # in windows: a departure costs O(window), not O(visit)
+        ahead = cert.bound_from(errors[anchor], np.arange(start - anchor, stop - anchor)) + floor
+        if start == anchor:
+            ahead[0] = max(ahead[0], float(values[anchor]) + floor)
+        over = np.flatnonzero(values[start:stop] > ahead)
+        end = start + int(over[0]) if len(over) else stop
+        bounds[start:end], anchors[start:end] = ahead[:end - start], anchor
+        if len(over):
+            anchor = end
+        start = end
     return bounds, anchors
 
 
