@@ -90,14 +90,14 @@ def _spec(path: str | None):
 def verify_chunk(job: dict, plans: list[str]) -> list[dict]:
     """One line per plan of ``plans`` (a worker's task); ``job`` holds the spec path and the options."""
     from automata.errors import HybridctlError
-    from hybridctl.commands.verify import _trajectory
+    from hybridctl.resources import trajectory_argument
     from verify.check import check_trajectory
 
     lines = []
     for plan in plans:
         clock = time.perf_counter()
         try:
-            result = check_trajectory(_spec(job["spec"]), _trajectory(plan), symbolic=job["symbolic"],
+            result = check_trajectory(_spec(job["spec"]), trajectory_argument(plan), symbolic=job["symbolic"],
                                       synthesize=job["synthesize"], timeout=job["timeout"], plant=job["plant"])
         except HybridctlError as exc:
             lines.append({"plan": plan, "verdict": "INVALID", "exit_code": 2, "error": str(exc),

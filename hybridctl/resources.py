@@ -8,7 +8,7 @@ from pathlib import Path
 from automata.errors import HybridctlError
 
 __all__ = ["DEFAULT_SPEC", "default_spec_path", "trajectory_path", "embedded_trajectories", "wheelset_path",
-           "embedded_wheelsets", "embedded_campaigns"]
+           "embedded_wheelsets", "embedded_campaigns", "trajectory_argument"]
 
 DEFAULT_SPEC = "field_robot.yaml"
 
@@ -61,3 +61,22 @@ def wheelset_path(name: str) -> Path:
 def embedded_campaigns() -> dict[str, Path]:
     """Name to path of every embedded campaign (``margins``)."""
     return _embedded("campaigns")
+
+
+def trajectory_argument(value: str) -> Path:
+    """A command's trajectory: the file ``value``, or the embedded trajectory of that name.
+
+    Raises
+    ------
+    TrajectoryError
+        No such file and no embedded trajectory of that name (located at ``TRAJECTORY``).
+    """
+    path = Path(value)
+    if path.exists() or path.suffix in (".yaml", ".yml"):
+        return path
+    from automata.errors import TrajectoryError
+
+    try:
+        return trajectory_path(value)
+    except HybridctlError as exc:
+        raise TrajectoryError(exc.message, where="TRAJECTORY") from None

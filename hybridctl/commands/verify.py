@@ -83,22 +83,6 @@ def _composition_path(target: str):
     return path
 
 
-def _trajectory(value: str):
-    """The trajectory file ``value``, or the embedded trajectory of that name (located at ``TRAJECTORY``)."""
-    from pathlib import Path
-
-    path = Path(value)
-    if path.exists() or path.suffix in (".yaml", ".yml"):
-        return path
-    from automata.errors import HybridctlError, TrajectoryError
-    from hybridctl.resources import trajectory_path
-
-    try:
-        return trajectory_path(value)
-    except HybridctlError as exc:
-        raise TrajectoryError(exc.message, where="TRAJECTORY") from None
-
-
 def _export(spec, trajectory, path) -> None:
     """Write the composition, with each mode's constants from this trajectory's worst activation."""
     from hybridctl.commands.graph import write_atomically
@@ -123,11 +107,12 @@ def run(args: argparse.Namespace) -> int:
         return run_batch(args, values)
     args.trajectory = values[0]
     from hybridctl.commands.check import spec_argument
+    from hybridctl.resources import trajectory_argument
     from verify.check import check_trajectory
 
     spec = spec_argument(args.spec)
     composition = None if args.composition is None else _composition_path(args.composition)
-    result = check_trajectory(spec, _trajectory(args.trajectory), symbolic=args.symbolic,
+    result = check_trajectory(spec, trajectory_argument(args.trajectory), symbolic=args.symbolic,
                               synthesize=not args.no_fix, timeout=args.timeout, plant=args.plant,
                               **({} if args.max_ticks is None else {"max_ticks": args.max_ticks}))
     if args.replay and result.counterexample is not None:
