@@ -67,12 +67,13 @@ def _flat(text: str) -> str:
 
 
 MAX_LENGTH = 2000   # characters of one expression
+_TOO_DEEP = "found an expression nested too deeply; expected fewer nested parentheses and operators"
 
 
 def _parse(text: str, where: str) -> ast.expr:
     flat = _flat(text)
     if not flat:
-        raise GuardError("empty expression; expected a condition such as 'abs(beta1) < B'",
+        raise GuardError("found an empty expression; expected a condition such as 'abs(beta1) < B'",
                          where=where)
     if len(flat) > MAX_LENGTH:
         raise GuardError(f"expression too long: found {len(flat)} characters, the limit is {MAX_LENGTH}; "
@@ -82,12 +83,12 @@ def _parse(text: str, where: str) -> ast.expr:
         return ast.parse(flat, mode="eval").body
     except SyntaxError as exc:
         if not exc.offset:  # the parser ran out of input
-            raise _error(flat, len(flat.rstrip()) + 1, "invalid syntax: the expression ends too early",
+            raise _error(flat, len(flat.rstrip()) + 1, "invalid syntax: found the end of the expression; expected more of it",
                          where) from None
         column = min(exc.offset, len(flat) + 1)
-        raise _error(flat, column, f"invalid syntax ({exc.msg})", where) from None
+        raise _error(flat, column, f"invalid syntax: found {exc.msg}; expected a Python-style condition", where) from None
     except (RecursionError, MemoryError):
-        raise GuardError("the expression is nested too deeply", where=where) from None
+        raise GuardError(_TOO_DEEP, where=where) from None
 
 
 def referenced_names(text: str, *, where: str) -> frozenset[str]:
@@ -119,7 +120,7 @@ class _Checker:
     def number(self, node: ast.expr) -> Expr:
         if isinstance(node, ast.Constant):
             if isinstance(node.value, bool) or not isinstance(node.value, (int, float)):
-                raise self.fail(node, f"constant {node.value!r} is not allowed; expected a number")
+                raise self.fail(node, f"found the constant {node.value!r}; expected a number")
             return self.finite(node, float(node.value))
         if isinstance(node, ast.Name):
             if node.id in self.variables:
@@ -136,35 +137,35 @@ class _Checker:
         if isinstance(node, ast.BinOp):
             op = _BIN_AST.get(type(node.op))
             if op is None:
-                raise self.fail(node, f"operator {_source(node.op)!r} is not allowed; expected + - * /")
+                raise self.fail(node, f"found the operator {_source(node.op)!r}; expected + - * /")
             left, right = self.number(node.left), self.number(node.right)
             if op == "/":
                 if not isinstance(right, Num):
-                    raise self.fail(node.right, "the divisor must be a constant (numbers, parameters, pi)")
+                    raise self.fail(node.right, "found a divisor that is not a constant; expected numbers, parameters or pi")
                 if right.value == 0.0:
-                    raise self.fail(node.right, "division by zero")
+                    raise self.fail(node.right, "division by zero: found a divisor of 0; expected a nonzero constant")
             return self.fold(node, Arith(op, left, right))
         if isinstance(node, ast.Call):
             return self.call(node)
         if isinstance(node, (ast.Compare, ast.BoolOp)) or (
                 isinstance(node, ast.UnaryOp) and isinstance(node.op, ast.Not)):
             raise self.fail(node, "expected a number, found a condition")
-        raise self.fail(node, f"{_describe(node)} is not allowed; guards may use {_ALLOWED}")
+        raise self.fail(node, f"found {_describe(node)}, which is not allowed; expected {_ALLOWED}")
 
     def call(self, node: ast.Call) -> Expr:
         name = node.func.id if isinstance(node.func, ast.Name) else None
         if name not in FUNCTIONS:
             shown = name if name is not None else _describe(node.func)
-            raise self.fail(node, f"function {shown!r} is not allowed; expected abs, min or max")
+            raise self.fail(node, f"found the function {shown!r}; expected abs, min or max")
         if node.keywords:
-            raise self.fail(node.keywords[0].value, f"{name}() takes no keyword arguments")
+            raise self.fail(node.keywords[0].value, f"found a keyword argument to {name}(); expected positional arguments")
         if name == "abs" and len(node.args) != 1:
-            raise self.fail(node, f"abs() takes 1 argument, found {len(node.args)}")
+            raise self.fail(node, f"abs() takes 1 argument: found {len(node.args)}, expected 1")
         if name != "abs" and len(node.args) < 2:
-            raise self.fail(node, f"{name}() takes at least 2 arguments, found {len(node.args)}")
+            raise self.fail(node, f"{name}() takes at least 2 arguments: found {len(node.args)}, expected 2 or more")
         starred = [a for a in node.args if isinstance(a, ast.Starred)]
         if starred:
-            raise self.fail(starred[0], f"{_describe(starred[0])} is not allowed")
+            raise self.fail(starred[0], f"found {_describe(starred[0])}, which is not allowed; expected plain arguments")
         return self.fold(node, Call(name, tuple(self.number(a) for a in node.args)))
 
     def fold(self, node: ast.AST, expr: Expr) -> Expr:
@@ -175,7 +176,7 @@ class _Checker:
 
     def finite(self, node: ast.AST, value: float) -> Num:
         if not math.isfinite(value):
-            raise self.fail(node, "the constant overflows (not a finite number)")
+            raise self.fail(node, "found a constant that overflows a float; expected a finite number")
         return Num(value)
 
     def condition(self, node: ast.expr, negate: bool, tighten: Callable[[Compare], Cond]) -> Cond:
@@ -192,14 +193,14 @@ class _Checker:
             for op_node, right_node in zip(node.ops, node.comparators):
                 op = _CMP_AST.get(type(op_node))
                 if op is None:
-                    raise self.fail(right_node, f"comparison {_source(op_node)!r} is not allowed; "
+                    raise self.fail(right_node, f"found the comparison {_source(op_node)!r}; "
                                                 "expected < <= > >= == !=")
                 right = self.number(right_node)
                 parts.append(tighten(Compare(_NEGATE[op] if negate else op, left, right)))
                 left = right
             return junction("or" if negate else "and", parts)
         if isinstance(node, ast.Constant) and isinstance(node.value, bool):
-            raise self.fail(node, f"{node.value} is not allowed; write a comparison")
+            raise self.fail(node, f"found the constant {node.value}; expected a comparison")
         self.number(node)  # a part that is not allowed reports itself first
         raise self.fail(node, "expected a condition (a comparison), found a number")
 
@@ -249,7 +250,7 @@ def _checked(text: str, where: str, variables: Mapping[str, Variable], constants
     try:
         return build(checker, _parse(text, where))
     except RecursionError:
-        raise GuardError("the expression is nested too deeply", where=where) from None
+        raise GuardError(_TOO_DEEP, where=where) from None
 
 
 def compile_guard(text: str, *, where: str, variables: Mapping[str, Variable],
@@ -294,7 +295,7 @@ def compile_guard(text: str, *, where: str, variables: Mapping[str, Variable],
     try:
         evaluate = closure(tree)
     except RecursionError:
-        raise GuardError("the expression is nested too deeply", where=where) from None
+        raise GuardError(_TOO_DEEP, where=where) from None
     return Guard(text=text, where=where, variables=cond_variables(tree),
                  evaluate=evaluate, hysteresis=hysteresis, tree=tree)
 

@@ -110,7 +110,8 @@ class Design:
                             where=f"{self.where}.method")
         eig = np.linalg.eigvals(a - b @ k)
         if not np.all(np.isfinite(eig)) or np.max(eig.real) >= 0.0:
-            raise SpecError(f"closed loop A - B K is not Hurwitz: eigenvalues {np.round(eig, 6).tolist()}",
+            raise SpecError(f"closed loop A - B K is not Hurwitz: found eigenvalues {np.round(eig, 6).tolist()}, "
+                            "expected negative real parts",
                             where=self.where)
         return k
 
@@ -145,34 +146,34 @@ class Design:
     def _place(self, a: np.ndarray, b: np.ndarray) -> np.ndarray:
         where = f"{self.where}.poles"
         if self.poles is None:
-            raise SpecError("method 'place' needs 'poles'", where=self.where)
+            raise SpecError("method 'place': found no 'poles'; expected a list of closed-loop poles", where=self.where)
         poles = np.asarray(self.poles, dtype=complex)
         if poles.shape != (self.n_states,):
             raise SpecError(f"expected {self.n_states} poles (2 per axis of {list(self.axes)}), "
                             f"found {poles.size}", where=where)
         if not np.all(np.isfinite(poles)):
-            raise SpecError("poles must be finite", where=where)
+            raise SpecError(f"found non-finite poles {poles.tolist()}; expected finite numbers", where=where)
         if np.max(poles.real) >= 0.0:
-            raise SpecError(f"every pole must have a negative real part, found {poles.tolist()}",
+            raise SpecError(f"found poles {poles.tolist()}; expected every pole with a negative real part",
                             where=where)
         worst, count = Counter(np.round(poles, 9).tolist()).most_common(1)[0]
         if count > self.n_inputs:
-            raise SpecError(f"pole {worst} repeated {count} times; at most rank(B) = "
-                            f"{self.n_inputs} repetitions can be placed", where=where)
+            raise SpecError(f"found pole {worst} repeated {count} times; expected at most rank(B) = "
+                            f"{self.n_inputs} repetitions", where=where)
         conj = np.sort_complex(np.conj(poles))
         if not np.allclose(np.sort_complex(poles), conj):
-            raise SpecError("complex poles must come in conjugate pairs", where=where)
+            raise SpecError(f"found complex poles {poles.tolist()} without their conjugates; expected conjugate pairs", where=where)
         import control
 
         try:
             k = np.asarray(control.place(a, b, poles), dtype=float)
         except (ValueError, np.linalg.LinAlgError) as exc:
-            raise SpecError(f"pole placement failed: {exc}", where=where) from None
+            raise SpecError(f"pole placement failed: found {exc}; expected poles that A, B can place", where=where) from None
         return k
 
     def _lqr(self, a: np.ndarray, b: np.ndarray) -> np.ndarray:
         if self.q is None or self.r is None:
-            raise SpecError("method 'lqr' needs 'q' and 'r' (weight diagonals)", where=self.where)
+            raise SpecError("method 'lqr': found no 'q' or no 'r'; expected both weight diagonals", where=self.where)
         q = np.asarray(self.q, dtype=float)
         r = np.asarray(self.r, dtype=float)
         if q.shape != (self.n_states,):
@@ -180,13 +181,13 @@ class Design:
         if r.shape != (self.n_inputs,):
             raise SpecError(f"expected {self.n_inputs} entries in r, found {r.size}", where=f"{self.where}.r")
         if not (np.all(np.isfinite(q)) and np.all(q >= 0.0)):
-            raise SpecError(f"q must be finite and non-negative, found {q.tolist()}", where=f"{self.where}.q")
+            raise SpecError(f"found q = {q.tolist()}; expected finite, non-negative weights", where=f"{self.where}.q")
         if not (np.all(np.isfinite(r)) and np.all(r > 0.0)):
-            raise SpecError(f"r must be finite and positive, found {r.tolist()}", where=f"{self.where}.r")
+            raise SpecError(f"found r = {r.tolist()}; expected finite, positive weights", where=f"{self.where}.r")
         import control
 
         try:
             k, _, _ = control.lqr(a, b, np.diag(q), np.diag(r))
         except (ValueError, np.linalg.LinAlgError) as exc:
-            raise SpecError(f"LQR design failed: {exc}", where=self.where) from None
+            raise SpecError(f"LQR design failed: found {exc}; expected a stabilizable A, B and weights", where=self.where) from None
         return np.asarray(k, dtype=float)

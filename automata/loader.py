@@ -146,15 +146,16 @@ class _Builder:
             self.check_type(item, keys[key], child)
         for key in required:
             if key not in value:
-                raise self.fail(f"missing key {key!r}; expected the keys {', '.join(required)}", path)
+                raise self.fail(f"missing key {key!r}: found the keys {', '.join(map(str, value)) or 'none'}; "
+                                f"expected the keys {', '.join(required)}", path)
         return value
 
     def identifier(self, name: str, path: str, what: str) -> None:
         if not name.isidentifier() or keyword.iskeyword(name):
-            raise self.fail(f"{what} name {name!r} is not an identifier (letters, digits, _); expected "
+            raise self.fail(f"found {what} name {name!r}, not an identifier (letters, digits, _); expected "
                             "a name that starts with a letter or _ and is not a Python keyword", path)
         if name in _RESERVED:
-            raise self.fail(f"{what} name {name!r} is reserved ({', '.join(sorted(_RESERVED))}); "
+            raise self.fail(f"found the reserved {what} name {name!r} ({', '.join(sorted(_RESERVED))}); "
                             "expected another name", path)
 
     def number(self, value: Any, path: str, *, low: float | None = None, strict: bool = False) -> float:
@@ -169,12 +170,12 @@ class _Builder:
     def spec(self) -> Spec:
         top = self.doc.data
         if top is None:
-            raise SpecError("the spec is empty; expected a mapping with keys name, variables, "
+            raise SpecError("found an empty spec; expected a mapping with keys name, variables, "
                             "modes, initial, transitions", where=self.doc.source)
         top = self.section(top, "", _TOP, ("name", "variables", "modes", "initial", "transitions"))
         version = top.get("hybridctl", FORMAT_VERSION)
         if version != FORMAT_VERSION:
-            raise self.fail(f"unsupported format version {version}; expected {FORMAT_VERSION}",
+            raise self.fail(f"unsupported format version: found {version!r}, expected {FORMAT_VERSION}",
                             "hybridctl")
         self.build_variables(top["variables"])
         parameters = self.build_parameters(top.get("parameters", {}))
@@ -211,7 +212,7 @@ class _Builder:
 
     def build_variables(self, raw: dict[str, Any]) -> None:
         if not raw:
-            raise self.fail("no variables declared; guards need at least one", "variables")
+            raise self.fail("found no variables; expected at least one (guards need them)", "variables")
         for name, entry in raw.items():
             path = f"variables.{name}"
             self.identifier(name, path, "variable")
@@ -222,7 +223,7 @@ class _Builder:
             low = self.number(bounds[0], f"{path}.range[0]")
             high = self.number(bounds[1], f"{path}.range[1]")
             if not low < high:
-                raise self.fail(f"empty range: low {low:g} must be below high {high:g}", f"{path}.range")
+                raise self.fail(f"empty range: found low {low:g} and high {high:g}; expected low below high", f"{path}.range")
             self.variables[name] = Variable(name, entry["unit"], low, high, entry.get("description", ""))
 
     def build_parameters(self, raw: dict[str, Any]) -> dict[str, Parameter]:
@@ -232,7 +233,7 @@ class _Builder:
             path = f"parameters.{name}"
             self.identifier(name, path, "parameter")
             if name in self.variables:
-                raise self.fail(f"{name!r} is both a variable and a parameter", path)
+                raise self.fail(f"found {name!r} as both a variable and a parameter; expected distinct names", path)
             if isinstance(entry, dict):
                 meta[name] = self.section(entry, path, _PARAMETER, ("value",))
                 values[name] = (entry["value"], f"{path}.value")
@@ -251,13 +252,13 @@ class _Builder:
     def automaton(self, raw: dict[str, Any], prefix: str, name: str, *, supervisor: bool) -> HybridAutomaton:
         at = (lambda key: f"{prefix}.{key}" if prefix else key)
         if not raw["modes"]:
-            raise self.fail("no modes declared", at("modes"))
+            raise self.fail("found no modes; expected at least one", at("modes"))
         supermodes, member_of = self.build_supermodes(raw.get("supermodes", {}), raw["modes"], at)
         modes = {mode: self.mode(mode, entry, at(f"modes.{mode}"), member_of.get(mode), supervisor)
                  for mode, entry in raw["modes"].items()}
         initial = raw["initial"]
         if initial not in modes:
-            raise self.fail(f"initial mode {initial!r} is not a mode{did_you_mean(initial, modes)}; "
+            raise self.fail(f"found initial mode {initial!r}, not a mode{did_you_mean(initial, modes)}; "
                             f"expected one of {', '.join(modes)}", at("initial"))
         transitions = tuple(self.transition(i, entry, at(f"transitions[{i}]"), modes)
                             for i, entry in enumerate(raw["transitions"]))
@@ -272,7 +273,7 @@ class _Builder:
         for group, members in raw.items():
             path = at(f"supermodes.{group}")
             if group in modes:
-                raise self.fail(f"supermode {group!r} has the name of a mode; expected a name of its own", path)
+                raise self.fail(f"found supermode {group!r} with the name of a mode; expected a name of its own", path)
             self.check_type(members, list, path)
             for i, member in enumerate(members):
                 self.check_type(member, str, f"{path}[{i}]")
@@ -281,7 +282,7 @@ class _Builder:
                                     f"{did_you_mean(member, modes)}; expected one of {', '.join(modes)}",
                                     f"{path}[{i}]")
                 if member in member_of:
-                    raise self.fail(f"mode {member!r} is in two supermodes: {member_of[member]!r} "
+                    raise self.fail(f"found mode {member!r} in two supermodes: {member_of[member]!r} "
                                     f"and {group!r}; expected one supermode per mode", f"{path}[{i}]")
                 member_of[member] = group
             out[group] = tuple(members)
@@ -289,7 +290,7 @@ class _Builder:
 
     def mode(self, name: str, raw: Any, path: str, supermode: str | None, supervisor: bool) -> Mode:
         if not name:
-            raise self.fail("empty mode name; expected an identifier", path)
+            raise self.fail("found an empty mode name; expected an identifier", path)
         keys = _MODE if supervisor else _PLANNER_MODE
         raw = self.section(raw if raw is not None else {}, path, keys,
                            ("controller", "design") if supervisor else ())
@@ -329,7 +330,7 @@ class _Builder:
     def pole(self, value: Any, path: str) -> complex:
         if isinstance(value, list):
             if len(value) != 2:
-                raise self.fail(f"a complex pole is [real, imaginary], found {len(value)} entries", path)
+                raise self.fail(f"found a complex pole of {len(value)} entries; expected [real, imaginary]", path)
             return complex(self.number(value[0], f"{path}[0]"), self.number(value[1], f"{path}[1]"))
         return complex(self.number(value, path))
 
@@ -341,7 +342,7 @@ class _Builder:
                                 f"expected one of {', '.join(modes)}", f"{path}.{end}")
         priority = raw.get("priority", 1)
         if priority < 1:
-            raise self.fail(f"priority must be 1 or more (1 is tried first), found {priority}",
+            raise self.fail(f"found priority {priority}; expected 1 or more (1 is tried first)",
                             f"{path}.priority")
         event = raw.get("event")
         if event is not None:
@@ -353,7 +354,7 @@ class _Builder:
                                   variables=self.variables, constants=self.constants,
                                   hysteresis=hysteresis)
         elif hysteresis:
-            raise self.fail("hysteresis without a guard has nothing to tighten", f"{path}.hysteresis")
+            raise self.fail("found hysteresis without a guard; expected a guard for it to tighten", f"{path}.hysteresis")
         return Transition(index=index, source=raw["source"], target=raw["target"], guard=guard,
                           priority=priority, event=event, where=self.where(path))
 
@@ -364,7 +365,7 @@ class _Builder:
         out = {}
         for unit, amount in raw.items():
             if unit not in units:
-                raise self.fail(f"no variable has unit {unit!r}{did_you_mean(unit, units)}; "
-                                f"units are {', '.join(sorted(units))}", f"{path}.{unit}")
+                raise self.fail(f"found unit {unit!r}, which no variable has{did_you_mean(unit, units)}; "
+                                f"expected one of {', '.join(sorted(units))}", f"{path}.{unit}")
             out[unit] = self.number(amount, f"{path}.{unit}", low=0.0)
         return MappingProxyType(out)

@@ -52,7 +52,8 @@ def resolve_parameters(values: Mapping[str, tuple[float | str, str]], *,
             return
         if name in stack:
             cycle = " -> ".join(stack[stack.index(name):] + (name,))
-            raise SpecError(f"parameters depend on each other in a cycle: {cycle}",
+            raise SpecError(f"found parameters that depend on each other in a cycle: {cycle}; expected an order "
+                            "in which each is defined from those before it",
                             where=locate(values[name][1]))
         value, path = values[name]
         if not isinstance(value, str):

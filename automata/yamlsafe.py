@@ -140,10 +140,10 @@ def read_file(path: str | Path, *, what: str, max_bytes: int = MAX_BYTES) -> str
                                 where=where)
             data = handle.read(max_bytes + 1)
     except FileNotFoundError:
-        raise SpecError(f"no such {what} file (expected an existing file)",
+        raise SpecError(f"no such {what} file: found nothing at this path; expected an existing file",
                         where=_short(where)) from None
     except OSError as exc:
-        raise SpecError(f"cannot read the {what}: {exc.strerror or exc}; expected a readable file",
+        raise SpecError(f"cannot read the {what}: found {exc.strerror or exc}; expected a readable file",
                         where=_short(where)) from None
     if len(data) > max_bytes:
         raise SpecError(f"file too large: found more than {max_bytes} bytes, the limit is {max_bytes}",
@@ -222,11 +222,11 @@ def load_yaml(text: str, *, source: str = "<string>", max_bytes: int = MAX_BYTES
         mark = exc.problem_mark or exc.context_mark
         line = f":{mark.line + 1}" if mark is not None else ""
         problem = exc.problem or exc.context or "cannot parse"
-        raise SpecError(f"malformed YAML: {problem}", where=f"{source}{line}") from None
+        raise SpecError(f"malformed YAML: found {problem}; expected YAML text", where=f"{source}{line}") from None
     except yaml.YAMLError as exc:  # the C reader's ReaderError carries no mark
-        raise SpecError(f"malformed YAML: {exc}", where=source) from None
+        raise SpecError(f"malformed YAML: found {exc}; expected YAML text", where=source) from None
     except RecursionError:
-        raise SpecError("malformed YAML: nested too deeply", where=source) from None
+        raise SpecError("malformed YAML: found nesting too deep to read; expected fewer levels", where=source) from None
     finally:
         composer.dispose()
     builder = _Builder(source, max_nodes, max_depth)
@@ -271,16 +271,16 @@ class _Builder:
     def build(self, node: yaml.Node, path: str, depth: int) -> Any:
         self.count += 1
         if self.count > self.max_nodes:
-            raise self.fail(f"document expands to more than {self.max_nodes} nodes "
-                            "(an alias bomb?)", node, path)
+            raise self.fail(f"found a document that expands to more than {self.max_nodes} nodes "
+                            "(an alias bomb?); the limit is {self.max_nodes}", node, path)
         if depth > self.max_depth:
-            raise self.fail(f"nested deeper than {self.max_depth} levels", node, path)
+            raise self.fail(f"found nesting deeper than {self.max_depth} levels; the limit is {self.max_depth}", node, path)
         if path:
             self.lines.setdefault(path, node.start_mark.line + 1)
         if isinstance(node, yaml.ScalarNode):
             return self.scalar(node, path)
         if id(node) in self.open:
-            raise self.fail("recursive alias: a collection contains itself", node, path)
+            raise self.fail("found a recursive alias (a collection contains itself); expected a tree", node, path)
         self.open.add(id(node))
         if isinstance(node, yaml.MappingNode):
             self.check_tag(node, path, "map")
@@ -293,22 +293,23 @@ class _Builder:
 
     def check_tag(self, node: yaml.Node, path: str, *allowed: str) -> None:
         if node.tag not in {_TAG + name for name in allowed}:
-            raise self.fail(f"tag {node.tag!r} is not allowed here; expected plain YAML", node, path)
+            raise self.fail(f"found the tag {node.tag!r}; expected plain YAML", node, path)
 
     def mapping(self, node: yaml.MappingNode, path: str, depth: int) -> dict[str, Any]:
         out: dict[str, Any] = {}
         first: dict[str, int] = {}
         for key_node, value_node in node.value:
             if not isinstance(key_node, yaml.ScalarNode):
-                raise self.fail("mapping keys must be plain scalars, found a "
-                                f"{'mapping' if isinstance(key_node, yaml.MappingNode) else 'list'}",
+                raise self.fail("found a "
+                                f"{'mapping' if isinstance(key_node, yaml.MappingNode) else 'list'} as a mapping key; "
+                                "expected a plain scalar",
                                 key_node, path)
             self.check_tag(key_node, path, "str", "int", "float", "bool", "null")
             key = str(key_node.value)
             child = f"{path}.{key}" if path else key
             line = key_node.start_mark.line + 1
             if key in first:
-                raise self.fail(f"duplicate key {key!r} (first at line {first[key]}); expected each key "
+                raise self.fail(f"found the key {key!r} twice (first at line {first[key]}); expected each key "
                                 "once in a mapping", key_node, child)
             first[key] = line
             self.lines[child] = line
@@ -322,31 +323,31 @@ class _Builder:
             return text
         if kind == "null":
             if not re.fullmatch(r"~|null|Null|NULL|", text):
-                raise self.fail(f"{text!r} is not null", node, path)
+                raise self.fail(f"found {text!r}; expected null or ~", node, path)
             return None
         if kind == "bool":
             if text not in ("true", "True", "TRUE", "false", "False", "FALSE"):
-                raise self.fail(f"{text!r} is not a boolean; expected true or false", node, path)
+                raise self.fail(f"found {text!r}; expected true or false", node, path)
             return text.lower() == "true"
         if kind == "int":
             try:
                 value = int(text, 0) if text.startswith(("0o", "0x")) else int(text, 10)
             except ValueError:
-                raise self.fail(f"{text!r} is not an integer", node, path) from None
+                raise self.fail(f"found {text!r}; expected an integer", node, path) from None
             if abs(value) > _LARGEST_INT:
-                raise self.fail(f"integer of {len(str(abs(value)))} digits overflows a float; "
+                raise self.fail(f"found an integer of {len(str(abs(value)))} digits, which overflows a float; "
                                 "expected a finite number", node, path)
             return value
         if kind == "float":
             lowered = text.lower().lstrip("+-")
             if lowered in (".inf", ".nan"):
-                raise self.fail(f"non-finite number {text!r}; expected a finite number", node, path)
+                raise self.fail(f"found the non-finite number {text!r}; expected a finite number", node, path)
             try:
                 value = float(text)
             except ValueError:
-                raise self.fail(f"{text!r} is not a number", node, path) from None
+                raise self.fail(f"found {text!r}; expected a number", node, path) from None
             if not math.isfinite(value):
-                raise self.fail(f"non-finite number {text!r} (overflows a float); "
+                raise self.fail(f"found {text!r}, which overflows a float; "
                                 "expected a finite number", node, path)
             return value
-        raise self.fail(f"tag {node.tag!r} is not allowed here; expected plain YAML", node, path)
+        raise self.fail(f"found the tag {node.tag!r}; expected plain YAML", node, path)

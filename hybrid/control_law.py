@@ -169,6 +169,6 @@ def positive_setting(mode, spec, key: str) -> float:
     """The setting ``key`` of ``mode`` as a positive finite float (located SpecError otherwise)."""
     value = mode.settings[key]
     if not (is_finite_number(value) and value > 0):
-        raise SpecError(f"setting {key!r} must be a positive number, found {value!r}",
+        raise SpecError(f"setting {key!r}: found {value!r}, expected a positive number",
                         where=spec.where(f"modes.{mode.name}.settings.{key}"))
     return float(value)

@@ -100,7 +100,7 @@ def translation_settings(mode, spec) -> tuple[float, float]:
     """
     if mode.design is None or tuple(mode.design.axes) != ("x", "y"):
         found = None if mode.design is None else list(mode.design.axes)
-        raise SpecError(f"controller {mode.controller!r} needs a design on axes [x, y], found {found}",
+        raise SpecError(f"controller {mode.controller!r}: found a design on axes {found}, expected one on [x, y]",
                         where=spec.where(f"modes.{mode.name}.design"))
     gain = mode.design.gain
     values = {"speed_floor": 0.05, "omega_gain": float(gain[0, 2])}

@@ -154,7 +154,7 @@ class ClosedLoop:
             lag = self.realism.steering_lag
             substeps = 1 if lag <= 0.0 else max(1, math.ceil(self.dt / lag))
         elif isinstance(substeps, bool) or not isinstance(substeps, int) or substeps < 1:
-            raise SimulationError(f"substeps must be a positive integer, found {substeps!r}", where="substeps")
+            raise SimulationError(f"found substeps = {substeps!r}; expected a positive integer", where="substeps")
         self._advance = self._stepper(integrator, substeps)
         self.reference = plan.reference()
         self.sampler = ReferenceSampler(self.reference)

@@ -62,7 +62,7 @@ def start_speed(robot, spec, mode) -> float:
         If ``n`` is not a parameter or ``eta_ref_factor`` is not a positive number.
     """
     if "n" not in spec.parameters:
-        raise SpecError("controller 'start' needs the parameter 'n' (the rest guard |eta| >= n)",
+        raise SpecError("controller 'start': found no parameter 'n'; expected it (the rest guard |eta| >= n)",
                         where=spec.where("parameters"))
     factor = positive_setting(mode, spec, "eta_ref_factor") if "eta_ref_factor" in mode.settings else 2.0
     wheelbase = math.hypot(robot.xs[0] - robot.xs[1], robot.ys[0] - robot.ys[1])

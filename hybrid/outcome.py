@@ -45,7 +45,7 @@ def goal_tolerance(spec) -> dict[str, float]:
     if given is None:
         return dict(GOAL_TOLERANCE)
     if not isinstance(given, Mapping):
-        raise SpecError(f"goal_tolerance must be a mapping {{position: m, heading: rad}}, found {given!r}",
+        raise SpecError(f"goal_tolerance: found {given!r}, expected a mapping {{position: m, heading: rad}}",
                         where=spec.where("simulation.goal_tolerance"))
     out = dict(GOAL_TOLERANCE)
     for key, value in given.items():
@@ -54,7 +54,7 @@ def goal_tolerance(spec) -> dict[str, float]:
             raise SpecError(f"unknown goal_tolerance key {key!r}; expected one of {sorted(GOAL_TOLERANCE)}",
                             where=where)
         if not (is_finite_number(value) and value > 0):
-            raise SpecError(f"goal_tolerance.{key} must be a positive number, found {value!r}", where=where)
+            raise SpecError(f"goal_tolerance.{key}: found {value!r}, expected a positive number", where=where)
         out[key] = float(value)
     return out
 
@@ -72,7 +72,7 @@ def branicky_tolerance(spec) -> float:
 
     value = spec.simulation.get("branicky_tolerance", BRANICKY_TOLERANCE)
     if not (is_finite_number(value) and value >= 0):
-        raise SpecError(f"branicky_tolerance must be a non-negative number (units of V), found {value!r}",
+        raise SpecError(f"branicky_tolerance: found {value!r}, expected a non-negative number (units of V)",
                         where=spec.where("simulation.branicky_tolerance"))
     return float(value)
 

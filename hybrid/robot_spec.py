@@ -92,12 +92,13 @@ def _wheel(entry: Any, k: int, where) -> tuple[str, float, float]:
     cartesian = "x" in entry or "y" in entry
     polar = "l" in entry or "gamma" in entry
     if cartesian == polar:
-        raise SpecError("give the wheel position as x and y, or as l and gamma (exactly one pair)",
+        raise SpecError(f"found the keys {', '.join(sorted(k for k in entry if k in ('x', 'y', 'l', 'gamma'))) or 'none'}; "
+                        "expected the wheel position as x and y, or as l and gamma (exactly one pair)",
                         where=where(path))
     keys = ("x", "y") if cartesian else ("l", "gamma")
     for key in keys:
         if key not in entry:
-            raise SpecError(f"missing key {key!r} (position given as {keys[0]}, {keys[1]})", where=where(path))
+            raise SpecError(f"missing key {key!r}: found {key!r} absent; expected both {keys[0]} and {keys[1]}", where=where(path))
     a = number(entry[keys[0]], f"{path}.{keys[0]}", where, nonnegative=not cartesian)
     b = number(entry[keys[1]], f"{path}.{keys[1]}", where)
     x, y = (a, b) if cartesian else (a * math.cos(b), a * math.sin(b))
@@ -129,14 +130,14 @@ def parse_robot(spec: Any) -> dict[str, Any]:
     wheels = section.get("wheels")
     if not isinstance(wheels, list) or len(wheels) != 4:
         found = f"{len(wheels)} wheels" if isinstance(wheels, list) else repr(wheels)
-        raise SpecError(f"a {kind} robot needs a list of 4 wheels (1 front-left, 2 rear-left, "
-                        f"3 front-right, 4 rear-right), found {found}", where=where("robot.wheels"))
+        raise SpecError(f"a {kind} robot: found {found}, expected a list of 4 wheels (1 front-left, "
+                        f"2 rear-left, 3 front-right, 4 rear-right)", where=where("robot.wheels"))
     parsed = [_wheel(entry, k, where) for k, entry in enumerate(wheels)]
     for k, (name, x, y) in enumerate(parsed):
         for m in range(k):
             if math.hypot(x - parsed[m][1], y - parsed[m][2]) < COINCIDE_TOL:
                 raise SpecError(f"wheel {k + 1} ({name}) coincides with wheel {m + 1} ({parsed[m][0]}) "
-                                f"at ({x:g}, {y:g}); wheel positions must differ",
+                                f"at ({x:g}, {y:g}): found them together; expected distinct wheel positions",
                                 where=where(f"robot.wheels[{k}]"))
     out["names"] = tuple(p[0] for p in parsed)
     out["xs"] = tuple(p[1] for p in parsed)

@@ -51,7 +51,7 @@ def _load(spec, trajectory):
 
 def _positive(value, name: str, where: str) -> float:
     if not (is_finite_number(value) and value > 0):
-        raise SimulationError(f"{name} must be a positive number, found {value!r}", where=where)
+        raise SimulationError(f"{name}: found {value!r}, expected a positive number", where=where)
     return float(value)
 
 
@@ -126,7 +126,7 @@ def simulate(spec, trajectory, *, plant: str | None = None, seed: int | None = N
     branicky_tolerance(spec)
     if seed is not None:
         if isinstance(seed, bool) or not isinstance(seed, int) or seed < 0:
-            raise SimulationError(f"seed must be a non-negative integer, found {seed!r}", where="--seed")
+            raise SimulationError(f"found seed {seed!r}; expected a non-negative integer", where="--seed")
         from dataclasses import replace
 
         realism = replace(realism, seed=seed)

@@ -90,7 +90,19 @@ _atan2, _cos, _sin, _hypot = math.atan2, math.cos, math.sin, math.hypot      # t
 
 class InputError(ValueError):
     """A measurement or reference component given to :meth:`Supervisor.step` is not a finite
-    number of magnitude at most :data:`MAX_INPUT`."""
+    number of magnitude at most :data:`MAX_INPUT`.
+
+    Parameters
+    ----------
+    message : str
+        What was found and what was expected.
+    where : str
+        The component: ``Supervisor.step: measurement.pose[2] (theta)``.
+    """
+
+    def __init__(self, message: str, *, where: str) -> None:
+        self.message, self.where = message, where
+        super().__init__(f"{where}: {message}")
 
 
 @dataclass(frozen=True)
@@ -267,7 +279,7 @@ class Supervisor:
         self.torques = bool(torques)
         rate = spec.simulation.get("control_rate", 50.0)
         if not (is_finite_number(rate) and rate > 0):
-            raise SpecError(f"control_rate must be a positive number (Hz), found {rate!r}",
+            raise SpecError(f"control_rate: found {rate!r}, expected a positive number (Hz)",
                             where=spec.where("simulation.control_rate"))
         self.dt = 1.0 / float(rate)
         self._controllers, self._lyapunov = {}, {}
@@ -311,6 +323,7 @@ class Supervisor:
         self._pending: frozenset[str] = frozenset()
         self._wheel_command: list[float] = []
         self._switches: list[SwitchEvent] = []
+        self._checked: tuple = (None, None, None)  # the reference's rest/start poses last found finite
 
     @property
     def mode(self) -> str:
@@ -385,14 +398,19 @@ class Supervisor:
         InputError
             A ``ValueError``: a component of the measurement (``pose``,
             ``beta``, ``twist``, ``variables``) or of the reference (``pose``,
-            ``velocity``, ``acceleration``) is NaN, infinite or of magnitude
+            ``velocity``, ``acceleration``, ``rest_pose``, ``start_pose``,
+            ``start_direction``) or ``t`` is NaN, infinite or of magnitude
             beyond :data:`MAX_INPUT`; the message names it. The supervisor is
             left as it was.
         """
         values, ref_values, variables = measurement.values, reference.values, measurement.variables
         # one call over every input: not <= for NaN, inf, or any component beyond the bound
-        if not math.hypot(*values, *ref_values, *variables.values()) <= MAX_INPUT:
-            _check_inputs(measurement, reference)
+        if not math.hypot(t, *values, *ref_values, *variables.values()) <= MAX_INPUT:
+            _check_inputs(t, measurement, reference)
+        poses = reference.rest_pose, reference.start_pose, reference.start_direction
+        if poses[0] is not self._checked[0] or poses[1] is not self._checked[1] or poses[2] is not self._checked[2]:
+            _check_poses(poses)                  # new objects only: the sampler reuses them between events
+            self._checked = poses
         raised = self._events.intersection(reference.events) if reference.events else None
         if raised:
             self._pending = raised
@@ -517,19 +535,35 @@ _REFERENCED = (("pose", ("x", "y", "theta")), ("velocity", ("x_dot", "y_dot", "t
                ("acceleration", ("x_ddot", "y_ddot", "theta_ddot")))
 
 
-def _check_inputs(measurement: Measurement, reference: ReferenceSample) -> None:
+def _check_inputs(t: float, measurement: Measurement, reference: ReferenceSample) -> None:
     """Raise :class:`InputError` for the first input component that is not a finite number of
     magnitude at most :data:`MAX_INPUT` (the slow path of :meth:`Supervisor.step`'s check)."""
-    found = []
+    found = [("t", t)]
     for owner, record, fields in (("measurement", measurement, _MEASURED), ("reference", reference, _REFERENCED)):
         for field, names in fields:
             values = as_floats(getattr(record, field))
             found += [(f"{owner}.{field}[{k}] ({name})", v) for k, (name, v) in enumerate(zip(names, values))]
     found += [(f"measurement.variables[{name!r}]", v) for name, v in measurement.variables.items()]
+    _refuse_any(found)
+
+
+def _check_poses(poses) -> None:
+    """:class:`InputError` unless the reference's ``rest_pose``, ``start_pose`` and
+    ``start_direction`` (each None or 2 to 3 numbers) are finite and at most :data:`MAX_INPUT`."""
+    found = []
+    for name, pose in zip(("rest_pose", "start_pose", "start_direction"), poses):
+        if pose is not None:
+            found += [(f"reference.{name}[{k}]", v) for k, v in enumerate(as_floats(pose))]
+    _refuse_any(found)
+
+
+def _refuse_any(found) -> None:
+    """:class:`InputError` for the first ``(label, value)`` that is not finite or beyond :data:`MAX_INPUT`."""
     for label, value in found:
         value = float(value)
         if not math.isfinite(value):
-            raise InputError(f"Supervisor.step: {label} is {value}; expected a finite number")
+            raise InputError(f"found {value}; expected a finite number", where=f"Supervisor.step: {label}")
         if abs(value) > MAX_INPUT:
-            raise InputError(f"Supervisor.step: {label} is {value:g}, beyond the plausible magnitude "
-                             f"{MAX_INPUT:g}; expected a finite number of magnitude at most {MAX_INPUT:g}")
+            raise InputError(f"found {value:g}, beyond the plausible magnitude {MAX_INPUT:g}; "
+                             f"expected a finite number of magnitude at most {MAX_INPUT:g}",
+                             where=f"Supervisor.step: {label}")

@@ -144,11 +144,11 @@ class TrackingController:
         given = mode.settings.get("pair", [1, 2])
         pair = tuple(given) if isinstance(given, (list, tuple)) else None
         if pair not in ((1, 2), (3, 4)):
-            raise SpecError(f"pair must be two wheels on one side ([1, 2] or [3, 4]), found {given!r}",
+            raise SpecError(f"pair: found {given!r}, expected two wheels on one side ([1, 2] or [3, 4])",
                             where=spec.where(f"modes.{mode.name}.settings.pair"))
         if mode.design is None or tuple(mode.design.axes) != ("x", "y", "theta"):
             found = None if mode.design is None else list(mode.design.axes)
-            raise SpecError(f"feedback_linearization needs a design on axes [x, y, theta], found {found}",
+            raise SpecError(f"feedback_linearization: found a design on axes {found}, expected one on [x, y, theta]",
                             where=spec.where(f"modes.{mode.name}.design"))
         self.pair = pair
         self.robot = robot

@@ -65,8 +65,8 @@ class _Reader:
                                 f"(expected one of {', '.join(keys)})")
         for key in required:
             if key not in value:
-                raise self.fail(path or "(document)", f"missing required key {key!r} (expected the keys "
-                                f"{', '.join(required)})")
+                raise self.fail(path or "(document)", f"missing required key {key!r}: found the keys "
+                                f"{', '.join(map(str, value)) or 'none'}; expected the keys {', '.join(required)}")
         return value
 
     def number(self, value: Any, path: str, limit: float | None = None, unit: str = "") -> float:
@@ -77,7 +77,7 @@ class _Reader:
             number = float(value)      # the YAML loader already refuses .nan, .inf, 1e999
         except OverflowError:
             digits = str(value)
-            raise self.fail(path, f"integer of {len(digits)} digits overflows a float; "
+            raise self.fail(path, f"found an integer of {len(digits)} digits, which overflows a float; "
                             "expected a finite number") from None
         if limit is not None and not abs(number) <= limit:
             raise self.fail(path, f"found {number:g}{unit}, expected a value in [{-limit:g}, {limit:g}]{unit}")
@@ -92,14 +92,14 @@ class _Reader:
                                 f"found a list of {len(value)}")
             lo, hi = (self.number(v, f"{path}[{i}]") for i, v in enumerate(value))
             if lo > hi:
-                raise self.fail(path, f"interval [{lo:g}, {hi:g}] has min > max")
+                raise self.fail(path, f"found the interval [{lo:g}, {hi:g}]; expected min <= max")
             interval = Interval(lo, hi)
         else:
             interval = Interval.point(self.number(value, path))
         if interval.lo < 0:
-            raise self.fail(path, f"negative {what} {interval}; expected a value >= 0")
+            raise self.fail(path, f"found a negative {what} {interval}; expected a value >= 0")
         if positive and interval.lo == 0:
-            raise self.fail(path, f"{what} {interval} must be positive")
+            raise self.fail(path, f"found {what} {interval}; expected a positive value")
         low, high = bounds
         for end in (interval.lo, interval.hi):
             if not (low <= end <= high or (end == 0 and not positive)):
@@ -150,7 +150,7 @@ def parse_trajectory(path_or_text: str | Path) -> TrajectoryPlan:
     top = read.mapping(doc.data, "", TOP_KEYS, required=("hybridctl_trajectory", "waypoints"))
     version = top["hybridctl_trajectory"]
     if isinstance(version, bool) or version != FORMAT_VERSION:
-        raise read.fail("hybridctl_trajectory", f"unsupported format version {version!r}; "
+        raise read.fail("hybridctl_trajectory", f"unsupported format version: found {version!r}, "
                         f"expected {FORMAT_VERSION}")
     default_name = Path(doc.source).stem if doc.source != "<string>" else "trajectory"
     name = read.text(top.get("name", default_name), "name")
@@ -165,7 +165,7 @@ def parse_trajectory(path_or_text: str | Path) -> TrajectoryPlan:
     if not isinstance(raw, list):
         raise read.fail("waypoints", f"expected a list of waypoints, found {_kind(raw)}")
     if len(raw) < 2:
-        raise read.fail("waypoints", f"a trajectory needs at least two waypoints, found {len(raw)}")
+        raise read.fail("waypoints", f"found {len(raw)} waypoint(s); expected at least two")
     if len(raw) > MAX_WAYPOINTS:
         raise read.fail("waypoints", f"too many waypoints: found {len(raw)}, the limit is {MAX_WAYPOINTS}")
     waypoints, timing = [], []
@@ -184,8 +184,8 @@ def parse_trajectory(path_or_text: str | Path) -> TrajectoryPlan:
         if k == 0:
             for key in ("speed", "time"):
                 if key in entry:
-                    raise read.fail(f"{path}.{key}", f"the first waypoint starts the trajectory; "
-                                    f"{key} belongs to the waypoint a leg arrives at")
+                    raise read.fail(f"{path}.{key}", f"found {key} on the first waypoint, which starts the "
+                                    f"trajectory; expected it on a waypoint a leg arrives at")
         elif "time" in entry:
             timing.append((None, read.amount(entry["time"], f"{path}.time", "duration",
                                              positive=True)))
@@ -195,11 +195,12 @@ def parse_trajectory(path_or_text: str | Path) -> TrajectoryPlan:
         elif default_speed is not None:
             timing.append((default_speed, None))
         else:
-            raise read.fail(path, "the leg into this waypoint needs speed: or time: "
-                            "(or give a top-level speed:)")
+            raise read.fail(path, "the leg into this waypoint: found neither speed: nor time:; "
+                            "expected one of them (or a top-level speed:)")
         if k > 0 and math.hypot(x - waypoints[-1].x, y - waypoints[-1].y) < MIN_LEG:
-            raise read.fail(path, f"repeats waypoints[{k - 1}] at ({x:g}, {y:g}): a leg of zero "
-                            f"length has zero duration; to rest there use stop: on waypoints[{k - 1}]")
+            raise read.fail(path, f"found a repeat of waypoints[{k - 1}] at ({x:g}, {y:g}): a leg of zero "
+                            f"length has zero duration; expected a new point (to rest there use stop: on "
+                            f"waypoints[{k - 1}])")
         waypoints.append(Waypoint(x, y, heading, rest))
     plan = _build(read, name, description, waypoints, timing, startup, stop)
     start = top.get("start")
@@ -238,8 +239,8 @@ def _build(read: _Reader, name: str, description: str, waypoints: list[Waypoint]
                             "or closer to the origin)") from None
         if geometry.min_stretch < 0.2:
             raise read.fail(f"waypoints[{first}]", f"the path from waypoints[{first}] to "
-                            f"waypoints[{last}] doubles back on itself (a cusp); "
-                            "add waypoints or a stop where it turns")
+                            f"waypoints[{last}] doubles back on itself: found a cusp; "
+                            "expected more waypoints or a stop where it turns")
         paths.append(geometry)
         arrival = geometry.evaluate(geometry.length)[2]
         for j, length in enumerate(geometry.leg_lengths):
@@ -254,14 +255,14 @@ def _build(read: _Reader, name: str, description: str, waypoints: list[Waypoint]
                           stop=stop, description=description, paths=tuple(paths))
     total = plan.longest_duration
     if not total <= MAX_PLAN_DURATION:
-        raise read.fail("waypoints", f"the plan would last {total:.6g} s (legs at their speeds, rests "
+        raise read.fail("waypoints", f"found a plan that would last {total:.6g} s (legs at their speeds, rests "
                         f"and phases), the limit is {MAX_PLAN_DURATION:g} s; expected a shorter plan "
                         "(split it, or raise the speeds)")
     for number, (first, last) in enumerate(plan.segments):
         cruise = plan.cruise_duration(number)
         if cruise.lo < -1e-9:
             raise read.fail(f"waypoints[{last}]", f"the segment waypoints[{first}]..[{last}] is "
-                            f"too short for phases startup {startup} s and stop {stop} s: its "
-                            f"constant_speed phase would last {cruise.lo:.3g} s; give its legs "
-                            "more time (a lower speed: or a longer time:) or shorten the phases")
+                            f"too short for phases startup {startup} s and stop {stop} s: found its "
+                            f"constant_speed phase would last {cruise.lo:.3g} s; expected legs with more time (a "
+                            "lower speed: or a longer time:) or shorter phases")
     return plan

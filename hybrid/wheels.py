@@ -192,7 +192,7 @@ def load_wheelset(source: Any) -> WheelSet:
     check_keys(data, ("hybridctl_wheelset", "name", "description", "wheels"), "", where)
     version = data.get("hybridctl_wheelset", FORMAT_VERSION)
     if isinstance(version, bool) or version != FORMAT_VERSION:
-        raise SpecError(f"unsupported wheel-set format {version!r}; expected {FORMAT_VERSION}",
+        raise SpecError(f"unsupported wheel-set format: found {version!r}, expected {FORMAT_VERSION}",
                         where=where("hybridctl_wheelset"))
     wheels = data.get("wheels")
     if not isinstance(wheels, list) or not wheels:
@@ -211,7 +211,7 @@ def _wheel(entry: Any, k: int, where) -> Wheel:
     check_keys(entry, ("kind", "name", "x", "y", "radius") + _KEYS[kind], path, where)
     for key in ("x", "y") + _REQUIRED[kind]:
         if key not in entry:
-            raise SpecError(f"a {kind} wheel needs {key!r}", where=where(path))
+            raise SpecError(f"a {kind} wheel: found no {key!r}; expected the keys {', '.join(('x', 'y') + _REQUIRED[kind])}", where=where(path))
     values = {key: number(entry[key], f"{path}.{key}", where) for key in ("x", "y", "angle") if key in entry}
     if "offset" in entry:
         values["offset"] = number(entry["offset"], f"{path}.offset", where, positive=True)
@@ -220,6 +220,6 @@ def _wheel(entry: Any, k: int, where) -> Wheel:
     if "roller" in entry:
         values["roller"] = number(entry["roller"], f"{path}.roller", where)
         if not abs(values["roller"]) < math.pi / 2:
-            raise SpecError(f"a Swedish roller angle must lie in (-pi/2, pi/2), found {values['roller']!r}",
+            raise SpecError(f"found a Swedish roller angle {values['roller']!r}; expected one in (-pi/2, pi/2)",
                             where=where(f"{path}.roller"))
     return Wheel(kind, name=str(entry.get("name", f"wheel{k + 1}")), **values)

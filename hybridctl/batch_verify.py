@@ -64,11 +64,12 @@ def expand(values: list[str]) -> list[str]:
         if _folder(path):
             found = sorted(str(p) for p in path.iterdir() if p.suffix in (".yaml", ".yml") and p.is_file())
             if not found:
-                raise VerificationError(f"directory {value!r} holds no .yaml or .yml plans", where="TRAJECTORY")
+                raise VerificationError(f"found no .yaml or .yml plans in the directory {value!r}; "
+                                        "expected at least one", where="TRAJECTORY")
         elif not path.exists() and _GLOB & set(value):
             found = sorted(p for p in glob.glob(value, recursive=True) if Path(p).is_file())
             if not found:
-                raise VerificationError(f"pattern {value!r} matches no file", where="TRAJECTORY")
+                raise VerificationError(f"found no file matching the pattern {value!r}; expected at least one", where="TRAJECTORY")
         else:
             found = [value]
         out += [p for p in found if p not in out]
@@ -138,7 +139,8 @@ def run_batch(args: argparse.Namespace, values: list[str]) -> int:
 
     for name in SINGLE_ONLY:
         if getattr(args, name, None):
-            raise VerificationError(f"--{name} checks one plan; a batch of plans does not take it",
+            raise VerificationError(f"found --{name} with a batch of plans; expected one plan (--{name} "
+                                    "checks one)",
                                     where=f"--{name}")
     _spec(args.spec)  # an invalid spec: exit 2 before any plan runs
     plans = expand(values)

@@ -34,7 +34,7 @@ def _embedded(folder: str) -> dict[str, Path]:
 def _named(folder: str, what: str, name: str) -> Path:
     known = _embedded(folder)
     if name not in known:
-        raise HybridctlError(f"no embedded {what} {name!r}; expected one of {sorted(known)}")
+        raise HybridctlError(f"found no embedded {what} {name!r}; expected one of {sorted(known)}", where=name)
     return known[name]
 
 

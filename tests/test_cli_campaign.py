@@ -107,10 +107,10 @@ def test_interrupt_leaves_the_rows_and_resume_completes(finished, tmp_path, monk
 
 @pytest.mark.parametrize(("args", "fragment"), [
     (["--resume"], "--out: "),
-    (["--seed", "9", "--resume"], "holds another campaign (seed 5, this one 9)"),
+    (["--seed", "9", "--resume"], "holds another campaign: found seed 5, expected 9"),
     (["--run", "4"], "--run: expected a run between 0 and 3, found 4"),
     (["--workers", "0"], "--workers: expected a positive number of workers"),
-    (["--run", "1", "--plot"], "--run: --run replays one run and writes nothing"),
+    (["--run", "1", "--plot"], "--run: found --run with --out, --resume or --plot; expected --run alone"),
 ])
 def test_bad_options_exit_2_and_write_nothing(finished, tmp_path, capsys, args, fragment):
     folder, out = finished
@@ -132,7 +132,7 @@ def test_a_bad_campaign_file_is_located_and_nothing_is_written(tmp_path, capsys,
     assert main(["campaign", "bad.yaml"]) == 2
     err = capsys.readouterr().err
     assert err.startswith("hybridctl campaign: error: bad.yaml:9: perturbations.realism.steering_lag.grid[1]: "
-                          "-0.05 is outside the range [0, inf)"), err
+                          "found -0.05; expected a value of realism.steering_lag in [0, inf)"), err
     assert sorted(p.name for p in tmp_path.iterdir()) == ["bad.yaml"]
 
 
@@ -140,7 +140,7 @@ def test_an_output_folder_of_other_files_is_refused(finished, tmp_path, capsys):
     folder, _ = finished
     (tmp_path / "notes.txt").write_text("keep me\n", encoding="utf-8")
     assert main(["campaign", str(folder / "tiny.yaml"), "--out", str(tmp_path)]) == 2
-    assert "holds files that are not a campaign's output" in capsys.readouterr().err
+    assert "that are not a campaign's output (notes.txt); expected an empty folder" in capsys.readouterr().err
     assert sorted(p.name for p in tmp_path.iterdir()) == ["notes.txt"]
 
 
@@ -172,9 +172,9 @@ def test_batch_verify_a_directory_exit_status_is_the_worst_verdict(tmp_path, cap
 
 def test_batch_verify_refuses_single_plan_options_and_empty_patterns(tmp_path, capsys):
     assert main(["verify", str(PLANS / "straight.yaml"), "straight", "--explain"]) == 2
-    assert "--explain: --explain checks one plan" in capsys.readouterr().err
+    assert "--explain: found --explain with a batch of plans" in capsys.readouterr().err
     assert main(["verify", str(tmp_path / "*.yaml")]) == 2
-    assert "TRAJECTORY: pattern" in capsys.readouterr().err
+    assert "TRAJECTORY: found no file matching the pattern" in capsys.readouterr().err
 
 
 def test_the_shipped_margins_campaign_loads_and_is_small():

@@ -49,7 +49,7 @@ def test_subprocess_exit_codes(specs):
         assert "Traceback" not in bad.stderr
         assert bad.stderr.startswith(f"hybridctl check: error: {specs[name]}:")
     missing = _run("check", "no/such.yaml")
-    assert missing.returncode == 2 and missing.stderr.strip() == "hybridctl check: error: no/such.yaml: no such spec file (expected an existing file)"
+    assert missing.returncode == 2 and missing.stderr.strip() == "hybridctl check: error: no/such.yaml: no such spec file: found nothing at this path; expected an existing file"
 
 
 def test_in_process_exit_codes_and_messages(specs, capsys):
@@ -100,7 +100,7 @@ def test_graph_command(tmp_path, capsys):
                           "  a: {controller: stop, design: {axes: [x], method: place, poles: [-1, -2]}}\n"
                           "initial: a\ntransitions: []\n", encoding="utf-8")
     assert main(["graph", str(no_planner), "--planner"]) == 2
-    assert "the spec has no planner automaton" in capsys.readouterr().err
+    assert "found no planner automaton in the spec" in capsys.readouterr().err
 
 
 def test_graph_output_failure_leaves_nothing(tmp_path, capsys):
@@ -133,27 +133,29 @@ RUNTIME_CASES = [
     ("mass_mismatch: 0.0", "mass_mismatch: -1.5",
      ": simulation.realism.mass_mismatch: expected a number greater than -1, found -1.5"),
     ("control_rate: 50.0", "control_rate: 0",
-     ": simulation.control_rate: control_rate must be a positive number (Hz), found 0"),
+     ": simulation.control_rate: control_rate: found 0, expected a positive number (Hz)"),
     ("goal_tolerance: {position: 0.05,", "goal_tolerance: {position: 0,",
-     ": simulation.goal_tolerance.position: goal_tolerance.position must be a positive number, found 0"),
+     ": simulation.goal_tolerance.position: goal_tolerance.position: found 0, expected a positive number"),
     ("branicky_tolerance: 1.0e-6", "branicky_tolerance: -1.0e-6",
-     ": simulation.branicky_tolerance: branicky_tolerance must be a non-negative number (units of V), found -1e-06"),
+     ": simulation.branicky_tolerance: branicky_tolerance: found -1e-06, expected a non-negative number "
+     "(units of V)"),
     ("plant: kinematic", "plant: kinematc",
      ": simulation.plant: unknown plant 'kinematc'; expected one of ['dynamic', 'kinematic']"),
-    ("duration: 40.0", "duration: -3", ": simulation.duration: duration must be a positive number, found -3"),
+    ("duration: 40.0", "duration: -3", ": simulation.duration: duration: found -3, expected a positive number"),
     ("  plant: kinematic", "  plnt: kinematic", ": simulation.plnt: unknown key 'plnt' (did you mean 'plant'?)"),
     ("trajectory: default ", "trajectory: nosuch ",
-     ": simulation.trajectory: no embedded trajectory 'nosuch'"),
+     ": simulation.trajectory: found no embedded trajectory 'nosuch'"),
     ("settings: {pair: [3, 4]}", "settings: {pair: [1, 3]}",
-     ": modes.q2.settings.pair: pair must be two wheels on one side ([1, 2] or [3, 4]), found [1, 3]"),
+     ": modes.q2.settings.pair: pair: found [1, 3], expected two wheels on one side ([1, 2] or [3, 4])"),
     ("settings: {pair: [1, 2]}", "settings: {pair: 5}",
-     ": modes.q1.settings.pair: pair must be two wheels on one side ([1, 2] or [3, 4]), found 5"),
+     ": modes.q1.settings.pair: pair: found 5, expected two wheels on one side ([1, 2] or [3, 4])"),
     ("settings: {eta_ref_factor: 2.0}", "settings: {eta_ref_factor: -2.0}",
-     ": modes.q0.settings.eta_ref_factor: setting 'eta_ref_factor' must be a positive number, found -2.0"),
+     ": modes.q0.settings.eta_ref_factor: setting 'eta_ref_factor': found -2.0, expected a positive number"),
     ("controller: cross_driving", "controller: cross_drive",
      ": modes.q3.controller: unknown controller kind 'cross_drive'"),
     ("{name: front_left, x: 0.5, y: 0.4}", "{name: front_left, x: 0.5, y: 0.4, l: 1.0}",
-     ": robot.wheels[0]: give the wheel position as x and y, or as l and gamma (exactly one pair)"),
+     ": robot.wheels[0]: found the keys l, x, y; expected the wheel position as x and y, or as l and gamma "
+     "(exactly one pair)"),
 ]
 
 

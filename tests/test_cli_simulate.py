@@ -63,15 +63,15 @@ def test_a_directory_of_other_files_is_never_replaced(tmp_path, capsys, monkeypa
     args = ["simulate", "--trajectory", str(TRAJECTORIES / "straight.yaml"), "--duration", "0.5", "--out"]
     assert main([*args, str(folder)]) == 2
     assert capsys.readouterr().err.splitlines()[0] == (
-        f"hybridctl simulate: error: --out: {str(folder)!r} holds files that are not a simulation's output "
-        "(thesis.tex, trace.csv); not replacing it")
+        f"hybridctl simulate: error: --out: found files in {str(folder)!r} that are not a simulation's output "
+        "(thesis.tex, trace.csv); expected an empty folder or a simulation's own (not replacing it)")
     assert (folder / "thesis.tex").read_text(encoding="utf-8") == "precious"
     monkeypatch.chdir(folder)
     assert main([*args, "."]) == 2  # the working directory is a directory of other files too
-    assert "'.' holds files that are not a simulation's output" in capsys.readouterr().err
+    assert "found files in '.' that are not a simulation's output" in capsys.readouterr().err
     assert sorted(p.name for p in tmp_path.iterdir()) == ["notes"]
     assert main([*args, "/"]) == 2
-    assert "cannot write into the root directory" in capsys.readouterr().err
+    assert "found the root directory; expected a new directory" in capsys.readouterr().err
     assert main([*args, ""]) == 2
     assert "--out: expected a directory name, found an empty one" in capsys.readouterr().err
 
@@ -122,7 +122,7 @@ def test_bad_trajectory_is_a_located_error_without_output(tmp_path, capsys, text
 
 def test_plot_needs_an_output_directory(capsys):
     assert main(["simulate", "--plot"]) == 2
-    assert "--plot needs --out" in capsys.readouterr().err
+    assert "--plot: found --plot without --out" in capsys.readouterr().err
 
 
 def test_plot_without_matplotlib_is_refused_before_the_run(tmp_path, capsys, monkeypatch):
@@ -142,7 +142,7 @@ def test_output_parent_must_exist(tmp_path, capsys):
     out = tmp_path / "missing" / "out"
     assert main(["simulate", "--trajectory", str(TRAJECTORIES / "straight.yaml"), "--duration", "0.5",
                  "--out", str(out)]) == 2
-    assert "does not exist" in capsys.readouterr().err
+    assert "found no parent directory of the output" in capsys.readouterr().err
     assert not (tmp_path / "missing").exists()
 
 

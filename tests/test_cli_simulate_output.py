@@ -61,7 +61,7 @@ def test_a_dir_created_during_the_run_is_not_replaced(tmp_path, monkeypatch, cap
     folder = tmp_path / "out"
     _during_the_run(monkeypatch, folder.mkdir)                 # empty: a rename would silently replace it
     assert main([*ARGS, "--out", str(folder)]) == 2
-    assert "it was created during the run" in capsys.readouterr().err
+    assert "found it created during the run" in capsys.readouterr().err
     assert list(folder.iterdir()) == []
     assert sorted(p.name for p in tmp_path.iterdir()) == ["out"]
 

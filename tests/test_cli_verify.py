@@ -71,7 +71,7 @@ def test_genuine_interval_plan_without_violation_is_unknown_and_says_why(capsys)
 
 
 BAD_TRAJECTORIES = {
-    "stop: [3, 1]": "min > max",
+    "stop: [3, 1]": "found the interval [3, 1]; expected min <= max",
     "stop: -1": "negative rest time",
     "stop: .inf": "non-finite",
     "stop: .nan": "non-finite",
@@ -97,13 +97,13 @@ BAD_SPECS = {
                                "    - {source: stop, target: constant_speed, event: start}\n"},
                               "planner.modes", "planner state 'startup' is not a mode"),
     "event_not_in_supervisor": ({"{source: q4, target: q0, event: start,": "{source: q4, target: q0, event: begin,"},
-                                "transitions", "planner events ['start'] are not events of the supervisor"),
+                                "transitions", "found planner events ['start'] that are not events of the supervisor"),
     "zero_control_rate": ({"control_rate: 50.0": "control_rate: 0"},     # was a ZeroDivisionError traceback
-                          "simulation.control_rate", "control_rate must be a positive number (Hz), found 0"),
+                          "simulation.control_rate", "control_rate: found 0, expected a positive number (Hz)"),
     "negative_control_rate": ({"control_rate: 50.0": "control_rate: -5"},     # the predictor never ended
-                              "simulation.control_rate", "control_rate must be a positive number (Hz), found -5"),
+                              "simulation.control_rate", "control_rate: found -5, expected a positive number (Hz)"),
     "text_control_rate": ({"control_rate: 50.0": "control_rate: fast"},
-                          "simulation.control_rate", "control_rate must be a positive number (Hz), found 'fast'"),
+                          "simulation.control_rate", "control_rate: found 'fast', expected a positive number (Hz)"),
 }
 
 
@@ -118,8 +118,8 @@ def test_bad_specs_are_located_errors(tmp_path, capsys, name):
 
 def test_missing_trajectory_is_a_located_error(capsys):
     code, _, err = _run(capsys, "no_such_trajectory")
-    assert code == 2 and "no embedded trajectory 'no_such_trajectory'" in err
-    assert err.startswith("hybridctl verify: error: TRAJECTORY: no embedded trajectory")
+    assert code == 2 and "no embedded trajectory 'no_such_trajectory'; expected one of" in err
+    assert err.startswith("hybridctl verify: error: TRAJECTORY: found no embedded trajectory")
     code, _, err = _run(capsys, "missing.yaml")
     assert code == 2 and "missing.yaml" in err
 
@@ -133,7 +133,7 @@ def test_composition_export(tmp_path, capsys):
     assert _run(capsys, "straight", "--composition", str(dot))[0] == 0
     assert dot.read_text().startswith("digraph")
     code, _, err = _run(capsys, "straight", "--composition", str(tmp_path / "product.png"))
-    assert code == 2 and "must end in .json or .dot" in err
+    assert code == 2 and "expected a name ending in .json or .dot" in err
 
 
 def test_spec_without_planner(tmp_path, capsys):
@@ -144,7 +144,7 @@ def test_spec_without_planner(tmp_path, capsys):
     path = tmp_path / "no_planner.yaml"
     path.write_text(text[:start] + text[end:])
     code, _, err = _run(capsys, "straight", "--spec", str(path))
-    assert code == 2 and "planner: the spec declares no planner automaton" in err
+    assert code == 2 and "planner: found no planner automaton in the spec" in err
 
 
 def test_mode_without_design_has_no_certificate():
@@ -159,7 +159,7 @@ def test_mode_without_design_has_no_certificate():
     modes = dict(base.automaton.modes)
     modes["q0"] = replace(modes["q0"], design=None)
     broken = replace(base, automaton=replace(base.automaton, modes=MappingProxyType(modes)))
-    with pytest.raises(VerificationError, match="mode q0 has no linear design"):
+    with pytest.raises(VerificationError, match="mode q0: found no linear design"):
         spec_certificates(broken)
 
 

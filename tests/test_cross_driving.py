@@ -181,8 +181,8 @@ def test_bad_rest_settings_are_located(spec, robot):
     with pytest.raises(SpecError, match=r"modes\.q0\.settings\.approach_tol.*positive number"):
         StartController(dataclasses.replace(q0, settings={"approach_tol": -0.1}), robot, spec)
     q1 = spec.automaton.modes["q1"]
-    with pytest.raises(SpecError, match=r"modes\.q3\.design.*axes \[x, y\]"):
+    with pytest.raises(SpecError, match=r"modes\.q3\.design.*expected one on \[x, y\]"):
         CrossDrivingController(dataclasses.replace(spec.automaton.modes["q3"], design=q1.design), robot, spec)
     no_n = dataclasses.replace(spec, parameters={k: v for k, v in spec.parameters.items() if k != "n"})
-    with pytest.raises(SpecError, match=r"parameters.*needs the parameter 'n'"):
+    with pytest.raises(SpecError, match=r"parameters.*found no parameter 'n'"):
         StartController(q0, robot, no_n)

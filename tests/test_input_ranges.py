@@ -20,7 +20,7 @@ def _plan(speed=0.5, x=0, stop=0):
 def test_an_integer_too_large_for_a_float_is_refused_by_the_reader():
     with pytest.raises(SpecError) as info:
         load_yaml("a:\n  b: " + "9" * 400 + "\n", source="f.yaml")
-    assert str(info.value) == "f.yaml:2: a.b: integer of 400 digits overflows a float; expected a finite number"
+    assert str(info.value) == "f.yaml:2: a.b: found an integer of 400 digits, which overflows a float; expected a finite number"
 
 
 @pytest.mark.parametrize(("kwargs", "message"), [
@@ -45,7 +45,7 @@ def test_a_plan_longer_than_a_day_is_refused_with_its_length_and_the_limit():
             "  - {x: 5, y: 0}\n")
     with pytest.raises(TrajectoryError) as info:
         load_trajectory(text)
-    assert str(info.value) == ("<string>:3: waypoints: the plan would last 130002 s (legs at their speeds, "
+    assert str(info.value) == ("<string>:3: waypoints: found a plan that would last 130002 s (legs at their speeds, "
                                "rests and phases), the limit is 86400 s; expected a shorter plan (split it, "
                                "or raise the speeds)")
 
@@ -92,7 +92,7 @@ def test_a_run_above_the_tick_budget_is_refused_before_any_work():
                            "  - {x: 5, y: 0}\n")
     with pytest.raises(VerificationError) as info:
         check_trajectory(load_spec(default_spec_path()), plan)
-    assert str(info.value) == ("<string>:3: waypoints: the run would need 2.51e+05 control ticks "
+    assert str(info.value) == ("<string>:3: waypoints: found a run that would need 2.51e+05 control ticks "
                                "(5012 s at 50 Hz), the limit is 100000; expected a shorter plan or a lower "
                                "simulation.control_rate")
     with pytest.raises(VerificationError, match="the limit is 1000;"):

@@ -130,30 +130,30 @@ CASES = [
     ("top-unknown-key", "initial: q4", "initial: q4\ninitail: q4", "initail",
      "unknown key 'initail' (did you mean 'initial'?)", "initail:"),
     ("top-missing-key", "initial: q4\n", "", "", "missing key 'initial'", None),
-    ("version", "hybridctl: 1", "hybridctl: 2", "hybridctl", "unsupported format version 2; expected 1", "hybridctl: 2"),
+    ("version", "hybridctl: 1", "hybridctl: 2", "hybridctl", "unsupported format version: found 2, expected 1", "hybridctl: 2"),
     ("top-type", "name: field-robot-4ws4wd", "name: [a]", "name", "expected a string, found a list", "name: [a]"),
     ("section-type", "robot:\n  kind", "robot: 3\nrobot_old:\n  kind", "robot",
      "expected a mapping, found an integer (3)", "robot: 3"),
     ("range-length", "range: [0.0, 5.0]", "range: [0.0, 5.0, 6.0]", "variables.speed.range",
      "expected [low, high], found 3 entries", "speed:"),
     ("range-empty", "range: [0.0, 5.0]", "range: [5.0, 0.0]", "variables.speed.range",
-     "empty range: low 5 must be below high 0", "speed:"),
+     "empty range: found low 5 and high 0; expected low below high", "speed:"),
     ("range-type", "range: [0.0, 5.0]", "range: [0.0, fast]", "variables.speed.range[1]",
      "expected a number, found a string ('fast')", "speed:"),
     ("variable-unknown-key", "speed: {unit: m/s,", "speed: {units: m/s,", "variables.speed.units",
      "unknown key 'units' (did you mean 'unit'?)", "speed:"),
     ("variable-missing-key", "speed: {unit: m/s, ", "speed: {", "variables.speed", "missing key 'unit'", "speed:"),
     ("variable-identifier", "  speed: {unit", "  speed-x: {unit", "variables.speed-x",
-     "variable name 'speed-x' is not an identifier", "speed-x:"),
-    ("variable-reserved", "  beta_spread: {", "  pi: {", "variables.pi", "variable name 'pi' is reserved", "pi:"),
+     "found variable name 'speed-x', not an identifier (letters, digits, _); expected a name that starts with a letter or _ and is not a Python keyword", "speed-x:"),
+    ("variable-reserved", "  beta_spread: {", "  pi: {", "variables.pi", "found the reserved variable name 'pi' (abs, max, min, pi); expected another name", "pi:"),
     ("no-variables", "variables: {x: {unit: m, range: [0, 1]}}", "variables: {}", "variables",
-     "no variables declared; guards need at least one", "variables:"),
+     "found no variables; expected at least one (guards need them)", "variables:"),
     ("boolean-number", "    min_dwell: 0.2\n", "    min_dwell: true\n", "modes.q1.min_dwell",
      "expected a number, found a boolean (true)", "min_dwell: true"),
     ("negative-dwell", "    min_dwell: 0.2\n", "    min_dwell: -1\n", "modes.q1.min_dwell",
      "expected a number >= 0, found -1", "min_dwell: -1"),
     ("parameter-variable-clash", "  e_beta: {value: 0.3", "  speed: 1.0\n  e_beta: {value: 0.3", "parameters.speed",
-     "'speed' is both a variable and a parameter", "speed: 1.0"),
+     "found 'speed' as both a variable and a parameter; expected distinct names", "speed: 1.0"),
     ("parameter-missing-value", "  n: {value: 0.05, unit", "  n: {unit", "parameters.n", "missing key 'value'", "n: {unit"),
     ("parameter-type", "  e_beta: {value: 0.3", "  v_max: [1]\n  e_beta: {value: 0.3", "parameters.v_max",
      "expected a number or a string, found a list", "v_max: [1]"),
@@ -162,17 +162,17 @@ CASES = [
     ("parameter-cycle", "  a: {value: 0.1, unit: rad, description: largest heading error allowed when cross driving}\n"
      "  v_go: {value: 0.05,", "  a: {value: v_go / 2, unit: rad, description: largest heading error allowed when "
      "cross driving}\n  v_go: {value: 2 * a,", "parameters.a.value",
-     "parameters depend on each other in a cycle: a -> v_go -> a", "a: {value"),
+     "found parameters that depend on each other in a cycle: a -> v_go -> a", "a: {value"),
     ("non-finite", "value: 0.3", "value: .nan", "parameters.e_beta.value", "non-finite number '.nan'", "e_beta:"),
     ("supermode-unknown-mode", "  Rest: [q0, q4]", "  Rest: [q0, q5]", "supermodes.Rest[1]",
      "unknown mode 'q5' in supermode 'Rest'", "Rest:"),
     ("supermode-twice", "  Driving: [q1, q2, q3]", "  Driving: [q1, q2, q3, q4]", "supermodes.Driving[3]",
-     "mode 'q4' is in two supermodes: 'Rest' and 'Driving'", "Driving:"),
+     "found mode 'q4' in two supermodes: 'Rest' and 'Driving'", "Driving:"),
     ("supermode-named-like-mode", "  Rest: [q0, q4]", "  q1: [q0, q4]", "supermodes.q1",
-     "supermode 'q1' has the name of a mode", "q1: [q0, q4]"),
+     "found supermode 'q1' with the name of a mode; expected a name of its own", "q1: [q0, q4]"),
     ("supermode-type", "  Rest: [q0, q4]", "  Rest: q0", "supermodes.Rest", "expected a list, found a string ('q0')", "Rest: q0"),
     ("duplicate-mode", "  q2:\n    description: trajectory tracking", "  q1:\n    description: trajectory tracking",
-     "modes.q1", "duplicate key 'q1' (first at line ", "  q1:"),
+     "modes.q1", "found the key 'q1' twice (first at line ", "  q1:"),
     ("missing-controller", "    controller: cross_driving\n", "", "modes.q3", "missing key 'controller'", "q3:"),
     ("mode-unknown-key", "    controller: cross_driving", "    controler: cross_driving", "modes.q3.controler",
      "unknown key 'controler' (did you mean 'controller'?)", "controler:"),
@@ -189,27 +189,27 @@ CASES = [
      "axes: [x, x], method: place, poles: [-1.2, -1.2, -1.8, -1.8]}\n    settings", "modes.q0.design.axes",
      "expected distinct axis names, found ['x', 'x']", "design:"),
     ("design-complex-pole", "poles: [-1.2, -1.2, -1.8, -1.8]}\n    settings", "poles: [[-1, 1, 2], -1.2, -1.8, -1.8]}\n    settings",
-     "modes.q0.design.poles[0]", "a complex pole is [real, imaginary], found 3 entries", "design:"),
+     "modes.q0.design.poles[0]", "found a complex pole of 3 entries; expected [real, imaginary]", "design:"),
     ("design-unknown-key", "poles: [-1.2, -1.2, -1.8, -1.8]}\n    settings", "pols: [-1.2, -1.2, -1.8, -1.8]}\n    settings",
      "modes.q0.design.pols", "unknown key 'pols' (did you mean 'poles'?)", "design:"),
-    ("initial-unknown", "initial: q4", "initial: q5", "initial", "initial mode 'q5' is not a mode", "initial: q5"),
+    ("initial-unknown", "initial: q4", "initial: q5", "initial", "found initial mode 'q5', not a mode; expected one of q0, q1, q2, q3, q4", "initial: q5"),
     ("transition-source", "{source: q4, target: q0, event: start", "{source: q44, target: q0, event: start",
      "transitions[0].source", "unknown source mode 'q44' (did you mean 'q4'?)", "source: q44"),
     ("transition-target", "target: q3, priority: 1, guard: \"speed", "target: q7, priority: 1, guard: \"speed",
      "transitions[1].target", "unknown target mode 'q7'", "target: q7"),
     ("priority-zero", "{source: q0, target: q1, priority: 2,", "{source: q0, target: q1, priority: 0,",
-     "transitions[2].priority", "priority must be 1 or more (1 is tried first), found 0", "priority: 0"),
+     "transitions[2].priority", "found priority 0; expected 1 or more (1 is tried first)", "priority: 0"),
     ("priority-type", "{source: q0, target: q1, priority: 2,", "{source: q0, target: q1, priority: 2.5,",
      "transitions[2].priority", "expected an integer, found a number (2.5)", "priority: 2.5"),
     ("event-identifier", "event: start, guard", "event: 'go now', guard", "transitions[0].event",
-     "event name 'go now' is not an identifier", "event: 'go now'"),
+     "found event name 'go now', not an identifier (letters, digits, _); expected a name that starts with a letter or _ and is not a Python keyword", "event: 'go now'"),
     ("hysteresis-negative", "hysteresis: {rad: 0.05}", "hysteresis: -0.05", "transitions[5].hysteresis",
      "expected a number >= 0, found -0.05", "hysteresis: -0.05"),
     ("hysteresis-unit", "hysteresis: {rad: 0.05}", "hysteresis: {deg: 0.05}", "transitions[5].hysteresis.deg",
-     "no variable has unit 'deg'", "hysteresis: {deg"),
+     "found unit 'deg', which no variable has; expected one of 1/s, m/s, rad", "hysteresis: {deg"),
     ("hysteresis-no-guard", "{source: q1, target: q4, event: stop, priority: 1}",
      "{source: q1, target: q4, event: stop, priority: 1, hysteresis: 0.1}", "transitions[4].hysteresis",
-     "hysteresis without a guard has nothing to tighten", "hysteresis: 0.1"),
+     "found hysteresis without a guard; expected a guard for it to tighten", "hysteresis: 0.1"),
     ("transition-unknown-key", "{source: q1, target: q4, event: stop, priority: 1}",
      "{source: q1, target: q4, event: stop, priorty: 1}", "transitions[4].priorty",
      "unknown key 'priorty' (did you mean 'priority'?)", "priorty: 1"),
@@ -223,16 +223,16 @@ CASES = [
      "unknown key 'descripton' (did you mean 'description'?)", "descripton:"),
     ("planner-mode-key", "    stop: {description: reference at rest at a waypoint}", "    stop: {controller: x}",
      "planner.modes.stop.controller", "unknown key 'controller'", "stop: {controller"),
-    ("planner-initial", "  initial: stop", "  initial: halt", "planner.initial", "initial mode 'halt' is not a mode", "initial: halt"),
+    ("planner-initial", "  initial: stop", "  initial: halt", "planner.initial", "found initial mode 'halt', not a mode; expected one of stop, startup, constant_speed", "initial: halt"),
     ("planner-target", "{source: stop, target: startup, event: start}", "{source: stop, target: start_up, event: start}",
      "planner.transitions[0].target", "unknown target mode 'start_up' (did you mean 'startup'?)", "start_up"),
     ("planner-empty-mode-name", "    stop: {description: reference at rest at a waypoint}",
      "    \"\": {description: x}\n    stop: {description: reference at rest at a waypoint}", "planner.modes.",
-     "empty mode name; expected an identifier", "\"\": {description: x}"),
+     "found an empty mode name; expected an identifier", "\"\": {description: x}"),
     ("planner-no-modes", "  modes:\n    stop: {description: reference at rest at a waypoint}\n"
      "    startup: {description: reference leaves the waypoint; the supervisor starts}\n"
      "    constant_speed: {description: reference moves along the spline at its leg speed}\n",
-     "  modes: {}\n", "planner.modes", "no modes declared", "modes: {}"),
+     "  modes: {}\n", "planner.modes", "found no modes; expected at least one", "modes: {}"),
     ("malformed", "initial: q4", "initial: [q4", None, "malformed YAML", None),
     ("alias-bomb", "hybridctl: 1\n", "hybridctl: 1\n" + _bomb(), None, "more than 100000 nodes (an alias bomb?)", None),
 ]
@@ -268,11 +268,11 @@ def test_every_loader_message_has_a_case():
 
 
 FILE_FRAGMENTS = ["no such spec file", "cannot read the spec:", "not UTF-8 text:", "file too large:",
-                  "the spec is empty; expected a mapping with keys name, variables,"]
+                  "found an empty spec; expected a mapping with keys name, variables,"]
 
 
 def test_file_errors(tmp_path):
-    with pytest.raises(SpecError, match=r"^missing\.yaml: no such spec file \(expected an existing file\)$"):
+    with pytest.raises(SpecError, match=r"^missing\.yaml: no such spec file: found nothing at this path; expected an existing file$"):
         load_spec("missing.yaml")
     with pytest.raises(SpecError, match="cannot read the spec"):
         load_spec(tmp_path)
@@ -284,7 +284,7 @@ def test_file_errors(tmp_path):
     big.write_text("#" * (1 << 20 + 1) + "\n", encoding="utf-8")
     with pytest.raises(SpecError, match=r"big\.yaml: file too large: found \d+ bytes, the limit is 1048576"):
         load_spec(big)
-    with pytest.raises(SpecError, match=r"^<string>: the spec is empty"):
+    with pytest.raises(SpecError, match=r"^<string>: found an empty spec"):
         load_spec("# nothing\n")
     with pytest.raises(SpecError, match=r"^<string>: expected a mapping, found a list"):
         load_spec("- a\n- b\n")

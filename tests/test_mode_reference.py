@@ -45,7 +45,7 @@ def test_start_speed_errors_are_located(spec, robot):
     with pytest.raises(SpecError, match=r"modes\.q0\.settings\.eta_ref_factor.*positive number"):
         start_speed(robot, spec, dataclasses.replace(q0, settings={"eta_ref_factor": 0}))
     no_n = dataclasses.replace(spec, parameters={k: v for k, v in spec.parameters.items() if k != "n"})
-    with pytest.raises(SpecError, match=r"parameters.*needs the parameter 'n'"):
+    with pytest.raises(SpecError, match=r"parameters.*found no parameter 'n'"):
         start_speed(robot, no_n, q0)
 
 

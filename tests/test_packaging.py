@@ -48,8 +48,8 @@ def test_embedded_names():
 
 
 @pytest.mark.parametrize(("lookup", "message"), [
-    (resources.wheelset_path, "no embedded wheel set 'unicycle'; expected one of ['differential',"),
-    (resources.trajectory_path, "no embedded trajectory 'unicycle'; expected one of ['default',"),
+    (resources.wheelset_path, "unicycle: found no embedded wheel set 'unicycle'; expected one of ['differential',"),
+    (resources.trajectory_path, "unicycle: found no embedded trajectory 'unicycle'; expected one of ['default',"),
 ])
 def test_unknown_embedded_names(lookup, message):
     with pytest.raises(HybridctlError) as info:

@@ -34,7 +34,8 @@ def test_functions_and_negation():
 def test_cycles_are_refused_with_the_cycle_named(values, cycle):
     with pytest.raises(SpecError) as info:
         resolve_parameters(values, locate=lambda p: f"f.yaml:1: {p}")
-    assert str(info.value) == f"f.yaml:1: pa: parameters depend on each other in a cycle: {cycle}"
+    assert str(info.value) == (f"f.yaml:1: pa: found parameters that depend on each other in a cycle: {cycle}; "
+                              "expected an order in which each is defined from those before it")
 
 
 def test_unknown_name_is_located():

@@ -95,11 +95,11 @@ def test_goal_tolerance_defaults_and_overrides():
 
 
 @pytest.mark.parametrize("tolerance, message", [
-    ("[0.05, 0.035]", "goal_tolerance must be a mapping"),
+    ("[0.05, 0.035]", "goal_tolerance: found \\[0.05, 0.035\\], expected a mapping"),
     ("{distance: 0.05}", "unknown goal_tolerance key 'distance'"),
-    ("{position: 0}", "goal_tolerance.position must be a positive number"),
-    ("{heading: small}", "goal_tolerance.heading must be a positive number"),
-    ("{heading: true}", "goal_tolerance.heading must be a positive number"),
+    ("{position: 0}", "goal_tolerance.position: found 0, expected a positive number"),
+    ("{heading: small}", "goal_tolerance.heading: found 'small', expected a positive number"),
+    ("{heading: true}", "goal_tolerance.heading: found True, expected a positive number"),
 ])
 def test_bad_goal_tolerance_is_refused_before_the_run(tolerance, message):
     spec = _spec_with(tolerance)

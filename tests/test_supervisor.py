@@ -426,7 +426,7 @@ def test_non_finite_or_absurd_input_is_a_located_value_error(spec, robot, where,
     ref = ReferenceSample(vectors["pose"], vectors["velocity"], vectors["acceleration"])
     m = Measurement(state[0:3], state[3:7], state[7:10], measure(driving_state(robot), ref, robot).variables)
     before = (sup.mode, sup.switches, list(sup._wheel_command))
-    expected = "finite number" if math.isfinite(bad) else r"is -?(nan|inf); expected a finite number"
+    expected = "finite number" if math.isfinite(bad) else r": found -?(nan|inf); expected a finite number"
     with pytest.raises(ValueError, match=label + ".*" + expected) as info:
         sup.step(1.0, m, ref)
     assert isinstance(info.value, InputError)
@@ -436,7 +436,7 @@ def test_non_finite_or_absurd_input_is_a_located_value_error(spec, robot, where,
 @pytest.mark.parametrize("bad", [float("nan"), 2e12])
 def test_non_finite_guard_variable_is_a_located_value_error(spec, robot, bad):
     m = with_variables(measure(driving_state(robot), sample(), robot), eta12=bad)
-    with pytest.raises(ValueError, match=r"measurement\.variables\['eta12'\] is "):
+    with pytest.raises(ValueError, match=r"measurement\.variables\['eta12'\]: found "):
         settled_in(spec, robot, "q1").step(1.0, m, sample())
 
 

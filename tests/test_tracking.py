@@ -119,5 +119,5 @@ def test_bad_settings_are_located(spec, robot):
     with pytest.raises(SpecError, match=r"modes\.q1\.settings\.pair.*\[1, 2\] or \[3, 4\]"):
         TrackingController(dataclasses.replace(q1, settings={"pair": [1, 3]}), robot, spec)
     q3 = spec.automaton.modes["q3"]
-    with pytest.raises(SpecError, match=r"modes\.q1\.design.*axes \[x, y, theta\]"):
+    with pytest.raises(SpecError, match=r"modes\.q1\.design.*expected one on \[x, y, theta\]"):
         TrackingController(dataclasses.replace(q1, design=q3.design), robot, spec)

@@ -106,14 +106,14 @@ VALID = "hybridctl_wheelset: 1\nname: t\nwheels:\n  - {kind: fixed, x: 0.0, y: 0
 BAD = [
     ("kind: fixed", "kind: fixd", "wheels[0].kind", "unknown wheel kind 'fixd' (did you mean 'fixed'?)"),
     ("kind: fixed", "kind: omni", "wheels[0].kind", "unknown wheel kind 'omni'; expected one of: fixed"),
-    (", angle: 0.0", "", "wheels[0]", "a fixed wheel needs 'angle'"),
+    (", angle: 0.0", "", "wheels[0]", "a fixed wheel: found no 'angle'; expected the keys x, y, angle"),
     ("angle: 0.0", "angle: 0.0, offset: 0.1", "wheels[0].offset", "unknown key 'offset'"),
     ("{kind: fixed, x: 0.0, y: 0.2, angle: 0.0}", "{kind: swedish, x: 0.0, y: 0.2, angle: 0.0, roller: 2.0}",
-     "wheels[0].roller", "a Swedish roller angle must lie in (-pi/2, pi/2), found 2.0"),
+     "wheels[0].roller", "found a Swedish roller angle 2.0; expected one in (-pi/2, pi/2)"),
     ("{kind: fixed, x: 0.0, y: 0.2, angle: 0.0}", "{kind: castor, x: 0.0, y: 0.2, offset: 0.0}",
      "wheels[0].offset", "expected a positive number, found 0.0"),
     ("{kind: fixed, x: 0.0, y: 0.2, angle: 0.0}", "{kind: castor, x: 0.0, y: 0.2}",
-     "wheels[0]", "a castor wheel needs 'offset'"),
+     "wheels[0]", "a castor wheel: found no 'offset'; expected the keys x, y, offset"),
     ("x: 0.0", "x: zero", "wheels[0].x", "expected a number, found 'zero'"),
     ("y: 0.2,", "y: 0.2, radius: -1,", "wheels[0].radius", "expected a positive number"),
     ("  - {kind: fixed, x: 0.0, y: 0.2, angle: 0.0}\n", "  - 5\n", "wheels[0]", "expected a mapping, found int"),
@@ -121,9 +121,9 @@ BAD = [
     ("wheels:\n  - {kind: fixed, x: 0.0, y: 0.2, angle: 0.0}\n", "wheels: []\n", "wheels",
      "expected a non-empty list of wheels"),
     ("hybridctl_wheelset: 1", "hybridctl_wheelset: 2", "<string>:1: hybridctl_wheelset",
-     "unsupported wheel-set format 2; expected 1"),
+     "unsupported wheel-set format: found 2, expected 1"),
     ("hybridctl_wheelset: 1", "hybridctl_wheelset: true", "<string>:1: hybridctl_wheelset",
-     "unsupported wheel-set format True; expected 1"),
+     "unsupported wheel-set format: found True, expected 1"),
 ]
 
 

@@ -64,17 +64,17 @@ BAD = [
     ("a: 1e999\n", 1, "overflows a float"),
     ("a: [1,\n", 2, "malformed YAML"),
     ("a: 1\n  b: 2\n", 2, "malformed YAML"),
-    ("a: 1\nb: 2\na: 3\n", 3, "duplicate key 'a' (first at line 1)"),
-    ("a: !!python/object:os.system x\n", 1, "tag 'tag:yaml.org,2002:python/object:os.system' is not allowed"),
-    ("a: !custom 1\n", 1, "tag '!custom' is not allowed"),
-    ("a: !!int abc\n", 1, "'abc' is not an integer"),
-    ("a: !!float abc\n", 1, "'abc' is not a number"),
-    ("a: !!bool yes\n", 1, "'yes' is not a boolean"),
-    ("a: !!null x\n", 1, "'x' is not null"),
-    ("? [1]\n: 2\n", 1, "mapping keys must be plain scalars"),
+    ("a: 1\nb: 2\na: 3\n", 3, "found the key 'a' twice (first at line 1)"),
+    ("a: !!python/object:os.system x\n", 1, "found the tag 'tag:yaml.org,2002:python/object:os.system'; expected plain YAML"),
+    ("a: !custom 1\n", 1, "found the tag '!custom'; expected plain YAML"),
+    ("a: !!int abc\n", 1, "found 'abc'; expected an integer"),
+    ("a: !!float abc\n", 1, "found 'abc'; expected a number"),
+    ("a: !!bool yes\n", 1, "found 'yes'; expected true or false"),
+    ("a: !!null x\n", 1, "found 'x'; expected null or ~"),
+    ("? [1]\n: 2\n", 1, "found a list as a mapping key; expected a plain scalar"),
     ("a: &a [*a]\n", 1, "recursive alias"),
     ("a: 1\n---\nb: 2\n", 2, "malformed YAML"),
-    ("a: " + "[" * 80 + "]" * 80 + "\n", 1, "nested deeper than 64 levels"),
+    ("a: " + "[" * 80 + "]" * 80 + "\n", 1, "found nesting deeper than 64 levels; the limit is 64"),
     (_bomb(9), 1, "more than 100000 nodes"),  # located at the expanded node
 ]
 
@@ -104,7 +104,7 @@ def test_empty_document_is_none():
 
 
 @pytest.mark.parametrize(("make", "message"), [
-    (lambda d: d / "missing.yaml", "no such wheel-set file (expected an existing file)"),
+    (lambda d: d / "missing.yaml", "no such wheel-set file: found nothing at this path; expected an existing file"),
     (lambda d: d, "cannot read the wheel-set: found a directory; expected a regular file"),
     (lambda d: _write(d / "big.yaml", b"#" * (MAX_BYTES + 1)), f"file too large: found {MAX_BYTES + 1} bytes, the limit is {MAX_BYTES}"),
 ])
@@ -172,7 +172,7 @@ def test_a_fifo_without_a_writer_does_not_block(tmp_path):
 
 def test_a_name_too_long_is_a_located_error(tmp_path):
     path = tmp_path / ("x" * 300 + ".yaml")
-    with pytest.raises(SpecError, match=r"cannot read the spec: File name too long; expected a readable file$") as info:
+    with pytest.raises(SpecError, match=r"cannot read the spec: found File name too long; expected a readable file$") as info:
         read_file(path, what="spec")
     assert "(308 characters)" not in str(info.value) and "characters)..." in str(info.value)
 

@@ -154,7 +154,8 @@ def spec_certificates(spec) -> dict[str, Certificate]:
     for name, mode in spec.automaton.modes.items():
         where = spec.where(f"modes.{name}.design")
         if mode.design is None:
-            raise VerificationError(f"mode {name} has no linear design: no Lyapunov certificate",
+            raise VerificationError(f"mode {name}: found no linear design, so no Lyapunov certificate; expected a "
+                                    "design (poles or lqr weights)",
                                     where=where)
         try:
             certs[name] = design_certificate(mode.design, mode=name, where=where)

@@ -218,8 +218,9 @@ def certify(acl: np.ndarray, b: np.ndarray, k: np.ndarray, p: np.ndarray | None 
     eig = np.linalg.eigvals(acl)
     if not np.all(np.isfinite(eig)) or np.max(eig.real) >= 0.0:
         raise VerificationError(
-            f"{label}closed loop A - B K is not Hurwitz (eigenvalues {np.round(eig, 6).tolist()}): "
-            "no Lyapunov function P > 0 with P (A - BK) + (A - BK)^T P = -I exists", where=where)
+            f"{label}closed loop A - B K is not Hurwitz: found eigenvalues {np.round(eig, 6).tolist()}, "
+            "expected negative real parts (no Lyapunov function P > 0 with P (A - BK) + (A - BK)^T P = -I "
+            "exists otherwise)", where=where)
     if p is None:
         import control
 
@@ -230,11 +231,13 @@ def certify(acl: np.ndarray, b: np.ndarray, k: np.ndarray, p: np.ndarray | None 
     p = 0.5 * (p + p.T)
     residual = relative_residual(acl, p)
     if residual > RESIDUAL_TOLERANCE:
-        raise VerificationError(f"{label}Lyapunov residual {residual:.3g} exceeds {RESIDUAL_TOLERANCE:g}",
+        raise VerificationError(f"{label}found a Lyapunov residual {residual:.3g}; expected at most "
+                                f"{RESIDUAL_TOLERANCE:g} (an ill-conditioned design)",
                                 where=where)
     lam = np.linalg.eigvalsh(p)
     if lam[0] <= 0.0:
-        raise VerificationError(f"{label}P is not positive definite (smallest eigenvalue {lam[0]:.3g})",
+        raise VerificationError(f"{label}P is not positive definite: found the smallest eigenvalue {lam[0]:.3g}, "
+                                "expected a positive one",
                                 where=where)
     absolute = float(np.linalg.norm(p @ acl + acl.T @ p + np.eye(n), 2))
     rate = (1.0 - absolute) / float(lam[-1])

@@ -81,15 +81,16 @@ def load_inputs(spec, trajectory):
         trajectory = load_trajectory(trajectory)
     planner = spec.planner
     if planner is None:
-        raise VerificationError("the spec declares no planner automaton", where=spec.where("planner"))
+        raise VerificationError("found no planner automaton in the spec; expected a planner: section", where=spec.where("planner"))
     for state in STATES:
         if state not in planner.modes:
             raise VerificationError(f"the trajectory's planner state {state!r} is not a mode of the "
-                                    f"spec's planner (modes: {sorted(planner.modes)})",
+                                    f"spec's planner: found the modes {sorted(planner.modes)}, expected {state!r} among them",
                                     where=spec.where("planner.modes"))
     missing = sorted(planner.events - spec.automaton.events - {"cruise"})
     if missing:
-        raise VerificationError(f"planner events {missing} are not events of the supervisor",
+        raise VerificationError(f"found planner events {missing} that are not events of the supervisor; expected "
+                                "each planner event on some transition",
                                 where=spec.where("transitions"))
     return spec, trajectory
 
@@ -109,7 +110,7 @@ def tick_budget(spec, plan, *, max_ticks: int = MAX_TICKS) -> int:
     rate = 1.0 / control_period(spec)
     ticks = plan.longest_duration * rate
     if not ticks <= max_ticks:
-        raise VerificationError(f"the run would need {ticks:.3g} control ticks ({plan.longest_duration:.6g} s "
+        raise VerificationError(f"found a run that would need {ticks:.3g} control ticks ({plan.longest_duration:.6g} s "
                                 f"at {rate:g} Hz), the limit is {max_ticks}; expected a shorter plan or a "
                                 "lower simulation.control_rate", where=plan.where("waypoints"))
     return int(ticks)

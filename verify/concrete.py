@@ -65,7 +65,7 @@ def control_period(spec) -> float:
 
     rate = spec.simulation.get("control_rate", 50.0)
     if isinstance(rate, bool) or not isinstance(rate, (int, float)) or not math.isfinite(rate) or rate <= 0:
-        raise SpecError(f"control_rate must be a positive number (Hz), found {rate!r}",
+        raise SpecError(f"control_rate: found {rate!r}, expected a positive number (Hz)",
                         where=spec.where("simulation.control_rate"))
     return 1.0 / float(rate)
 

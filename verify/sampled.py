@@ -192,17 +192,17 @@ def certify_sampled(a: np.ndarray, b: np.ndarray, k: np.ndarray, p: np.ndarray, 
     radius = float(np.max(np.abs(np.linalg.eigvals(phi))))
     if not math.isfinite(radius) or radius >= 1.0:
         raise VerificationError(
-            f"{label}the closed loop held for T = {period:.4g} s is unstable (spectral radius of Phi "
-            f"{radius:.6g}, expected < 1): raise simulation.control_rate or lower the gains", where=where)
+            f"{label}the closed loop held for T = {period:.4g} s is unstable: found the spectral radius of Phi "
+            f"{radius:.6g}, expected < 1: raise simulation.control_rate or lower the gains", where=where)
     pd = np.asarray(solve_discrete_lyapunov(phi.T, np.eye(n)), dtype=float)
     pd = 0.5 * (pd + pd.T)
     res = phi.T @ pd @ phi - pd + np.eye(n)
     residual = float(np.linalg.norm(res) / (math.sqrt(n) + np.linalg.norm(phi) ** 2 * np.linalg.norm(pd)))
     if not residual <= RESIDUAL_TOLERANCE:
-        raise VerificationError(f"{label}discrete Lyapunov residual {residual:.3g} exceeds "
+        raise VerificationError(f"{label}found a discrete Lyapunov residual {residual:.3g}; expected at most "
                                 f"{RESIDUAL_TOLERANCE:g}", where=where)
     if np.linalg.eigvalsh(pd)[0] <= 0.0:
-        raise VerificationError(f"{label}P_d is not positive definite", where=where)
+        raise VerificationError(f"{label}found P_d not positive definite; expected a positive definite solution", where=where)
     pd_half, pd_inv = _sym_half(pd)
     p_half, p_inv = _sym_half(p)
     rho = _factor(pd_half, pd_inv, phi)

@@ -122,8 +122,9 @@ def _repair(search: _Search, violation) -> tuple[dict[str, float], list[str]] | 
     while _violates(search.outcome(search.scaled(knobs, high)), violation, index):
         if high >= most:
             limit = f"{most:g} s more rest" if rest else f"{MOST_SLOWDOWN:g} times slower"
-            raise VerificationError(f"no duration of {sorted(knobs)} up to {limit} removes the {violation.kind} "
-                                    f"violation at t = {violation.time:.3f} s", where=search.plan.source)
+            raise VerificationError(f"found no duration of {sorted(knobs)} up to {limit} that removes the "
+                                    f"{violation.kind} violation at t = {violation.time:.3f} s; expected a plan "
+                                    "that a longer rest or a slower drive makes safe", where=search.plan.source)
         low, high, step = high, min(high + step, most), 2.0 * step
     resolution = search.dt if rest else 0.005
     while high - low > resolution:
@@ -160,7 +161,8 @@ def _threshold(search: _Search, changed: dict[str, str], horizon: float) -> list
                 break
             search.values[key] = _duration_value(timed, key, base + (bad[-1] + 1) * search.dt)
         else:
-            raise VerificationError(f"{key}: no threshold found within {_SCANS} scans", where=search.plan.source)
+            raise VerificationError(f"{key}: found no threshold within {_SCANS} scans; expected a duration that removes "
+                                    "the violation", where=search.plan.source)
     return notes
 
 
@@ -200,7 +202,8 @@ def synthesize_fix(analysis, plan, *, plant: str = "kinematic", horizon: float =
             for key in repaired[1]:
                 changed[key] = "rest" if key.endswith(".stop") else "drive"
         else:
-            raise VerificationError(f"no safe durations found within {_ROUNDS} repairs", where=plan.source)
+            raise VerificationError(f"found no safe durations within {_ROUNDS} repairs; expected a plan that "
+                                    "longer rests or slower drives make safe", where=plan.source)
         notes = _threshold(search, changed, horizon)
         timed, outcome = search.outcome(search.values)
     except HybridctlError as exc:

@@ -114,14 +114,15 @@ def dask_client(workers: int, scheduler: str | None):
 
         from distributed import Client, LocalCluster
     except ImportError:
-        raise CampaignError("the dask executor needs dask.distributed, which is not installed; "
-                            "install it with: python3 -m pip install 'hybridctl[dask]'",
+        raise CampaignError("the dask executor needs dask.distributed: found it not installed; "
+                            "expected it installed, with: python3 -m pip install 'hybridctl[dask]'",
                             where="--scheduler" if scheduler else "--executor") from None
     if scheduler is not None:
         try:
             return Client(scheduler, timeout=10), None
         except (OSError, TimeoutError, ValueError) as exc:
-            raise CampaignError(f"cannot reach the Dask scheduler {scheduler!r}: {exc}", where="--scheduler") from None
+            raise CampaignError(f"cannot reach the Dask scheduler {scheduler!r}: found {exc}; "
+                                f"expected a running scheduler at that address", where="--scheduler") from None
     cluster = LocalCluster(n_workers=workers, threads_per_worker=1, processes=True, dashboard_address=None,
                            silence_logs=logging.ERROR)
     return Client(cluster), cluster

@@ -68,16 +68,17 @@ def prepare(out: str | Path, campaign, *, resume: bool) -> dict[int, dict]:
     """
     target = Path(out)
     if not target.parent.is_dir():
-        raise CampaignError(f"the parent directory of {str(out)!r} does not exist", where="--out")
+        raise CampaignError(f"found no parent directory of {str(out)!r}; expected an existing directory to create it in", where="--out")
     if target.exists() and not target.is_dir():
-        raise CampaignError(f"{str(out)!r} exists and is not a directory", where="--out")
+        raise CampaignError(f"found {str(out)!r}, which is not a directory; expected a directory or a new name", where="--out")
     if resume:
         return _resumed(target, campaign)
     if target.is_dir():
         others = sorted(p.name for p in target.iterdir() if not _output(p))
         if others:
-            raise CampaignError(f"{str(out)!r} holds files that are not a campaign's output "
-                                f"({', '.join(others[:3])}{', ...' if len(others) > 3 else ''}); not reusing it",
+            raise CampaignError(f"found files in {str(out)!r} that are not a campaign's output "
+                                f"({', '.join(others[:3])}{', ...' if len(others) > 3 else ''}); expected an empty "
+                                "folder or a campaign's own (not reusing it)",
                                 where="--out")
     return {}
 
@@ -102,7 +103,7 @@ def create(out: str | Path, campaign, *, resume: bool) -> Path:
         try:
             target.mkdir()
         except OSError as exc:
-            raise CampaignError(f"cannot create the folder: {exc.strerror or exc}", where="--out") from None
+            raise CampaignError(f"cannot create the folder: found {exc.strerror or exc}; expected a writable place", where="--out") from None
     (target / "campaign.json").write_text(json.dumps(_identity(campaign)) + "\n", encoding="utf-8")
     return target
 
@@ -110,16 +111,16 @@ def create(out: str | Path, campaign, *, resume: bool) -> Path:
 def _resumed(target: Path, campaign) -> dict[int, dict]:
     marker = target / "campaign.json"
     if not marker.is_file():
-        raise CampaignError(f"{str(target)!r} holds no campaign to resume (no campaign.json)", where="--out")
+        raise CampaignError(f"found no campaign.json in {str(target)!r}; expected the folder of a campaign to resume", where="--out")
     try:
         found = json.loads(marker.read_text(encoding="utf-8"))
     except (OSError, ValueError) as exc:
-        raise CampaignError(f"cannot read {marker}: {exc}", where="--out") from None
+        raise CampaignError(f"cannot read {marker}: found {exc}; expected the JSON a campaign wrote", where="--out") from None
     mine = _identity(campaign)
     for key in ("fingerprint", "seed", "total"):
         if found.get(key) != mine[key]:
-            raise CampaignError(f"{str(target)!r} holds another campaign ({key} {found.get(key)!r}, this one "
-                                f"{mine[key]!r}); resume it with the file and seed that started it", where="--out")
+            raise CampaignError(f"{str(target)!r} holds another campaign: found {key} {found.get(key)!r}, expected "
+                                f"{mine[key]!r}; resume it with the file and seed that started it", where="--out")
     return read_rows(target / "runs.jsonl")
 
 

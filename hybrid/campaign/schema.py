@@ -213,7 +213,8 @@ class _Reader:
                                 str(key))
         for key in ("hybridctl_campaign", "trajectories", "seed"):
             if key not in top:
-                raise self.fail(f"missing key {key!r}", "")
+                raise self.fail(f"missing key {key!r}: found the keys {', '.join(map(str, top)) or 'none'}; expected "
+                                "hybridctl_campaign, trajectories and seed", "")
         if top["hybridctl_campaign"] != FORMAT_VERSION:
             raise self.fail(f"expected format version {FORMAT_VERSION}, found {top['hybridctl_campaign']!r}",
                             "hybridctl_campaign")
@@ -245,7 +246,7 @@ class _Reader:
                        corners=corners, description=str(top.get("description", "")), text=self.text,
                        lines=self.doc.lines)
         if out.total > MAX_RUNS:
-            raise self.fail(f"the campaign has {out.total} runs, more than the limit {MAX_RUNS}", "runs")
+            raise self.fail(f"found a campaign of {out.total} runs; the limit is {MAX_RUNS}", "runs")
         return out
 
     def path(self, value: str) -> Path:
@@ -258,10 +259,10 @@ class _Reader:
         if not isinstance(value, str) or not value:
             raise self.fail(f"expected a spec file or 'default', found {value!r}", "spec")
         if value == "default" and self.default_spec is None:
-            raise self.fail("no default spec here; name a spec file", "spec")
+            raise self.fail("found 'default', but no default spec here; expected a spec file", "spec")
         path = self.default_spec if value == "default" else self.path(value)
         if not path.is_file():
-            raise self.fail(f"no such spec file {str(path)!r}", "spec")
+            raise self.fail(f"no such spec file {str(path)!r}: found nothing there; expected an existing file", "spec")
         try:
             spec = load_spec(path)
         except HybridctlError as exc:
@@ -285,11 +286,11 @@ class _Reader:
                 continue
             path = self.path(item)
             if not path.is_file():
-                raise self.fail(f"no such trajectory file, and no embedded trajectory {item!r}; "
-                                f"embedded: {sorted(known)}", where)
+                raise self.fail(f"no such trajectory file, and no embedded trajectory {item!r}: found "
+                                f"neither; expected a file or one of {sorted(known)}", where)
             paths.append(str(path))
         if len(set(value)) != len(value):
-            raise self.fail("a trajectory is listed twice", "trajectories")
+            raise self.fail("found a trajectory listed twice; expected each once", "trajectories")
         return tuple(value), tuple(paths)
 
     def option(self, name: Any, spec, path: str):
@@ -304,7 +305,7 @@ class _Reader:
 
     def admitted(self, option, value: float, path: str) -> float:
         if not option.admits(value):
-            raise self.fail(f"{value!r} is outside the range {option.describe()} of {option.name}", path)
+            raise self.fail(f"found {value!r}; expected a value of {option.name} in {option.describe()}", path)
         return value
 
     def perturbations(self, raw: Any, spec) -> tuple[Distribution, ...]:
@@ -326,7 +327,7 @@ class _Reader:
                 values = tuple(self.admitted(option, self.number(v, f"{path}[{k}]"), f"{path}[{k}]")
                                for k, v in enumerate(arg))
                 if len(set(values)) != len(values):
-                    raise self.fail("a grid value is listed twice", path)
+                    raise self.fail("found a grid value listed twice; expected each once", path)
                 out.append(Distribution(name, kind, values=values))
             elif kind == "uniform":
                 low, high = self.pair(arg, path, option)
@@ -353,12 +354,12 @@ class _Reader:
         if "clip" in arg:
             low, high = self.pair(arg["clip"], f"{path}.clip", option)
         elif math.isfinite(option.low) or math.isfinite(option.high):
-            raise self.fail(f"a normal distribution of {name} needs clip: [low, high] inside its range "
-                            f"{option.describe()}", path)
+            raise self.fail(f"a normal distribution of {name}: found no clip; expected clip: [low, high] inside "
+                            f"its range {option.describe()}", path)
         else:
             low, high = -math.inf, math.inf
         if not low <= mean <= high:
-            raise self.fail(f"the mean {mean!r} lies outside the clip [{low!r}, {high!r}]", f"{path}.mean")
+            raise self.fail(f"found the mean {mean!r}; expected it inside the clip [{low!r}, {high!r}]", f"{path}.mean")
         return Distribution(name, "normal", low=low, high=high, mean=mean, std=std)
 
     def corners(self, raw: Any, spec, sampled: set[str]) -> tuple[dict[str, float], ...]:
@@ -373,7 +374,8 @@ class _Reader:
             for name, value in corner.items():
                 option = self.option(name, spec, f"{path}.{name}")
                 if name in sampled:
-                    raise self.fail(f"{name} is sampled (uniform or normal); a corner cannot also fix it",
+                    raise self.fail(f"found {name} fixed in a corner, but it is sampled (uniform or normal); expected "
+                                    "only grid or unswept options in corners",
                                     f"{path}.{name}")
                 values[name] = self.admitted(option, self.number(value, f"{path}.{name}"), f"{path}.{name}")
             out.append(values)

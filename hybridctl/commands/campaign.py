@@ -151,10 +151,11 @@ def run(args: argparse.Namespace) -> int:
     from automata.errors import CampaignError
 
     if args.plot and importlib.util.find_spec("matplotlib") is None:
-        raise CampaignError("--plot needs matplotlib, which is not installed; "
-                            "install it with: python3 -m pip install 'hybridctl[plot]'", where="--plot")
+        raise CampaignError("--plot needs matplotlib: found it not installed; "
+                            "expected it installed, with: python3 -m pip install 'hybridctl[plot]'", where="--plot")
     if args.run is not None and (args.resume or args.plot or args.out):
-        raise CampaignError("--run replays one run and writes nothing; drop --out, --resume and --plot",
+        raise CampaignError("found --run with --out, --resume or --plot; expected --run alone (it "
+                            "replays one run and writes nothing)",
                             where="--run")
     campaign, job = _load(args)
     if args.run is not None:

@@ -29,7 +29,7 @@ def write_atomically(path: Path, text: str) -> None:
     try:
         fd, temp = tempfile.mkstemp(prefix=f".{path.name}.", dir=folder)
     except OSError as exc:
-        raise HybridctlError(f"cannot write here: {exc.strerror or exc}", where=str(path)) from None
+        raise HybridctlError(f"cannot write here: found {exc.strerror or exc}; expected a writable folder", where=str(path)) from None
     try:
         with os.fdopen(fd, "w", encoding="utf-8") as out:
             out.write(text)
@@ -39,7 +39,7 @@ def write_atomically(path: Path, text: str) -> None:
         os.replace(temp, path)
     except OSError as exc:
         Path(temp).unlink(missing_ok=True)
-        raise HybridctlError(f"cannot write: {exc.strerror or exc}", where=str(path)) from None
+        raise HybridctlError(f"cannot write: found {exc.strerror or exc}; expected a writable file", where=str(path)) from None
     except BaseException:
         Path(temp).unlink(missing_ok=True)
         raise
@@ -54,7 +54,8 @@ def run(args: argparse.Namespace) -> int:
     spec = spec_argument(args.spec)
     automaton = spec.planner if args.planner else spec.automaton
     if automaton is None:
-        raise SpecError("the spec has no planner automaton", where=spec.source)
+        raise SpecError("found no planner automaton in the spec; expected a planner: section "
+                          "for --planner", where=spec.source)
     text = to_dot(automaton) if args.format == "dot" else to_json(automaton)
     if args.output is None:
         sys.stdout.write(text)

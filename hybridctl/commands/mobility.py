@@ -39,7 +39,8 @@ def wheelset_argument(value: str):
         return path
     embedded = embedded_wheelsets()
     if value not in embedded:
-        raise SpecError(f"no such wheel-set file, nor an embedded wheel set; embedded: {', '.join(sorted(embedded))}",
+        raise SpecError(f"no such wheel-set file, nor an embedded wheel set: found neither; "
+                        f"expected a file or one of {', '.join(sorted(embedded))}",
                         where=value)
     return embedded[value]
 

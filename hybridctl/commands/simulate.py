@@ -64,7 +64,7 @@ def trajectory_argument(spec, value: str | None):
     name = spec.simulation.get("trajectory", "default")
     known = embedded_trajectories()
     if name not in known:
-        raise SpecError(f"no embedded trajectory {name!r}; expected one of {sorted(known)} "
+        raise SpecError(f"found no embedded trajectory {name!r}; expected one of {sorted(known)} "
                         "(or pass --trajectory FILE)", where=spec.where("simulation.trajectory"))
     return load_trajectory(known[name])
 
@@ -87,16 +87,18 @@ def _target(out: str):
         raise SimulationError("expected a directory name, found an empty one", where="--out")
     target = Path(os.path.abspath(out))  # "." and ".." resolved, symbolic links kept
     if not target.name:
-        raise SimulationError("cannot write into the root directory; name a new directory", where="--out")
+        raise SimulationError("found the root directory; expected a new directory to write into", where="--out")
     if not target.parent.is_dir():
-        raise SimulationError(f"the parent directory of the output {out!r} does not exist", where="--out")
+        raise SimulationError(f"found no parent directory of the output {out!r}; expected an existing "
+                              "directory to create it in", where="--out")
     if target.exists() and not target.is_dir():
-        raise SimulationError(f"{out!r} exists and is not a directory", where="--out")
+        raise SimulationError(f"found {out!r}, which is not a directory; expected a directory or a new name", where="--out")
     if target.is_dir():
         others = sorted(p.name for p in target.iterdir() if p.name not in OUTPUTS or not p.is_file())
         if others:
-            raise SimulationError(f"{out!r} holds files that are not a simulation's output ({', '.join(others[:3])}"
-                                  f"{', ...' if len(others) > 3 else ''}); not replacing it", where="--out")
+            raise SimulationError(f"found files in {out!r} that are not a simulation's output "
+                                  f"({', '.join(others[:3])}{', ...' if len(others) > 3 else ''}); expected an empty "
+                                  "folder or a simulation's own (not replacing it)", where="--out")
     return target, _snapshot(target)
 
 
@@ -173,7 +175,7 @@ def _changed(before: dict | None, target) -> str | None:
     if now == before:
         return None
     if before is None:
-        return "it was created during the run"
+        return "found it created during the run"
     if now is None:
         return "it was removed during the run"
     if now.get("") != before.get(""):
@@ -206,7 +208,7 @@ def _write(result, target, before, *, plot: bool, fmt: str, robot) -> None:
         try:
             staging = Path(tempfile.mkdtemp(prefix=f".{target.name}.", dir=parent))
         except OSError as exc:
-            raise SimulationError(f"cannot write here: {exc.strerror or exc}", where=str(target)) from None
+            raise SimulationError(f"cannot write here: found {exc.strerror or exc}; expected a writable folder", where=str(target)) from None
         swapped = False
         try:
             umask = os.umask(0)
@@ -224,7 +226,7 @@ def _write(result, target, before, *, plot: bool, fmt: str, robot) -> None:
             signals.settle()
         except OSError as exc:
             shutil.rmtree(staging, ignore_errors=True)
-            raise SimulationError(f"cannot write the output: {exc.strerror or exc}", where=str(target)) from None
+            raise SimulationError(f"cannot write the output: found {exc.strerror or exc}; expected a writable folder", where=str(target)) from None
         except _Terminated as stop:
             import sys
 
@@ -255,7 +257,7 @@ def _swap(staging, target, before) -> None:
         raise refuse(why)
     if before is None:
         if os.path.lexists(target):              # appeared since the check: never rename over it
-            raise refuse("it was created during the run")
+            raise refuse("found it created during the run")
         staging.rename(target)
         return
     retired = Path(tempfile.mkdtemp(prefix=f".{target.name}.old.", dir=target.parent))
@@ -279,8 +281,9 @@ def _swap(staging, target, before) -> None:
         os.rmdir(old)
         os.rmdir(retired)
     except OSError:
-        raise SimulationError(f"the output was written, but files appeared in the previous {target.name!r} "
-                              f"while it was replaced; they were kept in {str(old)!r}", where="--out") from None
+        raise SimulationError(f"the output was written, but found files that appeared in the previous "
+                              f"{target.name!r} while it was replaced; they were kept in {str(old)!r} (expected "
+                              "no writer in the folder during a run)", where="--out") from None
 
 
 def _snapshot_entry(path):
@@ -301,10 +304,10 @@ def run(args: argparse.Namespace) -> int:
     from hybridctl.commands.check import spec_argument
 
     if args.plot and not args.out:
-        raise SimulationError("--plot needs --out DIR to write the figures into", where="--plot")
+        raise SimulationError("found --plot without --out; expected --out DIR to write the figures into", where="--plot")
     if args.plot and importlib.util.find_spec("matplotlib") is None:
-        raise SimulationError("--plot needs matplotlib, which is not installed; "
-                              "install it with: python3 -m pip install 'hybridctl[plot]'", where="--plot")
+        raise SimulationError("--plot needs matplotlib: found it not installed; "
+                              "expected it installed, with: python3 -m pip install 'hybridctl[plot]'", where="--plot")
     target, before = (None, None) if args.out is None else _target(args.out)
     spec = spec_argument(args.spec)
     plan = trajectory_argument(spec, args.trajectory)

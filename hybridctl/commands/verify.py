@@ -74,12 +74,12 @@ def _composition_path(target: str):
 
     path = Path(target)
     if path.suffix not in (".json", ".dot"):
-        raise VerificationError(f"composition file must end in .json or .dot, found {path.name!r}",
+        raise VerificationError(f"found the composition file {path.name!r}; expected a name ending in .json or .dot",
                                 where="--composition")
     if not path.absolute().parent.is_dir():
-        raise VerificationError(f"the parent directory of {target!r} does not exist", where="--composition")
+        raise VerificationError(f"found no parent directory of {target!r}; expected an existing directory", where="--composition")
     if path.is_dir():
-        raise VerificationError(f"{target!r} is a directory", where="--composition")
+        raise VerificationError(f"found {target!r}, a directory; expected a file name", where="--composition")
     return path
 
 
