@@ -93,7 +93,9 @@ BAD = [
     ("hybridctl_campaign: 1", "hybridctl_campaign: 2", ":1: hybridctl_campaign: expected format version 1"),
     ("duration: 4.0\n", "duration: 4.0\nplant: quantum\n",
      ":6: plant: unknown plant 'quantum'"),
-    ("duration: 4.0", "duration: 0", ":5: duration: expected a positive number of seconds"),
+    ("duration: 4.0", "duration: 0", ":5: duration: duration out of range: found 0 s, expected a value in "
+                                     "[0.001, 86400] s"),
+    ("duration: 4.0", "duration: 1e9", ":5: duration: duration out of range: found 1e+09 s"),
     ("limits.steering_rate: 1.5", "modes.q1.settings.pair: 7", ":13: corners[0]: modes.q1.settings.pair = 7.0, "
                                                               "initial.y = 0.1 is refused"),
     ("seed: 11\n", "", "missing key 'seed'"),

@@ -189,3 +189,17 @@ def test_every_command_is_swept():
 
     swept = {case.argv(Path("/x"))[0] for case in CASES}
     assert swept == set(COMMANDS)
+
+
+@pytest.mark.parametrize("argv", [["graph", str(ROOT / "specs" / "field_robot.yaml")], ["mobility", "tricycle"]])
+def test_a_reader_that_leaves_early_gives_no_traceback(argv):
+    """``hybridctl ... | head -c 0``: the write meets a closed pipe; a located message and exit 2."""
+    env = dict(os.environ, PYTHONPATH=str(ROOT))
+    process = subprocess.Popen([sys.executable, "-m", "hybridctl", *argv], cwd=ROOT, env=env,
+                               stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    process.stdout.close()                       # before the command starts writing
+    err = process.stderr.read()
+    assert process.wait(timeout=120) == 2
+    assert "Traceback" not in err and "Exception ignored" not in err
+    assert err.splitlines() == [f"hybridctl {argv[0]}: error: stdout: found the reader gone (broken pipe); "
+                                "expected one that reads the whole output"]

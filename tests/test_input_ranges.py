@@ -151,3 +151,23 @@ def test_the_plant_name_must_be_a_string():
         text = text.replace(text_lines[1] + "\n", "", 1)
     with pytest.raises(SpecError, match=r"simulation\.plant: expected a string, found a mapping$"):
         load_spec(text)
+
+
+def test_a_vast_product_of_grids_is_counted_and_refused_before_it_is_built():
+    """Four grids of 100 values: 10^8 levels; the limit is checked on the count, no level is built."""
+    import time
+
+    from automata.errors import CampaignError
+    from hybrid.campaign import load_campaign
+    from hybridctl.resources import embedded_trajectories
+
+    grid = "{grid: [" + ", ".join(f"{0.001 * k:.3f}" for k in range(100)) + "]}"
+    text = ("hybridctl_campaign: 1\nspec: default\ntrajectories: [straight]\nseed: 1\nperturbations:\n"
+            + "".join(f"  {name}: {grid}\n" for name in ("realism.slip", "realism.steering_lag",
+                                                          "realism.sensor_noise.position",
+                                                          "realism.sensor_noise.heading")))
+    began = time.perf_counter()
+    with pytest.raises(CampaignError) as info:
+        load_campaign("c.yaml", text=text, default_spec=default_spec_path(), embedded=embedded_trajectories())
+    assert time.perf_counter() - began < 5.0
+    assert str(info.value).endswith("runs: found a campaign of 100000000 runs; the limit is 1000000")

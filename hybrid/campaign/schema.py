@@ -40,6 +40,7 @@ from pathlib import Path
 from typing import Any
 
 from automata.errors import CampaignError, HybridctlError
+from automata.loader import SIMULATION_RANGES
 from automata.model import Spec
 from hybrid.campaign.sampling import Distribution
 
@@ -135,9 +136,19 @@ class Campaign:
         return tuple(out or [{}])
 
     @property
+    def level_count(self) -> int:
+        """``len(levels)``, counted without building them (a product of grids can be vast)."""
+        grids = [len(d.values) for d in self.grids]
+        if self.sweep == "separate":
+            count = sum(grids)
+        else:
+            count = math.prod(grids) if grids else 0
+        return max(1, count + len(self.corners))
+
+    @property
     def total(self) -> int:
         """Number of runs: trajectories x levels x runs."""
-        return len(self.trajectories) * len(self.levels) * self.runs
+        return len(self.trajectories) * self.level_count * self.runs
 
     @property
     def fingerprint(self) -> str:
@@ -226,8 +237,10 @@ class _Reader:
         duration = None
         if "duration" in top:
             duration = self.number(top["duration"], "duration")
-            if not duration > 0:
-                raise self.fail(f"expected a positive number of seconds, found {duration!r}", "duration")
+            low, high, _ = SIMULATION_RANGES["duration"]
+            if not low <= duration <= high:
+                raise self.fail(f"duration out of range: found {duration:g} s, expected a value in "
+                                f"[{low:g}, {high:g}] s", "duration")
         sweep = top.get("sweep", "product")
         if sweep not in _SWEEPS:
             raise self.fail(f"unknown sweep {sweep!r}; expected one of {list(_SWEEPS)}", "sweep")
