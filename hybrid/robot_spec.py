@@ -20,6 +20,11 @@ LIMIT_KEYS = ("steering_rate", "wheel_speed", "drive_torque", "wheel_angle_step"
 DEFAULT_NAMES = ("front_left", "rear_left", "front_right", "rear_right")
 #: Wheels closer than this (m) coincide.
 COINCIDE_TOL = 1e-6
+#: Largest value (and unit) of each robot number: beyond it no field robot, and the dynamics overflow.
+ROBOT_RANGES = {"wheel_radius": (10.0, "m"), "frame_mass": (1e6, "kg"), "wheel_mass": (1e5, "kg"),
+                "frame_inertia": (1e7, "kg m^2"), "wheel_inertia": (1e5, "kg m^2"), "position": (100.0, "m"),
+                "steering_rate": (1e4, "rad/s"), "wheel_speed": (1e3, "m/s"), "drive_torque": (1e6, "N m"),
+                "wheel_angle_step": (2.0 * math.pi, "rad")}
 
 
 @dataclass(frozen=True)
@@ -72,8 +77,10 @@ def is_finite_number(value: Any) -> bool:
     return isinstance(value, (int, float)) and not isinstance(value, bool) and math.isfinite(value)
 
 
-def number(value: Any, path: str, where, *, positive: bool = False, nonnegative: bool = False) -> float:
-    """A finite float from a spec value; raise a located SpecError otherwise."""
+def number(value: Any, path: str, where, *, positive: bool = False, nonnegative: bool = False,
+           most: tuple[float, str] | None = None) -> float:
+    """A finite float from a spec value, of magnitude at most ``most`` (value, unit) if given;
+    raise a located SpecError otherwise."""
     if isinstance(value, bool) or not isinstance(value, (int, float)):
         raise SpecError(f"expected a number, found {value!r}", where=where(path))
     value = float(value)
@@ -83,6 +90,9 @@ def number(value: Any, path: str, where, *, positive: bool = False, nonnegative:
         raise SpecError(f"expected a positive number, found {value!r}", where=where(path))
     if nonnegative and value < 0.0:
         raise SpecError(f"expected a non-negative number, found {value!r}", where=where(path))
+    if most is not None and not abs(value) <= most[0]:
+        raise SpecError(f"out of range: found {value:g} {most[1]}, expected a magnitude of at most {most[0]:g} "
+                        f"{most[1]}", where=where(path))
     return value
 
 
@@ -99,8 +109,10 @@ def _wheel(entry: Any, k: int, where) -> tuple[str, float, float]:
     for key in keys:
         if key not in entry:
             raise SpecError(f"missing key {key!r}: found {key!r} absent; expected both {keys[0]} and {keys[1]}", where=where(path))
-    a = number(entry[keys[0]], f"{path}.{keys[0]}", where, nonnegative=not cartesian)
-    b = number(entry[keys[1]], f"{path}.{keys[1]}", where)
+    a = number(entry[keys[0]], f"{path}.{keys[0]}", where, nonnegative=not cartesian,
+               most=ROBOT_RANGES["position"])
+    b = number(entry[keys[1]], f"{path}.{keys[1]}", where,
+               most=ROBOT_RANGES["position"] if cartesian else (1e4, "rad"))
     x, y = (a, b) if cartesian else (a * math.cos(b), a * math.sin(b))
     name = entry.get("name", DEFAULT_NAMES[k] if k < len(DEFAULT_NAMES) else f"wheel{k + 1}")
     if not isinstance(name, str):
@@ -126,7 +138,7 @@ def parse_robot(spec: Any) -> dict[str, Any]:
     out: dict[str, Any] = {"kind": kind}
     for key in ("wheel_radius", "frame_mass", "wheel_mass", "frame_inertia", "wheel_inertia"):
         if key in section:
-            out[key] = number(section[key], f"robot.{key}", where, positive=True)
+            out[key] = number(section[key], f"robot.{key}", where, positive=True, most=ROBOT_RANGES[key])
     wheels = section.get("wheels")
     if not isinstance(wheels, list) or len(wheels) != 4:
         found = f"{len(wheels)} wheels" if isinstance(wheels, list) else repr(wheels)
@@ -144,6 +156,7 @@ def parse_robot(spec: Any) -> dict[str, Any]:
     out["ys"] = tuple(p[2] for p in parsed)
     limits = section.get("limits", {})
     check_keys(limits, LIMIT_KEYS, "robot.limits", where)
-    out["limits"] = Limits(**{key: number(value, f"robot.limits.{key}", where, positive=True)
+    out["limits"] = Limits(**{key: number(value, f"robot.limits.{key}", where, positive=True,
+                                          most=ROBOT_RANGES.get(key))
                               for key, value in limits.items()})
     return out

@@ -39,7 +39,7 @@ import numpy as np
 
 from automata.errors import SpecError
 from hybrid import kinematics as kin
-from hybrid.robot_spec import check_keys, number, suggest
+from hybrid.robot_spec import ROBOT_RANGES, check_keys, number, suggest
 
 __all__ = ["Wheel", "WheelSet", "Degrees", "load_wheelset", "KINDS", "FORMAT_VERSION"]
 
@@ -212,11 +212,14 @@ def _wheel(entry: Any, k: int, where) -> Wheel:
     for key in ("x", "y") + _REQUIRED[kind]:
         if key not in entry:
             raise SpecError(f"a {kind} wheel: found no {key!r}; expected the keys {', '.join(('x', 'y') + _REQUIRED[kind])}", where=where(path))
-    values = {key: number(entry[key], f"{path}.{key}", where) for key in ("x", "y", "angle") if key in entry}
+    most = {"x": ROBOT_RANGES["position"], "y": ROBOT_RANGES["position"], "angle": (1e4, "rad")}
+    values = {key: number(entry[key], f"{path}.{key}", where, most=most[key]) for key in ("x", "y", "angle")
+              if key in entry}
     if "offset" in entry:
-        values["offset"] = number(entry["offset"], f"{path}.offset", where, positive=True)
+        values["offset"] = number(entry["offset"], f"{path}.offset", where, positive=True, most=ROBOT_RANGES["position"])
     if "radius" in entry:
-        values["radius"] = number(entry["radius"], f"{path}.radius", where, positive=True)
+        values["radius"] = number(entry["radius"], f"{path}.radius", where, positive=True,
+                                  most=ROBOT_RANGES["wheel_radius"])
     if "roller" in entry:
         values["roller"] = number(entry["roller"], f"{path}.roller", where)
         if not abs(values["roller"]) < math.pi / 2:

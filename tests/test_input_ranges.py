@@ -171,3 +171,45 @@ def test_a_vast_product_of_grids_is_counted_and_refused_before_it_is_built():
         load_campaign("c.yaml", text=text, default_spec=default_spec_path(), embedded=embedded_trajectories())
     assert time.perf_counter() - began < 5.0
     assert str(info.value).endswith("runs: found a campaign of 100000000 runs; the limit is 1000000")
+
+
+def test_the_synthesis_of_a_fix_honours_the_timeout():
+    """An UNSAFE plan whose repair needs trial runs: with no time left the fix says so, the verdict stands."""
+    from verify import check_trajectory
+
+    spec = load_spec(default_spec_path())
+    plan = default_spec_path().parent / "trajectories" / "stop_start.yaml"
+    result = check_trajectory(spec, plan, synthesize=True, timeout=0.0)
+    assert result.verdict == "UNSAFE"
+    assert result.fix.durations == ()
+    assert result.fix.note.startswith("synthesis failed: ")
+    assert result.fix.note.endswith("found the time limit of 0 s reached after 0 trial runs; expected more time "
+                                    "(--timeout) for the search")
+
+
+@pytest.mark.parametrize(("path", "value", "message"), [
+    ("wheel_radius", 1e308, "robot.wheel_radius: out of range: found 1e+308 m, expected a magnitude of at most 10 m"),
+    ("frame_mass", 1e7, "robot.frame_mass: out of range: found 1e+07 kg, expected a magnitude of at most 1e+06 kg"),
+    ("limits.steering_rate", 1e9, "robot.limits.steering_rate: out of range: found 1e+09 rad/s, expected a "
+                                  "magnitude of at most 10000 rad/s"),
+    ("wheels[2].x", -1e6, "robot.wheels[2].x: out of range: found -1e+06 m, expected a magnitude of at most 100 m"),
+    ("wheel_radius", 10.0, None),
+])
+def test_robot_numbers_out_of_range(path, value, message):
+    import copy
+
+    from hybrid.robot_spec import parse_robot
+
+    section = copy.deepcopy(load_yaml(default_spec_path().read_text(encoding="utf-8"), source="s").data["robot"])
+    node, *rest = path.replace("]", "").replace("[", ".").split(".")
+    target = section
+    for part in [node, *rest][:-1]:
+        target = target[int(part)] if part.isdigit() else target[part]
+    last = [node, *rest][-1]
+    target[int(last) if last.isdigit() else last] = value
+    if message is None:
+        parse_robot(section)
+        return
+    with pytest.raises(SpecError) as info:
+        parse_robot(section)
+    assert str(info.value) == message

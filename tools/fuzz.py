@@ -2,15 +2,18 @@
 
 ``python -m tools.fuzz --cases 10000 --seed 1 [--cli 400] [--jobs 2]`` runs
 seeded mutations (:mod:`tools.mutate`) of ``specs/field_robot.yaml``,
-``specs/trajectories/*.yaml`` and ``specs/wheelsets/*.yaml`` through the
-library — the loader of the kind, then for specs and trajectories
-``verify.check_trajectory`` and a short ``hybrid.simulator.simulate`` (2 s),
-for wheel sets ``WheelSet.degrees`` — and prints the counts of outcomes:
+``specs/trajectories/*.yaml``, ``specs/wheelsets/*.yaml`` and
+``specs/campaigns/*.yaml`` through the library — the loader of the kind, then
+for specs and trajectories ``verify.check_trajectory`` and a short
+``hybrid.simulator.simulate`` (2 s), for wheel sets ``WheelSet.degrees``, for
+campaigns the plans of their first and last runs — and prints the counts of
+outcomes:
 
 * ``accepted`` — every stage ran;
 * ``located error`` — a :class:`~automata.errors.HybridctlError` whose message
-  has a location and says what was found or expected;
-* ``unlocated error`` — a project error without a location or without found/expected;
+  has a location and says what was found and what was expected (:data:`FOUND`,
+  :data:`EXPECTED`; a warning's text is never such a message);
+* ``unlocated error`` — a project error without a location, or without found or expected;
 * ``uncaught`` — any other exception (its type and the innermost project frame);
 * ``hang`` — the case took longer than ``--timeout`` (10 s); its worker is killed;
 * ``memory`` — ``MemoryError`` under the worker's address-space limit
@@ -20,7 +23,7 @@ Cases run in worker processes (``--jobs``); a fixed list of special paths
 (``/dev/zero``, ``/dev/urandom``, a FIFO without a writer, a directory, a
 300-character file name) runs first for every kind. ``--cli N`` runs N
 sampled cases through ``python -m hybridctl`` (check, verify, simulate,
-graph, mobility) and counts tracebacks, exit codes outside {0, 1, 2, 3},
+graph, mobility, campaign ``--run 0``) and counts tracebacks, exit codes outside {0, 1, 2, 3},
 kills for time or memory, and stderr messages that are warnings rather than
 located errors.
 """
@@ -41,14 +44,16 @@ from pathlib import Path
 
 from tools.mutate import ROOT, make_case
 
-__all__ = ["run_library", "run_cli", "run_case", "main", "SPECIALS"]
+__all__ = ["run_library", "run_cli", "run_case", "main", "SPECIALS", "FOUND", "EXPECTED", "complete"]
 
 TIMEOUT = 10.0
 MEMORY = 1 << 30
 SPECIALS = ("/dev/zero", "/dev/urandom", "<fifo>", "<directory>", "<long-name>")
 OUTCOMES = ("accepted", "located error", "unlocated error", "uncaught", "hang", "memory")
-# A clean message says what was found or what was expected (the limit, what is needed or may be used).
-_LOCATED = re.compile(r"\bfound\b|\bexpected\b|\blimit\b|\bneeds?\b|\bmust\b|\bmay use\b", re.IGNORECASE)
+#: The "found" half of a message: the word, or an "unknown NAME 'value'" that names what was found.
+FOUND = re.compile(r"\bfound\b|\bunknown\b")
+#: The "expected" half: the word, the limit, or a suggestion.
+EXPECTED = re.compile(r"\bexpected\b|\bthe limit is\b|\bdid you mean\b")
 _STATE: dict = {}
 
 
@@ -59,6 +64,11 @@ def _limit_worker(memory: int) -> None:
         import resource
 
         resource.setrlimit(resource.RLIMIT_AS, (memory, memory))
+
+
+def complete(message: str) -> bool:
+    """Whether an error message says what was found and what was expected (and is no warning's text)."""
+    return bool(FOUND.search(message) and EXPECTED.search(message)) and "Warning" not in message
 
 
 def _where(exc: BaseException) -> str:
@@ -78,7 +88,7 @@ def run_case(kind: str, path: str) -> tuple[str, str]:
 
     Parameters
     ----------
-    kind : {"spec", "trajectory", "wheelset"}
+    kind : {"spec", "trajectory", "wheelset", "campaign"}
     path : str
         The input file.
     """
@@ -94,6 +104,15 @@ def run_case(kind: str, path: str) -> tuple[str, str]:
                 from hybrid.wheels import load_wheelset
 
                 load_wheelset(Path(path)).degrees()
+            elif kind == "campaign":
+                from hybrid.campaign import load_campaign, run_plan
+                from hybridctl.resources import default_spec_path, embedded_trajectories
+
+                campaign = load_campaign(Path(path), default_spec=default_spec_path(),
+                                         embedded=embedded_trajectories())
+                stage = "run_plan"
+                run_plan(campaign, 0)
+                run_plan(campaign, campaign.total - 1)
             else:
                 from automata import load_spec
                 from hybrid.simulator import simulate
@@ -115,9 +134,8 @@ def run_case(kind: str, path: str) -> tuple[str, str]:
     except MemoryError:
         return "memory", f"MemoryError in {stage}"
     except HybridctlError as exc:
-        message = str(exc)
-        clean = exc.where and _LOCATED.search(exc.message) and "Warning" not in message
-        return ("located error" if clean else "unlocated error"), f"{type(exc).__name__}: {message[:200]}"
+        clean = bool(exc.where) and complete(exc.message)
+        return ("located error" if clean else "unlocated error"), f"{type(exc).__name__}: {str(exc)[:200]}"
     except Exception as exc:  # noqa: BLE001 - the point of the harness
         return "uncaught", f"{type(exc).__name__} in {stage} at {_where(exc)}: {str(exc)[:120]}"
 
@@ -135,12 +153,20 @@ def _special(kind: str, name: str, folder: str) -> str:
     return name
 
 
+def _peak_mb(who: int | None = None) -> float:
+    """Peak resident memory (MB) of this process, or of its waited-for children (``RUSAGE_CHILDREN``)."""
+    import resource
+
+    return resource.getrusage(resource.RUSAGE_SELF if who is None else who).ru_maxrss / 1024.0
+
+
 def _warm_up() -> None:
     """Import and exercise the library once (python-control, z3, the certificate cache), so that
     a case's time limit measures the case, not the worker's start."""
     for kind, source in (("trajectory", "specs/trajectories/straight.yaml"),
                          ("trajectory", "specs/trajectories/stop_start_intervals.yaml"),
-                         ("spec", "specs/field_robot.yaml"), ("wheelset", "specs/wheelsets/tricycle.yaml")):
+                         ("spec", "specs/field_robot.yaml"), ("wheelset", "specs/wheelsets/tricycle.yaml"),
+                         ("campaign", "specs/campaigns/margins.yaml")):
         run_case(kind, str(ROOT / source))
 
 
@@ -166,7 +192,7 @@ def _worker(conn, memory: int, cache: str) -> None:
             kind, path = case.kind, os.path.join(folder, "case.yaml")
             with open(path, "wb") as handle:
                 handle.write(case.data)
-        conn.send(run_case(kind, path))
+        conn.send((*run_case(kind, path), _peak_mb()))
 
 
 class _Pool:
@@ -176,6 +202,7 @@ class _Pool:
         # spawn, not fork: a worker starts small (RLIMIT_AS counts the address space a fork inherits)
         self.context = multiprocessing.get_context("spawn")
         self.timeout, self.memory = timeout, memory
+        self.peak_mb = 0.0
         self.cache = tempfile.mkdtemp(prefix="hybridctl-fuzz-cache-")
         self.workers = [self._start() for _ in range(jobs)]
 
@@ -189,7 +216,8 @@ class _Pool:
         return {"process": process, "conn": ours, "task": None, "deadline": 0.0}
 
     def run(self, tasks):
-        """Yield ``(task, outcome, detail, seconds)`` for every task (in completion order)."""
+        """Yield ``(task, outcome, detail, seconds)`` for every task (in completion order); the
+        workers' peak resident memory is kept in ``self.peak_mb``."""
         pending = list(reversed(tasks))
         busy = 0
         while pending or busy:
@@ -208,7 +236,8 @@ class _Pool:
                 task, spent = worker["task"], time.monotonic() - worker["start"]
                 if worker["conn"] in ready:
                     try:
-                        outcome, detail = worker["conn"].recv()
+                        outcome, detail, peak = worker["conn"].recv()
+                        self.peak_mb = max(self.peak_mb, peak)
                     except (EOFError, OSError):
                         code = worker["process"].exitcode
                         outcome, detail = "memory", f"worker died (exit {code})"
@@ -256,7 +285,8 @@ def run_library(cases: int, seed: int, *, jobs: int = 2, timeout: float = TIMEOU
         ``counts`` (outcome -> number), ``failures`` (outcome -> list of
         ``(case, detail)``), ``seconds``.
     """
-    tasks = [(seed, (kind, name), light) for kind in ("spec", "trajectory", "wheelset") for name in SPECIALS] \
+    tasks = [(seed, (kind, name), light) for kind in ("spec", "trajectory", "wheelset", "campaign")
+             for name in SPECIALS] \
         if specials else []
     tasks += [(seed, index, light) for index in range(cases)]
     counts = collections.Counter({name: 0 for name in OUTCOMES})
@@ -273,7 +303,7 @@ def run_library(cases: int, seed: int, *, jobs: int = 2, timeout: float = TIMEOU
     finally:
         pool.close()
     return {"counts": dict(counts), "failures": dict(failures), "warned": warned,
-            "seconds": time.monotonic() - began}
+            "seconds": time.monotonic() - began, "peak_mb": pool.peak_mb}
 
 
 def run_cli(cases: int, seed: int, *, jobs: int = 2, timeout: float = TIMEOUT, memory: int = MEMORY) -> dict:
@@ -284,10 +314,12 @@ def run_cli(cases: int, seed: int, *, jobs: int = 2, timeout: float = TIMEOUT, m
     folder = Path(tempfile.mkdtemp(prefix="hybridctl-fuzz-cli-"))
     env = dict(os.environ, HYBRIDCTL_CACHE_DIR=str(folder / "cache"), PYTHONPATH=str(ROOT),
                OPENBLAS_NUM_THREADS="1")
-    commands = {"spec": (("check", "{}"), ("verify", str(ROOT / "specs/trajectories/straight.yaml"), "--spec", "{}"),
+    commands = {"spec": (("check", "{}"), ("verify", str(ROOT / "specs/trajectories/straight.yaml"), "--spec", "{}",
+                                           "--timeout", "3"),
                          ("simulate", "{}", "--duration", "2"), ("graph", "{}")),
-                "trajectory": (("verify", "{}"), ("simulate", "--trajectory", "{}", "--duration", "2")),
-                "wheelset": (("mobility", "{}"),)}
+                "trajectory": (("verify", "{}", "--timeout", "3"), ("simulate", "--trajectory", "{}", "--duration", "2")),
+                "wheelset": (("mobility", "{}"),),
+                "campaign": (("campaign", "{}", "--run", "0", "--json"),)}
 
     def limit() -> None:
         import resource
@@ -315,6 +347,9 @@ def run_cli(cases: int, seed: int, *, jobs: int = 2, timeout: float = TIMEOUT, m
             return "bad exit", (index, argv[0], f"exit {done.returncode}")
         if "Warning" in done.stderr:
             return "warning message", (index, argv[0], done.stderr.strip()[:160])
+        first = (done.stderr.strip().splitlines() or [""])[0]
+        if done.returncode == 2 and not (first.startswith(f"hybridctl {argv[0]}: error: ") and complete(first)):
+            return "unlocated message", (index, argv[0], first[:160])
         return f"exit {done.returncode}", None
 
     counts = collections.Counter()
@@ -328,7 +363,10 @@ def run_cli(cases: int, seed: int, *, jobs: int = 2, timeout: float = TIMEOUT, m
     import shutil
 
     shutil.rmtree(folder, ignore_errors=True)
-    return {"counts": dict(counts), "failures": dict(failures), "seconds": time.monotonic() - began}
+    import resource
+
+    return {"counts": dict(counts), "failures": dict(failures), "seconds": time.monotonic() - began,
+            "peak_mb": _peak_mb(resource.RUSAGE_CHILDREN)}
 
 
 def _table(title: str, counts: dict) -> str:
@@ -338,7 +376,7 @@ def _table(title: str, counts: dict) -> str:
 
 
 def main(argv: list[str] | None = None) -> int:
-    """Command line of the fuzzer; exit 1 when any uncaught exception, hang or traceback was seen."""
+    """Command line of the fuzzer; exit 1 when any case was not accepted or a clean located error."""
     parser = argparse.ArgumentParser(prog="python -m tools.fuzz", description=__doc__.splitlines()[0])
     parser.add_argument("--cases", type=int, default=1000, help="library cases (default 1000)")
     parser.add_argument("--seed", type=int, default=1)
@@ -351,8 +389,8 @@ def main(argv: list[str] | None = None) -> int:
     library = run_library(args.cases, args.seed, jobs=args.jobs, timeout=args.timeout, memory=args.memory << 20)
     print(_table("library outcome", library["counts"]))
     print(f"\n{sum(library['counts'].values())} cases in {library['seconds']:.1f} s; "
-          f"{library['warned']} accepted with a RuntimeWarning")
-    bad = library["counts"]["uncaught"] + library["counts"]["hang"] + library["counts"]["memory"]
+          f"{library['warned']} accepted with a RuntimeWarning; peak worker memory {library['peak_mb']:.0f} MB")
+    bad = sum(library["counts"][k] for k in ("uncaught", "hang", "memory", "unlocated error"))
     for outcome, items in library["failures"].items():
         kinds = collections.Counter(re.sub(r":\d+ ", " ", d.split(": ")[0]) for _, d in items)
         print(f"\n{outcome}: {len(items)}")
@@ -363,12 +401,12 @@ def main(argv: list[str] | None = None) -> int:
     if args.cli:
         cli = run_cli(args.cli, args.seed, jobs=args.jobs, timeout=args.timeout, memory=args.memory << 20)
         print("\n" + _table("CLI outcome", dict(sorted(cli["counts"].items()))))
-        print(f"\n{args.cli} CLI runs in {cli['seconds']:.1f} s")
+        print(f"\n{args.cli} CLI runs in {cli['seconds']:.1f} s; peak memory of a run {cli['peak_mb']:.0f} MB")
         for outcome, items in cli["failures"].items():
             print(f"\n{outcome}: {len(items)}")
             for detail in items[:args.show]:
                 print(f"    {detail}")
-        bad += sum(len(v) for k, v in cli["failures"].items() if k in ("traceback", "bad exit", "killed"))
+        bad += sum(len(v) for k, v in cli["failures"].items())
     return 1 if bad else 0
 
 

@@ -1,7 +1,7 @@
 """Seeded mutations of the shipped inputs, for :mod:`tools.fuzz`.
 
 A case is fully determined by ``(seed, index)``: the input kind (spec,
-trajectory or wheel set), the shipped file it starts from, and one to three
+trajectory, wheel set or campaign), the shipped file it starts from, and one to three
 mutations. Tree mutations edit the parsed YAML and dump it back (deleted keys,
 swapped types, extreme numbers, renamed modes, broken or enormous guard
 expressions, many waypoints, absurd durations and rates); text mutations
@@ -32,8 +32,9 @@ SOURCES = {
     "spec": ("specs/field_robot.yaml",),
     "trajectory": tuple(sorted(str(p.relative_to(ROOT)) for p in (ROOT / "specs/trajectories").glob("*.yaml"))),
     "wheelset": tuple(sorted(str(p.relative_to(ROOT)) for p in (ROOT / "specs/wheelsets").glob("*.yaml"))),
+    "campaign": tuple(sorted(str(p.relative_to(ROOT)) for p in (ROOT / "specs/campaigns").glob("*.yaml"))),
 }
-_WEIGHTS = {"spec": 5, "trajectory": 4, "wheelset": 1}
+_WEIGHTS = {"spec": 5, "trajectory": 4, "wheelset": 1, "campaign": 1}
 
 NUMBERS = (0, -1, 1e308, -1e308, 1e-308, 10 ** 30, 10 ** 400, -(10 ** 400), "nan", "NaN",
            "inf", 2 ** 63, 1e-9, 1e9, 0.5, 3)
@@ -56,6 +57,8 @@ HOT = {  # paths whose extreme values drive work: rates, durations, counts
     "trajectory": ("speed", "phases.startup", "phases.stop", "waypoints[1].stop", "waypoints[1].x",
                    "waypoints[1].speed", "waypoints[-1].time", "start.x"),
     "wheelset": ("wheels[0].x", "wheels[0].radius", "wheels[1].angle", "wheels[0].offset"),
+    "campaign": ("runs", "seed", "duration", "confidence", "worst", "perturbations.realism.slip.grid[1]",
+                 "perturbations.limits.steering_rate.grid[0]", "trajectories[0]"),
 }
 
 
@@ -67,7 +70,7 @@ class Case:
     ----------
     index : int
         Position in the seeded sequence.
-    kind : {"spec", "trajectory", "wheelset"}
+    kind : {"spec", "trajectory", "wheelset", "campaign"}
         Which loader reads it.
     source : str
         The shipped file it was derived from (relative to the repository).
@@ -274,7 +277,8 @@ def make_case(seed: int, index: int, *, light: bool = False) -> Case:
                          "rename_mode", "duplicate"),
                 "trajectory": ("delete", "swap_type", "number", "number", "hot", "hot", "waypoints",
                                "duplicate"),
-                "wheelset": ("delete", "swap_type", "number", "hot", "duplicate")}[kind]
+                "wheelset": ("delete", "swap_type", "number", "hot", "duplicate"),
+                "campaign": ("delete", "swap_type", "number", "hot", "hot", "duplicate")}[kind]
     ops: list[str] = []
     style = rng.random()
     text = original

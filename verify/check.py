@@ -191,7 +191,8 @@ def check_trajectory(spec, trajectory, *, symbolic: bool = False, synthesize: bo
     tolerance : Tolerance, optional
         The settled box (default :class:`verify.penalties.Tolerance`).
     timeout : float
-        Solver timeout (s) of the symbolic check; on timeout the verdict is UNKNOWN.
+        Solver timeout (s) of the symbolic check; on timeout the verdict is UNKNOWN. The
+        synthesis of a fix has as long again; past it the fix says so (the verdict stands).
     plant : {"kinematic", "dynamic"}, optional
         The nominal plant the loop is run over (default: the spec's ``simulation.plant``,
         else ``kinematic``).
@@ -239,7 +240,7 @@ def check_trajectory(spec, trajectory, *, symbolic: bool = False, synthesize: bo
         from verify.synthesis import synthesize_fix
 
         t0 = time.perf_counter()
-        fix = synthesize_fix(analysis, plan, plant=plant)
+        fix = synthesize_fix(analysis, plan, plant=plant, timeout=timeout)
         timings.append(("synthesis", time.perf_counter() - t0))
     modes, penalties = _summaries(analysis, outcome)
     timings.append(("total", time.perf_counter() - clock))

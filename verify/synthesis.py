@@ -24,6 +24,8 @@ found on that grid (between grid points the verdict is not claimed).
 from __future__ import annotations
 
 import math
+import re
+import time
 
 from automata.errors import HybridctlError, VerificationError
 from verify.result import Fix
@@ -40,10 +42,12 @@ _ROUNDS, _SCANS = 24, 4
 class _Search:
     """The durations being repaired and the concrete check of each trial."""
 
-    def __init__(self, analysis, plan, plant: str) -> None:
+    def __init__(self, analysis, plan, plant: str, timeout: float | None = None) -> None:
         from verify.check import concrete_outcome
 
         self.analysis, self.plan, self.plant = analysis, plan, plant
+        self.timeout = timeout
+        self.deadline = math.inf if timeout is None else time.perf_counter() + timeout
         self.check = concrete_outcome
         self.dt = analysis.sampled[next(iter(analysis.sampled))].period
         self.values = {key: iv.lo for key, iv in plan.durations().items()}
@@ -51,7 +55,10 @@ class _Search:
         self.runs = 0
 
     def outcome(self, values):
-        """``(timed plan, outcome)`` of the plan with ``values``."""
+        """``(timed plan, outcome)`` of the plan with ``values``; a located error past the deadline."""
+        if time.perf_counter() > self.deadline:
+            raise VerificationError(f"found the time limit of {self.timeout:g} s reached after {self.runs} trial "
+                                    "runs; expected more time (--timeout) for the search", where=self.plan.source)
         timed = self.plan.with_durations(values, within=False)
         self.runs += 1
         return timed, self.check(self.analysis, timed, plant=self.plant)[1]
@@ -122,7 +129,7 @@ def _repair(search: _Search, violation) -> tuple[dict[str, float], list[str]] | 
     while _violates(search.outcome(search.scaled(knobs, high)), violation, index):
         if high >= most:
             limit = f"{most:g} s more rest" if rest else f"{MOST_SLOWDOWN:g} times slower"
-            raise VerificationError(f"found no duration of {sorted(knobs)} up to {limit} that removes the "
+            raise VerificationError(f"found no duration of {_listed(knobs)} up to {limit} that removes the "
                                     f"{violation.kind} violation at t = {violation.time:.3f} s; expected a plan "
                                     "that a longer rest or a slower drive makes safe", where=search.plan.source)
         low, high, step = high, min(high + step, most), 2.0 * step
@@ -133,6 +140,13 @@ def _repair(search: _Search, violation) -> tuple[dict[str, float], list[str]] | 
             else (mid, high)
     search.values = search.scaled(knobs, high)
     return search.values, list(knobs)
+
+
+def _listed(keys) -> str:
+    """Duration keys for a message: all of a few, the first three and the count of many."""
+    keys = sorted(keys, key=lambda k: [int(p) if p.isdigit() else p for p in re.split(r"(\d+)", k)])
+    shown = ", ".join(keys if len(keys) <= 4 else keys[:3])
+    return f"[{shown}]" if len(keys) <= 4 else f"[{shown}, ... ({len(keys)} in all)]"
 
 
 def _duration_value(timed, key: str, duration: float) -> float:
@@ -166,7 +180,8 @@ def _threshold(search: _Search, changed: dict[str, str], horizon: float) -> list
     return notes
 
 
-def synthesize_fix(analysis, plan, *, plant: str = "kinematic", horizon: float = HORIZON) -> Fix:
+def synthesize_fix(analysis, plan, *, plant: str = "kinematic", horizon: float = HORIZON,
+                   timeout: float | None = None) -> Fix:
     """The smallest rests and drives that make ``plan`` SAFE, checked as a threshold.
 
     Parameters
@@ -178,6 +193,9 @@ def synthesize_fix(analysis, plan, *, plant: str = "kinematic", horizon: float =
         The nominal plant of the concrete check.
     horizon : float
         Span (s) above each synthesized minimum duration that must be SAFE on the control grid.
+    timeout : float, optional
+        Seconds the search may take; past them no further trial run starts and the
+        :class:`Fix` says the synthesis failed on the time limit.
 
     Returns
     -------
@@ -186,7 +204,7 @@ def synthesize_fix(analysis, plan, *, plant: str = "kinematic", horizon: float =
         the dwell per mode in the fixed plan, and what the threshold scan found (or why no
         duration fixes the violation).
     """
-    search = _Search(analysis, plan, plant)
+    search = _Search(analysis, plan, plant, timeout)
     changed: dict[str, str] = {}
     try:
         for _ in range(_ROUNDS):

@@ -32,7 +32,8 @@ def configure(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--composition", metavar="FILE",
                         help="write the abstraction x planner composition (.json or .dot)")
     parser.add_argument("--timeout", type=_seconds, default=10.0, metavar="S",
-                        help="solver timeout in seconds (default 10); on timeout: UNKNOWN, exit 3")
+                        help="solver timeout in seconds (default 10); on timeout: UNKNOWN, exit 3; "
+                             "the synthesis of a fix stops after as long")
     parser.add_argument("--max-ticks", type=_count, default=None, metavar="N",
                         help="largest run in control ticks (default 100000: 2000 s of plan at 50 Hz)")
     parser.add_argument("--plant", choices=("kinematic", "dynamic"),
