@@ -83,10 +83,12 @@ def _parse(text: str, where: str) -> ast.expr:
         return ast.parse(flat, mode="eval").body
     except SyntaxError as exc:
         if not exc.offset:  # the parser ran out of input
-            raise _error(flat, len(flat.rstrip()) + 1, "invalid syntax: found the end of the expression; expected more of it",
+            raise _error(flat, len(flat.rstrip()) + 1, "invalid syntax: found the end of the expression; expected "
+                                                       "more of it",
                          where) from None
         column = min(exc.offset, len(flat) + 1)
-        raise _error(flat, column, f"invalid syntax: found {exc.msg}; expected a Python-style condition", where) from None
+        raise _error(flat, column, f"invalid syntax: found {exc.msg}; expected a Python-style condition",
+                     where) from None
     except (RecursionError, MemoryError):
         raise GuardError(_TOO_DEEP, where=where) from None
 
@@ -141,7 +143,8 @@ class _Checker:
             left, right = self.number(node.left), self.number(node.right)
             if op == "/":
                 if not isinstance(right, Num):
-                    raise self.fail(node.right, "found a divisor that is not a constant; expected numbers, parameters or pi")
+                    raise self.fail(node.right, "found a divisor that is not a constant; expected numbers, "
+                                                "parameters or pi")
                 if right.value == 0.0:
                     raise self.fail(node.right, "division by zero: found a divisor of 0; expected a nonzero constant")
             return self.fold(node, Arith(op, left, right))
@@ -158,14 +161,16 @@ class _Checker:
             shown = name if name is not None else _describe(node.func)
             raise self.fail(node, f"found the function {shown!r}; expected abs, min or max")
         if node.keywords:
-            raise self.fail(node.keywords[0].value, f"found a keyword argument to {name}(); expected positional arguments")
+            raise self.fail(node.keywords[0].value, f"found a keyword argument to {name}(); expected positional "
+                                                    "arguments")
         if name == "abs" and len(node.args) != 1:
             raise self.fail(node, f"abs() takes 1 argument: found {len(node.args)}, expected 1")
         if name != "abs" and len(node.args) < 2:
             raise self.fail(node, f"{name}() takes at least 2 arguments: found {len(node.args)}, expected 2 or more")
         starred = [a for a in node.args if isinstance(a, ast.Starred)]
         if starred:
-            raise self.fail(starred[0], f"found {_describe(starred[0])}, which is not allowed; expected plain arguments")
+            raise self.fail(starred[0], f"found {_describe(starred[0])}, which is not allowed; expected plain "
+                                        "arguments")
         return self.fold(node, Call(name, tuple(self.number(a) for a in node.args)))
 
     def fold(self, node: ast.AST, expr: Expr) -> Expr:

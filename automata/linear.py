@@ -162,13 +162,15 @@ class Design:
                             f"{self.n_inputs} repetitions", where=where)
         conj = np.sort_complex(np.conj(poles))
         if not np.allclose(np.sort_complex(poles), conj):
-            raise SpecError(f"found complex poles {poles.tolist()} without their conjugates; expected conjugate pairs", where=where)
+            raise SpecError(f"found complex poles {poles.tolist()} without their conjugates; expected conjugate "
+                            "pairs", where=where)
         import control
 
         try:
             k = np.asarray(control.place(a, b, poles), dtype=float)
         except (ValueError, np.linalg.LinAlgError) as exc:
-            raise SpecError(f"pole placement failed: found {exc}; expected poles that A, B can place", where=where) from None
+            raise SpecError(f"pole placement failed: found {exc}; expected poles that A, B can place",
+                            where=where) from None
         return k
 
     def _lqr(self, a: np.ndarray, b: np.ndarray) -> np.ndarray:
@@ -189,5 +191,6 @@ class Design:
         try:
             k, _, _ = control.lqr(a, b, np.diag(q), np.diag(r))
         except (ValueError, np.linalg.LinAlgError) as exc:
-            raise SpecError(f"LQR design failed: found {exc}; expected a stabilizable A, B and weights", where=self.where) from None
+            raise SpecError(f"LQR design failed: found {exc}; expected a stabilizable A, B and weights",
+                            where=self.where) from None
         return np.asarray(k, dtype=float)

@@ -223,7 +223,8 @@ class _Builder:
             low = self.number(bounds[0], f"{path}.range[0]")
             high = self.number(bounds[1], f"{path}.range[1]")
             if not low < high:
-                raise self.fail(f"empty range: found low {low:g} and high {high:g}; expected low below high", f"{path}.range")
+                raise self.fail(f"empty range: found low {low:g} and high {high:g}; expected low below high",
+                                f"{path}.range")
             self.variables[name] = Variable(name, entry["unit"], low, high, entry.get("description", ""))
 
     def build_parameters(self, raw: dict[str, Any]) -> dict[str, Parameter]:

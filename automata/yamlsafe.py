@@ -274,7 +274,8 @@ class _Builder:
             raise self.fail(f"found a document that expands to more than {self.max_nodes} nodes "
                             "(an alias bomb?); the limit is {self.max_nodes}", node, path)
         if depth > self.max_depth:
-            raise self.fail(f"found nesting deeper than {self.max_depth} levels; the limit is {self.max_depth}", node, path)
+            raise self.fail(f"found nesting deeper than {self.max_depth} levels; the limit is {self.max_depth}", node,
+                            path)
         if path:
             self.lines.setdefault(path, node.start_mark.line + 1)
         if isinstance(node, yaml.ScalarNode):

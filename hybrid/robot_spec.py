@@ -102,13 +102,15 @@ def _wheel(entry: Any, k: int, where) -> tuple[str, float, float]:
     cartesian = "x" in entry or "y" in entry
     polar = "l" in entry or "gamma" in entry
     if cartesian == polar:
-        raise SpecError(f"found the keys {', '.join(sorted(k for k in entry if k in ('x', 'y', 'l', 'gamma'))) or 'none'}; "
+        raise SpecError("found the keys "
+                        f"{', '.join(sorted(k for k in entry if k in ('x', 'y', 'l', 'gamma'))) or 'none'}; "
                         "expected the wheel position as x and y, or as l and gamma (exactly one pair)",
                         where=where(path))
     keys = ("x", "y") if cartesian else ("l", "gamma")
     for key in keys:
         if key not in entry:
-            raise SpecError(f"missing key {key!r}: found {key!r} absent; expected both {keys[0]} and {keys[1]}", where=where(path))
+            raise SpecError(f"missing key {key!r}: found {key!r} absent; expected both {keys[0]} and {keys[1]}",
+                            where=where(path))
     a = number(entry[keys[0]], f"{path}.{keys[0]}", where, nonnegative=not cartesian,
                most=ROBOT_RANGES["position"])
     b = number(entry[keys[1]], f"{path}.{keys[1]}", where,

@@ -211,7 +211,8 @@ def _wheel(entry: Any, k: int, where) -> Wheel:
     check_keys(entry, ("kind", "name", "x", "y", "radius") + _KEYS[kind], path, where)
     for key in ("x", "y") + _REQUIRED[kind]:
         if key not in entry:
-            raise SpecError(f"a {kind} wheel: found no {key!r}; expected the keys {', '.join(('x', 'y') + _REQUIRED[kind])}", where=where(path))
+            raise SpecError(f"a {kind} wheel: found no {key!r}; expected the keys "
+                            f"{', '.join(('x', 'y') + _REQUIRED[kind])}", where=where(path))
     most = {"x": ROBOT_RANGES["position"], "y": ROBOT_RANGES["position"], "angle": (1e4, "rad")}
     values = {key: number(entry[key], f"{path}.{key}", where, most=most[key]) for key in ("x", "y", "angle")
               if key in entry}

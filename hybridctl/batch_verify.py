@@ -69,7 +69,8 @@ def expand(values: list[str]) -> list[str]:
         elif not path.exists() and _GLOB & set(value):
             found = sorted(p for p in glob.glob(value, recursive=True) if Path(p).is_file())
             if not found:
-                raise VerificationError(f"found no file matching the pattern {value!r}; expected at least one", where="TRAJECTORY")
+                raise VerificationError(f"found no file matching the pattern {value!r}; expected at least one",
+                                        where="TRAJECTORY")
         else:
             found = [value]
         out += [p for p in found if p not in out]

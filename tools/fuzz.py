@@ -317,7 +317,8 @@ def run_cli(cases: int, seed: int, *, jobs: int = 2, timeout: float = TIMEOUT, m
     commands = {"spec": (("check", "{}"), ("verify", str(ROOT / "specs/trajectories/straight.yaml"), "--spec", "{}",
                                            "--timeout", "3"),
                          ("simulate", "{}", "--duration", "2"), ("graph", "{}")),
-                "trajectory": (("verify", "{}", "--timeout", "3"), ("simulate", "--trajectory", "{}", "--duration", "2")),
+                "trajectory": (("verify", "{}", "--timeout", "3"), ("simulate", "--trajectory", "{}", "--duration",
+                                                                    "2")),
                 "wheelset": (("mobility", "{}"),),
                 "campaign": (("campaign", "{}", "--run", "0", "--json"),)}
 

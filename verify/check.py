@@ -81,11 +81,13 @@ def load_inputs(spec, trajectory):
         trajectory = load_trajectory(trajectory)
     planner = spec.planner
     if planner is None:
-        raise VerificationError("found no planner automaton in the spec; expected a planner: section", where=spec.where("planner"))
+        raise VerificationError("found no planner automaton in the spec; expected a planner: section",
+                                where=spec.where("planner"))
     for state in STATES:
         if state not in planner.modes:
             raise VerificationError(f"the trajectory's planner state {state!r} is not a mode of the "
-                                    f"spec's planner: found the modes {sorted(planner.modes)}, expected {state!r} among them",
+                                    f"spec's planner: found the modes {sorted(planner.modes)}, expected {state!r} "
+                                    "among them",
                                     where=spec.where("planner.modes"))
     missing = sorted(planner.events - spec.automaton.events - {"cruise"})
     if missing:

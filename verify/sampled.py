@@ -202,7 +202,8 @@ def certify_sampled(a: np.ndarray, b: np.ndarray, k: np.ndarray, p: np.ndarray, 
         raise VerificationError(f"{label}found a discrete Lyapunov residual {residual:.3g}; expected at most "
                                 f"{RESIDUAL_TOLERANCE:g}", where=where)
     if np.linalg.eigvalsh(pd)[0] <= 0.0:
-        raise VerificationError(f"{label}found P_d not positive definite; expected a positive definite solution", where=where)
+        raise VerificationError(f"{label}found P_d not positive definite; expected a positive definite solution",
+                                where=where)
     pd_half, pd_inv = _sym_half(pd)
     p_half, p_inv = _sym_half(p)
     rho = _factor(pd_half, pd_inv, phi)

@@ -175,7 +175,8 @@ def _threshold(search: _Search, changed: dict[str, str], horizon: float) -> list
                 break
             search.values[key] = _duration_value(timed, key, base + (bad[-1] + 1) * search.dt)
         else:
-            raise VerificationError(f"{key}: found no threshold within {_SCANS} scans; expected a duration that removes "
+            raise VerificationError(f"{key}: found no threshold within {_SCANS} scans; expected a duration that "
+                                    "removes "
                                     "the violation", where=search.plan.source)
     return notes
 

@@ -68,9 +68,11 @@ def prepare(out: str | Path, campaign, *, resume: bool) -> dict[int, dict]:
     """
     target = Path(out)
     if not target.parent.is_dir():
-        raise CampaignError(f"found no parent directory of {str(out)!r}; expected an existing directory to create it in", where="--out")
+        raise CampaignError(f"found no parent directory of {str(out)!r}; expected an existing directory to create "
+                            "it in", where="--out")
     if target.exists() and not target.is_dir():
-        raise CampaignError(f"found {str(out)!r}, which is not a directory; expected a directory or a new name", where="--out")
+        raise CampaignError(f"found {str(out)!r}, which is not a directory; expected a directory or a new name",
+                            where="--out")
     if resume:
         return _resumed(target, campaign)
     if target.is_dir():
@@ -103,7 +105,8 @@ def create(out: str | Path, campaign, *, resume: bool) -> Path:
         try:
             target.mkdir()
         except OSError as exc:
-            raise CampaignError(f"cannot create the folder: found {exc.strerror or exc}; expected a writable place", where="--out") from None
+            raise CampaignError(f"cannot create the folder: found {exc.strerror or exc}; expected a writable place",
+                                where="--out") from None
     (target / "campaign.json").write_text(json.dumps(_identity(campaign)) + "\n", encoding="utf-8")
     return target
 
@@ -111,11 +114,13 @@ def create(out: str | Path, campaign, *, resume: bool) -> Path:
 def _resumed(target: Path, campaign) -> dict[int, dict]:
     marker = target / "campaign.json"
     if not marker.is_file():
-        raise CampaignError(f"found no campaign.json in {str(target)!r}; expected the folder of a campaign to resume", where="--out")
+        raise CampaignError(f"found no campaign.json in {str(target)!r}; expected the folder of a campaign to resume",
+                            where="--out")
     try:
         found = json.loads(marker.read_text(encoding="utf-8"))
     except (OSError, ValueError) as exc:
-        raise CampaignError(f"cannot read {marker}: found {exc}; expected the JSON a campaign wrote", where="--out") from None
+        raise CampaignError(f"cannot read {marker}: found {exc}; expected the JSON a campaign wrote",
+                            where="--out") from None
     mine = _identity(campaign)
     for key in ("fingerprint", "seed", "total"):
         if found.get(key) != mine[key]:

@@ -29,7 +29,8 @@ def write_atomically(path: Path, text: str) -> None:
     try:
         fd, temp = tempfile.mkstemp(prefix=f".{path.name}.", dir=folder)
     except OSError as exc:
-        raise HybridctlError(f"cannot write here: found {exc.strerror or exc}; expected a writable folder", where=str(path)) from None
+        raise HybridctlError(f"cannot write here: found {exc.strerror or exc}; expected a writable folder",
+                             where=str(path)) from None
     try:
         with os.fdopen(fd, "w", encoding="utf-8") as out:
             out.write(text)
@@ -39,7 +40,8 @@ def write_atomically(path: Path, text: str) -> None:
         os.replace(temp, path)
     except OSError as exc:
         Path(temp).unlink(missing_ok=True)
-        raise HybridctlError(f"cannot write: found {exc.strerror or exc}; expected a writable file", where=str(path)) from None
+        raise HybridctlError(f"cannot write: found {exc.strerror or exc}; expected a writable file",
+                             where=str(path)) from None
     except BaseException:
         Path(temp).unlink(missing_ok=True)
         raise

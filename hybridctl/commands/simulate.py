@@ -92,7 +92,8 @@ def _target(out: str):
         raise SimulationError(f"found no parent directory of the output {out!r}; expected an existing "
                               "directory to create it in", where="--out")
     if target.exists() and not target.is_dir():
-        raise SimulationError(f"found {out!r}, which is not a directory; expected a directory or a new name", where="--out")
+        raise SimulationError(f"found {out!r}, which is not a directory; expected a directory or a new name",
+                              where="--out")
     if target.is_dir():
         others = sorted(p.name for p in target.iterdir() if p.name not in OUTPUTS or not p.is_file())
         if others:
@@ -208,7 +209,8 @@ def _write(result, target, before, *, plot: bool, fmt: str, robot) -> None:
         try:
             staging = Path(tempfile.mkdtemp(prefix=f".{target.name}.", dir=parent))
         except OSError as exc:
-            raise SimulationError(f"cannot write here: found {exc.strerror or exc}; expected a writable folder", where=str(target)) from None
+            raise SimulationError(f"cannot write here: found {exc.strerror or exc}; expected a writable folder",
+                                  where=str(target)) from None
         swapped = False
         try:
             umask = os.umask(0)
@@ -226,7 +228,8 @@ def _write(result, target, before, *, plot: bool, fmt: str, robot) -> None:
             signals.settle()
         except OSError as exc:
             shutil.rmtree(staging, ignore_errors=True)
-            raise SimulationError(f"cannot write the output: found {exc.strerror or exc}; expected a writable folder", where=str(target)) from None
+            raise SimulationError(f"cannot write the output: found {exc.strerror or exc}; expected a writable folder",
+                                  where=str(target)) from None
         except _Terminated as stop:
             import sys
 

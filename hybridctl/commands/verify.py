@@ -78,7 +78,8 @@ def _composition_path(target: str):
         raise VerificationError(f"found the composition file {path.name!r}; expected a name ending in .json or .dot",
                                 where="--composition")
     if not path.absolute().parent.is_dir():
-        raise VerificationError(f"found no parent directory of {target!r}; expected an existing directory", where="--composition")
+        raise VerificationError(f"found no parent directory of {target!r}; expected an existing directory",
+                                where="--composition")
     if path.is_dir():
         raise VerificationError(f"found {target!r}, a directory; expected a file name", where="--composition")
     return path
