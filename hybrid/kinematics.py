@@ -37,6 +37,7 @@ __all__ = [
     "wheel_angle_rate_values",
     "rolling_rows",
     "sliding_rows",
+    "RigidFit",
 ]
 
 #: Below this speed (m/s) a wheel's direction of motion is undetermined.
@@ -236,3 +237,77 @@ def sliding_rows(beta, xs, ys) -> np.ndarray:
     b = np.asarray(beta, float)
     c, s = np.cos(b), np.sin(b)
     return np.column_stack((-s, c, np.asarray(xs) * c + np.asarray(ys) * s))
+
+
+class RigidFit:
+    """Least-squares rigid-body twist of measured wheel-centre velocities (forward kinematics).
+
+    The velocity of wheel centre i under the twist ``w`` is ``A_i w`` with
+    ``A_i = [[1, 0, −y_i], [0, 1, x_i]]``; the twist that best explains wheel velocities
+    ``v_i`` solves the normal equations ``(Σ A_iᵀ A_i) w = Σ A_iᵀ v_i``, whose 3x3 matrix
+    depends only on the geometry: its inverse is computed once. The residual
+    ``(Σ |v_i − A_i w|²)^½`` is the rolling-constraint misfit (m/s): 0 exactly when the
+    wheels agree with one rigid motion.
+
+    The methods take plain floats (the tick path) or numpy arrays of equal shape
+    (one entry per sample, the trace).
+
+    Parameters
+    ----------
+    xs, ys : sequence of float
+        Wheel positions in the vehicle frame (m), at least two distinct.
+    """
+
+    __slots__ = ("xs", "ys", "_inverse")
+
+    def __init__(self, xs: Sequence[float], ys: Sequence[float]) -> None:
+        self.xs, self.ys = tuple(float(x) for x in xs), tuple(float(y) for y in ys)
+        sx, sy = sum(self.xs), sum(self.ys)
+        s2 = sum(x * x + y * y for x, y in zip(self.xs, self.ys))
+        n = float(len(self.xs))
+        gram = np.array([[n, 0.0, -sy], [0.0, n, sx], [-sy, sx, s2]])
+        self._inverse = tuple(map(tuple, np.linalg.inv(gram).tolist()))
+
+    def twist(self, ux: Sequence, uy: Sequence) -> tuple:
+        """The least-squares twist ``(vx, vy, ω)`` of wheel-centre velocities ``(ux_i, uy_i)``."""
+        bx, by = sum(ux), sum(uy)
+        bw = sum(x * b - y * a for x, y, a, b in zip(self.xs, self.ys, ux, uy))
+        (g00, g01, g02), (g10, g11, g12), (g20, g21, g22) = self._inverse
+        return (g00 * bx + g01 * by + g02 * bw, g10 * bx + g11 * by + g12 * bw, g20 * bx + g21 * by + g22 * bw)
+
+    def residual(self, ux: Sequence, uy: Sequence, twist: Sequence):
+        """``(Σ |u_i − A_i w|²)^½`` (m/s) of the wheel velocities against the twist ``w``."""
+        vx, vy, om = twist
+        return sum((a - vx + om * y) ** 2 + (b - vy - om * x) ** 2
+                   for x, y, a, b in zip(self.xs, self.ys, ux, uy)) ** 0.5
+
+    def rolling_velocities(self, cos_beta: Sequence, sin_beta: Sequence, drive: Sequence,
+                           factors: Sequence | None = None) -> tuple[list, list]:
+        """Wheel-centre velocities ``(ux_i, uy_i)`` when each wheel rolls at the speed a drive twist asks of it.
+
+        Wheel i, its plane along ``(cos β_i, sin β_i)``, rolls at ``J1_i(β) w_d`` (times
+        ``factors[i]`` when given: slip) and moves along its plane only.
+
+        Parameters
+        ----------
+        cos_beta, sin_beta : sequence of 4 floats or arrays
+            Cosines and sines of the wheel plane angles.
+        drive : sequence of 3 floats or arrays
+            The drive twist ``w_d``.
+        factors : sequence of 4 floats, optional
+            Rolling-speed factors (slip).
+        """
+        vx, vy, om = drive
+        ux, uy = [], []
+        for i, (x, y, c, s) in enumerate(zip(self.xs, self.ys, cos_beta, sin_beta)):
+            speed = c * (vx - om * y) + s * (vy + om * x)
+            if factors is not None:
+                speed = speed * factors[i]
+            ux.append(speed * c)
+            uy.append(speed * s)
+        return ux, uy
+
+    def rolling(self, cos_beta: Sequence, sin_beta: Sequence, drive: Sequence, factors: Sequence | None = None):
+        """The body twist the rolling wheels realize (:meth:`rolling_velocities`, then :meth:`twist`):
+        ``w_d`` itself when every wheel is tangent to its velocity under ``w_d``."""
+        return self.twist(*self.rolling_velocities(cos_beta, sin_beta, drive, factors))

@@ -10,10 +10,11 @@ holds that command while it integrates the plant to the next tick.
 Integration. The plant's right-hand side is smooth between ticks (the command
 is constant), so each hold segment is integrated with a fixed step:
 
-* the ideal kinematic plant (no steering lag, no slip) exactly: under the
-  hold the wheel angles and the twist are linear in time and the heading is
-  quadratic; only the position needs a quadrature, 3-point Gauss–Legendre
-  (:func:`exact_kinematic_segment`);
+* the ideal kinematic plant (no steering lag, no slip) in closed form up to
+  a quadrature: under the hold the wheel angles and the drive twist are
+  linear in time, the body moves with the wheels' forward kinematics of
+  them, taken at the 3 Gauss–Legendre nodes (:func:`exact_kinematic_segment`;
+  exact when the wheels agree with the drive twist);
 * every other case by the classical Runge–Kutta method of order 4, with
   ``substeps`` steps per period (default 1; with steering lag enough steps
   to stay below the servo time constant), calling the plant's own
@@ -75,13 +76,18 @@ def rk4_segment(rhs, t0: float, s0: np.ndarray, dt: float, substeps: int) -> np.
 
 
 def exact_kinematic_segment(robot, s0: np.ndarray, act, dt: float) -> np.ndarray:
-    """The ideal kinematic plant over one hold segment, integrated exactly.
+    """The ideal kinematic plant over one hold segment, by 3-point Gauss–Legendre collocation.
 
-    With the command held, ``beta`` and the twist are linear in time and the
-    heading quadratic; the position is the integral of ``R^T(theta) (vx, vy)``,
-    taken by 3-point Gauss–Legendre quadrature (exact for polynomials of
-    degree 5; the error of this smooth integrand is O(dt^7)). Valid for the
-    kinematic plant without steering lag or slip and below the wheel-speed
+    With the command held, the wheel angles and the drive twist are linear in time;
+    the body moves with the wheels' forward kinematics of them
+    (:meth:`hybrid.kinematics.RigidFit.rolling`), evaluated at the three
+    Gauss–Legendre nodes. The heading at each node is the integral of the quadratic
+    through the three realized yaw rates, the position the Gauss–Legendre sum of
+    ``R^T(theta) (vx, vy)``. When the wheels agree with the drive twist (the
+    nominal case: the realized twist is the drive twist, linear in time) the heading
+    is exact and the position's error is O(dt^7); otherwise the local error is of
+    the order dt^4 times the third time derivative of the realized yaw rate. Valid
+    for the kinematic plant without steering lag or slip and below the wheel-speed
     limit (the caller checks, else it integrates the plant's right-hand side).
     ``act`` is the held :class:`~hybrid.plants.Actuation` or the supervisor's
     ``Command`` (only ``steering_rates`` and ``twist_rate`` are read).
@@ -92,23 +98,41 @@ def exact_kinematic_segment(robot, s0: np.ndarray, act, dt: float) -> np.ndarray
 def _exact_segment_values(robot, s0: list[float], act, dt: float) -> list[float]:
     """:func:`exact_kinematic_segment` on the state as 10 floats (the loop's tick)."""
     top = robot.limits.steering_rate
-    rates = [top if r > top else -top if r < -top else r for r in floats_of(act, "steering_rates")]
+    r1, r2, r3, r4 = [top if r > top else -top if r < -top else r for r in floats_of(act, "steering_rates")]
     x, y, th0, b1, b2, b3, b4, vx0, vy0, w0 = s0
     ax, ay, aw = floats_of(act, "twist_rate")
-    for node, weight in _GAUSS3:
+    rolling = robot.fit.rolling
+    moving = []
+    for node in _NODES:
         tau = node * dt
-        th = th0 + w0 * tau + 0.5 * aw * tau * tau
-        vx, vy = vx0 + ax * tau, vy0 + ay * tau
-        c, s = math.cos(th), math.sin(th)
+        beta = (b1 + tau * r1, b2 + tau * r2, b3 + tau * r3, b4 + tau * r4)
+        moving.append(rolling([_cos(b) for b in beta], [_sin(b) for b in beta],
+                              (vx0 + ax * tau, vy0 + ay * tau, w0 + aw * tau)))
+    om1, om2, om3 = moving[0][2], moving[1][2], moving[2][2]
+    for (vx, vy, _), weight, (c1, c2, c3) in zip(moving, _WEIGHTS, _HEADING):
+        th = th0 + dt * (c1 * om1 + c2 * om2 + c3 * om3)
+        c, s = _cos(th), _sin(th)
         x += weight * dt * (c * vx - s * vy)
         y += weight * dt * (s * vx + c * vy)
-    return [x, y, th0 + w0 * dt + 0.5 * aw * dt * dt,
-            b1 + dt * rates[0], b2 + dt * rates[1], b3 + dt * rates[2], b4 + dt * rates[3],
+    w1, w2, w3 = _WEIGHTS
+    return [x, y, th0 + dt * (w1 * om1 + w2 * om2 + w3 * om3),
+            b1 + dt * r1, b2 + dt * r2, b3 + dt * r3, b4 + dt * r4,
             vx0 + dt * ax, vy0 + dt * ay, w0 + dt * aw]
 
 
-_GAUSS3 = tuple((0.5 + 0.5 * z, 0.5 * w) for z, w in ((-math.sqrt(0.6), 5.0 / 9.0), (0.0, 8.0 / 9.0),
-                                                      (math.sqrt(0.6), 5.0 / 9.0)))
+def _collocation():
+    """Gauss–Legendre nodes and weights on [0, 1], and per node the weights that integrate the
+    quadratic through values at the nodes from 0 to that node."""
+    z = math.sqrt(0.6)
+    nodes = (0.5 - 0.5 * z, 0.5, 0.5 + 0.5 * z)
+    weights = (5.0 / 18.0, 8.0 / 18.0, 5.0 / 18.0)
+    basis = [np.polyint(np.polyfit(nodes, np.eye(3)[k], 2)) for k in range(3)]
+    heading = tuple(tuple(float(np.polyval(basis[k], u)) for k in range(3)) for u in nodes)
+    return nodes, weights, heading
+
+
+_NODES, _WEIGHTS, _HEADING = _collocation()
+_cos, _sin = math.cos, math.sin
 
 
 class ClosedLoop:
@@ -148,7 +172,8 @@ class ClosedLoop:
         self.realism = realism if realism is not None else Realism()
         self.robot = Robot.from_spec(spec)
         self.model = PLANTS[plant](self.robot, self.realism)
-        self.supervisor = Supervisor(spec, robot=self.robot, torques=plant == "dynamic")
+        self.supervisor = Supervisor(spec, robot=self.robot, torques=plant == "dynamic",
+                                     steering_lag=self.realism.steering_lag)
         self.dt = self.supervisor.dt
         if substeps is None:
             lag = self.realism.steering_lag

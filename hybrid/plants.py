@@ -4,12 +4,23 @@ State vector (both plants), length 10::
 
     s = [X, Y, theta, beta1, beta2, beta3, beta4, vx, vy, omega]
 
-with ``(vx, vy, omega)`` the body twist in the vehicle frame (``ξ̇ = Rᵀ(θ) w``).
+with ``(vx, vy, omega)`` a twist in the vehicle frame: for the torque plant the body
+twist; for the kinematic plant the *drive* twist, the one whose rolling speeds the
+wheel drives realize. The body moves with the forward kinematics of the wheels
+(:meth:`_Plant.body_twist`): each wheel rolls along its actual plane at the speed
+the drive twist asks of it, and the body follows the least-squares rigid motion of
+these wheel velocities (:class:`hybrid.kinematics.RigidFit`), which is the drive twist
+itself when every wheel is tangent to it; the residual is the wheels' misfit. So the
+wheel angles act on the motion: a steering lag or rate limit changes where the
+kinematic plant goes.
+
 ``derivative(t, s, act)`` is the right-hand side for ``scipy.integrate.solve_ivp``.
-Realism (:class:`hybrid.realism.Realism`) and the robot's limits shape it:
-steering-rate limit and servo lag, drive-torque and wheel-speed limits, mass mismatch
-(the torque plant's masses differ from the controller's model) and wheel slip (the
-realized rigid-body motion follows slipping wheel speeds).
+Realism (:class:`hybrid.realism.Realism`) and the robot's limits shape it: the
+steering servo (:class:`hybrid.servo.SteeringServo`: rate limit and first-order
+lag, one model for both plants), drive-torque and wheel-speed limits, mass
+mismatch (the torque plant's masses differ from the controller's model) and wheel
+slip (the wheels roll at slipping speeds; the body follows their forward
+kinematics).
 """
 
 from __future__ import annotations
@@ -24,6 +35,7 @@ import numpy as np
 
 from hybrid import dynamics, kinematics as kin
 from hybrid.realism import Realism, SlipProcess
+from hybrid.servo import SteeringServo
 
 __all__ = ["Actuation", "KinematicPlant", "TorquePlant", "make_state", "POSE", "BETA", "TWIST",
            "STATE_SIZE"]
@@ -119,38 +131,52 @@ class _Plant(abc.ABC):
         self.slip = SlipProcess(self.realism.slip, self.realism.slip_interval, self.realism.seed)
         self._rng = np.random.default_rng(self.realism.seed)
         self._reach = max(math.hypot(x, y) for x, y in zip(robot.xs, robot.ys))
+        self.servo = SteeringServo(self.realism.steering_lag, robot.limits.steering_rate)
 
     def steering_rates(self, beta, act: Actuation) -> np.ndarray:
-        """Realized β̇: commanded rates, or the lagged servo toward the commanded
-        angles, clipped to the steering-rate limit."""
-        return np.array(self._steering(kin.as_floats(beta), act))
+        """Realized β̇ (:class:`hybrid.servo.SteeringServo`): commanded rates, or the lagged servo
+        toward the commanded angles, clipped to the steering-rate limit."""
+        return np.array(self.servo.rates(kin.as_floats(beta), act.values[0], act.values[1]))
 
-    def _steering(self, beta: list[float], act: Actuation) -> list[float]:
-        lag = self.realism.steering_lag
-        if lag > 0.0:
-            rates = [((a - b + math.pi) % _TWO_PI - math.pi) / lag
-                     for a, b in zip(act.values[1], beta)]
-        else:
-            rates = act.values[0]
-        return _clip(rates, self.robot.limits.steering_rate)
+    def body_twist(self, t: float, s: np.ndarray) -> tuple[np.ndarray, float]:
+        """The twist the body moves with at state ``s``, and the wheels' misfit (m/s).
+
+        The misfit is the residual of the wheels' forward kinematics
+        (:meth:`hybrid.kinematics.RigidFit.rolling_velocities`): each wheel rolls at the speed the
+        state's twist asks of it along its actual plane (times its slip factor); 0 when
+        every wheel is tangent to its velocity.
+        """
+        values = kin.as_floats(s)
+        beta, twist = values[BETA], values[TWIST]
+        fit = self.robot.fit
+        ux, uy = fit.rolling_velocities([math.cos(b) for b in beta], [math.sin(b) for b in beta], twist,
+                                        self._factors(t))
+        misfit = fit.residual(ux, uy, fit.twist(ux, uy))
+        return np.array(self._moving_twist(t, beta, twist)), float(misfit)
+
+    def _factors(self, t: float) -> list[float] | None:
+        return self.slip.factors(t).tolist() if self.realism.slip > 0.0 else None
 
     def pose_rate(self, t: float, s: np.ndarray) -> np.ndarray:
-        """ξ̇ = Rᵀ(θ) w, with w the rigid-body motion of the slipping wheels."""
+        """ξ̇ = Rᵀ(θ) w, with w the twist the body moves with (:meth:`body_twist`)."""
         values = kin.as_floats(s)
         return np.array(self._pose_rate(t, values[2], values[BETA], values[TWIST]))
 
     def _pose_rate(self, t: float, theta: float, beta: list[float], twist: list[float]):
-        if self.realism.slip > 0.0:
-            angles, speeds = kin.wheel_states(twist, self.robot.xs, self.robot.ys, beta)
-            twist = self.robot.twist_from_wheels(angles, speeds * self.slip.factors(t))[0].tolist()
+        twist = self._moving_twist(t, beta, twist)
         c, sn = math.cos(theta), math.sin(theta)
         return c * twist[0] - sn * twist[1], sn * twist[0] + c * twist[1], twist[2]
+
+    def _moving_twist(self, t: float, beta: list[float], twist: list[float]):
+        """The twist the body moves with: the least-squares rigid motion of the rolling wheels."""
+        return self.robot.fit.rolling([math.cos(b) for b in beta], [math.sin(b) for b in beta], twist,
+                                      self._factors(t))
 
     def derivative(self, t: float, s: np.ndarray, act: Actuation) -> np.ndarray:
         """ds/dt (10,) under the actuation ``act`` held constant."""
         values = kin.as_floats(s)
         beta, twist = values[BETA], values[TWIST]
-        rates = self._steering(beta, act)
+        rates = self.servo.rates(beta, act.values[0], act.values[1])
         return np.array((*self._pose_rate(t, values[2], beta, twist), *rates,
                          *self._twist_rate(beta, twist, rates, act)))
 
@@ -191,7 +217,9 @@ class _Plant(abc.ABC):
 
 
 class KinematicPlant(_Plant):
-    """Extended kinematic plant (seed eq. 1): ``ξ̇ = Rᵀ w``, ``β̇`` = steering, ``ẇ`` = twist_rate.
+    """Extended kinematic plant (seed eq. 1) on wheels: ``ẇ_d`` = twist_rate for the drive twist
+    ``w_d`` (the state's twist), ``β̇`` from the steering servo, ``ξ̇ = Rᵀ w`` with ``w`` the
+    wheels' forward kinematics of ``w_d`` at the actual angles ``β`` (:meth:`body_twist`).
 
     When a wheel is at its speed limit, the part of ``twist_rate`` that would
     speed the robot up further (along the twist) is removed.
@@ -242,6 +270,11 @@ class TorquePlant(_Plant):
                 if over[i] and tau[i] * rolling > 0.0:
                     tau[i] = 0.0
         return tau
+
+    def _moving_twist(self, t, beta, twist):
+        """The state's twist: the dynamics keep the wheels' sliding constraints; with slip the
+        wheels' forward kinematics (the base rule)."""
+        return super()._moving_twist(t, beta, twist) if self.realism.slip > 0.0 else twist
 
     def _twist_rate(self, beta, twist, rates, act):
         return dynamics.acceleration_values(self.true_robot, beta, rates, twist,

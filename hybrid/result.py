@@ -5,14 +5,17 @@ before the command is applied, and the command computed there):
 
 ``t, mode, x, y, theta, vx, vy, omega, x_ref, y_ref, theta_ref, e_x, e_y,
 e_theta, e_pos, eta12, eta34, speed, beta1..4, beta_cmd1..4,
-steering_rate1..4, wheel_speed1..4, torque1..4, V, slip``
+steering_rate1..4, wheel_speed1..4, torque1..4, V, slip, misfit``
 
 with ``(vx, vy, omega)`` the body twist, ``e = xi_ref - xi`` (the heading error wrapped), ``e_pos`` its planar
 norm, ``wheel_speed_i`` the signed rolling speeds, ``torque_i`` the commanded
 drive torques (0 for the kinematic plant), ``V = x^T P_j x`` of the active
 mode ``j`` (``P_j = mode.design.lyapunov``, ``x`` of the true state, not of the
-noisy measurement the controller saw) and ``slip`` the largest lateral
-wheel velocity (the no-slip residual).
+noisy measurement the controller saw), ``slip`` the largest lateral
+wheel velocity (the no-slip residual) and ``misfit`` the residual (m/s) of the
+wheels' forward kinematics (:meth:`hybrid.kinematics.RigidFit.rolling_velocities`:
+the wheel velocities that no rigid-body motion explains when each wheel rolls
+along its plane at the speed the twist asks of it; slip factors aside).
 
 Branicky's condition (DESIGN.md §Verification, seed Appendix B) as checked
 here: for every visit of a mode ``j`` that ends in a switch, ``V_j`` at the
@@ -49,7 +52,7 @@ COLUMNS = (("t", "mode", "x", "y", "theta", "vx", "vy", "omega", "x_ref", "y_ref
             "e_x", "e_y", "e_theta", "e_pos", "eta12", "eta34", "speed")
            + tuple(f"beta{i}" for i in range(1, 5)) + tuple(f"beta_cmd{i}" for i in range(1, 5))
            + tuple(f"steering_rate{i}" for i in range(1, 5)) + tuple(f"wheel_speed{i}" for i in range(1, 5))
-           + tuple(f"torque{i}" for i in range(1, 5)) + ("V", "slip"))
+           + tuple(f"torque{i}" for i in range(1, 5)) + ("V", "slip", "misfit"))
 
 #: The reference counts as acquired once a driving mode tracks it this closely (m).
 ACQUIRED_M = 0.05
@@ -290,8 +293,12 @@ class TraceRecorder:
         xs, ys = np.asarray(self.robot.xs), np.asarray(self.robot.ys)
         ux = twist[:, 0:1] - twist[:, 2:3] * ys
         uy = twist[:, 1:2] + twist[:, 2:3] * xs
-        rolling = np.cos(beta) * ux + np.sin(beta) * uy
-        slip = np.max(np.abs(-np.sin(beta) * ux + np.cos(beta) * uy), axis=1)
+        cos_b, sin_b = np.cos(beta), np.sin(beta)
+        rolling = cos_b * ux + sin_b * uy
+        slip = np.max(np.abs(-sin_b * ux + cos_b * uy), axis=1)
+        fit = self.robot.fit
+        wx, wy = fit.rolling_velocities(cos_b.T, sin_b.T, twist.T)
+        misfit = np.asarray(fit.residual(wx, wy, fit.twist(wx, wy)), dtype=float)
         e = ref - s[:, 0:3]
         e[:, 2] = np.remainder(e[:, 2] + math.pi, 2.0 * math.pi) - math.pi
         out = {"t": np.array(self._t), "mode": np.array(self._modes, dtype=object),
@@ -300,7 +307,7 @@ class TraceRecorder:
                "x_ref": ref[:, 0], "y_ref": ref[:, 1], "theta_ref": ref[:, 2],
                "e_x": e[:, 0], "e_y": e[:, 1], "e_theta": e[:, 2], "e_pos": np.hypot(e[:, 0], e[:, 1]),
                "eta12": eta[:, 0], "eta34": eta[:, 1], "speed": np.hypot(twist[:, 0], twist[:, 1]),
-               "V": cmd[:, 12], "slip": slip}
+               "V": cmd[:, 12], "slip": slip, "misfit": misfit}
         for i in range(4):
             out[f"beta{i + 1}"] = beta[:, i]
             out[f"beta_cmd{i + 1}"] = cmd[:, i]

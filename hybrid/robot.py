@@ -61,13 +61,10 @@ class Robot:
     wheel_inertia: float = 0.16
     limits: Limits = field(default_factory=Limits)
     kind: str = "four_wheel_steer"
-    _pinv: np.ndarray = field(init=False, repr=False, compare=False)
+    fit: kin.RigidFit = field(init=False, repr=False, compare=False)
 
     def __post_init__(self) -> None:
-        rows = []
-        for x, y in zip(self.xs, self.ys):
-            rows += [(1.0, 0.0, -y), (0.0, 1.0, x)]
-        object.__setattr__(self, "_pinv", np.linalg.pinv(np.array(rows)))
+        object.__setattr__(self, "fit", kin.RigidFit(self.xs, self.ys))
 
     # -- construction -------------------------------------------------------------
     @classmethod
@@ -261,10 +258,9 @@ class Robot:
         """
         b = np.asarray(angles, float)
         sp = np.asarray(speeds, float)
-        v = np.column_stack((sp * np.cos(b), sp * np.sin(b))).ravel()
-        twist = self._pinv @ v
-        rows = np.array(kin.wheel_velocities(twist, self.xs, self.ys)).T.ravel()
-        return twist, float(np.linalg.norm(v - rows))
+        ux, uy = (sp * np.cos(b)).tolist(), (sp * np.sin(b)).tolist()
+        twist = self.fit.twist(ux, uy)
+        return np.array(twist), float(self.fit.residual(ux, uy, twist))
 
     def J1(self, beta: Sequence[float]) -> np.ndarray:
         """Rolling rows J1(β), shape (4, 3): rolling speeds are ``J1 w``."""

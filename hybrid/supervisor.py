@@ -24,7 +24,10 @@ Each :meth:`Supervisor.step`:
    every tick and removes slip drift), a wheel at rest turns at the
    controller's rate. Commands move by at most ``steering_rate /
    control_rate`` per tick and never by more than
-   ``robot.limits.wheel_angle_step`` — across mode switches too (bumpless).
+   ``robot.limits.wheel_angle_step`` — across mode switches too (bumpless);
+5. with a lagged steering servo (``steering_lag`` > 0) leads each wheel's
+   angle command so that the servo reaches it at the end of the hold
+   (:meth:`hybrid.servo.SteeringServo.lead`): one compensation for every mode.
 
 Plain numbers in and out, no I/O, no global state: two supervisors fed the
 same ticks give the same commands. A measurement or reference with a
@@ -58,6 +61,7 @@ from hybrid.records import FloatVector, FrozenRecord, floats_of, storage_name
 from hybrid.rest import StartController, StopController
 from hybrid.robot import Robot
 from hybrid.robot_spec import is_finite_number
+from hybrid.servo import SteeringServo
 from hybrid.tracking import TrackingController
 
 __all__ = ["Supervisor", "Command", "Saturation", "SwitchEvent", "InputError", "CONTROLLERS", "ACTUATORS",
@@ -186,7 +190,9 @@ class Command(FrozenRecord):
     steering_rates : ndarray, shape (4,)
         Commanded wheel steering rates after limits (rad/s).
     wheel_angles : ndarray, shape (4,)
-        Commanded wheel plane angles at the end of the period (rad).
+        Commanded wheel plane angles at the end of the period (rad); with a steering lead
+        (the supervisor's ``steering_lag`` > 0) the servo commands that bring the lagged
+        servo there.
     wheel_speeds : ndarray, shape (4,)
         Commanded signed rolling speeds at the end of the period (m/s).
     twist_rate : ndarray, shape (3,)
@@ -244,6 +250,9 @@ class Supervisor:
         The controller's robot model (default: from the spec).
     torques : bool
         Also compute drive torques (for the torque-level plant).
+    steering_lag : float
+        Time constant (s) of the steering servo the wheel-angle commands lead for
+        (:class:`hybrid.servo.SteeringServo`); 0 (default): an ideal servo, no lead.
 
     Raises
     ------
@@ -260,7 +269,8 @@ class Supervisor:
     'q4'
     """
 
-    def __init__(self, spec, *, robot: Robot | None = None, torques: bool = False) -> None:
+    def __init__(self, spec, *, robot: Robot | None = None, torques: bool = False,
+                 steering_lag: float = 0.0) -> None:
         self.spec = spec
         self.automaton = spec.automaton
         self.robot = robot or Robot.from_spec(spec)
@@ -280,6 +290,8 @@ class Supervisor:
             # columns of P: x^T P x = sum_j (x . P[:, j]) x_j on plain floats
             self._lyapunov[name] = tuple(map(tuple, np.asarray(mode.design.lyapunov, dtype=float).T.tolist()))
         limits = self.robot.limits
+        self._servo = SteeringServo(steering_lag, limits.steering_rate)
+        self._lead = self._servo.lead_gain(self.dt) if steering_lag > 0.0 else None
         self._limits = (float(limits.wheel_speed), float(limits.steering_rate), float(limits.wheel_angle_step),
                         float(limits.drive_torque))
         self._reach = max(math.hypot(x, y) for x, y in zip(self.robot.xs, self.robot.ys))
@@ -294,13 +306,14 @@ class Supervisor:
         self.reset()
 
     @classmethod
-    def from_spec(cls, path_or_spec, *, robot: Robot | None = None, torques: bool = False) -> Supervisor:
+    def from_spec(cls, path_or_spec, *, robot: Robot | None = None, torques: bool = False,
+                  steering_lag: float = 0.0) -> Supervisor:
         """Build from a spec path, spec text or a loaded Spec (keywords as for the constructor)."""
         if isinstance(path_or_spec, (str, Path)):
             from automata import load_spec
 
             path_or_spec = load_spec(path_or_spec)
-        return cls(path_or_spec, robot=robot, torques=torques)
+        return cls(path_or_spec, robot=robot, torques=torques, steering_lag=steering_lag)
 
     def reset(self) -> None:
         """Back to the initial mode; forget events, memory and the wheel command."""
@@ -506,7 +519,8 @@ class Supervisor:
                 scale = top_torque / peak
                 torques = [v * scale for v in torques]
         error = as_floats(vectors[_ERROR])
-        return Command(t, self._mode, out.nu, vectors[_ZETA], rates, tuple(command), speeds, (ax, ay, aw), torques,
+        angles = tuple(command) if self._lead is None else tuple(self._servo.lead(beta, command, self._lead))
+        return Command(t, self._mode, out.nu, vectors[_ZETA], rates, angles, speeds, (ax, ay, aw), torques,
                        error, self._v(error), out.singular, switch, tuple(saturation) if saturation else ())
 
 

@@ -231,3 +231,76 @@ def test_sigma_with_parallel_wheels(b):
     if abs(math.cos(b)) > 1e-3:                  # the other pair follows, parallel (mod π)
         others = ROBOT.complete_angles(b, b)[2:]
         np.testing.assert_allclose(np.sin(others - b), 0.0, atol=1e-12)
+
+
+# -- forward kinematics (RigidFit) ------------------------------------------------------
+
+FIT = ROBOT.fit
+
+
+def _rolling(beta, drive, fit=FIT):
+    return fit.rolling([math.cos(b) for b in beta], [math.sin(b) for b in beta], drive)
+
+
+def _misfit(beta, drive, fit=FIT):
+    ux, uy = fit.rolling_velocities([math.cos(b) for b in beta], [math.sin(b) for b in beta], drive)
+    return fit.residual(ux, uy, fit.twist(ux, uy))
+
+
+def test_forward_kinematics_closed_forms():
+    # pure rotation: every wheel perpendicular to its radius, rolling at omega * l_i
+    om = 0.7
+    beta = [math.atan2(x, -y) for x, y in zip(ROBOT.xs, ROBOT.ys)]
+    np.testing.assert_allclose(_rolling(beta, (0.0, 0.0, om)), (0.0, 0.0, om), atol=1e-15)
+    # crab: all wheels at b, the drive's component along b survives, the sideways part is lost
+    b = 0.4
+    got = _rolling([b] * 4, (0.5, 0.3, 0.0))
+    along = 0.5 * math.cos(b) + 0.3 * math.sin(b)
+    np.testing.assert_allclose(got, (along * math.cos(b), along * math.sin(b), 0.0), atol=1e-15)
+    assert _misfit([b] * 4, (0.5, 0.3, 0.0)) <= 1e-15            # parallel wheels: a rigid translation
+    # a known ICR at (cx, cy): w = omega (cy, -cx, 1); wheels tangent to circles about it
+    cx, cy, om = 0.3, 2.0, -0.4
+    beta = [math.atan2(x - cx, -(y - cy)) for x, y in zip(ROBOT.xs, ROBOT.ys)]
+    drive = (om * cy, -om * cx, om)
+    np.testing.assert_allclose(_rolling(beta, drive), drive, atol=1e-14)
+    assert _misfit(beta, drive) <= 1e-14
+
+
+@settings(max_examples=60, deadline=None)
+@given(speed, speed, speed, st.lists(st.floats(-3.2, 3.2), min_size=4, max_size=4))
+def test_forward_kinematics_is_the_least_squares_fit(vx, vy, om, beta):
+    # independent: numpy's least squares on the 8x3 system of the wheel-centre velocities
+    rows, v = [], []
+    for x, y, b in zip(ROBOT.xs, ROBOT.ys, beta):
+        e = np.array([math.cos(b), math.sin(b)])
+        u = np.array([vx - om * y, vy + om * x])
+        v += list((e @ u) * e)
+        rows += [(1.0, 0.0, -y), (0.0, 1.0, x)]
+    twist, res, *_ = np.linalg.lstsq(np.array(rows), np.array(v), rcond=None)
+    np.testing.assert_allclose(_rolling(beta, (vx, vy, om)), twist, atol=1e-12)
+    expected = math.sqrt(res[0]) if len(res) else 0.0
+    assert abs(_misfit(beta, (vx, vy, om)) - expected) <= 1e-9
+    # an asymmetric geometry (sum of positions not zero) exercises the full normal matrix
+    odd = kin.RigidFit((0.9, -0.4, 0.7, -0.6), (0.5, 0.45, -0.3, -0.55))
+    rows = [r for x, y in zip(odd.xs, odd.ys) for r in ((1.0, 0.0, -y), (0.0, 1.0, x))]
+    ux, uy = odd.rolling_velocities([math.cos(b) for b in beta], [math.sin(b) for b in beta], (vx, vy, om))
+    v = [c for pair in zip(ux, uy) for c in pair]
+    np.testing.assert_allclose(odd.twist(ux, uy), np.linalg.lstsq(np.array(rows), np.array(v), rcond=None)[0],
+                               atol=1e-12)
+
+
+@settings(max_examples=60, deadline=None)
+@given(speed, speed, speed, st.lists(st.floats(-6.0, 6.0), min_size=4, max_size=4))
+def test_no_slip_when_the_wheels_agree(vx, vy, om, current):
+    """Invariant: wheels tangent to their velocities (either representative) realize the drive twist exactly."""
+    angles, _ = ROBOT.wheel_states(vx, vy, om, current_angles=current)
+    np.testing.assert_allclose(_rolling(angles, (vx, vy, om)), (vx, vy, om), atol=1e-12)
+    assert _misfit(angles, (vx, vy, om)) <= 1e-12
+
+
+def test_forward_kinematics_vectorized_matches_scalar():
+    rng = np.random.default_rng(3)
+    beta, drive = rng.uniform(-3, 3, (50, 4)), rng.uniform(-1, 1, (50, 3))
+    twist = FIT.rolling(np.cos(beta).T, np.sin(beta).T, drive.T)
+    for k in range(50):
+        np.testing.assert_allclose([c[k] for c in twist], _rolling(beta[k].tolist(), drive[k].tolist()), atol=1e-14)

@@ -41,7 +41,7 @@ def test_actuation_shapes():
 
 def test_pose_rate_is_the_rotated_twist():
     theta = 0.7
-    s = make_state((0, 0, theta), np.zeros(4), (0.5, 0.2, 0.1))
+    s = make_state((0, 0, theta), FREE.wheel_states(0.5, 0.2, 0.1)[0], (0.5, 0.2, 0.1))
     ds = KinematicPlant(FREE).derivative(0.0, s, Actuation(twist_rate=(0.1, 0.2, 0.3)))
     c, sn = math.cos(theta), math.sin(theta)
     np.testing.assert_allclose(ds[POSE], [c * 0.5 - sn * 0.2, sn * 0.5 + c * 0.2, 0.1])
@@ -189,3 +189,104 @@ def test_realism_plain_dict_errors():
     with pytest.raises(SpecError, match="expected a finite number") as info:
         Realism.from_spec({"slip": math.nan})
     assert info.value.where == "simulation.realism.slip"
+
+
+# -- plants that obey the wheels ----------------------------------------------------------
+
+TRAJECTORIES = sorted((SPEC.parent / "trajectories").glob("*.yaml"))
+
+
+def _rigid_rhs(plant, twist_rate):
+    """Today's rule, written out: the body moves with the drive twist, the wheels follow the ICR."""
+    def rhs(t, s):
+        rate = twist_rate(t)
+        c, sn = math.cos(s[2]), math.sin(s[2])
+        w = s[TWIST]
+        return np.concatenate(([c * w[0] - sn * w[1], sn * w[0] + c * w[1], w[2]],
+                               FREE.wheel_angle_rates(s[BETA], w, rate), rate))
+    return rhs
+
+
+def test_consistent_commands_reproduce_the_rigid_motion():
+    plant = KinematicPlant(FREE)
+
+    def twist_rate(t):
+        return np.array([0.2 * math.cos(t), 0.3 * math.sin(0.5 * t), 0.2 * math.cos(0.7 * t)])
+
+    def rhs(t, s):
+        rate = twist_rate(t)
+        act = Actuation(steering_rates=FREE.wheel_angle_rates(s[BETA], s[TWIST], rate), twist_rate=rate)
+        return plant.derivative(t, s, act)
+
+    w0 = np.array([0.5, 0.1, 0.2])
+    s0 = make_state((0, 0, 0), FREE.wheel_states(*w0)[0], w0)
+    grid = np.linspace(0.0, 10.0, 51)
+    wheels = solve_ivp(rhs, (0.0, 10.0), s0, rtol=1e-12, atol=1e-12, t_eval=grid)
+    rigid = solve_ivp(_rigid_rhs(plant, twist_rate), (0.0, 10.0), s0, rtol=1e-12, atol=1e-12, t_eval=grid)
+    assert np.max(np.abs(wheels.y - rigid.y)) <= 1e-9
+    assert max(plant.body_twist(0.0, wheels.y[:, k])[1] for k in range(len(grid))) <= 1e-9
+
+
+def test_body_twist_and_misfit():
+    plant = KinematicPlant(FREE)
+    w = (0.6, -0.2, 0.3)
+    agree = make_state(beta=FREE.wheel_states(*w)[0], twist=w)
+    twist, misfit = plant.body_twist(0.0, agree)
+    np.testing.assert_allclose(twist, w, atol=1e-14)
+    assert misfit <= 1e-14
+    # wheels straight ahead: only the rolling parts of the drive twist's wheel velocities survive
+    straight = make_state(twist=w)
+    twist, misfit = plant.body_twist(0.0, straight)
+    v = np.array([[w[0] - w[2] * y, 0.0] for y in FREE.ys]).ravel()
+    rows = np.array([r for x, y in zip(FREE.xs, FREE.ys) for r in ((1.0, 0.0, -y), (0.0, 1.0, x))])
+    fit, res, *_ = np.linalg.lstsq(rows, v, rcond=None)
+    np.testing.assert_allclose(twist, fit, atol=1e-14)
+    assert misfit == pytest.approx(math.sqrt(res[0]), abs=1e-12) and misfit > 0.1
+    ds = plant.derivative(0.0, straight, Actuation())
+    np.testing.assert_allclose(ds[POSE], twist, atol=1e-14)             # heading 0: the pose rate is that twist
+    # the torque plant's twist is the body twist (the dynamics keep the sliding constraints)
+    np.testing.assert_allclose(TorquePlant(FREE).body_twist(0.0, straight)[0], w)
+
+
+def test_a_steering_rate_limit_changes_the_kinematic_motion():
+    """The wheels must turn by pi/2 to drive sideways: a slower servo takes the robot less far sideways."""
+    def run(robot, lag=0.0):
+        plant = KinematicPlant(robot, Realism(steering_lag=lag))
+        act = Actuation(steering_rates=np.full(4, 20.0), steering_angles=np.full(4, math.pi / 2))
+
+        def rhs(t, s):
+            rates = np.where(s[BETA] < math.pi / 2, 20.0, 0.0)         # turn to pi/2, then hold
+            return plant.derivative(t, s, Actuation(steering_rates=rates, steering_angles=act.steering_angles))
+
+        s0 = make_state(twist=(0.0, 0.5, 0.0))
+        return solve_ivp(rhs, (0.0, 1.0), s0, rtol=1e-9, atol=1e-12, max_step=0.005).y[:, -1]
+
+    fast, limited, lagged = run(FREE), run(ROBOT), run(FREE, lag=0.2)
+    # closed form: parallel wheels turning at rate r realize 0.5 sin(b) (cos b, sin b) while b = r t < pi/2,
+    # so x(1) = 0.25 / r and y(1) = 0.5 (1 - pi / (4 r)); the limit cuts r from 20 to 3 rad/s
+    for state, r in ((fast, 20.0), (limited, ROBOT.limits.steering_rate)):
+        assert state[0] == pytest.approx(0.25 / r, abs=1e-6)
+        assert state[1] == pytest.approx(0.5 * (1.0 - math.pi / (4.0 * r)), abs=1e-6)
+        assert state[2] == pytest.approx(0.0, abs=1e-12)
+    assert lagged[1] < fast[1] - 0.05                                  # the lagged servo also holds it back
+
+
+@pytest.mark.parametrize("path", TRAJECTORIES, ids=[p.stem for p in TRAJECTORIES])
+def test_nominal_runs_reproduce_the_drive_twist_rule(path, monkeypatch):
+    """Every shipped trajectory on the nominal kinematic plant: the wheels' forward kinematics against
+    the former rule (the body moves with the drive twist). The supervisor keeps the wheels tangent at
+    every tick, so the two differ only by the wheels' misfit inside a hold."""
+    from hybrid import kinematics
+    from hybrid.simulator import simulate
+
+    spec = load_spec(SPEC)
+    wheels = simulate(spec, path, plant="kinematic", progress=False)
+    monkeypatch.setattr(kinematics.RigidFit, "rolling", lambda self, c, s, drive, factors=None: tuple(drive))
+    rigid = simulate(spec, path, plant="kinematic", progress=False)
+    a, b = wheels.trace, rigid.trace
+    assert len(a["t"]) == len(b["t"])
+    assert [(e.time, e.target) for e in wheels.switches] == [(e.time, e.target) for e in rigid.switches]
+    for column in ("x", "y", "theta"):
+        assert np.max(np.abs(a[column] - b[column])) <= 1e-4, column
+    assert np.max(a["misfit"]) <= 1e-6
+    assert wheels.summary()["completed"] and rigid.summary()["completed"]
