@@ -8,7 +8,9 @@ options), asks the :class:`~hybrid.supervisor.Supervisor` for a command, and
 holds that command while it integrates the plant to the next tick.
 
 Integration. The plant's right-hand side is smooth between ticks (the command
-is constant), so each hold segment is integrated with a fixed step:
+is constant), so each hold segment is integrated with a fixed step, and the
+plant then closes the hold (:meth:`~hybrid.plants.KinematicPlant.end_hold`: the
+kinematic plant's twist becomes the body twist its wheels realize):
 
 * the ideal kinematic plant (no steering lag, no slip) in closed form up to
   a quadrature: under the hold the wheel angles and the drive twist are
@@ -224,10 +226,10 @@ class ClosedLoop:
                               and _at_rest(state))
             if self.completed or t >= limit - 1e-9:
                 return
-            state = self._advance(t, state, command)
             t_prev = t
             n += 1
             t = n * dt
+            state = model.end_hold(t, self._advance(t_prev, state, command))
 
     def _stepper(self, integrator: str, substeps: int):
         """``advance(t, state, command) -> state`` one control period later (the command held)."""

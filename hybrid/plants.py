@@ -4,15 +4,17 @@ State vector (both plants), length 10::
 
     s = [X, Y, theta, beta1, beta2, beta3, beta4, vx, vy, omega]
 
-with ``(vx, vy, omega)`` a twist in the vehicle frame: for the torque plant the body
-twist; for the kinematic plant the *drive* twist, the one whose rolling speeds the
-wheel drives realize. The body moves with the forward kinematics of the wheels
-(:meth:`_Plant.body_twist`): each wheel rolls along its actual plane at the speed
-the drive twist asks of it, and the body follows the least-squares rigid motion of
-these wheel velocities (:class:`hybrid.kinematics.RigidFit`), which is the drive twist
-itself when every wheel is tangent to it; the residual is the wheels' misfit. So the
-wheel angles act on the motion: a steering lag or rate limit changes where the
-kinematic plant goes.
+with ``(vx, vy, omega)`` the body twist in the vehicle frame (``ξ̇ = Rᵀ(θ) w``) at
+the control ticks. The wheels act on the motion. The torque plant's dynamics keep
+the sliding constraints of the actual wheel angles. In the kinematic plant the
+twist slot is, inside a hold, the *drive* twist: the wheel drives start from the
+body twist and each wheel rolls, along its actual plane, at the speed the drive
+twist asks of it; the body follows the least-squares rigid motion of these wheel
+velocities (:meth:`_Plant.body_twist`, :class:`hybrid.kinematics.RigidFit`), which
+is the drive twist itself when every wheel is tangent to it (the residual is the
+wheels' misfit). At the end of the hold the twist slot becomes that body twist
+again (slip aside: :meth:`_Plant.end_hold`). So a steering lag or rate limit changes where
+the kinematic plant goes.
 
 ``derivative(t, s, act)`` is the right-hand side for ``scipy.integrate.solve_ivp``.
 Realism (:class:`hybrid.realism.Realism`) and the robot's limits shape it: the
@@ -154,6 +156,13 @@ class _Plant(abc.ABC):
         misfit = fit.residual(ux, uy, fit.twist(ux, uy))
         return np.array(self._moving_twist(t, beta, twist)), float(misfit)
 
+    def end_hold(self, t: float, s: np.ndarray) -> np.ndarray:
+        """The state at the end of a hold (time ``t``): for the kinematic plant the twist becomes
+        the twist the wheels realize (the forward kinematics without slip: what the wheels'
+        odometry measures), which the drives start the next hold from; the torque plant's state
+        as it is."""
+        return s
+
     def _factors(self, t: float) -> list[float] | None:
         return self.slip.factors(t).tolist() if self.realism.slip > 0.0 else None
 
@@ -218,8 +227,9 @@ class _Plant(abc.ABC):
 
 class KinematicPlant(_Plant):
     """Extended kinematic plant (seed eq. 1) on wheels: ``ẇ_d`` = twist_rate for the drive twist
-    ``w_d`` (the state's twist), ``β̇`` from the steering servo, ``ξ̇ = Rᵀ w`` with ``w`` the
-    wheels' forward kinematics of ``w_d`` at the actual angles ``β`` (:meth:`body_twist`).
+    ``w_d`` (the state's twist inside a hold), ``β̇`` from the steering servo, ``ξ̇ = Rᵀ w`` with
+    ``w`` the wheels' forward kinematics of ``w_d`` at the actual angles ``β``
+    (:meth:`body_twist`); :meth:`end_hold` sets the twist to ``w``.
 
     When a wheel is at its speed limit, the part of ``twist_rate`` that would
     speed the robot up further (along the twist) is removed.
@@ -229,6 +239,13 @@ class KinematicPlant(_Plant):
     robot : hybrid.robot.Robot
     realism : hybrid.realism.Realism, optional
     """
+
+    def end_hold(self, t, s):
+        values = s.tolist()
+        beta = values[BETA]
+        values[TWIST] = self.robot.fit.rolling([math.cos(b) for b in beta], [math.sin(b) for b in beta],
+                                               values[TWIST])
+        return np.array(values)
 
     def _twist_rate(self, beta, twist, rates, act):
         rate = act.values[2]

@@ -274,8 +274,12 @@ def test_a_steering_rate_limit_changes_the_kinematic_motion():
 @pytest.mark.parametrize("path", TRAJECTORIES, ids=[p.stem for p in TRAJECTORIES])
 def test_nominal_runs_reproduce_the_drive_twist_rule(path, monkeypatch):
     """Every shipped trajectory on the nominal kinematic plant: the wheels' forward kinematics against
-    the former rule (the body moves with the drive twist). The supervisor keeps the wheels tangent at
-    every tick, so the two differ only by the wheels' misfit inside a hold."""
+    the former rule (the body moves with the drive twist; the rigid run reproduces the former traces to
+    1e-14). Where the former run's commands were consistent (the drive twist across the wheels, ``slip``,
+    at most 1e-6 m/s at every tick) the runs agree to 5e-5 (the wheels' misfit inside a hold, where the
+    commanded angles move linearly); where starts leave the rest with wheels parallel only within
+    ``parallel_tol`` (sideways, field_survey, field_survey_intervals: slip up to 4e-4 m/s) the wheels
+    now lose that sideways part and the paths differ by up to 2 cm. Goals are reached alike."""
     from hybrid import kinematics
     from hybrid.simulator import simulate
 
@@ -284,9 +288,28 @@ def test_nominal_runs_reproduce_the_drive_twist_rule(path, monkeypatch):
     monkeypatch.setattr(kinematics.RigidFit, "rolling", lambda self, c, s, drive, factors=None: tuple(drive))
     rigid = simulate(spec, path, plant="kinematic", progress=False)
     a, b = wheels.trace, rigid.trace
-    assert len(a["t"]) == len(b["t"])
-    assert [(e.time, e.target) for e in wheels.switches] == [(e.time, e.target) for e in rigid.switches]
-    for column in ("x", "y", "theta"):
-        assert np.max(np.abs(a[column] - b[column])) <= 1e-4, column
-    assert np.max(a["misfit"]) <= 1e-6
-    assert wheels.summary()["completed"] and rigid.summary()["completed"]
+    new, old = wheels.summary(), rigid.summary()
+    assert new["completed"] and old["completed"]
+    assert abs(new["final_position_error_m"] - old["final_position_error_m"]) <= 1e-6
+    assert abs(new["final_heading_error_rad"] - old["final_heading_error_rad"]) <= 1e-6
+    assert np.max(a["misfit"]) <= 1e-6 and np.max(a["slip"]) <= 1e-6
+    n = min(len(a["t"]), len(b["t"]))
+    gap = max(np.max(np.abs(a[c][:n] - b[c][:n])) for c in ("x", "y", "theta"))
+    if np.max(b["slip"]) <= 1e-6:
+        assert [(e.time, e.target) for e in wheels.switches] == [(e.time, e.target) for e in rigid.switches]
+        assert len(a["t"]) == len(b["t"]) and gap <= 5e-5
+    else:
+        assert gap <= 0.02
+
+
+def test_end_hold_sets_the_twist_the_wheels_realize():
+    plant = KinematicPlant(FREE)
+    w = (0.6, -0.2, 0.3)
+    agree = make_state((1.0, 2.0, 0.3), FREE.wheel_states(*w)[0], w)
+    np.testing.assert_allclose(plant.end_hold(0.0, agree), agree, atol=1e-14)
+    crossed = make_state((1.0, 2.0, 0.3), np.zeros(4), w)
+    settled = plant.end_hold(0.0, crossed)
+    np.testing.assert_array_equal(settled[:7], crossed[:7])
+    np.testing.assert_allclose(settled[TWIST], plant.body_twist(0.0, crossed)[0], atol=1e-15)
+    assert settled[8] == pytest.approx(0.0, abs=1e-15)                 # straight wheels: no sideways motion
+    np.testing.assert_array_equal(TorquePlant(FREE).end_hold(0.0, crossed), crossed)

@@ -217,11 +217,21 @@ def test_every_example_trajectory_completes(spec, name):
     assert s["max_wheel_angle_step_rad"] <= step + 1e-12
 
 
-def test_sideways_plan_cross_drives_between_two_rests(spec):
-    s = simulate(spec, ROOT / "specs" / "trajectories" / "sideways.yaml").summary()
+@pytest.mark.parametrize("plant", ["kinematic", "dynamic"])
+def test_sideways_plan_cross_drives_between_two_rests(spec, plant):
+    s = simulate(spec, ROOT / "specs" / "trajectories" / "sideways.yaml", plant=plant).summary()
     modes = s["modes_visited"]
     k = modes.index("q3")
-    assert modes[k - 1] == "q0" and modes[k + 1] == "q4"     # starts sideways, cross drives, stops
+    # starts sideways, cross drives, stops. The start fires once the wheels are parallel (at 1.26 rad,
+    # below B = 1.27): on the kinematic plant, whose wheels carry no sideways drift, q1's guard holds
+    # for the 0.2 s until the wheels pass B
+    start = k - 1 if modes[k - 1] == "q0" else k - 2
+    assert modes[start] == "q0" and modes[k + 1] == "q4"
+    if start == k - 2:
+        assert plant == "kinematic" and modes[k - 1] == "q1"
+        into_q3 = [e for e in s["events"] if e["to"] == "q3"][0]
+        into_q1 = [e for e in s["events"] if e["to"] == "q1" and e["time"] < into_q3["time"]][-1]
+        assert into_q3["time"] - into_q1["time"] <= 0.5
     assert s["max_slip_m_s"] < 2e-3
 
 
