@@ -40,6 +40,7 @@ __all__ = [
     "RigidFit",
 ]
 
+_ONES = (1.0,) * 16
 #: Below this speed (m/s) a wheel's direction of motion is undetermined.
 SPEED_EPS = 1e-12
 _HALF_PI = 0.5 * math.pi
@@ -258,10 +259,11 @@ class RigidFit:
         Wheel positions in the vehicle frame (m), at least two distinct.
     """
 
-    __slots__ = ("xs", "ys", "_inverse")
+    __slots__ = ("xs", "ys", "_positions", "_inverse")
 
     def __init__(self, xs: Sequence[float], ys: Sequence[float]) -> None:
         self.xs, self.ys = tuple(float(x) for x in xs), tuple(float(y) for y in ys)
+        self._positions = tuple(zip(self.xs, self.ys))
         sx, sy = sum(self.xs), sum(self.ys)
         s2 = sum(x * x + y * y for x, y in zip(self.xs, self.ys))
         n = float(len(self.xs))
@@ -308,6 +310,15 @@ class RigidFit:
         return ux, uy
 
     def rolling(self, cos_beta: Sequence, sin_beta: Sequence, drive: Sequence, factors: Sequence | None = None):
-        """The body twist the rolling wheels realize (:meth:`rolling_velocities`, then :meth:`twist`):
-        ``w_d`` itself when every wheel is tangent to its velocity under ``w_d``."""
-        return self.twist(*self.rolling_velocities(cos_beta, sin_beta, drive, factors))
+        """The body twist the rolling wheels realize: ``twist(*rolling_velocities(...))`` in one pass (the
+        tick path); ``w_d`` itself when every wheel is tangent to its velocity under ``w_d``."""
+        vx, vy, om = drive
+        bx = by = bw = 0.0
+        for (x, y), c, s, f in zip(self._positions, cos_beta, sin_beta, _ONES if factors is None else factors):
+            speed = (c * (vx - om * y) + s * (vy + om * x)) * f
+            px, py = speed * c, speed * s
+            bx += px
+            by += py
+            bw += x * py - y * px
+        (g00, g01, g02), (g10, g11, g12), (g20, g21, g22) = self._inverse
+        return (g00 * bx + g01 * by + g02 * bw, g10 * bx + g11 * by + g12 * bw, g20 * bx + g21 * by + g22 * bw)

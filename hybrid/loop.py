@@ -15,8 +15,8 @@ kinematic plant's twist becomes the body twist its wheels realize):
 * the ideal kinematic plant (no steering lag, no slip) in closed form up to
   a quadrature: under the hold the wheel angles and the drive twist are
   linear in time, the body moves with the wheels' forward kinematics of
-  them, taken at the 3 Gauss–Legendre nodes (:func:`exact_kinematic_segment`;
-  exact when the wheels agree with the drive twist);
+  them, taken at the 3 Radau nodes (:func:`exact_kinematic_segment`;
+  the heading exact when the wheels agree with the drive twist);
 * every other case by the classical Runge–Kutta method of order 4, with
   ``substeps`` steps per period (default 1; with steering lag enough steps
   to stay below the servo time constant), calling the plant's own
@@ -78,20 +78,21 @@ def rk4_segment(rhs, t0: float, s0: np.ndarray, dt: float, substeps: int) -> np.
 
 
 def exact_kinematic_segment(robot, s0: np.ndarray, act, dt: float) -> np.ndarray:
-    """The ideal kinematic plant over one hold segment, by 3-point Gauss–Legendre collocation.
+    """The ideal kinematic plant over one hold segment, by 3-point Radau collocation.
 
     With the command held, the wheel angles and the drive twist are linear in time;
     the body moves with the wheels' forward kinematics of them
-    (:meth:`hybrid.kinematics.RigidFit.rolling`), evaluated at the three
-    Gauss–Legendre nodes. The heading at each node is the integral of the quadratic
-    through the three realized yaw rates, the position the Gauss–Legendre sum of
-    ``R^T(theta) (vx, vy)``. When the wheels agree with the drive twist (the
-    nominal case: the realized twist is the drive twist, linear in time) the heading
-    is exact and the position's error is O(dt^7); otherwise the local error is of
-    the order dt^4 times the third time derivative of the realized yaw rate. Valid
-    for the kinematic plant without steering lag or slip and below the wheel-speed
-    limit (the caller checks, else it integrates the plant's right-hand side).
-    ``act`` is the held :class:`~hybrid.plants.Actuation` or the supervisor's
+    (:meth:`hybrid.kinematics.RigidFit.rolling`), evaluated at the three Radau IIA
+    nodes (the last one the end of the hold, whose realized twist the hold ends with,
+    as :meth:`hybrid.plants.KinematicPlant.end_hold`). The heading at each node is the
+    integral of the quadratic through the three realized yaw rates, the position the
+    Radau sum of ``R^T(theta) (vx, vy)``. When the wheels agree with the drive twist
+    (the nominal case: the realized twist is the drive twist, linear in time) the
+    heading is exact and the position's error is O(dt^6); otherwise the local error
+    is of the order dt^4 times the third time derivative of the realized yaw rate.
+    Valid for the kinematic plant without steering lag or slip and below the
+    wheel-speed limit (the caller checks, else it integrates the plant's right-hand
+    side). ``act`` is the held :class:`~hybrid.plants.Actuation` or the supervisor's
     ``Command`` (only ``steering_rates`` and ``twist_rate`` are read).
     """
     return np.array(_exact_segment_values(robot, s0.tolist(), act, dt))
@@ -107,8 +108,8 @@ def _exact_segment_values(robot, s0: list[float], act, dt: float) -> list[float]
     moving = []
     for node in _NODES:
         tau = node * dt
-        beta = (b1 + tau * r1, b2 + tau * r2, b3 + tau * r3, b4 + tau * r4)
-        moving.append(rolling([_cos(b) for b in beta], [_sin(b) for b in beta],
+        c1, c2, c3, c4 = b1 + tau * r1, b2 + tau * r2, b3 + tau * r3, b4 + tau * r4
+        moving.append(rolling((_cos(c1), _cos(c2), _cos(c3), _cos(c4)), (_sin(c1), _sin(c2), _sin(c3), _sin(c4)),
                               (vx0 + ax * tau, vy0 + ay * tau, w0 + aw * tau)))
     om1, om2, om3 = moving[0][2], moving[1][2], moving[2][2]
     for (vx, vy, _), weight, (c1, c2, c3) in zip(moving, _WEIGHTS, _HEADING):
@@ -116,18 +117,15 @@ def _exact_segment_values(robot, s0: list[float], act, dt: float) -> list[float]
         c, s = _cos(th), _sin(th)
         x += weight * dt * (c * vx - s * vy)
         y += weight * dt * (s * vx + c * vy)
-    w1, w2, w3 = _WEIGHTS
-    return [x, y, th0 + dt * (w1 * om1 + w2 * om2 + w3 * om3),
-            b1 + dt * r1, b2 + dt * r2, b3 + dt * r3, b4 + dt * r4,
-            vx0 + dt * ax, vy0 + dt * ay, w0 + dt * aw]
+    return [x, y, th, b1 + dt * r1, b2 + dt * r2, b3 + dt * r3, b4 + dt * r4, *moving[2]]
 
 
 def _collocation():
-    """Gauss–Legendre nodes and weights on [0, 1], and per node the weights that integrate the
-    quadratic through values at the nodes from 0 to that node."""
-    z = math.sqrt(0.6)
-    nodes = (0.5 - 0.5 * z, 0.5, 0.5 + 0.5 * z)
-    weights = (5.0 / 18.0, 8.0 / 18.0, 5.0 / 18.0)
+    """Radau IIA nodes and weights on [0, 1] (the last node 1), and per node the weights that integrate
+    the quadratic through values at the nodes from 0 to that node (the last row: the weights)."""
+    z = math.sqrt(6.0)
+    nodes = ((4.0 - z) / 10.0, (4.0 + z) / 10.0, 1.0)
+    weights = ((16.0 - z) / 36.0, (16.0 + z) / 36.0, 1.0 / 9.0)
     basis = [np.polyint(np.polyfit(nodes, np.eye(3)[k], 2)) for k in range(3)]
     heading = tuple(tuple(float(np.polyval(basis[k], u)) for k in range(3)) for u in nodes)
     return nodes, weights, heading
@@ -226,13 +224,14 @@ class ClosedLoop:
                               and _at_rest(state))
             if self.completed or t >= limit - 1e-9:
                 return
+            state = self._advance(t, state, command)
             t_prev = t
             n += 1
             t = n * dt
-            state = model.end_hold(t, self._advance(t_prev, state, command))
 
     def _stepper(self, integrator: str, substeps: int):
-        """``advance(t, state, command) -> state`` one control period later (the command held)."""
+        """``advance(t, state, command) -> state`` one control period later (the command held), the hold
+        closed by the plant (:meth:`~hybrid.plants.KinematicPlant.end_hold`)."""
         model, robot, realism, dt = self.model, self.robot, self.realism, self.dt
         exact = (integrator == "auto" and isinstance(model, KinematicPlant)
                  and realism.steering_lag == 0.0 and realism.slip == 0.0)
@@ -240,7 +239,8 @@ class ClosedLoop:
 
         def rk4(t, state, command):
             act = command.actuation
-            return rk4_segment(lambda tt, s: model.derivative(tt, s, act), t, state, dt, substeps)
+            return model.end_hold(t + dt, rk4_segment(lambda tt, s: model.derivative(tt, s, act), t, state, dt,
+                                                      substeps))
 
         def scipy(t, state, command):
             from scipy.integrate import solve_ivp
@@ -248,7 +248,7 @@ class ClosedLoop:
             act = command.actuation
             sol = solve_ivp(lambda tt, s: model.derivative(tt, s, act), (t, t + dt), state,
                             method="RK45", rtol=1e-10, atol=1e-12)
-            return sol.y[:, -1]
+            return model.end_hold(t + dt, sol.y[:, -1])
 
         reach = max(math.hypot(x, y) for x, y in zip(robot.xs, robot.ys))
 

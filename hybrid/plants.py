@@ -47,6 +47,7 @@ BETA = slice(3, 7)
 TWIST = slice(7, 10)
 STATE_SIZE = 10
 _TWO_PI = 2.0 * math.pi
+_cos, _sin = math.cos, math.sin
 
 
 def _clip(values: list[float], top: float) -> list[float]:
@@ -242,10 +243,15 @@ class KinematicPlant(_Plant):
 
     def end_hold(self, t, s):
         values = s.tolist()
-        beta = values[BETA]
-        values[TWIST] = self.robot.fit.rolling([math.cos(b) for b in beta], [math.sin(b) for b in beta],
-                                               values[TWIST])
+        values[TWIST] = self.wheel_twist(values[BETA], values[TWIST])
         return np.array(values)
+
+    def wheel_twist(self, beta: Sequence[float], drive: Sequence[float]) -> tuple[float, float, float]:
+        """The twist wheels at angles ``beta`` realize for the drive twist ``drive`` (floats, slip aside):
+        what a hold ends with (:meth:`end_hold`)."""
+        b1, b2, b3, b4 = beta
+        return self.robot.fit.rolling((_cos(b1), _cos(b2), _cos(b3), _cos(b4)), (_sin(b1), _sin(b2), _sin(b3), _sin(b4)),
+                                      drive)
 
     def _twist_rate(self, beta, twist, rates, act):
         rate = act.values[2]

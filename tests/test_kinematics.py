@@ -304,3 +304,13 @@ def test_forward_kinematics_vectorized_matches_scalar():
     twist = FIT.rolling(np.cos(beta).T, np.sin(beta).T, drive.T)
     for k in range(50):
         np.testing.assert_allclose([c[k] for c in twist], _rolling(beta[k].tolist(), drive[k].tolist()), atol=1e-14)
+
+
+@settings(max_examples=40, deadline=None)
+@given(speed, speed, speed, st.lists(st.floats(-3.2, 3.2), min_size=4, max_size=4),
+       st.lists(st.floats(0.5, 1.5), min_size=4, max_size=4))
+def test_rolling_is_the_fit_of_the_rolling_velocities(vx, vy, om, beta, factors):
+    c, s = [math.cos(b) for b in beta], [math.sin(b) for b in beta]
+    for f in (None, factors):
+        np.testing.assert_allclose(FIT.rolling(c, s, (vx, vy, om), f),
+                                   FIT.twist(*FIT.rolling_velocities(c, s, (vx, vy, om), f)), atol=1e-13)
