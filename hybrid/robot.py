@@ -49,6 +49,11 @@ class Robot:
         Actuator limits.
     kind : str
         Robot kind (``four_wheel_steer``).
+
+    Attributes
+    ----------
+    fit : hybrid.kinematics.RigidFit
+        The wheels' forward kinematics (least squares, derived from ``xs``, ``ys``).
     """
 
     xs: tuple[float, ...]
