@@ -292,7 +292,7 @@ class _Builder:
             raise self.fail("empty mode name; expected an identifier", path)
         keys = _MODE if supervisor else _PLANNER_MODE
         raw = self.section(raw if raw is not None else {}, path, keys,
-                           ("controller", "design") if supervisor else ())
+                           ("controller",) if supervisor else ())
         invariant = None
         if "invariant" in raw:
             invariant = compile_guard(raw["invariant"], where=self.where(f"{path}.invariant"),

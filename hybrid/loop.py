@@ -31,6 +31,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from automata.errors import SimulationError
+from hybrid.kinds import KINDS
 from hybrid.kinematics import wheel_velocities
 from hybrid.measurement import Measurement, ReferenceSample, ReferenceSampler, measure
 from hybrid.mode_reference import RestSettings, initial_wheels
@@ -47,6 +48,8 @@ PLANTS = {"kinematic": KinematicPlant, "dynamic": TorquePlant}
 INTEGRATORS = ("auto", "rk4", "solve_ivp")
 #: Speed (m/s) and yaw rate (rad/s) below which the robot counts as at rest.
 SETTLE_SPEED = 1e-3
+#: The controller kinds a run may complete in (``stop``, and the mode-free trackers).
+_COMPLETING = frozenset(name for name, kind in KINDS.items() if kind.completes)
 
 
 @dataclass(frozen=True, eq=False)
@@ -159,7 +162,7 @@ class ClosedLoop:
         self.reference = plan.reference()
         self.sampler = ReferenceSampler(self.reference)
         self._stop_modes = frozenset(name for name, mode in spec.automaton.modes.items()
-                                     if mode.controller == "stop")
+                                     if mode.controller in _COMPLETING)
         self.completed = False
 
     def initial_state(self) -> np.ndarray:
@@ -174,7 +177,8 @@ class ClosedLoop:
         """Run from the initial state until ``limit`` (s) or completion; one :class:`Tick` per period.
 
         Completion: the reference has reached its end and the robot is at rest in a
-        mode of kind ``stop`` (then :attr:`completed` is True).
+        mode whose kind ``completes`` (:mod:`hybrid.kinds`: ``stop``, a mode-free
+        tracker; then :attr:`completed` is True).
 
         Raises
         ------

@@ -50,26 +50,19 @@ import numpy as np
 
 from automata.errors import SpecError
 from hybrid.control_law import gain_times
-from hybrid.cross_driving import CrossDrivingController
+from hybrid.kinds import KINDS, certified, kind_of
 from hybrid.kinematics import as_floats
 from hybrid.measurement import Measurement, ReferenceSample, measure
 from hybrid.plants import Actuation
 from hybrid.records import FloatVector, FrozenRecord, floats_of, storage_name
-from hybrid.rest import StartController, StopController
 from hybrid.robot import Robot
 from hybrid.robot_spec import is_finite_number
-from hybrid.tracking import TrackingController
 
 __all__ = ["Supervisor", "Command", "Saturation", "SwitchEvent", "InputError", "CONTROLLERS", "ACTUATORS",
            "MAX_INPUT", "SATURATION_TOL"]
 
-#: Controller kind (a mode's ``controller``) to its implementation.
-CONTROLLERS = {
-    "start": StartController,
-    "feedback_linearization": TrackingController,
-    "cross_driving": CrossDrivingController,
-    "stop": StopController,
-}
+#: Controller kind (a mode's ``controller``) to its implementation (the registry :data:`hybrid.kinds.KINDS`).
+CONTROLLERS = {name: kind.controller for name, kind in KINDS.items()}
 
 #: Wheels faster than this (m/s) are steered to end each hold tangent to their velocity.
 _TANGENT_SPEED = 0.01
@@ -248,8 +241,9 @@ class Supervisor:
     Raises
     ------
     SpecError
-        A mode without a known controller kind, a bad control rate, or an
-        infeasible controller design — located in the spec.
+        A mode without a known controller kind (:data:`hybrid.kinds.KINDS`), a
+        certified kind without a design, a bad control rate, or an infeasible
+        controller design — located in the spec.
 
     Examples
     --------
@@ -272,13 +266,10 @@ class Supervisor:
         self.dt = 1.0 / float(rate)
         self._controllers, self._lyapunov = {}, {}
         for name, mode in self.automaton.modes.items():
-            kind = CONTROLLERS.get(mode.controller)
-            if kind is None:
-                raise SpecError(f"unknown controller kind {mode.controller!r}; expected one of "
-                                f"{sorted(CONTROLLERS)}", where=spec.where(f"modes.{name}.controller"))
-            self._controllers[name] = kind(mode, self.robot, spec)
-            # columns of P: x^T P x = sum_j (x . P[:, j]) x_j on plain floats
-            self._lyapunov[name] = tuple(map(tuple, np.asarray(mode.design.lyapunov, dtype=float).T.tolist()))
+            self._controllers[name] = kind_of(mode, spec).controller(mode, self.robot, spec)
+            # columns of P: x^T P x = sum_j (x . P[:, j]) x_j on plain floats; no certificate: V = 0
+            self._lyapunov[name] = (tuple(map(tuple, np.asarray(mode.design.lyapunov, dtype=float).T.tolist()))
+                                    if certified(mode) else None)
         limits = self.robot.limits
         self._limits = (float(limits.wheel_speed), float(limits.steering_rate), float(limits.wheel_angle_step),
                         float(limits.drive_torque))
@@ -334,8 +325,11 @@ class Supervisor:
 
     def _v(self, x) -> float:
         """``x^T P_j x`` of the active mode ``j`` (``x`` a sequence of floats or an array)."""
+        columns = self._lyapunov[self._mode]
+        if columns is None:                      # a kind without a certificate has no V
+            return 0.0
         x = as_floats(x)
-        return sum(map(mul, gain_times(self._lyapunov[self._mode], x), x))
+        return sum(map(mul, gain_times(columns, x), x))
 
     def measure(self, state, reference: ReferenceSample) -> Measurement:
         """The measurement of a plant state (see :func:`hybrid.measurement.measure`)."""
