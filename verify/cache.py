@@ -33,7 +33,7 @@ from automata.errors import SpecError, VerificationError
 from automata.linear import Design
 from verify.certificates import Certificate, certify
 
-__all__ = ["cache_dir", "design_certificate", "spec_certificates", "fill_cache"]
+__all__ = ["cache_dir", "design_certificate", "spec_certificates", "uncertified_modes", "fill_cache"]
 
 
 def cache_dir() -> Path | None:
@@ -142,17 +142,24 @@ def design_certificate(design: Design, *, mode: str = "", where: str | None = No
 
 
 def spec_certificates(spec) -> dict[str, Certificate]:
-    """Certificates of every mode of ``spec.automaton``, by mode name.
+    """Certificates of every mode of ``spec.automaton`` whose controller kind has one, by mode name.
+
+    A mode of a kind without a linear error design (:func:`hybrid.kinds.certified`:
+    ``pure_pursuit``, ``l1``) gets none -- never a guessed one; the caller answers
+    UNKNOWN for a plan that visits it (:func:`uncertified_modes`).
 
     Raises
     ------
     VerificationError
-        If a mode has no linear design, or its loop has no Lyapunov certificate (also when
-        the design itself fails: non-Hurwitz poles, a failed LQR).
+        If a mode of a certified kind has no linear design, or its loop has no Lyapunov
+        certificate (also when the design itself fails: non-Hurwitz poles, a failed LQR).
     """
     certs = {}
+    skip = uncertified_modes(spec)
     for name, mode in spec.automaton.modes.items():
         where = spec.where(f"modes.{name}.design")
+        if name in skip:
+            continue
         if mode.design is None:
             raise VerificationError(f"mode {name} has no linear design: no Lyapunov certificate",
                                     where=where)
@@ -162,6 +169,14 @@ def spec_certificates(spec) -> dict[str, Certificate]:
             raise VerificationError(f"mode {name}: {exc.message}: no stable closed loop A - B K, so no "
                                     "Lyapunov function P > 0 exists", where=exc.where) from None
     return certs
+
+
+def uncertified_modes(spec) -> dict[str, str]:
+    """Mode name to controller kind, for every mode whose kind has no certificate (:mod:`hybrid.kinds`)."""
+    from hybrid.kinds import KINDS
+
+    return {name: mode.controller for name, mode in spec.automaton.modes.items()
+            if mode.controller in KINDS and not KINDS[mode.controller].certified}
 
 
 def fill_cache(spec) -> int:

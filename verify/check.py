@@ -13,7 +13,8 @@ from importlib import metadata
 from pathlib import Path
 
 from automata.errors import VerificationError
-from verify.concrete import Analysis, check_run, control_period, worst_abstractions
+from verify.cache import uncertified_modes
+from verify.concrete import Analysis, Outcome, check_run, control_period, worst_abstractions
 from verify.penalties import Tolerance
 from verify.result import SAFE, UNKNOWN, UNSAFE, ModeSummary, PenaltySummary, Schedule, Switch, VerificationResult
 
@@ -130,7 +131,30 @@ def concrete_outcome(analysis: Analysis, plan, *, plant: str = "kinematic", max_
     switches = tuple(Switch(s.time, s.source, s.target, s.transition, s.event, s.lyapunov_before,
                             float(run.lyapunov[run.tick(s.time)])) for s in run.switches)
     schedule = Schedule(run.initial, switches, tuple(sorted(run.planner_events)), float(run.times[-1]), run.dt)
+    visited = dict.fromkeys((run.initial, *(s.target for s in run.switches)))
+    blind = uncertified_modes(analysis.spec)
+    unjudged = [_no_certificate(name, blind[name]) for name in visited if name in blind]
+    if unjudged:
+        return schedule, Outcome((), (), (), undecided=tuple(unjudged))
     return schedule, check_run(analysis, run)
+
+
+def _no_certificate(mode: str, kind: str) -> str:
+    """The note of a visited mode whose controller kind has no certificate."""
+    return (f"mode {mode} (controller {kind!r}) has no certificate: its kind has no linear error design, so "
+            "the run through it cannot be judged (UNKNOWN, not a guessed certificate)")
+
+
+def _reachable(automaton) -> set[str]:
+    """Modes reachable from the initial mode along the transitions (guards ignored)."""
+    seen, todo = {automaton.initial}, [automaton.initial]
+    while todo:
+        here = todo.pop()
+        for tr in automaton.outgoing(here):
+            if tr.target not in seen:
+                seen.add(tr.target)
+                todo.append(tr.target)
+    return seen
 
 
 def _summaries(analysis: Analysis, outcome) -> tuple[tuple[ModeSummary, ...], tuple[PenaltySummary, ...]]:
@@ -213,8 +237,14 @@ def check_trajectory(spec, trajectory, *, symbolic: bool = False, synthesize: bo
     analysis = analysis_for(spec, tolerance=tolerance)
     timings = [("certificates", time.perf_counter() - clock)]
     symbolic = symbolic or not plan.is_timed
-    invariant, notes = None, []
-    if symbolic:
+    invariant = None
+    notes = [f"mode {name} (controller {kind!r}): no certificate" for name, kind in uncertified_modes(spec).items()]
+    blind = {} if not symbolic else {name: kind for name, kind in uncertified_modes(spec).items()
+                                     if name in _reachable(spec.automaton)}
+    if blind:
+        verdict, outcome, counterexample = UNKNOWN, Outcome((), (), ()), None
+        notes.extend(_no_certificate(name, kind) for name, kind in blind.items())
+    elif symbolic:
         from verify.symbolic import check_symbolic
 
         t0 = time.perf_counter()

@@ -172,7 +172,7 @@ class TransitionPenalty:
 
 def transition_penalties(spec, certs: Mapping[str, Certificate],
                          reference_kind=None) -> tuple[TransitionPenalty, ...]:
-    """The static penalty data of every transition of ``spec.automaton``.
+    """The static penalty data of every transition of ``spec.automaton`` between certified modes.
 
     ``reference_kind(mode) -> str`` names the reference a mode's controller tracks
     (default: :func:`hybrid.mode_reference.reference_kind`).
@@ -182,6 +182,8 @@ def transition_penalties(spec, certs: Mapping[str, Certificate],
     out = []
     modes = spec.automaton.modes
     for tr in spec.automaton.transitions:
+        if tr.source not in certs or tr.target not in certs:
+            continue                           # a mode without a certificate: no penalty to speak of
         gain = transfer_gain(spec, certs, tr.source, tr.target)
         new = tuple(a for a in modes[tr.target].design.axes if a not in modes[tr.source].design.axes)
         step = reference_kind(modes[tr.source]) != reference_kind(modes[tr.target])

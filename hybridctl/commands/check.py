@@ -91,14 +91,21 @@ def run(args: argparse.Namespace) -> int:
             print(json.dumps({"valid": False, "error": str(exc), "findings": []}, indent=2, sort_keys=True))
         raise
     findings = lint_spec(spec)
+    from verify.cache import uncertified_modes
+
+    blind = uncertified_modes(spec)
     if args.json:
         print(json.dumps({"spec": spec.name, "source": spec.source, "valid": True,
                           "modes": len(spec.automaton.modes),
                           "transitions": len(spec.automaton.transitions),
+                          "no_certificate": sorted(blind),
                           "findings": [f.to_dict() for f in findings]}, indent=2, sort_keys=True))
     else:
         for finding in findings:
             print(finding)
+        for name, kind in blind.items():
+            print(f"{spec.where(f'modes.{name}.controller')}: no certificate: controller {kind!r} has no linear "
+                  "error design; the verifier answers UNKNOWN for plans that visit this mode")
         planner = "" if spec.planner is None else f"; planner {len(spec.planner.modes)} modes"
         verdict = "ok" if not findings else f"{len(findings)} finding{'s' * (len(findings) != 1)}"
         print(f"{spec.source}: {spec.name}: {len(spec.automaton.modes)} modes, "
