@@ -32,7 +32,10 @@ import numpy as np
 
 from hybrid.kinematics import wrap_angle
 
-__all__ = ["SegmentPath", "fit_segment", "quintic"]
+__all__ = ["SegmentPath", "fit_segment", "quintic", "cubic_pieces", "PATH_KINDS"]
+
+#: The path kinds of the trajectory format (``path:``): the quintic spline (default) and cubic via points.
+PATH_KINDS = ("quintic", "cubic")
 
 _SAMPLES = 16          # unwrap samples per spline piece
 _REFITS = 8            # arc-length reparametrization sweeps (converges in ~4)
@@ -107,6 +110,35 @@ def _pieces(knots: np.ndarray, values: np.ndarray, ends: tuple[float, float] | N
         raise np.linalg.LinAlgError("the spline system has no finite solution")
     scale = widths[:, None] ** np.arange(6)
     return tuple(tuple(float(c) for c in row) for row in normalized / scale)
+
+
+def cubic_pieces(knots: np.ndarray, values: np.ndarray, ends: tuple[float, float] | None = None
+                 ) -> tuple[tuple[float, ...], ...]:
+    """Cubic via-point interpolation (seed 001), as quintic coefficients (c0..c5, c4 = c5 = 0) per piece.
+
+    Each piece ``j`` is ``a0 + a1 s + a2 s^2 + a3 s^3`` with the value ``v_j`` and slope
+    ``m_j`` at its start and ``v_{j+1}``, ``m_{j+1}`` at its end (``h`` its length):
+
+        a0 = v_j, a1 = m_j, a2 = (3 (v_{j+1} - v_j) - (2 m_j + m_{j+1}) h) / h^2,
+        a3 = (2 (v_j - v_{j+1}) + (m_j + m_{j+1}) h) / h^3,
+
+    so position and slope are continuous at every via point (C¹; the second derivative
+    jumps). The slopes are central differences ``(v_{j+1} - v_{j-1}) / (k_{j+1} - k_{j-1})``
+    inside, ``ends`` (first, last) or the end chords' slopes at the ends.
+    """
+    knots, values = np.asarray(knots, dtype=float), np.asarray(values, dtype=float)
+    h = np.diff(knots)
+    slopes = np.empty(len(values))
+    slopes[1:-1] = (values[2:] - values[:-2]) / (knots[2:] - knots[:-2])
+    chords = np.diff(values) / h
+    slopes[0], slopes[-1] = ends if ends is not None else (chords[0], chords[-1])
+    out = []
+    for j in range(len(h)):
+        v0, v1, m0, m1, hj = values[j], values[j + 1], slopes[j], slopes[j + 1], h[j]
+        a2 = (3.0 * (v1 - v0) - (2.0 * m0 + m1) * hj) / hj ** 2
+        a3 = (2.0 * (v0 - v1) + (m0 + m1) * hj) / hj ** 3
+        out.append((float(v0), float(m0), float(a2), float(a3), 0.0, 0.0))
+    return tuple(out)
 
 
 def quintic(c: Sequence[float], s: float) -> tuple[float, float, float, float]:
@@ -211,7 +243,7 @@ class SegmentPath:
 
 
 def fit_segment(points: np.ndarray, headings: Sequence[float | None], *,
-                arrival: float | None = None) -> SegmentPath:
+                arrival: float | None = None, kind: str = "quintic") -> SegmentPath:
     """Fit the path and heading of one driving segment.
 
     Parameters
@@ -224,6 +256,10 @@ def fit_segment(points: np.ndarray, headings: Sequence[float | None], *,
         The (unwrapped) heading the reference has on arrival at the first
         point; when given it replaces ``headings[0]`` so the heading is
         continuous across the rest.
+    kind : {"quintic", "cubic"}
+        The interpolation of position and heading: the quintic spline (C⁴) or
+        cubic via points (:func:`cubic_pieces`, C¹: the reference's
+        acceleration jumps at interior waypoints).
 
     Returns
     -------
@@ -233,14 +269,15 @@ def fit_segment(points: np.ndarray, headings: Sequence[float | None], *,
     chords = np.hypot(*np.diff(points, axis=0).T)
     knots = np.concatenate([[0.0], np.cumsum(chords)])
     ends_x, ends_y = np.diff(points, axis=0)[[0, -1]].T / chords[[0, -1]]   # unit end chords
+    pieces = cubic_pieces if kind == "cubic" else _pieces
     for _ in range(_REFITS):
-        xs, ys = _pieces(knots, points[:, 0], ends_x), _pieces(knots, points[:, 1], ends_y)
+        xs, ys = pieces(knots, points[:, 0], ends_x), pieces(knots, points[:, 1], ends_y)
         refit = np.concatenate([[0.0], np.cumsum(_piece_lengths(knots, xs, ys))])
         converged = np.max(np.abs(refit - knots)) <= 1e-10 * refit[-1]
         knots = refit
         if converged:
             break
-    xs, ys = _pieces(knots, points[:, 0], ends_x), _pieces(knots, points[:, 1], ends_y)
+    xs, ys = pieces(knots, points[:, 0], ends_x), pieces(knots, points[:, 1], ends_y)
     s = np.linspace(0.0, 1.0, _SAMPLES) * np.diff(knots)[:, None]
     dx, dy = _derivative_at(xs, s), _derivative_at(ys, s)
     stretch = np.hypot(dx, dy)
@@ -262,5 +299,5 @@ def fit_segment(points: np.ndarray, headings: Sequence[float | None], *,
         for j in range(1, len(given)):
             values[j] = values[j - 1] + wrap_angle(given[j] - values[j - 1])
     return SegmentPath(knots=tuple(float(k) for k in knots), x=xs, y=ys,
-                       offset=_pieces(knots, values), tangent=tangent, unwrap=unwrap,
+                       offset=pieces(knots, values), tangent=tangent, unwrap=unwrap,
                        shift=float(shift), min_stretch=float(np.min(stretch)))

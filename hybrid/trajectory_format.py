@@ -25,7 +25,7 @@ __all__ = ["parse_trajectory", "FORMAT_VERSION", "DEFAULT_PHASE"]
 FORMAT_VERSION = 1
 DEFAULT_PHASE = 2.0            # s, startup and stop when `phases` omits them
 MIN_LEG = 1e-6                 # m, consecutive waypoints closer than this repeat
-TOP_KEYS = ("hybridctl_trajectory", "name", "description", "start", "waypoints", "phases", "speed")
+TOP_KEYS = ("hybridctl_trajectory", "name", "description", "start", "waypoints", "phases", "speed", "path")
 WAYPOINT_KEYS = ("x", "y", "heading", "speed", "time", "stop")
 START_KEYS = ("x", "y", "heading")
 PHASE_KEYS = ("startup", "stop")
@@ -201,7 +201,7 @@ def parse_trajectory(path_or_text: str | Path) -> TrajectoryPlan:
             raise read.fail(path, f"repeats waypoints[{k - 1}] at ({x:g}, {y:g}): a leg of zero "
                             f"length has zero duration; to rest there use stop: on waypoints[{k - 1}]")
         waypoints.append(Waypoint(x, y, heading, rest))
-    plan = _build(read, name, description, waypoints, timing, startup, stop)
+    plan = _build(read, name, description, waypoints, timing, startup, stop, _path_kind(read, top))
     start = top.get("start")
     if start is not None:
         entry = read.mapping(start, "start", START_KEYS, required=("x", "y"))
@@ -216,10 +216,21 @@ def parse_trajectory(path_or_text: str | Path) -> TrajectoryPlan:
     return replace(plan, source=doc.source, lines=doc.lines)
 
 
+def _path_kind(read: _Reader, top: dict) -> str:
+    """The ``path:`` kind (default ``quintic``); a located error for anything else."""
+    from hybrid.path import PATH_KINDS
+
+    kind = top.get("path", PATH_KINDS[0])
+    if kind not in PATH_KINDS:
+        shown = repr(kind) if isinstance(kind, str) else _kind(kind)
+        raise read.fail("path", f"unknown path kind {shown}; expected one of {', '.join(PATH_KINDS)}")
+    return kind
+
+
 def _build(read: _Reader, name: str, description: str, waypoints: list[Waypoint],
            timing: list[tuple[Interval | None, Interval | None]], startup: Interval,
-           stop: Interval) -> TrajectoryPlan:
-    """Fit the segments' geometry, then check that the phases fit."""
+           stop: Interval, kind: str = "quintic") -> TrajectoryPlan:
+    """Fit the segments' geometry (path ``kind``), then check that the phases fit."""
     from hybrid.path import fit_segment
 
     ends = [k for k, p in enumerate(waypoints) if p.stop is not None and k > 0]
@@ -229,7 +240,7 @@ def _build(read: _Reader, name: str, description: str, waypoints: list[Waypoint]
         try:
             with np.errstate(all="raise"):
                 geometry = fit_segment(np.array([(p.x, p.y) for p in members]),
-                                       [p.heading for p in members], arrival=arrival)
+                                       [p.heading for p in members], arrival=arrival, kind=kind)
         except (np.linalg.LinAlgError, FloatingPointError, ValueError, OverflowError,
                 ZeroDivisionError) as exc:
             raise read.fail(f"waypoints[{first}]", f"cannot fit the path from waypoints[{first}] to "

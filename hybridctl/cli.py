@@ -24,6 +24,7 @@ COMMANDS: dict[str, tuple[str, str]] = {
     "graph": ("hybridctl.commands.graph", "draw a spec's automaton as DOT or JSON"),
     "simulate": ("hybridctl.commands.simulate", "simulate the supervisor over the robot"),
     "verify": ("hybridctl.commands.verify", "check a trajectory for switching stability"),
+    "compare": ("hybridctl.commands.compare", "run specs and baseline controller kinds side by side"),
     "campaign": ("hybridctl.commands.campaign", "simulate many perturbed runs and summarize their robustness"),
     "mobility": ("hybridctl.commands.mobility", "degrees of mobility, steerability, maneuverability of a wheel set"),
 }
