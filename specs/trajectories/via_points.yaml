@@ -1,6 +1,7 @@
 # Cubic via-point path (seed 001): position and slope continuous at every via
 # point, the curvature (and the reference's acceleration) steps there. A gentle
-# left-right weave at 0.4 m/s, heading along the path.
+# left-right weave at 0.4 m/s, heading along the path, ending on a straight
+# line (the stop mode holds position, not heading).
 hybridctl_trajectory: 1
 name: via-points
 description: cubic via-point weave (path cubic), tangent heading
@@ -12,4 +13,6 @@ waypoints:
   - {x: 1.5, y: 0.0}
   - {x: 3.0, y: 0.5}
   - {x: 4.5, y: 0.5}
-  - {x: 6.0, y: 0.0, stop: 1.0}
+  - {x: 6.0, y: 0.0}
+  - {x: 7.5, y: 0.0}
+  - {x: 9.0, y: 0.0, stop: 1.0}
