@@ -54,6 +54,8 @@ SLOTS = {
     "verify --spec": lambda f: ["verify", "straight", "--spec", f],
     "mobility": lambda f: ["mobility", f],
     "campaign": lambda f: ["campaign", f],
+    "compare --spec": lambda f: ["compare", "--spec", f],
+    "compare --trajectory": lambda f: ["compare", "--trajectory", f],
 }
 GENERIC = ("missing", "directory", "empty", "garbage", "list", "huge", "unreadable")
 
@@ -92,6 +94,9 @@ def _cases() -> list[Case]:
              lambda d: "--out: ", "exists and is not a directory"),
         Case("simulate --out <directory of other files>", lambda d: [*run, "--plot", "--out", str(d)],
              lambda d: "--out: ", "holds files that are not a simulation's output"),
+        Case("compare --out <existing file>", lambda d: ["compare", "--trajectory", STRAIGHT, "--out",
+                                                         _file("a plain file")(d)],
+             lambda d: "--out: ", "exists and is not a directory"),
         Case("graph -o <missing parent>", lambda d: ["graph", "-o", str(d / "nodir" / "g.dot")],
              lambda d: str(d / "nodir" / "g.dot") + ": ", "cannot write here"),
         Case("verify --composition <missing parent>",

@@ -155,11 +155,11 @@ def run(args: argparse.Namespace) -> int:
     paths = ([trajectory_argument(v) for v in args.trajectory] if args.trajectory
              else [embedded_trajectories()[name] for name in sorted(embedded_trajectories())])
     plans = [load_trajectory(Path(p)) for p in paths]
+    out = Path(args.out) if args.out else None
+    if out is not None and out.exists() and not out.is_dir():
+        raise HybridctlError(f"--out: {out} exists and is not a directory; expected a directory")
     result = compare(specs, kinds, plans, plant=args.plant)
-    if args.out:
-        out = Path(args.out)
-        if out.exists() and not out.is_dir():
-            raise HybridctlError(f"--out: {out} exists and is not a directory; expected a directory")
+    if out is not None:
         out.mkdir(parents=True, exist_ok=True)
         (out / "compare.json").write_text(json.dumps(result, indent=2, allow_nan=False) + "\n", encoding="utf-8")
         result["figure"] = str(out / "compare.png") if _figure(result, out / "compare.png") else None
