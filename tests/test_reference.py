@@ -45,8 +45,13 @@ def test_continuous_at_every_join(refs, name):
     """Pose, velocity and acceleration agree on both sides of every knot, phase boundary, rest."""
     ref, eps = refs[name], 1e-9
     joins = set(ref.arrivals) | {t for t, _ in ref.events} | {ref.duration}
+    # cubic via points (path: cubic) are C1 in position: the acceleration and, with a tangent heading, the
+    # heading rate step at interior waypoints; the pose and the planar velocity stay continuous
+    cubic = all(c[4:] == (0.0, 0.0) for c in ref.plan.paths[0].x)
     for t in sorted(joins):
         before, after = ref.state(t - eps), ref.state(t + eps)
+        if cubic:
+            before, after = (before[0], before[1][:2]), (after[0], after[1][:2])
         for a, b in zip(before, after):
             assert np.allclose(a, b, atol=1e-6), (t, a, b)
 
