@@ -137,3 +137,69 @@ def test_design_adopts_a_checked_solution_and_refuses_wrong_shapes():
     assert np.array_equal(fresh.gain, solved.gain) and np.array_equal(fresh.lyapunov, solved.lyapunov)
     with pytest.raises(ValueError, match=r"expected K \(1, 2\)"):
         Design(axes=("x",), method="place", poles=(-1.0, -2.0)).adopt(np.zeros((2, 2)), np.eye(2))
+
+
+# -- the table of the embedded specs' certificates shipped with the package ----------------------------------------
+
+def _fresh(design: Design) -> Design:
+    """The same design, nothing computed or adopted yet."""
+    return Design(axes=design.axes, method=design.method, poles=design.poles, q=design.q, r=design.r,
+                  model=design.model)
+
+
+def test_the_shipped_table_is_bit_identical_to_python_control():
+    """Every design of the default spec is in the table, with python-control's own K and P, bit for bit."""
+    from verify.cache import KNOWN, design_key
+
+    table = json.loads(KNOWN.read_text())
+    for name, mode in spec().automaton.modes.items():
+        design = _fresh(mode.design)
+        key = design_key(design)
+        assert key in table, f"mode {name} is missing from {KNOWN.name}: run python -m tools.certificates"
+        entry = table[key]
+        assert np.array_equal(np.array(entry["gain"]), design.gain)          # control.place
+        assert np.array_equal(np.array(entry["lyapunov"]), design.lyapunov)  # control.lyap, unsymmetrized
+
+
+def test_a_shipped_entry_is_checked_and_spares_the_design(tmp_path, monkeypatch):
+    """With the cache off, a design of the table adopts K and P without computing them; a forged table
+    entry is refused and the design is computed instead."""
+    import verify.cache as cache
+
+    monkeypatch.setenv("HYBRIDCTL_CACHE_DIR", "off")
+    design = spec().automaton.modes["q1"].design
+    expected = _fresh(design)
+    expected_p = expected.lyapunov
+    adopted = _fresh(design)
+    monkeypatch.setattr(Design, "_place", lambda self, a, b: pytest.fail("K computed despite the table"))
+    cert = design_certificate(adopted, mode="q1")
+    assert np.array_equal(adopted.gain, expected.gain) and np.array_equal(adopted.lyapunov, expected_p)
+    assert np.array_equal(cert.lyapunov, 0.5 * (expected_p + expected_p.T))
+    monkeypatch.undo()
+
+    monkeypatch.setenv("HYBRIDCTL_CACHE_DIR", "off")
+    table = json.loads(cache.KNOWN.read_text())
+    key = cache.design_key(design)
+    forged = dict(table[key], lyapunov=np.eye(6).tolist())
+    forged["digest"] = cache._digest({"key": key, "gain": forged["gain"], "lyapunov": forged["lyapunov"]})
+    (tmp_path / "known.json").write_text(json.dumps({key: forged}))
+    monkeypatch.setattr(cache, "KNOWN", tmp_path / "known.json")
+    again = _fresh(design)
+    design_certificate(again, mode="q1")                   # residual check fails: P recomputed
+    assert np.array_equal(again.lyapunov, expected_p)
+
+
+def test_a_cold_simulate_imports_no_python_control(tmp_path):
+    """``hybridctl simulate`` on the default spec with an empty cache reads the shipped table."""
+    import os
+    import subprocess
+    import sys
+    from pathlib import Path
+
+    root = Path(__file__).resolve().parents[1]
+    env = dict(os.environ, HYBRIDCTL_CACHE_DIR=str(tmp_path / "cache"), PYTHONPATH=str(root))
+    probe = ("import sys; from hybridctl.cli import main; status = main(['simulate']); "
+             "print(status, 'control' in sys.modules)")
+    out = subprocess.run([sys.executable, "-c", probe], env=env, check=True, capture_output=True, text=True)
+    assert out.stdout.split()[-2:] == ["0", "False"]
+    assert len(list((tmp_path / "cache").glob("cert-*.json"))) == 2     # and the cache is filled

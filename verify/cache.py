@@ -17,6 +17,14 @@ make a verdict slower, never unsound.
 
 Location: ``$HYBRIDCTL_CACHE_DIR``, else ``$XDG_CACHE_HOME/hybridctl``, else
 ``~/.cache/hybridctl``. ``HYBRIDCTL_CACHE_DIR=off`` disables it.
+
+Behind the cache stands a read-only table shipped with the package,
+``verify/known_certificates.json``: the entries of the embedded specs' designs,
+computed by python-control (``python -m tools.certificates`` writes it), under
+the same keys and checked on load in the same way. A cold cache then costs no
+python-control import either for the shipped specs (``hybridctl simulate`` on
+the default spec); an entry of another python-control version has another key
+and is not used.
 """
 
 from __future__ import annotations
@@ -33,7 +41,9 @@ from automata.errors import SpecError, VerificationError
 from automata.linear import Design
 from verify.certificates import Certificate, certify
 
-__all__ = ["cache_dir", "design_certificate", "spec_certificates", "fill_cache"]
+__all__ = ["cache_dir", "design_certificate", "spec_certificates", "fill_cache", "cache_entry", "design_key", "KNOWN"]
+
+KNOWN = Path(__file__).with_name("known_certificates.json")
 
 
 def cache_dir() -> Path | None:
@@ -52,12 +62,13 @@ def _control_version() -> str:
         return "unknown"
 
 
-def _design_key(design: Design) -> str:
-    """A hash of everything ``K`` and ``P`` of ``design`` depend on."""
+def design_key(design: Design) -> str:
+    """A hash of everything ``K`` and ``P`` of ``design`` depend on (python-control's version included)."""
     poles = None if design.poles is None else [[complex(p).real, complex(p).imag] for p in design.poles]
     data = {"model": design.model, "axes": list(design.axes), "method": design.method, "poles": poles,
             "q": None if design.q is None else list(design.q),
-            "r": None if design.r is None else list(design.r), "control": _control_version()}
+            "r": None if design.r is None else list(design.r), "control": _control_version(),
+            "stored": "unsymmetrized P"}
     return hashlib.sha256(json.dumps(data, sort_keys=True).encode()).hexdigest()
 
 
@@ -73,9 +84,11 @@ def _poles_match(design: Design, acl: np.ndarray) -> bool:
     return bool(np.allclose(eig, want, rtol=1e-6, atol=1e-6))
 
 
-def _load(path: Path, design: Design, key: str, name: str, where: str) -> Certificate | None:
+def _checked(entry: dict | None, design: Design, key: str, name: str, where: str) -> Certificate | None:
+    """The certificate of a stored entry of ``design``, or None unless every check passes."""
+    if entry is None:
+        return None
     try:
-        entry = json.loads(path.read_text())
         payload = {"key": entry["key"], "gain": entry["gain"], "lyapunov": entry["lyapunov"]}
         if entry["key"] != key or entry["digest"] != _digest(payload):
             return None
@@ -88,24 +101,46 @@ def _load(path: Path, design: Design, key: str, name: str, where: str) -> Certif
         if not _poles_match(design, acl):
             return None
         return certify(acl, b, k, p, mode=name, state_names=design.state_names, where=where)
-    except (OSError, ValueError, KeyError, TypeError, VerificationError):
+    except (ValueError, KeyError, TypeError, VerificationError):
         return None
 
 
-def _store(path: Path, key: str, cert: Certificate) -> None:
-    payload = {"key": key, "gain": cert.gain.tolist(), "lyapunov": cert.lyapunov.tolist()}
-    entry = dict(payload, digest=_digest(payload))
+def _read(path: Path) -> dict | None:
+    """The JSON object in ``path``, or None (missing, unreadable, not an object)."""
+    try:
+        entry = json.loads(path.read_text())
+    except (OSError, ValueError):
+        return None
+    return entry if isinstance(entry, dict) else None
+
+
+def _known(key: str) -> dict | None:
+    """The shipped table's entry under ``key``, if any."""
+    table = _read(KNOWN)
+    entry = None if table is None else table.get(key)
+    return entry if isinstance(entry, dict) else None
+
+
+def cache_entry(design: Design) -> dict:
+    """The stored form of ``design``'s ``K`` and ``P`` (as python-control gave them, ``P`` not
+    symmetrized) under its key, with their digest."""
+    key = design_key(design)
+    payload = {"key": key, "gain": np.asarray(design.gain).tolist(), "lyapunov": np.asarray(design.lyapunov).tolist()}
+    return dict(payload, digest=_digest(payload))
+
+
+def _store(path: Path, design: Design) -> None:
     try:
         path.parent.mkdir(parents=True, exist_ok=True)
         tmp = path.with_suffix(f".{os.getpid()}.tmp")
-        tmp.write_text(json.dumps(entry))
+        tmp.write_text(json.dumps(cache_entry(design)))
         os.replace(tmp, path)
     except OSError:
         pass                                   # a read-only cache only costs speed
 
 
 def design_certificate(design: Design, *, mode: str = "", where: str | None = None) -> Certificate:
-    """The checked certificate of one design, from the cache when a valid entry exists.
+    """The checked certificate of one design, from the cache or the shipped table when a valid entry exists.
 
     Parameters
     ----------
@@ -123,21 +158,24 @@ def design_certificate(design: Design, *, mode: str = "", where: str | None = No
         If the closed loop has no Lyapunov certificate.
     """
     folder = cache_dir()
-    key = _design_key(design)
+    key = design_key(design)
+    where = where or design.where
     path = None if folder is None else folder / f"cert-{key[:32]}.json"
-    if path is not None and path.exists():
-        cached = _load(path, design, key, mode, where or design.where)
-        if cached is not None:
-            # checked above: later readers of design.gain (the controllers' settings
-            # defaults) then need no python-control either
-            design.adopt(cached.gain, cached.lyapunov)
-            return cached
+    cached = None if path is None else _read(path)
+    for entry in (cached, _known(key)):
+        found = _checked(entry, design, key, mode, where)
+        if found is not None:
+            # checked: later readers of design.gain (the controllers' settings defaults,
+            # the supervisor's P) then need no python-control either
+            design.adopt(np.asarray(entry["gain"], dtype=float), np.asarray(entry["lyapunov"], dtype=float))
+            if entry is not cached and path is not None:
+                _store(path, design)
+            return found
     a, b = design.matrices
     k = design.gain
-    cert = certify(a - b @ k, b, k, design.lyapunov, mode=mode, state_names=design.state_names,
-                   where=where or design.where)
+    cert = certify(a - b @ k, b, k, design.lyapunov, mode=mode, state_names=design.state_names, where=where)
     if path is not None:
-        _store(path, key, cert)
+        _store(path, design)
     return cert
 
 
@@ -165,16 +203,15 @@ def spec_certificates(spec) -> dict[str, Certificate]:
 
 
 def fill_cache(spec) -> int:
-    """Store the certificate of every mode of ``spec`` that has one; the number stored.
+    """Give every mode of ``spec`` its checked ``K`` and ``P`` and cache them; the number stored.
 
-    For commands that design the modes anyway (``hybridctl check`` and
-    ``hybridctl simulate`` import python-control to compute ``K`` and ``P``): with their results cached, the
-    first ``hybridctl verify`` of the spec needs no python-control import. A mode
-    without a design or without a certificate is skipped (reporting it is the
-    caller's business); nothing is stored when caching is off.
+    Each design adopts its certificate's ``K`` and ``P`` (:func:`design_certificate`:
+    the cache, the shipped table, else python-control), so the caller's runtime
+    needs no python-control for a shipped or cached design, and the first
+    ``hybridctl verify`` of the spec none at all. A mode without a design or
+    without a certificate is skipped (reporting it is the caller's business);
+    nothing is stored when caching is off.
     """
-    if cache_dir() is None:
-        return 0
     stored = 0
     for name, mode in spec.automaton.modes.items():
         if mode.design is None:
@@ -184,4 +221,4 @@ def fill_cache(spec) -> int:
         except (SpecError, VerificationError):
             continue
         stored += 1
-    return stored
+    return 0 if cache_dir() is None else stored

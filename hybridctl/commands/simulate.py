@@ -308,14 +308,16 @@ def run(args: argparse.Namespace) -> int:
     target, before = (None, None) if args.out is None else _target(args.out)
     spec = spec_argument(args.spec)
     plan = trajectory_argument(spec, args.trajectory)
+    from verify.cache import fill_cache
+
+    # checked K and P from the cache or the shipped table (else designed now, and cached):
+    # the run then needs no python-control, nor does the first `hybridctl verify`
+    fill_cache(spec)
     for mode in spec.automaton.modes.values():
         if mode.design is not None:
             mode.design.gain  # noqa: B018 - an infeasible design fails here, before any output
     robot = Robot.from_spec(spec)
     result = simulate(spec, plan, plant=args.plant, seed=args.seed, duration=args.duration)
-    from verify.cache import fill_cache
-
-    fill_cache(spec)  # the run designed every mode: spare the first `hybridctl verify` python-control
     if target is not None:
         _write(result, target, before, plot=args.plot, fmt=args.format, robot=robot)
     print(result.to_json() if args.json else result.text())
