@@ -14,6 +14,7 @@ open at the end, and a visit left at its first tick, are not judged.
 from __future__ import annotations
 
 import math
+from bisect import bisect_left, bisect_right
 from collections.abc import Mapping, Sequence
 
 import numpy as np
@@ -106,13 +107,18 @@ def untaken_events(times: np.ndarray, planner_events: Sequence, switches: Sequen
     """Planner events the supervisor uses that no switch took before the next such event was
     raised (which replaces it) or the run ended -- e.g. a ``start`` never acted on."""
     raised = sorted((float(te), e) for te, e in planner_events if e in supervisor_events)
-    ticks = [int(np.searchsorted(times, te - 1e-9)) for te, _ in raised]
-    taken = [(int(np.searchsorted(times, s.time - 1e-9)), s.event) for s in switches if s.event is not None]
+    ticks = np.searchsorted(times, np.array([te for te, _ in raised], dtype=float) - 1e-9).tolist()
+    taken: dict[str, list[int]] = {}                 # per event the ticks of the switches that took it, in order
+    for s in switches:
+        if s.event is not None:
+            taken.setdefault(s.event, []).append(int(np.searchsorted(times, s.time - 1e-9)))
     out = []
     for k, ((te, e), tick) in enumerate(zip(raised, ticks)):
-        later = [nxt for nxt in ticks[k + 1:] if nxt > tick]
-        end = later[0] if later else len(times)
-        if tick >= len(times) or not any(e == ev and tick <= at < end for at, ev in taken):
+        later = bisect_right(ticks, tick, k + 1)      # the next raise on a later tick (ticks ascend)
+        end = ticks[later] if later < len(ticks) else len(times)
+        at = taken.get(e, ())
+        first = bisect_left(at, tick)
+        if tick >= len(times) or not (first < len(at) and at[first] < end):
             out.append({"time": te, "event": e})
     return out
 

@@ -35,6 +35,8 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field
+from itertools import groupby
+from operator import itemgetter
 
 import numpy as np
 
@@ -161,7 +163,7 @@ def worst_abstractions(analysis: Analysis, outcome: Outcome | None = None) -> di
 def _visit_bounds(cert, values: np.ndarray, errors: list, level: float) -> tuple[np.ndarray, np.ndarray]:
     """``Lambda`` along one visit's values of ``V`` (errors ``x``) and the anchor tick of each.
 
-    From each anchor the bound is the certificate's :meth:`~verify.sampled.SampledCertificate.bound_from`
+    From each anchor the bound is the certificate's :meth:`~verify.sampled.SampledCertificate.bound_over`
     its error, plus the floor; where the run exceeds it, the next anchor starts (a departure).
     """
     floor = FLOOR * level
@@ -170,7 +172,7 @@ def _visit_bounds(cert, values: np.ndarray, errors: list, level: float) -> tuple
     anchor, start = 0, 0                       # the present anchor, and the first tick not yet bounded
     while start < n:
         stop = min(n, start + _WINDOW)         # in windows: a departure costs O(window), not O(visit)
-        ahead = cert.bound_from(errors[anchor], np.arange(start - anchor, stop - anchor)) + floor
+        ahead = cert.bound_over(errors[anchor], start - anchor, stop - start) + floor
         if start == anchor:
             ahead[0] = max(ahead[0], float(values[anchor]) + floor)
         over = np.flatnonzero(values[start:stop] > ahead)
@@ -210,7 +212,7 @@ def _ticks_below(cert, x: np.ndarray, level: float) -> int:
     target = level * (1.0 - FLOOR)
     horizon = 256
     while horizon <= 1 << 22:
-        below = np.flatnonzero(cert.bound_from(x, np.arange(horizon)) <= target)
+        below = np.flatnonzero(cert.bound_over(x, 0, horizon) <= target)
         if len(below):
             return int(below[0])
         horizon *= 4
@@ -220,16 +222,24 @@ def _ticks_below(cert, x: np.ndarray, level: float) -> int:
 def _undecided(run) -> tuple[str, ...]:
     """Notes on guards the supervisor tried within :data:`REACH` of a threshold."""
     by_transition: dict[int, tuple] = {}
-    for t, tried, valuation in run.decisions:
-        for tr in tried:
-            if tr.guard is not None and tr.guard.tree is not None:
-                entry = by_transition.setdefault(tr.index, (tr, [], []))
-                entry[1].append(t)
-                entry[2].append(valuation)
+    # consecutive ticks mostly try the same transitions: read each group's valuations once for all of them
+    for tried, group in groupby(run.decisions, key=itemgetter(1)):
+        checked = [tr for tr in tried if tr.guard is not None and tr.guard.tree is not None]
+        if not checked:
+            continue
+        group = list(group)
+        times = [d[0] for d in group]
+        names = {name for tr in checked for name in tr.guard.variables}
+        rows = [d[2] for d in group]
+        columns = {name: np.fromiter(map(itemgetter(name), rows), dtype=float, count=len(rows)) for name in names}
+        for tr in checked:
+            entry = by_transition.setdefault(tr.index, (tr, [], []))
+            entry[1].extend(times)
+            entry[2].append(columns)
     notes = []
-    for index, (tr, times, rows) in sorted(by_transition.items()):
-        values = {name: np.array([row[name] for row in rows], dtype=float) for name in tr.guard.variables}
-        margin = guard_margins(tr.guard.tree, values, len(rows))
+    for index, (tr, times, chunks) in sorted(by_transition.items()):
+        values = {name: np.concatenate([c[name] for c in chunks]) for name in tr.guard.variables}
+        margin = guard_margins(tr.guard.tree, values, len(times))
         close = np.flatnonzero(margin < REACH)
         if len(close):
             k = int(close[0])

@@ -54,6 +54,8 @@ RESIDUAL_TOLERANCE = 1e-9
 _SAFETY = 1.0 + 1e-9
 _GRID = 64
 _MAX_CONDITION = 1e8          # eigenvector matrices worse than this are not used
+_TABLES = 512                 # ranges of n whose decay tables a certificate keeps ...
+_TABLE_SIZE = 1024            # ... if at most this long
 
 
 def held_transition(a: np.ndarray, b: np.ndarray, k: np.ndarray, tau: float) -> np.ndarray:
@@ -124,18 +126,43 @@ class SampledCertificate:
     mu: float
     modes: tuple | None = field(default=None, repr=False)
 
+    _tables: dict = field(default_factory=dict, init=False, repr=False)
+
     def bound_from(self, x: np.ndarray, n: np.ndarray) -> np.ndarray:
         """Upper bounds of ``V(x_{k+n})`` for the ticks ``n`` after a tick with error ``x``."""
+        return self._bound(x, self._decay(np.asarray(n, dtype=float)))
+
+    def bound_over(self, x: np.ndarray, first: int, count: int) -> np.ndarray:
+        """:meth:`bound_from` for ``n = first, ..., first + count - 1``; the tables of a short
+        range of ``n`` (the same for every ``x``) are kept for the next call with that range."""
+        n = np.arange(first, first + count, dtype=float)
+        if count > _TABLE_SIZE:
+            return self._bound(x, self._decay(n))
+        tables = self._tables.get((first, count))
+        if tables is None:
+            if len(self._tables) >= _TABLES:
+                self._tables.clear()
+            tables = self._tables[first, count] = self._decay(n)
+        return self._bound(x, tables)
+
+    def _decay(self, n: np.ndarray) -> tuple:
+        """What the bound needs of ``n`` alone: the envelope, and the modal powers and drift."""
+        if self.modes is None:
+            return self.envelope(n), None, None
+        size, _, _, eps = self.modes
+        r = math.sqrt(self.rho_p) + eps
+        return (self.envelope(n), np.exp(n[:, None] * np.log(size)[None, :]),
+                n * eps * r ** np.maximum(n - 1.0, 0.0))
+
+    def _bound(self, x: np.ndarray, tables: tuple) -> np.ndarray:
+        envelope, powers, drift = tables
         x = np.asarray(x, dtype=float)
         value = float(x @ self.lyapunov @ x)
-        out = value * self.envelope(n)
-        if self.modes is not None:
-            size, norms, s_inv, eps = self.modes
-            n = np.asarray(n, dtype=float)
-            weights = norms * np.abs(s_inv @ x)
-            root = np.exp(n[:, None] * np.log(size)[None, :]) @ weights
-            r = math.sqrt(self.rho_p) + eps
-            root = root + n * eps * r ** np.maximum(n - 1.0, 0.0) * math.sqrt(value)
+        out = value * envelope
+        if powers is not None:
+            _, norms, s_inv, _ = self.modes
+            root = powers @ (norms * np.abs(s_inv @ x))
+            root = root + drift * math.sqrt(value)
             out = np.minimum(out, root ** 2 * _SAFETY)
         return out
 
