@@ -67,15 +67,8 @@ def beta_spread(beta):
                 out = np.maximum(out, np.where(d > _HALF_PI, math.pi - d, d))
         return out
     w = [float(b) % math.pi for b in beta]
-    if len(w) == 4:                                    # the 4WS robot: the six pairs unrolled (the tick's case)
-        a, b, c, d = w
-        worst = 0.0
-        for e in (abs(a - b), abs(a - c), abs(a - d), abs(b - c), abs(b - d), abs(c - d)):
-            if e > _HALF_PI:
-                e = math.pi - e
-            if e > worst:
-                worst = e
-        return worst
+    if len(w) == 4:                                    # the 4WS robot (the tick's case)
+        return _spread4(*w)
     worst = 0.0
     for i, wi in enumerate(w):
         for wj in w[i + 1:]:
@@ -84,6 +77,17 @@ def beta_spread(beta):
                 d = math.pi - d
             if d > worst:
                 worst = d
+    return worst
+
+
+def _spread4(a: float, b: float, c: float, d: float) -> float:
+    """:func:`beta_spread` of four angles already reduced modulo π: the six pairs unrolled."""
+    worst = 0.0
+    for e in (abs(a - b), abs(a - c), abs(a - d), abs(b - c), abs(b - d), abs(c - d)):
+        if e > _HALF_PI:
+            e = math.pi - e
+        if e > worst:
+            worst = e
     return worst
 
 
@@ -253,11 +257,16 @@ class ReferenceSampler:
 
 
 def _eta(xs, ys, i: int, j: int, b_first: float, b_second: float, twist) -> float:
-    sigma = kin.sigma_terms(b_first, b_second, (xs[i], ys[i]), (xs[j], ys[j]), derivative=False)[0]
-    norm2 = sigma[0] * sigma[0] + sigma[1] * sigma[1] + sigma[2] * sigma[2]
+    """The driving rate of the pair ``(i, j)``: the twist along ``Sigma`` (:func:`hybrid.kinematics.sigma_terms`,
+    written out for the tick), divided by ``|Sigma|^2``."""
+    c1, s1, c2, s2 = math.cos(b_first), math.sin(b_first), math.cos(b_second), math.sin(b_second)
+    k1 = xs[i] * c1 + ys[i] * s1
+    k2 = xs[j] * c2 + ys[j] * s2
+    sig0, sig1, sig2 = k1 * c2 - k2 * c1, k1 * s2 - k2 * s1, s1 * c2 - c1 * s2
+    norm2 = sig0 * sig0 + sig1 * sig1 + sig2 * sig2
     if norm2 <= _TINY:
         return 0.0
-    return (twist[0] * sigma[0] + twist[1] * sigma[1] + twist[2] * sigma[2]) / norm2
+    return (twist[0] * sig0 + twist[1] * sig1 + twist[2] * sig2) / norm2
 
 
 def measure(state, reference: ReferenceSample, robot) -> Measurement:
@@ -276,16 +285,21 @@ def measure(state, reference: ReferenceSample, robot) -> Measurement:
     -------
     Measurement
     """
-    values = np.asarray(state, dtype=float).tolist()
-    b, w = values[3:7], values[7:10]
+    if isinstance(state, np.ndarray) and state.dtype == np.float64:
+        values = state.tolist()
+    else:
+        values = np.asarray(state, dtype=float).tolist()
+    b1, b2, b3, b4 = values[3:7]
+    w = values[7:10]
     xs, ys = robot.xs, robot.ys
+    m1, m2, m3, m4 = b1 % math.pi, b2 % math.pi, b3 % math.pi, b4 % math.pi     # wrap_half_pi, inlined
     variables = {
-        "beta1": wrap_half_pi(b[0]), "beta2": wrap_half_pi(b[1]),
-        "beta3": wrap_half_pi(b[2]), "beta4": wrap_half_pi(b[3]),
-        "eta12": _eta(xs, ys, 0, 1, b[0], b[1], w),
-        "eta34": _eta(xs, ys, 2, 3, b[2], b[3], w),
+        "beta1": m1 - math.pi if m1 > _HALF_PI else m1, "beta2": m2 - math.pi if m2 > _HALF_PI else m2,
+        "beta3": m3 - math.pi if m3 > _HALF_PI else m3, "beta4": m4 - math.pi if m4 > _HALF_PI else m4,
+        "eta12": _eta(xs, ys, 0, 1, b1, b2, w),
+        "eta34": _eta(xs, ys, 2, 3, b3, b4, w),
         "speed": math.hypot(w[0], w[1]),
         "heading_error": wrap_pi(reference.values[2] - values[2]),
-        "beta_spread": beta_spread(b),
+        "beta_spread": _spread4(m1, m2, m3, m4),
     }
     return Measurement.of_values(values, variables)

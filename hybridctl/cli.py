@@ -10,11 +10,11 @@ from __future__ import annotations
 
 import argparse
 import importlib
+import os
 import sys
 from collections.abc import Sequence
 
 from automata.errors import HybridctlError
-from hybridctl import __version__
 
 __all__ = ["main", "COMMANDS"]
 
@@ -36,12 +36,25 @@ class _Parser(argparse.ArgumentParser):
         self.exit(2, f"{self.prog}: error: {message}\n{self.format_usage()}")
 
 
+class _Version(argparse.Action):
+    """``--version``: the version is read (from the installed metadata) only when asked for."""
+
+    def __init__(self, option_strings, dest, **kwargs) -> None:
+        super().__init__(option_strings, dest, nargs=0, default=argparse.SUPPRESS, **kwargs)
+
+    def __call__(self, parser, namespace, values, option_string=None) -> None:
+        import hybridctl
+
+        sys.stdout.write(f"hybridctl {hybridctl.__version__}\n")
+        parser.exit()
+
+
 def _parser() -> tuple[argparse.ArgumentParser, dict[str, object]]:
     parser = _Parser(
         prog="hybridctl",
         description="Hybrid-automaton supervisors for four-wheel-steered robots, and their verification.",
     )
-    parser.add_argument("--version", action="version", version=f"hybridctl {__version__}")
+    parser.add_argument("--version", action=_Version, help="show program's version number and exit")
     sub = parser.add_subparsers(dest="command", metavar="COMMAND")
     modules: dict[str, object] = {}
     for name, (module_name, help_text) in COMMANDS.items():
@@ -59,6 +72,9 @@ def _parser() -> tuple[argparse.ArgumentParser, dict[str, object]]:
 
 def main(argv: Sequence[str] | None = None) -> int:
     """Run the command line; return the exit status (usage errors too: 2)."""
+    # the commands' matrices are at most 6 x 6 (and banded): a BLAS thread pool only burns CPU at start-up,
+    # and in every campaign worker. Set before numpy loads; an explicit setting is kept.
+    os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
     parser, modules = _parser()
     try:
         args = parser.parse_args(argv)

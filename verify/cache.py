@@ -30,9 +30,9 @@ and is not used.
 from __future__ import annotations
 
 import hashlib
+import importlib.util
 import json
 import os
-from importlib import metadata
 from pathlib import Path
 
 import numpy as np
@@ -55,7 +55,28 @@ def cache_dir() -> Path | None:
     return Path(base) / "hybridctl"
 
 
-def _control_version() -> str:
+def control_version() -> str:
+    """The installed python-control's version ("unknown" when it is not installed).
+
+    Read from the ``Version:`` line of the ``control-*.dist-info/METADATA`` next to the
+    package when there is exactly one; else from :mod:`importlib.metadata`, whose import
+    alone costs a cold ``hybridctl simulate`` a tenth of its budget.
+    """
+    spec = importlib.util.find_spec("control")
+    if spec is None:
+        return "unknown"
+    if spec.origin:
+        found = list(Path(spec.origin).parent.parent.glob("control-*.dist-info/METADATA"))
+        if len(found) == 1:
+            try:
+                header = found[0].read_text(encoding="utf-8").split("\n\n", 1)[0]
+            except (OSError, UnicodeDecodeError):
+                header = ""
+            versions = [line[8:].strip() for line in header.splitlines() if line.startswith("Version:")]
+            if len(versions) == 1 and versions[0]:
+                return versions[0]
+    from importlib import metadata
+
     try:
         return metadata.version("control")
     except metadata.PackageNotFoundError:
@@ -67,7 +88,7 @@ def design_key(design: Design) -> str:
     poles = None if design.poles is None else [[complex(p).real, complex(p).imag] for p in design.poles]
     data = {"model": design.model, "axes": list(design.axes), "method": design.method, "poles": poles,
             "q": None if design.q is None else list(design.q),
-            "r": None if design.r is None else list(design.r), "control": _control_version(),
+            "r": None if design.r is None else list(design.r), "control": control_version(),
             "stored": "unsymmetrized P"}
     return hashlib.sha256(json.dumps(data, sort_keys=True).encode()).hexdigest()
 
