@@ -26,7 +26,6 @@ from __future__ import annotations
 
 import math
 from collections.abc import Iterator
-from dataclasses import dataclass
 
 import numpy as np
 
@@ -36,7 +35,7 @@ from hybrid.measurement import Measurement, ReferenceSample, ReferenceSampler, m
 from hybrid.mode_reference import RestSettings, initial_wheels
 from hybrid.plants import KinematicPlant, TorquePlant, make_state
 from hybrid.realism import Realism
-from hybrid.records import floats_of
+from hybrid.records import FrozenRecord, floats_of
 from hybrid.robot import Robot
 from hybrid.supervisor import Command, InputError, Supervisor
 
@@ -49,15 +48,24 @@ INTEGRATORS = ("auto", "rk4", "solve_ivp")
 SETTLE_SPEED = 1e-3
 
 
-@dataclass(frozen=True, eq=False)
-class Tick:
-    """One control tick of a run: the plant state, what the supervisor saw, what it commanded."""
+class Tick(FrozenRecord):
+    """One control tick of a run: the plant state, what the supervisor saw, what it commanded (frozen).
 
-    time: float
-    state: np.ndarray
-    reference: ReferenceSample
-    measured: Measurement
-    command: Command
+    Parameters
+    ----------
+    time : float
+    state : ndarray, shape (10,)
+    reference : ReferenceSample
+    measured : Measurement
+    command : Command
+    """
+
+    _fields = ("time", "state", "reference", "measured", "command")
+
+    def __init__(self, time: float, state: np.ndarray, reference: ReferenceSample, measured: Measurement,
+                 command: Command) -> None:
+        d = self.__dict__
+        d["time"], d["state"], d["reference"], d["measured"], d["command"] = time, state, reference, measured, command
 
 
 def rk4_segment(rhs, t0: float, s0: np.ndarray, dt: float, substeps: int) -> np.ndarray:

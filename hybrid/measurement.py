@@ -257,16 +257,11 @@ class ReferenceSampler:
 
 
 def _eta(xs, ys, i: int, j: int, b_first: float, b_second: float, twist) -> float:
-    """The driving rate of the pair ``(i, j)``: the twist along ``Sigma`` (:func:`hybrid.kinematics.sigma_terms`,
-    written out for the tick), divided by ``|Sigma|^2``."""
-    c1, s1, c2, s2 = math.cos(b_first), math.sin(b_first), math.cos(b_second), math.sin(b_second)
-    k1 = xs[i] * c1 + ys[i] * s1
-    k2 = xs[j] * c2 + ys[j] * s2
-    sig0, sig1, sig2 = k1 * c2 - k2 * c1, k1 * s2 - k2 * s1, s1 * c2 - c1 * s2
-    norm2 = sig0 * sig0 + sig1 * sig1 + sig2 * sig2
+    sigma = kin.sigma_terms(b_first, b_second, (xs[i], ys[i]), (xs[j], ys[j]), derivative=False)[0]
+    norm2 = sigma[0] * sigma[0] + sigma[1] * sigma[1] + sigma[2] * sigma[2]
     if norm2 <= _TINY:
         return 0.0
-    return (twist[0] * sig0 + twist[1] * sig1 + twist[2] * sig2) / norm2
+    return (twist[0] * sigma[0] + twist[1] * sigma[1] + twist[2] * sigma[2]) / norm2
 
 
 def measure(state, reference: ReferenceSample, robot) -> Measurement:

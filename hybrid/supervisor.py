@@ -43,13 +43,10 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 from functools import cached_property
-from operator import mul
 from pathlib import Path
 
-import numpy as np
-
 from automata.errors import SpecError
-from hybrid.control_law import gain_times
+from hybrid.control_law import quadratic_form
 from hybrid.cross_driving import CrossDrivingController
 from hybrid.kinematics import as_floats
 from hybrid.measurement import Measurement, ReferenceSample, measure
@@ -277,8 +274,7 @@ class Supervisor:
                 raise SpecError(f"unknown controller kind {mode.controller!r}; expected one of "
                                 f"{sorted(CONTROLLERS)}", where=spec.where(f"modes.{name}.controller"))
             self._controllers[name] = kind(mode, self.robot, spec)
-            # columns of P: x^T P x = sum_j (x . P[:, j]) x_j on plain floats
-            self._lyapunov[name] = tuple(map(tuple, np.asarray(mode.design.lyapunov, dtype=float).T.tolist()))
+            self._lyapunov[name] = quadratic_form(mode.design.lyapunov)      # x -> x^T P x on plain floats
         limits = self.robot.limits
         self._limits = (float(limits.wheel_speed), float(limits.steering_rate), float(limits.wheel_angle_step),
                         float(limits.drive_torque))
@@ -334,8 +330,7 @@ class Supervisor:
 
     def _v(self, x) -> float:
         """``x^T P_j x`` of the active mode ``j`` (``x`` a sequence of floats or an array)."""
-        x = as_floats(x)
-        return sum(map(mul, gain_times(self._lyapunov[self._mode], x), x))
+        return self._lyapunov[self._mode](as_floats(x))
 
     def measure(self, state, reference: ReferenceSample) -> Measurement:
         """The measurement of a plant state (see :func:`hybrid.measurement.measure`)."""

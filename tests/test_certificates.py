@@ -203,3 +203,11 @@ def test_a_cold_simulate_imports_no_python_control(tmp_path):
     out = subprocess.run([sys.executable, "-c", probe], env=env, check=True, capture_output=True, text=True)
     assert out.stdout.split()[-2:] == ["0", "False"]
     assert len(list((tmp_path / "cache").glob("cert-*.json"))) == 2     # and the cache is filled
+
+
+def test_control_version_is_the_installed_metadata():
+    from importlib.metadata import version
+
+    from verify.cache import control_version
+
+    assert control_version() == version("control")

@@ -95,3 +95,14 @@ def test_a_rate_too_low_for_the_gains_is_refused():
     a, b, k, p = _design()
     with pytest.raises(VerificationError, match="unstable.*raise simulation.control_rate"):
         certify_sampled(a, b, k, p, 2.0, mode="q1")
+
+
+@pytest.mark.parametrize("mode", ["q1", "q3"])
+def test_bound_over_a_range_is_bound_from_bit_for_bit_and_reuses_its_tables(mode):
+    cert = analysis().sampled[mode]
+    rng = np.random.default_rng(7)
+    for first, count in ((0, 256), (256, 256), (512, 17), (0, 5000)):
+        for _ in range(3):
+            x = rng.normal(size=cert.lyapunov.shape[0])
+            assert np.array_equal(cert.bound_over(x, first, count), cert.bound_from(x, np.arange(first, first + count)))
+    assert (256, 256) in cert._tables and (0, 5000) not in cert._tables       # long ranges are not kept

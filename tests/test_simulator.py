@@ -263,3 +263,17 @@ def test_a_diverged_run_is_a_located_simulation_error(monkeypatch):
     with pytest.raises(SimulationError, match=r"default\.yaml.*diverged at t = 0\.500 s "
                                               r"\(Supervisor\.step: measurement\.twist\[0\] \(vx\) is nan"):
         simulate(SPEC, DEFAULT, duration=2.0)
+
+
+def test_every_shipped_trajectory_gives_its_stored_trace_bit_for_bit():
+    """The traces of the shipped trajectories on both plants hash to the digests stored in
+    ``tests/data/trace_digests.json``: a speed-up of the tick path changes no bit of them (a change
+    of behaviour rewrites the file with ``python -m tools.trace_digests --write``)."""
+    import json
+
+    from tools.trace_digests import FILE, digests
+
+    stored = json.loads(FILE.read_text())
+    found = digests()
+    assert set(found) == set(stored) and len(found) == 16
+    assert [k for k in sorted(found) if found[k] != stored[k]] == []
