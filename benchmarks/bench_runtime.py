@@ -11,10 +11,22 @@
   simulates the 20 s once and the harness divides by ``number = 20``.
   Budgets 1 ms (1000 x real time) and 3.33 ms (300 x real time) per
   simulated second, one core.
+* ``simulate.cli.cold``: CPU seconds (user + system) of the whole command
+  ``python -m hybridctl simulate --out DIR`` on the embedded default, with an
+  empty certificate cache for every run (the certificates come from the table
+  shipped in ``verify/``, so no python-control import). Budget 0.4 s. The child
+  may write bytecode (an installed package has it): the first, untimed run
+  compiles the sources.
 """
 
 from __future__ import annotations
 
+import os
+import resource
+import shutil
+import subprocess
+import sys
+import tempfile
 from pathlib import Path
 
 from harness import Benchmark
@@ -87,6 +99,29 @@ def _scenario(state) -> None:
     state["calls"] += 1
 
 
+def _children_cpu() -> float:
+    """CPU seconds (user + system) of the finished child processes so far."""
+    usage = resource.getrusage(resource.RUSAGE_CHILDREN)
+    return usage.ru_utime + usage.ru_stime
+
+
+def _cold_cli_setup():
+    folder = Path(tempfile.mkdtemp(prefix="hybridctl-bench-"))
+    env = {k: v for k, v in os.environ.items() if k != "PYTHONDONTWRITEBYTECODE"}
+    return {"folder": folder, "env": env, "runs": 0}
+
+
+def _cold_cli(state) -> None:
+    """One ``hybridctl simulate`` with a cache folder of its own (cold)."""
+    state["runs"] += 1
+    run = state["folder"] / str(state["runs"])
+    run.mkdir()
+    env = dict(state["env"], HYBRIDCTL_CACHE_DIR=str(run / "cache"))
+    subprocess.run([sys.executable, "-m", "hybridctl", "simulate", "--out", str(run / "out")], cwd=ROOT, env=env,
+                   check=True, stdout=subprocess.DEVNULL)
+    shutil.rmtree(run)
+
+
 BENCHMARKS = [
     Benchmark(name="supervisor.step", setup=_step_setup, run=_step, budget=8e-6, number=1000, repeat=15,
               warmup=1000, note="replays the default scenario's ticks"),
@@ -94,4 +129,6 @@ BENCHMARKS = [
               number=WINDOW, repeat=5, warmup=WINDOW, note="s per simulated s (1000x real time)"),
     Benchmark(name="simulate.dynamic", setup=_scenario_setup("dynamic"), run=_scenario, budget=1.0 / 300,
               number=WINDOW, repeat=3, warmup=WINDOW, note="s per simulated s (300x real time)"),
+    Benchmark(name="simulate.cli.cold", setup=_cold_cli_setup, run=_cold_cli, budget=0.4, repeat=5, warmup=1,
+              clock=_children_cpu, note="CPU s of the whole command, empty certificate cache"),
 ]

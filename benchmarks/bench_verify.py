@@ -19,6 +19,7 @@
 from __future__ import annotations
 
 import dataclasses
+import math
 import subprocess
 import sys
 import time
@@ -93,14 +94,17 @@ def _check(state):
 
 
 def _growth() -> str:
+    """The growth curve, and its exponent ``log(t2 / t1) / log(n2 / n1)`` from 901 to 10 000 waypoints."""
     _, analysis, _, run = _prepared()
-    points = []
+    points, seconds = [], []
     for copies in (1, 10, 100, 1111):
         tiled = _tiled(run, copies)
         start = time.perf_counter()
         _check((analysis, tiled))
-        points.append(f"{9 * copies + 1}wp {1e3 * (time.perf_counter() - start):.1f}ms")
-    return "growth " + ", ".join(points)
+        seconds.append(time.perf_counter() - start)
+        points.append(f"{9 * copies + 1}wp {1e3 * seconds[-1]:.1f}ms")
+    exponent = math.log(seconds[-1] / seconds[-2]) / math.log((9 * 1111 + 1) / (9 * 100 + 1))
+    return "growth " + ", ".join(points) + f"; exponent {exponent:.2f}"
 
 
 def _run(state):

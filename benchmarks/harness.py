@@ -35,6 +35,9 @@ class Benchmark:
     note : str or callable
         Printed beside the row (a growth curve, a size); a callable
         ``note() -> str`` is called only when the benchmark is measured.
+    clock : callable
+        Seconds read before and after a sample (default ``time.perf_counter``, wall time;
+        e.g. the CPU time of finished child processes for a command's CPU budget).
     """
 
     name: str
@@ -45,6 +48,7 @@ class Benchmark:
     repeat: int = 15
     warmup: int = 1
     note: str | Callable[[], str] = ""
+    clock: Callable[[], float] = time.perf_counter
 
 
 @dataclass(frozen=True)
@@ -76,10 +80,10 @@ def measure(bench: Benchmark) -> Measurement:
         bench.run(state)
     samples = []
     for _ in range(bench.repeat):
-        start = time.perf_counter()
+        start = bench.clock()
         for _ in range(bench.number):
             bench.run(state)
-        samples.append((time.perf_counter() - start) / bench.number)
+        samples.append((bench.clock() - start) / bench.number)
     note = bench.note() if callable(bench.note) else bench.note
     budget = bench.budget(state) if callable(bench.budget) else bench.budget
     return Measurement(bench.name, statistics.median(samples), min(samples), max(samples),

@@ -26,7 +26,7 @@ from hybrid.records import FloatVector, FrozenRecord
 from hybrid.robot_spec import is_finite_number
 
 __all__ = ["ControlOutput", "AXIS_INDEX", "error_state", "error_values", "axis_positions", "field_velocity",
-           "gain_rows", "gain_times", "quadratic_form",
+           "gain_rows", "gain_times", "linear_map", "quadratic_form",
            "body_to_field", "field_to_body", "common_wheel_angle", "positive_setting"]
 
 #: Position of a design axis in the posture ``xi = (X, Y, theta)``.
@@ -148,6 +148,24 @@ def gain_times(rows, x) -> list[float]:
         x0, x1, x2, x3 = x
         return [k0 * x0 + k1 * x1 + k2 * x2 + k3 * x3 for k0, k1, k2, k3 in rows]
     return [sum(map(mul, row, x)) for row in rows]
+
+
+def linear_map(gain):
+    """``x -> K x`` on a sequence of floats, the same sums as :func:`gain_times` on
+    :func:`gain_rows` of ``K``; written out for the tracking designs' 3 x 6 gain (every tick of q1, q2)."""
+    rows = gain_rows(gain)
+    if len(rows) == 3 and all(len(r) == 6 for r in rows):
+        (a0, a1, a2, a3, a4, a5), (b0, b1, b2, b3, b4, b5), (c0, c1, c2, c3, c4, c5) = rows
+
+        def apply(x) -> list[float]:
+            x0, x1, x2, x3, x4, x5 = x
+            return [a0 * x0 + a1 * x1 + a2 * x2 + a3 * x3 + a4 * x4 + a5 * x5,
+                    b0 * x0 + b1 * x1 + b2 * x2 + b3 * x3 + b4 * x4 + b5 * x5,
+                    c0 * x0 + c1 * x1 + c2 * x2 + c3 * x3 + c4 * x4 + c5 * x5]
+    else:
+        def apply(x) -> list[float]:
+            return gain_times(rows, x)
+    return apply
 
 
 def quadratic_form(matrix):

@@ -33,7 +33,7 @@ import numpy as np
 
 from automata.errors import SpecError
 from hybrid import kinematics as kin
-from hybrid.control_law import ControlOutput, axis_positions, error_state, error_values, gain_rows, gain_times
+from hybrid.control_law import ControlOutput, axis_positions, error_state, error_values, linear_map
 
 __all__ = ["TrackingController", "tracking_law", "tracking_values"]
 
@@ -74,13 +74,13 @@ def tracking_law(robot, pair, gain, pose, beta, twist, ref_pose, ref_velocity, r
     """
     values = (*kin.as_floats(pose), *kin.as_floats(beta), *kin.as_floats(twist))
     reference = (*kin.as_floats(ref_pose), *kin.as_floats(ref_velocity), *kin.as_floats(ref_acceleration))
-    return tracking_values(robot, tuple(pair), gain_rows(gain), values, reference)
+    return tracking_values(robot, tuple(pair), linear_map(gain), values, reference)
 
 
-def tracking_values(robot, pair, rows, values, reference) -> ControlOutput:
+def tracking_values(robot, pair, gain, values, reference) -> ControlOutput:
     """:func:`tracking_law` on floats (the tick path).
 
-    ``rows``: ``K1`` as rows of floats (:func:`hybrid.control_law.gain_rows`);
+    ``gain``: ``x -> K1 x`` on floats (:func:`hybrid.control_law.linear_map`);
     ``values``: the state as 10 floats ``(X, Y, theta, beta1..beta4, vx, vy,
     omega)``; ``reference``: 9 floats ``(xi_ref, xi_dot_ref, xi_ddot_ref)``.
     """
@@ -94,7 +94,7 @@ def tracking_values(robot, pair, rows, values, reference) -> ControlOutput:
     eta = (vx * s0 + vy * s1 + w * s2) / sq if sq > 1e-12 else 0.0
     c, s = cos(theta), sin(theta)
     x = error_values(_AXES, values, (c * vx - s * vy, s * vx + c * vy, w), reference, reference[3:6])
-    k0, k1, k2 = gain_times(rows, x)
+    k0, k1, k2 = gain(x)
     ax, ay, aw = reference[6] + k0, reference[7] + k1, reference[8] + k2
     # body-frame right-hand side R(theta) xi_ddot_desired - alpha_v, alpha_v = Sigma_3 eta^2 (-Sigma_2, Sigma_1, 0)
     k = s2 * eta * eta
@@ -153,7 +153,7 @@ class TrackingController:
         self.pair = pair
         self.robot = robot
         self.gain = mode.design.gain
-        self._gain_rows = gain_rows(self.gain)
+        self._gain = linear_map(self.gain)
 
     def enter(self, t, measurement, reference, *, initial: bool = False):
         """No memory: the law depends on the present state only."""
@@ -166,4 +166,4 @@ class TrackingController:
 
     def command(self, t, measurement, reference, memory) -> ControlOutput:
         """The law at one tick (see :func:`tracking_law`)."""
-        return tracking_values(self.robot, self.pair, self._gain_rows, measurement.values, reference.values)
+        return tracking_values(self.robot, self.pair, self._gain, measurement.values, reference.values)
