@@ -67,15 +67,8 @@ def beta_spread(beta):
                 out = np.maximum(out, np.where(d > _HALF_PI, math.pi - d, d))
         return out
     w = [float(b) % math.pi for b in beta]
-    if len(w) == 4:                                    # the 4WS robot: the six pairs unrolled (the tick's case)
-        a, b, c, d = w
-        worst = 0.0
-        for e in (abs(a - b), abs(a - c), abs(a - d), abs(b - c), abs(b - d), abs(c - d)):
-            if e > _HALF_PI:
-                e = math.pi - e
-            if e > worst:
-                worst = e
-        return worst
+    if len(w) == 4:                                    # the 4WS robot (the tick's case)
+        return _spread4(*w)
     worst = 0.0
     for i, wi in enumerate(w):
         for wj in w[i + 1:]:
@@ -84,6 +77,17 @@ def beta_spread(beta):
                 d = math.pi - d
             if d > worst:
                 worst = d
+    return worst
+
+
+def _spread4(a: float, b: float, c: float, d: float) -> float:
+    """:func:`beta_spread` of four angles already reduced modulo π: the six pairs unrolled."""
+    worst = 0.0
+    for e in (abs(a - b), abs(a - c), abs(a - d), abs(b - c), abs(b - d), abs(c - d)):
+        if e > _HALF_PI:
+            e = math.pi - e
+        if e > worst:
+            worst = e
     return worst
 
 
@@ -276,16 +280,21 @@ def measure(state, reference: ReferenceSample, robot) -> Measurement:
     -------
     Measurement
     """
-    values = np.asarray(state, dtype=float).tolist()
-    b, w = values[3:7], values[7:10]
+    if isinstance(state, np.ndarray) and state.dtype == np.float64:
+        values = state.tolist()
+    else:
+        values = np.asarray(state, dtype=float).tolist()
+    b1, b2, b3, b4 = values[3:7]
+    w = values[7:10]
     xs, ys = robot.xs, robot.ys
+    m1, m2, m3, m4 = b1 % math.pi, b2 % math.pi, b3 % math.pi, b4 % math.pi     # wrap_half_pi, inlined
     variables = {
-        "beta1": wrap_half_pi(b[0]), "beta2": wrap_half_pi(b[1]),
-        "beta3": wrap_half_pi(b[2]), "beta4": wrap_half_pi(b[3]),
-        "eta12": _eta(xs, ys, 0, 1, b[0], b[1], w),
-        "eta34": _eta(xs, ys, 2, 3, b[2], b[3], w),
+        "beta1": m1 - math.pi if m1 > _HALF_PI else m1, "beta2": m2 - math.pi if m2 > _HALF_PI else m2,
+        "beta3": m3 - math.pi if m3 > _HALF_PI else m3, "beta4": m4 - math.pi if m4 > _HALF_PI else m4,
+        "eta12": _eta(xs, ys, 0, 1, b1, b2, w),
+        "eta34": _eta(xs, ys, 2, 3, b3, b4, w),
         "speed": math.hypot(w[0], w[1]),
         "heading_error": wrap_pi(reference.values[2] - values[2]),
-        "beta_spread": beta_spread(b),
+        "beta_spread": _spread4(m1, m2, m3, m4),
     }
     return Measurement.of_values(values, variables)

@@ -46,13 +46,10 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 from functools import cached_property
-from operator import mul
 from pathlib import Path
 
-import numpy as np
-
 from automata.errors import SpecError
-from hybrid.control_law import gain_times
+from hybrid.control_law import quadratic_form
 from hybrid.kinds import KINDS, certified, kind_of
 from hybrid.kinematics import as_floats
 from hybrid.measurement import Measurement, ReferenceSample, measure
@@ -277,9 +274,8 @@ class Supervisor:
         self._controllers, self._lyapunov = {}, {}
         for name, mode in self.automaton.modes.items():
             self._controllers[name] = kind_of(mode, spec).controller(mode, self.robot, spec)
-            # columns of P: x^T P x = sum_j (x . P[:, j]) x_j on plain floats; no certificate: V = 0
-            self._lyapunov[name] = (tuple(map(tuple, np.asarray(mode.design.lyapunov, dtype=float).T.tolist()))
-                                    if certified(mode) else None)
+            # x -> x^T P x on plain floats; a kind without a certificate has no V (None)
+            self._lyapunov[name] = quadratic_form(mode.design.lyapunov) if certified(mode) else None
         limits = self.robot.limits
         self._servo = SteeringServo(steering_lag, limits.steering_rate)
         self._lead = self._servo.lead_gain(self.dt) if steering_lag > 0.0 else None
@@ -338,11 +334,8 @@ class Supervisor:
 
     def _v(self, x) -> float:
         """``x^T P_j x`` of the active mode ``j`` (``x`` a sequence of floats or an array)."""
-        columns = self._lyapunov[self._mode]
-        if columns is None:                      # a kind without a certificate has no V
-            return 0.0
-        x = as_floats(x)
-        return sum(map(mul, gain_times(columns, x), x))
+        form = self._lyapunov[self._mode]
+        return 0.0 if form is None else form(as_floats(x))     # a kind without a certificate has no V
 
     def measure(self, state, reference: ReferenceSample) -> Measurement:
         """The measurement of a plant state (see :func:`hybrid.measurement.measure`)."""
