@@ -79,7 +79,7 @@ def _pair(mode, spec, key: str, default: tuple[float, float]) -> tuple[float, fl
     if not (isinstance(value, (list, tuple)) and len(value) == 2
             and all(isinstance(v, (int, float)) and not isinstance(v, bool) and math.isfinite(v) and v > 0
                     for v in value)):
-        raise SpecError(f"setting {key!r} must be two positive numbers [k_p, k_d], found {value!r}",
+        raise SpecError(f"setting {key!r}: found {value!r}, expected two positive numbers [k_p, k_d]",
                         where=spec.where(f"modes.{mode.name}.settings.{key}"))
     return float(value[0]), float(value[1])
 

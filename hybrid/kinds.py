@@ -81,7 +81,7 @@ def kind_of(mode, spec) -> Kind:
         raise SpecError(f"unknown controller kind {mode.controller!r}; expected one of {sorted(KINDS)}",
                         where=spec.where(f"modes.{mode.name}.controller"))
     if kind.certified and mode.design is None:
-        raise SpecError(f"controller {mode.controller!r} needs a linear design; found none",
+        raise SpecError(f"controller {mode.controller!r}: found no linear design; expected one (poles or lqr)",
                         where=spec.where(f"modes.{mode.name}"))
     return kind
 

@@ -96,7 +96,7 @@ class MasterSlaveController(SwerveController):
         super().__init__(mode, robot, spec)
         given = mode.settings.get("master", 1)
         if isinstance(given, bool) or given not in range(1, len(robot.xs) + 1):
-            raise SpecError(f"master must be a wheel number 1..{len(robot.xs)}, found {given!r}",
+            raise SpecError(f"master: found {given!r}, expected a wheel number 1..{len(robot.xs)}",
                             where=spec.where(f"modes.{mode.name}.settings.master"))
         self.master = int(given)
         self._p = (robot.xs[self.master - 1], robot.ys[self.master - 1])

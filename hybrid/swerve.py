@@ -53,7 +53,8 @@ def require_axes(mode, spec, axes: tuple[str, ...]) -> None:
     """Raise a located SpecError unless the mode's design is on ``axes``."""
     if mode.design is None or tuple(mode.design.axes) != axes:
         found = None if mode.design is None else list(mode.design.axes)
-        raise SpecError(f"controller {mode.controller!r} needs a design on axes {list(axes)}, found {found}",
+        raise SpecError(f"controller {mode.controller!r}: found a design on axes {found}, expected one on "
+                        f"{list(axes)}",
                         where=spec.where(f"modes.{mode.name}.design"))
 
 

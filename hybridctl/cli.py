@@ -93,8 +93,6 @@ def main(argv: Sequence[str] | None = None) -> int:
         print(f"hybridctl {args.command}: interrupted", file=sys.stderr)
         return 130
     except BrokenPipeError:                      # stdout's reader left (``| head``): no traceback
-        import os
-
         os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())   # the exit's flush writes nowhere
         print(f"hybridctl {args.command}: error: stdout: found the reader gone (broken pipe); "
               "expected one that reads the whole output", file=sys.stderr)

@@ -167,7 +167,7 @@ def test_a_certified_kind_without_design_is_located():
     from automata.errors import SpecError
 
     text = TEXT.replace(TRACKING_Q1, "    controller: swerve", 1)
-    with pytest.raises(SpecError, match="needs a linear design") as err:
+    with pytest.raises(SpecError, match="found no linear design") as err:
         Supervisor(load_spec(text))
     assert "modes.q1" in str(err.value)
     with pytest.raises(SpecError, match="unknown controller kind 'warp'"):

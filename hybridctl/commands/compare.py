@@ -157,7 +157,8 @@ def run(args: argparse.Namespace) -> int:
     plans = [load_trajectory(Path(p)) for p in paths]
     out = Path(args.out) if args.out else None
     if out is not None and out.exists() and not out.is_dir():
-        raise HybridctlError(f"--out: {out} exists and is not a directory; expected a directory")
+        raise HybridctlError(f"found {str(out)!r}, which is not a directory; expected a directory or a new name",
+                             where="--out")
     result = compare(specs, kinds, plans, plant=args.plant)
     if out is not None:
         out.mkdir(parents=True, exist_ok=True)
