@@ -50,6 +50,8 @@ PLANTS = {"kinematic": KinematicPlant, "dynamic": TorquePlant}
 INTEGRATORS = ("auto", "rk4", "solve_ivp")
 #: Speed (m/s) and yaw rate (rad/s) below which the robot counts as at rest.
 SETTLE_SPEED = 1e-3
+#: Most RK4 steps per control period chosen for a steering lag (an explicit ``substeps`` may exceed it).
+MAX_SUBSTEPS = 100
 #: The controller kinds a run may complete in (``stop``, and the mode-free trackers).
 _COMPLETING = frozenset(name for name, kind in KINDS.items() if kind.completes)
 
@@ -188,7 +190,14 @@ class ClosedLoop:
         self.dt = self.supervisor.dt
         if substeps is None:
             lag = self.realism.steering_lag
-            substeps = 1 if lag <= 0.0 else max(1, math.ceil(self.dt / lag))
+            needed = 1.0 if lag <= 0.0 else max(1.0, math.ceil(min(self.dt / lag, 1e18)))
+            if needed > MAX_SUBSTEPS:          # the work is estimated before a step is taken
+                raise SimulationError(
+                    f"found a steering lag of {lag:g} s, which needs {needed:.3g} integration steps per control "
+                    f"period of {self.dt:g} s; the limit is {MAX_SUBSTEPS} (expected a lag of 0 or at least "
+                    f"{self.dt / MAX_SUBSTEPS:g} s, or an explicit substeps=)",
+                    where=spec.where("simulation.realism.steering_lag") if hasattr(spec, "where") else "realism")
+            substeps = int(needed)
         elif isinstance(substeps, bool) or not isinstance(substeps, int) or substeps < 1:
             raise SimulationError(f"found substeps = {substeps!r}; expected a positive integer", where="substeps")
         self._advance = self._stepper(integrator, substeps)

@@ -213,3 +213,17 @@ def test_robot_numbers_out_of_range(path, value, message):
     with pytest.raises(SpecError) as info:
         parse_robot(section)
     assert str(info.value) == message
+
+
+@pytest.mark.parametrize("lag", ["1.0e-9", "5.0e-324"])
+def test_a_steering_lag_that_would_need_vast_substeps_is_refused_before_the_run(lag):
+    """A first-order lag far below the control period needs dt / lag RK4 steps per period: counted first."""
+    from automata.errors import SimulationError
+    from hybrid.simulator import simulate
+
+    text = _spec_with("steering_lag: 0.0 ", f"steering_lag: {lag} ")
+    plan = load_trajectory(default_spec_path().parent / "trajectories" / "straight.yaml")
+    with pytest.raises(SimulationError, match=r"simulation\.realism\.steering_lag: found a steering lag of .* s, "
+                                              r"which needs .* integration steps per control period of 0\.02 s; "
+                                              r"the limit is 100 \(expected a lag of 0 or at least 0\.0002 s"):
+        simulate(load_spec(text), plan, duration=0.3, progress=False)
