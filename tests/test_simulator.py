@@ -281,9 +281,11 @@ def test_every_shipped_trajectory_gives_its_stored_trace_bit_for_bit():
     of behaviour rewrites the file with ``python -m tools.trace_digests --write``)."""
     import json
 
+    from hybridctl.resources import embedded_trajectories
     from tools.trace_digests import FILE, digests
 
     stored = json.loads(FILE.read_text())
     found = digests()
-    assert set(found) == set(stored) and len(found) == 16
+    assert set(found) == set(stored) == {f"{name}/{plant}" for name in embedded_trajectories()
+                                         for plant in ("kinematic", "dynamic")}
     assert [k for k in sorted(found) if found[k] != stored[k]] == []
