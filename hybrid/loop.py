@@ -157,7 +157,7 @@ class ClosedLoop:
             raise SimulationError(f"substeps must be a positive integer, found {substeps!r}", where="substeps")
         self._advance = self._stepper(integrator, substeps)
         self.reference = plan.reference()
-        self.sampler = ReferenceSampler(self.reference)
+        self.sampler = ReferenceSampler(self.reference, period=self.dt)
         self._stop_modes = frozenset(name for name, mode in spec.automaton.modes.items()
                                      if mode.controller == "stop")
         self.completed = False

@@ -156,29 +156,34 @@ class ReferenceSample(FrozenRecord):
     start_direction : ndarray or None
         Unit field-frame direction of the reference's first motion after that
         start.
+    start_time : float or None
+        When that start happens (s; None: no further start).
     """
 
-    _fields = ("pose", "velocity", "acceleration", "events", "rest_pose", "start_pose", "start_direction")
+    _fields = ("pose", "velocity", "acceleration", "events", "rest_pose", "start_pose", "start_direction",
+               "start_time")
     pose = FloatVector()
     velocity = FloatVector()
     acceleration = FloatVector()
 
     def __init__(self, pose, velocity, acceleration, events: frozenset[str] = frozenset(), rest_pose=None,
-                 start_pose=None, start_direction=None) -> None:
+                 start_pose=None, start_direction=None, start_time: float | None = None) -> None:
         d = self.__dict__
         d["pose"], d["velocity"], d["acceleration"] = pose, velocity, acceleration
         d["events"], d["rest_pose"], d["start_pose"], d["start_direction"] = (events, rest_pose, start_pose,
                                                                               start_direction)
+        d["start_time"] = start_time
 
     @classmethod
     def of_values(cls, values, events: frozenset[str] = frozenset(), rest_pose=None, start_pose=None,
-                  start_direction=None) -> ReferenceSample:
+                  start_direction=None, start_time: float | None = None) -> ReferenceSample:
         """A sample from the 9 floats of :attr:`values` (its arrays are built when first read)."""
         out = cls.__new__(cls)
         d = out.__dict__
         d["values"], d["_pose"], d["_velocity"], d["_acceleration"] = values, values[0:3], values[3:6], values[6:9]
         d["events"], d["rest_pose"], d["start_pose"], d["start_direction"] = (events, rest_pose, start_pose,
                                                                               start_direction)
+        d["start_time"] = start_time
         return out
 
     @cached_property
@@ -205,10 +210,19 @@ class ReferenceSampler:
         (tuple of ``(time, name)``) and ``duration``.
     lookahead : float
         Horizon (s) over which the first motion after a start is measured.
+    period : float, optional
+        The control period ``T`` over which each command is held. Given, a
+        sample's ``acceleration`` is the reference's mean acceleration over
+        the hold, ``(xi_dot_ref(t + T) - xi_dot_ref(t)) / T``: the feed-forward
+        that, held from ``t`` to ``t + T``, ends the hold at the reference's
+        velocity (the held instantaneous ``xi_ddot_ref(t)`` lags a changing
+        acceleration by about ``T |xi_dddot_ref| / 2``). Without it, the
+        acceleration at ``t``.
     """
 
-    def __init__(self, reference, *, lookahead: float = 1.0) -> None:
+    def __init__(self, reference, *, lookahead: float = 1.0, period: float | None = None) -> None:
         self.reference = reference
+        self.period = None if period is None else float(period)
         self.events = tuple(sorted((float(t), str(e)) for t, e in reference.events))
         self.duration = float(reference.duration)
         starts = [t for t, e in self.events if e == "start"]
@@ -238,18 +252,31 @@ class ReferenceSampler:
         raised = frozenset(e for _, e in self.events[lo:hi]) if hi > lo else _NO_EVENTS
         k = bisect_right(self._start_until, t + _TINY)
         if k >= len(self._starts):
-            rest, start_pose, start_dir = self._end_pose, None, None
+            rest, start_pose, start_dir, start_time = self._end_pose, None, None, None
         else:
             rest, start_pose, start_dir = self._start_poses[k], self._start_poses[k], self._start_dirs[k]
+            start_time = self._starts[k]
         tc = min(max(t, 0.0), self.duration)
         ref = self.reference
         if self._values:
-            return ReferenceSample.of_values(ref.values(tc), raised, rest, start_pose, start_dir)
+            values = ref.values(tc)
+            if self.period is not None:
+                values = (*values[0:6], *self._mean_acceleration(t, values[3:6]))
+            return ReferenceSample.of_values(values, raised, rest, start_pose, start_dir, start_time)
         if hasattr(ref, "state"):
             pose, velocity, acceleration = ref.state(tc)
         else:
             pose, velocity, acceleration = ref.pose(tc), ref.velocity(tc), ref.acceleration(tc)
-        return ReferenceSample(pose, velocity, acceleration, raised, rest, start_pose, start_dir)
+        if self.period is not None:
+            acceleration = np.array(self._mean_acceleration(t, kin.as_floats(velocity)))
+        return ReferenceSample(pose, velocity, acceleration, raised, rest, start_pose, start_dir, start_time)
+
+    def _mean_acceleration(self, t: float, velocity) -> tuple[float, float, float]:
+        """``(xi_dot_ref(t + T) - xi_dot_ref(t)) / T`` (3 floats)."""
+        period, ref = self.period, self.reference
+        tn = min(max(t + period, 0.0), self.duration)
+        later = ref.values(tn)[3:6] if self._values else kin.as_floats(ref.velocity(tn))
+        return tuple((b - a) / period for a, b in zip(velocity, later))
 
 
 def _eta(xs, ys, i: int, j: int, b_first: float, b_second: float, twist) -> float:

@@ -1,18 +1,29 @@
-"""What each controller kind tracks: the trajectory, a hold point or the start line.
+"""What each controller kind tracks: the trajectory, into a hold point, or a start line.
 
 One statement of the references, read by the runtime's rest controllers
 (:mod:`hybrid.rest`) and by the verifier's report of the transitions (which
-ones step the reference):
+ones may step the reference):
 
 * ``feedback_linearization``, ``cross_driving`` -- kind ``"trajectory"``: the
-  trajectory reference ``(xi_ref(t), xi_dot_ref(t))``;
-* ``stop`` (q4) -- kind ``"hold"``: a hold point with zero velocity (the
-  waypoint where the reference comes to rest; the present position at reset);
-* ``start`` (q0) -- kind ``"start"``: the line from the entry position along
-  the wheels, ``p0 + d v0 (t - t0)`` with velocity ``d v0``, ``v0 = f n l12``
-  (``f = settings.eta_ref_factor``, default 2, ``n`` the spec parameter,
-  ``l12`` the distance between wheels 1 and 2), ``d`` pointing toward the next
-  motion. Its position error is zero at entry by construction.
+  trajectory reference ``(xi_ref(t), xi_dot_ref(t), xi_ddot_ref(t))``;
+* ``stop`` (q4) -- kind ``"hold"``: the trajectory as it decelerates into the
+  waypoint where it comes to rest, until the planner's next start; from then
+  that rest pose with zero velocity (so a robot still turning its wheels
+  waits where the reference stopped). On reset, the present pose from the
+  start. No step at a ``stop``: the reference is the trajectory itself;
+* ``start`` (q0) -- kind ``"start"``: on the reference (within
+  ``settings.approach_tol`` of the pose where it starts) the trajectory
+  itself, which leaves rest smoothly (the plan's startup phase: zero speed
+  and acceleration at the start); off it, the line from the entry pose along
+  the wheels, ``p0 + d s(t - t0)`` with the heading held, whose speed rises
+  from rest to ``v0 = f n l12`` by the smootherstep over
+  ``settings.start_ramp`` (``f = settings.eta_ref_factor``, default 2, ``n``
+  the spec parameter, ``l12`` the distance between wheels 1 and 2), ``d``
+  pointing toward the next motion. Its error is zero at entry by
+  construction (the position error is reset: :func:`resets_position`).
+
+Every reference here is a pose, velocity and acceleration on ``(x, y,
+theta)``: the rest controllers track all three axes (:mod:`hybrid.holonomic`).
 
 Pure: numpy and the controllers' shared helpers, no plant, no I/O.
 """
@@ -27,6 +38,7 @@ import numpy as np
 from automata.errors import SpecError
 from hybrid.control_law import common_wheel_angle, positive_setting
 from hybrid.measurement import beta_spread, wrap_half_pi, wrap_pi
+from hybrid.reference import smootherstep
 
 __all__ = ["ModeReference", "reference_kind", "resets_position", "start_speed", "start_line",
            "RestSettings", "next_motion_direction", "aligned_wheels", "initial_wheels", "stop_aligns", "align_command"]
@@ -40,7 +52,7 @@ def reference_kind(mode) -> str:
 
 
 def resets_position(mode) -> bool:
-    """True when entering the mode sets its position error to zero (the start line)."""
+    """True when entering the mode may set its position error to zero (the start line, off the reference)."""
     return reference_kind(mode) == "start"
 
 
@@ -86,12 +98,15 @@ class RestSettings:
     align_position_tol : float
         m (default 0.002): a ``stop`` mode keeps its linear law until its
         position error is at most this (see :func:`stop_aligns`).
+    start_ramp : float
+        s (default 1.0): time in which the start line's speed rises from rest to ``v0``.
     """
 
     align_speed: float = 0.01
     align_time: float = 0.1
     approach_tol: float = 0.1
     align_position_tol: float = 0.002
+    start_ramp: float = 1.0
 
     @classmethod
     def of(cls, mode, spec) -> RestSettings:
@@ -102,7 +117,7 @@ class RestSettings:
         SpecError
             If a present setting is not a positive number (located).
         """
-        keys = ("align_speed", "align_time", "approach_tol", "align_position_tol")
+        keys = ("align_speed", "align_time", "approach_tol", "align_position_tol", "start_ramp")
         values = {key: positive_setting(mode, spec, key) for key in keys if key in mode.settings}
         return cls(**values)
 
@@ -181,25 +196,26 @@ def align_command(pose, beta, twist, direction, settings: RestSettings) -> tuple
             (target - np.asarray(beta, dtype=float)) / settings.align_time)
 
 
-def start_line(pose, beta, toward, time: float, speed: float) -> ModeReference:
+def start_line(pose, beta, toward, time: float, speed: float, ramp: float) -> ModeReference:
     """The start line from ``pose`` along the wheels, its sign pointing along ``toward``.
 
     Parameters
     ----------
     pose : array_like, shape (3,)
-        Posture at entry ``(X, Y, theta)``.
+        Posture at entry ``(X, Y, theta)``; the line holds its heading.
     beta : array_like, shape (4,)
         Wheel plane angles at entry (parallel; their mean modulo π is taken).
     toward : array_like, shape (2,)
         Field direction of the next motion (wheel planes are defined modulo π).
-    time, speed : float
-        Entry time and ``v0``.
+    time, speed, ramp : float
+        Entry time, ``v0`` and the time in which the speed rises from 0 to ``v0``.
     """
     phi = float(pose[2]) + common_wheel_angle(beta)
     d = (math.cos(phi), math.sin(phi))
     if d[0] * float(toward[0]) + d[1] * float(toward[1]) < 0.0:
         d = (-d[0], -d[1])
-    return ModeReference("start", (float(pose[0]), float(pose[1])), d, float(time), float(speed))
+    return ModeReference("start", (float(pose[0]), float(pose[1]), float(pose[2])), d, float(time), float(speed),
+                         ramp=float(ramp))
 
 
 @dataclass(frozen=True)
@@ -211,63 +227,56 @@ class ModeReference:
     kind : str
         ``"trajectory"``, ``"hold"`` or ``"start"``.
     point : tuple of float
-        Hold point, or the start line's origin (x, y).
+        Hold pose, or the start line's origin ``(x, y, theta)``.
     direction : tuple of float
         Unit direction of the start line.
     time : float
         Entry time (start line).
     speed : float
         ``v0`` of the start line.
+    ramp : float
+        Time in which the start line's speed rises from 0 to ``v0`` (s).
+    until : float
+        A hold tracks the trajectory before this time, the hold pose from it on.
     """
 
     kind: str
-    point: tuple[float, float] = (0.0, 0.0)
+    point: tuple[float, float, float] = (0.0, 0.0, 0.0)
     direction: tuple[float, float] = (1.0, 0.0)
     time: float = 0.0
     speed: float = 0.0
+    ramp: float = 1.0
+    until: float = -math.inf
 
     @classmethod
-    def hold(cls, point) -> ModeReference:
-        """A hold point ``(x, y)`` (further entries of ``point`` are ignored)."""
-        return cls("hold", (float(point[0]), float(point[1])))
+    def hold(cls, pose, until: float = -math.inf) -> ModeReference:
+        """Track the trajectory before ``until``, then hold ``pose`` ``(x, y, theta)`` (default: from the start)."""
+        return cls("hold", (float(pose[0]), float(pose[1]), float(pose[2])), until=float(until))
 
-    def pose_velocity(self, t: float, *, heading: float = 0.0) -> tuple[np.ndarray, np.ndarray]:
-        """``(pose, velocity)`` of a hold point or start line at ``t`` (field frame, (3,) each).
+    def values(self, t: float, trajectory) -> tuple[float, ...]:
+        """The tracked pose, velocity and acceleration at ``t`` as 9 floats (field frame; the tick path).
 
-        The modes do not control the heading: the pose carries ``heading``, the
-        velocity a zero heading rate.
-
-        Raises
-        ------
-        ValueError
-            For kind ``"trajectory"``, whose pose is the plan's (see :meth:`at`).
+        ``trajectory`` holds the trajectory reference's 9 floats at ``t``
+        (:attr:`hybrid.measurement.ReferenceSample.values`).
         """
-        values = self.values(t, heading=heading)
-        return np.array(values[0:3]), np.array(values[3:6])
-
-    def values(self, t: float, *, heading: float = 0.0) -> tuple[float, ...]:
-        """:meth:`pose_velocity` as 6 floats ``(x, y, heading, x_dot, y_dot, 0)`` (the tick path).
-
-        Raises
-        ------
-        ValueError
-            For kind ``"trajectory"``.
-        """
+        if self.kind == "trajectory" or (self.kind == "hold" and t < self.until):
+            return trajectory
+        px, py, heading = self.point
         if self.kind == "hold":
-            return (self.point[0], self.point[1], heading, 0.0, 0.0, 0.0)
-        if self.kind != "start":
-            raise ValueError(f"a {self.kind!r} reference has no pose of its own")
-        s = self.speed * (t - self.time)
+            return (px, py, heading, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
+        tau, ramp, v0 = t - self.time, self.ramp, self.speed
+        if tau <= 0.0:
+            s = rate = accel = 0.0
+        elif tau < ramp:
+            integral, value, slope = smootherstep(tau / ramp)
+            s, rate, accel = v0 * ramp * integral, v0 * value, v0 * slope / ramp
+        else:
+            s, rate, accel = v0 * (tau - 0.5 * ramp), v0, 0.0
         dx, dy = self.direction
-        return (self.point[0] + dx * s, self.point[1] + dy * s, heading, dx * self.speed, dy * self.speed, 0.0)
+        return (px + dx * s, py + dy * s, heading, dx * rate, dy * rate, 0.0, dx * accel, dy * accel, 0.0)
 
-    def at(self, t: float, reference) -> tuple[np.ndarray, np.ndarray]:
-        """``(pose, velocity)`` tracked at time ``t`` against a trajectory reference.
-
-        ``reference.state(t)`` gives the trajectory; for ``hold`` and ``start``
-        the heading entries are the trajectory's (the penalties never read them).
-        """
-        pose, vel, _ = reference.state(t)
-        if self.kind == "trajectory":
-            return pose, vel
-        return self.pose_velocity(t, heading=float(pose[2]))
+    def state(self, t: float, reference) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """``(pose, velocity, acceleration)`` tracked at ``t``, (3,) each, against a trajectory
+        ``reference`` (``reference.values(t)``: 9 floats, as :class:`hybrid.reference.Reference`)."""
+        out = self.values(t, tuple(reference.values(t)))
+        return np.array(out[0:3]), np.array(out[3:6]), np.array(out[6:9])

@@ -1,29 +1,31 @@
 """The Rest super-mode's controllers: start from rest (q0) and stop at a waypoint (q4).
 
-Both reuse the cross-driving law (:func:`hybrid.cross_driving.translation_law`)
-with the mode's own design on ``(x, y)``, as the seed does (§2.4), but with
-their own reference, a :class:`hybrid.mode_reference.ModeReference` (the
-verifier reads the same statement):
+Both track their own reference, a :class:`hybrid.mode_reference.ModeReference`
+(the verifier reads the same statement), on the whole posture ``(x, y,
+theta)`` with the holonomic law of :mod:`hybrid.holonomic`: feed-forward of
+the reference's acceleration plus the mode's design ``K`` on the error, so
+that on the nominal plant the error follows the design's linear model
+``x_dot = (A - B K) x`` — the model the mode's certificate is built from.
 
 * **q0, start** (kind ``start``). At entry the wheels are parallel (the
-  ``start`` guard checks ``beta_spread``); the reference is the straight line
-  from the entry position along the wheels, ``p0 + d v_ref (t - t0)``, with
-  velocity ``d v_ref``. The seed asks for ``eta_ref = 2 n``; Σ/η degenerate
-  for cross driving, so we use the speed analogue ``v_ref = f n l12`` with
-  ``f = settings.eta_ref_factor`` (default 2), ``n`` the spec parameter ``n``
-  and ``l12`` the distance between wheels 1 and 2: the speed of a pair-(1, 2)
-  motion at driving rate ``f n`` with the wheels straight. The sign of ``d``
-  (wheel planes are defined modulo π) points toward the next motion.
-* **q4, stop** (kind ``stop``). The reference is the hold point with
-  ``xi_dot_ref = 0``: on entry by a transition, the waypoint where the
-  reference comes to rest (a step in the reference, as in the seed's Fig. 5);
-  on reset, the present position. Once slower than ``settings.align_speed``
-  and within ``settings.align_position_tol`` of the hold point, with a
-  further start planned, the robot brakes to rest (time constant
-  ``settings.align_time``) and turns all wheels
-  parallel toward the next motion, so that the ``start`` guard
-  (``beta_spread <= parallel_tol``) can hold (rule:
-  :func:`hybrid.mode_reference.stop_aligns`).
+  ``start`` guard checks ``beta_spread``). On the reference (within
+  ``settings.approach_tol`` of where it starts), q0 tracks the trajectory
+  itself as it leaves rest (zero speed and acceleration at the start, the
+  plan's startup phase), with no step. Off it (the seed's scenario, 1 m
+  off the line), the start line from the entry pose along the wheels, its
+  speed rising smoothly from rest to ``v0 = f n l12`` (the seed's
+  ``eta_ref = 2 n``, :func:`hybrid.mode_reference.start_speed`) over
+  ``settings.start_ramp``; the sign of its direction (wheel planes are
+  defined modulo π) points toward the next motion.
+* **q4, stop** (kind ``stop``). On entry by a transition, the trajectory as
+  it decelerates into the waypoint where it comes to rest, and that rest
+  pose (heading included) once the planner starts the next motion; on
+  reset, the present pose. Once slower than ``settings.align_speed`` and
+  within ``settings.align_position_tol`` of its reference, with a further
+  start planned, the robot brakes to rest (time constant
+  ``settings.align_time``) and turns all wheels parallel toward the next
+  motion, so that the ``start`` guard (``beta_spread <= parallel_tol``) can
+  hold (rule: :func:`hybrid.mode_reference.stop_aligns`).
 
 The next motion's direction: toward the pose where the reference next starts
 if the robot is farther than ``settings.approach_tol`` from it, else along
@@ -36,15 +38,18 @@ import math
 
 import numpy as np
 
-from hybrid.control_law import ControlOutput, error_values, field_velocity, gain_times
-from hybrid.cross_driving import XY, TranslationController
+from hybrid.control_law import ControlOutput, axis_positions, error_values, field_velocity, gain_times
+from hybrid.holonomic import HolonomicLaw
 from hybrid.mode_reference import (ModeReference, RestSettings, align_command, next_motion_direction,
                                    start_line, start_speed, stop_aligns)
 
 __all__ = ["StartController", "StopController"]
 
+_XYT = axis_positions(("x", "y", "theta"))
+_TRAJECTORY = ModeReference("trajectory")
 
-class _RestController(TranslationController):
+
+class _RestController(HolonomicLaw):
     """Shared by q0 and q4: the mode's :class:`RestSettings`, and the error against its own
     :class:`ModeReference`."""
 
@@ -53,14 +58,20 @@ class _RestController(TranslationController):
         self.rest = RestSettings.of(mode, spec)
 
     def error(self, t, measurement, reference, memory: ModeReference):
-        """The error state on ``(x, y)`` against the memory's reference (its heading is not used)."""
-        return np.array(self._error(t, measurement, memory))
+        """The error state on ``(x, y, theta)`` against the memory's reference."""
+        return np.array(self._error(t, measurement, memory.values(t, reference.values)))
 
     @staticmethod
-    def _error(t, measurement, memory: ModeReference) -> list[float]:
-        """:meth:`error` as a list of floats (the tick path)."""
-        v, ref = measurement.values, memory.values(t)
-        return error_values(XY, v[0:3], field_velocity(v), ref[0:3], ref[3:6])
+    def _error(t, measurement, ref) -> list[float]:
+        """:meth:`error` as a list of floats against the tracked values ``ref`` (the tick path)."""
+        v = measurement.values
+        return error_values(_XYT, v[0:3], field_velocity(v), ref[0:3], ref[3:6])
+
+    def track(self, measurement, ref, x) -> ControlOutput:
+        """``a = xi_ddot_ref + K x`` for the tracked values ``ref`` (9 floats) and the error ``x`` against
+        them, realized holonomically."""
+        kx, ky, kt = gain_times(self._gain_rows, x)
+        return self.realize(measurement, (ref[6] + kx, ref[7] + ky, ref[8] + kt), x)
 
 
 class StartController(_RestController):
@@ -69,9 +80,10 @@ class StartController(_RestController):
     Parameters
     ----------
     mode : automata.model.Mode
-        Design on ``[x, y]``; settings ``eta_ref_factor`` (default 2),
-        ``approach_tol`` (m, default 0.1; read, like every :class:`RestSettings`
-        key, by :meth:`RestSettings.of`), ``speed_floor``, ``omega_gain``.
+        Design on ``[x, y, theta]``; settings ``eta_ref_factor`` (default 2),
+        ``approach_tol`` (m, default 0.1), ``start_ramp`` (s, default 1; read,
+        like every :class:`RestSettings` key, by :meth:`RestSettings.of`),
+        ``speed_floor`` (m/s, :mod:`hybrid.holonomic`).
     robot : hybrid.robot.Robot
         The controller's model of the robot.
     spec : automata.model.Spec
@@ -83,16 +95,19 @@ class StartController(_RestController):
         self.speed = start_speed(robot, spec, mode)
 
     def enter(self, t, measurement, reference, *, initial: bool = False) -> ModeReference:
-        """Fix the reference line along the wheels, pointing toward the next motion."""
-        toward = next_motion_direction(measurement.pose, reference, self.rest.approach_tol)
+        """The trajectory when the robot is where it starts, else the start line along the wheels."""
+        pose, start = measurement.pose, reference.start_pose
+        if start is not None and math.hypot(start[0] - pose[0], start[1] - pose[1]) <= self.rest.approach_tol:
+            return _TRAJECTORY
+        toward = next_motion_direction(pose, reference, self.rest.approach_tol)
         if toward is None:
             toward = reference.velocity[:2]
-        return start_line(measurement.pose, measurement.beta, toward, t, self.speed)
+        return start_line(pose, measurement.beta, toward, t, self.speed, self.rest.start_ramp)
 
     def command(self, t, measurement, reference, memory: ModeReference) -> ControlOutput:
-        """Track the line with the cross-driving law."""
-        x = self._error(t, measurement, memory)
-        return self.realize(measurement, gain_times(self._gain_rows, x), x)
+        """Track the start reference."""
+        ref = memory.values(t, reference.values)
+        return self.track(measurement, ref, self._error(t, measurement, ref))
 
 
 class StopController(_RestController):
@@ -101,26 +116,29 @@ class StopController(_RestController):
     Parameters
     ----------
     mode : automata.model.Mode
-        Design on ``[x, y]``; settings ``align_speed`` (m/s, default 0.01),
+        Design on ``[x, y, theta]``; settings ``align_speed`` (m/s, default 0.01),
         ``align_position_tol`` (m, default 0.002),
         ``align_time`` (s, default 0.1: time constant of the wheel alignment),
-        ``approach_tol`` (m, default 0.1), ``speed_floor``, ``omega_gain``.
+        ``approach_tol`` (m, default 0.1), ``speed_floor``.
     robot, spec
         As for :class:`StartController` (``spec`` for located errors).
     """
 
     def enter(self, t, measurement, reference, *, initial: bool = False) -> ModeReference:
-        """The hold point: the present position on reset, else where the reference comes to rest."""
-        return ModeReference.hold(measurement.pose if initial or reference.rest_pose is None
-                                  else reference.rest_pose)
+        """Into the rest pose along the trajectory until the next start; on reset, the present pose."""
+        if initial or reference.rest_pose is None:
+            return ModeReference.hold(measurement.pose)
+        until = math.inf if reference.start_time is None else reference.start_time
+        return ModeReference.hold(reference.rest_pose, until)
 
     def command(self, t, measurement, reference, memory: ModeReference) -> ControlOutput:
-        """Brake toward the hold point; at rest, align the wheels for the next start."""
-        x = self._error(t, measurement, memory)
+        """Track into the hold pose; at rest, align the wheels for the next start."""
+        ref = memory.values(t, reference.values)
+        x = self._error(t, measurement, ref)
         direction = next_motion_direction(measurement.pose, reference, self.rest.approach_tol)
         if stop_aligns(measurement.variables["speed"], direction, self.rest,
                        position_error=math.hypot(x[0], x[1])):
             twist_rate, rates = align_command(measurement.pose, measurement.beta, measurement.twist, direction,
                                               self.rest)
             return ControlOutput(twist_rate, rates, x, 0.0, follow_twist=False)
-        return self.realize(measurement, gain_times(self._gain_rows, x), x)
+        return self.track(measurement, ref, x)

@@ -41,9 +41,9 @@ supermodes:
 # B = [[0], [I]]; K comes from pole placement or LQR.
 modes:
   q0:
-    description: start from rest with all wheels parallel; reference on the line along the wheels
+    description: "start from rest with all wheels parallel: the trajectory as it leaves rest, or (off it) a start line along the wheels"
     controller: start
-    design: {model: double_integrator, axes: [x, y], method: place, poles: [-1.2, -1.2, -1.8, -1.8]}
+    design: {model: double_integrator, axes: [x, y, theta], method: place, poles: [-1.2, -1.2, -1.2, -1.8, -1.8, -1.8]}
     settings: {eta_ref_factor: 2.0}
   q1:
     description: trajectory tracking by feedback linearization, beta_c = (beta1, beta2)
@@ -63,9 +63,9 @@ modes:
     design: {model: double_integrator, axes: [x, y], method: place, poles: [-1.2, -1.2, -1.8, -1.8]}
     min_dwell: 0.2
   q4:
-    description: stop at a waypoint, reference held with zero velocity
+    description: "stop at a waypoint: the trajectory as it decelerates into it, heading included, then its rest pose"
     controller: stop
-    design: {model: double_integrator, axes: [x, y], method: place, poles: [-1.2, -1.2, -1.8, -1.8]}
+    design: {model: double_integrator, axes: [x, y, theta], method: place, poles: [-1.2, -1.2, -1.2, -1.8, -1.8, -1.8]}
 
 initial: q4
 
