@@ -43,7 +43,8 @@ from hybrid.outcome import (BRANICKY_TOLERANCE, GOAL_TOLERANCE, branicky_toleran
                             goal_tolerance, untaken_events, visits)
 from hybrid.records import floats_of
 
-__all__ = ["SimulationResult", "TraceRecorder", "COLUMNS", "goal_tolerance", "branicky_tolerance"]
+__all__ = ["SimulationResult", "TraceRecorder", "COLUMNS", "ACQUIRED_M", "acquisition_tick", "goal_tolerance",
+           "branicky_tolerance"]
 
 COLUMNS = (("t", "mode", "x", "y", "theta", "vx", "vy", "omega", "x_ref", "y_ref", "theta_ref",
             "e_x", "e_y", "e_theta", "e_pos", "eta12", "eta34", "speed")
@@ -51,8 +52,21 @@ COLUMNS = (("t", "mode", "x", "y", "theta", "vx", "vy", "omega", "x_ref", "y_ref
            + tuple(f"steering_rate{i}" for i in range(1, 5)) + tuple(f"wheel_speed{i}" for i in range(1, 5))
            + tuple(f"torque{i}" for i in range(1, 5)) + ("V", "slip"))
 
-#: The reference counts as acquired once a driving mode tracks it this closely (m).
-ACQUIRED_M = 0.05
+#: The reference counts as acquired from the first tick at which the robot is this close to it (m).
+ACQUIRED_M = 0.005
+
+
+def acquisition_tick(e_pos) -> int:
+    """Index of the first tick with ``e_pos <= ACQUIRED_M`` (``len(e_pos)`` if none).
+
+    The tracking error *after acquisition* counts every tick from there on, in
+    every mode (starts and stops included): a robot that starts on the
+    reference is acquired from its first tick; one that starts off it (the
+    seed's scenario, 1 m off the line) once it has first closed to 5 mm.
+    """
+    close = np.asarray(e_pos) <= ACQUIRED_M
+    return int(np.argmax(close)) if close.any() else len(close)
+
 @dataclass(frozen=True, eq=False)
 class SimulationResult:
     """A finished simulation (frozen).
@@ -148,13 +162,9 @@ class SimulationResult:
         tr = self.trace
         numeric = [np.asarray(tr[c], dtype=float) for c in COLUMNS if c != "mode"]
         finite = bool(all(np.all(np.isfinite(col)) for col in numeric))
-        modes = tr["mode"]
-        driving = np.array([self._kind(m) not in ("start", "stop") for m in modes])
         e_pos = tr["e_pos"]
-        close = driving & (e_pos <= ACQUIRED_M)
-        acquired = int(np.argmax(close)) if close.any() else len(modes)
-        after = driving.copy()
-        after[:acquired] = False
+        acquired = acquisition_tick(e_pos)
+        after = e_pos[acquired:]
         final = len(tr["t"]) - 1
         position, heading = goal_errors(self.final_pose, (tr["x"][final], tr["y"][final], tr["theta"][final]))
         betas = np.column_stack([tr[f"beta_cmd{i}"] for i in range(1, 5)])
@@ -184,8 +194,9 @@ class SimulationResult:
             "final_heading_error_rad": heading,
             "final_speed_m_s": float(tr["speed"][final]),
             "max_tracking_error_m": float(np.max(e_pos)),
-            "acquired_at_s": float(tr["t"][acquired]) if acquired < len(modes) else None,
-            "tracking_error_bound_m": float(np.max(e_pos[after])) if after.any() else None,
+            "acquired_at_s": float(tr["t"][acquired]) if len(after) else None,
+            "tracking_error_bound_m": float(np.max(after)) if len(after) else None,
+            "tracking_error_rms_m": float(np.sqrt(np.mean(after * after))) if len(after) else None,
             "max_heading_error_rad": float(np.max(np.abs(tr["e_theta"]))),
             "max_steering_rate_rad_s": float(np.max(np.abs(rates))),
             "max_wheel_angle_step_rad": float(np.max(steps)),
@@ -199,9 +210,6 @@ class SimulationResult:
             "planner_events": [{"time": float(t), "event": e} for t, e in self.planner_events],
         }
 
-    def _kind(self, mode: str) -> str | None:
-        return self.kinds.get(mode)
-
     def text(self) -> str:
         """A one-screen human summary."""
         s = self.summary()
@@ -214,8 +222,10 @@ class SimulationResult:
             f"switches        {s['switches']} ({s['switch_rate_per_s']:.2f}/s), dwell respected: {s['dwell_ok']}",
             f"final error     {100 * s['final_position_error_m']:.2f} cm, "
             f"{math.degrees(s['final_heading_error_rad']):.2f} deg, speed {s['final_speed_m_s']:.4f} m/s",
-            f"tracking error  max {s['max_tracking_error_m']:.3f} m"
-            + (f", after acquisition (t = {s['acquired_at_s']:.2f} s) {bound:.3f} m" if bound is not None else ""),
+            f"tracking error  max {100 * s['max_tracking_error_m']:.2f} cm"
+            + (f"; after acquisition (e_pos <= {100 * ACQUIRED_M:g} cm from t = {s['acquired_at_s']:.2f} s, every "
+               f"mode) max {100 * bound:.2f} cm, RMS {100 * s['tracking_error_rms_m']:.2f} cm" if bound is not None
+               else f"; never within {100 * ACQUIRED_M:g} cm of the reference"),
             f"actuators       steering rate {s['max_steering_rate_rad_s']:.2f} rad/s, wheel-angle step "
             f"{s['max_wheel_angle_step_rad']:.3f} rad, wheel speed {s['max_wheel_speed_m_s']:.2f} m/s, "
             f"torque {s['max_torque_nm']:.1f} N m",

@@ -164,12 +164,23 @@ def _visit_values(spec, plan, reference, tr, ticks: list[int], modes: list[str])
         mode = spec.automaton.modes[name]
         goal_pose, goal_vel = ref_pose[span].copy(), ref_vel[span].copy()
         if mode.controller == "stop":
-            goal_pose[:, :2] = pose[0, :2] if n == 0 else _hold_point(plan, schedule, t[entry])
-            goal_vel[:] = 0.0
+            # the trajectory into its rest, then (from the next start on) that rest pose; at reset the start pose
+            until = t[entry] if n == 0 else _next_start(plan, t[entry])
+            held = t[span] >= until
+            goal_pose[held] = pose[0] if n == 0 else reference.pose(min(until, reference.duration))
+            goal_vel[held] = 0.0
         elif mode.controller == "start":
-            origin, direction, speed = _start_line(spec, mode, plan, reference, schedule, tr, entry, pose, ref_vel)
-            goal_pose[:, :2] = origin + np.outer(speed * (t[span] - t[entry]), direction)
-            goal_vel[:, :2] = speed * direction
+            line = _start_line(spec, mode, plan, reference, schedule, tr, entry, pose, ref_vel)
+            if line is not None:
+                origin, direction, speed, ramp = line
+                tau = t[span] - t[entry]
+                sigma = np.clip(tau / ramp, 0.0, 1.0)
+                rise = sigma ** 3 * (10.0 - 15.0 * sigma + 6.0 * sigma ** 2)
+                along = np.where(tau < ramp, ramp * sigma ** 4 * (2.5 - 3.0 * sigma + sigma ** 2), tau - 0.5 * ramp)
+                goal_pose[:, :2] = origin + np.outer(speed * along, direction)
+                goal_pose[:, 2] = pose[entry, 2]
+                goal_vel[:, :2] = np.outer(speed * rise, direction)
+                goal_vel[:, 2] = 0.0
         index = [{"x": 0, "y": 1, "theta": 2}[axis] for axis in mode.design.axes]
         e = goal_pose[:, index] - pose[span][:, index]
         if 2 in index:
@@ -180,16 +191,24 @@ def _visit_values(spec, plan, reference, tr, ticks: list[int], modes: list[str])
     return out
 
 
-def _hold_point(plan, schedule, time: float) -> np.ndarray:
-    """The waypoint where the reference comes to rest after the last ``stop`` at or before ``time``."""
-    stops = [phase.waypoint for start, phase in schedule[1:] if phase.state == "stop" and start <= time + _TINY]
-    w = plan.waypoints[stops[-1] if stops else -1]
-    return np.array([w.x, w.y])
+def _next_start(plan, time: float) -> float:
+    """The first planner ``start`` after ``time`` (inf: none)."""
+    return min([te for te, e in plan.events() if e == "start" and te > time + _TINY] + [math.inf])
 
 
 def _start_line(spec, mode, plan, reference, schedule, tr, entry: int, pose, ref_vel):
-    """Origin, unit direction and speed ``v0 = f n l12`` of a start mode's line entered at tick ``entry``."""
+    """Origin, unit direction, speed ``v0 = f n l12`` and ramp time of a start mode's line entered at
+    tick ``entry``; None when the robot is where the reference starts (the mode tracks the trajectory)."""
     t0 = float(tr["t"][entry])
+    tol = float(mode.settings.get("approach_tol", 0.1))
+    starts = [te for te, e in plan.events() if e == "start"]
+    # the start the sampler names: the last one whose following event is still ahead, else the next one
+    after = [te for te in starts if min([e for e, _ in plan.events() if e > te + _TINY]
+                                        + [reference.duration]) > t0 + _TINY]
+    if after:
+        where = reference.pose(after[0])
+        if math.hypot(where[0] - pose[entry, 0], where[1] - pose[entry, 1]) <= tol:
+            return None
     wheels = spec.robot["wheels"]
     l12 = math.hypot(wheels[0]["x"] - wheels[1]["x"], wheels[0]["y"] - wheels[1]["y"])
     speed = float(mode.settings.get("eta_ref_factor", 2.0)) * float(spec.value("n")) * l12
@@ -204,13 +223,13 @@ def _start_line(spec, mode, plan, reference, schedule, tr, entry: int, pose, ref
         if phase.state == "startup" and until > t0 + _TINY:
             w = plan.waypoints[phase.waypoint]
             toward = np.array([w.x, w.y]) - pose[entry, :2]
-            if math.hypot(*toward) <= float(mode.settings.get("approach_tol", 0.1)):
+            if math.hypot(*toward) <= tol:
                 ahead = reference.pose(min(start + min(1.0, until - start), reference.duration))
                 toward = np.asarray(ahead[:2]) - np.array([w.x, w.y])
             break
     if float(direction @ toward) < 0.0:
         direction = -direction
-    return pose[entry, :2], direction, speed
+    return pose[entry, :2], direction, speed, float(mode.settings.get("start_ramp", 1.0))
 
 
 def _goal(plan, reference, result, summary) -> list[str]:
