@@ -110,7 +110,7 @@ def test_next_motion_direction_and_alignment():
     assert np.all(np.abs(angles - np.array([0.0, 3.0, -3.0, 1.5])) <= 0.5 * math.pi + 1e-12)
 
 
-def test_start_controller_drives_along_the_wheels_toward_the_next_motion(spec, robot):
+def test_start_controller_leaves_rest_along_the_wheels_toward_the_next_motion(spec, robot):
     mode = spec.automaton.modes["q0"]
     ctrl = StartController(mode, robot, spec)
     # the speed analogue of eta_ref = 2 n: 2 * 0.05 1/s * 1.0 m (wheels 1, 2 are 1 m apart)
@@ -119,30 +119,43 @@ def test_start_controller_drives_along_the_wheels_toward_the_next_motion(spec, r
     state = np.concatenate([[0.0, -1.0, 0.0], np.full(4, -0.5 * math.pi), np.zeros(3)])
     m = measure(state, sample, robot)
     memory = ctrl.enter(0.0, m, sample)
+    assert memory.kind == "start"
     np.testing.assert_allclose(memory.direction, (0.0, 1.0), atol=1e-12)   # flipped toward +y
     out = ctrl.command(0.0, m, sample, memory)
-    # at rest on the line: accelerate along it by the velocity gain times the speed error
-    kd = mode.design.gain[1, 3]
-    np.testing.assert_allclose(body_to_field(0.0, out.twist_rate)[:2], [0.0, kd * ctrl.speed], atol=1e-12)
+    np.testing.assert_allclose(out.error, np.zeros(6), atol=1e-15)          # at rest on the line's start
+    np.testing.assert_allclose(out.twist_rate, np.zeros(3), atol=1e-15)      # which leaves rest smoothly
+    later = ctrl.command(0.5, m, sample, memory)                              # mid-ramp: feed-forward + K x
+    ref = memory.values(0.5, sample.values)
+    expected = np.array(ref[6:9]) + mode.design.gain @ later.error
+    np.testing.assert_allclose(body_to_field(0.0, later.twist_rate), expected, atol=1e-12)
+    # where the reference starts (within approach_tol): the trajectory itself
+    near = measure(np.concatenate([[0.0, -0.05, 0.0], np.zeros(4), np.zeros(3)]), sample, robot)
+    assert ctrl.enter(0.0, near, sample) == ModeReference("trajectory")
 
 
-def test_stop_controller_holds_then_aligns(spec, robot):
+def test_stop_controller_tracks_into_the_rest_then_aligns(spec, robot):
     mode = spec.automaton.modes["q4"]
     ctrl = StopController(mode, robot, spec)
-    rest = np.array([2.0, 0.0, 0.0])
-    sample = ReferenceSample(rest, np.zeros(3), np.zeros(3), frozenset({"stop"}), rest, None, None)
+    rest = np.array([2.0, 0.0, 0.1])
+    ref = np.array([1.6, 0.0, 0.1])
+    sample = ReferenceSample(ref, np.array([0.4, 0.0, 0.0]), np.array([-0.2, 0.0, 0.0]), frozenset({"stop"}),
+                             rest, rest, np.array([0.0, 1.0]), 9.0)
     moving = moving_state(robot, 0.5, 0.0, pose=(1.5, 0.0, 0.0))
     m = measure(moving, sample, robot)
-    hold = ModeReference.hold((2.0, 0.0))
-    assert ctrl.enter(0.0, m, sample) == hold
-    assert ctrl.enter(0.0, m, sample, initial=True) == ModeReference.hold((1.5, 0.0))
-    out = ctrl.command(0.0, m, sample, hold)
-    np.testing.assert_allclose(out.error, [0.5, 0.0, -0.5, 0.0])
+    memory = ctrl.enter(3.0, m, sample)
+    assert memory == ModeReference.hold(rest, until=9.0)
+    assert ctrl.enter(3.0, m, sample, initial=True) == ModeReference.hold((1.5, 0.0, 0.0))
+    out = ctrl.command(3.0, m, sample, memory)            # before the next start: the decelerating trajectory
+    np.testing.assert_allclose(out.error, [0.1, 0.0, 0.1, -0.1, 0.0, 0.0], atol=1e-12)
+    np.testing.assert_allclose(body_to_field(0.0, out.twist_rate), np.array([-0.2, 0.0, 0.0])
+                               + mode.design.gain @ out.error, atol=1e-12)
     assert out.follow_twist
+    held = ctrl.command(9.5, m, sample, memory)           # after it: the rest pose
+    np.testing.assert_allclose(held.error, [0.5, 0.0, 0.1, -0.5, 0.0, 0.0], atol=1e-12)
     # at rest with a start ahead: brake, turn the wheels toward the next motion
     ahead = _sample_with_start((2.0, 0.0, 0.0), (0.0, 1.0))
     still = np.concatenate([[2.0, 0.0, 0.0], np.zeros(4), np.zeros(3)])
-    out = ctrl.command(1.0, measure(still, ahead, robot), ahead, hold)
+    out = ctrl.command(1.0, measure(still, ahead, robot), ahead, ModeReference.hold((2.0, 0.0, 0.0)))
     assert not out.follow_twist
     np.testing.assert_allclose(out.steering_rates, np.full(4, 0.5 * math.pi / ctrl.rest.align_time))
     np.testing.assert_array_equal(out.twist_rate, np.zeros(3))
@@ -153,7 +166,7 @@ def test_stop_controller_keeps_holding_until_the_position_is_settled(spec, robot
     ctrl = StopController(mode, robot, spec)
     tol = ctrl.rest.align_position_tol
     assert 0.0 < tol <= 0.005
-    hold = ModeReference.hold((2.0, 0.0))
+    hold = ModeReference.hold((2.0, 0.0, 0.0))
     ahead = _sample_with_start((2.0, 0.0, 0.0), (0.0, 1.0))
     for offset, aligns in ((0.9 * tol, True), (1.1 * tol, False), (0.05, False)):
         still = np.concatenate([[2.0 - offset, 0.0, 0.0], np.zeros(4), np.zeros(3)])
@@ -162,11 +175,43 @@ def test_stop_controller_keeps_holding_until_the_position_is_settled(spec, robot
         out = ctrl.command(1.0, m, ahead, hold)
         assert out.follow_twist is not aligns, offset
         if not aligns:  # the linear law: accelerate toward the hold point with K x
-            np.testing.assert_allclose(body_to_field(0.0, out.twist_rate)[:2],
-                                       (mode.design.gain @ out.error)[:2], atol=1e-12)
+            np.testing.assert_allclose(body_to_field(0.0, out.twist_rate), mode.design.gain @ out.error, atol=1e-12)
     loose = StopController(dataclasses.replace(mode, settings={"align_position_tol": 0.1}), robot, spec)
     still = np.concatenate([[1.95, 0.0, 0.0], np.zeros(4), np.zeros(3)])
     assert not loose.command(1.0, measure(still, ahead, robot), ahead, hold).follow_twist
+
+
+@pytest.mark.parametrize("name", ["q0", "q4"])
+def test_rest_error_follows_the_designed_linear_closed_loop(spec, robot, name):
+    """Second method: the holonomic law on the kinematic model gives x(t) = expm((A - B K) t) x(0)
+    on (x, y, theta), the model the mode's certificate is built from (no settings: no alignment)."""
+    mode = dataclasses.replace(spec.automaton.modes[name], settings={})
+    ctrl = (StartController if name == "q0" else StopController)(mode, robot, spec)
+
+    def ref(t):
+        return (np.array([0.1 + 0.2 * t + 0.05 * t * t, 1.0 + 0.5 * t, 0.3 + 0.1 * t]),
+                np.array([0.2 + 0.1 * t, 0.5, 0.1]), np.array([0.1, 0.0, 0.0]))
+
+    memory = ModeReference("trajectory") if name == "q0" else ModeReference.hold((9.0, 9.0, 0.0), until=math.inf)
+
+    def rhs(t, s):
+        sample = ReferenceSample(*ref(t))
+        out = ctrl.command(t, measure(s, sample, robot), sample, memory)
+        return np.concatenate([body_to_field(s[2], s[7:10]), out.steering_rates, out.twist_rate])
+
+    s0 = moving_state(robot, 0.4, 1.2, pose=(0.0, 1.2, 0.0))
+    s0[9] = -0.2
+    sol = solve_ivp(rhs, (0.0, 4.0), s0, rtol=1e-10, atol=1e-12, dense_output=True)
+
+    def error(t):
+        s = sol.sol(t)
+        p, v, _ = ref(t)
+        return error_state(("x", "y", "theta"), s[0:3], body_to_field(s[2], s[7:10]), p, v)
+
+    x0 = error(0.0)
+    assert np.abs(x0).max() > 0.1
+    worst = max(np.abs(error(t) - expm(mode.design.closed_loop * t) @ x0).max() for t in np.linspace(0, 4, 21))
+    assert worst < 1e-6
 
 
 def test_bad_rest_settings_are_located(spec, robot):
@@ -181,6 +226,10 @@ def test_bad_rest_settings_are_located(spec, robot):
     with pytest.raises(SpecError, match=r"modes\.q0\.settings\.approach_tol.*positive number"):
         StartController(dataclasses.replace(q0, settings={"approach_tol": -0.1}), robot, spec)
     q1 = spec.automaton.modes["q1"]
+    with pytest.raises(SpecError, match=r"modes\.q0\.design.*axes \[x, y, theta\]"):
+        StartController(dataclasses.replace(q0, design=spec.automaton.modes["q3"].design), robot, spec)
+    with pytest.raises(SpecError, match=r"modes\.q4\.settings\.speed_floor.*positive number"):
+        StopController(dataclasses.replace(q4, settings={"speed_floor": 0}), robot, spec)
     with pytest.raises(SpecError, match=r"modes\.q3\.design.*axes \[x, y\]"):
         CrossDrivingController(dataclasses.replace(spec.automaton.modes["q3"], design=q1.design), robot, spec)
     no_n = dataclasses.replace(spec, parameters={k: v for k, v in spec.parameters.items() if k != "n"})

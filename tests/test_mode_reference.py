@@ -51,33 +51,35 @@ def test_start_speed_errors_are_located(spec, robot):
 
 def test_start_line_points_toward_the_next_motion_and_integrates_its_velocity():
     pose, beta = (1.0, 2.0, 0.5), np.full(4, 0.3)
-    ahead = start_line(pose, beta, (math.cos(0.8), math.sin(0.8)), 4.0, 0.2)
-    behind = start_line(pose, beta + math.pi, (-math.cos(0.8), -math.sin(0.8)), 4.0, 0.2)
-    assert ahead.kind == "start" and ahead.point == (1.0, 2.0) and ahead.time == 4.0
+    ahead = start_line(pose, beta, (math.cos(0.8), math.sin(0.8)), 4.0, 0.2, 1.5)
+    behind = start_line(pose, beta + math.pi, (-math.cos(0.8), -math.sin(0.8)), 4.0, 0.2, 1.5)
+    assert ahead.kind == "start" and ahead.point == (1.0, 2.0, 0.5) and ahead.time == 4.0 and ahead.ramp == 1.5
     np.testing.assert_allclose(ahead.direction, (math.cos(0.8), math.sin(0.8)), atol=1e-12)
     np.testing.assert_allclose(behind.direction, (-math.cos(0.8), -math.sin(0.8)), atol=1e-12)
-    p0, v0 = ahead.pose_velocity(4.0, heading=0.7)
-    np.testing.assert_allclose(p0, (1.0, 2.0, 0.7))                     # zero position error at entry
-    h = 1e-3
-    p1, _ = ahead.pose_velocity(6.0)
-    p2, _ = ahead.pose_velocity(6.0 + h)
-    np.testing.assert_allclose((p2 - p1) / h, v0, atol=1e-9)
-    assert math.hypot(v0[0], v0[1]) == pytest.approx(0.2) and v0[2] == 0.0
+    ignored = tuple(range(9))
+    np.testing.assert_allclose(ahead.values(4.0, ignored), (1.0, 2.0, 0.5) + (0.0,) * 6)   # at rest at entry
+    h = 1e-5
+    for t in (4.3, 5.0, 5.4, 6.0, 7.0):          # inside the ramp and after it: velocity and acceleration
+        lo, mid, hi = (np.array(ahead.values(u, ignored)) for u in (t - h, t, t + h))
+        np.testing.assert_allclose((hi[0:3] - lo[0:3]) / (2 * h), mid[3:6], atol=1e-8)
+        np.testing.assert_allclose((hi[3:6] - lo[3:6]) / (2 * h), mid[6:9], atol=1e-6)
+        assert mid[2] == 0.5 and mid[5] == mid[8] == 0.0                   # heading held
+    assert math.hypot(*ahead.values(5.5, ignored)[3:5]) == pytest.approx(0.2)
+    # the smootherstep's mean rate is one half: after the ramp the line lags a constant speed by ramp / 2
+    assert math.hypot(ahead.values(7.0, ignored)[0] - 1.0, ahead.values(7.0, ignored)[1] - 2.0) == pytest.approx(
+        0.2 * (3.0 - 0.75))
 
 
-def test_hold_and_trajectory_against_a_plan():
+def test_hold_tracks_the_trajectory_until_the_next_start_then_its_pose():
     reference = plan("straight").reference()
-    pose, velocity, _ = reference.state(3.0)
-    hold = ModeReference.hold((5.0, -1.0, 9.0))
-    assert hold == ModeReference("hold", (5.0, -1.0))
-    hp, hv = hold.at(3.0, reference)
-    np.testing.assert_allclose(hp, (5.0, -1.0, pose[2]))                 # heading entry: the plan's
-    assert np.all(hv == 0.0)
-    tp, tv = ModeReference("trajectory").at(3.0, reference)
-    np.testing.assert_array_equal(tp, pose)
-    np.testing.assert_array_equal(tv, velocity)
-    with pytest.raises(ValueError, match="no pose of its own"):
-        ModeReference("trajectory").pose_velocity(3.0)
+    values = reference.values(3.0)
+    hold = ModeReference.hold((5.0, -1.0, 0.25), until=4.0)
+    assert hold.values(3.0, values) == values                            # before: the trajectory itself
+    assert hold.values(4.0, values) == (5.0, -1.0, 0.25) + (0.0,) * 6    # from the start on: the pose
+    assert ModeReference.hold((5.0, -1.0, 0.25)).values(0.0, values)[:3] == (5.0, -1.0, 0.25)
+    assert ModeReference("trajectory").values(3.0, values) == values
+    pose, velocity, acceleration = ModeReference("trajectory").state(3.0, reference)
+    np.testing.assert_array_equal(np.concatenate([pose, velocity, acceleration]), values)
 
 
 def test_verifier_runs_the_same_schedule_with_polar_wheels(spec):

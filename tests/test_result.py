@@ -21,8 +21,8 @@ SPEC = Path(__file__).resolve().parents[1] / "specs" / "field_robot.yaml"
 #: parallel, which used to drop the pending ``start`` of the second segment.
 LOST_START = Path(__file__).resolve().parent / "data" / "soundness" / "lost_start.yaml"
 
-#: Start heading pi/2 with the path along x: only cross driving could follow it, and q3 needs
-#: abs(heading_error) < a, so the robot must not report success.
+#: Start heading pi/2 with the path along x: q0 tracks the whole posture, so it turns the robot onto the
+#: path's heading as it starts (the wheels turn meanwhile: the kinematic plant reports their slip).
 SIDEWAYS_START = """
 hybridctl_trajectory: 1
 name: sideways-start
@@ -71,11 +71,12 @@ def test_completed_needs_the_goal_within_the_tolerance(lost_start):
     assert s["goal_tolerance"] == GOAL_TOLERANCE
 
 
-def test_a_sideways_start_is_not_cross_driven_and_not_reported_as_success(spec):
+def test_a_sideways_start_is_turned_onto_the_path_by_the_start_mode(spec):
     result = simulate(spec, load_trajectory(SIDEWAYS_START), duration=15.0)
     s = result.summary()
-    assert "q3" not in s["modes_visited"] and not s["completed"]
-    assert s["final_position_error_m"] > GOAL_TOLERANCE["position"]
+    assert s["modes_visited"][:3] == ["q4", "q0", "q1"] and s["completed"]
+    assert s["final_heading_error_rad"] < 1e-3 and s["tracking_error_bound_m"] < 0.01
+    assert s["max_slip_m_s"] > 0.01            # the wheels were turned while the robot rotated
 
 
 def test_goal_tolerance_of_the_default_spec(spec):

@@ -145,8 +145,11 @@ def test_exact_segments_agree_with_solve_ivp(spec, plan):
 def test_rk4_on_the_torque_plant_agrees_with_solve_ivp(spec, plan):
     fixed = simulate(spec, plan, plant="dynamic", duration=2.0)
     reference = simulate(spec, plan, plant="dynamic", duration=2.0, integrator="solve_ivp")
-    for column in ("x", "y", "theta", "beta1", "speed"):
+    for column in ("x", "y", "theta", "speed"):
         np.testing.assert_allclose(fixed.trace[column], reference.trace[column], atol=2e-5)
+    # a wheel steered to its velocity's direction at a few cm/s (the start line's ramp) turns a velocity
+    # difference of 1e-6 m/s into 1e-4 rad: the wheel angles agree to that conditioning
+    np.testing.assert_allclose(fixed.trace["beta1"], reference.trace["beta1"], atol=2e-4)
 
 
 def test_mass_mismatch_and_servo_lag_still_complete(spec, plan):

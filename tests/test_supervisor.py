@@ -357,7 +357,7 @@ def test_saturation_is_exported():
         s.wheel = 1
 
 
-# -- the default scenario against commands frozen before the float rewrite of the tick ---------------------------
+# -- the default scenario against frozen commands (re-frozen with the rest modes' holonomic law) ------------------
 
 FROZEN = Path(__file__).resolve().parent / "data" / "default_scenario_ticks.npz"
 EVERY = 10          # the frozen file keeps every 10th tick
@@ -390,7 +390,7 @@ def test_default_scenario_replays_the_frozen_commands(spec, robot, plant):
     np.testing.assert_allclose(np.column_stack([trace[c] for c in TRACE])[::EVERY], frozen[f"{plant}_trace"],
                                rtol=1e-12, atol=1e-12)
     sup = Supervisor(spec, robot=robot, torques=plant == "dynamic")
-    sampler = ReferenceSampler(plan.reference())
+    sampler = ReferenceSampler(plan.reference(), period=sup.dt)
     rows, previous = [], None
     for k, t in enumerate(trace["t"]):
         t = float(t)
