@@ -47,6 +47,6 @@ def test_summary_figures_are_recomputed_from_the_trace(run):
                                                       rel=1e-9)
 
 
-def test_acquisition_rule_never_met_gives_none():
-    assert acquisition_tick(np.array([0.2, 0.1, 0.006])) == 3
+def test_acquisition_tick_is_the_first_within_5_mm():
+    assert acquisition_tick(np.array([0.2, 0.1, 0.006])) == 3            # never: past the end
     assert acquisition_tick(np.array([0.2, 0.004, 0.3])) == 1
