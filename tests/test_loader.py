@@ -94,13 +94,32 @@ def test_yaml11_words_stay_strings_as_mode_names():
     assert spec.automaton.supermodes["Rest"] == ("no", "off")
 
 
+def _patch(text: str, old, new: str) -> str:
+    """``text`` with ``old`` replaced by ``new`` once (``old`` must occur).
+
+    ``old`` may be ``(yaml_path, substring)``: then the substring is replaced only on the line
+    of ``yaml_path`` in the default spec, so a literal that several modes share (their designs)
+    patches the mode the path names.
+    """
+    if isinstance(old, str):
+        assert old in text, "the case no longer matches the spec text"
+        return text.replace(old, new, 1)
+    path, part = old
+    line = int(re.match(r"<string>:(\d+): ", load_spec(TEXT).where(path)).group(1)) - 1
+    lines = text.splitlines(keepends=True)
+    assert part in lines[line], f"the case no longer matches line {line + 1} ({path}) of the spec text"
+    lines[line] = lines[line].replace(part, new, 1)
+    return "".join(lines)
+
+
 def test_parameter_shorthand_and_complex_poles():
     text = TEXT.replace("  e_beta: {value: 0.3, unit: rad, description: margin of the wheel guards from the "
-                        "cross-driving angle}", "  e_beta: 0.3").replace(
-        "poles: [-1.2, -1.2, -1.8, -1.8]}\n    settings", "poles: [[-1.2, 0.5], [-1.2, -0.5], -1.8, -1.8]}\n    settings")
+                        "cross-driving angle}", "  e_beta: 0.3")
+    text = _patch(text, ("modes.q0.design", "poles: [-1.2, -1.2,"), "poles: [[-1.2, 0.5], [-1.2, -0.5],")
     spec = load_spec(text)
     assert spec.value("e_beta") == 0.3 and spec.value("B") == pytest.approx(math.pi / 2 - 0.3)
-    assert spec.automaton.modes["q0"].design.poles == (complex(-1.2, 0.5), complex(-1.2, -0.5), -1.8, -1.8)
+    poles = load_spec(TEXT).automaton.modes["q0"].design.poles
+    assert spec.automaton.modes["q0"].design.poles == (complex(-1.2, 0.5), complex(-1.2, -0.5)) + poles[2:]
 
 
 MINIMAL = """\
@@ -125,7 +144,8 @@ def _bomb() -> str:
     return "\n".join(lines) + "\n"
 
 
-# (id, old, new, path, message fragment, text expected on the reported line or None)
+# (id, old, new, path, message fragment, text expected on the reported line or None); old may be
+# (yaml_path, substring): see _patch
 CASES = [
     ("top-unknown-key", "initial: q4", "initial: q4\ninitail: q4", "initail",
      "unknown key 'initail' (did you mean 'initial'?)", "initail:"),
@@ -179,18 +199,15 @@ CASES = [
     ("mode-type", "  q4:\n", "  q4: 3\n  q4x:\n", "modes.q4", "expected a mapping, found an integer (3)", "q4: 3"),
     ("invariant", "    min_dwell: 0.2\n", "    min_dwell: 0.2\n    invariant: \"speed >= foo\"\n",
      "modes.q1.invariant", "column 10: unknown name 'foo'", "invariant:"),
-    ("design-method", "method: place, poles: [-1.2, -1.2, -1.8, -1.8]}\n    settings",
-     "method: plase, poles: [-1.2, -1.2, -1.8, -1.8]}\n    settings", "modes.q0.design.method",
+    ("design-method", ("modes.q0.design", "method: place"), "method: plase", "modes.q0.design.method",
      "unknown design method 'plase' (did you mean 'place'?)", "design:"),
-    ("design-model", "model: double_integrator, axes: [x, y], method: place, poles: [-1.2, -1.2, -1.8, -1.8]}\n    settings",
-     "model: triple_integrator, axes: [x, y], method: place, poles: [-1.2, -1.2, -1.8, -1.8]}\n    settings",
+    ("design-model", ("modes.q0.design", "model: double_integrator"), "model: triple_integrator",
      "modes.q0.design.model", "unknown error model 'triple_integrator' (did you mean 'double_integrator'?)", "design:"),
-    ("design-axes", "axes: [x, y], method: place, poles: [-1.2, -1.2, -1.8, -1.8]}\n    settings",
-     "axes: [x, x], method: place, poles: [-1.2, -1.2, -1.8, -1.8]}\n    settings", "modes.q0.design.axes",
-     "expected distinct axis names, found ['x', 'x']", "design:"),
-    ("design-complex-pole", "poles: [-1.2, -1.2, -1.8, -1.8]}\n    settings", "poles: [[-1, 1, 2], -1.2, -1.8, -1.8]}\n    settings",
+    ("design-axes", ("modes.q0.design", "axes: [x, y"), "axes: [x, x", "modes.q0.design.axes",
+     "expected distinct axis names, found ['x', 'x'", "design:"),
+    ("design-complex-pole", ("modes.q0.design", "poles: [-1.2,"), "poles: [[-1, 1, 2],",
      "modes.q0.design.poles[0]", "a complex pole is [real, imaginary], found 3 entries", "design:"),
-    ("design-unknown-key", "poles: [-1.2, -1.2, -1.8, -1.8]}\n    settings", "pols: [-1.2, -1.2, -1.8, -1.8]}\n    settings",
+    ("design-unknown-key", ("modes.q0.design", "poles:"), "pols:",
      "modes.q0.design.pols", "unknown key 'pols' (did you mean 'poles'?)", "design:"),
     ("initial-unknown", "initial: q4", "initial: q5", "initial", "initial mode 'q5' is not a mode", "initial: q5"),
     ("transition-source", "{source: q4, target: q0, event: start", "{source: q44, target: q0, event: start",
@@ -240,9 +257,8 @@ CASES = [
 
 @pytest.mark.parametrize("old, new, path, fragment, marker", [c[1:] for c in CASES], ids=[c[0] for c in CASES])
 def test_bad_input_is_located_one_line_first(old, new, path, fragment, marker):
-    base = MINIMAL if old.startswith("variables: {x:") else TEXT
-    assert old in base, "the case no longer matches the spec text"
-    text = base.replace(old, new, 1)
+    base = MINIMAL if isinstance(old, str) and old.startswith("variables: {x:") else TEXT
+    text = _patch(base, old, new)
     with pytest.raises(SpecError) as info:
         load_spec(text)
     first = str(info.value).splitlines()[0]
