@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import os
+import re
 import tempfile
 from functools import lru_cache
 from pathlib import Path
@@ -57,3 +58,17 @@ def spec_text(replace: dict[str, str]) -> str:
             raise KeyError(old)
         text = text.replace(old, new, 1)
     return text
+
+
+def patch_line(text: str, path: str, old: str, new: str) -> str:
+    """``text`` with ``old`` replaced by ``new`` once on the line of the YAML ``path`` of the default spec.
+
+    ``text`` is the default spec's text or a copy with that line in place; ``old`` must occur on the
+    line. A literal that several modes share (their designs) so patches the one the path names.
+    """
+    line = int(re.search(r":(\d+): \S+$", spec().where(path)).group(1)) - 1
+    lines = text.splitlines(keepends=True)
+    if old not in lines[line]:
+        raise KeyError(f"{old!r} not on line {line + 1} ({path})")
+    lines[line] = lines[line].replace(old, new, 1)
+    return "".join(lines)

@@ -11,6 +11,7 @@ from pathlib import Path
 
 import pytest
 
+from _verify_support import patch_line
 from hybridctl.cli import main
 
 ROOT = Path(__file__).resolve().parent.parent
@@ -18,7 +19,7 @@ TEXT = (ROOT / "specs" / "field_robot.yaml").read_text(encoding="utf-8")
 OVERLAP = TEXT.replace("{source: q0, target: q2, priority: 3,", "{source: q0, target: q2, priority: 2,")
 assert OVERLAP != TEXT
 BAD_GUARD = TEXT.replace('guard: "beta_spread <= parallel_tol"', 'guard: "beta_spread <= paralel_tol"')
-BAD_POLES = TEXT.replace("poles: [-1.2, -1.2, -1.8, -1.8]}\n    settings", "poles: [-1.2, -1.8]}\n    settings")
+BAD_POLES = patch_line(TEXT, "modes.q0.design", "poles: [-1.2, -1.2, -1.2, -1.8, -1.8, -1.8]", "poles: [-1.2, -1.8]")
 
 
 def _run(*args):
@@ -61,7 +62,7 @@ def test_in_process_exit_codes_and_messages(specs, capsys):
     assert "transitions[0].guard: column 16: unknown name 'paralel_tol' (did you mean 'parallel_tol'?)" in err
     assert main(["check", str(specs["poles"])]) == 2
     err = capsys.readouterr().err
-    assert "modes.q0.design.poles: expected 4 poles (2 per axis of ['x', 'y']), found 2" in err.splitlines()[0]
+    assert "modes.q0.design.poles: expected 6 poles (2 per axis of ['x', 'y', 'theta']), found 2" in err.splitlines()[0]
 
 
 def test_check_json(specs, capsys):

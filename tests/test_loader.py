@@ -12,6 +12,7 @@ from automata import load_spec
 from automata.errors import GuardError, SpecError
 from automata.linear import Design
 from automata.model import HybridAutomaton, Spec
+from _verify_support import patch_line
 
 SPEC = Path("specs/field_robot.yaml")
 TEXT = SPEC.read_text(encoding="utf-8")
@@ -95,21 +96,12 @@ def test_yaml11_words_stay_strings_as_mode_names():
 
 
 def _patch(text: str, old, new: str) -> str:
-    """``text`` with ``old`` replaced by ``new`` once (``old`` must occur).
-
-    ``old`` may be ``(yaml_path, substring)``: then the substring is replaced only on the line
-    of ``yaml_path`` in the default spec, so a literal that several modes share (their designs)
-    patches the mode the path names.
-    """
+    """``text`` with ``old`` replaced by ``new`` once (``old`` must occur); ``old`` may be
+    ``(yaml_path, substring)``: then only on that path's line (:func:`_verify_support.patch_line`)."""
     if isinstance(old, str):
         assert old in text, "the case no longer matches the spec text"
         return text.replace(old, new, 1)
-    path, part = old
-    line = int(re.match(r"<string>:(\d+): ", load_spec(TEXT).where(path)).group(1)) - 1
-    lines = text.splitlines(keepends=True)
-    assert part in lines[line], f"the case no longer matches line {line + 1} ({path}) of the spec text"
-    lines[line] = lines[line].replace(part, new, 1)
-    return "".join(lines)
+    return patch_line(text, old[0], old[1], new)
 
 
 def test_parameter_shorthand_and_complex_poles():

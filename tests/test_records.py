@@ -17,7 +17,7 @@ def test_command_fields_are_arrays_for_users_and_floats_for_the_tick(spec, robot
     ref = ReferenceSample.at_rest((0.0, 0.0, 0.0))
     cmd = Supervisor(spec).step(0.0, measure(np.zeros(10), ref, robot), ref)
     for name, size in (("zeta", 2), ("steering_rates", 4), ("wheel_angles", 4), ("wheel_speeds", 4),
-                       ("twist_rate", 3), ("error", 4)):
+                       ("twist_rate", 3), ("error", len(spec.automaton.modes[cmd.mode].design.state_names))):
         value = getattr(cmd, name)
         assert isinstance(value, np.ndarray) and value.shape == (size,) and value.dtype == float, name
         assert getattr(cmd, name) is value                          # built once
