@@ -88,8 +88,9 @@ class RestSettings:
     Parameters
     ----------
     align_speed : float
-        m/s (default 0.01): below it (and within ``align_position_tol`` of its hold
-        point) a ``stop`` mode brakes to rest and aligns the wheels.
+        m/s (default 0.01): below it (and within ``align_position_tol`` and
+        ``align_heading_tol`` of its hold pose) a ``stop`` mode brakes to rest and
+        aligns the wheels.
     align_time : float
         s (default 0.1): time constant of that braking and of the wheel alignment.
     approach_tol : float
@@ -98,6 +99,8 @@ class RestSettings:
     align_position_tol : float
         m (default 0.002): a ``stop`` mode keeps its linear law until its
         position error is at most this (see :func:`stop_aligns`).
+    align_heading_tol : float
+        rad (default 0.002): and its heading error at most this.
     start_ramp : float
         s (default 1.0): time in which the start line's speed rises from rest to ``v0``.
     """
@@ -106,6 +109,7 @@ class RestSettings:
     align_time: float = 0.1
     approach_tol: float = 0.1
     align_position_tol: float = 0.002
+    align_heading_tol: float = 0.002
     start_ramp: float = 1.0
 
     @classmethod
@@ -117,7 +121,7 @@ class RestSettings:
         SpecError
             If a present setting is not a positive number (located).
         """
-        keys = ("align_speed", "align_time", "approach_tol", "align_position_tol", "start_ramp")
+        keys = ("align_speed", "align_time", "approach_tol", "align_position_tol", "align_heading_tol", "start_ramp")
         values = {key: positive_setting(mode, spec, key) for key in keys if key in mode.settings}
         return cls(**values)
 
@@ -168,20 +172,23 @@ def initial_wheels(pose, reference, approach_tol: float, wheels: int = 4) -> np.
     return zeros if direction is None else aligned_wheels(pose, zeros, direction)
 
 
-def stop_aligns(speed: float, direction, settings: RestSettings, *, position_error: float) -> bool:
-    """Whether a ``stop`` mode brakes and aligns the wheels instead of holding its point.
+def stop_aligns(speed: float, direction, settings: RestSettings, *, position_error: float,
+                heading_error: float) -> bool:
+    """Whether a ``stop`` mode brakes and aligns the wheels instead of holding its pose.
 
-    It does with a further start planned (``direction`` not None) once both
-    ``speed < align_speed`` and ``position_error <= align_position_tol``
-    (``position_error`` = ``|e_xy|``, the distance to the hold point): it then
+    It does with a further start planned (``direction`` not None) once
+    ``speed < align_speed``, ``position_error <= align_position_tol`` and
+    ``|heading_error| <= align_heading_tol`` (``position_error`` = ``|e_xy|``,
+    the distance to the hold point; ``heading_error`` = ``e_theta``): it then
     brakes the twist with time constant ``align_time`` and turns the wheels
-    toward ``direction`` at rate ``(target - beta) / align_time``; the
-    position is no longer controlled. Until then the linear law holds the
-    point, so ``V_q4`` is left at most ``max eig(P) (align_position_tol^2 +
-    align_speed^2)`` and in practice near ``P``'s form at the slow pole.
+    toward ``direction`` at rate ``(target - beta) / align_time``; the pose is
+    no longer controlled, so what error is left stays. Until then the linear
+    law holds the pose, so ``V_q4`` is left at most about ``max eig(P)
+    (align_position_tol^2 + align_heading_tol^2 + align_speed^2)`` plus the
+    heading rate the braking removes.
     """
     return (direction is not None and speed < settings.align_speed
-            and position_error <= settings.align_position_tol)
+            and position_error <= settings.align_position_tol and abs(heading_error) <= settings.align_heading_tol)
 
 
 def align_command(pose, beta, twist, direction, settings: RestSettings) -> tuple[np.ndarray, np.ndarray]:

@@ -21,7 +21,8 @@ that on the nominal plant the error follows the design's linear model
   it decelerates into the waypoint where it comes to rest, and that rest
   pose (heading included) once the planner starts the next motion; on
   reset, the present pose. Once slower than ``settings.align_speed`` and
-  within ``settings.align_position_tol`` of its reference, with a further
+  within ``settings.align_position_tol`` and ``settings.align_heading_tol``
+  of its reference, with a further
   start planned, the robot brakes to rest (time constant
   ``settings.align_time``) and turns all wheels parallel toward the next
   motion, so that the ``start`` guard (``beta_spread <= parallel_tol``) can
@@ -117,7 +118,7 @@ class StopController(_RestController):
     ----------
     mode : automata.model.Mode
         Design on ``[x, y, theta]``; settings ``align_speed`` (m/s, default 0.01),
-        ``align_position_tol`` (m, default 0.002),
+        ``align_position_tol`` (m, default 0.002), ``align_heading_tol`` (rad, default 0.002),
         ``align_time`` (s, default 0.1: time constant of the wheel alignment),
         ``approach_tol`` (m, default 0.1), ``speed_floor``.
     robot, spec
@@ -137,7 +138,7 @@ class StopController(_RestController):
         x = self._error(t, measurement, ref)
         direction = next_motion_direction(measurement.pose, reference, self.rest.approach_tol)
         if stop_aligns(measurement.variables["speed"], direction, self.rest,
-                       position_error=math.hypot(x[0], x[1])):
+                       position_error=math.hypot(x[0], x[1]), heading_error=x[2]):
             twist_rate, rates = align_command(measurement.pose, measurement.beta, measurement.twist, direction,
                                               self.rest)
             return ControlOutput(twist_rate, rates, x, 0.0, follow_twist=False)

@@ -131,10 +131,13 @@ def test_initial_wheels_and_the_stop_alignment_rules():
     assert next_motion_direction(pose, SimpleNamespace(start_pose=None, start_direction=None), 0.1) is None
     assert np.all(initial_wheels(pose, SimpleNamespace(start_pose=None, start_direction=None), 0.1) == 0.0)
     rest = RestSettings()
-    assert stop_aligns(0.5 * rest.align_speed, (1.0, 0.0), rest, position_error=0.5 * rest.align_position_tol)
-    assert not stop_aligns(0.5 * rest.align_speed, None, rest, position_error=0.0)
-    assert not stop_aligns(2.0 * rest.align_speed, (1.0, 0.0), rest, position_error=0.0)
-    assert not stop_aligns(0.0, (1.0, 0.0), rest, position_error=2.0 * rest.align_position_tol)
+    slow, half = 0.5 * rest.align_speed, 0.5 * rest.align_heading_tol
+    assert stop_aligns(slow, (1.0, 0.0), rest, position_error=0.5 * rest.align_position_tol, heading_error=-half)
+    assert not stop_aligns(slow, None, rest, position_error=0.0, heading_error=0.0)
+    assert not stop_aligns(2.0 * rest.align_speed, (1.0, 0.0), rest, position_error=0.0, heading_error=0.0)
+    assert not stop_aligns(0.0, (1.0, 0.0), rest, position_error=2.0 * rest.align_position_tol, heading_error=0.0)
+    for heading in (-2.0 * rest.align_heading_tol, 2.0 * rest.align_heading_tol):   # q4 tracks theta too
+        assert not stop_aligns(0.0, (1.0, 0.0), rest, position_error=0.0, heading_error=heading)
     twist_rate, rates = align_command(np.zeros(3), np.array([0.1, -0.1, math.pi, 0.0]), np.array([0.01, 0.0, 0.02]),
                                       (1.0, 0.0), rest)
     assert np.allclose(twist_rate, [-0.1, 0.0, -0.2])
