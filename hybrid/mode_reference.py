@@ -2,7 +2,7 @@
 
 One statement of the references, read by the runtime's rest controllers
 (:mod:`hybrid.rest`) and by the verifier's report of the transitions (which
-ones may step the reference):
+ones may step the reference: :func:`steps_reference`):
 
 * ``feedback_linearization``, ``cross_driving`` -- kind ``"trajectory"``: the
   trajectory reference ``(xi_ref(t), xi_dot_ref(t), xi_ddot_ref(t))``;
@@ -40,7 +40,7 @@ from hybrid.control_law import common_wheel_angle, positive_setting
 from hybrid.measurement import beta_spread, wrap_half_pi, wrap_pi
 from hybrid.reference import smootherstep
 
-__all__ = ["ModeReference", "reference_kind", "resets_position", "start_speed", "start_line",
+__all__ = ["ModeReference", "reference_kind", "resets_position", "steps_reference", "start_speed", "start_line",
            "RestSettings", "next_motion_direction", "aligned_wheels", "initial_wheels", "stop_aligns", "align_command"]
 
 _KINDS = {"stop": "hold", "start": "start"}
@@ -54,6 +54,19 @@ def reference_kind(mode) -> str:
 def resets_position(mode) -> bool:
     """True when entering the mode may set its position error to zero (the start line, off the reference)."""
     return reference_kind(mode) == "start"
+
+
+def steps_reference(source, target) -> bool:
+    """True when a switch from mode ``source`` to mode ``target`` may step the tracked reference.
+
+    Equal kinds track the same reference. Into a ``hold`` from the trajectory
+    there is no step: the hold is the trajectory until the next start. Every
+    other change of kind may step: a ``start`` off the reference leaves its
+    start line for the trajectory, and a hold entered or a start taken after
+    the planner's start (a guard that waits) lags the moving trajectory.
+    """
+    kinds = (reference_kind(source), reference_kind(target))
+    return kinds[0] != kinds[1] and kinds != ("trajectory", "hold")
 
 
 def start_speed(robot, spec, mode) -> float:

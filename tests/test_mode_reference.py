@@ -11,7 +11,8 @@ import pytest
 from _verify_support import plan, spec_text
 from automata import load_spec
 from automata.errors import SpecError
-from hybrid.mode_reference import ModeReference, reference_kind, resets_position, start_line, start_speed
+from hybrid.mode_reference import (ModeReference, reference_kind, resets_position, start_line, start_speed,
+                                   steps_reference)
 from hybrid.rest import StartController
 from hybrid.robot import Robot
 
@@ -24,6 +25,10 @@ def test_kinds_of_the_default_modes(spec):
     kinds = {name: reference_kind(mode) for name, mode in spec.automaton.modes.items()}
     assert kinds == {"q0": "start", "q1": "trajectory", "q2": "trajectory", "q3": "trajectory", "q4": "hold"}
     assert [name for name, mode in spec.automaton.modes.items() if resets_position(mode)] == ["q0"]
+    modes = spec.automaton.modes
+    stepping = {(t.source, t.target) for t in spec.automaton.transitions
+                if steps_reference(modes[t.source], modes[t.target])}
+    assert stepping == {("q4", "q0"), ("q0", "q1"), ("q0", "q2"), ("q0", "q3")}        # not into q4 at a stop
 
 
 def test_start_speed_is_f_n_l12_for_cartesian_and_polar_wheels(spec, robot):

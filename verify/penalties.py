@@ -7,8 +7,10 @@ and ``V_i = x_i^T P_i x_i``. At a switch ``i -> j`` at time ``t`` the new error 
 
 where ``Pi`` copies the coordinates the two modes share and ``delta`` collects
 (a) the *reference step*: the difference between the references the two
-controllers track (``q4`` holds the waypoint at zero velocity from the stop
-event on, the driving modes track the trajectory), and (b) the coordinates of
+controllers track (:func:`hybrid.mode_reference.steps_reference`: ``q0``'s
+start line, off the reference, against the trajectory the driving modes
+track; none into ``q4`` at a stop, which follows the trajectory into its rest
+pose), and (b) the coordinates of
 ``j`` that ``i`` does not control (``q3 -> q1`` adds the heading: ``q3`` holds
 ``theta``, so ``e_theta = theta_ref(t) - theta_held`` and ``de_theta =
 theta_dot_ref(t)``; ``theta_held`` is known up to the heading error that the
@@ -101,8 +103,9 @@ def settled_level(certs: Mapping[str, Certificate], tolerance: Tolerance) -> flo
 def shared_rows(spec, source: str, target: str) -> list[tuple[int, int | None]]:
     """Per target coordinate: its index and the source coordinate it copies (None: not shared).
 
-    A target whose controller resets its position error on entry (the start line,
-    :func:`hybrid.mode_reference.resets_position`) shares only the rate coordinates.
+    A target whose controller may reset its position error on entry (the start line, off the
+    reference: :func:`hybrid.mode_reference.resets_position`) is taken to share only the rate
+    coordinates (on the reference it tracks the trajectory, and the switch is measured on the run).
     """
     from hybrid.mode_reference import resets_position
 
@@ -145,7 +148,7 @@ class TransitionPenalty:
     common_p : bool
         ``c_ij <= 1`` and no new axes: zero penalty unless the reference steps.
     reference_step : bool
-        The two controllers track different references (stop, start).
+        The switch may step the tracked reference (:func:`hybrid.mode_reference.steps_reference`).
     """
 
     index: int
@@ -171,20 +174,20 @@ class TransitionPenalty:
 
 
 def transition_penalties(spec, certs: Mapping[str, Certificate],
-                         reference_kind=None) -> tuple[TransitionPenalty, ...]:
+                         steps_reference=None) -> tuple[TransitionPenalty, ...]:
     """The static penalty data of every transition of ``spec.automaton``.
 
-    ``reference_kind(mode) -> str`` names the reference a mode's controller tracks
-    (default: :func:`hybrid.mode_reference.reference_kind`).
+    ``steps_reference(source_mode, target_mode) -> bool`` says whether a switch may step
+    the tracked reference (default: :func:`hybrid.mode_reference.steps_reference`).
     """
-    if reference_kind is None:
-        from hybrid.mode_reference import reference_kind
+    if steps_reference is None:
+        from hybrid.mode_reference import steps_reference
     out = []
     modes = spec.automaton.modes
     for tr in spec.automaton.transitions:
         gain = transfer_gain(spec, certs, tr.source, tr.target)
         new = tuple(a for a in modes[tr.target].design.axes if a not in modes[tr.source].design.axes)
-        step = reference_kind(modes[tr.source]) != reference_kind(modes[tr.target])
+        step = steps_reference(modes[tr.source], modes[tr.target])
         out.append(TransitionPenalty(tr.index, tr.source, tr.target, tr.event, gain, new,
                                      gain <= 1.0 + _COMMON_P_TOL and not new, step))
     return tuple(out)
