@@ -158,10 +158,10 @@ def test_batch_verify_a_directory_exit_status_is_the_worst_verdict(tmp_path, cap
     status, lines, summary = _batch(capsys, str(tmp_path), "--workers", "2")
     assert status == 0 and [line["verdict"] for line in lines] == ["SAFE", "SAFE"]
     assert [Path(line["plan"]).name for line in lines] == ["sideways.yaml", "straight.yaml"]
-    shutil.copy(PLANS / "stop_start.yaml", tmp_path / "stop_start.yaml")
+    shutil.copy(PLANS / "early_stop.yaml", tmp_path / "early_stop.yaml")
     status, lines, summary = _batch(capsys, str(tmp_path), "--executor", "serial")
     assert status == 1 and summary["verdicts"] == {"SAFE": 2, "UNSAFE": 1}
-    assert lines[1]["counterexample"]["event"] == "start"
+    assert lines[0]["verdict"] == "UNSAFE" and lines[0]["counterexample"]["event"] == "stop"
     assert len(summary["slowest"]) == 3
     (tmp_path / "broken.yaml").write_text("hybridctl_trajectory: 1\nwaypoints: []\n", encoding="utf-8")
     status, lines, summary = _batch(capsys, str(tmp_path / "*.yaml"), "straight", "--executor", "serial")

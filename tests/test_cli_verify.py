@@ -25,9 +25,9 @@ def test_safe_exits_0_with_the_report(capsys):
 
 
 def test_unsafe_exits_1_with_counterexample_and_fix(capsys):
-    code, out, _ = _run(capsys, "stop_start")
+    code, out, _ = _run(capsys, "early_stop")
     assert code == 1 and "verdict: UNSAFE" in out
-    assert "counterexample: start at t" in out and "synthesized fix: waypoints[1].stop" in out
+    assert "counterexample: stop at t" in out and "synthesized fix: waypoints[1].speed" in out
 
 
 def test_a_plan_beyond_the_limits_names_the_actuator_in_json(tmp_path, capsys):
@@ -126,7 +126,7 @@ def test_missing_trajectory_is_a_located_error(capsys):
 
 def test_composition_export(tmp_path, capsys):
     out = tmp_path / "product.json"
-    code, _, _ = _run(capsys, "stop_start", "--no-fix", "--composition", str(out))
+    code, _, _ = _run(capsys, "early_stop", "--no-fix", "--composition", str(out))
     data = json.loads(out.read_text())
     assert code == 1 and data["error_reachable"] and data["initial"] == "q4.stabilized|stop"
     dot = tmp_path / "product.dot"

@@ -8,7 +8,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from _verify_support import BEYOND_LIMITS, SPEC, TRAJECTORIES, analysis, examples, plan, spec, spec_text
+from _verify_support import BEYOND_LIMITS, SPEC, TRAJECTORIES, analysis, examples, patch_line, plan, spec, spec_text
 from verify.check import check_trajectory, concrete_outcome
 from verify.result import SAFE, UNKNOWN, UNSAFE, VerificationResult
 
@@ -17,8 +17,21 @@ from verify.result import SAFE, UNKNOWN, UNSAFE, VerificationResult
 SOUNDNESS_CASES = Path(__file__).parent / "data" / "soundness"
 
 #: The verdict of every example and review case on the default spec (interval plans: symbolic).
-EXPECTED = {"default": SAFE, "field_survey": SAFE, "field_survey_intervals": UNKNOWN, "s_curve": SAFE,
-            "sideways": SAFE, "stop_start": UNSAFE, "stop_start_intervals": UNSAFE, "straight": SAFE}
+#: ``stop_start`` is SAFE: q4 tracks the reference as it decelerates into the waypoint (no step at
+#: the stop), so V_q4 stays far below L even with zero rest; its interval variant has no violation
+#: in the sampled box, which is UNKNOWN (SAFE is never claimed for a box).
+EXPECTED = {"default": SAFE, "early_stop": UNSAFE, "early_stop_intervals": UNSAFE, "field_survey": SAFE,
+            "field_survey_intervals": UNKNOWN, "s_curve": SAFE, "sideways": SAFE, "stop_start": SAFE,
+            "stop_start_intervals": UNKNOWN, "straight": SAFE}
+
+#: Review cases that are not SAFE, and the one kind of violation each has. ``arcstop`` and ``sc_0.45``
+#: start on the line, so q0 tracks the trajectory itself and enters q1 at V_q1 ~ 1e-10; in the tight
+#: arc at 0.7 m/s and the radius-0.4 m turn at 0.45 m/s the held command keeps V_q1 near 1.5e-6 (an
+#: error of about 1 mm, far below L), above simulation.branicky_tolerance (1e-6), when the first q1
+#: visit ends. Branicky's condition as the runtime checks it (hybrid.outcome) is broken, and the
+#: simulator's branicky_ok says so too; a SAFE verdict may not meet such a trace (DESIGN.md).
+#: (With the old start line q1 was entered at V ~ 7e-4 and the same floor was far below it.)
+REVIEW_NOT_SAFE = {"lost_start": (UNSAFE, None), "arcstop": (UNSAFE, "branicky"), "sc_0.45": (UNSAFE, "branicky")}
 
 
 @pytest.mark.parametrize("name", ["straight", "s_curve", "default", "sideways", "field_survey"])
@@ -28,27 +41,33 @@ def test_example_trajectories_are_safe(name):
     assert result.exit_code == 0
 
 
-def test_stop_then_immediate_start_is_unsafe_naming_the_pair():
-    result = check_trajectory(SPEC, TRAJECTORIES / "stop_start.yaml")
+def test_a_stop_before_q1_settles_is_unsafe_naming_the_switch():
+    result = check_trajectory(SPEC, TRAJECTORIES / "early_stop.yaml")
     assert result.verdict == UNSAFE and result.exit_code == 1
     cex = result.counterexample
-    assert cex.kind == "dwell" and cex.event == "start" and cex.cause_event == "stop" and cex.mode == "q4"
+    assert cex.kind == "dwell" and cex.event == "stop" and cex.cause_event is None and cex.mode == "q1"
     assert cex.state == "active" and cex.needed > 0.0
-    assert cex.trace[-1].event == "start" and cex.time > cex.cause_time
-    assert "start at t" in cex.describe() and "the stop at t" in cex.describe()
+    assert cex.time == pytest.approx(plan("early_stop").events()[-1][0])      # the stop event
+    into_q1 = [step for step in cex.trace if step.target == "q1"]
+    assert into_q1 and cex.cause_time == pytest.approx(into_q1[-1].time) and cex.time > cex.cause_time
+    assert cex.trace[-1].event == "stop" and cex.trace[-1].target == "q4"
+    assert "stop at t" in cex.describe() and "the switch into q1 at t" in cex.describe()
 
 
 def test_the_certificate_s_dwell_is_enough():
-    """The needed dwell comes from the certificate's bound: resting that much longer settles the start."""
-    p = plan("stop_start")
+    """The needed dwell comes from the certificate's bound: a drive that much longer settles q1 before
+    the stop (the leg's duration length / speed is the stop event's time)."""
+    p = plan("early_stop")
     cex = concrete_outcome(analysis(), p)[1].violations[0]
-    rest = "waypoints[1].stop"
-    base = p.durations()[rest].lo
-    enough = p.with_durations({rest: base + cex.needed + 0.02}, within=False)
+    key = "waypoints[1].speed"
+    speed = p.durations()[key].lo
+    duration = 2.0 / speed
+    enough = p.with_durations({key: 2.0 / (duration + cex.needed + 0.02)}, within=False)
+    assert enough.events()[-1][0] == pytest.approx(p.events()[-1][0] + cex.needed + 0.02)
     assert not any(v.kind == "dwell" for v in concrete_outcome(analysis(), enough)[1].violations)
 
 
-@pytest.mark.parametrize("name", ["straight", "stop_start", "default", "sideways"])
+@pytest.mark.parametrize("name", ["straight", "stop_start", "early_stop", "default", "sideways"])
 def test_bound_dominates_v_recomputed_from_the_design(name):
     """Second method: x^T P x from the design's P and the run's errors never exceeds the bound."""
     from verify.run import nominal_run
@@ -64,9 +83,9 @@ def test_bound_dominates_v_recomputed_from_the_design(name):
 def test_result_serializes_to_json():
     import json
 
-    result = check_trajectory(SPEC, TRAJECTORIES / "stop_start.yaml")
+    result = check_trajectory(SPEC, TRAJECTORIES / "early_stop.yaml")
     data = json.loads(result.to_json())
-    assert data["verdict"] == "UNSAFE" and data["counterexample"]["event"] == "start"
+    assert data["verdict"] == "UNSAFE" and data["counterexample"]["event"] == "stop"
     assert data["counterexample"]["kind"] == "dwell"
     assert {"numpy", "control", "z3-solver"} <= set(data["versions"])
     assert isinstance(result, VerificationResult)
@@ -82,8 +101,10 @@ def test_verdicts_and_their_soundness_in_simulation(path):
     from verify.replay import reference_change_levels
 
     result = check_trajectory(SPEC, path, timeout=300.0)
-    expected = EXPECTED.get(path.stem, {"lost_start": UNSAFE}.get(path.stem, SAFE))
+    expected, kind = REVIEW_NOT_SAFE.get(path.stem, (EXPECTED.get(path.stem, SAFE), None))
     assert result.verdict == expected, [v.describe() for v in result.violations] + list(result.notes)
+    if kind is not None:
+        assert {v.kind for v in result.violations} == {kind}, [v.describe() for v in result.violations]
     if expected != SAFE:
         return
     sim = simulate(SPEC, path, plant="kinematic")
@@ -127,10 +148,9 @@ def test_a_guard_decided_at_its_threshold_is_unknown(tmp_path):
 def test_a_stop_mode_frozen_above_l_cannot_restart_safely(tmp_path):
     """q4 stops controlling the position far from its hold point: V_q4 stays above L and the
     restart is UNSAFE whatever the rest; synthesis says it found no threshold instead of a value."""
-    design = ("    controller: stop\n    design: {model: double_integrator, axes: [x, y], method: place, "
-              "poles: [-1.2, -1.2, -1.8, -1.8]}\n")
     path = tmp_path / "align.yaml"
-    path.write_text(spec_text({design: design + "    settings: {align_speed: 0.5, align_position_tol: 0.5}\n"}))
+    path.write_text(patch_line(SPEC.read_text(), "modes.q4.controller", "controller: stop",
+                               "controller: stop\n    settings: {align_speed: 0.5, align_position_tol: 0.5}"))
     result = check_trajectory(path, TRAJECTORIES / "stop_start.yaml", synthesize=True)
     assert result.verdict == UNSAFE
     assert any(v.kind == "dwell" and v.event == "start" and v.mode == "q4" for v in result.violations)
@@ -145,7 +165,7 @@ def test_safe_verdict_states_what_it_covers():
     for part in ("held for 1/50 s", "nominal kinematic plant", "actuator limits", f"{worst:.6g} L",
                  "1e-9", "no mass mismatch"):
         assert part in note, part
-    unsafe = check_trajectory(SPEC, TRAJECTORIES / "stop_start.yaml", synthesize=False)
+    unsafe = check_trajectory(SPEC, TRAJECTORIES / "early_stop.yaml", synthesize=False)
     assert not any(n.startswith("SAFE covers") for n in unsafe.notes)
 
 

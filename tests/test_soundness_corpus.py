@@ -19,8 +19,10 @@ ROOT = Path(__file__).resolve().parents[1]
 SPEC = ROOT / "specs" / "field_robot.yaml"
 EXAMPLES = ROOT / "specs" / "trajectories"
 #: (seed, index) of the fast sample: plans today's verifier calls SAFE (so the sample can fail), and
-#: UNSAFE ones that exercise the fix re-check and the monotonicity scan.
-SAMPLE = ((1, 120), (1, 163), (1, 292), (1, 82), (1, 165), (1, 270), (1, 223))
+#: an UNSAFE one with a fix (1, 298: beyond the wheel-speed limit; its fix, a longer leg time, is
+#: re-checked and scanned for monotonicity). (1, 223) was the UNSAFE one, a stop too early after
+#: the start line's step; q0 now starts along the trajectory and it is SAFE.
+SAMPLE = ((1, 120), (1, 163), (1, 292), (1, 82), (1, 165), (1, 270), (1, 223), (1, 298))
 #: Budget of the fast sample (s); it takes about a third of it.
 SAMPLE_BUDGET = 20.0
 
@@ -82,12 +84,19 @@ def test_oracle_does_not_import_verify():
     assert out.stdout.strip() == "[]"
 
 
-def test_oracle_flags_the_stop_start_example(spec):
-    verdict = oracle.check(spec, load_trajectory(EXAMPLES / "stop_start.yaml"))
+def test_oracle_flags_the_early_stop_example(spec):
+    verdict = oracle.check(spec, load_trajectory(EXAMPLES / "early_stop.yaml"))
     assert not verdict.ok
-    assert any(f.startswith("V above L at start t=10.000") for f in verdict.findings), verdict.findings
+    assert any(f.startswith("V above L at stop t=4.000") for f in verdict.findings), verdict.findings
     assert verdict.claim_findings == verdict.findings
-    assert verdict.switch_ticks[:4] == ((0, "q4", "q0"), (11, "q0", "q1"), (400, "q1", "q4"), (500, "q4", "q0"))
+    assert verdict.switch_ticks == ((0, "q4", "q0"), (26, "q0", "q3"), (43, "q3", "q1"), (200, "q1", "q4"))
+
+
+def test_oracle_passes_the_stop_start_example(spec):
+    """q4 tracks the reference into the waypoint: a stop with zero rest and a start keep V below L."""
+    verdict = oracle.check(spec, load_trajectory(EXAMPLES / "stop_start.yaml"))
+    assert verdict.ok, verdict.findings
+    assert verdict.switch_ticks[:4] == ((0, "q4", "q0"), (25, "q0", "q1"), (400, "q1", "q4"), (500, "q4", "q0"))
 
 
 @pytest.mark.parametrize("name", ["straight", "s_curve", "sideways"])
@@ -108,7 +117,7 @@ def test_fast_sample_has_no_contradicted_safe(spec):
     counts = tally(records, ["kinematic"])
     elapsed = time.perf_counter() - clock
     verdicts = counts["plants"]["kinematic"]
-    assert verdicts.get("SAFE", 0) >= 4, verdicts  # the sample judges SAFE verdicts: it can fail
+    assert verdicts.get("SAFE", 0) >= 4 and verdicts.get("UNSAFE", 0) >= 1, verdicts  # SAFE ones can fail
     assert counts["contradicted"] == [], counts["contradicted"]
     assert counts["crashes"] == [] and counts["located_errors"] == []
     assert verdicts.get("fixes", 0) >= 1

@@ -4,18 +4,20 @@ from __future__ import annotations
 
 import pytest
 
-from _verify_support import analysis, plan
+from _verify_support import analysis
 from verify.check import concrete_outcome
 from verify.synthesis import HORIZON, synthesize_fix
 
+#: early_stop.yaml with a leg time (6 s: its 2 m at 0.5 m/s): the stop comes while q1, entered after
+#: reaching the line from 1 m off it, is still active.
 SHORT_DRIVE = """\
 hybridctl_trajectory: 1
 name: short-drive
-phases: {startup: 0.5, stop: 0.5}
+start: {x: 0.0, y: -1.0, heading: 0.0}
+phases: {startup: 2.0, stop: 2.0}
 waypoints:
-  - {x: 0.0, y: 0.0, heading: 0.0}
-  - {x: 1.0, y: 0.0, heading: 0.0, time: 1.5, stop: 6.0}
-  - {x: 4.0, y: 0.0, heading: 0.0, speed: 0.5, stop: 1.0}
+  - {x: 0.0, y: 0.0, heading: tangent}
+  - {x: 2.0, y: 0.0, time: 6.0, stop: 1.0}
 """
 
 #: A last leg of 0.2 m after a stop: once a traceback in the 10 %-below check.
@@ -30,13 +32,32 @@ waypoints:
 """
 
 
+#: Cross driving (q3 holds the heading) with the 0.08 rad heading error of its start, a stop with zero
+#: rest, and a start: the switch into q4 adds that heading error to V_q4 (far above L), so the start
+#: needs a rest in which q4 turns the robot back onto the reference.
+HEADING_AT_THE_STOP = """\
+hybridctl_trajectory: 1
+name: heading-at-the-stop
+start: {x: 0.0, y: -1.0, heading: 0.08}
+speed: 0.5
+phases: {startup: 2.0, stop: 2.0}
+waypoints:
+  - {x: 0.0, y: 0.0, heading: 0.0}
+  - {x: 0.0, y: 4.0, heading: 0.0, stop: 0.0}
+  - {x: 0.0, y: 6.0, heading: 0.0, stop: 1.0}
+"""
+
+
 def _safe(p, values) -> bool:
     return concrete_outcome(analysis(), p.with_durations(values, within=False))[1].safe
 
 
 def test_minimum_rest_after_a_stop_is_a_threshold():
-    p = plan("stop_start")
-    assert not concrete_outcome(analysis(), p)[1].safe
+    from hybrid.trajectory import load_trajectory
+
+    p = load_trajectory(HEADING_AT_THE_STOP)
+    first = concrete_outcome(analysis(), p)[1].violations[0]
+    assert first.kind == "dwell" and first.event == "start" and first.mode == "q4"
     fix = synthesize_fix(analysis(), p)
     values = dict(fix.durations)
     key = "waypoints[1].stop"
@@ -60,10 +81,10 @@ def test_minimum_drive_after_a_start():
     assert outcome.violations and outcome.violations[0].event == "stop"
     fix = synthesize_fix(analysis(), p)
     values = dict(fix.durations)
-    assert "waypoints[1].time" in values and values["waypoints[1].time"] > 1.5
+    assert "waypoints[1].time" in values and values["waypoints[1].time"] > 6.0
     assert fix.minimum_drive > 0.0
     assert _safe(p, values)
-    shorter = dict(values, **{"waypoints[1].time": 1.5 + 0.9 * (values["waypoints[1].time"] - 1.5)})
+    shorter = dict(values, **{"waypoints[1].time": 6.0 + 0.9 * (values["waypoints[1].time"] - 6.0)})
     assert not _safe(p, shorter)
     longer = values["waypoints[1].time"] + 0.37
     assert _safe(p, dict(values, **{"waypoints[1].time": longer}))
