@@ -1,8 +1,9 @@
 # stop_start.yaml with the rest at the middle waypoint anywhere in [0, 4] s
-# and the phases in intervals. Some timed trajectories inside are unsafe (a
-# rest too short for q4's Lyapunov function to decay, zero included), some
-# are safe: the symbolic verifier must report a counterexample (concretized
-# to delays) and can compute the shortest safe rest.
+# and the phases in intervals. q4 follows the decelerating reference into the
+# waypoint, so no sampled timing in the box is unsafe (zero rest included):
+# the symbolic verifier finds no violation in its sampled model, returns the
+# re-checked invariant and answers UNKNOWN (an interval plan is never SAFE).
+# early_stop_intervals.yaml is the interval plan with unsafe timings.
 hybridctl_trajectory: 1
 name: stop-start-intervals
 description: a stop whose rest lies in [0, 4] s, then a start
