@@ -51,11 +51,14 @@ def test_genuine_interval_plans_are_never_called_safe(name):
         assert result.invariant is not None and result.invariant.checked
 
 
-@pytest.mark.parametrize("name", INTERVALS)
+#: The interval examples with unsafe timings in their box (the other ones are UNKNOWN: test_concrete).
+UNSAFE_INTERVALS = ["early_stop_intervals"]
+
+
+@pytest.mark.parametrize("name", UNSAFE_INTERVALS)
 def test_unsafe_interval_verdicts_are_confirmed_inside_the_box(name):
     result = check_trajectory(SPEC, TRAJECTORIES / f"{name}.yaml", timeout=300.0)
-    if result.verdict != UNSAFE:
-        pytest.skip(f"{name} is {result.verdict}")
+    assert result.verdict == UNSAFE, result.notes
     cex = result.counterexample
     assert _inside(plan(name), cex.durations)
     timed = plan(name).with_durations(dict(cex.durations))
