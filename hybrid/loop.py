@@ -202,7 +202,7 @@ class ClosedLoop:
             raise SimulationError(f"found substeps = {substeps!r}; expected a positive integer", where="substeps")
         self._advance = self._stepper(integrator, substeps)
         self.reference = plan.reference()
-        self.sampler = ReferenceSampler(self.reference)
+        self.sampler = ReferenceSampler(self.reference, period=self.dt)
         self._stop_modes = frozenset(name for name, mode in spec.automaton.modes.items()
                                      if mode.controller in _COMPLETING)
         self.completed = False
