@@ -79,7 +79,8 @@ class HolonomicLaw:
     def __init__(self, mode, robot, spec) -> None:
         if mode.design is None or tuple(mode.design.axes) != ("x", "y", "theta"):
             found = None if mode.design is None else list(mode.design.axes)
-            raise SpecError(f"controller {mode.controller!r} needs a design on axes [x, y, theta], found {found}",
+            raise SpecError(f"controller {mode.controller!r}: found a design on axes {found}, expected one on "
+                            "[x, y, theta]",
                             where=spec.where(f"modes.{mode.name}.design"))
         self.robot = robot
         self.gain = mode.design.gain
