@@ -226,7 +226,7 @@ def test_bad_rest_settings_are_located(spec, robot):
     with pytest.raises(SpecError, match=r"modes\.q0\.settings\.approach_tol.*positive number"):
         StartController(dataclasses.replace(q0, settings={"approach_tol": -0.1}), robot, spec)
     q1 = spec.automaton.modes["q1"]
-    with pytest.raises(SpecError, match=r"modes\.q0\.design.*axes \[x, y, theta\]"):
+    with pytest.raises(SpecError, match=r"modes\.q0\.design.*expected one on \[x, y, theta\]"):
         StartController(dataclasses.replace(q0, design=spec.automaton.modes["q3"].design), robot, spec)
     with pytest.raises(SpecError, match=r"modes\.q4\.settings\.speed_floor.*positive number"):
         StopController(dataclasses.replace(q4, settings={"speed_floor": 0}), robot, spec)

@@ -178,7 +178,7 @@ def test_the_synthesis_of_a_fix_honours_the_timeout():
     from verify import check_trajectory
 
     spec = load_spec(default_spec_path())
-    plan = default_spec_path().parent / "trajectories" / "stop_start.yaml"
+    plan = default_spec_path().parent / "trajectories" / "early_stop.yaml"      # a stop too early: UNSAFE
     result = check_trajectory(spec, plan, synthesize=True, timeout=0.0)
     assert result.verdict == "UNSAFE"
     assert result.fix.durations == ()
