@@ -26,3 +26,23 @@ def test_compare_table_and_bad_kind(capsys):
     assert "supervised / best baseline" in capsys.readouterr().out
     assert main(["compare", "--kinds", "warp"]) == 2
     assert "unknown baseline kind 'warp'" in capsys.readouterr().err
+
+
+def test_compare_never_writes_over_what_it_did_not_create(tmp_path, capsys):
+    """--out holding other files, or a missing parent: exit 2, nothing written, the files kept."""
+    folder = tmp_path / "mine"
+    folder.mkdir()
+    (folder / "thesis.tex").write_text("precious", encoding="utf-8")
+    assert main(["compare", "--trajectory", "straight", "--kinds", "none", "--out", str(folder)]) == 2
+    err = capsys.readouterr().err
+    assert err.startswith(f"hybridctl compare: error: --out: found files in {str(folder)!r} that are not "
+                          "compare's output (thesis.tex); expected an empty folder or compare's own")
+    assert sorted(p.name for p in folder.iterdir()) == ["thesis.tex"]
+    assert main(["compare", "--trajectory", "straight", "--kinds", "none", "--out",
+                 str(tmp_path / "nodir" / "out")]) == 2
+    assert "--out: found no parent directory of" in capsys.readouterr().err
+    assert not (tmp_path / "nodir").exists()
+    out = tmp_path / "cmp"                       # its own earlier output is replaced
+    for _ in range(2):
+        assert main(["compare", "--trajectory", "straight", "--kinds", "none", "--out", str(out)]) == 0
+    assert {p.name for p in out.iterdir()} <= {"compare.json", "compare.png"}

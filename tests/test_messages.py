@@ -109,6 +109,10 @@ def _raises():
 RAISES = _raises()
 
 
+def test_each_error_is_located():
+    assert [place for place, _, located in RAISES if not located] == []
+
+
 def test_the_scan_finds_the_messages():
     assert len(RAISES) > 250
     assert sum(message is not None for _, message, _ in RAISES) > 0.9 * len(RAISES)

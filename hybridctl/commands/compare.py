@@ -136,6 +136,27 @@ def _figure(result: dict, path) -> bool:
     return True
 
 
+OUTPUTS = ("compare.json", "compare.png")
+
+
+def _check_out(out: Path) -> None:
+    """Refuse an ``--out`` that is a file, lacks its parent or holds anything but compare's own outputs."""
+    from automata.errors import HybridctlError
+
+    if not out.absolute().parent.is_dir():
+        raise HybridctlError(f"found no parent directory of {str(out)!r}; expected an existing directory to "
+                             "create it in", where="--out")
+    if out.exists() and not out.is_dir():
+        raise HybridctlError(f"found {str(out)!r}, which is not a directory; expected a directory or a new name",
+                             where="--out")
+    others = sorted(p.name for p in out.iterdir() if p.name not in OUTPUTS or not p.is_file()) \
+        if out.is_dir() else []
+    if others:
+        raise HybridctlError(f"found files in {str(out)!r} that are not compare's output ({', '.join(others[:3])}"
+                             f"{', ...' if len(others) > 3 else ''}); expected an empty folder or compare's own "
+                             "(not writing into it)", where="--out")
+
+
 def run(args: argparse.Namespace) -> int:
     """Run ``compare``; return the exit status."""
     from pathlib import Path
@@ -151,17 +172,18 @@ def run(args: argparse.Namespace) -> int:
         [k.strip() for k in args.kinds.split(",") if k.strip()]
     for kind in kinds:
         if kind not in BASELINES:
-            raise HybridctlError(f"--kinds: unknown baseline kind {kind!r}; expected some of {', '.join(BASELINES)}")
+            raise HybridctlError(f"unknown baseline kind {kind!r}; expected some of {', '.join(BASELINES)}",
+                                 where="--kinds")
     paths = ([trajectory_argument(v) for v in args.trajectory] if args.trajectory
              else [embedded_trajectories()[name] for name in sorted(embedded_trajectories())])
     plans = [load_trajectory(Path(p)) for p in paths]
     out = Path(args.out) if args.out else None
-    if out is not None and out.exists() and not out.is_dir():
-        raise HybridctlError(f"found {str(out)!r}, which is not a directory; expected a directory or a new name",
-                             where="--out")
+    if out is not None:
+        _check_out(out)
     result = compare(specs, kinds, plans, plant=args.plant)
     if out is not None:
-        out.mkdir(parents=True, exist_ok=True)
+        _check_out(out)                          # again at the moment of writing: nothing else is replaced
+        out.mkdir(exist_ok=True)
         (out / "compare.json").write_text(json.dumps(result, indent=2, allow_nan=False) + "\n", encoding="utf-8")
         result["figure"] = str(out / "compare.png") if _figure(result, out / "compare.png") else None
     print(json.dumps(result, indent=2, allow_nan=False) if args.json else _table(result))
