@@ -89,19 +89,19 @@ def _cases() -> list[Case]:
     run = ["simulate", "--trajectory", STRAIGHT, "--duration", "0.5"]
     cases += [
         Case("simulate --out <missing parent>", lambda d: [*run, "--out", str(d / "nodir" / "out")],
-             lambda d: "--out: ", "the parent directory of the output"),
+             lambda d: "--out: ", "found no parent directory of the output"),
         Case("simulate --out <existing file>", lambda d: [*run, "--out", _file("a plain file")(d)],
-             lambda d: "--out: ", "exists and is not a directory"),
+             lambda d: "--out: ", "which is not a directory; expected a directory or a new name"),
         Case("simulate --out <directory of other files>", lambda d: [*run, "--plot", "--out", str(d)],
-             lambda d: "--out: ", "holds files that are not a simulation's output"),
+             lambda d: "--out: ", "that are not a simulation's output"),
         Case("compare --out <existing file>", lambda d: ["compare", "--trajectory", STRAIGHT, "--out",
                                                          _file("a plain file")(d)],
-             lambda d: "--out: ", "exists and is not a directory"),
+             lambda d: "--out: ", "which is not a directory; expected a directory or a new name"),
         Case("graph -o <missing parent>", lambda d: ["graph", "-o", str(d / "nodir" / "g.dot")],
              lambda d: str(d / "nodir" / "g.dot") + ": ", "cannot write here"),
         Case("verify --composition <missing parent>",
              lambda d: ["verify", "straight", "--composition", str(d / "nodir" / "c.json")],
-             lambda d: "--composition: ", "the parent directory of"),
+             lambda d: "--composition: ", "found no parent directory of"),
         Case("simulate --plant <unknown>", lambda d: ["simulate", "--plant", "quantum"],
              lambda d: "argument --plant: ", "invalid choice: 'quantum'"),
         Case("verify --timeout <negative>", lambda d: ["verify", "straight", "--timeout", "-1"],
@@ -194,3 +194,17 @@ def test_every_command_is_swept():
 
     swept = {case.argv(Path("/x"))[0] for case in CASES}
     assert swept == set(COMMANDS)
+
+
+@pytest.mark.parametrize("argv", [["graph", str(ROOT / "specs" / "field_robot.yaml")], ["mobility", "tricycle"]])
+def test_a_reader_that_leaves_early_gives_no_traceback(argv):
+    """``hybridctl ... | head -c 0``: the write meets a closed pipe; a located message and exit 2."""
+    env = dict(os.environ, PYTHONPATH=str(ROOT))
+    process = subprocess.Popen([sys.executable, "-m", "hybridctl", *argv], cwd=ROOT, env=env,
+                               stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    process.stdout.close()                       # before the command starts writing
+    err = process.stderr.read()
+    assert process.wait(timeout=120) == 2
+    assert "Traceback" not in err and "Exception ignored" not in err
+    assert err.splitlines() == [f"hybridctl {argv[0]}: error: stdout: found the reader gone (broken pipe); "
+                                "expected one that reads the whole output"]

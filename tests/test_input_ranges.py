@@ -20,7 +20,7 @@ def _plan(speed=0.5, x=0, stop=0):
 def test_an_integer_too_large_for_a_float_is_refused_by_the_reader():
     with pytest.raises(SpecError) as info:
         load_yaml("a:\n  b: " + "9" * 400 + "\n", source="f.yaml")
-    assert str(info.value) == "f.yaml:2: a.b: integer of 400 digits overflows a float; expected a finite number"
+    assert str(info.value) == "f.yaml:2: a.b: found an integer of 400 digits, which overflows a float; expected a finite number"
 
 
 @pytest.mark.parametrize(("kwargs", "message"), [
@@ -45,7 +45,7 @@ def test_a_plan_longer_than_a_day_is_refused_with_its_length_and_the_limit():
             "  - {x: 5, y: 0}\n")
     with pytest.raises(TrajectoryError) as info:
         load_trajectory(text)
-    assert str(info.value) == ("<string>:3: waypoints: the plan would last 130002 s (legs at their speeds, "
+    assert str(info.value) == ("<string>:3: waypoints: found a plan that would last 130002 s (legs at their speeds, "
                                "rests and phases), the limit is 86400 s; expected a shorter plan (split it, "
                                "or raise the speeds)")
 
@@ -92,7 +92,7 @@ def test_a_run_above_the_tick_budget_is_refused_before_any_work():
                            "  - {x: 5, y: 0}\n")
     with pytest.raises(VerificationError) as info:
         check_trajectory(load_spec(default_spec_path()), plan)
-    assert str(info.value) == ("<string>:3: waypoints: the run would need 2.51e+05 control ticks "
+    assert str(info.value) == ("<string>:3: waypoints: found a run that would need 2.51e+05 control ticks "
                                "(5012 s at 50 Hz), the limit is 100000; expected a shorter plan or a lower "
                                "simulation.control_rate")
     with pytest.raises(VerificationError, match="the limit is 1000;"):
@@ -151,3 +151,79 @@ def test_the_plant_name_must_be_a_string():
         text = text.replace(text_lines[1] + "\n", "", 1)
     with pytest.raises(SpecError, match=r"simulation\.plant: expected a string, found a mapping$"):
         load_spec(text)
+
+
+def test_a_vast_product_of_grids_is_counted_and_refused_before_it_is_built():
+    """Four grids of 100 values: 10^8 levels; the limit is checked on the count, no level is built."""
+    import time
+
+    from automata.errors import CampaignError
+    from hybrid.campaign import load_campaign
+    from hybridctl.resources import embedded_trajectories
+
+    grid = "{grid: [" + ", ".join(f"{0.001 * k:.3f}" for k in range(100)) + "]}"
+    text = ("hybridctl_campaign: 1\nspec: default\ntrajectories: [straight]\nseed: 1\nperturbations:\n"
+            + "".join(f"  {name}: {grid}\n" for name in ("realism.slip", "realism.steering_lag",
+                                                          "realism.sensor_noise.position",
+                                                          "realism.sensor_noise.heading")))
+    began = time.perf_counter()
+    with pytest.raises(CampaignError) as info:
+        load_campaign("c.yaml", text=text, default_spec=default_spec_path(), embedded=embedded_trajectories())
+    assert time.perf_counter() - began < 5.0
+    assert str(info.value).endswith("runs: found a campaign of 100000000 runs; the limit is 1000000")
+
+
+def test_the_synthesis_of_a_fix_honours_the_timeout():
+    """An UNSAFE plan whose repair needs trial runs: with no time left the fix says so, the verdict stands."""
+    from verify import check_trajectory
+
+    spec = load_spec(default_spec_path())
+    plan = default_spec_path().parent / "trajectories" / "early_stop.yaml"      # a stop too early: UNSAFE
+    result = check_trajectory(spec, plan, synthesize=True, timeout=0.0)
+    assert result.verdict == "UNSAFE"
+    assert result.fix.durations == ()
+    assert result.fix.note.startswith("synthesis failed: ")
+    assert result.fix.note.endswith("found the time limit of 0 s reached after 0 trial runs; expected more time "
+                                    "(--timeout) for the search")
+
+
+@pytest.mark.parametrize(("path", "value", "message"), [
+    ("wheel_radius", 1e308, "robot.wheel_radius: out of range: found 1e+308 m, expected a magnitude of at most 10 m"),
+    ("frame_mass", 1e7, "robot.frame_mass: out of range: found 1e+07 kg, expected a magnitude of at most 1e+06 kg"),
+    ("limits.steering_rate", 1e9, "robot.limits.steering_rate: out of range: found 1e+09 rad/s, expected a "
+                                  "magnitude of at most 10000 rad/s"),
+    ("wheels[2].x", -1e6, "robot.wheels[2].x: out of range: found -1e+06 m, expected a magnitude of at most 100 m"),
+    ("wheel_radius", 10.0, None),
+])
+def test_robot_numbers_out_of_range(path, value, message):
+    import copy
+
+    from hybrid.robot_spec import parse_robot
+
+    section = copy.deepcopy(load_yaml(default_spec_path().read_text(encoding="utf-8"), source="s").data["robot"])
+    node, *rest = path.replace("]", "").replace("[", ".").split(".")
+    target = section
+    for part in [node, *rest][:-1]:
+        target = target[int(part)] if part.isdigit() else target[part]
+    last = [node, *rest][-1]
+    target[int(last) if last.isdigit() else last] = value
+    if message is None:
+        parse_robot(section)
+        return
+    with pytest.raises(SpecError) as info:
+        parse_robot(section)
+    assert str(info.value) == message
+
+
+@pytest.mark.parametrize("lag", ["1.0e-9", "5.0e-324"])
+def test_a_steering_lag_that_would_need_vast_substeps_is_refused_before_the_run(lag):
+    """A first-order lag far below the control period needs dt / lag RK4 steps per period: counted first."""
+    from automata.errors import SimulationError
+    from hybrid.simulator import simulate
+
+    text = _spec_with("steering_lag: 0.0 ", f"steering_lag: {lag} ")
+    plan = load_trajectory(default_spec_path().parent / "trajectories" / "straight.yaml")
+    with pytest.raises(SimulationError, match=r"simulation\.realism\.steering_lag: found a steering lag of .* s, "
+                                              r"which needs .* integration steps per control period of 0\.02 s; "
+                                              r"the limit is 100 \(expected a lag of 0 or at least 0\.0002 s"):
+        simulate(load_spec(text), plan, duration=0.3, progress=False)

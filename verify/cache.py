@@ -221,7 +221,8 @@ def spec_certificates(spec) -> dict[str, Certificate]:
         if name in skip:
             continue
         if mode.design is None:
-            raise VerificationError(f"mode {name} has no linear design: no Lyapunov certificate",
+            raise VerificationError(f"mode {name}: found no linear design, so no Lyapunov certificate; expected a "
+                                    "design (poles or lqr weights)",
                                     where=where)
         try:
             certs[name] = design_certificate(mode.design, mode=name, where=where)

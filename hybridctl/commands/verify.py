@@ -32,7 +32,8 @@ def configure(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--composition", metavar="FILE",
                         help="write the abstraction x planner composition (.json or .dot)")
     parser.add_argument("--timeout", type=_seconds, default=10.0, metavar="S",
-                        help="solver timeout in seconds (default 10); on timeout: UNKNOWN, exit 3")
+                        help="solver timeout in seconds (default 10); on timeout: UNKNOWN, exit 3; "
+                             "the synthesis of a fix stops after as long")
     parser.add_argument("--max-ticks", type=_count, default=None, metavar="N",
                         help="largest run in control ticks (default 100000: 2000 s of plan at 50 Hz)")
     parser.add_argument("--plant", choices=("kinematic", "dynamic"),
@@ -74,12 +75,13 @@ def _composition_path(target: str):
 
     path = Path(target)
     if path.suffix not in (".json", ".dot"):
-        raise VerificationError(f"composition file must end in .json or .dot, found {path.name!r}",
+        raise VerificationError(f"found the composition file {path.name!r}; expected a name ending in .json or .dot",
                                 where="--composition")
     if not path.absolute().parent.is_dir():
-        raise VerificationError(f"the parent directory of {target!r} does not exist", where="--composition")
+        raise VerificationError(f"found no parent directory of {target!r}; expected an existing directory",
+                                where="--composition")
     if path.is_dir():
-        raise VerificationError(f"{target!r} is a directory", where="--composition")
+        raise VerificationError(f"found {target!r}, a directory; expected a file name", where="--composition")
     return path
 
 
