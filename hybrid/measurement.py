@@ -216,11 +216,14 @@ class ReferenceSampler:
         Horizon (s) over which the first motion after a start is measured.
     period : float, optional
         The control period ``T`` over which each command is held. Given, a
-        sample's ``acceleration`` is the reference's mean acceleration over
-        the hold, ``(xi_dot_ref(t + T) - xi_dot_ref(t)) / T``: the feed-forward
-        that, held from ``t`` to ``t + T``, ends the hold at the reference's
-        velocity (the held instantaneous ``xi_ddot_ref(t)`` lags a changing
-        acceleration by about ``T |xi_dddot_ref| / 2``). Without it, the
+        sample's ``acceleration`` is the reference's acceleration at the
+        middle of the hold, ``xi_ddot_ref(t + T / 2)``: the mean of the
+        acceleration over the hold up to ``T^2 |d^2 xi_ddot_ref / dt^2| / 24``
+        (the held ``xi_ddot_ref(t)`` lags a changing acceleration by about
+        ``T |xi_dddot_ref| / 2``). A jump of the reference's velocity (the yaw
+        rate of a tangent heading where a cubic path's curvature steps) is
+        not an acceleration: the velocity difference over the hold would ask
+        for it in one tick, beyond any steering rate. Without ``period``, the
         acceleration at ``t``.
     """
 
@@ -265,22 +268,21 @@ class ReferenceSampler:
         if self._values:
             values = ref.values(tc)
             if self.period is not None:
-                values = (*values[0:6], *self._mean_acceleration(t, values[3:6]))
+                values = (*values[0:6], *self._mean_acceleration(t))
             return ReferenceSample.of_values(values, raised, rest, start_pose, start_dir, start_time)
         if hasattr(ref, "state"):
             pose, velocity, acceleration = ref.state(tc)
         else:
             pose, velocity, acceleration = ref.pose(tc), ref.velocity(tc), ref.acceleration(tc)
         if self.period is not None:
-            acceleration = np.array(self._mean_acceleration(t, kin.as_floats(velocity)))
+            acceleration = np.array(self._mean_acceleration(t))
         return ReferenceSample(pose, velocity, acceleration, raised, rest, start_pose, start_dir, start_time)
 
-    def _mean_acceleration(self, t: float, velocity) -> tuple[float, float, float]:
-        """``(xi_dot_ref(t + T) - xi_dot_ref(t)) / T`` (3 floats)."""
-        period, ref = self.period, self.reference
-        tn = min(max(t + period, 0.0), self.duration)
-        later = ref.values(tn)[3:6] if self._values else kin.as_floats(ref.velocity(tn))
-        return tuple((b - a) / period for a, b in zip(velocity, later))
+    def _mean_acceleration(self, t: float) -> tuple[float, float, float]:
+        """``xi_ddot_ref(t + T / 2)`` (3 floats)."""
+        ref = self.reference
+        tm = min(max(t + 0.5 * self.period, 0.0), self.duration)
+        return tuple(ref.values(tm)[6:9]) if self._values else kin.as_floats(ref.acceleration(tm))
 
 
 def _eta(xs, ys, i: int, j: int, b_first: float, b_second: float, twist) -> float:

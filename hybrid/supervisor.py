@@ -65,8 +65,11 @@ __all__ = ["Supervisor", "Command", "Saturation", "SwitchEvent", "InputError", "
 #: Controller kind (a mode's ``controller``) to its implementation (the registry :data:`hybrid.kinds.KINDS`).
 CONTROLLERS = {name: kind.controller for name, kind in KINDS.items()}
 
-#: Wheels faster than this (m/s) are steered to end each hold tangent to their velocity.
-_TANGENT_SPEED = 0.01
+#: Wheels faster than this (m/s) are steered to end each hold tangent to their velocity: the speed
+#: below which a run counts the robot at rest (``hybrid.loop.SETTLE_SPEED``). The plants move with
+#: their wheels, so a slower threshold left a slow final correction (a stop turning off a heading error)
+#: to the controllers' regularized rates, wheels off their velocity, and the correction crawled.
+_TANGENT_SPEED = 1e-3
 _TANGENT_SQ = _TANGENT_SPEED * _TANGENT_SPEED
 #: The actuator kinds a :class:`Saturation` names, in the order the tick applies their limits.
 ACTUATORS = ("wheel_speed", "steering_rate", "wheel_angle_step", "drive_torque")

@@ -6,9 +6,9 @@
 hybridctl: 1
 name: field-robot-4ws4wd
 description: >
-  Five control modes in two super-modes. Rest = {q0 start, q4 stop},
+  Six control modes in two super-modes. Rest = {q0 start, q4 stop},
   Driving = {q1 tracking with beta_c = (beta1, beta2), q2 tracking with
-  beta_c = (beta3, beta4), q3 cross driving}.
+  beta_c = (beta3, beta4), q3 cross driving, q5 turn on the spot}.
 
 # Signals the supervisor measures each tick; guards may read only these.
 variables:
@@ -33,7 +33,7 @@ parameters:
 
 supermodes:
   Rest: [q0, q4]
-  Driving: [q1, q2, q3]
+  Driving: [q1, q2, q3, q5]
 
 # Each mode names its controller (a kind the runtime knows) and that
 # controller's linear design: the error model is a double integrator on the
@@ -66,6 +66,11 @@ modes:
     description: "stop at a waypoint: the trajectory as it decelerates into it, heading included, then its rest pose"
     controller: stop
     design: {model: double_integrator, axes: [x, y, theta], method: place, poles: [-1.2, -1.2, -1.2, -1.8, -1.8, -1.8]}
+  q5:
+    description: turn on the spot, wheels perpendicular to their position vectors, heading error under a PD law
+    controller: spot_turn
+    design: {model: double_integrator, axes: [theta], method: place, poles: [-1.2, -1.8]}
+    min_dwell: 0.2
 
 initial: q4
 
@@ -85,6 +90,12 @@ initial: q4
 # abs(beta1), abs(beta2) < B + 0.05, i.e. abs(cos(beta1) cos(beta2)) >
 # sin(e_beta - 0.05)^2. Cross driving q3 needs the heading condition
 # abs(heading_error) < a on every entry (seed 002 sec. 2.3).
+#
+# The turn on the spot q5 closes the remaining "no exit" gap: q1 invalid, q2
+# not valid and the heading too far off for q3 (priority 4: exactly the
+# complement of the q2 and q3 guards within "q1 invalid", with their
+# hysteresis written out; q2 -> q5 likewise). q5 returns to a tracking mode
+# once the heading is within a/2.
 transitions:
   - {source: q4, target: q0, event: start, guard: "beta_spread <= parallel_tol", priority: 1}
   - {source: q0, target: q3, priority: 1, guard: "speed >= v_go and (abs(beta1) >= B or abs(beta2) >= B) and (abs(beta3) >= B or abs(beta4) >= B) and abs(heading_error) < a"}
@@ -93,12 +104,18 @@ transitions:
   - {source: q1, target: q4, event: stop, priority: 1}
   - {source: q1, target: q2, priority: 2, hysteresis: {rad: 0.05}, guard: "(abs(beta1) >= B or abs(beta2) >= B) and abs(beta3) < B and abs(beta4) < B"}
   - {source: q1, target: q3, priority: 3, hysteresis: {rad: 0.05}, guard: "(abs(beta1) >= B or abs(beta2) >= B) and abs(heading_error) < a"}
+  - {source: q1, target: q5, priority: 4, guard: "(abs(beta1) >= B + 0.05 or abs(beta2) >= B + 0.05) and (abs(beta3) >= B - 0.05 or abs(beta4) >= B - 0.05) and abs(heading_error) >= a - 0.05"}
   - {source: q2, target: q4, event: stop, priority: 1}
   - {source: q2, target: q1, priority: 2, hysteresis: {rad: 0.05}, guard: "(abs(beta3) >= B or abs(beta4) >= B) and abs(beta1) < B and abs(beta2) < B"}
   - {source: q2, target: q3, priority: 3, hysteresis: {rad: 0.05}, guard: "(abs(beta3) >= B or abs(beta4) >= B) and abs(heading_error) < a"}
+  - {source: q2, target: q5, priority: 4, guard: "(abs(beta3) >= B + 0.05 or abs(beta4) >= B + 0.05) and (abs(beta1) >= B - 0.05 or abs(beta2) >= B - 0.05) and abs(heading_error) >= a - 0.05"}
   - {source: q3, target: q4, event: stop, priority: 1}
   - {source: q3, target: q1, priority: 2, hysteresis: {rad: 0.05}, guard: "abs(eta12) >= n and abs(beta1) < B and abs(beta2) < B"}
   - {source: q3, target: q2, priority: 3, hysteresis: {rad: 0.05}, guard: "abs(eta34) >= n and abs(beta3) < B and abs(beta4) < B"}
+  - {source: q5, target: q4, event: stop, priority: 1}
+  - {source: q5, target: q1, priority: 2, guard: "abs(heading_error) < a / 2 and abs(eta12) >= n and abs(beta1) < B and abs(beta2) < B"}
+  - {source: q5, target: q2, priority: 3, guard: "abs(heading_error) < a / 2 and abs(eta34) >= n and abs(beta3) < B and abs(beta4) < B"}
+  - {source: q5, target: q3, priority: 4, guard: "abs(heading_error) < a / 2"}
 
 # The trajectory planner, in the same language: its transitions are the
 # events the supervisor synchronizes on.

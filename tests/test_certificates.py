@@ -202,7 +202,13 @@ def test_a_cold_simulate_imports_no_python_control(tmp_path):
              "print(status, 'control' in sys.modules)")
     out = subprocess.run([sys.executable, "-c", probe], env=env, check=True, capture_output=True, text=True)
     assert out.stdout.split()[-2:] == ["0", "False"]
-    assert len(list((tmp_path / "cache").glob("cert-*.json"))) == 2     # and the cache is filled
+    # and the cache is filled: one entry per distinct design ([x, y, theta], [x, y] and q5's [theta])
+    from automata import load_spec
+
+    from verify.cache import design_key
+
+    designs = {design_key(m.design) for m in load_spec(root / "specs" / "field_robot.yaml").automaton.modes.values()}
+    assert len(designs) == 3 and len(list((tmp_path / "cache").glob("cert-*.json"))) == len(designs)
 
 
 def test_control_version_is_the_installed_metadata():

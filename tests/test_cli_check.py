@@ -40,7 +40,7 @@ def specs(tmp_path):
 def test_subprocess_exit_codes(specs):
     clean = _run("check")
     assert clean.returncode == 0, clean.stderr
-    assert "field-robot-4ws4wd: 5 modes, 13 transitions; planner 3 modes: ok" in clean.stdout
+    assert "field-robot-4ws4wd: 6 modes, 19 transitions; planner 3 modes: ok" in clean.stdout
     findings = _run("check", str(specs["overlap"]))
     assert findings.returncode == 1
     assert "[overlap]" in findings.stdout and "witness:" in findings.stdout
@@ -68,7 +68,7 @@ def test_in_process_exit_codes_and_messages(specs, capsys):
 def test_check_json(specs, capsys):
     assert main(["check", "--json", str(specs["overlap"])]) == 1
     report = json.loads(capsys.readouterr().out)
-    assert report["valid"] is True and report["modes"] == 5
+    assert report["valid"] is True and report["modes"] == 6
     assert [f["code"] for f in report["findings"]] == ["overlap"]
     assert set(report["findings"][0]["witness"]) >= {"beta1", "eta12"}
     assert main(["check", "--json"]) == 0

@@ -17,8 +17,8 @@ SPEC = load_spec("specs/field_robot.yaml")
 
 def test_networkx_view_of_the_supervisor():
     g = to_networkx(SPEC.automaton)
-    assert sorted(g.nodes) == ["q0", "q1", "q2", "q3", "q4"]
-    assert g.number_of_edges() == len(SPEC.automaton.transitions) == 13
+    assert sorted(g.nodes) == ["q0", "q1", "q2", "q3", "q4", "q5"]
+    assert g.number_of_edges() == len(SPEC.automaton.transitions) == 19
     assert g.graph["initial"] == "q4" and g.graph["supermodes"]["Rest"] == ["q0", "q4"]
     assert g.nodes["q1"]["supermode"] == "Driving" and g.nodes["q1"]["controller"] == "feedback_linearization"
     assert g.nodes["q4"]["initial"] is True and g.nodes["q1"]["min_dwell"] == 0.2
@@ -26,7 +26,9 @@ def test_networkx_view_of_the_supervisor():
     assert edge["priority"] == 3 and edge["hysteresis"] == {"rad": 0.05}
     assert edge["guard"].startswith("(abs(beta1) >= B or abs(beta2) >= B)")
     assert g.edges["q1", "q4", 4]["event"] == "stop" and g.edges["q1", "q4", 4]["guard"] is None
-    assert sorted(g.successors("q1")) == ["q2", "q3", "q4"]
+    assert sorted(g.successors("q1")) == ["q2", "q3", "q4", "q5"]
+    assert sorted(g.successors("q5")) == ["q1", "q2", "q3", "q4"] and g.nodes["q5"]["controller"] == "spot_turn"
+    assert g.edges["q1", "q5", 7]["priority"] == 4 and g.edges["q2", "q5", 11]["priority"] == 4
 
 
 def test_multigraph_keeps_parallel_transitions():
@@ -72,8 +74,8 @@ def test_json_is_stable_and_complete():
     assert text == to_json(load_spec("specs/field_robot.yaml").automaton)
     data = json.loads(text)
     assert data == graph_data(SPEC.automaton)
-    assert [m["name"] for m in data["modes"]] == ["q0", "q1", "q2", "q3", "q4"]
-    assert [t["index"] for t in data["transitions"]] == list(range(13))
+    assert [m["name"] for m in data["modes"]] == ["q0", "q1", "q2", "q3", "q4", "q5"]
+    assert [t["index"] for t in data["transitions"]] == list(range(19))
     assert data["transitions"][5]["hysteresis"] == {"rad": 0.05}
     assert text == json.dumps(data, sort_keys=True, indent=2, ensure_ascii=False) + "\n"
     planner = json.loads(to_json(SPEC.planner))

@@ -19,7 +19,7 @@ from hybrid.spot_turn import spot_angles
 from hybrid.supervisor import Supervisor
 
 ROOT = Path(__file__).resolve().parent.parent
-SPEC_PATH = ROOT / "specs" / "field_robot_spot.yaml"
+SPEC_PATH = ROOT / "specs" / "field_robot.yaml"
 TEXT = SPEC_PATH.read_text(encoding="utf-8")
 TRACKING_Q1 = '''    controller: feedback_linearization
     settings: {pair: [1, 2]}

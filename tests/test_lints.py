@@ -83,8 +83,8 @@ def test_planted_chattering_is_found():
     found = lint_spec(spec)
     assert [f.code for f in found] == ["chattering"]
     finding = found[0]
-    assert "q1 -> q3 (transition 6) and back (transition 11)" in finding.message
-    there, back = spec.automaton.transitions[6], spec.automaton.transitions[11]
+    assert "q1 -> q3 (transition 6) and back (transition 13)" in finding.message
+    there, back = spec.automaton.transitions[6], spec.automaton.transitions[13]
     constants = {n: p.value for n, p in spec.parameters.items()}
     for t in (there, back):
         closed = compile_guard(_closed(t.guard.text), where="closure", variables=spec.variables, constants=constants)
@@ -129,10 +129,10 @@ def test_unreachable_no_exit_and_unknown_modes():
 
 
 def test_unreachable_mode_in_a_spec_file():
-    text = TEXT.replace("  q4:\n", "  q5:\n    controller: stop\n    design: {axes: [x], method: place, poles: [-1, -2]}\n  q4:\n")
+    text = TEXT.replace("  q4:\n", "  q6:\n    controller: stop\n    design: {axes: [x], method: place, poles: [-1, -2]}\n  q4:\n")
     found = lint_spec(load_spec(text))
     assert [f.code for f in found] == ["unreachable", "no-exit"]
-    assert found[0].where.endswith(": modes.q5")
+    assert found[0].where.endswith(": modes.q6")
 
 
 def test_finding_text_and_json():

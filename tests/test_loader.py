@@ -24,15 +24,18 @@ def test_default_spec_loads():
     assert spec.source == str(SPEC)
     auto = spec.automaton
     assert isinstance(auto, HybridAutomaton)
-    assert list(auto.modes) == ["q0", "q1", "q2", "q3", "q4"]
+    assert list(auto.modes) == ["q0", "q1", "q2", "q3", "q4", "q5"]
     assert auto.initial == "q4"
-    assert dict(auto.supermodes) == {"Rest": ("q0", "q4"), "Driving": ("q1", "q2", "q3")}
+    assert dict(auto.supermodes) == {"Rest": ("q0", "q4"), "Driving": ("q1", "q2", "q3", "q5")}
     assert auto.modes["q1"].supermode == "Driving" and auto.modes["q4"].supermode == "Rest"
+    assert auto.modes["q5"].supermode == "Driving" and auto.modes["q5"].controller == "spot_turn"
     assert auto.modes["q1"].controller == "feedback_linearization"
     assert dict(auto.modes["q1"].settings) == {"pair": [1, 2]}
     assert auto.modes["q1"].min_dwell == 0.2 and auto.modes["q0"].min_dwell == 0.0
     assert auto.events == frozenset({"start", "stop"})
-    assert [t.target for t in auto.outgoing("q1")] == ["q4", "q2", "q3"]
+    assert [t.target for t in auto.outgoing("q1")] == ["q4", "q2", "q3", "q5"]
+    assert [t.target for t in auto.outgoing("q5")] == ["q4", "q1", "q2", "q3"]
+    assert len(auto.transitions) == 19
     assert set(spec.variables) == {"beta1", "beta2", "beta3", "beta4", "eta12", "eta34", "speed",
                                    "heading_error", "beta_spread"}
     assert spec.variables["speed"].unit == "m/s" and spec.variables["speed"].high == 5.0
@@ -66,7 +69,7 @@ def test_guards_are_compiled_with_parameters_and_hysteresis():
     assert t.guard({**on, "beta1": 0.0, "beta2": -(b + 0.06)}) is True
     assert t.guard({**on, "heading_error": spec.value("a") - 0.04}) is False
     assert t.where.endswith("transitions[6]") and t.guard.where.endswith("transitions[6].guard")
-    entry = spec.automaton.transitions[11]  # q3 -> q1: {rad: 0.05} leaves the rate threshold n (1/s) alone
+    entry = spec.automaton.transitions[13]  # q3 -> q1: {rad: 0.05} leaves the rate threshold n (1/s) alone
     assert entry.guard({"eta12": spec.value("n"), "beta1": b - 0.06, "beta2": 0.0}) is True
     assert entry.guard({"eta12": spec.value("n"), "beta1": b - 0.04, "beta2": 0.0}) is False
     assert spec.automaton.transitions[4].guard is None and spec.automaton.transitions[4].event == "stop"
@@ -91,7 +94,7 @@ def test_yaml11_words_stay_strings_as_mode_names():
     text = TEXT.replace("q4", "off").replace("q0", "no")
     spec = load_spec(text)
     assert spec.automaton.initial == "off"
-    assert set(spec.automaton.modes) == {"no", "q1", "q2", "q3", "off"}
+    assert set(spec.automaton.modes) == {"no", "q1", "q2", "q3", "off", "q5"}
     assert spec.automaton.supermodes["Rest"] == ("no", "off")
 
 
@@ -176,9 +179,9 @@ CASES = [
      "cross driving}\n  v_go: {value: 2 * a,", "parameters.a.value",
      "parameters depend on each other in a cycle: a -> v_go -> a", "a: {value"),
     ("non-finite", "value: 0.3", "value: .nan", "parameters.e_beta.value", "non-finite number '.nan'", "e_beta:"),
-    ("supermode-unknown-mode", "  Rest: [q0, q4]", "  Rest: [q0, q5]", "supermodes.Rest[1]",
-     "unknown mode 'q5' in supermode 'Rest'", "Rest:"),
-    ("supermode-twice", "  Driving: [q1, q2, q3]", "  Driving: [q1, q2, q3, q4]", "supermodes.Driving[3]",
+    ("supermode-unknown-mode", "  Rest: [q0, q4]", "  Rest: [q0, q6]", "supermodes.Rest[1]",
+     "unknown mode 'q6' in supermode 'Rest'", "Rest:"),
+    ("supermode-twice", "  Driving: [q1, q2, q3, q5]", "  Driving: [q1, q2, q3, q5, q4]", "supermodes.Driving[4]",
      "mode 'q4' is in two supermodes: 'Rest' and 'Driving'", "Driving:"),
     ("supermode-named-like-mode", "  Rest: [q0, q4]", "  q1: [q0, q4]", "supermodes.q1",
      "supermode 'q1' has the name of a mode", "q1: [q0, q4]"),
@@ -201,7 +204,7 @@ CASES = [
      "modes.q0.design.poles[0]", "a complex pole is [real, imaginary], found 3 entries", "design:"),
     ("design-unknown-key", ("modes.q0.design", "poles:"), "pols:",
      "modes.q0.design.pols", "unknown key 'pols' (did you mean 'poles'?)", "design:"),
-    ("initial-unknown", "initial: q4", "initial: q5", "initial", "initial mode 'q5' is not a mode", "initial: q5"),
+    ("initial-unknown", "initial: q4", "initial: q6", "initial", "initial mode 'q6' is not a mode", "initial: q6"),
     ("transition-source", "{source: q4, target: q0, event: start", "{source: q44, target: q0, event: start",
      "transitions[0].source", "unknown source mode 'q44' (did you mean 'q4'?)", "source: q44"),
     ("transition-target", "target: q3, priority: 1, guard: \"speed", "target: q7, priority: 1, guard: \"speed",

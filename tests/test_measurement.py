@@ -102,3 +102,36 @@ def test_sampler_events_windows_and_start_poses():
     end = sampler.sample(ref.duration, ref.duration - dt)
     assert end.start_pose is None and end.start_direction is None
     np.testing.assert_allclose(end.rest_pose, ref.pose(ref.duration))
+
+
+@pytest.mark.parametrize("name", ["s_curve", "via_points"])
+def test_the_held_feed_forward_is_the_mean_acceleration_over_the_hold(name):
+    """With a period T, a sample's acceleration is the mean over [t, t + T] of the reference's pointwise
+    acceleration (Gauss-Legendre quadrature of ``acceleration``, 8 nodes, an independent evaluation):
+    to 1e-4 in every hold where that acceleration is continuous, to one side of a step where it steps.
+    On s_curve the velocity is continuous, and the mean is also the velocity difference over the hold;
+    on via_points the tangent heading's yaw rate jumps where the cubic's curvature steps, and the
+    velocity difference over the hold would turn that jump into an acceleration of jump / T (which
+    saturated the steering for a tick at every via point), which the feed-forward does not contain."""
+    ref = load_trajectory(ROOT / "specs" / "trajectories" / f"{name}.yaml").reference()
+    dt = 0.02
+    sampler = ReferenceSampler(ref, period=dt)
+    nodes, weights = np.polynomial.legendre.leggauss(8)
+    smooth = stepped = worst_difference = 0.0
+    for t in np.arange(0.0, ref.duration - dt, dt):
+        held = np.asarray(sampler.sample(t, None).acceleration)
+        inside = [np.asarray(ref.acceleration(t + dt * (1 + x) / 2)) for x in nodes]
+        mean = sum(w * a for a, w in zip(inside, weights)) / 2
+        error = float(np.max(np.abs(held - mean)))
+        step = float(np.max(np.abs(np.diff(inside, axis=0))))
+        if step < 1e-3:
+            smooth = max(smooth, error)
+        else:
+            stepped = max(stepped, error / (2.0 * step))
+        difference = (np.asarray(ref.velocity(t + dt)) - np.asarray(ref.velocity(t))) / dt
+        worst_difference = max(worst_difference, float(np.max(np.abs(difference - mean))))
+    assert smooth <= 1e-4 and stepped <= 1.0
+    if name == "s_curve":
+        assert worst_difference <= 1e-3
+    else:
+        assert worst_difference > 5.0

@@ -23,7 +23,8 @@ POLAR = {"{name: front_left, x: 0.5, y: 0.4}": "{name: front_left, l: 0.64031242
 
 def test_kinds_of_the_default_modes(spec):
     kinds = {name: reference_kind(mode) for name, mode in spec.automaton.modes.items()}
-    assert kinds == {"q0": "start", "q1": "trajectory", "q2": "trajectory", "q3": "trajectory", "q4": "hold"}
+    assert kinds == {"q0": "start", "q1": "trajectory", "q2": "trajectory", "q3": "trajectory", "q4": "hold",
+                     "q5": "trajectory"}                # q5 turns onto the trajectory's heading
     assert [name for name, mode in spec.automaton.modes.items() if resets_position(mode)] == ["q0"]
     modes = spec.automaton.modes
     stepping = {(t.source, t.target) for t in spec.automaton.transitions

@@ -3,8 +3,8 @@
 For the control pair (i, j), det[Sigma, N1, N2] = -((p_i - p_j).u(beta_i))((p_i - p_j).u(beta_j)):
 q1's law (delta = R^T [Sigma, N1 eta, N2 eta]) is singular when EITHER wheel of its pair is
 at +-pi/2. The guards must enter q1 only where both wheels are off +-pi/2 by the margin
-e_beta, and leave it (to q2, or q3 when the heading allows cross driving) before either
-wheel comes within e_beta - h of +-pi/2 (h = the angle hysteresis 0.05 rad).
+e_beta, and leave it (to q2, or q3 when the heading allows cross driving, else the turn on the
+spot q5) before either wheel comes within e_beta - h of +-pi/2 (h = the angle hysteresis 0.05 rad).
 """
 
 from __future__ import annotations
@@ -53,18 +53,17 @@ def test_det_is_the_closed_form_of_the_pair(robot, mode):
 
 @pytest.mark.parametrize("mode", sorted(PAIRS))
 def test_staying_in_a_tracking_mode_keeps_det_away_from_zero(spec, robot, mode):
-    """Where no exit guard fires (and the heading allows q3, which the law keeps small), both
-    wheels of the pair are within B + h: |det| >= |p_i - p_j|^2 sin(e_beta - h)^2."""
+    """Where no exit guard fires, both wheels of the pair are within B + h: |det| >= |p_i - p_j|^2
+    sin(e_beta - h)^2, at any heading error (the turn on the spot q5 takes the headings q3 refuses)."""
     pair = PAIRS[mode]
     exits = [tr for tr in spec.automaton.outgoing(mode) if tr.event is None]
-    assert {tr.target for tr in exits} == {"q3", "q1", "q2"} - {mode}
+    assert {tr.target for tr in exits} == {"q3", "q5", "q1", "q2"} - {mode}
     i, j = pair
     scale = (robot.xs[i - 1] - robot.xs[j - 1]) ** 2 + (robot.ys[i - 1] - robot.ys[j - 1]) ** 2
     bound = scale * math.sin(spec.value("e_beta") - H) ** 2
     rng = np.random.default_rng(11)
     stays, smallest = 0, math.inf
     for v in _valuations(spec, rng, 6000):
-        v["heading_error"] = rng.uniform(-1.0, 1.0) * (spec.value("a") - H)
         # concentrate half the samples near the singular angles of the pair
         if rng.random() < 0.5:
             k = (i, j)[int(rng.integers(2))]
@@ -86,7 +85,7 @@ def test_every_entry_into_a_tracking_mode_is_where_its_law_is_regular(spec, robo
     scale = (robot.xs[i - 1] - robot.xs[j - 1]) ** 2 + (robot.ys[i - 1] - robot.ys[j - 1]) ** 2
     bound = scale * math.sin(spec.value("e_beta")) ** 2
     entries = [tr for tr in spec.automaton.transitions if tr.target == mode]
-    assert {tr.source for tr in entries} == {"q0", "q3", "q1", "q2"} - {mode}
+    assert {tr.source for tr in entries} == {"q0", "q3", "q5", "q1", "q2"} - {mode}
     rng = np.random.default_rng(5)
     fired = 0
     for v in _valuations(spec, rng, 4000):

@@ -275,12 +275,20 @@ def test_a_steering_rate_limit_changes_the_kinematic_motion():
 def test_nominal_runs_reproduce_the_drive_twist_rule(path, monkeypatch):
     """Every shipped trajectory on the nominal kinematic plant: the wheels' forward kinematics against
     the former rule (the body moves with the drive twist; the rigid run reproduces the former traces to
-    1e-14). Where the former run's commands were consistent (the drive twist across the wheels, ``slip``,
-    at most 1e-6 m/s at every tick) the runs agree to 5e-5 (the wheels' misfit inside a hold, where the
-    commanded angles move linearly); where starts leave the rest with wheels parallel only within
-    ``parallel_tol`` (sideways, field_survey, field_survey_intervals: slip up to 4e-4 m/s) the wheels
-    now lose that sideways part and the paths differ by up to 2 cm. Goals are reached alike."""
+    1e-14).
+
+    The two rules coincide where the commanded twist runs across the commanded wheels. Two things break
+    that, by design, and the test allows exactly these two: (1) the rest modes' steering rates are
+    regularized below their wheel-speed floor (``hybrid.holonomic``: ``s`` = 0.01 m/s keeps a wheel at
+    rest where it points), so while a rest mode starts or stops slowly the wheels do not follow the drive
+    twist; (2) a steering-rate limit that acts in a hold clips wheel by wheel, which leaves them off one
+    ICR (early_stop's start 1 m off the line). Elsewhere the wheel-obeying plant's misfit stays at
+    1e-6 m/s. Where the former run's
+    commands were consistent at every tick (its ``slip`` at most 1e-6 m/s) the runs agree tick for tick;
+    elsewhere the wheels lose the sideways part the former rule realized and the paths differ by up to
+    2 cm. Both rules reach the goal within the rest modes' targets (1 cm, 0.5 deg)."""
     from hybrid import kinematics
+    from hybrid.holonomic import DEFAULT_SPEED_FLOOR
     from hybrid.simulator import simulate
 
     spec = load_spec(SPEC)
@@ -289,15 +297,23 @@ def test_nominal_runs_reproduce_the_drive_twist_rule(path, monkeypatch):
     rigid = simulate(spec, path, plant="kinematic", progress=False)
     a, b = wheels.trace, rigid.trace
     new, old = wheels.summary(), rigid.summary()
-    assert new["completed"] and old["completed"]
-    assert abs(new["final_position_error_m"] - old["final_position_error_m"]) <= 1e-6
-    assert abs(new["final_heading_error_rad"] - old["final_heading_error_rad"]) <= 1e-6
-    assert np.max(a["misfit"]) <= 1e-6 and np.max(a["slip"]) <= 1e-6
+    assert new["completed"] and old["completed"] and new["modes_visited"] == old["modes_visited"]
+    for s in (new, old):
+        assert s["final_position_error_m"] <= 0.01 and s["final_heading_error_rad"] <= math.radians(0.5)
+    limit = ROBOT.limits.steering_rate
+    rates = np.column_stack([a[f"steering_rate{i}"] for i in range(1, 5)])
+    speeds = np.column_stack([a[f"wheel_speed{i}"] for i in range(1, 5)])
+    limited = np.max(np.abs(rates), axis=1) >= limit * (1 - 1e-9)
+    slow = (np.min(np.abs(speeds), axis=1) < DEFAULT_SPEED_FLOOR) & np.isin(a["mode"], ["q0", "q4"])
+    excused = limited[:-1] | slow[:-1] | slow[1:]           # row k + 1 is the state after the hold of row k
+    assert np.max(a["misfit"][1:][~excused], initial=0.0) <= 1e-6
     n = min(len(a["t"]), len(b["t"]))
     gap = max(np.max(np.abs(a[c][:n] - b[c][:n])) for c in ("x", "y", "theta"))
     if np.max(b["slip"]) <= 1e-6:
         assert [(e.time, e.target) for e in wheels.switches] == [(e.time, e.target) for e in rigid.switches]
         assert len(a["t"]) == len(b["t"]) and gap <= 5e-5
+        assert abs(new["final_position_error_m"] - old["final_position_error_m"]) <= 1e-6
+        assert abs(new["final_heading_error_rad"] - old["final_heading_error_rad"]) <= 1e-6
     else:
         assert gap <= 0.02
 

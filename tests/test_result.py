@@ -72,11 +72,22 @@ def test_completed_needs_the_goal_within_the_tolerance(lost_start):
 
 
 def test_a_sideways_start_is_turned_onto_the_path_by_the_start_mode(spec):
+    """The start mode turns the robot a quarter turn onto the path. The kinematic plant moves with its
+    wheels, so while the wheels turn at the steering-rate limit from parallel into the turn (0.24 s) the
+    body cannot follow the twist (slip) and lags its reference: with the shipped 3 rad/s the error peaks
+    near 2.6 cm; with a servo that is never limited the wheels follow and the error stays near 1 mm."""
     result = simulate(spec, load_trajectory(SIDEWAYS_START), duration=15.0)
     s = result.summary()
     assert s["modes_visited"][:3] == ["q4", "q0", "q1"] and s["completed"]
-    assert s["final_heading_error_rad"] < 1e-3 and s["tracking_error_bound_m"] < 0.01
-    assert s["max_slip_m_s"] > 0.01            # the wheels were turned while the robot rotated
+    assert s["final_heading_error_rad"] < 1e-3 and s["tracking_error_bound_m"] < 0.03
+    assert s["max_slip_m_s"] > 0.01            # the limited wheels were turned while the robot rotated
+    text = SPEC.read_text(encoding="utf-8")
+    assert text.count("steering_rate: 3.0 ") == 1
+    free = simulate(load_spec(text.replace("steering_rate: 3.0 ", "steering_rate: 100.0 ")),
+                    load_trajectory(SIDEWAYS_START), duration=15.0).summary()
+    assert free["completed"] and free["max_steering_rate_rad_s"] < 100.0      # the limit never acted
+    assert free["max_slip_m_s"] < 1e-6 and free["tracking_error_bound_m"] < 0.002
+    assert free["tracking_error_bound_m"] < s["tracking_error_bound_m"] / 10
 
 
 def test_goal_tolerance_of_the_default_spec(spec):

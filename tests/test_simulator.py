@@ -52,7 +52,7 @@ def test_default_scenario_follows_the_seed_mode_sequence(default_run, spec):
     assert kinds[modes[1]] == "start" and modes[2] == "q3"
     assert is_subsequence(["q4", "q0", "q3", "q1", "q2", "q4"], modes)
     assert modes[-1] == "q4"
-    assert set(modes) == set(spec.automaton.modes)
+    assert set(modes) == set(spec.automaton.modes) - {"q5"}      # the turn on the spot closes a gap it never meets
 
 
 def test_default_scenario_ends_at_rest_on_the_final_waypoint(default_run, plan):

@@ -107,7 +107,11 @@ def test_priority_picks_the_first_enabled_transition(spec, robot):
     only_q3 = with_variables(both, beta4=b + 0.1)
     assert sup.step(1.0, only_q3, sample()).mode == "q3"
     sup = settled_in(spec, robot, "q1")
-    assert sup.step(1.0, with_variables(only_q3, heading_error=0.5), sample()).mode == "q1"  # q3 needs the heading
+    # q3 needs the heading; with q2 not valid either, the turn on the spot (priority 4) takes over
+    assert sup.step(1.0, with_variables(only_q3, heading_error=0.5), sample()).mode == "q5"
+    sup = settled_in(spec, robot, "q1")
+    near_b = with_variables(only_q3, beta1=b + 0.04, heading_error=0.5)   # inside q1's hysteresis band
+    assert sup.step(1.0, near_b, sample()).mode == "q1"
 
 
 def test_min_dwell_blocks_early_switches(spec, robot):

@@ -2,7 +2,8 @@
 
 Each violation of the concrete check names what to lengthen:
 
-* a ``start`` too early after a stop (``dwell``): the rest at that waypoint;
+* a ``start`` too early after a stop (``dwell``): the rest at that waypoint (until
+  that start is taken, and taken from a settled stop);
 * a ``stop`` too early after a start (``dwell``): the last leg of that drive;
 * an actuator limit that broke the certificate (``actuator``): every leg of the
   drive under way, slowed by one common factor (the largest speeds, the
@@ -101,12 +102,13 @@ def _event_index(timed, violation) -> int:
 
 
 def _violates(trial, violation, index: int | None) -> bool:
-    """The repaired violation is still there: a dwell one at the same planner event, an actuator one of
-    the same actuator anywhere."""
+    """The repaired violation is still there: a dwell one at the same planner event (or that event
+    untaken: the rest is still too short for the mode to get ready at all), an actuator one of the same
+    actuator anywhere."""
     timed, outcome = trial
     if index is None:
         return any(v.kind == violation.kind and v.actuator == violation.actuator for v in outcome.violations)
-    return any(v.kind == "dwell" and v.event == violation.event and _event_index(timed, v) == index
+    return any(v.kind in ("dwell", "untaken") and v.event == violation.event and _event_index(timed, v) == index
                for v in outcome.violations)
 
 
