@@ -114,6 +114,10 @@ class RestSettings:
         position error is at most this (see :func:`stop_aligns`).
     align_heading_tol : float
         rad (default 0.002): and its heading error at most this.
+    align_wheel_tol : float
+        rad (default 0.001): and only if some wheel is farther than this from
+        its angle parallel to the next motion (else there is nothing to align,
+        and braking would only leave the pose).
     start_ramp : float
         s (default 1.0): time in which the start line's speed rises from rest to ``v0``.
     """
@@ -123,6 +127,7 @@ class RestSettings:
     approach_tol: float = 0.1
     align_position_tol: float = 0.002
     align_heading_tol: float = 0.002
+    align_wheel_tol: float = 0.001
     start_ramp: float = 1.0
 
     @classmethod
@@ -134,7 +139,8 @@ class RestSettings:
         SpecError
             If a present setting is not a positive number (located).
         """
-        keys = ("align_speed", "align_time", "approach_tol", "align_position_tol", "align_heading_tol", "start_ramp")
+        keys = ("align_speed", "align_time", "approach_tol", "align_position_tol", "align_heading_tol",
+                "align_wheel_tol", "start_ramp")
         values = {key: positive_setting(mode, spec, key) for key in keys if key in mode.settings}
         return cls(**values)
 
@@ -174,6 +180,12 @@ def aligned_wheels(pose, beta, direction) -> np.ndarray:
     return np.array([float(b) + wrap_half_pi(psi - float(b)) for b in beta])
 
 
+def alignment_error(pose, beta, direction) -> float:
+    """The largest distance (rad) of a wheel from its angle parallel to ``direction`` (:func:`aligned_wheels`)."""
+    psi = math.atan2(float(direction[1]), float(direction[0])) - float(pose[2])
+    return max(abs(wrap_half_pi(psi - float(b))) for b in beta)
+
+
 def initial_wheels(pose, reference, approach_tol: float, wheels: int = 4) -> np.ndarray:
     """The wheel angles of a robot at rest at ``pose`` at t = 0: aligned toward the first motion.
 
@@ -186,13 +198,14 @@ def initial_wheels(pose, reference, approach_tol: float, wheels: int = 4) -> np.
 
 
 def stop_aligns(speed: float, direction, settings: RestSettings, *, position_error: float,
-                heading_error: float) -> bool:
+                heading_error: float, wheel_error: float) -> bool:
     """Whether a ``stop`` mode brakes and aligns the wheels instead of holding its pose.
 
     It does with a further start planned (``direction`` not None) once
     ``speed < align_speed``, ``position_error <= align_position_tol`` and
     ``|heading_error| <= align_heading_tol`` (``position_error`` = ``|e_xy|``,
-    the distance to the hold point; ``heading_error`` = ``e_theta``): it then
+    the distance to the hold point; ``heading_error`` = ``e_theta``), while
+    ``wheel_error`` (:func:`alignment_error`) exceeds ``align_wheel_tol``: it then
     brakes the twist with time constant ``align_time`` and turns the wheels
     toward ``direction`` at rate ``(target - beta) / align_time``; the pose is
     no longer controlled, so what error is left stays. Until then the linear
@@ -201,7 +214,8 @@ def stop_aligns(speed: float, direction, settings: RestSettings, *, position_err
     heading rate the braking removes.
     """
     return (direction is not None and speed < settings.align_speed
-            and position_error <= settings.align_position_tol and abs(heading_error) <= settings.align_heading_tol)
+            and position_error <= settings.align_position_tol and abs(heading_error) <= settings.align_heading_tol
+            and wheel_error > settings.align_wheel_tol)
 
 
 def align_command(pose, beta, twist, direction, settings: RestSettings) -> tuple[np.ndarray, np.ndarray]:

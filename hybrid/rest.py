@@ -41,8 +41,8 @@ import numpy as np
 
 from hybrid.control_law import ControlOutput, axis_positions, error_values, field_velocity, gain_times
 from hybrid.holonomic import HolonomicLaw
-from hybrid.mode_reference import (ModeReference, RestSettings, align_command, next_motion_direction,
-                                   start_line, start_speed, stop_aligns)
+from hybrid.mode_reference import (ModeReference, RestSettings, align_command, alignment_error,
+                                   next_motion_direction, start_line, start_speed, stop_aligns)
 
 __all__ = ["StartController", "StopController"]
 
@@ -137,8 +137,9 @@ class StopController(_RestController):
         ref = memory.values(t, reference.values)
         x = self._error(t, measurement, ref)
         direction = next_motion_direction(measurement.pose, reference, self.rest.approach_tol)
+        wheels = 0.0 if direction is None else alignment_error(measurement.pose, measurement.beta, direction)
         if stop_aligns(measurement.variables["speed"], direction, self.rest,
-                       position_error=math.hypot(x[0], x[1]), heading_error=x[2]):
+                       position_error=math.hypot(x[0], x[1]), heading_error=x[2], wheel_error=wheels):
             twist_rate, rates = align_command(measurement.pose, measurement.beta, measurement.twist, direction,
                                               self.rest)
             return ControlOutput(twist_rate, rates, x, 0.0, follow_twist=False)

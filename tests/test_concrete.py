@@ -22,7 +22,13 @@ SOUNDNESS_CASES = Path(__file__).parent / "data" / "soundness"
 #: in the sampled box, which is UNKNOWN (SAFE is never claimed for a box).
 EXPECTED = {"default": SAFE, "early_stop": UNSAFE, "early_stop_intervals": UNSAFE, "field_survey": SAFE,
             "field_survey_intervals": UNKNOWN, "s_curve": SAFE, "sideways": SAFE, "stop_start": SAFE,
-            "stop_start_intervals": UNKNOWN, "straight": SAFE}
+            "stop_start_intervals": UNKNOWN, "straight": SAFE, "via_points": UNSAFE}
+
+#: ``via_points``: q0 leaves rest along the trajectory and enters q1 at V_q1 ~ 2e-9; the tangent
+#: heading's yaw rate jumps at every via point (the cubic's curvature steps), and the heading error of
+#: the last one (0.02 rad) has not decayed when the stop comes 1.5 m later: V_q1 ends its visit at
+#: ~2e-5, above entry plus simulation.branicky_tolerance (the class of arcstop and sc_0.45). With
+#: the old start line q1 was entered at V ~ 7e-4 and the same exit passed. A longer last leg is SAFE.
 
 #: Review cases that are not SAFE, and the one kind of violation each has. ``arcstop`` and ``sc_0.45``
 #: start on the line, so q0 tracks the trajectory itself and enters q1 at V_q1 ~ 1e-10; in the tight
@@ -114,6 +120,17 @@ def test_verdicts_and_their_soundness_in_simulation(path):
     assert all(v <= level for _, _, _, v in changes), (level, changes)
     assert sim.branicky_ok, sim.branicky_violations()
     assert sim.summary()["completed"]
+
+
+def test_via_points_breaks_branickys_condition_until_its_last_leg_is_longer(tmp_path):
+    result = check_trajectory(SPEC, TRAJECTORIES / "via_points.yaml")
+    assert result.verdict == UNSAFE and {v.kind for v in result.violations} == {"branicky"}
+    assert "V_q1 rose" in result.violations[0].describe()
+    longer = tmp_path / "via_points_longer.yaml"
+    text = (TRAJECTORIES / "via_points.yaml").read_text(encoding="utf-8")
+    assert text.count("{x: 9.0, y: 0.0, stop: 1.0}") == 1
+    longer.write_text(text.replace("{x: 9.0, y: 0.0, stop: 1.0}", "{x: 10.0, y: 0.0, stop: 1.0}"), encoding="utf-8")
+    assert check_trajectory(SPEC, longer).verdict == SAFE
 
 
 def test_untaken_planner_events_are_unsafe(tmp_path):

@@ -124,7 +124,8 @@ def test_initial_wheels_and_the_stop_alignment_rules():
 
     import numpy as np
 
-    from hybrid.mode_reference import RestSettings, align_command, initial_wheels, next_motion_direction, stop_aligns
+    from hybrid.mode_reference import (RestSettings, align_command, aligned_wheels, alignment_error, initial_wheels,
+                                       next_motion_direction, stop_aligns)
 
     start = SimpleNamespace(start_pose=np.array([0.0, 2.0, 0.0]), start_direction=np.array([1.0, 0.0]))
     pose = np.array([0.0, 0.0, 0.25])
@@ -137,13 +138,23 @@ def test_initial_wheels_and_the_stop_alignment_rules():
     assert next_motion_direction(pose, SimpleNamespace(start_pose=None, start_direction=None), 0.1) is None
     assert np.all(initial_wheels(pose, SimpleNamespace(start_pose=None, start_direction=None), 0.1) == 0.0)
     rest = RestSettings()
-    slow, half = 0.5 * rest.align_speed, 0.5 * rest.align_heading_tol
-    assert stop_aligns(slow, (1.0, 0.0), rest, position_error=0.5 * rest.align_position_tol, heading_error=-half)
-    assert not stop_aligns(slow, None, rest, position_error=0.0, heading_error=0.0)
-    assert not stop_aligns(2.0 * rest.align_speed, (1.0, 0.0), rest, position_error=0.0, heading_error=0.0)
-    assert not stop_aligns(0.0, (1.0, 0.0), rest, position_error=2.0 * rest.align_position_tol, heading_error=0.0)
+    slow, half, off = 0.5 * rest.align_speed, 0.5 * rest.align_heading_tol, 2.0 * rest.align_wheel_tol
+    assert stop_aligns(slow, (1.0, 0.0), rest, position_error=0.5 * rest.align_position_tol, heading_error=-half,
+                       wheel_error=off)
+    assert not stop_aligns(slow, None, rest, position_error=0.0, heading_error=0.0, wheel_error=off)
+    assert not stop_aligns(2.0 * rest.align_speed, (1.0, 0.0), rest, position_error=0.0, heading_error=0.0,
+                           wheel_error=off)
+    assert not stop_aligns(0.0, (1.0, 0.0), rest, position_error=2.0 * rest.align_position_tol, heading_error=0.0,
+                           wheel_error=off)
     for heading in (-2.0 * rest.align_heading_tol, 2.0 * rest.align_heading_tol):   # q4 tracks theta too
-        assert not stop_aligns(0.0, (1.0, 0.0), rest, position_error=0.0, heading_error=heading)
+        assert not stop_aligns(0.0, (1.0, 0.0), rest, position_error=0.0, heading_error=heading, wheel_error=off)
+    # wheels already parallel to the next motion: nothing to align, q4 keeps holding its pose
+    assert not stop_aligns(0.0, (1.0, 0.0), rest, position_error=0.0, heading_error=0.0,
+                           wheel_error=0.5 * rest.align_wheel_tol)
+    rng = np.random.default_rng(2)
+    for _ in range(50):                                     # the float form against aligned_wheels
+        p, b, d = rng.normal(size=3), rng.uniform(-3.0, 3.0, 4), rng.normal(size=2)
+        assert alignment_error(p, b, d) == pytest.approx(float(np.max(np.abs(aligned_wheels(p, b, d) - b))), abs=1e-12)
     twist_rate, rates = align_command(np.zeros(3), np.array([0.1, -0.1, math.pi, 0.0]), np.array([0.01, 0.0, 0.02]),
                                       (1.0, 0.0), rest)
     assert np.allclose(twist_rate, [-0.1, 0.0, -0.2])

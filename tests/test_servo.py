@@ -104,6 +104,12 @@ def test_every_goal_is_reached_with_100_ms_of_steering_lag(name):
     assert abs(summary["final_heading_error_rad"] - nominal["final_heading_error_rad"]) <= 0.005
 
 
-def test_without_the_lead_s_curve_misses_its_goal_at_100_ms():
-    summary = _run("s_curve", 0.1, lead=False)
-    assert not summary["completed"] and summary["final_heading_error_rad"] > summary["goal_tolerance"]["heading"]
+def test_the_lead_extends_the_lag_at_which_s_curve_reaches_its_goal():
+    """Since the rest modes track the trajectory, s_curve reaches its goal without the lead at 100 ms
+    (it missed from 40 ms on before); the lag at which it first misses, on a 100 ms grid, is reached
+    with the lead."""
+    lags = (0.1, 0.2, 0.3, 0.4, 0.5, 0.6)
+    missed = next((lag for lag in lags if not _run("s_curve", lag, lead=False)["completed"]), None)
+    assert missed is not None and missed > 0.1
+    summary = _run("s_curve", missed, lead=True)
+    assert summary["completed"] and summary["final_position_error_m"] <= 0.005
