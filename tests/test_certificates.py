@@ -204,7 +204,6 @@ def test_a_cold_simulate_imports_no_python_control(tmp_path):
     assert out.stdout.split()[-2:] == ["0", "False"]
     # and the cache is filled: one entry per distinct design ([x, y, theta], [x, y] and q5's [theta])
     from automata import load_spec
-
     from verify.cache import design_key
 
     designs = {design_key(m.design) for m in load_spec(root / "specs" / "field_robot.yaml").automaton.modes.values()}

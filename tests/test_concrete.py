@@ -163,12 +163,15 @@ def test_a_guard_decided_at_its_threshold_is_unknown(tmp_path):
 
 
 def test_a_stop_mode_frozen_above_l_cannot_restart_safely(tmp_path):
-    """q4 stops controlling the position far from its hold point: V_q4 stays above L and the
-    restart is UNSAFE whatever the rest; synthesis says it found no threshold instead of a value."""
+    """q4 stops controlling the position far from its hold point to turn its wheels: V_q4 stays above
+    L and the restart is UNSAFE whatever the rest; synthesis finds no duration. On sideways, whose stops
+    turn the wheels a quarter turn (on stop_start the wheels already point along the next motion, and
+    q4 keeps holding its pose: there is nothing to align)."""
     path = tmp_path / "align.yaml"
     path.write_text(patch_line(SPEC.read_text(), "modes.q4.controller", "controller: stop",
                                "controller: stop\n    settings: {align_speed: 0.5, align_position_tol: 0.5}"))
-    result = check_trajectory(path, TRAJECTORIES / "stop_start.yaml", synthesize=True)
+    assert check_trajectory(path, TRAJECTORIES / "stop_start.yaml", synthesize=False).verdict == SAFE
+    result = check_trajectory(path, TRAJECTORIES / "sideways.yaml", synthesize=True)
     assert result.verdict == UNSAFE
     assert any(v.kind == "dwell" and v.event == "start" and v.mode == "q4" for v in result.violations)
     assert result.fix is not None and not result.fix.durations
