@@ -22,7 +22,13 @@ SOUNDNESS_CASES = Path(__file__).parent / "data" / "soundness"
 #: in the sampled box, which is UNKNOWN (SAFE is never claimed for a box).
 EXPECTED = {"default": SAFE, "early_stop": UNSAFE, "early_stop_intervals": UNSAFE, "field_survey": SAFE,
             "field_survey_intervals": UNKNOWN, "s_curve": SAFE, "sideways": SAFE, "stop_start": SAFE,
-            "stop_start_intervals": UNKNOWN, "straight": SAFE}
+            "stop_start_intervals": UNKNOWN, "straight": SAFE, "via_points": UNSAFE}
+
+#: ``via_points``: q0 leaves rest along the trajectory and enters q1 at V_q1 ~ 2e-9; the tangent
+#: heading's yaw rate jumps at every via point (the cubic's curvature steps), and the heading error of
+#: the last one (0.02 rad) has not decayed when the stop comes 1.5 m later: V_q1 ends its visit at
+#: ~2e-5, above entry plus simulation.branicky_tolerance (the class of arcstop and sc_0.45). With
+#: the old start line q1 was entered at V ~ 7e-4 and the same exit passed. A longer last leg is SAFE.
 
 #: Review cases that are not SAFE, and the one kind of violation each has. ``arcstop`` and ``sc_0.45``
 #: start on the line, so q0 tracks the trajectory itself and enters q1 at V_q1 ~ 1e-10; in the tight
@@ -116,6 +122,17 @@ def test_verdicts_and_their_soundness_in_simulation(path):
     assert sim.summary()["completed"]
 
 
+def test_via_points_breaks_branickys_condition_until_its_last_leg_is_longer(tmp_path):
+    result = check_trajectory(SPEC, TRAJECTORIES / "via_points.yaml")
+    assert result.verdict == UNSAFE and {v.kind for v in result.violations} == {"branicky"}
+    assert "V_q1 rose" in result.violations[0].describe()
+    longer = tmp_path / "via_points_longer.yaml"
+    text = (TRAJECTORIES / "via_points.yaml").read_text(encoding="utf-8")
+    assert text.count("{x: 9.0, y: 0.0, stop: 1.0}") == 1
+    longer.write_text(text.replace("{x: 9.0, y: 0.0, stop: 1.0}", "{x: 10.0, y: 0.0, stop: 1.0}"), encoding="utf-8")
+    assert check_trajectory(SPEC, longer).verdict == SAFE
+
+
 def test_untaken_planner_events_are_unsafe(tmp_path):
     path = tmp_path / "stuck.yaml"
     path.write_text(spec_text({'guard: "beta_spread <= parallel_tol"': 'guard: "beta_spread <= -1.0"'}))
@@ -146,12 +163,15 @@ def test_a_guard_decided_at_its_threshold_is_unknown(tmp_path):
 
 
 def test_a_stop_mode_frozen_above_l_cannot_restart_safely(tmp_path):
-    """q4 stops controlling the position far from its hold point: V_q4 stays above L and the
-    restart is UNSAFE whatever the rest; synthesis says it found no threshold instead of a value."""
+    """q4 stops controlling the position far from its hold point to turn its wheels: V_q4 stays above
+    L and the restart is UNSAFE whatever the rest; synthesis finds no duration. On sideways, whose stops
+    turn the wheels a quarter turn (on stop_start the wheels already point along the next motion, and
+    q4 keeps holding its pose: there is nothing to align)."""
     path = tmp_path / "align.yaml"
     path.write_text(patch_line(SPEC.read_text(), "modes.q4.controller", "controller: stop",
                                "controller: stop\n    settings: {align_speed: 0.5, align_position_tol: 0.5}"))
-    result = check_trajectory(path, TRAJECTORIES / "stop_start.yaml", synthesize=True)
+    assert check_trajectory(path, TRAJECTORIES / "stop_start.yaml", synthesize=False).verdict == SAFE
+    result = check_trajectory(path, TRAJECTORIES / "sideways.yaml", synthesize=True)
     assert result.verdict == UNSAFE
     assert any(v.kind == "dwell" and v.event == "start" and v.mode == "q4" for v in result.violations)
     assert result.fix is not None and not result.fix.durations
