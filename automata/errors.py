@@ -12,10 +12,6 @@ __all__ = [
     "HybridctlError",
     "SpecError",
     "GuardError",
-    "TrajectoryError",
-    "SimulationError",
-    "VerificationError",
-    "CampaignError",
 ]
 
 
@@ -45,17 +41,5 @@ class GuardError(SpecError):
     """A guard expression does not parse or uses something not allowed."""
 
 
-class TrajectoryError(HybridctlError):
-    """A trajectory file is malformed or describes an impossible motion."""
 
 
-class SimulationError(HybridctlError):
-    """A simulation cannot be run with the given options."""
-
-
-class VerificationError(HybridctlError):
-    """A verification question cannot be answered for the given input."""
-
-
-class CampaignError(HybridctlError):
-    """A campaign file is malformed, or a campaign cannot be run or resumed as asked."""

@@ -28,8 +28,22 @@ from collections.abc import Callable, Iterable, Mapping
 from typing import Any
 
 from automata.errors import GuardError
-from automata.expressions import (CMP, Arith, Call, Compare, Cond, Expr, Num, Truth, Var, closure,
-                                  cond_variables, evaluate_number, junction, to_z3)
+from automata.expressions import (
+    CMP,
+    Arith,
+    Call,
+    Compare,
+    Cond,
+    Expr,
+    Num,
+    Truth,
+    Var,
+    closure,
+    cond_variables,
+    evaluate_number,
+    junction,
+    to_z3,
+)
 from automata.model import Guard, Variable
 
 __all__ = ["compile_guard", "constant_value", "referenced_names", "did_you_mean", "to_z3", "FUNCTIONS"]

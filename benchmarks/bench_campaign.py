@@ -71,7 +71,7 @@ def _direct(job, indices) -> None:
     from hybrid.campaign.runner import _context
     from hybrid.campaign.sampling import run_plan
     from hybrid.campaign.targets import apply
-    from hybrid.simulator import simulate
+    from hybrid.sim.simulator import simulate
 
     spec, plans, levels = _context(job)
     campaign = job.campaign

@@ -14,7 +14,6 @@ import itertools
 from pathlib import Path
 
 import numpy as np
-
 from harness import Benchmark
 
 TRAJECTORIES = Path(__file__).resolve().parents[1] / "specs" / "trajectories"
@@ -22,7 +21,7 @@ TICKS = 1000
 
 
 def _reference(name: str):
-    from hybrid.trajectory import load_trajectory
+    from hybrid.plan.format import load_trajectory
 
     ref = load_trajectory(TRAJECTORIES / f"{name}.yaml").reference()
     times = [float(t) for t in np.linspace(-0.5, ref.duration + 0.5, TICKS)]
@@ -38,7 +37,7 @@ def _tick(state) -> None:
 
 
 def _load(name: str):
-    from hybrid.trajectory import load_trajectory
+    from hybrid.plan.format import load_trajectory
 
     return lambda _: load_trajectory(TRAJECTORIES / f"{name}.yaml").reference()
 
@@ -50,7 +49,7 @@ def _waypoints(n: int):
 
 
 def _fit(state) -> None:
-    from hybrid.path import fit_segment
+    from hybrid.plan.path import fit_segment
 
     points, headings = state
     fit_segment(points, headings)

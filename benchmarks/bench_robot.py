@@ -7,14 +7,13 @@ from pathlib import Path
 
 import numpy as np
 import yaml
-
 from harness import Benchmark
 
 SPEC = Path(__file__).resolve().parents[1] / "specs" / "field_robot.yaml"
 
 
 def _robot():
-    from hybrid.robot import Robot
+    from hybrid.robot.model import Robot
 
     return Robot.from_spec(yaml.safe_load(SPEC.read_text())["robot"])
 
@@ -27,7 +26,7 @@ def _sigma_n_delta(robot):
 
 
 def _plant(kind):
-    from hybrid import plants
+    from hybrid.plant import models as plants
 
     robot = _robot()
     beta = robot.complete_angles(0.31, -0.22)

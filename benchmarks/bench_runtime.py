@@ -38,7 +38,7 @@ WINDOW = 20                      # simulated seconds per scenario run
 def _scenario_inputs():
     """The default scenario: the embedded spec and its default trajectory."""
     from automata import load_spec
-    from hybrid.trajectory import load_trajectory
+    from hybrid.plan.format import load_trajectory
 
     return (load_spec(ROOT / "specs" / "field_robot.yaml"),
             load_trajectory(ROOT / "specs" / "trajectories" / "default.yaml"))
@@ -46,9 +46,9 @@ def _scenario_inputs():
 
 def _inputs():
     """Spec, plan, and the (t, measurement, sample) of every tick of the default scenario."""
-    from hybrid.measurement import ReferenceSampler, measure
-    from hybrid.robot import Robot
-    from hybrid.simulator import simulate
+    from hybrid.control.measurement import ReferenceSampler, measure
+    from hybrid.robot.model import Robot
+    from hybrid.sim.simulator import simulate
 
     spec, plan = _scenario_inputs()
     result = simulate(spec, plan)
@@ -93,7 +93,7 @@ def _scenario_setup(plant: str):
 def _scenario(state) -> None:
     """Simulate the 20 s window on every WINDOW-th call (the harness divides by number = WINDOW)."""
     if state["calls"] % WINDOW == 0:
-        from hybrid.simulator import simulate
+        from hybrid.sim.simulator import simulate
 
         simulate(state["spec"], state["plan"], plant=state["plant"], duration=float(WINDOW))
     state["calls"] += 1

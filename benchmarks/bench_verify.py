@@ -51,7 +51,7 @@ waypoints:
 
 def _prepared():
     from automata import load_spec
-    from hybrid.trajectory import load_trajectory
+    from hybrid.plan.format import load_trajectory
     from verify.check import analysis_for
     from verify.run import nominal_run
 
@@ -123,7 +123,7 @@ def _end_to_end(state):
 
 def _symbolic_setup():
     from automata import load_spec
-    from hybrid.trajectory import load_trajectory
+    from hybrid.plan.format import load_trajectory
     from verify.check import analysis_for
 
     return analysis_for(load_spec(SPEC)), load_trajectory(ROOT / "specs" / "trajectories" / "default.yaml")

@@ -8,13 +8,13 @@ from importlib import import_module
 __all__ = ["Robot", "Supervisor", "Command", "Saturation", "load_trajectory", "simulate", "SimulationResult"]
 
 _HOME = {
-    "Robot": "hybrid.robot",
+    "Robot": "hybrid.robot.model",
     "Supervisor": "hybrid.supervisor",
     "Command": "hybrid.supervisor",
     "Saturation": "hybrid.supervisor",
-    "load_trajectory": "hybrid.trajectory",
-    "simulate": "hybrid.simulator",
-    "SimulationResult": "hybrid.result",
+    "load_trajectory": "hybrid.plan.format",
+    "simulate": "hybrid.sim.simulator",
+    "SimulationResult": "hybrid.sim.result",
 }
 
 

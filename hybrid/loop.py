@@ -1,6 +1,6 @@
 """The closed loop the robot runs: the supervisor over a plant, command held for one period.
 
-One implementation of a run, shared by :func:`hybrid.simulator.simulate` (which
+One implementation of a run, shared by :func:`hybrid.sim.simulator.simulate` (which
 records it) and by the verifier (which certifies it): every control period
 ``dt = 1 / simulation.control_rate`` the loop samples the reference and the
 planner events of the period, measures the plant (sensor noise from the realism
@@ -9,7 +9,7 @@ holds that command while it integrates the plant to the next tick.
 
 Integration. The plant's right-hand side is smooth between ticks (the command
 is constant), so each hold segment is integrated with a fixed step, and the
-plant then closes the hold (:meth:`~hybrid.plants.KinematicPlant.end_hold`: the
+plant then closes the hold (:meth:`~hybrid.plant.models.KinematicPlant.end_hold`: the
 kinematic plant's twist becomes the body twist its wheels realize):
 
 * the ideal kinematic plant (no steering lag, no slip) in closed form up to
@@ -32,15 +32,15 @@ from collections.abc import Iterator
 
 import numpy as np
 
-from automata.errors import SimulationError
-from hybrid.kinds import KINDS
-from hybrid.kinematics import wheel_velocities
-from hybrid.measurement import Measurement, ReferenceSample, ReferenceSampler, measure
-from hybrid.mode_reference import RestSettings, initial_wheels
-from hybrid.plants import KinematicPlant, TorquePlant, make_state
-from hybrid.realism import Realism
+from hybrid.control.kinds import KINDS
+from hybrid.control.measurement import Measurement, ReferenceSample, ReferenceSampler, measure
+from hybrid.control.mode_reference import RestSettings, initial_wheels
+from hybrid.errors import SimulationError
+from hybrid.plant.models import KinematicPlant, TorquePlant, make_state
+from hybrid.plant.realism import Realism
 from hybrid.records import FrozenRecord, floats_of
-from hybrid.robot import Robot
+from hybrid.robot.kinematics import wheel_velocities
+from hybrid.robot.model import Robot
 from hybrid.supervisor import Command, InputError, Supervisor
 
 __all__ = ["ClosedLoop", "Tick", "rk4_segment", "exact_kinematic_segment", "PLANTS", "INTEGRATORS",
@@ -95,9 +95,9 @@ def exact_kinematic_segment(robot, s0: np.ndarray, act, dt: float) -> np.ndarray
 
     With the command held, the wheel angles and the drive twist are linear in time;
     the body moves with the wheels' forward kinematics of them
-    (:meth:`hybrid.kinematics.RigidFit.rolling`), evaluated at the three Radau IIA
+    (:meth:`hybrid.robot.kinematics.RigidFit.rolling`), evaluated at the three Radau IIA
     nodes (the last one the end of the hold, whose realized twist the hold ends with,
-    as :meth:`hybrid.plants.KinematicPlant.end_hold`). The heading at each node is the
+    as :meth:`hybrid.plant.models.KinematicPlant.end_hold`). The heading at each node is the
     integral of the quadratic through the three realized yaw rates, the position the
     Radau sum of ``R^T(theta) (vx, vy)``. When the wheels agree with the drive twist
     (the nominal case: the realized twist is the drive twist, linear in time) the
@@ -105,7 +105,7 @@ def exact_kinematic_segment(robot, s0: np.ndarray, act, dt: float) -> np.ndarray
     is of the order dt^4 times the third time derivative of the realized yaw rate.
     Valid for the kinematic plant without steering lag or slip and below the
     wheel-speed limit (the caller checks, else it integrates the plant's right-hand
-    side). ``act`` is the held :class:`~hybrid.plants.Actuation` or the supervisor's
+    side). ``act`` is the held :class:`~hybrid.plant.models.Actuation` or the supervisor's
     ``Command`` (only ``steering_rates`` and ``twist_rate`` are read).
     """
     return np.array(_exact_segment_values(robot, s0.tolist(), act, dt))
@@ -154,7 +154,7 @@ class ClosedLoop:
     Parameters
     ----------
     spec : automata.model.Spec
-    plan : hybrid.trajectory.TrajectoryPlan
+    plan : hybrid.plan.trajectory.TrajectoryPlan
         Interval durations take their lower bounds.
     plant : {"kinematic", "dynamic"}
         ``dynamic`` is the torque-level plant, driven by the supervisor's drive torques.
@@ -219,7 +219,7 @@ class ClosedLoop:
         """Run from the initial state until ``limit`` (s) or completion; one :class:`Tick` per period.
 
         Completion: the reference has reached its end and the robot is at rest in a
-        mode whose kind ``completes`` (:mod:`hybrid.kinds`: ``stop``, a mode-free
+        mode whose kind ``completes`` (:mod:`hybrid.control.kinds`: ``stop``, a mode-free
         tracker; then :attr:`completed` is True).
 
         Raises
@@ -252,7 +252,7 @@ class ClosedLoop:
 
     def _stepper(self, integrator: str, substeps: int):
         """``advance(t, state, command) -> state`` one control period later (the command held), the hold
-        closed by the plant (:meth:`~hybrid.plants.KinematicPlant.end_hold`)."""
+        closed by the plant (:meth:`~hybrid.plant.models.KinematicPlant.end_hold`)."""
         model, robot, realism, dt = self.model, self.robot, self.realism, self.dt
         exact = (integrator == "auto" and isinstance(model, KinematicPlant)
                  and realism.steering_lag == 0.0 and realism.slip == 0.0)

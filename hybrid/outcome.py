@@ -1,7 +1,7 @@
 """The judgement of a run: visits, Branicky's condition, untaken planner events, goal errors.
 
 Pure functions of a run's tick times, values of ``V`` and switches, shared by
-:class:`hybrid.result.SimulationResult` and the verifier (which runs the same
+:class:`hybrid.sim.result.SimulationResult` and the verifier (which runs the same
 loop and must judge it by the same rules).
 
 Branicky's condition (DESIGN.md §Verification, seed Appendix B): for every
@@ -40,7 +40,7 @@ def goal_tolerance(spec) -> dict[str, float]:
         Not a mapping, an unknown key, or a value that is not a positive number — located.
     """
     from automata.errors import SpecError
-    from hybrid.robot_spec import is_finite_number
+    from hybrid.robot.settings import is_finite_number
 
     given = spec.simulation.get("goal_tolerance")
     if given is None:
@@ -69,7 +69,7 @@ def branicky_tolerance(spec) -> float:
         A value that is not a non-negative number — located.
     """
     from automata.errors import SpecError
-    from hybrid.robot_spec import is_finite_number
+    from hybrid.robot.settings import is_finite_number
 
     value = spec.simulation.get("branicky_tolerance", BRANICKY_TOLERANCE)
     if not (is_finite_number(value) and value >= 0):

@@ -75,7 +75,7 @@ def floats_of(record, field: str):
 
     For a :class:`FrozenRecord` built on the tick path these are its stored
     floats (no array is built); for any other object (an
-    :class:`hybrid.plants.Actuation`, a record built from arrays) the
+    :class:`hybrid.plant.models.Actuation`, a record built from arrays) the
     attribute's values as a list.
     """
     try:

@@ -27,7 +27,7 @@ Each :meth:`Supervisor.step`:
    ``robot.limits.wheel_angle_step`` — across mode switches too (bumpless);
 5. with a lagged steering servo (``steering_lag`` > 0) leads each wheel's
    angle command so that the servo reaches it at the end of the hold
-   (:meth:`hybrid.servo.SteeringServo.lead`): one compensation for every mode.
+   (:meth:`hybrid.plant.servo.SteeringServo.lead`): one compensation for every mode.
 
 Plain numbers in and out, no I/O, no global state: two supervisors fed the
 same ticks give the same commands. A measurement or reference with a
@@ -49,20 +49,20 @@ from functools import cached_property
 from pathlib import Path
 
 from automata.errors import SpecError
-from hybrid.control_law import quadratic_form
-from hybrid.kinds import KINDS, certified, kind_of
-from hybrid.kinematics import as_floats
-from hybrid.measurement import Measurement, ReferenceSample, measure
-from hybrid.plants import Actuation
+from hybrid.control.kinds import KINDS, certified, kind_of
+from hybrid.control.law import quadratic_form
+from hybrid.control.measurement import Measurement, ReferenceSample, measure
+from hybrid.plant.models import Actuation
+from hybrid.plant.servo import SteeringServo
 from hybrid.records import FloatVector, FrozenRecord, floats_of, storage_name
-from hybrid.robot import Robot
-from hybrid.robot_spec import is_finite_number
-from hybrid.servo import SteeringServo
+from hybrid.robot.kinematics import as_floats
+from hybrid.robot.model import Robot
+from hybrid.robot.settings import is_finite_number
 
 __all__ = ["Supervisor", "Command", "Saturation", "SwitchEvent", "InputError", "CONTROLLERS", "ACTUATORS",
            "MAX_INPUT", "SATURATION_TOL"]
 
-#: Controller kind (a mode's ``controller``) to its implementation (the registry :data:`hybrid.kinds.KINDS`).
+#: Controller kind (a mode's ``controller``) to its implementation (the registry :data:`hybrid.control.kinds.KINDS`).
 CONTROLLERS = {name: kind.controller for name, kind in KINDS.items()}
 
 #: Wheels faster than this (m/s) are steered to end each hold tangent to their velocity: the speed
@@ -239,7 +239,7 @@ class Command(FrozenRecord):
 
     @cached_property
     def actuation(self) -> Actuation:
-        """The same commands as the plants take them (:class:`hybrid.plants.Actuation`)."""
+        """The same commands as the plants take them (:class:`hybrid.plant.models.Actuation`)."""
         return Actuation.of_values(floats_of(self, "steering_rates"), floats_of(self, "wheel_angles"),
                                    floats_of(self, "twist_rate"), floats_of(self, "torques"))
 
@@ -251,24 +251,24 @@ class Supervisor:
     ----------
     spec : automata.model.Spec
         The loaded spec.
-    robot : hybrid.robot.Robot, optional
+    robot : hybrid.robot.model.Robot, optional
         The controller's robot model (default: from the spec).
     torques : bool
         Also compute drive torques (for the torque-level plant).
     steering_lag : float
         Time constant (s) of the steering servo the wheel-angle commands lead for
-        (:class:`hybrid.servo.SteeringServo`); 0 (default): an ideal servo, no lead.
+        (:class:`hybrid.plant.servo.SteeringServo`); 0 (default): an ideal servo, no lead.
 
     Raises
     ------
     SpecError
-        A mode without a known controller kind (:data:`hybrid.kinds.KINDS`), a
+        A mode without a known controller kind (:data:`hybrid.control.kinds.KINDS`), a
         certified kind without a design, a bad control rate, or an infeasible
         controller design — located in the spec.
 
     Examples
     --------
-    >>> from hybrid.measurement import ReferenceSample
+    >>> from hybrid.control.measurement import ReferenceSample
     >>> sup = Supervisor.from_spec("specs/field_robot.yaml")
     >>> ref = ReferenceSample.at_rest((0.0, 0.0, 0.0))
     >>> sup.step(0.0, sup.measure([0.0] * 10, ref), ref).mode
@@ -354,7 +354,7 @@ class Supervisor:
         return 0.0 if form is None else form(as_floats(x))     # a kind without a certificate has no V
 
     def measure(self, state, reference: ReferenceSample) -> Measurement:
-        """The measurement of a plant state (see :func:`hybrid.measurement.measure`)."""
+        """The measurement of a plant state (see :func:`hybrid.control.measurement.measure`)."""
         return measure(state, reference, self.robot)
 
     def _select(self, t: float, measurement: Measurement, reference: ReferenceSample) -> SwitchEvent | None:

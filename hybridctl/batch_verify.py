@@ -56,7 +56,7 @@ def expand(values: list[str]) -> list[str]:
     VerificationError
         A directory without plans, or a pattern matching nothing (located at ``TRAJECTORY``).
     """
-    from automata.errors import VerificationError
+    from verify.errors import VerificationError
 
     out: list[str] = []
     for value in values:
@@ -82,7 +82,7 @@ _SPECS: dict = {}
 
 def _spec(path: str | None):
     if path not in _SPECS:
-        from hybridctl.commands.check import spec_argument
+        from hybridctl.arguments import spec_argument
 
         _SPECS.clear()
         _SPECS[path] = spec_argument(path)
@@ -135,8 +135,8 @@ def summary(lines: list[dict], wall: float) -> dict:
 
 def run_batch(args: argparse.Namespace, values: list[str]) -> int:
     """Run a batch ``verify``; return the exit status."""
-    from automata.errors import VerificationError
     from hybrid.campaign.executors import chunked, default_workers, execute
+    from verify.errors import VerificationError
 
     for name in SINGLE_ONLY:
         if getattr(args, name, None):

@@ -74,7 +74,7 @@ def trajectory_argument(value: str) -> Path:
     path = Path(value)
     if path.exists() or path.suffix in (".yaml", ".yml"):
         return path
-    from automata.errors import TrajectoryError
+    from hybrid.errors import TrajectoryError
 
     try:
         return trajectory_path(value)

@@ -41,7 +41,7 @@ def analysis():
 
 
 def plan(name: str):
-    from hybrid.trajectory import load_trajectory
+    from hybrid.plan.format import load_trajectory
 
     return load_trajectory(TRAJECTORIES / f"{name}.yaml")
 

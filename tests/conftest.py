@@ -20,6 +20,6 @@ def spec():
 @pytest.fixture(scope="module")
 def robot(spec):
     """``Robot.from_spec`` of the default spec."""
-    from hybrid.robot import Robot
+    from hybrid.robot.model import Robot
 
     return Robot.from_spec(spec)

@@ -3,9 +3,9 @@
 from __future__ import annotations
 
 import numpy as np
+from _verify_support import analysis, spec
 from scipy.linalg import expm
 
-from _verify_support import analysis, spec
 from automata.graph import to_dot, to_json
 from verify.abstraction import ERROR, abstract_mode, abstraction_automaton, state_name
 

@@ -10,13 +10,13 @@ import numpy as np
 import pytest
 
 from automata import load_spec
-from automata.errors import CampaignError
 from hybrid.campaign import clopper_pearson, load_campaign, run_plan, run_stream, summarize
 from hybrid.campaign.executors import chunked, execute
 from hybrid.campaign.runner import make_job, run_chunk, run_one
 from hybrid.campaign.summary import percentiles
 from hybrid.campaign.targets import apply, validate
-from hybrid.trajectory import load_trajectory
+from hybrid.errors import CampaignError
+from hybrid.plan.format import load_trajectory
 from hybridctl.resources import default_spec_path, embedded_trajectories
 
 ROOT = Path(__file__).resolve().parent.parent

@@ -6,14 +6,15 @@ import json
 
 import numpy as np
 import pytest
-from hypothesis import given, settings, strategies as st
+from _verify_support import analysis, spec
+from hypothesis import given, settings
+from hypothesis import strategies as st
 from scipy.linalg import expm, solve_continuous_lyapunov
 
-from _verify_support import analysis, spec
-from automata.errors import VerificationError
 from automata.linear import Design
 from verify.cache import cache_dir, design_certificate
 from verify.certificates import certify, relative_residual
+from verify.errors import VerificationError
 
 
 def test_every_mode_has_a_checked_certificate_from_its_design():

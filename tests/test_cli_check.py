@@ -10,8 +10,8 @@ import sys
 from pathlib import Path
 
 import pytest
-
 from _verify_support import patch_line
+
 from hybridctl.cli import main
 
 ROOT = Path(__file__).resolve().parent.parent
@@ -81,7 +81,7 @@ def test_check_json(specs, capsys):
 
 
 def test_check_validates_the_robot_section_when_the_runtime_has_it(tmp_path, capsys):
-    pytest.importorskip("hybrid.robot")
+    pytest.importorskip("hybrid.robot.model")
     broken = tmp_path / "robot.yaml"
     broken.write_text(TEXT.replace("wheel_radius: 0.2", "wheel_radius: -0.2"), encoding="utf-8")
     assert main(["check", str(broken)]) == 2

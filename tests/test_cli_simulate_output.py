@@ -9,8 +9,8 @@ from pathlib import Path
 
 import pytest
 
-import hybrid.simulator
-from hybrid.result import SimulationResult
+import hybrid.sim.simulator
+from hybrid.sim.result import SimulationResult
 from hybridctl.cli import main
 from hybridctl.commands import simulate as command
 
@@ -19,14 +19,14 @@ ARGS = ["simulate", "--trajectory", str(ROOT / "specs" / "trajectories" / "strai
 
 
 def _during_the_run(monkeypatch, action):
-    real = hybrid.simulator.simulate
+    real = hybrid.sim.simulator.simulate
 
     def simulate(*args, **kwargs):
         result = real(*args, **kwargs)
         action()
         return result
 
-    monkeypatch.setattr(hybrid.simulator, "simulate", simulate)
+    monkeypatch.setattr(hybrid.sim.simulator, "simulate", simulate)
 
 
 def _previous_output(folder: Path) -> None:

@@ -7,8 +7,8 @@ from pathlib import Path
 
 import pytest
 import z3
-
 from _verify_support import SPEC, TRAJECTORIES, spec_text
+
 from hybridctl.cli import main
 
 
@@ -152,8 +152,9 @@ def test_mode_without_design_has_no_certificate():
     from types import MappingProxyType
 
     from _verify_support import spec
-    from automata.errors import VerificationError
+
     from verify.cache import spec_certificates
+    from verify.errors import VerificationError
 
     base = spec()
     modes = dict(base.automaton.modes)

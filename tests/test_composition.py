@@ -5,6 +5,7 @@ from __future__ import annotations
 import json
 
 from _verify_support import analysis, spec, spec_text
+
 from automata import load_spec
 from automata.compose import synchronized_product
 from automata.lints import lint_automaton

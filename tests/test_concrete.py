@@ -7,10 +7,11 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-
 from _verify_support import BEYOND_LIMITS, SPEC, TRAJECTORIES, analysis, examples, patch_line, plan, spec, spec_text
-from verify.check import check_trajectory, concrete_outcome
+
+from verify.check import check_trajectory
 from verify.result import SAFE, UNKNOWN, UNSAFE, VerificationResult
+from verify.timed import concrete_outcome
 
 #: Trajectories found in review that stress the claim: slow tight turns, a lane change through
 #: cross driving, a restart after an arc, a start followed at once by a cruise.
@@ -103,7 +104,7 @@ def test_verdicts_and_their_soundness_in_simulation(path):
     """Each case has its expected verdict (review cases: SAFE unless listed); a SAFE one has, in
     simulation (nominal kinematic plant), V of the source mode at most L at every reference
     change, Branicky's condition, and the goal reached."""
-    from hybrid.simulator import simulate
+    from hybrid.sim.simulator import simulate
     from verify.replay import reference_change_levels
 
     result = check_trajectory(SPEC, path, timeout=300.0)
@@ -199,7 +200,7 @@ def test_the_dynamic_plant_is_verified_on_request():
 def test_a_plan_beyond_the_wheel_speed_limit_is_unsafe_with_its_fix():
     """20 m at 5 m/s with a 3 m/s wheel-speed limit: the first violation is the actuator's; the fix
     is the largest leg speed inside the limits, and it is SAFE."""
-    from hybrid.trajectory import load_trajectory
+    from hybrid.plan.format import load_trajectory
 
     p = load_trajectory(BEYOND_LIMITS)
     result = check_trajectory(SPEC, p, synthesize=True)

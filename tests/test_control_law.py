@@ -7,7 +7,7 @@ from operator import mul
 import numpy as np
 import pytest
 
-from hybrid.control_law import gain_rows, gain_times, linear_map, quadratic_form
+from hybrid.control.law import gain_rows, gain_times, linear_map, quadratic_form
 
 
 @pytest.mark.parametrize("n", [2, 4, 6])

@@ -11,12 +11,11 @@ from scipy.integrate import solve_ivp
 from scipy.linalg import expm
 
 from automata.errors import SpecError
-from hybrid.control_law import body_to_field, error_state
-from hybrid.cross_driving import CrossDrivingController, translation_law
-from hybrid.measurement import ReferenceSample, measure
-from hybrid.mode_reference import ModeReference
-from hybrid.mode_reference import aligned_wheels, next_motion_direction
-from hybrid.rest import StartController, StopController
+from hybrid.control.cross_driving import CrossDrivingController, translation_law
+from hybrid.control.law import body_to_field, error_state
+from hybrid.control.measurement import ReferenceSample, measure
+from hybrid.control.mode_reference import ModeReference, aligned_wheels, next_motion_direction
+from hybrid.control.rest import StartController, StopController
 
 
 def moving_state(robot, speed, angle, pose=(0.0, 0.0, 0.3)):

@@ -7,13 +7,14 @@ from pathlib import Path
 import numpy as np
 import pytest
 import yaml
-from hypothesis import given, settings, strategies as st
+from hypothesis import given, settings
+from hypothesis import strategies as st
 from scipy.integrate import solve_ivp
 
-from hybrid import dynamics as dyn
-from hybrid.plants import BETA, TWIST, Actuation, TorquePlant, make_state
-from hybrid.realism import Realism
-from hybrid.robot import Limits, Robot
+from hybrid.plant.models import BETA, TWIST, Actuation, TorquePlant, make_state
+from hybrid.plant.realism import Realism
+from hybrid.robot import dynamics as dyn
+from hybrid.robot.model import Limits, Robot
 
 SPEC = Path(__file__).resolve().parents[1] / "specs" / "field_robot.yaml"
 ROBOT = Robot.from_spec(yaml.safe_load(SPEC.read_text())["robot"])

@@ -94,8 +94,8 @@ def _holds(call) -> None:
 @given(st.lists(st.tuples(st.sampled_from(SPEC_PLACES), hostile), min_size=1, max_size=2))
 def test_spec_settings(changes):
     from automata.loader import load_spec
-    from hybrid.simulator import simulate
-    from hybrid.trajectory import load_trajectory
+    from hybrid.plan.format import load_trajectory
+    from hybrid.sim.simulator import simulate
     from hybridctl.commands.check import _check_runtime
 
     tree = SPEC
@@ -125,7 +125,7 @@ waypoint_change = st.tuples(st.integers(0, 5), st.sampled_from(["x", "y", "speed
        st.one_of(st.none(), st.fixed_dictionaries({}, optional={"startup": hostile, "stop": hostile})))
 def test_trajectory_settings(steps, rests, speed, changes, phases):
     """A plan that goes forward leg by leg, with rests, then up to two hostile values anywhere in it."""
-    from hybrid.trajectory import load_trajectory
+    from hybrid.plan.format import load_trajectory
 
     waypoints, x, y = [{"x": 0.0, "y": 0.0}], 0.0, 0.0
     for k, (dx, dy) in enumerate(steps):
@@ -160,7 +160,7 @@ def test_wheelset_settings(name, changes):
     """A shipped wheel set with up to two of its wheels' settings replaced."""
     import copy
 
-    from hybrid.wheels import load_wheelset
+    from hybrid.robot.wheels import load_wheelset
 
     tree = copy.deepcopy(WHEELSETS[name])
     for index, key, value in changes:

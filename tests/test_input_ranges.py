@@ -4,10 +4,11 @@ from __future__ import annotations
 
 import pytest
 
-from automata.errors import SpecError, TrajectoryError
+from automata.errors import SpecError
 from automata.loader import load_spec
 from automata.yamlsafe import load_yaml
-from hybrid.trajectory import load_trajectory
+from hybrid.errors import TrajectoryError
+from hybrid.plan.format import load_trajectory
 from hybridctl.resources import default_spec_path
 
 TWO = "hybridctl_trajectory: 1\nspeed: {speed}\nwaypoints:\n  - {{x: {x}, y: 0, stop: {stop}}}\n  - {{x: 5, y: 0}}\n"
@@ -85,8 +86,8 @@ def test_simulation_numbers_out_of_range(key, value, message):
 
 
 def test_a_run_above_the_tick_budget_is_refused_before_any_work():
-    from automata.errors import VerificationError
     from verify import check_trajectory
+    from verify.errors import VerificationError
 
     plan = load_trajectory("hybridctl_trajectory: 1\nspeed: 0.5\nwaypoints:\n  - {x: 0, y: 0, stop: 5000}\n"
                            "  - {x: 5, y: 0}\n")
@@ -128,7 +129,7 @@ def test_a_parameter_out_of_range_is_refused():
 
 
 def test_realism_out_of_range_is_refused():
-    from hybrid.realism import Realism
+    from hybrid.plant.realism import Realism
 
     with pytest.raises(SpecError, match=r"simulation\.realism\.sensor_noise\.heading: heading_noise out of range: "
                                         r"found 1e\+308 rad, expected a value in \[0, 3\.14159\] rad$"):
@@ -157,8 +158,8 @@ def test_a_vast_product_of_grids_is_counted_and_refused_before_it_is_built():
     """Four grids of 100 values: 10^8 levels; the limit is checked on the count, no level is built."""
     import time
 
-    from automata.errors import CampaignError
     from hybrid.campaign import load_campaign
+    from hybrid.errors import CampaignError
     from hybridctl.resources import embedded_trajectories
 
     grid = "{grid: [" + ", ".join(f"{0.001 * k:.3f}" for k in range(100)) + "]}"
@@ -198,7 +199,7 @@ def test_the_synthesis_of_a_fix_honours_the_timeout():
 def test_robot_numbers_out_of_range(path, value, message):
     import copy
 
-    from hybrid.robot_spec import parse_robot
+    from hybrid.robot.settings import parse_robot
 
     section = copy.deepcopy(load_yaml(default_spec_path().read_text(encoding="utf-8"), source="s").data["robot"])
     node, *rest = path.replace("]", "").replace("[", ".").split(".")
@@ -218,8 +219,8 @@ def test_robot_numbers_out_of_range(path, value, message):
 @pytest.mark.parametrize("lag", ["1.0e-9", "5.0e-324"])
 def test_a_steering_lag_that_would_need_vast_substeps_is_refused_before_the_run(lag):
     """A first-order lag far below the control period needs dt / lag RK4 steps per period: counted first."""
-    from automata.errors import SimulationError
-    from hybrid.simulator import simulate
+    from hybrid.errors import SimulationError
+    from hybrid.sim.simulator import simulate
 
     text = _spec_with("steering_lag: 0.0 ", f"steering_lag: {lag} ")
     plan = load_trajectory(default_spec_path().parent / "trajectories" / "straight.yaml")

@@ -1,4 +1,4 @@
-"""The controller kinds of hybrid.kinds against closed forms, and what the verifier says of them."""
+"""The controller kinds of hybrid.control.kinds against closed forms, and what the verifier says of them."""
 
 from __future__ import annotations
 
@@ -9,13 +9,13 @@ import numpy as np
 import pytest
 
 from automata import load_spec
-from hybrid.baselines import baseline_spec
-from hybrid.guidance import goal_point, l1_acceleration, pursuit_curvature
-from hybrid.kinds import KINDS, certified
-from hybrid.master_slave import gain_bound, master_icr, master_velocity, slave_velocities
-from hybrid.measurement import Measurement, ReferenceSample, measure
-from hybrid.simulator import simulate
-from hybrid.spot_turn import spot_angles
+from hybrid.control.baselines import baseline_spec
+from hybrid.control.guidance import goal_point, l1_acceleration, pursuit_curvature
+from hybrid.control.kinds import KINDS, certified
+from hybrid.control.master_slave import gain_bound, master_icr, master_velocity, slave_velocities
+from hybrid.control.measurement import ReferenceSample, measure
+from hybrid.control.spot_turn import spot_angles
+from hybrid.sim.simulator import simulate
 from hybrid.supervisor import Supervisor
 
 ROOT = Path(__file__).resolve().parent.parent

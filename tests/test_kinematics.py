@@ -7,10 +7,11 @@ from pathlib import Path
 import numpy as np
 import pytest
 import yaml
-from hypothesis import given, settings, strategies as st
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
-from hybrid import kinematics as kin
-from hybrid.robot import Robot
+from hybrid.robot import kinematics as kin
+from hybrid.robot.model import Robot
 
 SPEC = Path(__file__).resolve().parents[1] / "specs" / "field_robot.yaml"
 ROBOT = Robot.from_spec(yaml.safe_load(SPEC.read_text())["robot"])

@@ -7,12 +7,12 @@ import re
 from pathlib import Path
 
 import pytest
+from _verify_support import patch_line
 
 from automata import load_spec
 from automata.errors import GuardError, SpecError
 from automata.linear import Design
 from automata.model import HybridAutomaton, Spec
-from _verify_support import patch_line
 
 SPEC = Path("specs/field_robot.yaml")
 TEXT = SPEC.read_text(encoding="utf-8")

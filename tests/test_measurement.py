@@ -12,9 +12,9 @@ from hypothesis import given
 from hypothesis import strategies as st
 
 from automata import load_spec
-from hybrid.measurement import ReferenceSampler, beta_spread, measure, wrap_half_pi, wrap_pi, ReferenceSample
-from hybrid.robot import Robot
-from hybrid.trajectory import load_trajectory
+from hybrid.control.measurement import ReferenceSample, ReferenceSampler, beta_spread, measure, wrap_half_pi, wrap_pi
+from hybrid.plan.format import load_trajectory
+from hybrid.robot.model import Robot
 
 ROOT = Path(__file__).resolve().parents[1]
 SPEC = ROOT / "specs" / "field_robot.yaml"

@@ -7,14 +7,20 @@ import math
 
 import numpy as np
 import pytest
-
 from _verify_support import plan, spec_text
+
 from automata import load_spec
 from automata.errors import SpecError
-from hybrid.mode_reference import (ModeReference, reference_kind, resets_position, start_line, start_speed,
-                                   steps_reference)
-from hybrid.rest import StartController
-from hybrid.robot import Robot
+from hybrid.control.mode_reference import (
+    ModeReference,
+    reference_kind,
+    resets_position,
+    start_line,
+    start_speed,
+    steps_reference,
+)
+from hybrid.control.rest import StartController
+from hybrid.robot.model import Robot
 
 # wheel 1 at (0.5, 0.4) and wheel 2 at (-0.5, 0.4), written in polar form (l, gamma)
 POLAR = {"{name: front_left, x: 0.5, y: 0.4}": "{name: front_left, l: 0.6403124237, gamma: 0.6747409422}",
@@ -104,7 +110,7 @@ def test_angle_helpers_take_arrays_equal_to_their_scalar_values():
 
     import numpy as np
 
-    from hybrid import mode_reference as mr
+    from hybrid.control import measurement as mr
 
     rng = np.random.default_rng(7)
     angles = np.concatenate([rng.uniform(-20, 20, 500), [math.pi, -math.pi, 0.5 * math.pi, -0.5 * math.pi, 0.0]])
@@ -124,8 +130,15 @@ def test_initial_wheels_and_the_stop_alignment_rules():
 
     import numpy as np
 
-    from hybrid.mode_reference import (RestSettings, align_command, aligned_wheels, alignment_error, initial_wheels,
-                                       next_motion_direction, stop_aligns)
+    from hybrid.control.mode_reference import (
+        RestSettings,
+        align_command,
+        aligned_wheels,
+        alignment_error,
+        initial_wheels,
+        next_motion_direction,
+        stop_aligns,
+    )
 
     start = SimpleNamespace(start_pose=np.array([0.0, 2.0, 0.0]), start_direction=np.array([1.0, 0.0]))
     pose = np.array([0.0, 0.0, 0.25])

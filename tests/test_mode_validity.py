@@ -14,8 +14,8 @@ import math
 import numpy as np
 import pytest
 
-from hybrid.measurement import ReferenceSample, measure
-from hybrid.tracking import tracking_law
+from hybrid.control.measurement import ReferenceSample, measure
+from hybrid.control.tracking import tracking_law
 
 PAIRS = {"q1": (1, 2), "q2": (3, 4)}
 H = 0.05     # the spec's angle hysteresis on the tracking modes' transitions

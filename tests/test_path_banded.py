@@ -1,4 +1,4 @@
-"""The banded spline fit of hybrid.path equals the dense 6n×6n solve it replaced, and is linear in n."""
+"""The banded spline fit of hybrid.plan.path equals the dense 6n×6n solve it replaced, and is linear in n."""
 
 from __future__ import annotations
 
@@ -8,12 +8,12 @@ import time
 import numpy as np
 import pytest
 
-from hybrid import path
-from hybrid.trajectory import load_trajectory
+from hybrid.plan import path
+from hybrid.plan.format import load_trajectory
 
 
 def dense_pieces(knots, values, ends=None):
-    """The former dense solve of hybrid.path._pieces, kept as the reference."""
+    """The former dense solve of hybrid.plan.path._pieces, kept as the reference."""
     widths = np.diff(knots)
     pieces = len(widths)
     rows = np.zeros((6 * pieces, 6 * pieces))

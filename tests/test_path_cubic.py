@@ -7,9 +7,9 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from automata.errors import TrajectoryError
-from hybrid.path import cubic_pieces, fit_segment, quintic
-from hybrid.trajectory import load_trajectory
+from hybrid.errors import TrajectoryError
+from hybrid.plan.format import load_trajectory
+from hybrid.plan.path import cubic_pieces, fit_segment, quintic
 
 ROOT = Path(__file__).resolve().parent.parent
 

@@ -6,8 +6,8 @@ import math
 
 import numpy as np
 import pytest
-
 from _verify_support import analysis, plan, spec
+
 from verify.penalties import Tolerance, settled_level, shared_rows, transfer_gain
 
 

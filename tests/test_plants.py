@@ -10,9 +10,9 @@ from scipy.integrate import solve_ivp
 
 from automata import load_spec
 from automata.errors import SpecError
-from hybrid.plants import BETA, POSE, STATE_SIZE, TWIST, Actuation, KinematicPlant, TorquePlant, make_state
-from hybrid.realism import Realism, SlipProcess
-from hybrid.robot import Robot
+from hybrid.plant.models import BETA, POSE, STATE_SIZE, TWIST, Actuation, KinematicPlant, TorquePlant, make_state
+from hybrid.plant.realism import Realism, SlipProcess
+from hybrid.robot.model import Robot
 
 SPEC = Path(__file__).resolve().parents[1] / "specs" / "field_robot.yaml"
 TEXT = SPEC.read_text()
@@ -279,7 +279,7 @@ def test_nominal_runs_reproduce_the_drive_twist_rule(path, monkeypatch):
 
     The two rules coincide where the commanded twist runs across the commanded wheels. Two things break
     that, by design, and the test allows exactly these two: (1) the rest modes' steering rates are
-    regularized below their wheel-speed floor (``hybrid.holonomic``: ``s`` = 0.01 m/s keeps a wheel at
+    regularized below their wheel-speed floor (``hybrid.control.holonomic``: ``s`` = 0.01 m/s keeps a wheel at
     rest where it points), so while a rest mode starts or stops slowly the wheels do not follow the drive
     twist; (2) a steering-rate limit that acts in a hold clips wheel by wheel, which leaves them off one
     ICR (early_stop's start 1 m off the line). Elsewhere the wheel-obeying plant's misfit stays at
@@ -287,9 +287,9 @@ def test_nominal_runs_reproduce_the_drive_twist_rule(path, monkeypatch):
     commands were consistent at every tick (its ``slip`` at most 1e-6 m/s) the runs agree tick for tick;
     elsewhere the wheels lose the sideways part the former rule realized and the paths differ by up to
     2 cm. Both rules reach the goal within the rest modes' targets (1 cm, 0.5 deg)."""
-    from hybrid import kinematics
-    from hybrid.holonomic import DEFAULT_SPEED_FLOOR
-    from hybrid.simulator import simulate
+    from hybrid.control.holonomic import DEFAULT_SPEED_FLOOR
+    from hybrid.robot import kinematics
+    from hybrid.sim.simulator import simulate
 
     spec = load_spec(SPEC)
     wheels = simulate(spec, path, plant="kinematic", progress=False)

@@ -7,8 +7,8 @@ import dataclasses
 import numpy as np
 import pytest
 
-from hybrid.control_law import ControlOutput
-from hybrid.measurement import Measurement, ReferenceSample, measure
+from hybrid.control.law import ControlOutput
+from hybrid.control.measurement import Measurement, ReferenceSample, measure
 from hybrid.records import floats_of
 from hybrid.supervisor import Supervisor
 

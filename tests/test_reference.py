@@ -9,11 +9,11 @@ import numpy as np
 import pytest
 
 from automata import load_spec
-from hybrid.kinematics import wrap_angle
-from hybrid.path import fit_segment
-from hybrid.reference import Reference, smootherstep
-from hybrid.robot import Robot
-from hybrid.trajectory import load_trajectory
+from hybrid.plan.format import load_trajectory
+from hybrid.plan.path import fit_segment
+from hybrid.plan.reference import Reference, smootherstep
+from hybrid.robot.kinematics import wrap_angle
+from hybrid.robot.model import Robot
 
 ROOT = Path(__file__).resolve().parents[1]
 EXAMPLES = sorted((ROOT / "specs" / "trajectories").glob("*.yaml"))
@@ -182,7 +182,7 @@ def test_quintic_spline_matches_scipy(clamped):
     """The own C⁴ quintic spline solve against scipy's B-spline interpolation."""
     from scipy.interpolate import make_interp_spline
 
-    from hybrid.path import _pieces, quintic
+    from hybrid.plan.path import _pieces, quintic
 
     knots = np.array([0.0, 0.7, 2.1, 2.5, 4.0, 6.2])
     values = np.array([0.3, -1.0, 0.4, 2.0, 1.1, -0.5])
@@ -286,7 +286,7 @@ def test_random_plans_are_smooth_and_on_schedule():
     from hypothesis import HealthCheck, given, settings
     from hypothesis import strategies as st
 
-    from automata.errors import TrajectoryError
+    from hybrid.errors import TrajectoryError
 
     @settings(max_examples=30, deadline=None, suppress_health_check=[HealthCheck.too_slow])
     @given(st.data())

@@ -5,8 +5,8 @@ from __future__ import annotations
 from types import SimpleNamespace
 
 import pytest
-
 from _verify_support import SPEC, TRAJECTORIES
+
 from verify.check import check_trajectory
 from verify.replay import replay_counterexample
 
@@ -51,6 +51,7 @@ def test_label_follows_branicky_in_the_injected_simulator():
 def test_label_is_real_when_v_exceeds_the_settled_level_at_a_reference_change():
     """SAFE claims V_source <= L at every reference change: a run with more is real, Branicky or not."""
     from _verify_support import analysis
+
     from verify.replay import LEVEL_RTOL
 
     result = check_trajectory(SPEC, TRAJECTORIES / "early_stop.yaml")
@@ -66,7 +67,7 @@ def test_label_is_real_when_v_exceeds_the_settled_level_at_a_reference_change():
 
 
 def test_replay_in_the_real_simulator():
-    simulator = pytest.importorskip("hybrid.simulator")
+    simulator = pytest.importorskip("hybrid.sim.simulator")
     result = check_trajectory(SPEC, TRAJECTORIES / "early_stop.yaml")
     replay = replay_counterexample(SPEC, TRAJECTORIES / "early_stop.yaml", result.counterexample,
                                    simulate=simulator.simulate)

@@ -8,9 +8,9 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from hybrid.result import ACQUIRED_M, acquisition_tick
-from hybrid.simulator import simulate
-from hybrid.trajectory import load_trajectory
+from hybrid.plan.format import load_trajectory
+from hybrid.sim.result import ACQUIRED_M, acquisition_tick
+from hybrid.sim.simulator import simulate
 
 ROOT = Path(__file__).resolve().parents[1]
 SPEC = ROOT / "specs" / "field_robot.yaml"

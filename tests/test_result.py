@@ -11,9 +11,9 @@ import pytest
 
 from automata import load_spec
 from automata.errors import SpecError
-from hybrid.result import GOAL_TOLERANCE, goal_tolerance
-from hybrid.simulator import simulate
-from hybrid.trajectory import load_trajectory
+from hybrid.plan.format import load_trajectory
+from hybrid.sim.result import GOAL_TOLERANCE, goal_tolerance
+from hybrid.sim.simulator import simulate
 
 SPEC = Path(__file__).resolve().parents[1] / "specs" / "field_robot.yaml"
 

@@ -6,11 +6,12 @@ from pathlib import Path
 import numpy as np
 import pytest
 import yaml
-from hypothesis import given, settings, strategies as st
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 from automata import load_spec
 from automata.errors import SpecError
-from hybrid.robot import Limits, Robot
+from hybrid.robot.model import Limits, Robot
 
 SPEC = Path(__file__).resolve().parents[1] / "specs" / "field_robot.yaml"
 TEXT = SPEC.read_text()
@@ -202,7 +203,7 @@ SPECIAL = [0.0, math.pi / 2, -math.pi / 2, math.pi, 1e-300]
        st.sampled_from([0.0, 1e-300, 0.5]), st.sampled_from([(1, 2), (3, 4)]),
        st.lists(st.sampled_from([0.0, 0.3, -1.0]), min_size=3, max_size=3))
 def test_nothing_returns_nan_at_special_configurations(beta, eta, pair, twist):
-    from hybrid import dynamics
+    from hybrid.robot import dynamics
 
     i, j = pair[0] - 1, pair[1] - 1
     b1, b2 = beta[i], beta[j]

@@ -1,7 +1,7 @@
 """The verifier's run is the runtime's: same switches on the same ticks, same V, on every example.
 
 :func:`verify.run.nominal_run` executes :class:`hybrid.loop.ClosedLoop`, the loop
-:func:`hybrid.simulator.simulate` records, so the predicted schedule is not a
+:func:`hybrid.sim.simulator.simulate` records, so the predicted schedule is not a
 prediction: switch ticks, events and ``V`` agree exactly (not within a tick), on
 both plants, saturated plans included.
 """
@@ -10,7 +10,6 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-
 from _verify_support import BEYOND_LIMITS, examples, plan, spec
 
 
@@ -29,7 +28,7 @@ def _same(run, sim):
 
 @pytest.mark.parametrize("name", examples())
 def test_the_verified_run_is_the_simulated_one(name):
-    from hybrid.simulator import simulate
+    from hybrid.sim.simulator import simulate
     from verify.run import nominal_run
 
     timed = _timed(name)
@@ -38,7 +37,7 @@ def test_the_verified_run_is_the_simulated_one(name):
 
 @pytest.mark.parametrize("name", ["straight", "stop_start"])
 def test_the_verified_run_is_the_simulated_one_on_the_torque_plant(name):
-    from hybrid.simulator import simulate
+    from hybrid.sim.simulator import simulate
     from verify.run import nominal_run
 
     timed = _timed(name)
@@ -46,8 +45,8 @@ def test_the_verified_run_is_the_simulated_one_on_the_torque_plant(name):
 
 
 def test_a_saturated_run_is_the_simulated_one(tmp_path):
-    from hybrid.simulator import simulate
-    from hybrid.trajectory import load_trajectory
+    from hybrid.plan.format import load_trajectory
+    from hybrid.sim.simulator import simulate
     from verify.run import nominal_run
 
     timed = load_trajectory(BEYOND_LIMITS)

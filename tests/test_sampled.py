@@ -4,8 +4,8 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-
 from _verify_support import analysis, spec
+
 from verify.sampled import certify_sampled, held_transition
 
 
@@ -90,7 +90,7 @@ def test_intersample_factor_bounds_v_between_ticks():
 
 
 def test_a_rate_too_low_for_the_gains_is_refused():
-    from automata.errors import VerificationError
+    from verify.errors import VerificationError
 
     a, b, k, p = _design()
     with pytest.raises(VerificationError, match="unstable.*raise simulation.control_rate"):

@@ -1,4 +1,4 @@
-"""The steering servo (hybrid/servo.py): the model both plants share, its lead, and steering-lag robustness."""
+"""The steering servo (hybrid/plant/servo.py): the model both plants share, its lead, and steering-lag robustness."""
 
 import math
 from pathlib import Path
@@ -10,10 +10,10 @@ from scipy.integrate import solve_ivp
 
 from automata import load_spec
 from hybrid import loop
-from hybrid.servo import SteeringServo
-from hybrid.simulator import simulate
+from hybrid.plan.format import load_trajectory
+from hybrid.plant.servo import SteeringServo
+from hybrid.sim.simulator import simulate
 from hybrid.supervisor import Supervisor
-from hybrid.trajectory import load_trajectory
 
 SPEC = Path(__file__).resolve().parents[1] / "specs" / "field_robot.yaml"
 TEXT = SPEC.read_text()

@@ -11,10 +11,10 @@ import numpy as np
 import pytest
 
 from automata import load_spec
-from automata.errors import SimulationError
-from hybrid.result import COLUMNS
-from hybrid.simulator import simulate
-from hybrid.trajectory import load_trajectory
+from hybrid.errors import SimulationError
+from hybrid.plan.format import load_trajectory
+from hybrid.sim.result import COLUMNS
+from hybrid.sim.simulator import simulate
 
 ROOT = Path(__file__).resolve().parents[1]
 SPEC = ROOT / "specs" / "field_robot.yaml"
@@ -248,8 +248,8 @@ def test_progress_bar_only_when_asked(spec, plan, capsys):
 
 def test_figures(default_run, tmp_path):
     pytest.importorskip("matplotlib")
-    from hybrid.plotting import plot_result
-    from hybrid.robot import Robot
+    from hybrid.robot.model import Robot
+    from hybrid.sim.plotting import plot_result
 
     files = plot_result(default_run, tmp_path, fmt="svg", robot=Robot.from_spec(load_spec(SPEC)))
     assert [f.name for f in files] == ["path.svg", "signals.svg"]
@@ -260,7 +260,7 @@ def test_figures(default_run, tmp_path):
 
 def test_a_diverged_run_is_a_located_simulation_error(monkeypatch):
     """A state the supervisor refuses (here a NaN speed from t = 0.5 s) ends the run with a located error."""
-    from hybrid.plants import KinematicPlant
+    from hybrid.plant.models import KinematicPlant
 
     real = KinematicPlant.measure
     ticks = []

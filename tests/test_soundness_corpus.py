@@ -11,7 +11,7 @@ from pathlib import Path
 
 import pytest
 
-from hybrid.trajectory import load_trajectory
+from hybrid.plan.format import load_trajectory
 from tools import oracle, plans
 from tools.soundness import main, run_plan, tally
 
@@ -73,7 +73,7 @@ def test_settled_level_is_recomputed(spec):
 def test_oracle_does_not_import_verify():
     code = ("import sys\n"
             "from automata import load_spec\n"
-            "from hybrid.trajectory import load_trajectory\n"
+            "from hybrid.plan.format import load_trajectory\n"
             "from tools import oracle, plans\n"
             "spec = load_spec('specs/field_robot.yaml')\n"
             "verdict = oracle.check(spec, load_trajectory('specs/trajectories/stop_start.yaml'))\n"

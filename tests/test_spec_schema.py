@@ -15,10 +15,10 @@ import yaml
 from automata import load_spec
 from automata.errors import SpecError
 from automata.yamlsafe import load_yaml
-from hybrid import realism as realism_module
-from hybrid import robot_spec
-from hybrid.realism import Realism
-from hybrid.robot import Robot
+from hybrid.plant import realism as realism_module
+from hybrid.plant.realism import Realism
+from hybrid.robot import settings as robot_spec
+from hybrid.robot.model import Robot
 
 jsonschema = pytest.importorskip("jsonschema")
 

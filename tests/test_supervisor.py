@@ -11,7 +11,7 @@ import pytest
 
 from automata import load_spec
 from automata.errors import SpecError
-from hybrid.measurement import Measurement, ReferenceSample, measure
+from hybrid.control.measurement import Measurement, ReferenceSample, measure
 from hybrid.supervisor import Supervisor
 
 SPEC = Path(__file__).resolve().parents[1] / "specs" / "field_robot.yaml"
@@ -384,10 +384,10 @@ def test_default_scenario_replays_the_frozen_commands(spec, robot, plant, monkey
     the commands recorded by the numpy implementation of the tick (to 1e-12), and on the nominal plant no
     actuator limit ever acts. The kinematic plant runs under the rule of the time of freezing (the body moves
     with the drive twist; tests/test_plants.py bounds what the wheels' forward kinematics change)."""
-    from hybrid import kinematics
-    from hybrid.measurement import ReferenceSampler
-    from hybrid.simulator import simulate
-    from hybrid.trajectory import load_trajectory
+    from hybrid.control.measurement import ReferenceSampler
+    from hybrid.plan.format import load_trajectory
+    from hybrid.robot import kinematics
+    from hybrid.sim.simulator import simulate
 
     if plant == "kinematic":
         monkeypatch.setattr(kinematics.RigidFit, "rolling", lambda self, c, s, drive, factors=None: tuple(drive))

@@ -11,10 +11,10 @@ import math
 
 import numpy as np
 import pytest
-
-from hybrid.measurement import ReferenceSample, measure
-from hybrid.supervisor import InputError
 from test_supervisor import driving_state, sample, settled_in
+
+from hybrid.control.measurement import ReferenceSample, measure
+from hybrid.supervisor import InputError
 
 
 def _tick(spec, robot, mode, state, ref):

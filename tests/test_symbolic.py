@@ -5,11 +5,12 @@ from __future__ import annotations
 import numpy as np
 import pytest
 import z3
-
 from _verify_support import SPEC, TRAJECTORIES, analysis, examples, plan
-from verify.check import check_trajectory, concrete_outcome
+
+from verify.check import check_trajectory
 from verify.result import SAFE, UNKNOWN, UNSAFE
 from verify.symbolic import check_symbolic, samples, symbolic_model
+from verify.timed import concrete_outcome
 
 
 @pytest.mark.parametrize("name", [n for n in examples() if plan(n).is_timed])

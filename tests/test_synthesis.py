@@ -3,10 +3,10 @@
 from __future__ import annotations
 
 import pytest
-
 from _verify_support import analysis
-from verify.check import concrete_outcome
+
 from verify.synthesis import HORIZON, synthesize_fix
+from verify.timed import concrete_outcome
 
 #: early_stop.yaml with a leg time (6 s: its 2 m at 0.5 m/s): the stop comes while q1, entered after
 #: reaching the line from 1 m off it, is still active.
@@ -53,7 +53,7 @@ def _safe(p, values) -> bool:
 
 
 def test_minimum_rest_after_a_stop_is_a_threshold():
-    from hybrid.trajectory import load_trajectory
+    from hybrid.plan.format import load_trajectory
 
     p = load_trajectory(HEADING_AT_THE_STOP)
     first = concrete_outcome(analysis(), p)[1].violations[0]
@@ -74,7 +74,7 @@ def test_minimum_rest_after_a_stop_is_a_threshold():
 
 
 def test_minimum_drive_after_a_start():
-    from hybrid.trajectory import load_trajectory
+    from hybrid.plan.format import load_trajectory
 
     p = load_trajectory(SHORT_DRIVE)
     _, outcome = concrete_outcome(analysis(), p)
@@ -92,7 +92,7 @@ def test_minimum_drive_after_a_start():
 
 
 def test_a_short_last_leg_gives_a_fix_or_a_reason_never_a_traceback():
-    from hybrid.trajectory import load_trajectory
+    from hybrid.plan.format import load_trajectory
 
     p = load_trajectory(SHORT_LAST_LEG)
     fix = synthesize_fix(analysis(), p)
@@ -105,6 +105,7 @@ def test_a_short_last_leg_gives_a_fix_or_a_reason_never_a_traceback():
 @pytest.mark.parametrize("kind", ["goal"])
 def test_violations_no_duration_fixes_are_said_so(tmp_path, kind):
     from _verify_support import TRAJECTORIES, spec_text
+
     from verify.check import check_trajectory
 
     path = tmp_path / "strict.yaml"

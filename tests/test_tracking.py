@@ -11,8 +11,8 @@ from scipy.integrate import solve_ivp
 from scipy.linalg import expm
 
 from automata.errors import SpecError
-from hybrid.control_law import body_to_field, error_state
-from hybrid.tracking import TrackingController, tracking_law
+from hybrid.control.law import body_to_field, error_state
+from hybrid.control.tracking import TrackingController, tracking_law
 
 
 def reference(t: float):

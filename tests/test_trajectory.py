@@ -12,8 +12,10 @@ import pytest
 import yaml
 
 from automata import load_spec
-from automata.errors import HybridctlError, TrajectoryError
-from hybrid.trajectory import Interval, TrajectoryPlan, load_trajectory, span
+from automata.errors import HybridctlError
+from hybrid.errors import TrajectoryError
+from hybrid.plan.format import load_trajectory
+from hybrid.plan.trajectory import Interval, TrajectoryPlan, span
 
 ROOT = Path(__file__).resolve().parents[1]
 EXAMPLES = sorted((ROOT / "specs" / "trajectories").glob("*.yaml"))

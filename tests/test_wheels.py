@@ -8,8 +8,8 @@ import pytest
 import yaml
 
 from automata.errors import SpecError
-from hybrid.robot import Robot
-from hybrid.wheels import Wheel, WheelSet, load_wheelset
+from hybrid.robot.model import Robot
+from hybrid.robot.wheels import Wheel, WheelSet, load_wheelset
 
 ROOT = Path(__file__).resolve().parents[1]
 WHEELSETS = ROOT / "specs" / "wheelsets"

@@ -5,7 +5,7 @@ seeded mutations (:mod:`tools.mutate`) of ``specs/field_robot.yaml``,
 ``specs/trajectories/*.yaml``, ``specs/wheelsets/*.yaml`` and
 ``specs/campaigns/*.yaml`` through the library — the loader of the kind, then
 for specs and trajectories ``verify.check_trajectory`` and a short
-``hybrid.simulator.simulate`` (2 s), for wheel sets ``WheelSet.degrees``, for
+``hybrid.sim.simulator.simulate`` (2 s), for wheel sets ``WheelSet.degrees``, for
 campaigns the plans of their first and last runs — and prints the counts of
 outcomes:
 
@@ -101,7 +101,7 @@ def run_case(kind: str, path: str) -> tuple[str, str]:
         with warnings.catch_warnings(record=True) as caught:
             warnings.simplefilter("always")
             if kind == "wheelset":
-                from hybrid.wheels import load_wheelset
+                from hybrid.robot.wheels import load_wheelset
 
                 load_wheelset(Path(path)).degrees()
             elif kind == "campaign":
@@ -115,8 +115,8 @@ def run_case(kind: str, path: str) -> tuple[str, str]:
                 run_plan(campaign, campaign.total - 1)
             else:
                 from automata import load_spec
-                from hybrid.simulator import simulate
-                from hybrid.trajectory import load_trajectory
+                from hybrid.plan.format import load_trajectory
+                from hybrid.sim.simulator import simulate
                 from verify import check_trajectory
 
                 if kind == "spec":

@@ -4,7 +4,7 @@ A SAFE verdict claims (docs/verification.md §6): at every reference change
 (planner events ``start`` and ``stop``) the active mode's Lyapunov function
 is at most the settled level ``L``, every planner event is taken, and
 Branicky's condition holds. :func:`check` simulates the plan
-(:func:`hybrid.simulator.simulate`, nominal: the spec's realism) and
+(:func:`hybrid.sim.simulator.simulate`, nominal: the spec's realism) and
 :func:`judge` recomputes, from the trace alone, what that claim says:
 
 * ``L = min_j min_k tol_k² / (P_j⁻¹)_kk`` over the modes' designs with the
@@ -90,13 +90,13 @@ def settled_level(spec, tolerance: dict[str, float] | None = None) -> float:
 
 def check(spec, plan, plant: str = "kinematic") -> OracleVerdict:
     """Simulate ``plan`` on ``plant`` and :func:`judge` the run."""
-    from hybrid.simulator import simulate
+    from hybrid.sim.simulator import simulate
 
     return judge(spec, plan, simulate(spec, plan, plant=plant, progress=False))
 
 
 def judge(spec, plan, result) -> OracleVerdict:
-    """The findings of one simulated run (a :class:`hybrid.result.SimulationResult` of ``plan``)."""
+    """The findings of one simulated run (a :class:`hybrid.sim.result.SimulationResult` of ``plan``)."""
     tr = result.trace
     t = np.asarray(tr["t"], dtype=float)
     level = settled_level(spec)

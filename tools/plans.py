@@ -15,8 +15,8 @@ Sharp turns are placed only at rests (where the path may turn a corner);
 between rests the turns are mild, so the quintic spline has no cusp. Each
 segment's timing is widened until it fits its startup and stop phases
 (with chord lengths, which never exceed the arc lengths). Every draft is
-loaded with :func:`hybrid.trajectory.load_trajectory`; a draft refused with a
-located :class:`~automata.errors.TrajectoryError` is drawn again and counted
+loaded with :func:`hybrid.plan.format.load_trajectory`; a draft refused with a
+located :class:`~hybrid.errors.TrajectoryError` is drawn again and counted
 in :attr:`Plan.rejected` (the target is 0).
 """
 
@@ -29,8 +29,8 @@ from pathlib import Path
 import numpy as np
 import yaml
 
-from automata.errors import TrajectoryError
-from hybrid.trajectory import load_trajectory
+from hybrid.errors import TrajectoryError
+from hybrid.plan.format import load_trajectory
 
 __all__ = ["Plan", "generate", "make_plan", "wheel_speed_limit", "DEFAULT_SPEC", "CATEGORIES"]
 

@@ -50,7 +50,7 @@ from concurrent.futures import ProcessPoolExecutor
 from pathlib import Path
 
 from automata.errors import HybridctlError
-from hybrid.trajectory import load_trajectory
+from hybrid.plan.format import load_trajectory
 from tools import oracle
 from tools.plans import DEFAULT_SPEC, generate
 

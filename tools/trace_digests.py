@@ -3,7 +3,7 @@
 ``python -m tools.trace_digests [--write]``
 
 For each embedded trajectory (``specs/trajectories/*.yaml``) on the kinematic
-and the torque-level plant, :func:`hybrid.simulator.simulate` of the default
+and the torque-level plant, :func:`hybrid.sim.simulator.simulate` of the default
 spec, and the SHA-256 of every trace column's bytes (``mode`` as text) and of
 the switch list. ``tests/test_simulator.py`` compares them with the file: a
 change of the tick path that is meant to be a pure speed-up must leave every
@@ -22,8 +22,8 @@ from pathlib import Path
 import numpy as np
 
 from automata import load_spec
-from hybrid.simulator import simulate
-from hybrid.trajectory import load_trajectory
+from hybrid.plan.format import load_trajectory
+from hybrid.sim.simulator import simulate
 
 ROOT = Path(__file__).resolve().parent.parent
 FILE = ROOT / "tests" / "data" / "trace_digests.json"
@@ -31,7 +31,7 @@ PLANTS = ("kinematic", "dynamic")
 
 
 def digest(result) -> str:
-    """SHA-256 of a :class:`~hybrid.result.SimulationResult`'s trace columns and switches."""
+    """SHA-256 of a :class:`~hybrid.sim.result.SimulationResult`'s trace columns and switches."""
     h = hashlib.sha256()
     for name in sorted(result.trace):
         column = result.trace[name]

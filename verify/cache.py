@@ -37,9 +37,10 @@ from pathlib import Path
 
 import numpy as np
 
-from automata.errors import SpecError, VerificationError
+from automata.errors import SpecError
 from automata.linear import Design
 from verify.certificates import Certificate, certify
+from verify.errors import VerificationError
 
 __all__ = ["cache_dir", "design_certificate", "spec_certificates", "uncertified_modes", "fill_cache", "cache_entry",
            "design_key", "KNOWN"]
@@ -204,7 +205,7 @@ def design_certificate(design: Design, *, mode: str = "", where: str | None = No
 def spec_certificates(spec) -> dict[str, Certificate]:
     """Certificates of every mode of ``spec.automaton`` whose controller kind has one, by mode name.
 
-    A mode of a kind without a linear error design (:func:`hybrid.kinds.certified`:
+    A mode of a kind without a linear error design (:func:`hybrid.control.kinds.certified`:
     ``pure_pursuit``, ``l1``) gets none -- never a guessed one; the caller answers
     UNKNOWN for a plan that visits it (:func:`uncertified_modes`).
 
@@ -233,8 +234,8 @@ def spec_certificates(spec) -> dict[str, Certificate]:
 
 
 def uncertified_modes(spec) -> dict[str, str]:
-    """Mode name to controller kind, for every mode whose kind has no certificate (:mod:`hybrid.kinds`)."""
-    from hybrid.kinds import KINDS
+    """Mode name to controller kind, for every mode whose kind has no certificate (:mod:`hybrid.control.kinds`)."""
+    from hybrid.control.kinds import KINDS
 
     return {name: mode.controller for name, mode in spec.automaton.modes.items()
             if mode.controller in KINDS and not KINDS[mode.controller].certified}

@@ -33,7 +33,7 @@ from math import log
 
 import numpy as np
 
-from automata.errors import VerificationError
+from verify.errors import VerificationError
 
 __all__ = ["Certificate", "certify"]
 

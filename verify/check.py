@@ -12,13 +12,14 @@ from functools import lru_cache
 from importlib import metadata
 from pathlib import Path
 
-from automata.errors import VerificationError
 from verify.cache import uncertified_modes
-from verify.concrete import Analysis, Outcome, check_run, control_period, worst_abstractions
+from verify.concrete import Analysis, Outcome, control_period, worst_abstractions
+from verify.errors import VerificationError
 from verify.penalties import Tolerance
-from verify.result import SAFE, UNKNOWN, UNSAFE, ModeSummary, PenaltySummary, Schedule, Switch, VerificationResult
+from verify.result import SAFE, UNKNOWN, UNSAFE, ModeSummary, PenaltySummary, VerificationResult
+from verify.timed import MAX_TICKS, concrete_outcome, no_certificate
 
-__all__ = ["check_trajectory", "analysis_for", "load_inputs", "concrete_outcome"]
+__all__ = ["check_trajectory", "analysis_for", "load_inputs"]
 
 _ANALYSES: dict[tuple[int, Tolerance], tuple[object, Analysis]] = {}
 _KEEP = 8
@@ -56,7 +57,7 @@ def _check_axes(spec) -> None:
         Located at ``modes.<name>.design.axes[i]``.
     """
     from automata.errors import SpecError
-    from hybrid.control_law import AXIS_INDEX
+    from hybrid.control.law import AXIS_INDEX
 
     for name, mode in spec.automaton.modes.items():
         for i, axis in enumerate(mode.design.axes if mode.design is not None else ()):
@@ -74,7 +75,8 @@ def load_inputs(spec, trajectory):
         Located messages for bad files or a spec without the verifier's modes.
     """
     from automata import load_spec
-    from hybrid.trajectory import STATES, load_trajectory
+    from hybrid.plan.format import load_trajectory
+    from hybrid.plan.trajectory import STATES
 
     if isinstance(spec, (str, Path)):
         spec = load_spec(spec)
@@ -96,56 +98,6 @@ def load_inputs(spec, trajectory):
                                 "each planner event on some transition",
                                 where=spec.where("transitions"))
     return spec, trajectory
-
-
-#: Control ticks one run may take by default (2,000 s of plan at 50 Hz, a few seconds of work).
-MAX_TICKS = 100_000
-
-
-def tick_budget(spec, plan, *, max_ticks: int = MAX_TICKS) -> int:
-    """The control ticks a run of ``plan`` needs, refused above ``max_ticks`` before any work.
-
-    Raises
-    ------
-    VerificationError
-        Located at the trajectory: the ticks needed (duration × control rate) and the limit.
-    """
-    rate = 1.0 / control_period(spec)
-    ticks = plan.longest_duration * rate
-    if not ticks <= max_ticks:
-        raise VerificationError(f"found a run that would need {ticks:.3g} control ticks ({plan.longest_duration:.6g} s "
-                                f"at {rate:g} Hz), the limit is {max_ticks}; expected a shorter plan or a "
-                                "lower simulation.control_rate", where=plan.where("waypoints"))
-    return int(ticks)
-
-
-def concrete_outcome(analysis: Analysis, plan, *, plant: str = "kinematic", max_ticks: int = MAX_TICKS):
-    """Run the loop on a timed plan and judge the run: ``(schedule, outcome)``.
-
-    Raises
-    ------
-    VerificationError
-        When the run would take more than ``max_ticks`` control ticks.
-    """
-    from verify.run import nominal_run
-
-    tick_budget(analysis.spec, plan, max_ticks=max_ticks)
-    run = nominal_run(analysis.spec, plan, plant=plant)
-    switches = tuple(Switch(s.time, s.source, s.target, s.transition, s.event, s.lyapunov_before,
-                            float(run.lyapunov[run.tick(s.time)])) for s in run.switches)
-    schedule = Schedule(run.initial, switches, tuple(sorted(run.planner_events)), float(run.times[-1]), run.dt)
-    visited = dict.fromkeys((run.initial, *(s.target for s in run.switches)))
-    blind = uncertified_modes(analysis.spec)
-    unjudged = [_no_certificate(name, blind[name]) for name in visited if name in blind]
-    if unjudged:
-        return schedule, Outcome((), (), (), undecided=tuple(unjudged))
-    return schedule, check_run(analysis, run)
-
-
-def _no_certificate(mode: str, kind: str) -> str:
-    """The note of a visited mode whose controller kind has no certificate."""
-    return (f"mode {mode} (controller {kind!r}) has no certificate: its kind has no linear error design, so "
-            "the run through it cannot be judged (UNKNOWN, not a guessed certificate)")
 
 
 def _reachable(automaton) -> set[str]:
@@ -247,7 +199,7 @@ def check_trajectory(spec, trajectory, *, symbolic: bool = False, synthesize: bo
                                      if name in _reachable(spec.automaton)}
     if blind:
         verdict, outcome, counterexample = UNKNOWN, Outcome((), (), ()), None
-        notes.extend(_no_certificate(name, kind) for name, kind in blind.items())
+        notes.extend(no_certificate(name, kind) for name, kind in blind.items())
     elif symbolic:
         from verify.symbolic import check_symbolic
 

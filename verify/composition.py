@@ -59,9 +59,9 @@ def composition_dot(product) -> str:
 
 def _reachable(product, target: str) -> bool:
     """Syntactic reachability of ``target`` (guards and clocks ignored)."""
-    from automata.graph import to_networkx
-
     import networkx as nx
+
+    from automata.graph import to_networkx
 
     graph = to_networkx(product)
     return target in graph and nx.has_path(graph, product.initial, target)

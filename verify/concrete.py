@@ -253,8 +253,8 @@ def _limits(spec, run, visit_of, departed) -> tuple[list[Counterexample], list[s
     """Actuator limits the run met: violations where the loop left its certificate within
     :data:`AFTERMATH` s after the limit (same visit), else notes. A steering limit met at rest,
     or by a rest mode (``start``, ``stop``: turning the wheels toward the next motion is part of
-    their law, :func:`hybrid.mode_reference.reference_kind`), is a note: the run carries its delay."""
-    from hybrid.mode_reference import reference_kind
+    their law, :func:`hybrid.control.mode_reference.reference_kind`), is a note: the run carries its delay."""
+    from hybrid.control.mode_reference import reference_kind
 
     tracking = {name for name, mode in spec.automaton.modes.items() if reference_kind(mode) == "trajectory"}
     out, notes, reported, noted = [], [], set(), set()
@@ -286,8 +286,14 @@ def _limits(spec, run, visit_of, departed) -> tuple[list[Counterexample], list[s
 def _vacuous(analysis, run) -> list[Counterexample]:
     """No SAFE without the goal: untaken planner events, a run that does not end at rest on the goal,
     Branicky's condition broken."""
-    from hybrid.outcome import (branicky_tolerance, branicky_violations, goal_errors, goal_tolerance,
-                                untaken_events, visits)
+    from hybrid.outcome import (
+        branicky_tolerance,
+        branicky_violations,
+        goal_errors,
+        goal_tolerance,
+        untaken_events,
+        visits,
+    )
 
     spec = analysis.spec
     out = []

@@ -7,7 +7,7 @@ and ``V_i = x_i^T P_i x_i``. At a switch ``i -> j`` at time ``t`` the new error 
 
 where ``Pi`` copies the coordinates the two modes share and ``delta`` collects
 (a) the *reference step*: the difference between the references the two
-controllers track (:func:`hybrid.mode_reference.steps_reference`: ``q0``'s
+controllers track (:func:`hybrid.control.mode_reference.steps_reference`: ``q0``'s
 start line, off the reference, against the trajectory the driving modes
 track; none into ``q4`` at a stop, which follows the trajectory into its rest
 pose), and (b) the coordinates of
@@ -104,10 +104,10 @@ def shared_rows(spec, source: str, target: str) -> list[tuple[int, int | None]]:
     """Per target coordinate: its index and the source coordinate it copies (None: not shared).
 
     A target whose controller may reset its position error on entry (the start line, off the
-    reference: :func:`hybrid.mode_reference.resets_position`) is taken to share only the rate
+    reference: :func:`hybrid.control.mode_reference.resets_position`) is taken to share only the rate
     coordinates (on the reference it tracks the trajectory, and the switch is measured on the run).
     """
-    from hybrid.mode_reference import resets_position
+    from hybrid.control.mode_reference import resets_position
 
     modes = spec.automaton.modes
     src = modes[source].design.state_names
@@ -148,7 +148,7 @@ class TransitionPenalty:
     common_p : bool
         ``c_ij <= 1`` and no new axes: zero penalty unless the reference steps.
     reference_step : bool
-        The switch may step the tracked reference (:func:`hybrid.mode_reference.steps_reference`).
+        The switch may step the tracked reference (:func:`hybrid.control.mode_reference.steps_reference`).
     """
 
     index: int
@@ -178,10 +178,10 @@ def transition_penalties(spec, certs: Mapping[str, Certificate],
     """The static penalty data of every transition of ``spec.automaton`` between certified modes.
 
     ``steps_reference(source_mode, target_mode) -> bool`` says whether a switch may step
-    the tracked reference (default: :func:`hybrid.mode_reference.steps_reference`).
+    the tracked reference (default: :func:`hybrid.control.mode_reference.steps_reference`).
     """
     if steps_reference is None:
-        from hybrid.mode_reference import steps_reference
+        from hybrid.control.mode_reference import steps_reference
     out = []
     modes = spec.automaton.modes
     for tr in spec.automaton.transitions:

@@ -12,14 +12,13 @@ some exit from a mode, ``V_j`` above its value at that mode's entry:
 ``SimulationResult.branicky_ok`` is False), and **spurious** when it breaks
 neither (only the abstraction's bound had not settled).
 
-The simulator is passed in (``simulate=hybrid.simulator.simulate``): the
+The simulator is passed in (``simulate=hybrid.sim.simulator.simulate``): the
 verifier does not import the runtime's simulator (import direction).
 """
 
 from __future__ import annotations
 
 from dataclasses import dataclass
-
 
 __all__ = ["Replay", "replay_counterexample", "reference_change_levels", "LEVEL_RTOL"]
 
@@ -35,7 +34,7 @@ def reference_change_levels(result) -> list[tuple[str, str, float, float]]:
 
     Parameters
     ----------
-    result : hybrid.result.SimulationResult
+    result : hybrid.sim.result.SimulationResult
         Has ``trace`` (``t``, ``V``) and ``switches``.
     """
     return [(s.event, s.source, float(s.time), float(s.lyapunov_before))
@@ -104,7 +103,7 @@ def replay_counterexample(spec, trajectory, counterexample, *, simulate, plant: 
         The plan; retimed with ``counterexample.durations`` when the symbolic check solved them.
     counterexample : verify.result.Counterexample
     simulate : callable
-        ``simulate(spec, plan, plant=...) -> SimulationResult`` (``hybrid.simulator.simulate``).
+        ``simulate(spec, plan, plant=...) -> SimulationResult`` (``hybrid.sim.simulator.simulate``).
     plant : str
         The plant to simulate (default: the nominal kinematic one).
     """

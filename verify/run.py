@@ -86,7 +86,7 @@ def nominal_run(spec, plan, *, plant: str = "kinematic") -> NominalRun:
     Parameters
     ----------
     spec : automata.model.Spec
-    plan : hybrid.trajectory.TrajectoryPlan
+    plan : hybrid.plan.trajectory.TrajectoryPlan
         A timed plan (interval durations take their ``lo``).
     plant : {"kinematic", "dynamic"}
 

@@ -46,7 +46,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from automata.errors import VerificationError
+from verify.errors import VerificationError
 
 __all__ = ["SampledCertificate", "certify_sampled", "held_transition"]
 

@@ -129,7 +129,7 @@ def _requirements(analysis, plans, deadline: float | None = None):
     _OutOfTime
         When ``deadline`` (``time.monotonic()``) passes before the last walk.
     """
-    from verify.check import concrete_outcome
+    from verify.timed import concrete_outcome
 
     reference_events = analysis.spec.automaton.events
     req, lag, outcomes = {}, {}, []
@@ -301,7 +301,7 @@ def check_symbolic(analysis, plan, *, timeout: float = 10.0) -> SymbolicOutcome:
     Parameters
     ----------
     analysis : verify.concrete.Analysis
-    plan : hybrid.trajectory.TrajectoryPlan
+    plan : hybrid.plan.trajectory.TrajectoryPlan
     timeout : float
         Seconds for the whole check (walking the sampled plans, then Spacer); on
         timeout the verdict is UNKNOWN (UNSAFE when a plan walked so far violates).
@@ -315,7 +315,7 @@ def check_symbolic(analysis, plan, *, timeout: float = 10.0) -> SymbolicOutcome:
         note = (f"time limit of {timeout:g} s reached after walking {len(late.walked)} of the "
                 f"{late.total} sampled timed plans; raise --timeout for an answer")
         if not late.walked:
-            from verify.check import concrete_outcome
+            from verify.timed import concrete_outcome
 
             first = plan if plan.is_timed else samples(plan)[0]
             late.walked.append((first, concrete_outcome(analysis, first)[1]))
@@ -376,7 +376,7 @@ def _concretize(analysis, plan, model: Model, notes: list) -> SymbolicOutcome:
     """Solve the durations of a violating run and confirm it with the concrete check."""
     import z3
 
-    from verify.check import concrete_outcome
+    from verify.timed import concrete_outcome
 
     solver = z3.Solver()
     solver.add(model.box, z3.Or(model.violations) if model.violations else z3.BoolVal(False))

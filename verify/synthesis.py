@@ -28,7 +28,8 @@ import math
 import re
 import time
 
-from automata.errors import HybridctlError, VerificationError
+from automata.errors import HybridctlError
+from verify.errors import VerificationError
 from verify.result import Fix
 
 __all__ = ["synthesize_fix", "HORIZON"]
@@ -44,7 +45,7 @@ class _Search:
     """The durations being repaired and the concrete check of each trial."""
 
     def __init__(self, analysis, plan, plant: str, timeout: float | None = None) -> None:
-        from verify.check import concrete_outcome
+        from verify.timed import concrete_outcome
 
         self.analysis, self.plan, self.plant = analysis, plan, plant
         self.timeout = timeout
@@ -190,7 +191,7 @@ def synthesize_fix(analysis, plan, *, plant: str = "kinematic", horizon: float =
     Parameters
     ----------
     analysis : verify.concrete.Analysis
-    plan : hybrid.trajectory.TrajectoryPlan
+    plan : hybrid.plan.trajectory.TrajectoryPlan
         A timed plan (intervals take their ``lo``).
     plant : {"kinematic", "dynamic"}
         The nominal plant of the concrete check.

@@ -23,7 +23,7 @@ import os
 from collections.abc import Callable, Iterator, Sequence
 from typing import Any
 
-from automata.errors import CampaignError
+from hybrid.errors import CampaignError
 
 __all__ = ["execute", "chunked", "EXECUTORS", "default_workers"]
 

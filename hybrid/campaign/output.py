@@ -22,7 +22,7 @@ import json
 import os
 from pathlib import Path
 
-from automata.errors import CampaignError
+from hybrid.errors import CampaignError
 
 __all__ = ["RowWriter", "prepare", "create", "columns", "OUTPUTS", "read_rows"]
 

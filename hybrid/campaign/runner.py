@@ -8,7 +8,7 @@ no shared files. Each worker process loads it once (:func:`_context`, cached
 by the job's token) and then runs chunks of run indices (:func:`run_chunk`).
 
 A row (:data:`METRICS`): ``completed`` (the run ended at rest on the goal with
-every event taken — :meth:`hybrid.result.SimulationResult.summary`), the final
+every event taken — :meth:`hybrid.sim.result.SimulationResult.summary`), the final
 and the largest position error, the error bound after acquisition, Branicky's
 condition and its number of violations, ``max_v_over_l`` (``V_j`` of the
 active mode at the last tick before each planner ``start`` and ``stop``, the
@@ -96,7 +96,7 @@ def _context(job: Job) -> tuple:
     found = _CONTEXTS.get(job.token)
     if found is None:
         from automata import load_spec
-        from hybrid.trajectory import load_trajectory
+        from hybrid.plan.format import load_trajectory
 
         spec = load_spec(job.spec_text)
         for name, gain, lyapunov in job.designs:
@@ -128,7 +128,7 @@ def run_one(job: Job, index: int, *, context=None) -> dict:
     from automata.errors import HybridctlError
     from hybrid.campaign.sampling import run_plan
     from hybrid.campaign.targets import apply
-    from hybrid.simulator import simulate
+    from hybrid.sim.simulator import simulate
 
     spec, plans, levels = context or _context(job)
     campaign = job.campaign
@@ -150,7 +150,7 @@ def run_one(job: Job, index: int, *, context=None) -> dict:
 
 
 def metrics(result, level: float | None) -> dict:
-    """The metric columns (:data:`METRICS` but ``wall_s``) of a :class:`~hybrid.result.SimulationResult`."""
+    """The metric columns (:data:`METRICS` but ``wall_s``) of a :class:`~hybrid.sim.result.SimulationResult`."""
     s = result.summary()
     out = {key: s[key] for key in ("completed", "at_rest", "final_position_error_m", "final_heading_error_rad",
                                    "max_tracking_error_m", "tracking_error_bound_m", "branicky_ok",

@@ -6,7 +6,7 @@ Run ``i`` of a campaign with master seed ``s`` owns the numpy stream
 run is replayed alone, on any executor, in any order. That child spawns two
 streams of its own: the first draws the sampled (uniform, normal) options in
 file order, the second gives the plant's seed (slip and sensor noise,
-:attr:`hybrid.realism.Realism.seed`), a 32-bit integer.
+:attr:`hybrid.plant.realism.Realism.seed`), a 32-bit integer.
 
 Runs are numbered trajectory-major: ``i = (trajectory × levels + level) × runs + repeat``.
 """

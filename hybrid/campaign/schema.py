@@ -25,7 +25,7 @@ with ``sweep: separate`` each grid value alone, the other grid options at the
 spec's values) or one corner; each level runs ``runs`` times on each
 trajectory, every run with the random options drawn from its own stream.
 The options and their ranges are those of :mod:`hybrid.campaign.targets`.
-Every error is a located :class:`~automata.errors.CampaignError`.
+Every error is a located :class:`~hybrid.errors.CampaignError`.
 ``specs/campaign.schema.json`` describes the same format for editors.
 """
 
@@ -39,10 +39,11 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
-from automata.errors import CampaignError, HybridctlError
+from automata.errors import HybridctlError
 from automata.loader import SIMULATION_RANGES
 from automata.model import Spec
 from hybrid.campaign.sampling import Distribution
+from hybrid.errors import CampaignError
 
 __all__ = ["Distribution", "Campaign", "load_campaign", "FORMAT_VERSION"]
 
@@ -213,7 +214,7 @@ class _Reader:
         return value
 
     def campaign(self) -> Campaign:
-        from hybrid.robot_spec import suggest
+        from hybrid.robot.settings import suggest
 
         top = self.doc.data
         if not isinstance(top, dict):
@@ -308,7 +309,7 @@ class _Reader:
 
     def option(self, name: Any, spec, path: str):
         from hybrid.campaign.targets import TARGETS, target
-        from hybrid.robot_spec import suggest
+        from hybrid.robot.settings import suggest
 
         found = target(name, spec) if isinstance(name, str) else None
         if found is None:

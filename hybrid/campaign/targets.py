@@ -5,7 +5,7 @@ A perturbation names one option by a dotted path:
 * ``realism.mass_mismatch`` (greater than −1), ``realism.steering_lag``,
   ``realism.slip``, ``realism.sensor_noise.position``,
   ``realism.sensor_noise.heading`` (non-negative), ``realism.slip_interval``
-  (positive) — the plant's :class:`hybrid.realism.Realism` options, written
+  (positive) — the plant's :class:`hybrid.plant.realism.Realism` options, written
   into the spec's ``simulation.realism`` section;
 * ``limits.steering_rate``, ``limits.wheel_speed``, ``limits.drive_torque``,
   ``limits.wheel_angle_step`` (positive) — the robot's actuator limits
@@ -108,7 +108,7 @@ def apply(spec, plan, values) -> tuple[Any, Any]:
     Parameters
     ----------
     spec : automata.model.Spec
-    plan : hybrid.trajectory.TrajectoryPlan
+    plan : hybrid.plan.trajectory.TrajectoryPlan
     values : mapping of str to float
         Options of :func:`target` (unknown names raise ``KeyError``).
 
@@ -166,14 +166,15 @@ def validate(campaign, spec, plans) -> None:
 
     Each is written into the spec and plans (:func:`apply`) and the run's parts
     are built — realism, robot, supervisor, simulation settings — as
-    :func:`hybrid.simulator.simulate` builds them.
+    :func:`hybrid.sim.simulator.simulate` builds them.
 
     Raises
     ------
     CampaignError
         Located at the campaign's option or corner, with the runtime's message.
     """
-    from automata.errors import CampaignError, HybridctlError
+    from automata.errors import HybridctlError
+    from hybrid.errors import CampaignError
 
     probes = []
     for dist in campaign.perturbations:
@@ -192,9 +193,9 @@ def validate(campaign, spec, plans) -> None:
 
 
 def _build(spec, plan, plant: str | None, duration: float | None) -> None:
-    from hybrid.realism import Realism
-    from hybrid.robot import Robot
-    from hybrid.simulator import simulation_settings
+    from hybrid.plant.realism import Realism
+    from hybrid.robot.model import Robot
+    from hybrid.sim.simulator import simulation_settings
     from hybrid.supervisor import Supervisor
 
     plant_name, _ = simulation_settings(spec, plant=plant, duration=duration)

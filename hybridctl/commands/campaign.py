@@ -60,11 +60,12 @@ def _load(args):
     from pathlib import Path
 
     from automata import load_spec
-    from automata.errors import CampaignError, HybridctlError
+    from automata.errors import HybridctlError
     from hybrid.campaign.runner import make_job
     from hybrid.campaign.schema import load_campaign
     from hybrid.campaign.targets import validate
-    from hybrid.trajectory import load_trajectory
+    from hybrid.errors import CampaignError
+    from hybrid.plan.format import load_trajectory
     from hybridctl.resources import default_spec_path, embedded_campaigns, embedded_trajectories
 
     path = Path(args.campaign)
@@ -131,8 +132,8 @@ class _Bar:
 def _replay(args, campaign, job) -> int:
     import json
 
-    from automata.errors import CampaignError
     from hybrid.campaign.runner import run_one
+    from hybrid.errors import CampaignError
 
     if not 0 <= args.run < campaign.total:
         raise CampaignError(f"expected a run between 0 and {campaign.total - 1}, found {args.run}", where="--run")
@@ -148,7 +149,7 @@ def run(args: argparse.Namespace) -> int:
     import sys
     from pathlib import Path
 
-    from automata.errors import CampaignError
+    from hybrid.errors import CampaignError
 
     if args.plot and importlib.util.find_spec("matplotlib") is None:
         raise CampaignError("--plot needs matplotlib: found it not installed; "

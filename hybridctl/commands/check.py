@@ -13,60 +13,47 @@ from __future__ import annotations
 
 import argparse
 import json
-from pathlib import Path
 
-__all__ = ["configure", "run", "add_spec_argument", "spec_argument"]
+__all__ = ["configure", "run"]
 
 
 def configure(parser: argparse.ArgumentParser) -> None:
     """Add the arguments of ``check`` (no heavy imports)."""
+    from hybridctl.arguments import add_spec_argument
+
     add_spec_argument(parser)
     parser.add_argument("--json", action="store_true", help="print the result as JSON")
-
-
-def add_spec_argument(parser: argparse.ArgumentParser) -> None:
-    """Add the optional positional ``SPEC`` that :func:`spec_argument` loads."""
-    parser.add_argument("spec", nargs="?", metavar="SPEC", help="spec file (default: the embedded default spec)")
-
-
-def spec_argument(value: str | None):
-    """Load the spec named on the command line, or the embedded default one."""
-    from automata.loader import load_spec
-
-    if value is None:
-        from hybridctl.resources import default_spec_path
-
-        return load_spec(default_spec_path())
-    return load_spec(Path(value))
 
 
 def _check_runtime(spec) -> None:
     """Validate what the runtime reads from the spec, with the runtime's own parsers.
 
     The keys of the simulation section, its plant and duration
-    (:func:`hybrid.simulator.simulation_settings`), the robot section (:meth:`hybrid.robot.Robot.from_spec`), the control rate and
+    (:func:`hybrid.sim.simulator.simulation_settings`), the robot section (:meth:`hybrid.robot.model.Robot.from_spec`), the control rate and
     every mode's controller settings (constructing the :class:`~hybrid.supervisor.Supervisor`),
-    the realism options (:meth:`hybrid.realism.Realism.from_spec`), the goal tolerance
-    (:func:`hybrid.result.goal_tolerance`) and the embedded
+    the realism options (:meth:`hybrid.plant.realism.Realism.from_spec`), the goal tolerance
+    (:func:`hybrid.sim.result.goal_tolerance`) and the embedded
     trajectory ``simulation.trajectory`` names (loaded as ``hybridctl simulate`` would).
     """
-    from hybrid.realism import Realism
-    from hybrid.result import branicky_tolerance, goal_tolerance
-    from hybrid.robot import Robot
-    from hybrid.simulator import simulation_settings
+    from hybrid.plant.realism import Realism
+    from hybrid.robot.model import Robot
+    from hybrid.sim.result import branicky_tolerance, goal_tolerance
+    from hybrid.sim.simulator import simulation_settings
     from hybrid.supervisor import Supervisor
-    from hybridctl.commands.simulate import trajectory_argument
+    from hybridctl.arguments import spec_trajectory
 
     simulation_settings(spec)
     Supervisor(spec, robot=Robot.from_spec(spec))
     Realism.from_spec(spec)
     goal_tolerance(spec)
     branicky_tolerance(spec)
-    trajectory_argument(spec, None)
+    spec_trajectory(spec, None)
 
 
 def _validate(value: str | None):
     """Load the spec, force every design and check what the runtime reads; raise on invalid input."""
+    from hybridctl.arguments import spec_argument
+
     spec = spec_argument(value)
     for mode in spec.automaton.modes.values():
         if mode.design is not None:

@@ -1,8 +1,8 @@
 """``hybridctl compare [--spec S ...] [--kinds K,...] [--trajectory T ...] [--plant P] [--out DIR] [--json]``.
 
-Runs several specs and the mode-free baseline kinds (:data:`hybrid.kinds.BASELINES`,
+Runs several specs and the mode-free baseline kinds (:data:`hybrid.control.kinds.BASELINES`,
 each as a single mode on the first spec's robot, limits and simulation,
-:func:`hybrid.baselines.baseline_spec`) over the same trajectories and plant, and
+:func:`hybrid.control.baselines.baseline_spec`) over the same trajectories and plant, and
 prints per trajectory, side by side: the largest tracking error and the largest
 after acquisition (``tracking_error_bound_m``), the RMS tracking error, the time to
 goal (the run's duration when it completed on the goal), the final errors, the
@@ -18,6 +18,7 @@ from __future__ import annotations
 import argparse
 import json
 import math
+from pathlib import Path
 
 __all__ = ["configure", "run", "compare"]
 
@@ -69,13 +70,13 @@ def compare(specs, kinds, trajectories, *, plant: str | None = None) -> dict:
     specs : sequence of automata.model.Spec
         Supervised specs; the first also gives the baselines their robot and settings.
     kinds : sequence of str
-        Baseline kinds (:data:`hybrid.kinds.BASELINES`).
-    trajectories : sequence of hybrid.trajectory.TrajectoryPlan
+        Baseline kinds (:data:`hybrid.control.kinds.BASELINES`).
+    trajectories : sequence of hybrid.plan.trajectory.TrajectoryPlan
     plant : str, optional
         The plant of every run (default: the first spec's ``simulation.plant``).
     """
-    from hybrid.baselines import baseline_spec
-    from hybrid.simulator import simulate
+    from hybrid.control.baselines import baseline_spec
+    from hybrid.sim.simulator import simulate
 
     plant = plant or specs[0].simulation.get("plant", "kinematic")
     entries = [(spec.name, "supervised", spec) for spec in specs]
@@ -162,9 +163,9 @@ def run(args: argparse.Namespace) -> int:
     from pathlib import Path
 
     from automata.errors import HybridctlError
-    from hybrid.kinds import BASELINES
-    from hybrid.trajectory import load_trajectory
-    from hybridctl.commands.check import spec_argument
+    from hybrid.control.kinds import BASELINES
+    from hybrid.plan.format import load_trajectory
+    from hybridctl.arguments import spec_argument
     from hybridctl.resources import embedded_trajectories, trajectory_argument
 
     specs = [spec_argument(value) for value in (args.spec or [None])]

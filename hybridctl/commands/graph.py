@@ -13,7 +13,7 @@ __all__ = ["configure", "run", "write_atomically"]
 
 def configure(parser: argparse.ArgumentParser) -> None:
     """Add the arguments of ``graph`` (no heavy imports)."""
-    from hybridctl.commands.check import add_spec_argument
+    from hybridctl.arguments import add_spec_argument
 
     add_spec_argument(parser)
     parser.add_argument("--format", choices=("dot", "json"), default="dot", help="output format (default: dot)")
@@ -51,7 +51,7 @@ def run(args: argparse.Namespace) -> int:
     """Run ``graph``; return the exit status."""
     from automata.errors import SpecError
     from automata.graph import to_dot, to_json
-    from hybridctl.commands.check import spec_argument
+    from hybridctl.arguments import spec_argument
 
     spec = spec_argument(args.spec)
     automaton = spec.planner if args.planner else spec.automaton

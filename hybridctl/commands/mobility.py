@@ -1,11 +1,11 @@
 """``hybridctl mobility WHEELSET [--json]``: seed 000's degrees of a wheel set.
 
 ``WHEELSET`` is a wheel-set YAML file (``specs/wheelsets/*.yaml``, format in
-:mod:`hybrid.wheels`) or the name of an embedded one (``tricycle``,
+:mod:`hybrid.robot.wheels`) or the name of an embedded one (``tricycle``,
 ``differential``, ...). Prints the degree of mobility ``delta_m = 3 - rank C1*``,
 of steerability ``delta_s = rank C1s`` and of maneuverability
 ``delta_M = delta_m + delta_s``, at the wheel angles the file gives, else at a
-generic configuration in which the robot can move (:meth:`hybrid.wheels.WheelSet.degrees`).
+generic configuration in which the robot can move (:meth:`hybrid.robot.wheels.WheelSet.degrees`).
 
 Exit status: 0, 2 bad input (located message on stderr).
 """
@@ -57,7 +57,7 @@ def _report(wheels, degrees, source: str) -> dict:
 
 def run(args: argparse.Namespace) -> int:
     """Run ``mobility``; return the exit status."""
-    from hybrid.wheels import load_wheelset
+    from hybrid.robot.wheels import load_wheelset
 
     path = wheelset_argument(args.wheelset)
     wheels = load_wheelset(path)

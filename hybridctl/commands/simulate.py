@@ -26,7 +26,7 @@ from __future__ import annotations
 import argparse
 import importlib.util
 
-__all__ = ["configure", "run", "trajectory_argument", "OUTPUTS"]
+__all__ = ["configure", "run", "OUTPUTS"]
 
 FORMATS = ("png", "svg")
 #: The files ``--out DIR`` may hold: a directory holding anything else is never replaced.
@@ -35,11 +35,11 @@ OUTPUTS = frozenset({"trace.csv", "summary.json"} | {f"{stem}.{fmt}" for stem in
 
 def configure(parser: argparse.ArgumentParser) -> None:
     """Add the arguments of ``simulate`` (no heavy imports)."""
-    from hybridctl.commands.check import add_spec_argument
+    from hybridctl.arguments import add_spec_argument
 
     add_spec_argument(parser)
     parser.add_argument("--trajectory", metavar="FILE",
-                        help="trajectory file (default: the embedded one named by simulation.trajectory)")
+                        help="trajectory file or embedded name (default: the embedded one named by simulation.trajectory)")
     parser.add_argument("--out", metavar="DIR", help="write trace.csv, summary.json (and figures) into DIR")
     parser.add_argument("--plot", action="store_true", help="also draw the figures (needs --out)")
     parser.add_argument("--format", choices=FORMATS, default="png", help="figure format (default png)")
@@ -48,25 +48,6 @@ def configure(parser: argparse.ArgumentParser) -> None:
                         help="plant model (default: simulation.plant of the spec)")
     parser.add_argument("--seed", type=int, metavar="N", help="seed of sensor noise and slip")
     parser.add_argument("--duration", type=float, metavar="S", help="upper bound of simulated time (s)")
-
-
-def trajectory_argument(spec, value: str | None):
-    """Load the trajectory file ``value``, or the embedded one the spec's ``simulation.trajectory`` names."""
-    from hybrid.trajectory import load_trajectory
-
-    if value is not None:
-        from pathlib import Path
-
-        return load_trajectory(Path(value))
-    from automata.errors import SpecError
-    from hybridctl.resources import embedded_trajectories
-
-    name = spec.simulation.get("trajectory", "default")
-    known = embedded_trajectories()
-    if name not in known:
-        raise SpecError(f"found no embedded trajectory {name!r}; expected one of {sorted(known)} "
-                        "(or pass --trajectory FILE)", where=spec.where("simulation.trajectory"))
-    return load_trajectory(known[name])
 
 
 def _target(out: str):
@@ -81,7 +62,7 @@ def _target(out: str):
     import os
     from pathlib import Path
 
-    from automata.errors import SimulationError
+    from hybrid.errors import SimulationError
 
     if not out:
         raise SimulationError("expected a directory name, found an empty one", where="--out")
@@ -202,7 +183,7 @@ def _write(result, target, before, *, plot: bool, fmt: str, robot) -> None:
     import tempfile
     from pathlib import Path
 
-    from automata.errors import SimulationError
+    from hybrid.errors import SimulationError
 
     parent = target.parent
     with _Signals() as signals:
@@ -219,7 +200,7 @@ def _write(result, target, before, *, plot: bool, fmt: str, robot) -> None:
             result.to_csv(staging / "trace.csv")
             (staging / "summary.json").write_text(result.to_json() + "\n", encoding="utf-8")
             if plot:
-                from hybrid.plotting import plot_result
+                from hybrid.sim.plotting import plot_result
 
                 plot_result(result, staging, fmt=fmt, robot=robot)
             signals.critical = True
@@ -249,7 +230,7 @@ def _swap(staging, target, before) -> None:
     import tempfile
     from pathlib import Path
 
-    from automata.errors import SimulationError
+    from hybrid.errors import SimulationError
 
     def refuse(why: str) -> SimulationError:
         return SimulationError(f"not replacing {str(target)!r}: {why}; the run's output was not written "
@@ -301,10 +282,10 @@ def _snapshot_entry(path):
 
 def run(args: argparse.Namespace) -> int:
     """Run ``simulate``; return the exit status."""
-    from automata.errors import SimulationError
-    from hybrid.robot import Robot
-    from hybrid.simulator import simulate
-    from hybridctl.commands.check import spec_argument
+    from hybrid.errors import SimulationError
+    from hybrid.robot.model import Robot
+    from hybrid.sim.simulator import simulate
+    from hybridctl.arguments import spec_argument, spec_trajectory
 
     if args.plot and not args.out:
         raise SimulationError("found --plot without --out; expected --out DIR to write the figures into", where="--plot")
@@ -313,7 +294,7 @@ def run(args: argparse.Namespace) -> int:
                               "expected it installed, with: python3 -m pip install 'hybridctl[plot]'", where="--plot")
     target, before = (None, None) if args.out is None else _target(args.out)
     spec = spec_argument(args.spec)
-    plan = trajectory_argument(spec, args.trajectory)
+    plan = spec_trajectory(spec, args.trajectory)
     from verify.cache import fill_cache
 
     # checked K and P from the cache or the shipped table (else designed now, and cached):

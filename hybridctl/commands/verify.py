@@ -71,7 +71,7 @@ def _composition_path(target: str):
     """The ``--composition`` file, checked before the verification runs."""
     from pathlib import Path
 
-    from automata.errors import VerificationError
+    from verify.errors import VerificationError
 
     path = Path(target)
     if path.suffix not in (".json", ".dot"):
@@ -88,8 +88,9 @@ def _composition_path(target: str):
 def _export(spec, trajectory, path) -> None:
     """Write the composition, with each mode's constants from this trajectory's worst activation."""
     from hybridctl.commands.graph import write_atomically
-    from verify.check import analysis_for, concrete_outcome, load_inputs
+    from verify.check import analysis_for, load_inputs
     from verify.composition import composition, composition_dot, composition_json, worst_abstractions
+    from verify.timed import concrete_outcome
 
     spec, plan = load_inputs(spec, trajectory)
     analysis = analysis_for(spec)
@@ -108,7 +109,7 @@ def run(args: argparse.Namespace) -> int:
     if is_batch(values):
         return run_batch(args, values)
     args.trajectory = values[0]
-    from hybridctl.commands.check import spec_argument
+    from hybridctl.arguments import spec_argument
     from hybridctl.resources import trajectory_argument
     from verify.check import check_trajectory
 
@@ -118,7 +119,7 @@ def run(args: argparse.Namespace) -> int:
                               synthesize=not args.no_fix, timeout=args.timeout, plant=args.plant,
                               **({} if args.max_ticks is None else {"max_ticks": args.max_ticks}))
     if args.replay and result.counterexample is not None:
-        from hybrid.simulator import simulate
+        from hybrid.sim.simulator import simulate
         from verify.replay import replay_counterexample
 
         result = dataclasses.replace(result, replay=replay_counterexample(

@@ -1,0 +1,329 @@
+"""The supervisor's inputs: what it measures of the robot and what it reads of the plan.
+
+Two frozen records, both plain numbers:
+
+* :class:`Measurement` — the robot's pose, wheel plane angles and body twist,
+  plus the valuation of the spec's variables that the guards read
+  (``beta1..beta4``, ``eta12``, ``eta34``, ``speed``, ``heading_error``,
+  ``beta_spread``). Built by :func:`measure` from a plant state.
+* :class:`ReferenceSample` — the reference at one tick: pose, velocity and
+  acceleration (field frame), the planner events raised since the previous
+  tick, and the rest/start poses the rest controllers need. Built by
+  :class:`ReferenceSampler` from a trajectory reference.
+
+Conventions (docs/runtime.md): a wheel plane angle is defined modulo π, so the
+guards see ``beta_i`` wrapped to (−π/2, π/2] — ``abs(beta_i) >= B`` then means
+"wheel i is near cross driving" whatever representative the plant carries.
+"""
+
+from __future__ import annotations
+
+import math
+from bisect import bisect_right
+from collections.abc import Mapping
+from functools import cached_property
+
+import numpy as np
+
+from hybrid.records import FloatVector, FrozenRecord
+from hybrid.robot import kinematics as kin
+
+__all__ = ["Measurement", "ReferenceSample", "ReferenceSampler", "measure", "wrap_pi",
+           "wrap_half_pi", "beta_spread"]
+
+_TINY = 1e-9
+_NO_EVENTS: frozenset[str] = frozenset()
+_TWO_PI = 2.0 * math.pi
+_HALF_PI = 0.5 * math.pi
+
+
+def wrap_pi(angle):
+    """Wrap an angle to (−π, π] (a float, or an array elementwise)."""
+    wrapped = angle % _TWO_PI
+    if isinstance(wrapped, float):
+        return wrapped - _TWO_PI if wrapped > math.pi else wrapped
+    return np.where(wrapped > math.pi, wrapped - _TWO_PI, wrapped)
+
+
+def wrap_half_pi(angle):
+    """Wrap a wheel plane angle (defined modulo π) to (−π/2, π/2] (a float, or an array elementwise)."""
+    wrapped = angle % math.pi
+    if isinstance(wrapped, float):
+        return wrapped - math.pi if wrapped > _HALF_PI else wrapped
+    return np.where(wrapped > _HALF_PI, wrapped - math.pi, wrapped)
+
+
+def beta_spread(beta):
+    """Largest pairwise difference of wheel plane angles modulo π, in [0, π/2].
+
+    ``beta`` is one set of angles, or an array of shape (n, w): then the spread of each row.
+    """
+    if isinstance(beta, np.ndarray) and beta.ndim == 2:
+        m = beta % math.pi
+        out = np.zeros(len(beta))
+        for i in range(m.shape[1]):
+            for j in range(i + 1, m.shape[1]):
+                d = np.abs(m[:, i] - m[:, j])
+                out = np.maximum(out, np.where(d > _HALF_PI, math.pi - d, d))
+        return out
+    w = [float(b) % math.pi for b in beta]
+    if len(w) == 4:                                    # the 4WS robot (the tick's case)
+        return _spread4(*w)
+    worst = 0.0
+    for i, wi in enumerate(w):
+        for wj in w[i + 1:]:
+            d = abs(wi - wj)
+            if d > _HALF_PI:
+                d = math.pi - d
+            if d > worst:
+                worst = d
+    return worst
+
+
+def _spread4(a: float, b: float, c: float, d: float) -> float:
+    """:func:`beta_spread` of four angles already reduced modulo π: the six pairs unrolled."""
+    worst = 0.0
+    for e in (abs(a - b), abs(a - c), abs(a - d), abs(b - c), abs(b - d), abs(c - d)):
+        if e > _HALF_PI:
+            e = math.pi - e
+        if e > worst:
+            worst = e
+    return worst
+
+
+class Measurement(FrozenRecord):
+    """What the supervisor measures at one tick (frozen).
+
+    Parameters
+    ----------
+    pose : ndarray, shape (3,)
+        ``(X, Y, theta)`` in the field frame.
+    beta : ndarray, shape (4,)
+        Wheel plane angles as the plant carries them (not wrapped).
+    twist : ndarray, shape (3,)
+        Body twist ``(vx, vy, omega)`` in the vehicle frame.
+    variables : mapping of str to float
+        The valuation the guards read.
+
+    A measurement built from floats (:meth:`of_values`, as :func:`measure`
+    does) builds the three arrays when first read.
+    """
+
+    _fields = ("pose", "beta", "twist", "variables")
+    pose = FloatVector()
+    beta = FloatVector()
+    twist = FloatVector()
+
+    def __init__(self, pose, beta, twist, variables: Mapping[str, float]) -> None:
+        d = self.__dict__
+        d["pose"], d["beta"], d["twist"], d["variables"] = pose, beta, twist, variables
+
+    @classmethod
+    def of_values(cls, values, variables: Mapping[str, float]) -> Measurement:
+        """A measurement from the 10 floats of :attr:`values` and the guard valuation."""
+        out = cls.__new__(cls)
+        d = out.__dict__
+        d["values"], d["_pose"], d["_beta"], d["_twist"] = values, values[0:3], values[3:7], values[7:10]
+        d["variables"] = variables
+        return out
+
+    @cached_property
+    def values(self) -> tuple[float, ...]:
+        """The measured state as 10 floats ``(X, Y, theta, beta1..beta4, vx, vy, omega)`` (read by the tick)."""
+        return (*kin.as_floats(self.pose), *kin.as_floats(self.beta), *kin.as_floats(self.twist))
+
+    @property
+    def velocity(self) -> np.ndarray:
+        """Field-frame posture rate ``xi_dot = R(theta)^T twist``."""
+        v = self.values
+        c, s = math.cos(v[2]), math.sin(v[2])
+        return np.array([c * v[7] - s * v[8], s * v[7] + c * v[8], v[9]])
+
+
+class ReferenceSample(FrozenRecord):
+    """The reference at one tick (frozen).
+
+    Parameters
+    ----------
+    pose, velocity, acceleration : ndarray, shape (3,)
+        ``xi_ref``, ``xi_dot_ref``, ``xi_ddot_ref`` (field frame). A sample
+        built from floats (:meth:`of_values`, as :class:`ReferenceSampler`
+        does) builds these arrays when first read.
+    events : frozenset of str
+        Planner events raised since the previous tick (``start``, ``stop``).
+    rest_pose : ndarray, shape (3,)
+        Where the reference next comes to rest (the waypoint of the current
+        or next stop).
+    start_pose : ndarray or None
+        Where the reference is when it next starts moving, or started moving
+        if the planner has raised no event since (None: no further start).
+    start_direction : ndarray or None
+        Unit field-frame direction of the reference's first motion after that
+        start.
+    start_time : float or None
+        When that start happens (s; None: no further start).
+    """
+
+    _fields = ("pose", "velocity", "acceleration", "events", "rest_pose", "start_pose", "start_direction",
+               "start_time")
+    pose = FloatVector()
+    velocity = FloatVector()
+    acceleration = FloatVector()
+
+    def __init__(self, pose, velocity, acceleration, events: frozenset[str] = frozenset(), rest_pose=None,
+                 start_pose=None, start_direction=None, start_time: float | None = None) -> None:
+        d = self.__dict__
+        d["pose"], d["velocity"], d["acceleration"] = pose, velocity, acceleration
+        d["events"], d["rest_pose"], d["start_pose"], d["start_direction"] = (events, rest_pose, start_pose,
+                                                                              start_direction)
+        d["start_time"] = start_time
+
+    @classmethod
+    def of_values(cls, values, events: frozenset[str] = frozenset(), rest_pose=None, start_pose=None,
+                  start_direction=None, start_time: float | None = None) -> ReferenceSample:
+        """A sample from the 9 floats of :attr:`values` (its arrays are built when first read)."""
+        out = cls.__new__(cls)
+        d = out.__dict__
+        d["values"], d["_pose"], d["_velocity"], d["_acceleration"] = values, values[0:3], values[3:6], values[6:9]
+        d["events"], d["rest_pose"], d["start_pose"], d["start_direction"] = (events, rest_pose, start_pose,
+                                                                              start_direction)
+        d["start_time"] = start_time
+        return out
+
+    @cached_property
+    def values(self) -> tuple[float, ...]:
+        """``pose``, ``velocity``, ``acceleration`` as 9 floats (read by the tick)."""
+        return (*kin.as_floats(self.pose), *kin.as_floats(self.velocity), *kin.as_floats(self.acceleration))
+
+    @classmethod
+    def at_rest(cls, pose) -> ReferenceSample:
+        """A reference holding ``pose`` (for embedding and tests)."""
+        p = np.asarray(pose, dtype=float)
+        return cls(p, np.zeros(3), np.zeros(3), frozenset(), p, None, None)
+
+
+class ReferenceSampler:
+    """Samples a trajectory reference tick by tick.
+
+    Parameters
+    ----------
+    reference : object
+        Has ``pose(t)``, ``velocity(t)``, ``acceleration(t)`` (field-frame
+        (3,) arrays; or all three at once from ``state(t)``, or as 9 floats
+        from ``values(t)``, as :class:`hybrid.plan.reference.Reference`), ``events``
+        (tuple of ``(time, name)``) and ``duration``.
+    lookahead : float
+        Horizon (s) over which the first motion after a start is measured.
+    period : float, optional
+        The control period ``T`` over which each command is held. Given, a
+        sample's ``acceleration`` is the reference's acceleration at the
+        middle of the hold, ``xi_ddot_ref(t + T / 2)``: the mean of the
+        acceleration over the hold up to ``T^2 |d^2 xi_ddot_ref / dt^2| / 24``
+        (the held ``xi_ddot_ref(t)`` lags a changing acceleration by about
+        ``T |xi_dddot_ref| / 2``). A jump of the reference's velocity (the yaw
+        rate of a tangent heading where a cubic path's curvature steps) is
+        not an acceleration: the velocity difference over the hold would ask
+        for it in one tick, beyond any steering rate. Without ``period``, the
+        acceleration at ``t``.
+    """
+
+    def __init__(self, reference, *, lookahead: float = 1.0, period: float | None = None) -> None:
+        self.reference = reference
+        self.period = None if period is None else float(period)
+        self.events = tuple(sorted((float(t), str(e)) for t, e in reference.events))
+        self.duration = float(reference.duration)
+        starts = [t for t, e in self.events if e == "start"]
+        self._starts = starts
+        self._start_poses = [np.asarray(reference.pose(t), dtype=float) for t in starts]
+        self._start_dirs = [self._direction(t, lookahead) for t in starts]
+        # a start stays "the next start" until the planner's following event
+        self._start_until = [min([te for te, _ in self.events if te > ts + _TINY] + [self.duration])
+                             for ts in starts]
+        self._end_pose = np.asarray(reference.pose(self.duration), dtype=float)
+        self._event_times = [te for te, _ in self.events]
+        self._values = callable(getattr(reference, "values", None))
+
+    def _direction(self, t_start: float, lookahead: float) -> np.ndarray | None:
+        later = [t for t, _ in self.events if t > t_start + _TINY]
+        horizon = min([lookahead] + [t - t_start for t in later[:1]])
+        p0 = np.asarray(self.reference.pose(t_start), dtype=float)
+        p1 = np.asarray(self.reference.pose(min(t_start + horizon, self.duration)), dtype=float)
+        d = p1[:2] - p0[:2]
+        norm = float(np.hypot(d[0], d[1]))
+        return d / norm if norm > _TINY else None
+
+    def sample(self, t: float, t_prev: float | None) -> ReferenceSample:
+        """The reference at ``t``; events in ``(t_prev, t]`` (all ``<= t`` when ``t_prev`` is None)."""
+        hi = bisect_right(self._event_times, t + _TINY)
+        lo = 0 if t_prev is None else bisect_right(self._event_times, t_prev + _TINY)
+        raised = frozenset(e for _, e in self.events[lo:hi]) if hi > lo else _NO_EVENTS
+        k = bisect_right(self._start_until, t + _TINY)
+        if k >= len(self._starts):
+            rest, start_pose, start_dir, start_time = self._end_pose, None, None, None
+        else:
+            rest, start_pose, start_dir = self._start_poses[k], self._start_poses[k], self._start_dirs[k]
+            start_time = self._starts[k]
+        tc = min(max(t, 0.0), self.duration)
+        ref = self.reference
+        if self._values:
+            values = ref.values(tc)
+            if self.period is not None:
+                values = (*values[0:6], *self._mean_acceleration(t))
+            return ReferenceSample.of_values(values, raised, rest, start_pose, start_dir, start_time)
+        if hasattr(ref, "state"):
+            pose, velocity, acceleration = ref.state(tc)
+        else:
+            pose, velocity, acceleration = ref.pose(tc), ref.velocity(tc), ref.acceleration(tc)
+        if self.period is not None:
+            acceleration = np.array(self._mean_acceleration(t))
+        return ReferenceSample(pose, velocity, acceleration, raised, rest, start_pose, start_dir, start_time)
+
+    def _mean_acceleration(self, t: float) -> tuple[float, float, float]:
+        """``xi_ddot_ref(t + T / 2)`` (3 floats)."""
+        ref = self.reference
+        tm = min(max(t + 0.5 * self.period, 0.0), self.duration)
+        return tuple(ref.values(tm)[6:9]) if self._values else kin.as_floats(ref.acceleration(tm))
+
+
+def _eta(xs, ys, i: int, j: int, b_first: float, b_second: float, twist) -> float:
+    sigma = kin.sigma_terms(b_first, b_second, (xs[i], ys[i]), (xs[j], ys[j]), derivative=False)[0]
+    norm2 = sigma[0] * sigma[0] + sigma[1] * sigma[1] + sigma[2] * sigma[2]
+    if norm2 <= _TINY:
+        return 0.0
+    return (twist[0] * sigma[0] + twist[1] * sigma[1] + twist[2] * sigma[2]) / norm2
+
+
+def measure(state, reference: ReferenceSample, robot) -> Measurement:
+    """The supervisor's measurement of a plant state.
+
+    Parameters
+    ----------
+    state : array_like, shape (10,)
+        ``[X, Y, theta, beta1..beta4, vx, vy, omega]`` (twist in the vehicle frame).
+    reference : ReferenceSample
+        For ``heading_error``.
+    robot : hybrid.robot.model.Robot
+        For ``Sigma`` of the two wheel pairs.
+
+    Returns
+    -------
+    Measurement
+    """
+    if isinstance(state, np.ndarray) and state.dtype == np.float64:
+        values = state.tolist()
+    else:
+        values = np.asarray(state, dtype=float).tolist()
+    b1, b2, b3, b4 = values[3:7]
+    w = values[7:10]
+    xs, ys = robot.xs, robot.ys
+    m1, m2, m3, m4 = b1 % math.pi, b2 % math.pi, b3 % math.pi, b4 % math.pi     # wrap_half_pi, inlined
+    variables = {
+        "beta1": m1 - math.pi if m1 > _HALF_PI else m1, "beta2": m2 - math.pi if m2 > _HALF_PI else m2,
+        "beta3": m3 - math.pi if m3 > _HALF_PI else m3, "beta4": m4 - math.pi if m4 > _HALF_PI else m4,
+        "eta12": _eta(xs, ys, 0, 1, b1, b2, w),
+        "eta34": _eta(xs, ys, 2, 3, b3, b4, w),
+        "speed": math.hypot(w[0], w[1]),
+        "heading_error": wrap_pi(reference.values[2] - values[2]),
+        "beta_spread": _spread4(m1, m2, m3, m4),
+    }
+    return Measurement.of_values(values, variables)

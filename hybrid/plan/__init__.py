@@ -1,0 +1,1 @@
+"""Trajectory plans: waypoints and phases, the file format, spline paths, the time-parametrized reference."""

@@ -1,0 +1,229 @@
+"""The smooth reference ξ_ref(t) = (x, y, θ) of a timed trajectory plan, field frame.
+
+Each driving segment has a path ``P(u)`` in arc length ``u``
+(:mod:`hybrid.plan.path`) and a time law ``u(t)`` built in two layers:
+
+* a *cruise* law ``U(τ)``: per leg a quintic Hermite polynomial in the
+  virtual time ``τ`` through the waypoints' knots, with the leg's mean rate
+  as node speed at the ends and the mean of the two adjacent rates (capped at
+  twice the smaller, which keeps ``U`` monotone) between legs, zero ``U''`` at
+  every node;
+* a *warp* ``τ(t) = ∫ r``: the rate ``r`` rises from 0 to 1 over the startup
+  phase and falls back to 0 over the stop phase by the smootherstep
+  ``6s⁵ − 15s⁴ + 10s³``.
+
+``u(t) = U(τ(t))`` is C² (speed C¹, starting and ending with zero speed and
+acceleration), so the reference and its first two derivatives are
+continuous; the waypoint knots are met at the scheduled arrival times. At
+rests (and before t = 0, after the end) the reference holds its pose.
+"""
+
+from __future__ import annotations
+
+import math
+from bisect import bisect_right
+from dataclasses import dataclass
+from typing import TYPE_CHECKING
+
+import numpy as np
+
+from hybrid.errors import TrajectoryError
+from hybrid.plan.path import SegmentPath, quintic
+
+if TYPE_CHECKING:                  # a plan builds its reference (TrajectoryPlan.reference), not the reverse
+    from hybrid.plan.trajectory import Phase, TrajectoryPlan
+
+__all__ = ["Reference", "smootherstep"]
+
+_H5 = (0.0, 0.0, 0.0, 10.0, -15.0, 6.0)      # quintic Hermite basis: position
+_H0 = (0.0, 1.0, 0.0, -6.0, 8.0, -3.0)       # unit slope at the start
+_H1 = (0.0, 0.0, 0.0, -4.0, 7.0, -3.0)       # unit slope at the end
+
+
+def smootherstep(x: float) -> tuple[float, float, float]:
+    """``S(x) = 6x⁵ − 15x⁴ + 10x³`` on [0, 1]: its integral from 0, value, derivative."""
+    x2 = x * x
+    return (x2 * x2 * (2.5 - 3.0 * x + x2), x2 * x * (10.0 - 15.0 * x + 6.0 * x2),
+            30.0 * x2 * (1.0 - x) ** 2)
+
+
+@dataclass(frozen=True)
+class _Segment:
+    """The time law of one driving segment."""
+
+    t0: float                       # start of motion
+    duration: float
+    startup: float
+    stop: float
+    path: SegmentPath
+    taus: tuple[float, ...]          # virtual time at each knot
+    cruise: tuple[tuple[float, ...], ...]   # per leg: U(σ) coefficients, σ = (τ − τ_k)/Δτ_k
+
+    def warp(self, s: float) -> tuple[float, float, float]:
+        """τ, τ̇, τ̈ at local time ``s`` in [0, duration]."""
+        ts, td, total = self.startup, self.stop, self.duration
+        if s < ts:
+            i, r, dr = smootherstep(s / ts)
+            return ts * i, r, dr / ts
+        if s > total - td:
+            i, r, dr = smootherstep((total - s) / td)
+            return total - 0.5 * ts - 0.5 * td - td * i, r, -dr / td
+        return s - 0.5 * ts, 1.0, 0.0
+
+
+def _build_segment(t0: float, path: SegmentPath, leg_times: list[float], startup: float,
+                   stop: float) -> _Segment:
+    total = float(sum(leg_times))
+    probe = _Segment(t0, total, startup, stop, path, (), ())
+    arrivals = np.concatenate([[0.0], np.cumsum(leg_times)])
+    taus = [probe.warp(min(float(s), total))[0] for s in arrivals]
+    knots = path.knots
+    rates = [(knots[k + 1] - knots[k]) / (taus[k + 1] - taus[k]) for k in range(len(leg_times))]
+    nodes = [rates[0]] + [min(0.5 * (a + b), 2.0 * min(a, b)) for a, b in zip(rates, rates[1:])]
+    nodes.append(rates[-1])
+    cruise = []
+    for k in range(len(leg_times)):
+        width = taus[k + 1] - taus[k]
+        du = knots[k + 1] - knots[k]
+        cruise.append(tuple(knots[k] * (i == 0) + du * h5 + width * nodes[k] * h0
+                            + width * nodes[k + 1] * h1
+                            for i, (h5, h0, h1) in enumerate(zip(_H5, _H0, _H1))))
+    return _Segment(t0, total, startup, stop, path, tuple(taus), tuple(cruise))
+
+
+class Reference:
+    """ξ_ref(t), ξ̇_ref(t), ξ̈_ref(t) of a timed plan, in the field frame.
+
+    Parameters
+    ----------
+    plan : TrajectoryPlan
+        A timed plan (``plan.is_timed``); use ``plan.reference(choose)`` for
+        plans with interval durations.
+
+    Attributes
+    ----------
+    plan : TrajectoryPlan
+    events : tuple of (float, str)
+        Planner events ``start``, ``cruise``, ``stop`` with their times.
+    duration : float
+        End of the last rest; afterwards the reference holds the final pose.
+    arrivals : tuple of float
+        Scheduled arrival time at each waypoint.
+
+    Examples
+    --------
+    >>> from hybrid.plan.format import load_trajectory
+    >>> ref = load_trajectory("hybridctl_trajectory: 1\\nwaypoints: [{x: 0, y: 0}, {x: 3, y: 0, speed: 0.5}]\\n").reference()
+    >>> ref.duration, ref.pose(ref.duration).round(6).tolist()
+    (8.0, [3.0, 0.0, 0.0])
+    """
+
+    def __init__(self, plan: TrajectoryPlan) -> None:
+        if not plan.is_timed:
+            raise ValueError("Reference needs a timed plan; use plan.reference(choose) or "
+                             "plan.with_durations(...)")
+        self.plan = plan
+        startup, stop = plan.startup.lo, plan.stop.lo
+        t = plan.rest(0).lo
+        segments, arrivals = [], [0.0]
+        for number, (first, last) in enumerate(plan.segments):
+            leg_times = [plan.leg_duration(j).lo for j in range(first, last)]
+            try:
+                segment = _build_segment(t, plan.paths[number], leg_times, startup, stop)
+            except (ZeroDivisionError, OverflowError, ValueError, FloatingPointError) as exc:
+                raise TrajectoryError(f"cannot time the segment waypoints[{first}]..[{last}]: found "
+                                      f"{type(exc).__name__} ({exc}) from leg times {min(leg_times):.3g}.."
+                                      f"{max(leg_times):.3g} s; expected legs that last long enough to "
+                                      "be told apart", where=plan.where(f"waypoints[{first}]")) from None
+            segments.append(segment)
+            arrivals.extend(t + float(s) for s in np.cumsum(leg_times))
+            t += segment.duration + plan.rest(last).lo
+        self._segments = tuple(segments)
+        self._starts = tuple(s.t0 for s in segments)
+        self.arrivals = tuple(arrivals)
+        self.duration = t
+        self.events = plan.events()
+        timed = plan.schedule()
+        self._phase_times = tuple(s for s, _ in timed)
+        self._phases = tuple(p for _, p in timed)
+        self._holds = tuple(self._hold(s, s.path.length) for s in segments)
+        self._first = self._hold(segments[0], 0.0)
+        self._stops = tuple(np.array([plan.waypoints[last].x, plan.waypoints[last].y, hold[2]])
+                            for (_, last), hold in zip(plan.segments, self._holds))
+        self._cache_t = math.nan
+        self._cache = self._first
+
+    @staticmethod
+    def _hold(segment: _Segment, u: float) -> tuple[float, ...]:
+        x, y, th = segment.path.evaluate(u)[:3]
+        return (x, y, th, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
+
+    def _evaluate(self, t: float) -> tuple[float, ...]:
+        if t == self._cache_t:
+            return self._cache
+        i = bisect_right(self._starts, t) - 1
+        if i < 0:
+            out = self._first
+        else:
+            seg = self._segments[i]
+            s = t - seg.t0
+            if s >= seg.duration:
+                out = self._holds[i]
+            else:
+                tau, dtau, ddtau = seg.warp(s)
+                taus = seg.taus
+                k = min(bisect_right(taus, tau) - 1, len(seg.cruise) - 1)
+                width = taus[k + 1] - taus[k]
+                big_u, d1, d2, _ = quintic(seg.cruise[k], (tau - taus[k]) / width)
+                d1 /= width
+                d2 /= width * width
+                du = d1 * dtau
+                ddu = d2 * dtau * dtau + d1 * ddtau
+                x, y, th, dx, dy, dth, ddx, ddy, ddth = seg.path.evaluate(big_u)
+                du2 = du * du
+                out = (x, y, th, dx * du, dy * du, dth * du,
+                       ddx * du2 + dx * ddu, ddy * du2 + dy * ddu, ddth * du2 + dth * ddu)
+        self._cache_t, self._cache = t, out
+        return out
+
+    def pose(self, t: float) -> np.ndarray:
+        """ξ_ref(t) = (x, y, θ): m, m, rad (θ unwrapped: continuous in t)."""
+        return np.array(self._evaluate(t)[0:3])
+
+    def velocity(self, t: float) -> np.ndarray:
+        """ξ̇_ref(t): m/s, m/s, rad/s."""
+        return np.array(self._evaluate(t)[3:6])
+
+    def acceleration(self, t: float) -> np.ndarray:
+        """ξ̈_ref(t): m/s², m/s², rad/s²."""
+        return np.array(self._evaluate(t)[6:9])
+
+    def state(self, t: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """``(pose, velocity, acceleration)`` at ``t`` in one evaluation."""
+        out = self._evaluate(t)
+        return np.array(out[0:3]), np.array(out[3:6]), np.array(out[6:9])
+
+    def values(self, t: float) -> tuple[float, ...]:
+        """:meth:`state` at ``t`` as 9 floats ``(x, y, theta, x_dot, y_dot, theta_dot, x_ddot, y_ddot,
+        theta_ddot)`` (no arrays: the simulator's tick reads these)."""
+        return self._evaluate(t)
+
+    def phase_at(self, t: float) -> Phase:
+        """The planner phase at ``t`` (an event at ``t`` has already happened)."""
+        return self._phases[max(bisect_right(self._phase_times, t) - 1, 0)]
+
+    def events_between(self, t0: float, t1: float) -> tuple[str, ...]:
+        """Names of the events with ``t0 < time <= t1`` (a control tick's events).
+
+        The first tick should pass ``t0 = -inf`` so an event at t = 0 is seen.
+        """
+        return tuple(name for time, name in self.events if t0 < time <= t1)
+
+    def next_stop(self, t: float) -> np.ndarray:
+        """Pose (x, y, θ) of the waypoint where the current (or next) segment comes to rest.
+
+        After the end of the plan: the final waypoint. Before the first
+        start: the first segment's stop.
+        """
+        i = bisect_right(self._starts, t) - 1
+        return self._stops[max(i, 0)].copy()

@@ -1,0 +1,341 @@
+"""Lagrangian dynamics of the 4WS4WD robot (seed 002 Appendix A, corrected and generalized).
+
+Kinetic energy (body twist ``w``, steering rates ``β̇``, wheel spin rates ``φ̇``)::
+
+    T = ½ wᵀ M w + wᵀ V β̇ + ½ β̇ᵀ J_β β̇ + ½ φ̇ᵀ J_φ φ̇,   φ̇ = Eᵀ w,  E = J1ᵀ(β) J2⁻¹
+
+with ``M`` of the seed's (14) but ``M33 = I_f + m_w Σ l_i²``, ``J_β = ½ I_w I₄``,
+``J_φ = I_w I₄``, ``J2 = r I₄``. ``V`` couples the frame's yaw rate with the wheels'
+steering rates; a wheel's yaw inertia about its steering axis is ``J_β``, so the
+consistent coupling is ``V_3i = ½ I_w`` (the seed prints ``I_w``). Steering is
+servo-driven (prescribed); its reaction on the frame (``V β̈``) is neglected, as in
+the seed's (17).
+
+Generalization of (17): the admissible twists are ``w = u s`` with ``u`` the unit
+null vector of C1(β) (the smallest right singular vector, so the model also holds in
+cross driving where Σ of both pairs can vanish; :func:`null_direction` computes it in
+closed form from the 3x3 Gram matrix ``C1ᵀ C1``). Kane's equation along ``u`` with
+``ẇ = ẇ⊥ + u a`` (``ẇ⊥`` keeps the sliding constraints, Baumgarte-stabilized) gives::
+
+    (uᵀ D u) a = uᵀ E τ − bias,   D = M + E J_φ Eᵀ,
+    bias = uᵀ D ẇ⊥ + uᵀ E J_φ Ėᵀ w − uᵀ ad*_w(M w)
+
+``ad*_w p = (ω p_y, −ω p_x, v_y p_x − v_x p_y)`` is the rigid-body (SE(2)) term; since
+``wᵀ ad*_w p = 0`` it vanishes along admissible motions and acts only on a twist that
+has left the null space (slip). For ``u = Σ/|Σ|`` this is the seed's
+``h1 η̇ + Φ1 ζ η = Σᵀ E τ`` (``Ėᵀ w = 0`` when the wheels follow the ICR).
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Sequence
+
+import numpy as np
+
+from hybrid.robot import kinematics as kin
+
+__all__ = ["mass_matrix", "steering_inertia", "spin_inertia", "coupling", "E_matrix", "D_matrix",
+           "h1", "phi1", "ad_star", "inertial_force", "null_direction", "constrained_terms", "acceleration",
+           "acceleration_values",
+           "drive_torques", "computed_torque", "kinetic_energy", "distribute", "BAUMGARTE"]
+
+#: Rate (1/s) at which a violation of the sliding constraints is driven back to zero.
+BAUMGARTE = 20.0
+#: Relative size below which an eigenvalue gap or eigenvalue of C1ᵀ C1 counts as zero.
+_EIGEN_TOL = 1e-10
+_THIRD_TURN = 2.0 * math.pi / 3.0
+
+
+def mass_matrix(robot) -> np.ndarray:
+    """M (3x3) of the seed's (14) with the corrected ``M33 = I_f + m_w Σ l_i²``
+    (entries from ``robot.inertia_terms``)."""
+    m, sx, sy, izz = robot.inertia_terms
+    return np.array([[m, 0.0, -sy], [0.0, m, sx], [-sy, sx, izz]])
+
+
+def steering_inertia(robot) -> np.ndarray:
+    """J_β = ½ I_w I₄."""
+    return 0.5 * robot.wheel_inertia * np.eye(4)
+
+
+def spin_inertia(robot) -> np.ndarray:
+    """J_φ = I_w I₄."""
+    return robot.wheel_inertia * np.eye(4)
+
+
+def coupling(robot) -> np.ndarray:
+    """V (3x4): yaw rate times steering rates, third row ``½ I_w``."""
+    v = np.zeros((3, 4))
+    v[2, :] = 0.5 * robot.wheel_inertia
+    return v
+
+
+def E_matrix(robot, beta: Sequence[float]) -> np.ndarray:
+    """E = J1ᵀ(β) J2⁻¹ (3x4): body wrench of the drive torques, ``E τ``."""
+    return kin.rolling_rows(beta, robot.xs, robot.ys).T / robot.wheel_radius
+
+
+def D_matrix(robot, beta: Sequence[float], e: np.ndarray | None = None) -> np.ndarray:
+    """D = M + E J_φ Eᵀ (3x3): frame, wheel masses and wheel spin inertia."""
+    e = E_matrix(robot, beta) if e is None else e
+    return mass_matrix(robot) + robot.wheel_inertia * (e @ e.T)
+
+
+def h1(robot, beta: Sequence[float], sig: np.ndarray) -> float:
+    """h1 = Σᵀ D Σ (18)."""
+    return float(sig @ D_matrix(robot, beta) @ sig)
+
+
+def phi1(robot, beta: Sequence[float], sig: np.ndarray, n: np.ndarray) -> np.ndarray:
+    """Φ1 = Σᵀ D N (19), shape (2,)."""
+    return sig @ D_matrix(robot, beta) @ n
+
+
+def ad_star(w: Sequence[float], p: Sequence[float]) -> np.ndarray:
+    """Coadjoint action of SE(2): ``(ω p_y, −ω p_x, v_y p_x − v_x p_y)``."""
+    return np.array((w[2] * p[1], -w[2] * p[0], w[1] * p[0] - w[0] * p[1]))
+
+
+def inertial_force(robot, w: Sequence[float], w_rate: Sequence[float]) -> np.ndarray:
+    """Body-frame inertial wrench of the rigid masses, ``M ẇ − ad*_w(M w)``."""
+    m = mass_matrix(robot)
+    return m @ np.asarray(w_rate, float) - ad_star(w, m @ np.asarray(w, float))
+
+
+def null_direction(rows) -> tuple[float, float, float]:
+    """Unit right singular vector of the smallest singular value of an (n, 3) matrix.
+
+    The closed form that replaces an SVD of C1(β) in :func:`constrained_terms`: the
+    eigenvector of the smallest eigenvalue of the Gram matrix ``G = rowsᵀ rows``. For a
+    rank-2 C1 it is the unit null vector (the admissible twist direction), for
+    inconsistent wheels (rank 3) the least-sliding direction, as the SVD's. The sign
+    is arbitrary, as an SVD's; every use in this module is invariant under ``u → −u``.
+
+    Parameters
+    ----------
+    rows : sequence of (float, float, float)
+        The matrix rows, e.g. the sliding rows C1_i.
+
+    Returns
+    -------
+    tuple of 3 floats
+        A unit vector, never NaN for finite rows (where the smallest singular value
+        is repeated, some unit vector of that singular subspace).
+    """
+    return _gram_eigen(_gram(rows))[0]
+
+
+def _gram(rows):
+    """The six entries ``(g00, g01, g02, g11, g12, g22)`` of ``rowsᵀ rows``."""
+    g00 = g01 = g02 = g11 = g12 = g22 = 0.0
+    for a, b, c in rows:
+        g00 += a * a
+        g01 += a * b
+        g02 += a * c
+        g11 += b * b
+        g12 += b * c
+        g22 += c * c
+    return g00, g01, g02, g11, g12, g22
+
+
+def _shifted_adjugate(g, lam):
+    """Adjugate entries ``(A00, A01, A02, A11, A12, A22)`` of ``G − λI`` and ``det(G − λI)``."""
+    g00, g01, g02, g11, g12, g22 = g
+    d0, d1, d2 = g00 - lam, g11 - lam, g22 - lam
+    a00, a01, a02 = d1 * d2 - g12 * g12, g02 * g12 - g01 * d2, g01 * g12 - g02 * d1
+    a11, a12, a22 = d0 * d2 - g02 * g02, g01 * g02 - d0 * g12, d0 * d1 - g01 * g01
+    return (a00, a01, a02, a11, a12, a22), d0 * a00 + g01 * a01 + g02 * a02
+
+
+def _gram_eigen(g):
+    """``(u, λ1, λ2, λ3)``: eigenvalues of the symmetric G (descending) and a unit
+    eigenvector ``u`` of the smallest.
+
+    The eigenvalues by the trigonometric solution of the characteristic cubic; λ3
+    polished by one Newton step on ``det(G − λI)`` (the arccosine loses accuracy as
+    λ2 → λ3). ``adj(G − λ3 I) = (λ1 − λ3)(λ2 − λ3) u uᵀ``: ``u`` is its column of
+    largest diagonal entry, normalized. Accuracy ~ ε (λ1 / (λ2 − λ3))²; where
+    λ2 ≈ λ3 the column is noise and ``u`` is a unit vector orthogonal to the
+    dominant eigenvector instead.
+    """
+    g00, g01, g02, g11, g12, g22 = g
+    q = (g00 + g11 + g22) / 3.0
+    a, b, c = g00 - q, g11 - q, g22 - q
+    p = math.sqrt((a * a + b * b + c * c + 2.0 * (g01 * g01 + g02 * g02 + g12 * g12)) / 6.0)
+    if p <= _EIGEN_TOL * abs(q):
+        return (0.0, 0.0, 1.0), q, q, q                         # G = q I: every direction
+    det = a * (b * c - g12 * g12) - g01 * (g01 * c - g12 * g02) + g02 * (g01 * g12 - b * g02)
+    phi = math.acos(min(1.0, max(-1.0, det / (2.0 * p * p * p)))) / 3.0
+    l1 = q + 2.0 * p * math.cos(phi)
+    l3 = q + 2.0 * p * math.cos(phi + _THIRD_TURN)
+    adj, f = _shifted_adjugate(g, l3)
+    slope = adj[0] + adj[3] + adj[5]                            # −d/dλ det(G − λI)
+    if slope > 0.0:
+        l3 += f / slope
+        adj, _ = _shifted_adjugate(g, l3)
+    l2 = 3.0 * q - l1 - l3
+    a00, a01, a02, a11, a12, a22 = adj
+    if a00 >= a11 and a00 >= a22:
+        col, best = (a00, a01, a02), a00
+    elif a11 >= a22:
+        col, best = (a01, a11, a12), a11
+    else:
+        col, best = (a02, a12, a22), a22
+    if best <= _EIGEN_TOL * l1 * l1:
+        col = _orthogonal((g00 - l3, g01, g02), (g01, g11 - l3, g12), (g02, g12, g22 - l3))
+    norm = math.sqrt(col[0] * col[0] + col[1] * col[1] + col[2] * col[2])
+    return (col[0] / norm, col[1] / norm, col[2] / norm), l1, l2, l3
+
+
+def _orthogonal(*rows):
+    """A vector orthogonal to the longest of ``rows`` (``e_z`` if all vanish)."""
+    row = max(rows, key=lambda r: r[0] * r[0] + r[1] * r[1] + r[2] * r[2])
+    x, y, z = abs(row[0]), abs(row[1]), abs(row[2])
+    if x + y + z == 0.0:
+        return 0.0, 0.0, 1.0
+    if x <= y and x <= z:                                       # row × e_x
+        return 0.0, row[2], -row[1]
+    if y <= z:                                                  # row × e_y
+        return -row[2], 0.0, row[0]
+    return row[1], -row[0], 0.0                                 # row × e_z
+
+
+def _pinv_rank2(g, u, l1, l2, l3, v):
+    """``Σ_{k=1,2} v_k v_kᵀ v / λ_k``: the pseudo-inverse of G with its smallest
+    eigenvalue dropped (the rank-2 pseudo-inverse of C1ᵀ C1) applied to ``v``.
+
+    Solves with ``H = G + (λ1 − λ3) u uᵀ`` (eigenvalues λ1, λ2, λ1) and removes the
+    ``u`` part, ``H⁻¹ v − u (u·v)/λ1``; rank ≤ 1 (λ2 ≈ 0): ``G v / λ1²``.
+    """
+    g00, g01, g02, g11, g12, g22 = g
+    if l2 <= _EIGEN_TOL * l1:
+        s = 1.0 / (l1 * l1)
+        return ((g00 * v[0] + g01 * v[1] + g02 * v[2]) * s, (g01 * v[0] + g11 * v[1] + g12 * v[2]) * s,
+                (g02 * v[0] + g12 * v[1] + g22 * v[2]) * s)
+    k = l1 - l3
+    u0, u1, u2 = u
+    h00, h01, h02 = g00 + k * u0 * u0, g01 + k * u0 * u1, g02 + k * u0 * u2
+    h11, h12, h22 = g11 + k * u1 * u1, g12 + k * u1 * u2, g22 + k * u2 * u2
+    a00, a01, a02 = h11 * h22 - h12 * h12, h02 * h12 - h01 * h22, h01 * h12 - h02 * h11
+    a11, a12, a22 = h00 * h22 - h02 * h02, h01 * h02 - h00 * h12, h00 * h11 - h01 * h01
+    inv = 1.0 / (h00 * a00 + h01 * a01 + h02 * a02)
+    along = (u0 * v[0] + u1 * v[1] + u2 * v[2]) / l1
+    return ((a00 * v[0] + a01 * v[1] + a02 * v[2]) * inv - u0 * along,
+            (a01 * v[0] + a11 * v[1] + a12 * v[2]) * inv - u1 * along,
+            (a02 * v[0] + a12 * v[1] + a22 * v[2]) * inv - u2 * along)
+
+
+def _mass_times(robot, v):
+    """``M v`` for a 3-vector (plain floats)."""
+    m, sx, sy, izz = robot.inertia_terms
+    return m * v[0] - sy * v[2], m * v[1] + sx * v[2], sx * v[1] - sy * v[0] + izz * v[2]
+
+
+def constrained_terms(robot, beta, beta_rates, w, *, baumgarte: float = BAUMGARTE):
+    """Terms of the reduced equation: ``(u, uᵀDu, b = Eᵀu, ẇ⊥, bias)``, plain floats.
+
+    ``u`` is :func:`null_direction` of C1(β) (tuple of 3), ``b`` a tuple of 4, ``ẇ⊥``
+    (tuple of 3) the rank-2 least-norm twist rate with ``C1 ẇ⊥ = β̇ ⊙ (J1 w) − k C1 w``,
+    i.e. ``d/dt (C1 w) = −k C1 w``.
+    """
+    vx, vy, om = kin.as_floats(w)
+    sliding, rolling, drifts = [], [], []
+    g0 = g1 = g2 = 0.0                                          # C1ᵀ (β̇ ⊙ J1 w − k C1 w)
+    for b, x, y, rate in zip(kin.as_floats(beta), robot.xs, robot.ys, kin.as_floats(beta_rates)):
+        c, s = math.cos(b), math.sin(b)
+        k, h = x * c + y * s, x * s - y * c
+        slide = -s * vx + c * vy + k * om                       # C1_i w
+        rhs = rate * (c * vx + s * vy + h * om) - baumgarte * slide
+        g0, g1, g2 = g0 - s * rhs, g1 + c * rhs, g2 + k * rhs
+        sliding.append((-s, c, k))
+        rolling.append((c, s, h))
+        drifts.append(rate * slide)                             # (Ėᵀ w)_i r, as dJ1_i/dβ_i = C1_i
+    gram = _gram(sliding)
+    u, l1, l2, l3 = _gram_eigen(gram)
+    p0, p1, p2 = _pinv_rank2(gram, u, l1, l2, l3, (g0, g1, g2))
+    u0, u1, u2 = u
+    inv_r, iw = 1.0 / robot.wheel_radius, robot.wheel_inertia
+    m0, m1, m2 = _mass_times(robot, u)
+    duu = m0 * u0 + m1 * u1 + m2 * u2
+    coupled = m0 * p0 + m1 * p1 + m2 * p2
+    b = []
+    for (j0, j1, j2), drift in zip(rolling, drifts):
+        bi = (j0 * u0 + j1 * u1 + j2 * u2) * inv_r
+        duu += iw * bi * bi
+        coupled += iw * bi * ((j0 * p0 + j1 * p1 + j2 * p2) + drift) * inv_r   # uᵀEJ_φ(Eᵀẇ⊥ + Ėᵀw)
+        b.append(bi)
+    q0, q1, q2 = _mass_times(robot, (vx, vy, om))
+    rigid = u0 * om * q1 - u1 * om * q0 + u2 * (vy * q0 - vx * q1)          # u · ad*_w(M w)
+    return u, duu, tuple(b), (p0, p1, p2), coupled - rigid
+
+
+def acceleration(robot, beta, beta_rates, w, torques, *, baumgarte: float = BAUMGARTE) -> np.ndarray:
+    """Body twist rate ẇ (3,) of the torque-driven robot (Kane's equation along u)."""
+    return np.array(acceleration_values(robot, beta, beta_rates, w, torques, baumgarte=baumgarte))
+
+
+def acceleration_values(robot, beta, beta_rates, w, torques, *,
+                        baumgarte: float = BAUMGARTE) -> tuple[float, float, float]:
+    """:func:`acceleration` as a tuple of floats (the plant's right-hand side)."""
+    u, duu, b, w_perp, bias = constrained_terms(robot, beta, beta_rates, w, baumgarte=baumgarte)
+    tau = kin.as_floats(torques)
+    a = (b[0] * tau[0] + b[1] * tau[1] + b[2] * tau[2] + b[3] * tau[3] - bias) / duu
+    return (w_perp[0] + u[0] * a, w_perp[1] + u[1] * a, w_perp[2] + u[2] * a)
+
+
+def distribute(b, force: float) -> np.ndarray:
+    """Sign-balanced torques: ``τ_i = sign(b_i) F / Σ|b_j|`` so that ``b·τ = F`` with the
+    smallest largest |τ_i|; zeros when ``b`` vanishes."""
+    b = kin.as_floats(b)
+    total = sum(abs(v) for v in b)
+    if total < 1e-12:
+        return np.zeros(len(b))
+    f = force / total
+    return np.array([f if v > 0.0 else -f if v < 0.0 else 0.0 for v in b])
+
+
+def drive_torques(robot, beta, beta_rates, w, w_rate) -> np.ndarray:
+    """Torques (4,) realizing ``u·ẇ`` of the requested twist rate (see module doc)."""
+    u, duu, b, _, bias = constrained_terms(robot, beta, beta_rates, w)
+    r0, r1, r2 = kin.as_floats(w_rate)
+    return distribute(b, duu * (u[0] * r0 + u[1] * r1 + u[2] * r2) + bias)
+
+
+def computed_torque(robot, beta, eta: float, zeta: Sequence[float], nu: float,
+                    pair: tuple[int, int]) -> np.ndarray:
+    """The seed's computed torque (22) for the pair (zero-based indices).
+
+    ``L = h1 ν + Φ1 ζ η`` distributed with ``H_i = sign(a_i)/Σ|a_j|``, ``a = Σᵀ E``; then
+    ``η̇ = ν`` when the other pair follows the ICR. (The rigid-body term
+    ``Σᵀ ad*_Σ(·)`` of the general equation vanishes identically along Σ.)
+    """
+    i, j = pair
+    angles = kin.as_floats(beta)
+    sig, (n0, n1, n2) = kin.sigma_terms(angles[i], angles[j], (robot.xs[i], robot.ys[i]),
+                                        (robot.xs[j], robot.ys[j]))
+    z0, z1 = kin.as_floats(zeta)
+    nz = (n0[0] * z0 + n0[1] * z1, n1[0] * z0 + n1[1] * z1, n2[0] * z0 + n2[1] * z1)     # N ζ
+    inv_r, iw = 1.0 / robot.wheel_radius, robot.wheel_inertia
+    ms = _mass_times(robot, sig)
+    h = ms[0] * sig[0] + ms[1] * sig[1] + ms[2] * sig[2]                 # Σᵀ D Σ
+    phi = ms[0] * nz[0] + ms[1] * nz[1] + ms[2] * nz[2]                  # Σᵀ D N ζ
+    a = []
+    for b, x, y in zip(angles, robot.xs, robot.ys):
+        c, s = math.cos(b), math.sin(b)
+        j0, j1, j2 = c, s, x * s - y * c                                 # J1_i
+        ai = (j0 * sig[0] + j1 * sig[1] + j2 * sig[2]) * inv_r
+        h += iw * ai * ai
+        phi += iw * ai * (j0 * nz[0] + j1 * nz[1] + j2 * nz[2]) * inv_r
+        a.append(ai)
+    return distribute(a, h * float(nu) + phi * float(eta))
+
+
+def kinetic_energy(robot, beta, w, beta_rates=None) -> float:
+    """Total kinetic energy T (J) with rolling wheels (φ̇ = Eᵀ w)."""
+    w = np.asarray(w, float)
+    energy = 0.5 * float(w @ D_matrix(robot, beta) @ w)
+    if beta_rates is not None:
+        rates = np.asarray(beta_rates, float)
+        energy += float(w @ coupling(robot) @ rates) + 0.5 * float(rates @ steering_inertia(robot) @ rates)
+    return energy

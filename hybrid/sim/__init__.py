@@ -1,0 +1,1 @@
+"""Simulation outputs: the recording simulator, results and their files, figures."""
