@@ -48,24 +48,30 @@ def test_pose_rate_is_the_rotated_twist():
     np.testing.assert_allclose(ds[TWIST], [0.1, 0.2, 0.3])
 
 
-def test_no_slip_along_a_kinematic_motion():
-    plant = KinematicPlant(FREE)
+def _twist_rate(t):
+    """A smooth body-twist rate: the motion both kinematic tests follow."""
+    return np.array([0.2 * math.cos(t), 0.3 * math.sin(0.5 * t), 0.2 * math.cos(0.7 * t)])
 
-    def twist_rate(t):
-        return np.array([0.2 * math.cos(t), 0.3 * math.sin(0.5 * t), 0.2 * math.cos(0.7 * t)])
 
+def _consistent_motion(plant):
+    """``(rhs, s0)``: the plant driven by :func:`_twist_rate` with steering rates consistent with it."""
     def rhs(t, s):
-        rate = twist_rate(t)
+        rate = _twist_rate(t)
         act = Actuation(steering_rates=FREE.wheel_angle_rates(s[BETA], s[TWIST], rate), twist_rate=rate)
         return plant.derivative(t, s, act)
 
     w0 = np.array([0.5, 0.1, 0.2])
-    s0 = make_state((0, 0, 0), FREE.wheel_states(*w0)[0], w0)
+    return rhs, make_state((0, 0, 0), FREE.wheel_states(*w0)[0], w0)
+
+
+def test_no_slip_along_a_kinematic_motion():
+    plant = KinematicPlant(FREE)
+    rhs, s0 = _consistent_motion(plant)
     sol = solve_ivp(rhs, (0.0, 10.0), s0, rtol=1e-10, atol=1e-12, dense_output=True)
     residuals = [plant.no_slip_residual(sol.sol(t)) for t in np.linspace(0, 10, 101)]
     assert max(residuals) <= 1e-7
     # the same motion without steering slides: the residual is a real measure
-    frozen = solve_ivp(lambda t, s: plant.derivative(t, s, Actuation(twist_rate=twist_rate(t))),
+    frozen = solve_ivp(lambda t, s: plant.derivative(t, s, Actuation(twist_rate=_twist_rate(t))),
                        (0.0, 2.0), s0, rtol=1e-8)
     assert plant.no_slip_residual(frozen.y[:, -1]) > 1e-3
 
@@ -209,20 +215,10 @@ def _rigid_rhs(plant, twist_rate):
 
 def test_consistent_commands_reproduce_the_rigid_motion():
     plant = KinematicPlant(FREE)
-
-    def twist_rate(t):
-        return np.array([0.2 * math.cos(t), 0.3 * math.sin(0.5 * t), 0.2 * math.cos(0.7 * t)])
-
-    def rhs(t, s):
-        rate = twist_rate(t)
-        act = Actuation(steering_rates=FREE.wheel_angle_rates(s[BETA], s[TWIST], rate), twist_rate=rate)
-        return plant.derivative(t, s, act)
-
-    w0 = np.array([0.5, 0.1, 0.2])
-    s0 = make_state((0, 0, 0), FREE.wheel_states(*w0)[0], w0)
+    rhs, s0 = _consistent_motion(plant)
     grid = np.linspace(0.0, 10.0, 51)
     wheels = solve_ivp(rhs, (0.0, 10.0), s0, rtol=1e-12, atol=1e-12, t_eval=grid)
-    rigid = solve_ivp(_rigid_rhs(plant, twist_rate), (0.0, 10.0), s0, rtol=1e-12, atol=1e-12, t_eval=grid)
+    rigid = solve_ivp(_rigid_rhs(plant, _twist_rate), (0.0, 10.0), s0, rtol=1e-12, atol=1e-12, t_eval=grid)
     assert np.max(np.abs(wheels.y - rigid.y)) <= 1e-9
     assert max(plant.body_twist(0.0, wheels.y[:, k])[1] for k in range(len(grid))) <= 1e-9
 
