@@ -150,3 +150,17 @@ def test_unknown_plant_is_rejected_by_the_parser(capsys):
     assert main(["simulate", "--plant", "wheelbarrow"]) == 2
     first = capsys.readouterr().err.splitlines()[0]
     assert first.startswith("hybridctl simulate: error: argument --plant: invalid choice: 'wheelbarrow'")
+
+
+def test_an_embedded_trajectory_is_named_like_in_verify(capsys):
+    """``--trajectory s_curve`` runs the embedded file, as ``hybridctl verify s_curve`` does."""
+    root = Path(__file__).resolve().parent.parent
+    assert main(["simulate", "--trajectory", "s_curve", "--json", "--duration", "3"]) == 0
+    by_name = json.loads(capsys.readouterr().out)
+    assert main(["simulate", "--trajectory", str(root / "specs" / "trajectories" / "s_curve.yaml"), "--json",
+                 "--duration", "3"]) == 0
+    by_path = json.loads(capsys.readouterr().out)
+    assert by_name["trajectory"] == by_path["trajectory"] == "s-curve"
+    assert by_name["final_position_error_m"] == by_path["final_position_error_m"]
+    assert main(["simulate", "--trajectory", "no_such_plan"]) == 2
+    assert "no_such_plan" in capsys.readouterr().err
