@@ -134,7 +134,9 @@ class Outcome:
 
     ``bounds`` holds ``Lambda`` of the active mode at every tick of the run (after the
     tick's switch); ``undecided`` and ``saturated`` are notes on guards decided within
-    rounding and on actuator limits the certified loop absorbed.
+    rounding and on actuator limits the certified loop absorbed; ``limits`` holds
+    ``(time, mode, actuator)`` of the first limit per actuator and visit that the run met
+    in motion (wheels turned at rest or by a rest mode's alignment aside), harmful or not.
     """
 
     trace: tuple[TraceStep, ...]
@@ -143,6 +145,7 @@ class Outcome:
     undecided: tuple[str, ...] = ()
     saturated: tuple[str, ...] = ()
     bounds: np.ndarray | None = field(default=None, repr=False)
+    limits: tuple[tuple[float, str, str], ...] = ()
 
     @property
     def safe(self) -> bool:
@@ -249,15 +252,16 @@ def _undecided(run) -> tuple[str, ...]:
     return tuple(notes)
 
 
-def _limits(spec, run, visit_of, departed) -> tuple[list[Counterexample], list[str]]:
+def _limits(spec, run, visit_of, departed) -> tuple[list[Counterexample], list[str], list[tuple]]:
     """Actuator limits the run met: violations where the loop left its certificate within
-    :data:`AFTERMATH` s after the limit (same visit), else notes. A steering limit met at rest,
+    :data:`AFTERMATH` s after the limit (same visit), else notes; and ``(time, mode, actuator)`` of the
+    first limit per actuator and visit met in motion. A steering limit met at rest,
     or by a rest mode (``start``, ``stop``: turning the wheels toward the next motion is part of
     their law, :func:`hybrid.control.mode_reference.reference_kind`), is a note: the run carries its delay."""
     from hybrid.control.mode_reference import reference_kind
 
     tracking = {name for name, mode in spec.automaton.modes.items() if reference_kind(mode) == "trajectory"}
-    out, notes, reported, noted = [], [], set(), set()
+    out, notes, reported, noted, met = [], [], set(), set(), {}
     window = max(1, int(round(AFTERMATH / run.dt)))
     for t, mode, limit, moving in run.saturation:
         k = run.tick(t)
@@ -265,6 +269,8 @@ def _limits(spec, run, visit_of, departed) -> tuple[list[Counterexample], list[s
         at_rest = limit.actuator in ("steering_rate", "wheel_angle_step") and (not moving or mode not in tracking)
         end = min(len(visit_of), k + 1 + window)
         harmful = not at_rest and bool((departed[k + 1:end] & (visit_of[k + 1:end] == visit_of[k])).any())
+        if not at_rest:
+            met.setdefault(key, (t, mode, limit.actuator))
         if key in (reported if harmful else noted):
             continue
         (reported if harmful else noted).add(key)
@@ -280,7 +286,7 @@ def _limits(spec, run, visit_of, departed) -> tuple[list[Counterexample], list[s
                                   allowed=limit.allowed,
                                   detail=text + f" (robot.limits.{limit.actuator}); the saturated loop left "
                                   f"its certificate's envelope within {AFTERMATH:g} s"))
-    return out, notes
+    return out, notes, sorted(met.values())
 
 
 def _vacuous(analysis, run) -> list[Counterexample]:
@@ -376,8 +382,9 @@ def check_run(analysis: Analysis, run) -> Outcome:
                                              act.event, act.time, switch_out.transition,
                                              tuple(trace) + (step,)))
     violations.extend(_raised(analysis, run, along, exits, violations, activations))
-    limits, saturated = _limits(analysis.spec, run, visit_of, departed)
+    limits, saturated, met = _limits(analysis.spec, run, visit_of, departed)
     violations.extend(limits)
     violations.extend(_vacuous(analysis, run))
     violations.sort(key=lambda v: v.time)
-    return Outcome(tuple(trace), tuple(violations), tuple(activations), _undecided(run), tuple(saturated), along)
+    return Outcome(tuple(trace), tuple(violations), tuple(activations), _undecided(run), tuple(saturated), along,
+                   tuple(met))
