@@ -113,3 +113,77 @@ def test_violations_no_duration_fixes_are_said_so(tmp_path, kind):
     result = check_trajectory(path, TRAJECTORIES / "straight.yaml", synthesize=True)
     assert result.counterexample.kind == kind
     assert not result.fix.durations and f"no duration fixes the {kind} violation" in result.fix.note
+
+
+#: Two drives, each beyond the 3 m/s wheel-speed limit: each is repaired in its own drive (the second
+#: drive's limit once made the first drive's search fail: an actuator counted anywhere in the run).
+TWO_FAST_DRIVES = """\
+hybridctl_trajectory: 1
+name: two-fast-drives
+phases: {startup: 1.0, stop: 1.0}
+waypoints:
+  - {x: 0.0, y: 0.0, heading: 0.0}
+  - {x: 10.0, y: 0.0, heading: 0.0, speed: 4.0, stop: 2.0}
+  - {x: 20.0, y: 0.0, heading: 0.0, speed: 4.0}
+"""
+
+#: 1 m off the path at a 0.2 m/s wheel-speed limit: the feedback on the offset alone demands more.
+FAR_START = """\
+hybridctl_trajectory: 1
+name: far-start
+start: {x: 0.0, y: -1.0, heading: 0.0}
+phases: {startup: 1.0, stop: 1.0}
+waypoints:
+  - {x: 0.0, y: 0.0, heading: 0.0}
+  - {x: 4.0, y: 0.0, heading: 0.0, speed: 0.3}
+"""
+
+
+def test_an_actuator_fix_is_the_largest_speed_inside_the_limits_and_a_threshold():
+    from _verify_support import BEYOND_LIMITS
+
+    from hybrid.plan.format import load_trajectory
+
+    p = load_trajectory(BEYOND_LIMITS)
+    first = concrete_outcome(analysis(), p)[1].violations[0]
+    assert first.kind == "actuator" and first.actuator == "wheel_speed"
+    fix = synthesize_fix(analysis(), p)
+    key = "waypoints[1].speed"
+    speed = dict(fix.durations)[key]
+    assert 2.0 < speed < 3.0 and dict(fix.durations).keys() == {key}
+    assert _safe(p, {key: speed})
+    length = p.legs[0].length
+    for extra in (0.37 * 0.02, 0.1, HORIZON, 1.0):             # longer cruise times: slower speeds
+        assert _safe(p, {key: length / (length / speed + extra)})
+    assert not _safe(p, {key: speed * 1.03})
+    assert f"{key}: SAFE at every 0.02 s of duration from {length / speed:.3f} s" in fix.note
+
+
+def test_each_fast_drive_is_slowed_in_its_own_drive():
+    from hybrid.plan.format import load_trajectory
+
+    p = load_trajectory(TWO_FAST_DRIVES)
+    fix = synthesize_fix(analysis(), p)
+    values = dict(fix.durations)
+    assert values.keys() == {"waypoints[1].speed", "waypoints[2].speed"}
+    assert all(2.0 < v < 3.0 for v in values.values())
+    assert _safe(p, values)
+    for key in values:                                         # either drive at its planned speed: UNSAFE
+        assert not _safe(p, dict(values, **{key: 4.0}))
+        assert _safe(p, dict(values, **{key: values[key] / 1.05}))
+
+
+def test_an_actuator_demand_of_the_feedback_is_no_duration_fix(tmp_path):
+    from _verify_support import spec_text
+
+    from automata.loader import load_spec
+    from hybrid.plan.format import load_trajectory
+    from verify.concrete import Analysis
+
+    path = tmp_path / "slow_wheels.yaml"
+    path.write_text(spec_text({"wheel_speed: 3.0": "wheel_speed: 0.2"}))
+    fix = synthesize_fix(Analysis.of(load_spec(path)), load_trajectory(FAR_START))
+    assert fix.durations == ()
+    assert fix.note.startswith("no duration fixes the actuator violation at t = ")
+    assert "8 times slower, wheel_speed still demands" in fix.note
+    assert "the feedback on the start offset (1 m from waypoints[0]) demands it, not the plan's speed" in fix.note
