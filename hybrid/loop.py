@@ -33,13 +33,13 @@ from collections.abc import Iterator
 import numpy as np
 
 from hybrid.control.kinds import KINDS
-from hybrid.control.measurement import Measurement, ReferenceSample, ReferenceSampler, measure
+from hybrid.control.measurement import Measurement, ReferenceSample, ReferenceSampler, measure_values
 from hybrid.control.mode_reference import RestSettings, initial_wheels
 from hybrid.errors import SimulationError
 from hybrid.plant.models import KinematicPlant, TorquePlant, make_state
 from hybrid.plant.realism import Realism
-from hybrid.records import FrozenRecord, floats_of
-from hybrid.robot.kinematics import wheel_velocities
+from hybrid.records import FloatVector, FrozenRecord, floats_of
+from hybrid.robot.kinematics import as_floats, wheel_velocities
 from hybrid.robot.model import Robot
 from hybrid.supervisor import Command, InputError, Supervisor
 
@@ -63,29 +63,41 @@ class Tick(FrozenRecord):
     ----------
     time : float
     state : ndarray, shape (10,)
+        Built when first read from the 10 floats the loop carries (:mod:`hybrid.records`).
     reference : ReferenceSample
     measured : Measurement
     command : Command
     """
 
     _fields = ("time", "state", "reference", "measured", "command")
+    state = FloatVector()
 
-    def __init__(self, time: float, state: np.ndarray, reference: ReferenceSample, measured: Measurement,
+    def __init__(self, time: float, state, reference: ReferenceSample, measured: Measurement,
                  command: Command) -> None:
         d = self.__dict__
-        d["time"], d["state"], d["reference"], d["measured"], d["command"] = time, state, reference, measured, command
+        d["time"], d["_state"], d["reference"], d["measured"], d["command"] = time, state, reference, measured, command
 
 
 def rk4_segment(rhs, t0: float, s0: np.ndarray, dt: float, substeps: int) -> np.ndarray:
-    """Integrate ``ds/dt = rhs(t, s)`` from ``t0`` over ``dt`` by ``substeps`` RK4 steps."""
+    """Integrate ``ds/dt = rhs(t, s)`` from ``t0`` over ``dt`` by ``substeps`` RK4 steps (``s`` an array)."""
+    return np.array(_rk4_values(lambda t, s: as_floats(rhs(t, np.array(s))), t0, as_floats(s0), dt, substeps))
+
+
+def _rk4_values(rhs, t0: float, s0, dt: float, substeps: int) -> list[float]:
+    """:func:`rk4_segment` on floats: ``rhs(t, s)`` takes and returns sequences of floats (the loop's tick).
+
+    Each entry is evaluated as numpy would on arrays: ``s + (h/2) k1``, ...,
+    ``s + (h/6) (((k1 + 2 k2) + 2 k3) + k4)``.
+    """
     h = dt / substeps
+    half, sixth = 0.5 * h, h / 6.0
     s, t = s0, t0
     for _ in range(substeps):
         k1 = rhs(t, s)
-        k2 = rhs(t + 0.5 * h, s + (0.5 * h) * k1)
-        k3 = rhs(t + 0.5 * h, s + (0.5 * h) * k2)
-        k4 = rhs(t + h, s + h * k3)
-        s = s + (h / 6.0) * (k1 + 2.0 * k2 + 2.0 * k3 + k4)
+        k2 = rhs(t + 0.5 * h, [a + half * b for a, b in zip(s, k1)])
+        k3 = rhs(t + 0.5 * h, [a + half * b for a, b in zip(s, k2)])
+        k4 = rhs(t + h, [a + h * b for a, b in zip(s, k3)])
+        s = [a + sixth * (b1 + 2.0 * b2 + 2.0 * b3 + b4) for a, b1, b2, b3, b4 in zip(s, k1, k2, k3, k4)]
         t += h
     return s
 
@@ -229,12 +241,12 @@ class ClosedLoop:
         """
         self.supervisor.reset()
         self.completed = False
-        state = self.initial_state()
+        state = self.initial_state().tolist()          # the state as 10 floats from tick to tick
         model, supervisor, sampler, robot = self.model, self.supervisor, self.sampler, self.robot
         t, t_prev, n, dt = 0.0, None, 0, self.dt
         while True:
             sample = sampler.sample(t, t_prev)
-            measured = measure(model.measure(state), sample, robot)
+            measured = measure_values(model.measure_values(list(state)), sample, robot)
             try:
                 command = supervisor.step(t, measured, sample)
             except InputError as err:       # a non-finite or absurd state: the closed loop has diverged
@@ -251,8 +263,8 @@ class ClosedLoop:
             t = n * dt
 
     def _stepper(self, integrator: str, substeps: int):
-        """``advance(t, state, command) -> state`` one control period later (the command held), the hold
-        closed by the plant (:meth:`~hybrid.plant.models.KinematicPlant.end_hold`)."""
+        """``advance(t, state, command) -> state`` one control period later (the state as 10 floats; the command
+        held), the hold closed by the plant (:meth:`~hybrid.plant.models.KinematicPlant.end_hold`)."""
         model, robot, realism, dt = self.model, self.robot, self.realism, self.dt
         exact = (integrator == "auto" and isinstance(model, KinematicPlant)
                  and realism.steering_lag == 0.0 and realism.slip == 0.0)
@@ -260,8 +272,8 @@ class ClosedLoop:
 
         def rk4(t, state, command):
             act = command.actuation
-            return model.end_hold(t + dt, rk4_segment(lambda tt, s: model.derivative(tt, s, act), t, state, dt,
-                                                      substeps))
+            return model.end_hold_values(t + dt, _rk4_values(lambda tt, s: model.derivative_values(tt, s, act), t,
+                                                             state, dt, substeps))
 
         def scipy(t, state, command):
             from scipy.integrate import solve_ivp
@@ -269,23 +281,23 @@ class ClosedLoop:
             act = command.actuation
             sol = solve_ivp(lambda tt, s: model.derivative(tt, s, act), (t, t + dt), state,
                             method="RK45", rtol=1e-10, atol=1e-12)
-            return model.end_hold(t + dt, sol.y[:, -1])
+            return model.end_hold_values(t + dt, sol.y[:, -1].tolist())
 
         reach = max(math.hypot(x, y) for x, y in zip(robot.xs, robot.ys))
 
         def fast(t, state, command):
-            out = _exact_segment_values(robot, state.tolist(), command, dt)
+            out = _exact_segment_values(robot, state, command, dt)
             if math.isfinite(limit) and math.hypot(out[7], out[8]) + abs(out[9]) * reach >= limit:
                 # a wheel may reach its speed limit in this hold: the plant's own right-hand side decides
                 ux, uy = wheel_velocities(out[7:10], robot.xs, robot.ys)
                 if max(math.hypot(a, b) for a, b in zip(ux, uy)) >= limit:
                     return rk4(t, state, command)
-            return np.array(out)
+            return out
 
         if integrator == "solve_ivp":
             return scipy
         return fast if exact else rk4
 
 
-def _at_rest(state: np.ndarray) -> bool:
+def _at_rest(state) -> bool:
     return math.hypot(state[7], state[8]) < SETTLE_SPEED and abs(state[9]) < SETTLE_SPEED

@@ -262,7 +262,7 @@ def test_a_diverged_run_is_a_located_simulation_error(monkeypatch):
     """A state the supervisor refuses (here a NaN speed from t = 0.5 s) ends the run with a located error."""
     from hybrid.plant.models import KinematicPlant
 
-    real = KinematicPlant.measure
+    real = KinematicPlant.measure_values
     ticks = []
 
     def broken(self, s, rng=None):
@@ -272,7 +272,7 @@ def test_a_diverged_run_is_a_located_simulation_error(monkeypatch):
             out[7] = math.nan
         return out
 
-    monkeypatch.setattr(KinematicPlant, "measure", broken)
+    monkeypatch.setattr(KinematicPlant, "measure_values", broken)
     with pytest.raises(SimulationError, match=r"default\.yaml.*diverged at t = 0\.500 s "
                                               r"\(Supervisor\.step: measurement\.twist\[0\] \(vx\): found nan; expected a finite number\)"):
         simulate(SPEC, DEFAULT, duration=2.0)

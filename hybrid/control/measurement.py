@@ -28,7 +28,7 @@ import numpy as np
 from hybrid.records import FloatVector, FrozenRecord
 from hybrid.robot import kinematics as kin
 
-__all__ = ["Measurement", "ReferenceSample", "ReferenceSampler", "measure", "wrap_pi",
+__all__ = ["Measurement", "ReferenceSample", "ReferenceSampler", "measure", "measure_values", "wrap_pi",
            "wrap_half_pi", "beta_spread"]
 
 _TINY = 1e-9
@@ -313,6 +313,11 @@ def measure(state, reference: ReferenceSample, robot) -> Measurement:
         values = state.tolist()
     else:
         values = np.asarray(state, dtype=float).tolist()
+    return measure_values(values, reference, robot)
+
+
+def measure_values(values: list[float], reference: ReferenceSample, robot) -> Measurement:
+    """:func:`measure` of the state as a list of 10 floats, kept by the measurement (the loop's tick)."""
     b1, b2, b3, b4 = values[3:7]
     w = values[7:10]
     xs, ys = robot.xs, robot.ys

@@ -100,22 +100,32 @@ class Actuation:
     @classmethod
     def of_values(cls, steering_rates, steering_angles, twist_rate, torques=None) -> Actuation:
         """An actuation from sequences of floats of the right lengths (4, 4, 3, 4 or None), unchecked:
-        the supervisor's command (:attr:`hybrid.supervisor.Command.actuation`)."""
+        the supervisor's command (:attr:`hybrid.supervisor.Command.actuation`). The three command
+        vectors become arrays when first read (the plants' right-hand sides read :attr:`values`)."""
         out = cls.__new__(cls)
         d = out.__dict__
-        d["steering_rates"], d["steering_angles"] = np.array(steering_rates, dtype=float), np.array(steering_angles,
-                                                                                                      dtype=float)
-        d["twist_rate"] = np.array(twist_rate, dtype=float)
         d["torques"] = None if torques is None else np.array(torques, dtype=float)
         d["values"] = (list(steering_rates), list(steering_angles), list(twist_rate),
                        None if torques is None else list(torques))
         return out
+
+    def __getattr__(self, name: str):
+        # only reached for a vector field that of_values left to be built from its floats
+        index = _LAZY.get(name)
+        if index is None or "values" not in self.__dict__:
+            raise AttributeError(f"{type(self).__name__!r} object has no attribute {name!r}")
+        value = self.__dict__[name] = np.array(self.__dict__["values"][index], dtype=float)
+        return value
 
     @cached_property
     def values(self) -> tuple[list[float], list[float], list[float], list[float] | None]:
         """The four commands as lists of floats (the right-hand sides read these, several times per hold)."""
         return (self.steering_rates.tolist(), self.steering_angles.tolist(), self.twist_rate.tolist(),
                 None if self.torques is None else self.torques.tolist())
+
+
+#: The vector fields :meth:`Actuation.of_values` builds on first read: their index in ``values``.
+_LAZY = {"steering_rates": 0, "steering_angles": 1, "twist_rate": 2}
 
 
 def make_state(pose: Sequence[float] = (0.0, 0.0, 0.0), beta: Sequence[float] = (0.0, 0.0, 0.0, 0.0),
@@ -163,7 +173,11 @@ class _Plant(abc.ABC):
         the twist the wheels realize (the forward kinematics without slip: what the wheels'
         odometry measures), which the drives start the next hold from; the torque plant's state
         as it is."""
-        return s
+        return np.array(self.end_hold_values(t, kin.as_floats(s)))
+
+    def end_hold_values(self, t: float, values: list[float]) -> list[float]:
+        """:meth:`end_hold` on the state as 10 floats (the loop's tick); ``values`` is not changed."""
+        return values
 
     def _factors(self, t: float) -> list[float] | None:
         return self.slip.factors(t).tolist() if self.realism.slip > 0.0 else None
@@ -185,11 +199,13 @@ class _Plant(abc.ABC):
 
     def derivative(self, t: float, s: np.ndarray, act: Actuation) -> np.ndarray:
         """ds/dt (10,) under the actuation ``act`` held constant."""
-        values = kin.as_floats(s)
+        return np.array(self.derivative_values(t, kin.as_floats(s), act))
+
+    def derivative_values(self, t: float, values: Sequence[float], act: Actuation) -> tuple[float, ...]:
+        """:meth:`derivative` on the state as 10 floats, as 10 floats (the loop's RK4)."""
         beta, twist = values[BETA], values[TWIST]
         rates = self.servo.rates(beta, act.values[0], act.values[1])
-        return np.array((*self._pose_rate(t, values[2], beta, twist), *rates,
-                         *self._twist_rate(beta, twist, rates, act)))
+        return (*self._pose_rate(t, values[2], beta, twist), *rates, *self._twist_rate(beta, twist, rates, act))
 
     @abc.abstractmethod
     def _twist_rate(self, beta: list[float], twist: list[float], rates: list[float], act: Actuation):
@@ -200,6 +216,11 @@ class _Plant(abc.ABC):
         wrapped to (−π, π]. ``rng`` defaults to the plant's Generator (seeded by
         ``realism.seed``)."""
         values = s.tolist() if isinstance(s, np.ndarray) else [float(v) for v in s]
+        return np.array(self.measure_values(values, rng), dtype=float)
+
+    def measure_values(self, values: list[float], rng: np.random.Generator | None = None) -> list[float]:
+        """:meth:`measure` of the state as a list of 10 floats (changed in place and returned: the loop's
+        tick passes a copy)."""
         rng = self._rng if rng is None else rng
         if self.realism.position_noise > 0.0:
             z = rng.standard_normal(2).tolist()
@@ -209,7 +230,7 @@ class _Plant(abc.ABC):
             values[2] += self.realism.heading_noise * float(rng.standard_normal())
         wrapped = [(b + math.pi) % _TWO_PI - math.pi for b in values[BETA]]
         values[BETA] = [math.pi if b == -math.pi else b for b in wrapped]
-        return np.array(values, dtype=float)
+        return values
 
     def no_slip_residual(self, s: np.ndarray) -> float:
         """Largest lateral wheel velocity (m/s) at state ``s``: 0 when no wheel slides."""
@@ -242,10 +263,10 @@ class KinematicPlant(_Plant):
     realism : hybrid.plant.realism.Realism, optional
     """
 
-    def end_hold(self, t, s):
-        values = s.tolist()
+    def end_hold_values(self, t, values):
+        values = list(values)
         values[TWIST] = self.wheel_twist(values[BETA], values[TWIST])
-        return np.array(values)
+        return values
 
     def wheel_twist(self, beta: Sequence[float], drive: Sequence[float]) -> tuple[float, float, float]:
         """The twist wheels at angles ``beta`` realize for the drive twist ``drive`` (floats, slip aside):

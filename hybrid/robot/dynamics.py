@@ -240,18 +240,25 @@ def constrained_terms(robot, beta, beta_rates, w, *, baumgarte: float = BAUMGART
     i.e. ``d/dt (C1 w) = −k C1 w``.
     """
     vx, vy, om = kin.as_floats(w)
-    sliding, rolling, drifts = [], [], []
+    rolling = []
     g0 = g1 = g2 = 0.0                                          # C1ᵀ (β̇ ⊙ J1 w − k C1 w)
+    g00 = g01 = g02 = g11 = g12 = g22 = 0.0                     # C1ᵀ C1, as _gram of the rows (−s, c, k)
+    cos, sin = math.cos, math.sin
     for b, x, y, rate in zip(kin.as_floats(beta), robot.xs, robot.ys, kin.as_floats(beta_rates)):
-        c, s = math.cos(b), math.sin(b)
+        c, s = cos(b), sin(b)
         k, h = x * c + y * s, x * s - y * c
         slide = -s * vx + c * vy + k * om                       # C1_i w
         rhs = rate * (c * vx + s * vy + h * om) - baumgarte * slide
         g0, g1, g2 = g0 - s * rhs, g1 + c * rhs, g2 + k * rhs
-        sliding.append((-s, c, k))
-        rolling.append((c, s, h))
-        drifts.append(rate * slide)                             # (Ėᵀ w)_i r, as dJ1_i/dβ_i = C1_i
-    gram = _gram(sliding)
+        a = -s
+        g00 += a * a
+        g01 += a * c
+        g02 += a * k
+        g11 += c * c
+        g12 += c * k
+        g22 += k * k
+        rolling.append((c, s, h, rate * slide))                 # J1_i and (Ėᵀ w)_i r, as dJ1_i/dβ_i = C1_i
+    gram = g00, g01, g02, g11, g12, g22
     u, l1, l2, l3 = _gram_eigen(gram)
     p0, p1, p2 = _pinv_rank2(gram, u, l1, l2, l3, (g0, g1, g2))
     u0, u1, u2 = u
@@ -260,7 +267,7 @@ def constrained_terms(robot, beta, beta_rates, w, *, baumgarte: float = BAUMGART
     duu = m0 * u0 + m1 * u1 + m2 * u2
     coupled = m0 * p0 + m1 * p1 + m2 * p2
     b = []
-    for (j0, j1, j2), drift in zip(rolling, drifts):
+    for j0, j1, j2, drift in rolling:
         bi = (j0 * u0 + j1 * u1 + j2 * u2) * inv_r
         duu += iw * bi * bi
         coupled += iw * bi * ((j0 * p0 + j1 * p1 + j2 * p2) + drift) * inv_r   # uᵀEJ_φ(Eᵀẇ⊥ + Ėᵀw)

@@ -289,11 +289,11 @@ class TraceRecorder:
         self._eta: list[tuple[float, float]] = []
 
     def record(self, t: float, state, reference, command, measured, lyapunov: float) -> None:
-        """Store the tick: true state, reference pose, command, measured driving rates and
-        ``V_j`` of the true state."""
+        """Store the tick: true state (an array or 10 floats), reference pose, command, measured driving
+        rates and ``V_j`` of the true state."""
         self._t.append(float(t))
         self._modes.append(command.mode)
-        self._states.append(state.tolist())
+        self._states.append(state.tolist() if isinstance(state, np.ndarray) else list(state))
         self._refs.append(reference.values[0:3])
         torques = floats_of(command, "torques")
         self._commands.append((*floats_of(command, "wheel_angles"), *floats_of(command, "steering_rates"),

@@ -27,6 +27,7 @@ from hybrid.control.measurement import measure
 from hybrid.errors import SimulationError
 from hybrid.loop import INTEGRATORS, PLANTS, SETTLE_SPEED, ClosedLoop, exact_kinematic_segment, rk4_segment
 from hybrid.plant.realism import Realism
+from hybrid.records import floats_of
 from hybrid.robot.settings import check_keys, is_finite_number
 from hybrid.sim.result import SimulationResult, TraceRecorder, branicky_tolerance, goal_tolerance
 
@@ -142,7 +143,7 @@ def simulate(spec, trajectory, *, plant: str | None = None, seed: int | None = N
         true_v = command.lyapunov
         if noisy:
             true_v = supervisor.lyapunov(tick.time, measure(tick.state, tick.reference, robot), tick.reference)
-        recorder.record(tick.time, tick.state, tick.reference, command, tick.measured, true_v)
+        recorder.record(tick.time, floats_of(tick, "state"), tick.reference, command, tick.measured, true_v)
         bar.update(tick.time)
     bar.close()
     return recorder.result(spec=spec, plan=plan, plant=plant_name, realism=realism,
