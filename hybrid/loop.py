@@ -74,8 +74,8 @@ class Tick(FrozenRecord):
 
     def __init__(self, time: float, state, reference: ReferenceSample, measured: Measurement,
                  command: Command) -> None:
-        d = self.__dict__
-        d["time"], d["_state"], d["reference"], d["measured"], d["command"] = time, state, reference, measured, command
+        self.__dict__.update({"time": time, "_state": state, "reference": reference, "measured": measured,
+                              "command": command})
 
 
 def rk4_segment(rhs, t0: float, s0: np.ndarray, dt: float, substeps: int) -> np.ndarray:

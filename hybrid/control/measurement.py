@@ -122,9 +122,8 @@ class Measurement(FrozenRecord):
     def of_values(cls, values, variables: Mapping[str, float]) -> Measurement:
         """A measurement from the 10 floats of :attr:`values` and the guard valuation."""
         out = cls.__new__(cls)
-        d = out.__dict__
-        d["values"], d["_pose"], d["_beta"], d["_twist"] = values, values[0:3], values[3:7], values[7:10]
-        d["variables"] = variables
+        out.__dict__.update({"values": values, "_pose": values[0:3], "_beta": values[3:7], "_twist": values[7:10],
+                             "variables": variables})
         return out
 
     @cached_property
@@ -183,11 +182,9 @@ class ReferenceSample(FrozenRecord):
                   start_direction=None, start_time: float | None = None) -> ReferenceSample:
         """A sample from the 9 floats of :attr:`values` (its arrays are built when first read)."""
         out = cls.__new__(cls)
-        d = out.__dict__
-        d["values"], d["_pose"], d["_velocity"], d["_acceleration"] = values, values[0:3], values[3:6], values[6:9]
-        d["events"], d["rest_pose"], d["start_pose"], d["start_direction"] = (events, rest_pose, start_pose,
-                                                                              start_direction)
-        d["start_time"] = start_time
+        out.__dict__.update({"values": values, "_pose": values[0:3], "_velocity": values[3:6],
+                             "_acceleration": values[6:9], "events": events, "rest_pose": rest_pose,
+                             "start_pose": start_pose, "start_direction": start_direction, "start_time": start_time})
         return out
 
     @cached_property
