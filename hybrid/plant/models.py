@@ -201,7 +201,7 @@ class _Plant(abc.ABC):
         """ds/dt (10,) under the actuation ``act`` held constant."""
         return np.array(self.derivative_values(t, kin.as_floats(s), act))
 
-    def derivative_values(self, t: float, values: Sequence[float], act: Actuation) -> tuple[float, ...]:
+    def derivative_values(self, t: float, values: list[float], act: Actuation) -> tuple[float, ...]:
         """:meth:`derivative` on the state as 10 floats, as 10 floats (the loop's RK4)."""
         beta, twist = values[BETA], values[TWIST]
         rates = self.servo.rates(beta, act.values[0], act.values[1])
