@@ -325,3 +325,50 @@ def test_end_hold_sets_the_twist_the_wheels_realize():
     np.testing.assert_allclose(settled[TWIST], plant.body_twist(0.0, crossed)[0], atol=1e-15)
     assert settled[8] == pytest.approx(0.0, abs=1e-15)                 # straight wheels: no sideways motion
     np.testing.assert_array_equal(TorquePlant(FREE).end_hold(0.0, crossed), crossed)
+
+
+def test_the_float_rk4_is_numpy_rk4_bit_for_bit_and_of_order_four():
+    """The loop's RK4 on floats gives the same bits as the classical RK4 written on arrays,
+    and its error on ``s' = A s`` (closed form by the matrix exponential) falls as h^4."""
+    from scipy.linalg import expm
+
+    from hybrid.loop import _rk4_values, rk4_segment
+
+    a = np.array([[0.0, 1.0, 0.0], [-4.0, -0.3, 0.2], [0.1, 0.0, -1.0]])
+
+    def numpy_rk4(s, h, n):
+        for _ in range(n):
+            k1 = a @ s
+            k2 = a @ (s + (0.5 * h) * k1)
+            k3 = a @ (s + (0.5 * h) * k2)
+            k4 = a @ (s + h * k3)
+            s = s + (h / 6.0) * (k1 + 2.0 * k2 + 2.0 * k3 + k4)
+        return s
+
+    s0 = np.array([1.0, -0.5, 0.25])
+    floats = _rk4_values(lambda t, s: (a @ np.array(s)).tolist(), 0.0, s0.tolist(), 0.7, 7)
+    assert floats == numpy_rk4(s0, 0.7 / 7, 7).tolist()
+    assert rk4_segment(lambda t, s: a @ s, 0.0, s0, 0.7, 7).tolist() == floats
+    exact = expm(0.7 * a) @ s0
+    errors = [np.linalg.norm(rk4_segment(lambda t, s: a @ s, 0.0, s0, 0.7, n) - exact) for n in (8, 16)]
+    assert 12.0 < errors[0] / errors[1] < 20.0                  # 2^4 = 16
+
+
+@pytest.mark.parametrize("plant_type", [KinematicPlant, TorquePlant])
+def test_the_float_plant_methods_are_the_array_methods(plant_type):
+    """derivative_values / measure_values / end_hold_values on lists give the array methods' values,
+    and an Actuation from floats builds the same arrays when they are read."""
+    plant = plant_type(ROBOT, Realism(position_noise=0.01, heading_noise=0.02, seed=3))
+    s = make_state((1.0, -2.0, 0.4), (0.1, 0.2, -0.1, 7.0), (0.4, 0.05, 0.2))
+    act = Actuation.of_values([0.1, -0.2, 0.3, 0.0], [0.2, 0.3, 0.0, 7.1], [0.3, -0.1, 0.05],
+                              None if plant_type is KinematicPlant else [2.0, -1.0, 0.5, 1.5])
+    assert "steering_rates" not in act.__dict__                 # built on first read
+    full = Actuation(act.values[0], act.values[1], act.values[2], act.values[3])
+    np.testing.assert_array_equal(act.steering_angles, full.steering_angles)
+    assert act.twist_rate.tolist() == act.values[2] and act.steering_rates is act.steering_rates
+    with pytest.raises(AttributeError):
+        _ = act.nonexistent
+    assert list(plant.derivative_values(0.0, s.tolist(), act)) == plant.derivative(0.0, s, full).tolist()
+    assert plant.end_hold_values(0.02, s.tolist()) == plant.end_hold(0.02, s).tolist()
+    first = plant.measure(s, np.random.default_rng(5))
+    assert plant.measure_values(s.tolist(), np.random.default_rng(5)) == first.tolist()

@@ -58,3 +58,22 @@ def test_floats_of_reads_any_object_with_array_attributes():
         twist_rate = np.array([4.0, 5.0, 6.0])
 
     assert floats_of(Plain(), "twist_rate") == [4.0, 5.0, 6.0]
+
+
+def test_a_tick_carries_the_loops_floats_and_shows_an_array(spec):
+    """The loop's Tick keeps the state as the 10 floats the loop carries; ``state`` is their array,
+    and the measurement is that of the plant's sensor reading of it (the nominal plant: no noise)."""
+    from hybrid.loop import ClosedLoop
+    from hybrid.plan.format import load_trajectory
+    from hybrid.robot.model import Robot
+
+    plan = load_trajectory("hybridctl_trajectory: 1\nwaypoints: [{x: 0, y: 0}, {x: 2, y: 0, speed: 0.5}]\n")
+    loop = ClosedLoop(spec, plan)
+    robot = Robot.from_spec(spec)
+    for k, tick in zip(range(40), loop.ticks(5.0)):
+        raw = floats_of(tick, "state")
+        assert isinstance(raw, list) and len(raw) == 10
+        assert isinstance(tick.state, np.ndarray) and tick.state.tolist() == raw
+        assert measure(loop.model.measure(tick.state), tick.reference, robot).variables == tick.measured.variables
+    with pytest.raises(dataclasses.FrozenInstanceError):
+        tick.state = None
