@@ -42,74 +42,155 @@ _REFITS = 8            # arc-length reparametrization sweeps (converges in ~4)
 _TWO_PI = 2.0 * math.pi
 
 
-def _derivative_rows() -> np.ndarray:
-    """``rows[order, at_end]``: d^order/dσ^order of Σ a_i σ^i at σ = 0 (``at_end`` 0) or 1."""
-    rows = np.zeros((5, 2, 6))
-    for order in range(5):
-        for i in range(order, 6):
-            rows[order, 1, i] = math.factorial(i) / math.factorial(i - order)
-        rows[order, 0, order] = math.factorial(order)
-    return rows
+def _band_solve(rows: list[list[float]], rhs: list[float]) -> list[float]:
+    """Solve a band system (3 sub- and 3 superdiagonals) by LU with partial pivoting, O(n).
 
-
-_DERIVATIVE = _derivative_rows()
-_BAND = 7              # lower and upper bandwidth of the ordered spline system
-
-
-def _pieces(knots: np.ndarray, values: np.ndarray, ends: tuple[float, float] | None = None
-            ) -> tuple[tuple[float, ...], ...]:
-    """Ascending coefficients (c0..c5) per piece of the interpolating quintic spline.
-
-    The spline is C⁴ at the interior knots. With ``ends`` the first
-    derivatives at both ends are clamped to them and the second derivatives
-    vanish; without, the ends are natural (second and third derivatives
-    vanish). The unknowns are the normalized coefficients ``a_i = c_i h^i`` of
-    each piece (six per piece); the rows are ordered start conditions, then per
-    piece its two interpolation rows and the four continuity rows to the next
-    piece, then the end conditions — a banded system (bandwidth 7 either
-    side) solved in O(n) time and memory by :func:`scipy.linalg.solve_banded`.
+    ``rows[i]`` holds the entries of row ``i`` in columns ``i - 3 .. i + 3``
+    (entries outside the matrix are zero). Elimination of column ``k`` looks
+    at the (at most four) rows still active there, pivots on the largest, and
+    the pivot row keeps columns ``k .. k + 6`` (the fill of row exchanges).
 
     Raises
     ------
     numpy.linalg.LinAlgError
-        The system is singular (knot spacings that under- or overflow).
+        A zero or non-finite pivot (the system is singular or overflows).
     """
-    from scipy.linalg import solve_banded
+    size = len(rows)
+    active = [rows[i][3 - i:] + [0.0] * (3 - i) + [rhs[i]] for i in range(min(4, size))]
+    upper: list[float] = []
+    for k in range(size):
+        if k and k + 3 < size:
+            active.append(rows[k + 3] + [rhs[k + 3]])
+        pivot = active[0]
+        largest = abs(pivot[0])
+        for row in active:
+            if abs(row[0]) > largest:
+                pivot, largest = row, abs(row[0])
+        if not largest > 0.0 or largest == math.inf:
+            raise np.linalg.LinAlgError("the spline system is singular")
+        p0, p1, p2, p3, p4, p5, p6, b = pivot
+        upper += pivot
+        reduced = []
+        for row in active:
+            if row is not pivot:
+                r0, r1, r2, r3, r4, r5, r6, c = row
+                f = r0 / p0
+                reduced.append([r1 - f * p1, r2 - f * p2, r3 - f * p3, r4 - f * p4, r5 - f * p5,
+                                r6 - f * p6, 0.0, c - f * b])
+        active = reduced
+    x = [0.0] * (size + 6)
+    for k in range(size - 1, -1, -1):
+        p0, p1, p2, p3, p4, p5, p6, b = upper[8 * k:8 * k + 8]
+        x[k] = (b - p1 * x[k + 1] - p2 * x[k + 2] - p3 * x[k + 3] - p4 * x[k + 4] - p5 * x[k + 5]
+                - p6 * x[k + 6]) / p0
+    return x[:size]
 
-    widths = np.diff(knots)
+
+def _pieces(knots: np.ndarray, values: np.ndarray, ends: tuple[float, float] | None = None
+            ) -> tuple[tuple[float, ...], ...]:
+    r"""Ascending coefficients (c0..c5) per piece of the interpolating quintic spline.
+
+    The spline is C⁴ at the interior knots. With ``ends`` the first
+    derivatives at both ends are clamped to them and the second derivatives
+    vanish; without, the ends are natural (second and third derivatives
+    vanish).
+
+    The unknowns are the first and second derivatives ``m_j, q_j`` at every
+    knot. On piece ``j`` (width ``h``, rise ``d = v_{j+1} - v_j``) the spline
+    is the quintic Hermite interpolant of ``(v, m, q)`` at both ends; in
+    ``t = s/h`` its normalized coefficients ``a_i = c_i h^i`` are
+
+        a0 = v_j, a1 = h m_j, a2 = h² q_j / 2,
+        a3 = 10 d - 6 h m_j - 4 h m_{j+1} - (3 q_j - q_{j+1}) h² / 2,
+        a4 = -15 d + 8 h m_j + 7 h m_{j+1} + (3 q_j / 2 - q_{j+1}) h²,
+        a5 = 6 d - 3 h (m_j + m_{j+1}) + (q_{j+1} - q_j) h² / 2,
+
+    so values, first and second derivatives are continuous by construction,
+    and its third and fourth derivatives at its left (+) and right (−) end are
+
+        h³ f'''₊ = 60 d - 36 h m_j - 24 h m_{j+1} - 9 h² q_j + 3 h² q_{j+1},
+        h³ f'''₋ = 60 d - 24 h m_j - 36 h m_{j+1} - 3 h² q_j + 9 h² q_{j+1},
+        h⁴ f''''₊ = -360 d + 192 h m_j + 168 h m_{j+1} + 36 h² q_j - 24 h² q_{j+1},
+        h⁴ f''''₋ = 360 d - 168 h m_j - 192 h m_{j+1} - 24 h² q_j + 36 h² q_{j+1}.
+
+    At an interior knot ``j`` (widths ``a`` left, ``b`` right; rises ``d₋, d₊``)
+    f''''₋ = f''''₊ and f'''₋ = f'''₊ read
+
+        -168 m_{j-1}/a³ - 24 q_{j-1}/a² - 192 (1/a³ + 1/b³) m_j + 36 (1/a² - 1/b²) q_j
+            - 168 m_{j+1}/b³ + 24 q_{j+1}/b² = -360 (d₋/a⁴ + d₊/b⁴),
+        -24 m_{j-1}/a² - 3 q_{j-1}/a + 36 (1/b² - 1/a²) m_j + 9 (1/a + 1/b) q_j
+            + 24 m_{j+1}/b² - 3 q_{j+1}/b = 60 (d₊/b³ - d₋/a³);
+
+    clamped ends give ``m = ends``, ``q = 0``; natural ends ``q = 0`` and
+    f''' = 0 (the first or last row above, with the other side dropped). In
+    the order ``m_0, q_0, m_1, q_1, ...`` this is block tridiagonal with 2×2
+    blocks, but not block diagonally dominant (on equal widths the q_j-row has
+    9 + 9 on its diagonal against 54 off it), so it is solved as a band system
+    with partial pivoting (:func:`_band_solve`): O(n) time and memory, plain
+    floats, no scipy.
+
+    Raises
+    ------
+    numpy.linalg.LinAlgError
+        The system is singular or its solution not finite (knot spacings that
+        under- or overflow).
+    """
+    k, v = [float(t) for t in knots], [float(t) for t in values]
+    widths = [b - a for a, b in zip(k, k[1:])]
+    rises = [b - a for a, b in zip(v, v[1:])]
     pieces = len(widths)
-    size = 6 * pieces
-    band = np.zeros((2 * _BAND + 1, size))
-    rhs = np.zeros(size)
-    columns = np.arange(6)
-
-    def put(rows: np.ndarray, piece: np.ndarray, coefficients: np.ndarray) -> None:
-        """Row ``rows[m]`` gets ``coefficients[m]`` in the six columns of ``piece[m]``."""
-        cols = 6 * piece[:, None] + columns
-        band[_BAND + rows[:, None] - cols, cols] = coefficients
-
-    orders = (1, 2) if ends is not None else (2, 3)
-    values_at = (ends[0], 0.0, ends[1], 0.0) if ends is not None else (0.0, 0.0, 0.0, 0.0)
-    first, last = np.array([0]), np.array([pieces - 1])
-    for k, order in enumerate(orders):
-        put(np.array([k]), first, _DERIVATIVE[order, 0][None] / widths[0] ** order)
-        put(np.array([size - 2 + k]), last, _DERIVATIVE[order, 1][None] / widths[-1] ** order)
-    rhs[[0, 1, size - 2, size - 1]] = values_at
-    piece = np.arange(pieces)
-    base = 2 + 6 * piece
-    put(base, piece, np.broadcast_to(_DERIVATIVE[0, 0], (pieces, 6)))
-    put(base + 1, piece, np.broadcast_to(_DERIVATIVE[0, 1], (pieces, 6)))
-    rhs[base], rhs[base + 1] = values[:-1], values[1:]
-    inner = piece[:-1]
-    for order in range(1, 5):
-        row = base[:-1] + 1 + order
-        put(row, inner, _DERIVATIVE[order, 1][None] / widths[:-1, None] ** order)
-        put(row, inner + 1, -_DERIVATIVE[order, 0][None] / widths[1:, None] ** order)
-    normalized = solve_banded((_BAND, _BAND), band, rhs, check_finite=False).reshape(pieces, 6)
-    if not np.all(np.isfinite(normalized)):
-        raise np.linalg.LinAlgError("the spline system has no finite solution")
-    scale = widths[:, None] ** np.arange(6)
-    return tuple(tuple(float(c) for c in row) for row in normalized / scale)
+    scale = [widths[0]] + [min(a, b) for a, b in zip(widths, widths[1:])] + [widths[-1]]
+    unit = [0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0]
+    try:
+        inv = [1.0 / h for h in widths]
+        w = [1.0 / s for s in scale]            # the unknowns are m_j and s_j q_j
+        rows: list[list[float]] = [[0.0, 0.0, 0.0, -1.0, -0.25 * widths[0] * w[0], -2.0 / 3.0,
+                                    widths[0] * w[1] / 12.0], unit]
+        rhs = [-5.0 / 3.0 * rises[0] * inv[0], 0.0]
+        for j in range(1, pieces):
+            a1, b1, wl, wj, wr = inv[j - 1], inv[j], w[j - 1], w[j], w[j + 1]
+            a2, b2 = a1 * a1, b1 * b1
+            a3, b3 = a2 * a1, b2 * b1
+            g = 1.0 / (192.0 * (a3 + b3))      # rows scaled to a unit diagonal (pivot choice)
+            rows.append([0.0, -168.0 * a3 * g, -24.0 * a2 * wl * g, -1.0, 36.0 * (a2 - b2) * wj * g,
+                         -168.0 * b3 * g, 24.0 * b2 * wr * g])
+            rhs.append(-360.0 * (rises[j - 1] * a3 * a1 + rises[j] * b3 * b1) * g)
+            g = 1.0 / (9.0 * (a1 + b1) * wj)
+            rows.append([-24.0 * a2 * g, -3.0 * a1 * wl * g, 36.0 * (b2 - a2) * g, 1.0, 24.0 * b2 * g,
+                         -3.0 * b1 * wr * g, 0.0])
+            rhs.append(60.0 * (rises[j] * b3 - rises[j - 1] * a3) * g)
+        rows += [[0.0, -2.0 / 3.0, -widths[-1] * w[-2] / 12.0, -1.0, 0.25 * widths[-1] * w[-1], 0.0, 0.0],
+                 unit]
+        rhs += [-5.0 / 3.0 * rises[-1] * inv[-1], 0.0]
+    except ZeroDivisionError:
+        raise np.linalg.LinAlgError("the spline system is singular (a knot spacing is zero)") from None
+    size = len(rows)
+    known = {1: 0.0, size - 1: 0.0}
+    if ends is not None:
+        rows[0], rows[-2] = unit, unit
+        known.update({0: float(ends[0]), size - 2: float(ends[1])})
+    for col, value in known.items():       # rows[col] is the unit row of a known unknown
+        rhs[col] = value
+        for i in range(max(col - 3, 0), min(col + 4, size)):
+            if i != col and rows[i][col - i + 3]:
+                rows[i] = list(rows[i])
+                rhs[i] -= rows[i][col - i + 3] * value
+                rows[i][col - i + 3] = 0.0
+    x = _band_solve(rows, rhs)
+    out = []
+    for j in range(pieces):
+        h, d, i1 = widths[j], rises[j], inv[j]
+        m0, q0, m1, q1 = x[2 * j], x[2 * j + 1] * w[j], x[2 * j + 2], x[2 * j + 3] * w[j + 1]
+        hm0, hm1, hhq0, hhq1 = h * m0, h * m1, h * h * q0, h * h * q1
+        i3 = i1 * i1 * i1
+        c = (v[j], m0, 0.5 * q0,
+             (10.0 * d - 6.0 * hm0 - 4.0 * hm1 - 1.5 * hhq0 + 0.5 * hhq1) * i3,
+             (-15.0 * d + 8.0 * hm0 + 7.0 * hm1 + 1.5 * hhq0 - hhq1) * i3 * i1,
+             (6.0 * d - 3.0 * (hm0 + hm1) + 0.5 * (hhq1 - hhq0)) * i3 * i1 * i1)
+        if not all(map(math.isfinite, c)):
+            raise np.linalg.LinAlgError("the spline system has no finite solution")
+        out.append(c)
+    return tuple(out)
 
 
 def cubic_pieces(knots: np.ndarray, values: np.ndarray, ends: tuple[float, float] | None = None
