@@ -48,6 +48,19 @@ def _waypoints(n: int):
     return np.column_stack([u, 0.3 * np.sin(u)]), [None] * n
 
 
+def _knots(n: int):
+    """``n`` knots 0.1 to 1 apart and normal values, for one spline solve."""
+    rng = np.random.default_rng(n)
+    return np.concatenate([[0.0], np.cumsum(rng.uniform(0.1, 1.0, n - 1))]), rng.normal(size=n)
+
+
+def _spline(state) -> None:
+    from hybrid.plan.path import _pieces
+
+    knots, values = state
+    _pieces(knots, values, (0.3, -0.7))
+
+
 def _fit(state) -> None:
     from hybrid.plan.path import fit_segment
 
@@ -64,7 +77,11 @@ BENCHMARKS = [
     Benchmark(name="reference.load.field_survey", run=_load("field_survey"), budget=0.25,
               number=1, repeat=7, note="parse, fit 7 segments, build the reference"),
     Benchmark(name="path.fit.1000_waypoints", setup=lambda: _waypoints(1000), run=_fit, budget=1.0,
-              number=1, repeat=5, note="banded quintic spline + arc-length refits, one segment"),
+              number=1, repeat=5, note="quintic spline (band LU) + arc-length refits, one segment"),
     Benchmark(name="path.fit.10000_waypoints", setup=lambda: _waypoints(10_000), run=_fit, budget=5.0,
               number=1, repeat=3, note="linear in n: about ten times the 1,000-point fit"),
+    Benchmark(name="path.spline.1000_knots", setup=lambda: _knots(1000), run=_spline, budget=0.05,
+              number=1, repeat=7, note="one quintic spline solve (clamped), plain floats"),
+    Benchmark(name="path.spline.10000_knots", setup=lambda: _knots(10_000), run=_spline, budget=0.5,
+              number=1, repeat=5, note="linear in n: about ten times the 1,000-knot solve"),
 ]
