@@ -124,10 +124,16 @@ def _pieces(knots: np.ndarray, values: np.ndarray, ends: tuple[float, float] | N
     clamped ends give ``m = ends``, ``q = 0``; natural ends ``q = 0`` and
     f''' = 0 (the first or last row above, with the other side dropped). In
     the order ``m_0, q_0, m_1, q_1, ...`` this is block tridiagonal with 2×2
-    blocks, but not block diagonally dominant (on equal widths the q_j-row has
-    9 + 9 on its diagonal against 54 off it), so it is solved as a band system
-    with partial pivoting (:func:`_band_solve`): O(n) time and memory, plain
-    floats, no scipy.
+    blocks, but not block diagonally dominant: on equal widths ``h`` and with
+    ``s q_j`` as unknown, the f''' row is dominant only for ``s > 4 h`` and the
+    f'''' row only for ``s < h``. So it is solved as a band system with partial
+    pivoting (:func:`_band_solve`): O(n) time and memory, plain floats, no
+    scipy. The unknowns solved for are ``m_j`` and ``s_j q_j`` (``s_j`` the
+    shorter adjacent width), each row is scaled to a unit diagonal, and the
+    known end values are moved to the right-hand side. The normalized
+    coefficients ``a_i`` are then as accurate as the 6n-coefficient solve for
+    width ratios up to about 30 (≈ 4e-13 relative); beyond, the error grows
+    about as the ratio squared (≈ 3e-12 at 100, 6e-11 at 300).
 
     Raises
     ------
