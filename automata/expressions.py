@@ -13,7 +13,7 @@ from collections.abc import Callable, Mapping
 from dataclasses import dataclass
 from fractions import Fraction
 from operator import itemgetter
-from typing import Any, Union
+from typing import Any
 
 __all__ = ["Num", "Var", "Arith", "Call", "Compare", "Junction", "Truth", "Expr", "Cond",
            "ARITH", "CMP", "CALL", "junction", "evaluate_number",
@@ -36,30 +36,30 @@ class Var:
 class Arith:
     """``left op right`` with op in ``+ - * /``; ``-x`` is ``0 - x``."""
     op: str
-    left: "Expr"
-    right: "Expr"
+    left: Expr
+    right: Expr
 
 
 @dataclass(frozen=True)
 class Call:
     """``abs``, ``min`` or ``max`` of its arguments."""
     function: str
-    args: tuple["Expr", ...]
+    args: tuple[Expr, ...]
 
 
 @dataclass(frozen=True)
 class Compare:
     """One comparison ``left op right`` (chains are split into conjunctions)."""
     op: str
-    left: "Expr"
-    right: "Expr"
+    left: Expr
+    right: Expr
 
 
 @dataclass(frozen=True)
 class Junction:
     """``and`` / ``or`` of two or more conditions."""
     op: str
-    items: tuple["Cond", ...]
+    items: tuple[Cond, ...]
 
 
 @dataclass(frozen=True)
@@ -68,8 +68,8 @@ class Truth:
     value: bool
 
 
-Expr = Union[Num, Var, Arith, Call]
-Cond = Union[Compare, Junction, Truth]
+Expr = Num | Var | Arith | Call
+Cond = Compare | Junction | Truth
 
 ARITH: dict[str, Callable[[float, float], float]] = {
     "+": lambda a, b: a + b, "-": lambda a, b: a - b,

@@ -251,7 +251,9 @@ class _Builder:
                 for name in raw}
 
     def automaton(self, raw: dict[str, Any], prefix: str, name: str, *, supervisor: bool) -> HybridAutomaton:
-        at = (lambda key: f"{prefix}.{key}" if prefix else key)
+        def at(key: str) -> str:
+            return f"{prefix}.{key}" if prefix else key
+
         if not raw["modes"]:
             raise self.fail("found no modes; expected at least one", at("modes"))
         supermodes, member_of = self.build_supermodes(raw.get("supermodes", {}), raw["modes"], at)
@@ -355,7 +357,8 @@ class _Builder:
                                   variables=self.variables, constants=self.constants,
                                   hysteresis=hysteresis)
         elif hysteresis:
-            raise self.fail("found hysteresis without a guard; expected a guard for it to tighten", f"{path}.hysteresis")
+            raise self.fail("found hysteresis without a guard; expected a guard for it to tighten",
+                            f"{path}.hysteresis")
         return Transition(index=index, source=raw["source"], target=raw["target"], guard=guard,
                           priority=priority, event=event, where=self.where(path))
 

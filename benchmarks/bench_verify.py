@@ -66,7 +66,9 @@ def _tiled(run, copies: int):
     import numpy as np
 
     period = float(run.times[-1]) + run.dt
-    shift = lambda k, items: tuple(dataclasses.replace(s, time=s.time + k * period) for s in items)
+    def shift(k, items):
+        return tuple(dataclasses.replace(s, time=s.time + k * period) for s in items)
+
     return dataclasses.replace(
         run, times=np.concatenate([run.times + k * period for k in range(copies)]),
         modes=run.modes * copies, lyapunov=np.tile(run.lyapunov, copies), errors=run.errors * copies,

@@ -5,7 +5,7 @@ from __future__ import annotations
 import os
 import re
 import tempfile
-from functools import lru_cache
+from functools import cache
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parent.parent
@@ -26,14 +26,14 @@ waypoints:
 os.environ.setdefault("HYBRIDCTL_CACHE_DIR", tempfile.mkdtemp(prefix="hybridctl-test-cache-"))
 
 
-@lru_cache(maxsize=None)
+@cache
 def spec():
     from automata import load_spec
 
     return load_spec(SPEC)
 
 
-@lru_cache(maxsize=None)
+@cache
 def analysis():
     from verify.check import analysis_for
 

@@ -81,14 +81,17 @@ BAD = [
     ("realism.slip: {uniform", "realism.slipp: {uniform", "realism.slipp: unknown option 'realism.slipp' "
                                                          "(did you mean 'realism.slip'?)"),
     ("[0.0, 0.05]", "[0.05, 0.0]", ":10: perturbations.realism.slip.uniform: expected low <= high"),
-    ("[0.0, 0.05]", "[-0.1, 0.05]", "perturbations.realism.slip.uniform[0]: found -0.1; expected a value of realism.slip in [0, inf)"),
-    ("grid: [0.0, 0.3]", "grid: [0.0, -1.0]", "mass_mismatch.grid[1]: found -1.0; expected a value of realism.mass_mismatch in (-1, inf)"),
+    ("[0.0, 0.05]", "[-0.1, 0.05]", "perturbations.realism.slip.uniform[0]: found -0.1; expected a value of "
+                                    "realism.slip in [0, inf)"),
+    ("grid: [0.0, 0.3]", "grid: [0.0, -1.0]", "mass_mismatch.grid[1]: found -1.0; expected a value of "
+                                              "realism.mass_mismatch in (-1, inf)"),
     ("grid: [0.0, 0.3]", "grid: [0.0, 0.0]", "found a grid value listed twice; expected each once"),
     ("grid: [0.0, 0.3]", "grid: 0.3", "expected a non-empty list of values"),
     (", clip: [0.0, 0.01]", "", ":11: perturbations.realism.sensor_noise.position.normal: a normal distribution "
                                 "of realism.sensor_noise.position: found no clip"),
     ("{grid: [0.0, 0.3]}", "{grid: [0.0], uniform: [0, 1]}", "expected one of {grid: [...]}"),
-    ("initial.y: 0.1}", "realism.slip: 0.1}", ":13: corners[0].realism.slip: found realism.slip fixed in a corner, but it is sampled"),
+    ("initial.y: 0.1}", "realism.slip: 0.1}", ":13: corners[0].realism.slip: found realism.slip fixed in a corner, "
+                                              "but it is sampled"),
     ("initial.y: 0.1}", "modes.q9.min_dwell: 0.1}", "corners[0].modes.q9.min_dwell: unknown option"),
     ("hybridctl_campaign: 1", "hybridctl_campaign: 2", ":1: hybridctl_campaign: expected format version 1"),
     ("duration: 4.0\n", "duration: 4.0\nplant: quantum\n",

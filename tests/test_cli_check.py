@@ -50,7 +50,9 @@ def test_subprocess_exit_codes(specs):
         assert "Traceback" not in bad.stderr
         assert bad.stderr.startswith(f"hybridctl check: error: {specs[name]}:")
     missing = _run("check", "no/such.yaml")
-    assert missing.returncode == 2 and missing.stderr.strip() == "hybridctl check: error: no/such.yaml: no such spec file: found nothing at this path; expected an existing file"
+    assert missing.returncode == 2
+    assert missing.stderr.strip() == ("hybridctl check: error: no/such.yaml: no such spec file: "
+                                      "found nothing at this path; expected an existing file")
 
 
 def test_in_process_exit_codes_and_messages(specs, capsys):
@@ -93,7 +95,8 @@ def test_graph_command(tmp_path, capsys):
     dot = capsys.readouterr().out
     assert dot.startswith('digraph "field-robot-4ws4wd"') and '"q1" -> "q3"' in dot
     out = tmp_path / "planner.json"
-    assert main(["graph", str(ROOT / "specs" / "field_robot.yaml"), "--planner", "--format", "json", "-o", str(out)]) == 0
+    spec = str(ROOT / "specs" / "field_robot.yaml")
+    assert main(["graph", spec, "--planner", "--format", "json", "-o", str(out)]) == 0
     assert json.loads(out.read_text())["initial"] == "stop"
     assert [p.name for p in tmp_path.iterdir()] == ["planner.json"]  # no temporary left behind
     no_planner = tmp_path / "tiny.yaml"
@@ -160,7 +163,8 @@ RUNTIME_CASES = [
 ]
 
 
-@pytest.mark.parametrize(("old", "new", "message"), RUNTIME_CASES, ids=[re.search(r"[a-z_]+\.[\w.\[\]]+", c[2]).group() for c in RUNTIME_CASES])
+@pytest.mark.parametrize(("old", "new", "message"), RUNTIME_CASES,
+                         ids=[re.search(r"[a-z_]+\.[\w.\[\]]+", c[2]).group() for c in RUNTIME_CASES])
 def test_check_validates_what_the_runtime_reads(tmp_path, capsys, old, new, message):
     assert old in TEXT
     path = tmp_path / "bad.yaml"

@@ -56,9 +56,11 @@ def test_given_angles_are_used(tmp_path, capsys):
 
 
 BAD = [
-    ("unicycle", None, "unicycle: no such wheel-set file, nor an embedded wheel set: found neither; expected a file or one "
+    ("unicycle", None, "unicycle: no such wheel-set file, nor an embedded wheel set: found neither; expected a file "
+                       "or one "
      "of differential,"),
-    ("missing.yaml", None, "missing.yaml: no such wheel-set file: found nothing at this path; expected an existing file"),
+    ("missing.yaml", None, "missing.yaml: no such wheel-set file: found nothing at this path; expected an existing "
+                           "file"),
     ("", None, "WHEELSET: expected a wheel-set file or the name of an embedded one, found ''"),
     ("empty.yaml", "", "empty.yaml: expected a mapping with a wheels list, found nothing (an empty file)"),
     ("list.yaml", "- 1\n", "list.yaml: expected a mapping with a wheels list, found list"),
@@ -87,6 +89,7 @@ def test_subprocess():
     assert good.returncode == 0 and "delta_M = 3" in good.stdout
     bad = subprocess.run([*run, "no/such.yaml"], capture_output=True, text=True, env=env, timeout=60)
     assert bad.returncode == 2 and bad.stdout == "" and "Traceback" not in bad.stderr
-    assert bad.stderr == "hybridctl mobility: error: no/such.yaml: no such wheel-set file: found nothing at this path; expected an existing file\n"
+    assert bad.stderr == ("hybridctl mobility: error: no/such.yaml: no such wheel-set file: "
+                          "found nothing at this path; expected an existing file\n")
     usage = subprocess.run([*run, "--help"], capture_output=True, text=True, env=env, timeout=60)
     assert usage.returncode == 0 and "usage: hybridctl mobility" in usage.stdout

@@ -126,9 +126,10 @@ valuations = st.fixed_dictionaries({n: st.floats(min_value=-4.0, max_value=4.0, 
 grid = st.fixed_dictionaries({n: st.integers(min_value=-32, max_value=32).map(lambda k: k / 8)
                               for n in ("x", "y", "z", "w")})
 grid_numbers = st.integers(min_value=-32, max_value=32).map(lambda k: ("num", k / 8))
+grid_left = st.one_of(grid_numbers, st.sampled_from(["x", "y", "z"]).map(lambda n: ("var", n)))
+grid_right = st.one_of(grid_numbers, st.sampled_from(["x", "y"]).map(lambda n: ("abs", ("var", n))))
 grid_comparisons = st.tuples(st.just("cmp"), st.tuples(st.sampled_from(["<", "<=", ">", ">="])),
-                             st.tuples(st.one_of(grid_numbers, st.sampled_from(["x", "y", "z"]).map(lambda n: ("var", n))),
-                                       st.one_of(grid_numbers, st.sampled_from(["x", "y"]).map(lambda n: ("abs", ("var", n))))))
+                             st.tuples(grid_left, grid_right))
 grid_conditions = st.recursive(grid_comparisons, lambda c: st.one_of(
     st.tuples(st.sampled_from(["and", "or"]), st.lists(c, min_size=2, max_size=3).map(tuple)),
     st.tuples(st.just("not"), c)), max_leaves=5)
@@ -211,15 +212,18 @@ BAD = [
     ("bta < 1", 1, "unknown name 'bta'"),
     ("x < pp", 5, "unknown name 'pp' (did you mean 'p'?)"),
     ("sin(x) < 1", 1, "found the function 'sin'; expected abs, min or max"),
-    ("x.real < 1", 1, "found attribute access, which is not allowed; expected numbers, variables, parameters, pi, + - * /, comparisons, and/or/not, abs, min, max"),
-    ("x[0] < 1", 1, "found indexing, which is not allowed; expected numbers, variables, parameters, pi, + - * /, comparisons, and/or/not, abs, min, max"),
+    ("x.real < 1", 1, "found attribute access, which is not allowed; expected numbers, variables, parameters, pi, + "
+                      "- * /, comparisons, and/or/not, abs, min, max"),
+    ("x[0] < 1", 1, "found indexing, which is not allowed; expected numbers, variables, parameters, pi, + - * /, "
+                    "comparisons, and/or/not, abs, min, max"),
     ("x ** 2 < 1", 1, "found the operator '**'; expected + - * /"),
     ("x % 2 < 1", 1, "found the operator '%'; expected + - * /"),
     ("x in y", 6, "found the comparison 'in'; expected < <= > >= == !="),
     ("x < 1 and", 10, "invalid syntax: found the end of the expression; expected more of it"),
     ("x <> 1", 3, "invalid syntax"),
     ("(x < 1", 1, "'(' was never closed"),
-    ("x < 1, 2", 1, "found a tuple, which is not allowed; expected numbers, variables, parameters, pi, + - * /, comparisons, and/or/not, abs, min, max"),
+    ("x < 1, 2", 1, "found a tuple, which is not allowed; expected numbers, variables, parameters, pi, + - * /, "
+                    "comparisons, and/or/not, abs, min, max"),
     ("x", 1, "expected a condition (a comparison), found a number"),
     ("x < 1 and 2", 11, "expected a condition (a comparison), found a number"),
     ("(x < 1) + 2 > 0", 2, "expected a number, found a condition"),
@@ -236,7 +240,8 @@ BAD = [
     ("-" * 1990 + "x < 1", 0, "found an expression nested too deeply; expected fewer nested parentheses and operators"),
     ("(" * 300 + "x" + ")" * 300 + " < 1", 0, "too many nested parentheses"),
     ("(lambda: 1)() < 2", 1, "found the function 'lambda'; expected abs, min or max"),
-    ("x if y else z < 1", 1, "found a conditional expression, which is not allowed; expected numbers, variables, parameters, pi, + - * /, comparisons, and/or/not, abs, min, max"),
+    ("x if y else z < 1", 1, "found a conditional expression, which is not allowed; expected numbers, variables, "
+                             "parameters, pi, + - * /, comparisons, and/or/not, abs, min, max"),
 ]
 
 

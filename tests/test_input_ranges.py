@@ -21,7 +21,8 @@ def _plan(speed=0.5, x=0, stop=0):
 def test_an_integer_too_large_for_a_float_is_refused_by_the_reader():
     with pytest.raises(SpecError) as info:
         load_yaml("a:\n  b: " + "9" * 400 + "\n", source="f.yaml")
-    assert str(info.value) == "f.yaml:2: a.b: found an integer of 400 digits, which overflows a float; expected a finite number"
+    assert str(info.value) == ("f.yaml:2: a.b: found an integer of 400 digits, which overflows a float; "
+                               "expected a finite number")
 
 
 @pytest.mark.parametrize(("kwargs", "message"), [

@@ -21,9 +21,10 @@ from hybrid.supervisor import Supervisor
 ROOT = Path(__file__).resolve().parent.parent
 SPEC_PATH = ROOT / "specs" / "field_robot.yaml"
 TEXT = SPEC_PATH.read_text(encoding="utf-8")
-TRACKING_Q1 = '''    controller: feedback_linearization
-    settings: {pair: [1, 2]}
-    design: {model: double_integrator, axes: [x, y, theta], method: place, poles: [-1.2, -1.2, -1.2, -1.8, -1.8, -1.8]}'''
+TRACKING_Q1 = ("    controller: feedback_linearization\n"
+               "    settings: {pair: [1, 2]}\n"
+               "    design: {model: double_integrator, axes: [x, y, theta], method: place, "
+               "poles: [-1.2, -1.2, -1.2, -1.8, -1.8, -1.8]}")
 PURSUIT_Q1 = TEXT.replace(TRACKING_Q1, "    controller: pure_pursuit\n    settings: {lookahead: 0.5}", 1)
 assert PURSUIT_Q1 != TEXT
 

@@ -170,7 +170,8 @@ def test_the_rules_find_a_planted_import(tmp_path, files, expected):
 
 
 def test_typing_only_imports_are_not_run_time_imports(tmp_path):
-    _plant(tmp_path, {"verify/a.py": "from typing import TYPE_CHECKING\nif TYPE_CHECKING:\n    from verify.b import g\n",
+    _plant(tmp_path, {"verify/a.py": "from typing import TYPE_CHECKING\n"
+                                     "if TYPE_CHECKING:\n    from verify.b import g\n",
                       "verify/b.py": "from verify import a\n"})
     assert _cycles(tmp_path) == []
 

@@ -76,9 +76,10 @@ def _closed(text):
 
 
 def test_planted_chattering_is_found():
-    text = TEXT.replace("    min_dwell: 0.2\n", "").replace(
-        "{source: q1, target: q3, priority: 3, hysteresis: {rad: 0.05},", "{source: q1, target: q3, priority: 3,").replace(
-        "{source: q3, target: q1, priority: 2, hysteresis: {rad: 0.05},", "{source: q3, target: q1, priority: 2,")
+    text = TEXT.replace("    min_dwell: 0.2\n", "")
+    for source, target, priority in (("q1", "q3", 3), ("q3", "q1", 2)):
+        text = text.replace(f"{{source: {source}, target: {target}, priority: {priority}, hysteresis: {{rad: 0.05}},",
+                            f"{{source: {source}, target: {target}, priority: {priority},")
     spec = load_spec(text)
     found = lint_spec(spec)
     assert [f.code for f in found] == ["chattering"]
@@ -95,7 +96,9 @@ def test_planted_chattering_is_found():
 @pytest.mark.parametrize("dwell, hysteresis, chatter", [(0.0, 0.0, True), (0.1, 0.0, False), (0.0, 0.05, False)])
 def test_chattering_needs_no_dwell_and_no_hysteresis(dwell, hysteresis, chatter):
     variables = {"x": Variable("x", "m", -2.0, 2.0)}
-    g = lambda text: compile_guard(text, where="g", variables=variables, constants={}, hysteresis=hysteresis)
+    def g(text):
+        return compile_guard(text, where="g", variables=variables, constants={}, hysteresis=hysteresis)
+
     modes = {"a": Mode("a", where="modes.a", min_dwell=dwell), "b": Mode("b", where="modes.b")}
     transitions = (Transition(0, "a", "b", g("x > 1"), where="t[0]"), Transition(1, "b", "a", g("x < 1"), where="t[1]"))
     found = lint_automaton(HybridAutomaton("ab", modes, transitions, "a"), variables)
@@ -106,7 +109,9 @@ def test_chattering_needs_no_dwell_and_no_hysteresis(dwell, hysteresis, chatter)
 
 def test_chattering_is_not_reported_for_event_transitions_or_apart_guards():
     variables = {"x": Variable("x", "m", -2.0, 2.0)}
-    g = lambda text: compile_guard(text, where="g", variables=variables, constants={})
+    def g(text):
+        return compile_guard(text, where="g", variables=variables, constants={})
+
     modes = {"a": Mode("a"), "b": Mode("b")}
     apart = (Transition(0, "a", "b", g("x > 1.5")), Transition(1, "b", "a", g("x < 1")))
     assert lint_automaton(HybridAutomaton("ab", modes, apart, "a"), variables) == ()
@@ -129,7 +134,8 @@ def test_unreachable_no_exit_and_unknown_modes():
 
 
 def test_unreachable_mode_in_a_spec_file():
-    text = TEXT.replace("  q4:\n", "  q6:\n    controller: stop\n    design: {axes: [x], method: place, poles: [-1, -2]}\n  q4:\n")
+    text = TEXT.replace("  q4:\n", "  q6:\n    controller: stop\n"
+                                   "    design: {axes: [x], method: place, poles: [-1, -2]}\n  q4:\n")
     found = lint_spec(load_spec(text))
     assert [f.code for f in found] == ["unreachable", "no-exit"]
     assert found[0].where.endswith(": modes.q6")

@@ -145,7 +145,8 @@ CASES = [
     ("top-unknown-key", "initial: q4", "initial: q4\ninitail: q4", "initail",
      "unknown key 'initail' (did you mean 'initial'?)", "initail:"),
     ("top-missing-key", "initial: q4\n", "", "", "missing key 'initial'", None),
-    ("version", "hybridctl: 1", "hybridctl: 2", "hybridctl", "unsupported format version: found 2, expected 1", "hybridctl: 2"),
+    ("version", "hybridctl: 1", "hybridctl: 2", "hybridctl", "unsupported format version: found 2, expected 1",
+     "hybridctl: 2"),
     ("top-type", "name: field-robot-4ws4wd", "name: [a]", "name", "expected a string, found a list", "name: [a]"),
     ("section-type", "robot:\n  kind", "robot: 3\nrobot_old:\n  kind", "robot",
      "expected a mapping, found an integer (3)", "robot: 3"),
@@ -159,8 +160,10 @@ CASES = [
      "unknown key 'units' (did you mean 'unit'?)", "speed:"),
     ("variable-missing-key", "speed: {unit: m/s, ", "speed: {", "variables.speed", "missing key 'unit'", "speed:"),
     ("variable-identifier", "  speed: {unit", "  speed-x: {unit", "variables.speed-x",
-     "found variable name 'speed-x', not an identifier (letters, digits, _); expected a name that starts with a letter or _ and is not a Python keyword", "speed-x:"),
-    ("variable-reserved", "  beta_spread: {", "  pi: {", "variables.pi", "found the reserved variable name 'pi' (abs, max, min, pi); expected another name", "pi:"),
+     "found variable name 'speed-x', not an identifier (letters, digits, _); expected a name that starts with a "
+     "letter or _ and is not a Python keyword", "speed-x:"),
+    ("variable-reserved", "  beta_spread: {", "  pi: {", "variables.pi",
+     "found the reserved variable name 'pi' (abs, max, min, pi); expected another name", "pi:"),
     ("no-variables", "variables: {x: {unit: m, range: [0, 1]}}", "variables: {}", "variables",
      "found no variables; expected at least one (guards need them)", "variables:"),
     ("boolean-number", "    min_dwell: 0.2\n", "    min_dwell: true\n", "modes.q1.min_dwell",
@@ -169,7 +172,8 @@ CASES = [
      "expected a number >= 0, found -1", "min_dwell: -1"),
     ("parameter-variable-clash", "  e_beta: {value: 0.3", "  speed: 1.0\n  e_beta: {value: 0.3", "parameters.speed",
      "found 'speed' as both a variable and a parameter; expected distinct names", "speed: 1.0"),
-    ("parameter-missing-value", "  n: {value: 0.05, unit", "  n: {unit", "parameters.n", "missing key 'value'", "n: {unit"),
+    ("parameter-missing-value", "  n: {value: 0.05, unit", "  n: {unit", "parameters.n", "missing key 'value'",
+     "n: {unit"),
     ("parameter-type", "  e_beta: {value: 0.3", "  v_max: [1]\n  e_beta: {value: 0.3", "parameters.v_max",
      "expected a number or a string, found a list", "v_max: [1]"),
     ("parameter-unknown-name", "value: pi/2 - e_beta", "value: pi/2 - e_betaa", "parameters.B.value",
@@ -185,7 +189,8 @@ CASES = [
      "found mode 'q4' in two supermodes: 'Rest' and 'Driving'", "Driving:"),
     ("supermode-named-like-mode", "  Rest: [q0, q4]", "  q1: [q0, q4]", "supermodes.q1",
      "found supermode 'q1' with the name of a mode; expected a name of its own", "q1: [q0, q4]"),
-    ("supermode-type", "  Rest: [q0, q4]", "  Rest: q0", "supermodes.Rest", "expected a list, found a string ('q0')", "Rest: q0"),
+    ("supermode-type", "  Rest: [q0, q4]", "  Rest: q0", "supermodes.Rest", "expected a list, found a string ('q0')",
+     "Rest: q0"),
     ("duplicate-mode", "  q2:\n    description: trajectory tracking", "  q1:\n    description: trajectory tracking",
      "modes.q1", "found the key 'q1' twice (first at line ", "  q1:"),
     ("missing-controller", "    controller: cross_driving\n", "", "modes.q3", "missing key 'controller'", "q3:"),
@@ -215,7 +220,8 @@ CASES = [
     ("priority-type", "{source: q0, target: q1, priority: 2,", "{source: q0, target: q1, priority: 2.5,",
      "transitions[2].priority", "expected an integer, found a number (2.5)", "priority: 2.5"),
     ("event-identifier", "event: start, guard", "event: 'go now', guard", "transitions[0].event",
-     "found event name 'go now', not an identifier (letters, digits, _); expected a name that starts with a letter or _ and is not a Python keyword", "event: 'go now'"),
+     "found event name 'go now', not an identifier (letters, digits, _); expected a name that starts with a letter "
+     "or _ and is not a Python keyword", "event: 'go now'"),
     ("hysteresis-negative", "hysteresis: {rad: 0.05}", "hysteresis: -0.05", "transitions[5].hysteresis",
      "expected a number >= 0, found -0.05", "hysteresis: -0.05"),
     ("hysteresis-unit", "hysteresis: {rad: 0.05}", "hysteresis: {deg: 0.05}", "transitions[5].hysteresis.deg",
@@ -226,7 +232,8 @@ CASES = [
     ("transition-unknown-key", "{source: q1, target: q4, event: stop, priority: 1}",
      "{source: q1, target: q4, event: stop, priorty: 1}", "transitions[4].priorty",
      "unknown key 'priorty' (did you mean 'priority'?)", "priorty: 1"),
-    ("transition-missing-key", "{source: q1, target: q4, event: stop, priority: 1}", "{source: q1, event: stop, priority: 1}",
+    ("transition-missing-key", "{source: q1, target: q4, event: stop, priority: 1}",
+     "{source: q1, event: stop, priority: 1}",
      "transitions[4]", "missing key 'target'", "{source: q1, event: stop"),
     ("guard-name", "guard: \"beta_spread <= parallel_tol\"", "guard: \"beta_sprea <= parallel_tol\"",
      "transitions[0].guard", "column 1: unknown name 'beta_sprea' (did you mean 'beta_spread'?)", "beta_sprea"),
@@ -236,8 +243,10 @@ CASES = [
      "unknown key 'descripton' (did you mean 'description'?)", "descripton:"),
     ("planner-mode-key", "    stop: {description: reference at rest at a waypoint}", "    stop: {controller: x}",
      "planner.modes.stop.controller", "unknown key 'controller'", "stop: {controller"),
-    ("planner-initial", "  initial: stop", "  initial: halt", "planner.initial", "found initial mode 'halt', not a mode; expected one of stop, startup, constant_speed", "initial: halt"),
-    ("planner-target", "{source: stop, target: startup, event: start}", "{source: stop, target: start_up, event: start}",
+    ("planner-initial", "  initial: stop", "  initial: halt", "planner.initial",
+     "found initial mode 'halt', not a mode; expected one of stop, startup, constant_speed", "initial: halt"),
+    ("planner-target", "{source: stop, target: startup, event: start}",
+     "{source: stop, target: start_up, event: start}",
      "planner.transitions[0].target", "unknown target mode 'start_up' (did you mean 'startup'?)", "start_up"),
     ("planner-empty-mode-name", "    stop: {description: reference at rest at a waypoint}",
      "    \"\": {description: x}\n    stop: {description: reference at rest at a waypoint}", "planner.modes.",
@@ -284,7 +293,8 @@ FILE_FRAGMENTS = ["no such spec file", "cannot read the spec:", "not UTF-8 text:
 
 
 def test_file_errors(tmp_path):
-    with pytest.raises(SpecError, match=r"^missing\.yaml: no such spec file: found nothing at this path; expected an existing file$"):
+    with pytest.raises(SpecError, match=r"^missing\.yaml: no such spec file: found nothing at this path; "
+                                        r"expected an existing file$"):
         load_spec("missing.yaml")
     with pytest.raises(SpecError, match="cannot read the spec"):
         load_spec(tmp_path)

@@ -78,7 +78,8 @@ BAD = [
     ("- {name: rear_left, x: -0.5, y: 0.4}", "- {name: rear_left, x: -0.5, yy: 0.4}",
      "robot.wheels[1].yy", "unknown key 'yy' (did you mean 'y'?)"),
     ("- {name: rear_left, x: -0.5, y: 0.4}", "- {name: rear_left, x: -0.5, l: 0.4}",
-     "robot.wheels[1]", "found the keys l, x; expected the wheel position as x and y, or as l and gamma (exactly one pair)"),
+     "robot.wheels[1]", "found the keys l, x; expected the wheel position as x and y, or as l and gamma (exactly one "
+                        "pair)"),
     ("- {name: rear_left, x: -0.5, y: 0.4}", "- {name: rear_left, x: -0.5}",
      "robot.wheels[1]", "missing key 'y'"),
     ("- {name: rear_left, x: -0.5, y: 0.4}", "- {name: rear_left, l: -0.5, gamma: 0.4}",

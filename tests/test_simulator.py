@@ -274,7 +274,8 @@ def test_a_diverged_run_is_a_located_simulation_error(monkeypatch):
 
     monkeypatch.setattr(KinematicPlant, "measure", broken)
     with pytest.raises(SimulationError, match=r"default\.yaml.*diverged at t = 0\.500 s "
-                                              r"\(Supervisor\.step: measurement\.twist\[0\] \(vx\): found nan; expected a finite number\)"):
+                                              r"\(Supervisor\.step: measurement\.twist\[0\] \(vx\): found nan; "
+                                              r"expected a finite number\)"):
         simulate(SPEC, DEFAULT, duration=2.0)
 
 

@@ -216,7 +216,8 @@ HEAD = "hybridctl_trajectory: 1\n"
 BAD = [
     ("one waypoint", HEAD + "waypoints:\n" + W0, 2, "waypoints", "found 1 waypoint(s); expected at least two"),
     ("repeated waypoint", HEAD + "speed: 0.5\nwaypoints:\n" + W0 + "  - {x: 0, y: 0}\n", 5,
-     "waypoints[1]", "found a repeat of waypoints[0] at (0, 0): a leg of zero length has zero duration; expected a new point (to rest there use stop: on waypoints[0])"),
+     "waypoints[1]", "found a repeat of waypoints[0] at (0, 0): a leg of zero length has zero duration; expected a "
+                     "new point (to rest there use stop: on waypoints[0])"),
     ("negative time", HEAD + "waypoints:\n" + W0 + "  - {x: 3, y: 0, time: -2}\n", 4,
      "waypoints[1].time", "negative duration -2"),
     ("zero time", HEAD + "waypoints:\n" + W0 + "  - {x: 3, y: 0, time: 0}\n", 4,
@@ -279,17 +280,21 @@ BAD = [
     ("speed and time", HEAD + "waypoints:\n" + W0 + "  - {x: 3, y: 0, speed: 0.5, time: 4}\n", 4,
      "waypoints[1].time", "give either speed or time for a leg, not both"),
     ("timing on the first waypoint", HEAD + "waypoints:\n  - {x: 0, y: 0, speed: 0.5}\n  - {x: 3, y: 0, speed: 0.5}\n",
-     3, "waypoints[0].speed", "found speed on the first waypoint, which starts the trajectory; expected it on a waypoint a leg arrives at"),
+     3, "waypoints[0].speed", "found speed on the first waypoint, which starts the trajectory; expected it on a "
+                              "waypoint a leg arrives at"),
     ("leg without timing", HEAD + "waypoints:\n" + W0 + "  - {x: 3, y: 0}\n", 4, "waypoints[1]",
      "the leg into this waypoint: found neither speed: nor time:; expected one of them (or a top-level speed:)"),
     ("zero phase", HEAD + "speed: 0.5\nphases: {startup: 0}\nwaypoints:\n" + W0 + "  - {x: 3, y: 0}\n",
      3, "phases.startup", "found duration 0; expected a positive value"),
     ("segment too short", HEAD + "speed: 1.0\nwaypoints:\n" + W0 + "  - {x: 1, y: 0}\n", 5,
-     "waypoints[1]", "the segment waypoints[0]..[1] is too short for phases startup 2 s and stop 2 s: found its constant_speed phase would last -1 s; expected legs with more time (a lower speed: or a longer time:) or shorter phases"),
+     "waypoints[1]", "the segment waypoints[0]..[1] is too short for phases startup 2 s and stop 2 s: found its "
+                     "constant_speed phase would last -1 s; expected legs with more time (a lower speed: or a longer "
+                     "time:) or shorter phases"),
     ("interval segment can be too short", HEAD + "speed: [0.5, 4.0]\nwaypoints:\n" + W0 + "  - {x: 4, y: 0}\n",
      5, "waypoints[1]", "constant_speed phase would last -1 s"),
     ("cusp", HEAD + "speed: 0.5\nwaypoints:\n" + W0 + "  - {x: 3, y: 0}\n  - {x: 0.01, y: 0.01}\n", 4,
-     "waypoints[0]", "the path from waypoints[0] to waypoints[2] doubles back on itself: found a cusp; expected more waypoints or a stop where it turns"),
+     "waypoints[0]", "the path from waypoints[0] to waypoints[2] doubles back on itself: found a cusp; expected more "
+                     "waypoints or a stop where it turns"),
     ("duplicate key", HEAD + "speed: 0.5\nwaypoints:\n" + W0 + "  - {x: 3, x: 4, y: 0}\n", 5,
      "waypoints[1].x", "found the key 'x' twice"),
     ("malformed YAML", HEAD + "waypoints:\n  - {x: 0, y: 0\n  - {x: 1}\n", 4, None, "malformed YAML"),

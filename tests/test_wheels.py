@@ -45,14 +45,14 @@ def test_degrees_at_given_configurations():
 def test_fixed_rows_match_seed_000_up_to_sign():
     """Seed 000 writes the wheel at polar (l, α) with plane angle β from the radius:
     sliding [cos(α+β), sin(α+β), l sin β], rolling [sin(α+β), −cos(α+β), −l cos β]."""
-    l, alpha, beta = 0.4, 0.7, -0.3
-    wheel = Wheel("fixed", l * math.cos(alpha), l * math.sin(alpha), angle=alpha + beta + math.pi / 2)
+    length, alpha, beta = 0.4, 0.7, -0.3
+    wheel = Wheel("fixed", length * math.cos(alpha), length * math.sin(alpha), angle=alpha + beta + math.pi / 2)
     wheels = WheelSet("one", (wheel,))
     np.testing.assert_allclose(wheels.sliding_rows()[0],
-                               -np.array([math.cos(alpha + beta), math.sin(alpha + beta), l * math.sin(beta)]),
+                               -np.array([math.cos(alpha + beta), math.sin(alpha + beta), length * math.sin(beta)]),
                                atol=1e-15)
     np.testing.assert_allclose(wheels.rolling_rows()[0],
-                               -np.array([math.sin(alpha + beta), -math.cos(alpha + beta), -l * math.cos(beta)]),
+                               -np.array([math.sin(alpha + beta), -math.cos(alpha + beta), -length * math.cos(beta)]),
                                atol=1e-15)
 
 
@@ -60,10 +60,10 @@ def test_differential_rows_match_the_seed_example():
     wheels = load_wheelset(WHEELSETS / "differential.yaml")
     rolling = wheels.rolling_rows()[:2]
     sliding = wheels.sliding_rows()[:2]
-    l = 0.25
+    length = 0.25
     # seed: right [1, 0, l], left [1, 0, −l] (rolling, up to the spin sign); sliding [0, 1, 0]
-    np.testing.assert_allclose(np.abs(rolling), [[1, 0, l], [1, 0, l]], atol=1e-15)
-    np.testing.assert_allclose(rolling[0], [1, 0, -l], atol=1e-15)
+    np.testing.assert_allclose(np.abs(rolling), [[1, 0, length], [1, 0, length]], atol=1e-15)
+    np.testing.assert_allclose(rolling[0], [1, 0, -length], atol=1e-15)
     np.testing.assert_allclose(np.abs(sliding), [[0, 1, 0], [0, 1, 0]], atol=1e-15)
 
 

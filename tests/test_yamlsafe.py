@@ -65,7 +65,8 @@ BAD = [
     ("a: [1,\n", 2, "malformed YAML"),
     ("a: 1\n  b: 2\n", 2, "malformed YAML"),
     ("a: 1\nb: 2\na: 3\n", 3, "found the key 'a' twice (first at line 1)"),
-    ("a: !!python/object:os.system x\n", 1, "found the tag 'tag:yaml.org,2002:python/object:os.system'; expected plain YAML"),
+    ("a: !!python/object:os.system x\n", 1, "found the tag 'tag:yaml.org,2002:python/object:os.system'; expected "
+                                            "plain YAML"),
     ("a: !custom 1\n", 1, "found the tag '!custom'; expected plain YAML"),
     ("a: !!int abc\n", 1, "found 'abc'; expected an integer"),
     ("a: !!float abc\n", 1, "found 'abc'; expected a number"),
@@ -106,7 +107,8 @@ def test_empty_document_is_none():
 @pytest.mark.parametrize(("make", "message"), [
     (lambda d: d / "missing.yaml", "no such wheel-set file: found nothing at this path; expected an existing file"),
     (lambda d: d, "cannot read the wheel-set: found a directory; expected a regular file"),
-    (lambda d: _write(d / "big.yaml", b"#" * (MAX_BYTES + 1)), f"file too large: found {MAX_BYTES + 1} bytes, the limit is {MAX_BYTES}"),
+    (lambda d: _write(d / "big.yaml", b"#" * (MAX_BYTES + 1)), f"file too large: found {MAX_BYTES + 1} bytes, the "
+                                                               f"limit is {MAX_BYTES}"),
 ])
 def test_read_file_refusals_name_the_file(tmp_path, make, message):
     path = make(tmp_path)
@@ -124,7 +126,7 @@ def test_read_file_refuses_a_name_with_a_nul_byte():
 
 
 def test_read_file_reads_utf8_text(tmp_path):
-    path = _write(tmp_path / "ok.yaml", "name: café\n".encode("utf-8"))
+    path = _write(tmp_path / "ok.yaml", "name: café\n".encode())
     assert read_file(str(path), what="spec") == "name: café\n"
 
 
@@ -172,7 +174,8 @@ def test_a_fifo_without_a_writer_does_not_block(tmp_path):
 
 def test_a_name_too_long_is_a_located_error(tmp_path):
     path = tmp_path / ("x" * 300 + ".yaml")
-    with pytest.raises(SpecError, match=r"cannot read the spec: found File name too long; expected a readable file$") as info:
+    with pytest.raises(SpecError,
+                       match=r"cannot read the spec: found File name too long; expected a readable file$") as info:
         read_file(path, what="spec")
     assert "(308 characters)" not in str(info.value) and "characters)..." in str(info.value)
 

@@ -221,7 +221,7 @@ class _Pool:
         pending = list(reversed(tasks))
         busy = 0
         while pending or busy:
-            for k, worker in enumerate(self.workers):
+            for worker in self.workers:
                 if worker["task"] is None and pending:
                     worker["task"], worker["start"] = pending.pop(), time.monotonic()
                     worker["deadline"] = worker["start"] + self.timeout

@@ -181,7 +181,9 @@ class L1Controller(_Guidance):
 
     def __init__(self, mode, robot, spec) -> None:
         super().__init__(mode, robot, spec)
-        read = (lambda key, default: positive_setting(mode, spec, key) if key in mode.settings else default)
+        def read(key: str, default: float) -> float:
+            return positive_setting(mode, spec, key) if key in mode.settings else default
+
         self.period, self.damping = read("period", 2.0), read("damping", 0.75)
         self.min_lookahead = read("min_lookahead", 0.3)
 

@@ -1,1 +1,2 @@
-"""The robot: geometry and settings, rolling-constraint kinematics, Lagrangian dynamics, singular wheel configurations, wheel sets."""
+"""The robot: geometry and settings, rolling-constraint kinematics, Lagrangian dynamics, singular wheel
+configurations, wheel sets."""

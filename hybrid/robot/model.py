@@ -95,7 +95,7 @@ class Robot:
 
     # -- geometry -----------------------------------------------------------------
     @property
-    def l(self) -> tuple[float, ...]:
+    def l(self) -> tuple[float, ...]:  # noqa: E743 - the papers' symbol l_i, public API
         """Distances l_i of the wheels from the centre of mass (m)."""
         return tuple(math.hypot(x, y) for x, y in zip(self.xs, self.ys))
 

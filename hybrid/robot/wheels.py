@@ -217,7 +217,8 @@ def _wheel(entry: Any, k: int, where) -> Wheel:
     values = {key: number(entry[key], f"{path}.{key}", where, most=most[key]) for key in ("x", "y", "angle")
               if key in entry}
     if "offset" in entry:
-        values["offset"] = number(entry["offset"], f"{path}.offset", where, positive=True, most=ROBOT_RANGES["position"])
+        values["offset"] = number(entry["offset"], f"{path}.offset", where, positive=True,
+                                  most=ROBOT_RANGES["position"])
     if "radius" in entry:
         values["radius"] = number(entry["radius"], f"{path}.radius", where, positive=True,
                                   most=ROBOT_RANGES["wheel_radius"])

@@ -82,7 +82,8 @@ def _load(args):
         try:
             plans.append(load_trajectory(path))
         except HybridctlError as exc:
-            raise CampaignError(f"the trajectory is invalid: {exc}", where=campaign.where(f"trajectories[{k}]")) from None
+            raise CampaignError(f"the trajectory is invalid: {exc}",
+                                where=campaign.where(f"trajectories[{k}]")) from None
     validate(campaign, spec, plans)
     level = _settled_level(spec)  # first: the verifier's cache may spare the designs python-control
     job = make_job(campaign, spec, level=level)

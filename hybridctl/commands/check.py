@@ -29,7 +29,8 @@ def _check_runtime(spec) -> None:
     """Validate what the runtime reads from the spec, with the runtime's own parsers.
 
     The keys of the simulation section, its plant and duration
-    (:func:`hybrid.sim.simulator.simulation_settings`), the robot section (:meth:`hybrid.robot.model.Robot.from_spec`), the control rate and
+    (:func:`hybrid.sim.simulator.simulation_settings`), the robot section
+    (:meth:`hybrid.robot.model.Robot.from_spec`), the control rate and
     every mode's controller settings (constructing the :class:`~hybrid.supervisor.Supervisor`),
     the realism options (:meth:`hybrid.plant.realism.Realism.from_spec`), the goal tolerance
     (:func:`hybrid.sim.result.goal_tolerance`) and the embedded

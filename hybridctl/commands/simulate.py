@@ -30,7 +30,8 @@ __all__ = ["configure", "run", "OUTPUTS"]
 
 FORMATS = ("png", "svg")
 #: The files ``--out DIR`` may hold: a directory holding anything else is never replaced.
-OUTPUTS = frozenset({"trace.csv", "summary.json"} | {f"{stem}.{fmt}" for stem in ("path", "signals") for fmt in FORMATS})
+OUTPUTS = frozenset({"trace.csv", "summary.json"}
+                    | {f"{stem}.{fmt}" for stem in ("path", "signals") for fmt in FORMATS})
 
 
 def configure(parser: argparse.ArgumentParser) -> None:
@@ -39,7 +40,8 @@ def configure(parser: argparse.ArgumentParser) -> None:
 
     add_spec_argument(parser)
     parser.add_argument("--trajectory", metavar="FILE",
-                        help="trajectory file or embedded name (default: the embedded one named by simulation.trajectory)")
+                        help="trajectory file or embedded name "
+                             "(default: the embedded one named by simulation.trajectory)")
     parser.add_argument("--out", metavar="DIR", help="write trace.csv, summary.json (and figures) into DIR")
     parser.add_argument("--plot", action="store_true", help="also draw the figures (needs --out)")
     parser.add_argument("--format", choices=FORMATS, default="png", help="figure format (default png)")
@@ -288,7 +290,8 @@ def run(args: argparse.Namespace) -> int:
     from hybridctl.arguments import spec_argument, spec_trajectory
 
     if args.plot and not args.out:
-        raise SimulationError("found --plot without --out; expected --out DIR to write the figures into", where="--plot")
+        raise SimulationError("found --plot without --out; expected --out DIR to write the figures into",
+                              where="--plot")
     if args.plot and importlib.util.find_spec("matplotlib") is None:
         raise SimulationError("--plot needs matplotlib: found it not installed; "
                               "expected it installed, with: python3 -m pip install 'hybridctl[plot]'", where="--plot")
