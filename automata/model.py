@@ -21,6 +21,7 @@ __all__ = [
     "Mode",
     "Transition",
     "HybridAutomaton",
+    "Located",
     "Spec",
 ]
 
@@ -208,8 +209,25 @@ class HybridAutomaton:
         return frozenset(t.event for t in self.transitions if t.event is not None)
 
 
+class Located:
+    """The one locating rule of every loaded file: a ``source`` and its ``lines`` (YAML path to line)."""
+
+    source: str
+    lines: Mapping[str, int]
+
+    def where(self, path: str) -> str:
+        """Locate a YAML path: ``file:line: path`` (line of the nearest enclosing key)."""
+        probe = path
+        while probe:
+            if probe in self.lines:
+                return f"{self.source}:{self.lines[probe]}: {path}"
+            cut = max(probe.rfind("."), probe.rfind("["))
+            probe = probe[:cut] if cut > 0 else ""
+        return f"{self.source}: {path}"
+
+
 @dataclass(frozen=True)
-class Spec:
+class Spec(Located):
     """A loaded spec file.
 
     Parameters
@@ -245,15 +263,6 @@ class Spec:
     description: str = ""
     lines: Mapping[str, int] = field(default_factory=_empty, compare=False, repr=False)
 
-    def where(self, path: str) -> str:
-        """Locate a YAML path: ``file:line: path`` (line of the nearest enclosing key)."""
-        probe = path
-        while probe:
-            if probe in self.lines:
-                return f"{self.source}:{self.lines[probe]}: {path}"
-            cut = max(probe.rfind("."), probe.rfind("["))
-            probe = probe[:cut] if cut > 0 else ""
-        return f"{self.source}: {path}"
 
     def value(self, name: str) -> float:
         """The resolved value of parameter ``name``."""

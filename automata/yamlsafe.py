@@ -28,7 +28,7 @@ from typing import Any
 import yaml
 
 from automata.errors import SpecError
-from automata.model import Spec
+from automata.model import Located
 
 __all__ = ["Document", "load_yaml", "read_file", "decode", "MAX_BYTES", "MAX_NODES", "MAX_DEPTH"]
 
@@ -77,7 +77,7 @@ else:  # pragma: no cover - PyYAML built without libyaml
 
 
 @dataclass(frozen=True)
-class Document:
+class Document(Located):
     """A loaded YAML document.
 
     Parameters
@@ -93,9 +93,6 @@ class Document:
     data: Any
     source: str
     lines: Mapping[str, int] = field(default_factory=dict, repr=False)
-
-    # One locating rule for every file: that of Spec.
-    where = Spec.where
 
 
 def read_file(path: str | Path, *, what: str, max_bytes: int = MAX_BYTES) -> str:

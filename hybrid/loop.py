@@ -69,6 +69,11 @@ class Tick(FrozenRecord):
     """
 
     _fields = ("time", "state", "reference", "measured", "command")
+    time: float
+    state: np.ndarray
+    reference: ReferenceSample
+    measured: Measurement
+    command: Command
 
     def __init__(self, time: float, state: np.ndarray, reference: ReferenceSample, measured: Measurement,
                  command: Command) -> None:

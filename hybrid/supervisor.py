@@ -219,6 +219,13 @@ class Command(FrozenRecord):
 
     _fields = ("time", "mode", "nu", "zeta", "steering_rates", "wheel_angles", "wheel_speeds", "twist_rate", "torques",
                "error", "lyapunov", "singular", "switch", "saturation")
+    time: float
+    mode: str
+    nu: float
+    lyapunov: float
+    singular: bool
+    switch: SwitchEvent | None
+    saturation: tuple[Saturation, ...]
     zeta = FloatVector()
     steering_rates = FloatVector()
     wheel_angles = FloatVector()

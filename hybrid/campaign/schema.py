@@ -41,7 +41,7 @@ from typing import Any
 
 from automata.errors import HybridctlError
 from automata.loader import SIMULATION_RANGES
-from automata.model import Spec
+from automata.model import Located
 from hybrid.campaign.sampling import Distribution
 from hybrid.errors import CampaignError
 
@@ -58,7 +58,7 @@ MAX_RUNS = 1_000_000
 
 
 @dataclass(frozen=True)
-class Campaign:
+class Campaign(Located):
     """A loaded, checked campaign file (frozen).
 
     Parameters
@@ -102,8 +102,6 @@ class Campaign:
     description: str = ""
     text: str = field(default="", repr=False)
     lines: Mapping[str, int] = field(default_factory=dict, repr=False, compare=False)
-
-    where = Spec.where
 
     @property
     def grids(self) -> tuple[Distribution, ...]:

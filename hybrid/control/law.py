@@ -67,6 +67,11 @@ class ControlOutput(FrozenRecord):
     """
 
     _fields = ("twist_rate", "steering_rates", "error", "nu", "zeta", "singular", "follow_twist", "pair", "eta")
+    nu: float
+    singular: bool
+    follow_twist: bool
+    pair: tuple[int, int] | None
+    eta: float
     twist_rate = FloatVector()
     steering_rates = FloatVector()
     error = FloatVector()

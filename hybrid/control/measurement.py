@@ -110,6 +110,7 @@ class Measurement(FrozenRecord):
     """
 
     _fields = ("pose", "beta", "twist", "variables")
+    variables: Mapping[str, float]
     pose = FloatVector()
     beta = FloatVector()
     twist = FloatVector()
@@ -166,6 +167,11 @@ class ReferenceSample(FrozenRecord):
 
     _fields = ("pose", "velocity", "acceleration", "events", "rest_pose", "start_pose", "start_direction",
                "start_time")
+    events: frozenset[str]
+    rest_pose: np.ndarray | None
+    start_pose: np.ndarray | None
+    start_direction: np.ndarray | None
+    start_time: float | None
     pose = FloatVector()
     velocity = FloatVector()
     acceleration = FloatVector()

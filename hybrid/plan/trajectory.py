@@ -27,7 +27,7 @@ from collections.abc import Callable, Mapping
 from dataclasses import dataclass, field, replace
 from typing import Any
 
-from automata.model import Spec
+from automata.model import Located
 from hybrid.errors import TrajectoryError
 
 __all__ = ["Interval", "Waypoint", "Leg", "Phase", "TrajectoryPlan",
@@ -162,7 +162,7 @@ class Phase:
 
 
 @dataclass(frozen=True)
-class TrajectoryPlan:
+class TrajectoryPlan(Located):
     """A loaded trajectory file.
 
     Parameters
@@ -193,8 +193,6 @@ class TrajectoryPlan:
     description: str = ""
     lines: Mapping[str, int] = field(default_factory=dict, repr=False, compare=False)
     paths: tuple[Any, ...] = field(default=(), repr=False, compare=False)
-
-    where = Spec.where
 
     @property
     def segments(self) -> tuple[tuple[int, int], ...]:

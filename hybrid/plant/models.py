@@ -118,8 +118,9 @@ class Actuation:
                 None if self.torques is None else self.torques.tolist())
 
 
-def make_state(pose: Sequence[float] = (0.0, 0.0, 0.0), beta: Sequence[float] = (0.0, 0.0, 0.0, 0.0),
-               twist: Sequence[float] = (0.0, 0.0, 0.0)) -> np.ndarray:
+def make_state(pose: Sequence[float] | np.ndarray = (0.0, 0.0, 0.0),
+               beta: Sequence[float] | np.ndarray = (0.0, 0.0, 0.0, 0.0),
+               twist: Sequence[float] | np.ndarray = (0.0, 0.0, 0.0)) -> np.ndarray:
     """The 10-vector ``[X, Y, θ, β1..β4, vx, vy, ω]``."""
     return np.concatenate((_vector(pose, 3, "pose"), _vector(beta, 4, "beta"), _vector(twist, 3, "twist")))
 

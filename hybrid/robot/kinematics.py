@@ -131,7 +131,7 @@ def sigma_terms(b1: float, b2: float, p1: Sequence[float], p2: Sequence[float], 
     return sig, n
 
 
-def alpha_v(sig: Sequence[float], eta: float) -> np.ndarray:
+def alpha_v(sig: Sequence[float] | np.ndarray, eta: float) -> np.ndarray:
     """Drift of the posture acceleration in the vehicle frame: ``Σ3 η² (−Σ2, Σ1, 0)``."""
     scale = sig[2] * eta * eta
     return np.array((-sig[1] * scale, sig[0] * scale, 0.0))
@@ -150,7 +150,7 @@ def delta(sig: Sequence[float], n, eta: float, theta: float) -> np.ndarray:
                      [a[2] for a in cols]])
 
 
-def icr(sig: Sequence[float], *, tol: float = 1e-12) -> tuple[float, float] | None:
+def icr(sig: Sequence[float] | np.ndarray, *, tol: float = 1e-12) -> tuple[float, float] | None:
     """Instantaneous centre of rotation in the vehicle frame, ``(−Σ2/Σ3, Σ1/Σ3)``.
 
     Returns ``None`` when the ICR is at infinity (pure translation, ``|Σ3|`` at most
@@ -162,14 +162,14 @@ def icr(sig: Sequence[float], *, tol: float = 1e-12) -> tuple[float, float] | No
     return (float(-sig[1] / sig[2]), float(sig[0] / sig[2]))
 
 
-def wheel_velocities(twist: Sequence[float], xs: Sequence[float], ys: Sequence[float]):
+def wheel_velocities(twist: Sequence[float] | np.ndarray, xs: Sequence[float], ys: Sequence[float]):
     """Rigid-body velocity ``(vx − ω y_i, vy + ω x_i)`` of each wheel centre: two lists."""
     vx, vy, om = as_floats(twist)
     return [vx - om * y for y in ys], [vy + om * x for x in xs]
 
 
-def wheel_states(twist: Sequence[float], xs: Sequence[float], ys: Sequence[float],
-                 current: Sequence[float] | None = None) -> tuple[np.ndarray, np.ndarray]:
+def wheel_states(twist: Sequence[float] | np.ndarray, xs: Sequence[float], ys: Sequence[float],
+                 current: Sequence[float] | np.ndarray | None = None) -> tuple[np.ndarray, np.ndarray]:
     """Plane angle and signed rolling speed of every wheel for a body twist.
 
     The 180° rule: of the two plane angles that roll along the wheel's velocity,

@@ -31,7 +31,8 @@ from hybrid.robot.singularity import Singularity, diagnose
 
 __all__ = ["Robot", "Limits", "Singularity"]
 
-_PAIRS = {(i, j): (i - 1, j - 1) for i in range(1, 5) for j in range(1, 5) if i != j}
+_PAIRS: dict[tuple[int, ...], tuple[int, int]] = {(i, j): (i - 1, j - 1)
+                                                   for i in range(1, 5) for j in range(1, 5) if i != j}
 
 
 @dataclass(frozen=True)
@@ -172,7 +173,7 @@ class Robot:
         return kin.icr(self.sigma(b1, b2, pair))
 
     def complete_angles(self, b1: float, b2: float, pair: Sequence[int] = (1, 2),
-                        current: Sequence[float] | None = None) -> np.ndarray:
+                        current: Sequence[float] | np.ndarray | None = None) -> np.ndarray:
         """All four plane angles: the pair's, and the others' with their axles through the ICR.
 
         Parameters
@@ -341,7 +342,8 @@ class Robot:
 
         See :func:`hybrid.robot.singularity.diagnose` for the parameters.
         """
-        return diagnose(self, beta, eta, theta, tuple(k + 1 for k in self._pair(pair)),
+        i, j = self._pair(pair)
+        return diagnose(self, beta, eta, theta, (i + 1, j + 1),
                         sigma_tol=sigma_tol, eta_tol=eta_tol, max_condition=max_condition)
 
     # -- dynamics -----------------------------------------------------------------
