@@ -18,6 +18,7 @@ The result is again a :class:`~automata.model.HybridAutomaton`, so
 from __future__ import annotations
 
 from collections import deque
+from collections.abc import Mapping
 from types import MappingProxyType
 
 from automata.expressions import junction
@@ -37,9 +38,13 @@ def _conjoin(a: Guard | None, b: Guard | None) -> Guard | None:
     if a is None or b is None:
         return a if b is None else b
     tree = None if a.tree is None or b.tree is None else junction("and", [a.tree, b.tree])
+    first, second = a, b
+
+    def evaluate(valuation: Mapping[str, float]) -> bool:
+        return first(valuation) and second(valuation)
+
     return Guard(text=f"({a.text}) and ({b.text})", where=f"{a.where} & {b.where}",
-                 variables=a.variables | b.variables,
-                 evaluate=lambda v, a=a, b=b: a(v) and b(v), tree=tree)
+                 variables=a.variables | b.variables, evaluate=evaluate, tree=tree)
 
 
 def synchronized_product(first: HybridAutomaton, second: HybridAutomaton, *,
@@ -82,6 +87,7 @@ def synchronized_product(first: HybridAutomaton, second: HybridAutomaton, *,
         return ma if ma in sinks else product_name(ma, mb)
 
     modes: dict[str, Mode] = {}
+    supermodes: dict[str, list[str]] = {}
     transitions: list[Transition] = []
     start = (first.initial, second.initial)
     # One queue entry per product mode: the pairs a sink merges are all the same mode.
@@ -101,6 +107,7 @@ def synchronized_product(first: HybridAutomaton, second: HybridAutomaton, *,
         modes[node] = Mode(node, description=mode_a.description if ma in sinks else
                            f"{mode_a.description} / {second.modes[mb].description}".strip(" /"),
                            supermode=ma, where=mode_a.where)
+        supermodes.setdefault(ma, []).append(node)
         if ma in sinks:
             continue
         for ta in out_a[ma]:
@@ -114,9 +121,6 @@ def synchronized_product(first: HybridAutomaton, second: HybridAutomaton, *,
         for tb in out_b[mb]:
             if tb.event not in shared:
                 visit((ma, mb), (ma, tb.target), tb.guard, tb.event, tb.where)
-    supermodes: dict[str, list[str]] = {}
-    for node, mode in modes.items():
-        supermodes.setdefault(mode.supermode, []).append(node)
     return HybridAutomaton(name=name or f"{first.name}x{second.name}", modes=MappingProxyType(modes),
                            transitions=tuple(transitions), initial=key(*start),
                            supermodes=MappingProxyType({k: tuple(v) for k, v in supermodes.items()}),

@@ -187,7 +187,7 @@ class _Checker:
                                         "arguments")
         return self.fold(node, Call(name, tuple(self.number(a) for a in node.args)))
 
-    def fold(self, node: ast.AST, expr: Expr) -> Expr:
+    def fold(self, node: ast.AST, expr: Arith | Call) -> Expr:
         parts = (expr.left, expr.right) if isinstance(expr, Arith) else expr.args
         if not all(isinstance(p, Num) for p in parts):
             return expr
@@ -210,12 +210,12 @@ class _Checker:
             parts = []
             left = self.number(node.left)
             for op_node, right_node in zip(node.ops, node.comparators):
-                op = _CMP_AST.get(type(op_node))
-                if op is None:
+                relation = _CMP_AST.get(type(op_node))
+                if relation is None:
                     raise self.fail(right_node, f"found the comparison {_source(op_node)!r}; "
                                                 "expected < <= > >= == !=")
                 right = self.number(right_node)
-                parts.append(tighten(Compare(_NEGATE[op] if negate else op, left, right)))
+                parts.append(tighten(Compare(_NEGATE[relation] if negate else relation, left, right)))
                 left = right
             return junction("or" if negate else "and", parts)
         if isinstance(node, ast.Constant) and isinstance(node.value, bool):

@@ -121,9 +121,9 @@ def _structure(automaton: HybridAutomaton) -> list[Finding]:
                 found.append(Finding("unknown-mode", t.where, f"transition {t.index} has unknown {end} {name!r}"))
     reached, frontier = {automaton.initial}, [automaton.initial]
     while frontier:
-        mode = frontier.pop()
+        source = frontier.pop()
         for t in automaton.transitions:
-            if t.source == mode and t.target in modes and t.target not in reached:
+            if t.source == source and t.target in modes and t.target not in reached:
                 reached.add(t.target)
                 frontier.append(t.target)
     for name, mode in modes.items():

@@ -31,19 +31,20 @@ FORMAT_VERSION = 1
 
 NUMBER = (int, float)
 # key -> accepted types, per section; required keys separately.
-_TOP = {"hybridctl": int, "name": str, "description": str, "variables": dict, "parameters": dict,
-        "supermodes": dict, "modes": dict, "initial": str, "transitions": list,
-        "planner": dict, "robot": dict, "simulation": dict}
-_VARIABLE = {"unit": str, "range": list, "description": str}
-_PARAMETER = {"value": (*NUMBER, str), "unit": str, "description": str}
-_MODE = {"description": str, "controller": str, "design": dict, "settings": dict,
-         "invariant": str, "min_dwell": NUMBER}
-_PLANNER_MODE = {"description": str, "invariant": str, "min_dwell": NUMBER}
-_DESIGN = {"model": str, "axes": list, "method": str, "poles": list, "q": list, "r": list}
-_TRANSITION = {"source": str, "target": str, "guard": str, "priority": int, "event": str,
-               "hysteresis": (*NUMBER, dict), "description": str}
-_PLANNER = {"name": str, "description": str, "supermodes": dict, "modes": dict,
-            "initial": str, "transitions": list}
+_Schema = dict[str, type | tuple[type, ...]]
+_TOP: _Schema = {"hybridctl": int, "name": str, "description": str, "variables": dict, "parameters": dict,
+                 "supermodes": dict, "modes": dict, "initial": str, "transitions": list,
+                 "planner": dict, "robot": dict, "simulation": dict}
+_VARIABLE: _Schema = {"unit": str, "range": list, "description": str}
+_PARAMETER: _Schema = {"value": (*NUMBER, str), "unit": str, "description": str}
+_MODE: _Schema = {"description": str, "controller": str, "design": dict, "settings": dict,
+                  "invariant": str, "min_dwell": NUMBER}
+_PLANNER_MODE: _Schema = {"description": str, "invariant": str, "min_dwell": NUMBER}
+_DESIGN: _Schema = {"model": str, "axes": list, "method": str, "poles": list, "q": list, "r": list}
+_TRANSITION: _Schema = {"source": str, "target": str, "guard": str, "priority": int, "event": str,
+                        "hysteresis": (*NUMBER, dict), "description": str}
+_PLANNER: _Schema = {"name": str, "description": str, "supermodes": dict, "modes": dict,
+                     "initial": str, "transitions": list}
 _RESERVED = frozenset(("pi", *FUNCTIONS))
 #: Largest magnitude of a parameter's value: thresholds and gains of a robot, far from overflow.
 MAX_PARAMETER = 1e9

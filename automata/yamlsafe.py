@@ -59,14 +59,16 @@ for _name, _pattern, _first in _CORE_RULES:
 try:  # libyaml's parser and composer (PyYAML does not export it at the top level)
     from yaml._yaml import CParser as _Parser
 except ImportError:  # pragma: no cover - PyYAML built without libyaml
-    _Parser = None
-if _Parser is not None:
+    _LIBYAML = False
+else:
+    _LIBYAML = True
+if _LIBYAML:
     class _Composer(_Parser, _CoreResolver):
         def __init__(self, stream: str) -> None:
             _Parser.__init__(self, stream)
             _CoreResolver.__init__(self)
 else:  # pragma: no cover - PyYAML built without libyaml
-    class _Composer(yaml.reader.Reader, yaml.scanner.Scanner, yaml.parser.Parser,
+    class _Composer(yaml.reader.Reader, yaml.scanner.Scanner, yaml.parser.Parser,  # type: ignore[no-redef]  # the pure-Python twin of the libyaml class above
                     yaml.composer.Composer, _CoreResolver):
         def __init__(self, stream: str) -> None:
             yaml.reader.Reader.__init__(self, stream)
@@ -341,11 +343,11 @@ class _Builder:
             if lowered in (".inf", ".nan"):
                 raise self.fail(f"found the non-finite number {text!r}; expected a finite number", node, path)
             try:
-                value = float(text)
+                number = float(text)
             except ValueError:
                 raise self.fail(f"found {text!r}; expected a number", node, path) from None
-            if not math.isfinite(value):
+            if not math.isfinite(number):
                 raise self.fail(f"found {text!r}, which overflows a float; "
                                 "expected a finite number", node, path)
-            return value
+            return number
         raise self.fail(f"found the tag {node.tag!r}; expected plain YAML", node, path)

@@ -47,6 +47,7 @@ import math
 from dataclasses import dataclass
 from functools import cached_property
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 from automata.errors import SpecError
 from hybrid.control.kinds import KINDS, certified, kind_of
@@ -58,6 +59,9 @@ from hybrid.records import FloatVector, FrozenRecord, floats_of, storage_name
 from hybrid.robot.kinematics import as_floats
 from hybrid.robot.model import Robot
 from hybrid.robot.settings import is_finite_number
+
+if TYPE_CHECKING:
+    from automata.model import Transition
 
 __all__ = ["Supervisor", "Command", "Saturation", "SwitchEvent", "InputError", "CONTROLLERS", "ACTUATORS",
            "MAX_INPUT", "SATURATION_TOL"]
@@ -369,7 +373,8 @@ class Supervisor:
         if t - self._entered < dwell:
             return None
         valuation = measurement.variables
-        tried = [] if self.decisions is not None else None
+        decisions = self.decisions
+        tried: list[Transition] | None = [] if decisions is not None else None
         for tr, event, holds in outgoing:
             if event is not None and event not in self._pending:
                 continue
@@ -378,12 +383,12 @@ class Supervisor:
             if holds is None or holds(valuation):
                 text = "" if tr.guard is None else tr.guard.text
                 x = self._controllers[self._mode].error(t, measurement, reference, self._memory)
-                if tried:
-                    self.decisions.append((float(t), tuple(tried), valuation))
+                if tried and decisions is not None:
+                    decisions.append((float(t), tuple(tried), valuation))
                 return SwitchEvent(float(t), tr.source, tr.target, tr.index, text, tr.event, tr.where,
                                    tuple(x.tolist()), self._v(x))
-        if tried:
-            self.decisions.append((float(t), tuple(tried), valuation))
+        if tried and decisions is not None:
+            decisions.append((float(t), tuple(tried), valuation))
         return None
 
     def step(self, t: float, measurement: Measurement, reference: ReferenceSample) -> Command:

@@ -21,8 +21,12 @@ from __future__ import annotations
 
 import time
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
 import numpy as np
+
+if TYPE_CHECKING:
+    from hybrid.campaign.schema import Campaign
 
 __all__ = ["Job", "run_chunk", "run_one", "METRICS", "make_job"]
 
@@ -52,7 +56,7 @@ class Job:
         The settled level ``L`` of ``max_v_over_l``.
     """
 
-    campaign: object
+    campaign: Campaign
     spec_text: str
     spec_source: str
     trajectories: tuple[tuple[str, str], ...]

@@ -270,9 +270,12 @@ class _Reader:
 
         if not isinstance(value, str) or not value:
             raise self.fail(f"expected a spec file or 'default', found {value!r}", "spec")
-        if value == "default" and self.default_spec is None:
+        if value != "default":
+            path = self.path(value)
+        elif self.default_spec is None:
             raise self.fail("found 'default', but no default spec here; expected a spec file", "spec")
-        path = self.default_spec if value == "default" else self.path(value)
+        else:
+            path = self.default_spec
         if not path.is_file():
             raise self.fail(f"no such spec file {str(path)!r}: found nothing there; expected an existing file", "spec")
         try:

@@ -59,11 +59,9 @@ class Target:
         return f"{'(' if self.open_low else '['}{self.low:g}, {self.high:g}{']' if math.isfinite(self.high) else ')'}"
 
 
-_NONNEG = {"low": 0.0}
-_POSITIVE = {"low": 0.0, "open_low": True}
-
-#: The fixed options (mode options are matched by pattern in :func:`target`).
-TARGETS = {name: Target(name, **kw) for name, kw in {
+_NONNEG: dict[str, Any] = {"low": 0.0}
+_POSITIVE: dict[str, Any] = {"low": 0.0, "open_low": True}
+_FIXED: dict[str, dict[str, Any]] = {
     "realism.mass_mismatch": {"low": -1.0, "open_low": True},
     "realism.steering_lag": _NONNEG,
     "realism.slip": _NONNEG,
@@ -78,7 +76,9 @@ TARGETS = {name: Target(name, **kw) for name, kw in {
     "initial.x": {},
     "initial.y": {},
     "initial.heading": {},
-}.items()}
+}
+#: The fixed options (mode options are matched by pattern in :func:`target`).
+TARGETS = {name: Target(name, **kw) for name, kw in _FIXED.items()}
 
 
 def target(name: str, spec) -> Target | None:

@@ -28,6 +28,7 @@ a four-wheel-steered robot points its body independently of its path.
 from __future__ import annotations
 
 import math
+from abc import ABC, abstractmethod
 
 import numpy as np
 
@@ -84,7 +85,7 @@ def _pair(mode, spec, key: str, default: tuple[float, float]) -> tuple[float, fl
     return float(value[0]), float(value[1])
 
 
-class _Guidance:
+class _Guidance(ABC):
     """Shared by the two kinds: goal point, speed and heading loops, realized as a twist rate.
 
     A subclass gives ``lookahead(speed)`` (m) and ``lateral(speed, kappa, alpha, L)``
@@ -99,6 +100,14 @@ class _Guidance:
         self.robot = robot
         self.speed_gains = _pair(mode, spec, "speed_gains", (1.5, 3.0))
         self.heading_gains = _pair(mode, spec, "heading_gains", (2.16, 3.0))
+
+    @abstractmethod
+    def lookahead(self, speed: float) -> float:
+        """Distance of the goal point ahead of the robot at ``speed`` (m)."""
+
+    @abstractmethod
+    def lateral(self, speed: float, kappa: float, alpha: float, distance: float) -> float:
+        """Lateral acceleration toward the goal point (m/s²)."""
 
     def enter(self, t, measurement, reference, *, initial: bool = False):
         """No memory: the law depends on the present state only."""

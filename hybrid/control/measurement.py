@@ -271,23 +271,24 @@ class ReferenceSampler:
             start_time = self._starts[k]
         tc = min(max(t, 0.0), self.duration)
         ref = self.reference
+        period = self.period
         if self._values:
             values = ref.values(tc)
-            if self.period is not None:
-                values = (*values[0:6], *self._mean_acceleration(t))
+            if period is not None:
+                values = (*values[0:6], *self._mean_acceleration(t, period))
             return ReferenceSample.of_values(values, raised, rest, start_pose, start_dir, start_time)
         if hasattr(ref, "state"):
             pose, velocity, acceleration = ref.state(tc)
         else:
             pose, velocity, acceleration = ref.pose(tc), ref.velocity(tc), ref.acceleration(tc)
-        if self.period is not None:
-            acceleration = np.array(self._mean_acceleration(t))
+        if period is not None:
+            acceleration = np.array(self._mean_acceleration(t, period))
         return ReferenceSample(pose, velocity, acceleration, raised, rest, start_pose, start_dir, start_time)
 
-    def _mean_acceleration(self, t: float) -> tuple[float, float, float]:
-        """``xi_ddot_ref(t + T / 2)`` (3 floats)."""
+    def _mean_acceleration(self, t: float, period: float) -> tuple[float, float, float]:
+        """``xi_ddot_ref(t + T / 2)`` (3 floats) for the control period ``T``."""
         ref = self.reference
-        tm = min(max(t + 0.5 * self.period, 0.0), self.duration)
+        tm = min(max(t + 0.5 * period, 0.0), self.duration)
         return tuple(ref.values(tm)[6:9]) if self._values else kin.as_floats(ref.acceleration(tm))
 
 

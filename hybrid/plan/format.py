@@ -194,7 +194,8 @@ def load_trajectory(path_or_text: str | Path) -> TrajectoryPlan:
         raise read.fail("waypoints", f"found {len(raw)} waypoint(s); expected at least two")
     if len(raw) > MAX_WAYPOINTS:
         raise read.fail("waypoints", f"too many waypoints: found {len(raw)}, the limit is {MAX_WAYPOINTS}")
-    waypoints, timing = [], []
+    waypoints: list[Waypoint] = []
+    timing: list[tuple[Interval | None, Interval | None]] = []
     for k, item in enumerate(raw):
         path = f"waypoints[{k}]"
         entry = read.mapping(item, path, WAYPOINT_KEYS, required=("x", "y"))

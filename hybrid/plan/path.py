@@ -150,7 +150,7 @@ def quintic(c: Sequence[float], s: float) -> tuple[float, float, float, float]:
             6 * c3 + s * (24 * c4 + s * 60 * c5))
 
 
-def _derivative_at(coefficients: np.ndarray, s: np.ndarray) -> np.ndarray:
+def _derivative_at(coefficients: Sequence[Sequence[float]] | np.ndarray, s: np.ndarray) -> np.ndarray:
     """First derivative of each piece's quintic (rows of ``coefficients``) at its row of ``s`` (Horner)."""
     c = np.asarray(coefficients)
     out = 5.0 * c[:, 5, None]

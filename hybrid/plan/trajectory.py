@@ -130,7 +130,9 @@ class Leg:
         """Duration without the startup/stop allowance: ``time`` or ``length / speed``."""
         if self.time is not None:
             return self.time
-        return Interval(self.length / self.speed.hi, self.length / self.speed.lo)
+        speed = self.speed
+        assert speed is not None, "a leg has a speed or a time"
+        return Interval(self.length / speed.hi, self.length / speed.lo)
 
 
 @dataclass(frozen=True)
@@ -220,7 +222,9 @@ class TrajectoryPlan(Located):
             if point.stop is not None:
                 out[f"waypoints[{k}].stop"] = point.stop
         for leg in self.legs:
-            out[leg.key] = leg.time if leg.time is not None else leg.speed
+            given = leg.time if leg.time is not None else leg.speed
+            assert given is not None, "a leg has a speed or a time"
+            out[leg.key] = given
         return out
 
     @property

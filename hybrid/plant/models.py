@@ -281,10 +281,11 @@ class TorquePlant(_Plant):
         return np.array(self._torques(values[BETA], values[TWIST], kin.as_floats(rates), act))
 
     def _torques(self, beta: list[float], twist: list[float], rates: list[float], act: Actuation) -> list[float]:
-        if act.torques is None:
+        torques = act.values[3]                   # None exactly when act.torques is None
+        if torques is None:
             tau = self.robot.drive_torques(beta, rates, twist, act.values[2]).tolist()
         else:
-            tau = list(act.values[3])             # a copy: wheels at their speed limit are zeroed below
+            tau = list(torques)                   # a copy: wheels at their speed limit are zeroed below
         tau = _clip(tau, self.robot.limits.drive_torque)
         over = self._over_speed(twist)
         if over is not None:

@@ -56,7 +56,7 @@ def locator(spec: Any, prefix: str) -> tuple[Mapping[str, Any], Callable[[str], 
     return spec, (lambda path: path)
 
 
-def suggest(word: str, choices) -> str:
+def suggest(word: object, choices) -> str:
     """A did-you-mean hint (empty when nothing is close)."""
     close = difflib.get_close_matches(str(word), list(choices), n=1)
     return f" (did you mean {close[0]!r}?)" if close else ""

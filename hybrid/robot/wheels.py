@@ -133,20 +133,21 @@ class WheelSet:
         steered = [k for k, w in enumerate(self.wheels) if w.kind == "steered"]
         if angles is not None:
             return self._degrees(self._angles(angles), fixed, steered)
+        if samples < 1:
+            raise ValueError(f"samples must be at least 1, got {samples}")
         base = self.sliding_rows()[fixed]
         basis = _null_space(base)
         rng = np.random.default_rng(seed)
         xs, ys = [w.x for w in self.wheels], [w.y for w in self.wheels]
-        best = None
-        for _ in range(samples):
+
+        def draw() -> Degrees:
             twist = basis @ rng.standard_normal(basis.shape[1])
             moving, _ = kin.wheel_states(twist, xs, ys)
             trial = [float(moving[k]) if w.kind in ("steered", "castor") and w.angle is None
                      else (w.angle or 0.0) for k, w in enumerate(self.wheels)]
-            result = self._degrees(trial, fixed, steered)
-            if best is None or result.steerability > best.steerability:
-                best = result
-        return best
+            return self._degrees(trial, fixed, steered)
+
+        return max((draw() for _ in range(samples)), key=lambda result: result.steerability)
 
     def _degrees(self, angles, fixed, steered) -> Degrees:
         rows = self.sliding_rows(angles)
