@@ -187,7 +187,7 @@ def design_certificate(design: Design, *, mode: str = "", where: str | None = No
     cached = None if path is None else _read(path)
     for entry in (cached, _known(key)):
         found = _checked(entry, design, key, mode, where)
-        if found is not None:
+        if found is not None and entry is not None:
             # checked: later readers of design.gain (the controllers' settings defaults,
             # the supervisor's P) then need no python-control either
             design.adopt(np.asarray(entry["gain"], dtype=float), np.asarray(entry["lyapunov"], dtype=float))

@@ -102,19 +102,21 @@ class Certificate:
         """Upper bound of ``V(x(t))`` from ``x(0) = x0``: the tighter of the two bounds."""
         t = np.asarray(t, dtype=float)
         lyap = self.value(x0) * np.exp(-self.rate * t)
-        if self.modal_factor is None:
+        factor, rate, inverse = self.modal_factor, self.modal_rate, self.modal_inverse
+        if factor is None or rate is None or inverse is None:
             return lyap * _SAFETY
-        y0 = float(np.linalg.norm(self.modal_inverse @ np.asarray(x0, dtype=float)))
-        modal = (self.modal_factor * y0) ** 2 * np.exp(2.0 * self.modal_rate * t)
+        y0 = float(np.linalg.norm(inverse @ np.asarray(x0, dtype=float)))
+        modal = (factor * y0) ** 2 * np.exp(2.0 * rate * t)
         return np.minimum(lyap, modal) * _SAFETY
 
     def envelope(self, t: float | np.ndarray) -> np.ndarray | float:
         """``sup V(t) / V(0)`` over initial states, as bounded by the two bounds."""
         t = np.asarray(t, dtype=float)
         lyap = np.exp(-self.rate * t)
-        if self.modal_gain is None:
+        gain, rate = self.modal_gain, self.modal_rate
+        if gain is None or rate is None:
             return lyap * _SAFETY
-        return np.minimum(lyap, self.modal_gain ** 2 * np.exp(2.0 * self.modal_rate * t)) * _SAFETY
+        return np.minimum(lyap, gain ** 2 * np.exp(2.0 * rate * t)) * _SAFETY
 
     def lyapunov_time(self, ratio: float) -> float:
         """Time after which ``V(0) e^{-r t} <= ratio V(0)`` (``0 < ratio <= 1``)."""
@@ -125,8 +127,9 @@ class Certificate:
         if ratio >= 1.0 / _SAFETY:
             return 0.0
         best = self.lyapunov_time(ratio)
-        if self.modal_gain is not None:
-            modal = (log(self.modal_gain ** 2 * _SAFETY) - log(ratio)) / (-2.0 * self.modal_rate)
+        gain, rate = self.modal_gain, self.modal_rate
+        if gain is not None and rate is not None:
+            modal = (log(gain ** 2 * _SAFETY) - log(ratio)) / (-2.0 * rate)
             best = min(best, max(0.0, modal))
         return best
 
@@ -145,12 +148,13 @@ class Certificate:
         if ratio >= 1.0 / _SAFETY:
             return 0.0
         low, high = self.settle_time(ratio), self.lyapunov_time(ratio)
-        if self.modal_gain is None or high - low <= 1e-12:
+        gain, rate = self.modal_gain, self.modal_rate
+        if gain is None or rate is None or high - low <= 1e-12:
             return high
-        slope = -2.0 * self.modal_rate - self.rate
+        slope = -2.0 * rate - self.rate
         if slope <= 0.0:
             return high
-        kink = log(self.modal_gain ** 2) / slope
+        kink = log(gain ** 2) / slope
 
         def dominates(tau: float) -> bool:
             if kink >= tau:

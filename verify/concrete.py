@@ -223,11 +223,11 @@ def _undecided(run) -> tuple[str, ...]:
     """Notes on guards the supervisor tried within :data:`REACH` of a threshold."""
     by_transition: dict[int, tuple] = {}
     # consecutive ticks mostly try the same transitions: read each group's valuations once for all of them
-    for tried, group in groupby(run.decisions, key=itemgetter(1)):
+    for tried, decisions in groupby(run.decisions, key=itemgetter(1)):
         checked = [tr for tr in tried if tr.guard is not None and tr.guard.tree is not None]
         if not checked:
             continue
-        group = list(group)
+        group = list(decisions)
         times = [d[0] for d in group]
         names = {name for tr in checked for name in tr.guard.variables}
         rows = [d[2] for d in group]
@@ -257,7 +257,10 @@ def _limits(spec, run, visit_of, departed) -> tuple[list[Counterexample], list[s
     from hybrid.control.mode_reference import reference_kind
 
     tracking = {name for name, mode in spec.automaton.modes.items() if reference_kind(mode) == "trajectory"}
-    out, notes, reported, noted = [], [], set(), set()
+    out: list[Counterexample] = []
+    notes: list[str] = []
+    reported: set[tuple[str, int]] = set()
+    noted: set[tuple[str, int]] = set()
     window = max(1, int(round(AFTERMATH / run.dt)))
     for t, mode, limit, moving in run.saturation:
         k = run.tick(t)

@@ -106,7 +106,8 @@ def nominal_run(spec, plan, *, plant: str = "kinematic") -> NominalRun:
     loop = ClosedLoop(spec, plan, plant=plant)
     supervisor = loop.supervisor
     supervisor.decisions = []
-    times, modes, values, errors, saturation = [], [], [], [], []
+    times, modes, values, errors = [], [], [], []
+    saturation: list[tuple] = []
     for tick in loop.ticks(loop.sampler.duration + SETTLE_ALLOWANCE):
         command = tick.command
         times.append(tick.time)

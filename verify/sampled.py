@@ -159,7 +159,7 @@ class SampledCertificate:
         x = np.asarray(x, dtype=float)
         value = float(x @ self.lyapunov @ x)
         out = value * envelope
-        if powers is not None:
+        if powers is not None and self.modes is not None:    # the tables have powers only with modes
             _, norms, s_inv, _ = self.modes
             root = powers @ (norms * np.abs(s_inv @ x))
             root = root + drift * math.sqrt(value)

@@ -37,10 +37,15 @@ from __future__ import annotations
 
 import time
 from dataclasses import dataclass, replace
+from typing import TYPE_CHECKING
 
 import numpy as np
 
 from verify.result import SAFE, UNKNOWN, UNSAFE, Invariant
+
+if TYPE_CHECKING:
+    from verify.concrete import Outcome
+    from verify.result import Counterexample
 
 __all__ = ["SymbolicOutcome", "check_symbolic", "symbolic_model"]
 
@@ -51,8 +56,8 @@ class SymbolicOutcome:
 
     verdict: str
     invariant: Invariant | None
-    counterexample: object
-    outcome: object
+    counterexample: Counterexample | None
+    outcome: Outcome
     notes: tuple[str, ...]
 
 
@@ -132,7 +137,9 @@ def _requirements(analysis, plans, deadline: float | None = None):
     from verify.timed import concrete_outcome
 
     reference_events = analysis.spec.automaton.events
-    req, lag, outcomes = {}, {}, []
+    req: dict[int | None, float] = {}
+    lag: dict[int, float] = {}
+    outcomes: list[Outcome] = []
     for timed in plans:
         if deadline is not None and time.monotonic() > deadline:
             raise _OutOfTime(list(zip(plans, outcomes)), len(plans))
@@ -147,7 +154,8 @@ def _requirements(analysis, plans, deadline: float | None = None):
                 switch_at[k] = sw.time if sw is not None else t
                 lag[k] = min(lag.get(k, float("inf")), switch_at[k] - t)
         keys = sorted(switch_at)
-        for j, nxt in zip([None] + keys, keys):
+        starts: list[int | None] = [None, *keys]
+        for j, nxt in zip(starts, keys):
             t_j = 0.0 if j is None else events[j][0]
             before = [a for a in outcome.activations if a.time < switch_at[nxt] - 1e-12]
             r = max(0.0, before[-1].settled_at() - t_j) if before else 0.0
@@ -172,7 +180,7 @@ class Model:
     box: object
     clauses: list
     violations: list
-    outcome: object
+    outcome: Outcome
     sampled: tuple = ()
 
     @property

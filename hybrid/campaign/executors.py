@@ -20,7 +20,7 @@ terminated: the chunks they were running are lost, the finished ones kept).
 from __future__ import annotations
 
 import os
-from collections.abc import Callable, Iterator, Sequence
+from collections.abc import Callable, Generator, Sequence
 from typing import Any
 
 from hybrid.errors import CampaignError
@@ -51,7 +51,7 @@ def _ignore_interrupts() -> None:
 
 
 def execute(fn: Callable[[Any, list], Any], job: Any, chunks: Sequence[list], *, executor: str = "local",
-            workers: int | None = None, scheduler: str | None = None) -> Iterator[tuple[list, Any]]:
+            workers: int | None = None, scheduler: str | None = None) -> Generator[tuple[list, Any], None, None]:
     """Run ``fn(job, chunk)`` for every chunk; yield ``(chunk, result)`` in order of completion.
 
     Parameters

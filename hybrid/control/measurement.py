@@ -63,8 +63,8 @@ def beta_spread(beta):
         out = np.zeros(len(beta))
         for i in range(m.shape[1]):
             for j in range(i + 1, m.shape[1]):
-                d = np.abs(m[:, i] - m[:, j])
-                out = np.maximum(out, np.where(d > _HALF_PI, math.pi - d, d))
+                gap = np.abs(m[:, i] - m[:, j])
+                out = np.maximum(out, np.where(gap > _HALF_PI, math.pi - gap, gap))
         return out
     w = [float(b) % math.pi for b in beta]
     if len(w) == 4:                                    # the 4WS robot (the tick's case)

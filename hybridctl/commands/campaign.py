@@ -78,9 +78,9 @@ def _load(args):
         campaign = dataclasses.replace(campaign, seed=args.seed)
     spec = load_spec(campaign.spec)
     plans = []
-    for k, path in enumerate(campaign.trajectories):
+    for k, source in enumerate(campaign.trajectories):
         try:
-            plans.append(load_trajectory(path))
+            plans.append(load_trajectory(source))
         except HybridctlError as exc:
             raise CampaignError(f"the trajectory is invalid: {exc}",
                                 where=campaign.where(f"trajectories[{k}]")) from None

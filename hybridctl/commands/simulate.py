@@ -25,6 +25,7 @@ from __future__ import annotations
 
 import argparse
 import importlib.util
+from typing import Any
 
 __all__ = ["configure", "run", "OUTPUTS"]
 
@@ -115,7 +116,8 @@ class _Signals:
     (between the two renames of the swap) so that the swap is never left half done."""
 
     def __init__(self) -> None:
-        self.critical, self.pending, self.saved = False, None, {}
+        self.critical, self.pending = False, None
+        self.saved: dict[int, Any] = {}
 
     def __enter__(self):
         import signal
