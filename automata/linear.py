@@ -23,10 +23,13 @@ import numpy as np
 
 from automata.errors import SpecError
 
-__all__ = ["Design", "MODELS", "METHODS"]
+__all__ = ["Design", "MODELS", "METHODS", "SOLVER"]
 
 MODELS = ("double_integrator",)
 METHODS = ("place", "lqr")
+#: python-control's backend for ``lyap`` and ``lqr``: SciPy, so a design does not depend on slycot
+#: being installed (``control.place`` always uses SciPy's ``place_poles``).
+SOLVER = "scipy"
 
 
 @dataclass(frozen=True)
@@ -127,7 +130,7 @@ class Design:
         import control
 
         acl = self.closed_loop
-        return np.asarray(control.lyap(acl.T, np.eye(self.n_states)), dtype=float)
+        return np.asarray(control.lyap(acl.T, np.eye(self.n_states), method=SOLVER), dtype=float)
 
     def adopt(self, gain: np.ndarray, lyapunov: np.ndarray) -> None:
         """Take ``K`` and ``P`` computed earlier (a checked cache entry) instead of computing them.
@@ -189,7 +192,7 @@ class Design:
         import control
 
         try:
-            k, _, _ = control.lqr(a, b, np.diag(q), np.diag(r))
+            k, _, _ = control.lqr(a, b, np.diag(q), np.diag(r), method=SOLVER)
         except (ValueError, np.linalg.LinAlgError) as exc:
             raise SpecError(f"LQR design failed: found {exc}; expected a stabilizable A, B and weights",
                             where=self.where) from None

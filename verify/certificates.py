@@ -33,6 +33,7 @@ from math import log
 
 import numpy as np
 
+from automata.linear import SOLVER
 from verify.errors import VerificationError
 
 __all__ = ["Certificate", "certify"]
@@ -228,7 +229,7 @@ def certify(acl: np.ndarray, b: np.ndarray, k: np.ndarray, p: np.ndarray | None 
     if p is None:
         import control
 
-        p = np.asarray(control.lyap(acl.T, np.eye(n)), dtype=float)
+        p = np.asarray(control.lyap(acl.T, np.eye(n), method=SOLVER), dtype=float)
     p = np.asarray(p, dtype=float)
     if p.shape != (n, n) or not np.all(np.isfinite(p)):
         raise VerificationError(f"{label}expected a finite {n}x{n} P, found shape {p.shape}", where=where)
