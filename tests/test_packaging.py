@@ -55,3 +55,30 @@ def test_unknown_embedded_names(lookup, message):
     with pytest.raises(HybridctlError) as info:
         lookup("unicycle")
     assert str(info.value).startswith(message)
+
+
+def test_every_module_imports_without_the_optional_dependencies():
+    """Doctest collection imports every module: none may need matplotlib, dask or jsonschema to import."""
+    import subprocess
+    import sys
+
+    script = """
+import importlib, pkgutil, sys
+class Block:
+    def find_spec(self, name, path=None, target=None):
+        if name.split(".")[0] in ("matplotlib", "dask", "distributed", "jsonschema"):
+            raise ImportError("blocked " + name)
+sys.meta_path.insert(0, Block())
+for package in ("automata", "hybrid", "verify", "hybridctl"):
+    for info in pkgutil.walk_packages(importlib.import_module(package).__path__, package + "."):
+        if not info.name.endswith("__main__"):
+            importlib.import_module(info.name)
+            print(info.name)
+"""
+    root = Path(__file__).resolve().parents[1]
+    done = subprocess.run([sys.executable, "-c", script], cwd=root, capture_output=True, text=True, timeout=120)
+    assert done.returncode == 0, done.stderr
+    files = [p.relative_to(root).with_suffix("") for package in ("automata", "hybrid", "verify", "hybridctl")
+             for p in (root / package).glob("**/*.py") if p.name != "__main__.py"]
+    modules = {".".join(f.parts[:-1] if f.name == "__init__" else f.parts) for f in files}
+    assert set(done.stdout.split()) == modules - {"automata", "hybrid", "verify", "hybridctl"}

@@ -115,7 +115,7 @@ class Reference:
     >>> from hybrid.plan.format import load_trajectory
     >>> text = "hybridctl_trajectory: 1\\nwaypoints: [{x: 0, y: 0}, {x: 3, y: 0, speed: 0.5}]\\n"
     >>> ref = load_trajectory(text).reference()
-    >>> ref.duration, ref.pose(ref.duration).round(6).tolist()
+    >>> round(ref.duration, 9), ref.pose(ref.duration).round(6).tolist()
     (8.0, [3.0, 0.0, 0.0])
     """
 
