@@ -127,9 +127,35 @@ def _inputs(folder: Path) -> list[str]:
     return sorted(p.name for p in folder.iterdir())
 
 
-def _skip_if_readable(case: Case, folder: Path) -> None:
-    if case.needs_unreadable and os.access(folder / FILES["unreadable"][0], os.R_OK):
-        pytest.skip("running as a user who can read a mode-000 file (root)")
+#: Makes ``os.open`` of one path fail as a mode-000 file does for an ordinary user: for a user who can
+#: read such a file (root), in process and, as ``sitecustomize``, in the ``python -m hybridctl`` runs.
+DENY_SOURCE = """
+import errno
+import os
+
+
+def install(denied):
+    real, denied = os.open, os.path.realpath(denied)
+
+    def deny(path, flags, mode=0o777, *, dir_fd=None):
+        if dir_fd is None and os.path.realpath(os.fspath(path)) == denied:
+            raise PermissionError(errno.EACCES, os.strerror(errno.EACCES), os.fspath(path))
+        return real(path, flags, mode, dir_fd=dir_fd)
+
+    os.open = deny
+"""
+
+
+def _readable(folder: Path) -> bool:
+    return os.access(folder / FILES["unreadable"][0], os.R_OK)
+
+
+def _deny_in_process(folder: Path, monkeypatch) -> None:
+    if _readable(folder):
+        monkeypatch.setattr(os, "open", os.open)            # restored after the test
+        namespace: dict = {}
+        exec(DENY_SOURCE, namespace)
+        namespace["install"](str(folder / FILES["unreadable"][0]))
 
 
 def _check(case: Case, folder: Path, status: int, out: str, err: str) -> None:
@@ -144,10 +170,10 @@ def _check(case: Case, folder: Path, status: int, out: str, err: str) -> None:
 
 
 @pytest.mark.parametrize("case_id", sorted(NAMED))
-def test_in_process(case_id, tmp_path, capsys):
+def test_in_process(case_id, tmp_path, capsys, monkeypatch):
     case = NAMED[case_id]
     listing = _inputs(tmp_path)
-    _skip_if_readable(case, tmp_path)
+    _deny_in_process(tmp_path, monkeypatch)
     status = main(case.argv(tmp_path))
     captured = capsys.readouterr()
     _check(case, tmp_path, status, captured.out, captured.err)
@@ -162,15 +188,18 @@ def subprocess_runs(tmp_path_factory):
     folder = tmp_path_factory.mktemp("bad-input")
     before = _inputs(folder)
     env = {**os.environ, "PYTHONPATH": str(ROOT)}
+    if _readable(folder):
+        site = tmp_path_factory.mktemp("deny-site")
+        (site / "sitecustomize.py").write_text(DENY_SOURCE + "\ninstall(os.environ['HYBRIDCTL_TEST_DENY'])\n")
+        env.update(PYTHONPATH=os.pathsep.join((str(site), str(ROOT))),
+                   HYBRIDCTL_TEST_DENY=str(folder / FILES["unreadable"][0]))
 
     def run(case: Case):
         return subprocess.run([sys.executable, "-m", "hybridctl", *case.argv(folder)], cwd=ROOT,
                               capture_output=True, text=True, env=env, timeout=300)
 
-    readable = os.access(folder / FILES["unreadable"][0], os.R_OK)
-    cases = [case for case in CASES if not (case.needs_unreadable and readable)]  # else they would run
     with ThreadPoolExecutor(max_workers=len(os.sched_getaffinity(0))) as pool:
-        results = {case.id: result for case, result in zip(cases, pool.map(run, cases))}
+        results = {case.id: result for case, result in zip(CASES, pool.map(run, CASES))}
     return folder, results, before, sorted(p.name for p in folder.iterdir())
 
 
@@ -178,7 +207,6 @@ def subprocess_runs(tmp_path_factory):
 def test_subprocess(case_id, subprocess_runs):
     folder, results, _, _ = subprocess_runs
     case = NAMED[case_id]
-    _skip_if_readable(case, folder)
     result = results[case_id]
     _check(case, folder, result.returncode, result.stdout, result.stderr)
 

@@ -83,7 +83,6 @@ def test_check_json(specs, capsys):
 
 
 def test_check_validates_the_robot_section_when_the_runtime_has_it(tmp_path, capsys):
-    pytest.importorskip("hybrid.robot.model")
     broken = tmp_path / "robot.yaml"
     broken.write_text(TEXT.replace("wheel_radius: 0.2", "wheel_radius: -0.2"), encoding="utf-8")
     assert main(["check", str(broken)]) == 2
@@ -120,9 +119,13 @@ def test_graph_subprocess_bad_input_no_traceback(specs):
 
 
 def test_help_on_every_command():
-    for command in ("check", "graph"):
+    from hybridctl.cli import COMMANDS
+
+    assert sorted(COMMANDS) == sorted(("check", "graph", "simulate", "verify", "campaign", "mobility", "compare"))
+    for command in COMMANDS:
         result = _run(command, "--help")
-        assert result.returncode == 0 and "usage: hybridctl " + command in result.stdout
+        assert result.returncode == 0 and result.stdout.startswith("usage: hybridctl " + command), command
+        assert result.stderr == ""
 
 
 # (old text, new text, the located start of the message): each is accepted by the loader but

@@ -282,7 +282,7 @@ def _random_plan_text(data) -> str:
 
 
 def test_random_plans_are_smooth_and_on_schedule():
-    hypothesis = pytest.importorskip("hypothesis")
+    import hypothesis
     from hypothesis import HealthCheck, given, settings
     from hypothesis import strategies as st
 

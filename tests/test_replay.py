@@ -4,7 +4,6 @@ from __future__ import annotations
 
 from types import SimpleNamespace
 
-import pytest
 from _verify_support import SPEC, TRAJECTORIES
 
 from verify.check import check_trajectory
@@ -67,7 +66,8 @@ def test_label_is_real_when_v_exceeds_the_settled_level_at_a_reference_change():
 
 
 def test_replay_in_the_real_simulator():
-    simulator = pytest.importorskip("hybrid.sim.simulator")
+    from hybrid.sim import simulator
+
     result = check_trajectory(SPEC, TRAJECTORIES / "early_stop.yaml")
     replay = replay_counterexample(SPEC, TRAJECTORIES / "early_stop.yaml", result.counterexample,
                                    simulate=simulator.simulate)

@@ -42,18 +42,25 @@ def _inside(p, durations) -> bool:
     return all(box[k].lo - 1e-9 <= v <= box[k].hi + 1e-9 for k, v in durations)
 
 
+#: The verdict of every shipped interval example (docs/trajectories.md): never SAFE, since an interval
+#: plan's run is not bounded soundly; UNSAFE where the box holds unsafe timings.
+INTERVAL_VERDICTS = {"early_stop_intervals": UNSAFE, "field_survey_intervals": UNKNOWN,
+                     "stop_start_intervals": UNKNOWN}
+UNSAFE_INTERVALS = [name for name, verdict in INTERVAL_VERDICTS.items() if verdict == UNSAFE]
+
+
+def test_every_interval_example_has_its_expected_verdict_stated():
+    assert sorted(INTERVALS) == sorted(INTERVAL_VERDICTS)
+
+
 @pytest.mark.parametrize("name", INTERVALS)
 def test_genuine_interval_plans_are_never_called_safe(name):
     result = check_trajectory(SPEC, TRAJECTORIES / f"{name}.yaml", timeout=300.0)
-    assert result.method == "symbolic" and result.verdict in (UNKNOWN, UNSAFE)
+    assert result.method == "symbolic" and result.verdict == INTERVAL_VERDICTS[name], result.notes
     assert any("interval plan" in n and "not bounded soundly" in n for n in result.notes)
     if result.verdict == UNKNOWN:
         # Spacer's invariant of the sampled model is still re-checked independently
         assert result.invariant is not None and result.invariant.checked
-
-
-#: The interval examples with unsafe timings in their box (the other ones are UNKNOWN: test_concrete).
-UNSAFE_INTERVALS = ["early_stop_intervals"]
 
 
 @pytest.mark.parametrize("name", UNSAFE_INTERVALS)
