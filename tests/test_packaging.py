@@ -82,3 +82,17 @@ for package in ("automata", "hybrid", "verify", "hybridctl"):
              for p in (root / package).glob("**/*.py") if p.name != "__main__.py"]
     modules = {".".join(f.parts[:-1] if f.name == "__init__" else f.parts) for f in files}
     assert set(done.stdout.split()) == modules - {"automata", "hybrid", "verify", "hybridctl"}
+
+
+def test_ci_runs_the_readme_test_command_with_coverage():
+    import re
+
+    root = Path(__file__).resolve().parents[1]
+    readme = (root / "README.md").read_text(encoding="utf-8")
+    install, command = re.search(r"python3 -m pip install '(\.\[test\])' && python3 -m (pytest[^\n#]*?)\s*(#|\n)",
+                                 readme).group(1, 2)
+    ci = (root / ".ci" / "run").read_text(encoding="utf-8")
+    assert f"python -m pip install --quiet '{install}'" in ci
+    assert f"python -m {command} --cov --cov-report=term\n" in ci
+    extra = tomllib.loads((root / "pyproject.toml").read_text(encoding="utf-8"))["project"]["optional-dependencies"]
+    assert any(dep.startswith("pytest-cov") for dep in extra["test"])
