@@ -63,8 +63,8 @@ def beta_spread(beta):
         out = np.zeros(len(beta))
         for i in range(m.shape[1]):
             for j in range(i + 1, m.shape[1]):
-                d = np.abs(m[:, i] - m[:, j])
-                out = np.maximum(out, np.where(d > _HALF_PI, math.pi - d, d))
+                gap = np.abs(m[:, i] - m[:, j])
+                out = np.maximum(out, np.where(gap > _HALF_PI, math.pi - gap, gap))
         return out
     w = [float(b) % math.pi for b in beta]
     if len(w) == 4:                                    # the 4WS robot (the tick's case)
@@ -110,6 +110,7 @@ class Measurement(FrozenRecord):
     """
 
     _fields = ("pose", "beta", "twist", "variables")
+    variables: Mapping[str, float]
     pose = FloatVector()
     beta = FloatVector()
     twist = FloatVector()
@@ -165,6 +166,11 @@ class ReferenceSample(FrozenRecord):
 
     _fields = ("pose", "velocity", "acceleration", "events", "rest_pose", "start_pose", "start_direction",
                "start_time")
+    events: frozenset[str]
+    rest_pose: np.ndarray | None
+    start_pose: np.ndarray | None
+    start_direction: np.ndarray | None
+    start_time: float | None
     pose = FloatVector()
     velocity = FloatVector()
     acceleration = FloatVector()
@@ -262,23 +268,24 @@ class ReferenceSampler:
             start_time = self._starts[k]
         tc = min(max(t, 0.0), self.duration)
         ref = self.reference
+        period = self.period
         if self._values:
             values = ref.values(tc)
-            if self.period is not None:
-                values = (*values[0:6], *self._mean_acceleration(t))
+            if period is not None:
+                values = (*values[0:6], *self._mean_acceleration(t, period))
             return ReferenceSample.of_values(values, raised, rest, start_pose, start_dir, start_time)
         if hasattr(ref, "state"):
             pose, velocity, acceleration = ref.state(tc)
         else:
             pose, velocity, acceleration = ref.pose(tc), ref.velocity(tc), ref.acceleration(tc)
-        if self.period is not None:
-            acceleration = np.array(self._mean_acceleration(t))
+        if period is not None:
+            acceleration = np.array(self._mean_acceleration(t, period))
         return ReferenceSample(pose, velocity, acceleration, raised, rest, start_pose, start_dir, start_time)
 
-    def _mean_acceleration(self, t: float) -> tuple[float, float, float]:
-        """``xi_ddot_ref(t + T / 2)`` (3 floats)."""
+    def _mean_acceleration(self, t: float, period: float) -> tuple[float, float, float]:
+        """``xi_ddot_ref(t + T / 2)`` (3 floats) for the control period ``T``."""
         ref = self.reference
-        tm = min(max(t + 0.5 * self.period, 0.0), self.duration)
+        tm = min(max(t + 0.5 * period, 0.0), self.duration)
         return tuple(ref.values(tm)[6:9]) if self._values else kin.as_floats(ref.acceleration(tm))
 
 
