@@ -47,6 +47,7 @@ import math
 from dataclasses import dataclass
 from functools import cached_property
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 from automata.errors import SpecError
 from hybrid.control.kinds import KINDS, certified, kind_of
@@ -58,6 +59,9 @@ from hybrid.records import FloatVector, FrozenRecord, floats_of, storage_name
 from hybrid.robot.kinematics import as_floats
 from hybrid.robot.model import Robot
 from hybrid.robot.settings import is_finite_number
+
+if TYPE_CHECKING:
+    from automata.model import Transition
 
 __all__ = ["Supervisor", "Command", "Saturation", "SwitchEvent", "InputError", "CONTROLLERS", "ACTUATORS",
            "MAX_INPUT", "SATURATION_TOL"]
@@ -219,6 +223,13 @@ class Command(FrozenRecord):
 
     _fields = ("time", "mode", "nu", "zeta", "steering_rates", "wheel_angles", "wheel_speeds", "twist_rate", "torques",
                "error", "lyapunov", "singular", "switch", "saturation")
+    time: float
+    mode: str
+    nu: float
+    lyapunov: float
+    singular: bool
+    switch: SwitchEvent | None
+    saturation: tuple[Saturation, ...]
     zeta = FloatVector()
     steering_rates = FloatVector()
     wheel_angles = FloatVector()
@@ -230,12 +241,11 @@ class Command(FrozenRecord):
     def __init__(self, time: float, mode: str, nu: float, zeta, steering_rates, wheel_angles, wheel_speeds,
                  twist_rate, torques, error, lyapunov: float, singular: bool, switch: SwitchEvent | None,
                  saturation: tuple[Saturation, ...] = ()) -> None:
-        d = self.__dict__
-        d["time"], d["mode"], d["nu"], d["lyapunov"], d["singular"] = time, mode, nu, lyapunov, singular
-        d["switch"], d["saturation"] = switch, saturation
-        d["_zeta"], d["_steering_rates"], d["_wheel_angles"] = zeta, steering_rates, wheel_angles
-        d["_wheel_speeds"], d["_twist_rate"], d["_torques"], d["_error"] = wheel_speeds, twist_rate, torques, error
-
+        self.__dict__.update({"time": time, "mode": mode, "nu": nu, "lyapunov": lyapunov, "singular": singular,
+                              "switch": switch, "saturation": saturation, "_zeta": zeta,
+                              "_steering_rates": steering_rates, "_wheel_angles": wheel_angles,
+                              "_wheel_speeds": wheel_speeds, "_twist_rate": twist_rate, "_torques": torques,
+                              "_error": error})
 
     @cached_property
     def actuation(self) -> Actuation:
@@ -362,7 +372,8 @@ class Supervisor:
         if t - self._entered < dwell:
             return None
         valuation = measurement.variables
-        tried = [] if self.decisions is not None else None
+        decisions = self.decisions
+        tried: list[Transition] | None = [] if decisions is not None else None
         for tr, event, holds in outgoing:
             if event is not None and event not in self._pending:
                 continue
@@ -371,12 +382,12 @@ class Supervisor:
             if holds is None or holds(valuation):
                 text = "" if tr.guard is None else tr.guard.text
                 x = self._controllers[self._mode].error(t, measurement, reference, self._memory)
-                if tried:
-                    self.decisions.append((float(t), tuple(tried), valuation))
+                if tried and decisions is not None:
+                    decisions.append((float(t), tuple(tried), valuation))
                 return SwitchEvent(float(t), tr.source, tr.target, tr.index, text, tr.event, tr.where,
                                    tuple(x.tolist()), self._v(x))
-        if tried:
-            self.decisions.append((float(t), tuple(tried), valuation))
+        if tried and decisions is not None:
+            decisions.append((float(t), tuple(tried), valuation))
         return None
 
     def step(self, t: float, measurement: Measurement, reference: ReferenceSample) -> Command:

@@ -50,7 +50,9 @@ def test_subprocess_exit_codes(specs):
         assert "Traceback" not in bad.stderr
         assert bad.stderr.startswith(f"hybridctl check: error: {specs[name]}:")
     missing = _run("check", "no/such.yaml")
-    assert missing.returncode == 2 and missing.stderr.strip() == "hybridctl check: error: no/such.yaml: no such spec file: found nothing at this path; expected an existing file"
+    assert missing.returncode == 2
+    assert missing.stderr.strip() == ("hybridctl check: error: no/such.yaml: no such spec file: "
+                                      "found nothing at this path; expected an existing file")
 
 
 def test_in_process_exit_codes_and_messages(specs, capsys):
@@ -81,7 +83,6 @@ def test_check_json(specs, capsys):
 
 
 def test_check_validates_the_robot_section_when_the_runtime_has_it(tmp_path, capsys):
-    pytest.importorskip("hybrid.robot.model")
     broken = tmp_path / "robot.yaml"
     broken.write_text(TEXT.replace("wheel_radius: 0.2", "wheel_radius: -0.2"), encoding="utf-8")
     assert main(["check", str(broken)]) == 2
@@ -93,7 +94,8 @@ def test_graph_command(tmp_path, capsys):
     dot = capsys.readouterr().out
     assert dot.startswith('digraph "field-robot-4ws4wd"') and '"q1" -> "q3"' in dot
     out = tmp_path / "planner.json"
-    assert main(["graph", str(ROOT / "specs" / "field_robot.yaml"), "--planner", "--format", "json", "-o", str(out)]) == 0
+    spec = str(ROOT / "specs" / "field_robot.yaml")
+    assert main(["graph", spec, "--planner", "--format", "json", "-o", str(out)]) == 0
     assert json.loads(out.read_text())["initial"] == "stop"
     assert [p.name for p in tmp_path.iterdir()] == ["planner.json"]  # no temporary left behind
     no_planner = tmp_path / "tiny.yaml"
@@ -117,9 +119,13 @@ def test_graph_subprocess_bad_input_no_traceback(specs):
 
 
 def test_help_on_every_command():
-    for command in ("check", "graph"):
+    from hybridctl.cli import COMMANDS
+
+    assert sorted(COMMANDS) == sorted(("check", "graph", "simulate", "verify", "campaign", "mobility", "compare"))
+    for command in COMMANDS:
         result = _run(command, "--help")
-        assert result.returncode == 0 and "usage: hybridctl " + command in result.stdout
+        assert result.returncode == 0 and result.stdout.startswith("usage: hybridctl " + command), command
+        assert result.stderr == ""
 
 
 # (old text, new text, the located start of the message): each is accepted by the loader but
@@ -160,7 +166,8 @@ RUNTIME_CASES = [
 ]
 
 
-@pytest.mark.parametrize(("old", "new", "message"), RUNTIME_CASES, ids=[re.search(r"[a-z_]+\.[\w.\[\]]+", c[2]).group() for c in RUNTIME_CASES])
+@pytest.mark.parametrize(("old", "new", "message"), RUNTIME_CASES,
+                         ids=[re.search(r"[a-z_]+\.[\w.\[\]]+", c[2]).group() for c in RUNTIME_CASES])
 def test_check_validates_what_the_runtime_reads(tmp_path, capsys, old, new, message):
     assert old in TEXT
     path = tmp_path / "bad.yaml"

@@ -41,7 +41,7 @@ from typing import Any
 
 from automata.errors import HybridctlError
 from automata.loader import SIMULATION_RANGES
-from automata.model import Spec
+from automata.model import Located
 from hybrid.campaign.sampling import Distribution
 from hybrid.errors import CampaignError
 
@@ -58,7 +58,7 @@ MAX_RUNS = 1_000_000
 
 
 @dataclass(frozen=True)
-class Campaign:
+class Campaign(Located):
     """A loaded, checked campaign file (frozen).
 
     Parameters
@@ -102,8 +102,6 @@ class Campaign:
     description: str = ""
     text: str = field(default="", repr=False)
     lines: Mapping[str, int] = field(default_factory=dict, repr=False, compare=False)
-
-    where = Spec.where
 
     @property
     def grids(self) -> tuple[Distribution, ...]:
@@ -272,9 +270,12 @@ class _Reader:
 
         if not isinstance(value, str) or not value:
             raise self.fail(f"expected a spec file or 'default', found {value!r}", "spec")
-        if value == "default" and self.default_spec is None:
+        if value != "default":
+            path = self.path(value)
+        elif self.default_spec is None:
             raise self.fail("found 'default', but no default spec here; expected a spec file", "spec")
-        path = self.default_spec if value == "default" else self.path(value)
+        else:
+            path = self.default_spec
         if not path.is_file():
             raise self.fail(f"no such spec file {str(path)!r}: found nothing there; expected an existing file", "spec")
         try:

@@ -28,7 +28,7 @@ import numpy as np
 from hybrid.records import FloatVector, FrozenRecord
 from hybrid.robot import kinematics as kin
 
-__all__ = ["Measurement", "ReferenceSample", "ReferenceSampler", "measure", "wrap_pi",
+__all__ = ["Measurement", "ReferenceSample", "ReferenceSampler", "measure", "measure_values", "wrap_pi",
            "wrap_half_pi", "beta_spread"]
 
 _TINY = 1e-9
@@ -63,8 +63,8 @@ def beta_spread(beta):
         out = np.zeros(len(beta))
         for i in range(m.shape[1]):
             for j in range(i + 1, m.shape[1]):
-                d = np.abs(m[:, i] - m[:, j])
-                out = np.maximum(out, np.where(d > _HALF_PI, math.pi - d, d))
+                gap = np.abs(m[:, i] - m[:, j])
+                out = np.maximum(out, np.where(gap > _HALF_PI, math.pi - gap, gap))
         return out
     w = [float(b) % math.pi for b in beta]
     if len(w) == 4:                                    # the 4WS robot (the tick's case)
@@ -110,6 +110,7 @@ class Measurement(FrozenRecord):
     """
 
     _fields = ("pose", "beta", "twist", "variables")
+    variables: Mapping[str, float]
     pose = FloatVector()
     beta = FloatVector()
     twist = FloatVector()
@@ -122,9 +123,8 @@ class Measurement(FrozenRecord):
     def of_values(cls, values, variables: Mapping[str, float]) -> Measurement:
         """A measurement from the 10 floats of :attr:`values` and the guard valuation."""
         out = cls.__new__(cls)
-        d = out.__dict__
-        d["values"], d["_pose"], d["_beta"], d["_twist"] = values, values[0:3], values[3:7], values[7:10]
-        d["variables"] = variables
+        out.__dict__.update({"values": values, "_pose": values[0:3], "_beta": values[3:7], "_twist": values[7:10],
+                             "variables": variables})
         return out
 
     @cached_property
@@ -166,6 +166,11 @@ class ReferenceSample(FrozenRecord):
 
     _fields = ("pose", "velocity", "acceleration", "events", "rest_pose", "start_pose", "start_direction",
                "start_time")
+    events: frozenset[str]
+    rest_pose: np.ndarray | None
+    start_pose: np.ndarray | None
+    start_direction: np.ndarray | None
+    start_time: float | None
     pose = FloatVector()
     velocity = FloatVector()
     acceleration = FloatVector()
@@ -183,11 +188,9 @@ class ReferenceSample(FrozenRecord):
                   start_direction=None, start_time: float | None = None) -> ReferenceSample:
         """A sample from the 9 floats of :attr:`values` (its arrays are built when first read)."""
         out = cls.__new__(cls)
-        d = out.__dict__
-        d["values"], d["_pose"], d["_velocity"], d["_acceleration"] = values, values[0:3], values[3:6], values[6:9]
-        d["events"], d["rest_pose"], d["start_pose"], d["start_direction"] = (events, rest_pose, start_pose,
-                                                                              start_direction)
-        d["start_time"] = start_time
+        out.__dict__.update({"values": values, "_pose": values[0:3], "_velocity": values[3:6],
+                             "_acceleration": values[6:9], "events": events, "rest_pose": rest_pose,
+                             "start_pose": start_pose, "start_direction": start_direction, "start_time": start_time})
         return out
 
     @cached_property
@@ -265,23 +268,24 @@ class ReferenceSampler:
             start_time = self._starts[k]
         tc = min(max(t, 0.0), self.duration)
         ref = self.reference
+        period = self.period
         if self._values:
             values = ref.values(tc)
-            if self.period is not None:
-                values = (*values[0:6], *self._mean_acceleration(t))
+            if period is not None:
+                values = (*values[0:6], *self._mean_acceleration(t, period))
             return ReferenceSample.of_values(values, raised, rest, start_pose, start_dir, start_time)
         if hasattr(ref, "state"):
             pose, velocity, acceleration = ref.state(tc)
         else:
             pose, velocity, acceleration = ref.pose(tc), ref.velocity(tc), ref.acceleration(tc)
-        if self.period is not None:
-            acceleration = np.array(self._mean_acceleration(t))
+        if period is not None:
+            acceleration = np.array(self._mean_acceleration(t, period))
         return ReferenceSample(pose, velocity, acceleration, raised, rest, start_pose, start_dir, start_time)
 
-    def _mean_acceleration(self, t: float) -> tuple[float, float, float]:
-        """``xi_ddot_ref(t + T / 2)`` (3 floats)."""
+    def _mean_acceleration(self, t: float, period: float) -> tuple[float, float, float]:
+        """``xi_ddot_ref(t + T / 2)`` (3 floats) for the control period ``T``."""
         ref = self.reference
-        tm = min(max(t + 0.5 * self.period, 0.0), self.duration)
+        tm = min(max(t + 0.5 * period, 0.0), self.duration)
         return tuple(ref.values(tm)[6:9]) if self._values else kin.as_floats(ref.acceleration(tm))
 
 
@@ -313,6 +317,11 @@ def measure(state, reference: ReferenceSample, robot) -> Measurement:
         values = state.tolist()
     else:
         values = np.asarray(state, dtype=float).tolist()
+    return measure_values(values, reference, robot)
+
+
+def measure_values(values: list[float], reference: ReferenceSample, robot) -> Measurement:
+    """:func:`measure` of the state as a list of 10 floats, kept by the measurement (the loop's tick)."""
     b1, b2, b3, b4 = values[3:7]
     w = values[7:10]
     xs, ys = robot.xs, robot.ys

@@ -78,11 +78,12 @@ def _load(args):
         campaign = dataclasses.replace(campaign, seed=args.seed)
     spec = load_spec(campaign.spec)
     plans = []
-    for k, path in enumerate(campaign.trajectories):
+    for k, source in enumerate(campaign.trajectories):
         try:
-            plans.append(load_trajectory(path))
+            plans.append(load_trajectory(source))
         except HybridctlError as exc:
-            raise CampaignError(f"the trajectory is invalid: {exc}", where=campaign.where(f"trajectories[{k}]")) from None
+            raise CampaignError(f"the trajectory is invalid: {exc}",
+                                where=campaign.where(f"trajectories[{k}]")) from None
     validate(campaign, spec, plans)
     level = _settled_level(spec)  # first: the verifier's cache may spare the designs python-control
     job = make_job(campaign, spec, level=level)
