@@ -183,8 +183,8 @@ def _knobs(search: _Search, violation) -> tuple[list[_Knob], list]:
             return ([_Knob((key,), True, f"the rest {key}")] if key in search.values else []), [early]
         if phase.state != "constant_speed":
             return [], [early]
-        segment = next(s for s, (_, last) in enumerate(timed.segments) if last == phase.waypoint)
-        return _drive_knobs(timed, segment, timed.segments[segment][1] - 1), [early]
+        ending = next(s for s, (_, last) in enumerate(timed.segments) if last == phase.waypoint)
+        return _drive_knobs(timed, ending, timed.segments[ending][1] - 1), [early]
     if violation.kind == "actuator":
         segment = _drive_at(timed, violation.time)
 
