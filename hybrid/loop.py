@@ -36,17 +36,16 @@ from hybrid.control.kinds import KINDS
 from hybrid.control.measurement import Measurement, ReferenceSample, ReferenceSampler, measure
 from hybrid.control.mode_reference import RestSettings, initial_wheels
 from hybrid.errors import SimulationError
-from hybrid.plant.models import KinematicPlant, TorquePlant, make_state
+from hybrid.plant.models import PLANTS, KinematicPlant, make_state
 from hybrid.plant.realism import Realism
 from hybrid.records import FrozenRecord, floats_of
 from hybrid.robot.kinematics import wheel_velocities
-from hybrid.robot.model import Robot
+from hybrid.settings import settings_of
 from hybrid.supervisor import Command, InputError, Supervisor
 
 __all__ = ["ClosedLoop", "Tick", "rk4_segment", "exact_kinematic_segment", "PLANTS", "INTEGRATORS",
            "SETTLE_SPEED"]
 
-PLANTS = {"kinematic": KinematicPlant, "dynamic": TorquePlant}
 INTEGRATORS = ("auto", "rk4", "solve_ivp")
 #: Speed (m/s) and yaw rate (rad/s) below which the robot counts as at rest.
 SETTLE_SPEED = 1e-3
@@ -183,7 +182,7 @@ class ClosedLoop:
                                   where="integrator")
         self.spec, self.plan, self.plant = spec, plan, plant
         self.realism = realism if realism is not None else Realism()
-        self.robot = Robot.from_spec(spec)
+        self.robot = settings_of(spec).robot
         self.model = PLANTS[plant](self.robot, self.realism)
         self.supervisor = Supervisor(spec, robot=self.robot, torques=plant == "dynamic",
                                      steering_lag=self.realism.steering_lag)

@@ -15,12 +15,12 @@ from __future__ import annotations
 
 import math
 from bisect import bisect_left, bisect_right
-from collections.abc import Mapping, Sequence
+from collections.abc import Sequence
 
 import numpy as np
 
-__all__ = ["visits", "branicky_violations", "untaken_events", "goal_errors", "goal_tolerance", "branicky_tolerance",
-           "BRANICKY_RTOL", "BRANICKY_TOLERANCE", "GOAL_TOLERANCE"]
+__all__ = ["visits", "branicky_violations", "untaken_events", "goal_errors", "BRANICKY_RTOL", "BRANICKY_TOLERANCE",
+           "GOAL_TOLERANCE"]
 
 #: Relative rounding guard of the Branicky comparison.
 BRANICKY_RTOL = 1e-9
@@ -29,53 +29,6 @@ BRANICKY_RTOL = 1e-9
 BRANICKY_TOLERANCE = 1e-6
 #: Default of ``simulation.goal_tolerance``: final position (m) and heading (rad) error of a completed run.
 GOAL_TOLERANCE = {"position": 0.05, "heading": 0.035}
-
-
-def goal_tolerance(spec) -> dict[str, float]:
-    """``simulation.goal_tolerance`` of a spec with its defaults (:data:`GOAL_TOLERANCE`).
-
-    Raises
-    ------
-    SpecError
-        Not a mapping, an unknown key, or a value that is not a positive number — located.
-    """
-    from automata.errors import SpecError
-    from hybrid.robot.settings import is_finite_number
-
-    given = spec.simulation.get("goal_tolerance")
-    if given is None:
-        return dict(GOAL_TOLERANCE)
-    if not isinstance(given, Mapping):
-        raise SpecError(f"goal_tolerance: found {given!r}, expected a mapping {{position: m, heading: rad}}",
-                        where=spec.where("simulation.goal_tolerance"))
-    out = dict(GOAL_TOLERANCE)
-    for key, value in given.items():
-        where = spec.where(f"simulation.goal_tolerance.{key}")
-        if key not in GOAL_TOLERANCE:
-            raise SpecError(f"unknown goal_tolerance key {key!r}; expected one of {sorted(GOAL_TOLERANCE)}",
-                            where=where)
-        if not (is_finite_number(value) and value > 0):
-            raise SpecError(f"goal_tolerance.{key}: found {value!r}, expected a positive number", where=where)
-        out[key] = float(value)
-    return out
-
-
-def branicky_tolerance(spec) -> float:
-    """``simulation.branicky_tolerance`` of a spec (default :data:`BRANICKY_TOLERANCE`).
-
-    Raises
-    ------
-    SpecError
-        A value that is not a non-negative number — located.
-    """
-    from automata.errors import SpecError
-    from hybrid.robot.settings import is_finite_number
-
-    value = spec.simulation.get("branicky_tolerance", BRANICKY_TOLERANCE)
-    if not (is_finite_number(value) and value >= 0):
-        raise SpecError(f"branicky_tolerance: found {value!r}, expected a non-negative number (units of V)",
-                        where=spec.where("simulation.branicky_tolerance"))
-    return float(value)
 
 
 def visits(times: np.ndarray, initial: str, switches: Sequence) -> list[dict]:

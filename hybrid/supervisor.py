@@ -48,7 +48,6 @@ from dataclasses import dataclass
 from functools import cached_property
 from pathlib import Path
 
-from automata.errors import SpecError
 from hybrid.control.kinds import KINDS, certified, kind_of
 from hybrid.control.law import quadratic_form
 from hybrid.control.measurement import Measurement, ReferenceSample, measure
@@ -57,7 +56,7 @@ from hybrid.plant.servo import SteeringServo
 from hybrid.records import FloatVector, FrozenRecord, floats_of, storage_name
 from hybrid.robot.kinematics import as_floats
 from hybrid.robot.model import Robot
-from hybrid.robot.settings import is_finite_number
+from hybrid.settings import settings_of
 
 __all__ = ["Supervisor", "Command", "Saturation", "SwitchEvent", "InputError", "CONTROLLERS", "ACTUATORS",
            "MAX_INPUT", "SATURATION_TOL"]
@@ -279,13 +278,10 @@ class Supervisor:
                  steering_lag: float = 0.0) -> None:
         self.spec = spec
         self.automaton = spec.automaton
-        self.robot = robot or Robot.from_spec(spec)
+        settings = settings_of(spec)
+        self.robot = robot or settings.robot
         self.torques = bool(torques)
-        rate = spec.simulation.get("control_rate", 50.0)
-        if not (is_finite_number(rate) and rate > 0):
-            raise SpecError(f"control_rate: found {rate!r}, expected a positive number (Hz)",
-                            where=spec.where("simulation.control_rate"))
-        self.dt = 1.0 / float(rate)
+        self.dt = settings.simulation.control_period
         self._controllers, self._lyapunov = {}, {}
         for name, mode in self.automaton.modes.items():
             self._controllers[name] = kind_of(mode, spec).controller(mode, self.robot, spec)

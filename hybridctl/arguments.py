@@ -14,14 +14,25 @@ def add_spec_argument(parser: argparse.ArgumentParser) -> None:
 
 
 def spec_argument(value: str | None):
-    """Load the spec named on the command line, or the embedded default one."""
+    """Load the spec named on the command line, or the embedded default one, through the front door:
+    its robot and simulation settings are validated here (:func:`hybrid.settings.settings_of`).
+
+    Raises
+    ------
+    SpecError, SimulationError
+        An invalid spec, located.
+    """
     from automata.loader import load_spec
+    from hybrid.settings import settings_of
 
     if value is None:
         from hybridctl.resources import default_spec_path
 
-        return load_spec(default_spec_path())
-    return load_spec(Path(value))
+        spec = load_spec(default_spec_path())
+    else:
+        spec = load_spec(Path(value))
+    settings_of(spec)
+    return spec
 
 
 def spec_trajectory(spec, value: str | None):
@@ -41,7 +52,9 @@ def spec_trajectory(spec, value: str | None):
         return load_trajectory(trajectory_argument(value))
     from automata.errors import SpecError
 
-    name = spec.simulation.get("trajectory", "default")
+    from hybrid.settings import settings_of
+
+    name = settings_of(spec).simulation.trajectory
     known = embedded_trajectories()
     if name not in known:
         raise SpecError(f"found no embedded trajectory {name!r}; expected one of {sorted(known)} "

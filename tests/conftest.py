@@ -19,7 +19,7 @@ def spec():
 
 @pytest.fixture(scope="module")
 def robot(spec):
-    """``Robot.from_spec`` of the default spec."""
-    from hybrid.robot.model import Robot
+    """The robot of the default spec (its settings' ``robot``)."""
+    from hybrid.settings import settings_of
 
-    return Robot.from_spec(spec)
+    return settings_of(spec).robot

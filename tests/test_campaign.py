@@ -10,6 +10,7 @@ import numpy as np
 import pytest
 
 from automata import load_spec
+from automata.errors import SpecError
 from hybrid.campaign import clopper_pearson, load_campaign, run_plan, run_stream, summarize
 from hybrid.campaign.executors import chunked, execute
 from hybrid.campaign.runner import make_job, run_chunk, run_one
@@ -17,6 +18,7 @@ from hybrid.campaign.summary import percentiles
 from hybrid.campaign.targets import apply, validate
 from hybrid.errors import CampaignError
 from hybrid.plan.format import load_trajectory
+from hybrid.settings import settings_of
 from hybridctl.resources import default_spec_path, embedded_trajectories
 
 ROOT = Path(__file__).resolve().parent.parent
@@ -121,17 +123,48 @@ def test_apply_writes_every_kind_of_option_and_leaves_the_inputs():
               "control_rate": 25.0, "modes.q1.min_dwell": 0.5, "modes.q0.settings.eta_ref_factor": 3.0,
               "initial.x": 0.5, "initial.heading": 0.1}
     new_spec, new_plan = apply(spec, plan, values)
-    assert new_spec.simulation["realism"]["slip"] == 0.02
-    assert new_spec.simulation["realism"]["sensor_noise"]["heading"] == 0.01
-    assert new_spec.robot["limits"]["steering_rate"] == 1.0
-    assert new_spec.simulation["control_rate"] == 25.0
+    new = settings_of(new_spec)
+    assert new.simulation.realism.slip == 0.02 and new.simulation.realism.heading_noise == 0.01
+    assert new.robot.limits.steering_rate == 1.0 and new.simulation.control_rate == 25.0
+    assert new.simulation.control_period == 1.0 / 25.0
     assert new_spec.automaton.modes["q1"].min_dwell == 0.5
     assert new_spec.automaton.modes["q0"].settings["eta_ref_factor"] == 3.0
     assert new_plan.start_pose == pytest.approx((plan.start_pose[0] + 0.5, plan.start_pose[1],
                                                  plan.start_pose[2] + 0.1))
-    assert spec.simulation["realism"]["slip"] == 0.0 and spec.robot["limits"]["steering_rate"] == 3.0
+    assert settings_of(spec).simulation.realism.slip == 0.0 and settings_of(spec).robot.limits.steering_rate == 3.0
     assert spec.automaton.modes["q1"].min_dwell == 0.2
     assert apply(spec, plan, {}) == (spec, plan)
+
+
+def test_applied_settings_equal_the_settings_of_the_edited_spec_text():
+    """The typed overrides are what the front door parses from a spec file with the values written in."""
+    text = default_spec_path().read_text(encoding="utf-8")
+    plan = load_trajectory(embedded_trajectories()["straight"])
+    values = {"realism.slip": 0.02, "realism.sensor_noise.heading": 0.01, "realism.mass_mismatch": -0.5,
+              "limits.steering_rate": 1.0, "limits.drive_torque": 7, "control_rate": 25}
+    edits = {"    slip: 0.0 ": "    slip: 0.02 ", "heading: 0.0}": "heading: 0.01}", "mass_mismatch: 0.0": "mass_mismatch: -0.5",
+             "steering_rate: 3.0 ": "steering_rate: 1.0 ", "drive_torque: 60.0 ": "drive_torque: 7 ",
+             "control_rate: 50.0": "control_rate: 25"}
+    for old, new in edits.items():
+        assert text.count(old) == 1, old
+        text = text.replace(old, new)
+    edited = settings_of(load_spec(text))
+    applied = settings_of(apply(load_spec(default_spec_path()), plan, values)[0])
+    assert applied == edited and applied.robot.limits.drive_torque == 7.0
+
+
+@pytest.mark.parametrize("name, value, path, message", [
+    ("limits.steering_rate", 1e5, "robot.limits.steering_rate", "out of range: found 100000 rad/s"),
+    ("realism.slip", 20.0, "simulation.realism.slip", "slip out of range: found 20"),
+    ("realism.sensor_noise.heading", 4.0, "simulation.realism.sensor_noise.heading", "heading_noise out of range"),
+    ("realism.mass_mismatch", -1.0, "simulation.realism.mass_mismatch", "expected a number greater than -1"),
+    ("control_rate", 0.0, "simulation.control_rate", "control_rate: found 0.0, expected a positive number"),
+])
+def test_an_applied_value_is_checked_as_the_spec_section_checks_it(name, value, path, message):
+    spec = load_spec(default_spec_path())
+    with pytest.raises(SpecError) as info:
+        apply(spec, load_trajectory(embedded_trajectories()["straight"]), {name: value})
+    assert message in info.value.message and info.value.where.endswith(f": {path}")
 
 
 # -- streams and rows --------------------------------------------------------------------------

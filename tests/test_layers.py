@@ -32,13 +32,14 @@ LAYERS = (
     ("hybrid.robot",),
     ("hybrid.plan",),
     ("hybrid.control", "hybrid.plant", "hybrid.outcome"),
+    ("hybrid.settings",),
     ("hybrid.supervisor",),
     ("hybrid.loop",),
     ("hybrid.sim",),
     ("hybrid.campaign",),
 )
 #: what ``verify`` may use of ``hybrid``: the computational core, not its outputs
-CORE = tuple(unit for layer in LAYERS[:6] for unit in layer)
+CORE = tuple(unit for layer in LAYERS[:LAYERS.index(("hybrid.loop",)) + 1] for unit in layer)
 
 
 def _module(path: Path, root: Path) -> str:

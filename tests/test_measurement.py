@@ -14,7 +14,7 @@ from hypothesis import strategies as st
 from automata import load_spec
 from hybrid.control.measurement import ReferenceSample, ReferenceSampler, beta_spread, measure, wrap_half_pi, wrap_pi
 from hybrid.plan.format import load_trajectory
-from hybrid.robot.model import Robot
+from hybrid.settings import settings_of
 
 ROOT = Path(__file__).resolve().parents[1]
 SPEC = ROOT / "specs" / "field_robot.yaml"
@@ -23,7 +23,7 @@ angles = st.floats(min_value=-20.0, max_value=20.0, allow_nan=False)
 
 @pytest.fixture(scope="module")
 def robot():
-    return Robot.from_spec(load_spec(SPEC))
+    return settings_of(load_spec(SPEC)).robot
 
 
 @given(angles)

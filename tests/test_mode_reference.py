@@ -20,7 +20,7 @@ from hybrid.control.mode_reference import (
     steps_reference,
 )
 from hybrid.control.rest import StartController
-from hybrid.robot.model import Robot
+from hybrid.settings import settings_of
 
 # wheel 1 at (0.5, 0.4) and wheel 2 at (-0.5, 0.4), written in polar form (l, gamma)
 POLAR = {"{name: front_left, x: 0.5, y: 0.4}": "{name: front_left, l: 0.6403124237, gamma: 0.6747409422}",
@@ -46,7 +46,7 @@ def test_start_speed_is_f_n_l12_for_cartesian_and_polar_wheels(spec, robot):
     assert start_speed(robot, spec, q0) == StartController(q0, robot, spec).speed
     polar = load_spec(spec_text(POLAR))
     assert "x" not in polar.robot["wheels"][0]
-    assert start_speed(Robot.from_spec(polar), polar, polar.automaton.modes["q0"]) == pytest.approx(
+    assert start_speed(settings_of(polar).robot, polar, polar.automaton.modes["q0"]) == pytest.approx(
         start_speed(robot, spec, q0), rel=1e-9)
     tripled = dataclasses.replace(q0, settings={"eta_ref_factor": 3})
     assert start_speed(robot, spec, tripled) == pytest.approx(1.5 * start_speed(robot, spec, q0))

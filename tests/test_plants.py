@@ -13,6 +13,7 @@ from automata.errors import SpecError
 from hybrid.plant.models import BETA, POSE, STATE_SIZE, TWIST, Actuation, KinematicPlant, TorquePlant, make_state
 from hybrid.plant.realism import Realism, SlipProcess
 from hybrid.robot.model import Robot
+from hybrid.settings import settings_of
 
 SPEC = Path(__file__).resolve().parents[1] / "specs" / "field_robot.yaml"
 TEXT = SPEC.read_text()
@@ -156,7 +157,7 @@ def test_measure_adds_seeded_sensor_noise_and_wraps_angles():
 
 
 def test_realism_from_the_default_spec_is_ideal():
-    realism = Realism.from_spec(load_spec(SPEC))
+    realism = settings_of(load_spec(SPEC)).simulation.realism
     assert realism == Realism() and realism.ideal
     full = Realism.from_spec({"mass_mismatch": -0.2, "steering_lag": 0.1, "slip": 0.05,
                               "sensor_noise": {"position": 0.01, "heading": 0.002}, "seed": 5})
@@ -186,7 +187,7 @@ def test_bad_realism_raises_located_spec_errors(old, new, path, message):
     assert old in TEXT
     spec = load_spec(TEXT.replace(old, new, 1))
     with pytest.raises(SpecError) as info:
-        Realism.from_spec(spec)
+        settings_of(spec)
     assert message in info.value.message
     assert info.value.where.startswith("<string>:") and info.value.where.endswith(f": {path}")
 

@@ -13,7 +13,7 @@ from hybrid.plan.format import load_trajectory
 from hybrid.plan.path import fit_segment
 from hybrid.plan.reference import Reference, smootherstep
 from hybrid.robot.kinematics import wrap_angle
-from hybrid.robot.model import Robot
+from hybrid.settings import settings_of
 
 ROOT = Path(__file__).resolve().parents[1]
 EXAMPLES = sorted((ROOT / "specs" / "trajectories").glob("*.yaml"))
@@ -207,7 +207,7 @@ def test_reference_needs_a_timed_plan(refs):
 
 def _guard_windows(ref: Reference, dt: float = 0.02) -> dict[str, float]:
     """Seconds during which the reference's wheel angles make q1 / q2 invalid (and q3 valid)."""
-    robot, bound = Robot.from_spec(SPEC), SPEC.value("B")
+    robot, bound = settings_of(SPEC).robot, SPEC.value("B")
     out = {"q1_invalid": 0.0, "q2_invalid": 0.0, "cross": 0.0}
     angles = None
     for t in np.arange(0.0, ref.duration, dt):

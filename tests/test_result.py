@@ -12,7 +12,8 @@ import pytest
 from automata import load_spec
 from automata.errors import SpecError
 from hybrid.plan.format import load_trajectory
-from hybrid.sim.result import GOAL_TOLERANCE, goal_tolerance
+from hybrid.settings import settings_of
+from hybrid.sim.result import GOAL_TOLERANCE
 from hybrid.sim.simulator import simulate
 
 SPEC = Path(__file__).resolve().parents[1] / "specs" / "field_robot.yaml"
@@ -91,7 +92,7 @@ def test_a_sideways_start_is_turned_onto_the_path_by_the_start_mode(spec):
 
 
 def test_goal_tolerance_of_the_default_spec(spec):
-    assert spec.simulation["goal_tolerance"] == GOAL_TOLERANCE == goal_tolerance(spec)
+    assert spec.simulation["goal_tolerance"] == GOAL_TOLERANCE == settings_of(spec).simulation.goal_tolerance
 
 
 def _spec_with(tolerance: str):
@@ -102,8 +103,8 @@ def _spec_with(tolerance: str):
 
 
 def test_goal_tolerance_defaults_and_overrides():
-    assert goal_tolerance(_spec_with("null")) == GOAL_TOLERANCE
-    assert goal_tolerance(_spec_with("{position: 0.1}")) == {**GOAL_TOLERANCE, "position": 0.1}
+    assert settings_of(_spec_with("null")).simulation.goal_tolerance == GOAL_TOLERANCE
+    assert settings_of(_spec_with("{position: 0.1}")).simulation.goal_tolerance == {**GOAL_TOLERANCE, "position": 0.1}
 
 
 @pytest.mark.parametrize("tolerance, message", [

@@ -12,6 +12,7 @@ from hypothesis import strategies as st
 from automata import load_spec
 from automata.errors import SpecError
 from hybrid.robot.model import Limits, Robot
+from hybrid.settings import settings_of
 
 SPEC = Path(__file__).resolve().parents[1] / "specs" / "field_robot.yaml"
 TEXT = SPEC.read_text()
@@ -20,7 +21,7 @@ ROBOT = Robot.from_spec(SECTION)
 
 
 def test_from_loaded_spec_equals_from_plain_section():
-    robot = Robot.from_spec(load_spec(SPEC))
+    robot = settings_of(load_spec(SPEC)).robot
     assert robot == ROBOT
     assert robot.xs == (0.5, -0.5, 0.5, -0.5) and robot.ys == (0.4, 0.4, -0.4, -0.4)
     assert robot.names == ("front_left", "rear_left", "front_right", "rear_right")
@@ -97,7 +98,7 @@ BAD = [
 def test_bad_robot_sections_raise_located_spec_errors(old, new, path, message):
     spec = _bad(old, new)
     with pytest.raises(SpecError) as info:
-        Robot.from_spec(spec)
+        settings_of(spec)
     assert message in info.value.message
     assert info.value.where.startswith("<string>:")
     assert info.value.where.endswith(f": {path}")

@@ -248,10 +248,10 @@ def test_progress_bar_only_when_asked(spec, plan, capsys):
 
 def test_figures(default_run, tmp_path):
     pytest.importorskip("matplotlib")
-    from hybrid.robot.model import Robot
+    from hybrid.settings import settings_of
     from hybrid.sim.plotting import plot_result
 
-    files = plot_result(default_run, tmp_path, fmt="svg", robot=Robot.from_spec(load_spec(SPEC)))
+    files = plot_result(default_run, tmp_path, fmt="svg", robot=settings_of(load_spec(SPEC)).robot)
     assert [f.name for f in files] == ["path.svg", "signals.svg"]
     assert all(f.read_text(encoding="utf-8").lstrip().startswith("<?xml") for f in files)
     with pytest.raises(SimulationError, match=r"--format.*unknown figure format 'bmp'"):

@@ -4,21 +4,23 @@
 from __future__ import annotations
 
 import copy
+import dataclasses
 import json
 import math
-import re
 from pathlib import Path
 
 import pytest
 import yaml
 
 from automata import load_spec
-from automata.errors import SpecError
+from automata.errors import HybridctlError, SpecError
 from automata.yamlsafe import load_yaml
 from hybrid.plant import realism as realism_module
 from hybrid.plant.realism import Realism
 from hybrid.robot import settings as robot_spec
-from hybrid.robot.model import Robot
+from hybrid.outcome import GOAL_TOLERANCE
+from hybrid.robot.model import Limits, Robot
+from hybrid.settings import SimulationSettings, settings_of
 
 jsonschema = pytest.importorskip("jsonschema")
 
@@ -61,15 +63,68 @@ def test_every_realism_key_is_in_the_schema():
     assert _properties(*realism, "properties", "sensor_noise") == {"position", "heading"}
 
 
-def test_every_simulation_key_the_code_reads_is_in_the_schema():
-    read = set()
-    for folder in ("automata", "hybrid", "verify", "hybridctl"):
-        for path in (ROOT / folder).rglob("*.py"):
-            text = path.read_text(encoding="utf-8")
-            read |= set(re.findall(r"simulation\.get\(\s*\"(\w+)\"", text))
-            read |= set(re.findall(r"simulation\[\s*\"(\w+)\"\s*\]", text))
-    assert {"control_rate", "plant", "duration", "trajectory", "realism"} <= read
-    assert read <= _properties("$defs", "simulation")
+def test_the_typed_settings_have_the_fields_of_the_schema():
+    """``robot`` and ``simulation`` of the schema are the fields of the front door's types."""
+    names = (lambda cls: {f.name for f in dataclasses.fields(cls) if f.init})
+    wheel_fields = {"xs", "ys", "names"}                   # what the wheels list becomes
+    assert names(Robot) == (_properties("$defs", "robot") - {"wheels"}) | wheel_fields
+    assert names(Limits) == _properties("$defs", "robot", "properties", "limits")
+    assert names(SimulationSettings) == _properties("$defs", "simulation")
+    realism = ("$defs", "simulation", "properties", "realism")
+    noise = {f"{key}_noise" for key in _properties(*realism, "properties", "sensor_noise")}
+    assert names(Realism) == (_properties(*realism) - {"sensor_noise"}) | noise
+    assert set(GOAL_TOLERANCE) == _properties("$defs", "simulation", "properties", "goal_tolerance")
+
+
+def _numbers(node: dict, path: tuple) -> list[tuple[tuple, dict]]:
+    """``(path, schema)`` of every number (not integer) property under ``node``, wheels as wheel 0."""
+    out = []
+    for key, child in node.get("properties", {}).items():
+        if "$ref" in child:
+            child = SCHEMA["$defs"][child["$ref"].rsplit("/", 1)[1]]
+        if child.get("type") == "number":
+            out.append(((*path, key), child))
+        elif key == "wheels":
+            out += _numbers(SCHEMA["$defs"]["wheel"], (*path, key, 0))
+        else:
+            out += _numbers(child, (*path, key))
+    return out
+
+
+NUMBERS = _numbers(SCHEMA["$defs"]["robot"], ("robot",)) + _numbers(SCHEMA["$defs"]["simulation"], ("simulation",))
+POLAR = load_yaml(_polar(TEXT)).data
+
+
+def _accepted(path: tuple, value: float) -> bool:
+    """Whether the loader and the front door take the spec with ``value`` at ``path``."""
+    data = copy.deepcopy(POLAR if path[-1] in ("l", "gamma") else BASE)
+    node = data
+    for key in path[:-1]:
+        node = node[key]
+    node[path[-1]] = value
+    try:
+        settings_of(load_spec(yaml.safe_dump(data, sort_keys=False)))
+    except HybridctlError:
+        return False
+    return True
+
+
+@pytest.mark.parametrize("path, schema", NUMBERS, ids=[".".join(map(str, p)) for p, _ in NUMBERS])
+def test_the_schema_ranges_are_the_ranges_the_front_door_accepts(path, schema):
+    """Each number's bounds in the schema are where the parsers start to refuse: the bound itself
+    in, its next float out (exclusive: the other way round); no bound: any finite number is taken."""
+    low, high = schema.get("minimum"), schema.get("maximum")
+    if "exclusiveMinimum" in schema:
+        low = schema["exclusiveMinimum"]
+        assert not _accepted(path, low) and _accepted(path, math.nextafter(low, math.inf))
+    elif low is not None:
+        assert _accepted(path, low) and not _accepted(path, math.nextafter(low, -math.inf))
+    else:
+        assert _accepted(path, -1e300)
+    if high is not None:
+        assert _accepted(path, high) and not _accepted(path, math.nextafter(high, math.inf))
+    else:
+        assert _accepted(path, 1e300)
 
 
 def test_a_spec_with_polar_wheels_validates_and_loads_the_same_robot(tmp_path):
@@ -78,11 +133,11 @@ def test_a_spec_with_polar_wheels_validates_and_loads_the_same_robot(tmp_path):
     path.write_text(text, encoding="utf-8")
     VALIDATOR.validate(load_yaml(text).data)
     spec = load_spec(path)
-    polar, cartesian = Robot.from_spec(spec), Robot.from_spec(load_spec(ROOT / "specs" / "field_robot.yaml"))
+    polar, cartesian = settings_of(spec).robot, settings_of(load_spec(ROOT / "specs" / "field_robot.yaml")).robot
     assert polar.names == cartesian.names
     assert polar.xs == pytest.approx(cartesian.xs, abs=1e-12)
     assert polar.ys == pytest.approx(cartesian.ys, abs=1e-12)
-    assert Realism.from_spec(spec).slip_interval == 0.25
+    assert settings_of(spec).simulation.realism.slip_interval == 0.25
 
 
 def test_a_wheel_without_a_name_validates_and_takes_the_default_name():
@@ -126,7 +181,8 @@ def test_the_schema_rejects_what_the_parsers_reject(name):
 def _runtime(data: dict) -> tuple[Robot, Realism]:
     """The robot and realism options the runtime reads from the spec ``data``."""
     spec = load_spec(yaml.safe_dump(data, sort_keys=False))
-    return Robot.from_spec(spec), Realism.from_spec(spec)
+    settings = settings_of(spec)
+    return settings.robot, settings.simulation.realism
 
 
 def test_empty_realism_and_noise_sections_are_admitted_by_both():

@@ -13,7 +13,8 @@ from importlib import metadata
 from pathlib import Path
 
 from verify.cache import uncertified_modes
-from verify.concrete import Analysis, Outcome, control_period, worst_abstractions
+from hybrid.settings import settings_of
+from verify.concrete import Analysis, Outcome, worst_abstractions
 from verify.errors import VerificationError
 from verify.penalties import Tolerance
 from verify.result import SAFE, UNKNOWN, UNSAFE, ModeSummary, PenaltySummary, VerificationResult
@@ -131,7 +132,7 @@ def _summaries(analysis: Analysis, outcome) -> tuple[tuple[ModeSummary, ...], tu
 
 def _assumptions(analysis, plant: str) -> str:
     """What a SAFE verdict covers and assumes (docs/verification.md, section 6), with this spec's numbers."""
-    rate = 1.0 / control_period(analysis.spec)
+    rate = settings_of(analysis.spec).simulation.control_rate
     worst_mu = max(c.mu for c in analysis.sampled.values())
     return (f"SAFE covers the loop as executed: the runtime's supervisor, controllers and actuator limits, "
             f"held for 1/{rate:g} s, over the nominal {plant} plant, with V_j <= L at every reference change "
@@ -189,7 +190,7 @@ def check_trajectory(spec, trajectory, *, symbolic: bool = False, synthesize: bo
     """
     clock = time.perf_counter()
     spec, plan = load_inputs(spec, trajectory)
-    plant = plant or spec.simulation.get("plant", "kinematic")
+    plant = plant or settings_of(spec).simulation.plant
     analysis = analysis_for(spec, tolerance=tolerance)
     timings = [("certificates", time.perf_counter() - clock)]
     symbolic = symbolic or not plan.is_timed

@@ -40,36 +40,19 @@ from operator import itemgetter
 
 import numpy as np
 
+from hybrid.settings import settings_of
 from verify.abstraction import ModeAbstraction
 from verify.margins import REACH, guard_margins
 from verify.penalties import Tolerance, settled_level, transition_penalties
 from verify.result import Counterexample, TraceStep
 
-__all__ = ["Analysis", "Outcome", "Activation", "check_run", "worst_abstractions", "control_period", "FLOOR"]
+__all__ = ["Analysis", "Outcome", "Activation", "check_run", "worst_abstractions", "FLOOR"]
 
 #: The bound's floor, as a fraction of ``L``: room for the rounding and the hold near zero error.
 FLOOR = 1e-3
 #: Seconds after an actuator limit in which a departure from the certificate counts against it.
 AFTERMATH = 1.0
 _WINDOW = 256                 # ticks of the bound computed at once
-
-
-def control_period(spec) -> float:
-    """``dt = 1 / simulation.control_rate`` (default 50 Hz): the supervisor's tick.
-
-    Raises
-    ------
-    SpecError
-        If ``control_rate`` is not a positive finite number (located), as the runtime's
-        supervisor rejects it.
-    """
-    from automata.errors import SpecError
-
-    rate = spec.simulation.get("control_rate", 50.0)
-    if isinstance(rate, bool) or not isinstance(rate, (int, float)) or not math.isfinite(rate) or rate <= 0:
-        raise SpecError(f"control_rate: found {rate!r}, expected a positive number (Hz)",
-                        where=spec.where("simulation.control_rate"))
-    return 1.0 / float(rate)
 
 
 @dataclass(frozen=True, eq=False)
@@ -93,7 +76,7 @@ class Analysis:
         from verify.sampled import certify_sampled
 
         certs = spec_certificates(spec)
-        dt = control_period(spec)
+        dt = settings_of(spec).simulation.control_period
         sampled = {}
         for name, cert in certs.items():
             design = spec.automaton.modes[name].design
@@ -286,16 +269,10 @@ def _limits(spec, run, visit_of, departed) -> tuple[list[Counterexample], list[s
 def _vacuous(analysis, run) -> list[Counterexample]:
     """No SAFE without the goal: untaken planner events, a run that does not end at rest on the goal,
     Branicky's condition broken."""
-    from hybrid.outcome import (
-        branicky_tolerance,
-        branicky_violations,
-        goal_errors,
-        goal_tolerance,
-        untaken_events,
-        visits,
-    )
+    from hybrid.outcome import branicky_violations, goal_errors, untaken_events, visits
 
     spec = analysis.spec
+    simulation = settings_of(spec).simulation
     out = []
     for miss in untaken_events(run.times, run.planner_events, run.switches, spec.automaton.events):
         out.append(Counterexample(miss["event"], miss["time"], run.modes[run.tick(miss["time"])], "", 0.0,
@@ -303,7 +280,7 @@ def _vacuous(analysis, run) -> list[Counterexample]:
                                   detail=f"the supervisor never took the planner's {miss['event']} at t = "
                                   f"{miss['time']:.3f} s (its guard stayed false before the next event)"))
     position, heading = goal_errors(run.goal, run.final_pose)
-    tol = goal_tolerance(spec)
+    tol = simulation.goal_tolerance
     end = float(run.times[-1])
     if not run.completed or position > tol["position"] or heading > tol["heading"]:
         why = "did not come to rest in a stop mode" if not run.completed else "stopped off the goal"
@@ -312,7 +289,7 @@ def _vacuous(analysis, run) -> list[Counterexample]:
                                   f"(tolerance {tol['position']:g}), heading {heading:.4g} rad "
                                   f"(tolerance {tol['heading']:g}) at t = {end:.3f} s"))
     runs = visits(run.times, run.initial, run.switches)
-    for bad in branicky_violations(run.times, run.lyapunov, runs, branicky_tolerance(spec)):
+    for bad in branicky_violations(run.times, run.lyapunov, runs, simulation.branicky_tolerance):
         out.append(Counterexample("branicky", bad["exit_time"], bad["mode"], "", 0.0, None, bad["entry_time"],
                                   -1, kind="branicky",
                                   detail=f"V_{bad['mode']} rose from {bad['V_entry']:.4g} at entry "

@@ -7,8 +7,9 @@ synthesis all call it.
 
 from __future__ import annotations
 
+from hybrid.settings import settings_of
 from verify.cache import uncertified_modes
-from verify.concrete import Analysis, Outcome, check_run, control_period
+from verify.concrete import Analysis, Outcome, check_run
 from verify.errors import VerificationError
 from verify.result import Schedule, Switch
 
@@ -27,7 +28,7 @@ def tick_budget(spec, plan, *, max_ticks: int = MAX_TICKS) -> int:
     VerificationError
         Located at the trajectory: the ticks needed (duration × control rate) and the limit.
     """
-    rate = 1.0 / control_period(spec)
+    rate = 1.0 / settings_of(spec).simulation.control_period
     ticks = plan.longest_duration * rate
     if not ticks <= max_ticks:
         raise VerificationError(f"found a run that would need {ticks:.3g} control ticks ({plan.longest_duration:.6g} s "

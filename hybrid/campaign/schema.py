@@ -44,6 +44,7 @@ from automata.loader import SIMULATION_RANGES
 from automata.model import Spec
 from hybrid.campaign.sampling import Distribution
 from hybrid.errors import CampaignError
+from hybrid.plant.models import PLANTS
 
 __all__ = ["Distribution", "Campaign", "load_campaign", "FORMAT_VERSION"]
 
@@ -52,7 +53,7 @@ _KEYS = ("hybridctl_campaign", "name", "description", "spec", "trajectories", "p
          "seed", "sweep", "confidence", "worst", "perturbations", "corners")
 _KINDS = ("grid", "uniform", "normal")
 _SWEEPS = ("product", "separate")
-_PLANTS = ("kinematic", "dynamic")
+
 #: Upper bound of runs in one campaign (levels x trajectories x runs).
 MAX_RUNS = 1_000_000
 
@@ -233,8 +234,8 @@ class _Reader:
         spec_path, spec = self.spec(top.get("spec", "default"))
         labels, paths = self.trajectories(top["trajectories"])
         plant = top.get("plant")
-        if plant is not None and plant not in _PLANTS:
-            raise self.fail(f"unknown plant {plant!r}; expected one of {list(_PLANTS)}", "plant")
+        if plant is not None and plant not in PLANTS:
+            raise self.fail(f"unknown plant {plant!r}; expected one of {list(PLANTS)}", "plant")
         duration = None
         if "duration" in top:
             duration = self.number(top["duration"], "duration")

@@ -5,8 +5,8 @@ A perturbation names one option by a dotted path:
 * ``realism.mass_mismatch`` (greater than −1), ``realism.steering_lag``,
   ``realism.slip``, ``realism.sensor_noise.position``,
   ``realism.sensor_noise.heading`` (non-negative), ``realism.slip_interval``
-  (positive) — the plant's :class:`hybrid.plant.realism.Realism` options, written
-  into the spec's ``simulation.realism`` section;
+  (positive) — the plant's :class:`hybrid.plant.realism.Realism` options (the
+  spec's ``simulation.realism``);
 * ``limits.steering_rate``, ``limits.wheel_speed``, ``limits.drive_torque``,
   ``limits.wheel_angle_step`` (positive) — the robot's actuator limits
   (``robot.limits``);
@@ -26,6 +26,9 @@ import math
 from dataclasses import dataclass, replace
 from types import MappingProxyType
 from typing import Any
+
+from hybrid.robot.settings import limit
+from hybrid.settings import Settings, control_rate, settings_of, with_settings
 
 __all__ = ["Target", "target", "apply", "validate", "TARGETS"]
 
@@ -103,7 +106,11 @@ def target(name: str, spec) -> Target | None:
 
 
 def apply(spec, plan, values) -> tuple[Any, Any]:
-    """The spec and plan of one run: ``values`` (option name to number) written in.
+    """The spec and plan of one run: ``values`` (option name to number) put into their typed settings.
+
+    The robot's limits, the realism and the control rate are replaced in the spec's
+    :class:`~hybrid.settings.Settings` (each value checked as the spec's own is), the
+    mode options in its automaton.
 
     Parameters
     ----------
@@ -117,26 +124,28 @@ def apply(spec, plan, values) -> tuple[Any, Any]:
     (Spec, TrajectoryPlan)
         New objects (the inputs are not changed); those without any value are
         returned as they are.
+
+    Raises
+    ------
+    SpecError
+        A value the spec's section would refuse, located at its key there.
     """
     if not values:
         return spec, plan
-    simulation = dict(spec.simulation)
-    realism = dict(simulation.get("realism") or {})
-    noise = dict(realism.get("sensor_noise") or {})
-    robot = dict(spec.robot)
-    limits = dict(robot.get("limits") or {})
+    settings = settings_of(spec)
+    realism, limits, rate = {}, {}, {}
     modes = dict(spec.automaton.modes)
     pose = list(plan.start_pose)
     for name, value in values.items():
         head, _, rest = name.partition(".")
         if name.startswith("realism.sensor_noise."):
-            noise[name.rsplit(".", 1)[1]] = value
+            realism[f"{name.rsplit('.', 1)[1]}_noise"] = value
         elif head == "realism":
             realism[rest] = value
         elif head == "limits":
-            limits[rest] = value
+            limits[rest] = limit(rest, value, spec.where)
         elif name == "control_rate":
-            simulation["control_rate"] = value
+            rate["control_rate"] = control_rate(value, spec.where)
         elif head == "initial":
             pose[("x", "y", "heading").index(rest)] += value
         elif head == "modes":
@@ -144,18 +153,17 @@ def apply(spec, plan, values) -> tuple[Any, Any]:
             if option == "min_dwell":
                 modes[mode] = replace(modes[mode], min_dwell=float(value))
             else:
-                settings = dict(modes[mode].settings)
-                settings[option.split(".", 1)[1]] = value
-                modes[mode] = replace(modes[mode], settings=MappingProxyType(settings))
+                mode_settings = dict(modes[mode].settings)
+                mode_settings[option.split(".", 1)[1]] = value
+                modes[mode] = replace(modes[mode], settings=MappingProxyType(mode_settings))
         else:
             raise KeyError(name)
-    if noise:
-        realism["sensor_noise"] = noise
-    simulation["realism"] = realism
+    robot, simulation = settings.robot, settings.simulation
     if limits:
-        robot["limits"] = limits
+        robot = replace(robot, limits=replace(robot.limits, **limits))
+    simulation = replace(simulation, realism=simulation.realism.replaced(realism, spec.where), **rate)
     automaton = replace(spec.automaton, modes=MappingProxyType(modes))
-    spec = replace(spec, simulation=simulation, robot=robot, automaton=automaton)
+    spec = with_settings(replace(spec, automaton=automaton), Settings(robot=robot, simulation=simulation))
     if pose != list(plan.start_pose):
         plan = replace(plan, start_pose=tuple(pose))
     return spec, plan
@@ -193,12 +201,7 @@ def validate(campaign, spec, plans) -> None:
 
 
 def _build(spec, plan, plant: str | None, duration: float | None) -> None:
-    from hybrid.plant.realism import Realism
-    from hybrid.robot.model import Robot
-    from hybrid.sim.simulator import simulation_settings
     from hybrid.supervisor import Supervisor
 
-    plant_name, _ = simulation_settings(spec, plant=plant, duration=duration)
-    robot = Robot.from_spec(spec)
-    Realism.from_spec(spec)
-    Supervisor(spec, robot=robot, torques=plant_name == "dynamic")
+    simulation = settings_of(spec).simulation.for_run(plant=plant, duration=duration)
+    Supervisor(spec, torques=simulation.plant == "dynamic")

@@ -40,7 +40,7 @@ from hybrid.plant.servo import SteeringServo
 from hybrid.robot import dynamics
 from hybrid.robot import kinematics as kin
 
-__all__ = ["Actuation", "KinematicPlant", "TorquePlant", "make_state", "POSE", "BETA", "TWIST",
+__all__ = ["Actuation", "KinematicPlant", "TorquePlant", "PLANTS", "make_state", "POSE", "BETA", "TWIST",
            "STATE_SIZE"]
 
 POSE = slice(0, 3)
@@ -307,3 +307,7 @@ class TorquePlant(_Plant):
     def kinetic_energy(self, s: np.ndarray) -> float:
         """Kinetic energy (J) of the plant's robot at state ``s`` (steering frozen)."""
         return dynamics.kinetic_energy(self.true_robot, s[BETA], s[TWIST])
+
+
+#: The plants by their ``simulation.plant`` name.
+PLANTS = {"kinematic": KinematicPlant, "dynamic": TorquePlant}

@@ -1,6 +1,6 @@
 """Realism options of the simulated plant (all off by default) and the wheel-slip process.
 
-Read from ``spec.simulation["realism"]``::
+The ``simulation.realism`` section of a spec (read once, by :func:`hybrid.settings.settings_of`)::
 
     realism:
       mass_mismatch: 0.0     # plant masses and inertias = (1 + mismatch) x the controller's model
@@ -14,12 +14,14 @@ Read from ``spec.simulation["realism"]``::
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, field
+from collections.abc import Callable, Mapping
+from dataclasses import dataclass, field, replace
 from typing import Any
 
 import numpy as np
 
-from hybrid.robot.settings import check_keys, locator, number
+from automata.errors import SpecError
+from hybrid.robot.settings import check_keys, number
 
 __all__ = ["Realism", "SlipProcess"]
 
@@ -28,6 +30,27 @@ _KEYS = ("mass_mismatch", "steering_lag", "slip", "slip_interval", "sensor_noise
 RANGES = {"mass_mismatch": (-1.0, 10.0, ""), "steering_lag": (0.0, 10.0, " s"), "slip": (0.0, 10.0, ""),
           "slip_interval": (1e-3, 3600.0, " s"), "position_noise": (0.0, 100.0, " m"),
           "heading_noise": (0.0, math.pi, " rad")}
+#: The YAML path of each field under ``simulation.realism``.
+PATHS = {"mass_mismatch": "mass_mismatch", "steering_lag": "steering_lag", "slip": "slip",
+         "slip_interval": "slip_interval", "position_noise": "sensor_noise.position",
+         "heading_noise": "sensor_noise.heading"}
+
+
+def _identity(path: str) -> str:
+    return path
+
+
+def _checked(key: str, value: Any, where: Callable[[str], str]) -> float:
+    """The number of field ``key``: its sign, then its documented range (:data:`RANGES`)."""
+    path = f"simulation.realism.{PATHS[key]}"
+    value = number(value, path, where, nonnegative=key != "mass_mismatch", positive=key == "slip_interval")
+    if key == "mass_mismatch" and value <= -1.0:
+        raise SpecError(f"expected a number greater than -1, found {value!r}", where=where(path))
+    low, high, unit = RANGES[key]
+    if not low <= value <= high:
+        raise SpecError(f"{key} out of range: found {value:g}{unit}, expected a value in "
+                        f"[{low:g}, {high:g}]{unit}", where=where(path))
+    return value
 
 
 @dataclass(frozen=True)
@@ -62,47 +85,48 @@ class Realism:
     seed: int = 0
 
     @classmethod
-    def from_spec(cls, spec: Any) -> Realism:
-        """From a Spec (``simulation.realism``) or a plain ``realism`` dict.
+    def from_spec(cls, section: Mapping[str, Any] | None,
+                  where: Callable[[str], str] | None = None) -> Realism:
+        """From a plain ``realism`` section (None or empty: the ideal plant); a loaded spec's
+        is ``hybrid.settings.settings_of(spec).simulation.realism``.
+
+        Parameters
+        ----------
+        section : mapping or None
+            The ``simulation.realism`` section.
+        where : callable, optional
+            Locates a YAML path (``Spec.where``); default: the bare path.
 
         Raises
         ------
         automata.errors.SpecError
             Unknown key, non-finite or out-of-range value, located at the key.
         """
-        from automata.errors import SpecError
-
-        if hasattr(spec, "simulation") and hasattr(spec, "where"):
-            section, where = spec.simulation.get("realism", {}) or {}, spec.where
-        else:
-            section, where = locator(spec or {}, "realism")
-        path = "simulation.realism"
-        check_keys(section, _KEYS, path, where)
-        out: dict[str, Any] = {}
-        for key in ("mass_mismatch", "steering_lag", "slip", "slip_interval"):
-            if key in section:
-                out[key] = number(section[key], f"{path}.{key}", where,
-                                  nonnegative=key != "mass_mismatch", positive=key == "slip_interval")
-        if out.get("mass_mismatch", 0.0) <= -1.0:
-            raise SpecError(f"expected a number greater than -1, found {out['mass_mismatch']!r}",
-                            where=where(f"{path}.mass_mismatch"))
+        where = where or _identity
+        section = section or {}
+        check_keys(section, _KEYS, "simulation.realism", where)
         noise = section.get("sensor_noise", {}) or {}
-        check_keys(noise, ("position", "heading"), f"{path}.sensor_noise", where)
-        for key in ("position", "heading"):
-            if key in noise:
-                out[f"{key}_noise"] = number(noise[key], f"{path}.sensor_noise.{key}", where, nonnegative=True)
-        for key, (low, high, unit) in RANGES.items():
-            value = out.get(key)
-            if value is not None and not low <= value <= high:
-                yaml_path = f"{path}.sensor_noise.{key[:-6]}" if key.endswith("_noise") else f"{path}.{key}"
-                raise SpecError(f"{key} out of range: found {value:g}{unit}, expected a value in "
-                                f"[{low:g}, {high:g}]{unit}", where=where(yaml_path))
+        check_keys(noise, ("position", "heading"), "simulation.realism.sensor_noise", where)
+        given = {**{key: section[key] for key in _KEYS[:4] if key in section},
+                 **{f"{key}_noise": noise[key] for key in ("position", "heading") if key in noise}}
+        out: dict[str, Any] = {key: _checked(key, value, where) for key, value in given.items()}
         if "seed" in section:
             seed = section["seed"]
             if isinstance(seed, bool) or not isinstance(seed, int) or seed < 0:
-                raise SpecError(f"expected a non-negative integer, found {seed!r}", where=where(f"{path}.seed"))
+                raise SpecError(f"expected a non-negative integer, found {seed!r}",
+                                where=where("simulation.realism.seed"))
             out["seed"] = seed
         return cls(**out)
+
+    def replaced(self, values: Mapping[str, float], where: Callable[[str], str] | None = None) -> Realism:
+        """A copy with the fields ``values`` (field name to number) checked as the section's are.
+
+        Raises
+        ------
+        automata.errors.SpecError
+            A value of the wrong sign or out of range, located at its YAML path.
+        """
+        return replace(self, **{key: _checked(key, value, where or _identity) for key, value in values.items()})
 
     @property
     def ideal(self) -> bool:

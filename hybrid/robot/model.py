@@ -17,7 +17,7 @@ Examples
 from __future__ import annotations
 
 import math
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field, replace
 from functools import cached_property
 from typing import Any
@@ -74,8 +74,16 @@ class Robot:
 
     # -- construction -------------------------------------------------------------
     @classmethod
-    def from_spec(cls, spec: Any) -> Robot:
-        """Build the robot from a loaded ``Spec`` or a plain ``robot`` section dict.
+    def from_spec(cls, section: Any, where: Callable[[str], str] | None = None) -> Robot:
+        """Build the robot from a plain ``robot`` section (a loaded spec's robot is
+        ``hybrid.settings.settings_of(spec).robot``).
+
+        Parameters
+        ----------
+        section : mapping
+            The ``robot`` section.
+        where : callable, optional
+            Locates a YAML path (``Spec.where``); default: the bare path.
 
         Raises
         ------
@@ -85,7 +93,7 @@ class Robot:
         """
         from hybrid.robot.settings import parse_robot
 
-        return cls(**parse_robot(spec))
+        return cls(**parse_robot(section, where))
 
     def with_mass_scale(self, factor: float) -> Robot:
         """A copy with every mass and inertia multiplied by ``factor`` (model mismatch)."""

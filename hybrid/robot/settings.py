@@ -1,4 +1,7 @@
-"""Reading and validating the ``robot`` section of a spec (located :class:`SpecError`)."""
+"""Reading and validating the ``robot`` section of a spec (located :class:`SpecError`).
+
+The front door (:func:`hybrid.settings.settings_of`) calls :func:`parse_robot` once per spec.
+"""
 
 from __future__ import annotations
 
@@ -10,7 +13,7 @@ from typing import Any
 
 from automata.errors import SpecError
 
-__all__ = ["Limits", "parse_robot", "locator", "number", "check_keys", "is_finite_number"]
+__all__ = ["Limits", "parse_robot", "limit", "number", "check_keys", "is_finite_number"]
 
 KINDS = ("four_wheel_steer",)
 ROBOT_KEYS = ("kind", "wheel_radius", "frame_mass", "wheel_mass", "frame_inertia",
@@ -47,13 +50,6 @@ class Limits:
     wheel_speed: float = math.inf
     drive_torque: float = math.inf
     wheel_angle_step: float = math.inf
-
-
-def locator(spec: Any, prefix: str) -> tuple[Mapping[str, Any], Callable[[str], str]]:
-    """The section ``prefix`` of a Spec (or a plain dict) and a function locating its paths."""
-    if hasattr(spec, "where") and hasattr(spec, prefix):
-        return getattr(spec, prefix), spec.where
-    return spec, (lambda path: path)
 
 
 def suggest(word: str, choices) -> str:
@@ -122,16 +118,32 @@ def _wheel(entry: Any, k: int, where) -> tuple[str, float, float]:
     return name, x, y
 
 
-def parse_robot(spec: Any) -> dict[str, Any]:
+def _identity(path: str) -> str:
+    return path
+
+
+def limit(key: str, value: Any, where: Callable[[str], str] | None = None) -> float:
+    """The actuator limit ``robot.limits.<key>``: a positive number within :data:`ROBOT_RANGES`.
+
+    Raises
+    ------
+    automata.errors.SpecError
+        Located with ``where`` at ``robot.limits.<key>``.
+    """
+    return number(value, f"robot.limits.{key}", where or _identity, positive=True, most=ROBOT_RANGES.get(key))
+
+
+def parse_robot(section: Any, where: Callable[[str], str] | None = None) -> dict[str, Any]:
     """Validated keyword arguments for :class:`hybrid.robot.model.Robot`.
 
     Parameters
     ----------
-    spec : Spec or mapping
-        A loaded spec (its ``robot`` section is read, errors are located with
-        ``spec.where``) or the plain ``robot`` section.
+    section : mapping
+        The ``robot`` section of a spec.
+    where : callable, optional
+        Locates a YAML path (``Spec.where``); default: the bare path.
     """
-    section, where = locator(spec, "robot")
+    where = where or _identity
     check_keys(section, ROBOT_KEYS, "robot", where)
     kind = section.get("kind", KINDS[0])
     if kind not in KINDS:
@@ -158,7 +170,5 @@ def parse_robot(spec: Any) -> dict[str, Any]:
     out["ys"] = tuple(p[2] for p in parsed)
     limits = section.get("limits", {})
     check_keys(limits, LIMIT_KEYS, "robot.limits", where)
-    out["limits"] = Limits(**{key: number(value, f"robot.limits.{key}", where, positive=True,
-                                          most=ROBOT_RANGES.get(key))
-                              for key, value in limits.items()})
+    out["limits"] = Limits(**{key: limit(key, value, where) for key, value in limits.items()})
     return out

@@ -45,17 +45,14 @@ import numpy as np
 from hybrid.outcome import (
     BRANICKY_TOLERANCE,
     GOAL_TOLERANCE,
-    branicky_tolerance,
     branicky_violations,
     goal_errors,
-    goal_tolerance,
     untaken_events,
     visits,
 )
 from hybrid.records import floats_of
 
-__all__ = ["SimulationResult", "TraceRecorder", "COLUMNS", "ACQUIRED_M", "acquisition_tick", "goal_tolerance",
-           "branicky_tolerance"]
+__all__ = ["SimulationResult", "TraceRecorder", "COLUMNS", "ACQUIRED_M", "acquisition_tick"]
 
 COLUMNS = (("t", "mode", "x", "y", "theta", "vx", "vy", "omega", "x_ref", "y_ref", "theta_ref",
             "e_x", "e_y", "e_theta", "e_pos", "eta12", "eta34", "speed")
@@ -339,6 +336,9 @@ class TraceRecorder:
         """Freeze the run into a :class:`SimulationResult`."""
         from dataclasses import asdict
 
+        from hybrid.settings import settings_of
+
+        simulation = settings_of(spec).simulation
         trace = self.trace()
         for column in trace.values():
             column.setflags(write=False)
@@ -354,8 +354,8 @@ class TraceRecorder:
                                      ("steering_rate", "wheel_speed", "drive_torque", "wheel_angle_step")}),
             dwell=MappingProxyType({name: float(m.min_dwell) for name, m in modes.items()}),
             kinds=MappingProxyType({name: str(m.controller) for name, m in modes.items()}),
-            goal_tolerance=MappingProxyType(goal_tolerance(spec)), supervisor_events=spec.automaton.events,
-            branicky_tolerance=branicky_tolerance(spec))
+            goal_tolerance=MappingProxyType(dict(simulation.goal_tolerance)), supervisor_events=spec.automaton.events,
+            branicky_tolerance=simulation.branicky_tolerance)
 
 
 _ZERO4 = (0.0, 0.0, 0.0, 0.0)

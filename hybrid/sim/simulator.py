@@ -26,12 +26,11 @@ from pathlib import Path
 from hybrid.control.measurement import measure
 from hybrid.errors import SimulationError
 from hybrid.loop import INTEGRATORS, PLANTS, SETTLE_SPEED, ClosedLoop, exact_kinematic_segment, rk4_segment
-from hybrid.plant.realism import Realism
-from hybrid.robot.settings import check_keys, is_finite_number
-from hybrid.sim.result import SimulationResult, TraceRecorder, branicky_tolerance, goal_tolerance
+from hybrid.settings import settings_of
+from hybrid.sim.result import SimulationResult, TraceRecorder
 
 __all__ = ["simulate", "rk4_segment", "exact_kinematic_segment", "PLANTS", "INTEGRATORS", "SETTLE_SPEED",
-           "SETTLE_ALLOWANCE", "simulation_settings"]
+           "SETTLE_ALLOWANCE"]
 
 #: Without an explicit duration a run lasts at least the plan plus this (s).
 SETTLE_ALLOWANCE = 10.0
@@ -47,36 +46,6 @@ def _load(spec, trajectory):
 
         trajectory = load_trajectory(trajectory)
     return spec, trajectory
-
-
-def _positive(value, name: str, where: str) -> float:
-    if not (is_finite_number(value) and value > 0):
-        raise SimulationError(f"{name}: found {value!r}, expected a positive number", where=where)
-    return float(value)
-
-
-SIMULATION_KEYS = ("control_rate", "plant", "duration", "trajectory", "realism", "goal_tolerance",
-                   "branicky_tolerance")
-
-
-def simulation_settings(spec, *, plant: str | None = None, duration: float | None = None) -> tuple[str, float]:
-    """The plant name and the duration bound of a run, checked (``hybridctl check`` calls this too).
-
-    Raises
-    ------
-    SpecError
-        An unknown key of the ``simulation`` section.
-    SimulationError
-        An unknown plant, a non-positive duration (located at the option or the spec key).
-    """
-    check_keys(spec.simulation, SIMULATION_KEYS, "simulation", spec.where)
-    plant_name = plant or spec.simulation.get("plant", "kinematic")
-    if plant_name not in PLANTS:
-        where = "--plant" if plant else spec.where("simulation.plant")
-        raise SimulationError(f"unknown plant {plant_name!r}; expected one of {sorted(PLANTS)}", where=where)
-    limit = duration if duration is not None else spec.simulation.get("duration", 60.0)
-    return plant_name, _positive(limit, "duration",
-                                 "duration" if duration is not None else spec.where("simulation.duration"))
 
 
 def simulate(spec, trajectory, *, plant: str | None = None, seed: int | None = None,
@@ -120,10 +89,8 @@ def simulate(spec, trajectory, *, plant: str | None = None, seed: int | None = N
         Bad spec sections (robot, realism, controllers), located.
     """
     spec, plan = _load(spec, trajectory)
-    plant_name, limit = simulation_settings(spec, plant=plant, duration=duration)
-    realism = Realism.from_spec(spec)
-    goal_tolerance(spec)  # a bad simulation.goal_tolerance is refused before the run
-    branicky_tolerance(spec)
+    settings = settings_of(spec).simulation.for_run(plant=plant, duration=duration)
+    plant_name, limit, realism = settings.plant, settings.duration, settings.realism
     if seed is not None:
         if isinstance(seed, bool) or not isinstance(seed, int) or seed < 0:
             raise SimulationError(f"found seed {seed!r}; expected a non-negative integer", where="--seed")

@@ -59,13 +59,13 @@ def _load(args):
     import dataclasses
     from pathlib import Path
 
-    from automata import load_spec
     from automata.errors import HybridctlError
     from hybrid.campaign.runner import make_job
     from hybrid.campaign.schema import load_campaign
     from hybrid.campaign.targets import validate
     from hybrid.errors import CampaignError
     from hybrid.plan.format import load_trajectory
+    from hybridctl.arguments import spec_argument
     from hybridctl.resources import default_spec_path, embedded_campaigns, embedded_trajectories
 
     path = Path(args.campaign)
@@ -76,7 +76,7 @@ def _load(args):
         if args.seed < 0:
             raise CampaignError(f"expected a non-negative integer, found {args.seed}", where="--seed")
         campaign = dataclasses.replace(campaign, seed=args.seed)
-    spec = load_spec(campaign.spec)
+    spec = spec_argument(str(campaign.spec))
     plans = []
     for k, path in enumerate(campaign.trajectories):
         try:

@@ -28,25 +28,16 @@ def configure(parser: argparse.ArgumentParser) -> None:
 def _check_runtime(spec) -> None:
     """Validate what the runtime reads from the spec, with the runtime's own parsers.
 
-    The keys of the simulation section, its plant and duration
-    (:func:`hybrid.sim.simulator.simulation_settings`), the robot section (:meth:`hybrid.robot.model.Robot.from_spec`), the control rate and
-    every mode's controller settings (constructing the :class:`~hybrid.supervisor.Supervisor`),
-    the realism options (:meth:`hybrid.plant.realism.Realism.from_spec`), the goal tolerance
-    (:func:`hybrid.sim.result.goal_tolerance`) and the embedded
-    trajectory ``simulation.trajectory`` names (loaded as ``hybridctl simulate`` would).
+    The robot and simulation sections went through the front door as the spec was loaded
+    (:func:`hybrid.settings.settings_of`: robot, plant, duration, control rate, realism,
+    tolerances); here every mode's controller settings (constructing the
+    :class:`~hybrid.supervisor.Supervisor`) and the embedded trajectory ``simulation.trajectory``
+    names (loaded as ``hybridctl simulate`` would).
     """
-    from hybrid.plant.realism import Realism
-    from hybrid.robot.model import Robot
-    from hybrid.sim.result import branicky_tolerance, goal_tolerance
-    from hybrid.sim.simulator import simulation_settings
     from hybrid.supervisor import Supervisor
     from hybridctl.arguments import spec_trajectory
 
-    simulation_settings(spec)
-    Supervisor(spec, robot=Robot.from_spec(spec))
-    Realism.from_spec(spec)
-    goal_tolerance(spec)
-    branicky_tolerance(spec)
+    Supervisor(spec)
     spec_trajectory(spec, None)
 
 

@@ -76,9 +76,10 @@ def compare(specs, kinds, trajectories, *, plant: str | None = None) -> dict:
         The plant of every run (default: the first spec's ``simulation.plant``).
     """
     from hybrid.control.baselines import baseline_spec
+    from hybrid.settings import settings_of
     from hybrid.sim.simulator import simulate
 
-    plant = plant or specs[0].simulation.get("plant", "kinematic")
+    plant = plant or settings_of(specs[0]).simulation.plant
     entries = [(spec.name, "supervised", spec) for spec in specs]
     entries += [(kind, "baseline", baseline_spec(specs[0], kind)) for kind in kinds]
     rows = []

@@ -283,7 +283,7 @@ def _snapshot_entry(path):
 def run(args: argparse.Namespace) -> int:
     """Run ``simulate``; return the exit status."""
     from hybrid.errors import SimulationError
-    from hybrid.robot.model import Robot
+    from hybrid.settings import settings_of
     from hybrid.sim.simulator import simulate
     from hybridctl.arguments import spec_argument, spec_trajectory
 
@@ -303,7 +303,7 @@ def run(args: argparse.Namespace) -> int:
     for mode in spec.automaton.modes.values():
         if mode.design is not None:
             mode.design.gain  # noqa: B018 - an infeasible design fails here, before any output
-    robot = Robot.from_spec(spec)
+    robot = settings_of(spec).robot
     result = simulate(spec, plan, plant=args.plant, seed=args.seed, duration=args.duration)
     if target is not None:
         _write(result, target, before, plot=args.plot, fmt=args.format, robot=robot)

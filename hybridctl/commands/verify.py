@@ -119,12 +119,13 @@ def run(args: argparse.Namespace) -> int:
                               synthesize=not args.no_fix, timeout=args.timeout, plant=args.plant,
                               **({} if args.max_ticks is None else {"max_ticks": args.max_ticks}))
     if args.replay and result.counterexample is not None:
+        from hybrid.settings import settings_of
         from hybrid.sim.simulator import simulate
         from verify.replay import replay_counterexample
 
         result = dataclasses.replace(result, replay=replay_counterexample(
             spec, result.trajectory, result.counterexample, simulate=simulate,
-            plant=args.plant or spec.simulation.get("plant", "kinematic")).describe())
+            plant=args.plant or settings_of(spec).simulation.plant).describe())
     if composition is not None:
         _export(spec, result.trajectory, composition)
     if args.json:
