@@ -13,9 +13,16 @@ def add_spec_argument(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("spec", nargs="?", metavar="SPEC", help="spec file (default: the embedded default spec)")
 
 
-def spec_argument(value: str | None):
-    """Load the spec named on the command line, or the embedded default one, through the front door:
-    its robot and simulation settings are validated here (:func:`hybrid.settings.settings_of`).
+def spec_argument(value: str | None, *, runtime: bool = True):
+    """Load the spec named on the command line, or the embedded default one.
+
+    Parameters
+    ----------
+    value : str or None
+        The ``SPEC`` argument.
+    runtime : bool
+        Also pass its robot and simulation sections through the front door
+        (:func:`hybrid.settings.settings_of`); False for a command that only reads the automaton.
 
     Raises
     ------
@@ -23,7 +30,6 @@ def spec_argument(value: str | None):
         An invalid spec, located.
     """
     from automata.loader import load_spec
-    from hybrid.settings import settings_of
 
     if value is None:
         from hybridctl.resources import default_spec_path
@@ -31,7 +37,10 @@ def spec_argument(value: str | None):
         spec = load_spec(default_spec_path())
     else:
         spec = load_spec(Path(value))
-    settings_of(spec)
+    if runtime:
+        from hybrid.settings import settings_of
+
+        settings_of(spec)
     return spec
 
 

@@ -51,6 +51,7 @@ from pathlib import Path
 
 from automata.errors import HybridctlError
 from hybrid.plan.format import load_trajectory
+from hybrid.settings import settings_of
 from tools import oracle
 from tools.plans import DEFAULT_SPEC, generate
 
@@ -150,7 +151,7 @@ def run_plan(job: tuple) -> dict:
     except Exception as exc:  # noqa: BLE001
         failures.append(_failure("load", None, exc))
         return record
-    dt = 1.0 / float(spec.simulation.get("control_rate", 50.0))
+    dt = settings_of(spec).simulation.control_period
     for plant in plants if _takes_plant() else [None]:
         key = plant or "any"
         try:

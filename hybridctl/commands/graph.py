@@ -53,7 +53,7 @@ def run(args: argparse.Namespace) -> int:
     from automata.graph import to_dot, to_json
     from hybridctl.arguments import spec_argument
 
-    spec = spec_argument(args.spec)
+    spec = spec_argument(args.spec, runtime=False)     # draws the automaton only
     automaton = spec.planner if args.planner else spec.automaton
     if automaton is None:
         raise SpecError("found no planner automaton in the spec; expected a planner: section "
