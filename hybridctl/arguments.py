@@ -60,7 +60,6 @@ def spec_trajectory(spec, value: str | None):
     if value is not None:
         return load_trajectory(trajectory_argument(value))
     from automata.errors import SpecError
-
     from hybrid.settings import settings_of
 
     name = settings_of(spec).simulation.trajectory

@@ -142,7 +142,8 @@ def test_applied_settings_equal_the_settings_of_the_edited_spec_text():
     plan = load_trajectory(embedded_trajectories()["straight"])
     values = {"realism.slip": 0.02, "realism.sensor_noise.heading": 0.01, "realism.mass_mismatch": -0.5,
               "limits.steering_rate": 1.0, "limits.drive_torque": 7, "control_rate": 25}
-    edits = {"    slip: 0.0 ": "    slip: 0.02 ", "heading: 0.0}": "heading: 0.01}", "mass_mismatch: 0.0": "mass_mismatch: -0.5",
+    edits = {"    slip: 0.0 ": "    slip: 0.02 ", "heading: 0.0}": "heading: 0.01}",
+             "mass_mismatch: 0.0": "mass_mismatch: -0.5",
              "steering_rate: 3.0 ": "steering_rate: 1.0 ", "drive_torque: 60.0 ": "drive_torque: 7 ",
              "control_rate: 50.0": "control_rate: 25"}
     for old, new in edits.items():

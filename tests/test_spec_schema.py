@@ -15,10 +15,10 @@ import yaml
 from automata import load_spec
 from automata.errors import HybridctlError, SpecError
 from automata.yamlsafe import load_yaml
+from hybrid.outcome import GOAL_TOLERANCE
 from hybrid.plant import realism as realism_module
 from hybrid.plant.realism import Realism
 from hybrid.robot import settings as robot_spec
-from hybrid.outcome import GOAL_TOLERANCE
 from hybrid.robot.model import Limits, Robot
 from hybrid.settings import SimulationSettings, settings_of
 
@@ -65,7 +65,9 @@ def test_every_realism_key_is_in_the_schema():
 
 def test_the_typed_settings_have_the_fields_of_the_schema():
     """``robot`` and ``simulation`` of the schema are the fields of the front door's types."""
-    names = (lambda cls: {f.name for f in dataclasses.fields(cls) if f.init})
+    def names(cls) -> set[str]:
+        return {f.name for f in dataclasses.fields(cls) if f.init}
+
     wheel_fields = {"xs", "ys", "names"}                   # what the wheels list becomes
     assert names(Robot) == (_properties("$defs", "robot") - {"wheels"}) | wheel_fields
     assert names(Limits) == _properties("$defs", "robot", "properties", "limits")

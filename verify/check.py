@@ -12,8 +12,8 @@ from functools import lru_cache
 from importlib import metadata
 from pathlib import Path
 
-from verify.cache import uncertified_modes
 from hybrid.settings import settings_of
+from verify.cache import uncertified_modes
 from verify.concrete import Analysis, Outcome, worst_abstractions
 from verify.errors import VerificationError
 from verify.penalties import Tolerance

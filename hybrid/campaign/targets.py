@@ -133,7 +133,9 @@ def apply(spec, plan, values) -> tuple[Any, Any]:
     if not values:
         return spec, plan
     settings = settings_of(spec)
-    realism, limits, rate = {}, {}, {}
+    realism: dict[str, float] = {}
+    limits: dict[str, float] = {}
+    rate = settings.simulation.control_rate
     modes = dict(spec.automaton.modes)
     pose = list(plan.start_pose)
     for name, value in values.items():
@@ -145,7 +147,7 @@ def apply(spec, plan, values) -> tuple[Any, Any]:
         elif head == "limits":
             limits[rest] = limit(rest, value, spec.where)
         elif name == "control_rate":
-            rate["control_rate"] = control_rate(value, spec.where)
+            rate = control_rate(value, spec.where)
         elif head == "initial":
             pose[("x", "y", "heading").index(rest)] += value
         elif head == "modes":
@@ -161,7 +163,7 @@ def apply(spec, plan, values) -> tuple[Any, Any]:
     robot, simulation = settings.robot, settings.simulation
     if limits:
         robot = replace(robot, limits=replace(robot.limits, **limits))
-    simulation = replace(simulation, realism=simulation.realism.replaced(realism, spec.where), **rate)
+    simulation = replace(simulation, realism=simulation.realism.replaced(realism, spec.where), control_rate=rate)
     automaton = replace(spec.automaton, modes=MappingProxyType(modes))
     spec = with_settings(replace(spec, automaton=automaton), Settings(robot=robot, simulation=simulation))
     if pose != list(plan.start_pose):
