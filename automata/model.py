@@ -227,9 +227,9 @@ class Spec:
     planner : HybridAutomaton or None
         The trajectory-planner automaton.
     robot : mapping
-        The ``robot`` section, validated by the runtime's robot model.
+        The raw ``robot`` section; the runtime parses it once (``hybrid.settings``).
     simulation : mapping
-        The ``simulation`` section.
+        The raw ``simulation`` section; likewise.
     lines : mapping of str to int
         YAML path to line number, for located error messages.
     """

@@ -1,0 +1,96 @@
+"""The front door: a spec's robot and simulation sections parsed once into frozen typed settings."""
+
+from __future__ import annotations
+
+import dataclasses
+import gc
+from pathlib import Path
+
+import pytest
+import yaml
+
+from automata import load_spec
+from automata.errors import SpecError
+from hybrid import settings as front_door
+from hybrid.errors import SimulationError
+from hybrid.plant.realism import Realism
+from hybrid.robot.model import Robot
+from hybrid.settings import Settings, SimulationSettings, settings_of, with_settings
+from hybrid.supervisor import Supervisor
+
+ROOT = Path(__file__).resolve().parent.parent
+SPEC = ROOT / "specs" / "field_robot.yaml"
+TEXT = SPEC.read_text(encoding="utf-8")
+
+
+def test_the_settings_are_the_raw_sections_typed():
+    """Compared with the YAML read independently (PyYAML, not the project's loader)."""
+    raw = yaml.safe_load(TEXT)
+    settings = settings_of(load_spec(SPEC))
+    assert settings.robot == Robot.from_spec(raw["robot"])
+    sim, section = settings.simulation, raw["simulation"]
+    assert (sim.plant, sim.duration, sim.control_rate, sim.trajectory) == (
+        section["plant"], section["duration"], section["control_rate"], section["trajectory"])
+    assert dict(sim.goal_tolerance) == section["goal_tolerance"]
+    assert sim.branicky_tolerance == section["branicky_tolerance"]
+    assert sim.realism == Realism.from_spec(section["realism"]) and sim.control_period == 1.0 / section["control_rate"]
+
+
+def test_parsed_once_per_spec_object_and_dropped_with_it():
+    spec = load_spec(SPEC)
+    first = settings_of(spec)
+    assert settings_of(spec) is first
+    other = load_spec(SPEC)
+    assert settings_of(other) == first and settings_of(other) is not first
+    held = len(front_door._CACHE)
+    del other
+    gc.collect()
+    assert len(front_door._CACHE) == held - 1
+
+
+def test_frozen():
+    settings = settings_of(load_spec(SPEC))
+    with pytest.raises(dataclasses.FrozenInstanceError):
+        settings.simulation.control_rate = 10.0  # type: ignore[misc]
+    with pytest.raises(TypeError):
+        settings.simulation.goal_tolerance["position"] = 1.0  # type: ignore[index]
+
+
+def test_an_empty_simulation_section_takes_the_defaults():
+    text = TEXT[:TEXT.index("simulation:")]
+    assert settings_of(load_spec(text)).simulation == SimulationSettings()
+
+
+def test_with_settings_gives_a_copy_its_own_settings():
+    spec = load_spec(SPEC)
+    base = settings_of(spec)
+    changed = Settings(robot=base.robot, simulation=dataclasses.replace(base.simulation, control_rate=20.0))
+    copy = with_settings(spec, changed)
+    assert copy is not spec and settings_of(copy) is changed and settings_of(spec) is base
+    assert Supervisor(copy).dt == 1.0 / 20.0 and Supervisor(spec).dt == 1.0 / 50.0
+
+
+def test_a_run_overrides_plant_and_duration_checked():
+    sim = settings_of(load_spec(SPEC)).simulation
+    assert sim.for_run(plant="dynamic", duration=5).plant == "dynamic"
+    assert sim.for_run(duration=5).duration == 5.0 and sim.for_run().duration == sim.duration
+    with pytest.raises(SimulationError, match="unknown plant 'torque'") as info:
+        sim.for_run(plant="torque")
+    assert info.value.where == "--plant"
+    with pytest.raises(SimulationError, match="duration: found -1, expected a positive number"):
+        sim.for_run(duration=-1)
+
+
+@pytest.mark.parametrize("old, new, error, path, message", [
+    ("plant: kinematic", "plant: torque", SimulationError, "simulation.plant", "unknown plant 'torque'"),
+    ("control_rate: 50.0", "control_rate: -5", SpecError, "simulation.control_rate",
+     "control_rate: found -5, expected a positive number (Hz)"),
+    ("control_rate: 50.0", "control_rat: 50.0", SpecError, "simulation.control_rat", "unknown key 'control_rat'"),
+    ("branicky_tolerance: 1.0e-6", "branicky_tolerance: -1", SpecError, "simulation.branicky_tolerance",
+     "branicky_tolerance: found -1, expected a non-negative number"),
+])
+def test_bad_simulation_settings_are_located(old, new, error, path, message):
+    assert TEXT.count(old) == 1
+    with pytest.raises(error) as info:
+        settings_of(load_spec(TEXT.replace(old, new)))
+    assert message in info.value.message and info.value.where.endswith(f": {path}")
