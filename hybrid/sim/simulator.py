@@ -26,6 +26,7 @@ from pathlib import Path
 from hybrid.control.measurement import measure
 from hybrid.errors import SimulationError
 from hybrid.loop import INTEGRATORS, PLANTS, SETTLE_SPEED, ClosedLoop, exact_kinematic_segment, rk4_segment
+from hybrid.records import floats_of
 from hybrid.settings import settings_of
 from hybrid.sim.result import SimulationResult, TraceRecorder
 
@@ -109,7 +110,7 @@ def simulate(spec, trajectory, *, plant: str | None = None, seed: int | None = N
         true_v = command.lyapunov
         if noisy:
             true_v = supervisor.lyapunov(tick.time, measure(tick.state, tick.reference, robot), tick.reference)
-        recorder.record(tick.time, tick.state, tick.reference, command, tick.measured, true_v)
+        recorder.record(tick.time, floats_of(tick, "state"), tick.reference, command, tick.measured, true_v)
         bar.update(tick.time)
     bar.close()
     return recorder.result(spec=spec, plan=plan, plant=plant_name, realism=realism,
