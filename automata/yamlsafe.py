@@ -28,7 +28,7 @@ from typing import Any
 import yaml
 
 from automata.errors import SpecError
-from automata.model import Spec
+from automata.model import Located
 
 __all__ = ["Document", "load_yaml", "read_file", "decode", "MAX_BYTES", "MAX_NODES", "MAX_DEPTH"]
 
@@ -59,14 +59,16 @@ for _name, _pattern, _first in _CORE_RULES:
 try:  # libyaml's parser and composer (PyYAML does not export it at the top level)
     from yaml._yaml import CParser as _Parser
 except ImportError:  # pragma: no cover - PyYAML built without libyaml
-    _Parser = None
-if _Parser is not None:
+    _LIBYAML = False
+else:
+    _LIBYAML = True
+if _LIBYAML:
     class _Composer(_Parser, _CoreResolver):
         def __init__(self, stream: str) -> None:
             _Parser.__init__(self, stream)
             _CoreResolver.__init__(self)
 else:  # pragma: no cover - PyYAML built without libyaml
-    class _Composer(yaml.reader.Reader, yaml.scanner.Scanner, yaml.parser.Parser,
+    class _Composer(yaml.reader.Reader, yaml.scanner.Scanner, yaml.parser.Parser,  # type: ignore[no-redef]  # the pure-Python twin of the libyaml class above
                     yaml.composer.Composer, _CoreResolver):
         def __init__(self, stream: str) -> None:
             yaml.reader.Reader.__init__(self, stream)
@@ -77,7 +79,7 @@ else:  # pragma: no cover - PyYAML built without libyaml
 
 
 @dataclass(frozen=True)
-class Document:
+class Document(Located):
     """A loaded YAML document.
 
     Parameters
@@ -93,9 +95,6 @@ class Document:
     data: Any
     source: str
     lines: Mapping[str, int] = field(default_factory=dict, repr=False)
-
-    # One locating rule for every file: that of Spec.
-    where = Spec.where
 
 
 def read_file(path: str | Path, *, what: str, max_bytes: int = MAX_BYTES) -> str:
@@ -344,11 +343,11 @@ class _Builder:
             if lowered in (".inf", ".nan"):
                 raise self.fail(f"found the non-finite number {text!r}; expected a finite number", node, path)
             try:
-                value = float(text)
+                number = float(text)
             except ValueError:
                 raise self.fail(f"found {text!r}; expected a number", node, path) from None
-            if not math.isfinite(value):
+            if not math.isfinite(number):
                 raise self.fail(f"found {text!r}, which overflows a float; "
                                 "expected a finite number", node, path)
-            return value
+            return number
         raise self.fail(f"found the tag {node.tag!r}; expected plain YAML", node, path)

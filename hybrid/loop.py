@@ -69,6 +69,10 @@ class Tick(FrozenRecord):
     """
 
     _fields = ("time", "state", "reference", "measured", "command")
+    time: float
+    reference: ReferenceSample
+    measured: Measurement
+    command: Command
     state = FloatVector()
 
     def __init__(self, time: float, state, reference: ReferenceSample, measured: Measurement,

@@ -70,7 +70,7 @@ def test_a_tick_carries_the_loops_floats_and_shows_an_array(spec):
     plan = load_trajectory("hybridctl_trajectory: 1\nwaypoints: [{x: 0, y: 0}, {x: 2, y: 0, speed: 0.5}]\n")
     loop = ClosedLoop(spec, plan)
     robot = settings_of(spec).robot
-    for k, tick in zip(range(40), loop.ticks(5.0)):
+    for _, tick in zip(range(40), loop.ticks(5.0)):
         raw = floats_of(tick, "state")
         assert isinstance(raw, list) and len(raw) == 10
         assert isinstance(tick.state, np.ndarray) and tick.state.tolist() == raw

@@ -113,8 +113,9 @@ class Reference:
     Examples
     --------
     >>> from hybrid.plan.format import load_trajectory
-    >>> ref = load_trajectory("hybridctl_trajectory: 1\\nwaypoints: [{x: 0, y: 0}, {x: 3, y: 0, speed: 0.5}]\\n").reference()
-    >>> ref.duration, ref.pose(ref.duration).round(6).tolist()
+    >>> text = "hybridctl_trajectory: 1\\nwaypoints: [{x: 0, y: 0}, {x: 3, y: 0, speed: 0.5}]\\n"
+    >>> ref = load_trajectory(text).reference()
+    >>> round(ref.duration, 9), ref.pose(ref.duration).round(6).tolist()
     (8.0, [3.0, 0.0, 0.0])
     """
 

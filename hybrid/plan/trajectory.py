@@ -27,7 +27,7 @@ from collections.abc import Callable, Mapping
 from dataclasses import dataclass, field, replace
 from typing import Any
 
-from automata.model import Spec
+from automata.model import Located
 from hybrid.errors import TrajectoryError
 
 __all__ = ["Interval", "Waypoint", "Leg", "Phase", "TrajectoryPlan",
@@ -130,7 +130,9 @@ class Leg:
         """Duration without the startup/stop allowance: ``time`` or ``length / speed``."""
         if self.time is not None:
             return self.time
-        return Interval(self.length / self.speed.hi, self.length / self.speed.lo)
+        speed = self.speed
+        assert speed is not None, "a leg has a speed or a time"
+        return Interval(self.length / speed.hi, self.length / speed.lo)
 
 
 @dataclass(frozen=True)
@@ -162,7 +164,7 @@ class Phase:
 
 
 @dataclass(frozen=True)
-class TrajectoryPlan:
+class TrajectoryPlan(Located):
     """A loaded trajectory file.
 
     Parameters
@@ -194,8 +196,6 @@ class TrajectoryPlan:
     lines: Mapping[str, int] = field(default_factory=dict, repr=False, compare=False)
     paths: tuple[Any, ...] = field(default=(), repr=False, compare=False)
 
-    where = Spec.where
-
     @property
     def segments(self) -> tuple[tuple[int, int], ...]:
         """``(first, last)`` waypoint index of each driving segment."""
@@ -222,7 +222,9 @@ class TrajectoryPlan:
             if point.stop is not None:
                 out[f"waypoints[{k}].stop"] = point.stop
         for leg in self.legs:
-            out[leg.key] = leg.time if leg.time is not None else leg.speed
+            given = leg.time if leg.time is not None else leg.speed
+            assert given is not None, "a leg has a speed or a time"
+            out[leg.key] = given
         return out
 
     @property

@@ -128,8 +128,9 @@ class Actuation:
 _LAZY = {"steering_rates": 0, "steering_angles": 1, "twist_rate": 2}
 
 
-def make_state(pose: Sequence[float] = (0.0, 0.0, 0.0), beta: Sequence[float] = (0.0, 0.0, 0.0, 0.0),
-               twist: Sequence[float] = (0.0, 0.0, 0.0)) -> np.ndarray:
+def make_state(pose: Sequence[float] | np.ndarray = (0.0, 0.0, 0.0),
+               beta: Sequence[float] | np.ndarray = (0.0, 0.0, 0.0, 0.0),
+               twist: Sequence[float] | np.ndarray = (0.0, 0.0, 0.0)) -> np.ndarray:
     """The 10-vector ``[X, Y, θ, β1..β4, vx, vy, ω]``."""
     return np.concatenate((_vector(pose, 3, "pose"), _vector(beta, 4, "beta"), _vector(twist, 3, "twist")))
 
@@ -272,8 +273,8 @@ class KinematicPlant(_Plant):
         """The twist wheels at angles ``beta`` realize for the drive twist ``drive`` (floats, slip aside):
         what a hold ends with (:meth:`end_hold`)."""
         b1, b2, b3, b4 = beta
-        return self.robot.fit.rolling((_cos(b1), _cos(b2), _cos(b3), _cos(b4)), (_sin(b1), _sin(b2), _sin(b3), _sin(b4)),
-                                      drive)
+        return self.robot.fit.rolling((_cos(b1), _cos(b2), _cos(b3), _cos(b4)),
+                                      (_sin(b1), _sin(b2), _sin(b3), _sin(b4)), drive)
 
     def _twist_rate(self, beta, twist, rates, act):
         rate = act.values[2]
@@ -301,10 +302,11 @@ class TorquePlant(_Plant):
         return np.array(self._torques(values[BETA], values[TWIST], kin.as_floats(rates), act))
 
     def _torques(self, beta: list[float], twist: list[float], rates: list[float], act: Actuation) -> list[float]:
-        if act.torques is None:
+        torques = act.values[3]                   # None exactly when act.torques is None
+        if torques is None:
             tau = self.robot.drive_torques(beta, rates, twist, act.values[2]).tolist()
         else:
-            tau = list(act.values[3])             # a copy: wheels at their speed limit are zeroed below
+            tau = list(torques)                   # a copy: wheels at their speed limit are zeroed below
         tau = _clip(tau, self.robot.limits.drive_torque)
         over = self._over_speed(twist)
         if over is not None:

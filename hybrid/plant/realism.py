@@ -126,7 +126,8 @@ class Realism:
         automata.errors.SpecError
             A value of the wrong sign or out of range, located at its YAML path.
         """
-        return replace(self, **{key: _checked(key, value, where or _identity) for key, value in values.items()})
+        checked: dict[str, Any] = {key: _checked(key, value, where or _identity) for key, value in values.items()}
+        return replace(self, **checked)
 
     @property
     def ideal(self) -> bool:

@@ -52,7 +52,7 @@ class Limits:
     wheel_angle_step: float = math.inf
 
 
-def suggest(word: str, choices) -> str:
+def suggest(word: object, choices) -> str:
     """A did-you-mean hint (empty when nothing is close)."""
     close = difflib.get_close_matches(str(word), list(choices), n=1)
     return f" (did you mean {close[0]!r}?)" if close else ""
