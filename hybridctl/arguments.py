@@ -13,15 +13,35 @@ def add_spec_argument(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("spec", nargs="?", metavar="SPEC", help="spec file (default: the embedded default spec)")
 
 
-def spec_argument(value: str | None):
-    """Load the spec named on the command line, or the embedded default one."""
+def spec_argument(value: str | None, *, runtime: bool = True):
+    """Load the spec named on the command line, or the embedded default one.
+
+    Parameters
+    ----------
+    value : str or None
+        The ``SPEC`` argument.
+    runtime : bool
+        Also pass its robot and simulation sections through the front door
+        (:func:`hybrid.settings.settings_of`); False for a command that only reads the automaton.
+
+    Raises
+    ------
+    SpecError, SimulationError
+        An invalid spec, located.
+    """
     from automata.loader import load_spec
 
     if value is None:
         from hybridctl.resources import default_spec_path
 
-        return load_spec(default_spec_path())
-    return load_spec(Path(value))
+        spec = load_spec(default_spec_path())
+    else:
+        spec = load_spec(Path(value))
+    if runtime:
+        from hybrid.settings import settings_of
+
+        settings_of(spec)
+    return spec
 
 
 def spec_trajectory(spec, value: str | None):
@@ -40,8 +60,9 @@ def spec_trajectory(spec, value: str | None):
     if value is not None:
         return load_trajectory(trajectory_argument(value))
     from automata.errors import SpecError
+    from hybrid.settings import settings_of
 
-    name = spec.simulation.get("trajectory", "default")
+    name = settings_of(spec).simulation.trajectory
     known = embedded_trajectories()
     if name not in known:
         raise SpecError(f"found no embedded trajectory {name!r}; expected one of {sorted(known)} "

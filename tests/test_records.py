@@ -65,11 +65,11 @@ def test_a_tick_carries_the_loops_floats_and_shows_an_array(spec):
     and the measurement is that of the plant's sensor reading of it (the nominal plant: no noise)."""
     from hybrid.loop import ClosedLoop
     from hybrid.plan.format import load_trajectory
-    from hybrid.robot.model import Robot
+    from hybrid.settings import settings_of
 
     plan = load_trajectory("hybridctl_trajectory: 1\nwaypoints: [{x: 0, y: 0}, {x: 2, y: 0, speed: 0.5}]\n")
     loop = ClosedLoop(spec, plan)
-    robot = Robot.from_spec(spec)
+    robot = settings_of(spec).robot
     for _, tick in zip(range(40), loop.ticks(5.0)):
         raw = floats_of(tick, "state")
         assert isinstance(raw, list) and len(raw) == 10
