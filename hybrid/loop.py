@@ -36,7 +36,7 @@ from hybrid.control.kinds import KINDS
 from hybrid.control.measurement import Measurement, ReferenceSample, ReferenceSampler, measure_values
 from hybrid.control.mode_reference import RestSettings, initial_wheels
 from hybrid.errors import SimulationError
-from hybrid.plant.models import PLANTS, KinematicPlant, make_state
+from hybrid.plant.models import PLANTS, KinematicPlant, is_plant, make_state
 from hybrid.plant.realism import Realism
 from hybrid.records import FloatVector, FrozenRecord, floats_of
 from hybrid.robot.kinematics import as_floats, wheel_velocities
@@ -191,7 +191,7 @@ class ClosedLoop:
 
     def __init__(self, spec, plan, *, plant: str = "kinematic", realism: Realism | None = None,
                  substeps: int | None = None, integrator: str = "auto") -> None:
-        if plant not in PLANTS:
+        if not is_plant(plant):
             raise SimulationError(f"unknown plant {plant!r}; expected one of {sorted(PLANTS)}", where="plant")
         if integrator not in INTEGRATORS:
             raise SimulationError(f"unknown integrator {integrator!r}; expected one of {list(INTEGRATORS)}",

@@ -23,7 +23,7 @@ from typing import Any
 from automata.errors import SpecError
 from hybrid.errors import SimulationError
 from hybrid.outcome import BRANICKY_TOLERANCE, GOAL_TOLERANCE
-from hybrid.plant.models import PLANTS
+from hybrid.plant.models import PLANTS, is_plant
 from hybrid.plant.realism import Realism
 from hybrid.robot.model import Robot
 from hybrid.robot.settings import check_keys, is_finite_number
@@ -82,7 +82,7 @@ class SimulationSettings:
         SimulationError
             An unknown plant (located at ``--plant``) or a non-positive duration (at ``duration``).
         """
-        if plant is not None and plant not in PLANTS:
+        if plant is not None and not is_plant(plant):
             raise SimulationError(f"unknown plant {plant!r}; expected one of {sorted(PLANTS)}", where="--plant")
         if duration is not None:
             duration = _positive(duration, "duration", "duration")
@@ -163,7 +163,7 @@ def _simulation(spec: Any) -> SimulationSettings:
     section, where = spec.simulation, spec.where
     check_keys(section, SIMULATION_KEYS, "simulation", where)
     plant = section.get("plant", "kinematic")
-    if plant not in PLANTS:
+    if not is_plant(plant):
         raise SimulationError(f"unknown plant {plant!r}; expected one of {sorted(PLANTS)}",
                               where=where("simulation.plant"))
     duration = _positive(section.get("duration", 60.0), "duration", where("simulation.duration"))

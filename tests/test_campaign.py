@@ -98,6 +98,8 @@ BAD = [
     ("hybridctl_campaign: 1", "hybridctl_campaign: 2", ":1: hybridctl_campaign: expected format version 1"),
     ("duration: 4.0\n", "duration: 4.0\nplant: quantum\n",
      ":6: plant: unknown plant 'quantum'"),
+    ("duration: 4.0\n", "duration: 4.0\nplant: {a: 1}\n",       # unhashable: no TypeError (a fuzz find)
+     ":6: plant: unknown plant {'a': 1}"),
     ("duration: 4.0", "duration: 0", ":5: duration: duration out of range: found 0 s, expected a value in "
                                      "[0.001, 86400] s"),
     ("duration: 4.0", "duration: 1e9", ":5: duration: duration out of range: found 1e+09 s"),

@@ -94,3 +94,13 @@ def test_bad_simulation_settings_are_located(old, new, error, path, message):
     with pytest.raises(error) as info:
         settings_of(load_spec(TEXT.replace(old, new)))
     assert message in info.value.message and info.value.where.endswith(f": {path}")
+
+
+@pytest.mark.parametrize("value", ["{a: 1}", "[kinematic]", "3"])
+def test_a_plant_that_is_no_name_is_a_located_error(tmp_path, value):
+    """A mapping, a list or a number where a plant name belongs is a located error, never a TypeError."""
+    path = tmp_path / "spec.yaml"
+    path.write_text(TEXT.replace("  plant: kinematic ", f"  plant: {value} ", 1), encoding="utf-8")
+    with pytest.raises(SpecError, match="expected a string, found") as info:
+        settings_of(load_spec(path))
+    assert ":157: simulation.plant:" in str(info.value)

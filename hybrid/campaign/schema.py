@@ -44,7 +44,7 @@ from automata.loader import SIMULATION_RANGES
 from automata.model import Located
 from hybrid.campaign.sampling import Distribution
 from hybrid.errors import CampaignError
-from hybrid.plant.models import PLANTS
+from hybrid.plant.models import PLANTS, is_plant
 
 __all__ = ["Distribution", "Campaign", "load_campaign", "FORMAT_VERSION"]
 
@@ -232,7 +232,7 @@ class _Reader:
         spec_path, spec = self.spec(top.get("spec", "default"))
         labels, paths = self.trajectories(top["trajectories"])
         plant = top.get("plant")
-        if plant is not None and plant not in PLANTS:
+        if plant is not None and not is_plant(plant):
             raise self.fail(f"unknown plant {plant!r}; expected one of {list(PLANTS)}", "plant")
         duration = None
         if "duration" in top:

@@ -40,7 +40,7 @@ from hybrid.plant.servo import SteeringServo
 from hybrid.robot import dynamics
 from hybrid.robot import kinematics as kin
 
-__all__ = ["Actuation", "KinematicPlant", "TorquePlant", "PLANTS", "make_state", "POSE", "BETA", "TWIST",
+__all__ = ["Actuation", "KinematicPlant", "TorquePlant", "PLANTS", "is_plant", "make_state", "POSE", "BETA", "TWIST",
            "STATE_SIZE"]
 
 POSE = slice(0, 3)
@@ -334,3 +334,8 @@ class TorquePlant(_Plant):
 
 #: The plants by their ``simulation.plant`` name.
 PLANTS = {"kinematic": KinematicPlant, "dynamic": TorquePlant}
+
+
+def is_plant(value: object) -> bool:
+    """Whether ``value`` names a plant of :data:`PLANTS` (False for any non-string, hashable or not)."""
+    return isinstance(value, str) and value in PLANTS
