@@ -23,6 +23,7 @@ import os
 from pathlib import Path
 
 from hybrid.errors import CampaignError
+from hybrid.sim.folder import check_output_folder
 
 __all__ = ["RowWriter", "prepare", "create", "columns", "OUTPUTS", "read_rows"]
 
@@ -66,22 +67,10 @@ def prepare(out: str | Path, campaign, *, resume: bool) -> dict[int, dict]:
     CampaignError
         Located at ``--out``.
     """
-    target = Path(out)
-    if not target.parent.is_dir():
-        raise CampaignError(f"found no parent directory of {str(out)!r}; expected an existing directory to create "
-                            "it in", where="--out")
-    if target.exists() and not target.is_dir():
-        raise CampaignError(f"found {str(out)!r}, which is not a directory; expected a directory or a new name",
-                            where="--out")
+    check_output_folder(out, own=(lambda p: True) if resume else _output, whose="a campaign's", doing="reusing",
+                        error=CampaignError)
     if resume:
-        return _resumed(target, campaign)
-    if target.is_dir():
-        others = sorted(p.name for p in target.iterdir() if not _output(p))
-        if others:
-            raise CampaignError(f"found files in {str(out)!r} that are not a campaign's output "
-                                f"({', '.join(others[:3])}{', ...' if len(others) > 3 else ''}); expected an empty "
-                                "folder or a campaign's own (not reusing it)",
-                                where="--out")
+        return _resumed(Path(out), campaign)
     return {}
 
 

@@ -143,21 +143,9 @@ OUTPUTS = ("compare.json", "compare.png")
 
 def _check_out(out: Path) -> None:
     """Refuse an ``--out`` that is a file, lacks its parent or holds anything but compare's own outputs."""
-    from automata.errors import HybridctlError
+    from hybrid.sim.folder import check_output_folder
 
-    if not out.absolute().parent.is_dir():
-        raise HybridctlError(f"found no parent directory of {str(out)!r}; expected an existing directory to "
-                             "create it in", where="--out")
-    if out.exists() and not out.is_dir():
-        raise HybridctlError(f"found {str(out)!r}, which is not a directory; expected a directory or a new name",
-                             where="--out")
-    others = sorted(p.name for p in out.iterdir() if p.name not in OUTPUTS or not p.is_file()) \
-        if out.is_dir() else []
-    if others:
-        raise HybridctlError(f"found files in {str(out)!r} that are not compare's output ({', '.join(others[:3])}"
-                             f"{', ...' if len(others) > 3 else ''}); expected an empty folder or compare's own "
-                             "(not writing into it)", where="--out")
-
+    check_output_folder(out, own=lambda p: p.name in OUTPUTS and p.is_file(), whose="compare's", doing="writing into")
 
 def run(args: argparse.Namespace) -> int:
     """Run ``compare``; return the exit status."""

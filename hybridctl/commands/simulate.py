@@ -62,28 +62,11 @@ def _target(out: str):
     (Path, dict or None)
         The absolute path and :func:`_snapshot` of what it holds now (None: it does not exist).
     """
-    import os
-    from pathlib import Path
-
     from hybrid.errors import SimulationError
+    from hybrid.sim.folder import check_output_folder
 
-    if not out:
-        raise SimulationError("expected a directory name, found an empty one", where="--out")
-    target = Path(os.path.abspath(out))  # "." and ".." resolved, symbolic links kept
-    if not target.name:
-        raise SimulationError("found the root directory; expected a new directory to write into", where="--out")
-    if not target.parent.is_dir():
-        raise SimulationError(f"found no parent directory of the output {out!r}; expected an existing "
-                              "directory to create it in", where="--out")
-    if target.exists() and not target.is_dir():
-        raise SimulationError(f"found {out!r}, which is not a directory; expected a directory or a new name",
-                              where="--out")
-    if target.is_dir():
-        others = sorted(p.name for p in target.iterdir() if p.name not in OUTPUTS or not p.is_file())
-        if others:
-            raise SimulationError(f"found files in {out!r} that are not a simulation's output "
-                                  f"({', '.join(others[:3])}{', ...' if len(others) > 3 else ''}); expected an empty "
-                                  "folder or a simulation's own (not replacing it)", where="--out")
+    target = check_output_folder(out, own=lambda p: p.name in OUTPUTS and p.is_file(), whose="a simulation's",
+                                 doing="replacing", error=SimulationError)
     return target, _snapshot(target)
 
 
