@@ -5,7 +5,7 @@ from __future__ import annotations
 import argparse
 from pathlib import Path
 
-__all__ = ["add_spec_argument", "spec_argument", "spec_trajectory"]
+__all__ = ["add_spec_argument", "spec_argument", "spec_trajectory", "check_options"]
 
 
 def add_spec_argument(parser: argparse.ArgumentParser) -> None:
@@ -68,3 +68,9 @@ def spec_trajectory(spec, value: str | None):
         raise SpecError(f"found no embedded trajectory {name!r}; expected one of {sorted(known)} "
                         "(or pass --trajectory FILE)", where=spec.where("simulation.trajectory"))
     return load_trajectory(known[name])
+
+
+def check_options(args) -> dict:
+    """The optional limits of ``verify`` given on the command line (``--max-ticks``, ``--horizon``), as
+    keywords of :func:`verify.check.check_trajectory`."""
+    return {key: getattr(args, key) for key in ("max_ticks", "horizon") if getattr(args, key, None) is not None}

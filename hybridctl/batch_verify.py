@@ -100,7 +100,8 @@ def verify_chunk(job: dict, plans: list[str]) -> list[dict]:
         clock = time.perf_counter()
         try:
             result = check_trajectory(_spec(job["spec"]), trajectory_argument(plan), symbolic=job["symbolic"],
-                                      synthesize=job["synthesize"], timeout=job["timeout"], plant=job["plant"])
+                                      synthesize=job["synthesize"], timeout=job["timeout"], plant=job["plant"],
+                                      **job["options"])
         except HybridctlError as exc:
             lines.append({"plan": plan, "verdict": "INVALID", "exit_code": 2, "error": str(exc),
                           "seconds": time.perf_counter() - clock})
@@ -143,10 +144,12 @@ def run_batch(args: argparse.Namespace, values: list[str]) -> int:
             raise VerificationError(f"found --{name} with a batch of plans; expected one plan (--{name} "
                                     "checks one)",
                                     where=f"--{name}")
+    from hybridctl.arguments import check_options
+
     _spec(args.spec)  # an invalid spec: exit 2 before any plan runs
     plans = expand(values)
     job = {"spec": args.spec, "symbolic": args.symbolic, "synthesize": not args.no_fix, "timeout": args.timeout,
-           "plant": args.plant}
+           "plant": args.plant, "options": check_options(args)}
     workers = default_workers() if args.workers is None else args.workers
     clock = time.perf_counter()
     order = {plan: k for k, plan in enumerate(plans)}

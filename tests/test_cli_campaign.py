@@ -170,6 +170,14 @@ def test_batch_verify_a_directory_exit_status_is_the_worst_verdict(tmp_path, cap
     assert summary["plans"] == 5 and summary["verdicts"]["INVALID"] == 1
 
 
+def test_batch_verify_passes_the_limits_on_to_every_plan(capsys):
+    status, lines, _ = _batch(capsys, "straight", "early_stop", "--executor", "serial", "--max-ticks", "10")
+    assert status == 2 and [line["verdict"] for line in lines] == ["INVALID", "INVALID"]
+    assert all("10" in line["error"] and "tick" in line["error"] for line in lines)
+    status, lines, _ = _batch(capsys, "straight", "early_stop", "--executor", "serial", "--horizon", "0.04")
+    assert status == 1 and lines[1]["verdict"] == "UNSAFE"
+
+
 def test_batch_verify_refuses_single_plan_options_and_empty_patterns(tmp_path, capsys):
     assert main(["verify", str(PLANS / "straight.yaml"), "straight", "--explain"]) == 2
     assert "--explain: found --explain with a batch of plans" in capsys.readouterr().err

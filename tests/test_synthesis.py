@@ -2,9 +2,13 @@
 
 from __future__ import annotations
 
-import pytest
-from _verify_support import analysis
+import re
 
+import pytest
+from _verify_support import SPEC, TRAJECTORIES, analysis
+
+from verify.check import check_trajectory
+from verify.errors import VerificationError
 from verify.synthesis import HORIZON, synthesize_fix
 from verify.timed import concrete_outcome
 
@@ -68,7 +72,7 @@ def test_minimum_rest_after_a_stop_is_a_threshold():
     for extra in (0.5 * dt, 3.3 * dt, HORIZON):           # between and on the scanned grid
         assert _safe(p, dict(values, **{key: rest + extra}))
     assert not _safe(p, dict(values, **{key: rest - dt}))
-    assert f"SAFE at every {dt:g} s of duration from {rest:.3f} s" in fix.note
+    assert f"SAFE at every {dt:g} s of rest from {rest:.3f} s" in fix.note
     dwells = dict(fix.dwells)
     assert dwells["q4"] > 0.0
 
@@ -88,7 +92,7 @@ def test_minimum_drive_after_a_start():
     assert not _safe(p, shorter)
     longer = values["waypoints[1].time"] + 0.37
     assert _safe(p, dict(values, **{"waypoints[1].time": longer}))
-    assert "waypoints[1].time: SAFE at every 0.02 s of duration" in fix.note
+    assert "waypoints[1].time: SAFE at every 0.02 s of leg time" in fix.note
 
 
 def test_a_short_last_leg_gives_a_fix_or_a_reason_never_a_traceback():
@@ -156,7 +160,7 @@ def test_an_actuator_fix_is_the_largest_speed_inside_the_limits_and_a_threshold(
     for extra in (0.37 * 0.02, 0.1, HORIZON, 1.0):             # longer cruise times: slower speeds
         assert _safe(p, {key: length / (length / speed + extra)})
     assert not _safe(p, {key: speed * 1.03})
-    assert f"{key}: SAFE at every 0.02 s of duration from {length / speed:.3f} s" in fix.note
+    assert f"{key}: SAFE at every 0.02 s of leg time from {length / speed:.3f} s" in fix.note
 
 
 def test_each_fast_drive_is_slowed_in_its_own_drive():
@@ -187,3 +191,15 @@ def test_an_actuator_demand_of_the_feedback_is_no_duration_fix(tmp_path):
     assert fix.note.startswith("no duration fixes the actuator violation at t = ")
     assert "8 times slower, wheel_speed still demands" in fix.note
     assert "the feedback on the start offset (1 m from waypoints[0]) demands it, not the plan's speed" in fix.note
+
+
+@pytest.mark.parametrize("horizon", [-0.1, float("nan"), float("inf"), 61.0, True, "1"])
+def test_a_bad_horizon_is_a_located_error(horizon):
+    with pytest.raises(VerificationError, match=r"horizon: found .*; expected a span from 0 to 60 s"):
+        check_trajectory(SPEC, TRAJECTORIES / "early_stop.yaml", synthesize=True, horizon=horizon)
+
+
+def test_the_horizon_is_the_span_the_threshold_scan_covers():
+    fix = check_trajectory(SPEC, TRAJECTORIES / "early_stop.yaml", synthesize=True, horizon=0.5).fix
+    first, last = (float(v) for v in re.search(r"leg time from ([\d.]+) s to ([\d.]+) s", fix.note).groups())
+    assert last - first == pytest.approx(0.5, abs=1e-9)

@@ -18,6 +18,7 @@ from verify.concrete import Analysis, Outcome, worst_abstractions
 from verify.errors import VerificationError
 from verify.penalties import Tolerance
 from verify.result import SAFE, UNKNOWN, UNSAFE, ModeSummary, PenaltySummary, VerificationResult
+from verify.synthesis import HORIZON, checked_horizon
 from verify.timed import MAX_TICKS, concrete_outcome, no_certificate
 
 __all__ = ["check_trajectory", "analysis_for", "load_inputs"]
@@ -154,7 +155,8 @@ def _versions() -> tuple[tuple[str, str], ...]:
 
 def check_trajectory(spec, trajectory, *, symbolic: bool = False, synthesize: bool = False,
                      tolerance: Tolerance | None = None, timeout: float = 10.0,
-                     plant: str | None = None, max_ticks: int = MAX_TICKS) -> VerificationResult:
+                     plant: str | None = None, max_ticks: int = MAX_TICKS,
+                     horizon: float = HORIZON) -> VerificationResult:
     """Decide whether a trajectory keeps the switched system stable.
 
     Parameters
@@ -177,6 +179,9 @@ def check_trajectory(spec, trajectory, *, symbolic: bool = False, synthesize: bo
         else ``kinematic``).
     max_ticks : int
         Largest run (control ticks) a timed plan may need; larger plans are refused before any work.
+    horizon : float
+        Span (s) above each synthesized minimum duration that the fix's threshold scan proves SAFE at
+        every control period (:mod:`verify.synthesis`).
 
     Returns
     -------
@@ -189,6 +194,7 @@ def check_trajectory(spec, trajectory, *, symbolic: bool = False, synthesize: bo
     'SAFE'
     """
     clock = time.perf_counter()
+    horizon = checked_horizon(horizon)
     spec, plan = load_inputs(spec, trajectory)
     plant = plant or settings_of(spec).simulation.plant
     analysis = analysis_for(spec, tolerance=tolerance)
@@ -225,7 +231,7 @@ def check_trajectory(spec, trajectory, *, symbolic: bool = False, synthesize: bo
         from verify.synthesis import synthesize_fix
 
         t0 = time.perf_counter()
-        fix = synthesize_fix(analysis, plan, plant=plant, timeout=timeout)
+        fix = synthesize_fix(analysis, plan, plant=plant, timeout=timeout, horizon=horizon)
         timings.append(("synthesis", time.perf_counter() - t0))
     modes, penalties = _summaries(analysis, outcome)
     timings.append(("total", time.perf_counter() - clock))

@@ -41,7 +41,7 @@ from automata.errors import HybridctlError
 from verify.errors import VerificationError
 from verify.result import Fix
 
-__all__ = ["synthesize_fix", "HORIZON"]
+__all__ = ["synthesize_fix", "checked_horizon", "HORIZON"]
 
 #: Default span (s) above each synthesized minimum that the threshold scan covers.
 HORIZON = 0.2
@@ -49,6 +49,21 @@ HORIZON = 0.2
 MOST_REST, MOST_SLOWDOWN = 60.0, 8.0
 _ROUNDS, _SCANS = 24, 4
 _LEG_RESOLUTION = 0.005
+
+
+def checked_horizon(horizon) -> float:
+    """``horizon`` (s) as a float, if it is a finite span from 0 to :data:`MOST_REST`.
+
+    Raises
+    ------
+    VerificationError
+        Located at ``horizon``: found vs expected.
+    """
+    if isinstance(horizon, bool) or not isinstance(horizon, (int, float)) \
+            or not (math.isfinite(horizon) and 0.0 <= horizon <= MOST_REST):
+        raise VerificationError(f"found {horizon!r}; expected a span from 0 to {MOST_REST:g} s above each "
+                                "synthesized minimum", where="horizon")
+    return float(horizon)
 
 
 @dataclass(frozen=True)
@@ -323,7 +338,8 @@ def _threshold(search: _Search, knobs: list[_Knob], horizon: float) -> list[str]
                                 "of scans; expected durations from which on every longer one is SAFE",
                                 where=search.plan.source)
     return [(f"{knob.keys[0]}: SAFE" if len(knob.keys) == 1 else f"{_listed(knob.keys)} slowed together: SAFE")
-            + f" at every {search.dt:g} s of duration from {base:.3f} s to {base + steps * search.dt:.3f} s"
+            + f" at every {search.dt:g} s of {'rest' if knob.rest else 'leg time'} from {base:.3f} s to "
+            f"{base + steps * search.dt:.3f} s"
             for knob, (_, base) in zip(knobs, found)]
 
 
@@ -357,6 +373,7 @@ def synthesize_fix(analysis, plan, *, plant: str = "kinematic", horizon: float =
         the dwell per mode in the fixed plan, and what the threshold scan found (or why no
         duration fixes the violation).
     """
+    horizon = checked_horizon(horizon)
     search = _Search(analysis, plan, plant, timeout)
     knobs: list[_Knob] = []
     try:

@@ -34,6 +34,9 @@ def configure(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--timeout", type=_seconds, default=10.0, metavar="S",
                         help="solver timeout in seconds (default 10); on timeout: UNKNOWN, exit 3; "
                              "the synthesis of a fix stops after as long")
+    parser.add_argument("--horizon", type=_span, default=None, metavar="S",
+                        help="span above each synthesized minimum duration that the fix's threshold scan checks "
+                             "SAFE at every control period (default 0.2 s, at most 60)")
     parser.add_argument("--max-ticks", type=_count, default=None, metavar="N",
                         help="largest run in control ticks (default 100000: 2000 s of plan at 50 Hz)")
     parser.add_argument("--plant", choices=("kinematic", "dynamic"),
@@ -53,6 +56,19 @@ def _seconds(value: str) -> float:
         seconds = math.nan
     if not (math.isfinite(seconds) and seconds > 0.0):
         raise argparse.ArgumentTypeError(f"expected a positive number of seconds, found {value!r}")
+    return seconds
+
+
+def _span(value: str) -> float:
+    """A finite number of seconds from 0 to 60 (argparse type: a usage error otherwise)."""
+    import math
+
+    try:
+        seconds = float(value)
+    except ValueError:
+        seconds = math.nan
+    if not (math.isfinite(seconds) and 0.0 <= seconds <= 60.0):
+        raise argparse.ArgumentTypeError(f"expected a number of seconds from 0 to 60, found {value!r}")
     return seconds
 
 
@@ -109,7 +125,7 @@ def run(args: argparse.Namespace) -> int:
     if is_batch(values):
         return run_batch(args, values)
     args.trajectory = values[0]
-    from hybridctl.arguments import spec_argument
+    from hybridctl.arguments import check_options, spec_argument
     from hybridctl.resources import trajectory_argument
     from verify.check import check_trajectory
 
@@ -117,7 +133,7 @@ def run(args: argparse.Namespace) -> int:
     composition = None if args.composition is None else _composition_path(args.composition)
     result = check_trajectory(spec, trajectory_argument(args.trajectory), symbolic=args.symbolic,
                               synthesize=not args.no_fix, timeout=args.timeout, plant=args.plant,
-                              **({} if args.max_ticks is None else {"max_ticks": args.max_ticks}))
+                              **check_options(args))
     if args.replay and result.counterexample is not None:
         from hybrid.settings import settings_of
         from hybrid.sim.simulator import simulate
