@@ -22,8 +22,9 @@ TICKS = 1000
 
 def _reference(name: str):
     from hybrid.plan.format import load_trajectory
+    from hybrid.plan.reference import Reference
 
-    ref = load_trajectory(TRAJECTORIES / f"{name}.yaml").reference()
+    ref = Reference.of(load_trajectory(TRAJECTORIES / f"{name}.yaml"))
     times = [float(t) for t in np.linspace(-0.5, ref.duration + 0.5, TICKS)]
     return ref, itertools.cycle(times)
 
@@ -38,8 +39,9 @@ def _tick(state) -> None:
 
 def _load(name: str):
     from hybrid.plan.format import load_trajectory
+    from hybrid.plan.reference import Reference
 
-    return lambda _: load_trajectory(TRAJECTORIES / f"{name}.yaml").reference()
+    return lambda _: Reference.of(load_trajectory(TRAJECTORIES / f"{name}.yaml"))
 
 
 def _waypoints(n: int):

@@ -47,12 +47,13 @@ def _scenario_inputs():
 def _inputs():
     """Spec, plan, and the (t, measurement, sample) of every tick of the default scenario."""
     from hybrid.control.measurement import ReferenceSampler, measure
+    from hybrid.plan.reference import Reference
     from hybrid.settings import settings_of
     from hybrid.sim.simulator import simulate
 
     spec, plan = _scenario_inputs()
     result = simulate(spec, plan)
-    sampler = ReferenceSampler(plan.reference())
+    sampler = ReferenceSampler(Reference.of(plan))
     robot = settings_of(spec).robot
     tr = result.trace
     names = ("x", "y", "theta", "beta1", "beta2", "beta3", "beta4", "vx", "vy", "omega")

@@ -36,6 +36,7 @@ from hybrid.control.kinds import KINDS
 from hybrid.control.measurement import Measurement, ReferenceSample, ReferenceSampler, measure_values
 from hybrid.control.mode_reference import RestSettings, initial_wheels
 from hybrid.errors import SimulationError
+from hybrid.plan.reference import Reference
 from hybrid.plant.models import PLANTS, KinematicPlant, is_plant, make_state
 from hybrid.plant.realism import Realism
 from hybrid.records import FloatVector, FrozenRecord, floats_of
@@ -216,7 +217,7 @@ class ClosedLoop:
         elif isinstance(substeps, bool) or not isinstance(substeps, int) or substeps < 1:
             raise SimulationError(f"found substeps = {substeps!r}; expected a positive integer", where="substeps")
         self._advance = self._stepper(integrator, substeps)
-        self.reference = plan.reference()
+        self.reference = Reference.of(plan)
         self.sampler = ReferenceSampler(self.reference, period=self.dt)
         self._stop_modes = frozenset(name for name, mode in spec.automaton.modes.items()
                                      if mode.controller in _COMPLETING)

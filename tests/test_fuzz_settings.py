@@ -22,6 +22,7 @@ from hypothesis import HealthCheck, event, given, settings
 from hypothesis import strategies as st
 
 from automata.errors import HybridctlError
+from hybrid.plan.reference import Reference
 from tools.fuzz import complete
 
 ROOT = Path(__file__).resolve().parent.parent
@@ -140,7 +141,7 @@ def test_trajectory_settings(steps, rests, speed, changes, phases):
     def run():
         plan = load_trajectory(_dump(tree))
         if plan.is_timed:
-            reference = plan.reference()
+            reference = Reference.of(plan)
             for t in (0.0, 0.5 * reference.duration, reference.duration):
                 assert np.isfinite(reference.values(t)).all()
 

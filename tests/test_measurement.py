@@ -14,6 +14,7 @@ from hypothesis import strategies as st
 from automata import load_spec
 from hybrid.control.measurement import ReferenceSample, ReferenceSampler, beta_spread, measure, wrap_half_pi, wrap_pi
 from hybrid.plan.format import load_trajectory
+from hybrid.plan.reference import Reference
 from hybrid.settings import settings_of
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -77,7 +78,7 @@ def test_eta_is_zero_where_sigma_vanishes(robot):
 
 def test_sampler_events_windows_and_start_poses():
     plan = load_trajectory(ROOT / "specs" / "trajectories" / "stop_start.yaml")
-    ref = plan.reference()
+    ref = Reference.of(plan)
     sampler = ReferenceSampler(ref)
     starts = [t for t, e in ref.events if e == "start"]
     assert len(starts) >= 2
@@ -113,7 +114,7 @@ def test_the_held_feed_forward_is_the_mean_acceleration_over_the_hold(name):
     on via_points the tangent heading's yaw rate jumps where the cubic's curvature steps, and the
     velocity difference over the hold would turn that jump into an acceleration of jump / T (which
     saturated the steering for a tick at every via point), which the feed-forward does not contain."""
-    ref = load_trajectory(ROOT / "specs" / "trajectories" / f"{name}.yaml").reference()
+    ref = Reference.of(load_trajectory(ROOT / "specs" / "trajectories" / f"{name}.yaml"))
     dt = 0.02
     sampler = ReferenceSampler(ref, period=dt)
     nodes, weights = np.polynomial.legendre.leggauss(8)

@@ -20,6 +20,7 @@ from hybrid.control.mode_reference import (
     steps_reference,
 )
 from hybrid.control.rest import StartController
+from hybrid.plan.reference import Reference
 from hybrid.settings import settings_of
 
 # wheel 1 at (0.5, 0.4) and wheel 2 at (-0.5, 0.4), written in polar form (l, gamma)
@@ -83,7 +84,7 @@ def test_start_line_points_toward_the_next_motion_and_integrates_its_velocity():
 
 
 def test_hold_tracks_the_trajectory_until_the_next_start_then_its_pose():
-    reference = plan("straight").reference()
+    reference = Reference.of(plan("straight"))
     values = reference.values(3.0)
     hold = ModeReference.hold((5.0, -1.0, 0.25), until=4.0)
     assert hold.values(3.0, values) == values                            # before: the trajectory itself

@@ -22,7 +22,7 @@ SPEC = load_spec(ROOT / "specs" / "field_robot.yaml")
 
 @pytest.fixture(scope="module")
 def refs() -> dict[str, Reference]:
-    return {path.stem: load_trajectory(path).reference() for path in EXAMPLES}
+    return {path.stem: Reference.of(load_trajectory(path)) for path in EXAMPLES}
 
 
 def _times(ref: Reference, n: int = 1500) -> np.ndarray:
@@ -150,7 +150,7 @@ def test_given_heading_held_while_moving_sideways(refs):
 def test_mixed_heading_blends_given_into_tangent():
     plan = load_trajectory("hybridctl_trajectory: 1\nspeed: 0.5\nwaypoints:\n"
                            "  - {x: 0, y: 0, heading: 0.8}\n  - {x: 3, y: 0}\n  - {x: 6, y: 0, heading: -0.4}\n")
-    ref = plan.reference()
+    ref = Reference.of(plan)
     assert ref.pose(0.0)[2] == pytest.approx(0.8) and ref.pose(ref.duration)[2] == pytest.approx(-0.4)
     assert ref.pose(ref.arrivals[1])[2] == pytest.approx(0.0, abs=1e-9)   # tangent of the x axis
 
@@ -158,7 +158,7 @@ def test_mixed_heading_blends_given_into_tangent():
 def test_heading_continuous_across_a_corner_stop():
     plan = load_trajectory("hybridctl_trajectory: 1\nspeed: 0.5\nwaypoints:\n"
                            "  - {x: 0, y: 0}\n  - {x: 3, y: 0, stop: 1}\n  - {x: 3, y: 3}\n")
-    ref = plan.reference()
+    ref = Reference.of(plan)
     t = ref.arrivals[1]
     assert ref.pose(t + 0.5)[2] == pytest.approx(0.0, abs=1e-12)         # rest keeps the arrival heading
     assert ref.pose(ref.duration)[2] == pytest.approx(math.pi / 2, abs=1e-9)
@@ -202,7 +202,7 @@ def test_reference_needs_a_timed_plan(refs):
     plan = load_trajectory(ROOT / "specs" / "trajectories" / "field_survey_intervals.yaml")
     with pytest.raises(ValueError, match="timed plan"):
         Reference(plan)
-    assert plan.reference(lambda iv: iv.hi).duration > plan.reference().duration
+    assert Reference.of(plan, lambda iv: iv.hi).duration > Reference.of(plan).duration
 
 
 def _guard_windows(ref: Reference, dt: float = 0.02) -> dict[str, float]:
@@ -292,7 +292,7 @@ def test_random_plans_are_smooth_and_on_schedule():
     @given(st.data())
     def check(data):
         try:
-            ref = load_trajectory(_random_plan_text(data)).reference()
+            ref = Reference.of(load_trajectory(_random_plan_text(data)))
         except TrajectoryError as error:          # a cusp or a segment too short: refused, located
             assert "waypoints" in error.where
             hypothesis.assume(False)

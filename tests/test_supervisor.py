@@ -12,6 +12,7 @@ import pytest
 from automata import load_spec
 from automata.errors import SpecError
 from hybrid.control.measurement import Measurement, ReferenceSample, measure
+from hybrid.plan.reference import Reference
 from hybrid.supervisor import Supervisor
 
 SPEC = Path(__file__).resolve().parents[1] / "specs" / "field_robot.yaml"
@@ -399,7 +400,7 @@ def test_default_scenario_replays_the_frozen_commands(spec, robot, plant, monkey
     np.testing.assert_allclose(np.column_stack([trace[c] for c in TRACE])[::EVERY], frozen[f"{plant}_trace"],
                                rtol=1e-12, atol=1e-12)
     sup = Supervisor(spec, robot=robot, torques=plant == "dynamic")
-    sampler = ReferenceSampler(plan.reference(), period=sup.dt)
+    sampler = ReferenceSampler(Reference.of(plan), period=sup.dt)
     rows, previous = [], None
     for k, t in enumerate(trace["t"]):
         t = float(t)

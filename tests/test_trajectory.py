@@ -15,6 +15,7 @@ from automata import load_spec
 from automata.errors import HybridctlError
 from hybrid.errors import TrajectoryError
 from hybrid.plan.format import load_trajectory
+from hybrid.plan.reference import Reference
 from hybrid.plan.trajectory import Interval, TrajectoryPlan, span
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -65,7 +66,7 @@ def test_default_is_the_seed_scenario(plans):
 
 def test_start_defaults_to_first_waypoint_with_reference_heading(plans):
     plan = plans["s_curve"]
-    ref = plan.reference()
+    ref = Reference.of(plan)
     assert plan.start_pose[:2] == (plan.waypoints[0].x, plan.waypoints[0].y)
     assert plan.start_pose[2] == pytest.approx(ref.pose(0.0)[2], abs=1e-12)
 
@@ -124,7 +125,7 @@ def test_leg_duration_rule():
 
 def test_leg_lengths_are_arc_lengths(plans):
     plan = plans["s_curve"]
-    ref = plan.reference()
+    ref = Reference.of(plan)
     for leg in plan.legs[2:6]:
         t = np.linspace(ref.arrivals[leg.index], ref.arrivals[leg.index + 1], 4001)
         xy = np.array([ref.pose(s)[:2] for s in t])
@@ -137,7 +138,7 @@ def test_interval_plan(plans):
     assert not plan.is_timed and plans["field_survey"].is_timed
     low, high = plan.with_durations(lambda iv: iv.lo), plan.with_durations(lambda iv: iv.hi)
     assert low.is_timed and high.is_timed
-    assert low.reference().duration < high.reference().duration
+    assert Reference.of(low).duration < Reference.of(high).duration
     chosen = plan.with_durations({"phases.startup": 2.5, "waypoints[2].stop": 5.0,
                                   "waypoints[2].speed": 0.6})
     assert chosen.startup == Interval.point(2.5) and chosen.waypoints[2].stop == Interval.point(5.0)
@@ -156,7 +157,7 @@ def test_retiming_outside_the_intervals(plans):
     retimed = plan.with_durations({"waypoints[2].stop": 9.0, "phases.startup": 1.0}, within=False)
     assert retimed.is_timed and retimed.waypoints[2].stop == Interval.point(9.0)
     assert retimed.startup == Interval.point(1.0)
-    assert retimed.reference().duration > 0
+    assert Reference.of(retimed).duration > 0
     with pytest.raises(ValueError, match="not a valid rest time"):
         plan.with_durations({"waypoints[2].stop": -1.0}, within=False)
     with pytest.raises(ValueError, match="not a valid positive duration or speed"):

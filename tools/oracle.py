@@ -34,6 +34,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from hybrid.plan.reference import Reference
+
 __all__ = ["OracleVerdict", "TOLERANCE", "CLAIM_PREFIXES", "settled_level", "check", "judge"]
 
 #: The settled box: position (m), speed (m/s), heading (rad), heading rate (rad/s).
@@ -102,7 +104,7 @@ def judge(spec, plan, result) -> OracleVerdict:
     level = settled_level(spec)
     ticks = [0] + [_tick(t, s.time) for s in result.switches]
     modes = [result.initial_mode] + [s.target for s in result.switches]
-    reference = plan.reference()
+    reference = Reference.of(plan)
     runs = _visit_values(spec, plan, reference, tr, ticks, modes)
     findings, info = [], []
 

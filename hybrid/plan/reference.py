@@ -22,6 +22,7 @@ from __future__ import annotations
 
 import math
 from bisect import bisect_right
+from collections.abc import Callable, Mapping
 from dataclasses import dataclass
 from typing import TYPE_CHECKING
 
@@ -30,8 +31,8 @@ import numpy as np
 from hybrid.errors import TrajectoryError
 from hybrid.plan.path import SegmentPath, quintic
 
-if TYPE_CHECKING:                  # a plan builds its reference (TrajectoryPlan.reference), not the reverse
-    from hybrid.plan.trajectory import Phase, TrajectoryPlan
+if TYPE_CHECKING:
+    from hybrid.plan.trajectory import Interval, Phase, TrajectoryPlan
 
 __all__ = ["Reference", "smootherstep"]
 
@@ -91,14 +92,18 @@ def _build_segment(t0: float, path: SegmentPath, leg_times: list[float], startup
     return _Segment(t0, total, startup, stop, path, tuple(taus), tuple(cruise))
 
 
+def _lowest(interval: Interval) -> float:
+    return interval.lo
+
+
 class Reference:
     """ξ_ref(t), ξ̇_ref(t), ξ̈_ref(t) of a timed plan, in the field frame.
 
     Parameters
     ----------
     plan : TrajectoryPlan
-        A timed plan (``plan.is_timed``); use ``plan.reference(choose)`` for
-        plans with interval durations.
+        A timed plan (``plan.is_timed``); :meth:`of` fixes the durations of
+        a plan with intervals first.
 
     Attributes
     ----------
@@ -114,14 +119,27 @@ class Reference:
     --------
     >>> from hybrid.plan.format import load_trajectory
     >>> text = "hybridctl_trajectory: 1\\nwaypoints: [{x: 0, y: 0}, {x: 3, y: 0, speed: 0.5}]\\n"
-    >>> ref = load_trajectory(text).reference()
+    >>> ref = Reference.of(load_trajectory(text))
     >>> round(ref.duration, 9), ref.pose(ref.duration).round(6).tolist()
     (8.0, [3.0, 0.0, 0.0])
     """
 
+    @classmethod
+    def of(cls, plan: TrajectoryPlan, choose: Callable[[Interval], float] | Mapping[str, float] = _lowest) -> Reference:
+        """The reference of ``plan``, its interval durations fixed by ``choose`` first.
+
+        Parameters
+        ----------
+        plan : TrajectoryPlan
+        choose : callable or mapping
+            How to fix interval durations (see :meth:`TrajectoryPlan.with_durations`; default:
+            each interval's ``lo``); ignored for a timed plan.
+        """
+        return cls(plan if plan.is_timed else plan.with_durations(choose))
+
     def __init__(self, plan: TrajectoryPlan) -> None:
         if not plan.is_timed:
-            raise ValueError("Reference needs a timed plan; use plan.reference(choose) or "
+            raise ValueError("Reference needs a timed plan; use Reference.of(plan, choose) or "
                              "plan.with_durations(...)")
         self.plan = plan
         startup, stop = plan.startup.lo, plan.stop.lo

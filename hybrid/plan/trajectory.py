@@ -350,16 +350,3 @@ class TrajectoryPlan(Located):
         timed = self.schedule()
         return tuple((t, EVENTS[(a.state, b.state)])
                      for (_, a), (t, b) in zip(timed, timed[1:]))
-
-    def reference(self, choose: Callable[[Interval], float] | Mapping[str, float] = lambda iv: iv.lo):
-        """The smooth reference ξ_ref(t) of the plan (:class:`hybrid.plan.reference.Reference`).
-
-        Parameters
-        ----------
-        choose : callable or mapping
-            How to fix interval durations (see :meth:`with_durations`);
-            ignored for a timed plan.
-        """
-        from hybrid.plan.reference import Reference
-
-        return Reference(self if self.is_timed else self.with_durations(choose))

@@ -333,7 +333,7 @@ class TorquePlant(_Plant):
 
 
 #: The plants by their ``simulation.plant`` name.
-PLANTS = {"kinematic": KinematicPlant, "dynamic": TorquePlant}
+PLANTS: dict[str, type[KinematicPlant] | type[TorquePlant]] = {"kinematic": KinematicPlant, "dynamic": TorquePlant}
 
 
 def is_plant(value: object) -> bool:
