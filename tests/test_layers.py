@@ -56,10 +56,11 @@ def _typing_only(tree: ast.AST) -> set[int]:
     return out
 
 
-def _imports(path: Path) -> list[tuple[int, str]]:
-    """``(line, name)`` of every import executed at run time, at module level or inside functions."""
+def _imports(path: Path, *, typing: bool = False) -> list[tuple[int, str]]:
+    """``(line, name)`` of every import executed at run time, at module level or inside functions
+    (``typing``: also those only type checkers read)."""
     tree = ast.parse(path.read_text(), filename=str(path))
-    skip = _typing_only(tree)
+    skip = set() if typing else _typing_only(tree)
     out = []
     for node in ast.walk(tree):
         if id(node) in skip:
@@ -82,12 +83,12 @@ def _rank(unit: str | None) -> int | None:
     return next((k for k, layer in enumerate(LAYERS) if unit in layer), None)
 
 
-def _project_imports(root: Path):
+def _project_imports(root: Path, *, typing: bool = False):
     """``(module, line, imported name)`` of every import of a project package."""
     for package in PACKAGES:
         for path in sorted((root / package).rglob("*.py")):
             module = _module(path, root)
-            for line, name in _imports(path):
+            for line, name in _imports(path, typing=typing):
                 if name.split(".")[0] in PACKAGES:
                     yield module, path.relative_to(root), line, name
 
@@ -121,10 +122,10 @@ def _hits(root: Path) -> list[str]:
     return sorted(set(bad))
 
 
-def _cycles(root: Path) -> list[list[str]]:
+def _cycles(root: Path, *, typing: bool = False) -> list[list[str]]:
     known = _known_modules(root)
     graph = nx.DiGraph()
-    for module, _, _, name in _project_imports(root):
+    for module, _, _, name in _project_imports(root, typing=typing):
         target = _target(name, known)
         if target and target != module and not module.startswith(target + "."):
             graph.add_edge(module, target)
@@ -142,6 +143,11 @@ def test_every_hybrid_unit_has_a_layer():
 
 def test_no_import_circles():
     assert _cycles(ROOT) == []
+
+
+def test_no_circles_even_through_type_annotations():
+    """A typing-only import costs nothing at run time, but a circle through it still ties two concepts."""
+    assert _cycles(ROOT, typing=True) == []
 
 
 def _plant(root: Path, files: dict[str, str]) -> None:
@@ -175,6 +181,7 @@ def test_typing_only_imports_are_not_run_time_imports(tmp_path):
                                      "if TYPE_CHECKING:\n    from verify.b import g\n",
                       "verify/b.py": "from verify import a\n"})
     assert _cycles(tmp_path) == []
+    assert _cycles(tmp_path, typing=True) == [["verify.a", "verify.b"]]
 
 
 def test_the_circle_scan_finds_a_planted_circle(tmp_path):
