@@ -11,7 +11,7 @@ _HOME = {
     "Robot": "hybrid.robot.model",
     "Supervisor": "hybrid.supervisor",
     "Command": "hybrid.supervisor",
-    "Saturation": "hybrid.supervisor",
+    "Saturation": "hybrid.actuation",
     "load_trajectory": "hybrid.plan.format",
     "simulate": "hybrid.sim.simulator",
     "SimulationResult": "hybrid.sim.result",

@@ -36,12 +36,13 @@ from hybrid.control.kinds import KINDS
 from hybrid.control.measurement import Measurement, ReferenceSample, ReferenceSampler, measure_values
 from hybrid.control.mode_reference import RestSettings, initial_wheels
 from hybrid.errors import SimulationError
+from hybrid.inputs import InputError
 from hybrid.plant.models import PLANTS, KinematicPlant, is_plant, make_state
 from hybrid.plant.realism import Realism
 from hybrid.records import FloatVector, FrozenRecord, floats_of
 from hybrid.robot.kinematics import as_floats, wheel_velocities
 from hybrid.settings import settings_of
-from hybrid.supervisor import Command, InputError, Supervisor
+from hybrid.supervisor import Command, Supervisor
 
 __all__ = ["ClosedLoop", "Tick", "rk4_segment", "exact_kinematic_segment", "PLANTS", "INTEGRATORS",
            "SETTLE_SPEED"]

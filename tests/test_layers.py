@@ -33,6 +33,7 @@ LAYERS = (
     ("hybrid.plan",),
     ("hybrid.control", "hybrid.plant", "hybrid.outcome"),
     ("hybrid.settings",),
+    ("hybrid.actuation", "hybrid.inputs"),
     ("hybrid.supervisor",),
     ("hybrid.loop",),
     ("hybrid.sim",),

@@ -352,7 +352,7 @@ def test_saturation_reports_only_limits_that_acted(spec, robot):
 
 def test_saturation_is_exported():
     import hybrid
-    from hybrid.supervisor import Saturation
+    from hybrid.actuation import Saturation
 
     assert hybrid.Saturation is Saturation and "Saturation" in hybrid.__all__
     s = Saturation("drive_torque", 2, 70.0, 60.0)
@@ -423,7 +423,7 @@ def test_default_scenario_replays_the_frozen_commands(spec, robot, plant, monkey
 ])
 @pytest.mark.parametrize("bad", [float("nan"), float("inf"), -float("inf"), 3e12])
 def test_non_finite_or_absurd_input_is_a_located_value_error(spec, robot, where, index, label, bad):
-    from hybrid.supervisor import InputError
+    from hybrid.inputs import InputError
 
     sup = settled_in(spec, robot, "q1")
     state = driving_state(robot)

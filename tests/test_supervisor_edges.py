@@ -14,7 +14,7 @@ import pytest
 from test_supervisor import driving_state, sample, settled_in
 
 from hybrid.control.measurement import ReferenceSample, measure
-from hybrid.supervisor import InputError
+from hybrid.inputs import InputError
 
 
 def _tick(spec, robot, mode, state, ref):
