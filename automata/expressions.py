@@ -202,15 +202,59 @@ def _any(parts: list[_Test]) -> _Test:
     return lambda v: a(v) or b(v) or rest(v)
 
 
-def closure(cond: Cond) -> _Test:
-    """Compile a condition to a closure ``f(valuation) -> bool`` (the fast path)."""
+def _closures(cond: Cond) -> _Test:
+    """A condition as nested closures (any depth the tree builders reach)."""
     if isinstance(cond, Truth):
         value = cond.value
         return lambda v: value
     if isinstance(cond, Compare):
         return _compare(cond)
-    parts = [closure(c) for c in cond.items]
+    parts = [_closures(c) for c in cond.items]
     return _all(parts) if cond.op == "and" else _any(parts)
+
+
+def _source(node: Expr | Cond, constants: list[float]) -> str:
+    """Python source of a tree over the valuation ``v``: each constant a name ``c<k>`` bound to
+    ``constants[k]``, every operation parenthesized, and/or short-circuiting as in the closures."""
+    if isinstance(node, Num):
+        constants.append(node.value)
+        return f"c{len(constants) - 1}"
+    if isinstance(node, Var):
+        return f"v[{node.name!r}]"
+    if isinstance(node, Arith):
+        return f"({_source(node.left, constants)} {node.op} {_source(node.right, constants)})"
+    if isinstance(node, Call):
+        args = ", ".join(_source(a, constants) for a in node.args)
+        return f"_abs({args})" if node.function == "abs" else f"_{node.function}([{args}])"
+    if isinstance(node, Compare):
+        return f"({_source(node.left, constants)} {node.op} {_source(node.right, constants)})"
+    if isinstance(node, Junction):
+        return "(" + f" {node.op} ".join(_source(c, constants) for c in node.items) + ")"
+    return repr(bool(node.value))
+
+
+def _generated(cond: Cond) -> _Test:
+    """A condition as one generated function (one call per evaluation: the supervisor's tick)."""
+    constants: list[float] = []
+    body = _source(cond, constants)
+    names = "".join(f", c{k}" for k in range(len(constants)))
+    namespace: dict[str, Any] = {"__builtins__": {}}
+    exec(compile(f"def make(_abs, _min, _max{names}):\n    return lambda v: {body}\n", "<guard>", "exec"),
+         namespace)
+    return namespace["make"](abs, min, max, *constants)
+
+
+def closure(cond: Cond) -> _Test:
+    """Compile a condition to a function ``f(valuation) -> bool`` (the fast path).
+
+    One generated function of the whole tree (constants bound as exact floats, the
+    same operations in the same order as the tree); a tree too deep for Python's
+    compiler becomes nested closures instead.
+    """
+    try:
+        return _generated(cond)
+    except (SyntaxError, RecursionError, MemoryError):
+        return _closures(cond)
 
 
 # -- z3 -----------------------------------------------------------------------

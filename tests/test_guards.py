@@ -278,3 +278,28 @@ def test_an_enormous_expression_is_refused_before_parsing():
     assert str(info.value) == (f"f.yaml:3: transitions[0].guard: expression too long: found {len(text)} "
                                f"characters, the limit is {MAX_LENGTH}; expected a condition of a few terms "
                                "(name sub-expressions as parameters)")
+
+
+@settings(max_examples=200, deadline=None)
+@given(conditions, st.fixed_dictionaries({n: numbers for n in VARIABLES}), st.sampled_from([0.0, 0.25]))
+def test_the_generated_guard_function_agrees_with_the_nested_closures(tree, env, h):
+    # the fast path is one generated function; the nested closures are an independent second compilation
+    from automata.expressions import _closures
+
+    compiled = guard(render(tree), hysteresis=h)
+    try:
+        expected = _closures(compiled.tree)(env)
+    except ZeroDivisionError:
+        with pytest.raises(ZeroDivisionError):
+            compiled(env)
+        return
+    assert compiled(env) is expected
+
+
+def test_a_guard_too_deep_for_the_generated_function_falls_back_to_closures():
+    # 300 nested parentheses are beyond Python's compiler: the guard still evaluates, through closures
+    text = " + ".join(["x"] * 300) + " < 1"
+    compiled = guard(text)
+    assert compiled.evaluate.__code__.co_filename != "<guard>"
+    assert compiled({"x": 1.0 / 300.0 - 1e-6}) is True and compiled({"x": 0.01}) is False
+    assert guard("x + x < 1").evaluate.__code__.co_filename == "<guard>"
