@@ -159,11 +159,11 @@ class Command(FrozenRecord):
     def __init__(self, time: float, mode: str, nu: float, zeta, steering_rates, wheel_angles, wheel_speeds,
                  twist_rate, torques, error, lyapunov: float, singular: bool, switch: SwitchEvent | None,
                  saturation: tuple[Saturation, ...] = ()) -> None:
-        self.__dict__.update({"time": time, "mode": mode, "nu": nu, "lyapunov": lyapunov, "singular": singular,
-                              "switch": switch, "saturation": saturation, "_zeta": zeta,
-                              "_steering_rates": steering_rates, "_wheel_angles": wheel_angles,
-                              "_wheel_speeds": wheel_speeds, "_twist_rate": twist_rate, "_torques": torques,
-                              "_error": error})
+        d = self.__dict__                      # one store per field: cheaper than building a dict (every tick)
+        d["time"], d["mode"], d["nu"], d["lyapunov"], d["singular"] = time, mode, nu, lyapunov, singular
+        d["switch"], d["saturation"], d["_zeta"], d["_steering_rates"] = switch, saturation, zeta, steering_rates
+        d["_wheel_angles"], d["_wheel_speeds"], d["_twist_rate"] = wheel_angles, wheel_speeds, twist_rate
+        d["_torques"], d["_error"] = torques, error
 
     @cached_property
     def actuation(self) -> Actuation:

@@ -80,9 +80,9 @@ class ControlOutput(FrozenRecord):
     def __init__(self, twist_rate, steering_rates, error, nu: float = 0.0, zeta=(0.0, 0.0),
                  singular: bool = False, follow_twist: bool = True, pair: tuple[int, int] | None = None,
                  eta: float = 0.0) -> None:
-        self.__dict__.update({"_twist_rate": twist_rate, "_steering_rates": steering_rates, "_error": error,
-                              "_zeta": zeta, "nu": nu, "singular": singular, "follow_twist": follow_twist,
-                              "pair": pair, "eta": eta})
+        d = self.__dict__                      # one store per field: cheaper than building a dict (every tick)
+        d["_twist_rate"], d["_steering_rates"], d["_error"], d["_zeta"] = twist_rate, steering_rates, error, zeta
+        d["nu"], d["singular"], d["follow_twist"], d["pair"], d["eta"] = nu, singular, follow_twist, pair, eta
 
 
 def field_to_body(theta: float, vector) -> np.ndarray:

@@ -27,6 +27,7 @@ inverse (flagged ``singular``) rather than producing NaN.
 
 from __future__ import annotations
 
+from functools import cached_property
 from math import cos, hypot, sin, sqrt
 
 import numpy as np
@@ -35,7 +36,7 @@ from automata.errors import SpecError
 from hybrid.control.law import ControlOutput, axis_positions, error_state, error_values, linear_map
 from hybrid.robot import kinematics as kin
 
-__all__ = ["TrackingController", "tracking_law", "tracking_values"]
+__all__ = ["TrackingController", "tracking_law", "tracking_values", "pair_law"]
 
 #: Smallest Hadamard ratio |det M| / (|m1| |m2| |m3|) of [Sigma, N1 eta, N2 eta] inverted exactly.
 MIN_HADAMARD = 1e-8
@@ -78,47 +79,73 @@ def tracking_law(robot, pair, gain, pose, beta, twist, ref_pose, ref_velocity, r
 
 
 def tracking_values(robot, pair, gain, values, reference) -> ControlOutput:
-    """:func:`tracking_law` on floats (the tick path).
+    """:func:`tracking_law` on floats.
 
     ``gain``: ``x -> K1 x`` on floats (:func:`hybrid.control.law.linear_map`);
     ``values``: the state as 10 floats ``(X, Y, theta, beta1..beta4, vx, vy,
     omega)``; ``reference``: 9 floats ``(xi_ref, xi_dot_ref, xi_ddot_ref)``.
     """
+    return pair_law(robot, pair, gain)(values, reference)
+
+
+def pair_law(robot, pair, gain):
+    """:func:`tracking_values` of one robot, control pair and gain as a function ``law(values, reference)``
+    (the tick path): the pair's geometry is looked up once."""
+    pair = tuple(pair)
     i, j = pair[0] - 1, pair[1] - 1
-    theta = values[2]
-    xs, ys = robot.xs, robot.ys
-    (s0, s1, s2), ((n00, n01), (n10, n11), (n20, n21)) = kin.sigma_terms(values[3 + i], values[3 + j],
-                                                                         (xs[i], ys[i]), (xs[j], ys[j]))
-    sq = s0 * s0 + s1 * s1 + s2 * s2
-    vx, vy, w = values[7], values[8], values[9]
-    eta = (vx * s0 + vy * s1 + w * s2) / sq if sq > 1e-12 else 0.0
-    c, s = cos(theta), sin(theta)
-    x = error_values(_AXES, values, (c * vx - s * vy, s * vx + c * vy, w), reference, reference[3:6])
-    k0, k1, k2 = gain(x)
-    ax, ay, aw = reference[6] + k0, reference[7] + k1, reference[8] + k2
-    # body-frame right-hand side R(theta) xi_ddot_desired - alpha_v, alpha_v = Sigma_3 eta^2 (-Sigma_2, Sigma_1, 0)
-    k = s2 * eta * eta
-    r0, r1, r2 = c * ax + s * ay + k * s1, -s * ax + c * ay - k * s0, aw
-    # columns [Sigma, N1 eta, N2 eta] = (s, a, b); Cramer's rule, determinants expanded along the first row
-    a0, a1, a2 = n00 * eta, n10 * eta, n20 * eta
-    b0, b1, b2 = n01 * eta, n11 * eta, n21 * eta
-    minor = a1 * b2 - a2 * b1
-    det = s0 * minor - a0 * (s1 * b2 - s2 * b1) + b0 * (s1 * a2 - s2 * a1)
-    scale = sqrt(sq) * hypot(a0, a1, a2) * hypot(b0, b1, b2)
-    singular = not scale > 0.0 or abs(det) <= MIN_HADAMARD * scale
-    if singular:
-        m = np.array(((s0, a0, b0), (s1, a1, b1), (s2, a2, b2)))
-        damping = 1e-3 * (1.0 + float(np.abs(m).max()))
-        u = m.T @ np.linalg.solve(m @ m.T + damping ** 2 * np.eye(3), np.array((r0, r1, r2)))
-        nu, z1, z2 = float(u[0]), float(u[1]), float(u[2])
-    else:
-        nu = (r0 * minor - a0 * (r1 * b2 - r2 * b1) + b0 * (r1 * a2 - r2 * a1)) / det
-        z1 = (s0 * (r1 * b2 - r2 * b1) - r0 * (s1 * b2 - s2 * b1) + b0 * (s1 * r2 - s2 * r1)) / det
-        z2 = (s0 * (a1 * r2 - a2 * r1) - a0 * (s1 * r2 - s2 * r1) + r0 * (s1 * a2 - s2 * a1)) / det
-    twist_rate = (s0 * nu + a0 * z1 + b0 * z2, s1 * nu + a1 * z1 + b1 * z2, s2 * nu + a2 * z1 + b2 * z2)
-    rates = kin.wheel_angle_rate_values((vx, vy, w), twist_rate, xs, ys)
-    rates[i], rates[j] = z1, z2
-    return ControlOutput(twist_rate, rates, x, nu, (z1, z2), singular, True, pair, eta)
+    first, second = 3 + i, 3 + j
+    xs, ys = tuple(robot.xs), tuple(robot.ys)
+    p1, p2 = (xs[i], ys[i]), (xs[j], ys[j])
+    # the other wheels follow the moving ICR; the pair's own rates are zeta
+    others = tuple(k for k in range(len(xs)) if k not in (i, j))
+    other_xs, other_ys = tuple(xs[k] for k in others), tuple(ys[k] for k in others)
+    leading = others == tuple(range(j + 1, len(xs))) and (i, j) == (0, 1)      # pair (1, 2) of four wheels
+    trailing = others == tuple(range(i)) and j == len(xs) - 1 == i + 1          # pair (3, 4) of four wheels
+    sigma_terms, rates_of = kin.sigma_terms, kin.wheel_angle_rate_values
+
+    def law(values, reference) -> ControlOutput:
+        theta = values[2]
+        (s0, s1, s2), ((n00, n01), (n10, n11), (n20, n21)) = sigma_terms(values[first], values[second], p1, p2)
+        sq = s0 * s0 + s1 * s1 + s2 * s2
+        vx, vy, w = values[7], values[8], values[9]
+        eta = (vx * s0 + vy * s1 + w * s2) / sq if sq > 1e-12 else 0.0
+        c, s = cos(theta), sin(theta)
+        x = error_values(_AXES, values, (c * vx - s * vy, s * vx + c * vy, w), reference, reference[3:6])
+        k0, k1, k2 = gain(x)
+        ax, ay, aw = reference[6] + k0, reference[7] + k1, reference[8] + k2
+        # body-frame right-hand side R(theta) xi_ddot_desired - alpha_v, alpha_v = Sigma_3 eta^2 (-Sigma_2, Sigma_1, 0)
+        k = s2 * eta * eta
+        r0, r1, r2 = c * ax + s * ay + k * s1, -s * ax + c * ay - k * s0, aw
+        # columns [Sigma, N1 eta, N2 eta] = (s, a, b); Cramer's rule, determinants expanded along the first row
+        a0, a1, a2 = n00 * eta, n10 * eta, n20 * eta
+        b0, b1, b2 = n01 * eta, n11 * eta, n21 * eta
+        minor = a1 * b2 - a2 * b1
+        det = s0 * minor - a0 * (s1 * b2 - s2 * b1) + b0 * (s1 * a2 - s2 * a1)
+        scale = sqrt(sq) * hypot(a0, a1, a2) * hypot(b0, b1, b2)
+        singular = not scale > 0.0 or abs(det) <= MIN_HADAMARD * scale
+        if singular:
+            m = np.array(((s0, a0, b0), (s1, a1, b1), (s2, a2, b2)))
+            damping = 1e-3 * (1.0 + float(np.abs(m).max()))
+            u = m.T @ np.linalg.solve(m @ m.T + damping ** 2 * np.eye(3), np.array((r0, r1, r2)))
+            nu, z1, z2 = float(u[0]), float(u[1]), float(u[2])
+        else:
+            nu = (r0 * minor - a0 * (r1 * b2 - r2 * b1) + b0 * (r1 * a2 - r2 * a1)) / det
+            z1 = (s0 * (r1 * b2 - r2 * b1) - r0 * (s1 * b2 - s2 * b1) + b0 * (s1 * r2 - s2 * r1)) / det
+            z2 = (s0 * (a1 * r2 - a2 * r1) - a0 * (s1 * r2 - s2 * r1) + r0 * (s1 * a2 - s2 * a1)) / det
+        twist_rate = (s0 * nu + a0 * z1 + b0 * z2, s1 * nu + a1 * z1 + b1 * z2, s2 * nu + a2 * z1 + b2 * z2)
+        followers = rates_of((vx, vy, w), twist_rate, other_xs, other_ys)
+        if leading:
+            rates = [z1, z2, *followers]
+        elif trailing:
+            rates = [*followers, z1, z2]
+        else:
+            rates = [0.0] * len(xs)
+            for k, rate in zip(others, followers):
+                rates[k] = rate
+            rates[i], rates[j] = z1, z2
+        return ControlOutput(twist_rate, rates, x, nu, (z1, z2), singular, True, pair, eta)
+
+    return law
 
 
 class TrackingController:
@@ -166,4 +193,9 @@ class TrackingController:
 
     def command(self, t, measurement, reference, memory) -> ControlOutput:
         """The law at one tick (see :func:`tracking_law`)."""
-        return tracking_values(self.robot, self.pair, self._gain, measurement.values, reference.values)
+        return self._law(measurement.values, reference.values)
+
+    @cached_property
+    def _law(self):
+        """The law of this controller's robot, pair and gain (:func:`pair_law`), built on the first tick."""
+        return pair_law(self.robot, self.pair, self._gain)
