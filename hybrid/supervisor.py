@@ -351,10 +351,6 @@ class Supervisor:
                 self._pending = self._pending - {switch.event}
             self._memory = self._controllers[self._mode].enter(t, measurement, reference)
         out = self._controllers[self._mode].command(t, measurement, reference, self._memory)
-        return self._command(t, values, out, switch)
-
-    def _command(self, t, values, out, switch) -> Command:
-        """The tick's :class:`Command`: the controller's output ``out`` through the actuator limits."""
         rates, self._wheel_command, angles, speeds, twist_rate, torques, saturation = self._actuator.apply(
             values, out, self._wheel_command)
         vectors = out.__dict__                   # the output's floats (ControlOutput, hybrid.records)
