@@ -33,6 +33,7 @@ __all__ = ["ControlOutput", "AXIS_INDEX", "error_state", "error_values", "axis_p
 AXIS_INDEX = {"x": 0, "y": 1, "theta": 2}
 _THETA = AXIS_INDEX["theta"]
 _XY, _XYT = (0, 1), (0, 1, 2)
+_PI, _TWO_PI = math.pi, 2.0 * math.pi
 
 
 class ControlOutput(FrozenRecord):
@@ -122,12 +123,13 @@ def axis_positions(axes) -> tuple[int, ...]:
 
 def error_values(index, pose, velocity, ref_pose, ref_velocity) -> list[float]:
     """:func:`error_state` on sequences of floats, ``index`` from :func:`axis_positions` (the tick path)."""
-    if index == _XY:                                   # the designs' two cases, written out
+    if index == _XYT:                                  # the designs' two cases, written out
+        heading = (ref_pose[2] - pose[2]) % _TWO_PI    # wrap_pi, inlined
+        return [ref_pose[0] - pose[0], ref_pose[1] - pose[1], heading - _TWO_PI if heading > _PI else heading,
+                ref_velocity[0] - velocity[0], ref_velocity[1] - velocity[1], ref_velocity[2] - velocity[2]]
+    if index == _XY:
         return [ref_pose[0] - pose[0], ref_pose[1] - pose[1], ref_velocity[0] - velocity[0],
                 ref_velocity[1] - velocity[1]]
-    if index == _XYT:
-        return [ref_pose[0] - pose[0], ref_pose[1] - pose[1], wrap_pi(ref_pose[2] - pose[2]),
-                ref_velocity[0] - velocity[0], ref_velocity[1] - velocity[1], ref_velocity[2] - velocity[2]]
     x = [ref_pose[i] - pose[i] for i in index]
     if _THETA in index:
         k = index.index(_THETA)

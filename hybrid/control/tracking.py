@@ -28,7 +28,7 @@ inverse (flagged ``singular``) rather than producing NaN.
 from __future__ import annotations
 
 from functools import cached_property
-from math import cos, hypot, sin, sqrt
+from math import hypot, sqrt
 
 import numpy as np
 
@@ -88,64 +88,71 @@ def tracking_values(robot, pair, gain, values, reference) -> ControlOutput:
     return pair_law(robot, pair, gain)(values, reference)
 
 
+#: The law of :func:`pair_law` after Σ and N (:data:`hybrid.robot.kinematics.SIGMA_CODE`): from the
+#: state ``values``, the reference ``reference``, Σ = ``(g0, g1, g2)`` and N to ``nu``, ``z1``, ``z2``
+#: and the twist rate ``t0, t1, t2``.
+_LAW_CODE = """\
+norm2 = g0 * g0 + g1 * g1 + g2 * g2
+vx, vy, w = values[7], values[8], values[9]
+eta = (vx * g0 + vy * g1 + w * g2) / norm2 if norm2 > 1e-12 else 0.0
+theta = values[2]
+c, s = cos(theta), sin(theta)
+err = error_values(AXES, values, (c * vx - s * vy, s * vx + c * vy, w), reference, reference[3:6])
+kx, ky, kt = gain(err)
+fx, fy, ft = reference[6] + kx, reference[7] + ky, reference[8] + kt
+k = g2 * eta * eta
+r0, r1, r2 = c * fx + s * fy + k * g1, -s * fx + c * fy - k * g0, ft
+a0, a1, a2 = n00 * eta, n10 * eta, n20 * eta
+b0, b1, b2 = n01 * eta, n11 * eta, n21 * eta
+minor = a1 * b2 - a2 * b1
+det = g0 * minor - a0 * (g1 * b2 - g2 * b1) + b0 * (g1 * a2 - g2 * a1)
+scale = sqrt(norm2) * hypot(a0, a1, a2) * hypot(b0, b1, b2)
+singular = not scale > 0.0 or abs(det) <= MIN_HADAMARD * scale
+if singular:
+    nu, z1, z2 = regularized(((g0, a0, b0), (g1, a1, b1), (g2, a2, b2)), (r0, r1, r2))
+else:
+    nu = (r0 * minor - a0 * (r1 * b2 - r2 * b1) + b0 * (r1 * a2 - r2 * a1)) / det
+    z1 = (g0 * (r1 * b2 - r2 * b1) - r0 * (g1 * b2 - g2 * b1) + b0 * (g1 * r2 - g2 * r1)) / det
+    z2 = (g0 * (a1 * r2 - a2 * r1) - a0 * (g1 * r2 - g2 * r1) + r0 * (g1 * a2 - g2 * a1)) / det
+t0, t1, t2 = g0 * nu + a0 * z1 + b0 * z2, g1 * nu + a1 * z1 + b1 * z2, g2 * nu + a2 * z1 + b2 * z2
+"""
+
+
+def _regularized(m, r) -> tuple[float, float, float]:
+    """The damped least-squares solution ``u`` of ``m u = r`` (rows ``m`` of floats): the law's fallback
+    at a singular configuration."""
+    a = np.array(m)
+    damping = 1e-3 * (1.0 + float(np.abs(a).max()))
+    u = a.T @ np.linalg.solve(a @ a.T + damping ** 2 * np.eye(3), np.array(r))
+    return float(u[0]), float(u[1]), float(u[2])
+
+
 def pair_law(robot, pair, gain):
     """:func:`tracking_values` of one robot, control pair and gain as a function ``law(values, reference)``
-    (the tick path): the pair's geometry is looked up once."""
+    (the tick path): one generated function of Σ and N (:data:`hybrid.robot.kinematics.SIGMA_CODE`), the
+    law, and the steering rates of the other wheels, which follow the moving ICR
+    (:data:`hybrid.robot.kinematics.WHEEL_RATE_CODE`; the pair's own rates are ``zeta``), the
+    wheel positions bound as exact constants."""
     pair = tuple(pair)
     i, j = pair[0] - 1, pair[1] - 1
-    first, second = 3 + i, 3 + j
-    xs, ys = tuple(robot.xs), tuple(robot.ys)
-    p1, p2 = (xs[i], ys[i]), (xs[j], ys[j])
-    # the other wheels follow the moving ICR; the pair's own rates are zeta
-    others = tuple(k for k in range(len(xs)) if k not in (i, j))
-    other_xs, other_ys = tuple(xs[k] for k in others), tuple(ys[k] for k in others)
-    leading = others == tuple(range(j + 1, len(xs))) and (i, j) == (0, 1)      # pair (1, 2) of four wheels
-    trailing = others == tuple(range(i)) and j == len(xs) - 1 == i + 1          # pair (3, 4) of four wheels
-    sigma_terms, rates_of = kin.sigma_terms, kin.wheel_angle_rate_values
-
-    def law(values, reference) -> ControlOutput:
-        theta = values[2]
-        (s0, s1, s2), ((n00, n01), (n10, n11), (n20, n21)) = sigma_terms(values[first], values[second], p1, p2)
-        sq = s0 * s0 + s1 * s1 + s2 * s2
-        vx, vy, w = values[7], values[8], values[9]
-        eta = (vx * s0 + vy * s1 + w * s2) / sq if sq > 1e-12 else 0.0
-        c, s = cos(theta), sin(theta)
-        x = error_values(_AXES, values, (c * vx - s * vy, s * vx + c * vy, w), reference, reference[3:6])
-        k0, k1, k2 = gain(x)
-        ax, ay, aw = reference[6] + k0, reference[7] + k1, reference[8] + k2
-        # body-frame right-hand side R(theta) xi_ddot_desired - alpha_v, alpha_v = Sigma_3 eta^2 (-Sigma_2, Sigma_1, 0)
-        k = s2 * eta * eta
-        r0, r1, r2 = c * ax + s * ay + k * s1, -s * ax + c * ay - k * s0, aw
-        # columns [Sigma, N1 eta, N2 eta] = (s, a, b); Cramer's rule, determinants expanded along the first row
-        a0, a1, a2 = n00 * eta, n10 * eta, n20 * eta
-        b0, b1, b2 = n01 * eta, n11 * eta, n21 * eta
-        minor = a1 * b2 - a2 * b1
-        det = s0 * minor - a0 * (s1 * b2 - s2 * b1) + b0 * (s1 * a2 - s2 * a1)
-        scale = sqrt(sq) * hypot(a0, a1, a2) * hypot(b0, b1, b2)
-        singular = not scale > 0.0 or abs(det) <= MIN_HADAMARD * scale
-        if singular:
-            m = np.array(((s0, a0, b0), (s1, a1, b1), (s2, a2, b2)))
-            damping = 1e-3 * (1.0 + float(np.abs(m).max()))
-            u = m.T @ np.linalg.solve(m @ m.T + damping ** 2 * np.eye(3), np.array((r0, r1, r2)))
-            nu, z1, z2 = float(u[0]), float(u[1]), float(u[2])
+    xs, ys = tuple(map(float, robot.xs)), tuple(map(float, robot.ys))
+    body = [f"b1, b2 = values[{3 + i}], values[{3 + j}]",
+            f"x1, y1, x2, y2 = {xs[i]!r}, {ys[i]!r}, {xs[j]!r}, {ys[j]!r}",
+            kin.SIGMA_CODE, kin.SIGMA_DERIVATIVE_CODE, _LAW_CODE, "om, ax, ay, aw = w, t0, t1, t2"]
+    rates = []
+    for k, (x, y) in enumerate(zip(xs, ys)):
+        if k in (i, j):
+            rates.append("z1" if k == i else "z2")
         else:
-            nu = (r0 * minor - a0 * (r1 * b2 - r2 * b1) + b0 * (r1 * a2 - r2 * a1)) / det
-            z1 = (s0 * (r1 * b2 - r2 * b1) - r0 * (s1 * b2 - s2 * b1) + b0 * (s1 * r2 - s2 * r1)) / det
-            z2 = (s0 * (a1 * r2 - a2 * r1) - a0 * (s1 * r2 - s2 * r1) + r0 * (s1 * a2 - s2 * a1)) / det
-        twist_rate = (s0 * nu + a0 * z1 + b0 * z2, s1 * nu + a1 * z1 + b1 * z2, s2 * nu + a2 * z1 + b2 * z2)
-        followers = rates_of((vx, vy, w), twist_rate, other_xs, other_ys)
-        if leading:
-            rates = [z1, z2, *followers]
-        elif trailing:
-            rates = [*followers, z1, z2]
-        else:
-            rates = [0.0] * len(xs)
-            for k, rate in zip(others, followers):
-                rates[k] = rate
-            rates[i], rates[j] = z1, z2
-        return ControlOutput(twist_rate, rates, x, nu, (z1, z2), singular, True, pair, eta)
-
-    return law
+            body += [f"x, y = {x!r}, {y!r}", kin.WHEEL_RATE_CODE, f"rate{k} = rate"]
+            rates.append(f"rate{k}")
+    body.append(f"return ControlOutput((t0, t1, t2), [{', '.join(rates)}], err, nu, (z1, z2), singular, True, "
+                f"{pair!r}, eta)")
+    namespace = {**kin.FORMULA_NAMES, "sqrt": sqrt, "hypot": hypot, "error_values": error_values, "AXES": _AXES,
+                 "gain": gain, "MIN_HADAMARD": MIN_HADAMARD, "regularized": _regularized,
+                 "ControlOutput": ControlOutput}
+    return kin.compile_function("law", "values, reference", "\n".join(line.rstrip("\n") for line in body),
+                                namespace, "The tracking law of one control pair (:func:`pair_law`).")
 
 
 class TrackingController:

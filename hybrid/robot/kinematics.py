@@ -28,6 +28,11 @@ __all__ = [
     "sigma",
     "sigma_derivative",
     "sigma_terms",
+    "SIGMA_CODE",
+    "SIGMA_DERIVATIVE_CODE",
+    "WHEEL_RATE_CODE",
+    "compile_function",
+    "FORMULA_NAMES",
     "alpha_v",
     "delta",
     "icr",
@@ -108,27 +113,70 @@ def sigma_derivative(b1, b2, p1: Sequence[float], p2: Sequence[float]) -> np.nda
     return np.stack([np.stack(r) for r in rows])
 
 
-def sigma_terms(b1: float, b2: float, p1: Sequence[float], p2: Sequence[float], *, derivative: bool = True):
-    """Σ and N for scalar angles as plain tuples (one set of trigonometric calls).
+#: Σ of the pair at ``(x1, y1)``, ``(x2, y2)`` with plane angles ``b1``, ``b2`` as statements (``cos`` and
+#: ``sin`` in scope; results ``g0, g1, g2``), then N = ∂Σ/∂(β1, β2) from what they leave (results
+#: ``n00, n01, n10, n11, n20, n21``, row-major): the one statement of the formulas, compiled into
+#: :func:`sigma_terms` and into the tracking law (:func:`hybrid.control.tracking.pair_law`).
+SIGMA_CODE = """\
+c1, s1, c2, s2 = cos(b1), sin(b1), cos(b2), sin(b2)
+k1 = x1 * c1 + y1 * s1
+k2 = x2 * c2 + y2 * s2
+g0, g1, g2 = k1 * c2 - k2 * c1, k1 * s2 - k2 * s1, s1 * c2 - c1 * s2
+"""
+SIGMA_DERIVATIVE_CODE = """\
+d1 = y1 * c1 - x1 * s1
+d2 = y2 * c2 - x2 * s2
+cos12 = c1 * c2 + s1 * s2
+n00, n01 = d1 * c2 + k2 * s1, -k1 * s2 - d2 * c1
+n10, n11 = d1 * s2 - k2 * c1, k1 * c2 - d2 * s1
+n20, n21 = cos12, -cos12
+"""
+#: The steering rate ``rate`` of the wheel at ``(x, y)`` that follows its velocity under the twist
+#: ``(vx, vy, om)`` and the twist rate ``(ax, ay, aw)`` (0 at rest), as statements: compiled into
+#: :func:`wheel_angle_rate_values` and into the tracking law.
+WHEEL_RATE_CODE = """\
+ux, uy = vx - om * y, vy + om * x
+dx, dy = ax - aw * y, ay + aw * x
+sq = ux * ux + uy * uy
+rate = 0.0 if sq <= SPEED_EPS_SQ else (ux * dy - uy * dx) / sq
+"""
+
+
+def compile_function(name: str, parameters: str, body: str, namespace: dict, doc: str | None = None):
+    """A function ``name(parameters)`` generated from the statements ``body`` (its last one a ``return``),
+    its free names looked up in ``namespace``: formula statements (:data:`SIGMA_CODE`, ...) spliced into
+    one function, without calls between them (the tick path)."""
+    lines = "".join(f"    {line}\n" for line in body.splitlines())
+    scope = dict(namespace)
+    exec(compile(f"def {name}({parameters}):\n{lines}", f"<{name}>", "exec"), scope)
+    function = scope[name]
+    function.__doc__ = doc
+    return function
+
+
+#: The names the formula statements read besides their inputs (a namespace for :func:`compile_function`).
+FORMULA_NAMES = {"cos": math.cos, "sin": math.sin, "SPEED_EPS_SQ": SPEED_EPS * SPEED_EPS}
+
+sigma_terms = compile_function(
+    "sigma_terms", "b1, b2, p1, p2, *, derivative=True",
+    "x1, y1 = p1\nx2, y2 = p2\n" + SIGMA_CODE + "if not derivative:\n    return (g0, g1, g2), None\n"
+    + SIGMA_DERIVATIVE_CODE + "return (g0, g1, g2), ((n00, n01), (n10, n11), (n20, n21))", FORMULA_NAMES,
+    """Σ and N for scalar angles as plain tuples (one set of trigonometric calls; :data:`SIGMA_CODE`).
+
+    Parameters
+    ----------
+    b1, b2 : float
+        Plane angles of the pair (rad).
+    p1, p2 : sequence of two floats
+        Wheel positions in the vehicle frame (m).
+    derivative : bool
+        Also N.
 
     Returns
     -------
     sig : tuple of 3 floats
     n : tuple of 3 (∂/∂β1, ∂/∂β2) tuples, or None when ``derivative`` is False
-    """
-    c1, s1, c2, s2 = math.cos(b1), math.sin(b1), math.cos(b2), math.sin(b2)
-    x1, y1 = p1
-    x2, y2 = p2
-    k1 = x1 * c1 + y1 * s1
-    k2 = x2 * c2 + y2 * s2
-    sig = (k1 * c2 - k2 * c1, k1 * s2 - k2 * s1, s1 * c2 - c1 * s2)
-    if not derivative:
-        return sig, None
-    d1 = y1 * c1 - x1 * s1
-    d2 = y2 * c2 - x2 * s2
-    cos12 = c1 * c2 + s1 * s2
-    n = ((d1 * c2 + k2 * s1, -k1 * s2 - d2 * c1), (d1 * s2 - k2 * c1, k1 * c2 - d2 * s1), (cos12, -cos12))
-    return sig, n
+    """)
 
 
 def alpha_v(sig: Sequence[float] | np.ndarray, eta: float) -> np.ndarray:
@@ -212,18 +260,12 @@ def wheel_angle_rates(twist: Sequence[float], twist_rate: Sequence[float],
     return np.array(wheel_angle_rate_values(as_floats(twist), as_floats(twist_rate), xs, ys))
 
 
-def wheel_angle_rate_values(twist: Sequence[float], twist_rate: Sequence[float],
-                            xs: Sequence[float], ys: Sequence[float]) -> list[float]:
-    """:func:`wheel_angle_rates` of float sequences, as a list (the tick path)."""
-    vx, vy, om = twist
-    ax, ay, aw = twist_rate
-    rates = []
-    for x, y in zip(xs, ys):
-        ux, uy = vx - om * y, vy + om * x                   # the wheel centre's velocity ...
-        dx, dy = ax - aw * y, ay + aw * x                   # ... and its rate
-        sq = ux * ux + uy * uy
-        rates.append(0.0 if sq <= SPEED_EPS * SPEED_EPS else (ux * dy - uy * dx) / sq)
-    return rates
+wheel_angle_rate_values = compile_function(
+    "wheel_angle_rate_values", "twist, twist_rate, xs, ys",
+    "vx, vy, om = twist\nax, ay, aw = twist_rate\nrates = []\nfor x, y in zip(xs, ys):\n"
+    + "".join(f"    {line}\n" for line in WHEEL_RATE_CODE.splitlines()) + "    rates.append(rate)\nreturn rates",
+    FORMULA_NAMES, """:func:`wheel_angle_rates` of float sequences, as a list (the tick path;
+    :data:`WHEEL_RATE_CODE`).""")
 
 
 def rolling_rows(beta, xs, ys) -> np.ndarray:
