@@ -14,26 +14,25 @@ rate and the four steering rates that realize it without wheel slip.
 
 from __future__ import annotations
 
+import functools
 import math
 from operator import mul
 
 import numpy as np
 
 from automata.errors import SpecError
-from hybrid.control.measurement import wrap_pi
 from hybrid.records import FloatVector, FrozenRecord
-from hybrid.robot.kinematics import as_floats
+from hybrid.robot.kinematics import as_floats, compile_function
 from hybrid.robot.settings import is_finite_number
 
-__all__ = ["ControlOutput", "AXIS_INDEX", "error_state", "error_values", "axis_positions", "field_velocity",
-           "gain_rows", "gain_times", "linear_map", "quadratic_form",
+__all__ = ["ControlOutput", "AXIS_INDEX", "error_state", "error_values", "error_code", "axis_positions",
+           "field_velocity", "gain_rows", "gain_times", "linear_code", "linear_map", "quadratic_form",
            "body_to_field", "field_to_body", "common_wheel_angle", "positive_setting"]
 
 #: Position of a design axis in the posture ``xi = (X, Y, theta)``.
 AXIS_INDEX = {"x": 0, "y": 1, "theta": 2}
 _THETA = AXIS_INDEX["theta"]
 _XY, _XYT = (0, 1), (0, 1, 2)
-_PI, _TWO_PI = math.pi, 2.0 * math.pi
 
 
 class ControlOutput(FrozenRecord):
@@ -121,21 +120,50 @@ def axis_positions(axes) -> tuple[int, ...]:
     return tuple(AXIS_INDEX[axis] for axis in axes)
 
 
-def error_values(index, pose, velocity, ref_pose, ref_velocity) -> list[float]:
-    """:func:`error_state` on sequences of floats, ``index`` from :func:`axis_positions` (the tick path)."""
-    if index == _XYT:                                  # the designs' two cases, written out
-        heading = (ref_pose[2] - pose[2]) % _TWO_PI    # wrap_pi, inlined
-        return [ref_pose[0] - pose[0], ref_pose[1] - pose[1], heading - _TWO_PI if heading > _PI else heading,
-                ref_velocity[0] - velocity[0], ref_velocity[1] - velocity[1], ref_velocity[2] - velocity[2]]
-    if index == _XY:
-        return [ref_pose[0] - pose[0], ref_pose[1] - pose[1], ref_velocity[0] - velocity[0],
-                ref_velocity[1] - velocity[1]]
-    x = [ref_pose[i] - pose[i] for i in index]
-    if _THETA in index:
-        k = index.index(_THETA)
-        x[k] = wrap_pi(x[k])
-    x += [ref_velocity[i] - velocity[i] for i in index]
-    return x
+def error_code(index, pose, velocity, ref_pose, ref_velocity) -> str:
+    """Statements that set ``e0, e1, ...`` to the error state ``x = [xi_ref - xi; xi_dot_ref - xi_dot]``
+    on the axes at positions ``index`` (:func:`axis_positions`; the heading error wrapped to (−π, π]
+    as :func:`hybrid.control.measurement.wrap_pi` does, ``PI`` and ``TWO_PI`` in scope).
+
+    ``pose``, ``velocity``, ``ref_pose``, ``ref_velocity``: the source expressions of the three
+    components of each (``["v[0]", "v[1]", "v[2]"]``). The one statement of the error, compiled
+    into :func:`error_values` and into the tracking law (:func:`hybrid.control.tracking.pair_law`).
+    """
+    lines = []
+    for k, i in enumerate(index):
+        if i == _THETA:
+            lines += [f"e{k} = ({ref_pose[i]} - {pose[i]}) % TWO_PI", f"e{k} = e{k} - TWO_PI if e{k} > PI else e{k}"]
+        else:
+            lines.append(f"e{k} = {ref_pose[i]} - {pose[i]}")
+    lines += [f"e{len(index) + k} = {ref_velocity[i]} - {velocity[i]}" for k, i in enumerate(index)]
+    return "\n".join(lines) + "\n"
+
+
+def _components(name: str) -> list[str]:
+    return [f"{name}[{i}]" for i in range(3)]
+
+
+def _error_body(index) -> str:
+    """:func:`error_code` of ``index`` over the arguments of :func:`error_values`, and its ``return``."""
+    code = error_code(index, *map(_components, ("pose", "velocity", "ref_pose", "ref_velocity")))
+    return code + "return [" + ", ".join(f"e{k}" for k in range(2 * len(index))) + "]"
+
+
+@functools.cache
+def _error_function(index):
+    """:func:`error_values` of one ``index``, generated (axes other than the designs' two cases)."""
+    return compile_function("error", "pose, velocity, ref_pose, ref_velocity", _error_body(index), _NAMES)
+
+
+_NAMES = {"PI": math.pi, "TWO_PI": 2.0 * math.pi, "XY": _XY, "XYT": _XYT, "error_function": _error_function}
+
+error_values = compile_function(
+    "error_values", "index, pose, velocity, ref_pose, ref_velocity",
+    "".join(f"if index == {case}:\n" + "".join(f"    {line}\n" for line in _error_body(index).splitlines())
+            for case, index in (("XYT", _XYT), ("XY", _XY)))          # the designs' two cases, written out
+    + "return error_function(tuple(index))(pose, velocity, ref_pose, ref_velocity)", _NAMES,
+    """:func:`error_state` on sequences of floats, ``index`` from :func:`axis_positions` (the tick path;
+    :func:`error_code`).""")
 
 
 def gain_rows(gain) -> tuple[tuple[float, ...], ...]:
@@ -157,22 +185,28 @@ def gain_times(rows, x) -> list[float]:
     return [sum(map(mul, row, x)) for row in rows]
 
 
-def linear_map(gain):
-    """``x -> K x`` on a sequence of floats, the same sums as :func:`gain_times` on
-    :func:`gain_rows` of ``K``; written out for the tracking designs' 3 x 6 gain (every tick of q1, q2)."""
+def linear_code(gain, inputs, outputs, prefix: str) -> tuple[str, dict[str, float]]:
+    """Statements that set the names ``outputs`` to ``K x`` for the inputs ``x`` named ``inputs``, each
+    entry summed left to right as in :func:`gain_times`, and the names ``<prefix><row>_<column>`` they
+    read, bound to the entries of ``K``: the one statement of the products, compiled into
+    :func:`linear_map` and into the tracking law (:func:`hybrid.control.tracking.pair_law`)."""
     rows = gain_rows(gain)
-    if len(rows) == 3 and all(len(r) == 6 for r in rows):
-        (a0, a1, a2, a3, a4, a5), (b0, b1, b2, b3, b4, b5), (c0, c1, c2, c3, c4, c5) = rows
+    names = {f"{prefix}{r}_{c}": value for r, row in enumerate(rows) for c, value in enumerate(row)}
+    code = "".join(f"{out} = " + " + ".join(f"{prefix}{r}_{c} * {x}" for c, x in enumerate(inputs)) + "\n"
+                   for r, out in enumerate(outputs))
+    return code, names
 
-        def apply(x) -> list[float]:
-            x0, x1, x2, x3, x4, x5 = x
-            return [a0 * x0 + a1 * x1 + a2 * x2 + a3 * x3 + a4 * x4 + a5 * x5,
-                    b0 * x0 + b1 * x1 + b2 * x2 + b3 * x3 + b4 * x4 + b5 * x5,
-                    c0 * x0 + c1 * x1 + c2 * x2 + c3 * x3 + c4 * x4 + c5 * x5]
-    else:
-        def apply(x) -> list[float]:
-            return gain_times(rows, x)
-    return apply
+
+def linear_map(gain):
+    """``x -> K x`` on a sequence of floats, the same sums as :func:`gain_times` on :func:`gain_rows` of
+    ``K``: one generated function (:func:`linear_code`; the tracking designs' 3 x 6 gain every tick of
+    q1, q2)."""
+    shape = np.shape(gain)
+    inputs, outputs = [f"x{c}" for c in range(shape[1])], [f"k{r}" for r in range(shape[0])]
+    code, names = linear_code(gain, inputs, outputs, "K")
+    unpack = ", ".join(inputs) + (",", "")[len(inputs) > 1]
+    return compile_function("apply", "x", f"{unpack} = x\n{code}return [{', '.join(outputs)}]", names,
+                            "``K x`` (:func:`linear_map`).")
 
 
 def quadratic_form(matrix):

@@ -28,12 +28,12 @@ inverse (flagged ``singular``) rather than producing NaN.
 from __future__ import annotations
 
 from functools import cached_property
-from math import hypot, sqrt
+from math import hypot, pi, sqrt
 
 import numpy as np
 
 from automata.errors import SpecError
-from hybrid.control.law import ControlOutput, axis_positions, error_state, error_values, linear_map
+from hybrid.control.law import ControlOutput, axis_positions, error_code, error_state, linear_code
 from hybrid.robot import kinematics as kin
 
 __all__ = ["TrackingController", "tracking_law", "tracking_values", "pair_law"]
@@ -75,30 +75,32 @@ def tracking_law(robot, pair, gain, pose, beta, twist, ref_pose, ref_velocity, r
     """
     values = (*kin.as_floats(pose), *kin.as_floats(beta), *kin.as_floats(twist))
     reference = (*kin.as_floats(ref_pose), *kin.as_floats(ref_velocity), *kin.as_floats(ref_acceleration))
-    return tracking_values(robot, tuple(pair), linear_map(gain), values, reference)
+    return tracking_values(robot, tuple(pair), gain, values, reference)
 
 
 def tracking_values(robot, pair, gain, values, reference) -> ControlOutput:
     """:func:`tracking_law` on floats.
 
-    ``gain``: ``x -> K1 x`` on floats (:func:`hybrid.control.law.linear_map`);
+    ``gain``: ``K1`` (3 x 6, an ndarray or rows of floats);
     ``values``: the state as 10 floats ``(X, Y, theta, beta1..beta4, vx, vy,
     omega)``; ``reference``: 9 floats ``(xi_ref, xi_dot_ref, xi_ddot_ref)``.
     """
     return pair_law(robot, pair, gain)(values, reference)
 
 
-#: The law of :func:`pair_law` after Σ and N (:data:`hybrid.robot.kinematics.SIGMA_CODE`): from the
-#: state ``values``, the reference ``reference``, Σ = ``(g0, g1, g2)`` and N to ``nu``, ``z1``, ``z2``
-#: and the twist rate ``t0, t1, t2``.
-_LAW_CODE = """\
+#: The law of :func:`pair_law` in two parts: from Σ = ``(g0, g1, g2)`` (and N,
+#: :data:`hybrid.robot.kinematics.SIGMA_CODE`) and the state ``values`` to ``eta`` and the field velocity
+#: ``(v0, v1, w)``; then, with the error ``e0..e5`` and ``K1 x`` = ``(kx, ky, kt)`` and the reference
+#: ``reference``, to ``nu``, ``z1``, ``z2`` and the twist rate ``t0, t1, t2``.
+_DRIVE_CODE = """\
 norm2 = g0 * g0 + g1 * g1 + g2 * g2
 vx, vy, w = values[7], values[8], values[9]
 eta = (vx * g0 + vy * g1 + w * g2) / norm2 if norm2 > 1e-12 else 0.0
 theta = values[2]
 c, s = cos(theta), sin(theta)
-err = error_values(AXES, values, (c * vx - s * vy, s * vx + c * vy, w), reference, reference[3:6])
-kx, ky, kt = gain(err)
+v0, v1 = c * vx - s * vy, s * vx + c * vy
+"""
+_LAW_CODE = """\
 fx, fy, ft = reference[6] + kx, reference[7] + ky, reference[8] + kt
 k = g2 * eta * eta
 r0, r1, r2 = c * fx + s * fy + k * g1, -s * fx + c * fy - k * g0, ft
@@ -136,9 +138,13 @@ def pair_law(robot, pair, gain):
     pair = tuple(pair)
     i, j = pair[0] - 1, pair[1] - 1
     xs, ys = tuple(map(float, robot.xs)), tuple(map(float, robot.ys))
+    values, reference = [f"values[{k}]" for k in range(3)], [f"reference[{k}]" for k in range(9)]
+    error = error_code(_AXES, values, ["v0", "v1", "w"], reference[0:3], reference[3:6])
+    products, constants = linear_code(gain, [f"e{k}" for k in range(6)], ["kx", "ky", "kt"], "K")
     body = [f"b1, b2 = values[{3 + i}], values[{3 + j}]",
             f"x1, y1, x2, y2 = {xs[i]!r}, {ys[i]!r}, {xs[j]!r}, {ys[j]!r}",
-            kin.SIGMA_CODE, kin.SIGMA_DERIVATIVE_CODE, _LAW_CODE, "om, ax, ay, aw = w, t0, t1, t2"]
+            kin.SIGMA_CODE, kin.SIGMA_DERIVATIVE_CODE, _DRIVE_CODE, error, products, _LAW_CODE,
+            "om, ax, ay, aw = w, t0, t1, t2"]
     rates = []
     for k, (x, y) in enumerate(zip(xs, ys)):
         if k in (i, j):
@@ -146,11 +152,10 @@ def pair_law(robot, pair, gain):
         else:
             body += [f"x, y = {x!r}, {y!r}", kin.WHEEL_RATE_CODE, f"rate{k} = rate"]
             rates.append(f"rate{k}")
-    body.append(f"return ControlOutput((t0, t1, t2), [{', '.join(rates)}], err, nu, (z1, z2), singular, True, "
-                f"{pair!r}, eta)")
-    namespace = {**kin.FORMULA_NAMES, "sqrt": sqrt, "hypot": hypot, "error_values": error_values, "AXES": _AXES,
-                 "gain": gain, "MIN_HADAMARD": MIN_HADAMARD, "regularized": _regularized,
-                 "ControlOutput": ControlOutput}
+    body.append(f"return ControlOutput((t0, t1, t2), [{', '.join(rates)}], [e0, e1, e2, e3, e4, e5], nu, (z1, z2), "
+                f"singular, True, {pair!r}, eta)")
+    namespace = {**kin.FORMULA_NAMES, **constants, "sqrt": sqrt, "hypot": hypot, "PI": pi, "TWO_PI": 2.0 * pi,
+                 "MIN_HADAMARD": MIN_HADAMARD, "regularized": _regularized, "ControlOutput": ControlOutput}
     return kin.compile_function("law", "values, reference", "\n".join(line.rstrip("\n") for line in body),
                                 namespace, "The tracking law of one control pair (:func:`pair_law`).")
 
@@ -187,7 +192,6 @@ class TrackingController:
         self.pair = pair
         self.robot = robot
         self.gain = mode.design.gain
-        self._gain = linear_map(self.gain)
 
     def enter(self, t, measurement, reference, *, initial: bool = False):
         """No memory: the law depends on the present state only."""
@@ -205,4 +209,4 @@ class TrackingController:
     @cached_property
     def _law(self):
         """The law of this controller's robot, pair and gain (:func:`pair_law`), built on the first tick."""
-        return pair_law(self.robot, self.pair, self._gain)
+        return pair_law(self.robot, self.pair, self.gain)
