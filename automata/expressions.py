@@ -9,7 +9,8 @@ lints and the verifier).
 
 from __future__ import annotations
 
-from collections.abc import Callable, Mapping
+from collections.abc import Callable, Mapping, Sequence
+from collections.abc import Set as AbstractSet
 from dataclasses import dataclass
 from fractions import Fraction
 from operator import itemgetter
@@ -17,7 +18,7 @@ from typing import Any
 
 __all__ = ["Num", "Var", "Arith", "Call", "Compare", "Junction", "Truth", "Expr", "Cond",
            "ARITH", "CMP", "CALL", "junction", "evaluate_number",
-           "cond_variables", "closure", "to_z3", "z3_rational"]
+           "cond_variables", "closure", "first_holding", "to_z3", "z3_rational"]
 
 
 @dataclass(frozen=True)
@@ -255,6 +256,42 @@ def closure(cond: Cond) -> _Test:
         return _generated(cond)
     except (SyntaxError, RecursionError, MemoryError):
         return _closures(cond)
+
+
+#: ``f(valuation, labels) -> position`` (:func:`first_holding`).
+_Choice = Callable[[Mapping[str, float], AbstractSet[str]], int]
+
+
+def first_holding(choices: Sequence[tuple[str | None, Cond | None]]) -> _Choice:
+    """The choice among ``(label, condition)`` pairs that is taken first, as one function
+    ``f(valuation, labels) -> k``: the position of the first pair whose label is None or in
+    ``labels`` and whose condition is None or holds, -1 if none.
+
+    One generated function of all the pairs (each condition as :func:`closure` generates it; a
+    supervisor's transitions out of one mode, tried in one call per tick); conditions too deep
+    for Python's compiler are tried as nested closures instead.
+    """
+    constants: list[float] = []
+    labels = [label for label, _ in choices]
+    lines = []
+    for k, (label, cond) in enumerate(choices):
+        parts = ([] if label is None else [f"l{k} in labels"]) + ([] if cond is None else [_source(cond, constants)])
+        lines.append(f"        if {' and '.join(parts) or 'True'}:\n            return {k}\n")
+    names = "".join(f", c{k}" for k in range(len(constants))) + "".join(f", l{k}" for k in range(len(labels)))
+    namespace: dict[str, Any] = {"__builtins__": {}}
+    try:
+        exec(compile(f"def make(_abs, _min, _max{names}):\n    def first(v, labels):\n{''.join(lines)}"
+                     "        return -1\n    return first\n", "<transitions>", "exec"), namespace)
+    except (SyntaxError, RecursionError, MemoryError):
+        tests = [(label, None if cond is None else _closures(cond)) for label, cond in choices]
+
+        def first(v: Mapping[str, float], labels: AbstractSet[str]) -> int:
+            for k, (label, test) in enumerate(tests):
+                if (label is None or label in labels) and (test is None or test(v)):
+                    return k
+            return -1
+        return first
+    return namespace["make"](abs, min, max, *constants, *labels)
 
 
 # -- z3 -----------------------------------------------------------------------

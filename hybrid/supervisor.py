@@ -48,8 +48,8 @@ from __future__ import annotations
 from dataclasses import dataclass
 from functools import cached_property
 from pathlib import Path
-from typing import TYPE_CHECKING
 
+from automata.expressions import first_holding
 from hybrid.actuation import Actuator, Saturation
 from hybrid.control.kinds import KINDS, certified, kind_of
 from hybrid.control.law import quadratic_form
@@ -60,9 +60,6 @@ from hybrid.records import FloatVector, FrozenRecord, floats_of, storage_name
 from hybrid.robot.kinematics import as_floats
 from hybrid.robot.model import Robot
 from hybrid.settings import settings_of
-
-if TYPE_CHECKING:
-    from automata.model import Transition
 
 __all__ = ["Supervisor", "Command", "SwitchEvent", "CONTROLLERS"]
 
@@ -217,11 +214,13 @@ class Supervisor:
             # x -> x^T P x on plain floats; a kind without a certificate has no V (None)
             self._lyapunov[name] = quadratic_form(mode.design.lyapunov) if certified(mode) else None
         self._actuator = Actuator(self.robot, self.dt, torques=self.torques, steering_lag=steering_lag)
-        # per mode: the dwell threshold, then (transition, event, guard evaluator) in priority order
-        self._outgoing = {name: (mode.min_dwell - 1e-9,
-                                 tuple((tr, tr.event, None if tr.guard is None else tr.guard.evaluate)
-                                       for tr in self.automaton.outgoing(name)))
-                          for name, mode in self.automaton.modes.items()}
+        # per mode: the dwell threshold, the transitions in priority order, and the position of the first
+        # whose event is pending (or None) and whose guard holds (one generated function)
+        self._outgoing = {}
+        for name, mode in self.automaton.modes.items():
+            outgoing = self.automaton.outgoing(name)
+            self._outgoing[name] = (mode.min_dwell - 1e-9, outgoing, first_holding(
+                [(tr.event, None if tr.guard is None else tr.guard.tree) for tr in outgoing]))
         self._events = frozenset(self.automaton.events)
         #: When a list, every tick whose guards were tried appends ``(t, transitions tried, valuation)``.
         self.decisions: list | None = None
@@ -278,27 +277,22 @@ class Supervisor:
         return measure(state, reference, self.robot)
 
     def _select(self, t: float, measurement: Measurement, reference: ReferenceSample) -> SwitchEvent | None:
-        dwell, outgoing = self._outgoing[self._mode]
+        dwell, outgoing, first = self._outgoing[self._mode]
         if t - self._entered < dwell:
             return None
-        valuation = measurement.variables
-        decisions = self.decisions
-        tried: list[Transition] | None = [] if decisions is not None else None
-        for tr, event, holds in outgoing:
-            if event is not None and event not in self._pending:
-                continue
-            if tried is not None:
-                tried.append(tr)
-            if holds is None or holds(valuation):
-                text = "" if tr.guard is None else tr.guard.text
-                x = self._controllers[self._mode].error(t, measurement, reference, self._memory)
-                if tried and decisions is not None:
-                    decisions.append((float(t), tuple(tried), valuation))
-                return SwitchEvent(float(t), tr.source, tr.target, tr.index, text, tr.event, tr.where,
-                                   tuple(x.tolist()), self._v(x))
-        if tried and decisions is not None:
-            decisions.append((float(t), tuple(tried), valuation))
-        return None
+        valuation, pending = measurement.variables, self._pending
+        k = first(valuation, pending)
+        if self.decisions is not None:           # tried: those up to the one taken whose event is pending
+            tried = tuple(tr for tr in (outgoing if k < 0 else outgoing[:k + 1])
+                          if tr.event is None or tr.event in pending)
+            if tried:
+                self.decisions.append((float(t), tried, valuation))
+        if k < 0:
+            return None
+        tr = outgoing[k]
+        x = self._controllers[self._mode].error(t, measurement, reference, self._memory)
+        return SwitchEvent(float(t), tr.source, tr.target, tr.index, "" if tr.guard is None else tr.guard.text,
+                           tr.event, tr.where, tuple(x.tolist()), self._v(x))
 
     def step(self, t: float, measurement: Measurement, reference: ReferenceSample) -> Command:
         """One control tick.
