@@ -213,6 +213,7 @@ class Supervisor:
             self._controllers[name] = kind_of(mode, spec).controller(mode, self.robot, spec)
             # x -> x^T P x on plain floats; a kind without a certificate has no V (None)
             self._lyapunov[name] = quadratic_form(mode.design.lyapunov) if certified(mode) else None
+        self._commands = {name: controller.command for name, controller in self._controllers.items()}
         self._actuator = Actuator(self.robot, self.dt, torques=self.torques, steering_lag=steering_lag)
         # per mode: the dwell threshold, the transitions in priority order, and the position of the first
         # whose event is pending (or None) and whose guard holds (one generated function)
@@ -321,17 +322,21 @@ class Supervisor:
             beyond :data:`hybrid.inputs.MAX_INPUT`; the message names it. The supervisor is
             left as it was.
         """
-        values, ref_values, variables = measurement.values, reference.values, measurement.variables
+        values = measurement.values
         # one call over every input: not <= for NaN, inf, or any component beyond the bound
-        if not plausible(t, values, ref_values, variables):
+        if not plausible(t, values, reference.values, measurement.variables):
             check_inputs(t, measurement, reference)
-        poses = reference.rest_pose, reference.start_pose, reference.start_direction
-        if poses[0] is not self._checked[0] or poses[1] is not self._checked[1] or poses[2] is not self._checked[2]:
+        checked = self._checked
+        if (reference.rest_pose is not checked[0] or reference.start_pose is not checked[1]
+                or reference.start_direction is not checked[2]):
+            poses = reference.rest_pose, reference.start_pose, reference.start_direction
             check_poses(poses)                   # new objects only: the sampler reuses them between events
             self._checked = poses
-        raised = self._events.intersection(reference.events) if reference.events else None
-        if raised:
-            self._pending = raised
+        events = reference.events
+        if events:
+            raised = self._events.intersection(events)
+            if raised:
+                self._pending = raised
         if not self._started:
             self._started = True
             self._entered = float(t)
@@ -344,10 +349,13 @@ class Supervisor:
             if switch.event is not None:
                 self._pending = self._pending - {switch.event}
             self._memory = self._controllers[self._mode].enter(t, measurement, reference)
-        out = self._controllers[self._mode].command(t, measurement, reference, self._memory)
+        mode = self._mode
+        out = self._commands[mode](t, measurement, reference, self._memory)
         rates, self._wheel_command, angles, speeds, twist_rate, torques, saturation = self._actuator.apply(
             values, out, self._wheel_command)
         vectors = out.__dict__                   # the output's floats (ControlOutput, hybrid.records)
         error = as_floats(vectors[_ERROR])
-        return Command(t, self._mode, out.nu, vectors[_ZETA], rates, angles, speeds, twist_rate, torques, error,
-                       self._v(error), out.singular, switch, tuple(saturation) if saturation else ())
+        form = self._lyapunov[mode]              # x^T P x; a kind without a certificate has no V
+        return Command(t, mode, out.nu, vectors[_ZETA], rates, angles, speeds, twist_rate, torques, error,
+                       0.0 if form is None else form(error), out.singular, switch,
+                       tuple(saturation) if saturation else ())
