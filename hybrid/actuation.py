@@ -119,6 +119,7 @@ class Actuator:
         self._reach = max(math.hypot(x, y) for x, y in zip(robot.xs, robot.ys))
         # per wheel: (index, index of its angle in the measured values, x, y)
         self._wheels = tuple((i, 3 + i, x, y) for i, (x, y) in enumerate(zip(robot.xs, robot.ys)))
+        self._count = len(self._wheels)
         rate_step = self._top * dt
         self._rate_step = rate_step
         self._bound = self._angle_step if self._angle_step < rate_step else rate_step
@@ -155,7 +156,6 @@ class Actuator:
         dt = self.dt
         vectors = out.__dict__                   # the output's floats (ControlOutput, hybrid.records)
         ax, ay, aw = as_floats(vectors[_TWIST_RATE])
-        wanted = as_floats(vectors[_STEERING_RATES])
         vx, vy, w = values[7], values[8], values[9]
         saturation = []
         top_speed = self._top_speed
@@ -173,7 +173,8 @@ class Actuator:
         nx, ny, nw = vx + dt * ax, vy + dt * ay, w + dt * aw
         top, bound = self._top, self._bound
         follow = out.follow_twist
-        rates, command, speeds = [], [], []
+        wanted = None                                               # the controller's rates, read if needed
+        rates, command, speeds = [0.0] * self._count, [0.0] * self._count, [0.0] * self._count
         limited = None
         for i, k, x, y in self._wheels:
             ux, uy = nx - nw * y, ny + nw * x
@@ -187,6 +188,8 @@ class Actuator:
                 rate = change / dt
                 target = b + change
             else:
+                if wanted is None:
+                    wanted = as_floats(vectors[_STEERING_RATES])
                 rate = wanted[i]
                 target = None
             if rate > top:
@@ -197,24 +200,19 @@ class Actuator:
                 demand = None                                       # within the limit
             if target is None:
                 target = last + rate * dt
-            rates.append(rate)
+            rates[i] = rate
             step = (target - last) % _TWO_PI                         # wrap_pi, inlined
             if step > _PI:
                 step -= _TWO_PI
-            if step > bound:
-                angle = last + bound
-            elif step < -bound:
-                angle = last - bound
+            if step > bound or step < -bound:                       # a limit binds the step
+                angle = last + bound if step > bound else last - bound
+                limited = (limited or []) + [(i, 0.0 if demand is None else demand, step)]
             else:
                 angle = last + step
                 if demand is not None:
                     limited = (limited or []) + [(i, demand, step)]
-                command.append(angle)
-                speeds.append(_cos(angle) * ux + _sin(angle) * uy)
-                continue
-            limited = (limited or []) + [(i, 0.0 if demand is None else demand, step)]
-            command.append(angle)
-            speeds.append(_cos(angle) * ux + _sin(angle) * uy)
+            command[i] = angle
+            speeds[i] = _cos(angle) * ux + _sin(angle) * uy
         if limited:
             saturation += self._steering_saturation(limited)
         torques = None
