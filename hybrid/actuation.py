@@ -161,16 +161,16 @@ class Actuator:
         top_speed = self._top_speed
         sq = vx * vx + vy * vy + w * w
         along = ax * vx + ay * vy + aw * w
+        nx, ny, nw = vx + dt * ax, vy + dt * ay, w + dt * aw      # the twist at the end of the hold
         if sq > 0.0 and along > 0.0 and top_speed < _INF:
-            nx, ny, nw = vx + dt * ax, vy + dt * ay, w + dt * aw
             # |u_i| <= |v| + |omega| |p_i|: only a robot near the limit needs the wheels' speeds
             if (_hypot(nx, ny) + abs(nw) * self._reach) * (1.0 + 1e-12) > top_speed:
                 demanded = [_hypot(nx - nw * y, ny + nw * x) for _, _, x, y in self._wheels]
                 if max(demanded) > top_speed:
                     ax, ay, aw = ax - along / sq * vx, ay - along / sq * vy, aw - along / sq * w
+                    nx, ny, nw = vx + dt * ax, vy + dt * ay, w + dt * aw
                     saturation += [Saturation("wheel_speed", i, v, top_speed) for i, v in enumerate(demanded)
                                    if _beyond(v, top_speed)]
-        nx, ny, nw = vx + dt * ax, vy + dt * ay, w + dt * aw
         top, bound = self._top, self._bound
         follow = out.follow_twist
         wanted = None                                               # the controller's rates, read if needed

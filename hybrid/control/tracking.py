@@ -106,16 +106,17 @@ k = g2 * eta * eta
 r0, r1, r2 = c * fx + s * fy + k * g1, -s * fx + c * fy - k * g0, ft
 a0, a1, a2 = n00 * eta, n10 * eta, n20 * eta
 b0, b1, b2 = n01 * eta, n11 * eta, n21 * eta
-minor = a1 * b2 - a2 * b1
-det = g0 * minor - a0 * (g1 * b2 - g2 * b1) + b0 * (g1 * a2 - g2 * a1)
+minor, gb, ga = a1 * b2 - a2 * b1, g1 * b2 - g2 * b1, g1 * a2 - g2 * a1
+det = g0 * minor - a0 * gb + b0 * ga
 scale = sqrt(norm2) * hypot(a0, a1, a2) * hypot(b0, b1, b2)
 singular = not scale > 0.0 or abs(det) <= MIN_HADAMARD * scale
 if singular:
     nu, z1, z2 = regularized(((g0, a0, b0), (g1, a1, b1), (g2, a2, b2)), (r0, r1, r2))
 else:
-    nu = (r0 * minor - a0 * (r1 * b2 - r2 * b1) + b0 * (r1 * a2 - r2 * a1)) / det
-    z1 = (g0 * (r1 * b2 - r2 * b1) - r0 * (g1 * b2 - g2 * b1) + b0 * (g1 * r2 - g2 * r1)) / det
-    z2 = (g0 * (a1 * r2 - a2 * r1) - a0 * (g1 * r2 - g2 * r1) + r0 * (g1 * a2 - g2 * a1)) / det
+    rb, gr = r1 * b2 - r2 * b1, g1 * r2 - g2 * r1
+    nu = (r0 * minor - a0 * rb + b0 * (r1 * a2 - r2 * a1)) / det
+    z1 = (g0 * rb - r0 * gb + b0 * gr) / det
+    z2 = (g0 * (a1 * r2 - a2 * r1) - a0 * gr + r0 * ga) / det
 t0, t1, t2 = g0 * nu + a0 * z1 + b0 * z2, g1 * nu + a1 * z1 + b1 * z2, g2 * nu + a2 * z1 + b2 * z2
 """
 
