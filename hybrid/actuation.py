@@ -21,6 +21,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from functools import partial
 
 from hybrid.plant.servo import SteeringServo
 from hybrid.records import storage_name
@@ -144,8 +145,9 @@ class Actuator:
             Wheel-angle commands for the end of the hold (the next tick's ``previous``).
         angles : list of 4 floats
             The angle commands sent: ``command``, or with a lagged servo its lead.
-        speeds : list of 4 floats
-            Signed rolling speeds at the end of the hold (m/s).
+        speeds : callable
+            ``speeds()``: the signed rolling speeds at the end of the hold (m/s, :meth:`rolling_speeds`),
+            left to the reader (no one on the tick path reads them).
         twist_rate : tuple of 3 floats
             The twist rate after the wheel-speed limit.
         torques : list of 4 floats or None
@@ -174,7 +176,7 @@ class Actuator:
         top, bound = self._top, self._bound
         follow = out.follow_twist
         wanted = None                                               # the controller's rates, read if needed
-        rates, command, speeds = [0.0] * self._count, [0.0] * self._count, [0.0] * self._count
+        rates, command = [0.0] * self._count, [0.0] * self._count
         limited = None
         for i, k, x, y in self._wheels:
             ux, uy = nx - nw * y, ny + nw * x
@@ -212,14 +214,20 @@ class Actuator:
                 if demand is not None:
                     limited = (limited or []) + [(i, demand, step)]
             command[i] = angle
-            speeds[i] = _cos(angle) * ux + _sin(angle) * uy
         if limited:
             saturation += self._steering_saturation(limited)
         torques = None
         if self.torques:
             torques = self._drive_torques(values, out, rates, (ax, ay, aw), saturation)
         angles = command if self._lead is None else self._servo.lead(values[3:7], command, self._lead)
-        return rates, command, angles, speeds, (ax, ay, aw), torques, saturation
+        return rates, command, angles, partial(self.rolling_speeds, command, nx, ny, nw), (ax, ay, aw), torques, \
+            saturation
+
+    def rolling_speeds(self, command, vx: float, vy: float, w: float) -> list[float]:
+        """The signed rolling speeds (m/s) of the wheels at the angle commands ``command`` under the
+        body twist ``(vx, vy, w)`` (that of the end of the hold)."""
+        return [_cos(angle) * (vx - w * y) + _sin(angle) * (vy + w * x)
+                for angle, (_, _, x, y) in zip(command, self._wheels)]
 
     def _steering_saturation(self, limited) -> list[Saturation]:
         """The steering-rate and angle-step reports of the wheels ``(wheel, demand, step)`` whose command

@@ -20,7 +20,7 @@ from dataclasses import FrozenInstanceError
 
 import numpy as np
 
-__all__ = ["FrozenRecord", "FloatVector", "floats_of", "storage_name"]
+__all__ = ["FrozenRecord", "FloatVector", "DeferredVector", "floats_of", "storage_name"]
 
 
 
@@ -48,6 +48,22 @@ class FloatVector:
         value = None if raw is None else np.asarray(raw, dtype=float)
         obj.__dict__[self.name] = value
         return value
+
+
+class DeferredVector(FloatVector):
+    """A vector field a record may also be given as a function of no arguments, which the record's
+    ``__init__`` stores under ``storage_name(field) + "_of"``: called on the first read (values the
+    tick path computes for readers outside it)."""
+
+    __slots__ = ()
+
+    def __get__(self, obj, owner=None):
+        if obj is None:
+            return self
+        d = obj.__dict__
+        if self.key not in d:
+            d[self.key] = d.pop(self.key + "_of")()
+        return FloatVector.__get__(self, obj, owner)
 
 
 class FrozenRecord:

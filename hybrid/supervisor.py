@@ -56,7 +56,7 @@ from hybrid.control.law import quadratic_form
 from hybrid.control.measurement import Measurement, ReferenceSample, measure
 from hybrid.inputs import check_inputs, check_poses, plausible
 from hybrid.plant.models import Actuation
-from hybrid.records import FloatVector, FrozenRecord, floats_of, storage_name
+from hybrid.records import DeferredVector, FloatVector, FrozenRecord, floats_of, storage_name
 from hybrid.robot.kinematics import as_floats
 from hybrid.robot.model import Robot
 from hybrid.settings import settings_of
@@ -118,7 +118,9 @@ class Command(FrozenRecord):
         (the supervisor's ``steering_lag`` > 0) the servo commands that bring the lagged
         servo there.
     wheel_speeds : ndarray, shape (4,)
-        Commanded signed rolling speeds at the end of the period (m/s).
+        Commanded signed rolling speeds at the end of the period (m/s); may be given as a function
+        of no arguments, called when first read (the supervisor does: no one on the tick path
+        reads them).
     twist_rate : ndarray, shape (3,)
         Commanded body-frame twist derivative.
     torques : ndarray or None
@@ -148,7 +150,7 @@ class Command(FrozenRecord):
     zeta = FloatVector()
     steering_rates = FloatVector()
     wheel_angles = FloatVector()
-    wheel_speeds = FloatVector()
+    wheel_speeds = DeferredVector()
     twist_rate = FloatVector()
     torques = FloatVector()
     error = FloatVector()
@@ -159,7 +161,8 @@ class Command(FrozenRecord):
         d = self.__dict__                      # one store per field: cheaper than building a dict (every tick)
         d["time"], d["mode"], d["nu"], d["lyapunov"], d["singular"] = time, mode, nu, lyapunov, singular
         d["switch"], d["saturation"], d["_zeta"], d["_steering_rates"] = switch, saturation, zeta, steering_rates
-        d["_wheel_angles"], d["_wheel_speeds"], d["_twist_rate"] = wheel_angles, wheel_speeds, twist_rate
+        d["_wheel_angles"], d["_twist_rate"] = wheel_angles, twist_rate
+        d["_wheel_speeds_of" if callable(wheel_speeds) else "_wheel_speeds"] = wheel_speeds
         d["_torques"], d["_error"] = torques, error
 
     @cached_property
