@@ -36,11 +36,12 @@ the reference's first motion after that start.
 from __future__ import annotations
 
 import math
+from functools import cached_property
 
 import numpy as np
 
 from hybrid.control.holonomic import HolonomicLaw
-from hybrid.control.law import ControlOutput, axis_positions, error_values, field_velocity, gain_times
+from hybrid.control.law import ControlOutput, axis_positions, error_values, field_velocity, linear_map
 from hybrid.control.mode_reference import (
     ModeReference,
     RestSettings,
@@ -76,10 +77,15 @@ class _RestController(HolonomicLaw):
         v = measurement.values
         return error_values(_XYT, v[0:3], field_velocity(v), ref[0:3], ref[3:6])
 
+    @cached_property
+    def _gain_map(self):
+        """``x -> K x`` of the design (:func:`hybrid.control.law.linear_map`: the sums of ``gain_times``)."""
+        return linear_map(self.gain)
+
     def track(self, measurement, ref, x) -> ControlOutput:
         """``a = xi_ddot_ref + K x`` for the tracked values ``ref`` (9 floats) and the error ``x`` against
         them, realized holonomically."""
-        kx, ky, kt = gain_times(self._gain_rows, x)
+        kx, ky, kt = self._gain_map(x)
         return self.realize(measurement, (ref[6] + kx, ref[7] + ky, ref[8] + kt), x)
 
 
@@ -144,8 +150,9 @@ class StopController(_RestController):
         """Track into the hold pose; at rest, align the wheels for the next start."""
         ref = memory.values(t, reference.values)
         x = self._error(t, measurement, ref)
-        direction = next_motion_direction(measurement.pose, reference, self.rest.approach_tol)
-        wheels = 0.0 if direction is None else alignment_error(measurement.pose, measurement.beta, direction)
+        v = measurement.values                   # floats: no arrays of the pose and the wheels on the tick path
+        direction = next_motion_direction(v[0:3], reference, self.rest.approach_tol)
+        wheels = 0.0 if direction is None else alignment_error(v[0:3], v[3:7], direction)
         if stop_aligns(measurement.variables["speed"], direction, self.rest,
                        position_error=math.hypot(x[0], x[1]), heading_error=x[2], wheel_error=wheels):
             twist_rate, rates = align_command(measurement.pose, measurement.beta, measurement.twist, direction,
