@@ -22,7 +22,7 @@ import numpy as np
 
 from automata.errors import SpecError
 from hybrid.records import FloatVector, FrozenRecord
-from hybrid.robot.kinematics import as_floats, compile_function
+from hybrid.robot.kinematics import as_floats, compile_function, float_literal
 from hybrid.robot.settings import is_finite_number
 
 __all__ = ["ControlOutput", "AXIS_INDEX", "error_state", "error_values", "error_code", "axis_positions",
@@ -33,6 +33,7 @@ __all__ = ["ControlOutput", "AXIS_INDEX", "error_state", "error_values", "error_
 AXIS_INDEX = {"x": 0, "y": 1, "theta": 2}
 _THETA = AXIS_INDEX["theta"]
 _XY, _XYT = (0, 1), (0, 1, 2)
+_PI, _TWO_PI = float_literal(math.pi), float_literal(2.0 * math.pi)     # exact, in generated code
 
 
 class ControlOutput(FrozenRecord):
@@ -123,7 +124,7 @@ def axis_positions(axes) -> tuple[int, ...]:
 def error_code(index, pose, velocity, ref_pose, ref_velocity) -> str:
     """Statements that set ``e0, e1, ...`` to the error state ``x = [xi_ref - xi; xi_dot_ref - xi_dot]``
     on the axes at positions ``index`` (:func:`axis_positions`; the heading error wrapped to (−π, π]
-    as :func:`hybrid.control.measurement.wrap_pi` does, ``PI`` and ``TWO_PI`` in scope).
+    as :func:`hybrid.control.measurement.wrap_pi` does).
 
     ``pose``, ``velocity``, ``ref_pose``, ``ref_velocity``: the source expressions of the three
     components of each (``["v[0]", "v[1]", "v[2]"]``). The one statement of the error, compiled
@@ -132,7 +133,8 @@ def error_code(index, pose, velocity, ref_pose, ref_velocity) -> str:
     lines = []
     for k, i in enumerate(index):
         if i == _THETA:
-            lines += [f"e{k} = ({ref_pose[i]} - {pose[i]}) % TWO_PI", f"e{k} = e{k} - TWO_PI if e{k} > PI else e{k}"]
+            lines += [f"e{k} = ({ref_pose[i]} - {pose[i]}) % {_TWO_PI}",
+                      f"e{k} = e{k} - {_TWO_PI} if e{k} > {_PI} else e{k}"]
         else:
             lines.append(f"e{k} = {ref_pose[i]} - {pose[i]}")
     lines += [f"e{len(index) + k} = {ref_velocity[i]} - {velocity[i]}" for k, i in enumerate(index)]
@@ -155,7 +157,7 @@ def _error_function(index):
     return compile_function("error", "pose, velocity, ref_pose, ref_velocity", _error_body(index), _NAMES)
 
 
-_NAMES = {"PI": math.pi, "TWO_PI": 2.0 * math.pi, "XY": _XY, "XYT": _XYT, "error_function": _error_function}
+_NAMES = {"XY": _XY, "XYT": _XYT, "error_function": _error_function}
 
 error_values = compile_function(
     "error_values", "index, pose, velocity, ref_pose, ref_velocity",
@@ -185,16 +187,13 @@ def gain_times(rows, x) -> list[float]:
     return [sum(map(mul, row, x)) for row in rows]
 
 
-def linear_code(gain, inputs, outputs, prefix: str) -> tuple[str, dict[str, float]]:
+def linear_code(gain, inputs, outputs) -> str:
     """Statements that set the names ``outputs`` to ``K x`` for the inputs ``x`` named ``inputs``, each
-    entry summed left to right as in :func:`gain_times`, and the names ``<prefix><row>_<column>`` they
-    read, bound to the entries of ``K``: the one statement of the products, compiled into
-    :func:`linear_map` and into the tracking law (:func:`hybrid.control.tracking.pair_law`)."""
-    rows = gain_rows(gain)
-    names = {f"{prefix}{r}_{c}": value for r, row in enumerate(rows) for c, value in enumerate(row)}
-    code = "".join(f"{out} = " + " + ".join(f"{prefix}{r}_{c} * {x}" for c, x in enumerate(inputs)) + "\n"
-                   for r, out in enumerate(outputs))
-    return code, names
+    entry summed left to right as in :func:`gain_times`, the entries of ``K`` exact constants: the one
+    statement of the products, compiled into :func:`linear_map` and into the tracking law
+    (:func:`hybrid.control.tracking.pair_law`)."""
+    return "".join(f"{out} = " + " + ".join(f"{float_literal(k)} * {x}" for k, x in zip(row, inputs)) + "\n"
+                   for row, out in zip(gain_rows(gain), outputs))
 
 
 def linear_map(gain):
@@ -203,10 +202,9 @@ def linear_map(gain):
     q1, q2)."""
     shape = np.shape(gain)
     inputs, outputs = [f"x{c}" for c in range(shape[1])], [f"k{r}" for r in range(shape[0])]
-    code, names = linear_code(gain, inputs, outputs, "K")
     unpack = ", ".join(inputs) + (",", "")[len(inputs) > 1]
-    return compile_function("apply", "x", f"{unpack} = x\n{code}return [{', '.join(outputs)}]", names,
-                            "``K x`` (:func:`linear_map`).")
+    return compile_function("apply", "x", f"{unpack} = x\n{linear_code(gain, inputs, outputs)}"
+                            f"return [{', '.join(outputs)}]", {}, "``K x`` (:func:`linear_map`).")
 
 
 def quadratic_form(matrix):

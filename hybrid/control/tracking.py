@@ -28,7 +28,7 @@ inverse (flagged ``singular``) rather than producing NaN.
 from __future__ import annotations
 
 from functools import cached_property
-from math import hypot, pi, sqrt
+from math import hypot, sqrt
 
 import numpy as np
 
@@ -141,9 +141,9 @@ def pair_law(robot, pair, gain):
     xs, ys = tuple(map(float, robot.xs)), tuple(map(float, robot.ys))
     values, reference = [f"values[{k}]" for k in range(3)], [f"reference[{k}]" for k in range(9)]
     error = error_code(_AXES, values, ["v0", "v1", "w"], reference[0:3], reference[3:6])
-    products, constants = linear_code(gain, [f"e{k}" for k in range(6)], ["kx", "ky", "kt"], "K")
+    products = linear_code(gain, [f"e{k}" for k in range(6)], ["kx", "ky", "kt"])
     body = [f"b1, b2 = values[{3 + i}], values[{3 + j}]",
-            f"x1, y1, x2, y2 = {xs[i]!r}, {ys[i]!r}, {xs[j]!r}, {ys[j]!r}",
+            "x1, y1, x2, y2 = " + ", ".join(map(kin.float_literal, (xs[i], ys[i], xs[j], ys[j]))),
             kin.SIGMA_CODE, kin.SIGMA_DERIVATIVE_CODE, _DRIVE_CODE, error, products, _LAW_CODE,
             "om, ax, ay, aw = w, t0, t1, t2"]
     rates = []
@@ -151,12 +151,12 @@ def pair_law(robot, pair, gain):
         if k in (i, j):
             rates.append("z1" if k == i else "z2")
         else:
-            body += [f"x, y = {x!r}, {y!r}", kin.WHEEL_RATE_CODE, f"rate{k} = rate"]
+            body += [f"x, y = {kin.float_literal(x)}, {kin.float_literal(y)}", kin.WHEEL_RATE_CODE, f"rate{k} = rate"]
             rates.append(f"rate{k}")
     body.append(f"return ControlOutput((t0, t1, t2), [{', '.join(rates)}], [e0, e1, e2, e3, e4, e5], nu, (z1, z2), "
                 f"singular, True, {pair!r}, eta)")
-    namespace = {**kin.FORMULA_NAMES, **constants, "sqrt": sqrt, "hypot": hypot, "PI": pi, "TWO_PI": 2.0 * pi,
-                 "MIN_HADAMARD": MIN_HADAMARD, "regularized": _regularized, "ControlOutput": ControlOutput}
+    namespace = {**kin.FORMULA_NAMES, "sqrt": sqrt, "hypot": hypot, "MIN_HADAMARD": MIN_HADAMARD,
+                 "regularized": _regularized, "ControlOutput": ControlOutput}
     return kin.compile_function("law", "values, reference", "\n".join(line.rstrip("\n") for line in body),
                                 namespace, "The tracking law of one control pair (:func:`pair_law`).")
 

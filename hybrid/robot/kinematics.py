@@ -32,6 +32,7 @@ __all__ = [
     "SIGMA_DERIVATIVE_CODE",
     "WHEEL_RATE_CODE",
     "compile_function",
+    "float_literal",
     "FORMULA_NAMES",
     "alpha_v",
     "delta",
@@ -152,6 +153,16 @@ def compile_function(name: str, parameters: str, body: str, namespace: dict, doc
     function = scope[name]
     function.__doc__ = doc
     return function
+
+
+def float_literal(value: float) -> str:
+    """Python source of the float ``value`` exactly (``repr`` round-trips; parenthesized when negative,
+    ``float('inf')`` and the like when not finite): a constant bound into :func:`compile_function` code."""
+    value = float(value)
+    if not math.isfinite(value):
+        return f"float({str(value)!r})"
+    text = repr(value)
+    return f"({text})" if text.startswith("-") else text
 
 
 #: The names the formula statements read besides their inputs (a namespace for :func:`compile_function`).
