@@ -280,17 +280,15 @@ class Supervisor:
         """The measurement of a plant state (see :func:`hybrid.control.measurement.measure`)."""
         return measure(state, reference, self.robot)
 
-    def _select(self, t: float, measurement: Measurement, reference: ReferenceSample) -> SwitchEvent | None:
-        dwell, outgoing, first = self._outgoing[self._mode]
-        if t - self._entered < dwell:
-            return None
-        valuation, pending = measurement.variables, self._pending
-        k = first(valuation, pending)
+    def _switch(self, t: float, k: int, measurement: Measurement, reference: ReferenceSample) -> SwitchEvent | None:
+        """The switch of this tick: the ``k``-th transition out of the active mode (none if ``k < 0``), the
+        transitions tried recorded in :attr:`decisions` when it is a list."""
+        outgoing, pending = self._outgoing[self._mode][1], self._pending
         if self.decisions is not None:           # tried: those up to the one taken whose event is pending
             tried = tuple(tr for tr in (outgoing if k < 0 else outgoing[:k + 1])
                           if tr.event is None or tr.event in pending)
             if tried:
-                self.decisions.append((float(t), tried, valuation))
+                self.decisions.append((float(t), tried, measurement.variables))
         if k < 0:
             return None
         tr = outgoing[k]
@@ -345,7 +343,12 @@ class Supervisor:
             self._entered = float(t)
             self._memory = self._controllers[self._mode].enter(t, measurement, reference, initial=True)
             self._wheel_command = list(values[3:7])
-        switch = self._select(t, measurement, reference)
+        switch = None
+        dwell, _, first = self._outgoing[self._mode]
+        if t - self._entered >= dwell:           # the transitions out of the mode: one call
+            k = first(measurement.variables, self._pending)
+            if k >= 0 or self.decisions is not None:
+                switch = self._switch(t, k, measurement, reference)
         if switch is not None:
             self._switches.append(switch)
             self._mode, self._entered = switch.target, float(t)
