@@ -121,6 +121,7 @@ class Actuator:
         # per wheel: (index, index of its angle in the measured values, x, y)
         self._wheels = tuple((i, 3 + i, x, y) for i, (x, y) in enumerate(zip(robot.xs, robot.ys)))
         self._count = len(self._wheels)
+        self._speeds = self.rolling_speeds          # bound once: handed over (deferred) every tick
         rate_step = self._top * dt
         self._rate_step = rate_step
         self._bound = self._angle_step if self._angle_step < rate_step else rate_step
@@ -220,7 +221,7 @@ class Actuator:
         if self.torques:
             torques = self._drive_torques(values, out, rates, (ax, ay, aw), saturation)
         angles = command if self._lead is None else self._servo.lead(values[3:7], command, self._lead)
-        return rates, command, angles, partial(self.rolling_speeds, command, nx, ny, nw), (ax, ay, aw), torques, \
+        return rates, command, angles, partial(self._speeds, command, nx, ny, nw), (ax, ay, aw), torques, \
             saturation
 
     def rolling_speeds(self, command, vx: float, vy: float, w: float) -> list[float]:

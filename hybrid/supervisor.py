@@ -158,12 +158,21 @@ class Command(FrozenRecord):
     def __init__(self, time: float, mode: str, nu: float, zeta, steering_rates, wheel_angles, wheel_speeds,
                  twist_rate, torques, error, lyapunov: float, singular: bool, switch: SwitchEvent | None,
                  saturation: tuple[Saturation, ...] = ()) -> None:
-        d = self.__dict__                      # one store per field: cheaper than building a dict (every tick)
-        d["time"], d["mode"], d["nu"], d["lyapunov"], d["singular"] = time, mode, nu, lyapunov, singular
-        d["switch"], d["saturation"], d["_zeta"], d["_steering_rates"] = switch, saturation, zeta, steering_rates
-        d["_wheel_angles"], d["_twist_rate"] = wheel_angles, twist_rate
+        d = self.__dict__              # one statement per field: no dict and no tuples built (every tick)
+        d["time"] = time
+        d["mode"] = mode
+        d["nu"] = nu
+        d["lyapunov"] = lyapunov
+        d["singular"] = singular
+        d["switch"] = switch
+        d["saturation"] = saturation
+        d["_zeta"] = zeta
+        d["_steering_rates"] = steering_rates
+        d["_wheel_angles"] = wheel_angles
         d["_wheel_speeds_of" if callable(wheel_speeds) else "_wheel_speeds"] = wheel_speeds
-        d["_torques"], d["_error"] = torques, error
+        d["_twist_rate"] = twist_rate
+        d["_torques"] = torques
+        d["_error"] = error
 
     @cached_property
     def actuation(self) -> Actuation:

@@ -81,9 +81,16 @@ class ControlOutput(FrozenRecord):
     def __init__(self, twist_rate, steering_rates, error, nu: float = 0.0, zeta=(0.0, 0.0),
                  singular: bool = False, follow_twist: bool = True, pair: tuple[int, int] | None = None,
                  eta: float = 0.0) -> None:
-        d = self.__dict__                      # one store per field: cheaper than building a dict (every tick)
-        d["_twist_rate"], d["_steering_rates"], d["_error"], d["_zeta"] = twist_rate, steering_rates, error, zeta
-        d["nu"], d["singular"], d["follow_twist"], d["pair"], d["eta"] = nu, singular, follow_twist, pair, eta
+        d = self.__dict__              # one statement per field: no dict and no tuples built (every tick)
+        d["_twist_rate"] = twist_rate
+        d["_steering_rates"] = steering_rates
+        d["_error"] = error
+        d["_zeta"] = zeta
+        d["nu"] = nu
+        d["singular"] = singular
+        d["follow_twist"] = follow_twist
+        d["pair"] = pair
+        d["eta"] = eta
 
 
 def field_to_body(theta: float, vector) -> np.ndarray:
