@@ -25,7 +25,7 @@ from functools import partial
 
 from hybrid.plant.servo import SteeringServo
 from hybrid.records import storage_name
-from hybrid.robot.kinematics import as_floats
+from hybrid.robot.kinematics import as_floats, compile_function, float_literal
 from hybrid.robot.model import Robot
 
 __all__ = ["Actuator", "Saturation", "ACTUATORS", "SATURATION_TOL"]
@@ -44,6 +44,78 @@ _INF = math.inf
 _PI, _HALF_PI, _TWO_PI = math.pi, 0.5 * math.pi, 2.0 * math.pi
 _TWIST_RATE, _STEERING_RATES, _ZETA = (storage_name(f) for f in ("twist_rate", "steering_rates", "zeta"))
 _atan2, _cos, _sin, _hypot = math.atan2, math.cos, math.sin, math.hypot      # the tick's calls
+
+#: Steps 3 and 4 for one wheel (``{i}``, its angle at ``values[{k}]``, at ``({x}, {y})``) under the
+#: end-of-hold twist ``(nx, ny, nw)``: its steering rate ``rate{i}`` and angle command ``angle{i}`` after the
+#: steering-rate and angle-step limits, a bound wheel appended to ``limited`` as ``(wheel, demand, step)``.
+#: Compiled, unrolled over the robot's wheels, into :meth:`Actuator.apply`.
+_WHEEL_CODE = """\
+ux, uy = nx - nw * {y}, ny + nw * {x}
+last = previous[{i}]
+if follow and ux * ux + uy * uy > TANGENT_SQ:
+    # where the wheel must point at the end of the hold: along its velocity then
+    b = values[{k}]
+    change = (atan2(uy, ux) - b) % PI                   # wrap_half_pi, inlined
+    if change > HALF_PI:
+        change -= PI
+    rate = change / DT
+    target = b + change
+else:
+    if wanted is None:
+        wanted = as_floats(vectors[STEERING_RATES])        # the controller's rates, read if needed
+    rate = wanted[{i}]
+    target = None
+if rate > TOP:
+    demand, rate = rate, TOP
+elif rate < -TOP:
+    demand, rate = -rate, -TOP
+else:
+    demand = None                                       # within the limit
+if target is None:
+    target = last + rate * DT
+step = (target - last) % TWO_PI                         # wrap_pi, inlined
+if step > PI:
+    step -= TWO_PI
+if step > BOUND or step < -BOUND:                       # a limit binds the step
+    angle = last + BOUND if step > BOUND else last - BOUND
+    limited = (limited or []) + [({i}, 0.0 if demand is None else demand, step)]
+else:
+    angle = last + step
+    if demand is not None:
+        limited = (limited or []) + [({i}, demand, step)]
+rate{i}, angle{i} = rate, angle
+"""
+#: :meth:`Actuator.apply` before the wheels: the twist rate (``ax, ay, aw``) after the wheel-speed limit
+#: and the twist at the end of the hold.
+_TWIST_CODE = """\
+vectors = out.__dict__                                  # the output's floats (ControlOutput, hybrid.records)
+ax, ay, aw = as_floats(vectors[TWIST_RATE])
+vx, vy, w = values[7], values[8], values[9]
+saturation = []
+sq = vx * vx + vy * vy + w * w
+along = ax * vx + ay * vy + aw * w
+nx, ny, nw = vx + DT * ax, vy + DT * ay, w + DT * aw      # the twist at the end of the hold
+if sq > 0.0 and along > 0.0 and TOP_SPEED < INF:
+    # |u_i| <= |v| + |omega| |p_i|: only a robot near the limit needs the wheels' speeds
+    if (hypot(nx, ny) + abs(nw) * REACH) * (1.0 + 1e-12) > TOP_SPEED:
+        demanded = [hypot(nx - nw * y, ny + nw * x) for x, y in POSITIONS]
+        if max(demanded) > TOP_SPEED:
+            ax, ay, aw = ax - along / sq * vx, ay - along / sq * vy, aw - along / sq * w
+            nx, ny, nw = vx + DT * ax, vy + DT * ay, w + DT * aw
+            saturation += [Saturation("wheel_speed", i, v, TOP_SPEED) for i, v in enumerate(demanded)
+                           if beyond(v, TOP_SPEED)]
+follow = out.follow_twist
+wanted = limited = None
+"""
+#: :meth:`Actuator.apply` after the wheels (``{rates}``, ``{angles}``: the lists of their names).
+_COMMAND_CODE = """\
+rates, command = [{rates}], [{angles}]
+if limited:
+    saturation += steering_saturation(limited)
+torques = drive_torques(values, out, rates, (ax, ay, aw), saturation) if TORQUES else None
+angles = command if LEAD is None else SERVO.lead(values[3:7], command, LEAD)
+return rates, command, angles, partial(speeds, command, nx, ny, nw), (ax, ay, aw), torques, saturation
+"""
 
 
 @dataclass(frozen=True)
@@ -94,6 +166,38 @@ def _beyond(demanded: float, allowed: float) -> bool:
     return demanded > allowed * (1.0 + SATURATION_TOL)
 
 
+#: The docstring of :meth:`Actuator.apply` (a generated function).
+_APPLY_DOC = """The limited commands of one tick.
+
+Parameters
+----------
+values : sequence of 10 floats
+    The measured state (:attr:`hybrid.control.measurement.Measurement.values`).
+out : hybrid.control.law.ControlOutput
+    The controller's output.
+previous : list of 4 floats
+    The wheel-angle commands of the previous tick (not led).
+
+Returns
+-------
+rates : list of 4 floats
+    Steering rates after the limits (rad/s).
+command : list of 4 floats
+    Wheel-angle commands for the end of the hold (the next tick's ``previous``).
+angles : list of 4 floats
+    The angle commands sent: ``command``, or with a lagged servo its lead.
+speeds : callable
+    ``speeds()``: the signed rolling speeds at the end of the hold (m/s, :meth:`rolling_speeds`),
+    left to the reader (no one on the tick path reads them).
+twist_rate : tuple of 3 floats
+    The twist rate after the wheel-speed limit.
+torques : list of 4 floats or None
+    Drive torques (N m) when computed.
+saturation : list of Saturation
+    The limits that acted, in the order of :data:`ACTUATORS` and by wheel.
+"""
+
+
 class Actuator:
     """The actuator limits of a robot, applied to a controller's output once per control period.
 
@@ -107,6 +211,13 @@ class Actuator:
         Also compute drive torques (for the torque-level plant).
     steering_lag : float
         Time constant (s) of the steering servo the wheel-angle commands lead for; 0: no lead.
+
+    Attributes
+    ----------
+    apply : callable
+        ``apply(values, out, previous)``: the limited commands of one tick (its docstring says what
+        it returns), one function generated for this robot and these limits (:data:`_WHEEL_CODE`
+        unrolled over the wheels).
     """
 
     def __init__(self, robot: Robot, dt: float, *, torques: bool = False, steering_lag: float = 0.0) -> None:
@@ -120,109 +231,30 @@ class Actuator:
         self._reach = max(math.hypot(x, y) for x, y in zip(robot.xs, robot.ys))
         # per wheel: (index, index of its angle in the measured values, x, y)
         self._wheels = tuple((i, 3 + i, x, y) for i, (x, y) in enumerate(zip(robot.xs, robot.ys)))
-        self._count = len(self._wheels)
-        self._speeds = self.rolling_speeds          # bound once: handed over (deferred) every tick
         rate_step = self._top * dt
         self._rate_step = rate_step
         self._bound = self._angle_step if self._angle_step < rate_step else rate_step
+        self.apply = self._generated_apply()
 
-    def apply(self, values, out, previous: list[float]):
-        """The limited commands of one tick.
-
-        Parameters
-        ----------
-        values : sequence of 10 floats
-            The measured state (:attr:`hybrid.control.measurement.Measurement.values`).
-        out : hybrid.control.law.ControlOutput
-            The controller's output.
-        previous : list of 4 floats
-            The wheel-angle commands of the previous tick (not led).
-
-        Returns
-        -------
-        rates : list of 4 floats
-            Steering rates after the limits (rad/s).
-        command : list of 4 floats
-            Wheel-angle commands for the end of the hold (the next tick's ``previous``).
-        angles : list of 4 floats
-            The angle commands sent: ``command``, or with a lagged servo its lead.
-        speeds : callable
-            ``speeds()``: the signed rolling speeds at the end of the hold (m/s, :meth:`rolling_speeds`),
-            left to the reader (no one on the tick path reads them).
-        twist_rate : tuple of 3 floats
-            The twist rate after the wheel-speed limit.
-        torques : list of 4 floats or None
-            Drive torques (N m) when computed.
-        saturation : list of Saturation
-            The limits that acted, in the order of :data:`ACTUATORS` and by wheel.
-        """
-        dt = self.dt
-        vectors = out.__dict__                   # the output's floats (ControlOutput, hybrid.records)
-        ax, ay, aw = as_floats(vectors[_TWIST_RATE])
-        vx, vy, w = values[7], values[8], values[9]
-        saturation = []
-        top_speed = self._top_speed
-        sq = vx * vx + vy * vy + w * w
-        along = ax * vx + ay * vy + aw * w
-        nx, ny, nw = vx + dt * ax, vy + dt * ay, w + dt * aw      # the twist at the end of the hold
-        if sq > 0.0 and along > 0.0 and top_speed < _INF:
-            # |u_i| <= |v| + |omega| |p_i|: only a robot near the limit needs the wheels' speeds
-            if (_hypot(nx, ny) + abs(nw) * self._reach) * (1.0 + 1e-12) > top_speed:
-                demanded = [_hypot(nx - nw * y, ny + nw * x) for _, _, x, y in self._wheels]
-                if max(demanded) > top_speed:
-                    ax, ay, aw = ax - along / sq * vx, ay - along / sq * vy, aw - along / sq * w
-                    nx, ny, nw = vx + dt * ax, vy + dt * ay, w + dt * aw
-                    saturation += [Saturation("wheel_speed", i, v, top_speed) for i, v in enumerate(demanded)
-                                   if _beyond(v, top_speed)]
-        top, bound = self._top, self._bound
-        follow = out.follow_twist
-        wanted = None                                               # the controller's rates, read if needed
-        rates, command = [0.0] * self._count, [0.0] * self._count
-        limited = None
+    def _generated_apply(self):
+        """:meth:`apply` of this robot and these limits: one function, the wheels unrolled, the wheel
+        positions written as exact constants (the tick path)."""
+        body = [_TWIST_CODE]
         for i, k, x, y in self._wheels:
-            ux, uy = nx - nw * y, ny + nw * x
-            last = previous[i]
-            if follow and ux * ux + uy * uy > _TANGENT_SQ:
-                # where the wheel must point at the end of the hold: along its velocity then
-                b = values[k]
-                change = (_atan2(uy, ux) - b) % _PI                   # wrap_half_pi, inlined
-                if change > _HALF_PI:
-                    change -= _PI
-                rate = change / dt
-                target = b + change
-            else:
-                if wanted is None:
-                    wanted = as_floats(vectors[_STEERING_RATES])
-                rate = wanted[i]
-                target = None
-            if rate > top:
-                demand, rate = rate, top
-            elif rate < -top:
-                demand, rate = -rate, -top
-            else:
-                demand = None                                       # within the limit
-            if target is None:
-                target = last + rate * dt
-            rates[i] = rate
-            step = (target - last) % _TWO_PI                         # wrap_pi, inlined
-            if step > _PI:
-                step -= _TWO_PI
-            if step > bound or step < -bound:                       # a limit binds the step
-                angle = last + bound if step > bound else last - bound
-                limited = (limited or []) + [(i, 0.0 if demand is None else demand, step)]
-            else:
-                angle = last + step
-                if demand is not None:
-                    limited = (limited or []) + [(i, demand, step)]
-            command[i] = angle
-        if limited:
-            saturation += self._steering_saturation(limited)
-        torques = None
-        if self.torques:
-            torques = self._drive_torques(values, out, rates, (ax, ay, aw), saturation)
-        angles = command if self._lead is None else self._servo.lead(values[3:7], command, self._lead)
-        return rates, command, angles, partial(self._speeds, command, nx, ny, nw), (ax, ay, aw), torques, \
-            saturation
+            body.append(_WHEEL_CODE.format(i=i, k=k, x=float_literal(x), y=float_literal(y)))
+        indices = range(len(self._wheels))
+        body.append(_COMMAND_CODE.format(rates=", ".join(f"rate{i}" for i in indices),
+                                         angles=", ".join(f"angle{i}" for i in indices)))
+        namespace = {"as_floats": as_floats, "atan2": _atan2, "hypot": _hypot, "partial": partial,
+                     "Saturation": Saturation, "beyond": _beyond, "INF": _INF, "PI": _PI, "HALF_PI": _HALF_PI,
+                     "TWO_PI": _TWO_PI, "TANGENT_SQ": _TANGENT_SQ, "TWIST_RATE": _TWIST_RATE,
+                     "STEERING_RATES": _STEERING_RATES, "DT": self.dt, "TOP": self._top, "BOUND": self._bound,
+                     "TOP_SPEED": self._top_speed, "REACH": self._reach,
+                     "POSITIONS": tuple((x, y) for _, _, x, y in self._wheels), "TORQUES": self.torques,
+                     "SERVO": self._servo, "LEAD": self._lead, "speeds": self.rolling_speeds,
+                     "steering_saturation": self._steering_saturation, "drive_torques": self._drive_torques}
+        return compile_function("apply", "values, out, previous", "".join(body).rstrip("\n"), namespace,
+                                _APPLY_DOC)
 
     def rolling_speeds(self, command, vx: float, vy: float, w: float) -> list[float]:
         """The signed rolling speeds (m/s) of the wheels at the angle commands ``command`` under the
