@@ -22,11 +22,12 @@ import numpy as np
 
 from automata.errors import SpecError
 from hybrid.records import FloatVector, FrozenRecord
-from hybrid.robot.kinematics import as_floats, compile_function, float_literal
+from hybrid.robot.kinematics import FORMULA_NAMES, as_floats, compile_function, float_literal
 from hybrid.robot.settings import is_finite_number
 
 __all__ = ["ControlOutput", "AXIS_INDEX", "error_state", "error_values", "error_code", "axis_positions",
-           "field_velocity", "gain_rows", "gain_times", "linear_code", "linear_map", "quadratic_form",
+           "field_velocity", "FIELD_VELOCITY_CODE", "posture_error", "gain_rows", "gain_times", "linear_code",
+           "linear_map", "quadratic_form",
            "body_to_field", "field_to_body", "common_wheel_angle", "positive_setting"]
 
 #: Position of a design axis in the posture ``xi = (X, Y, theta)``.
@@ -245,12 +246,29 @@ def quadratic_form(matrix):
     return form
 
 
-def field_velocity(values) -> tuple[float, float, float]:
+#: ``xi_dot = R(theta)^T twist`` of the measured state ``values`` (10 floats) as statements: ``theta``,
+#: ``vx``, ``vy``, ``w`` read from it, ``c, s`` the cosine and sine of the heading, and the field velocity
+#: ``(v0, v1, w)`` (``cos``, ``sin`` in scope): compiled into :func:`field_velocity`,
+#: :func:`posture_error` and the tracking law (:func:`hybrid.control.tracking.pair_law`).
+FIELD_VELOCITY_CODE = """\
+theta, vx, vy, w = values[2], values[7], values[8], values[9]
+c, s = cos(theta), sin(theta)
+v0, v1 = c * vx - s * vy, s * vx + c * vy
+"""
+
+field_velocity = compile_function(
+    "field_velocity", "values", FIELD_VELOCITY_CODE + "return (v0, v1, w)", FORMULA_NAMES,
     """``xi_dot = R(theta)^T twist`` of a measured state ``values`` (10 floats,
-    :attr:`hybrid.control.measurement.Measurement.values`)."""
-    theta, vx, vy, w = values[2], values[7], values[8], values[9]
-    c, s = math.cos(theta), math.sin(theta)
-    return (c * vx - s * vy, s * vx + c * vy, w)
+    :attr:`hybrid.control.measurement.Measurement.values`; :data:`FIELD_VELOCITY_CODE`).""")
+
+posture_error = compile_function(
+    "posture_error", "values, ref",
+    FIELD_VELOCITY_CODE + error_code(_XYT, _components("values"), ["v0", "v1", "w"], _components("ref"),
+                                     [f"ref[{i}]" for i in range(3, 6)]) + "return [e0, e1, e2, e3, e4, e5]",
+    FORMULA_NAMES,
+    """The error state on ``(x, y, theta)`` of a measured state ``values`` (10 floats) against tracked
+    values ``ref`` (9 floats: pose, velocity, acceleration): :func:`error_values` of the pose and
+    :func:`field_velocity` in one generated function (the rest controllers' tick).""")
 
 
 def common_wheel_angle(beta) -> float:

@@ -41,7 +41,7 @@ from functools import cached_property
 import numpy as np
 
 from hybrid.control.holonomic import HolonomicLaw
-from hybrid.control.law import ControlOutput, axis_positions, error_values, field_velocity, linear_map
+from hybrid.control.law import ControlOutput, linear_map, posture_error
 from hybrid.control.mode_reference import (
     ModeReference,
     RestSettings,
@@ -55,7 +55,6 @@ from hybrid.control.mode_reference import (
 
 __all__ = ["StartController", "StopController"]
 
-_XYT = axis_positions(("x", "y", "theta"))
 _TRAJECTORY = ModeReference("trajectory")
 
 
@@ -74,8 +73,7 @@ class _RestController(HolonomicLaw):
     @staticmethod
     def _error(t, measurement, ref) -> list[float]:
         """:meth:`error` as a list of floats against the tracked values ``ref`` (the tick path)."""
-        v = measurement.values
-        return error_values(_XYT, v[0:3], field_velocity(v), ref[0:3], ref[3:6])
+        return posture_error(measurement.values, ref)
 
     @cached_property
     def _gain_map(self):

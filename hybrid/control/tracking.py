@@ -33,7 +33,14 @@ from math import hypot, sqrt
 import numpy as np
 
 from automata.errors import SpecError
-from hybrid.control.law import ControlOutput, axis_positions, error_code, error_state, linear_code
+from hybrid.control.law import (
+    FIELD_VELOCITY_CODE,
+    ControlOutput,
+    axis_positions,
+    error_code,
+    error_state,
+    linear_code,
+)
 from hybrid.robot import kinematics as kin
 
 __all__ = ["TrackingController", "tracking_law", "tracking_values", "pair_law"]
@@ -89,16 +96,12 @@ def tracking_values(robot, pair, gain, values, reference) -> ControlOutput:
 
 
 #: The law of :func:`pair_law` in two parts: from Σ = ``(g0, g1, g2)`` (and N,
-#: :data:`hybrid.robot.kinematics.SIGMA_CODE`) and the state ``values`` to ``eta`` and the field velocity
-#: ``(v0, v1, w)``; then, with the error ``e0..e5`` and ``K1 x`` = ``(kx, ky, kt)`` and the reference
-#: ``reference``, to ``nu``, ``z1``, ``z2`` and the twist rate ``t0, t1, t2``.
+#: :data:`hybrid.robot.kinematics.SIGMA_CODE`) and the twist (``vx, vy, w``,
+#: :data:`hybrid.control.law.FIELD_VELOCITY_CODE`) to ``eta``; then, with the error ``e0..e5``, ``K1 x`` =
+#: ``(kx, ky, kt)`` and the reference ``reference``, to ``nu``, ``z1``, ``z2`` and the twist rate ``t0, t1, t2``.
 _DRIVE_CODE = """\
 norm2 = g0 * g0 + g1 * g1 + g2 * g2
-vx, vy, w = values[7], values[8], values[9]
 eta = (vx * g0 + vy * g1 + w * g2) / norm2 if norm2 > 1e-12 else 0.0
-theta = values[2]
-c, s = cos(theta), sin(theta)
-v0, v1 = c * vx - s * vy, s * vx + c * vy
 """
 _LAW_CODE = """\
 fx, fy, ft = reference[6] + kx, reference[7] + ky, reference[8] + kt
@@ -144,7 +147,7 @@ def pair_law(robot, pair, gain):
     products = linear_code(gain, [f"e{k}" for k in range(6)], ["kx", "ky", "kt"])
     body = [f"b1, b2 = values[{3 + i}], values[{3 + j}]",
             "x1, y1, x2, y2 = " + ", ".join(map(kin.float_literal, (xs[i], ys[i], xs[j], ys[j]))),
-            kin.SIGMA_CODE, kin.SIGMA_DERIVATIVE_CODE, _DRIVE_CODE, error, products, _LAW_CODE,
+            kin.SIGMA_CODE, kin.SIGMA_DERIVATIVE_CODE, FIELD_VELOCITY_CODE, _DRIVE_CODE, error, products, _LAW_CODE,
             "om, ax, ay, aw = w, t0, t1, t2"]
     rates = []
     for k, (x, y) in enumerate(zip(xs, ys)):
