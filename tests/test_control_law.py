@@ -2,12 +2,23 @@
 
 from __future__ import annotations
 
+import math
 from operator import mul
 
 import numpy as np
 import pytest
 
-from hybrid.control.law import gain_rows, gain_times, linear_map, quadratic_form
+from hybrid.control.law import (
+    axis_positions,
+    error_values,
+    field_velocity,
+    gain_rows,
+    gain_times,
+    linear_map,
+    posture_error,
+    quadratic_form,
+)
+from hybrid.robot.kinematics import float_literal
 
 
 @pytest.mark.parametrize("n", [2, 4, 6])
@@ -33,3 +44,39 @@ def test_linear_map_is_gain_times_bit_for_bit(shape):
         x = rng.normal(size=shape[1]).tolist()
         assert apply(x) == gain_times(gain_rows(k), x)
         np.testing.assert_allclose(apply(x), k @ np.asarray(x), rtol=1e-12, atol=1e-15)
+
+
+@pytest.mark.parametrize("axes", [("x", "y", "theta"), ("x", "y"), ("theta",), ("y", "theta"), ("theta", "x")])
+def test_error_values_is_the_reference_minus_the_state_with_the_heading_wrapped(axes):
+    rng = np.random.default_rng(len(axes))
+    index = axis_positions(axes)
+    for _ in range(50):
+        pose, velocity, ref_pose, ref_velocity = (rng.uniform(-20.0, 20.0, size=3).tolist() for _ in range(4))
+        x = error_values(index, pose, velocity, ref_pose, ref_velocity)
+        for k, i in enumerate(index):
+            e = ref_pose[i] - pose[i]
+            if i == 2:                                    # (-pi, pi] and the same angle modulo 2 pi
+                assert -math.pi < x[k] <= math.pi and math.isclose(math.cos(x[k]), math.cos(e), abs_tol=1e-12)
+                assert math.isclose(math.sin(x[k]), math.sin(e), abs_tol=1e-12)
+            else:
+                assert x[k] == e
+            assert x[len(index) + k] == ref_velocity[i] - velocity[i]
+
+
+def test_posture_error_is_error_values_of_the_pose_and_the_field_velocity():
+    rng = np.random.default_rng(7)
+    index = axis_positions(("x", "y", "theta"))
+    for _ in range(50):
+        values, ref = rng.normal(size=10).tolist(), rng.normal(size=9).tolist()
+        theta, vx, vy, w = values[2], values[7], values[8], values[9]
+        velocity = [math.cos(theta) * vx - math.sin(theta) * vy, math.sin(theta) * vx + math.cos(theta) * vy, w]
+        assert field_velocity(values) == tuple(velocity)
+        assert posture_error(values, ref) == error_values(index, values[0:3], velocity, ref[0:3], ref[3:6])
+
+
+def test_float_literals_are_exact():
+    for value in (0.1, -0.4, 2.1600000000000024, -9.064658947948671e-17, 5e-324, -0.0, 1e308, math.pi):
+        text = float_literal(value)
+        assert eval(text) == value and math.copysign(1.0, eval(text)) == math.copysign(1.0, value)
+    assert eval(float_literal(math.inf)) == math.inf and math.isnan(eval(float_literal(math.nan)))
+    assert eval("2.0 * " + float_literal(-0.5)) == -1.0

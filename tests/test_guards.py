@@ -303,3 +303,38 @@ def test_a_guard_too_deep_for_the_generated_function_falls_back_to_closures():
     assert compiled.evaluate.__code__.co_filename != "<guard>"
     assert compiled({"x": 1.0 / 300.0 - 1e-6}) is True and compiled({"x": 0.01}) is False
     assert guard("x + x < 1").evaluate.__code__.co_filename == "<guard>"
+
+
+@settings(max_examples=200, deadline=None)
+@given(st.lists(st.tuples(st.sampled_from([None, "start", "stop"]), st.one_of(st.none(), conditions)),
+                min_size=1, max_size=4),
+       st.fixed_dictionaries({n: numbers for n in VARIABLES}), st.frozensets(st.sampled_from(["start", "stop"])),
+       st.sampled_from([0.0, 0.25]))
+def test_the_first_holding_choice_is_the_first_pair_whose_label_is_raised_and_whose_guard_holds(
+        choices, env, labels, h):
+    # the generated function against the rule tried pair by pair with the guards' own evaluation
+    from automata.expressions import first_holding
+
+    guards = [(label, None if tree is None else guard(render(tree), hysteresis=h)) for label, tree in choices]
+    first = first_holding([(label, None if g is None else g.tree) for label, g in guards])
+    try:
+        expected = next((k for k, (label, g) in enumerate(guards)
+                         if (label is None or label in labels) and (g is None or g(env))), -1)
+    except ZeroDivisionError:
+        with pytest.raises(ZeroDivisionError):
+            first(env, labels)
+        return
+    assert first(env, labels) == expected
+
+
+def test_choices_too_deep_for_the_generated_function_are_tried_by_closures():
+    from automata.expressions import first_holding
+
+    deep = guard(" + ".join(["x"] * 300) + " < 1")
+    first = first_holding([("stop", guard("x > 0").tree), (None, deep.tree), (None, None)])
+    assert first.__code__.co_filename != "<transitions>"
+    assert first({"x": 0.5}, frozenset({"stop"})) == 0
+    assert first({"x": 1.0 / 300.0 - 1e-6}, frozenset()) == 1
+    assert first({"x": 0.01}, frozenset()) == 2
+    assert first_holding([(None, guard("x > 0").tree)]).__code__.co_filename == "<transitions>"
+    assert first_holding([])({"x": 0.0}, frozenset()) == -1

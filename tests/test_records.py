@@ -77,3 +77,24 @@ def test_a_tick_carries_the_loops_floats_and_shows_an_array(spec):
         assert measure(loop.model.measure(tick.state), tick.reference, robot).variables == tick.measured.variables
     with pytest.raises(dataclasses.FrozenInstanceError):
         tick.state = None
+
+
+def test_a_deferred_vector_is_computed_on_the_first_read_only(spec, robot):
+    ref = ReferenceSample.at_rest((0.0, 0.0, 0.0))
+    cmd = Supervisor(spec).step(0.0, measure(np.zeros(10), ref, robot), ref)
+    assert "_wheel_speeds" not in cmd.__dict__                     # the supervisor leaves them to the reader
+    calls = []
+
+    def speeds():
+        calls.append(1)
+        return [0.5, -0.5, 0.25, 0.0]
+
+    from hybrid.supervisor import Command
+
+    deferred = Command(0.0, "q4", 0.0, (0.0, 0.0), [0.0] * 4, [0.0] * 4, speeds, (0.0, 0.0, 0.0), None,
+                       [0.0] * 6, 0.0, False, None)
+    assert calls == [] and floats_of(deferred, "wheel_speeds") == [0.5, -0.5, 0.25, 0.0] and calls == [1]
+    assert deferred.wheel_speeds.tolist() == [0.5, -0.5, 0.25, 0.0] and calls == [1]
+    given = Command(0.0, "q4", 0.0, (0.0, 0.0), [0.0] * 4, [0.0] * 4, [1.0, 2.0, 3.0, 4.0], (0.0, 0.0, 0.0),
+                    None, [0.0] * 6, 0.0, False, None)
+    assert floats_of(given, "wheel_speeds") == [1.0, 2.0, 3.0, 4.0]
