@@ -47,37 +47,38 @@ _atan2, _cos, _sin, _hypot = math.atan2, math.cos, math.sin, math.hypot      # t
 
 #: Steps 3 and 4 for one wheel (``{i}``, its angle at ``values[{k}]``, at ``({x}, {y})``) under the
 #: end-of-hold twist ``(nx, ny, nw)``: its steering rate ``rate{i}`` and angle command ``angle{i}`` after the
-#: steering-rate and angle-step limits, a bound wheel appended to ``limited`` as ``(wheel, demand, step)``.
-#: Compiled, unrolled over the robot's wheels, into :meth:`Actuator.apply`.
+#: steering-rate and angle-step limits, a bound wheel appended to ``limited`` as ``(wheel, demand, step)``;
+#: the period, the limits and the angles (``{dt}``, ``{top}``, ...) written in as constants. Compiled,
+#: unrolled over the robot's wheels, into :meth:`Actuator.apply`.
 _WHEEL_CODE = """\
 ux, uy = nx - nw * {y}, ny + nw * {x}
 last = previous[{i}]
-if follow and ux * ux + uy * uy > TANGENT_SQ:
+if follow and ux * ux + uy * uy > {tangent_sq}:
     # where the wheel must point at the end of the hold: along its velocity then
     b = values[{k}]
-    change = (atan2(uy, ux) - b) % PI                   # wrap_half_pi, inlined
-    if change > HALF_PI:
-        change -= PI
-    rate = change / DT
+    change = (atan2(uy, ux) - b) % {pi}                 # wrap_half_pi, inlined
+    if change > {half_pi}:
+        change -= {pi}
+    rate = change / {dt}
     target = b + change
 else:
     if wanted is None:
         wanted = as_floats(vectors[STEERING_RATES])        # the controller's rates, read if needed
     rate = wanted[{i}]
     target = None
-if rate > TOP:
-    demand, rate = rate, TOP
-elif rate < -TOP:
-    demand, rate = -rate, -TOP
+if rate > {top}:
+    demand, rate = rate, {top}
+elif rate < {neg_top}:
+    demand, rate = -rate, {neg_top}
 else:
     demand = None                                       # within the limit
 if target is None:
-    target = last + rate * DT
-step = (target - last) % TWO_PI                         # wrap_pi, inlined
-if step > PI:
-    step -= TWO_PI
-if step > BOUND or step < -BOUND:                       # a limit binds the step
-    angle = last + BOUND if step > BOUND else last - BOUND
+    target = last + rate * {dt}
+step = (target - last) % {two_pi}                       # wrap_pi, inlined
+if step > {pi}:
+    step -= {two_pi}
+if step > {bound} or step < {neg_bound}:                 # a limit binds the step
+    angle = last + {bound} if step > {bound} else last - {bound}
     limited = (limited or []) + [({i}, 0.0 if demand is None else demand, step)]
 else:
     angle = last + step
@@ -240,18 +241,21 @@ class Actuator:
         """:meth:`apply` of this robot and these limits: one function, the wheels unrolled, the wheel
         positions written as exact constants (the tick path)."""
         body = [_TWIST_CODE]
+        # the limits and angles written into the wheels' statements: exact literals (names if not finite)
+        values = {"dt": self.dt, "top": self._top, "neg_top": -self._top, "bound": self._bound,
+                  "neg_bound": -self._bound, "pi": _PI, "half_pi": _HALF_PI, "two_pi": _TWO_PI,
+                  "tangent_sq": _TANGENT_SQ}
+        constants = {key: float_literal(v) if math.isfinite(v) else key.upper() for key, v in values.items()}
         for i, k, x, y in self._wheels:
-            body.append(_WHEEL_CODE.format(i=i, k=k, x=float_literal(x), y=float_literal(y)))
+            body.append(_WHEEL_CODE.format(i=i, k=k, x=float_literal(x), y=float_literal(y), **constants))
         indices = range(len(self._wheels))
         body.append(_COMMAND_CODE.format(rates=", ".join(f"rate{i}" for i in indices),
                                          angles=", ".join(f"angle{i}" for i in indices)))
-        namespace = {"as_floats": as_floats, "atan2": _atan2, "hypot": _hypot, "partial": partial,
-                     "Saturation": Saturation, "beyond": _beyond, "INF": _INF, "PI": _PI, "HALF_PI": _HALF_PI,
-                     "TWO_PI": _TWO_PI, "TANGENT_SQ": _TANGENT_SQ, "TWIST_RATE": _TWIST_RATE,
-                     "STEERING_RATES": _STEERING_RATES, "DT": self.dt, "TOP": self._top, "BOUND": self._bound,
-                     "TOP_SPEED": self._top_speed, "REACH": self._reach,
-                     "POSITIONS": tuple((x, y) for _, _, x, y in self._wheels), "TORQUES": self.torques,
-                     "SERVO": self._servo, "LEAD": self._lead, "speeds": self.rolling_speeds,
+        namespace = {**{key.upper(): v for key, v in values.items()}, "as_floats": as_floats, "atan2": _atan2,
+                     "hypot": _hypot, "partial": partial, "Saturation": Saturation, "beyond": _beyond, "INF": _INF,
+                     "TWIST_RATE": _TWIST_RATE, "STEERING_RATES": _STEERING_RATES, "TOP_SPEED": self._top_speed,
+                     "REACH": self._reach, "POSITIONS": tuple((x, y) for _, _, x, y in self._wheels),
+                     "TORQUES": self.torques, "SERVO": self._servo, "LEAD": self._lead, "speeds": self.rolling_speeds,
                      "steering_saturation": self._steering_saturation, "drive_torques": self._drive_torques}
         return compile_function("apply", "values, out, previous", "".join(body).rstrip("\n"), namespace,
                                 _APPLY_DOC)
