@@ -268,14 +268,27 @@ def first_holding(choices: Sequence[tuple[str | None, Cond | None]]) -> _Choice:
     ``labels`` and whose condition is None or holds, -1 if none.
 
     One generated function of all the pairs (each condition as :func:`closure` generates it; a
-    supervisor's transitions out of one mode, tried in one call per tick); conditions too deep
-    for Python's compiler are tried as nested closures instead.
+    supervisor's transitions out of one mode, tried in one call per tick). A pair whose condition
+    begins with the same test as that of an earlier pair without a label reuses its value (the
+    test has been evaluated whenever the later pair is reached; guards have no side effects).
+    Conditions too deep for Python's compiler are tried as nested closures instead.
     """
     constants: list[float] = []
     labels = [label for label, _ in choices]
     lines = []
+    known: dict[str, str] = {}      # a condition's first conjunct, met where it is always evaluated -> its local
     for k, (label, cond) in enumerate(choices):
-        parts = ([] if label is None else [f"l{k} in labels"]) + ([] if cond is None else [_source(cond, constants)])
+        parts = [] if label is None else [f"l{k} in labels"]
+        if cond is not None:
+            items = list(cond.items) if isinstance(cond, Junction) and cond.op == "and" else [cond]
+            head = [_source(item, constants) for item in items]
+            key = repr(items[0])
+            if key in known:                                  # the same test as before: its value, not again
+                head[0] = known[key]
+            elif label is None:                               # evaluated whenever this pair is reached
+                known[key] = f"t{len(known)}"
+                head[0] = f"({known[key]} := {head[0]})"
+            parts.append(head[0] if len(head) == 1 else "(" + " and ".join(head) + ")")
         lines.append(f"        if {' and '.join(parts) or 'True'}:\n            return {k}\n")
     names = "".join(f", c{k}" for k in range(len(constants))) + "".join(f", l{k}" for k in range(len(labels)))
     namespace: dict[str, Any] = {"__builtins__": {}}

@@ -338,3 +338,28 @@ def test_choices_too_deep_for_the_generated_function_are_tried_by_closures():
     assert first({"x": 0.01}, frozenset()) == 2
     assert first_holding([(None, guard("x > 0").tree)]).__code__.co_filename == "<transitions>"
     assert first_holding([])({"x": 0.0}, frozenset()) == -1
+
+
+@settings(max_examples=300, deadline=None)
+@given(st.fixed_dictionaries({n: numbers for n in VARIABLES}), st.frozensets(st.sampled_from(["start", "stop"])))
+def test_a_test_shared_by_several_choices_is_evaluated_once_and_gives_the_same_choice(env, labels):
+    # the shape of a tracking mode's transitions: one leading disjunction in three guards, one labeled pair
+    from automata.expressions import first_holding
+
+    texts = [("stop", "abs(x) >= 1 or abs(y) >= 1"), (None, "(abs(x) >= 1 or abs(y) >= 1) and z < 0"),
+             (None, "(abs(x) >= 1 or abs(y) >= 1) and w < 2"), ("start", "abs(x) >= 1 or abs(y) >= 1"),
+             (None, "(abs(x) >= 1 or abs(y) >= 1) and z >= 0 and w >= 2"), (None, "x < p")]
+    guards = [(label, guard(text)) for label, text in texts]
+    first = first_holding([(label, g.tree) for label, g in guards])
+    expected = next((k for k, (label, g) in enumerate(guards) if (label is None or label in labels) and g(env)), -1)
+
+    class Counting(dict):
+        reads = 0
+
+        def __getitem__(self, name):
+            Counting.reads += name == "x"
+            return dict.__getitem__(self, name)
+
+    assert first(Counting(env), labels) == expected
+    if expected == -1:              # every pair tried: x read by the labeled "stop" pair, once by the shared test,
+        assert Counting.reads == ("stop" in labels) + 2         # and by "x < p" (without the reuse: 4 or more)
