@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 import math
-from operator import mul
+from fractions import Fraction
 
 import numpy as np
 import pytest
@@ -22,17 +22,23 @@ from hybrid.robot.kinematics import float_literal
 
 
 @pytest.mark.parametrize("n", [2, 4, 6])
-def test_quadratic_form_is_the_generic_sum_bit_for_bit_and_x_p_x(n):
+def test_quadratic_form_is_x_p_x_to_rounding(n):
     rng = np.random.default_rng(n)
     a = rng.normal(size=(n, n))
     p = a @ a.T + n * np.eye(n) + 0.1 * rng.normal(size=(n, n))       # not symmetric, as control.lyap gives it
     form = quadratic_form(p)
-    columns = gain_rows(p.T)
     for _ in range(50):
         x = rng.normal(size=n).tolist()
-        assert form(x) == sum(map(mul, gain_times(columns, x), x))        # the same roundings
+        exact = sum(Fraction(p[i, j]) * Fraction(x[i]) * Fraction(x[j]) for i in range(n) for j in range(n))
+        size = sum(abs(p[i, j] * x[i] * x[j]) for i in range(n) for j in range(n))
+        assert abs(Fraction(form(x)) - exact) <= 4 * n * n * 2.0 ** -53 * size     # a few roundings per entry
         assert form(x) == pytest.approx(float(np.asarray(x) @ p @ np.asarray(x)), rel=1e-12)
     assert form([0.0] * n) == 0.0
+    e = np.eye(n)
+    for i in range(n):                                                  # each entry reached: P_ii, P_ij + P_ji
+        assert form(e[i].tolist()) == p[i, i]
+        for j in range(i + 1, n):
+            assert form((e[i] + e[j]).tolist()) == pytest.approx(p[i, i] + p[j, j] + p[i, j] + p[j, i], rel=1e-14)
 
 
 @pytest.mark.parametrize("shape", [(3, 6), (2, 4)])

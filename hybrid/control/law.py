@@ -216,34 +216,18 @@ def linear_map(gain):
 
 
 def quadratic_form(matrix):
-    """``x -> x^T P x`` on a sequence of floats: ``sum((P[:, j] . x) x_j for j)``, each dot product
-    summed left to right as in :func:`gain_times` on the columns of ``P``, the outer sum left to right
-    from ``0.0`` as :func:`sum` adds floats in Python 3.11 (written out for the designs' 4- and 6-vectors:
-    the supervisor's ``V`` every tick)."""
-    columns = gain_rows(np.asarray(matrix, dtype=float).T)
-    if len(columns) == 6 and all(len(c) == 6 for c in columns):
-        (a0, a1, a2, a3, a4, a5), (b0, b1, b2, b3, b4, b5), (c0, c1, c2, c3, c4, c5), \
-            (d0, d1, d2, d3, d4, d5), (e0, e1, e2, e3, e4, e5), (f0, f1, f2, f3, f4, f5) = columns
-
-        def form(x) -> float:
-            x0, x1, x2, x3, x4, x5 = x
-            return (0.0 + (a0 * x0 + a1 * x1 + a2 * x2 + a3 * x3 + a4 * x4 + a5 * x5) * x0
-                    + (b0 * x0 + b1 * x1 + b2 * x2 + b3 * x3 + b4 * x4 + b5 * x5) * x1
-                    + (c0 * x0 + c1 * x1 + c2 * x2 + c3 * x3 + c4 * x4 + c5 * x5) * x2
-                    + (d0 * x0 + d1 * x1 + d2 * x2 + d3 * x3 + d4 * x4 + d5 * x5) * x3
-                    + (e0 * x0 + e1 * x1 + e2 * x2 + e3 * x3 + e4 * x4 + e5 * x5) * x4
-                    + (f0 * x0 + f1 * x1 + f2 * x2 + f3 * x3 + f4 * x4 + f5 * x5) * x5)
-    elif len(columns) == 4 and all(len(c) == 4 for c in columns):
-        (a0, a1, a2, a3), (b0, b1, b2, b3), (c0, c1, c2, c3), (d0, d1, d2, d3) = columns
-
-        def form(x) -> float:
-            x0, x1, x2, x3 = x
-            return (0.0 + (a0 * x0 + a1 * x1 + a2 * x2 + a3 * x3) * x0 + (b0 * x0 + b1 * x1 + b2 * x2 + b3 * x3) * x1
-                    + (c0 * x0 + c1 * x1 + c2 * x2 + c3 * x3) * x2 + (d0 * x0 + d1 * x1 + d2 * x2 + d3 * x3) * x3)
-    else:
-        def form(x) -> float:
-            return sum(map(mul, gain_times(columns, x), x))
-    return form
+    """``x -> x^T P x`` on a sequence of floats, in the symmetric form
+    ``sum_i (P_ii x_i + sum_{j>i} (P_ij + P_ji) x_j) x_i``, summed left to right: ``n (n + 1) / 2``
+    products with the entries instead of ``n^2`` (exact in real arithmetic for any ``P``;
+    ``control.lyap`` does not return it exactly symmetric). One generated function, the entries
+    exact constants: the supervisor's ``V`` every tick."""
+    p = np.asarray(matrix, dtype=float)
+    n = len(p)
+    terms = ["(" + " + ".join(f"{float_literal(p[i, i] if i == j else p[i, j] + p[j, i])} * x{j}"
+                              for j in range(i, n)) + f") * x{i}" for i in range(n)]
+    unpack = ", ".join(f"x{i}" for i in range(n)) + (",", "")[n > 1]
+    return compile_function("form", "x", f"{unpack} = x\nreturn {' + '.join(terms)}", {},
+                            "``x^T P x`` (:func:`quadratic_form`).")
 
 
 #: ``xi_dot = R(theta)^T twist`` of the measured state ``values`` (10 floats) as statements: ``theta``,
