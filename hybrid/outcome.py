@@ -9,6 +9,13 @@ visit of a mode ``j`` that ends in a switch, ``V_j`` at the visit's last tick is
 at most ``V_j`` at its first tick (the entry, evaluated just after the switch
 into ``j``), up to an absolute ``tolerance`` in units of ``V``. Visits still
 open at the end, and a visit left at its first tick, are not judged.
+
+One rule, two callers with their own tolerance: the simulator
+(:class:`hybrid.sim.result.SimulationResult`, no certificate at hand) passes the
+constant ``simulation.branicky_tolerance`` as a runtime diagnostic; the verifier
+(:mod:`verify.concrete`) passes per visit the floor its sampled-data certificate
+derives from the disturbance the held loop met in that visit
+(docs/verification.md §5 item 4).
 """
 
 from __future__ import annotations
@@ -25,7 +32,8 @@ __all__ = ["visits", "branicky_violations", "untaken_events", "goal_errors", "BR
 #: Relative rounding guard of the Branicky comparison.
 BRANICKY_RTOL = 1e-9
 
-#: Default of ``simulation.branicky_tolerance``: rises of ``V_j`` within a visit below it are no violation.
+#: Default of ``simulation.branicky_tolerance``: the simulator's diagnostic forgives rises of ``V_j`` within
+#: a visit below it (the verifier derives its tolerance per visit instead).
 BRANICKY_TOLERANCE = 1e-6
 #: Default of ``simulation.goal_tolerance``: final position (m) and heading (rad) error of a completed run.
 GOAL_TOLERANCE = {"position": 0.05, "heading": 0.035}
@@ -41,15 +49,33 @@ def visits(times: np.ndarray, initial: str, switches: Sequence) -> list[dict]:
     return out
 
 
-def branicky_violations(times: np.ndarray, v: np.ndarray, runs: list[dict], tolerance: float) -> list[dict]:
-    """Visits (of :func:`visits`) that end with ``V_j`` above its entry value plus ``tolerance``."""
+def branicky_violations(times: np.ndarray, v: np.ndarray, runs: list[dict],
+                        tolerance: float | Sequence[float]) -> list[dict]:
+    """Visits (of :func:`visits`) that end with ``V_j`` above its entry value plus ``tolerance``.
+
+    Parameters
+    ----------
+    times, v : ndarray
+        Tick times and the active mode's ``V`` at each tick.
+    runs : list of dict
+        The visits.
+    tolerance : float or sequence of float
+        One absolute tolerance (units of ``V``) for every visit, or one per visit of ``runs``.
+
+    Returns
+    -------
+    list of dict
+        ``mode``, ``entry_time``, ``exit_time``, ``V_entry`` and ``V_exit`` of each violating visit
+        (judged visits have distinct entry times).
+    """
+    tolerances = [float(tolerance)] * len(runs) if isinstance(tolerance, (int, float)) else list(tolerance)
     bad = []
-    for visit in runs:
+    for visit, tol in zip(runs, tolerances, strict=True):
         start, end = visit["entry"], visit["exit"]
         if end is None or end - 1 < start:
             continue
         v_in, v_out = float(v[start]), float(v[end - 1])
-        if v_out > v_in * (1.0 + BRANICKY_RTOL) + tolerance:
+        if v_out > v_in * (1.0 + BRANICKY_RTOL) + tol:
             bad.append({"mode": visit["mode"], "entry_time": float(times[start]),
                         "exit_time": float(times[end - 1]), "V_entry": v_in, "V_exit": v_out})
     return bad

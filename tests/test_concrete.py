@@ -21,24 +21,26 @@ SOUNDNESS_CASES = Path(__file__).parent / "data" / "soundness"
 #: ``stop_start`` is SAFE: q4 tracks the reference as it decelerates into the waypoint (no step at
 #: the stop), so V_q4 stays far below L even with zero rest; its interval variant has no violation
 #: in the sampled box, which is UNKNOWN (SAFE is never claimed for a box).
+#: ``via_points`` is SAFE: q0 leaves rest along the trajectory and enters q1 at V_q1 ~ 2e-9; the tangent
+#: heading's yaw rate jumps at every via point (the cubic's curvature steps), and the heading error of
+#: the last one has not decayed when the stop comes 1.5 m later: V_q1 ends its visit at ~1.8e-5, above
+#: its entry value but within the visit's certified floor (the disturbance those jumps put on the held
+#: loop, delta ~ 3.6e-4 = 0.71 L). It was UNSAFE for the former constant tolerance (1e-6).
 EXPECTED = {"default": SAFE, "early_stop": UNSAFE, "early_stop_intervals": UNSAFE, "field_survey": SAFE,
             "field_survey_intervals": UNKNOWN, "s_curve": SAFE, "sideways": SAFE, "stop_start": SAFE,
-            "stop_start_intervals": UNKNOWN, "straight": SAFE, "via_points": UNSAFE}
+            "stop_start_intervals": UNKNOWN, "straight": SAFE, "via_points": SAFE}
 
-#: ``via_points``: q0 leaves rest along the trajectory and enters q1 at V_q1 ~ 2e-9; the tangent
-#: heading's yaw rate jumps at every via point (the cubic's curvature steps), and the heading error of
-#: the last one (0.02 rad) has not decayed when the stop comes 1.5 m later: V_q1 ends its visit at
-#: ~2e-5, above entry plus simulation.branicky_tolerance (the class of arcstop and sc_0.45). With
-#: the old start line q1 was entered at V ~ 7e-4 and the same exit passed. A longer last leg is SAFE.
+#: Review cases that are not SAFE, and the one kind of violation each has (None: any). ``arcstop`` and
+#: ``sc_0.45`` (q1 entered at V ~ 1e-10, left at ~1.5e-6 after a tight turn: the held command's floor
+#: of about 1 mm) are SAFE now that Branicky's tolerance is the visit's certified floor (delta ~ 1.4e-5
+#: and 4.4e-6) instead of the constant 1e-6.
+REVIEW_NOT_SAFE = {"lost_start": (UNSAFE, None)}
 
-#: Review cases that are not SAFE, and the one kind of violation each has. ``arcstop`` and ``sc_0.45``
-#: start on the line, so q0 tracks the trajectory itself and enters q1 at V_q1 ~ 1e-10; in the tight
-#: arc at 0.7 m/s and the radius-0.4 m turn at 0.45 m/s the held command keeps V_q1 near 1.5e-6 (an
-#: error of about 1 mm, far below L), above simulation.branicky_tolerance (1e-6), when the first q1
-#: visit ends. Branicky's condition as the runtime checks it (hybrid.outcome) is broken, and the
-#: simulator's branicky_ok says so too; a SAFE verdict may not meet such a trace (DESIGN.md).
-#: (With the old start line q1 was entered at V ~ 7e-4 and the same floor was far below it.)
-REVIEW_NOT_SAFE = {"lost_start": (UNSAFE, None), "arcstop": (UNSAFE, "branicky"), "sc_0.45": (UNSAFE, "branicky")}
+
+def plan_of(path: Path):
+    from hybrid.plan.format import load_trajectory
+
+    return load_trajectory(path)
 
 
 @pytest.mark.parametrize("name", ["straight", "s_curve", "default", "sideways", "field_survey"])
@@ -105,6 +107,7 @@ def test_verdicts_and_their_soundness_in_simulation(path):
     simulation (nominal kinematic plant), V of the source mode at most L at every reference
     change, Branicky's condition, and the goal reached."""
     from hybrid.sim.simulator import simulate
+    from tools.oracle import judge
     from verify.replay import reference_change_levels
 
     result = check_trajectory(SPEC, path, timeout=300.0)
@@ -119,19 +122,68 @@ def test_verdicts_and_their_soundness_in_simulation(path):
     assert changes, "a SAFE plan has reference changes (at least its final stop)"
     level = analysis().level
     assert all(v <= level for _, _, _, v in changes), (level, changes)
-    assert sim.branicky_ok, sim.branicky_violations()
+    # Branicky up to the floor the oracle recomputes from the trace
+    assert not [f for f in judge(spec(), plan_of(path), sim).findings if f.startswith("Branicky")]
     assert sim.summary()["completed"]
 
 
-def test_via_points_breaks_branickys_condition_until_its_last_leg_is_longer(tmp_path):
-    result = check_trajectory(SPEC, TRAJECTORIES / "via_points.yaml")
-    assert result.verdict == UNSAFE and {v.kind for v in result.violations} == {"branicky"}
-    assert "V_q1 rose" in result.violations[0].describe()
-    longer = tmp_path / "via_points_longer.yaml"
-    text = (TRAJECTORIES / "via_points.yaml").read_text(encoding="utf-8")
-    assert text.count("{x: 9.0, y: 0.0, stop: 1.0}") == 1
-    longer.write_text(text.replace("{x: 9.0, y: 0.0, stop: 1.0}", "{x: 10.0, y: 0.0, stop: 1.0}"), encoding="utf-8")
-    assert check_trajectory(SPEC, longer).verdict == SAFE
+@pytest.mark.parametrize("path, plant", [(TRAJECTORIES / "via_points.yaml", "kinematic"),
+                                         (TRAJECTORIES / "s_curve.yaml", "dynamic"),
+                                         (SOUNDNESS_CASES / "arcstop.yaml", "kinematic")], ids=lambda p: str(p)[-14:])
+def test_a_rise_within_the_certified_floor_is_safe_and_noted(path, plant):
+    """The formerly UNSAFE-for-Branicky cases: V_q1 rises above its entry by more than the constant 1e-6,
+    within the floor the certificate derives from the visit's disturbance; the note names the floor."""
+    from hybrid.outcome import BRANICKY_TOLERANCE
+
+    _, outcome = concrete_outcome(analysis(), plan_of(path), plant=plant)
+    assert outcome.safe
+    rises = [note for note in outcome.excused if note.startswith("Branicky: V_q1 rose")]
+    assert rises and "certified floor delta" in rises[0]
+    first = next(act for act in outcome.activations if act.mode == "q1")
+    assert first.entry < 1e-6 and BRANICKY_TOLERANCE < first.floor <= analysis().level
+
+
+def _tampered(name: str, mode: str, value) -> tuple:
+    """The nominal run of ``name`` with ``V`` at the last tick of the first visit of ``mode`` set to
+    ``value(entry V, floor)``, and the analysis's activation of that visit."""
+    import dataclasses
+
+    from hybrid.outcome import visits
+    from verify.concrete import check_run
+    from verify.run import nominal_run
+
+    run = nominal_run(spec(), plan(name))
+    act = next(a for a in check_run(analysis(), run).activations if a.mode == mode)
+    visit = next(v for v in visits(run.times, run.initial, run.switches) if v["mode"] == mode)
+    v = run.lyapunov.copy()
+    v[visit["exit"] - 1] = value(float(v[visit["entry"]]), act.floor)
+    return check_run(analysis(), dataclasses.replace(run, lyapunov=v)), act
+
+
+@pytest.mark.parametrize("share, broken", [(0.5, False), (2.0, True)])
+def test_a_rise_beyond_the_certified_floor_is_a_branicky_counterexample(share, broken):
+    """On straight's q1 visit (entered at V ~ 5e-11): an exit V of entry + 0.5 floor passes, with a note;
+    entry + 2 floors is a violation whose counterexample reports the floor."""
+    outcome, act = _tampered("straight", "q1", lambda v_in, floor: v_in + share * floor)
+    assert 0.0 < act.floor < 1e-6
+    kinds = [v for v in outcome.violations if v.kind == "branicky"]
+    assert bool(kinds) is broken
+    if broken:
+        assert kinds[0].mode == "q1" and f"certified floor delta = {act.floor:.4g}" in kinds[0].describe()
+    else:
+        assert any(f"delta = {act.floor:.4g}" in note for note in outcome.excused)
+
+
+def test_a_certified_floor_outside_the_settled_set_excuses_nothing():
+    """A tolerance box 4 times smaller in every axis makes L 16 times smaller: via_points' q1 floor
+    (0.71 L of the default box) then lies outside {V <= L}, and its rise is a Branicky violation."""
+    from verify.penalties import Tolerance
+
+    small = Tolerance(**{name: value / 4.0 for name, value in vars(Tolerance()).items()})
+    result = check_trajectory(SPEC, TRAJECTORIES / "via_points.yaml", tolerance=small)
+    bad = [v for v in result.violations if v.kind == "branicky"]
+    assert result.verdict == UNSAFE and bad and bad[0].mode == "q1"
+    assert "lies outside the settled set" in bad[0].describe() and "excuses nothing" in bad[0].describe()
 
 
 def test_untaken_planner_events_are_unsafe(tmp_path):

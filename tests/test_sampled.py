@@ -106,3 +106,48 @@ def test_bound_over_a_range_is_bound_from_bit_for_bit_and_reuses_its_tables(mode
             x = rng.normal(size=cert.lyapunov.shape[0])
             assert np.array_equal(cert.bound_over(x, first, count), cert.bound_from(x, np.arange(first, first + count)))
     assert (256, 256) in cert._tables and (0, 5000) not in cert._tables       # long ranges are not kept
+
+
+@pytest.mark.parametrize("mode", ["q1", "q3"])
+def test_disturbance_floor_bounds_the_disturbed_part_of_a_simulated_held_loop(mode):
+    """x_{k+1} = Phi x_k + d_k with random bounded d_k: at every n the V of x_n - Phi^n x_0 (the part
+    the disturbance made, simulated from zero) is at most the floor of x_0..x_n, and the floor is at
+    most the ultimate ball c_up (max |d|_{P_d} / (1 - rho^(1/2)))^2; the full state obeys the ISS bound."""
+    a, b, k, p = _design(mode)
+    cert = analysis().sampled[mode]
+    rng = np.random.default_rng(11)
+    n = 400
+    d = rng.uniform(-1.0, 1.0, size=(n, a.shape[0])) * 1e-3 * rng.uniform(0.0, 1.0, size=(n, 1))
+    x, z = [rng.normal(size=a.shape[0]) * 0.05], [np.zeros(a.shape[0])]
+    for dk in d:
+        x.append(cert.phi @ x[-1] + dk)
+        z.append(cert.phi @ z[-1] + dk)
+    x = np.array(x)
+    pd = cert.discrete_lyapunov
+    w = float(np.sqrt(np.max(np.einsum("ij,jk,ik->i", d, pd, d))))
+    ball = cert.c_up * (w / (1.0 - np.sqrt(cert.rho))) ** 2
+    for m in (1, 2, 17, 150, n):
+        floor = cert.disturbance_floor(x[:m + 1])
+        assert float(z[m] @ p @ z[m]) <= floor <= ball
+        start = float(np.sqrt(x[0] @ pd @ x[0])) * np.sqrt(cert.rho) ** m
+        assert float(np.sqrt(x[m] @ pd @ x[m])) <= start + np.sqrt(floor / cert.c_up) * (1 + 1e-12)
+    assert cert.disturbance_floor(x[:1]) == 0.0
+    assert cert.disturbance_floor(np.array([x[0], cert.phi @ x[0]])) <= 1e-30       # no disturbance: no floor
+
+
+def test_disturbance_floor_is_exact_for_a_constant_push_on_a_scalar_loop():
+    """Closed form: x' = u, u = -k x held for T, so Phi = 1 - kT, P = 1/(2k), P_d = 1/(1 - Phi^2),
+    rho = Phi^2, c_up = P / P_d; a constant d from x_0 = 0 gives x_n = d (1 - Phi^n)/(1 - Phi) and the
+    floor c_up sigma_n^2 equals V(x_n) = P x_n^2 (the triangle inequality is tight: all terms align)."""
+    gain, period, push = 2.0, 0.1, 3e-3
+    cert = certify_sampled(np.zeros((1, 1)), np.ones((1, 1)), np.array([[gain]]), np.array([[1.0 / (2.0 * gain)]]),
+                           period)
+    phi = 1.0 - gain * period
+    assert cert.phi[0, 0] == pytest.approx(phi, rel=1e-15)
+    assert cert.discrete_lyapunov[0, 0] == pytest.approx(1.0 / (1.0 - phi ** 2), rel=1e-12)
+    assert cert.rho == pytest.approx(phi ** 2, rel=1e-8)
+    for n in (1, 5, 40):
+        x = np.array([[push * (1.0 - phi ** m) / (1.0 - phi)] for m in range(n + 1)])
+        value = float(x[-1, 0] ** 2 / (2.0 * gain))
+        assert cert.disturbance_floor(x) == pytest.approx(value, rel=1e-8)
+        assert cert.disturbance_floor(x) >= value

@@ -24,6 +24,14 @@ switch) and at the tick the supervisor takes the transition consuming it
 (the source mode) --, an event never taken, a run not completed or ending
 outside the goal tolerance, a broken Branicky condition. Actuator
 saturation is reported as ``info:`` only.
+
+Branicky's condition is claimed up to each visit's certified floor
+(docs/verification.md §5 item 4): a rise that the simulator's diagnostic
+reports (beyond ``simulation.branicky_tolerance``) is a finding unless
+``V_exit <= V_entry (1 + RTOL) + delta`` with ``delta <= L``, ``delta`` recomputed
+here from this visit's rebuilt errors (:func:`disturbance_floor`: the held loop
+``Phi`` from the exponential of the augmented design matrices, ``P_d`` from the
+discrete Lyapunov equation, ``d_k = x_{k+1} - Phi x_k``).
 """
 
 from __future__ import annotations
@@ -34,7 +42,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-__all__ = ["OracleVerdict", "TOLERANCE", "CLAIM_PREFIXES", "settled_level", "check", "judge"]
+__all__ = ["OracleVerdict", "TOLERANCE", "CLAIM_PREFIXES", "settled_level", "check", "judge", "disturbance_floor"]
 
 #: The settled box: position (m), speed (m/s), heading (rad), heading rate (rad/s).
 TOLERANCE = {"position": 0.05, "speed": 0.05, "heading": 0.05, "heading_rate": 0.05}
@@ -88,6 +96,28 @@ def settled_level(spec, tolerance: dict[str, float] | None = None) -> float:
     return level
 
 
+def disturbance_floor(design, period: float, x: np.ndarray) -> float:
+    """``c_up (sum_k rho^((n-1-k)/2) |d_k|_{P_d})^2``: the ``V`` the measured disturbance can leave at the
+    last of the consecutive errors ``x`` (rows) of one visit of a mode with ``design``, held for ``period``."""
+    from scipy.linalg import eigh, expm, solve_discrete_lyapunov
+
+    a, b = (np.asarray(m, dtype=float) for m in design.matrices)
+    n, m = b.shape
+    aug = np.zeros((n + m, n + m))
+    aug[:n, :n], aug[:n, n:] = a, b
+    e = expm(aug * period)
+    phi = e[:n, :n] - e[:n, n:] @ np.asarray(design.gain, dtype=float)
+    pd = solve_discrete_lyapunov(phi.T, np.eye(n))
+    pd = 0.5 * (pd + pd.T)
+    rho = float(eigh(phi.T @ pd @ phi, pd, eigvals_only=True)[-1])
+    c_up = float(eigh(np.asarray(design.lyapunov, dtype=float), pd, eigvals_only=True)[-1])
+    if len(x) < 2:
+        return 0.0
+    d = x[1:] - x[:-1] @ phi.T
+    norms = np.sqrt(np.maximum(np.einsum("ij,jk,ik->i", d, pd, d), 0.0))
+    return c_up * float(norms @ math.sqrt(rho) ** np.arange(len(norms) - 1, -1, -1.0)) ** 2
+
+
 def check(spec, plan, plant: str = "kinematic") -> OracleVerdict:
     """Simulate ``plan`` on ``plant`` and :func:`judge` the run."""
     from hybrid.sim.simulator import simulate
@@ -103,7 +133,7 @@ def judge(spec, plan, result) -> OracleVerdict:
     ticks = [0] + [_tick(t, s.time) for s in result.switches]
     modes = [result.initial_mode] + [s.target for s in result.switches]
     reference = plan.reference()
-    runs = _visit_values(spec, plan, reference, tr, ticks, modes)
+    runs, states = _visit_values(spec, plan, reference, tr, ticks, modes)
     findings, info = [], []
 
     def before(k: int) -> tuple[str, float]:
@@ -134,8 +164,17 @@ def judge(spec, plan, result) -> OracleVerdict:
                             f"V_{mode} = {v:.4g} = {v / level:.3g} L")
     summary = result.summary()
     findings += _goal(plan, reference, result, summary)
-    findings += [f"Branicky broken in {b['mode']} t={b['entry_time']:.3f}..{b['exit_time']:.3f}: "
-                 f"V {b['V_entry']:.4g} -> {b['V_exit']:.4g}" for b in summary["branicky_violations"]]
+    from hybrid.settings import settings_of
+
+    period = settings_of(spec).simulation.control_period
+    for b in summary["branicky_violations"]:
+        visit = bisect_right(ticks, _tick(t, b["entry_time"])) - 1
+        floor = disturbance_floor(spec.automaton.modes[b["mode"]].design, period,
+                                  states[visit][:_tick(t, b["exit_time"]) + 1 - ticks[visit]])
+        if floor <= level and b["V_exit"] <= b["V_entry"] * (1.0 + RTOL) + floor:
+            continue
+        findings.append(f"Branicky broken in {b['mode']} t={b['entry_time']:.3f}..{b['exit_time']:.3f}: "
+                        f"V {b['V_entry']:.4g} -> {b['V_exit']:.4g} (certified floor {floor:.4g}, L = {level:.4g})")
     info += _side_checks(tr, ticks, runs, level)
     info += _saturation(result)
     return OracleVerdict(not findings, tuple(findings),
@@ -146,8 +185,10 @@ def _tick(t: np.ndarray, time: float) -> int:
     return int(np.searchsorted(t, time - _TINY))
 
 
-def _visit_values(spec, plan, reference, tr, ticks: list[int], modes: list[str]) -> list[np.ndarray]:
-    """``V_j`` of each visit over its ticks, entry to the next visit's entry (inclusive)."""
+def _visit_values(spec, plan, reference, tr, ticks: list[int],
+                  modes: list[str]) -> tuple[list[np.ndarray], list[np.ndarray]]:
+    """``V_j`` and the error states ``x_j`` (rows) of each visit over its ticks, entry to the next
+    visit's entry (inclusive)."""
     t = np.asarray(tr["t"], dtype=float)
     theta = np.asarray(tr["theta"], dtype=float)
     c, s = np.cos(theta), np.sin(theta)
@@ -157,7 +198,7 @@ def _visit_values(spec, plan, reference, tr, ticks: list[int], modes: list[str])
     ref_pose = np.array([state[0] for state in states]).reshape(-1, 3)
     ref_vel = np.array([state[1] for state in states]).reshape(-1, 3)
     schedule = plan.schedule()
-    out = []
+    out, states = [], []
     for n, (entry, name) in enumerate(zip(ticks, modes)):
         stop = (ticks[n + 1] if n + 1 < len(ticks) else len(t) - 1) + 1
         span = slice(entry, stop)
@@ -188,7 +229,8 @@ def _visit_values(spec, plan, reference, tr, ticks: list[int], modes: list[str])
         x = np.hstack([e, goal_vel[:, index] - velocity[span][:, index]])
         p = np.asarray(mode.design.lyapunov, dtype=float)
         out.append(np.einsum("ij,jk,ik->i", x, p, x))
-    return out
+        states.append(x)
+    return out, states
 
 
 def _next_start(plan, time: float) -> float:

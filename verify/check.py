@@ -218,6 +218,7 @@ def check_trajectory(spec, trajectory, *, symbolic: bool = False, synthesize: bo
         verdict = UNSAFE if outcome.violations else UNKNOWN if outcome.undecided else SAFE
         notes.extend(outcome.undecided)
         notes.extend(outcome.saturated)
+        notes.extend(outcome.excused)
     if verdict == SAFE:
         notes.append(_assumptions(analysis, plant))
     fix = None

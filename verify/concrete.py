@@ -29,6 +29,14 @@ certified on this run), every planner event the supervisor uses is taken, the
 robot comes to rest on the goal, Branicky's condition holds on every visit, and
 no guard the supervisor tried was decided within rounding of its threshold
 (:mod:`verify.margins`; else UNKNOWN).
+
+Branicky's condition is judged up to each visit's *certified floor* ``delta_j``
+(:meth:`~verify.sampled.SampledCertificate.disturbance_floor` of the visit's
+errors): ``V_exit <= V_entry (1 + rtol) + delta_j``, where ``delta_j`` bounds the
+``V`` of the part of the exit error that the disturbance measured on the run
+(``d_k = x_{k+1} - Phi x_k``) made, and must itself lie in the settled set
+(``delta_j <= L``; a larger floor excuses nothing). The spec's constant
+``simulation.branicky_tolerance`` is the simulator's diagnostic, not used here.
 """
 
 from __future__ import annotations
@@ -95,7 +103,8 @@ class Activation:
 
     ``settled`` is the time from which ``Lambda <= L`` held to the end of the visit
     (``inf``: not within the visit, which was left first); ``departures`` counts the
-    ticks where the run left the certificate's envelope.
+    ticks where the run left the certificate's envelope; ``floor`` is the visit's certified
+    floor ``delta_j`` at its last tick (units of ``V``), the tolerance of Branicky's condition.
     """
 
     time: float
@@ -105,6 +114,7 @@ class Activation:
     abstraction: ModeAbstraction
     settled: float = math.inf
     departures: int = 0
+    floor: float = 0.0
 
     def settled_at(self) -> float:
         """When the bound is back at ``L``: as observed, else as the certificate predicts from entry."""
@@ -117,7 +127,8 @@ class Outcome:
 
     ``bounds`` holds ``Lambda`` of the active mode at every tick of the run (after the
     tick's switch); ``undecided`` and ``saturated`` are notes on guards decided within
-    rounding and on actuator limits the certified loop absorbed; ``limits`` holds
+    rounding and on actuator limits the certified loop absorbed, ``excused`` notes on visits whose
+    rise of ``V`` their certified floor covers; ``limits`` holds
     ``(time, mode, actuator)`` of the first limit per actuator and visit that the run met
     in motion (wheels turned at rest or by a rest mode's alignment aside), harmful or not.
     """
@@ -129,6 +140,7 @@ class Outcome:
     saturated: tuple[str, ...] = ()
     bounds: np.ndarray | None = field(default=None, repr=False)
     limits: tuple[tuple[float, str, str], ...] = ()
+    excused: tuple[str, ...] = ()
 
     @property
     def safe(self) -> bool:
@@ -277,9 +289,8 @@ def _limits(spec, run, visit_of, departed) -> tuple[list[Counterexample], list[s
 
 
 def _vacuous(analysis, run) -> list[Counterexample]:
-    """No SAFE without the goal: untaken planner events, a run that does not end at rest on the goal,
-    Branicky's condition broken."""
-    from hybrid.outcome import branicky_violations, goal_errors, untaken_events, visits
+    """No SAFE without the goal: untaken planner events, a run that does not end at rest on the goal."""
+    from hybrid.outcome import goal_errors, untaken_events
 
     spec = analysis.spec
     simulation = settings_of(spec).simulation
@@ -298,13 +309,37 @@ def _vacuous(analysis, run) -> list[Counterexample]:
                                   detail=f"the robot {why}: final position error {position:.4g} m "
                                   f"(tolerance {tol['position']:g}), heading {heading:.4g} rad "
                                   f"(tolerance {tol['heading']:g}) at t = {end:.3f} s"))
-    runs = visits(run.times, run.initial, run.switches)
-    for bad in branicky_violations(run.times, run.lyapunov, runs, simulation.branicky_tolerance):
+    return out
+
+
+def _branicky(analysis, run, runs: list[dict], activations: list) -> tuple[list[Counterexample], tuple[str, ...]]:
+    """Branicky's condition on every visit, up to its certified floor where that floor is at most ``L``:
+    the violations, and notes on the visits whose rise the floor covers."""
+    from hybrid.outcome import branicky_violations
+
+    level = analysis.level
+    by_entry = {act.time: act for act in activations}
+    strict = branicky_violations(run.times, run.lyapunov, runs, 0.0)
+    broken = branicky_violations(run.times, run.lyapunov, runs,
+                                 [act.floor if act.floor <= level else 0.0 for act in activations])
+    out, notes = [], []
+    for bad in broken:
+        floor = by_entry[bad["entry_time"]].floor
+        why = (f"more than its certified floor delta = {floor:.4g}" if floor <= level else
+               f"and its certified floor delta = {floor:.4g} = {floor / level:.3g} L lies outside the settled "
+               f"set (L = {level:.4g}), so it excuses nothing")
         out.append(Counterexample("branicky", bad["exit_time"], bad["mode"], "", 0.0, None, bad["entry_time"],
                                   -1, kind="branicky",
                                   detail=f"V_{bad['mode']} rose from {bad['V_entry']:.4g} at entry "
-                                  f"(t = {bad['entry_time']:.3f} s) to {bad['V_exit']:.4g} at exit"))
-    return out
+                                  f"(t = {bad['entry_time']:.3f} s) to {bad['V_exit']:.4g} at exit, {why}"))
+    unexcused = {bad["entry_time"] for bad in broken}
+    for bad in strict:
+        if bad["entry_time"] not in unexcused:
+            floor = by_entry[bad["entry_time"]].floor
+            notes.append(f"Branicky: V_{bad['mode']} rose from {bad['V_entry']:.4g} (t = {bad['entry_time']:.3f} s)"
+                         f" to {bad['V_exit']:.4g} (t = {bad['exit_time']:.3f} s), within the visit's certified "
+                         f"floor delta = {floor:.4g} = {floor / level:.3g} L (the disturbance the held loop met)")
+    return out, tuple(notes)
 
 
 def check_run(analysis: Analysis, run) -> Outcome:
@@ -345,9 +380,10 @@ def check_run(analysis: Analysis, run) -> Outcome:
         entry = float(bounds[0])
         dwell = (settled - float(run.times[a])) if math.isfinite(settled) else _ticks_below(cert, errors[0], level) * dt
         cause = run.switches[index - 1] if index > 0 else None
+        floor = cert.disturbance_floor(np.asarray(errors[:end - a])) if b is not None else 0.0
         act = Activation(float(run.times[a]), mode, entry, cause.event if cause else None,
                          ModeAbstraction(mode, level, max(0.0, entry - level), max(0.0, dwell)),
-                         settled, len(moved))
+                         settled, len(moved), floor)
         activations.append(act)
         if cause is not None:
             trace.append(TraceStep(cause.time, cause.source, mode, cause.event, entry,
@@ -366,6 +402,8 @@ def check_run(analysis: Analysis, run) -> Outcome:
     limits, saturated, met = _limits(analysis.spec, run, visit_of, departed)
     violations.extend(limits)
     violations.extend(_vacuous(analysis, run))
+    broken, excused = _branicky(analysis, run, runs, activations)
+    violations.extend(broken)
     violations.sort(key=lambda v: v.time)
     return Outcome(tuple(trace), tuple(violations), tuple(activations), _undecided(run), tuple(saturated), along,
-                   tuple(met))
+                   tuple(met), excused)

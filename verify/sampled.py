@@ -30,7 +30,12 @@ runtime reports) this module certifies the held loop:
   :meth:`SampledCertificate.bound_from` keeps the smaller of the two);
 * between ticks ``V(x(t_k + tau)) <= mu V(x_k)`` for ``tau`` in ``[0, T]``:
   ``mu = max_tau lambda_max(P^{-1/2} M(tau)^T P M(tau) P^{-1/2})``, evaluated on a grid of
-  ``tau`` plus a Lipschitz margin (``|d/dtau M(tau)| <= e^{|A| T} |A - B K|``).
+  ``tau`` plus a Lipschitz margin (``|d/dtau M(tau)| <= e^{|A| T} |A - B K|``);
+* under a disturbance ``x_{k+1} = Phi x_k + d_k``: ``x_n = Phi^n x_0 + z_n`` with
+  ``z_n = sum_i Phi^(n-1-i) d_i``, and ``V_d(z_n)^(1/2) <= sigma_n = sum_i rho^((n-1-i)/2) |d_i|_{P_d}``
+  (each ``Phi^m`` shrinks the ``P_d``-norm by ``rho^(m/2)``), so ``V(z_n) <= c_up sigma_n^2``:
+  :meth:`SampledCertificate.disturbance_floor`, the floor the disturbance a run actually saw
+  permits (at most ``c_up (max_i |d_i|_{P_d} / (1 - rho^(1/2)))^2``, the ultimate ball).
 
 These bounds hold for the linear error model under the hold. The nonlinear loop
 departs from it (the heading turns during a hold, the held feed-forward lags the
@@ -165,6 +170,29 @@ class SampledCertificate:
             root = root + drift * math.sqrt(value)
             out = np.minimum(out, root ** 2 * _SAFETY)
         return out
+
+    def disturbance_floor(self, errors: np.ndarray) -> float:
+        """``c_up sigma_n^2``: a bound of ``V`` of the part of the last error that the disturbance made.
+
+        Parameters
+        ----------
+        errors : ndarray, shape (n + 1, dim)
+            Consecutive errors ``x_0, ..., x_n`` of the held loop (one visit of the mode).
+
+        Returns
+        -------
+        float
+            With ``d_k = x_{k+1} - Phi x_k`` (what the loop met beyond its linear model) and
+            ``sigma_n = sum_k rho^((n-1-k)/2) |d_k|_{P_d}``: ``V(x_n - Phi^n x_0) <= c_up sigma_n^2``,
+            the value returned (0 for fewer than two errors).
+        """
+        x = np.asarray(errors, dtype=float)
+        if len(x) < 2:
+            return 0.0
+        d = x[1:] - x[:-1] @ self.phi.T
+        norms = np.sqrt(np.maximum(np.einsum("ij,jk,ik->i", d, self.discrete_lyapunov, d), 0.0))
+        fade = math.sqrt(self.rho) ** np.arange(len(norms) - 1, -1, -1.0)
+        return self.c_up * float(norms @ fade) ** 2 * _SAFETY
 
     def envelope(self, n: int | np.ndarray) -> float | np.ndarray:
         """``sup V(x_{k+n}) / V(x_k)`` of the held linear loop (``n`` ticks), a sound bound."""
