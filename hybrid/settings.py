@@ -56,7 +56,8 @@ class SimulationSettings:
     goal_tolerance : mapping of str to float
         Final ``position`` (m) and ``heading`` (rad) error a completed run may keep.
     branicky_tolerance : float
-        Rise of ``V_j`` within a visit that is no violation (units of ``V``), non-negative.
+        Rise of ``V_j`` within a visit that the simulator's Branicky diagnostic forgives (units of
+        ``V``), non-negative; the verifier derives its tolerance per visit from the certificate.
     realism : Realism
         The plant's imperfections.
     """

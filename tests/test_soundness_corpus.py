@@ -92,6 +92,31 @@ def test_oracle_flags_the_early_stop_example(spec):
     assert verdict.switch_ticks == ((0, "q4", "q0"), (26, "q0", "q3"), (43, "q3", "q1"), (200, "q1", "q4"))
 
 
+def test_oracle_judges_branicky_up_to_the_floor_it_recomputes(spec):
+    """The oracle's floor (errors rebuilt from the trace, Phi from the augmented exponential) agrees
+    with the verifier's (the runtime's errors, Phi in closed form) on arcstop's first q1 visit, whose
+    rise beyond the simulator's 1e-6 it excuses; lost_start's q0 rise beyond its floor is a finding."""
+    from hybrid.sim.simulator import simulate
+    from verify.check import analysis_for
+    from verify.timed import concrete_outcome
+
+    arcstop = load_trajectory(ROOT / "tests" / "data" / "soundness" / "arcstop.yaml")
+    sim = simulate(spec, arcstop, progress=False)
+    assert not sim.branicky_ok and oracle.judge(spec, arcstop, sim).ok
+    _, outcome = concrete_outcome(analysis_for(spec), arcstop)
+    act = next(a for a in outcome.activations if a.mode == "q1")
+    runs = sim.visits()
+    index = next(i for i, v in enumerate(runs) if v["mode"] == "q1")
+    visit = runs[index]
+    ticks = [v["entry"] for v in runs]
+    rebuilt = oracle._visit_values(spec, arcstop, arcstop.reference(), sim.trace, ticks, [v["mode"] for v in runs])
+    x = rebuilt[1][index][:visit["exit"] - visit["entry"]]
+    period = float(sim.trace["t"][1] - sim.trace["t"][0])
+    assert oracle.disturbance_floor(spec.automaton.modes["q1"].design, period, x) == pytest.approx(act.floor, rel=1e-3)
+    lost = oracle.check(spec, load_trajectory(ROOT / "tests" / "data" / "soundness" / "lost_start.yaml"))
+    assert any(f.startswith("Branicky broken in q0") and "certified floor" in f for f in lost.findings)
+
+
 def test_oracle_passes_the_stop_start_example(spec):
     """q4 tracks the reference into the waypoint: a stop with zero rest and a start keep V below L."""
     verdict = oracle.check(spec, load_trajectory(EXAMPLES / "stop_start.yaml"))

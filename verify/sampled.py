@@ -190,7 +190,7 @@ class SampledCertificate:
         if len(x) < 2:
             return 0.0
         d = x[1:] - x[:-1] @ self.phi.T
-        norms = np.sqrt(np.maximum(np.einsum("ij,jk,ik->i", d, self.discrete_lyapunov, d), 0.0))
+        norms = np.sqrt(np.maximum(((d @ self.discrete_lyapunov) * d).sum(axis=1), 0.0))
         fade = math.sqrt(self.rho) ** np.arange(len(norms) - 1, -1, -1.0)
         return self.c_up * float(norms @ fade) ** 2 * _SAFETY
 
