@@ -160,18 +160,27 @@ def _tampered(name: str, mode: str, value) -> tuple:
     return check_run(analysis(), dataclasses.replace(run, lyapunov=v)), act
 
 
-@pytest.mark.parametrize("share, broken", [(0.5, False), (2.0, True)])
+@pytest.mark.parametrize("share, broken", [(0.9, False), (1.2, True)])
 def test_a_rise_beyond_the_certified_floor_is_a_branicky_counterexample(share, broken):
-    """On straight's q1 visit (entered at V ~ 5e-11): an exit V of entry + 0.5 floor passes, with a note;
-    entry + 2 floors is a violation whose counterexample reports the floor."""
-    outcome, act = _tampered("straight", "q1", lambda v_in, floor: v_in + share * floor)
-    assert 0.0 < act.floor < 1e-6
+    """On straight's q1 visit (entered at V ~ 5e-11): an exit with V^(1/2) = V_entry^(1/2) + 0.9 delta^(1/2)
+    passes, with a note; 1.2 delta^(1/2) is a violation whose counterexample reports the floor (both far
+    below the former constant tolerance 1e-6, which forgave them)."""
+    outcome, act = _tampered("straight", "q1", lambda v_in, floor: (math.sqrt(v_in) + share * math.sqrt(floor)) ** 2)
+    assert 0.0 < act.floor and (math.sqrt(act.entry) + 1.2 * math.sqrt(act.floor)) ** 2 < 1e-6
     kinds = [v for v in outcome.violations if v.kind == "branicky"]
     assert bool(kinds) is broken
     if broken:
         assert kinds[0].mode == "q1" and f"certified floor delta = {act.floor:.4g}" in kinds[0].describe()
     else:
         assert any(f"delta = {act.floor:.4g}" in note for note in outcome.excused)
+
+
+def test_the_allowed_rise_is_the_triangle_inequality_of_the_p_norm():
+    """Closed form: (sqrt(V_entry) + sqrt(delta))^2 - V_entry, and 0 without a floor."""
+    from verify.concrete import allowed_rise
+
+    assert allowed_rise(4e-6, 1e-6) == pytest.approx((2e-3 + 1e-3) ** 2 - 4e-6, rel=1e-8)
+    assert allowed_rise(0.0, 2.5e-7) == pytest.approx(2.5e-7) and allowed_rise(3e-6, 0.0) == 0.0
 
 
 def test_a_certified_floor_outside_the_settled_set_excuses_nothing():

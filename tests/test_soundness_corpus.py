@@ -2,7 +2,9 @@
 
 from __future__ import annotations
 
+import dataclasses
 import json
+import math
 import subprocess
 import sys
 import time
@@ -95,7 +97,7 @@ def test_oracle_flags_the_early_stop_example(spec):
 def test_oracle_judges_branicky_up_to_the_floor_it_recomputes(spec):
     """The oracle's floor (errors rebuilt from the trace, Phi from the augmented exponential) agrees
     with the verifier's (the runtime's errors, Phi in closed form) on arcstop's first q1 visit, whose
-    rise beyond the simulator's 1e-6 it excuses; lost_start's q0 rise beyond its floor is a finding."""
+    rise beyond the simulator's 1e-6 it excuses; raised to twice the floor's root, it is a finding."""
     from hybrid.sim.simulator import simulate
     from verify.check import analysis_for
     from verify.timed import concrete_outcome
@@ -113,8 +115,10 @@ def test_oracle_judges_branicky_up_to_the_floor_it_recomputes(spec):
     x = rebuilt[1][index][:visit["exit"] - visit["entry"]]
     period = float(sim.trace["t"][1] - sim.trace["t"][0])
     assert oracle.disturbance_floor(spec.automaton.modes["q1"].design, period, x) == pytest.approx(act.floor, rel=1e-3)
-    lost = oracle.check(spec, load_trajectory(ROOT / "tests" / "data" / "soundness" / "lost_start.yaml"))
-    assert any(f.startswith("Branicky broken in q0") and "certified floor" in f for f in lost.findings)
+    tampered = dict(sim.trace, V=sim.trace["V"].copy())          # V_q1 at the visit's exit: 2 floors up
+    tampered["V"][visit["exit"] - 1] = (math.sqrt(tampered["V"][visit["entry"]]) + 2.0 * math.sqrt(act.floor)) ** 2
+    finding = oracle.judge(spec, arcstop, dataclasses.replace(sim, trace=tampered)).findings
+    assert any(f.startswith("Branicky broken in q1") and "certified floor" in f for f in finding), finding
 
 
 def test_oracle_passes_the_stop_start_example(spec):

@@ -28,7 +28,7 @@ saturation is reported as ``info:`` only.
 Branicky's condition is claimed up to each visit's certified floor
 (docs/verification.md §5 item 4): a rise that the simulator's diagnostic
 reports (beyond ``simulation.branicky_tolerance``) is a finding unless
-``V_exit <= V_entry (1 + RTOL) + delta`` with ``delta <= L``, ``delta`` recomputed
+``V_exit^(1/2) <= (V_entry (1 + RTOL))^(1/2) + delta^(1/2)`` with ``delta <= L``, ``delta`` recomputed
 here from this visit's rebuilt errors (:func:`disturbance_floor`: the held loop
 ``Phi`` from the exponential of the augmented design matrices, ``P_d`` from the
 discrete Lyapunov equation, ``d_k = x_{k+1} - Phi x_k``).
@@ -171,7 +171,7 @@ def judge(spec, plan, result) -> OracleVerdict:
         visit = bisect_right(ticks, _tick(t, b["entry_time"])) - 1
         floor = disturbance_floor(spec.automaton.modes[b["mode"]].design, period,
                                   states[visit][:_tick(t, b["exit_time"]) + 1 - ticks[visit]])
-        if floor <= level and b["V_exit"] <= b["V_entry"] * (1.0 + RTOL) + floor:
+        if floor <= level and math.sqrt(b["V_exit"]) <= math.sqrt(b["V_entry"] * (1.0 + RTOL)) + math.sqrt(floor):
             continue
         findings.append(f"Branicky broken in {b['mode']} t={b['entry_time']:.3f}..{b['exit_time']:.3f}: "
                         f"V {b['V_entry']:.4g} -> {b['V_exit']:.4g} (certified floor {floor:.4g}, L = {level:.4g})")

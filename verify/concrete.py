@@ -32,11 +32,13 @@ no guard the supervisor tried was decided within rounding of its threshold
 
 Branicky's condition is judged up to each visit's *certified floor* ``delta_j``
 (:meth:`~verify.sampled.SampledCertificate.disturbance_floor` of the visit's
-errors): ``V_exit <= V_entry (1 + rtol) + delta_j``, where ``delta_j`` bounds the
-``V`` of the part of the exit error that the disturbance measured on the run
-(``d_k = x_{k+1} - Phi x_k``) made, and must itself lie in the settled set
-(``delta_j <= L``; a larger floor excuses nothing). The spec's constant
-``simulation.branicky_tolerance`` is the simulator's diagnostic, not used here.
+errors), which bounds the ``V`` of the part ``z_n`` of the exit error that the
+disturbance measured on the run (``d_k = x_{k+1} - Phi x_k``) made: with
+``x_n = Phi^n x_0 + z_n``, ``V_exit^(1/2) <= V_entry^(1/2) + delta_j^(1/2)``
+(:func:`allowed_rise`; ``|Phi^n x_0|_P <= |x_0|_P`` where ``rho_p <= 1``), and the
+floor must itself lie in the settled set (``delta_j <= L``; a larger floor
+excuses nothing). The spec's constant ``simulation.branicky_tolerance`` is the
+simulator's diagnostic, not used here.
 """
 
 from __future__ import annotations
@@ -54,7 +56,7 @@ from verify.margins import REACH, guard_margins
 from verify.penalties import Tolerance, settled_level, transition_penalties
 from verify.result import Counterexample, TraceStep
 
-__all__ = ["Analysis", "Outcome", "Activation", "check_run", "worst_abstractions", "FLOOR"]
+__all__ = ["Analysis", "Outcome", "Activation", "check_run", "worst_abstractions", "allowed_rise", "FLOOR"]
 
 #: The bound's floor, as a fraction of ``L``: room for the rounding and the hold near zero error.
 FLOOR = 1e-3
@@ -312,6 +314,14 @@ def _vacuous(analysis, run) -> list[Counterexample]:
     return out
 
 
+def allowed_rise(entry: float, floor: float) -> float:
+    """``(sqrt(V_entry) + sqrt(delta))^2 - V_entry``: how far the disturbance with certified floor ``delta``
+    may raise ``V`` over a visit entered at ``V_entry`` (``|x_n|_P <= |Phi^n x_0|_P + |z_n|_P``)."""
+    from hybrid.outcome import BRANICKY_RTOL
+
+    return floor + 2.0 * math.sqrt(entry * (1.0 + BRANICKY_RTOL) * floor)
+
+
 def _branicky(analysis, run, runs: list[dict], activations: list) -> tuple[list[Counterexample], tuple[str, ...]]:
     """Branicky's condition on every visit, up to its certified floor where that floor is at most ``L``:
     the violations, and notes on the visits whose rise the floor covers."""
@@ -321,11 +331,12 @@ def _branicky(analysis, run, runs: list[dict], activations: list) -> tuple[list[
     by_entry = {act.time: act for act in activations}
     strict = branicky_violations(run.times, run.lyapunov, runs, 0.0)
     broken = branicky_violations(run.times, run.lyapunov, runs,
-                                 [act.floor if act.floor <= level else 0.0 for act in activations])
+                                 [allowed_rise(float(run.lyapunov[v["entry"]]), act.floor) if act.floor <= level
+                                  else 0.0 for v, act in zip(runs, activations, strict=True)])
     out, notes = [], []
     for bad in broken:
         floor = by_entry[bad["entry_time"]].floor
-        why = (f"more than its certified floor delta = {floor:.4g}" if floor <= level else
+        why = (f"more than its certified floor delta = {floor:.4g} allows" if floor <= level else
                f"and its certified floor delta = {floor:.4g} = {floor / level:.3g} L lies outside the settled "
                f"set (L = {level:.4g}), so it excuses nothing")
         out.append(Counterexample("branicky", bad["exit_time"], bad["mode"], "", 0.0, None, bad["entry_time"],
