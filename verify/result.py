@@ -92,7 +92,8 @@ class Counterexample:
       left its certificate (``actuator``, ``wheel``, ``demanded``, ``allowed``);
     * ``untaken`` -- a planner event the supervisor never took;
     * ``goal`` -- the run did not come to rest on the goal;
-    * ``branicky`` -- a visit left its mode with ``V_j`` above its entry value.
+    * ``branicky`` -- a visit left its mode with ``V_j`` above its entry value by more than its
+      certified floor allows (or with a floor outside the settled set).
 
     Parameters
     ----------
