@@ -163,16 +163,16 @@ def _tampered(name: str, mode: str, value) -> tuple:
 @pytest.mark.parametrize("share, broken", [(0.9, False), (1.2, True)])
 def test_a_rise_beyond_the_certified_floor_is_a_branicky_counterexample(share, broken):
     """On straight's q1 visit (entered at V ~ 5e-11): an exit with V^(1/2) = V_entry^(1/2) + 0.9 delta^(1/2)
-    passes, with a note; 1.2 delta^(1/2) is a violation whose counterexample reports the floor (both far
-    below the former constant tolerance 1e-6, which forgave them)."""
+    passes; 1.2 delta^(1/2) is a violation whose counterexample reports the floor (both far below the
+    former constant tolerance 1e-6, which forgave them; the simulator's diagnostic flags neither, so
+    there is no note)."""
     outcome, act = _tampered("straight", "q1", lambda v_in, floor: (math.sqrt(v_in) + share * math.sqrt(floor)) ** 2)
     assert 0.0 < act.floor and (math.sqrt(act.entry) + 1.2 * math.sqrt(act.floor)) ** 2 < 1e-6
     kinds = [v for v in outcome.violations if v.kind == "branicky"]
     assert bool(kinds) is broken
     if broken:
         assert kinds[0].mode == "q1" and f"certified floor delta = {act.floor:.4g}" in kinds[0].describe()
-    else:
-        assert any(f"delta = {act.floor:.4g}" in note for note in outcome.excused)
+    assert not outcome.excused
 
 
 def test_the_allowed_rise_is_the_triangle_inequality_of_the_p_norm():

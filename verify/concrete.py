@@ -130,7 +130,7 @@ class Outcome:
     ``bounds`` holds ``Lambda`` of the active mode at every tick of the run (after the
     tick's switch); ``undecided`` and ``saturated`` are notes on guards decided within
     rounding and on actuator limits the certified loop absorbed, ``excused`` notes on visits whose
-    rise of ``V`` their certified floor covers; ``limits`` holds
+    rise of ``V`` their certified floor covers (and the simulator's diagnostic reports); ``limits`` holds
     ``(time, mode, actuator)`` of the first limit per actuator and visit that the run met
     in motion (wheels turned at rest or by a rest mode's alignment aside), harmful or not.
     """
@@ -324,12 +324,15 @@ def allowed_rise(entry: float, floor: float) -> float:
 
 def _branicky(analysis, run, runs: list[dict], activations: list) -> tuple[list[Counterexample], tuple[str, ...]]:
     """Branicky's condition on every visit, up to its certified floor where that floor is at most ``L``:
-    the violations, and notes on the visits whose rise the floor covers."""
+    the violations, and notes on the visits whose rise the floor covers but the simulator's diagnostic
+    (``simulation.branicky_tolerance``) reports."""
     from hybrid.outcome import branicky_violations
 
     level = analysis.level
     by_entry = {act.time: act for act in activations}
-    strict = branicky_violations(run.times, run.lyapunov, runs, 0.0)
+    # the simulator's diagnostic (its constant tolerance) flags these; those the floor covers get a note
+    diagnostic = settings_of(analysis.spec).simulation.branicky_tolerance
+    strict = branicky_violations(run.times, run.lyapunov, runs, diagnostic)
     broken = branicky_violations(run.times, run.lyapunov, runs,
                                  [allowed_rise(float(run.lyapunov[v["entry"]]), act.floor) if act.floor <= level
                                   else 0.0 for v, act in zip(runs, activations, strict=True)])
@@ -349,7 +352,8 @@ def _branicky(analysis, run, runs: list[dict], activations: list) -> tuple[list[
             floor = by_entry[bad["entry_time"]].floor
             notes.append(f"Branicky: V_{bad['mode']} rose from {bad['V_entry']:.4g} (t = {bad['entry_time']:.3f} s)"
                          f" to {bad['V_exit']:.4g} (t = {bad['exit_time']:.3f} s), within the visit's certified "
-                         f"floor delta = {floor:.4g} = {floor / level:.3g} L (the disturbance the held loop met)")
+                         f"floor delta = {floor:.4g} = {floor / level:.3g} L (the disturbance the held loop met; the "
+                         f"simulator's diagnostic, tolerance {diagnostic:g}, reports it)")
     return out, tuple(notes)
 
 
