@@ -34,7 +34,7 @@ import numpy as np
 
 from hybrid.control.kinds import KINDS
 from hybrid.control.measurement import Measurement, ReferenceSample, ReferenceSampler, measure_values
-from hybrid.control.mode_reference import RestSettings, initial_wheels
+from hybrid.control.mode_reference import approach_tolerance, initial_wheels
 from hybrid.errors import SimulationError
 from hybrid.plant.models import PLANTS, KinematicPlant, is_plant, make_state
 from hybrid.plant.realism import Realism
@@ -226,7 +226,7 @@ class ClosedLoop:
         """At rest at the plan's start pose, wheels aligned toward the first motion."""
         pose = np.asarray(self.plan.start_pose, dtype=float)
         sup = self.supervisor
-        tol = RestSettings.of(self.spec.automaton.modes[sup.mode], self.spec).approach_tol
+        tol = approach_tolerance(settings_of(self.spec).modes[sup.mode])
         beta = initial_wheels(pose, self.sampler.sample(0.0, None), tol)
         return make_state(pose, beta, (0.0, 0.0, 0.0))
 

@@ -1,15 +1,17 @@
-"""The front door of a spec's runtime settings: its ``robot`` and ``simulation`` sections, parsed once.
+"""The front door of a spec's runtime settings: ``robot``, ``simulation`` and every mode's ``settings``, parsed once.
 
-:func:`settings_of` is the one reader of those two raw sections of a loaded
+:func:`settings_of` is the one reader of those raw sections of a loaded
 :class:`~automata.model.Spec`: it validates them (located errors saying what was found
 and what was expected) into frozen typed objects, cached per spec object —
 :class:`Settings` of the :class:`~hybrid.robot.model.Robot` (geometry, masses,
-:class:`~hybrid.robot.settings.Limits`) and the :class:`SimulationSettings` (plant,
-duration, control rate, trajectory name, tolerances, :class:`~hybrid.plant.realism.Realism`).
+:class:`~hybrid.robot.settings.Limits`), the :class:`SimulationSettings` (plant,
+duration, control rate, trajectory name, tolerances, :class:`~hybrid.plant.realism.Realism`)
+and each mode's controller settings, an object of its kind's
+:class:`~hybrid.control.settings.KindSettings` class (:mod:`hybrid.control.kinds`).
 The supervisor, the loop, the simulator, the verifier, the campaigns and the CLI read
-the typed fields; a campaign's run gets its overrides with :func:`dataclasses.replace`
-and :func:`with_settings`. ``tests/test_spec_schema.py`` holds ``specs/spec.schema.json``
-equal to these types.
+the typed fields; a campaign's run gets its overrides with :func:`dataclasses.replace`,
+:func:`mode_override` and :func:`with_settings`. ``tests/test_spec_schema.py`` holds
+``specs/spec.schema.json`` equal to these types.
 """
 
 from __future__ import annotations
@@ -21,6 +23,8 @@ from types import MappingProxyType
 from typing import Any
 
 from automata.errors import SpecError
+from hybrid.control.kinds import kind_of
+from hybrid.control.settings import KindSettings
 from hybrid.errors import SimulationError
 from hybrid.outcome import BRANICKY_TOLERANCE, GOAL_TOLERANCE
 from hybrid.plant.models import PLANTS, is_plant
@@ -28,7 +32,8 @@ from hybrid.plant.realism import Realism
 from hybrid.robot.model import Robot
 from hybrid.robot.settings import check_keys, is_finite_number
 
-__all__ = ["Settings", "SimulationSettings", "settings_of", "with_settings", "control_rate", "SIMULATION_KEYS"]
+__all__ = ["Settings", "SimulationSettings", "settings_of", "with_settings", "mode_override", "control_rate",
+           "SIMULATION_KEYS"]
 
 #: The keys of the ``simulation`` section.
 SIMULATION_KEYS = ("control_rate", "plant", "duration", "trajectory", "realism", "goal_tolerance",
@@ -91,7 +96,7 @@ class SimulationSettings:
 
 @dataclass(frozen=True)
 class Settings:
-    """A spec's runtime settings (frozen): the robot and the simulation.
+    """A spec's runtime settings (frozen): the robot, the simulation and the modes' controller settings.
 
     Parameters
     ----------
@@ -99,10 +104,13 @@ class Settings:
         The ``robot`` section: geometry, masses and actuator limits.
     simulation : SimulationSettings
         The ``simulation`` section.
+    modes : mapping of str to KindSettings
+        Mode name to its ``settings``, an object of its kind's class (:attr:`hybrid.control.kinds.Kind.settings`).
     """
 
     robot: Robot
     simulation: SimulationSettings
+    modes: Mapping[str, KindSettings]
 
 
 #: id of a spec -> its settings, dropped with the spec
@@ -115,15 +123,41 @@ def settings_of(spec: Any) -> Settings:
     Raises
     ------
     SpecError
-        An unknown key, a value of the wrong type, sign or range, coinciding wheels — located.
+        An unknown key, a value of the wrong type, sign or range, coinciding wheels, an unknown
+        controller kind or a certified kind without a design — located.
     SimulationError
         An unknown plant or a non-positive duration, located at the spec key.
     """
     found = _CACHE.get(id(spec))
     if found is None:
-        found = Settings(robot=Robot.from_spec(spec.robot, spec.where), simulation=_simulation(spec))
+        found = Settings(robot=Robot.from_spec(spec.robot, spec.where), simulation=_simulation(spec),
+                         modes=_modes(spec))
         _remember(spec, found)
     return found
+
+
+def mode_override(spec: Any, mode: str, changes: Mapping[str, Any]) -> KindSettings:
+    """The typed settings of ``mode`` with raw ``changes`` (setting name to value) checked into them.
+
+    Raises
+    ------
+    SpecError
+        An unknown setting of the mode's kind or a value it refuses, located at
+        ``modes.<mode>.settings.<key>``.
+    """
+    return settings_of(spec).modes[mode].replaced(changes, spec.automaton.modes[mode].controller,
+                                                  _setting_where(spec, mode))
+
+
+def _setting_where(spec: Any, mode: str) -> Callable[[str], str]:
+    return lambda key: spec.where(f"modes.{mode}.settings.{key}")
+
+
+def _modes(spec: Any) -> Mapping[str, KindSettings]:
+    out = {}
+    for name, mode in spec.automaton.modes.items():
+        out[name] = kind_of(mode, spec).settings.parse(mode.settings, mode.controller, _setting_where(spec, name))
+    return MappingProxyType(out)
 
 
 def with_settings(spec: Any, settings: Settings) -> Any:

@@ -294,7 +294,7 @@ class Supervisor:
         self.dt = settings.simulation.control_period
         self._controllers, self._lyapunov = {}, {}
         for name, mode in self.automaton.modes.items():
-            self._controllers[name] = kind_of(mode, spec).controller(mode, self.robot, spec)
+            self._controllers[name] = kind_of(mode, spec).controller(mode, self.robot, spec, settings.modes[name])
             # x -> x^T P x on plain floats; a kind without a certificate has no V (None)
             self._lyapunov[name] = quadratic_form(mode.design.lyapunov) if certified(mode) else None
         limits = self.robot.limits

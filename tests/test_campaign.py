@@ -133,7 +133,7 @@ def test_apply_writes_every_kind_of_option_and_leaves_the_inputs():
     assert new.robot.limits.steering_rate == 1.0 and new.simulation.control_rate == 25.0
     assert new.simulation.control_period == 1.0 / 25.0
     assert new_spec.automaton.modes["q1"].min_dwell == 0.5
-    assert new_spec.automaton.modes["q0"].settings["eta_ref_factor"] == 3.0
+    assert new.modes["q0"].eta_ref_factor == 3.0 and settings_of(spec).modes["q0"].eta_ref_factor == 2.0
     assert new_plan.start_pose == pytest.approx((plan.start_pose[0] + 0.5, plan.start_pose[1],
                                                  plan.start_pose[2] + 0.1))
     assert settings_of(spec).simulation.realism.slip == 0.0 and settings_of(spec).robot.limits.steering_rate == 3.0

@@ -157,7 +157,7 @@ RUNTIME_CASES = [
     ("settings: {pair: [1, 2]}", "settings: {pair: 5}",
      ": modes.q1.settings.pair: pair: found 5, expected two wheels on one side ([1, 2] or [3, 4])"),
     ("settings: {eta_ref_factor: 2.0}", "settings: {eta_ref_factor: -2.0}",
-     ": modes.q0.settings.eta_ref_factor: setting 'eta_ref_factor': found -2.0, expected a positive number"),
+     ": modes.q0.settings.eta_ref_factor: eta_ref_factor: found -2.0, expected a positive number of at most 1000"),
     ("controller: cross_driving", "controller: cross_drive",
      ": modes.q3.controller: unknown controller kind 'cross_drive'"),
     ("{name: front_left, x: 0.5, y: 0.4}", "{name: front_left, x: 0.5, y: 0.4, l: 1.0}",

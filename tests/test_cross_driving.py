@@ -11,11 +11,18 @@ from scipy.integrate import solve_ivp
 from scipy.linalg import expm
 
 from automata.errors import SpecError
-from hybrid.control.cross_driving import CrossDrivingController, translation_law
+from hybrid.control.cross_driving import CrossDrivingController, CrossDrivingSettings, translation_law
 from hybrid.control.law import body_to_field, error_state
 from hybrid.control.measurement import ReferenceSample, measure
-from hybrid.control.mode_reference import ModeReference, aligned_wheels, next_motion_direction
+from hybrid.control.mode_reference import (
+    ModeReference,
+    StartSettings,
+    StopSettings,
+    aligned_wheels,
+    next_motion_direction,
+)
 from hybrid.control.rest import StartController, StopController
+from hybrid.settings import mode_override, settings_of
 
 
 def moving_state(robot, speed, angle, pose=(0.0, 0.0, 0.3)):
@@ -64,8 +71,7 @@ def test_residual_yaw_rate_decays(robot):
 
 def test_cross_driving_error_follows_the_linear_closed_loop(spec, robot):
     mode = spec.automaton.modes["q3"]
-    fast = dataclasses.replace(mode, settings={"speed_floor": 1e-9})
-    ctrl = CrossDrivingController(fast, robot, spec)
+    ctrl = CrossDrivingController(mode, robot, spec, CrossDrivingSettings(speed_floor=1e-9))
 
     def ref(t):
         return (np.array([0.1 + 0.2 * t, 1.0 + 0.5 * t, 0.3]), np.array([0.2, 0.5, 0.0]), np.zeros(3))
@@ -111,7 +117,7 @@ def test_next_motion_direction_and_alignment():
 
 def test_start_controller_leaves_rest_along_the_wheels_toward_the_next_motion(spec, robot):
     mode = spec.automaton.modes["q0"]
-    ctrl = StartController(mode, robot, spec)
+    ctrl = StartController(mode, robot, spec, settings_of(spec).modes["q0"])
     # the speed analogue of eta_ref = 2 n: 2 * 0.05 1/s * 1.0 m (wheels 1, 2 are 1 m apart)
     assert ctrl.speed == pytest.approx(2.0 * spec.value("n") * 1.0)
     sample = _sample_with_start((0.0, 0.0, 0.0), (1.0, 0.0))
@@ -134,7 +140,7 @@ def test_start_controller_leaves_rest_along_the_wheels_toward_the_next_motion(sp
 
 def test_stop_controller_tracks_into_the_rest_then_aligns(spec, robot):
     mode = spec.automaton.modes["q4"]
-    ctrl = StopController(mode, robot, spec)
+    ctrl = StopController(mode, robot, spec, settings_of(spec).modes["q4"])
     rest = np.array([2.0, 0.0, 0.1])
     ref = np.array([1.6, 0.0, 0.1])
     sample = ReferenceSample(ref, np.array([0.4, 0.0, 0.0]), np.array([-0.2, 0.0, 0.0]), frozenset({"stop"}),
@@ -162,7 +168,7 @@ def test_stop_controller_tracks_into_the_rest_then_aligns(spec, robot):
 
 def test_stop_controller_keeps_holding_until_the_position_is_settled(spec, robot):
     mode = spec.automaton.modes["q4"]
-    ctrl = StopController(mode, robot, spec)
+    ctrl = StopController(mode, robot, spec, settings_of(spec).modes["q4"])
     tol = ctrl.rest.align_position_tol
     assert 0.0 < tol <= 0.005
     hold = ModeReference.hold((2.0, 0.0, 0.0))
@@ -175,7 +181,7 @@ def test_stop_controller_keeps_holding_until_the_position_is_settled(spec, robot
         assert out.follow_twist is not aligns, offset
         if not aligns:  # the linear law: accelerate toward the hold point with K x
             np.testing.assert_allclose(body_to_field(0.0, out.twist_rate), mode.design.gain @ out.error, atol=1e-12)
-    loose = StopController(dataclasses.replace(mode, settings={"align_position_tol": 0.1}), robot, spec)
+    loose = StopController(mode, robot, spec, StopSettings(align_position_tol=0.1))
     still = np.concatenate([[1.95, 0.0, 0.0], np.zeros(4), np.zeros(3)])
     assert not loose.command(1.0, measure(still, ahead, robot), ahead, hold).follow_twist
 
@@ -184,8 +190,9 @@ def test_stop_controller_keeps_holding_until_the_position_is_settled(spec, robot
 def test_rest_error_follows_the_designed_linear_closed_loop(spec, robot, name):
     """Second method: the holonomic law on the kinematic model gives x(t) = expm((A - B K) t) x(0)
     on (x, y, theta), the model the mode's certificate is built from (no settings: no alignment)."""
-    mode = dataclasses.replace(spec.automaton.modes[name], settings={})
-    ctrl = (StartController if name == "q0" else StopController)(mode, robot, spec)
+    mode = spec.automaton.modes[name]
+    ctrl = (StartController(mode, robot, spec, StartSettings()) if name == "q0"
+            else StopController(mode, robot, spec, StopSettings()))
 
     def ref(t):
         return (np.array([0.1 + 0.2 * t + 0.05 * t * t, 1.0 + 0.5 * t, 0.3 + 0.1 * t]),
@@ -214,23 +221,15 @@ def test_rest_error_follows_the_designed_linear_closed_loop(spec, robot, name):
 
 
 def test_bad_rest_settings_are_located(spec, robot):
-    q4 = spec.automaton.modes["q4"]
-    with pytest.raises(SpecError, match=r"modes\.q4\.settings\.align_speed.*positive number"):
-        StopController(dataclasses.replace(q4, settings={"align_speed": -1}), robot, spec)
-    with pytest.raises(SpecError, match=r"modes\.q4\.settings\.align_position_tol.*positive number"):
-        StopController(dataclasses.replace(q4, settings={"align_position_tol": 0}), robot, spec)
-    q0 = spec.automaton.modes["q0"]
-    with pytest.raises(SpecError, match=r"modes\.q0\.settings\.eta_ref_factor.*positive number"):
-        StartController(dataclasses.replace(q0, settings={"eta_ref_factor": "two"}), robot, spec)
-    with pytest.raises(SpecError, match=r"modes\.q0\.settings\.approach_tol.*positive number"):
-        StartController(dataclasses.replace(q0, settings={"approach_tol": -0.1}), robot, spec)
-    q1 = spec.automaton.modes["q1"]
+    for mode, key, value in (("q4", "align_speed", -1), ("q4", "align_position_tol", 0), ("q4", "speed_floor", 0),
+                             ("q0", "eta_ref_factor", "two"), ("q0", "approach_tol", -0.1)):
+        with pytest.raises(SpecError, match=rf"modes\.{mode}\.settings\.{key}: {key}: found .*positive number"):
+            mode_override(spec, mode, {key: value})
+    q0, q1, q3 = (spec.automaton.modes[name] for name in ("q0", "q1", "q3"))
     with pytest.raises(SpecError, match=r"modes\.q0\.design.*expected one on \[x, y, theta\]"):
-        StartController(dataclasses.replace(q0, design=spec.automaton.modes["q3"].design), robot, spec)
-    with pytest.raises(SpecError, match=r"modes\.q4\.settings\.speed_floor.*positive number"):
-        StopController(dataclasses.replace(q4, settings={"speed_floor": 0}), robot, spec)
+        StartController(dataclasses.replace(q0, design=q3.design), robot, spec, StartSettings())
     with pytest.raises(SpecError, match=r"modes\.q3\.design.*expected one on \[x, y\]"):
-        CrossDrivingController(dataclasses.replace(spec.automaton.modes["q3"], design=q1.design), robot, spec)
+        CrossDrivingController(dataclasses.replace(q3, design=q1.design), robot, spec, CrossDrivingSettings())
     no_n = dataclasses.replace(spec, parameters={k: v for k, v in spec.parameters.items() if k != "n"})
     with pytest.raises(SpecError, match=r"parameters.*found no parameter 'n'"):
-        StartController(q0, robot, no_n)
+        StartController(q0, robot, no_n, StartSettings())

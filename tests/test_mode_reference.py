@@ -13,6 +13,7 @@ from automata import load_spec
 from automata.errors import SpecError
 from hybrid.control.mode_reference import (
     ModeReference,
+    StartSettings,
     reference_kind,
     resets_position,
     start_line,
@@ -20,7 +21,7 @@ from hybrid.control.mode_reference import (
     steps_reference,
 )
 from hybrid.control.rest import StartController
-from hybrid.settings import settings_of
+from hybrid.settings import mode_override, settings_of
 
 # wheel 1 at (0.5, 0.4) and wheel 2 at (-0.5, 0.4), written in polar form (l, gamma)
 POLAR = {"{name: front_left, x: 0.5, y: 0.4}": "{name: front_left, l: 0.6403124237, gamma: 0.6747409422}",
@@ -42,23 +43,23 @@ def test_start_speed_is_f_n_l12_for_cartesian_and_polar_wheels(spec, robot):
     q0 = spec.automaton.modes["q0"]
     w1, w2 = spec.robot["wheels"][:2]
     l12 = math.dist((w1["x"], w1["y"]), (w2["x"], w2["y"]))
-    assert start_speed(robot, spec, q0) == pytest.approx(2.0 * spec.value("n") * l12, rel=1e-12)
-    assert start_speed(robot, spec, q0) == StartController(q0, robot, spec).speed
+    settings = settings_of(spec).modes["q0"]
+    assert start_speed(robot, spec, settings) == pytest.approx(2.0 * spec.value("n") * l12, rel=1e-12)
+    assert start_speed(robot, spec, settings) == StartController(q0, robot, spec, settings).speed
     polar = load_spec(spec_text(POLAR))
     assert "x" not in polar.robot["wheels"][0]
-    assert start_speed(settings_of(polar).robot, polar, polar.automaton.modes["q0"]) == pytest.approx(
-        start_speed(robot, spec, q0), rel=1e-9)
-    tripled = dataclasses.replace(q0, settings={"eta_ref_factor": 3})
-    assert start_speed(robot, spec, tripled) == pytest.approx(1.5 * start_speed(robot, spec, q0))
+    assert start_speed(settings_of(polar).robot, polar, settings_of(polar).modes["q0"]) == pytest.approx(
+        start_speed(robot, spec, settings), rel=1e-9)
+    tripled = mode_override(spec, "q0", {"eta_ref_factor": 3})
+    assert start_speed(robot, spec, tripled) == pytest.approx(1.5 * start_speed(robot, spec, settings))
 
 
 def test_start_speed_errors_are_located(spec, robot):
-    q0 = spec.automaton.modes["q0"]
     with pytest.raises(SpecError, match=r"modes\.q0\.settings\.eta_ref_factor.*positive number"):
-        start_speed(robot, spec, dataclasses.replace(q0, settings={"eta_ref_factor": 0}))
+        mode_override(spec, "q0", {"eta_ref_factor": 0})
     no_n = dataclasses.replace(spec, parameters={k: v for k, v in spec.parameters.items() if k != "n"})
     with pytest.raises(SpecError, match=r"parameters.*found no parameter 'n'"):
-        start_speed(robot, no_n, q0)
+        start_speed(robot, no_n, StartSettings())
 
 
 def test_start_line_points_toward_the_next_motion_and_integrates_its_velocity():
@@ -131,7 +132,7 @@ def test_initial_wheels_and_the_stop_alignment_rules():
     import numpy as np
 
     from hybrid.control.mode_reference import (
-        RestSettings,
+        StopSettings,
         align_command,
         aligned_wheels,
         alignment_error,
@@ -150,7 +151,7 @@ def test_initial_wheels_and_the_stop_alignment_rules():
     assert np.allclose(rows, [[0.0, 1.0], [1.0, 0.0]])
     assert next_motion_direction(pose, SimpleNamespace(start_pose=None, start_direction=None), 0.1) is None
     assert np.all(initial_wheels(pose, SimpleNamespace(start_pose=None, start_direction=None), 0.1) == 0.0)
-    rest = RestSettings()
+    rest = StopSettings()
     slow, half, off = 0.5 * rest.align_speed, 0.5 * rest.align_heading_tol, 2.0 * rest.align_wheel_tol
     assert stop_aligns(slow, (1.0, 0.0), rest, position_error=0.5 * rest.align_position_tol, heading_error=-half,
                        wheel_error=off)

@@ -15,7 +15,7 @@ from hybrid import settings as front_door
 from hybrid.errors import SimulationError
 from hybrid.plant.realism import Realism
 from hybrid.robot.model import Robot
-from hybrid.settings import Settings, SimulationSettings, settings_of, with_settings
+from hybrid.settings import SimulationSettings, settings_of, with_settings
 from hybrid.supervisor import Supervisor
 
 ROOT = Path(__file__).resolve().parent.parent
@@ -64,7 +64,7 @@ def test_an_empty_simulation_section_takes_the_defaults():
 def test_with_settings_gives_a_copy_its_own_settings():
     spec = load_spec(SPEC)
     base = settings_of(spec)
-    changed = Settings(robot=base.robot, simulation=dataclasses.replace(base.simulation, control_rate=20.0))
+    changed = dataclasses.replace(base, simulation=dataclasses.replace(base.simulation, control_rate=20.0))
     copy = with_settings(spec, changed)
     assert copy is not spec and settings_of(copy) is changed and settings_of(spec) is base
     assert Supervisor(copy).dt == 1.0 / 20.0 and Supervisor(spec).dt == 1.0 / 50.0

@@ -12,7 +12,8 @@ from scipy.linalg import expm
 
 from automata.errors import SpecError
 from hybrid.control.law import body_to_field, error_state
-from hybrid.control.tracking import TrackingController, tracking_law
+from hybrid.control.tracking import TrackingController, TrackingSettings, tracking_law
+from hybrid.settings import mode_override
 
 
 def reference(t: float):
@@ -117,7 +118,7 @@ def test_at_rest_the_law_is_singular_but_finite(spec, robot):
 def test_bad_settings_are_located(spec, robot):
     q1 = spec.automaton.modes["q1"]
     with pytest.raises(SpecError, match=r"modes\.q1\.settings\.pair.*\[1, 2\] or \[3, 4\]"):
-        TrackingController(dataclasses.replace(q1, settings={"pair": [1, 3]}), robot, spec)
+        mode_override(spec, "q1", {"pair": [1, 3]})
     q3 = spec.automaton.modes["q3"]
     with pytest.raises(SpecError, match=r"modes\.q1\.design.*expected one on \[x, y, theta\]"):
-        TrackingController(dataclasses.replace(q1, design=q3.design), robot, spec)
+        TrackingController(dataclasses.replace(q1, design=q3.design), robot, spec, TrackingSettings())

@@ -11,8 +11,9 @@ A perturbation names one option by a dotted path:
   ``limits.wheel_angle_step`` (positive) — the robot's actuator limits
   (``robot.limits``);
 * ``control_rate`` (positive, Hz) — ``simulation.control_rate``;
-* ``modes.<mode>.settings.<key>`` — a controller setting of a mode (checked by
-  the controller itself), and ``modes.<mode>.min_dwell`` (non-negative);
+* ``modes.<mode>.settings.<key>`` — a controller setting of a mode (checked as the
+  spec's own, by its kind's settings class: :func:`hybrid.settings.mode_override`),
+  and ``modes.<mode>.min_dwell`` (non-negative);
 * ``initial.x``, ``initial.y`` (m), ``initial.heading`` (rad) — offsets added to
   the trajectory's start pose (the robot still starts at rest, wheels aligned).
 
@@ -28,7 +29,7 @@ from types import MappingProxyType
 from typing import Any
 
 from hybrid.robot.settings import limit
-from hybrid.settings import Settings, control_rate, settings_of, with_settings
+from hybrid.settings import control_rate, mode_override, settings_of, with_settings
 
 __all__ = ["Target", "target", "apply", "validate", "TARGETS"]
 
@@ -108,9 +109,9 @@ def target(name: str, spec) -> Target | None:
 def apply(spec, plan, values) -> tuple[Any, Any]:
     """The spec and plan of one run: ``values`` (option name to number) put into their typed settings.
 
-    The robot's limits, the realism and the control rate are replaced in the spec's
-    :class:`~hybrid.settings.Settings` (each value checked as the spec's own is), the
-    mode options in its automaton.
+    The robot's limits, the realism, the control rate and the modes' controller settings
+    are replaced in the spec's :class:`~hybrid.settings.Settings` (each value checked as the
+    spec's own is), a mode's ``min_dwell`` in its automaton.
 
     Parameters
     ----------
@@ -137,6 +138,7 @@ def apply(spec, plan, values) -> tuple[Any, Any]:
     limits: dict[str, float] = {}
     rate = settings.simulation.control_rate
     modes = dict(spec.automaton.modes)
+    mode_settings: dict[str, dict[str, float]] = {}
     pose = list(plan.start_pose)
     for name, value in values.items():
         head, _, rest = name.partition(".")
@@ -155,17 +157,19 @@ def apply(spec, plan, values) -> tuple[Any, Any]:
             if option == "min_dwell":
                 modes[mode] = replace(modes[mode], min_dwell=float(value))
             else:
-                mode_settings = dict(modes[mode].settings)
-                mode_settings[option.split(".", 1)[1]] = value
-                modes[mode] = replace(modes[mode], settings=MappingProxyType(mode_settings))
+                mode_settings.setdefault(mode, {})[option.split(".", 1)[1]] = value
         else:
             raise KeyError(name)
     robot, simulation = settings.robot, settings.simulation
     if limits:
         robot = replace(robot, limits=replace(robot.limits, **limits))
     simulation = replace(simulation, realism=simulation.realism.replaced(realism, spec.where), control_rate=rate)
+    typed_modes = dict(settings.modes)
+    for mode, changes in mode_settings.items():
+        typed_modes[mode] = mode_override(spec, mode, changes)
     automaton = replace(spec.automaton, modes=MappingProxyType(modes))
-    spec = with_settings(replace(spec, automaton=automaton), Settings(robot=robot, simulation=simulation))
+    spec = with_settings(replace(spec, automaton=automaton),
+                         replace(settings, robot=robot, simulation=simulation, modes=MappingProxyType(typed_modes)))
     if pose != list(plan.start_pose):
         plan = replace(plan, start_pose=tuple(pose))
     return spec, plan

@@ -23,6 +23,7 @@ rotation (entering from q1/q2 with the wheels not yet parallel) decays as
 from __future__ import annotations
 
 import math
+from dataclasses import dataclass
 
 import numpy as np
 
@@ -36,12 +37,12 @@ from hybrid.control.law import (
     field_velocity,
     gain_rows,
     gain_times,
-    positive_setting,
 )
+from hybrid.control.settings import GAIN, SPEED, KindSettings, setting
 from hybrid.robot import kinematics as kin
 
-__all__ = ["CrossDrivingController", "TranslationController", "translation_law", "translation_values",
-           "translation_settings"]
+__all__ = ["CrossDrivingController", "CrossDrivingSettings", "TranslationController", "translation_law",
+           "translation_values"]
 
 #: Posture positions of the translational design axes (x, y).
 XY = axis_positions(("x", "y"))
@@ -95,41 +96,54 @@ def translation_values(robot, theta: float, beta, twist, accel, speed_floor: flo
     return twist_rate, kin.wheel_angle_rate_values(twist, twist_rate, robot.xs, robot.ys), along
 
 
-def translation_settings(mode, spec) -> tuple[float, float]:
-    """``(speed_floor, omega_gain)`` of a translational mode from its settings.
+@dataclass(frozen=True)
+class CrossDrivingSettings(KindSettings):
+    """The settings of a translational mode (``cross_driving``; frozen).
 
-    ``speed_floor`` defaults to 0.05 m/s; ``omega_gain`` to the design's
-    velocity gain on the x axis (``K[0, n]``).
+    Parameters
+    ----------
+    speed_floor : float
+        m/s in (0, 1000], default 0.05: ``s`` of the low-speed regularization.
+    omega_gain : float or None
+        1/s in (0, 10000]: decay rate of a residual yaw rate; None (default): the
+        design's velocity gain on the x axis, ``K[0, 2]``.
+    """
+
+    speed_floor: float = setting(0.05, SPEED, "m/s: s of the low-speed regularization v^2 / (v^2 + s^2)")
+    omega_gain: float | None = setting(None, GAIN, "1/s: decay rate of a residual yaw rate (default: the "
+                                       "design's velocity gain on x, K[0, 2])")
+
+
+class TranslationController:
+    """Base of the controllers that drive with parallel wheels: realizes a desired field
+    acceleration with :func:`translation_law`.
+
+    Parameters
+    ----------
+    mode : automata.model.Mode
+        Design on the axes ``[x, y]``.
+    robot : hybrid.robot.model.Robot
+        The controller's model of the robot.
+    spec : automata.model.Spec
+        For located errors.
+    settings : CrossDrivingSettings
+        ``speed_floor`` and ``omega_gain``.
 
     Raises
     ------
     SpecError
-        If the design is not on the axes ``[x, y]`` or a setting is not a
-        positive finite number.
-    """
-    if mode.design is None or tuple(mode.design.axes) != ("x", "y"):
-        found = None if mode.design is None else list(mode.design.axes)
-        raise SpecError(f"controller {mode.controller!r}: found a design on axes {found}, expected one on [x, y]",
-                        where=spec.where(f"modes.{mode.name}.design"))
-    gain = mode.design.gain
-    values = {"speed_floor": 0.05, "omega_gain": float(gain[0, 2])}
-    for key in values:
-        if key in mode.settings:
-            values[key] = positive_setting(mode, spec, key)
-    return values["speed_floor"], values["omega_gain"]
-
-
-class TranslationController:
-    """Base of the controllers that drive with parallel wheels (q0, q3, q4).
-
-    Reads the settings of :func:`translation_settings` and realizes a desired
-    field acceleration with :func:`translation_law`.
+        If the design is not on the axes ``[x, y]`` (located).
     """
 
-    def __init__(self, mode, robot, spec) -> None:
+    def __init__(self, mode, robot, spec, settings: CrossDrivingSettings) -> None:
+        if mode.design is None or tuple(mode.design.axes) != ("x", "y"):
+            found = None if mode.design is None else list(mode.design.axes)
+            raise SpecError(f"controller {mode.controller!r}: found a design on axes {found}, expected one on "
+                            "[x, y]", where=spec.where(f"modes.{mode.name}.design"))
         self.robot = robot
-        self.speed_floor, self.omega_gain = translation_settings(mode, spec)
         self.gain = mode.design.gain
+        self.speed_floor = settings.speed_floor
+        self.omega_gain = float(self.gain[0, 2]) if settings.omega_gain is None else settings.omega_gain
         self._gain_rows = gain_rows(self.gain)
 
     def realize(self, measurement, accel, x) -> ControlOutput:
@@ -146,12 +160,13 @@ class CrossDrivingController(TranslationController):
     Parameters
     ----------
     mode : automata.model.Mode
-        Design on the axes ``[x, y]``; optional settings ``speed_floor`` (m/s)
-        and ``omega_gain`` (1/s).
+        Design on the axes ``[x, y]``.
     robot : hybrid.robot.model.Robot
         The controller's model of the robot.
     spec : automata.model.Spec
         For located errors.
+    settings : CrossDrivingSettings
+        ``speed_floor`` (m/s) and ``omega_gain`` (1/s).
     """
 
     def enter(self, t, measurement, reference, *, initial: bool = False):

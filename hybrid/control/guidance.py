@@ -29,16 +29,18 @@ from __future__ import annotations
 
 import math
 from abc import ABC, abstractmethod
+from dataclasses import dataclass
 
 import numpy as np
 
-from automata.errors import SpecError
-from hybrid.control.law import ControlOutput, field_velocity, positive_setting
+from hybrid.control.law import ControlOutput, field_velocity
 from hybrid.control.measurement import wrap_pi
+from hybrid.control.settings import DISTANCE, FACTOR, MAX_GAIN, TIME, KindSettings, positive_pair, setting
 from hybrid.control.swerve import posture_twist_rate
 from hybrid.robot import kinematics as kin
 
-__all__ = ["PurePursuitController", "L1Controller", "goal_point", "pursuit_curvature", "l1_acceleration"]
+__all__ = ["PurePursuitController", "L1Controller", "GuidanceSettings", "PurePursuitSettings", "L1Settings",
+           "goal_point", "pursuit_curvature", "l1_acceleration"]
 
 #: Below this speed (m/s) the direction of travel is the direction to the goal point.
 _SLOW = 0.02
@@ -75,31 +77,70 @@ def l1_acceleration(speed: float, eta: float, l1: float) -> float:
     return 0.0 if l1 == 0.0 else 2.0 * speed * speed * math.sin(eta) / l1
 
 
-def _pair(mode, spec, key: str, default: tuple[float, float]) -> tuple[float, float]:
-    value = mode.settings.get(key, list(default))
-    if not (isinstance(value, (list, tuple)) and len(value) == 2
-            and all(isinstance(v, (int, float)) and not isinstance(v, bool) and math.isfinite(v) and v > 0
-                    for v in value)):
-        raise SpecError(f"setting {key!r}: found {value!r}, expected two positive numbers [k_p, k_d]",
-                        where=spec.where(f"modes.{mode.name}.settings.{key}"))
-    return float(value[0]), float(value[1])
+@dataclass(frozen=True)
+class GuidanceSettings(KindSettings):
+    """The settings both guidance kinds have (frozen).
+
+    Parameters
+    ----------
+    speed_gains : tuple of float
+        ``(k_s, k_v)``, 1/s, each in (0, 10000], default ``(1.5, 3.0)``: along-track position
+        into the speed demand, speed error into the acceleration.
+    heading_gains : tuple of float
+        ``(k_p, k_d)`` (1/s², 1/s), each in (0, 10000], default ``(2.16, 3.0)`` (the default
+        spec's heading poles -1.2, -1.8): the heading PD law.
+    """
+
+    speed_gains: tuple[float, float] = setting(
+        (1.5, 3.0), positive_pair("[k_s, k_v]", MAX_GAIN),
+        "1/s: along-track position into the speed demand, speed error into the acceleration")
+    heading_gains: tuple[float, float] = setting(
+        (2.16, 3.0), positive_pair("[k_p, k_d]", MAX_GAIN), "1/s^2, 1/s: the heading PD law")
+
+
+@dataclass(frozen=True)
+class PurePursuitSettings(GuidanceSettings):
+    """The settings of a ``pure_pursuit`` mode (frozen): those of :class:`GuidanceSettings` and:
+
+    Parameters
+    ----------
+    lookahead : float
+        m in (0, 10000], default 0.5: the look-ahead distance ``L_d``.
+    """
+
+    lookahead: float = setting(0.5, DISTANCE, "m: the look-ahead distance L_d")
+
+
+@dataclass(frozen=True)
+class L1Settings(GuidanceSettings):
+    """The settings of an ``l1`` mode (frozen): those of :class:`GuidanceSettings` and:
+
+    Parameters
+    ----------
+    period : float
+        s in (0, 86400], default 2: the period of the linearized loop.
+    damping : float
+        In (0, 1000], default 0.75: its damping.
+    min_lookahead : float
+        m in (0, 10000], default 0.3: the smallest look-ahead ``L1``.
+    """
+
+    period: float = setting(2.0, TIME, "s: the period of the linearized loop")
+    damping: float = setting(0.75, FACTOR, "the damping of the linearized loop")
+    min_lookahead: float = setting(0.3, DISTANCE, "m: the smallest look-ahead L1")
 
 
 class _Guidance(ABC):
     """Shared by the two kinds: goal point, speed and heading loops, realized as a twist rate.
 
     A subclass gives ``lookahead(speed)`` (m) and ``lateral(speed, kappa, alpha, L)``
-    (the lateral acceleration toward the goal point).
-
-    Settings: ``speed_gains`` ``[k_s, k_v]`` (1/s: along-track position into the speed
-    demand, speed error into the acceleration; default ``[1.5, 3.0]``) and ``heading_gains``
-    ``[k_p, k_d]`` (default ``[2.16, 3.0]``, the default spec's heading poles -1.2, -1.8).
+    (the lateral acceleration toward the goal point); the settings are :class:`GuidanceSettings`.
     """
 
-    def __init__(self, mode, robot, spec) -> None:
+    def __init__(self, mode, robot, spec, settings: GuidanceSettings) -> None:
         self.robot = robot
-        self.speed_gains = _pair(mode, spec, "speed_gains", (1.5, 3.0))
-        self.heading_gains = _pair(mode, spec, "heading_gains", (2.16, 3.0))
+        self.speed_gains = settings.speed_gains
+        self.heading_gains = settings.heading_gains
 
     @abstractmethod
     def lookahead(self, speed: float) -> float:
@@ -158,14 +199,16 @@ class PurePursuitController(_Guidance):
     Parameters
     ----------
     mode : automata.model.Mode
-        No design; settings ``lookahead`` (m, default 0.5) and those of the module notes.
+        No design.
     robot, spec
         The controller's robot model; the spec for located errors.
+    settings : PurePursuitSettings
+        ``lookahead`` and the gains.
     """
 
-    def __init__(self, mode, robot, spec) -> None:
-        super().__init__(mode, robot, spec)
-        self.distance = positive_setting(mode, spec, "lookahead") if "lookahead" in mode.settings else 0.5
+    def __init__(self, mode, robot, spec, settings: PurePursuitSettings) -> None:
+        super().__init__(mode, robot, spec, settings)
+        self.distance = settings.lookahead
 
     def lookahead(self, speed: float) -> float:
         """The fixed look-ahead ``L_d``."""
@@ -182,19 +225,17 @@ class L1Controller(_Guidance):
     Parameters
     ----------
     mode : automata.model.Mode
-        No design; settings ``period`` (s, default 2.0), ``damping`` (default 0.75),
-        ``min_lookahead`` (m, default 0.3) and those of the module notes.
+        No design.
     robot, spec
         The controller's robot model; the spec for located errors.
+    settings : L1Settings
+        ``period``, ``damping``, ``min_lookahead`` and the gains.
     """
 
-    def __init__(self, mode, robot, spec) -> None:
-        super().__init__(mode, robot, spec)
-        def read(key: str, default: float) -> float:
-            return positive_setting(mode, spec, key) if key in mode.settings else default
-
-        self.period, self.damping = read("period", 2.0), read("damping", 0.75)
-        self.min_lookahead = read("min_lookahead", 0.3)
+    def __init__(self, mode, robot, spec, settings: L1Settings) -> None:
+        super().__init__(mode, robot, spec, settings)
+        self.period, self.damping = settings.period, settings.damping
+        self.min_lookahead = settings.min_lookahead
 
     def lookahead(self, speed: float) -> float:
         """``max(min_lookahead, damping * period * V / pi)``."""

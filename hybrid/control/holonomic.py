@@ -21,14 +21,30 @@ the direction of a vanishing velocity.
 from __future__ import annotations
 
 import math
+from dataclasses import dataclass
 
 from automata.errors import SpecError
-from hybrid.control.law import ControlOutput, positive_setting
+from hybrid.control.law import ControlOutput
+from hybrid.control.settings import SPEED, KindSettings, setting
 
-__all__ = ["holonomic_values", "HolonomicLaw", "DEFAULT_SPEED_FLOOR"]
+__all__ = ["holonomic_values", "HolonomicLaw", "HolonomicSettings", "DEFAULT_SPEED_FLOOR"]
 
 #: Wheel speed (m/s) below which the steering rates are regularized (``settings.speed_floor``).
 DEFAULT_SPEED_FLOOR = 0.01
+
+
+@dataclass(frozen=True)
+class HolonomicSettings(KindSettings):
+    """The settings of the holonomic law (frozen), shared by the rest kinds.
+
+    Parameters
+    ----------
+    speed_floor : float
+        m/s in (0, 1000], default 0.01: ``s`` of the steering-rate regularization.
+    """
+
+    speed_floor: float = setting(DEFAULT_SPEED_FLOOR, SPEED, "m/s: s of the steering-rate regularization "
+                                 "(u x u_dot) / (|u|^2 + s^2)")
 
 
 def holonomic_values(robot, theta: float, twist, accel, speed_floor: float):
@@ -69,14 +85,24 @@ def holonomic_values(robot, theta: float, twist, accel, speed_floor: float):
 class HolonomicLaw:
     """Base of the rest controllers: the design's gain on ``[x, y, theta]`` and :func:`holonomic_values`.
 
+    Parameters
+    ----------
+    mode : automata.model.Mode
+        Design on ``[x, y, theta]``.
+    robot : hybrid.robot.model.Robot
+        The controller's model of the robot.
+    spec : automata.model.Spec
+        For located errors.
+    settings : HolonomicSettings
+        The mode's parsed settings (:func:`hybrid.settings.settings_of`).
+
     Raises
     ------
     SpecError
-        If the design is not on the axes ``[x, y, theta]`` or ``speed_floor`` is not a
-        positive number (located).
+        If the design is not on the axes ``[x, y, theta]`` (located).
     """
 
-    def __init__(self, mode, robot, spec) -> None:
+    def __init__(self, mode, robot, spec, settings: HolonomicSettings) -> None:
         if mode.design is None or tuple(mode.design.axes) != ("x", "y", "theta"):
             found = None if mode.design is None else list(mode.design.axes)
             raise SpecError(f"controller {mode.controller!r}: found a design on axes {found}, expected one on "
@@ -85,8 +111,7 @@ class HolonomicLaw:
         self.robot = robot
         self.gain = mode.design.gain
         self._gain_rows = tuple(tuple(row) for row in self.gain.tolist())
-        self.speed_floor = (positive_setting(mode, spec, "speed_floor") if "speed_floor" in mode.settings
-                            else DEFAULT_SPEED_FLOOR)
+        self.speed_floor = settings.speed_floor
 
     def realize(self, measurement, accel, x) -> ControlOutput:
         """The output that realizes the field posture acceleration ``accel`` (3 floats), reporting ``x``."""

@@ -1,7 +1,9 @@
 """The controller kinds a mode may name: one registry, read by the supervisor and the verifier.
 
-Each kind is a controller class (built as ``kind(mode, robot, spec)``; see
-:mod:`hybrid.supervisor`) and two facts about it:
+Each kind is a controller class (built as ``controller(mode, robot, spec, settings)``; see
+:mod:`hybrid.supervisor`), the frozen class of its mode's ``settings`` (a
+:class:`~hybrid.control.settings.KindSettings`, declared next to the controller and parsed
+once by the front door, :func:`hybrid.settings.settings_of`) and two facts about it:
 
 * ``certified`` -- the kind realizes its mode's linear design exactly on the
   nominal plant, so the design's Lyapunov certificate applies (the verifier
@@ -31,37 +33,40 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 from automata.errors import SpecError
-from hybrid.control.cross_driving import CrossDrivingController
-from hybrid.control.guidance import L1Controller, PurePursuitController
-from hybrid.control.master_slave import MasterSlaveController
+from hybrid.control.cross_driving import CrossDrivingController, CrossDrivingSettings
+from hybrid.control.guidance import L1Controller, L1Settings, PurePursuitController, PurePursuitSettings
+from hybrid.control.master_slave import MasterSlaveController, MasterSlaveSettings
+from hybrid.control.mode_reference import StartSettings, StopSettings
 from hybrid.control.rest import StartController, StopController
-from hybrid.control.spot_turn import SpotTurnController
-from hybrid.control.swerve import SwerveController
-from hybrid.control.tracking import TrackingController
+from hybrid.control.settings import KindSettings
+from hybrid.control.spot_turn import SpotTurnController, SpotTurnSettings
+from hybrid.control.swerve import SwerveController, SwerveSettings
+from hybrid.control.tracking import TrackingController, TrackingSettings
 
 __all__ = ["Kind", "KINDS", "kind_of", "certified", "BASELINES"]
 
 
 @dataclass(frozen=True)
 class Kind:
-    """A controller kind: its class and what the rest of the toolkit may assume of it."""
+    """A controller kind: its class, the class of its settings and what the rest of the toolkit may assume of it."""
 
     name: str
     controller: type
+    settings: type[KindSettings]
     certified: bool = True
     completes: bool = False
 
 
 KINDS = {k.name: k for k in (
-    Kind("start", StartController),
-    Kind("feedback_linearization", TrackingController),
-    Kind("cross_driving", CrossDrivingController),
-    Kind("stop", StopController, completes=True),
-    Kind("spot_turn", SpotTurnController),
-    Kind("icr_master_slave", MasterSlaveController, completes=True),
-    Kind("swerve", SwerveController, completes=True),
-    Kind("pure_pursuit", PurePursuitController, certified=False, completes=True),
-    Kind("l1", L1Controller, certified=False, completes=True),
+    Kind("start", StartController, StartSettings),
+    Kind("feedback_linearization", TrackingController, TrackingSettings),
+    Kind("cross_driving", CrossDrivingController, CrossDrivingSettings),
+    Kind("stop", StopController, StopSettings, completes=True),
+    Kind("spot_turn", SpotTurnController, SpotTurnSettings),
+    Kind("icr_master_slave", MasterSlaveController, MasterSlaveSettings, completes=True),
+    Kind("swerve", SwerveController, SwerveSettings, completes=True),
+    Kind("pure_pursuit", PurePursuitController, PurePursuitSettings, certified=False, completes=True),
+    Kind("l1", L1Controller, L1Settings, certified=False, completes=True),
 )}
 
 #: The kinds that track a whole trajectory as a single mode (``hybridctl compare``'s baselines).

@@ -19,15 +19,13 @@ from operator import mul
 
 import numpy as np
 
-from automata.errors import SpecError
 from hybrid.control.measurement import wrap_pi
 from hybrid.records import FloatVector, FrozenRecord
 from hybrid.robot.kinematics import as_floats
-from hybrid.robot.settings import is_finite_number
 
 __all__ = ["ControlOutput", "AXIS_INDEX", "error_state", "error_values", "axis_positions", "field_velocity",
            "gain_rows", "gain_times", "linear_map", "quadratic_form",
-           "body_to_field", "field_to_body", "common_wheel_angle", "positive_setting"]
+           "body_to_field", "field_to_body", "common_wheel_angle"]
 
 #: Position of a design axis in the posture ``xi = (X, Y, theta)``.
 AXIS_INDEX = {"x": 0, "y": 1, "theta": 2}
@@ -217,11 +215,3 @@ def common_wheel_angle(beta) -> float:
     s = sum(math.sin(2.0 * float(b)) for b in beta)
     return 0.5 * math.atan2(s, c)
 
-
-def positive_setting(mode, spec, key: str) -> float:
-    """The setting ``key`` of ``mode`` as a positive finite float (located SpecError otherwise)."""
-    value = mode.settings[key]
-    if not (is_finite_number(value) and value > 0):
-        raise SpecError(f"setting {key!r}: found {value!r}, expected a positive number",
-                        where=spec.where(f"modes.{mode.name}.settings.{key}"))
-    return float(value)

@@ -32,12 +32,14 @@ rolls at most at ``|v_d| + |omega_d| |p_m| + k_p (|e_xy| + |p_m| |e_theta|)``.
 from __future__ import annotations
 
 import math
+from dataclasses import dataclass
 
-from automata.errors import SpecError
 from hybrid.control.law import ControlOutput
+from hybrid.control.settings import KindSettings, setting, wheel_number
 from hybrid.control.swerve import SwerveController, posture_twist_rate
 
-__all__ = ["MasterSlaveController", "master_velocity", "slave_velocities", "master_icr", "gain_bound"]
+__all__ = ["MasterSlaveController", "MasterSlaveSettings", "master_velocity", "slave_velocities", "master_icr",
+           "gain_bound"]
 
 
 def master_velocity(twist, master: tuple[float, float]) -> tuple[float, float]:
@@ -79,26 +81,37 @@ def gain_bound(wheel_speed: float, master: tuple[float, float], position_error: 
     return max(0.0, room) / reach
 
 
+@dataclass(frozen=True)
+class MasterSlaveSettings(KindSettings):
+    """The settings of an ``icr_master_slave`` mode (frozen).
+
+    Parameters
+    ----------
+    master : int
+        The master wheel, 1..4 (default 1).
+    """
+
+    master: int = setting(1, wheel_number(4), "the master wheel")
+
+
 class MasterSlaveController(SwerveController):
     """Controller kind ``icr_master_slave``: the master wheel's inputs, slaves steered to its ICR.
 
     Parameters
     ----------
     mode : automata.model.Mode
-        Design on the axes ``[x, y, theta]``; setting ``master`` (wheel 1..4, default 1).
+        Design on the axes ``[x, y, theta]``.
     robot : hybrid.robot.model.Robot
         The controller's model of the robot.
     spec : automata.model.Spec
         For located errors.
+    settings : MasterSlaveSettings
+        Its ``master`` wheel.
     """
 
-    def __init__(self, mode, robot, spec) -> None:
-        super().__init__(mode, robot, spec)
-        given = mode.settings.get("master", 1)
-        if isinstance(given, bool) or given not in range(1, len(robot.xs) + 1):
-            raise SpecError(f"master: found {given!r}, expected a wheel number 1..{len(robot.xs)}",
-                            where=spec.where(f"modes.{mode.name}.settings.master"))
-        self.master = int(given)
+    def __init__(self, mode, robot, spec, settings: MasterSlaveSettings) -> None:
+        super().__init__(mode, robot, spec, settings)
+        self.master = settings.master
         self._p = (robot.xs[self.master - 1], robot.ys[self.master - 1])
 
     def command(self, t, measurement, reference, memory) -> ControlOutput:

@@ -36,12 +36,15 @@ from dataclasses import dataclass
 import numpy as np
 
 from automata.errors import SpecError
-from hybrid.control.law import common_wheel_angle, positive_setting
+from hybrid.control.holonomic import HolonomicSettings
+from hybrid.control.law import common_wheel_angle
 from hybrid.control.measurement import wrap_half_pi
+from hybrid.control.settings import ANGLE, DISTANCE, FACTOR, SPEED, TIME, setting
 from hybrid.plan.reference import smootherstep
 
 __all__ = ["ModeReference", "reference_kind", "resets_position", "steps_reference", "start_speed", "start_line",
-           "RestSettings", "next_motion_direction", "aligned_wheels", "initial_wheels", "stop_aligns", "align_command"]
+           "RestSettings", "StartSettings", "StopSettings", "approach_tolerance", "next_motion_direction",
+           "aligned_wheels", "initial_wheels", "stop_aligns", "align_command"]
 
 _KINDS = {"stop": "hold", "start": "start"}
 
@@ -69,7 +72,7 @@ def steps_reference(source, target) -> bool:
     return kinds[0] != kinds[1] and kinds != ("trajectory", "hold")
 
 
-def start_speed(robot, spec, mode) -> float:
+def start_speed(robot, spec, settings: StartSettings) -> float:
     """``v0 = f n l12`` of a ``start`` mode (m/s): a pair-(1, 2) motion at driving rate ``f n``.
 
     Parameters
@@ -78,71 +81,89 @@ def start_speed(robot, spec, mode) -> float:
         For ``l12``, the distance between wheels 1 and 2.
     spec : automata.model.Spec
         Must define the parameter ``n``.
-    mode : automata.model.Mode
-        Optional setting ``eta_ref_factor`` (``f``, default 2).
+    settings : StartSettings
+        Its ``eta_ref_factor`` is ``f``.
 
     Raises
     ------
     SpecError
-        If ``n`` is not a parameter or ``eta_ref_factor`` is not a positive number.
+        If ``n`` is not a parameter.
     """
     if "n" not in spec.parameters:
         raise SpecError("controller 'start': found no parameter 'n'; expected it (the rest guard |eta| >= n)",
                         where=spec.where("parameters"))
-    factor = positive_setting(mode, spec, "eta_ref_factor") if "eta_ref_factor" in mode.settings else 2.0
     wheelbase = math.hypot(robot.xs[0] - robot.xs[1], robot.ys[0] - robot.ys[1])
-    return factor * spec.value("n") * wheelbase
+    return settings.eta_ref_factor * spec.value("n") * wheelbase
 
 
 @dataclass(frozen=True)
-class RestSettings:
-    """The rest modes' alignment settings (``settings`` of a ``start`` or ``stop`` mode).
+class RestSettings(HolonomicSettings):
+    """The settings both rest kinds (``start``, ``stop``) have (frozen).
+
+    Parameters
+    ----------
+    speed_floor : float
+        See :class:`~hybrid.control.holonomic.HolonomicSettings`.
+    approach_tol : float
+        m in (0, 10000], default 0.1: farther than this from the next start pose, the next
+        motion points toward it (see :func:`next_motion_direction`).
+    """
+
+    approach_tol: float = setting(0.1, DISTANCE, "m: farther than this from the next start pose, the next "
+                                  "motion points toward it")
+
+
+@dataclass(frozen=True)
+class StartSettings(RestSettings):
+    """The settings of a ``start`` mode (frozen): those of :class:`RestSettings` and its start line's.
+
+    Parameters
+    ----------
+    eta_ref_factor : float
+        In (0, 1000], default 2: ``f`` of the start line's speed ``v0 = f n l12`` (:func:`start_speed`).
+    start_ramp : float
+        s in (0, 86400], default 1: time in which the start line's speed rises from rest to ``v0``.
+    """
+
+    eta_ref_factor: float = setting(2.0, FACTOR, "f of the start line's speed v0 = f n l12")
+    start_ramp: float = setting(1.0, TIME, "s: time in which the start line's speed rises from rest to v0")
+
+
+@dataclass(frozen=True)
+class StopSettings(RestSettings):
+    """The settings of a ``stop`` mode (frozen): those of :class:`RestSettings` and its wheel alignment's.
 
     Parameters
     ----------
     align_speed : float
-        m/s (default 0.01): below it (and within ``align_position_tol`` and
-        ``align_heading_tol`` of its hold pose) a ``stop`` mode brakes to rest and
-        aligns the wheels.
+        m/s in (0, 1000], default 0.01: below it (and within ``align_position_tol`` and
+        ``align_heading_tol`` of its hold pose) the mode brakes to rest and aligns the wheels.
     align_time : float
-        s (default 0.1): time constant of that braking and of the wheel alignment.
-    approach_tol : float
-        m (default 0.1): farther than this from the next start pose, the next
-        motion points toward it (see :func:`next_motion_direction`).
+        s in (0, 86400], default 0.1: time constant of that braking and of the wheel alignment.
     align_position_tol : float
-        m (default 0.002): a ``stop`` mode keeps its linear law until its
+        m in (0, 10000], default 0.002: the mode keeps its linear law until its
         position error is at most this (see :func:`stop_aligns`).
     align_heading_tol : float
-        rad (default 0.002): and its heading error at most this.
+        rad in (0, π], default 0.002: and its heading error at most this.
     align_wheel_tol : float
-        rad (default 0.001): and only if some wheel is farther than this from
+        rad in (0, π], default 0.001: and only if some wheel is farther than this from
         its angle parallel to the next motion (else there is nothing to align,
         and braking would only leave the pose).
-    start_ramp : float
-        s (default 1.0): time in which the start line's speed rises from rest to ``v0``.
     """
 
-    align_speed: float = 0.01
-    align_time: float = 0.1
-    approach_tol: float = 0.1
-    align_position_tol: float = 0.002
-    align_heading_tol: float = 0.002
-    align_wheel_tol: float = 0.001
-    start_ramp: float = 1.0
+    align_speed: float = setting(0.01, SPEED, "m/s: below it, near its hold pose, the mode brakes to rest and "
+                                 "aligns the wheels")
+    align_time: float = setting(0.1, TIME, "s: time constant of the braking and of the wheel alignment")
+    align_position_tol: float = setting(0.002, DISTANCE, "m: the linear law holds until the position error is "
+                                        "at most this")
+    align_heading_tol: float = setting(0.002, ANGLE, "rad: and the heading error at most this")
+    align_wheel_tol: float = setting(0.001, ANGLE, "rad: and only if some wheel is farther than this from its "
+                                     "angle parallel to the next motion")
 
-    @classmethod
-    def of(cls, mode, spec) -> RestSettings:
-        """The settings of ``mode`` (defaults where absent).
 
-        Raises
-        ------
-        SpecError
-            If a present setting is not a positive number (located).
-        """
-        keys = ("align_speed", "align_time", "approach_tol", "align_position_tol", "align_heading_tol",
-                "align_wheel_tol", "start_ramp")
-        values = {key: positive_setting(mode, spec, key) for key in keys if key in mode.settings}
-        return cls(**values)
+def approach_tolerance(settings) -> float:
+    """``approach_tol`` of a mode's typed settings: a rest kind's own, the default for any other kind."""
+    return settings.approach_tol if isinstance(settings, RestSettings) else RestSettings().approach_tol
 
 
 def next_motion_direction(pose, reference, approach_tol: float):
@@ -197,7 +218,7 @@ def initial_wheels(pose, reference, approach_tol: float, wheels: int = 4) -> np.
     return zeros if direction is None else aligned_wheels(pose, zeros, direction)
 
 
-def stop_aligns(speed: float, direction, settings: RestSettings, *, position_error: float,
+def stop_aligns(speed: float, direction, settings: StopSettings, *, position_error: float,
                 heading_error: float, wheel_error: float) -> bool:
     """Whether a ``stop`` mode brakes and aligns the wheels instead of holding its pose.
 
@@ -218,7 +239,7 @@ def stop_aligns(speed: float, direction, settings: RestSettings, *, position_err
             and wheel_error > settings.align_wheel_tol)
 
 
-def align_command(pose, beta, twist, direction, settings: RestSettings) -> tuple[np.ndarray, np.ndarray]:
+def align_command(pose, beta, twist, direction, settings: StopSettings) -> tuple[np.ndarray, np.ndarray]:
     """``(twist_rate, steering_rates)`` of a ``stop`` mode that aligns (see :func:`stop_aligns`).
 
     The twist is braked, ``-twist / align_time``; each wheel turns toward its

@@ -44,6 +44,8 @@ from hybrid.control.law import ControlOutput, axis_positions, error_values, fiel
 from hybrid.control.mode_reference import (
     ModeReference,
     RestSettings,
+    StartSettings,
+    StopSettings,
     align_command,
     alignment_error,
     next_motion_direction,
@@ -62,9 +64,9 @@ class _RestController(HolonomicLaw):
     """Shared by q0 and q4: the mode's :class:`RestSettings`, and the error against its own
     :class:`ModeReference`."""
 
-    def __init__(self, mode, robot, spec) -> None:
-        super().__init__(mode, robot, spec)
-        self.rest = RestSettings.of(mode, spec)
+    def __init__(self, mode, robot, spec, settings: RestSettings) -> None:
+        super().__init__(mode, robot, spec, settings)
+        self.rest = settings
 
     def error(self, t, measurement, reference, memory: ModeReference):
         """The error state on ``(x, y, theta)`` against the memory's reference."""
@@ -89,19 +91,20 @@ class StartController(_RestController):
     Parameters
     ----------
     mode : automata.model.Mode
-        Design on ``[x, y, theta]``; settings ``eta_ref_factor`` (default 2),
-        ``approach_tol`` (m, default 0.1), ``start_ramp`` (s, default 1; read,
-        like every :class:`RestSettings` key, by :meth:`RestSettings.of`),
-        ``speed_floor`` (m/s, :mod:`hybrid.control.holonomic`).
+        Design on ``[x, y, theta]``.
     robot : hybrid.robot.model.Robot
         The controller's model of the robot.
     spec : automata.model.Spec
         Must define the parameter ``n``.
+    settings : StartSettings
+        ``eta_ref_factor``, ``approach_tol``, ``start_ramp``, ``speed_floor``.
     """
 
-    def __init__(self, mode, robot, spec) -> None:
-        super().__init__(mode, robot, spec)
-        self.speed = start_speed(robot, spec, mode)
+    rest: StartSettings
+
+    def __init__(self, mode, robot, spec, settings: StartSettings) -> None:
+        super().__init__(mode, robot, spec, settings)
+        self.speed = start_speed(robot, spec, settings)
 
     def enter(self, t, measurement, reference, *, initial: bool = False) -> ModeReference:
         """The trajectory when the robot is where it starts, else the start line along the wheels."""
@@ -125,13 +128,15 @@ class StopController(_RestController):
     Parameters
     ----------
     mode : automata.model.Mode
-        Design on ``[x, y, theta]``; settings ``align_speed`` (m/s, default 0.01),
-        ``align_position_tol`` (m, default 0.002), ``align_heading_tol`` (rad, default 0.002),
-        ``align_time`` (s, default 0.1: time constant of the wheel alignment),
-        ``approach_tol`` (m, default 0.1), ``speed_floor``.
+        Design on ``[x, y, theta]``.
     robot, spec
         As for :class:`StartController` (``spec`` for located errors).
+    settings : StopSettings
+        The alignment's (``align_speed``, ``align_position_tol``, ``align_heading_tol``,
+        ``align_time``, ``align_wheel_tol``), ``approach_tol``, ``speed_floor``.
     """
+
+    rest: StopSettings
 
     def enter(self, t, measurement, reference, *, initial: bool = False) -> ModeReference:
         """Into the rest pose along the trajectory until the next start; on reset, the present pose."""

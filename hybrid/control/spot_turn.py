@@ -19,6 +19,7 @@ follow their velocity (which a pure rotation makes the spot-turn angle).
 from __future__ import annotations
 
 import math
+from dataclasses import dataclass
 
 import numpy as np
 
@@ -29,13 +30,13 @@ from hybrid.control.law import (
     field_velocity,
     gain_rows,
     gain_times,
-    positive_setting,
 )
 from hybrid.control.measurement import wrap_half_pi
+from hybrid.control.settings import GAIN, KindSettings, setting
 from hybrid.control.swerve import require_axes
 from hybrid.robot import kinematics as kin
 
-__all__ = ["SpotTurnController", "spot_angles"]
+__all__ = ["SpotTurnController", "SpotTurnSettings", "spot_angles"]
 
 _THETA = axis_positions(("theta",))
 
@@ -45,27 +46,46 @@ def spot_angles(xs, ys) -> list[float]:
     return [wrap_half_pi(math.atan2(x, -y)) for x, y in zip(xs, ys)]
 
 
+@dataclass(frozen=True)
+class SpotTurnSettings(KindSettings):
+    """The settings of a ``spot_turn`` mode (frozen).
+
+    Parameters
+    ----------
+    brake_gain : float or None
+        1/s in (0, 10000]: rate at which the translation is braked; None (default): the
+        design's rate gain ``K[0, 1]``.
+    align_gain : float
+        1/s in (0, 10000], default 10: rate at which wheels at rest turn toward the spot-turn angles.
+    """
+
+    brake_gain: float | None = setting(None, GAIN, "1/s: rate at which the translation is braked "
+                                       "(default: the design's rate gain K[0, 1])")
+    align_gain: float = setting(10.0, GAIN, "1/s: rate at which wheels at rest turn toward the spot-turn angles")
+
+
 class SpotTurnController:
     """Controller kind ``spot_turn``.
 
     Parameters
     ----------
     mode : automata.model.Mode
-        Design on the axis ``[theta]``; settings ``brake_gain`` (1/s) and ``align_gain`` (1/s).
+        Design on the axis ``[theta]``.
     robot : hybrid.robot.model.Robot
         The controller's model of the robot.
     spec : automata.model.Spec
         For located errors.
+    settings : SpotTurnSettings
+        ``brake_gain`` and ``align_gain``.
     """
 
-    def __init__(self, mode, robot, spec) -> None:
+    def __init__(self, mode, robot, spec, settings: SpotTurnSettings) -> None:
         require_axes(mode, spec, ("theta",))
         self.robot = robot
         self.gain = mode.design.gain
         self._gain_rows = gain_rows(self.gain)
-        self.brake = positive_setting(mode, spec, "brake_gain") if "brake_gain" in mode.settings \
-            else float(self.gain[0, 1])
-        self.align = positive_setting(mode, spec, "align_gain") if "align_gain" in mode.settings else 10.0
+        self.brake = float(self.gain[0, 1]) if settings.brake_gain is None else settings.brake_gain
+        self.align = settings.align_gain
         self.angles = spot_angles(robot.xs, robot.ys)
 
     def enter(self, t, measurement, reference, *, initial: bool = False):

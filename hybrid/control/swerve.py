@@ -21,14 +21,16 @@ a certificate like q1/q2, without their validity guards.
 from __future__ import annotations
 
 import math
+from dataclasses import dataclass
 
 import numpy as np
 
 from automata.errors import SpecError
 from hybrid.control.law import ControlOutput, axis_positions, error_values, field_velocity, gain_rows, gain_times
+from hybrid.control.settings import KindSettings
 from hybrid.robot import kinematics as kin
 
-__all__ = ["SwerveController", "posture_twist_rate", "require_axes"]
+__all__ = ["SwerveController", "SwerveSettings", "posture_twist_rate", "require_axes"]
 
 _XYT = axis_positions(("x", "y", "theta"))
 
@@ -58,6 +60,11 @@ def require_axes(mode, spec, axes: tuple[str, ...]) -> None:
                         where=spec.where(f"modes.{mode.name}.design"))
 
 
+@dataclass(frozen=True)
+class SwerveSettings(KindSettings):
+    """The settings of a ``swerve`` mode: none (its gains are its design's)."""
+
+
 class SwerveController:
     """Controller kind ``swerve``: PD plus feed-forward on ``(x, y, theta)``, wheels along their velocity.
 
@@ -69,9 +76,11 @@ class SwerveController:
         The controller's model of the robot.
     spec : automata.model.Spec
         For located errors.
+    settings : KindSettings
+        The mode's parsed settings (:class:`SwerveSettings`: none; a subclass's own).
     """
 
-    def __init__(self, mode, robot, spec) -> None:
+    def __init__(self, mode, robot, spec, settings: KindSettings) -> None:
         require_axes(mode, spec, ("x", "y", "theta"))
         self.robot = robot
         self.gain = mode.design.gain

@@ -27,15 +27,17 @@ inverse (flagged ``singular``) rather than producing NaN.
 
 from __future__ import annotations
 
+from dataclasses import dataclass
 from math import cos, hypot, sin, sqrt
 
 import numpy as np
 
 from automata.errors import SpecError
 from hybrid.control.law import ControlOutput, axis_positions, error_state, error_values, linear_map
+from hybrid.control.settings import KindSettings, one_of, setting
 from hybrid.robot import kinematics as kin
 
-__all__ = ["TrackingController", "tracking_law", "tracking_values"]
+__all__ = ["TrackingController", "TrackingSettings", "tracking_law", "tracking_values"]
 
 #: Smallest Hadamard ratio |det M| / (|m1| |m2| |m3|) of [Sigma, N1 eta, N2 eta] inverted exactly.
 MIN_HADAMARD = 1e-8
@@ -121,36 +123,46 @@ def tracking_values(robot, pair, gain, values, reference) -> ControlOutput:
     return ControlOutput(twist_rate, rates, x, nu, (z1, z2), singular, True, pair, eta)
 
 
+@dataclass(frozen=True)
+class TrackingSettings(KindSettings):
+    """The settings of a ``feedback_linearization`` mode (frozen).
+
+    Parameters
+    ----------
+    pair : tuple of int
+        The control pair, ``(1, 2)`` (default) or ``(3, 4)``: two wheels on one side.
+    """
+
+    pair: tuple[int, int] = setting((1, 2), one_of(((1, 2), (3, 4)), "two wheels on one side"),
+                                    "the control pair: two wheels on one side")
+
+
 class TrackingController:
     """Controller kind ``feedback_linearization`` (modes q1, q2).
 
     Parameters
     ----------
     mode : automata.model.Mode
-        Its ``settings["pair"]`` names the control pair; its design must be a
-        double integrator on the axes ``[x, y, theta]``.
+        Its design must be a double integrator on the axes ``[x, y, theta]``.
     robot : hybrid.robot.model.Robot
         The controller's model of the robot.
     spec : automata.model.Spec
         For located errors.
+    settings : TrackingSettings
+        Its ``pair`` is the control pair.
 
     Raises
     ------
     SpecError
-        On a bad pair or design axes, or an infeasible design.
+        On bad design axes, or an infeasible design.
     """
 
-    def __init__(self, mode, robot, spec) -> None:
-        given = mode.settings.get("pair", [1, 2])
-        pair = tuple(given) if isinstance(given, (list, tuple)) else None
-        if pair not in ((1, 2), (3, 4)):
-            raise SpecError(f"pair: found {given!r}, expected two wheels on one side ([1, 2] or [3, 4])",
-                            where=spec.where(f"modes.{mode.name}.settings.pair"))
+    def __init__(self, mode, robot, spec, settings: TrackingSettings) -> None:
         if mode.design is None or tuple(mode.design.axes) != ("x", "y", "theta"):
             found = None if mode.design is None else list(mode.design.axes)
             raise SpecError(f"feedback_linearization: found a design on axes {found}, expected one on [x, y, theta]",
                             where=spec.where(f"modes.{mode.name}.design"))
-        self.pair = pair
+        self.pair = settings.pair
         self.robot = robot
         self.gain = mode.design.gain
         self._gain = linear_map(self.gain)
