@@ -114,6 +114,60 @@ def test_spec_settings(changes):
     _holds(run)
 
 
+def _kind_settings(controller: str):
+    from hybrid.control.kinds import KINDS
+
+    return KINDS[controller].settings
+
+
+#: Every mode's controller settings: each key of its kind, and one key no kind has.
+MODE_PLACES = [(("modes", name, "settings"), key) for name, mode in SPEC["modes"].items()
+               for key in (*_kind_settings(mode["controller"]).keys(), "bogus")]
+
+
+@RUN
+@given(st.lists(st.tuples(st.sampled_from(MODE_PLACES), hostile), min_size=1, max_size=2))
+def test_mode_settings(changes):
+    """Hostile values in the modes' ``settings``: the front door refuses them located, or a short run works."""
+    test_spec_settings.hypothesis.inner_test(changes)
+
+
+def _admitted(node: dict):
+    """The values a setting's JSON Schema admits (:meth:`hybrid.control.settings.KindSettings.schema`)."""
+    if "enum" in node:
+        return st.sampled_from(node["enum"])
+    if node["type"] == "integer":
+        return st.integers(node["minimum"], node["maximum"])
+    if node["type"] == "array":
+        return st.lists(_admitted(node["items"]), min_size=node["minItems"], max_size=node["maxItems"])
+    low, high = node.get("minimum", 0.0), node["maximum"]
+    return st.one_of(st.floats(low, high, exclude_min="exclusiveMinimum" in node), st.integers(1, int(high)),
+                     st.sampled_from([low, high] if "minimum" in node else [high]))
+
+
+def _typed(name: str):
+    schema = _kind_settings(SPEC["modes"][name]["controller"]).schema()["properties"]
+    return st.tuples(st.just(name), st.fixed_dictionaries({}, optional={k: _admitted(n) for k, n in schema.items()}))
+
+
+@RUN
+@given(st.sampled_from(sorted(SPEC["modes"])).flatmap(_typed))
+def test_typed_mode_settings(drawn):
+    """Settings the schema admits: the front door takes each as given, and a short run works or refuses located."""
+    from automata.loader import load_spec
+    from hybrid.plan.format import load_trajectory
+    from hybrid.settings import settings_of
+    from hybrid.sim.simulator import simulate
+
+    name, values = drawn
+    spec = load_spec(_dump(_set(SPEC, ("modes", name), "settings", values)))
+    typed = settings_of(spec).modes[name]
+    for key, value in values.items():
+        assert getattr(typed, key) == (tuple(value) if isinstance(value, list) else value)
+    plan = load_trajectory(ROOT / "specs" / "trajectories" / "straight.yaml")
+    _holds(lambda: simulate(spec, plan, duration=0.3, progress=False))
+
+
 step = st.tuples(st.floats(0.5, 10.0), st.floats(-3.0, 3.0))
 waypoint_change = st.tuples(st.integers(0, 5), st.sampled_from(["x", "y", "speed", "stop", "heading", "time"]),
                             st.one_of(hostile, st.sampled_from(["tangent", "tangnet"])))

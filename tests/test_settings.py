@@ -104,3 +104,71 @@ def test_a_plant_that_is_no_name_is_a_located_error(tmp_path, value):
     with pytest.raises(SpecError, match="expected a string, found") as info:
         settings_of(load_spec(path))
     assert ":157: simulation.plant:" in str(info.value)
+
+
+def test_every_mode_s_settings_are_its_kind_s_typed_object():
+    """Compared with the YAML read independently: the given keys are the raw values, the rest defaults."""
+    from hybrid.control.kinds import KINDS
+
+    raw = yaml.safe_load(TEXT)["modes"]
+    modes = settings_of(load_spec(SPEC)).modes
+    assert set(modes) == set(raw)
+    for name, entry in raw.items():
+        cls = KINDS[entry["controller"]].settings
+        assert type(modes[name]) is cls
+        given = entry.get("settings", {})
+        for f in dataclasses.fields(cls):
+            expected = given.get(f.name, f.default)
+            assert getattr(modes[name], f.name) == (tuple(expected) if isinstance(expected, list) else expected)
+    assert modes["q0"].eta_ref_factor == 2.0 and modes["q1"].pair == (1, 2) and modes["q2"].pair == (3, 4)
+    with pytest.raises(dataclasses.FrozenInstanceError):
+        modes["q1"].pair = (3, 4)  # type: ignore[misc]
+    with pytest.raises(TypeError):
+        modes["q1"] = modes["q2"]  # type: ignore[index]
+
+
+@pytest.mark.parametrize("old, new, path, message", [
+    ("settings: {eta_ref_factor: 2.0}", "settings: {eta_ref_fator: 2.0}", "modes.q0.settings.eta_ref_fator",
+     "unknown setting 'eta_ref_fator' of controller 'start' (did you mean 'eta_ref_factor'?); expected one of: "
+     "speed_floor, approach_tol, eta_ref_factor, start_ramp"),
+    ("settings: {pair: [1, 2]}", "settings: {pair: [1, 2], lookahead: 1.0}", "modes.q1.settings.lookahead",
+     "unknown setting 'lookahead' of controller 'feedback_linearization'; expected one of: pair"),
+    ("settings: {eta_ref_factor: 2.0}", "settings: {eta_ref_factor: two}", "modes.q0.settings.eta_ref_factor",
+     "eta_ref_factor: found 'two', expected a positive number of at most 1000"),
+    ("settings: {eta_ref_factor: 2.0}", "settings: {eta_ref_factor: true}", "modes.q0.settings.eta_ref_factor",
+     "eta_ref_factor: found True, expected a positive number of at most 1000"),
+    ("settings: {eta_ref_factor: 2.0}", "settings: {eta_ref_factor: 2.0, start_ramp: 1e6}",
+     "modes.q0.settings.start_ramp", "start_ramp: found 1000000.0, expected a positive number of at most 86400 s"),
+    ("settings: {pair: [3, 4]}", "settings: {pair: [3, true]}", "modes.q2.settings.pair",
+     "pair: found [3, True], expected two wheels on one side ([1, 2] or [3, 4])"),
+    ("controller: cross_driving", "controller: cross_driving\n    settings: {omega_gain: -3}",
+     "modes.q3.settings.omega_gain", "omega_gain: found -3, expected a positive number of at most 10000 1/s"),
+])
+def test_bad_mode_settings_are_located_at_the_front_door(old, new, path, message):
+    assert TEXT.count(old) == 1
+    with pytest.raises(SpecError) as info:
+        settings_of(load_spec(TEXT.replace(old, new)))
+    assert info.value.message == message and info.value.where.endswith(f": {path}")
+
+
+def test_a_kind_without_settings_refuses_any():
+    from hybrid.control.swerve import SwerveSettings
+
+    with pytest.raises(SpecError, match=r"unknown setting 'gain' of controller 'swerve'; expected none") as info:
+        SwerveSettings.parse({"gain": 1.0}, "swerve", lambda key: f"modes.s.settings.{key}")
+    assert info.value.where == "modes.s.settings.gain"
+    assert SwerveSettings.parse({}, "swerve", str) == SwerveSettings()
+
+
+def test_mode_overrides_are_checked_like_the_spec_s_own():
+    from hybrid.settings import mode_override
+
+    spec = load_spec(SPEC)
+    assert mode_override(spec, "q4", {"align_speed": 0.02}) == dataclasses.replace(
+        settings_of(spec).modes["q4"], align_speed=0.02)
+    assert mode_override(spec, "q1", {"pair": [3.0, 4.0]}).pair == (3, 4)
+    with pytest.raises(SpecError, match="align_speed: found -0.5, expected a positive number") as info:
+        mode_override(spec, "q4", {"align_speed": -0.5})
+    assert info.value.where.endswith(": modes.q4.settings.align_speed")
+    with pytest.raises(SpecError, match="unknown setting 'pair' of controller 'stop'"):
+        mode_override(spec, "q4", {"pair": [1, 2]})

@@ -194,3 +194,68 @@ def test_empty_realism_and_noise_sections_are_admitted_by_both():
     data = _with("simulation", lambda s: _set(s, "realism", None))
     VALIDATOR.validate(data)
     assert _runtime(data)[1] == Realism()
+
+
+def test_the_mode_settings_of_the_schema_are_the_kinds_types():
+    """Each kind's ``settings`` in the schema is generated from its typed settings class, and the
+    mode's ``allOf`` applies it to exactly the modes of that kind."""
+    from hybrid.control.kinds import KINDS
+
+    for name, kind in KINDS.items():
+        assert SCHEMA["$defs"][f"settings_{name}"] == kind.settings.schema(), (
+            f"regenerate $defs.settings_{name} from {kind.settings.__name__}.schema()")
+        assert set(kind.settings.schema()["properties"]) == set(kind.settings.keys())
+    applied = {rule["if"]["properties"]["controller"]["const"]: rule["then"]["properties"]["settings"]["$ref"]
+               for rule in SCHEMA["$defs"]["mode"]["allOf"]}
+    assert applied == {name: f"#/$defs/settings_{name}" for name in KINDS}
+
+
+def _mode_values():
+    """``(kind, key, value)``: per setting of every kind, values at and beyond its documented range."""
+    from hybrid.control.kinds import KINDS
+
+    edges = [True, None, "1", math.nan, math.inf, -math.inf, 0, -0.0, -1, 1, 2.5, 1e300]
+    out = []
+    for name, kind in KINDS.items():
+        for key, node in kind.settings.schema()["properties"].items():
+            values = list(edges)
+            if node.get("type") == "number":
+                low, high = node.get("exclusiveMinimum", node.get("minimum")), node["maximum"]
+                values += [low, math.nextafter(low, -math.inf), math.nextafter(low, math.inf), high,
+                           math.nextafter(high, math.inf), 5e-324]
+            elif node.get("type") == "integer":
+                values += [node["minimum"] - 1, node["minimum"], node["maximum"], node["maximum"] + 1, 2.0, 2.5]
+            elif node.get("type") == "array":
+                high = node["items"]["maximum"]
+                values += [[1, 2], [1.0, 0.5], [0, 1], [1], [1, 2, 3], [high, 1], [math.nextafter(high, math.inf), 1],
+                           [True, 1], [math.nan, 1], "ab"]
+            else:
+                values += [[1, 2], [3, 4], [1.0, 2.0], [2, 1], [1, 3], [True, 2], [1, 2, 3], [1.5, 2]]
+            out += [(name, key, value) for value in values]
+        out.append((name, "no_such_setting", 1.0))
+    return out
+
+
+MODE_VALUES = _mode_values()
+
+
+@pytest.mark.parametrize("kind, key, value", MODE_VALUES,
+                         ids=[f"{k}.{s}={v!r}" for k, s, v in MODE_VALUES])
+def test_the_schema_admits_exactly_the_mode_settings_the_front_door_accepts(kind, key, value):
+    """A mode of each kind with one setting: the schema and the kind's parser agree on it, and an
+    accepted value is the value the parser keeps."""
+    from hybrid.control.kinds import KINDS
+
+    data = copy.deepcopy(BASE)
+    data["modes"]["q1"] = {"controller": kind, "design": BASE["modes"]["q1"]["design"], "settings": {key: value}}
+    try:
+        parsed = KINDS[kind].settings.parse({key: value}, kind, lambda k: f"modes.q1.settings.{k}")
+    except SpecError as exc:
+        assert exc.where == f"modes.q1.settings.{key}" and ("found" in exc.message or "unknown" in exc.message)
+        nan = isinstance(value, float) and math.isnan(value) or isinstance(value, list) and math.nan in value
+        assert nan or not VALIDATOR.is_valid(data)       # JSON has no NaN, and a schema's bounds cannot refuse it
+    else:
+        assert VALIDATOR.is_valid(data)
+        kept = getattr(parsed, key)
+        assert kept == (tuple(value) if isinstance(value, list) else value)
+        assert not isinstance(kept, bool) and not isinstance(kept, list)

@@ -38,7 +38,7 @@ from hybrid.control.law import (
     gain_rows,
     gain_times,
 )
-from hybrid.control.settings import GAIN, SPEED, KindSettings, setting
+from hybrid.control.settings import GAIN, SPEED_FLOOR, KindSettings, setting
 from hybrid.robot import kinematics as kin
 
 __all__ = ["CrossDrivingController", "CrossDrivingSettings", "TranslationController", "translation_law",
@@ -103,13 +103,13 @@ class CrossDrivingSettings(KindSettings):
     Parameters
     ----------
     speed_floor : float
-        m/s in (0, 1000], default 0.05: ``s`` of the low-speed regularization.
+        m/s in [1e-9, 1000], default 0.05: ``s`` of the low-speed regularization.
     omega_gain : float or None
         1/s in (0, 10000]: decay rate of a residual yaw rate; None (default): the
         design's velocity gain on the x axis, ``K[0, 2]``.
     """
 
-    speed_floor: float = setting(0.05, SPEED, "m/s: s of the low-speed regularization v^2 / (v^2 + s^2)")
+    speed_floor: float = setting(0.05, SPEED_FLOOR, "m/s: s of the low-speed regularization v^2 / (v^2 + s^2)")
     omega_gain: float | None = setting(None, GAIN, "1/s: decay rate of a residual yaw rate (default: the "
                                        "design's velocity gain on x, K[0, 2])")
 

@@ -25,7 +25,7 @@ from dataclasses import dataclass
 
 from automata.errors import SpecError
 from hybrid.control.law import ControlOutput
-from hybrid.control.settings import SPEED, KindSettings, setting
+from hybrid.control.settings import SPEED_FLOOR, KindSettings, setting
 
 __all__ = ["holonomic_values", "HolonomicLaw", "HolonomicSettings", "DEFAULT_SPEED_FLOOR"]
 
@@ -40,10 +40,10 @@ class HolonomicSettings(KindSettings):
     Parameters
     ----------
     speed_floor : float
-        m/s in (0, 1000], default 0.01: ``s`` of the steering-rate regularization.
+        m/s in [1e-9, 1000], default 0.01: ``s`` of the steering-rate regularization.
     """
 
-    speed_floor: float = setting(DEFAULT_SPEED_FLOOR, SPEED, "m/s: s of the steering-rate regularization "
+    speed_floor: float = setting(DEFAULT_SPEED_FLOOR, SPEED_FLOOR, "m/s: s of the steering-rate regularization "
                                  "(u x u_dot) / (|u|^2 + s^2)")
 
 

@@ -21,7 +21,7 @@ from automata.errors import SpecError
 from hybrid.robot.settings import is_finite_number, suggest
 
 __all__ = ["KindSettings", "Check", "setting", "positive", "positive_pair", "one_of", "wheel_number", "MAX_GAIN",
-           "GAIN", "TIME", "DISTANCE", "SPEED", "ANGLE", "FACTOR"]
+           "GAIN", "TIME", "DISTANCE", "SPEED", "SPEED_FLOOR", "ANGLE", "FACTOR"]
 
 
 @dataclass(frozen=True)
@@ -47,11 +47,17 @@ def _range(high: float, unit: str) -> str:
     return f"of at most {high:g}{' ' + unit if unit else ''}"
 
 
-def positive(high: float, unit: str = "") -> Check:
-    """A finite number in ``(0, high]`` (``unit`` for the messages), as a float."""
+def positive(high: float, unit: str = "", *, least: float = 0.0) -> Check:
+    """A finite number in ``(0, high]``, or in ``[least, high]`` for a positive ``least``
+    (``unit`` for the messages), as a float."""
     def convert(value: Any) -> float | None:
-        return float(value) if is_finite_number(value) and 0 < value <= high else None
+        if not is_finite_number(value):
+            return None
+        return float(value) if (value >= least if least > 0 else value > 0) and value <= high else None
 
+    if least > 0:
+        return Check(f"a number in [{least:g}, {high:g}]{' ' + unit if unit else ''}", convert,
+                     {"type": "number", "minimum": least, "maximum": high})
     return Check(f"a positive number {_range(high, unit)}", convert,
                  {"type": "number", "exclusiveMinimum": 0, "maximum": high})
 
@@ -107,6 +113,8 @@ TIME = positive(86_400.0, "s")
 DISTANCE = positive(1e4, "m")
 #: A speed (m/s), at most the largest wheel-speed limit.
 SPEED = positive(1e3, "m/s")
+#: A regularizing speed floor ``s`` (m/s): at least 1e-9, so that ``s^2`` is a normal float.
+SPEED_FLOOR = positive(1e3, "m/s", least=1e-9)
 #: An angle (rad), at most pi.
 ANGLE = positive(math.pi, "rad")
 #: A dimensionless factor, at most 1000.
