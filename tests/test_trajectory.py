@@ -329,3 +329,15 @@ def test_error_in_a_file_names_the_file(tmp_path):
     with pytest.raises(TrajectoryError) as caught:
         load_trajectory(path)
     assert str(caught.value).startswith(f"{path}:5: waypoints[1].heading: unknown heading 'tangant'")
+
+
+def test_a_leg_s_given_duration_is_its_time_or_its_speed():
+    from hybrid.plan.trajectory import Interval, Leg, TrajectoryError
+
+    timed = Leg(0, 2.0, None, Interval(4.0, 5.0), 0, True, True)
+    paced = Leg(1, 2.0, Interval(0.5, 1.0), None, 0, True, True)
+    assert timed.given == Interval(4.0, 5.0) and timed.cruise == Interval(4.0, 5.0)
+    assert paced.given == Interval(0.5, 1.0) and paced.cruise == Interval(2.0, 4.0)    # length / speed
+    with pytest.raises(TrajectoryError, match="found neither a speed nor a time") as info:
+        _ = Leg(2, 2.0, None, None, 0, True, True).cruise
+    assert info.value.where == "waypoints[3].speed"

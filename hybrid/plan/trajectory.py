@@ -126,12 +126,26 @@ class Leg:
         return f"waypoints[{self.index + 1}].{'time' if self.time is not None else 'speed'}"
 
     @property
+    def given(self) -> Interval:
+        """The leg's free duration as given: its ``time`` (s) if set, else its ``speed`` (m/s).
+
+        Raises
+        ------
+        TrajectoryError
+            A leg built with neither (the loader always sets one).
+        """
+        for value in (self.time, self.speed):
+            if value is not None:
+                return value
+        raise TrajectoryError(f"leg {self.index}: found neither a speed nor a time; expected exactly one",
+                              where=self.key)
+
+    @property
     def cruise(self) -> Interval:
         """Duration without the startup/stop allowance: ``time`` or ``length / speed``."""
         if self.time is not None:
             return self.time
-        speed = self.speed
-        assert speed is not None, "a leg has a speed or a time"
+        speed = self.given
         return Interval(self.length / speed.hi, self.length / speed.lo)
 
 
@@ -222,9 +236,7 @@ class TrajectoryPlan(Located):
             if point.stop is not None:
                 out[f"waypoints[{k}].stop"] = point.stop
         for leg in self.legs:
-            given = leg.time if leg.time is not None else leg.speed
-            assert given is not None, "a leg has a speed or a time"
-            out[leg.key] = given
+            out[leg.key] = leg.given
         return out
 
     @property
