@@ -105,6 +105,11 @@ BAD = [
     ("duration: 4.0", "duration: 1e9", ":5: duration: duration out of range: found 1e+09 s"),
     ("limits.steering_rate: 1.5", "modes.q1.settings.pair: 7", ":13: corners[0]: modes.q1.settings.pair = 7.0, "
                                                               "initial.y = 0.1 is refused"),
+    ("limits.steering_rate: 1.5", "modes.q4.settings.align_sped: 0.1",
+     ": modes.q4.settings.align_sped: unknown setting 'align_sped' of controller 'stop' (did you mean "
+     "'align_speed'?)"),
+    ("limits.steering_rate: 1.5", "modes.q4.settings.align_time: 1e6",
+     "modes.q4.settings.align_time: align_time: found 1000000.0, expected a positive number of at most 86400 s"),
     ("seed: 11\n", "", "missing key 'seed'"),
 ]
 

@@ -158,6 +158,14 @@ RUNTIME_CASES = [
      ": modes.q1.settings.pair: pair: found 5, expected two wheels on one side ([1, 2] or [3, 4])"),
     ("settings: {eta_ref_factor: 2.0}", "settings: {eta_ref_factor: -2.0}",
      ": modes.q0.settings.eta_ref_factor: eta_ref_factor: found -2.0, expected a positive number of at most 1000"),
+    ("settings: {eta_ref_factor: 2.0}", "settings: {eta_ref_factr: 2.0}",
+     ": modes.q0.settings.eta_ref_factr: unknown setting 'eta_ref_factr' of controller 'start' (did you mean "
+     "'eta_ref_factor'?); expected one of: speed_floor, approach_tol, eta_ref_factor, start_ramp"),
+    ("settings: {pair: [3, 4]}", "settings: {pair: [3, 4], master: 2}",
+     ": modes.q2.settings.master: unknown setting 'master' of controller 'feedback_linearization'; expected one "
+     "of: pair"),
+    ("controller: cross_driving", "controller: cross_driving\n    settings: {speed_floor: 1e-12}",
+     ": modes.q3.settings.speed_floor: speed_floor: found 1e-12, expected a number in [1e-09, 1000] m/s"),
     ("controller: cross_driving", "controller: cross_drive",
      ": modes.q3.controller: unknown controller kind 'cross_drive'"),
     ("{name: front_left, x: 0.5, y: 0.4}", "{name: front_left, x: 0.5, y: 0.4, l: 1.0}",
