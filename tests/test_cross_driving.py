@@ -223,7 +223,8 @@ def test_rest_error_follows_the_designed_linear_closed_loop(spec, robot, name):
 def test_bad_rest_settings_are_located(spec, robot):
     for mode, key, value in (("q4", "align_speed", -1), ("q4", "align_position_tol", 0), ("q4", "speed_floor", 0),
                              ("q0", "eta_ref_factor", "two"), ("q0", "approach_tol", -0.1)):
-        with pytest.raises(SpecError, match=rf"modes\.{mode}\.settings\.{key}: {key}: found .*expected a (positive )?number"):
+        pattern = rf"modes\.{mode}\.settings\.{key}: {key}: found .*expected a (positive )?number"
+        with pytest.raises(SpecError, match=pattern):
             mode_override(spec, mode, {key: value})
     q0, q1, q3 = (spec.automaton.modes[name] for name in ("q0", "q1", "q3"))
     with pytest.raises(SpecError, match=r"modes\.q0\.design.*expected one on \[x, y, theta\]"):
