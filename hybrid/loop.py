@@ -34,14 +34,16 @@ import numpy as np
 
 from hybrid.control.kinds import KINDS
 from hybrid.control.measurement import Measurement, ReferenceSample, ReferenceSampler, measure_values
-from hybrid.control.mode_reference import RestSettings, initial_wheels
+from hybrid.control.mode_reference import approach_tolerance, initial_wheels
 from hybrid.errors import SimulationError
+from hybrid.inputs import InputError
+from hybrid.plan.reference import Reference
 from hybrid.plant.models import PLANTS, KinematicPlant, is_plant, make_state
 from hybrid.plant.realism import Realism
 from hybrid.records import FloatVector, FrozenRecord, floats_of
 from hybrid.robot.kinematics import as_floats, wheel_velocities
 from hybrid.settings import settings_of
-from hybrid.supervisor import Command, InputError, Supervisor
+from hybrid.supervisor import Command, Supervisor
 
 __all__ = ["ClosedLoop", "Tick", "rk4_segment", "exact_kinematic_segment", "PLANTS", "INTEGRATORS",
            "SETTLE_SPEED"]
@@ -216,7 +218,7 @@ class ClosedLoop:
         elif isinstance(substeps, bool) or not isinstance(substeps, int) or substeps < 1:
             raise SimulationError(f"found substeps = {substeps!r}; expected a positive integer", where="substeps")
         self._advance = self._stepper(integrator, substeps)
-        self.reference = plan.reference()
+        self.reference = Reference.of(plan)
         self.sampler = ReferenceSampler(self.reference, period=self.dt)
         self._stop_modes = frozenset(name for name, mode in spec.automaton.modes.items()
                                      if mode.controller in _COMPLETING)
@@ -226,7 +228,7 @@ class ClosedLoop:
         """At rest at the plan's start pose, wheels aligned toward the first motion."""
         pose = np.asarray(self.plan.start_pose, dtype=float)
         sup = self.supervisor
-        tol = RestSettings.of(self.spec.automaton.modes[sup.mode], self.spec).approach_tol
+        tol = approach_tolerance(settings_of(self.spec).modes[sup.mode])
         beta = initial_wheels(pose, self.sampler.sample(0.0, None), tol)
         return make_state(pose, beta, (0.0, 0.0, 0.0))
 

@@ -98,6 +98,7 @@ def test_oracle_judges_branicky_up_to_the_floor_it_recomputes(spec):
     """The oracle's floor (errors rebuilt from the trace, Phi from the augmented exponential) agrees
     with the verifier's (the runtime's errors, Phi in closed form) on arcstop's first q1 visit, whose
     rise beyond the simulator's 1e-6 it excuses; raised to twice the floor's root, it is a finding."""
+    from hybrid.plan.reference import Reference
     from hybrid.sim.simulator import simulate
     from verify.check import analysis_for
     from verify.timed import concrete_outcome
@@ -111,7 +112,7 @@ def test_oracle_judges_branicky_up_to_the_floor_it_recomputes(spec):
     index = next(i for i, v in enumerate(runs) if v["mode"] == "q1")
     visit = runs[index]
     ticks = [v["entry"] for v in runs]
-    rebuilt = oracle._visit_values(spec, arcstop, arcstop.reference(), sim.trace, ticks, [v["mode"] for v in runs])
+    rebuilt = oracle._visit_values(spec, arcstop, Reference.of(arcstop), sim.trace, ticks, [v["mode"] for v in runs])
     x = rebuilt[1][index][:visit["exit"] - visit["entry"]]
     period = float(sim.trace["t"][1] - sim.trace["t"][0])
     assert oracle.disturbance_floor(spec.automaton.modes["q1"].design, period, x) == pytest.approx(act.floor, rel=1e-3)

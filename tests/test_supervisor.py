@@ -12,6 +12,7 @@ import pytest
 from automata import load_spec
 from automata.errors import SpecError
 from hybrid.control.measurement import Measurement, ReferenceSample, measure
+from hybrid.plan.reference import Reference
 from hybrid.supervisor import Supervisor
 
 SPEC = Path(__file__).resolve().parents[1] / "specs" / "field_robot.yaml"
@@ -352,7 +353,7 @@ def test_saturation_reports_only_limits_that_acted(spec, robot):
 
 def test_saturation_is_exported():
     import hybrid
-    from hybrid.supervisor import Saturation
+    from hybrid.actuation import Saturation
 
     assert hybrid.Saturation is Saturation and "Saturation" in hybrid.__all__
     s = Saturation("drive_torque", 2, 70.0, 60.0)
@@ -399,7 +400,7 @@ def test_default_scenario_replays_the_frozen_commands(spec, robot, plant, monkey
     np.testing.assert_allclose(np.column_stack([trace[c] for c in TRACE])[::EVERY], frozen[f"{plant}_trace"],
                                rtol=1e-12, atol=1e-12)
     sup = Supervisor(spec, robot=robot, torques=plant == "dynamic")
-    sampler = ReferenceSampler(plan.reference(), period=sup.dt)
+    sampler = ReferenceSampler(Reference.of(plan), period=sup.dt)
     rows, previous = [], None
     for k, t in enumerate(trace["t"]):
         t = float(t)
@@ -423,7 +424,7 @@ def test_default_scenario_replays_the_frozen_commands(spec, robot, plant, monkey
 ])
 @pytest.mark.parametrize("bad", [float("nan"), float("inf"), -float("inf"), 3e12])
 def test_non_finite_or_absurd_input_is_a_located_value_error(spec, robot, where, index, label, bad):
-    from hybrid.supervisor import InputError
+    from hybrid.inputs import InputError
 
     sup = settled_in(spec, robot, "q1")
     state = driving_state(robot)
