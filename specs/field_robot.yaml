@@ -158,7 +158,7 @@ simulation:
   duration: 40.0           # s, upper bound; a run ends when the last stop settles
   trajectory: default      # embedded trajectory for `hybridctl simulate` with no arguments
   goal_tolerance: {position: 0.05, heading: 0.035}   # m, rad: final error of a completed run
-  branicky_tolerance: 1.0e-6  # V: rises within a visit below this are the control tick's hold, not violations
+  branicky_tolerance: 1.0e-6  # V: the simulator's diagnostic of rises within a visit (the verifier derives its own floor per visit)
   realism:                 # all off by default
     mass_mismatch: 0.0     # relative error of the controller's mass and inertia
     steering_lag: 0.0      # s, first-order steering servo time constant
