@@ -213,7 +213,8 @@ class ReferenceSampler:
     reference : object
         Has ``pose(t)``, ``velocity(t)``, ``acceleration(t)`` (field-frame
         (3,) arrays; or all three at once from ``state(t)``, or as 9 floats
-        from ``values(t)``, as :class:`hybrid.plan.reference.Reference`), ``events``
+        from ``values(t, at)``, the acceleration at ``at``, as
+        :class:`hybrid.plan.reference.Reference`), ``events``
         (tuple of ``(time, name)``) and ``duration``.
     lookahead : float
         Horizon (s) over which the first motion after a start is measured.
@@ -257,8 +258,9 @@ class ReferenceSampler:
 
     def sample(self, t: float, t_prev: float | None) -> ReferenceSample:
         """The reference at ``t``; events in ``(t_prev, t]`` (all ``<= t`` when ``t_prev`` is None)."""
-        hi = bisect_right(self._event_times, t + _TINY)
-        lo = 0 if t_prev is None else bisect_right(self._event_times, t_prev + _TINY)
+        times = self._event_times
+        hi = bisect_right(times, t + _TINY)
+        lo = 0 if t_prev is None else bisect_right(times, t_prev + _TINY)
         raised = frozenset(e for _, e in self.events[lo:hi]) if hi > lo else _NO_EVENTS
         k = bisect_right(self._start_until, t + _TINY)
         if k >= len(self._starts):
@@ -266,27 +268,22 @@ class ReferenceSampler:
         else:
             rest, start_pose, start_dir = self._start_poses[k], self._start_poses[k], self._start_dirs[k]
             start_time = self._starts[k]
-        tc = min(max(t, 0.0), self.duration)
-        ref = self.reference
-        period = self.period
+        duration = self.duration
+        tc = 0.0 if t < 0.0 else duration if t > duration else t
+        ref, period = self.reference, self.period
+        if period is not None:
+            tm = t + 0.5 * period                    # the middle of the hold
+            tm = 0.0 if tm < 0.0 else duration if tm > duration else tm
         if self._values:
-            values = ref.values(tc)
-            if period is not None:
-                values = (*values[0:6], *self._mean_acceleration(t, period))
+            values = ref.values(tc) if period is None else ref.values(tc, tm)
             return ReferenceSample.of_values(values, raised, rest, start_pose, start_dir, start_time)
         if hasattr(ref, "state"):
             pose, velocity, acceleration = ref.state(tc)
         else:
             pose, velocity, acceleration = ref.pose(tc), ref.velocity(tc), ref.acceleration(tc)
         if period is not None:
-            acceleration = np.array(self._mean_acceleration(t, period))
+            acceleration = np.array(kin.as_floats(ref.acceleration(tm)))
         return ReferenceSample(pose, velocity, acceleration, raised, rest, start_pose, start_dir, start_time)
-
-    def _mean_acceleration(self, t: float, period: float) -> tuple[float, float, float]:
-        """``xi_ddot_ref(t + T / 2)`` (3 floats) for the control period ``T``."""
-        ref = self.reference
-        tm = min(max(t + 0.5 * period, 0.0), self.duration)
-        return tuple(ref.values(tm)[6:9]) if self._values else kin.as_floats(ref.acceleration(tm))
 
 
 def _eta(xs, ys, i: int, j: int, b_first: float, b_second: float, twist) -> float:

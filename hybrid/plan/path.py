@@ -308,25 +308,48 @@ class SegmentPath:
             ``x, y, θ, x', y', θ', x'', y'', θ''`` (``'`` = d/du). ``u`` is
             clamped to ``[0, length]``.
         """
+        return self.motion(u) + self.bending(u)[3:]
+
+    def _piece(self, u: float) -> tuple[int, float]:
+        """The piece ``j`` holding ``u`` (clamped to ``[0, length]``) and the offset ``u - knots[j]``."""
         knots = self.knots
         u = min(max(u, 0.0), knots[-1])
         j = min(bisect_right(knots, u) - 1, len(self.x) - 1)
-        s = u - knots[j]
-        x, dx, ddx, dddx = quintic(self.x[j], s)
-        y, dy, ddy, dddy = quintic(self.y[j], s)
-        d, dd, ddd, _ = quintic(self.offset[j], s)
+        return j, u - knots[j]
+
+    def motion(self, u: float) -> tuple[float, float, float, float, float, float]:
+        """Pose and its first derivative in ``u``: ``x, y, θ, x', y', θ'`` (the first six of :meth:`evaluate`).
+
+        The reference's pose and velocity at a tick (the tangent heading's branch of
+        ``atan2`` is chosen here, the third derivatives are not computed).
+        """
+        j, s = self._piece(u)
+        x, dx, ddx, _ = quintic(self.x[j], s)
+        y, dy, ddy, _ = quintic(self.y[j], s)
+        d, dd, _, _ = quintic(self.offset[j], s)
         if not self.tangent:
-            return x, y, d, dx, dy, dd, ddx, ddy, ddd
+            return x, y, d, dx, dy, dd
+        knots = self.knots
         h = knots[j + 1] - knots[j]
-        samples = self.unwrap[j]
-        near = samples[min(int(s / h * (_SAMPLES - 1) + 0.5), _SAMPLES - 1)]
+        near = self.unwrap[j][min(int(s / h * (_SAMPLES - 1) + 0.5), _SAMPLES - 1)]
         raw = math.atan2(dy, dx)
         phi = raw + _TWO_PI * round((near - raw) / _TWO_PI)
+        return x, y, phi + d + self.shift, dx, dy, (dx * ddy - dy * ddx) / (dx * dx + dy * dy) + dd
+
+    def bending(self, u: float) -> tuple[float, float, float, float, float, float]:
+        """The first two derivatives of the pose in ``u``: ``x', y', θ', x'', y'', θ''`` (the last six of
+        :meth:`evaluate`; what the reference's acceleration needs, without the pose)."""
+        j, s = self._piece(u)
+        _, dx, ddx, dddx = quintic(self.x[j], s)
+        _, dy, ddy, dddy = quintic(self.y[j], s)
+        _, dd, ddd, _ = quintic(self.offset[j], s)
+        if not self.tangent:
+            return dx, dy, dd, ddx, ddy, ddd
         den = dx * dx + dy * dy
         num = dx * ddy - dy * ddx
-        dphi = num / den
         ddphi = ((dx * dddy - dy * dddx) * den - num * 2.0 * (dx * ddx + dy * ddy)) / (den * den)
-        return (x, y, phi + d + self.shift, dx, dy, dphi + dd, ddx, ddy, ddphi + ddd)
+        return dx, dy, num / den + dd, ddx, ddy, ddphi + ddd
+
 
 
 def fit_segment(points: np.ndarray, headings: Sequence[float | None], *,

@@ -20,7 +20,6 @@ rests (and before t = 0, after the end) the reference holds its pose.
 
 from __future__ import annotations
 
-import math
 from bisect import bisect_right
 from dataclasses import dataclass
 from typing import TYPE_CHECKING
@@ -151,63 +150,71 @@ class Reference:
         self._first = self._hold(segments[0], 0.0)
         self._stops = tuple(np.array([plan.waypoints[last].x, plan.waypoints[last].y, hold[2]])
                             for (_, last), hold in zip(plan.segments, self._holds))
-        self._cache_t = math.nan
-        self._cache = self._first
 
     @staticmethod
     def _hold(segment: _Segment, u: float) -> tuple[float, ...]:
-        x, y, th = segment.path.evaluate(u)[:3]
+        x, y, th = segment.path.motion(u)[:3]
         return (x, y, th, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
 
-    def _evaluate(self, t: float) -> tuple[float, ...]:
-        if t == self._cache_t:
-            return self._cache
+    def _law(self, t: float):
+        """The time law at ``t``: ``(path, U, U̇, Ü)`` while a segment drives, else the held 9 floats."""
         i = bisect_right(self._starts, t) - 1
         if i < 0:
-            out = self._first
-        else:
-            seg = self._segments[i]
-            s = t - seg.t0
-            if s >= seg.duration:
-                out = self._holds[i]
-            else:
-                tau, dtau, ddtau = seg.warp(s)
-                taus = seg.taus
-                k = min(bisect_right(taus, tau) - 1, len(seg.cruise) - 1)
-                width = taus[k + 1] - taus[k]
-                big_u, d1, d2, _ = quintic(seg.cruise[k], (tau - taus[k]) / width)
-                d1 /= width
-                d2 /= width * width
-                du = d1 * dtau
-                ddu = d2 * dtau * dtau + d1 * ddtau
-                x, y, th, dx, dy, dth, ddx, ddy, ddth = seg.path.evaluate(big_u)
-                du2 = du * du
-                out = (x, y, th, dx * du, dy * du, dth * du,
-                       ddx * du2 + dx * ddu, ddy * du2 + dy * ddu, ddth * du2 + dth * ddu)
-        self._cache_t, self._cache = t, out
-        return out
+            return self._first
+        seg = self._segments[i]
+        s = t - seg.t0
+        if s >= seg.duration:
+            return self._holds[i]
+        tau, dtau, ddtau = seg.warp(s)
+        taus = seg.taus
+        k = min(bisect_right(taus, tau) - 1, len(seg.cruise) - 1)
+        width = taus[k + 1] - taus[k]
+        big_u, d1, d2, _ = quintic(seg.cruise[k], (tau - taus[k]) / width)
+        d1 /= width
+        d2 /= width * width
+        return seg.path, big_u, d1 * dtau, d2 * dtau * dtau + d1 * ddtau
+
+    def motion(self, t: float) -> tuple[float, float, float, float, float, float]:
+        """ξ_ref(t) and ξ̇_ref(t) as 6 floats (the first six of :meth:`values`; a tick's pose and velocity)."""
+        law = self._law(t)
+        if len(law) != 4:
+            return law[0:6]
+        path, big_u, du, _ = law
+        x, y, th, dx, dy, dth = path.motion(big_u)
+        return (x, y, th, dx * du, dy * du, dth * du)
+
+    def acceleration_values(self, t: float) -> tuple[float, float, float]:
+        """ξ̈_ref(t) as 3 floats (the last three of :meth:`values`)."""
+        law = self._law(t)
+        if len(law) != 4:
+            return law[6:9]
+        path, big_u, du, ddu = law
+        dx, dy, dth, ddx, ddy, ddth = path.bending(big_u)
+        du2 = du * du
+        return (ddx * du2 + dx * ddu, ddy * du2 + dy * ddu, ddth * du2 + dth * ddu)
 
     def pose(self, t: float) -> np.ndarray:
         """ξ_ref(t) = (x, y, θ): m, m, rad (θ unwrapped: continuous in t)."""
-        return np.array(self._evaluate(t)[0:3])
+        return np.array(self.motion(t)[0:3])
 
     def velocity(self, t: float) -> np.ndarray:
         """ξ̇_ref(t): m/s, m/s, rad/s."""
-        return np.array(self._evaluate(t)[3:6])
+        return np.array(self.motion(t)[3:6])
 
     def acceleration(self, t: float) -> np.ndarray:
         """ξ̈_ref(t): m/s², m/s², rad/s²."""
-        return np.array(self._evaluate(t)[6:9])
+        return np.array(self.acceleration_values(t))
 
     def state(self, t: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-        """``(pose, velocity, acceleration)`` at ``t`` in one evaluation."""
-        out = self._evaluate(t)
+        """``(pose, velocity, acceleration)`` at ``t``."""
+        out = self.values(t)
         return np.array(out[0:3]), np.array(out[3:6]), np.array(out[6:9])
 
-    def values(self, t: float) -> tuple[float, ...]:
+    def values(self, t: float, at: float | None = None) -> tuple[float, ...]:
         """:meth:`state` at ``t`` as 9 floats ``(x, y, theta, x_dot, y_dot, theta_dot, x_ddot, y_ddot,
-        theta_ddot)`` (no arrays: the simulator's tick reads these)."""
-        return self._evaluate(t)
+        theta_ddot)`` (no arrays: the simulator's tick reads these); with ``at`` the acceleration is
+        the one at ``at`` (a hold's mid-point acceleration, :class:`hybrid.control.measurement.ReferenceSampler`)."""
+        return self.motion(t) + self.acceleration_values(t if at is None else at)
 
     def phase_at(self, t: float) -> Phase:
         """The planner phase at ``t`` (an event at ``t`` has already happened)."""

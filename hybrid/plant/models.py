@@ -147,6 +147,7 @@ class _Plant(abc.ABC):
         self._rng = np.random.default_rng(self.realism.seed)
         self._reach = max(math.hypot(x, y) for x, y in zip(robot.xs, robot.ys))
         self.servo = SteeringServo(self.realism.steering_lag, robot.limits.steering_rate)
+        self._held: tuple = (None, None)   # (actuation, its steering rates) for the ideal servo
 
     def steering_rates(self, beta, act: Actuation) -> np.ndarray:
         """Realized β̇ (:class:`hybrid.plant.servo.SteeringServo`): commanded rates, or the lagged servo
@@ -205,7 +206,13 @@ class _Plant(abc.ABC):
     def derivative_values(self, t: float, values: list[float], act: Actuation) -> tuple[float, ...]:
         """:meth:`derivative` on the state as 10 floats, as 10 floats (the loop's RK4)."""
         beta, twist = values[BETA], values[TWIST]
-        rates = self.servo.rates(beta, act.values[0], act.values[1])
+        if self.servo.lag > 0.0:
+            rates = self.servo.rates(beta, act.values[0], act.values[1])
+        else:                              # the ideal servo: the rates of the held command, whatever beta
+            held = self._held
+            if held[0] is not act:
+                held = self._held = (act, self.servo.rates(beta, act.values[0], act.values[1]))
+            rates = held[1]
         return (*self._pose_rate(t, values[2], beta, twist), *rates, *self._twist_rate(beta, twist, rates, act))
 
     @abc.abstractmethod
@@ -318,14 +325,23 @@ class TorquePlant(_Plant):
                     tau[i] = 0.0
         return tau
 
+    def __init__(self, robot, realism: Realism | None = None) -> None:
+        super().__init__(robot, realism)
+        # the wheel angles last met and their dynamics.wheel_geometry: an RK4 step with the steering
+        # rates held meets the same angles at its two middle stages
+        self._geometry: tuple = (None, None)
+
     def _moving_twist(self, t, beta, twist):
         """The state's twist: the dynamics keep the wheels' sliding constraints; with slip the
         wheels' forward kinematics (the base rule)."""
         return super()._moving_twist(t, beta, twist) if self.realism.slip > 0.0 else twist
 
     def _twist_rate(self, beta, twist, rates, act):
+        geometry = self._geometry
+        if geometry[0] != beta or 0.0 in beta:      # == does not tell -0.0 from 0.0: recompute at a zero
+            geometry = self._geometry = (beta, dynamics.wheel_geometry(self.true_robot, beta))
         return dynamics.acceleration_values(self.true_robot, beta, rates, twist,
-                                            self._torques(beta, twist, rates, act))
+                                            self._torques(beta, twist, rates, act), geometry=geometry[1])
 
     def kinetic_energy(self, s: np.ndarray) -> float:
         """Kinetic energy (J) of the plant's robot at state ``s`` (steering frozen)."""

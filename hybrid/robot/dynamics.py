@@ -36,8 +36,8 @@ import numpy as np
 from hybrid.robot import kinematics as kin
 
 __all__ = ["mass_matrix", "steering_inertia", "spin_inertia", "coupling", "E_matrix", "D_matrix",
-           "h1", "phi1", "ad_star", "inertial_force", "null_direction", "constrained_terms", "acceleration",
-           "acceleration_values",
+           "h1", "phi1", "ad_star", "inertial_force", "null_direction", "wheel_geometry", "constrained_terms",
+           "acceleration", "acceleration_values",
            "drive_torques", "computed_torque", "kinetic_energy", "distribute", "BAUMGARTE"]
 
 #: Rate (1/s) at which a violation of the sliding constraints is driven back to zero.
@@ -232,49 +232,64 @@ def _mass_times(robot, v):
     return m * v[0] - sy * v[2], m * v[1] + sx * v[2], sx * v[1] - sy * v[0] + izz * v[2]
 
 
-def constrained_terms(robot, beta, beta_rates, w, *, baumgarte: float = BAUMGARTE):
+def wheel_geometry(robot, beta):
+    """The part of :func:`constrained_terms` that depends on the wheel angles only (plain floats).
+
+    Returns
+    -------
+    tuple
+        ``(rows, gram, (u, l1, l2, l3), m_u, u_D_u, b)``: per wheel ``(cos β_i, sin β_i,
+        l_i cos(β_i − γ_i), l_i sin(β_i − γ_i))``; :func:`_gram` of the sliding rows C1_i;
+        :func:`_gram_eigen` of it (``u`` the unit null direction); ``M u``; ``uᵀ D u``;
+        ``b = Eᵀ u`` (4 floats). A plant whose steering rates are held over a
+        Runge–Kutta step meets the same angles at its two middle stages and reuses it.
+    """
+    rows = []
+    cos, sin = math.cos, math.sin
+    for b, x, y in zip(kin.as_floats(beta), robot.xs, robot.ys):
+        c, s = cos(b), sin(b)
+        rows.append((c, s, x * c + y * s, x * s - y * c))
+    gram = _gram([(-s, c, k) for c, s, k, _ in rows])
+    eigen = _gram_eigen(gram)
+    u0, u1, u2 = u = eigen[0]
+    inv_r, iw = 1.0 / robot.wheel_radius, robot.wheel_inertia
+    m_u = m0, m1, m2 = _mass_times(robot, u)
+    duu = m0 * u0 + m1 * u1 + m2 * u2
+    b = []
+    for c, s, _, h in rows:
+        bi = (c * u0 + s * u1 + h * u2) * inv_r
+        duu += iw * bi * bi
+        b.append(bi)
+    return rows, gram, eigen, m_u, duu, tuple(b)
+
+
+def constrained_terms(robot, beta, beta_rates, w, *, baumgarte: float = BAUMGARTE, geometry=None):
     """Terms of the reduced equation: ``(u, uᵀDu, b = Eᵀu, ẇ⊥, bias)``, plain floats.
 
     ``u`` is :func:`null_direction` of C1(β) (tuple of 3), ``b`` a tuple of 4, ``ẇ⊥``
     (tuple of 3) the rank-2 least-norm twist rate with ``C1 ẇ⊥ = β̇ ⊙ (J1 w) − k C1 w``,
-    i.e. ``d/dt (C1 w) = −k C1 w``.
+    i.e. ``d/dt (C1 w) = −k C1 w``. ``geometry`` is :func:`wheel_geometry` of ``beta``
+    when the caller has it.
     """
     vx, vy, om = kin.as_floats(w)
-    rolling = []
+    rows, gram, (u, l1, l2, l3), (m0, m1, m2), duu, b = (wheel_geometry(robot, beta) if geometry is None
+                                                         else geometry)
     g0 = g1 = g2 = 0.0                                          # C1ᵀ (β̇ ⊙ J1 w − k C1 w)
-    g00 = g01 = g02 = g11 = g12 = g22 = 0.0                     # C1ᵀ C1, as _gram of the rows (−s, c, k)
-    cos, sin = math.cos, math.sin
-    for b, x, y, rate in zip(kin.as_floats(beta), robot.xs, robot.ys, kin.as_floats(beta_rates)):
-        c, s = cos(b), sin(b)
-        k, h = x * c + y * s, x * s - y * c
+    drifts = []
+    for (c, s, k, h), rate in zip(rows, kin.as_floats(beta_rates)):
         slide = -s * vx + c * vy + k * om                       # C1_i w
         rhs = rate * (c * vx + s * vy + h * om) - baumgarte * slide
         g0, g1, g2 = g0 - s * rhs, g1 + c * rhs, g2 + k * rhs
-        a = -s
-        g00 += a * a
-        g01 += a * c
-        g02 += a * k
-        g11 += c * c
-        g12 += c * k
-        g22 += k * k
-        rolling.append((c, s, h, rate * slide))                 # J1_i and (Ėᵀ w)_i r, as dJ1_i/dβ_i = C1_i
-    gram = g00, g01, g02, g11, g12, g22
-    u, l1, l2, l3 = _gram_eigen(gram)
+        drifts.append(rate * slide)                             # (Ėᵀ w)_i r, as dJ1_i/dβ_i = C1_i
     p0, p1, p2 = _pinv_rank2(gram, u, l1, l2, l3, (g0, g1, g2))
     u0, u1, u2 = u
     inv_r, iw = 1.0 / robot.wheel_radius, robot.wheel_inertia
-    m0, m1, m2 = _mass_times(robot, u)
-    duu = m0 * u0 + m1 * u1 + m2 * u2
     coupled = m0 * p0 + m1 * p1 + m2 * p2
-    b = []
-    for j0, j1, j2, drift in rolling:
-        bi = (j0 * u0 + j1 * u1 + j2 * u2) * inv_r
-        duu += iw * bi * bi
-        coupled += iw * bi * ((j0 * p0 + j1 * p1 + j2 * p2) + drift) * inv_r   # uᵀEJ_φ(Eᵀẇ⊥ + Ėᵀw)
-        b.append(bi)
+    for (c, s, _, h), bi, drift in zip(rows, b, drifts):
+        coupled += iw * bi * ((c * p0 + s * p1 + h * p2) + drift) * inv_r       # uᵀEJ_φ(Eᵀẇ⊥ + Ėᵀw)
     q0, q1, q2 = _mass_times(robot, (vx, vy, om))
     rigid = u0 * om * q1 - u1 * om * q0 + u2 * (vy * q0 - vx * q1)          # u · ad*_w(M w)
-    return u, duu, tuple(b), (p0, p1, p2), coupled - rigid
+    return u, duu, b, (p0, p1, p2), coupled - rigid
 
 
 def acceleration(robot, beta, beta_rates, w, torques, *, baumgarte: float = BAUMGARTE) -> np.ndarray:
@@ -282,10 +297,12 @@ def acceleration(robot, beta, beta_rates, w, torques, *, baumgarte: float = BAUM
     return np.array(acceleration_values(robot, beta, beta_rates, w, torques, baumgarte=baumgarte))
 
 
-def acceleration_values(robot, beta, beta_rates, w, torques, *,
-                        baumgarte: float = BAUMGARTE) -> tuple[float, float, float]:
-    """:func:`acceleration` as a tuple of floats (the plant's right-hand side)."""
-    u, duu, b, w_perp, bias = constrained_terms(robot, beta, beta_rates, w, baumgarte=baumgarte)
+def acceleration_values(robot, beta, beta_rates, w, torques, *, baumgarte: float = BAUMGARTE,
+                        geometry=None) -> tuple[float, float, float]:
+    """:func:`acceleration` as a tuple of floats (the plant's right-hand side); ``geometry`` as in
+    :func:`constrained_terms`."""
+    u, duu, b, w_perp, bias = constrained_terms(robot, beta, beta_rates, w, baumgarte=baumgarte,
+                                                geometry=geometry)
     tau = kin.as_floats(torques)
     a = (b[0] * tau[0] + b[1] * tau[1] + b[2] * tau[2] + b[3] * tau[3] - bias) / duu
     return (w_perp[0] + u[0] * a, w_perp[1] + u[1] * a, w_perp[2] + u[2] * a)
