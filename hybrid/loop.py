@@ -127,25 +127,39 @@ def exact_kinematic_segment(robot, s0: np.ndarray, act, dt: float) -> np.ndarray
 
 
 def _exact_segment_values(robot, s0: list[float], act, dt: float) -> list[float]:
-    """:func:`exact_kinematic_segment` on the state as 10 floats (the loop's tick)."""
+    """:func:`exact_kinematic_segment` on the state as 10 floats (the loop's tick; the three nodes unrolled)."""
     top = robot.limits.steering_rate
     r1, r2, r3, r4 = [top if r > top else -top if r < -top else r for r in floats_of(act, "steering_rates")]
     x, y, th0, b1, b2, b3, b4, vx0, vy0, w0 = s0
     ax, ay, aw = floats_of(act, "twist_rate")
-    rolling = robot.fit.rolling
-    moving = []
-    for node in _NODES:
-        tau = node * dt
-        c1, c2, c3, c4 = b1 + tau * r1, b2 + tau * r2, b3 + tau * r3, b4 + tau * r4
-        moving.append(rolling((_cos(c1), _cos(c2), _cos(c3), _cos(c4)), (_sin(c1), _sin(c2), _sin(c3), _sin(c4)),
-                              (vx0 + ax * tau, vy0 + ay * tau, w0 + aw * tau)))
-    om1, om2, om3 = moving[0][2], moving[1][2], moving[2][2]
-    for (vx, vy, _), weight, (c1, c2, c3) in zip(moving, _WEIGHTS, _HEADING):
-        th = th0 + dt * (c1 * om1 + c2 * om2 + c3 * om3)
-        c, s = _cos(th), _sin(th)
-        x += weight * dt * (c * vx - s * vy)
-        y += weight * dt * (s * vx + c * vy)
-    return [x, y, th, b1 + dt * r1, b2 + dt * r2, b3 + dt * r3, b4 + dt * r4, *moving[2]]
+    rolling = robot.fit.rolling4
+    (n1, n2, n3), (q1, q2, q3) = _NODES, _WEIGHTS
+    (h11, h12, h13), (h21, h22, h23), (h31, h32, h33) = _HEADING
+    tau = n1 * dt
+    a1, a2, a3, a4 = b1 + tau * r1, b2 + tau * r2, b3 + tau * r3, b4 + tau * r4
+    vx1, vy1, om1 = rolling(_cos(a1), _cos(a2), _cos(a3), _cos(a4), _sin(a1), _sin(a2), _sin(a3), _sin(a4),
+                            vx0 + ax * tau, vy0 + ay * tau, w0 + aw * tau)
+    tau = n2 * dt
+    a1, a2, a3, a4 = b1 + tau * r1, b2 + tau * r2, b3 + tau * r3, b4 + tau * r4
+    vx2, vy2, om2 = rolling(_cos(a1), _cos(a2), _cos(a3), _cos(a4), _sin(a1), _sin(a2), _sin(a3), _sin(a4),
+                            vx0 + ax * tau, vy0 + ay * tau, w0 + aw * tau)
+    tau = n3 * dt
+    a1, a2, a3, a4 = b1 + tau * r1, b2 + tau * r2, b3 + tau * r3, b4 + tau * r4
+    vx3, vy3, om3 = rolling(_cos(a1), _cos(a2), _cos(a3), _cos(a4), _sin(a1), _sin(a2), _sin(a3), _sin(a4),
+                            vx0 + ax * tau, vy0 + ay * tau, w0 + aw * tau)
+    th = th0 + dt * (h11 * om1 + h12 * om2 + h13 * om3)
+    c, s = _cos(th), _sin(th)
+    x += q1 * dt * (c * vx1 - s * vy1)
+    y += q1 * dt * (s * vx1 + c * vy1)
+    th = th0 + dt * (h21 * om1 + h22 * om2 + h23 * om3)
+    c, s = _cos(th), _sin(th)
+    x += q2 * dt * (c * vx2 - s * vy2)
+    y += q2 * dt * (s * vx2 + c * vy2)
+    th = th0 + dt * (h31 * om1 + h32 * om2 + h33 * om3)
+    c, s = _cos(th), _sin(th)
+    x += q3 * dt * (c * vx3 - s * vy3)
+    y += q3 * dt * (s * vx3 + c * vy3)
+    return [x, y, th, b1 + dt * r1, b2 + dt * r2, b3 + dt * r3, b4 + dt * r4, vx3, vy3, om3]
 
 
 def _collocation():

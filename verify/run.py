@@ -15,6 +15,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from itertools import groupby
 
 import numpy as np
 
@@ -102,6 +103,7 @@ def nominal_run(spec, plan, *, plant: str = "kinematic") -> NominalRun:
         Unknown plant, or the run diverged (non-finite state).
     """
     from hybrid.loop import SETTLE_SPEED, ClosedLoop
+    from hybrid.records import floats_of
 
     loop = ClosedLoop(spec, plan, plant=plant)
     supervisor = loop.supervisor
@@ -113,16 +115,27 @@ def nominal_run(spec, plan, *, plant: str = "kinematic") -> NominalRun:
         times.append(tick.time)
         modes.append(command.mode)
         values.append(command.lyapunov)
-        errors.append(command.error)
+        errors.append(floats_of(command, "error"))
         if command.saturation:
-            state = tick.state
+            state = floats_of(tick, "state")
             moving = math.hypot(state[7], state[8]) >= SETTLE_SPEED or abs(state[9]) >= SETTLE_SPEED
             saturation.extend((tick.time, command.mode, limit, moving) for limit in command.saturation)
-    state = tick.state
+    state = floats_of(tick, "state")
     return NominalRun(plant=plant, dt=loop.dt, times=np.asarray(times), modes=tuple(modes),
-                      lyapunov=np.asarray(values, dtype=float), errors=tuple(errors),
+                      lyapunov=np.asarray(values, dtype=float), errors=_vectors(errors),
                       initial=spec.automaton.initial, switches=supervisor.switches,
                       planner_events=tuple(loop.sampler.events), saturation=tuple(saturation),
                       decisions=tuple(supervisor.decisions), completed=loop.completed,
                       final_pose=np.array(state[:3], dtype=float),
                       goal=np.asarray(loop.reference.pose(loop.sampler.duration), dtype=float))
+
+
+def _vectors(rows) -> tuple[np.ndarray, ...]:
+    """Sequences of floats as read-only float arrays: one 2-D array per run of rows of one length, split
+    into its rows (views; one array per mode visit rather than one per tick)."""
+    out: list[np.ndarray] = []
+    for _, group in groupby(rows, key=len):
+        block = np.array(list(group), dtype=float)
+        block.setflags(write=False)
+        out.extend(block)
+    return tuple(out)

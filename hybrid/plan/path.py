@@ -27,6 +27,7 @@ import math
 from bisect import bisect_right
 from collections.abc import Sequence
 from dataclasses import dataclass
+from functools import cached_property
 
 import numpy as np
 
@@ -230,11 +231,31 @@ def cubic_pieces(knots: np.ndarray, values: np.ndarray, ends: tuple[float, float
 
 def quintic(c: Sequence[float], s: float) -> tuple[float, float, float, float]:
     """Value and first three derivatives of c0 + c1 s + ... + c5 s⁵."""
-    c0, c1, c2, c3, c4, c5 = c
+    h = horner(c)
+    return (value_slopes(h, s)[0], *slopes(h, s))
+
+
+def horner(c: Sequence[float]) -> tuple[float, ...]:
+    """The coefficients ``c0..c5`` of a quintic and the products its derivatives' Horner forms use,
+    ``2 c2, 3 c3, 4 c4, 6 c3, 12 c4, 24 c4`` (computed once per piece, not per evaluation)."""
+    c0, c1, c2, c3, c4, c5 = (float(v) for v in c)
+    return (c0, c1, c2, c3, c4, c5, 2 * c2, 3 * c3, 4 * c4, 6 * c3, 12 * c4, 24 * c4)
+
+
+def value_slopes(h: Sequence[float], s: float) -> tuple[float, float, float]:
+    """Value and first two derivatives at ``s`` of the quintic of :func:`horner` coefficients ``h``."""
+    c0, c1, c2, c3, c4, c5, d2, d3, d4, e3, e4, _ = h
     return (c0 + s * (c1 + s * (c2 + s * (c3 + s * (c4 + s * c5)))),
-            c1 + s * (2 * c2 + s * (3 * c3 + s * (4 * c4 + s * 5 * c5))),
-            2 * c2 + s * (6 * c3 + s * (12 * c4 + s * 20 * c5)),
-            6 * c3 + s * (24 * c4 + s * 60 * c5))
+            c1 + s * (d2 + s * (d3 + s * (d4 + s * 5 * c5))),
+            d2 + s * (e3 + s * (e4 + s * 20 * c5)))
+
+
+def slopes(h: Sequence[float], s: float) -> tuple[float, float, float]:
+    """First three derivatives at ``s`` of the quintic of :func:`horner` coefficients ``h``."""
+    _, c1, _, _, _, c5, d2, d3, d4, e3, e4, f4 = h
+    return (c1 + s * (d2 + s * (d3 + s * (d4 + s * 5 * c5))),
+            d2 + s * (e3 + s * (e4 + s * 20 * c5)),
+            e3 + s * (f4 + s * 60 * c5))
 
 
 def _derivative_at(coefficients: Sequence[Sequence[float]] | np.ndarray, s: np.ndarray) -> np.ndarray:
@@ -310,6 +331,11 @@ class SegmentPath:
         """
         return self.motion(u) + self.bending(u)[3:]
 
+    @cached_property
+    def _horner(self) -> tuple[tuple[tuple[float, ...], ...], ...]:
+        """:func:`horner` of every piece of ``x``, ``y`` and ``offset``."""
+        return tuple(tuple(horner(c) for c in pieces) for pieces in (self.x, self.y, self.offset))
+
     def _piece(self, u: float) -> tuple[int, float]:
         """The piece ``j`` holding ``u`` (clamped to ``[0, length]``) and the offset ``u - knots[j]``."""
         knots = self.knots
@@ -321,12 +347,13 @@ class SegmentPath:
         """Pose and its first derivative in ``u``: ``x, y, θ, x', y', θ'`` (the first six of :meth:`evaluate`).
 
         The reference's pose and velocity at a tick (the tangent heading's branch of
-        ``atan2`` is chosen here, the third derivatives are not computed).
+        ``atan2`` is chosen here; no third derivative is computed).
         """
         j, s = self._piece(u)
-        x, dx, ddx, _ = quintic(self.x[j], s)
-        y, dy, ddy, _ = quintic(self.y[j], s)
-        d, dd, _, _ = quintic(self.offset[j], s)
+        hx, hy, hd = self._horner
+        x, dx, ddx = value_slopes(hx[j], s)
+        y, dy, ddy = value_slopes(hy[j], s)
+        d, dd, _ = value_slopes(hd[j], s)
         if not self.tangent:
             return x, y, d, dx, dy, dd
         knots = self.knots
@@ -340,16 +367,16 @@ class SegmentPath:
         """The first two derivatives of the pose in ``u``: ``x', y', θ', x'', y'', θ''`` (the last six of
         :meth:`evaluate`; what the reference's acceleration needs, without the pose)."""
         j, s = self._piece(u)
-        _, dx, ddx, dddx = quintic(self.x[j], s)
-        _, dy, ddy, dddy = quintic(self.y[j], s)
-        _, dd, ddd, _ = quintic(self.offset[j], s)
+        hx, hy, hd = self._horner
+        dx, ddx, dddx = slopes(hx[j], s)
+        dy, ddy, dddy = slopes(hy[j], s)
+        dd, ddd, _ = slopes(hd[j], s)
         if not self.tangent:
             return dx, dy, dd, ddx, ddy, ddd
         den = dx * dx + dy * dy
         num = dx * ddy - dy * ddx
         ddphi = ((dx * dddy - dy * dddx) * den - num * 2.0 * (dx * ddx + dy * ddy)) / (den * den)
         return dx, dy, num / den + dd, ddx, ddy, ddphi + ddd
-
 
 
 def fit_segment(points: np.ndarray, headings: Sequence[float | None], *,

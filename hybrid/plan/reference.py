@@ -22,12 +22,13 @@ from __future__ import annotations
 
 from bisect import bisect_right
 from dataclasses import dataclass
+from functools import cached_property
 from typing import TYPE_CHECKING
 
 import numpy as np
 
 from hybrid.errors import TrajectoryError
-from hybrid.plan.path import SegmentPath, quintic
+from hybrid.plan.path import SegmentPath, horner, value_slopes
 
 if TYPE_CHECKING:                  # a plan builds its reference (TrajectoryPlan.reference), not the reverse
     from hybrid.plan.trajectory import Phase, TrajectoryPlan
@@ -57,6 +58,11 @@ class _Segment:
     path: SegmentPath
     taus: tuple[float, ...]          # virtual time at each knot
     cruise: tuple[tuple[float, ...], ...]   # per leg: U(σ) coefficients, σ = (τ − τ_k)/Δτ_k
+
+    @cached_property
+    def cruise_horner(self) -> tuple[tuple[float, ...], ...]:
+        """:func:`hybrid.plan.path.horner` of each leg's cruise law."""
+        return tuple(horner(c) for c in self.cruise)
 
     def warp(self, s: float) -> tuple[float, float, float]:
         """τ, τ̇, τ̈ at local time ``s`` in [0, duration]."""
@@ -169,7 +175,7 @@ class Reference:
         taus = seg.taus
         k = min(bisect_right(taus, tau) - 1, len(seg.cruise) - 1)
         width = taus[k + 1] - taus[k]
-        big_u, d1, d2, _ = quintic(seg.cruise[k], (tau - taus[k]) / width)
+        big_u, d1, d2 = value_slopes(seg.cruise_horner[k], (tau - taus[k]) / width)
         d1 /= width
         d2 /= width * width
         return seg.path, big_u, d1 * dtau, d2 * dtau * dtau + d1 * ddtau
