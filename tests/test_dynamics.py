@@ -14,6 +14,7 @@ from scipy.integrate import solve_ivp
 from hybrid.plant.models import BETA, TWIST, Actuation, TorquePlant, make_state
 from hybrid.plant.realism import Realism
 from hybrid.robot import dynamics as dyn
+from hybrid.robot.kinematics import sliding_rows
 from hybrid.robot.model import Limits, Robot
 
 SPEC = Path(__file__).resolve().parents[1] / "specs" / "field_robot.yaml"
@@ -383,3 +384,43 @@ def test_plant_and_torques_are_finite_at_special_configurations(k):
     expected = w_perp + u * ((b @ np.array([1.0, -2.0, 0.5, 3.0]) - bias) / duu)
     np.testing.assert_allclose(acc, expected, atol=1e-11)
     assert np.all(np.isfinite(ROBOT.drive_torques(beta, rates, w, [0.1, 0.2, 0.3])))
+
+
+def _bits(values):
+    return [float(v).hex() for v in values]
+
+
+@settings(max_examples=60, deadline=None)
+@given(st.lists(st.floats(-4, 4), min_size=4, max_size=4), st.lists(st.floats(-2, 2), min_size=4, max_size=4),
+       st.lists(st.floats(-2, 2), min_size=3, max_size=3), st.sampled_from([ROBOT, SKEW]))
+def test_wheel_geometry_is_the_gram_of_the_sliding_rows_and_reusable(angles, rates, w, robot):
+    geometry = dyn.wheel_geometry(robot, angles)
+    rows, gram = geometry[0], geometry[1]
+    c1 = sliding_rows(angles, robot.xs, robot.ys)
+    np.testing.assert_allclose(gram, (c1.T @ c1)[np.triu_indices(3)], rtol=1e-12, atol=1e-12)
+    assert _bits(gram) == _bits(dyn._gram([(-s, c, k) for c, s, k, _ in rows]))
+    # the terms with the geometry handed in are those computed afresh, bit for bit
+    fresh = dyn.constrained_terms(robot, angles, rates, w)
+    reused = dyn.constrained_terms(robot, angles, rates, w, geometry=geometry)
+    flat = [fresh[0], (fresh[1],), fresh[2], fresh[3], (fresh[4],)]
+    assert [_bits(v) for v in flat] == [_bits(v) for v in [reused[0], (reused[1],), reused[2], reused[3],
+                                                           (reused[4],)]]
+
+
+def test_torque_plant_reuses_geometry_and_held_commands_bit_for_bit():
+    # one plant through an RK4-like sequence of calls against a fresh plant per call
+    plant = TorquePlant(ROBOT)
+    act = Actuation(steering_rates=[0.3, -0.2, 0.1, 0.0], torques=[100.0, -20.0, 5.0, 1.0])
+    states = [make_state((0.1, 0.2, 0.3), (0.2, -0.1, 0.05, 0.0), (0.5, 0.02, 0.1)),
+              make_state((0.1, 0.2, 0.3), (0.2, -0.1, 0.05, 0.0), (0.6, 0.01, 0.1)),     # same angles
+              make_state((0.1, 0.2, 0.3), (0.2, -0.1, 0.05, 0.0), (3.0, 0.0, 0.1)),      # at the speed limit
+              make_state((0.1, 0.2, 0.3), (0.2, -0.1, 0.05, 0.3), (0.5, 0.02, 0.1)),
+              make_state((0.1, 0.2, 0.3), (0.2, -0.1, 0.05, -0.0), (0.5, 0.02, 0.1))]   # -0.0 is not 0.0
+    for s in states + states[::-1]:
+        values = s.tolist()
+        assert _bits(plant.derivative_values(0.0, values, act)) == _bits(
+            TorquePlant(ROBOT).derivative_values(0.0, values, act))
+    other = Actuation(steering_rates=[0.0, 0.0, 0.0, 0.0], torques=[-1.0, 2.0, -3.0, 4.0])
+    values = states[0].tolist()
+    assert _bits(plant.derivative_values(0.0, values, other)) == _bits(
+        TorquePlant(ROBOT).derivative_values(0.0, values, other))

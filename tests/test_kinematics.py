@@ -315,3 +315,24 @@ def test_rolling_is_the_fit_of_the_rolling_velocities(vx, vy, om, beta, factors)
     for f in (None, factors):
         np.testing.assert_allclose(FIT.rolling(c, s, (vx, vy, om), f),
                                    FIT.twist(*FIT.rolling_velocities(c, s, (vx, vy, om), f)), atol=1e-13)
+
+
+def _bits(values):
+    """The IEEE bit patterns of floats (tells -0.0 from 0.0)."""
+    return [math.copysign(1.0, v) for v in values], [float(v).hex() for v in values]
+
+
+@settings(max_examples=80, deadline=None)
+@given(st.lists(st.floats(-4, 4), min_size=4, max_size=4), st.lists(speed, min_size=3, max_size=3),
+       st.sampled_from([ROBOT, Robot(xs=(0.7, -0.4, 0.5, -0.6), ys=(0.5, 0.3, -0.35, -0.45))]))
+def test_rolling4_is_rolling_bit_for_bit(beta, drive, robot):
+    # the exact hold's unrolled fit is the documented RigidFit.rolling, operation for operation
+    cos, sin = [math.cos(b) for b in beta], [math.sin(b) for b in beta]
+    fit = robot.fit
+    assert _bits(fit.rolling4(*cos, *sin, *drive)) == _bits(fit.rolling(cos, sin, drive))
+    assert _bits(fit.rolling4(*cos, *sin, 0.0, -0.0, 0.0)) == _bits(fit.rolling(cos, sin, (0.0, -0.0, 0.0)))
+
+
+def test_rolling4_needs_four_wheels():
+    with pytest.raises(ValueError, match="four wheels"):
+        kin.RigidFit((0.5, -0.5, 0.0), (0.3, 0.3, -0.3)).rolling4(1, 1, 1, 1, 0, 0, 0, 0, 1.0, 0.0, 0.0)

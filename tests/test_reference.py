@@ -307,3 +307,36 @@ def test_random_plans_are_smooth_and_on_schedule():
             assert np.allclose(acc, (ref.velocity(t + h) - ref.velocity(t - h)) / (2 * h), atol=1e-4)
 
     check()
+
+
+def test_horner_forms_are_the_polynomial_and_its_derivatives():
+    from numpy.polynomial import Polynomial
+
+    from hybrid.plan.path import horner, quintic, slopes, value_slopes
+
+    rng = np.random.default_rng(7)
+    for _ in range(20):
+        c = rng.normal(size=6)
+        p = Polynomial(c)
+        h = horner(c)
+        for s in rng.uniform(-2.0, 2.0, 5):
+            exact = [p(s), p.deriv(1)(s), p.deriv(2)(s), p.deriv(3)(s)]
+            assert value_slopes(h, s) == pytest.approx(exact[:3], rel=1e-12, abs=1e-12)
+            assert slopes(h, s) == pytest.approx(exact[1:], rel=1e-12, abs=1e-12)
+            assert quintic(c, s) == (value_slopes(h, s)[0], *slopes(h, s))
+
+
+@pytest.mark.parametrize("name", [p.stem for p in EXAMPLES])
+def test_a_tick_reads_pose_and_velocity_at_t_and_the_acceleration_at_the_mid_hold(refs, name):
+    ref = refs[name]
+    for t in _times(ref, 200):
+        pose, vel, acc = ref.state(t)
+        later = ref.state(t + 0.01)[2]
+        assert ref.values(t, t + 0.01) == (*pose.tolist(), *vel.tolist(), *later.tolist())
+        assert ref.values(t) == (*pose.tolist(), *vel.tolist(), *acc.tolist())
+        assert ref.motion(t) == ref.values(t)[:6] and ref.acceleration_values(t) == ref.values(t)[6:]
+    for segment in ref._segments:          # the path's two halves are the whole evaluation
+        for u in np.linspace(-0.1, segment.path.length + 0.1, 30):
+            full = segment.path.evaluate(u)
+            assert segment.path.motion(u) == full[:6] and segment.path.bending(u)[3:] == full[6:]
+            assert segment.path.bending(u)[:3] == full[3:6]

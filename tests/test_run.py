@@ -66,3 +66,26 @@ def test_the_run_records_the_left_mode_s_v_at_each_switch():
         assert s.lyapunov_before == pytest.approx(float(x @ np.asarray(modes[s.source].design.lyapunov) @ x),
                                                   rel=1e-12, abs=1e-15)
     assert run.completed and run.tick(run.switches[-1].time) < len(run.times)
+
+
+def test_the_run_keeps_each_tick_s_error_state_and_its_v():
+    """errors[k] is the active mode's x at tick k (one read-only array per visit): x^T P x is that tick's V."""
+    from hybrid.loop import ClosedLoop
+    from hybrid.records import floats_of
+    from verify.run import nominal_run
+
+    timed = _timed("stop_start")
+    run = nominal_run(spec(), timed)
+    loop = ClosedLoop(spec(), timed)
+    ticks = list(loop.ticks(loop.sampler.duration + 10.0))
+    assert len(ticks) == len(run.errors)
+    modes = spec().automaton.modes
+    for k, (tick, x) in enumerate(zip(ticks, run.errors)):
+        assert x.tolist() == list(floats_of(tick.command, "error")) and not x.flags.writeable
+        p = np.asarray(modes[run.modes[k]].design.lyapunov)
+        assert float(x @ p @ x) == pytest.approx(run.lyapunov[k], rel=1e-9, abs=1e-15)
+    from verify.run import _vectors
+
+    # rows of mixed sizes (q3: 4, q5: 2) keep theirs
+    rows = [(1.0, 2.0), (3.0, 4.0), (5.0, 6.0, 7.0, 8.0), (-0.0, 1e-300), (9.0, 10.0, 11.0, 12.0)]
+    assert [x.tolist() for x in _vectors(rows)] == [list(r) for r in rows]

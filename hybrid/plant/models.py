@@ -311,12 +311,16 @@ class TorquePlant(_Plant):
     def _torques(self, beta: list[float], twist: list[float], rates: list[float], act: Actuation) -> list[float]:
         torques = act.values[3]                   # None exactly when act.torques is None
         if torques is None:
-            tau = self.robot.drive_torques(beta, rates, twist, act.values[2]).tolist()
-        else:
-            tau = list(torques)                   # a copy: wheels at their speed limit are zeroed below
-        tau = _clip(tau, self.robot.limits.drive_torque)
+            tau = _clip(self.robot.drive_torques(beta, rates, twist, act.values[2]).tolist(),
+                        self.robot.limits.drive_torque)
+        else:                                     # the held command's torques, clipped once per hold
+            held = self._held_torques
+            if held[0] is not act:
+                held = self._held_torques = (act, _clip(list(torques), self.robot.limits.drive_torque))
+            tau = held[1]
         over = self._over_speed(twist)
         if over is not None:
+            tau = list(tau)                       # a copy: wheels at their speed limit are zeroed
             vx, vy, om = twist
             for i, (b, x, y) in enumerate(zip(beta, self.robot.xs, self.robot.ys)):
                 c, sn = math.cos(b), math.sin(b)
@@ -330,6 +334,7 @@ class TorquePlant(_Plant):
         # the wheel angles last met and their dynamics.wheel_geometry: an RK4 step with the steering
         # rates held meets the same angles at its two middle stages
         self._geometry: tuple = (None, None)
+        self._held_torques: tuple = (None, None)   # (actuation, its torques clipped to the limit)
 
     def _moving_twist(self, t, beta, twist):
         """The state's twist: the dynamics keep the wheels' sliding constraints; with slip the
