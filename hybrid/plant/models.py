@@ -303,6 +303,13 @@ class TorquePlant(_Plant):
     ``1 + realism.mass_mismatch``.
     """
 
+    def __init__(self, robot, realism: Realism | None = None) -> None:
+        super().__init__(robot, realism)
+        # the wheel angles last met and their dynamics.wheel_geometry: an RK4 step with the steering
+        # rates held meets the same angles at its two middle stages
+        self._geometry: tuple = (None, None)
+        self._held_torques: tuple = (None, None)   # (actuation, its torques clipped to the limit)
+
     def torques(self, s: np.ndarray, rates, act: Actuation) -> np.ndarray:
         """The drive torques (4,) actually applied at state ``s``."""
         values = kin.as_floats(s)
@@ -328,13 +335,6 @@ class TorquePlant(_Plant):
                 if over[i] and tau[i] * rolling > 0.0:
                     tau[i] = 0.0
         return tau
-
-    def __init__(self, robot, realism: Realism | None = None) -> None:
-        super().__init__(robot, realism)
-        # the wheel angles last met and their dynamics.wheel_geometry: an RK4 step with the steering
-        # rates held meets the same angles at its two middle stages
-        self._geometry: tuple = (None, None)
-        self._held_torques: tuple = (None, None)   # (actuation, its torques clipped to the limit)
 
     def _moving_twist(self, t, beta, twist):
         """The state's twist: the dynamics keep the wheels' sliding constraints; with slip the
