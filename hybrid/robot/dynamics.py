@@ -238,29 +238,30 @@ def wheel_geometry(robot, beta):
     Returns
     -------
     tuple
-        ``(rows, gram, (u, l1, l2, l3), m_u, u_D_u, b)``: per wheel ``(cos β_i, sin β_i,
-        l_i cos(β_i − γ_i), l_i sin(β_i − γ_i))``; :func:`_gram` of the sliding rows C1_i;
-        :func:`_gram_eigen` of it (``u`` the unit null direction); ``M u``; ``uᵀ D u``;
-        ``b = Eᵀ u`` (4 floats). A plant whose steering rates are held over a
-        Runge–Kutta step meets the same angles at its two middle stages and reuses it.
+        ``(rows, gram, (u, l1, l2, l3), m_u)``: per wheel ``(cos β_i, sin β_i,
+        l_i cos(β_i − γ_i), l_i sin(β_i − γ_i))``; :func:`_gram` of the sliding rows
+        ``C1_i = (−sin β_i, cos β_i, l_i cos(β_i − γ_i))`` (inlined here, tested equal);
+        :func:`_gram_eigen` of it (``u`` the unit null direction); ``M u``. A plant whose
+        steering rates are held over a Runge–Kutta step meets the same angles at its two
+        middle stages (at all four when the wheels do not turn) and reuses it.
     """
     rows = []
     cos, sin = math.cos, math.sin
+    g00 = g01 = g02 = g11 = g12 = g22 = 0.0
     for b, x, y in zip(kin.as_floats(beta), robot.xs, robot.ys):
         c, s = cos(b), sin(b)
-        rows.append((c, s, x * c + y * s, x * s - y * c))
-    gram = _gram([(-s, c, k) for c, s, k, _ in rows])
+        k = x * c + y * s
+        rows.append((c, s, k, x * s - y * c))
+        a = -s
+        g00 += a * a
+        g01 += a * c
+        g02 += a * k
+        g11 += c * c
+        g12 += c * k
+        g22 += k * k
+    gram = g00, g01, g02, g11, g12, g22
     eigen = _gram_eigen(gram)
-    u0, u1, u2 = u = eigen[0]
-    inv_r, iw = 1.0 / robot.wheel_radius, robot.wheel_inertia
-    m_u = m0, m1, m2 = _mass_times(robot, u)
-    duu = m0 * u0 + m1 * u1 + m2 * u2
-    b = []
-    for c, s, _, h in rows:
-        bi = (c * u0 + s * u1 + h * u2) * inv_r
-        duu += iw * bi * bi
-        b.append(bi)
-    return rows, gram, eigen, m_u, duu, tuple(b)
+    return rows, gram, eigen, _mass_times(robot, eigen[0])
 
 
 def constrained_terms(robot, beta, beta_rates, w, *, baumgarte: float = BAUMGARTE, geometry=None):
@@ -272,8 +273,7 @@ def constrained_terms(robot, beta, beta_rates, w, *, baumgarte: float = BAUMGART
     when the caller has it.
     """
     vx, vy, om = kin.as_floats(w)
-    rows, gram, (u, l1, l2, l3), (m0, m1, m2), duu, b = (wheel_geometry(robot, beta) if geometry is None
-                                                         else geometry)
+    rows, gram, (u, l1, l2, l3), (m0, m1, m2) = wheel_geometry(robot, beta) if geometry is None else geometry
     g0 = g1 = g2 = 0.0                                          # C1ᵀ (β̇ ⊙ J1 w − k C1 w)
     drifts = []
     for (c, s, k, h), rate in zip(rows, kin.as_floats(beta_rates)):
@@ -284,12 +284,17 @@ def constrained_terms(robot, beta, beta_rates, w, *, baumgarte: float = BAUMGART
     p0, p1, p2 = _pinv_rank2(gram, u, l1, l2, l3, (g0, g1, g2))
     u0, u1, u2 = u
     inv_r, iw = 1.0 / robot.wheel_radius, robot.wheel_inertia
+    duu = m0 * u0 + m1 * u1 + m2 * u2
     coupled = m0 * p0 + m1 * p1 + m2 * p2
-    for (c, s, _, h), bi, drift in zip(rows, b, drifts):
-        coupled += iw * bi * ((c * p0 + s * p1 + h * p2) + drift) * inv_r       # uᵀEJ_φ(Eᵀẇ⊥ + Ėᵀw)
+    b = []
+    for (j0, j1, _, j2), drift in zip(rows, drifts):
+        bi = (j0 * u0 + j1 * u1 + j2 * u2) * inv_r
+        duu += iw * bi * bi
+        coupled += iw * bi * ((j0 * p0 + j1 * p1 + j2 * p2) + drift) * inv_r   # uᵀEJ_φ(Eᵀẇ⊥ + Ėᵀw)
+        b.append(bi)
     q0, q1, q2 = _mass_times(robot, (vx, vy, om))
     rigid = u0 * om * q1 - u1 * om * q0 + u2 * (vy * q0 - vx * q1)          # u · ad*_w(M w)
-    return u, duu, b, (p0, p1, p2), coupled - rigid
+    return u, duu, tuple(b), (p0, p1, p2), coupled - rigid
 
 
 def acceleration(robot, beta, beta_rates, w, torques, *, baumgarte: float = BAUMGARTE) -> np.ndarray:
