@@ -280,8 +280,8 @@ class KinematicPlant(_Plant):
         """The twist wheels at angles ``beta`` realize for the drive twist ``drive`` (floats, slip aside):
         what a hold ends with (:meth:`end_hold`)."""
         b1, b2, b3, b4 = beta
-        return self.robot.fit.rolling((_cos(b1), _cos(b2), _cos(b3), _cos(b4)),
-                                      (_sin(b1), _sin(b2), _sin(b3), _sin(b4)), drive)
+        return self.robot.fit.rolling4(_cos(b1), _cos(b2), _cos(b3), _cos(b4), _sin(b1), _sin(b2), _sin(b3),
+                                       _sin(b4), *drive)
 
     def _twist_rate(self, beta, twist, rates, act):
         rate = act.values[2]

@@ -280,30 +280,34 @@ class TraceRecorder:
         self.robot = robot
         self._t: list[float] = []
         self._modes: list[str] = []
-        self._states: list[list[float]] = []
-        self._refs: list[list[float]] = []
-        self._commands: list[tuple[float, ...]] = []
-        self._eta: list[tuple[float, float]] = []
+        # the rows' floats one after the other (10, 3, 13 and 2 a tick), made arrays once at the end
+        self._states: list[float] = []
+        self._refs: list[float] = []
+        self._commands: list[float] = []
+        self._eta: list[float] = []
 
     def record(self, t: float, state, reference, command, measured, lyapunov: float) -> None:
         """Store the tick: true state (an array or 10 floats), reference pose, command, measured driving
         rates and ``V_j`` of the true state."""
         self._t.append(float(t))
         self._modes.append(command.mode)
-        self._states.append(state.tolist() if isinstance(state, np.ndarray) else list(state))
-        self._refs.append(reference.values[0:3])
+        self._states.extend(state.tolist() if isinstance(state, np.ndarray) else state)
+        self._refs.extend(reference.values[0:3])
         torques = floats_of(command, "torques")
-        self._commands.append((*floats_of(command, "wheel_angles"), *floats_of(command, "steering_rates"),
-                               *(_ZERO4 if torques is None else torques), lyapunov))
+        commands = self._commands
+        commands.extend(floats_of(command, "wheel_angles"))
+        commands.extend(floats_of(command, "steering_rates"))
+        commands.extend(_ZERO4 if torques is None else torques)
+        commands.append(lyapunov)
         v = measured.variables
-        self._eta.append((v["eta12"], v["eta34"]))
+        self._eta.extend((v["eta12"], v["eta34"]))
 
     def trace(self) -> dict[str, np.ndarray]:
         """The trace columns (:data:`COLUMNS`)."""
         s = np.array(self._states, dtype=float).reshape(-1, 10)
         ref = np.array(self._refs, dtype=float).reshape(-1, 3)
         cmd = np.array(self._commands, dtype=float).reshape(-1, 13)
-        eta = np.array(self._eta).reshape(-1, 2)
+        eta = np.array(self._eta, dtype=float).reshape(-1, 2)
         beta, twist = s[:, 3:7], s[:, 7:10]
         xs, ys = np.asarray(self.robot.xs), np.asarray(self.robot.ys)
         ux = twist[:, 0:1] - twist[:, 2:3] * ys

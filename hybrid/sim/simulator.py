@@ -105,13 +105,15 @@ def simulate(spec, trajectory, *, plant: str | None = None, seed: int | None = N
     recorder = TraceRecorder(robot)
     bar = _Progress(limit, progress)
     noisy = realism.position_noise > 0.0 or realism.heading_noise > 0.0
+    record, update = recorder.record, bar.update if bar.enabled else None
     for tick in loop.ticks(limit):
         command = tick.command
         true_v = command.lyapunov
         if noisy:
             true_v = supervisor.lyapunov(tick.time, measure(tick.state, tick.reference, robot), tick.reference)
-        recorder.record(tick.time, floats_of(tick, "state"), tick.reference, command, tick.measured, true_v)
-        bar.update(tick.time)
+        record(tick.time, floats_of(tick, "state"), tick.reference, command, tick.measured, true_v)
+        if update is not None:
+            update(tick.time)
     bar.close()
     return recorder.result(spec=spec, plan=plan, plant=plant_name, realism=realism,
                            switches=supervisor.switches, planner_events=loop.sampler.events,
