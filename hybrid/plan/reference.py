@@ -20,6 +20,7 @@ rests (and before t = 0, after the end) the reference holds its pose.
 
 from __future__ import annotations
 
+import math
 from bisect import bisect_right
 from dataclasses import dataclass
 from functools import cached_property
@@ -156,6 +157,7 @@ class Reference:
         self._first = self._hold(segments[0], 0.0)
         self._stops = tuple(np.array([plan.waypoints[last].x, plan.waypoints[last].y, hold[2]])
                             for (_, last), hold in zip(plan.segments, self._holds))
+        self._last: tuple[float, tuple[float, ...]] = (math.nan, self._first)
 
     @staticmethod
     def _hold(segment: _Segment, u: float) -> tuple[float, ...]:
@@ -182,16 +184,22 @@ class Reference:
 
     def motion(self, t: float) -> tuple[float, float, float, float, float, float]:
         """ξ_ref(t) and ξ̇_ref(t) as 6 floats (the first six of :meth:`values`; a tick's pose and velocity)."""
-        law = self._law(t)
+        return self._motion_of(self._law(t))
+
+    def acceleration_values(self, t: float) -> tuple[float, float, float]:
+        """ξ̈_ref(t) as 3 floats (the last three of :meth:`values`)."""
+        return self._acceleration_of(self._law(t))
+
+    @staticmethod
+    def _motion_of(law) -> tuple[float, float, float, float, float, float]:
         if len(law) != 4:
             return law[0:6]
         path, big_u, du, _ = law
         x, y, th, dx, dy, dth = path.motion(big_u)
         return (x, y, th, dx * du, dy * du, dth * du)
 
-    def acceleration_values(self, t: float) -> tuple[float, float, float]:
-        """ξ̈_ref(t) as 3 floats (the last three of :meth:`values`)."""
-        law = self._law(t)
+    @staticmethod
+    def _acceleration_of(law) -> tuple[float, float, float]:
         if len(law) != 4:
             return law[6:9]
         path, big_u, du, ddu = law
@@ -201,15 +209,15 @@ class Reference:
 
     def pose(self, t: float) -> np.ndarray:
         """ξ_ref(t) = (x, y, θ): m, m, rad (θ unwrapped: continuous in t)."""
-        return np.array(self.motion(t)[0:3])
+        return np.array(self.values(t)[0:3])
 
     def velocity(self, t: float) -> np.ndarray:
         """ξ̇_ref(t): m/s, m/s, rad/s."""
-        return np.array(self.motion(t)[3:6])
+        return np.array(self.values(t)[3:6])
 
     def acceleration(self, t: float) -> np.ndarray:
         """ξ̈_ref(t): m/s², m/s², rad/s²."""
-        return np.array(self.acceleration_values(t))
+        return np.array(self.values(t)[6:9])
 
     def state(self, t: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """``(pose, velocity, acceleration)`` at ``t``."""
@@ -219,8 +227,15 @@ class Reference:
     def values(self, t: float, at: float | None = None) -> tuple[float, ...]:
         """:meth:`state` at ``t`` as 9 floats ``(x, y, theta, x_dot, y_dot, theta_dot, x_ddot, y_ddot,
         theta_ddot)`` (no arrays: the simulator's tick reads these); with ``at`` the acceleration is
-        the one at ``at`` (a hold's mid-point acceleration, :class:`hybrid.control.measurement.ReferenceSampler`)."""
-        return self.motion(t) + self.acceleration_values(t if at is None else at)
+        the one at ``at`` (a hold's mid-point acceleration, :class:`hybrid.control.measurement.ReferenceSampler`).
+        The last ``t`` without ``at`` is remembered (``pose``, ``velocity``, ``acceleration`` of one time
+        evaluate once)."""
+        if at is not None:
+            return self.motion(t) + self.acceleration_values(at)
+        if t != self._last[0]:
+            law = self._law(t)
+            self._last = (t, self._motion_of(law) + self._acceleration_of(law))
+        return self._last[1]
 
     def phase_at(self, t: float) -> Phase:
         """The planner phase at ``t`` (an event at ``t`` has already happened)."""
