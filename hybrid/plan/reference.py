@@ -24,12 +24,13 @@ import math
 from bisect import bisect_right
 from collections.abc import Callable, Mapping
 from dataclasses import dataclass
+from functools import cached_property
 from typing import TYPE_CHECKING
 
 import numpy as np
 
 from hybrid.errors import TrajectoryError
-from hybrid.plan.path import SegmentPath, quintic
+from hybrid.plan.path import SegmentPath, horner, value_slopes
 
 if TYPE_CHECKING:
     from hybrid.plan.trajectory import Interval, Phase, TrajectoryPlan
@@ -59,6 +60,11 @@ class _Segment:
     path: SegmentPath
     taus: tuple[float, ...]          # virtual time at each knot
     cruise: tuple[tuple[float, ...], ...]   # per leg: U(σ) coefficients, σ = (τ − τ_k)/Δτ_k
+
+    @cached_property
+    def cruise_horner(self) -> tuple[tuple[float, ...], ...]:
+        """:func:`hybrid.plan.path.horner` of each leg's cruise law."""
+        return tuple(horner(c) for c in self.cruise)
 
     def warp(self, s: float) -> tuple[float, float, float]:
         """τ, τ̇, τ̈ at local time ``s`` in [0, duration]."""
@@ -169,63 +175,85 @@ class Reference:
         self._first = self._hold(segments[0], 0.0)
         self._stops = tuple(np.array([plan.waypoints[last].x, plan.waypoints[last].y, hold[2]])
                             for (_, last), hold in zip(plan.segments, self._holds))
-        self._cache_t = math.nan
-        self._cache = self._first
+        self._last: tuple[float, tuple[float, ...]] = (math.nan, self._first)
 
     @staticmethod
     def _hold(segment: _Segment, u: float) -> tuple[float, ...]:
-        x, y, th = segment.path.evaluate(u)[:3]
+        x, y, th = segment.path.motion(u)[:3]
         return (x, y, th, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
 
-    def _evaluate(self, t: float) -> tuple[float, ...]:
-        if t == self._cache_t:
-            return self._cache
+    def _law(self, t: float):
+        """The time law at ``t``: ``(path, U, U̇, Ü)`` while a segment drives, else the held 9 floats."""
         i = bisect_right(self._starts, t) - 1
         if i < 0:
-            out = self._first
-        else:
-            seg = self._segments[i]
-            s = t - seg.t0
-            if s >= seg.duration:
-                out = self._holds[i]
-            else:
-                tau, dtau, ddtau = seg.warp(s)
-                taus = seg.taus
-                k = min(bisect_right(taus, tau) - 1, len(seg.cruise) - 1)
-                width = taus[k + 1] - taus[k]
-                big_u, d1, d2, _ = quintic(seg.cruise[k], (tau - taus[k]) / width)
-                d1 /= width
-                d2 /= width * width
-                du = d1 * dtau
-                ddu = d2 * dtau * dtau + d1 * ddtau
-                x, y, th, dx, dy, dth, ddx, ddy, ddth = seg.path.evaluate(big_u)
-                du2 = du * du
-                out = (x, y, th, dx * du, dy * du, dth * du,
-                       ddx * du2 + dx * ddu, ddy * du2 + dy * ddu, ddth * du2 + dth * ddu)
-        self._cache_t, self._cache = t, out
-        return out
+            return self._first
+        seg = self._segments[i]
+        s = t - seg.t0
+        if s >= seg.duration:
+            return self._holds[i]
+        tau, dtau, ddtau = seg.warp(s)
+        taus = seg.taus
+        k = min(bisect_right(taus, tau) - 1, len(seg.cruise) - 1)
+        width = taus[k + 1] - taus[k]
+        big_u, d1, d2 = value_slopes(seg.cruise_horner[k], (tau - taus[k]) / width)
+        d1 /= width
+        d2 /= width * width
+        return seg.path, big_u, d1 * dtau, d2 * dtau * dtau + d1 * ddtau
+
+    def motion(self, t: float) -> tuple[float, float, float, float, float, float]:
+        """ξ_ref(t) and ξ̇_ref(t) as 6 floats (the first six of :meth:`values`; a tick's pose and velocity)."""
+        return self._motion_of(self._law(t))
+
+    def acceleration_values(self, t: float) -> tuple[float, float, float]:
+        """ξ̈_ref(t) as 3 floats (the last three of :meth:`values`)."""
+        return self._acceleration_of(self._law(t))
+
+    @staticmethod
+    def _motion_of(law) -> tuple[float, float, float, float, float, float]:
+        if len(law) != 4:
+            return law[0:6]
+        path, big_u, du, _ = law
+        x, y, th, dx, dy, dth = path.motion(big_u)
+        return (x, y, th, dx * du, dy * du, dth * du)
+
+    @staticmethod
+    def _acceleration_of(law) -> tuple[float, float, float]:
+        if len(law) != 4:
+            return law[6:9]
+        path, big_u, du, ddu = law
+        dx, dy, dth, ddx, ddy, ddth = path.bending(big_u)
+        du2 = du * du
+        return (ddx * du2 + dx * ddu, ddy * du2 + dy * ddu, ddth * du2 + dth * ddu)
 
     def pose(self, t: float) -> np.ndarray:
         """ξ_ref(t) = (x, y, θ): m, m, rad (θ unwrapped: continuous in t)."""
-        return np.array(self._evaluate(t)[0:3])
+        return np.array(self.values(t)[0:3])
 
     def velocity(self, t: float) -> np.ndarray:
         """ξ̇_ref(t): m/s, m/s, rad/s."""
-        return np.array(self._evaluate(t)[3:6])
+        return np.array(self.values(t)[3:6])
 
     def acceleration(self, t: float) -> np.ndarray:
         """ξ̈_ref(t): m/s², m/s², rad/s²."""
-        return np.array(self._evaluate(t)[6:9])
+        return np.array(self.values(t)[6:9])
 
     def state(self, t: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-        """``(pose, velocity, acceleration)`` at ``t`` in one evaluation."""
-        out = self._evaluate(t)
+        """``(pose, velocity, acceleration)`` at ``t``."""
+        out = self.values(t)
         return np.array(out[0:3]), np.array(out[3:6]), np.array(out[6:9])
 
-    def values(self, t: float) -> tuple[float, ...]:
+    def values(self, t: float, at: float | None = None) -> tuple[float, ...]:
         """:meth:`state` at ``t`` as 9 floats ``(x, y, theta, x_dot, y_dot, theta_dot, x_ddot, y_ddot,
-        theta_ddot)`` (no arrays: the simulator's tick reads these)."""
-        return self._evaluate(t)
+        theta_ddot)`` (no arrays: the simulator's tick reads these); with ``at`` the acceleration is
+        the one at ``at`` (a hold's mid-point acceleration, :class:`hybrid.control.measurement.ReferenceSampler`).
+        The last ``t`` without ``at`` is remembered (``pose``, ``velocity``, ``acceleration`` of one time
+        evaluate once)."""
+        if at is not None:
+            return self.motion(t) + self.acceleration_values(at)
+        if t != self._last[0]:
+            law = self._law(t)
+            self._last = (t, self._motion_of(law) + self._acceleration_of(law))
+        return self._last[1]
 
     def phase_at(self, t: float) -> Phase:
         """The planner phase at ``t`` (an event at ``t`` has already happened)."""

@@ -147,6 +147,7 @@ class _Plant(abc.ABC):
         self._rng = np.random.default_rng(self.realism.seed)
         self._reach = max(math.hypot(x, y) for x, y in zip(robot.xs, robot.ys))
         self.servo = SteeringServo(self.realism.steering_lag, robot.limits.steering_rate)
+        self._held: tuple = (None, None)   # (actuation, its steering rates) for the ideal servo
 
     def steering_rates(self, beta, act: Actuation) -> np.ndarray:
         """Realized β̇ (:class:`hybrid.plant.servo.SteeringServo`): commanded rates, or the lagged servo
@@ -205,7 +206,13 @@ class _Plant(abc.ABC):
     def derivative_values(self, t: float, values: list[float], act: Actuation) -> tuple[float, ...]:
         """:meth:`derivative` on the state as 10 floats, as 10 floats (the loop's RK4)."""
         beta, twist = values[BETA], values[TWIST]
-        rates = self.servo.rates(beta, act.values[0], act.values[1])
+        if self.servo.lag > 0.0:
+            rates = self.servo.rates(beta, act.values[0], act.values[1])
+        else:                              # the ideal servo: the rates of the held command, whatever beta
+            held = self._held
+            if held[0] is not act:
+                held = self._held = (act, self.servo.rates(beta, act.values[0], act.values[1]))
+            rates = held[1]
         return (*self._pose_rate(t, values[2], beta, twist), *rates, *self._twist_rate(beta, twist, rates, act))
 
     @abc.abstractmethod
@@ -273,8 +280,8 @@ class KinematicPlant(_Plant):
         """The twist wheels at angles ``beta`` realize for the drive twist ``drive`` (floats, slip aside):
         what a hold ends with (:meth:`end_hold`)."""
         b1, b2, b3, b4 = beta
-        return self.robot.fit.rolling((_cos(b1), _cos(b2), _cos(b3), _cos(b4)),
-                                      (_sin(b1), _sin(b2), _sin(b3), _sin(b4)), drive)
+        return self.robot.fit.rolling4(_cos(b1), _cos(b2), _cos(b3), _cos(b4), _sin(b1), _sin(b2), _sin(b3),
+                                       _sin(b4), *drive)
 
     def _twist_rate(self, beta, twist, rates, act):
         rate = act.values[2]
@@ -296,6 +303,13 @@ class TorquePlant(_Plant):
     ``1 + realism.mass_mismatch``.
     """
 
+    def __init__(self, robot, realism: Realism | None = None) -> None:
+        super().__init__(robot, realism)
+        # the wheel angles last met and their dynamics.wheel_geometry: an RK4 step with the steering
+        # rates held meets the same angles at its two middle stages
+        self._geometry: tuple = (None, None)
+        self._held_torques: tuple = (None, None)   # (actuation, its torques clipped to the limit)
+
     def torques(self, s: np.ndarray, rates, act: Actuation) -> np.ndarray:
         """The drive torques (4,) actually applied at state ``s``."""
         values = kin.as_floats(s)
@@ -304,12 +318,16 @@ class TorquePlant(_Plant):
     def _torques(self, beta: list[float], twist: list[float], rates: list[float], act: Actuation) -> list[float]:
         torques = act.values[3]                   # None exactly when act.torques is None
         if torques is None:
-            tau = self.robot.drive_torques(beta, rates, twist, act.values[2]).tolist()
-        else:
-            tau = list(torques)                   # a copy: wheels at their speed limit are zeroed below
-        tau = _clip(tau, self.robot.limits.drive_torque)
+            tau = _clip(self.robot.drive_torques(beta, rates, twist, act.values[2]).tolist(),
+                        self.robot.limits.drive_torque)
+        else:                                     # the held command's torques, clipped once per hold
+            held = self._held_torques
+            if held[0] is not act:
+                held = self._held_torques = (act, _clip(list(torques), self.robot.limits.drive_torque))
+            tau = held[1]
         over = self._over_speed(twist)
         if over is not None:
+            tau = list(tau)                       # a copy: wheels at their speed limit are zeroed
             vx, vy, om = twist
             for i, (b, x, y) in enumerate(zip(beta, self.robot.xs, self.robot.ys)):
                 c, sn = math.cos(b), math.sin(b)
@@ -324,8 +342,11 @@ class TorquePlant(_Plant):
         return super()._moving_twist(t, beta, twist) if self.realism.slip > 0.0 else twist
 
     def _twist_rate(self, beta, twist, rates, act):
+        geometry = self._geometry
+        if geometry[0] != beta or 0.0 in beta:      # == does not tell -0.0 from 0.0: recompute at a zero
+            geometry = self._geometry = (beta, dynamics.wheel_geometry(self.true_robot, beta))
         return dynamics.acceleration_values(self.true_robot, beta, rates, twist,
-                                            self._torques(beta, twist, rates, act))
+                                            self._torques(beta, twist, rates, act), geometry=geometry[1])
 
     def kinetic_energy(self, s: np.ndarray) -> float:
         """Kinetic energy (J) of the plant's robot at state ``s`` (steering frozen)."""
