@@ -26,13 +26,12 @@ from dataclasses import dataclass
 import numpy as np
 
 from automata.errors import SpecError
-from hybrid.control.law import ControlOutput, axis_positions, error_values, field_velocity, gain_rows, gain_times
+from hybrid.control.law import ControlOutput, gain_rows, gain_times, posture_error
 from hybrid.control.settings import KindSettings
 from hybrid.robot import kinematics as kin
 
 __all__ = ["SwerveController", "SwerveSettings", "posture_twist_rate", "require_axes"]
 
-_XYT = axis_positions(("x", "y", "theta"))
 
 
 def posture_twist_rate(theta: float, twist, accel) -> tuple[float, float, float]:
@@ -43,12 +42,6 @@ def posture_twist_rate(theta: float, twist, accel) -> tuple[float, float, float]
     vx, vy, w = twist
     c, s = math.cos(theta), math.sin(theta)
     return (c * accel[0] + s * accel[1] + w * vy, -s * accel[0] + c * accel[1] - w * vx, accel[2])
-
-
-def _pose_error(measurement, reference) -> list[float]:
-    """``x = [e; e_dot]`` on ``(x, y, theta)`` as floats (the tick path)."""
-    v, r = measurement.values, reference.values
-    return error_values(_XYT, v[0:3], field_velocity(v), r[0:3], r[3:6])
 
 
 def require_axes(mode, spec, axes: tuple[str, ...]) -> None:
@@ -92,12 +85,12 @@ class SwerveController:
 
     def error(self, t, measurement, reference, memory):
         """The error state ``x`` (axes x, y, theta) of a measurement."""
-        return np.array(_pose_error(measurement, reference))
+        return np.array(posture_error(measurement.values, reference.values))
 
     def accelerate(self, measurement, reference) -> tuple[list[float], tuple[float, float, float]]:
         """``(x, xi_ddot_ref + K x)``: the error and the desired field posture acceleration."""
         r = reference.values
-        x = _pose_error(measurement, reference)
+        x = posture_error(measurement.values, reference.values)
         k = gain_times(self._gain_rows, x)
         return x, (r[6] + k[0], r[7] + k[1], r[8] + k[2])
 
