@@ -33,7 +33,6 @@ from hybrid.robot import kinematics as kin
 __all__ = ["SwerveController", "SwerveSettings", "posture_twist_rate", "require_axes"]
 
 
-
 def posture_twist_rate(theta: float, twist, accel) -> tuple[float, float, float]:
     """The body twist rate that gives the field posture acceleration ``accel`` (3 floats).
 
