@@ -203,3 +203,47 @@ def test_the_horizon_is_the_span_the_threshold_scan_covers():
     fix = check_trajectory(SPEC, TRAJECTORIES / "early_stop.yaml", synthesize=True, horizon=0.5).fix
     first, last = (float(v) for v in re.search(r"leg time from ([\d.]+) s to ([\d.]+) s", fix.note).groups())
     assert last - first == pytest.approx(0.5, abs=1e-9)
+
+
+def test_every_raised_duration_lengthened_together_is_safe_too():
+    """The joint scan of the fix, checked again from outside: each factor of JOINT on every changed
+    duration (speeds divided) is SAFE."""
+    from hybrid.plan.format import load_trajectory
+    from verify.synthesis import JOINT
+
+    fix = check_trajectory(SPEC, TRAJECTORIES / "early_stop.yaml", synthesize=True).fix
+    assert fix.durations and "lengthened together by 1.05 to 1.40 (steps of 0.05): SAFE" in fix.note
+    plan = load_trajectory(TRAJECTORIES / "early_stop.yaml")
+    for factor in JOINT:
+        values = {k: v / factor if k.endswith(".speed") else v * factor for k, v in fix.durations}
+        assert check_trajectory(SPEC, plan.with_durations(values, within=False)).verdict == "SAFE", factor
+
+
+class _Stub:
+    """A search whose verdict is a predicate of the rest ``r``: the joint scan's moves, without runs."""
+
+    def __init__(self, safe, rest: float) -> None:
+        self.dt, self.values, self.legs, self.plan = 0.02, {"r": rest}, {}, load_plan()
+        self._safe = safe
+
+    def safe(self, values) -> bool:
+        return self._safe(values["r"])
+
+
+def load_plan():
+    from hybrid.plan.format import load_trajectory
+
+    return load_trajectory(TRAJECTORIES / "stop_start.yaml")
+
+
+def test_the_joint_scan_moves_every_raised_duration_past_an_unsafe_factor(monkeypatch):
+    from verify import synthesis
+
+    monkeypatch.setattr(synthesis, "_scan", lambda search, knob, steps: (False, search.values["r"]))
+    knob = synthesis._Knob(("r",), True, "the rest")
+    stub = _Stub(lambda r: not 2.08 < r < 2.12, 2.0)          # UNSAFE at 1.05 (2.10) only
+    notes = synthesis._threshold(stub, [knob], 0.2)
+    assert stub.values["r"] == pytest.approx(2.0 * 1.10) and notes[-1].startswith("all raised durations")
+    stuck = _Stub(lambda r: r < 2.05, 2.0)                     # every longer rest UNSAFE
+    with pytest.raises(VerificationError, match="lengthened together by 1.05 UNSAFE and no factor up to 1.40"):
+        synthesis._threshold(stuck, [knob], 0.2)

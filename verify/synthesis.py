@@ -25,8 +25,12 @@ repaired in time order until the check passes. The result is then checked as a
 threshold: along each raised knob, every duration from its minimum ``r*`` up to
 ``r* + horizon`` (a rest's seconds; the constant-speed time of its legs), on the
 grid of the control period, must be SAFE; where one is not, ``r*`` moves past it
-and the scans repeat until none moves. The :class:`Fix` reports ``r*`` and the
-SAFE set found on that grid (between grid points the verdict is not claimed).
+and the scans repeat until none moves. Then all raised durations together,
+lengthened by the factors of :data:`JOINT` (5 % steps up to 40 %: rests and leg
+times multiplied, leg speeds divided), must be SAFE too; past an UNSAFE factor
+every raised duration moves to the next SAFE factor and both scans repeat. The
+:class:`Fix` reports ``r*`` and the SAFE set found (between the points scanned the
+verdict is not claimed: the SAFE set of a switched loop need not be monotone).
 """
 
 from __future__ import annotations
@@ -41,10 +45,12 @@ from automata.errors import HybridctlError
 from verify.errors import VerificationError
 from verify.result import Fix
 
-__all__ = ["synthesize_fix", "checked_horizon", "HORIZON"]
+__all__ = ["synthesize_fix", "checked_horizon", "HORIZON", "JOINT"]
 
 #: Default span (s) above each synthesized minimum that the threshold scan covers.
 HORIZON = 0.2
+#: Factors of the joint scan: every raised duration lengthened together by each of them.
+JOINT = tuple(1.0 + 0.05 * k for k in range(1, 9))
 #: The search lengthens a rest by at most this (s), a drive by at most this factor.
 MOST_REST, MOST_SLOWDOWN = 60.0, 8.0
 _ROUNDS, _SCANS = 24, 4
@@ -327,20 +333,48 @@ def _scan(search: _Search, knob: _Knob, steps: int) -> tuple[bool, float]:
 
 
 def _threshold(search: _Search, knobs: list[_Knob], horizon: float) -> list[str]:
-    """Scan every raised knob ``r*`` .. ``r* + horizon`` on the control grid until no ``r*`` moves."""
+    """Scan every raised knob ``r*`` .. ``r* + horizon`` on the control grid until no ``r*`` moves, then all
+    raised durations together by the factors of :data:`JOINT`; past an UNSAFE factor every raised
+    duration moves to the next SAFE one and both scans repeat."""
     steps = max(1, int(math.ceil(horizon / search.dt)))
     for _ in range(_SCANS):
-        found = [_scan(search, knob, steps) for knob in knobs]
-        if not any(moved for moved, _ in found):
+        for _ in range(_SCANS):
+            found = [_scan(search, knob, steps) for knob in knobs]
+            if not any(moved for moved, _ in found):
+                break
+        else:
+            raise VerificationError(f"found the thresholds of {len(knobs)} knobs still moving after {_SCANS} "
+                                    "rounds of scans; expected durations from which on every longer one is SAFE",
+                                    where=search.plan.source)
+        bad = next((f for f in JOINT if not search.safe(_jointly(search, knobs, f))), None)
+        if bad is None:
             break
+        above = next((f for f in JOINT if f > bad and search.safe(_jointly(search, knobs, f))), None)
+        if above is None:
+            raise VerificationError(f"found every raised duration lengthened together by {bad:.2f} UNSAFE and no "
+                                    f"factor up to {JOINT[-1]:.2f} above it SAFE; expected durations from which on "
+                                    "longer ones are SAFE", where=search.plan.source)
+        search.values = _jointly(search, knobs, above)
     else:
-        raise VerificationError(f"found the thresholds of {len(knobs)} knobs still moving after {_SCANS} rounds "
-                                "of scans; expected durations from which on every longer one is SAFE",
-                                where=search.plan.source)
-    return [(f"{knob.keys[0]}: SAFE" if len(knob.keys) == 1 else f"{_listed(knob.keys)} slowed together: SAFE")
-            + f" at every {search.dt:g} s of {'rest' if knob.rest else 'leg time'} from {base:.3f} s to "
-            f"{base + steps * search.dt:.3f} s"
-            for knob, (_, base) in zip(knobs, found)]
+        raise VerificationError(f"found the raised durations still moving after {_SCANS} joint scans; expected "
+                                "durations from which on longer ones are SAFE", where=search.plan.source)
+    notes = [(f"{knob.keys[0]}: SAFE" if len(knob.keys) == 1 else f"{_listed(knob.keys)} slowed together: SAFE")
+             + f" at every {search.dt:g} s of {'rest' if knob.rest else 'leg time'} from {base:.3f} s to "
+             f"{base + steps * search.dt:.3f} s"
+             for knob, (_, base) in zip(knobs, found)]
+    return notes + [f"all raised durations lengthened together by {JOINT[0]:.2f} to {JOINT[-1]:.2f} (steps of "
+                    f"{JOINT[1] - JOINT[0]:.2f}): SAFE"]
+
+
+def _jointly(search: _Search, knobs: list[_Knob], factor: float) -> dict[str, float]:
+    """The values with every raised duration lengthened by ``factor`` (rests and leg times multiplied, leg
+    speeds divided)."""
+    out = dict(search.values)
+    for knob in knobs:
+        for key in knob.keys:
+            value = search.values[key]
+            out[key] = value / factor if not knob.rest and search.legs[key].time is None else value * factor
+    return out
 
 
 def _after(search: _Search, knobs: list[_Knob]) -> str:
