@@ -218,20 +218,25 @@ def _source(node: Expr | Cond, constants: list[float]) -> str:
     """Python source of a tree over the valuation ``v``: each constant a name ``c<k>`` bound to
     ``constants[k]``, every operation parenthesized, and/or short-circuiting as in the closures."""
     if isinstance(node, Num):
-        constants.append(node.value)
+        constants.append(float(node.value))
         return f"c{len(constants) - 1}"
     if isinstance(node, Var):
-        return f"v[{node.name!r}]"
-    if isinstance(node, Arith):
+        return f"v[{str(node.name)!r}]"
+    # only the fixed vocabulary of the tree reaches the source: an operator or function outside it
+    # (a tree built by hand) is refused, as the closures refuse it
+    if isinstance(node, Arith) and node.op in ARITH:
         return f"({_source(node.left, constants)} {node.op} {_source(node.right, constants)})"
-    if isinstance(node, Call):
+    if isinstance(node, Call) and node.function in CALL:
         args = ", ".join(_source(a, constants) for a in node.args)
         return f"_abs({args})" if node.function == "abs" else f"_{node.function}([{args}])"
-    if isinstance(node, Compare):
+    if isinstance(node, Compare) and node.op in CMP:
         return f"({_source(node.left, constants)} {node.op} {_source(node.right, constants)})"
-    if isinstance(node, Junction):
+    if isinstance(node, Junction) and node.op in ("and", "or"):
         return "(" + f" {node.op} ".join(_source(c, constants) for c in node.items) + ")"
-    return repr(bool(node.value))
+    if isinstance(node, Truth):
+        return repr(bool(node.value))
+    raise ValueError(f"found the expression node {node!r}; expected one of the guard language's operators "
+                     f"({', '.join([*ARITH, *CMP, 'and', 'or'])}) or functions ({', '.join(CALL)})")
 
 
 def _generated(cond: Cond) -> _Test:

@@ -29,6 +29,7 @@ from typing import Any
 
 from automata.errors import GuardError
 from automata.expressions import (
+    CALL,
     CMP,
     Arith,
     Call,
@@ -48,7 +49,9 @@ from automata.model import Guard, Variable
 
 __all__ = ["compile_guard", "constant_value", "referenced_names", "did_you_mean", "to_z3", "FUNCTIONS"]
 
-FUNCTIONS = ("abs", "min", "max")
+#: The functions a guard may call.
+FUNCTIONS = tuple(CALL)
+
 _ALLOWED = "numbers, variables, parameters, pi, + - * /, comparisons, and/or/not, abs, min, max"
 
 

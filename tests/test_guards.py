@@ -9,6 +9,7 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
+from automata import expressions as ex
 from automata.errors import GuardError
 from automata.guards import compile_guard, constant_value, referenced_names, to_z3
 from automata.model import Variable
@@ -363,3 +364,15 @@ def test_a_test_shared_by_several_choices_is_evaluated_once_and_gives_the_same_c
     assert first(Counting(env), labels) == expected
     if expected == -1:              # every pair tried: x read by the labeled "stop" pair, once by the shared test,
         assert Counting.reads == ("stop" in labels) + 2         # and by "x < p" (without the reuse: 4 or more)
+
+
+@pytest.mark.parametrize("tree", [
+    ex.Compare("<", ex.Var("beta1"), ex.Arith("**", ex.Num(2.0), ex.Num(3.0))),
+    ex.Compare("< 1 or __import__('os') or 1 <", ex.Var("beta1"), ex.Num(1.0)),
+    ex.Compare("<", ex.Call("__import__", (ex.Num(1.0),)), ex.Num(1.0)),
+    ex.Junction("; x =", (ex.Truth(True), ex.Truth(False))),
+])
+def test_a_tree_outside_the_guard_vocabulary_never_reaches_generated_code(tree):
+    """Only the parser's operators and functions are written into a guard's generated source."""
+    with pytest.raises(ValueError, match="expected one of the guard language's operators"):
+        ex.closure(tree)
