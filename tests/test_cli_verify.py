@@ -200,3 +200,10 @@ def test_a_warm_cache_spares_verify_python_control(tmp_path):
              "print(r.verdict, 'control' in sys.modules)")
     out = subprocess.run([sys.executable, "-c", probe], env=env, check=True, capture_output=True, text=True)
     assert out.stdout.split() == ["SAFE", "False"]
+
+
+@pytest.mark.parametrize("value, found", [("-1", "-1.0"), ("x", "'x'"), ("61", "61.0")])
+def test_a_bad_horizon_is_a_usage_error_with_the_synthesis_rule(capsys, value, found):
+    assert main(["verify", "straight", "--horizon", value]) == 2
+    assert (f"argument --horizon: found {found}; expected a span from 0 to 60 s above each synthesized minimum"
+            in capsys.readouterr().err)

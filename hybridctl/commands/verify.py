@@ -11,6 +11,7 @@ plan and a summary; exit status the worst verdict, 2 > 3 > 1 > 0).
 from __future__ import annotations
 
 import argparse
+import math
 
 __all__ = ["configure", "run"]
 
@@ -46,30 +47,32 @@ def configure(parser: argparse.ArgumentParser) -> None:
     add_executor_arguments(parser)  # used by a batch of plans
 
 
+def _number(value: str) -> float:
+    """``value`` as a float, NaN when it is none."""
+    try:
+        return float(value)
+    except ValueError:
+        return math.nan
+
+
 def _seconds(value: str) -> float:
     """A positive finite number of seconds (argparse type: a usage error otherwise)."""
-    import math
-
-    try:
-        seconds = float(value)
-    except ValueError:
-        seconds = math.nan
+    seconds = _number(value)
     if not (math.isfinite(seconds) and seconds > 0.0):
         raise argparse.ArgumentTypeError(f"expected a positive number of seconds, found {value!r}")
     return seconds
 
 
 def _span(value: str) -> float:
-    """A finite number of seconds from 0 to 60 (argparse type: a usage error otherwise)."""
-    import math
+    """A threshold-scan horizon (argparse type), checked by the synthesis' own rule (a usage error otherwise)."""
+    from verify.errors import VerificationError
+    from verify.synthesis import checked_horizon
 
+    number = _number(value)
     try:
-        seconds = float(value)
-    except ValueError:
-        seconds = math.nan
-    if not (math.isfinite(seconds) and 0.0 <= seconds <= 60.0):
-        raise argparse.ArgumentTypeError(f"expected a number of seconds from 0 to 60, found {value!r}")
-    return seconds
+        return checked_horizon(value if math.isnan(number) else number)   # not a number: found as given
+    except VerificationError as exc:
+        raise argparse.ArgumentTypeError(exc.message) from None
 
 
 def _count(value: str) -> int:
