@@ -27,6 +27,7 @@ Plain numbers, no I/O.
 
 from __future__ import annotations
 
+import functools
 import math
 from collections.abc import Iterator
 
@@ -40,12 +41,12 @@ from hybrid.inputs import InputError
 from hybrid.plan.reference import Reference
 from hybrid.plant.models import PLANTS, KinematicPlant, is_plant, make_state
 from hybrid.plant.realism import Realism
-from hybrid.records import FloatVector, FrozenRecord, floats_of
-from hybrid.robot.kinematics import as_floats, wheel_velocities
+from hybrid.records import FloatVector, FrozenRecord, floats_of, storage_name
+from hybrid.robot.kinematics import FORMULA_NAMES, as_floats, compile_function, float_literal, wheel_velocities
 from hybrid.settings import settings_of
 from hybrid.supervisor import Command, Supervisor
 
-__all__ = ["ClosedLoop", "Tick", "rk4_segment", "exact_kinematic_segment", "PLANTS", "INTEGRATORS",
+__all__ = ["ClosedLoop", "Tick", "rk4_segment", "exact_kinematic_segment", "exact_hold", "PLANTS", "INTEGRATORS",
            "SETTLE_SPEED"]
 
 INTEGRATORS = ("auto", "rk4", "solve_ivp")
@@ -55,6 +56,7 @@ SETTLE_SPEED = 1e-3
 MAX_SUBSTEPS = 100
 #: The controller kinds a run may complete in (``stop``, and the mode-free trackers).
 _COMPLETING = frozenset(name for name, kind in KINDS.items() if kind.completes)
+_RATES, _TWIST_RATE = storage_name("steering_rates"), storage_name("twist_rate")
 
 
 class Tick(FrozenRecord):
@@ -125,43 +127,65 @@ def exact_kinematic_segment(robot, s0: np.ndarray, act, dt: float) -> np.ndarray
     side). ``act`` is the held :class:`~hybrid.plant.models.Actuation` or the supervisor's
     ``Command`` (only ``steering_rates`` and ``twist_rate`` are read).
     """
-    return np.array(_exact_segment_values(robot, s0.tolist(), act, dt))
+    hold = exact_hold(robot, dt)
+    return np.array(hold(s0.tolist(), floats_of(act, "steering_rates"), floats_of(act, "twist_rate")))
 
 
-def _exact_segment_values(robot, s0: list[float], act, dt: float) -> list[float]:
-    """:func:`exact_kinematic_segment` on the state as 10 floats (the loop's tick; the three nodes unrolled)."""
-    top = robot.limits.steering_rate
-    r1, r2, r3, r4 = [top if r > top else -top if r < -top else r for r in floats_of(act, "steering_rates")]
-    x, y, th0, b1, b2, b3, b4, vx0, vy0, w0 = s0
-    ax, ay, aw = floats_of(act, "twist_rate")
-    rolling = robot.fit.rolling4
+#: :func:`exact_hold`'s generated function: the steering rates clipped to ``{top}``, the wheel angles and
+#: the drive twist at the three Radau nodes (``tau{k}``: node times the period), the rolling fit
+#: (:data:`hybrid.robot.kinematics.ROLLING4_CODE`) at each, then heading and position; the
+#: period and the collocation weights (``{dt}``, ``{hk1}``.., ``{qdt}``: weight times period) as constants.
+_HOLD_START = """\
+r1, r2, r3, r4 = rates
+r1 = {top} if r1 > {top} else {neg_top} if r1 < {neg_top} else r1
+r2 = {top} if r2 > {top} else {neg_top} if r2 < {neg_top} else r2
+r3 = {top} if r3 > {top} else {neg_top} if r3 < {neg_top} else r3
+r4 = {top} if r4 > {top} else {neg_top} if r4 < {neg_top} else r4
+x, y, th0, b1, b2, b3, b4, vx0, vy0, w0 = s0
+ax, ay, aw = twist_rate
+"""
+_HOLD_NODE = """\
+a1, a2, a3, a4 = b1 + {tau} * r1, b2 + {tau} * r2, b3 + {tau} * r3, b4 + {tau} * r4
+c1, c2, c3, c4, s1, s2, s3, s4 = cos(a1), cos(a2), cos(a3), cos(a4), sin(a1), sin(a2), sin(a3), sin(a4)
+vx, vy, om = vx0 + ax * {tau}, vy0 + ay * {tau}, w0 + aw * {tau}
+"""
+_HOLD_POSITION = """\
+th = th0 + {dt} * ({h1} * om1 + {h2} * om2 + {h3} * om3)
+c, s = cos(th), sin(th)
+x += {qdt} * (c * vx{k} - s * vy{k})
+y += {qdt} * (s * vx{k} + c * vy{k})
+"""
+_HOLD_END = "return [x, y, th, b1 + {dt} * r1, b2 + {dt} * r2, b3 + {dt} * r3, b4 + {dt} * r4, vx3, vy3, om3]"
+
+
+def exact_hold(robot, dt: float):
+    """:func:`exact_kinematic_segment` of one robot and period as a function on floats (the loop's tick):
+    ``hold(s0, rates, twist_rate) -> state``, ``s0`` the state as 10 floats, ``rates`` the 4 held steering
+    rates (clipped to ``limits.steering_rate`` here), ``twist_rate`` the held 3; one generated function,
+    the three nodes and the rolling fit unrolled, its constants exact literals (one compilation per
+    distinct source)."""
+    top, dt = float(robot.limits.steering_rate), float(dt)
     (n1, n2, n3), (q1, q2, q3) = _NODES, _WEIGHTS
-    (h11, h12, h13), (h21, h22, h23), (h31, h32, h33) = _HEADING
-    tau = n1 * dt
-    a1, a2, a3, a4 = b1 + tau * r1, b2 + tau * r2, b3 + tau * r3, b4 + tau * r4
-    vx1, vy1, om1 = rolling(_cos(a1), _cos(a2), _cos(a3), _cos(a4), _sin(a1), _sin(a2), _sin(a3), _sin(a4),
-                            vx0 + ax * tau, vy0 + ay * tau, w0 + aw * tau)
-    tau = n2 * dt
-    a1, a2, a3, a4 = b1 + tau * r1, b2 + tau * r2, b3 + tau * r3, b4 + tau * r4
-    vx2, vy2, om2 = rolling(_cos(a1), _cos(a2), _cos(a3), _cos(a4), _sin(a1), _sin(a2), _sin(a3), _sin(a4),
-                            vx0 + ax * tau, vy0 + ay * tau, w0 + aw * tau)
-    tau = n3 * dt
-    a1, a2, a3, a4 = b1 + tau * r1, b2 + tau * r2, b3 + tau * r3, b4 + tau * r4
-    vx3, vy3, om3 = rolling(_cos(a1), _cos(a2), _cos(a3), _cos(a4), _sin(a1), _sin(a2), _sin(a3), _sin(a4),
-                            vx0 + ax * tau, vy0 + ay * tau, w0 + aw * tau)
-    th = th0 + dt * (h11 * om1 + h12 * om2 + h13 * om3)
-    c, s = _cos(th), _sin(th)
-    x += q1 * dt * (c * vx1 - s * vy1)
-    y += q1 * dt * (s * vx1 + c * vy1)
-    th = th0 + dt * (h21 * om1 + h22 * om2 + h23 * om3)
-    c, s = _cos(th), _sin(th)
-    x += q2 * dt * (c * vx2 - s * vy2)
-    y += q2 * dt * (s * vx2 + c * vy2)
-    th = th0 + dt * (h31 * om1 + h32 * om2 + h33 * om3)
-    c, s = _cos(th), _sin(th)
-    x += q3 * dt * (c * vx3 - s * vy3)
-    y += q3 * dt * (s * vx3 + c * vy3)
-    return [x, y, th, b1 + dt * r1, b2 + dt * r2, b3 + dt * r3, b4 + dt * r4, vx3, vy3, om3]
+    code = [_HOLD_START.format(top=_literal(top), neg_top=_literal(-top))]
+    rolling = robot.fit.rolling4_code()
+    for k, n in enumerate((n1, n2, n3), start=1):
+        code += [_HOLD_NODE.format(tau=float_literal(n * dt)), rolling, f"vx{k}, vy{k}, om{k} = rx, ry, rw\n"]
+    for k, (q, (h1, h2, h3)) in enumerate(zip((q1, q2, q3), _HEADING), start=1):
+        code.append(_HOLD_POSITION.format(dt=float_literal(dt), h1=float_literal(h1), h2=float_literal(h2),
+                                          h3=float_literal(h3), qdt=float_literal(q * dt), k=k))
+    code.append(_HOLD_END.format(dt=float_literal(dt)))
+    return _compiled_hold("".join(code))
+
+
+@functools.lru_cache(maxsize=64)
+def _compiled_hold(body: str):
+    return compile_function("hold", "s0, rates, twist_rate", body, {**FORMULA_NAMES, "inf": math.inf},
+                            "The exact kinematic hold of one robot and period (:func:`exact_hold`).")
+
+
+def _literal(value: float) -> str:
+    """An exact float literal, or ``inf`` / ``-inf`` (names in the hold's namespace: no call per tick)."""
+    return float_literal(value) if math.isfinite(value) else "inf" if value > 0 else "(-inf)"
 
 
 def _collocation():
@@ -176,7 +200,6 @@ def _collocation():
 
 
 _NODES, _WEIGHTS, _HEADING = _collocation()
-_cos, _sin = math.cos, math.sin
 
 
 class ClosedLoop:
@@ -302,20 +325,24 @@ class ClosedLoop:
                             method="RK45", rtol=1e-10, atol=1e-12)
             return model.end_hold_values(t + dt, sol.y[:, -1].tolist())
 
+        if integrator == "solve_ivp":
+            return scipy
+        if not exact:
+            return rk4
         reach = max(math.hypot(x, y) for x, y in zip(robot.xs, robot.ys))
+        hold, limited = exact_hold(robot, dt), math.isfinite(limit)
 
         def fast(t, state, command):
-            out = _exact_segment_values(robot, state, command, dt)
-            if math.isfinite(limit) and math.hypot(out[7], out[8]) + abs(out[9]) * reach >= limit:
+            held = command.__dict__              # the supervisor's Command: its rates and twist rate as floats
+            out = hold(state, held[_RATES], held[_TWIST_RATE])
+            if limited and math.hypot(out[7], out[8]) + abs(out[9]) * reach >= limit:
                 # a wheel may reach its speed limit in this hold: the plant's own right-hand side decides
                 ux, uy = wheel_velocities(out[7:10], robot.xs, robot.ys)
                 if max(math.hypot(a, b) for a, b in zip(ux, uy)) >= limit:
                     return rk4(t, state, command)
             return out
 
-        if integrator == "solve_ivp":
-            return scipy
-        return fast if exact else rk4
+        return fast
 
 
 def _at_rest(state) -> bool:

@@ -292,6 +292,7 @@ def test_nominal_runs_reproduce_the_drive_twist_rule(path, monkeypatch):
     wheels = simulate(spec, path, plant="kinematic", progress=False)
     monkeypatch.setattr(kinematics.RigidFit, "rolling", lambda self, c, s, drive, factors=None: tuple(drive))
     monkeypatch.setattr(kinematics.RigidFit, "rolling4", lambda self, *cs_and_drive: tuple(cs_and_drive[8:]))
+    monkeypatch.setattr(kinematics, "ROLLING4_CODE", "rx, ry, rw = vx, vy, om\n")     # the exact hold's fit
     rigid = simulate(spec, path, plant="kinematic", progress=False)
     a, b = wheels.trace, rigid.trace
     new, old = wheels.summary(), rigid.summary()

@@ -142,6 +142,45 @@ def test_exact_segments_agree_with_solve_ivp(spec, plan):
     assert exact.summary()["modes_visited"] == reference.summary()["modes_visited"]
 
 
+def _radau_hold(robot, s0, rates, twist_rate, dt):
+    """The exact hold written out from its definition: the wheel angles and drive twist at the Radau IIA
+    nodes, the body twist from the documented RigidFit.rolling, heading and position by the Radau weights."""
+    z = math.sqrt(6.0)
+    nodes, weights = ((4.0 - z) / 10.0, (4.0 + z) / 10.0, 1.0), ((16.0 - z) / 36.0, (16.0 + z) / 36.0, 1.0 / 9.0)
+    basis = [np.polyint(np.polyfit(nodes, np.eye(3)[k], 2)) for k in range(3)]
+    top = robot.limits.steering_rate
+    r = [min(max(v, -top), top) for v in rates]
+    x, y, th0 = s0[0:3]
+    twists = []
+    for n in nodes:
+        tau = n * dt
+        a = [b + tau * v for b, v in zip(s0[3:7], r)]
+        drive = [v + w * tau for v, w in zip(s0[7:10], twist_rate)]
+        twists.append(robot.fit.rolling([math.cos(v) for v in a], [math.sin(v) for v in a], drive))
+    for k, (q, u) in enumerate(zip(weights, nodes)):
+        th = th0 + dt * sum(float(np.polyval(basis[j], u)) * twists[j][2] for j in range(3))
+        x += q * dt * (math.cos(th) * twists[k][0] - math.sin(th) * twists[k][1])
+        y += q * dt * (math.sin(th) * twists[k][0] + math.cos(th) * twists[k][1])
+    return [x, y, th, *(b + dt * v for b, v in zip(s0[3:7], r)), *twists[2]]
+
+
+@pytest.mark.parametrize("case", range(6))
+def test_exact_hold_is_the_radau_formula_bit_for_bit(spec, case):
+    from hybrid.loop import exact_hold
+    from hybrid.settings import settings_of
+
+    robot = settings_of(spec).robot
+    rng = np.random.default_rng(case)
+    s0 = [*rng.normal(size=3), *rng.uniform(-1.5, 1.5, 4), *rng.normal(scale=0.5, size=3)]
+    rates = rng.normal(scale=2.0 * robot.limits.steering_rate, size=4).tolist()    # some beyond the limit
+    twist_rate = rng.normal(size=3).tolist()
+    if case == 0:
+        rates, twist_rate = [0.0, -0.0, 0.0, -0.0], [0.0, -0.0, 0.0]
+    got = exact_hold(robot, 0.02)(s0, rates, twist_rate)
+    want = _radau_hold(robot, s0, rates, twist_rate, 0.02)
+    assert [v.hex() for v in got] == [float(v).hex() for v in want]
+
+
 def test_rk4_on_the_torque_plant_agrees_with_solve_ivp(spec, plan):
     fixed = simulate(spec, plan, plant="dynamic", duration=2.0)
     reference = simulate(spec, plan, plant="dynamic", duration=2.0, integrator="solve_ivp")

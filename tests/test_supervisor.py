@@ -393,6 +393,7 @@ def test_default_scenario_replays_the_frozen_commands(spec, robot, plant, monkey
     if plant == "kinematic":
         monkeypatch.setattr(kinematics.RigidFit, "rolling", lambda self, c, s, drive, factors=None: tuple(drive))
         monkeypatch.setattr(kinematics.RigidFit, "rolling4", lambda self, *cs_and_drive: tuple(cs_and_drive[8:]))
+        monkeypatch.setattr(kinematics, "ROLLING4_CODE", "rx, ry, rw = vx, vy, om\n")     # the exact hold's fit
 
     frozen = np.load(FROZEN)
     plan = load_trajectory(SPEC.parent / "trajectories" / "default.yaml")

@@ -31,6 +31,7 @@ __all__ = [
     "SIGMA_CODE",
     "SIGMA_DERIVATIVE_CODE",
     "WHEEL_RATE_CODE",
+    "ROLLING4_CODE",
     "compile_function",
     "float_literal",
     "FORMULA_NAMES",
@@ -140,6 +141,27 @@ ux, uy = vx - om * y, vy + om * x
 dx, dy = ax - aw * y, ay + aw * x
 sq = ux * ux + uy * uy
 rate = 0.0 if sq <= SPEED_EPS_SQ else (ux * dy - uy * dx) / sq
+"""
+#: :meth:`RigidFit.rolling` of four wheels without slip, unrolled, as statements: from the cosines
+#: ``c1..c4`` and sines ``s1..s4`` of the wheel angles and the drive twist ``(vx, vy, om)`` to the realized
+#: body twist ``(rx, ry, rw)``; the fit's wheel positions ``{x1}..{y4}`` and normal-equation inverse
+#: ``{g00}..{g22}`` are written in (:meth:`RigidFit.rolling4_code`). Compiled into
+#: :attr:`RigidFit.rolling4` and into the exact kinematic hold (:func:`hybrid.loop.exact_hold`).
+ROLLING4_CODE = """\
+speed = c1 * (vx - om * {y1}) + s1 * (vy + om * {x1})
+px1, py1 = speed * c1, speed * s1
+speed = c2 * (vx - om * {y2}) + s2 * (vy + om * {x2})
+px2, py2 = speed * c2, speed * s2
+speed = c3 * (vx - om * {y3}) + s3 * (vy + om * {x3})
+px3, py3 = speed * c3, speed * s3
+speed = c4 * (vx - om * {y4}) + s4 * (vy + om * {x4})
+px4, py4 = speed * c4, speed * s4
+bx = 0.0 + px1 + px2 + px3 + px4
+by = 0.0 + py1 + py2 + py3 + py4
+bw = 0.0 + ({x1} * py1 - {y1} * px1) + ({x2} * py2 - {y2} * px2) + ({x3} * py3 - {y3} * px3) + ({x4} * py4 - {y4} * px4)
+rx = {g00} * bx + {g01} * by + {g02} * bw
+ry = {g10} * bx + {g11} * by + {g12} * bw
+rw = {g20} * bx + {g21} * by + {g22} * bw
 """
 
 
@@ -312,7 +334,7 @@ class RigidFit:
         Wheel positions in the vehicle frame (m), at least two distinct.
     """
 
-    __slots__ = ("xs", "ys", "_positions", "_inverse", "_four")
+    __slots__ = ("xs", "ys", "_positions", "_inverse", "_rolling4")
 
     def __init__(self, xs: Sequence[float], ys: Sequence[float]) -> None:
         self.xs, self.ys = tuple(float(x) for x in xs), tuple(float(y) for y in ys)
@@ -322,7 +344,7 @@ class RigidFit:
         n = float(len(self.xs))
         gram = np.array([[n, 0.0, -sy], [0.0, n, sx], [-sy, sx, s2]])
         self._inverse = tuple(map(tuple, np.linalg.inv(gram).tolist()))
-        self._four = (self._positions, self._inverse) if len(self.xs) == 4 else None
+        self._rolling4 = None
 
     def twist(self, ux: Sequence, uy: Sequence) -> tuple:
         """The least-squares twist ``(vx, vy, ω)`` of wheel-centre velocities ``(ux_i, uy_i)``."""
@@ -377,29 +399,37 @@ class RigidFit:
         (g00, g01, g02), (g10, g11, g12), (g20, g21, g22) = self._inverse
         return (g00 * bx + g01 * by + g02 * bw, g10 * bx + g11 * by + g12 * bw, g20 * bx + g21 * by + g22 * bw)
 
-    def rolling4(self, c1: float, c2: float, c3: float, c4: float, s1: float, s2: float, s3: float, s4: float,
-                 vx: float, vy: float, om: float) -> tuple[float, float, float]:
-        """:meth:`rolling` of four wheels without slip, unrolled: the cosines ``c_i``, sines ``s_i`` of the
-        wheel angles and the drive twist as scalars, the same floating-point operations in the same order
-        (bit-identical; ``tests/test_kinematics.py``). The exact hold evaluates it three times a tick.
+    @property
+    def rolling4(self):
+        """:meth:`rolling` of four wheels without slip as a function ``rolling4(c1, c2, c3, c4, s1, s2, s3, s4,
+        vx, vy, om) -> (vx, vy, omega)``: the cosines ``c_i``, sines ``s_i`` of the wheel angles and the drive
+        twist as scalars, the same floating-point operations in the same order (bit-identical;
+        ``tests/test_kinematics.py``); :data:`ROLLING4_CODE` compiled for this fit on first use.
 
         Raises
         ------
         ValueError
             The fit is not of four wheels.
         """
-        if self._four is None:
+        if self._rolling4 is None:
+            self._rolling4 = compile_function("rolling4", "c1, c2, c3, c4, s1, s2, s3, s4, vx, vy, om",
+                                              self.rolling4_code() + "return rx, ry, rw", {},
+                                              "The body twist four rolling wheels realize (:attr:`RigidFit.rolling4`).")
+        return self._rolling4
+
+    def rolling4_code(self) -> str:
+        """:data:`ROLLING4_CODE` with this fit's wheel positions and normal-equation inverse written in as
+        exact constants (statements to splice into a generated function).
+
+        Raises
+        ------
+        ValueError
+            The fit is not of four wheels.
+        """
+        if len(self.xs) != 4:
             raise ValueError(f"rolling4 needs four wheels, the fit has {len(self.xs)}")
-        ((x1, y1), (x2, y2), (x3, y3), (x4, y4)), ((g00, g01, g02), (g10, g11, g12), (g20, g21, g22)) = self._four
-        speed = c1 * (vx - om * y1) + s1 * (vy + om * x1)
-        px1, py1 = speed * c1, speed * s1
-        speed = c2 * (vx - om * y2) + s2 * (vy + om * x2)
-        px2, py2 = speed * c2, speed * s2
-        speed = c3 * (vx - om * y3) + s3 * (vy + om * x3)
-        px3, py3 = speed * c3, speed * s3
-        speed = c4 * (vx - om * y4) + s4 * (vy + om * x4)
-        px4, py4 = speed * c4, speed * s4
-        bx = 0.0 + px1 + px2 + px3 + px4
-        by = 0.0 + py1 + py2 + py3 + py4
-        bw = 0.0 + (x1 * py1 - y1 * px1) + (x2 * py2 - y2 * px2) + (x3 * py3 - y3 * px3) + (x4 * py4 - y4 * px4)
-        return (g00 * bx + g01 * by + g02 * bw, g10 * bx + g11 * by + g12 * bw, g20 * bx + g21 * by + g22 * bw)
+        constants = {f"{axis}{i + 1}": float_literal(v) for axis, vs in (("x", self.xs), ("y", self.ys))
+                     for i, v in enumerate(vs)}
+        constants.update({f"g{i}{j}": float_literal(v) for i, row in enumerate(self._inverse)
+                          for j, v in enumerate(row)})
+        return ROLLING4_CODE.format(**constants)
