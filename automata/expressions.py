@@ -13,12 +13,13 @@ from collections.abc import Callable, Mapping, Sequence
 from collections.abc import Set as AbstractSet
 from dataclasses import dataclass
 from fractions import Fraction
+from functools import lru_cache
 from operator import itemgetter
 from typing import Any
 
 __all__ = ["Num", "Var", "Arith", "Call", "Compare", "Junction", "Truth", "Expr", "Cond",
            "ARITH", "CMP", "CALL", "junction", "evaluate_number",
-           "cond_variables", "closure", "first_holding", "to_z3", "z3_rational"]
+           "cond_variables", "closure", "first_holding", "compiled", "to_z3", "z3_rational"]
 
 
 @dataclass(frozen=True)
@@ -239,14 +240,21 @@ def _source(node: Expr | Cond, constants: list[float]) -> str:
                      f"({', '.join([*ARITH, *CMP, 'and', 'or'])}) or functions ({', '.join(CALL)})")
 
 
+@lru_cache(maxsize=4096)
+def compiled(source: str, filename: str):
+    """The code object of the Python module ``source`` (``compile(source, filename, "exec")``), compiled
+    once per distinct text: generated functions of equal source (every supervisor of a spec builds the
+    same ones) share it, and ``exec`` of it in a fresh namespace makes the function."""
+    return compile(source, filename, "exec")
+
+
 def _generated(cond: Cond) -> _Test:
     """A condition as one generated function (one call per evaluation: the supervisor's tick)."""
     constants: list[float] = []
     body = _source(cond, constants)
     names = "".join(f", c{k}" for k in range(len(constants)))
     namespace: dict[str, Any] = {"__builtins__": {}}
-    exec(compile(f"def make(_abs, _min, _max{names}):\n    return lambda v: {body}\n", "<guard>", "exec"),
-         namespace)
+    exec(compiled(f"def make(_abs, _min, _max{names}):\n    return lambda v: {body}\n", "<guard>"), namespace)
     return namespace["make"](abs, min, max, *constants)
 
 
@@ -298,8 +306,8 @@ def first_holding(choices: Sequence[tuple[str | None, Cond | None]]) -> _Choice:
     names = "".join(f", c{k}" for k in range(len(constants))) + "".join(f", l{k}" for k in range(len(labels)))
     namespace: dict[str, Any] = {"__builtins__": {}}
     try:
-        exec(compile(f"def make(_abs, _min, _max{names}):\n    def first(v, labels):\n{''.join(lines)}"
-                     "        return -1\n    return first\n", "<transitions>", "exec"), namespace)
+        exec(compiled(f"def make(_abs, _min, _max{names}):\n    def first(v, labels):\n{''.join(lines)}"
+                      "        return -1\n    return first\n", "<transitions>"), namespace)
     except (SyntaxError, RecursionError, MemoryError):
         tests = [(label, None if cond is None else _closures(cond)) for label, cond in choices]
 

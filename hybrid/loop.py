@@ -27,7 +27,6 @@ Plain numbers, no I/O.
 
 from __future__ import annotations
 
-import functools
 import math
 from collections.abc import Iterator
 
@@ -162,8 +161,7 @@ def exact_hold(robot, dt: float):
     """:func:`exact_kinematic_segment` of one robot and period as a function on floats (the loop's tick):
     ``hold(s0, rates, twist_rate) -> state``, ``s0`` the state as 10 floats, ``rates`` the 4 held steering
     rates (clipped to ``limits.steering_rate`` here), ``twist_rate`` the held 3; one generated function,
-    the three nodes and the rolling fit unrolled, its constants exact literals (one compilation per
-    distinct source)."""
+    the three nodes and the rolling fit unrolled, its constants exact literals."""
     top, dt = float(robot.limits.steering_rate), float(dt)
     (n1, n2, n3), (q1, q2, q3) = _NODES, _WEIGHTS
     code = [_HOLD_START.format(top=_literal(top), neg_top=_literal(-top))]
@@ -174,12 +172,7 @@ def exact_hold(robot, dt: float):
         code.append(_HOLD_POSITION.format(dt=float_literal(dt), h1=float_literal(h1), h2=float_literal(h2),
                                           h3=float_literal(h3), qdt=float_literal(q * dt), k=k))
     code.append(_HOLD_END.format(dt=float_literal(dt)))
-    return _compiled_hold("".join(code))
-
-
-@functools.lru_cache(maxsize=64)
-def _compiled_hold(body: str):
-    return compile_function("hold", "s0, rates, twist_rate", body, {**FORMULA_NAMES, "inf": math.inf},
+    return compile_function("hold", "s0, rates, twist_rate", "".join(code), {**FORMULA_NAMES, "inf": math.inf},
                             "The exact kinematic hold of one robot and period (:func:`exact_hold`).")
 
 

@@ -459,3 +459,18 @@ def test_large_but_plausible_inputs_pass(spec, robot):
     ref = ReferenceSample(np.array([0.9e12, 0.9e12, 0.0]), np.array([0.5, 0.0, 0.2]), np.zeros(3))
     cmd = settled_in(spec, robot, "q1").step(1.0, measure(state, ref, robot), ref)
     assert np.isfinite(cmd.twist_rate).all()
+
+
+def test_supervisors_of_one_spec_share_generated_code_not_state(spec):
+    """Generated tick functions are compiled once per source text (automata.expressions.compiled): a second
+    supervisor of the spec reuses the code objects, yet each function reads its own supervisor's objects."""
+    from automata.expressions import compiled
+
+    a, b = Supervisor(spec), Supervisor(spec)
+    assert a._actuator.apply.__code__ is b._actuator.apply.__code__
+    assert a._actuator.apply.__globals__["speeds"].__self__ is a._actuator
+    assert b._actuator.apply.__globals__["speeds"].__self__ is b._actuator
+    for name, (_, _, first) in a._outgoing.items():
+        assert first.__code__ is b._outgoing[name][2].__code__
+    assert compiled("x = 1\n", "<t>") is compiled("x = 1\n", "<t>")
+    assert compiled("x = 1\n", "<t>") is not compiled("x = 2\n", "<t>")

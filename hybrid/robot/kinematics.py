@@ -22,6 +22,8 @@ from collections.abc import Sequence
 
 import numpy as np
 
+from automata.expressions import compiled
+
 __all__ = [
     "as_floats",
     "wrap_angle",
@@ -171,7 +173,7 @@ def compile_function(name: str, parameters: str, body: str, namespace: dict, doc
     one function, without calls between them (the tick path)."""
     lines = "".join(f"    {line}\n" for line in body.splitlines())
     scope = dict(namespace)
-    exec(compile(f"def {name}({parameters}):\n{lines}", f"<{name}>", "exec"), scope)
+    exec(compiled(f"def {name}({parameters}):\n{lines}", f"<{name}>"), scope)      # compiled once per text
     function = scope[name]
     function.__doc__ = doc
     return function
