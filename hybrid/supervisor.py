@@ -227,13 +227,16 @@ class Supervisor:
             self._lyapunov[name] = quadratic_form(mode.design.lyapunov) if certified(mode) else None
         self._commands = {name: controller.command for name, controller in self._controllers.items()}
         self._actuator = Actuator(self.robot, self.dt, torques=self.torques, steering_lag=steering_lag)
-        # per mode: the dwell threshold, the transitions in priority order, and the position of the first
-        # whose event is pending (or None) and whose guard holds (one generated function)
+        # per mode: the dwell threshold, the transitions in priority order, the position of the first
+        # whose event is pending (or None) and whose guard holds (one generated function), the controller's
+        # command and V (one lookup a tick)
         self._outgoing = {}
         for name, mode in self.automaton.modes.items():
             outgoing = self.automaton.outgoing(name)
             self._outgoing[name] = (mode.min_dwell - 1e-9, outgoing, first_holding(
-                [(tr.event, None if tr.guard is None else tr.guard.tree) for tr in outgoing]))
+                [(tr.event, None if tr.guard is None else tr.guard.tree) for tr in outgoing]),
+                self._commands[name], self._lyapunov[name])
+        self._tried: dict = {}                   # (mode, k, pending) -> the transitions tried (decisions)
         self._events = frozenset(self.automaton.events)
         #: When a list, every tick whose guards were tried appends ``(t, transitions tried, valuation)``.
         self.decisions: list | None = None
@@ -294,8 +297,11 @@ class Supervisor:
         transitions tried recorded in :attr:`decisions` when it is a list."""
         outgoing, pending = self._outgoing[self._mode][1], self._pending
         if self.decisions is not None:           # tried: those up to the one taken whose event is pending
-            tried = tuple(tr for tr in (outgoing if k < 0 else outgoing[:k + 1])
-                          if tr.event is None or tr.event in pending)
+            key = (self._mode, k, pending)
+            tried = self._tried.get(key)
+            if tried is None:
+                tried = self._tried[key] = tuple(tr for tr in (outgoing if k < 0 else outgoing[:k + 1])
+                                                 if tr.event is None or tr.event in pending)
             if tried:
                 self.decisions.append((float(t), tried, measurement.variables))
         if k < 0:
@@ -353,7 +359,7 @@ class Supervisor:
             self._memory = self._controllers[self._mode].enter(t, measurement, reference, initial=True)
             self._wheel_command = list(values[3:7])
         switch = None
-        dwell, _, first = self._outgoing[self._mode]
+        dwell, _, first, command, form = self._outgoing[self._mode]
         if t - self._entered >= dwell:           # the transitions out of the mode: one call
             k = first(measurement.variables, self._pending)
             if k >= 0 or self.decisions is not None:
@@ -364,13 +370,13 @@ class Supervisor:
             if switch.event is not None:
                 self._pending = self._pending - {switch.event}
             self._memory = self._controllers[self._mode].enter(t, measurement, reference)
+            _, _, _, command, form = self._outgoing[self._mode]
         mode = self._mode
-        out = self._commands[mode](t, measurement, reference, self._memory)
+        out = command(t, measurement, reference, self._memory)
         rates, self._wheel_command, angles, speeds, twist_rate, torques, saturation = self._actuator.apply(
             values, out, self._wheel_command)
         vectors = out.__dict__                   # the output's floats (ControlOutput, hybrid.records)
-        error = as_floats(vectors[_ERROR])
-        form = self._lyapunov[mode]              # x^T P x; a kind without a certificate has no V
+        error = as_floats(vectors[_ERROR])       # V = x^T P x below; a kind without a certificate has no V
         return Command(t, mode, out.nu, vectors[_ZETA], rates, angles, speeds, twist_rate, torques, error,
                        0.0 if form is None else form(error), out.singular, switch,
                        tuple(saturation) if saturation else ())

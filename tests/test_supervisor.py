@@ -470,7 +470,7 @@ def test_supervisors_of_one_spec_share_generated_code_not_state(spec):
     assert a._actuator.apply.__code__ is b._actuator.apply.__code__
     assert a._actuator.apply.__globals__["speeds"].__self__ is a._actuator
     assert b._actuator.apply.__globals__["speeds"].__self__ is b._actuator
-    for name, (_, _, first) in a._outgoing.items():
+    for name, (_, _, first, _, _) in a._outgoing.items():
         assert first.__code__ is b._outgoing[name][2].__code__
     assert compiled("x = 1\n", "<t>") is compiled("x = 1\n", "<t>")
     assert compiled("x = 1\n", "<t>") is not compiled("x = 2\n", "<t>")

@@ -135,19 +135,22 @@ def _regularized(m, r) -> tuple[float, float, float]:
     return float(u[0]), float(u[1]), float(u[2])
 
 
-def pair_law(robot, pair, gain):
+def pair_law(robot, pair, gain, *, command: bool = False):
     """:func:`tracking_values` of one robot, control pair and gain as a function ``law(values, reference)``
     (the tick path): one generated function of Σ and N (:data:`hybrid.robot.kinematics.SIGMA_CODE`), the
     law, and the steering rates of the other wheels, which follow the moving ICR
     (:data:`hybrid.robot.kinematics.WHEEL_RATE_CODE`; the pair's own rates are ``zeta``), the
-    wheel positions bound as exact constants."""
+    wheel positions bound as exact constants. With ``command`` the function is a controller's
+    ``command(t, measurement, reference, memory)``, reading ``measurement.values`` and
+    ``reference.values`` (no call between the supervisor and the law)."""
     pair = tuple(pair)
     i, j = pair[0] - 1, pair[1] - 1
     xs, ys = tuple(map(float, robot.xs)), tuple(map(float, robot.ys))
     values, reference = [f"values[{k}]" for k in range(3)], [f"reference[{k}]" for k in range(9)]
     error = error_code(_AXES, values, ["v0", "v1", "w"], reference[0:3], reference[3:6])
     products = linear_code(gain, [f"e{k}" for k in range(6)], ["kx", "ky", "kt"])
-    body = [f"b1, b2 = values[{3 + i}], values[{3 + j}]",
+    body = ["values, reference = measurement.values, reference.values"] if command else []
+    body += [f"b1, b2 = values[{3 + i}], values[{3 + j}]",
             "x1, y1, x2, y2 = " + ", ".join(map(kin.float_literal, (xs[i], ys[i], xs[j], ys[j]))),
             kin.SIGMA_CODE, kin.SIGMA_DERIVATIVE_CODE, FIELD_VELOCITY_CODE, _DRIVE_CODE, error, products, _LAW_CODE,
             "om, ax, ay, aw = w, t0, t1, t2"]
@@ -162,7 +165,8 @@ def pair_law(robot, pair, gain):
                 f"singular, True, {pair!r}, eta)")
     namespace = {**kin.FORMULA_NAMES, "sqrt": sqrt, "hypot": hypot, "MIN_HADAMARD": MIN_HADAMARD,
                  "regularized": _regularized, "ControlOutput": ControlOutput}
-    return kin.compile_function("law", "values, reference", "\n".join(line.rstrip("\n") for line in body),
+    return kin.compile_function("law", "t, measurement, reference, memory" if command else "values, reference",
+                                "\n".join(line.rstrip("\n") for line in body),
                                 namespace, "The tracking law of one control pair (:func:`pair_law`).")
 
 
@@ -218,11 +222,9 @@ class TrackingController:
         return error_state(("x", "y", "theta"), measurement.pose, measurement.velocity, reference.pose,
                            reference.velocity)
 
-    def command(self, t, measurement, reference, memory) -> ControlOutput:
-        """The law at one tick (see :func:`tracking_law`)."""
-        return self._law(measurement.values, reference.values)
-
     @cached_property
-    def _law(self):
-        """The law of this controller's robot, pair and gain (:func:`pair_law`), built on the first tick."""
-        return pair_law(self.robot, self.pair, self.gain)
+    def command(self):
+        """The law at one tick, ``command(t, measurement, reference, memory) -> ControlOutput`` (see
+        :func:`tracking_law`): :func:`pair_law` of this controller's robot, pair and gain reading the
+        measurement's and the reference's floats, generated when first read."""
+        return pair_law(self.robot, self.pair, self.gain, command=True)
