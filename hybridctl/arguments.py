@@ -71,6 +71,7 @@ def spec_trajectory(spec, value: str | None):
 
 
 def check_options(args) -> dict:
-    """The optional limits of ``verify`` given on the command line (``--max-ticks``, ``--horizon``), as
-    keywords of :func:`verify.check.check_trajectory`."""
-    return {key: getattr(args, key) for key in ("max_ticks", "horizon") if getattr(args, key, None) is not None}
+    """The optional limits of ``verify`` given on the command line (``--max-ticks``, ``--horizon``,
+    ``--synthesis-budget``), as keywords of :func:`verify.check.check_trajectory`."""
+    return {key: getattr(args, key) for key in ("max_ticks", "horizon", "synthesis_budget")
+            if getattr(args, key, None) is not None}

@@ -10,7 +10,8 @@ Each plan is checked by :func:`verify.check.check_trajectory` on a worker
 paths). Output: on stdout one JSON line per plan, in the order the plans were
 given — ``plan``, ``verdict`` (SAFE, UNSAFE, UNKNOWN, or INVALID for a file
 that cannot be read or checked, with its located ``error``), ``exit_code``,
-``method``, ``seconds`` — then one line ``{"summary": ...}`` (counts by
+``method``, ``seconds``, and an UNSAFE plan's ``counterexample`` and synthesized ``fix`` (unless
+``--no-fix``; with the synthesis budget it used) — then one line ``{"summary": ...}`` (counts by
 verdict, the slowest plans); on stderr the summary as text.
 
 Exit status, the worst verdict: 2 if any plan is invalid, else 3 if any is
@@ -108,8 +109,8 @@ def verify_chunk(job: dict, plans: list[str]) -> list[dict]:
             continue
         line = {"plan": plan, "verdict": result.verdict, "exit_code": result.exit_code, "method": result.method,
                 "seconds": time.perf_counter() - clock}
-        if result.counterexample is not None:
-            line["counterexample"] = result.to_dict()["counterexample"]
+        data = result.to_dict()
+        line.update({key: data[key] for key in ("counterexample", "fix") if data[key] is not None})
         lines.append(line)
     return lines
 

@@ -175,20 +175,6 @@ def test_a_vast_product_of_grids_is_counted_and_refused_before_it_is_built():
     assert str(info.value).endswith("runs: found a campaign of 100000000 runs; the limit is 1000000")
 
 
-def test_the_synthesis_of_a_fix_honours_the_timeout():
-    """An UNSAFE plan whose repair needs trial runs: with no time left the fix says so, the verdict stands."""
-    from verify import check_trajectory
-
-    spec = load_spec(default_spec_path())
-    plan = default_spec_path().parent / "trajectories" / "early_stop.yaml"      # a stop too early: UNSAFE
-    result = check_trajectory(spec, plan, synthesize=True, timeout=0.0)
-    assert result.verdict == "UNSAFE"
-    assert result.fix.durations == ()
-    assert result.fix.note.startswith("synthesis failed: ")
-    assert result.fix.note.endswith("found the time limit of 0 s reached after 0 trial runs; expected more time "
-                                    "(--timeout) for the search")
-
-
 @pytest.mark.parametrize(("path", "value", "message"), [
     ("wheel_radius", 1e308, "robot.wheel_radius: out of range: found 1e+308 m, expected a magnitude of at most 10 m"),
     ("frame_mass", 1e7, "robot.frame_mass: out of range: found 1e+07 kg, expected a magnitude of at most 1e+06 kg"),

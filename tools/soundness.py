@@ -47,6 +47,7 @@ import time
 import traceback
 from collections import Counter
 from concurrent.futures import ProcessPoolExecutor
+from functools import partial
 from pathlib import Path
 
 from automata.errors import HybridctlError
@@ -70,11 +71,14 @@ def _spec(path: str):
     return _SPECS[path]
 
 
-def _verify(spec, plan, plant: str | None, *, synthesize: bool = True):
-    """``check_trajectory``; ``plant=`` only when not None (see :func:`_takes_plant`)."""
+def _verify(spec, plan, plant: str | None, *, synthesize: bool = True, budget: int | None = None):
+    """``check_trajectory``; ``plant=`` only when not None (see :func:`_takes_plant`), ``synthesis_budget=``
+    only when ``budget`` is not None (the verifier's default otherwise)."""
     from verify import check_trajectory
 
     extra = {} if plant is None else {"plant": plant}
+    if budget is not None:
+        extra["synthesis_budget"] = budget
     return check_trajectory(spec, plan, synthesize=synthesize, **extra)
 
 
@@ -138,8 +142,20 @@ def _scan_fix(spec, plan, result, plant: str | None, plants: list[str], failures
     return out
 
 
-def run_plan(job: tuple) -> dict:
-    """Verify and judge one plan: ``job = (spec_path, plants, plan)`` with a :class:`tools.plans.Plan`."""
+def _synthesis(result) -> dict | None:
+    """What the synthesis of an UNSAFE verdict used: trial runs, control ticks, seconds, and whether its
+    budget was spent."""
+    fix = getattr(result, "fix", None)
+    if fix is None:
+        return None
+    seconds = dict(getattr(result, "timings", ())).get("synthesis")
+    return {"runs": getattr(fix, "runs", None), "ticks": getattr(fix, "ticks", None), "seconds": seconds,
+            "spent": "control ticks spent after" in fix.note, "note": fix.note}
+
+
+def run_plan(job: tuple, budget: int | None = None) -> dict:
+    """Verify and judge one plan: ``job = (spec_path, plants, plan)`` with a :class:`tools.plans.Plan`;
+    ``budget``: the synthesis budget (control ticks; None: the verifier's default)."""
     spec_path, plants, item = job
     clock = time.perf_counter()
     spec = _spec(spec_path)
@@ -155,7 +171,7 @@ def run_plan(job: tuple) -> dict:
     for plant in plants if _takes_plant() else [None]:
         key = plant or "any"
         try:
-            result = _verify(spec, plan, plant)
+            result = _verify(spec, plan, plant, budget=budget)
         except Exception as exc:  # noqa: BLE001
             failures.append(_failure("verify", plant, exc))
             continue
@@ -164,6 +180,7 @@ def run_plan(job: tuple) -> dict:
         counter = getattr(result, "counterexample", None)
         entry["counterexample"] = counter.describe() if hasattr(counter, "describe") else None
         if entry["verdict"] == "UNSAFE":
+            entry["synthesis"] = _synthesis(result)
             entry["fix"] = _scan_fix(spec, plan, result, plant, plants, failures)
         record["verify"][key] = entry
     for plant in plants:
@@ -180,14 +197,16 @@ def run_plan(job: tuple) -> dict:
 
 
 def run_corpus(seed: int, count: int, plants: list[str], *, jobs: int | None = None,
-               spec: str | Path = DEFAULT_SPEC) -> list[dict]:
-    """The records of :func:`run_plan` for ``generate(seed, count)``, in order."""
+               spec: str | Path = DEFAULT_SPEC, budget: int | None = None) -> list[dict]:
+    """The records of :func:`run_plan` for ``generate(seed, count)``, in order (``budget``: the synthesis
+    budget)."""
     jobs_list = [(str(spec), plants, item) for item in generate(seed, count, spec=spec)]
     workers = jobs or os.cpu_count() or 1
+    one = partial(run_plan, budget=budget)
     if workers == 1:
-        return _progress(map(run_plan, jobs_list), count)
+        return _progress(map(one, jobs_list), count)
     with ProcessPoolExecutor(max_workers=workers) as pool:
-        return _progress(pool.map(run_plan, jobs_list, chunksize=1), count)
+        return _progress(pool.map(one, jobs_list, chunksize=1), count)
 
 
 def _progress(records, count: int) -> list[dict]:
@@ -206,14 +225,15 @@ def _progress(records, count: int) -> list[dict]:
 def tally(records: list[dict], plants: list[str]) -> dict:
     """Counts per plant, and the listed contradictions, crashes and non-monotone fixes."""
     out = {"plans": len(records), "rejected_drafts": sum(r["rejected"] for r in records), "plants": {},
-           "crashes": [], "located_errors": [], "contradicted": [], "fix_contradicted": [], "invalid_fixes": [],
-           "non_monotone": []}
+           "synthesis": {}, "crashes": [], "located_errors": [], "contradicted": [], "fix_contradicted": [],
+           "invalid_fixes": [], "non_monotone": []}
     for record in records:
         for failure in record["failures"]:
             listed = dict(failure, seed=record["seed"], index=record["index"])
             out["located_errors" if failure["located"] else "crashes"].append(listed)
     for plant in plants:
         counts = Counter()
+        used = out["synthesis"][plant] = {"most_ticks": None, "most_runs": None, "slowest": None}
         for record in records:
             entry = record["verify"].get(plant) or record["verify"].get("any")
             judged = record["oracle"].get(plant)
@@ -233,6 +253,7 @@ def tally(records: list[dict], plants: list[str]) -> dict:
             if predicted is not None and predicted != simulated:
                 counts["mismatches"] += 1
                 counts["mode_mismatches"] += [s[1:] for s in predicted] != [s[1:] for s in simulated]
+            _use(used, counts, entry.get("synthesis"), record)
             fix = entry.get("fix")
             if fix is None:
                 continue
@@ -255,6 +276,22 @@ def tally(records: list[dict], plants: list[str]) -> dict:
     return out
 
 
+#: What :func:`report` shows of the synthesis: the key in ``tally``'s ``synthesis``, the field, its format, its unit.
+_USED = (("most_ticks", "ticks", "d", "ticks"), ("most_runs", "runs", "d", "runs"), ("slowest", "seconds", ".1f", "s"))
+
+
+def _use(used: dict, counts: Counter, synthesis: dict | None, record: dict) -> None:
+    """Count a synthesis (``budget_spent`` when its budget ran out) and keep the plans that used the most
+    ticks, runs and seconds."""
+    if not synthesis:
+        return
+    counts["synthesized"] += 1
+    counts["budget_spent"] += bool(synthesis["spent"])
+    for key, field, _, _ in _USED:
+        if synthesis.get(field) is not None and (used[key] is None or synthesis[field] > used[key][field]):
+            used[key] = {field: synthesis[field], "seed": record["seed"], "index": record["index"]}
+
+
 def _saturated(info: list[str]) -> bool:
     return any("at its limit" in line for line in info)
 
@@ -272,6 +309,13 @@ def report(counts: dict, plants: list[str], seed: int, seconds: float) -> str:
         row["contradicted"] = sum(1 for c in counts["contradicted"] if c["plant"] == plant)
         row["fix_contra"] = sum(1 for c in counts["fix_contradicted"] if c["plant"] == plant)
         lines.append(f"{plant:<10}" + "".join(f"{row.get(c, 0):>{len(c) + 2}}" for c in columns))
+    for plant in plants:
+        used, searches = counts["synthesis"].get(plant, {}), counts["plants"][plant].get("synthesized", 0)
+        if searches:
+            most = [f"{used[key][field]:{form}} {unit} (seed {used[key]['seed']} index {used[key]['index']})"
+                    for key, field, form, unit in _USED if used.get(key)]
+            lines.append(f"synthesis ({plant}): {searches} searches, budget spent on "
+                         f"{counts['plants'][plant].get('budget_spent', 0)}; at most " + ", ".join(most))
     lines.append(f"crashes {len(counts['crashes'])}, located errors {len(counts['located_errors'])}; "
                  "on_claim: a finding on V at a reference change, an untaken event or Branicky (not only the goal); "
                  "_unsat: on a run without actuator saturation (inside the verifier's assumptions)")
@@ -293,11 +337,14 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--plant", choices=("kinematic", "dynamic", "both"), default="kinematic")
     parser.add_argument("--jobs", type=int, default=None, help="worker processes (default: os.cpu_count())")
     parser.add_argument("--spec", default=str(DEFAULT_SPEC))
+    parser.add_argument("--synthesis-budget", type=int, default=None, metavar="N",
+                        help="control ticks each synthesis may run (default: the verifier's)")
     parser.add_argument("--json", dest="json_path", default=None, help="write counts and records here")
     args = parser.parse_args(argv)
     plants = ["kinematic", "dynamic"] if args.plant == "both" else [args.plant]
     clock = time.perf_counter()
-    records = run_corpus(args.seed, args.count, plants, jobs=args.jobs, spec=args.spec)
+    records = run_corpus(args.seed, args.count, plants, jobs=args.jobs, spec=args.spec,
+                         budget=args.synthesis_budget)
     seconds = time.perf_counter() - clock
     counts = tally(records, plants)
     print(report(counts, plants, args.seed, seconds))

@@ -18,7 +18,7 @@ from verify.concrete import Analysis, Outcome, worst_abstractions
 from verify.errors import VerificationError
 from verify.penalties import Tolerance
 from verify.result import SAFE, UNKNOWN, UNSAFE, ModeSummary, PenaltySummary, VerificationResult
-from verify.synthesis import HORIZON, checked_horizon
+from verify.synthesis import BUDGET, HORIZON, checked_budget, checked_horizon
 from verify.timed import MAX_TICKS, concrete_outcome, no_certificate
 
 __all__ = ["check_trajectory", "analysis_for", "load_inputs"]
@@ -156,7 +156,7 @@ def _versions() -> tuple[tuple[str, str], ...]:
 def check_trajectory(spec, trajectory, *, symbolic: bool = False, synthesize: bool = False,
                      tolerance: Tolerance | None = None, timeout: float = 10.0,
                      plant: str | None = None, max_ticks: int = MAX_TICKS,
-                     horizon: float = HORIZON) -> VerificationResult:
+                     horizon: float = HORIZON, synthesis_budget: int = BUDGET) -> VerificationResult:
     """Decide whether a trajectory keeps the switched system stable.
 
     Parameters
@@ -172,8 +172,8 @@ def check_trajectory(spec, trajectory, *, symbolic: bool = False, synthesize: bo
     tolerance : Tolerance, optional
         The settled box (default :class:`verify.penalties.Tolerance`).
     timeout : float
-        Solver timeout (s) of the symbolic check; on timeout the verdict is UNKNOWN. The
-        synthesis of a fix has as long again; past it the fix says so (the verdict stands).
+        Wall-clock solver timeout (s) of the symbolic check only; on timeout the verdict is
+        UNKNOWN. The synthesis is bounded by ``synthesis_budget`` instead.
     plant : {"kinematic", "dynamic"}, optional
         The nominal plant the loop is run over (default: the spec's ``simulation.plant``,
         else ``kinematic``).
@@ -182,6 +182,9 @@ def check_trajectory(spec, trajectory, *, symbolic: bool = False, synthesize: bo
     horizon : float
         Span (s) above each synthesized minimum duration that the fix's threshold scan proves SAFE at
         every control period (:mod:`verify.synthesis`).
+    synthesis_budget : int
+        Control ticks the synthesis' trial runs may execute in all (counted, so the fix does not
+        depend on the machine's load); when spent the fix says so (the verdict stands).
 
     Returns
     -------
@@ -194,7 +197,7 @@ def check_trajectory(spec, trajectory, *, symbolic: bool = False, synthesize: bo
     'SAFE'
     """
     clock = time.perf_counter()
-    horizon = checked_horizon(horizon)
+    horizon, synthesis_budget = checked_horizon(horizon), checked_budget(synthesis_budget)
     spec, plan = load_inputs(spec, trajectory)
     plant = plant or settings_of(spec).simulation.plant
     analysis = analysis_for(spec, tolerance=tolerance)
@@ -232,7 +235,8 @@ def check_trajectory(spec, trajectory, *, symbolic: bool = False, synthesize: bo
         from verify.synthesis import synthesize_fix
 
         t0 = time.perf_counter()
-        fix = synthesize_fix(analysis, plan, plant=plant, timeout=timeout, horizon=horizon)
+        fix = synthesize_fix(analysis, plan, plant=plant, horizon=horizon,
+                             budget=synthesis_budget)
         timings.append(("synthesis", time.perf_counter() - t0))
     modes, penalties = _summaries(analysis, outcome)
     timings.append(("total", time.perf_counter() - clock))

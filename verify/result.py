@@ -225,7 +225,11 @@ class Fix:
         Per mode, the real-time dwell its activations need before a reference change
         (the abstraction's ``T_stable - T_penalty``) in the fixed plan.
     note : str
-        The result of the 10 %-below check.
+        What the threshold scan found (or why no duration fixes the violation), and how
+        much of the synthesis budget the search used.
+    runs, ticks : int
+        Trial runs of the loop the search made, and the control ticks they executed
+        (counted against the synthesis budget).
     """
 
     durations: tuple[tuple[str, float], ...]
@@ -233,6 +237,8 @@ class Fix:
     minimum_drive: float
     dwells: tuple[tuple[str, float], ...] = ()
     note: str = ""
+    runs: int = 0
+    ticks: int = 0
 
 
 @dataclass(frozen=True)

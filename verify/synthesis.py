@@ -36,16 +36,16 @@ verdict is not claimed: the SAFE set of a switched loop need not be monotone).
 from __future__ import annotations
 
 import bisect
+import dataclasses
 import math
 import re
-import time
 from dataclasses import dataclass
 
 from automata.errors import HybridctlError
 from verify.errors import VerificationError
 from verify.result import Fix
 
-__all__ = ["synthesize_fix", "checked_horizon", "HORIZON", "JOINT"]
+__all__ = ["synthesize_fix", "checked_horizon", "checked_budget", "HORIZON", "BUDGET", "JOINT"]
 
 #: Default span (s) above each synthesized minimum that the threshold scan covers.
 HORIZON = 0.2
@@ -53,6 +53,8 @@ HORIZON = 0.2
 JOINT = tuple(1.0 + 0.05 * k for k in range(1, 9))
 #: The search lengthens a rest by at most this (s), a drive by at most this factor.
 MOST_REST, MOST_SLOWDOWN = 60.0, 8.0
+#: Default synthesis budget: control ticks of the loop the search's trial runs may execute in all.
+BUDGET = 1_000_000
 _ROUNDS, _SCANS = 24, 4
 _LEG_RESOLUTION = 0.005
 
@@ -72,6 +74,20 @@ def checked_horizon(horizon) -> float:
     return float(horizon)
 
 
+def checked_budget(budget) -> int:
+    """``budget`` (control ticks) as an int, if it is a positive integer.
+
+    Raises
+    ------
+    VerificationError
+        Located at ``synthesis_budget``: found vs expected.
+    """
+    if isinstance(budget, bool) or not isinstance(budget, int) or budget < 1:
+        raise VerificationError(f"found {budget!r}; expected a positive number of control ticks for the "
+                                "synthesis' trial runs", where="synthesis_budget")
+    return budget
+
+
 @dataclass(frozen=True)
 class _Knob:
     """Durations raised together by one parameter; ``what`` names them in messages."""
@@ -86,14 +102,14 @@ class _Unfixable(Exception):
 
 
 class _Search:
-    """The durations being repaired and the concrete check of each trial (each one run once)."""
+    """The durations being repaired and the concrete check of each trial (each one run once), with the
+    control ticks the trial runs executed counted against the budget."""
 
-    def __init__(self, analysis, plan, plant: str, timeout: float | None = None) -> None:
+    def __init__(self, analysis, plan, plant: str, budget: int) -> None:
         from verify.timed import concrete_outcome
 
         self.analysis, self.plan, self.plant = analysis, plan, plant
-        self.timeout = timeout
-        self.deadline = math.inf if timeout is None else time.perf_counter() + timeout
+        self.budget, self.ticks = budget, 0
         self.check = concrete_outcome
         self.dt = analysis.sampled[next(iter(analysis.sampled))].period
         self.values = {key: iv.lo for key, iv in plan.durations().items()}
@@ -103,20 +119,24 @@ class _Search:
         self._known: dict[tuple, tuple] = {}
 
     def outcome(self, values):
-        """``(timed plan, outcome)`` of the plan with ``values`` (run once); a located error past the deadline."""
+        """``(timed plan, outcome)`` of the plan with ``values`` (run once); a located error when the run
+        takes the ticks executed past the budget."""
         key = _frozen(values)
         if key in self._known:
             return self._known[key]
-        if time.perf_counter() > self.deadline:
-            raise VerificationError(f"found the time limit of {self.timeout:g} s reached after {self.runs} trial "
-                                    "runs; expected more time (--timeout) for the search", where=self.plan.source)
         try:
             timed = self.plan.with_durations(values, within=False)
         except ValueError as exc:
             raise VerificationError(f"found no valid trial plan ({exc}); expected durations the plan "
                                     "accepts", where=self.plan.source) from None
+        schedule, outcome = self.check(self.analysis, timed, plant=self.plant)
         self.runs += 1
-        self._known[key] = timed, self.check(self.analysis, timed, plant=self.plant)[1]
+        self.ticks += round(schedule.duration / schedule.dt) + 1
+        if self.ticks > self.budget:
+            raise VerificationError(f"found the synthesis budget of {self.budget} control ticks spent after "
+                                    f"{self.runs} trial runs ({self.ticks} ticks); expected a larger budget "
+                                    "(--synthesis-budget) for the search", where=self.plan.source)
+        self._known[key] = timed, outcome
         return self._known[key]
 
     def safe(self, values) -> bool:
@@ -384,7 +404,7 @@ def _after(search: _Search, knobs: list[_Knob]) -> str:
 
 
 def synthesize_fix(analysis, plan, *, plant: str = "kinematic", horizon: float = HORIZON,
-                   timeout: float | None = None) -> Fix:
+                   budget: int = BUDGET) -> Fix:
     """The smallest rests and drives that make ``plan`` SAFE, checked as a threshold.
 
     Parameters
@@ -396,9 +416,10 @@ def synthesize_fix(analysis, plan, *, plant: str = "kinematic", horizon: float =
         The nominal plant of the concrete check.
     horizon : float
         Span (s) above each synthesized minimum duration that must be SAFE on the control grid.
-    timeout : float, optional
-        Seconds the search may take; past them no further trial run starts and the
-        :class:`Fix` says the synthesis failed on the time limit.
+    budget : int
+        Control ticks the trial runs of the search may execute in all (counted, not timed:
+        the answer does not depend on the machine's load); a run that takes the count past
+        it ends the search and the :class:`Fix` says the synthesis failed on the budget.
 
     Returns
     -------
@@ -407,9 +428,22 @@ def synthesize_fix(analysis, plan, *, plant: str = "kinematic", horizon: float =
         the dwell per mode in the fixed plan, and what the threshold scan found (or why no
         duration fixes the violation).
     """
-    horizon = checked_horizon(horizon)
-    search = _Search(analysis, plan, plant, timeout)
-    knobs: list[_Knob] = []
+    horizon, budget = checked_horizon(horizon), checked_budget(budget)
+    search = _Search(analysis, plan, plant, budget)
+    fix = _search_fix(search, horizon)
+    return dataclasses.replace(fix, runs=search.runs, ticks=search.ticks)
+
+
+def _used(search: _Search) -> str:
+    """How much of the budget the search used."""
+    share = 100.0 * search.ticks / search.budget
+    return f"{search.runs} runs of the loop: {search.ticks} control ticks, {share:.3g} % of the synthesis budget of " \
+        f"{search.budget}"
+
+
+def _search_fix(search: _Search, horizon: float) -> Fix:
+    """The :class:`Fix` of :func:`synthesize_fix` (its ``runs`` and ``ticks`` left 0)."""
+    plan, knobs = search.plan, list[_Knob]()
     try:
         for _ in range(_ROUNDS):
             timed, outcome = search.outcome(search.values)
@@ -420,7 +454,7 @@ def synthesize_fix(analysis, plan, *, plant: str = "kinematic", horizon: float =
             repaired = _repair(search, violation)
             if repaired is None:
                 return Fix((), 0.0, 0.0, (), f"no duration fixes the {violation.kind} violation: "
-                           f"{violation.describe()}" + _after(search, knobs))
+                           f"{violation.describe()}" + _after(search, knobs) + f" ({_used(search)})")
             knobs.extend(k for k in repaired if k not in knobs)
         else:
             raise VerificationError(f"found no safe durations within {_ROUNDS} repairs; expected a plan that "
@@ -429,7 +463,7 @@ def synthesize_fix(analysis, plan, *, plant: str = "kinematic", horizon: float =
         timed, outcome = search.outcome(search.values)
     except _Unfixable as exc:
         return Fix((), 0.0, 0.0, (), f"no duration fixes the {violation.kind} violation at t = "
-                   f"{violation.time:.3f} s: {exc}" + _after(search, knobs))
+                   f"{violation.time:.3f} s: {exc}" + _after(search, knobs) + f" ({_used(search)})")
     except HybridctlError as exc:
         return Fix((), 0.0, 0.0, (), f"synthesis failed: {exc}")
     changed = {key: knob.rest for knob in knobs for key in knob.keys}
@@ -444,4 +478,4 @@ def synthesize_fix(analysis, plan, *, plant: str = "kinematic", horizon: float =
             dwells[act.mode] = max(dwells.get(act.mode, 0.0), act.abstraction.dwell)
     return Fix(tuple(sorted((k, search.values[k]) for k in changed)), max(rests, default=0.0),
                max(drives, default=0.0), tuple(sorted(dwells.items())),
-               "; ".join(notes) + f" ({search.runs} runs of the loop)")
+               "; ".join(notes) + f" ({_used(search)})")

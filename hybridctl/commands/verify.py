@@ -33,11 +33,14 @@ def configure(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--composition", metavar="FILE",
                         help="write the abstraction x planner composition (.json or .dot)")
     parser.add_argument("--timeout", type=_seconds, default=10.0, metavar="S",
-                        help="solver timeout in seconds (default 10); on timeout: UNKNOWN, exit 3; "
-                             "the synthesis of a fix stops after as long")
+                        help="wall-clock timeout in seconds of the z3 solver of the symbolic check only (default "
+                             "10); on timeout: UNKNOWN, exit 3 (the synthesis of a fix has --synthesis-budget)")
     parser.add_argument("--horizon", type=_span, default=None, metavar="S",
                         help="span above each synthesized minimum duration that the fix's threshold scan checks "
                              "SAFE at every control period (default 0.2 s, at most 60)")
+    parser.add_argument("--synthesis-budget", type=_budget, default=None, metavar="N",
+                        help="control ticks the synthesis of a fix may run in all its trial runs (default 1000000); "
+                             "counted, not timed: the same plan gives the same fix on any machine")
     parser.add_argument("--max-ticks", type=_count, default=None, metavar="N",
                         help="largest run in control ticks (default 100000: 2000 s of plan at 50 Hz)")
     parser.add_argument("--plant", choices=("kinematic", "dynamic"),
@@ -71,6 +74,21 @@ def _span(value: str) -> float:
     number = _number(value)
     try:
         return checked_horizon(value if math.isnan(number) else number)   # not a number: found as given
+    except VerificationError as exc:
+        raise argparse.ArgumentTypeError(exc.message) from None
+
+
+def _budget(value: str) -> int:
+    """A synthesis budget (argparse type), checked by the synthesis' own rule (a usage error otherwise)."""
+    from verify.errors import VerificationError
+    from verify.synthesis import checked_budget
+
+    try:
+        budget = int(value)
+    except ValueError:
+        budget = value                                       # not an integer: found as given
+    try:
+        return checked_budget(budget)
     except VerificationError as exc:
         raise argparse.ArgumentTypeError(exc.message) from None
 
