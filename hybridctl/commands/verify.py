@@ -84,11 +84,7 @@ def _budget(value: str) -> int:
     from verify.synthesis import checked_budget
 
     try:
-        budget = int(value)
-    except ValueError:
-        budget = value                                       # not an integer: found as given
-    try:
-        return checked_budget(budget)
+        return checked_budget(int(value) if value.strip().lstrip("+-").isdigit() else value)  # else: found as given
     except VerificationError as exc:
         raise argparse.ArgumentTypeError(exc.message) from None
 
