@@ -198,3 +198,20 @@ def test_tally_counts_each_kind():
     assert (row["fix_on_claim"], row["fix_on_claim_unsat"]) == (1, 1)
     assert [c["index"] for c in counts["crashes"]] == [5] and counts["located_errors"] == []
     assert [c["index"] for c in counts["invalid_fixes"]] == [4]
+
+
+def test_tally_and_report_count_the_synthesis_budget_used():
+    from tools.soundness import report
+
+    records = [_record(0, "SAFE"), _record(1, "UNSAFE", fix={}), _record(2, "UNSAFE"), _record(3, "UNSAFE")]
+    uses = {1: (30, 9000, 1.5, False), 2: (80, 70000, 4.0, False), 3: (2, 100, 0.1, True)}
+    for index, (runs, ticks, seconds, spent) in uses.items():
+        records[index]["verify"]["any"]["synthesis"] = {"runs": runs, "ticks": ticks, "seconds": seconds,
+                                                        "spent": spent, "note": ""}
+    counts = tally(records, ["kinematic"])
+    row, used = counts["plants"]["kinematic"], counts["synthesis"]["kinematic"]
+    assert (row["synthesized"], row["budget_spent"], row["fixes"]) == (3, 1, 1)
+    assert used["most_ticks"] == {"ticks": 70000, "seed": 9, "index": 2}
+    assert used["most_runs"]["runs"] == 80 and used["slowest"]["seconds"] == 4.0
+    assert ("synthesis (kinematic): 3 searches, budget spent on 1; at most 70000 ticks (seed 9 index 2), 80 runs "
+            "(seed 9 index 2), 4.0 s (seed 9 index 2)") in report(counts, ["kinematic"], 9, 1.0)

@@ -116,3 +116,8 @@ def test_a_batch_passes_the_budget_on_to_every_plan(capsys, fix):
     status, lines = batch("--synthesis-budget", str(fix.ticks))
     assert status == 1 and lines[1]["fix"]["durations"] == [list(d) for d in fix.durations]
     assert (lines[1]["fix"]["runs"], lines[1]["fix"]["ticks"]) == (fix.runs, fix.ticks)
+
+
+def test_the_help_gives_the_default_budget(capsys):
+    assert main(["verify", "--help"]) == 0
+    assert f"(default {BUDGET})" in " ".join(capsys.readouterr().out.split())

@@ -1,6 +1,7 @@
 """The soundness corpus: the verifier and the oracle over random valid plans.
 
-``python -m tools.soundness --count 300 --seed 1 --plant kinematic|dynamic|both [--jobs N] [--json out.json]``
+``python -m tools.soundness --count 300 --seed 1 --plant kinematic|dynamic|both [--jobs N]
+[--synthesis-budget N] [--json out.json]``
 
 For each plan of :func:`tools.plans.generate` it calls
 ``verify.check_trajectory(spec, plan, synthesize=True)`` (with ``plant=`` on
@@ -28,10 +29,15 @@ each requested plant if the function takes that keyword, else once) and
   (``fix_contra``, ``fix_on_claim``, ``fix_on_claim_unsat`` as above); then
   every changed duration scaled by ``1 + 0.05 k``, ``k = 1..8`` (a changed
   speed divided by it: a longer leg) and re-verified: **non-monotone** when
-  one of them is UNSAFE again above the synthesized minimum.
+  one of them is UNSAFE again above the synthesized minimum;
+* the **synthesis** of each UNSAFE plan (``--synthesis-budget``: its budget,
+  default the verifier's): the searches, those whose budget was spent
+  (``budget_spent``), and the plans that used the most control ticks, trial
+  runs and seconds (the measure the default budget is chosen from).
 
-A run of 300 plans takes about 13 minutes on two workers (a few plans with
-very slow synthesized legs dominate); the tests run a fixed-seed sample.
+A run of 60 plans takes about 11 minutes on one worker of a loaded two-core
+machine (the synthesis of a few long plans dominates: up to 70 s each); the
+tests run a fixed-seed sample.
 
 The exit status is 1 when a SAFE plan is contradicted or anything crashed, else 0.
 """
