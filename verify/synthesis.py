@@ -31,6 +31,12 @@ times multiplied, leg speeds divided), must be SAFE too; past an UNSAFE factor
 every raised duration moves to the next SAFE factor and both scans repeat. The
 :class:`Fix` reports ``r*`` and the SAFE set found (between the points scanned the
 verdict is not claimed: the SAFE set of a switched loop need not be monotone).
+
+The search is bounded by a budget of work, not of time: the control ticks its
+trial runs execute, in all (:data:`BUDGET` by default). A run that takes the
+count past it ends the search with a located error (the :class:`Fix` says the
+synthesis failed), so the fix, its runs and its ticks are a function of the
+inputs alone, whatever the machine's load; there is no wall-clock stop.
 """
 
 from __future__ import annotations
