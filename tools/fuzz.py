@@ -47,6 +47,9 @@ from tools.mutate import ROOT, make_case
 __all__ = ["run_library", "run_cli", "run_case", "main", "SPECIALS", "FOUND", "EXPECTED", "complete"]
 
 TIMEOUT = 10.0
+#: Control ticks a ``verify`` case's synthesis of a fix may run (a few seconds: a case measures the
+#: input handling, not the search; the verifier's default budget can take a minute).
+CLI_SYNTHESIS_BUDGET = 50_000
 MEMORY = 1 << 30
 SPECIALS = ("/dev/zero", "/dev/urandom", "<fifo>", "<directory>", "<long-name>")
 OUTCOMES = ("accepted", "located error", "unlocated error", "uncaught", "hang", "memory")
@@ -314,11 +317,11 @@ def run_cli(cases: int, seed: int, *, jobs: int = 2, timeout: float = TIMEOUT, m
     folder = Path(tempfile.mkdtemp(prefix="hybridctl-fuzz-cli-"))
     env = dict(os.environ, HYBRIDCTL_CACHE_DIR=str(folder / "cache"), PYTHONPATH=str(ROOT),
                OPENBLAS_NUM_THREADS="1")
+    bounds = ("--timeout", "3", "--synthesis-budget", str(CLI_SYNTHESIS_BUDGET))
     commands = {"spec": (("check", "{}"), ("verify", str(ROOT / "specs/trajectories/straight.yaml"), "--spec", "{}",
-                                           "--timeout", "3"),
+                                           *bounds),
                          ("simulate", "{}", "--duration", "2"), ("graph", "{}")),
-                "trajectory": (("verify", "{}", "--timeout", "3"), ("simulate", "--trajectory", "{}", "--duration",
-                                                                    "2")),
+                "trajectory": (("verify", "{}", *bounds), ("simulate", "--trajectory", "{}", "--duration", "2")),
                 "wheelset": (("mobility", "{}"),),
                 "campaign": (("campaign", "{}", "--run", "0", "--json"),)}
 
