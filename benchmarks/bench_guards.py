@@ -16,7 +16,7 @@ import subprocess
 import sys
 from pathlib import Path
 
-from harness import Benchmark
+from harness import Benchmark, command_cwd
 
 ROOT = Path(__file__).resolve().parent.parent
 SPEC = ROOT / "specs" / "field_robot.yaml"
@@ -54,7 +54,7 @@ def _load(_state) -> None:
 
 
 def _help(_state) -> None:
-    subprocess.run([sys.executable, "-m", "hybridctl", "--help"], cwd=ROOT, check=True,
+    subprocess.run([sys.executable, "-m", "hybridctl", "--help"], cwd=command_cwd(), check=True,
                    stdout=subprocess.DEVNULL)
 
 

@@ -29,7 +29,7 @@ import sys
 import tempfile
 from pathlib import Path
 
-from harness import Benchmark
+from harness import Benchmark, command_cwd
 
 ROOT = Path(__file__).resolve().parent.parent
 WINDOW = 20                      # simulated seconds per scenario run
@@ -118,8 +118,8 @@ def _cold_cli(state) -> None:
     run = state["folder"] / str(state["runs"])
     run.mkdir()
     env = dict(state["env"], HYBRIDCTL_CACHE_DIR=str(run / "cache"))
-    subprocess.run([sys.executable, "-m", "hybridctl", "simulate", "--out", str(run / "out")], cwd=ROOT, env=env,
-                   check=True, stdout=subprocess.DEVNULL)
+    subprocess.run([sys.executable, "-m", "hybridctl", "simulate", "--out", str(run / "out")], cwd=command_cwd(),
+                   env=env, check=True, stdout=subprocess.DEVNULL)
     shutil.rmtree(run)
 
 

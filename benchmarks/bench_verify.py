@@ -25,7 +25,7 @@ import sys
 import time
 from pathlib import Path
 
-from harness import Benchmark
+from harness import Benchmark, command_cwd
 
 ROOT = Path(__file__).resolve().parent.parent
 SPEC = ROOT / "specs" / "field_robot.yaml"
@@ -139,7 +139,7 @@ def _symbolic(state):
 
 
 def _cli(_state) -> None:
-    subprocess.run([sys.executable, "-m", "hybridctl", "verify", "default"], cwd=ROOT, check=True,
+    subprocess.run([sys.executable, "-m", "hybridctl", "verify", "default"], cwd=command_cwd(), check=True,
                    stdout=subprocess.DEVNULL)
 
 

@@ -3,12 +3,14 @@
 from __future__ import annotations
 
 import statistics
+import tempfile
 import time
 from collections.abc import Callable
 from dataclasses import dataclass, field
+from pathlib import Path
 from typing import Any
 
-__all__ = ["Benchmark", "Measurement", "measure", "format_table"]
+__all__ = ["Benchmark", "Measurement", "measure", "format_table", "command_cwd"]
 
 
 @dataclass(frozen=True)
@@ -88,6 +90,15 @@ def measure(bench: Benchmark) -> Measurement:
     budget = bench.budget(state) if callable(bench.budget) else bench.budget
     return Measurement(bench.name, statistics.median(samples), min(samples), max(samples),
                        budget, note)
+
+
+def command_cwd() -> Path:
+    """Where a benchmark starts ``python -m hybridctl``: the source tree when this process imports it,
+    else (``run.py --installed``) a folder outside it, so that the child imports the same package."""
+    import hybrid
+
+    root = Path(__file__).resolve().parent.parent
+    return root if Path(hybrid.__file__).resolve().is_relative_to(root) else Path(tempfile.gettempdir())
 
 
 def _seconds(value: float) -> str:

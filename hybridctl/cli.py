@@ -39,15 +39,20 @@ class _Parser(argparse.ArgumentParser):
 
 
 class _Version(argparse.Action):
-    """``--version``: the version is read (from the installed metadata) only when asked for."""
+    """``--version``: the version (read from the installed metadata only when asked for) and whether the
+    tick path runs compiled or interpreted."""
 
     def __init__(self, option_strings, dest, **kwargs) -> None:
         super().__init__(option_strings, dest, nargs=0, default=argparse.SUPPRESS, **kwargs)
 
     def __call__(self, parser, namespace, values, option_string=None) -> None:
+        import importlib.machinery
+
+        import hybrid.loop
         import hybridctl
 
-        sys.stdout.write(f"hybridctl {hybridctl.__version__}\n")
+        compiled = hybrid.loop.__file__.endswith(tuple(importlib.machinery.EXTENSION_SUFFIXES))
+        sys.stdout.write(f"hybridctl {hybridctl.__version__} (tick path {'compiled' if compiled else 'interpreted'})\n")
         parser.exit()
 
 

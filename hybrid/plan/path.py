@@ -81,7 +81,8 @@ def _band_solve(rows: list[list[float]], rhs: list[float]) -> list[float]:
         active = reduced
     x = [0.0] * (size + 6)
     for k in range(size - 1, -1, -1):
-        p0, p1, p2, p3, p4, p5, p6, b = upper[8 * k:8 * k + 8]
+        row = upper[8 * k:8 * k + 8]                # named: Cython 3.3 cannot unpack a slice expression
+        p0, p1, p2, p3, p4, p5, p6, b = row
         x[k] = (b - p1 * x[k + 1] - p2 * x[k + 2] - p3 * x[k + 3] - p4 * x[k + 4] - p5 * x[k + 5]
                 - p6 * x[k + 6]) / p0
     return x[:size]
