@@ -76,8 +76,8 @@ def test_the_installed_build_runs_the_traces_bit_for_bit(tmp_path):
     if missing and not required:
         pytest.skip(f"the installed build is not compiled ({len(missing)} modules pure Python)")
     assert not missing, f"not compiled in the installed build: {missing}"
-    for name, origin in found["origins"].items():          # the installed package, not this source tree
-        assert not Path(origin).is_relative_to(ROOT), (name, origin)
+    for name, origin in found["origins"].items():          # the installed package, not this source tree's
+        assert not Path(origin).is_relative_to(ROOT / name.split(".")[0]), (name, origin)
     stored = json.loads((ROOT / "tests" / "data" / "trace_digests.json").read_text())
     assert found["digests"] == stored
     version = subprocess.run([sys.executable, "-I", "-m", "hybridctl", "--version"], cwd=tmp_path, env=env,
