@@ -62,7 +62,8 @@ __all__ = ["Analysis", "Outcome", "Activation", "check_run", "worst_abstractions
 FLOOR = 1e-3
 #: Seconds after an actuator limit in which a departure from the certificate counts against it.
 AFTERMATH = 1.0
-_WINDOW = 256                 # ticks of the bound computed at once
+_WINDOW = 512                 # ticks of the bound computed at once from an anchor, doubling ...
+_LONGEST = 1 << 14            # ... up to this many
 
 
 @dataclass(frozen=True, eq=False)
@@ -160,19 +161,24 @@ def worst_abstractions(analysis: Analysis, outcome: Outcome | None = None) -> di
     return out
 
 
-def _visit_bounds(cert, values: np.ndarray, errors: list, level: float) -> tuple[np.ndarray, np.ndarray]:
-    """``Lambda`` along one visit's values of ``V`` (errors ``x``) and the anchor tick of each.
+def _visit_bounds(cert, values: np.ndarray, rows: np.ndarray, closing, level: float) -> tuple[np.ndarray, np.ndarray]:
+    """``Lambda`` along one visit's values of ``V`` and the anchor tick of each.
 
-    From each anchor the bound is the certificate's :meth:`~verify.sampled.SampledCertificate.bound_over`
-    its error, plus the floor; where the run exceeds it, the next anchor starts (a departure).
+    ``rows`` holds the errors ``x`` of the visit's ticks, ``closing`` the left mode's error at the switch
+    tick that ends it (the last of ``values``; None for the open last visit). From each anchor the bound is
+    the certificate's :meth:`~verify.sampled.SampledCertificate.bound_over` its error, plus the floor;
+    where the run exceeds it, the next anchor starts (a departure).
     """
     floor = FLOOR * level
     n = len(values)
     bounds, anchors = np.empty(n), np.empty(n, dtype=int)
     anchor, start = 0, 0                       # the present anchor, and the first tick not yet bounded
     while start < n:
-        stop = min(n, start + _WINDOW)         # in windows: a departure costs O(window), not O(visit)
-        ahead = cert.bound_over(errors[anchor], start - anchor, stop - start) + floor
+        # in windows from the anchor, each twice the last: a departure costs O(window), not O(visit), and
+        # the windows' ranges of n (whose tables the certificate keeps) are the same for every anchor
+        size = min(_WINDOW << max(0, (start - anchor) // _WINDOW).bit_length(), _LONGEST)
+        stop = min(n, start + size)
+        ahead = cert.bound_over(_error(rows, closing, anchor), start - anchor, size)[:stop - start] + floor
         if start == anchor:
             ahead[0] = max(ahead[0], float(values[anchor]) + floor)
         over = np.flatnonzero(values[start:stop] > ahead)
@@ -182,6 +188,48 @@ def _visit_bounds(cert, values: np.ndarray, errors: list, level: float) -> tuple
             anchor = end
         start = end
     return bounds, anchors
+
+
+def _error(rows: np.ndarray, closing, k: int) -> np.ndarray:
+    """The error at a visit's ``k``-th tick: its row, or past them the closing switch's."""
+    return rows[k] if k < len(rows) else np.asarray(closing)
+
+
+def _rows(errors: tuple, a: int, end: int) -> np.ndarray:
+    """The errors ``x_a, ..., x_{end-1}`` of a run as one array, shape ``(end - a, dim)``.
+
+    :func:`verify.run.nominal_run` keeps consecutive rows of one length as views of one 2-D block: when
+    the first and the last of these rows lie in one block ``end - a - 1`` rows apart, the block's rows
+    between them (a view, no copy); else the rows stacked.
+    """
+    if end <= a:
+        return np.empty((0, 0))
+    first, last = errors[a], errors[end - 1]
+    block = first.base
+    if (isinstance(block, np.ndarray) and last.base is block and block.ndim == 2 and block.flags.c_contiguous
+            and block.dtype == np.float64 and first.shape == last.shape == block.shape[1:]):
+        origin, step = block.__array_interface__["data"][0], block.strides[0]
+        start, skew = divmod(first.__array_interface__["data"][0] - origin, step)
+        stop, skew_last = divmod(last.__array_interface__["data"][0] - origin, step)
+        if skew == skew_last == 0 and stop - start == end - 1 - a:
+            return block[start:stop + 1]
+    return np.array(errors[a:end], dtype=float)
+
+
+def _floors(analysis, runs: list[dict], rows: list[np.ndarray]) -> list[float]:
+    """Each visit's certified floor: :meth:`~verify.sampled.SampledCertificate.disturbance_floor` of its
+    errors ``rows`` (0 for the open last visit and for visits of fewer than two ticks), all visits of a
+    mode at once (:meth:`~verify.sampled.SampledCertificate.disturbance_floors`)."""
+    out = [0.0] * len(runs)
+    by_mode: dict[str, list[int]] = {}
+    for i, visit in enumerate(runs):
+        if visit["exit"] is not None and visit["exit"] - visit["entry"] >= 2:
+            by_mode.setdefault(visit["mode"], []).append(i)
+    for mode, indices in by_mode.items():
+        floors = analysis.sampled[mode].disturbance_floors([rows[i] for i in indices])
+        for i, floor in zip(indices, floors.tolist(), strict=True):
+            out[i] = floor
+    return out
 
 
 def _raised(analysis, run, along: np.ndarray, exits: dict, found: list, activations: list) -> list[Counterexample]:
@@ -221,31 +269,36 @@ def _ticks_below(cert, x: np.ndarray, level: float) -> int:
 
 def _undecided(run) -> tuple[str, ...]:
     """Notes on guards the supervisor tried within :data:`REACH` of a threshold."""
-    by_transition: dict[int, tuple] = {}
+    by_transition: dict[int, tuple] = {}    # per transition: its groups' first decisions and sizes, valuations
+    first = 0
     # consecutive ticks mostly try the same transitions: read each group's valuations once for all of them
     for tried, decisions in groupby(run.decisions, key=itemgetter(1)):
+        group = list(decisions)
+        start, first = first, first + len(group)
         checked = [tr for tr in tried if tr.guard is not None and tr.guard.tree is not None]
         if not checked:
             continue
-        group = list(decisions)
-        times = [d[0] for d in group]
         names = {name for tr in checked for name in tr.guard.variables}
-        rows = [d[2] for d in group]
+        rows = list(map(itemgetter(2), group))
         columns = {name: np.fromiter(map(itemgetter(name), rows), dtype=float, count=len(rows)) for name in names}
         for tr in checked:
-            entry = by_transition.setdefault(tr.index, (tr, [], []))
-            entry[1].extend(times)
-            entry[2].append(columns)
+            entry = by_transition.setdefault(tr.index, (tr, [], [], []))
+            entry[1].append(start)
+            entry[2].append(len(group))
+            entry[3].append(columns)
     notes = []
-    for index, (tr, times, chunks) in sorted(by_transition.items()):
+    for index, (tr, starts, sizes, chunks) in sorted(by_transition.items()):
         values = {name: np.concatenate([c[name] for c in chunks]) for name in tr.guard.variables}
-        margin = guard_margins(tr.guard.tree, values, len(times))
+        margin = guard_margins(tr.guard.tree, values, sum(sizes))
         close = np.flatnonzero(margin < REACH)
         if len(close):
             k = int(close[0])
+            ends = np.cumsum(sizes)
+            g = int(np.searchsorted(ends, k, side="right"))         # the group of the k-th valuation
+            t = run.decisions[starts[g] + k - (int(ends[g - 1]) if g else 0)][0]
             notes.append(f"guard {tr.guard.text!r} of transition {index} ({tr.source} -> {tr.target}, "
                          f"{tr.where}) was decided within {margin[k]:.2g} (relative) of its threshold at "
-                         f"t = {times[k]:.3f} s: another machine's rounding may switch on another tick")
+                         f"t = {t:.3f} s: another machine's rounding may switch on another tick")
     return tuple(notes)
 
 
@@ -375,17 +428,19 @@ def check_run(analysis: Analysis, run) -> Outcome:
     along = np.empty(n)
     exits: dict[int, tuple] = {}            # switch tick -> (left mode, its bound there, its error there)
     trace, violations, activations = [], [], []
+    rows = [_rows(run.errors, visit["entry"], n if visit["exit"] is None else visit["exit"]) for visit in runs]
+    floors = _floors(analysis, runs, rows)
     for index, visit in enumerate(runs):
         mode, a, b = visit["mode"], visit["entry"], visit["exit"]
         switch_out = run.switches[index] if b is not None else None
         end = b if b is not None else n
-        values, errors = run.lyapunov[a:end], list(run.errors[a:end])
+        values, closing = run.lyapunov[a:end], None
         if switch_out is not None:                      # the left mode's V at the switch tick closes the visit
             values = np.append(values, switch_out.lyapunov_before)
-            errors.append(np.asarray(switch_out.error_before))
+            closing = switch_out.error_before
         visit_of[a:end] = index
         cert = analysis.sampled[mode]
-        bounds, anchors = _visit_bounds(cert, values, errors, level)
+        bounds, anchors = _visit_bounds(cert, values, rows[index], closing, level)
         along[a:end] = bounds[:end - a]
         moved = np.flatnonzero(anchors[1:] != anchors[:-1]) + 1
         departed[a + moved[moved < end - a]] = True
@@ -393,21 +448,21 @@ def check_run(analysis: Analysis, run) -> Outcome:
         first = int(above[-1]) + 1 if len(above) else 0           # Lambda <= L from here to the visit's end
         settled = float(run.times[a]) + first * dt if first < len(values) else math.inf
         entry = float(bounds[0])
-        dwell = (settled - float(run.times[a])) if math.isfinite(settled) else _ticks_below(cert, errors[0], level) * dt
+        dwell = (settled - float(run.times[a]) if math.isfinite(settled)
+                 else _ticks_below(cert, _error(rows[index], closing, 0), level) * dt)
         cause = run.switches[index - 1] if index > 0 else None
-        floor = cert.disturbance_floor(np.asarray(errors[:end - a])) if b is not None else 0.0
         act = Activation(float(run.times[a]), mode, entry, cause.event if cause else None,
                          ModeAbstraction(mode, level, max(0.0, entry - level), max(0.0, dwell)),
-                         settled, len(moved), floor)
+                         settled, len(moved), floors[index])
         activations.append(act)
         if cause is not None:
             trace.append(TraceStep(cause.time, cause.source, mode, cause.event, entry,
                                    "stabilized" if entry <= level else "entry"))
         if switch_out is not None:
-            exits[b] = (mode, float(bounds[-1]), errors[-1])
+            exits[b] = (mode, float(bounds[-1]), np.asarray(closing))
         if switch_out is not None and switch_out.event is not None and bounds[-1] > level:
             state = "entry" if b == a else "active"
-            needed = max(dt, _ticks_below(cert, errors[int(anchors[-1])], level) * dt
+            needed = max(dt, _ticks_below(cert, _error(rows[index], closing, int(anchors[-1])), level) * dt
                          - (len(values) - 1 - int(anchors[-1])) * dt)
             step = TraceStep(switch_out.time, mode, switch_out.target, switch_out.event, float(bounds[-1]), state)
             violations.append(Counterexample(switch_out.event, switch_out.time, mode, state, needed,

@@ -61,6 +61,8 @@ _GRID = 64
 _MAX_CONDITION = 1e8          # eigenvector matrices worse than this are not used
 _TABLES = 512                 # ranges of n whose decay tables a certificate keeps ...
 _TABLE_SIZE = 1024            # ... if at most this long
+_CHUNK = 1 << 12              # rows of errors whose floors are computed at once ...
+_SLICE = 2048                 # ... in products of this many rows
 
 
 def held_transition(a: np.ndarray, b: np.ndarray, k: np.ndarray, tau: float) -> np.ndarray:
@@ -78,6 +80,16 @@ def held_transition(a: np.ndarray, b: np.ndarray, k: np.ndarray, tau: float) -> 
     aug[:n, :n], aug[:n, n:] = a, b
     e = expm(aug * tau)
     return e[:n, :n] - e[:n, n:] @ k
+
+
+def _product(x: np.ndarray, m: np.ndarray) -> np.ndarray:
+    """``x @ m`` for many rows ``x``, :data:`_SLICE` rows per product: each is small enough for the BLAS
+    to compute on one thread (threads started for a long thin product cost more than they save on
+    a shared machine); the rows come out as from one product."""
+    out = np.empty((len(x), m.shape[1]))
+    for start in range(0, len(x), _SLICE):
+        np.matmul(x[start:start + _SLICE], m, out=out[start:start + _SLICE])
+    return out
 
 
 def _sym_half(p: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
@@ -193,6 +205,44 @@ class SampledCertificate:
         norms = np.sqrt(np.maximum(((d @ self.discrete_lyapunov) * d).sum(axis=1), 0.0))
         fade = math.sqrt(self.rho) ** np.arange(len(norms) - 1, -1, -1.0)
         return self.c_up * float(norms @ fade) ** 2 * _SAFETY
+
+    def disturbance_floors(self, visits: list[np.ndarray]) -> np.ndarray:
+        """:meth:`disturbance_floor` of each of ``visits`` (arrays of consecutive errors), in a few
+        vectorized passes over all of them.
+
+        The weights ``rho^((n-1-k)/2)`` are the same powers as there (exponents counted from each
+        visit's last tick: nothing overflows, faded terms underflow to 0 alike); only the order of the
+        summation differs. Each sum of the ``n`` nonnegative terms is within a relative ``(n + 1) u``
+        of the exact one (``u`` the unit roundoff), so a floor lies within about ``4 (n + 1) u`` of
+        :meth:`disturbance_floor`'s and at least ``1 - 2 (n + 1) u`` times the exact value: inside the
+        ``_SAFETY`` margin both apply (``1e-9``) for visits under ``10^6`` ticks.
+        """
+        out = np.zeros(len(visits))
+        chunk: list[int] = []
+        rows = 0
+        for i, x in enumerate(visits):       # chunks of at most _CHUNK rows (one longer visit alone)
+            if chunk and rows + len(x) > _CHUNK:
+                out[chunk] = self._floors([visits[j] for j in chunk])
+                chunk, rows = [], 0
+            chunk.append(i)
+            rows += len(x)
+        if chunk:
+            out[chunk] = self._floors([visits[j] for j in chunk])
+        return out
+
+    def _floors(self, visits: list[np.ndarray]) -> np.ndarray:
+        lengths = np.fromiter(map(len, visits), dtype=int, count=len(visits))
+        x = np.concatenate([np.asarray(v, dtype=float) for v in visits])
+        if len(x) < 2:
+            return np.zeros(len(visits))
+        d = x[1:] - _product(x[:-1], self.phi.T)          # row k: x_{k+1} - Phi x_k, within a visit or across two
+        norms = np.sqrt(np.maximum(np.einsum("ij,ij->i", _product(d, self.discrete_lyapunov), d), 0.0))
+        visit = np.repeat(np.arange(len(visits)), lengths)[:-1]
+        last = np.cumsum(lengths)[visit] - 2              # each row's visit's last difference
+        inside = np.flatnonzero(np.arange(len(d)) <= last)
+        fade = math.sqrt(self.rho) ** (last[inside] - inside).astype(float)
+        sigma = np.bincount(visit[inside], weights=norms[inside] * fade, minlength=len(visits))
+        return self.c_up * sigma ** 2 * _SAFETY
 
     def envelope(self, n: int | np.ndarray) -> float | np.ndarray:
         """``sup V(x_{k+n}) / V(x_k)`` of the held linear loop (``n`` ticks), a sound bound."""
