@@ -56,7 +56,8 @@ from verify.margins import REACH, guard_margins
 from verify.penalties import Tolerance, settled_level, transition_penalties
 from verify.result import Counterexample, TraceStep
 
-__all__ = ["Analysis", "Outcome", "Activation", "check_run", "worst_abstractions", "allowed_rise", "FLOOR"]
+__all__ = ["Analysis", "Outcome", "Activation", "check_run", "worst_abstractions", "allowed_rise", "branicky_breaks",
+           "FLOOR"]
 
 #: The bound's floor, as a fraction of ``L``: room for the rounding and the hold near zero error.
 FLOOR = 1e-3
@@ -375,23 +376,53 @@ def allowed_rise(entry: float, floor: float) -> float:
     return floor + 2.0 * math.sqrt(entry * (1.0 + BRANICKY_RTOL) * floor)
 
 
-def _branicky(analysis, run, runs: list[dict], activations: list) -> tuple[list[Counterexample], tuple[str, ...]]:
-    """Branicky's condition on every visit, up to its certified floor where that floor is at most ``L``:
-    the violations, and notes on the visits whose rise the floor covers but the simulator's diagnostic
-    (``simulation.branicky_tolerance``) reports."""
-    from hybrid.outcome import branicky_violations
+def branicky_breaks(analysis: Analysis, run, floors: list[float] | None = None) -> tuple[list[dict], list[dict]]:
+    """Branicky's condition on every visit of ``run``, up to each visit's certified floor where that floor is
+    at most ``L`` (:func:`allowed_rise`; a larger floor excuses no rise).
+
+    Parameters
+    ----------
+    analysis : Analysis
+    run : verify.run.NominalRun
+    floors : list of float, optional
+        Each visit's floor (of :func:`hybrid.outcome.visits`), when already known; else computed.
+
+    Returns
+    -------
+    broken, excused : list of dict
+        The visits that break the condition, and those whose rise the floor covers but the simulator's
+        diagnostic (``simulation.branicky_tolerance``) reports: the dicts of
+        :func:`hybrid.outcome.branicky_violations`, each with its ``floor``.
+    """
+    from hybrid.outcome import branicky_violations, visits
 
     level = analysis.level
-    by_entry = {act.time: act for act in activations}
-    # the simulator's diagnostic (its constant tolerance) flags these; those the floor covers get a note
+    runs = visits(run.times, run.initial, run.switches)
+    if floors is None:
+        n = len(run.times)
+        floors = _floors(analysis, runs, [_rows(run.errors, v["entry"], n if v["exit"] is None else v["exit"])
+                                          for v in runs])
+    # judged visits have distinct entry times (an empty visit shares its tick with the next one, which wins)
+    floor_at = {float(run.times[v["entry"]]): floor for v, floor in zip(runs, floors, strict=True)}
     diagnostic = settings_of(analysis.spec).simulation.branicky_tolerance
     strict = branicky_violations(run.times, run.lyapunov, runs, diagnostic)
     broken = branicky_violations(run.times, run.lyapunov, runs,
-                                 [allowed_rise(float(run.lyapunov[v["entry"]]), act.floor) if act.floor <= level
-                                  else 0.0 for v, act in zip(runs, activations, strict=True)])
-    out, notes = [], []
+                                 [allowed_rise(float(run.lyapunov[v["entry"]]), floor) if floor <= level else 0.0
+                                  for v, floor in zip(runs, floors, strict=True)])
+    for bad in strict + broken:
+        bad["floor"] = floor_at[bad["entry_time"]]
+    unexcused = {bad["entry_time"] for bad in broken}
+    return broken, [bad for bad in strict if bad["entry_time"] not in unexcused]
+
+
+def _branicky(analysis, run, floors: list[float]) -> tuple[list[Counterexample], tuple[str, ...]]:
+    """:func:`branicky_breaks` as counterexamples, and notes on the visits the floor excuses."""
+    level = analysis.level
+    diagnostic = settings_of(analysis.spec).simulation.branicky_tolerance
+    broken, excused = branicky_breaks(analysis, run, floors)
+    out = []
     for bad in broken:
-        floor = by_entry[bad["entry_time"]].floor
+        floor = bad["floor"]
         why = (f"more than its certified floor delta = {floor:.4g} allows" if floor <= level else
                f"and its certified floor delta = {floor:.4g} = {floor / level:.3g} L lies outside the settled "
                f"set (L = {level:.4g}), so it excuses nothing")
@@ -399,15 +430,11 @@ def _branicky(analysis, run, runs: list[dict], activations: list) -> tuple[list[
                                   -1, kind="branicky",
                                   detail=f"V_{bad['mode']} rose from {bad['V_entry']:.4g} at entry "
                                   f"(t = {bad['entry_time']:.3f} s) to {bad['V_exit']:.4g} at exit, {why}"))
-    unexcused = {bad["entry_time"] for bad in broken}
-    for bad in strict:
-        if bad["entry_time"] not in unexcused:
-            floor = by_entry[bad["entry_time"]].floor
-            notes.append(f"Branicky: V_{bad['mode']} rose from {bad['V_entry']:.4g} (t = {bad['entry_time']:.3f} s)"
-                         f" to {bad['V_exit']:.4g} (t = {bad['exit_time']:.3f} s), within the visit's certified "
-                         f"floor delta = {floor:.4g} = {floor / level:.3g} L (the disturbance the held loop met; the "
-                         f"simulator's diagnostic, tolerance {diagnostic:g}, reports it)")
-    return out, tuple(notes)
+    notes = tuple(f"Branicky: V_{bad['mode']} rose from {bad['V_entry']:.4g} (t = {bad['entry_time']:.3f} s)"
+                  f" to {bad['V_exit']:.4g} (t = {bad['exit_time']:.3f} s), within the visit's certified "
+                  f"floor delta = {bad['floor']:.4g} = {bad['floor'] / level:.3g} L (the disturbance the held loop "
+                  f"met; the simulator's diagnostic, tolerance {diagnostic:g}, reports it)" for bad in excused)
+    return out, notes
 
 
 def check_run(analysis: Analysis, run) -> Outcome:
@@ -472,7 +499,7 @@ def check_run(analysis: Analysis, run) -> Outcome:
     limits, saturated, met = _limits(analysis.spec, run, visit_of, departed)
     violations.extend(limits)
     violations.extend(_vacuous(analysis, run))
-    broken, excused = _branicky(analysis, run, runs, activations)
+    broken, excused = _branicky(analysis, run, floors)
     violations.extend(broken)
     violations.sort(key=lambda v: v.time)
     return Outcome(tuple(trace), tuple(violations), tuple(activations), _undecided(run), tuple(saturated), along,
