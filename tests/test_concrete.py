@@ -273,3 +273,99 @@ def test_a_plan_beyond_the_wheel_speed_limit_is_unsafe_with_its_fix():
     speed = dict(result.fix.durations)["waypoints[1].speed"]
     assert 1.0 < speed < 3.0
     assert concrete_outcome(analysis(), p.with_durations({"waypoints[1].speed": speed}, within=False))[1].safe
+
+
+@pytest.mark.parametrize("name, plant", [("via_points", "kinematic"), ("field_survey", "kinematic"),
+                                         ("s_curve", "dynamic"), ("default", "dynamic")])
+def test_each_visit_s_floor_is_disturbance_floor_of_its_errors(name, plant):
+    """The check's floors (all visits of a mode at once, errors read as views of the run's block) against
+    the reference definition on each visit's stacked errors; the same outcome from a run whose error rows
+    are separate arrays (no block to view)."""
+    import dataclasses
+
+    from hybrid.outcome import visits
+    from verify.concrete import _rows, check_run
+    from verify.run import nominal_run
+
+    run = nominal_run(spec(), plan(name), plant=plant)
+    outcome = check_run(analysis(), run)
+    judged = 0
+    for visit, act in zip(visits(run.times, run.initial, run.switches), outcome.activations, strict=True):
+        a, b = visit["entry"], visit["exit"]
+        if b is None:
+            assert act.floor == 0.0
+            continue
+        x = np.array(run.errors[a:b], dtype=float)
+        reference = analysis().sampled[act.mode].disturbance_floor(x)
+        assert act.floor == pytest.approx(reference, rel=1e-12, abs=0.0)
+        judged += reference > 0.0
+    assert judged >= 2
+    longest = max((v for v in visits(run.times, run.initial, run.switches) if v["exit"] is not None),
+                  key=lambda v: v["exit"] - v["entry"])
+    assert np.shares_memory(_rows(run.errors, longest["entry"], longest["exit"]), run.errors[longest["entry"]])
+    copied = dataclasses.replace(run, errors=tuple(np.array(e) for e in run.errors))
+    again = check_run(analysis(), copied)
+    assert [a.floor for a in again.activations] == [a.floor for a in outcome.activations]
+    assert np.array_equal(again.bounds, outcome.bounds) and again.violations == outcome.violations
+
+
+def test_a_visit_s_errors_are_its_rows_view_or_copy():
+    """_rows: a view of the block where the run's rows are consecutive rows of one block, else a stack;
+    the same values either way."""
+    from verify.concrete import _rows
+
+    block = np.array(np.arange(40.0).reshape(10, 4))                 # owns its rows, as nominal_run's blocks
+    block.setflags(write=False)
+    rows = tuple(block)
+    view = _rows(rows, 2, 7)
+    assert np.shares_memory(view, block) and np.array_equal(view, block[2:7])
+    mixed = rows[:5] + tuple(np.array(r) for r in rows[5:])          # the last rows in arrays of their own
+    assert not np.shares_memory(_rows(mixed, 2, 7), block) and np.array_equal(_rows(mixed, 2, 7), block[2:7])
+    tiled = rows * 2                                                  # a visit across the copies: not one block run
+    assert np.array_equal(_rows(tiled, 8, 13), np.concatenate([block[8:], block[:3]]))
+    assert _rows(rows, 4, 4).shape[0] == 0
+
+
+def test_guards_near_their_threshold_are_noted_at_the_first_tick_per_transition():
+    """_undecided against a per-decision brute force: default's run with beta1 set to its threshold B on one
+    tick deep in q1's long group of decisions (and on a tick of a later group), every tried transition."""
+    import dataclasses
+    import re
+
+    from automata.expressions import Call, Compare, Var
+    from verify.concrete import _undecided
+    from verify.margins import REACH, guard_margins
+    from verify.run import nominal_run
+
+    def thresholds(node):                       # the right sides of the comparisons abs(beta1) <op> number
+        if isinstance(node, Compare):
+            left = node.left
+            if isinstance(left, Call) and left.args == (Var("beta1"),):
+                yield node.right.value
+        for child in getattr(node, "items", ()):
+            yield from thresholds(child)
+
+    run = nominal_run(spec(), plan("default"))
+    decisions = list(run.decisions)
+    q1 = [i for i, d in enumerate(decisions) if any(tr.source == "q1" for tr in d[1])]
+    assert len(q1) > 200
+    tried = decisions[q1[0]][1]
+    threshold = next(value for tr in tried for value in thresholds(tr.guard.tree))
+    picks = (q1[150], q1[-3])
+    for k in picks:
+        t, tried, valuation = decisions[k]
+        decisions[k] = (t, tried, {**valuation, "beta1": float(threshold)})
+    tampered = dataclasses.replace(run, decisions=tuple(decisions))
+    first: dict[int, float] = {}
+    for t, tried, valuation in tampered.decisions:
+        for tr in tried:
+            if tr.guard is None or tr.guard.tree is None or tr.index in first:
+                continue
+            margin = guard_margins(tr.guard.tree, {n: np.array([valuation[n]]) for n in tr.guard.variables}, 1)
+            if margin[0] < REACH:
+                first[tr.index] = t
+    found = {int(re.search(r"of transition (\d+)", n).group(1)): float(re.search(r"at t = ([\d.]+) s", n).group(1))
+             for n in _undecided(tampered)}
+    assert found.keys() == first.keys() and len(found) >= 2
+    assert all(abs(found[i] - first[i]) < 5e-4 for i in first)
+    assert min(found.values()) == pytest.approx(decisions[picks[0]][0], abs=5e-4)

@@ -69,7 +69,6 @@ def test_a_branicky_break_below_the_diagnostic_tolerance_replays_real():
     are the verifier's Branicky counterexamples; the replay judges them by the same rule: real."""
     from hybrid.outcome import BRANICKY_TOLERANCE
     from hybrid.sim import simulator
-
     from verify.replay import FLOOR_RULE
 
     small = _small_box()
@@ -90,7 +89,6 @@ def test_a_rise_within_the_visit_s_floor_does_not_make_the_replay_real():
     """via_points: V_q1 rises by 1.8e-5 over its visit, more than the diagnostic's 1e-6 (the simulator
     flags it) and within the floor the certificate derives from the disturbance the visit met (SAFE)."""
     from hybrid.sim import simulator
-
     from verify.result import Counterexample
 
     plan = TRAJECTORIES / "via_points.yaml"
@@ -107,7 +105,6 @@ def test_a_rise_within_the_visit_s_floor_does_not_make_the_replay_real():
 def test_with_realism_off_the_simulation_is_the_nominal_run_the_rule_judges(name, plant):
     """What lets the replay judge the nominal run: the simulator's V and switches are the nominal loop's."""
     from hybrid.sim import simulator
-
     from verify.check import load_inputs
     from verify.run import nominal_run
 

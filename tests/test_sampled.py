@@ -151,3 +151,53 @@ def test_disturbance_floor_is_exact_for_a_constant_push_on_a_scalar_loop():
         value = float(x[-1, 0] ** 2 / (2.0 * gain))
         assert cert.disturbance_floor(x) == pytest.approx(value, rel=1e-8)
         assert cert.disturbance_floor(x) >= value
+
+
+@pytest.mark.parametrize("mode", ["q1", "q3", "q4"])
+def test_disturbance_floors_of_many_visits_are_the_floor_of_each(mode):
+    """disturbance_floors (all visits at once: one pass, faded sums per visit) against disturbance_floor of
+    each visit, on random visits of every length (none, one tick, two, long ones past a chunk), with
+    disturbances from none to large; a visit after a large one carries nothing of it.
+
+    The two may differ by the order of the summation (relative (n + 1) u each) and by the rounding of
+    ``d_k = x_{k+1} - Phi x_k`` where the BLAS rounds a row of a product of one row otherwise than of many
+    (at most ~16 u |P_d^(1/2)| (|x_{k+1}| + |Phi| |x_k|) per row, absolute: both are roundings of the same
+    exact d); beyond that the fast floor is never below the reference one."""
+    from verify import sampled
+
+    cert = analysis().sampled[mode]
+    rng = np.random.default_rng(7)
+    dim = cert.phi.shape[0]
+    u = np.finfo(float).eps / 2
+    lengths = [0, 1, 2, 2, 3, 5000, 1, 40, sampled._CHUNK + 7, 2, 300] + [int(n) for n in rng.integers(0, 900, 30)]
+    visits, scales = [], []
+    for length in lengths:
+        scale = 10.0 ** rng.uniform(-6, 1)
+        x = [rng.normal(size=dim) * 0.1]
+        for _ in range(max(0, length - 1)):
+            x.append(cert.phi @ x[-1] + rng.normal(size=dim) * scale * rng.uniform(0.0, 1.0))
+        visits.append(np.array(x[:length]).reshape(length, dim))
+        scales.append(scale)
+    tiny = [rng.normal(size=dim)]
+    for _ in range(60):
+        tiny.append(cert.phi @ tiny[-1] + rng.normal(size=dim) * 1e-13)
+    visits += [visits[5] * 1e6, np.zeros((50, dim)), np.array(tiny)]       # loud, at rest, d far below x
+    fast = cert.disturbance_floors(visits)
+    reference = np.array([cert.disturbance_floor(x) for x in visits])
+    assert fast.shape == (len(visits),) and np.all(np.isfinite(fast))
+    assert np.array_equal(fast == 0.0, reference == 0.0) and fast[-2] == 0.0
+
+    half = float(np.sqrt(np.linalg.eigvalsh(cert.discrete_lyapunov)[-1]))
+    norm_phi = float(np.linalg.norm(cert.phi, 2))
+    for x, f, r in zip(visits, fast, reference, strict=True):
+        if len(x) < 2:
+            continue
+        size = np.linalg.norm(x, axis=1)
+        fade = np.sqrt(cert.rho) ** np.arange(len(x) - 2, -1, -1.0)
+        rounding = float(fade @ (16.0 * u * half * (size[1:] + norm_phi * size[:-1])))
+        room = np.sqrt(cert.c_up * sampled._SAFETY) * rounding + 4.0 * len(x) * u * np.sqrt(r)
+        assert abs(np.sqrt(f) - np.sqrt(r)) <= room
+    judged = reference[:len(lengths)] > 0.0                # random disturbances >= 1e-6 of x: rounding is small
+    gap = (fast[:len(lengths)][judged] - reference[:len(lengths)][judged]) / reference[:len(lengths)][judged]
+    assert np.max(np.abs(gap)) < 1e-9
+    assert cert.disturbance_floors([]).shape == (0,)

@@ -274,22 +274,28 @@ def _undecided(run) -> tuple[str, ...]:
     first = 0
     # consecutive ticks mostly try the same transitions: read each group's valuations once for all of them
     for tried, decisions in groupby(run.decisions, key=itemgetter(1)):
-        group = list(decisions)
-        start, first = first, first + len(group)
+        rows = list(map(itemgetter(2), decisions))
+        start, first = first, first + len(rows)
         checked = [tr for tr in tried if tr.guard is not None and tr.guard.tree is not None]
         if not checked:
             continue
         names = {name for tr in checked for name in tr.guard.variables}
-        rows = list(map(itemgetter(2), group))
         columns = {name: np.fromiter(map(itemgetter(name), rows), dtype=float, count=len(rows)) for name in names}
         for tr in checked:
             entry = by_transition.setdefault(tr.index, (tr, [], [], []))
             entry[1].append(start)
-            entry[2].append(len(group))
+            entry[2].append(len(rows))
             entry[3].append(columns)
     notes = []
+    joined: dict[str, np.ndarray] = {}       # the columns of the last transition's groups, for the next one's
+    last: list[int] = []
     for index, (tr, starts, sizes, chunks) in sorted(by_transition.items()):
-        values = {name: np.concatenate([c[name] for c in chunks]) for name in tr.guard.variables}
+        if starts != last:
+            joined, last = {}, starts
+        for name in tr.guard.variables:
+            if name not in joined:
+                joined[name] = np.concatenate([c[name] for c in chunks])
+        values = {name: joined[name] for name in tr.guard.variables}
         margin = guard_margins(tr.guard.tree, values, sum(sizes))
         close = np.flatnonzero(margin < REACH)
         if len(close):

@@ -211,11 +211,14 @@ class SampledCertificate:
         vectorized passes over all of them.
 
         The weights ``rho^((n-1-k)/2)`` are the same powers as there (exponents counted from each
-        visit's last tick: nothing overflows, faded terms underflow to 0 alike); only the order of the
-        summation differs. Each sum of the ``n`` nonnegative terms is within a relative ``(n + 1) u``
-        of the exact one (``u`` the unit roundoff), so a floor lies within about ``4 (n + 1) u`` of
-        :meth:`disturbance_floor`'s and at least ``1 - 2 (n + 1) u`` times the exact value: inside the
-        ``_SAFETY`` margin both apply (``1e-9``) for visits under ``10^6`` ticks.
+        visit's last tick: nothing overflows, faded terms underflow to 0 alike) and the products the same
+        row by row, except where that method multiplies a single row (a visit of two ticks), which the
+        BLAS may round otherwise in the last bit of ``d`` (an absolute ``u |x|``, within the rounding
+        both carry). Else only the order of the summation differs: each sum of the ``n`` nonnegative
+        terms is within a relative ``(n + 1) u`` of the exact one (``u`` the unit roundoff), so a floor
+        lies within about ``4 (n + 1) u`` of :meth:`disturbance_floor`'s and is at least
+        ``1 - 2 (n + 1) u`` times the exact value: inside the ``_SAFETY`` margin both apply (``1e-9``)
+        for visits under ``10^6`` ticks.
         """
         out = np.zeros(len(visits))
         chunk: list[int] = []
