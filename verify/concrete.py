@@ -162,8 +162,8 @@ def worst_abstractions(analysis: Analysis, outcome: Outcome | None = None) -> di
     return out
 
 
-def _visit_bounds(cert, values: np.ndarray, rows: np.ndarray, closing, level: float) -> tuple[np.ndarray, np.ndarray]:
-    """``Lambda`` along one visit's values of ``V`` and the anchor tick of each.
+def _visit_bounds(cert, values: np.ndarray, rows: np.ndarray, closing, level: float) -> tuple[np.ndarray, list[int]]:
+    """``Lambda`` along one visit's values of ``V``, and the anchor ticks (the first is 0, the others departures).
 
     ``rows`` holds the errors ``x`` of the visit's ticks, ``closing`` the left mode's error at the switch
     tick that ends it (the last of ``values``; None for the open last visit). From each anchor the bound is
@@ -172,7 +172,7 @@ def _visit_bounds(cert, values: np.ndarray, rows: np.ndarray, closing, level: fl
     """
     floor = FLOOR * level
     n = len(values)
-    bounds, anchors = np.empty(n), np.empty(n, dtype=int)
+    bounds, anchors = np.empty(n), [0]
     anchor, start = 0, 0                       # the present anchor, and the first tick not yet bounded
     while start < n:
         # in windows from the anchor, each twice the last: a departure costs O(window), not O(visit), and
@@ -184,9 +184,10 @@ def _visit_bounds(cert, values: np.ndarray, rows: np.ndarray, closing, level: fl
             ahead[0] = max(ahead[0], float(values[anchor]) + floor)
         over = np.flatnonzero(values[start:stop] > ahead)
         end = start + int(over[0]) if len(over) else stop
-        bounds[start:end], anchors[start:end] = ahead[:end - start], anchor
+        bounds[start:end] = ahead[:end - start]
         if len(over):
             anchor = end
+            anchors.append(anchor)
         start = end
     return bounds, anchors
 
@@ -382,7 +383,8 @@ def allowed_rise(entry: float, floor: float) -> float:
     return floor + 2.0 * math.sqrt(entry * (1.0 + BRANICKY_RTOL) * floor)
 
 
-def branicky_breaks(analysis: Analysis, run, floors: list[float] | None = None) -> tuple[list[dict], list[dict]]:
+def branicky_breaks(analysis: Analysis, run, floors: list[float] | None = None,
+                    runs: list[dict] | None = None) -> tuple[list[dict], list[dict]]:
     """Branicky's condition on every visit of ``run``, up to each visit's certified floor where that floor is
     at most ``L`` (:func:`allowed_rise`; a larger floor excuses no rise).
 
@@ -391,7 +393,9 @@ def branicky_breaks(analysis: Analysis, run, floors: list[float] | None = None) 
     analysis : Analysis
     run : verify.run.NominalRun
     floors : list of float, optional
-        Each visit's floor (of :func:`hybrid.outcome.visits`), when already known; else computed.
+        Each visit's floor, when already known; else computed.
+    runs : list of dict, optional
+        The visits of ``run`` (:func:`hybrid.outcome.visits`), when already known.
 
     Returns
     -------
@@ -403,7 +407,8 @@ def branicky_breaks(analysis: Analysis, run, floors: list[float] | None = None) 
     from hybrid.outcome import branicky_violations, visits
 
     level = analysis.level
-    runs = visits(run.times, run.initial, run.switches)
+    if runs is None:
+        runs = visits(run.times, run.initial, run.switches)
     if floors is None:
         n = len(run.times)
         floors = _floors(analysis, runs, [_rows(run.errors, v["entry"], n if v["exit"] is None else v["exit"])
@@ -421,11 +426,11 @@ def branicky_breaks(analysis: Analysis, run, floors: list[float] | None = None) 
     return broken, [bad for bad in strict if bad["entry_time"] not in unexcused]
 
 
-def _branicky(analysis, run, floors: list[float]) -> tuple[list[Counterexample], tuple[str, ...]]:
+def _branicky(analysis, run, runs: list[dict], floors: list[float]) -> tuple[list[Counterexample], tuple[str, ...]]:
     """:func:`branicky_breaks` as counterexamples, and notes on the visits the floor excuses."""
     level = analysis.level
     diagnostic = settings_of(analysis.spec).simulation.branicky_tolerance
-    broken, excused = branicky_breaks(analysis, run, floors)
+    broken, excused = branicky_breaks(analysis, run, floors, runs)
     out = []
     for bad in broken:
         floor = bad["floor"]
@@ -475,8 +480,8 @@ def check_run(analysis: Analysis, run) -> Outcome:
         cert = analysis.sampled[mode]
         bounds, anchors = _visit_bounds(cert, values, rows[index], closing, level)
         along[a:end] = bounds[:end - a]
-        moved = np.flatnonzero(anchors[1:] != anchors[:-1]) + 1
-        departed[a + moved[moved < end - a]] = True
+        moved = anchors[1:]
+        departed[[a + k for k in moved if k < end - a]] = True
         above = np.flatnonzero(bounds > level)
         first = int(above[-1]) + 1 if len(above) else 0           # Lambda <= L from here to the visit's end
         settled = float(run.times[a]) + first * dt if first < len(values) else math.inf
@@ -495,8 +500,8 @@ def check_run(analysis: Analysis, run) -> Outcome:
             exits[b] = (mode, float(bounds[-1]), np.asarray(closing))
         if switch_out is not None and switch_out.event is not None and bounds[-1] > level:
             state = "entry" if b == a else "active"
-            needed = max(dt, _ticks_below(cert, _error(rows[index], closing, int(anchors[-1])), level) * dt
-                         - (len(values) - 1 - int(anchors[-1])) * dt)
+            needed = max(dt, _ticks_below(cert, _error(rows[index], closing, anchors[-1]), level) * dt
+                         - (len(values) - 1 - anchors[-1]) * dt)
             step = TraceStep(switch_out.time, mode, switch_out.target, switch_out.event, float(bounds[-1]), state)
             violations.append(Counterexample(switch_out.event, switch_out.time, mode, state, needed,
                                              act.event, act.time, switch_out.transition,
@@ -505,7 +510,7 @@ def check_run(analysis: Analysis, run) -> Outcome:
     limits, saturated, met = _limits(analysis.spec, run, visit_of, departed)
     violations.extend(limits)
     violations.extend(_vacuous(analysis, run))
-    broken, excused = _branicky(analysis, run, floors)
+    broken, excused = _branicky(analysis, run, runs, floors)
     violations.extend(broken)
     violations.sort(key=lambda v: v.time)
     return Outcome(tuple(trace), tuple(violations), tuple(activations), _undecided(run), tuple(saturated), along,
