@@ -93,19 +93,43 @@ def _rk4_values(rhs, t0: float, s0, dt: float, substeps: int) -> list[float]:
     """:func:`rk4_segment` on floats: ``rhs(t, s)`` takes and returns sequences of floats (the loop's tick).
 
     Each entry is evaluated as numpy would on arrays: ``s + (h/2) k1``, ...,
-    ``s + (h/6) (((k1 + 2 k2) + 2 k3) + k4)``.
+    ``s + (h/6) (((k1 + 2 k2) + 2 k3) + k4)``; a plant's state (10 floats) by the same
+    operations written out (:func:`_rk4_step10`).
     """
     h = dt / substeps
     half, sixth = 0.5 * h, h / 6.0
     s, t = s0, t0
     for _ in range(substeps):
-        k1 = rhs(t, s)
-        k2 = rhs(t + 0.5 * h, [a + half * b for a, b in zip(s, k1)])
-        k3 = rhs(t + 0.5 * h, [a + half * b for a, b in zip(s, k2)])
-        k4 = rhs(t + h, [a + h * b for a, b in zip(s, k3)])
-        s = [a + sixth * (b1 + 2.0 * b2 + 2.0 * b3 + b4) for a, b1, b2, b3, b4 in zip(s, k1, k2, k3, k4)]
+        if len(s) == 10:
+            s = _rk4_step10(rhs, t, s, h, half, sixth)
+        else:
+            k1 = rhs(t, s)
+            k2 = rhs(t + 0.5 * h, [a + half * b for a, b in zip(s, k1)])
+            k3 = rhs(t + 0.5 * h, [a + half * b for a, b in zip(s, k2)])
+            k4 = rhs(t + h, [a + h * b for a, b in zip(s, k3)])
+            s = [a + sixth * (b1 + 2.0 * b2 + 2.0 * b3 + b4) for a, b1, b2, b3, b4 in zip(s, k1, k2, k3, k4)]
         t += h
     return s
+
+
+def _rk4_step10(rhs, t: float, s, h: float, half: float, sixth: float) -> list[float]:
+    """One step of :func:`_rk4_values` on a state of 10 floats (no per-stage lists from zips)."""
+    x0, x1, x2, x3, x4, x5, x6, x7, x8, x9 = s
+    a0, a1, a2, a3, a4, a5, a6, a7, a8, a9 = rhs(t, s)
+    b0, b1, b2, b3, b4, b5, b6, b7, b8, b9 = rhs(t + 0.5 * h, [
+        x0 + half * a0, x1 + half * a1, x2 + half * a2, x3 + half * a3, x4 + half * a4, x5 + half * a5,
+        x6 + half * a6, x7 + half * a7, x8 + half * a8, x9 + half * a9])
+    c0, c1, c2, c3, c4, c5, c6, c7, c8, c9 = rhs(t + 0.5 * h, [
+        x0 + half * b0, x1 + half * b1, x2 + half * b2, x3 + half * b3, x4 + half * b4, x5 + half * b5,
+        x6 + half * b6, x7 + half * b7, x8 + half * b8, x9 + half * b9])
+    d0, d1, d2, d3, d4, d5, d6, d7, d8, d9 = rhs(t + h, [
+        x0 + h * c0, x1 + h * c1, x2 + h * c2, x3 + h * c3, x4 + h * c4, x5 + h * c5, x6 + h * c6, x7 + h * c7,
+        x8 + h * c8, x9 + h * c9])
+    return [x0 + sixth * (a0 + 2.0 * b0 + 2.0 * c0 + d0), x1 + sixth * (a1 + 2.0 * b1 + 2.0 * c1 + d1),
+            x2 + sixth * (a2 + 2.0 * b2 + 2.0 * c2 + d2), x3 + sixth * (a3 + 2.0 * b3 + 2.0 * c3 + d3),
+            x4 + sixth * (a4 + 2.0 * b4 + 2.0 * c4 + d4), x5 + sixth * (a5 + 2.0 * b5 + 2.0 * c5 + d5),
+            x6 + sixth * (a6 + 2.0 * b6 + 2.0 * c6 + d6), x7 + sixth * (a7 + 2.0 * b7 + 2.0 * c7 + d7),
+            x8 + sixth * (a8 + 2.0 * b8 + 2.0 * c8 + d8), x9 + sixth * (a9 + 2.0 * b9 + 2.0 * c9 + d9)]
 
 
 def exact_kinematic_segment(robot, s0: np.ndarray, act, dt: float) -> np.ndarray:

@@ -201,29 +201,26 @@ def _orthogonal(*rows):
     return row[1], -row[0], 0.0                                 # row × e_z
 
 
-def _pinv_rank2(g, u, l1, l2, l3, v):
-    """``Σ_{k=1,2} v_k v_kᵀ v / λ_k``: the pseudo-inverse of G with its smallest
-    eigenvalue dropped (the rank-2 pseudo-inverse of C1ᵀ C1) applied to ``v``.
+def _pinv_factors(g, u, l1, l2, l3):
+    """``(a00, a01, a02, a11, a12, a22, inv, rank2)``: the rank-2 pseudo-inverse of G (its
+    smallest eigenvalue dropped) applied to ``v`` is ``(A v) inv − u (u·v)/λ1`` when ``rank2``,
+    ``(A v) inv`` otherwise (:func:`_pinv_apply`).
 
-    Solves with ``H = G + (λ1 − λ3) u uᵀ`` (eigenvalues λ1, λ2, λ1) and removes the
-    ``u`` part, ``H⁻¹ v − u (u·v)/λ1``; rank ≤ 1 (λ2 ≈ 0): ``G v / λ1²``.
+    Rank 2: ``A`` the adjugate of ``H = G + (λ1 − λ3) u uᵀ`` (eigenvalues λ1, λ2, λ1),
+    ``inv = 1/det H``, so ``H⁻¹ v − u (u·v)/λ1`` is ``Σ_{k=1,2} v_k v_kᵀ v / λ_k``; rank ≤ 1
+    (λ2 ≈ 0): ``A = G``, ``inv = 1/λ1²``. Depends on the wheel angles only
+    (:func:`wheel_geometry` keeps it).
     """
     g00, g01, g02, g11, g12, g22 = g
     if l2 <= _EIGEN_TOL * l1:
-        s = 1.0 / (l1 * l1)
-        return ((g00 * v[0] + g01 * v[1] + g02 * v[2]) * s, (g01 * v[0] + g11 * v[1] + g12 * v[2]) * s,
-                (g02 * v[0] + g12 * v[1] + g22 * v[2]) * s)
+        return g00, g01, g02, g11, g12, g22, 1.0 / (l1 * l1), False
     k = l1 - l3
     u0, u1, u2 = u
     h00, h01, h02 = g00 + k * u0 * u0, g01 + k * u0 * u1, g02 + k * u0 * u2
     h11, h12, h22 = g11 + k * u1 * u1, g12 + k * u1 * u2, g22 + k * u2 * u2
     a00, a01, a02 = h11 * h22 - h12 * h12, h02 * h12 - h01 * h22, h01 * h12 - h02 * h11
     a11, a12, a22 = h00 * h22 - h02 * h02, h01 * h02 - h00 * h12, h00 * h11 - h01 * h01
-    inv = 1.0 / (h00 * a00 + h01 * a01 + h02 * a02)
-    along = (u0 * v[0] + u1 * v[1] + u2 * v[2]) / l1
-    return ((a00 * v[0] + a01 * v[1] + a02 * v[2]) * inv - u0 * along,
-            (a01 * v[0] + a11 * v[1] + a12 * v[2]) * inv - u1 * along,
-            (a02 * v[0] + a12 * v[1] + a22 * v[2]) * inv - u2 * along)
+    return a00, a01, a02, a11, a12, a22, 1.0 / (h00 * a00 + h01 * a01 + h02 * a02), True
 
 
 def _mass_times(robot, v):
@@ -238,30 +235,72 @@ def wheel_geometry(robot, beta):
     Returns
     -------
     tuple
-        ``(rows, gram, (u, l1, l2, l3), m_u)``: per wheel ``(cos β_i, sin β_i,
+        ``(rows, gram, (u, l1, l2, l3), m_u, b, uᵀDu, stage)``: per wheel ``(cos β_i, sin β_i,
         l_i cos(β_i − γ_i), l_i sin(β_i − γ_i))``; :func:`_gram` of the sliding rows
         ``C1_i = (−sin β_i, cos β_i, l_i cos(β_i − γ_i))`` (inlined here, tested equal);
-        :func:`_gram_eigen` of it (``u`` the unit null direction); ``M u``. A plant whose
-        steering rates are held over a Runge–Kutta step meets the same angles at its two
-        middle stages (at all four when the wheels do not turn) and reuses it.
+        :func:`_gram_eigen` of it (``u`` the unit null direction); ``M u``; ``b = Eᵀu`` and
+        ``uᵀDu`` as :func:`constrained_terms` returns them; ``stage`` the flat tuple of floats
+        its per-call part reads. A plant whose steering rates are held over a Runge–Kutta
+        step meets the same angles at its two middle stages (at all four when the wheels do
+        not turn) and reuses it.
     """
-    rows = []
     cos, sin = math.cos, math.sin
-    g00 = g01 = g02 = g11 = g12 = g22 = 0.0
-    for b, x, y in zip(kin.as_floats(beta), robot.xs, robot.ys):
-        c, s = cos(b), sin(b)
-        k = x * c + y * s
-        rows.append((c, s, k, x * s - y * c))
-        a = -s
-        g00 += a * a
-        g01 += a * c
-        g02 += a * k
-        g11 += c * c
-        g12 += c * k
-        g22 += k * k
-    gram = g00, g01, g02, g11, g12, g22
-    eigen = _gram_eigen(gram)
-    return rows, gram, eigen, _mass_times(robot, eigen[0])
+    b0, b1, b2, b3 = kin.as_floats(beta)
+    (x0, x1, x2, x3), (y0, y1, y2, y3) = robot.xs, robot.ys
+    c0, s0, c1, s1, c2, s2, c3, s3 = cos(b0), sin(b0), cos(b1), sin(b1), cos(b2), sin(b2), cos(b3), sin(b3)
+    k0, k1, k2, k3 = x0 * c0 + y0 * s0, x1 * c1 + y1 * s1, x2 * c2 + y2 * s2, x3 * c3 + y3 * s3
+    h0, h1, h2, h3 = x0 * s0 - y0 * c0, x1 * s1 - y1 * c1, x2 * s2 - y2 * c2, x3 * s3 - y3 * c3
+    gram = (s0 * s0 + s1 * s1 + s2 * s2 + s3 * s3, 0.0 - s0 * c0 - s1 * c1 - s2 * c2 - s3 * c3,
+            0.0 - s0 * k0 - s1 * k1 - s2 * k2 - s3 * k3, c0 * c0 + c1 * c1 + c2 * c2 + c3 * c3,
+            0.0 + c0 * k0 + c1 * k1 + c2 * k2 + c3 * k3, k0 * k0 + k1 * k1 + k2 * k2 + k3 * k3)
+    eigen = u, l1, l2, l3 = _gram_eigen(gram)
+    m_u = m0, m1, m2 = _mass_times(robot, u)
+    u0, u1, u2 = u
+    inv_r, iw = 1.0 / robot.wheel_radius, robot.wheel_inertia
+    b = (c0 * u0 + s0 * u1 + h0 * u2) * inv_r, (c1 * u0 + s1 * u1 + h1 * u2) * inv_r, \
+        (c2 * u0 + s2 * u1 + h2 * u2) * inv_r, (c3 * u0 + s3 * u1 + h3 * u2) * inv_r
+    e0, e1, e2, e3 = iw * b[0], iw * b[1], iw * b[2], iw * b[3]
+    duu = m0 * u0 + m1 * u1 + m2 * u2 + e0 * b[0] + e1 * b[1] + e2 * b[2] + e3 * b[3]
+    m, sx, sy, _ = robot.inertia_terms
+    stage = (c0, s0, k0, h0, c1, s1, k1, h1, c2, s2, k2, h2, c3, s3, k3, h3, u0, u1, u2, m0, m1, m2, e0, e1, e2, e3,
+             inv_r, *_pinv_factors(gram, u, l1, l2, l3), l1, m, sx, sy)
+    rows = [(c0, s0, k0, h0), (c1, s1, k1, h1), (c2, s2, k2, h2), (c3, s3, k3, h3)]
+    return rows, gram, eigen, m_u, b, duu, stage
+
+
+def _terms(geometry, rates, w, baumgarte):
+    """:func:`constrained_terms` from the :func:`wheel_geometry` of the angles, the steering rates
+    and the twist (sequences of floats)."""
+    (c0, s0, k0, h0, c1, s1, k1, h1, c2, s2, k2, h2, c3, s3, k3, h3, u0, u1, u2, m0, m1, m2, e0, e1, e2, e3,
+     inv_r, a00, a01, a02, a11, a12, a22, inv, rank2, l1, m, sx, sy) = geometry[6]
+    vx, vy, om = w
+    r0, r1, r2, r3 = rates
+    # C1ᵀ (β̇ ⊙ J1 w − k C1 w), the slides C1_i w
+    d0 = -s0 * vx + c0 * vy + k0 * om
+    f0 = r0 * (c0 * vx + s0 * vy + h0 * om) - baumgarte * d0
+    d1 = -s1 * vx + c1 * vy + k1 * om
+    f1 = r1 * (c1 * vx + s1 * vy + h1 * om) - baumgarte * d1
+    d2 = -s2 * vx + c2 * vy + k2 * om
+    f2 = r2 * (c2 * vx + s2 * vy + h2 * om) - baumgarte * d2
+    d3 = -s3 * vx + c3 * vy + k3 * om
+    f3 = r3 * (c3 * vx + s3 * vy + h3 * om) - baumgarte * d3
+    g0 = 0.0 - s0 * f0 - s1 * f1 - s2 * f2 - s3 * f3
+    g1 = 0.0 + c0 * f0 + c1 * f1 + c2 * f2 + c3 * f3
+    g2 = 0.0 + k0 * f0 + k1 * f1 + k2 * f2 + k3 * f3
+    p0 = (a00 * g0 + a01 * g1 + a02 * g2) * inv                # ẇ⊥ (_pinv_factors)
+    p1 = (a01 * g0 + a11 * g1 + a12 * g2) * inv
+    p2 = (a02 * g0 + a12 * g1 + a22 * g2) * inv
+    if rank2:
+        along = (u0 * g0 + u1 * g1 + u2 * g2) / l1
+        p0, p1, p2 = p0 - u0 * along, p1 - u1 * along, p2 - u2 * along
+    # uᵀEJ_φ(Eᵀẇ⊥ + Ėᵀw): (Ėᵀ w)_i r = β̇_i C1_i w, as dJ1_i/dβ_i = C1_i
+    coupled = (m0 * p0 + m1 * p1 + m2 * p2 + e0 * ((c0 * p0 + s0 * p1 + h0 * p2) + r0 * d0) * inv_r
+               + e1 * ((c1 * p0 + s1 * p1 + h1 * p2) + r1 * d1) * inv_r
+               + e2 * ((c2 * p0 + s2 * p1 + h2 * p2) + r2 * d2) * inv_r
+               + e3 * ((c3 * p0 + s3 * p1 + h3 * p2) + r3 * d3) * inv_r)
+    q0, q1 = m * vx - sy * om, m * vy + sx * om                 # M w (its first two entries)
+    rigid = u0 * om * q1 - u1 * om * q0 + u2 * (vy * q0 - vx * q1)          # u · ad*_w(M w)
+    return geometry[2][0], geometry[5], geometry[4], (p0, p1, p2), coupled - rigid
 
 
 def constrained_terms(robot, beta, beta_rates, w, *, baumgarte: float = BAUMGARTE, geometry=None):
@@ -272,29 +311,8 @@ def constrained_terms(robot, beta, beta_rates, w, *, baumgarte: float = BAUMGART
     i.e. ``d/dt (C1 w) = −k C1 w``. ``geometry`` is :func:`wheel_geometry` of ``beta``
     when the caller has it.
     """
-    vx, vy, om = kin.as_floats(w)
-    rows, gram, (u, l1, l2, l3), (m0, m1, m2) = wheel_geometry(robot, beta) if geometry is None else geometry
-    g0 = g1 = g2 = 0.0                                          # C1ᵀ (β̇ ⊙ J1 w − k C1 w)
-    drifts = []
-    for (c, s, k, h), rate in zip(rows, kin.as_floats(beta_rates)):
-        slide = -s * vx + c * vy + k * om                       # C1_i w
-        rhs = rate * (c * vx + s * vy + h * om) - baumgarte * slide
-        g0, g1, g2 = g0 - s * rhs, g1 + c * rhs, g2 + k * rhs
-        drifts.append(rate * slide)                             # (Ėᵀ w)_i r, as dJ1_i/dβ_i = C1_i
-    p0, p1, p2 = _pinv_rank2(gram, u, l1, l2, l3, (g0, g1, g2))
-    u0, u1, u2 = u
-    inv_r, iw = 1.0 / robot.wheel_radius, robot.wheel_inertia
-    duu = m0 * u0 + m1 * u1 + m2 * u2
-    coupled = m0 * p0 + m1 * p1 + m2 * p2
-    b = []
-    for (j0, j1, _, j2), drift in zip(rows, drifts):
-        bi = (j0 * u0 + j1 * u1 + j2 * u2) * inv_r
-        duu += iw * bi * bi
-        coupled += iw * bi * ((j0 * p0 + j1 * p1 + j2 * p2) + drift) * inv_r   # uᵀEJ_φ(Eᵀẇ⊥ + Ėᵀw)
-        b.append(bi)
-    q0, q1, q2 = _mass_times(robot, (vx, vy, om))
-    rigid = u0 * om * q1 - u1 * om * q0 + u2 * (vy * q0 - vx * q1)          # u · ad*_w(M w)
-    return u, duu, tuple(b), (p0, p1, p2), coupled - rigid
+    return _terms(wheel_geometry(robot, beta) if geometry is None else geometry, kin.as_floats(beta_rates),
+                  kin.as_floats(w), baumgarte)
 
 
 def acceleration(robot, beta, beta_rates, w, torques, *, baumgarte: float = BAUMGARTE) -> np.ndarray:
@@ -306,11 +324,12 @@ def acceleration_values(robot, beta, beta_rates, w, torques, *, baumgarte: float
                         geometry=None) -> tuple[float, float, float]:
     """:func:`acceleration` as a tuple of floats (the plant's right-hand side); ``geometry`` as in
     :func:`constrained_terms`."""
-    u, duu, b, w_perp, bias = constrained_terms(robot, beta, beta_rates, w, baumgarte=baumgarte,
-                                                geometry=geometry)
-    tau = kin.as_floats(torques)
-    a = (b[0] * tau[0] + b[1] * tau[1] + b[2] * tau[2] + b[3] * tau[3] - bias) / duu
-    return (w_perp[0] + u[0] * a, w_perp[1] + u[1] * a, w_perp[2] + u[2] * a)
+    u, duu, (b0, b1, b2, b3), (p0, p1, p2), bias = _terms(
+        wheel_geometry(robot, beta) if geometry is None else geometry, kin.as_floats(beta_rates), kin.as_floats(w),
+        baumgarte)
+    t0, t1, t2, t3 = kin.as_floats(torques)
+    a = (b0 * t0 + b1 * t1 + b2 * t2 + b3 * t3 - bias) / duu
+    return p0 + u[0] * a, p1 + u[1] * a, p2 + u[2] * a
 
 
 def distribute(b, force: float) -> np.ndarray:
