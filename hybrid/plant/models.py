@@ -146,6 +146,8 @@ class _Plant(abc.ABC):
         self.slip = SlipProcess(self.realism.slip, self.realism.slip_interval, self.realism.seed)
         self._rng = np.random.default_rng(self.realism.seed)
         self._reach = max(math.hypot(x, y) for x, y in zip(robot.xs, robot.ys))
+        limit = robot.limits.wheel_speed
+        self._speed_limit = limit if math.isfinite(limit) else None     # :meth:`_over_speed`'s, None if none
         self.servo = SteeringServo(self.realism.steering_lag, robot.limits.steering_rate)
         self._held: tuple = (None, None)   # (actuation, its steering rates) for the ideal servo
 
@@ -246,8 +248,8 @@ class _Plant(abc.ABC):
 
     def _over_speed(self, twist: list[float]) -> list[bool] | None:
         """Per wheel: True where the rolling speed is at or above the limit; None if none is."""
-        limit = self.robot.limits.wheel_speed
-        if not math.isfinite(limit):
+        limit = self._speed_limit
+        if limit is None:
             return None
         vx, vy, om = twist
         if (math.hypot(vx, vy) + abs(om) * self._reach) * (1.0 + 1e-12) < limit:
@@ -345,8 +347,7 @@ class TorquePlant(_Plant):
         geometry = self._geometry
         if geometry[0] != beta or 0.0 in beta:      # == does not tell -0.0 from 0.0: recompute at a zero
             geometry = self._geometry = (beta, dynamics.wheel_geometry(self.true_robot, beta))
-        return dynamics.acceleration_values(self.true_robot, beta, rates, twist,
-                                            self._torques(beta, twist, rates, act), geometry=geometry[1])
+        return dynamics.reduced_acceleration(geometry[1], rates, twist, self._torques(beta, twist, rates, act))
 
     def kinetic_energy(self, s: np.ndarray) -> float:
         """Kinetic energy (J) of the plant's robot at state ``s`` (steering frozen)."""

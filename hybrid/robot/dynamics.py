@@ -37,7 +37,7 @@ from hybrid.robot import kinematics as kin
 
 __all__ = ["mass_matrix", "steering_inertia", "spin_inertia", "coupling", "E_matrix", "D_matrix",
            "h1", "phi1", "ad_star", "inertial_force", "null_direction", "wheel_geometry", "constrained_terms",
-           "acceleration", "acceleration_values",
+           "acceleration", "acceleration_values", "reduced_acceleration",
            "drive_torques", "computed_torque", "kinetic_energy", "distribute", "BAUMGARTE"]
 
 #: Rate (1/s) at which a violation of the sliding constraints is driven back to zero.
@@ -166,7 +166,9 @@ def _gram_eigen(g):
     if p <= _EIGEN_TOL * abs(q):
         return (0.0, 0.0, 1.0), q, q, q                         # G = q I: every direction
     det = a * (b * c - g12 * g12) - g01 * (g01 * c - g12 * g02) + g02 * (g01 * g12 - b * g02)
-    phi = math.acos(min(1.0, max(-1.0, det / (2.0 * p * p * p)))) / 3.0
+    cosine = det / (2.0 * p * p * p)
+    cosine = cosine if cosine > -1.0 else -1.0                  # min(1, max(-1, ·)), NaN to −1 as they do
+    phi = math.acos(cosine if cosine < 1.0 else 1.0) / 3.0
     l1 = q + 2.0 * p * math.cos(phi)
     l3 = q + 2.0 * p * math.cos(phi + _THIRD_TURN)
     adj, f = _shifted_adjugate(g, l3)
@@ -262,7 +264,8 @@ def wheel_geometry(robot, beta):
     e0, e1, e2, e3 = iw * b[0], iw * b[1], iw * b[2], iw * b[3]
     duu = m0 * u0 + m1 * u1 + m2 * u2 + e0 * b[0] + e1 * b[1] + e2 * b[2] + e3 * b[3]
     m, sx, sy, _ = robot.inertia_terms
-    stage = (c0, s0, k0, h0, c1, s1, k1, h1, c2, s2, k2, h2, c3, s3, k3, h3, u0, u1, u2, m0, m1, m2, e0, e1, e2, e3,
+    stage = (c0, s0, -s0, k0, h0, c1, s1, -s1, k1, h1, c2, s2, -s2, k2, h2, c3, s3, -s3, k3, h3, u0, u1, u2,
+             m0, m1, m2, e0, e1, e2, e3,
              inv_r, *_pinv_factors(gram, u, l1, l2, l3), l1, m, sx, sy)
     rows = [(c0, s0, k0, h0), (c1, s1, k1, h1), (c2, s2, k2, h2), (c3, s3, k3, h3)]
     return rows, gram, eigen, m_u, b, duu, stage
@@ -271,18 +274,18 @@ def wheel_geometry(robot, beta):
 def _terms(geometry, rates, w, baumgarte):
     """:func:`constrained_terms` from the :func:`wheel_geometry` of the angles, the steering rates
     and the twist (sequences of floats)."""
-    (c0, s0, k0, h0, c1, s1, k1, h1, c2, s2, k2, h2, c3, s3, k3, h3, u0, u1, u2, m0, m1, m2, e0, e1, e2, e3,
-     inv_r, a00, a01, a02, a11, a12, a22, inv, rank2, l1, m, sx, sy) = geometry[6]
+    (c0, s0, n0, k0, h0, c1, s1, n1, k1, h1, c2, s2, n2, k2, h2, c3, s3, n3, k3, h3, u0, u1, u2, m0, m1, m2,
+     e0, e1, e2, e3, inv_r, a00, a01, a02, a11, a12, a22, inv, rank2, l1, m, sx, sy) = geometry[6]
     vx, vy, om = w
     r0, r1, r2, r3 = rates
-    # C1ᵀ (β̇ ⊙ J1 w − k C1 w), the slides C1_i w
-    d0 = -s0 * vx + c0 * vy + k0 * om
+    # C1ᵀ (β̇ ⊙ J1 w − k C1 w); d_i = C1_i w the slides (n_i = −sin β_i)
+    d0 = n0 * vx + c0 * vy + k0 * om
     f0 = r0 * (c0 * vx + s0 * vy + h0 * om) - baumgarte * d0
-    d1 = -s1 * vx + c1 * vy + k1 * om
+    d1 = n1 * vx + c1 * vy + k1 * om
     f1 = r1 * (c1 * vx + s1 * vy + h1 * om) - baumgarte * d1
-    d2 = -s2 * vx + c2 * vy + k2 * om
+    d2 = n2 * vx + c2 * vy + k2 * om
     f2 = r2 * (c2 * vx + s2 * vy + h2 * om) - baumgarte * d2
-    d3 = -s3 * vx + c3 * vy + k3 * om
+    d3 = n3 * vx + c3 * vy + k3 * om
     f3 = r3 * (c3 * vx + s3 * vy + h3 * om) - baumgarte * d3
     g0 = 0.0 - s0 * f0 - s1 * f1 - s2 * f2 - s3 * f3
     g1 = 0.0 + c0 * f0 + c1 * f1 + c2 * f2 + c3 * f3
@@ -322,12 +325,30 @@ def acceleration(robot, beta, beta_rates, w, torques, *, baumgarte: float = BAUM
 
 def acceleration_values(robot, beta, beta_rates, w, torques, *, baumgarte: float = BAUMGARTE,
                         geometry=None) -> tuple[float, float, float]:
-    """:func:`acceleration` as a tuple of floats (the plant's right-hand side); ``geometry`` as in
-    :func:`constrained_terms`."""
-    u, duu, (b0, b1, b2, b3), (p0, p1, p2), bias = _terms(
-        wheel_geometry(robot, beta) if geometry is None else geometry, kin.as_floats(beta_rates), kin.as_floats(w),
-        baumgarte)
-    t0, t1, t2, t3 = kin.as_floats(torques)
+    """:func:`acceleration` as a tuple of floats; ``geometry`` as in :func:`constrained_terms`."""
+    return reduced_acceleration(wheel_geometry(robot, beta) if geometry is None else geometry,
+                                kin.as_floats(beta_rates), kin.as_floats(w), kin.as_floats(torques), baumgarte)
+
+
+def reduced_acceleration(geometry, beta_rates, w, torques, baumgarte: float = BAUMGARTE) -> tuple[float, float, float]:
+    """:func:`acceleration_values` from the :func:`wheel_geometry` of the angles (the plant's right-hand side).
+
+    Parameters
+    ----------
+    geometry : tuple
+        :func:`wheel_geometry` of the robot at the wheel angles.
+    beta_rates, w, torques : sequence of float
+        Steering rates (4), body twist (3), drive torques (4), plain floats.
+    baumgarte : float
+        As in :func:`constrained_terms`.
+
+    Returns
+    -------
+    tuple of 3 floats
+        The body twist rate ẇ.
+    """
+    u, duu, (b0, b1, b2, b3), (p0, p1, p2), bias = _terms(geometry, beta_rates, w, baumgarte)
+    t0, t1, t2, t3 = torques
     a = (b0 * t0 + b1 * t1 + b2 * t2 + b3 * t3 - bias) / duu
     return p0 + u[0] * a, p1 + u[1] * a, p2 + u[2] * a
 
@@ -336,7 +357,7 @@ def distribute(b, force: float) -> np.ndarray:
     """Sign-balanced torques: ``τ_i = sign(b_i) F / Σ|b_j|`` so that ``b·τ = F`` with the
     smallest largest |τ_i|; zeros when ``b`` vanishes."""
     b = kin.as_floats(b)
-    total = sum(abs(v) for v in b)
+    total = sum(map(abs, b))
     if total < 1e-12:
         return np.zeros(len(b))
     f = force / total
@@ -363,19 +384,22 @@ def computed_torque(robot, beta, eta: float, zeta: Sequence[float], nu: float,
     sig, (n0, n1, n2) = kin.sigma_terms(angles[i], angles[j], (robot.xs[i], robot.ys[i]),
                                         (robot.xs[j], robot.ys[j]))
     z0, z1 = kin.as_floats(zeta)
-    nz = (n0[0] * z0 + n0[1] * z1, n1[0] * z0 + n1[1] * z1, n2[0] * z0 + n2[1] * z1)     # N ζ
+    w0, w1, w2 = n0[0] * z0 + n0[1] * z1, n1[0] * z0 + n1[1] * z1, n2[0] * z0 + n2[1] * z1     # N ζ
     inv_r, iw = 1.0 / robot.wheel_radius, robot.wheel_inertia
-    ms = _mass_times(robot, sig)
-    h = ms[0] * sig[0] + ms[1] * sig[1] + ms[2] * sig[2]                 # Σᵀ D Σ
-    phi = ms[0] * nz[0] + ms[1] * nz[1] + ms[2] * nz[2]                  # Σᵀ D N ζ
-    a = []
-    for b, x, y in zip(angles, robot.xs, robot.ys):
-        c, s = math.cos(b), math.sin(b)
-        j0, j1, j2 = c, s, x * s - y * c                                 # J1_i
-        ai = (j0 * sig[0] + j1 * sig[1] + j2 * sig[2]) * inv_r
-        h += iw * ai * ai
-        phi += iw * ai * (j0 * nz[0] + j1 * nz[1] + j2 * nz[2]) * inv_r
-        a.append(ai)
+    g0, g1, g2 = sig
+    m0, m1, m2 = _mass_times(robot, sig)
+    b0, b1, b2, b3 = angles
+    (x0, x1, x2, x3), (y0, y1, y2, y3) = robot.xs, robot.ys
+    cos, sin = math.cos, math.sin
+    c0, s0, c1, s1, c2, s2, c3, s3 = cos(b0), sin(b0), cos(b1), sin(b1), cos(b2), sin(b2), cos(b3), sin(b3)
+    j0, j1, j2, j3 = x0 * s0 - y0 * c0, x1 * s1 - y1 * c1, x2 * s2 - y2 * c2, x3 * s3 - y3 * c3   # J1_i = (c, s, j)
+    a = ((c0 * g0 + s0 * g1 + j0 * g2) * inv_r, (c1 * g0 + s1 * g1 + j1 * g2) * inv_r,
+         (c2 * g0 + s2 * g1 + j2 * g2) * inv_r, (c3 * g0 + s3 * g1 + j3 * g2) * inv_r)
+    e0, e1, e2, e3 = iw * a[0], iw * a[1], iw * a[2], iw * a[3]
+    h = m0 * g0 + m1 * g1 + m2 * g2 + e0 * a[0] + e1 * a[1] + e2 * a[2] + e3 * a[3]         # Σᵀ D Σ
+    phi = (m0 * w0 + m1 * w1 + m2 * w2 + e0 * (c0 * w0 + s0 * w1 + j0 * w2) * inv_r             # Σᵀ D N ζ
+           + e1 * (c1 * w0 + s1 * w1 + j1 * w2) * inv_r + e2 * (c2 * w0 + s2 * w1 + j2 * w2) * inv_r
+           + e3 * (c3 * w0 + s3 * w1 + j3 * w2) * inv_r)
     return distribute(a, h * float(nu) + phi * float(eta))
 
 
