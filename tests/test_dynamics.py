@@ -424,3 +424,53 @@ def test_torque_plant_reuses_geometry_and_held_commands_bit_for_bit():
     values = states[0].tolist()
     assert _bits(plant.derivative_values(0.0, values, other)) == _bits(
         TorquePlant(ROBOT).derivative_values(0.0, values, other))
+
+
+def _apply_pinv(factors, u, l1, v):
+    """:func:`dyn._pinv_factors` applied as its docstring says."""
+    a00, a01, a02, a11, a12, a22, inv, rank2 = factors
+    a = np.array([[a00, a01, a02], [a01, a11, a12], [a02, a12, a22]])
+    out = (a @ v) * inv
+    return out - np.array(u) * (np.dot(u, v) / l1) if rank2 else out
+
+
+@pytest.mark.parametrize("singular", [(2.0, 1.0, 0.0), (3.0, 1.0, 0.5), (2.0, 2.0, 1e-7), (1.0, 0.3, 0.1),
+                                      "rank 1"])
+def test_pinv_factors_are_the_rank2_pseudo_inverse(singular):
+    """``(A v) inv − u (u·v)/λ1`` is Σ_{k=1,2} v_k v_kᵀ v / λ_k of G = rowsᵀ rows (numpy's eigh);
+    rank 1 (λ2 found zero) the pseudo-inverse of G (numpy's pinv)."""
+    rng = np.random.default_rng(3)
+    left, _ = np.linalg.qr(rng.standard_normal((4, 3)))
+    right, _ = np.linalg.qr(rng.standard_normal((3, 3)))
+    rows = np.array([[1.0, 0.0, 0.0], [2.0, 0.0, 0.0]]) if singular == "rank 1" else left @ np.diag(singular) @ right.T
+    g = dyn._gram(rows.tolist())
+    u, l1, l2, l3 = dyn._gram_eigen(g)
+    lam, vec = np.linalg.eigh(rows.T @ rows)
+    assert dyn._pinv_factors(g, u, l1, l2, l3)[-1] is (singular != "rank 1")
+    if singular != "rank 1":
+        expected = sum(np.outer(vec[:, k], vec[:, k]) / lam[k] for k in (1, 2))
+    else:
+        expected = np.linalg.pinv(rows.T @ rows, rcond=1e-9)
+    for v in rng.standard_normal((5, 3)):
+        got = _apply_pinv(dyn._pinv_factors(g, u, l1, l2, l3), u, l1, v)
+        np.testing.assert_allclose(got, expected @ v, rtol=1e-9, atol=1e-9 * np.linalg.norm(expected @ v))
+
+
+@settings(max_examples=60, deadline=None)
+@given(st.lists(st.floats(-4, 4), min_size=4, max_size=4), st.lists(st.floats(-2, 2), min_size=4, max_size=4),
+       st.lists(st.floats(-2, 2), min_size=3, max_size=3), st.lists(st.floats(-50, 50), min_size=4, max_size=4),
+       st.sampled_from([ROBOT, SKEW]))
+def test_reduced_acceleration_is_the_acceleration(angles, rates, w, tau, robot):
+    """From the wheel geometry: ``acceleration_values`` bit for bit, ``b``, ``uᵀDu`` of the geometry as
+    numpy computes ``Eᵀu`` and ``uᵀ D u``, and the SVD method's twist rate."""
+    geometry = dyn.wheel_geometry(robot, angles)
+    got = dyn.reduced_acceleration(geometry, rates, w, tau)
+    assert _bits(got) == _bits(dyn.acceleration_values(robot, np.array(angles), np.array(rates), np.array(w),
+                                                       np.array(tau)))
+    u = np.array(geometry[2][0])
+    e = dyn.E_matrix(robot, angles)
+    np.testing.assert_allclose(geometry[4], e.T @ u, rtol=1e-12, atol=1e-12)
+    assert geometry[5] == pytest.approx(u @ dyn.D_matrix(robot, angles, e) @ u, rel=1e-12)
+    ref_u, ref_duu, ref_b, ref_perp, ref_bias = _svd_terms(robot, np.array(angles), np.array(rates), np.array(w))
+    expected = ref_perp + ref_u * ((ref_b @ np.array(tau) - ref_bias) / ref_duu)
+    np.testing.assert_allclose(got, expected, atol=1e-9 * max(1.0, np.max(np.abs(expected))))

@@ -375,3 +375,29 @@ def test_the_float_plant_methods_are_the_array_methods(plant_type):
     assert plant.end_hold_values(0.02, s.tolist()) == plant.end_hold(0.02, s).tolist()
     first = plant.measure(s, np.random.default_rng(5))
     assert plant.measure_values(s.tolist(), np.random.default_rng(5)) == first.tolist()
+
+
+def test_the_float_rk4_of_a_plant_state_is_numpy_rk4_bit_for_bit():
+    """A state of 10 floats (the plant's, written out in ``_rk4_step10``) gives the bits of the
+    classical RK4 on arrays, for a nonlinear, time-dependent right-hand side."""
+    from hybrid.loop import _rk4_values
+
+    a = np.random.default_rng(11).standard_normal((10, 10)) * 0.5
+
+    def rhs(t, s):
+        return a @ np.sin(s) + math.cos(3.0 * t)
+
+    def numpy_rk4(s, h, n):
+        t = 0.1
+        for _ in range(n):
+            k1 = rhs(t, s)
+            k2 = rhs(t + 0.5 * h, s + (0.5 * h) * k1)
+            k3 = rhs(t + 0.5 * h, s + (0.5 * h) * k2)
+            k4 = rhs(t + h, s + h * k3)
+            s = s + (h / 6.0) * (k1 + 2.0 * k2 + 2.0 * k3 + k4)
+            t += h
+        return s
+
+    s0 = np.linspace(-1.0, 1.3, 10)
+    floats = _rk4_values(lambda t, s: rhs(t, np.array(s)).tolist(), 0.1, s0.tolist(), 0.3, 3)
+    assert floats == numpy_rk4(s0, 0.3 / 3, 3).tolist()
