@@ -70,7 +70,7 @@ def _translate(module: Extension, build_temp: str) -> bool:
     module.sources = out.sources
     module.optional = True                                      # no C compiler: that module stays Python
     if os.name == "posix":
-        module.extra_compile_args = ["-O2", "-ffp-contract=off"]
+        module.extra_compile_args = ["-ffp-contract=off"]          # Python's own -O level stays
     return True
 
 
