@@ -87,16 +87,21 @@ else:
 rate{i}, angle{i} = rate, angle
 """
 #: :meth:`Actuator.apply` before the wheels: the twist rate (``ax, ay, aw``) after the wheel-speed limit
-#: and the twist at the end of the hold.
+#: and the twist at the end of the hold (then :data:`_SPEED_CODE`).
 _TWIST_CODE = """\
 vectors = out.__dict__                                  # the output's floats (ControlOutput, hybrid.records)
+follow = out.follow_twist
+wanted = limited = None
 ax, ay, aw = as_floats(vectors[TWIST_RATE])
 vx, vy, w = values[7], values[8], values[9]
 saturation = []
 sq = vx * vx + vy * vy + w * w
 along = ax * vx + ay * vy + aw * w
 nx, ny, nw = vx + DT * ax, vy + DT * ay, w + DT * aw      # the twist at the end of the hold
-if sq > 0.0 and along > 0.0 and TOP_SPEED < INF:
+"""
+#: The wheel-speed limit of :data:`_TWIST_CODE` (left out when the limit is infinite).
+_SPEED_CODE = """\
+if sq > 0.0 and along > 0.0:
     # |u_i| <= |v| + |omega| |p_i|: only a robot near the limit needs the wheels' speeds
     if (hypot(nx, ny) + abs(nw) * REACH) * (1.0 + 1e-12) > TOP_SPEED:
         demanded = [hypot(nx - nw * y, ny + nw * x) for x, y in POSITIONS]
@@ -105,16 +110,15 @@ if sq > 0.0 and along > 0.0 and TOP_SPEED < INF:
             nx, ny, nw = vx + DT * ax, vy + DT * ay, w + DT * aw
             saturation += [Saturation("wheel_speed", i, v, TOP_SPEED) for i, v in enumerate(demanded)
                            if beyond(v, TOP_SPEED)]
-follow = out.follow_twist
-wanted = limited = None
 """
-#: :meth:`Actuator.apply` after the wheels (``{rates}``, ``{angles}``: the lists of their names).
+#: :meth:`Actuator.apply` after the wheels (``{rates}``, ``{commands}``: the lists of their names; ``{torques}``,
+#: ``{angles}``: the torques and the angles sent, for a torque plant and a lagged servo or not).
 _COMMAND_CODE = """\
-rates, command = [{rates}], [{angles}]
+rates, command = [{rates}], [{commands}]
 if limited:
     saturation += steering_saturation(limited)
-torques = drive_torques(values, out, rates, (ax, ay, aw), saturation) if TORQUES else None
-angles = command if LEAD is None else SERVO.lead(values[3:7], command, LEAD)
+torques = {torques}
+angles = {angles}
 return rates, command, angles, partial(speeds, command, nx, ny, nw), (ax, ay, aw), torques, saturation
 """
 
@@ -240,7 +244,7 @@ class Actuator:
     def _generated_apply(self):
         """:meth:`apply` of this robot and these limits: one function, the wheels unrolled, the wheel
         positions written as exact constants (the tick path)."""
-        body = [_TWIST_CODE]
+        body = [_TWIST_CODE, _SPEED_CODE if self._top_speed < _INF else ""]      # no limit: no test of it
         # the limits and angles written into the wheels' statements: exact literals (names if not finite)
         values = {"dt": self.dt, "top": self._top, "neg_top": -self._top, "bound": self._bound,
                   "neg_bound": -self._bound, "pi": _PI, "half_pi": _HALF_PI, "two_pi": _TWO_PI,
@@ -249,13 +253,15 @@ class Actuator:
         for i, k, x, y in self._wheels:
             body.append(_WHEEL_CODE.format(i=i, k=k, x=float_literal(x), y=float_literal(y), **constants))
         indices = range(len(self._wheels))
-        body.append(_COMMAND_CODE.format(rates=", ".join(f"rate{i}" for i in indices),
-                                         angles=", ".join(f"angle{i}" for i in indices)))
+        body.append(_COMMAND_CODE.format(
+            rates=", ".join(f"rate{i}" for i in indices), commands=", ".join(f"angle{i}" for i in indices),
+            torques="drive_torques(values, out, rates, (ax, ay, aw), saturation)" if self.torques else "None",
+            angles="command" if self._lead is None else "SERVO.lead(values[3:7], command, LEAD)"))
         namespace = {**{key.upper(): v for key, v in values.items()}, "as_floats": as_floats, "atan2": _atan2,
-                     "hypot": _hypot, "partial": partial, "Saturation": Saturation, "beyond": _beyond, "INF": _INF,
+                     "hypot": _hypot, "partial": partial, "Saturation": Saturation, "beyond": _beyond,
                      "TWIST_RATE": _TWIST_RATE, "STEERING_RATES": _STEERING_RATES, "TOP_SPEED": self._top_speed,
                      "REACH": self._reach, "POSITIONS": tuple((x, y) for _, _, x, y in self._wheels),
-                     "TORQUES": self.torques, "SERVO": self._servo, "LEAD": self._lead, "speeds": self.rolling_speeds,
+                     "SERVO": self._servo, "LEAD": self._lead, "speeds": self.rolling_speeds,
                      "steering_saturation": self._steering_saturation, "drive_torques": self._drive_torques}
         return compile_function("apply", "values, out, previous", "".join(body).rstrip("\n"), namespace,
                                 _APPLY_DOC)

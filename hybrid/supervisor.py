@@ -227,6 +227,7 @@ class Supervisor:
             self._lyapunov[name] = quadratic_form(mode.design.lyapunov) if certified(mode) else None
         self._commands = {name: controller.command for name, controller in self._controllers.items()}
         self._actuator = Actuator(self.robot, self.dt, torques=self.torques, steering_lag=steering_lag)
+        self._apply = self._actuator.apply
         # per mode: the dwell threshold, the transitions in priority order, the position of the first
         # whose event is pending (or None) and whose guard holds (one generated function), the controller's
         # command and V (one lookup a tick)
@@ -373,10 +374,12 @@ class Supervisor:
             _, _, _, command, form = self._outgoing[self._mode]
         mode = self._mode
         out = command(t, measurement, reference, self._memory)
-        rates, self._wheel_command, angles, speeds, twist_rate, torques, saturation = self._actuator.apply(
+        rates, self._wheel_command, angles, speeds, twist_rate, torques, saturation = self._apply(
             values, out, self._wheel_command)
         vectors = out.__dict__                   # the output's floats (ControlOutput, hybrid.records)
-        error = as_floats(vectors[_ERROR])       # V = x^T P x below; a kind without a certificate has no V
-        return Command(t, mode, out.nu, vectors[_ZETA], rates, angles, speeds, twist_rate, torques, error,
-                       0.0 if form is None else form(error), out.singular, switch,
-                       tuple(saturation) if saturation else ())
+        error, v = vectors[_ERROR], out.lyapunov
+        if v is None:                            # V = x^T P x; a kind without a certificate has no V
+            error = as_floats(error)
+            v = 0.0 if form is None else form(error)
+        return Command(t, mode, out.nu, vectors[_ZETA], rates, angles, speeds, twist_rate, torques, error, v,
+                       out.singular, switch, tuple(saturation) if saturation else ())

@@ -186,6 +186,34 @@ def test_lyapunov_value_uses_the_mode_design(spec, robot):
     np.testing.assert_allclose(cmd.error, [1.0, 0.5, 0.1, 0.0])
 
 
+def test_every_mode_reports_the_v_of_its_certificate(spec, robot):
+    """Along the default scenario, each command's V is x^T P x of the active mode's certificate for its
+    error: the one the supervisor's form gives bit for bit (the tracking laws compute it themselves), and
+    the numpy product to rounding."""
+    from hybrid.control.law import quadratic_form
+    from hybrid.control.measurement import ReferenceSampler
+    from hybrid.plan.format import load_trajectory
+    from hybrid.sim.simulator import simulate
+
+    plan = load_trajectory(SPEC.parent / "trajectories" / "default.yaml")
+    trace = simulate(spec, plan).trace
+    sup = Supervisor(spec, robot=robot)
+    sampler = ReferenceSampler(Reference.of(plan), period=sup.dt)
+    forms = {name: quadratic_form(m.design.lyapunov) for name, m in spec.automaton.modes.items()}
+    seen, previous = set(), None
+    for k, t in enumerate(trace["t"]):
+        ref = sampler.sample(float(t), previous)
+        m = measure([trace[c][k] for c in STATE], ref, robot)
+        cmd = sup.step(float(t), m, ref)
+        previous = float(t)
+        p = spec.automaton.modes[cmd.mode].design.lyapunov
+        assert cmd.lyapunov == forms[cmd.mode](cmd.error.tolist())
+        assert cmd.lyapunov == pytest.approx(float(cmd.error @ p @ cmd.error), rel=1e-12, abs=1e-15)
+        assert sup.lyapunov(float(t), m, ref) == cmd.lyapunov
+        if sup.controller(cmd.mode).command(float(t), m, ref, sup._memory).lyapunov is not None:
+            seen.add(cmd.mode)
+    assert seen >= {"q1", "q2"}
+
 def _spec_text(old: str, new: str) -> str:
     text = SPEC.read_text(encoding="utf-8")
     assert old in text

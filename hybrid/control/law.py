@@ -25,7 +25,7 @@ from hybrid.robot.kinematics import FORMULA_NAMES, as_floats, compile_function, 
 
 __all__ = ["ControlOutput", "AXIS_INDEX", "error_state", "error_values", "error_code", "axis_positions",
            "field_velocity", "FIELD_VELOCITY_CODE", "posture_error", "gain_rows", "gain_times", "linear_code",
-           "linear_map", "quadratic_form", "body_to_field", "field_to_body", "common_wheel_angle"]
+           "linear_map", "quadratic_code", "quadratic_form", "body_to_field", "field_to_body", "common_wheel_angle"]
 
 #: Position of a design axis in the posture ``xi = (X, Y, theta)``.
 AXIS_INDEX = {"x": 0, "y": 1, "theta": 2}
@@ -63,14 +63,19 @@ class ControlOutput(FrozenRecord):
         computed torque (22) for that pair), else None.
     eta : float
         The pair's driving rate (tracking laws).
+    lyapunov : float or None
+        ``V = x^T P x`` of the mode's certificate for ``error`` when the controller computed it
+        (:func:`quadratic_code`, the tracking laws), else None (the supervisor computes it).
     """
 
-    _fields = ("twist_rate", "steering_rates", "error", "nu", "zeta", "singular", "follow_twist", "pair", "eta")
+    _fields = ("twist_rate", "steering_rates", "error", "nu", "zeta", "singular", "follow_twist", "pair", "eta",
+               "lyapunov")
     nu: float
     singular: bool
     follow_twist: bool
     pair: tuple[int, int] | None
     eta: float
+    lyapunov: float | None
     twist_rate = FloatVector()
     steering_rates = FloatVector()
     error = FloatVector()
@@ -78,7 +83,7 @@ class ControlOutput(FrozenRecord):
 
     def __init__(self, twist_rate, steering_rates, error, nu: float = 0.0, zeta=(0.0, 0.0),
                  singular: bool = False, follow_twist: bool = True, pair: tuple[int, int] | None = None,
-                 eta: float = 0.0) -> None:
+                 eta: float = 0.0, lyapunov: float | None = None) -> None:
         d = self.__dict__              # one statement per field: no dict and no tuples built (every tick)
         d["_twist_rate"] = twist_rate
         d["_steering_rates"] = steering_rates
@@ -89,6 +94,7 @@ class ControlOutput(FrozenRecord):
         d["follow_twist"] = follow_twist
         d["pair"] = pair
         d["eta"] = eta
+        d["lyapunov"] = lyapunov
 
 
 def field_to_body(theta: float, vector) -> np.ndarray:
@@ -212,18 +218,27 @@ def linear_map(gain):
                             f"return [{', '.join(outputs)}]", {}, "``K x`` (:func:`linear_map`).")
 
 
-def quadratic_form(matrix):
-    """``x -> x^T P x`` on a sequence of floats, in the symmetric form
-    ``sum_i (P_ii x_i + sum_{j>i} (P_ij + P_ji) x_j) x_i``, summed left to right: ``n (n + 1) / 2``
-    products with the entries instead of ``n^2`` (exact in real arithmetic for any ``P``;
-    ``control.lyap`` does not return it exactly symmetric). One generated function, the entries
-    exact constants: the supervisor's ``V`` every tick."""
+def quadratic_code(matrix, inputs, output: str) -> str:
+    """The statement that sets ``output`` to ``x^T P x`` for the inputs ``x`` named ``inputs``, in the
+    symmetric form ``sum_i (P_ii x_i + sum_{j>i} (P_ij + P_ji) x_j) x_i``, summed left to right:
+    ``n (n + 1) / 2`` products with the entries instead of ``n^2`` (exact in real arithmetic for any
+    ``P``; ``control.lyap`` does not return it exactly symmetric), the entries exact constants. The one
+    statement of ``V``, compiled into :func:`quadratic_form` and into the tracking law
+    (:func:`hybrid.control.tracking.pair_law`)."""
     p = np.asarray(matrix, dtype=float)
     n = len(p)
-    terms = ["(" + " + ".join(f"{float_literal(p[i, i] if i == j else p[i, j] + p[j, i])} * x{j}"
-                              for j in range(i, n)) + f") * x{i}" for i in range(n)]
-    unpack = ", ".join(f"x{i}" for i in range(n)) + (",", "")[n > 1]
-    return compile_function("form", "x", f"{unpack} = x\nreturn {' + '.join(terms)}", {},
+    terms = ["(" + " + ".join(f"{float_literal(p[i, i] if i == j else p[i, j] + p[j, i])} * {inputs[j]}"
+                              for j in range(i, n)) + f") * {inputs[i]}" for i in range(n)]
+    return f"{output} = {' + '.join(terms)}\n"
+
+
+def quadratic_form(matrix):
+    """``x -> x^T P x`` on a sequence of floats (:func:`quadratic_code`): one generated function, the
+    supervisor's ``V`` of a mode whose controller does not compute it."""
+    n = len(np.asarray(matrix, dtype=float))
+    inputs = [f"x{i}" for i in range(n)]
+    unpack = ", ".join(inputs) + (",", "")[n > 1]
+    return compile_function("form", "x", f"{unpack} = x\n{quadratic_code(matrix, inputs, 'v')}return v", {},
                             "``x^T P x`` (:func:`quadratic_form`).")
 
 

@@ -41,6 +41,7 @@ from hybrid.control.law import (
     error_code,
     error_state,
     linear_code,
+    quadratic_code,
 )
 from hybrid.control.settings import KindSettings, one_of, setting
 from hybrid.robot import kinematics as kin
@@ -135,14 +136,16 @@ def _regularized(m, r) -> tuple[float, float, float]:
     return float(u[0]), float(u[1]), float(u[2])
 
 
-def pair_law(robot, pair, gain, *, command: bool = False):
+def pair_law(robot, pair, gain, *, command: bool = False, lyapunov=None):
     """:func:`tracking_values` of one robot, control pair and gain as a function ``law(values, reference)``
     (the tick path): one generated function of Σ and N (:data:`hybrid.robot.kinematics.SIGMA_CODE`), the
     law, and the steering rates of the other wheels, which follow the moving ICR
     (:data:`hybrid.robot.kinematics.WHEEL_RATE_CODE`; the pair's own rates are ``zeta``), the
     wheel positions bound as exact constants. With ``command`` the function is a controller's
     ``command(t, measurement, reference, memory)``, reading ``measurement.values`` and
-    ``reference.values`` (no call between the supervisor and the law)."""
+    ``reference.values`` (no call between the supervisor and the law). With ``lyapunov`` (the design's
+    ``P``) the output also carries ``V = x^T P x`` of its error (:func:`hybrid.control.law.quadratic_code`,
+    the statement of the supervisor's ``V``)."""
     pair = tuple(pair)
     i, j = pair[0] - 1, pair[1] - 1
     xs, ys = tuple(map(float, robot.xs)), tuple(map(float, robot.ys))
@@ -161,8 +164,11 @@ def pair_law(robot, pair, gain, *, command: bool = False):
         else:
             body += [f"x, y = {kin.float_literal(x)}, {kin.float_literal(y)}", kin.WHEEL_RATE_CODE, f"rate{k} = rate"]
             rates.append(f"rate{k}")
-    body.append(f"return ControlOutput((t0, t1, t2), [{', '.join(rates)}], [e0, e1, e2, e3, e4, e5], nu, (z1, z2), "
-                f"singular, True, {pair!r}, eta)")
+    errors = [f"e{k}" for k in range(6)]
+    if lyapunov is not None:
+        body.append(quadratic_code(lyapunov, errors, "v"))
+    body.append(f"return ControlOutput((t0, t1, t2), [{', '.join(rates)}], [{', '.join(errors)}], nu, (z1, z2), "
+                f"singular, True, {pair!r}, eta, {'None' if lyapunov is None else 'v'})")
     namespace = {**kin.FORMULA_NAMES, "sqrt": sqrt, "hypot": hypot, "MIN_HADAMARD": MIN_HADAMARD,
                  "regularized": _regularized, "ControlOutput": ControlOutput}
     return kin.compile_function("law", "t, measurement, reference, memory" if command else "values, reference",
@@ -212,6 +218,7 @@ class TrackingController:
         self.pair = settings.pair
         self.robot = robot
         self.gain = mode.design.gain
+        self._design = mode.design
 
     def enter(self, t, measurement, reference, *, initial: bool = False):
         """No memory: the law depends on the present state only."""
@@ -226,5 +233,6 @@ class TrackingController:
     def command(self):
         """The law at one tick, ``command(t, measurement, reference, memory) -> ControlOutput`` (see
         :func:`tracking_law`): :func:`pair_law` of this controller's robot, pair and gain reading the
-        measurement's and the reference's floats, generated when first read."""
-        return pair_law(self.robot, self.pair, self.gain, command=True)
+        measurement's and the reference's floats, its output's ``lyapunov`` the ``V`` of the design's
+        certificate, generated when first read."""
+        return pair_law(self.robot, self.pair, self.gain, command=True, lyapunov=self._design.lyapunov)
