@@ -22,12 +22,15 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from functools import cached_property
 
 from automata.errors import SpecError
-from hybrid.control.law import ControlOutput
+from hybrid.control.law import ControlOutput, linear_code, quadratic_code
 from hybrid.control.settings import SPEED_FLOOR, KindSettings, setting
+from hybrid.robot.kinematics import FORMULA_NAMES, compile_function, float_literal
 
-__all__ = ["holonomic_values", "HolonomicLaw", "HolonomicSettings", "DEFAULT_SPEED_FLOOR"]
+__all__ = ["holonomic_values", "HOLONOMIC_CODE", "WHEEL_RATE_CODE", "HolonomicLaw", "HolonomicSettings",
+           "DEFAULT_SPEED_FLOOR"]
 
 #: Wheel speed (m/s) below which the steering rates are regularized (``settings.speed_floor``).
 DEFAULT_SPEED_FLOOR = 0.01
@@ -47,8 +50,29 @@ class HolonomicSettings(KindSettings):
                                  "(u x u_dot) / (|u|^2 + s^2)")
 
 
-def holonomic_values(robot, theta: float, twist, accel, speed_floor: float):
-    """The body twist rate and steering rates that realize a field posture acceleration.
+#: The body twist rate ``(ax, ay, aw)`` that realizes the field posture acceleration ``(fx, fy, ft)`` at the
+#: heading ``theta`` under the body twist ``(vx, vy, w)`` (``cos``, ``sin`` in scope; ``c, s`` left set), then
+#: per wheel at ``(x, y)`` its steering rate ``rate`` (``floor`` = ``speed_floor ** 2``): the one statement
+#: of the law, compiled into :func:`holonomic_values` and into :attr:`HolonomicLaw.law`.
+HOLONOMIC_CODE = """\
+c, s = cos(theta), sin(theta)
+ax = c * fx + s * fy + w * vy
+ay = -s * fx + c * fy - w * vx
+aw = ft
+"""
+WHEEL_RATE_CODE = """\
+ux, uy = vx - w * y, vy + w * x
+dx, dy = ax - aw * y, ay + aw * x
+rate = (ux * dy - uy * dx) / (ux * ux + uy * uy + floor)
+"""
+
+holonomic_values = compile_function(
+    "holonomic_values", "robot, theta, twist, accel, speed_floor",
+    "vx, vy, w = twist\nfx, fy, ft = accel\n" + HOLONOMIC_CODE + "floor = speed_floor * speed_floor\nrates = []\n"
+    "for x, y in zip(robot.xs, robot.ys):\n" + "".join(f"    {line}\n" for line in WHEEL_RATE_CODE.splitlines())
+    + "    rates.append(rate)\nreturn (ax, ay, aw), rates", FORMULA_NAMES,
+    """The body twist rate and steering rates that realize a field posture acceleration
+    (:data:`HOLONOMIC_CODE`, :data:`WHEEL_RATE_CODE`).
 
     Parameters
     ----------
@@ -67,19 +91,7 @@ def holonomic_values(robot, theta: float, twist, accel, speed_floor: float):
     -------
     twist_rate : tuple of float, shape (3,)
     steering_rates : list of float, shape (4,)
-    """
-    vx, vy, w = twist
-    c, s = math.cos(theta), math.sin(theta)
-    ax = c * accel[0] + s * accel[1] + w * vy
-    ay = -s * accel[0] + c * accel[1] - w * vx
-    aw = accel[2]
-    floor = speed_floor * speed_floor
-    rates = []
-    for x, y in zip(robot.xs, robot.ys):
-        ux, uy = vx - w * y, vy + w * x                   # the wheel centre's velocity ...
-        dx, dy = ax - aw * y, ay + aw * x                 # ... and its rate
-        rates.append((ux * dy - uy * dx) / (ux * ux + uy * uy + floor))
-    return (ax, ay, aw), rates
+    """)
 
 
 class HolonomicLaw:
@@ -112,11 +124,33 @@ class HolonomicLaw:
         self.gain = mode.design.gain
         self._gain_rows = tuple(tuple(row) for row in self.gain.tolist())
         self.speed_floor = settings.speed_floor
+        self._design = mode.design
 
-    def realize(self, measurement, accel, x) -> ControlOutput:
-        """The output that realizes the field posture acceleration ``accel`` (3 floats), reporting ``x``."""
-        v = measurement.values
-        twist_rate, rates = holonomic_values(self.robot, v[2], v[7:10], accel, self.speed_floor)
-        speed = math.hypot(v[7], v[8])
-        along = (twist_rate[0] * v[7] + twist_rate[1] * v[8]) / speed if speed > 0.0 else 0.0
-        return ControlOutput(twist_rate, rates, x, along)
+    @property
+    def _lyapunov(self):
+        """``P`` of the mode's certificate."""
+        return self._design.lyapunov
+
+    @cached_property
+    def law(self):
+        """``law(values, ref, error) -> ControlOutput``: ``a = xi_ddot_ref + K x`` for the measured state
+        ``values`` (10 floats), the tracked values ``ref`` (9 floats) and the error ``x`` (6 floats) against
+        them, realized holonomically (:func:`holonomic_values`), its output's ``lyapunov`` the ``V`` of the
+        mode's certificate; one generated function (:func:`hybrid.control.law.linear_code`,
+        :data:`HOLONOMIC_CODE`, :func:`hybrid.control.law.quadratic_code`), the wheel positions, the gain
+        and ``P`` exact constants. The along-track input ``nu`` is the twist rate along the planar
+        velocity (0 at rest)."""
+        errors = [f"e{k}" for k in range(6)]
+        body = [", ".join(errors) + " = error", linear_code(self.gain, errors, ["kx", "ky", "kt"]),
+                "fx, fy, ft = ref[6] + kx, ref[7] + ky, ref[8] + kt",
+                "theta, vx, vy, w = values[2], values[7], values[8], values[9]", HOLONOMIC_CODE,
+                f"floor = {float_literal(self.speed_floor * self.speed_floor)}"]
+        for k, (x, y) in enumerate(zip(self.robot.xs, self.robot.ys)):
+            body += [f"x, y = {float_literal(x)}, {float_literal(y)}", WHEEL_RATE_CODE, f"rate{k} = rate"]
+        rates = ", ".join(f"rate{k}" for k in range(len(self.robot.xs)))
+        body += ["speed = hypot(vx, vy)", "along = (ax * vx + ay * vy) / speed if speed > 0.0 else 0.0",
+                 quadratic_code(self._lyapunov, errors, "v"),
+                 f"return ControlOutput((ax, ay, aw), [{rates}], error, along, lyapunov=v)"]
+        return compile_function("law", "values, ref, error", "\n".join(line.rstrip("\n") for line in body),
+                                {**FORMULA_NAMES, "hypot": math.hypot, "ControlOutput": ControlOutput},
+                                "The holonomic law of one rest mode (:attr:`HolonomicLaw.law`).")

@@ -175,14 +175,20 @@ def next_motion_direction(pose, reference, approach_tol: float):
     Parameters
     ----------
     pose : array_like, shape (>=2,) or (n, >=2)
-        Position(s); for rows the result has shape (n, 2), NaN where near and no direction.
+        Position(s); for rows the result has shape (n, 2), NaN where near and no direction; for a list
+        or tuple of floats the direction toward the start is a tuple of two floats.
     reference : object
         Has ``start_pose`` (None: no further start) and ``start_direction``
         (:class:`hybrid.control.measurement.ReferenceSample`).
     approach_tol : float
     """
-    if reference.start_pose is None:
+    start = reference.start_pose
+    if start is None:
         return None
+    if isinstance(pose, (list, tuple)):          # one pose of floats (the tick path): no arrays
+        dx, dy = float(start[0]) - pose[0], float(start[1]) - pose[1]
+        norm = math.hypot(dx, dy)
+        return (dx / norm, dy / norm) if norm > approach_tol else reference.start_direction
     p = np.asarray(pose, dtype=float)
     d = np.asarray(reference.start_pose[:2], dtype=float) - p[..., :2]
     if p.ndim == 1:

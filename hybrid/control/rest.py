@@ -36,12 +36,11 @@ the reference's first motion after that start.
 from __future__ import annotations
 
 import math
-from functools import cached_property
 
 import numpy as np
 
 from hybrid.control.holonomic import HolonomicLaw
-from hybrid.control.law import ControlOutput, linear_map, posture_error
+from hybrid.control.law import ControlOutput, posture_error
 from hybrid.control.mode_reference import (
     ModeReference,
     RestSettings,
@@ -70,23 +69,7 @@ class _RestController(HolonomicLaw):
 
     def error(self, t, measurement, reference, memory: ModeReference):
         """The error state on ``(x, y, theta)`` against the memory's reference."""
-        return np.array(self._error(t, measurement, memory.values(t, reference.values)))
-
-    @staticmethod
-    def _error(t, measurement, ref) -> list[float]:
-        """:meth:`error` as a list of floats against the tracked values ``ref`` (the tick path)."""
-        return posture_error(measurement.values, ref)
-
-    @cached_property
-    def _gain_map(self):
-        """``x -> K x`` of the design (:func:`hybrid.control.law.linear_map`: the sums of ``gain_times``)."""
-        return linear_map(self.gain)
-
-    def track(self, measurement, ref, x) -> ControlOutput:
-        """``a = xi_ddot_ref + K x`` for the tracked values ``ref`` (9 floats) and the error ``x`` against
-        them, realized holonomically."""
-        kx, ky, kt = self._gain_map(x)
-        return self.realize(measurement, (ref[6] + kx, ref[7] + ky, ref[8] + kt), x)
+        return np.array(posture_error(measurement.values, memory.values(t, reference.values)))
 
 
 class StartController(_RestController):
@@ -123,7 +106,8 @@ class StartController(_RestController):
     def command(self, t, measurement, reference, memory: ModeReference) -> ControlOutput:
         """Track the start reference."""
         ref = memory.values(t, reference.values)
-        return self.track(measurement, ref, self._error(t, measurement, ref))
+        values = measurement.values
+        return self.law(values, ref, posture_error(values, ref))
 
 
 class StopController(_RestController):
@@ -152,8 +136,8 @@ class StopController(_RestController):
     def command(self, t, measurement, reference, memory: ModeReference) -> ControlOutput:
         """Track into the hold pose; at rest, align the wheels for the next start."""
         ref = memory.values(t, reference.values)
-        x = self._error(t, measurement, ref)
         v = measurement.values                   # floats: no arrays of the pose and the wheels on the tick path
+        x = posture_error(v, ref)
         direction = next_motion_direction(v[0:3], reference, self.rest.approach_tol)
         wheels = 0.0 if direction is None else alignment_error(v[0:3], v[3:7], direction)
         if stop_aligns(measurement.variables["speed"], direction, self.rest,
@@ -161,4 +145,4 @@ class StopController(_RestController):
             twist_rate, rates = align_command(measurement.pose, measurement.beta, measurement.twist, direction,
                                               self.rest)
             return ControlOutput(twist_rate, rates, x, 0.0, follow_twist=False)
-        return self.track(measurement, ref, x)
+        return self.law(v, ref, x)
