@@ -48,8 +48,8 @@ _atan2, _cos, _sin, _hypot = math.atan2, math.cos, math.sin, math.hypot      # t
 #: Steps 3 and 4 for one wheel (``{i}``, its angle at ``values[{k}]``, at ``({x}, {y})``) under the
 #: end-of-hold twist ``(nx, ny, nw)``: its steering rate ``rate{i}`` and angle command ``angle{i}`` after the
 #: steering-rate and angle-step limits, a bound wheel appended to ``limited`` as ``(wheel, demand, step)``;
-#: the period, the limits and the angles (``{dt}``, ``{top}``, ...) written in as constants. Compiled,
-#: unrolled over the robot's wheels, into :meth:`Actuator.apply`.
+#: the period, the limits and the angles (``{dt}``, ``{top}``, ...) written in as constants, ``{clamp}``
+#: :data:`_CLAMP_CODE` in both branches. Compiled, unrolled over the robot's wheels, into :meth:`Actuator.apply`.
 _WHEEL_CODE = """\
 ux, uy = nx - nw * {y}, ny + nw * {x}
 last = previous[{i}]
@@ -60,20 +60,12 @@ if follow and ux * ux + uy * uy > {tangent_sq}:
     if change > {half_pi}:
         change -= {pi}
     rate = change / {dt}
-    target = b + change
+{clamp}    target = b + change
 else:
     if wanted is None:
         wanted = as_floats(vectors[STEERING_RATES])        # the controller's rates, read if needed
     rate = wanted[{i}]
-    target = None
-if rate > {top}:
-    demand, rate = rate, {top}
-elif rate < {neg_top}:
-    demand, rate = -rate, {neg_top}
-else:
-    demand = None                                       # within the limit
-if target is None:
-    target = last + rate * {dt}
+{clamp}    target = last + rate * {dt}
 step = (target - last) % {two_pi}                       # wrap_pi, inlined
 if step > {pi}:
     step -= {two_pi}
@@ -85,6 +77,15 @@ else:
     if demand is not None:
         limited = (limited or []) + [({i}, demand, step)]
 rate{i}, angle{i} = rate, angle
+"""
+#: The steering-rate limit of one wheel's ``rate`` (``demand``: the rate it bound, else None), in :data:`_WHEEL_CODE`.
+_CLAMP_CODE = """\
+if rate > {top}:
+    demand, rate = rate, {top}
+elif rate < {neg_top}:
+    demand, rate = -rate, {neg_top}
+else:
+    demand = None                                       # within the limit
 """
 #: :meth:`Actuator.apply` before the wheels: the twist rate (``ax, ay, aw``) after the wheel-speed limit
 #: and the twist at the end of the hold (then :data:`_SPEED_CODE`).
@@ -250,8 +251,10 @@ class Actuator:
                   "neg_bound": -self._bound, "pi": _PI, "half_pi": _HALF_PI, "two_pi": _TWO_PI,
                   "tangent_sq": _TANGENT_SQ}
         constants = {key: float_literal(v) if math.isfinite(v) else key.upper() for key, v in values.items()}
+        clamp = "".join(f"    {line}\n" for line in _CLAMP_CODE.format(**constants).splitlines())
         for i, k, x, y in self._wheels:
-            body.append(_WHEEL_CODE.format(i=i, k=k, x=float_literal(x), y=float_literal(y), **constants))
+            body.append(_WHEEL_CODE.format(i=i, k=k, x=float_literal(x), y=float_literal(y), clamp=clamp,
+                                           **constants))
         indices = range(len(self._wheels))
         body.append(_COMMAND_CODE.format(
             rates=", ".join(f"rate{i}" for i in indices), commands=", ".join(f"angle{i}" for i in indices),
