@@ -76,6 +76,25 @@ def test_eta_is_zero_where_sigma_vanishes(robot):
     assert v["eta12"] == 0.0 and v["eta34"] == 0.0 and v["beta_spread"] == 0.0
 
 
+def test_measurements_of_robots_of_other_geometries_alternate(robot):
+    """Each robot's measurement uses its own wheel positions (one generated function per geometry), also
+    when two robots' states are measured in turn: eta of each pair against robot.eta, and the rest."""
+    import dataclasses
+
+    wide = dataclasses.replace(robot, xs=tuple(1.5 * x for x in robot.xs), ys=tuple(1.2 * y for y in robot.ys))
+    twist = np.array([0.4, 0.1, 0.3])
+    ref = ReferenceSample.at_rest((0.0, 0.0, 0.2))
+    for _ in range(2):
+        for r in (robot, wide, robot):
+            beta, _ = r.wheel_states(*twist)
+            v = measure(np.concatenate([[1.0, 2.0, 0.5], beta, twist]), ref, r).variables
+            for name, pair in (("eta12", (1, 2)), ("eta34", (3, 4))):
+                assert v[name] == pytest.approx(r.eta(beta, twist, pair), rel=1e-12)
+                i, j = pair[0] - 1, pair[1] - 1
+                np.testing.assert_allclose(r.sigma(beta[i], beta[j], pair=pair) * v[name], twist, atol=1e-12)
+            assert v["heading_error"] == pytest.approx(-0.3) and v["beta_spread"] == beta_spread(beta)
+
+
 def test_sampler_events_windows_and_start_poses():
     plan = load_trajectory(ROOT / "specs" / "trajectories" / "stop_start.yaml")
     ref = Reference.of(plan)

@@ -18,6 +18,7 @@ guards see ``beta_i`` wrapped to (−π/2, π/2] — ``abs(beta_i) >= B`` then m
 
 from __future__ import annotations
 
+import functools
 import math
 from bisect import bisect_right
 from collections.abc import Mapping
@@ -80,15 +81,19 @@ def beta_spread(beta):
     return worst
 
 
-def _spread4(a: float, b: float, c: float, d: float) -> float:
-    """:func:`beta_spread` of four angles already reduced modulo π: the six pairs unrolled."""
-    worst = 0.0
-    for e in (abs(a - b), abs(a - c), abs(a - d), abs(b - c), abs(b - d), abs(c - d)):
-        if e > _HALF_PI:
-            e = math.pi - e
-        if e > worst:
-            worst = e
-    return worst
+#: The largest pairwise difference ``worst`` of four angles ``m1..m4`` already reduced modulo π, the six
+#: pairs unrolled (a difference beyond π/2 counts from the other side): the one statement of the 4WS
+#: robot's :func:`beta_spread`, compiled into :func:`_spread4` and into the measurement (:func:`measure_values`).
+SPREAD4_CODE = "worst = 0.0\n" + "".join(f"""\
+e = abs({a} - {b})
+if e > {kin.float_literal(_HALF_PI)}:
+    e = {kin.float_literal(math.pi)} - e
+if e > worst:
+    worst = e
+""" for a, b in (("m1", "m2"), ("m1", "m3"), ("m1", "m4"), ("m2", "m3"), ("m2", "m4"), ("m3", "m4")))
+
+_spread4 = kin.compile_function("_spread4", "m1, m2, m3, m4", SPREAD4_CODE + "return worst", {},
+                                """:func:`beta_spread` of four angles reduced modulo π (:data:`SPREAD4_CODE`).""")
 
 
 class Measurement(FrozenRecord):
@@ -286,12 +291,13 @@ class ReferenceSampler:
         return ReferenceSample(pose, velocity, acceleration, raised, rest, start_pose, start_dir, start_time)
 
 
-def _eta(xs, ys, i: int, j: int, b_first: float, b_second: float, twist) -> float:
-    sigma = kin.sigma_terms(b_first, b_second, (xs[i], ys[i]), (xs[j], ys[j]), derivative=False)[0]
-    norm2 = sigma[0] * sigma[0] + sigma[1] * sigma[1] + sigma[2] * sigma[2]
-    if norm2 <= _TINY:
-        return 0.0
-    return (twist[0] * sigma[0] + twist[1] * sigma[1] + twist[2] * sigma[2]) / norm2
+#: The driving rate ``eta`` of one pair (Σ = ``g0, g1, g2`` from :data:`hybrid.robot.kinematics.SIGMA_CODE`)
+#: under the body twist ``(vx, vy, w)``: the least-squares ``eta`` of ``twist = Σ eta`` (0 where Σ nearly
+#: vanishes). Compiled into the measurement (:func:`measure_values`).
+ETA_CODE = f"""\
+norm2 = g0 * g0 + g1 * g1 + g2 * g2
+eta = 0.0 if norm2 <= {kin.float_literal(_TINY)} else (vx * g0 + vy * g1 + w * g2) / norm2
+"""
 
 
 def measure(state, reference: ReferenceSample, robot) -> Measurement:
@@ -317,19 +323,38 @@ def measure(state, reference: ReferenceSample, robot) -> Measurement:
     return measure_values(values, reference, robot)
 
 
+@functools.cache
+def _measurer(xs: tuple[float, ...], ys: tuple[float, ...]):
+    """:func:`measure_values` of the robot with wheels at ``xs``, ``ys``: one generated function
+    ``measure(values, reference)``, the wheel positions exact constants."""
+    pi, half_pi = kin.float_literal(math.pi), kin.float_literal(_HALF_PI)
+    body = ["vx, vy, w = values[7], values[8], values[9]"]
+    body += [f"m{k} = values[{2 + k}] % {pi}" for k in range(1, 5)]             # wrap_half_pi, inlined
+    body += [f"beta{k} = m{k} - {pi} if m{k} > {half_pi} else m{k}" for k in range(1, 5)]
+    for name, (i, j) in (("eta12", (0, 1)), ("eta34", (2, 3))):
+        body += [f"b1, b2 = values[{3 + i}], values[{3 + j}]",
+                 "x1, y1, x2, y2 = " + ", ".join(map(kin.float_literal, (xs[i], ys[i], xs[j], ys[j]))),
+                 kin.SIGMA_CODE, ETA_CODE, f"{name} = eta"]
+    two_pi = kin.float_literal(_TWO_PI)
+    body += [f"heading = (reference.values[2] - values[2]) % {two_pi}",      # wrap_pi, inlined
+             f"heading = heading - {two_pi} if heading > {pi} else heading", SPREAD4_CODE,
+             'return of_values(values, {"beta1": beta1, "beta2": beta2, "beta3": beta3, "beta4": beta4, '
+             '"eta12": eta12, "eta34": eta34, "speed": hypot(vx, vy), "heading_error": heading, "beta_spread": worst})']
+    return kin.compile_function("measure", "values, reference", "\n".join(line.rstrip("\n") for line in body),
+                                {**kin.FORMULA_NAMES, "hypot": math.hypot, "of_values": Measurement.of_values},
+                                "The measurement of one robot (:func:`measure_values`).")
+
+
+_last_measurer: tuple = (None, None)        # (robot, its measurer): the robot of the last call
+
+
 def measure_values(values: list[float], reference: ReferenceSample, robot) -> Measurement:
-    """:func:`measure` of the state as a list of 10 floats, kept by the measurement (the loop's tick)."""
-    b1, b2, b3, b4 = values[3:7]
-    w = values[7:10]
-    xs, ys = robot.xs, robot.ys
-    m1, m2, m3, m4 = b1 % math.pi, b2 % math.pi, b3 % math.pi, b4 % math.pi     # wrap_half_pi, inlined
-    variables = {
-        "beta1": m1 - math.pi if m1 > _HALF_PI else m1, "beta2": m2 - math.pi if m2 > _HALF_PI else m2,
-        "beta3": m3 - math.pi if m3 > _HALF_PI else m3, "beta4": m4 - math.pi if m4 > _HALF_PI else m4,
-        "eta12": _eta(xs, ys, 0, 1, b1, b2, w),
-        "eta34": _eta(xs, ys, 2, 3, b3, b4, w),
-        "speed": math.hypot(w[0], w[1]),
-        "heading_error": wrap_pi(reference.values[2] - values[2]),
-        "beta_spread": _spread4(m1, m2, m3, m4),
-    }
-    return Measurement.of_values(values, variables)
+    """:func:`measure` of the state as a list of 10 floats, kept by the measurement (the loop's tick): the
+    wrapped wheel angles, each pair's ``eta`` (:data:`ETA_CODE`), the planar speed, the heading error
+    (wrapped as :func:`wrap_pi`) and the wheels' spread (:data:`SPREAD4_CODE`), in one generated function
+    per robot geometry."""
+    global _last_measurer
+    last = _last_measurer
+    if last[0] is not robot:
+        last = _last_measurer = (robot, _measurer(tuple(map(float, robot.xs)), tuple(map(float, robot.ys))))
+    return last[1](values, reference)
