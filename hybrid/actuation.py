@@ -93,7 +93,8 @@ _TWIST_CODE = """\
 vectors = out.__dict__                                  # the output's floats (ControlOutput, hybrid.records)
 follow = out.follow_twist
 wanted = limited = None
-ax, ay, aw = as_floats(vectors[TWIST_RATE])
+twist_rate = vectors[TWIST_RATE]
+ax, ay, aw = twist_rate if twist_rate.__class__ is tuple else as_floats(twist_rate)   # a tuple: as it is
 vx, vy, w = values[7], values[8], values[9]
 saturation = []
 sq = vx * vx + vy * vy + w * w
