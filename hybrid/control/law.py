@@ -203,8 +203,15 @@ def linear_code(gain, inputs, outputs) -> str:
     entry summed left to right as in :func:`gain_times`, the entries of ``K`` exact constants: the one
     statement of the products, compiled into :func:`linear_map` and into the tracking law
     (:func:`hybrid.control.tracking.pair_law`)."""
+    return _linear_code(gain_rows(gain), tuple(inputs), tuple(outputs))
+
+
+@functools.lru_cache(maxsize=256)
+def _linear_code(rows, inputs, outputs) -> str:
+    """:func:`linear_code` of ``K`` as rows of floats (written once per gain: every supervisor of a spec
+    generates the same statements)."""
     return "".join(f"{out} = " + " + ".join(f"{float_literal(k)} * {x}" for k, x in zip(row, inputs)) + "\n"
-                   for row, out in zip(gain_rows(gain), outputs))
+                   for row, out in zip(rows, outputs))
 
 
 def linear_map(gain):
@@ -223,11 +230,17 @@ def quadratic_code(matrix, inputs, output: str) -> str:
     symmetric form ``sum_i (P_ii x_i + sum_{j>i} (P_ij + P_ji) x_j) x_i``, summed left to right:
     ``n (n + 1) / 2`` products with the entries instead of ``n^2`` (exact in real arithmetic for any
     ``P``; ``control.lyap`` does not return it exactly symmetric), the entries exact constants. The one
-    statement of ``V``, compiled into :func:`quadratic_form` and into the tracking law
-    (:func:`hybrid.control.tracking.pair_law`)."""
-    p = np.asarray(matrix, dtype=float)
+    statement of ``V``, compiled into :func:`quadratic_form` and into the mode laws
+    (:func:`hybrid.control.tracking.pair_law`, :attr:`hybrid.control.holonomic.HolonomicLaw.law`)."""
+    return _quadratic_code(gain_rows(matrix), tuple(inputs), output)
+
+
+@functools.lru_cache(maxsize=256)
+def _quadratic_code(p, inputs, output: str) -> str:
+    """:func:`quadratic_code` of ``P`` as rows of floats (``P_ij + P_ji`` rounds as in numpy), written
+    once per matrix."""
     n = len(p)
-    terms = ["(" + " + ".join(f"{float_literal(p[i, i] if i == j else p[i, j] + p[j, i])} * {inputs[j]}"
+    terms = ["(" + " + ".join(f"{float_literal(p[i][i] if i == j else p[i][j] + p[j][i])} * {inputs[j]}"
                               for j in range(i, n)) + f") * {inputs[i]}" for i in range(n)]
     return f"{output} = {' + '.join(terms)}\n"
 
