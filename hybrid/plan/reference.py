@@ -248,8 +248,8 @@ class Reference:
         the one at ``at`` (a hold's mid-point acceleration, :class:`hybrid.control.measurement.ReferenceSampler`).
         The last ``t`` without ``at`` is remembered (``pose``, ``velocity``, ``acceleration`` of one time
         evaluate once)."""
-        if at is not None:
-            return self.motion(t) + self.acceleration_values(at)
+        if at is not None:                       # motion(t) + acceleration_values(at), without their calls
+            return self._motion_of(self._law(t)) + self._acceleration_of(self._law(at))
         if t != self._last[0]:
             law = self._law(t)
             self._last = (t, self._motion_of(law) + self._acceleration_of(law))
