@@ -86,3 +86,40 @@ def test_float_literals_are_exact():
         assert eval(text) == value and math.copysign(1.0, eval(text)) == math.copysign(1.0, value)
     assert eval(float_literal(math.inf)) == math.inf and math.isnan(eval(float_literal(math.nan)))
     assert eval("2.0 * " + float_literal(-0.5)) == -1.0
+
+
+@pytest.mark.parametrize("mode", ["q0", "q4"])
+def test_the_rest_modes_law_realizes_the_designed_acceleration(spec, robot, mode):
+    """The rest modes' generated law (K x, the twist rate, the wheels' rates, V in one function) against
+    holonomic_values (bit for bit), a finite difference of the field velocity R(theta)^T twist (the
+    acceleration it realizes is xi_ddot_ref + K x), each wheel's rate (u x u_dot) / (|u|^2 + s^2), and
+    the certificate's x^T P x."""
+    from hybrid.control.holonomic import holonomic_values
+    from hybrid.control.law import posture_error
+    from hybrid.supervisor import Supervisor
+
+    controller = Supervisor(spec).controller(mode)
+    values = [1.0, 2.0, 0.5, 0.1, -0.2, 0.3, 0.05, 0.3, 0.1, 0.2]
+    ref = (1.1, 1.9, 0.6, 0.25, 0.05, 0.1, 0.2, -0.1, 0.05)
+    x = posture_error(values, ref)
+    out = controller.law(values, ref, x)
+    a = np.array(ref[6:9]) + np.asarray(controller.gain) @ np.array(x)
+    twist_rate, rates = holonomic_values(robot, values[2], values[7:10], a.tolist(), controller.speed_floor)
+    assert out.twist_rate.tolist() == list(twist_rate) and out.steering_rates.tolist() == rates
+    theta, twist, h = values[2], np.array(values[7:10]), 1e-6
+
+    def field(dt):
+        c, s = math.cos(theta + dt * twist[2]), math.sin(theta + dt * twist[2])
+        v = twist + dt * out.twist_rate
+        return np.array([c * v[0] - s * v[1], s * v[0] + c * v[1], v[2]])
+
+    np.testing.assert_allclose((field(h) - field(-h)) / (2 * h), a, rtol=1e-6, atol=1e-8)
+    floor = controller.speed_floor ** 2
+    for k, (px, py) in enumerate(zip(robot.xs, robot.ys)):
+        u = twist[:2] + twist[2] * np.array([-py, px])
+        du = out.twist_rate[:2] + out.twist_rate[2] * np.array([-py, px])
+        assert out.steering_rates[k] == pytest.approx((u[0] * du[1] - u[1] * du[0]) / (u @ u + floor), rel=1e-12)
+    p = spec.automaton.modes[mode].design.lyapunov
+    assert out.lyapunov == pytest.approx(float(np.array(x) @ p @ np.array(x)), rel=1e-12)
+    assert out.nu == pytest.approx((out.twist_rate[0] * twist[0] + out.twist_rate[1] * twist[1])
+                                   / math.hypot(twist[0], twist[1]), rel=1e-12)

@@ -95,7 +95,7 @@ holonomic_values = compile_function(
 
 
 class HolonomicLaw:
-    """Base of the rest controllers: the design's gain on ``[x, y, theta]`` and :func:`holonomic_values`.
+    """Base of the rest controllers: the design's gain on ``[x, y, theta]`` and its law (:attr:`law`).
 
     Parameters
     ----------
@@ -122,7 +122,6 @@ class HolonomicLaw:
                             where=spec.where(f"modes.{mode.name}.design"))
         self.robot = robot
         self.gain = mode.design.gain
-        self._gain_rows = tuple(tuple(row) for row in self.gain.tolist())
         self.speed_floor = settings.speed_floor
         self._design = mode.design
 
