@@ -33,10 +33,16 @@ class FloatVector:
     """A record's vector field: stored as given, read as a float ndarray (or None), cached.
 
     Non-data descriptor: after the first read the array sits in the instance
-    ``__dict__`` and later reads do not reach the descriptor.
+    ``__dict__`` and later reads do not reach the descriptor. With ``part``
+    ``(start, stop)``, a record that stores no values for the field reads them
+    from its ``values`` (``values[start:stop]``): a record built from its floats
+    on the tick path slices them only if someone reads the field.
     """
 
-    __slots__ = ("name", "key")
+    __slots__ = ("name", "key", "part")
+
+    def __init__(self, part: tuple[int, int] | None = None) -> None:
+        self.part = part
 
     def __set_name__(self, owner, name: str) -> None:
         self.name, self.key = name, storage_name(name)
@@ -44,9 +50,11 @@ class FloatVector:
     def __get__(self, obj, owner=None):
         if obj is None:
             return self
-        raw = obj.__dict__[self.key]
+        d = obj.__dict__
+        part = self.part
+        raw = d[self.key] if part is None or self.key in d else d["values"][part[0]:part[1]]
         value = None if raw is None else np.asarray(raw, dtype=float)
-        obj.__dict__[self.name] = value
+        d[self.name] = value
         return value
 
 

@@ -116,9 +116,9 @@ class Measurement(FrozenRecord):
 
     _fields = ("pose", "beta", "twist", "variables")
     variables: Mapping[str, float]
-    pose = FloatVector()
-    beta = FloatVector()
-    twist = FloatVector()
+    pose = FloatVector((0, 3))
+    beta = FloatVector((3, 7))
+    twist = FloatVector((7, 10))
 
     def __init__(self, pose, beta, twist, variables: Mapping[str, float]) -> None:
         d = self.__dict__
@@ -128,8 +128,7 @@ class Measurement(FrozenRecord):
     def of_values(cls, values, variables: Mapping[str, float]) -> Measurement:
         """A measurement from the 10 floats of :attr:`values` and the guard valuation."""
         out = cls.__new__(cls)
-        out.__dict__.update({"values": values, "_pose": values[0:3], "_beta": values[3:7], "_twist": values[7:10],
-                             "variables": variables})
+        out.__dict__.update({"values": values, "variables": variables})      # the vectors: sliced when read
         return out
 
     @cached_property
@@ -176,9 +175,9 @@ class ReferenceSample(FrozenRecord):
     start_pose: np.ndarray | None
     start_direction: np.ndarray | None
     start_time: float | None
-    pose = FloatVector()
-    velocity = FloatVector()
-    acceleration = FloatVector()
+    pose = FloatVector((0, 3))
+    velocity = FloatVector((3, 6))
+    acceleration = FloatVector((6, 9))
 
     def __init__(self, pose, velocity, acceleration, events: frozenset[str] = frozenset(), rest_pose=None,
                  start_pose=None, start_direction=None, start_time: float | None = None) -> None:
@@ -193,8 +192,7 @@ class ReferenceSample(FrozenRecord):
                   start_direction=None, start_time: float | None = None) -> ReferenceSample:
         """A sample from the 9 floats of :attr:`values` (its arrays are built when first read)."""
         out = cls.__new__(cls)
-        out.__dict__.update({"values": values, "_pose": values[0:3], "_velocity": values[3:6],
-                             "_acceleration": values[6:9], "events": events, "rest_pose": rest_pose,
+        out.__dict__.update({"values": values, "events": events, "rest_pose": rest_pose,    # vectors: when read
                              "start_pose": start_pose, "start_direction": start_direction, "start_time": start_time})
         return out
 
