@@ -21,6 +21,10 @@ import sys
 from pathlib import Path
 
 HERE = Path(__file__).resolve().parent
+sys.path.insert(0, str(HERE))
+
+from harness import seconds_text  # noqa: E402
+
 VARIANTS = {"interpreted": [], "compiled": ["--installed"]}
 
 
@@ -31,13 +35,6 @@ def _rows(flags: list[str], names: list[str]) -> dict[str, dict]:
         sys.stderr.write(done.stderr)
         raise SystemExit(2)
     return {row["name"]: row for row in json.loads(done.stdout)}
-
-
-def _seconds(value: float) -> str:
-    for unit, scale in (("s", 1.0), ("ms", 1e-3), ("µs", 1e-6)):
-        if value >= scale:
-            return f"{value / scale:8.2f} {unit}"
-    return f"{value / 1e-9:8.2f} ns"
 
 
 def main(argv: list[str]) -> int:
@@ -61,8 +58,8 @@ def main(argv: list[str]) -> int:
         pure, compiled = statistics.median(by["interpreted"]), statistics.median(by["compiled"])
         ok = compiled <= budgets[name]
         over |= not ok
-        print(f"{name:<{width}}  {_seconds(pure)}  {_seconds(compiled)}  {pure / compiled:7.2f}x  "
-              f"{_seconds(budgets[name])}  {'ok' if ok else 'OVER'}")
+        print(f"{name:<{width}}  {seconds_text(pure)}  {seconds_text(compiled)}  {pure / compiled:7.2f}x  "
+              f"{seconds_text(budgets[name])}  {'ok' if ok else 'OVER'}")
     return 1 if over else 0
 
 

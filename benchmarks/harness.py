@@ -10,7 +10,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
-__all__ = ["Benchmark", "Measurement", "measure", "format_table", "command_cwd"]
+__all__ = ["Benchmark", "Measurement", "measure", "format_table", "command_cwd", "seconds_text"]
 
 
 @dataclass(frozen=True)
@@ -101,7 +101,8 @@ def command_cwd() -> Path:
     return root if Path(hybrid.__file__).resolve().is_relative_to(root) else Path(tempfile.gettempdir())
 
 
-def _seconds(value: float) -> str:
+def seconds_text(value: float) -> str:
+    """A time with its unit (s, ms, µs, ns), 8 digits wide and two decimals."""
     for unit, scale in (("s", 1.0), ("ms", 1e-3), ("µs", 1e-6), ("ns", 1e-9)):
         if value >= scale:
             return f"{value / scale:8.2f} {unit}"
@@ -114,6 +115,6 @@ def format_table(rows: list[Measurement]) -> str:
     lines = [f"{'benchmark':<{width}}  {'median':>11}  {'min':>11}  {'budget':>11}  {'ratio':>6}  status"]
     for r in rows:
         status = "ok" if r.ok else "OVER"
-        lines.append(f"{r.name:<{width}}  {_seconds(r.median)}  {_seconds(r.low)}  "
-                     f"{_seconds(r.budget)}  {r.ratio:6.2f}  {status}" + (f"  {r.note}" if r.note else ""))
+        lines.append(f"{r.name:<{width}}  {seconds_text(r.median)}  {seconds_text(r.low)}  "
+                     f"{seconds_text(r.budget)}  {r.ratio:6.2f}  {status}" + (f"  {r.note}" if r.note else ""))
     return "\n".join(lines)
