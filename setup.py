@@ -36,14 +36,16 @@ def tick_path() -> list[str]:
 
 class TickPathBuild(build_ext):
     """``build_ext`` that translates the tick path with Cython when it builds, and leaves an editable
-    install pure Python (the sources are what runs there)."""
+    install or an in-place build pure Python (the sources are what runs there: a compiled module
+    beside its source would hide an edit)."""
 
     def _skipped(self) -> bool:
         return bool(getattr(self, "editable_mode", False) or self.inplace)
 
     def run(self) -> None:
         if self._skipped():
-            print("hybridctl: editable install, the tick path stays pure Python", file=sys.stderr)
+            print("hybridctl: editable or in-place build, the tick path stays pure Python (an edit takes effect)",
+                  file=sys.stderr)
             return
         self.extensions = [module for module in self.extensions if _translate(module, self.build_temp)]
         super().run()
