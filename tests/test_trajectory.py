@@ -133,6 +133,19 @@ def test_leg_lengths_are_arc_lengths(plans):
         assert leg.length == pytest.approx(polyline, rel=1e-5)
 
 
+def test_a_long_plan_fits_where_the_spline_underflows():
+    """7000 zigzag waypoints: the fit's far coefficients underflow to subnormals, which is no failure
+    (it was a located "cannot fit" error); the path still passes through every waypoint."""
+    ys = (0.0, 0.3, 0.0, -0.3)
+    points = [(2.0 * k, ys[k % 4]) for k in range(7000)]
+    plan = load_trajectory("hybridctl_trajectory: 1\nspeed: 0.5\nwaypoints:\n"
+                           + "".join(f"  - {{x: {x:.1f}, y: {y}}}\n" for x, y in points))
+    ref = Reference.of(plan)
+    for k in (0, 1, 2500, 3499, 6998, 6999):
+        assert ref.pose(ref.arrivals[k])[:2] == pytest.approx(points[k], abs=1e-6)
+    assert all(math.isfinite(leg.length) and leg.length > 2.0 for leg in plan.legs)
+
+
 def test_interval_plan(plans):
     plan = plans["field_survey_intervals"]
     assert not plan.is_timed and plans["field_survey"].is_timed

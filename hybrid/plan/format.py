@@ -266,7 +266,7 @@ def _build(read: _Reader, name: str, description: str, waypoints: list[Waypoint]
     for number, last in enumerate(ends):
         members = waypoints[first:last + 1]
         try:
-            with np.errstate(all="raise"):
+            with np.errstate(all="raise", under="ignore"):      # an underflow to 0 is no failure
                 geometry = fit_segment(np.array([(p.x, p.y) for p in members]),
                                        [p.heading for p in members], arrival=arrival, kind=kind)
         except (np.linalg.LinAlgError, FloatingPointError, ValueError, OverflowError,
