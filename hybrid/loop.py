@@ -188,7 +188,7 @@ def exact_hold(robot, dt: float):
     the three nodes and the rolling fit unrolled, its constants exact literals."""
     top, dt = float(robot.limits.steering_rate), float(dt)
     (n1, n2, n3), (q1, q2, q3) = _NODES, _WEIGHTS
-    code = [_HOLD_START.format(top=_literal(top), neg_top=_literal(-top))]
+    code = [_HOLD_START.format(top=float_literal(top), neg_top=float_literal(-top))]
     rolling = robot.fit.rolling4_code()
     for k, n in enumerate((n1, n2, n3), start=1):
         code += [_HOLD_NODE.format(tau=float_literal(n * dt)), rolling, f"vx{k}, vy{k}, om{k} = rx, ry, rw\n"]
@@ -196,13 +196,8 @@ def exact_hold(robot, dt: float):
         code.append(_HOLD_POSITION.format(dt=float_literal(dt), h1=float_literal(h1), h2=float_literal(h2),
                                           h3=float_literal(h3), qdt=float_literal(q * dt), k=k))
     code.append(_HOLD_END.format(dt=float_literal(dt)))
-    return compile_function("hold", "s0, rates, twist_rate", "".join(code), {**FORMULA_NAMES, "inf": math.inf},
+    return compile_function("hold", "s0, rates, twist_rate", "".join(code), FORMULA_NAMES,
                             "The exact kinematic hold of one robot and period (:func:`exact_hold`).")
-
-
-def _literal(value: float) -> str:
-    """An exact float literal, or ``inf`` / ``-inf`` (names in the hold's namespace: no call per tick)."""
-    return float_literal(value) if math.isfinite(value) else "inf" if value > 0 else "(-inf)"
 
 
 def _collocation():

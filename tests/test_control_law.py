@@ -85,6 +85,10 @@ def test_float_literals_are_exact():
         text = float_literal(value)
         assert eval(text) == value and math.copysign(1.0, eval(text)) == math.copysign(1.0, value)
     assert eval(float_literal(math.inf)) == math.inf and math.isnan(eval(float_literal(math.nan)))
+    assert eval(float_literal(-math.inf)) == -math.inf
+    for value in (math.inf, -math.inf, math.nan):           # a constant of the code, not a call per evaluation
+        code = compile(float_literal(value), "<literal>", "eval")
+        assert not code.co_names and any(isinstance(c, float) for c in code.co_consts)
     assert eval("2.0 * " + float_literal(-0.5)) == -1.0
 
 

@@ -181,10 +181,11 @@ def compile_function(name: str, parameters: str, body: str, namespace: dict, doc
 
 def float_literal(value: float) -> str:
     """Python source of the float ``value`` exactly (``repr`` round-trips; parenthesized when negative,
-    ``float('inf')`` and the like when not finite): a constant bound into :func:`compile_function` code."""
+    ``1e999``, ``(-1e999)``, ``(1e999 - 1e999)`` when not finite, which the compiler folds to constants): a
+    constant bound into :func:`compile_function` code."""
     value = float(value)
-    if not math.isfinite(value):
-        return f"float({str(value)!r})"
+    if not math.isfinite(value):                # folded to a constant by the compiler (no call per evaluation)
+        return "(1e999 - 1e999)" if math.isnan(value) else "1e999" if value > 0 else "(-1e999)"
     text = repr(value)
     return f"({text})" if text.startswith("-") else text
 
