@@ -177,7 +177,7 @@ def test_a_rise_beyond_the_certified_floor_is_a_branicky_counterexample(share, b
 
 def test_the_allowed_rise_is_the_triangle_inequality_of_the_p_norm():
     """Closed form: (sqrt(V_entry) + sqrt(delta))^2 - V_entry, and 0 without a floor."""
-    from verify.concrete import allowed_rise
+    from verify.branicky import allowed_rise
 
     assert allowed_rise(4e-6, 1e-6) == pytest.approx((2e-3 + 1e-3) ** 2 - 4e-6, rel=1e-8)
     assert allowed_rise(0.0, 2.5e-7) == pytest.approx(2.5e-7) and allowed_rise(3e-6, 0.0) == 0.0
@@ -284,7 +284,8 @@ def test_each_visit_s_floor_is_disturbance_floor_of_its_errors(name, plant):
     import dataclasses
 
     from hybrid.outcome import visits
-    from verify.concrete import _rows, check_run
+    from verify.branicky import visit_rows
+    from verify.concrete import check_run
     from verify.run import nominal_run
 
     run = nominal_run(spec(), plan(name), plant=plant)
@@ -302,7 +303,7 @@ def test_each_visit_s_floor_is_disturbance_floor_of_its_errors(name, plant):
     assert judged >= 2
     longest = max((v for v in visits(run.times, run.initial, run.switches) if v["exit"] is not None),
                   key=lambda v: v["exit"] - v["entry"])
-    assert np.shares_memory(_rows(run.errors, longest["entry"], longest["exit"]), run.errors[longest["entry"]])
+    assert np.shares_memory(visit_rows(run.errors, longest["entry"], longest["exit"]), run.errors[longest["entry"]])
     copied = dataclasses.replace(run, errors=tuple(np.array(e) for e in run.errors))
     again = check_run(analysis(), copied)
     assert [a.floor for a in again.activations] == [a.floor for a in outcome.activations]
@@ -310,20 +311,20 @@ def test_each_visit_s_floor_is_disturbance_floor_of_its_errors(name, plant):
 
 
 def test_a_visit_s_errors_are_its_rows_view_or_copy():
-    """_rows: a view of the block where the run's rows are consecutive rows of one block, else a stack;
+    """visit_rows: a view of the block where the run's rows are consecutive rows of one block, else a stack;
     the same values either way."""
-    from verify.concrete import _rows
+    from verify.branicky import visit_rows
 
     block = np.array(np.arange(40.0).reshape(10, 4))                 # owns its rows, as nominal_run's blocks
     block.setflags(write=False)
     rows = tuple(block)
-    view = _rows(rows, 2, 7)
+    view = visit_rows(rows, 2, 7)
     assert np.shares_memory(view, block) and np.array_equal(view, block[2:7])
     mixed = rows[:5] + tuple(np.array(r) for r in rows[5:])          # the last rows in arrays of their own
-    assert not np.shares_memory(_rows(mixed, 2, 7), block) and np.array_equal(_rows(mixed, 2, 7), block[2:7])
+    assert not np.shares_memory(visit_rows(mixed, 2, 7), block) and np.array_equal(visit_rows(mixed, 2, 7), block[2:7])
     tiled = rows * 2                                                  # a visit across the copies: not one block run
-    assert np.array_equal(_rows(tiled, 8, 13), np.concatenate([block[8:], block[:3]]))
-    assert _rows(rows, 4, 4).shape[0] == 0
+    assert np.array_equal(visit_rows(tiled, 8, 13), np.concatenate([block[8:], block[:3]]))
+    assert visit_rows(rows, 4, 4).shape[0] == 0
 
 
 def test_guards_near_their_threshold_are_noted_at_the_first_tick_per_transition():

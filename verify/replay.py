@@ -14,7 +14,7 @@ floor allows), and **spurious** when it breaks none (only the abstraction's
 bound had not settled).
 
 Branicky's condition is judged by the verifier's own rule
-(:func:`verify.concrete.branicky_breaks`), which needs each tick's error state to
+(:func:`verify.branicky.branicky_breaks`), which needs each tick's error state to
 bound the disturbance the held loop met; the simulator's trace records ``V``,
 not those states. With the spec's realism off (an ideal plant) the simulated
 run *is* the runtime's closed loop on the nominal plant, so the rule is applied
@@ -146,7 +146,7 @@ def replay_counterexample(spec, trajectory, counterexample, *, simulate, plant: 
     level = analysis.level
     result = simulate(spec, plan, plant=plant)
     if settings_of(spec).simulation.realism.ideal:
-        from verify.concrete import branicky_breaks
+        from verify.branicky import branicky_breaks
         from verify.run import nominal_run
 
         rule, breaks = FLOOR_RULE, branicky_breaks(analysis, nominal_run(spec, plan, plant=plant))[0]
