@@ -26,6 +26,9 @@ from setuptools import Extension, setup
 from setuptools.command.build_ext import build_ext
 
 ROOT = Path(__file__).resolve().parent
+#: The compiled kernels of the generated functions (written by ``python -m tools.kernels --write``; only
+#: a compiled install has them, hybrid/robot/kernels.py).
+KERNELS = "hybrid/robot/_kernels.pyx"
 
 
 def tick_path() -> list[str]:
@@ -86,7 +89,8 @@ def extensions() -> list[Extension]:
     except ImportError:
         print("hybridctl: Cython not found, the tick path stays pure Python", file=sys.stderr)
         return []
-    return [Extension(source[:-3].replace("/", "."), [source]) for source in tick_path()]
+    return [Extension(source[:-3].replace("/", "."), [source]) for source in tick_path()] + [
+        Extension("hybrid.robot._kernels", [KERNELS])]
 
 
 setup(ext_modules=extensions(), cmdclass={"build_ext": TickPathBuild},

@@ -30,9 +30,9 @@ def _load(path: Path):
 
 
 def _sources(top: Path) -> dict[str, str]:
-    """SHA-256 of every ``.py`` file of the four packages under ``top``."""
+    """SHA-256 of every ``.py`` and ``.pyx`` file of the four packages under ``top``."""
     return {str(p.relative_to(top)): hashlib.sha256(p.read_bytes()).hexdigest()
-            for name in PACKAGES for p in sorted((top / name).rglob("*.py"))}
+            for name in PACKAGES for suffix in ("*.py", "*.pyx") for p in sorted((top / name).rglob(suffix))}
 
 
 def installed_root() -> Path:

@@ -23,6 +23,7 @@ from collections.abc import Sequence
 import numpy as np
 
 from automata.expressions import compiled
+from hybrid.robot.kernels import kernel
 
 __all__ = [
     "as_floats",
@@ -170,10 +171,16 @@ rw = {g20} * bx + {g21} * by + {g22} * bw
 def compile_function(name: str, parameters: str, body: str, namespace: dict, doc: str | None = None):
     """A function ``name(parameters)`` generated from the statements ``body`` (its last one a ``return``),
     its free names looked up in ``namespace``: formula statements (:data:`SIGMA_CODE`, ...) spliced into
-    one function, without calls between them (the tick path)."""
+    one function, without calls between them (the tick path). In a compiled install, the function is its
+    compiled kernel when there is one for its shape (:mod:`hybrid.robot.kernels`): the same statements,
+    typed floats, the same results."""
     lines = "".join(f"    {line}\n" for line in body.splitlines())
+    source = f"def {name}({parameters}):\n{lines}"
+    compiled_kernel = kernel(source, namespace)
+    if compiled_kernel is not None:
+        return compiled_kernel
     scope = dict(namespace)
-    exec(compiled(f"def {name}({parameters}):\n{lines}", f"<{name}>"), scope)      # compiled once per text
+    exec(compiled(source, f"<{name}>"), scope)      # compiled once per text
     function = scope[name]
     function.__doc__ = doc
     return function

@@ -1,0 +1,1589 @@
+# cython: language_level=3, binding=True, annotation_typing=False, auto_pickle=False
+"""Written by ``python -m tools.kernels --write`` from the shapes of the generated functions
+(hybrid/robot/kernels.py): do not edit."""
+
+import math
+
+from libc.math cimport atan2 as c_atan2, copysign, cos as c_cos, fmod, isnan, sin as c_sin, sqrt as c_sqrt
+
+cdef object _hypot = math.hypot
+
+
+cdef inline double _cos(double x) except? -2.0:
+    cdef double r = c_cos(x)
+    if isnan(r) and not isnan(x):
+        raise ValueError("math domain error")
+    return r
+
+
+cdef inline double _sin(double x) except? -2.0:
+    cdef double r = c_sin(x)
+    if isnan(r) and not isnan(x):
+        raise ValueError("math domain error")
+    return r
+
+
+cdef inline double _sqrt(double x) except? -2.0:
+    cdef double r = c_sqrt(x)
+    if isnan(r) and not isnan(x):
+        raise ValueError("math domain error")
+    return r
+
+
+cdef inline double _atan2(double y, double x):
+    return c_atan2(y, x)
+
+
+cdef inline double _pymod(double vx, double wx) except? -1.0:
+    """Python's float remainder (the sign of the divisor, a zero remainder signed as the divisor)."""
+    cdef double mod
+    if wx == 0.0:
+        raise ZeroDivisionError("float modulo")
+    mod = fmod(vx, wx)
+    if mod:
+        if (wx < 0) != (mod < 0):
+            mod += wx
+    else:
+        mod = copysign(0.0, wx)
+    return mod
+
+
+cdef class K06d599ba2c0571af:
+    """The kernel of ``posture_error`` (shape 06d599ba2c0571af)."""
+    cdef double _k0, _k1, _k2
+
+    def __init__(self, constants, objects):
+        self._k0 = constants[0]
+        self._k1 = constants[1]
+        self._k2 = constants[2]
+
+    def posture_error(self, values, ref):
+        cdef double c, e0, e1, e2, e3, e4, e5, s, theta, v0, v1, vx, vy, w
+        theta, vx, vy, w = (values[2], values[7], values[8], values[9])
+        c, s = (_cos(theta), _sin(theta))
+        v0, v1 = (c * vx - s * vy, s * vx + c * vy)
+        e0 = ref[0] - values[0]
+        e1 = ref[1] - values[1]
+        e2 = _pymod(ref[2] - values[2], self._k0)
+        e2 = e2 - self._k2 if e2 > self._k1 else e2
+        e3 = ref[3] - v0
+        e4 = ref[4] - v1
+        e5 = ref[5] - w
+        return [e0, e1, e2, e3, e4, e5]
+
+
+cdef class K09ee15afea138b7b:
+    """The kernel of ``apply`` (shape 09ee15afea138b7b)."""
+    cdef double _k0, _k1, _k2, _k3, _k4, _k5, _k6, _k7, _k8, _k9, _k10, _k11, _k12, _k13, _k14, _k15, _k16, _k17, _k18, _k19, _k20, _k21, _k22, _k23, _k24, _k25, _k26, _k27, _k28, _k29, _k30, _k31, _k32, _k33, _k34, _k35, _k36, _k37, _k38, _k39, _k40, _k41, _k42, _k43, _k44, _k45, _k46, _k47, _k48, _k49, _k50, _k51, _k52, _k53, _k54, _k55, _k56, _k57, _k58, _k59, _k60, _k61, _k62, _k63, _k64, _k65, _k66, _k67, _k68, _k69, _k70, _k71, _k72, _k73, _k74, _k75, _k76, _k77, _k78, _k79, _k80, _k81, _k82, _k83, _k84, _k85, _k86, _k87, _k88, _k89, _k90, _k91, _k92, _k93, _k94, _k95, _k96, _k97, _k98, _k99, _k100, _k101, _k102, _k103, _k104, _k105, _k106
+    cdef object _o0, _o1, _o2, _o3, _o4, _o5, _o6, _o7, _o8, _o9, _o10
+
+    def __init__(self, constants, objects):
+        self._k0 = constants[0]
+        self._k1 = constants[1]
+        self._k2 = constants[2]
+        self._k3 = constants[3]
+        self._k4 = constants[4]
+        self._k5 = constants[5]
+        self._k6 = constants[6]
+        self._k7 = constants[7]
+        self._k8 = constants[8]
+        self._k9 = constants[9]
+        self._k10 = constants[10]
+        self._k11 = constants[11]
+        self._k12 = constants[12]
+        self._k13 = constants[13]
+        self._k14 = constants[14]
+        self._k15 = constants[15]
+        self._k16 = constants[16]
+        self._k17 = constants[17]
+        self._k18 = constants[18]
+        self._k19 = constants[19]
+        self._k20 = constants[20]
+        self._k21 = constants[21]
+        self._k22 = constants[22]
+        self._k23 = constants[23]
+        self._k24 = constants[24]
+        self._k25 = constants[25]
+        self._k26 = constants[26]
+        self._k27 = constants[27]
+        self._k28 = constants[28]
+        self._k29 = constants[29]
+        self._k30 = constants[30]
+        self._k31 = constants[31]
+        self._k32 = constants[32]
+        self._k33 = constants[33]
+        self._k34 = constants[34]
+        self._k35 = constants[35]
+        self._k36 = constants[36]
+        self._k37 = constants[37]
+        self._k38 = constants[38]
+        self._k39 = constants[39]
+        self._k40 = constants[40]
+        self._k41 = constants[41]
+        self._k42 = constants[42]
+        self._k43 = constants[43]
+        self._k44 = constants[44]
+        self._k45 = constants[45]
+        self._k46 = constants[46]
+        self._k47 = constants[47]
+        self._k48 = constants[48]
+        self._k49 = constants[49]
+        self._k50 = constants[50]
+        self._k51 = constants[51]
+        self._k52 = constants[52]
+        self._k53 = constants[53]
+        self._k54 = constants[54]
+        self._k55 = constants[55]
+        self._k56 = constants[56]
+        self._k57 = constants[57]
+        self._k58 = constants[58]
+        self._k59 = constants[59]
+        self._k60 = constants[60]
+        self._k61 = constants[61]
+        self._k62 = constants[62]
+        self._k63 = constants[63]
+        self._k64 = constants[64]
+        self._k65 = constants[65]
+        self._k66 = constants[66]
+        self._k67 = constants[67]
+        self._k68 = constants[68]
+        self._k69 = constants[69]
+        self._k70 = constants[70]
+        self._k71 = constants[71]
+        self._k72 = constants[72]
+        self._k73 = constants[73]
+        self._k74 = constants[74]
+        self._k75 = constants[75]
+        self._k76 = constants[76]
+        self._k77 = constants[77]
+        self._k78 = constants[78]
+        self._k79 = constants[79]
+        self._k80 = constants[80]
+        self._k81 = constants[81]
+        self._k82 = constants[82]
+        self._k83 = constants[83]
+        self._k84 = constants[84]
+        self._k85 = constants[85]
+        self._k86 = constants[86]
+        self._k87 = constants[87]
+        self._k88 = constants[88]
+        self._k89 = constants[89]
+        self._k90 = constants[90]
+        self._k91 = constants[91]
+        self._k92 = constants[92]
+        self._k93 = constants[93]
+        self._k94 = constants[94]
+        self._k95 = constants[95]
+        self._k96 = constants[96]
+        self._k97 = constants[97]
+        self._k98 = constants[98]
+        self._k99 = constants[99]
+        self._k100 = constants[100]
+        self._k101 = constants[101]
+        self._k102 = constants[102]
+        self._k103 = constants[103]
+        self._k104 = constants[104]
+        self._k105 = constants[105]
+        self._k106 = constants[106]
+        self._o0 = objects[0]
+        self._o1 = objects[1]
+        self._o2 = objects[2]
+        self._o3 = objects[3]
+        self._o4 = objects[4]
+        self._o5 = objects[5]
+        self._o6 = objects[6]
+        self._o7 = objects[7]
+        self._o8 = objects[8]
+        self._o9 = objects[9]
+        self._o10 = objects[10]
+
+    def apply(self, values, out, previous):
+        cdef double along, angle, angle0, angle1, angle2, angle3, aw, ax, ay, b, change, last, nw, nx, ny, rate, rate0, rate1, rate2, rate3, sq, step, target, ux, uy, vx, vy, w
+        vectors = out.__dict__
+        follow = out.follow_twist
+        wanted = limited = None
+        twist_rate = vectors[self._o3]
+        ax, ay, aw = twist_rate if twist_rate.__class__ is tuple else self._o4(twist_rate)
+        vx, vy, w = (values[7], values[8], values[9])
+        saturation = []
+        sq = vx * vx + vy * vy + w * w
+        along = ax * vx + ay * vy + aw * w
+        nx, ny, nw = (vx + self._k104 * ax, vy + self._k104 * ay, w + self._k104 * aw)
+        if sq > self._k0 and along > self._k1:
+            if (_hypot(nx, ny) + abs(nw) * self._k105) * (self._k2 + self._k3) > self._k106:
+                demanded = [self._o7(nx - nw * y, ny + nw * x) for x, y in self._o0]
+                if max(demanded) > self._k106:
+                    ax, ay, aw = (ax - along / sq * vx, ay - along / sq * vy, aw - along / sq * w)
+                    nx, ny, nw = (vx + self._k104 * ax, vy + self._k104 * ay, w + self._k104 * aw)
+                    saturation += [self._o2('wheel_speed', i, v, self._k106) for i, v in enumerate(demanded) if self._o5(v, self._k106)]
+        ux, uy = (nx - nw * self._k4, ny + nw * self._k5)
+        last = previous[0]
+        if follow and ux * ux + uy * uy > self._k6:
+            b = values[3]
+            change = _pymod(_atan2(uy, ux) - b, self._k7)
+            if change > self._k8:
+                change -= self._k9
+            rate = change / self._k10
+            if rate > self._k11:
+                demand, rate = (rate, self._k12)
+            elif rate < self._k13:
+                demand, rate = (-rate, self._k14)
+            else:
+                demand = None
+            target = b + change
+        else:
+            if wanted is None:
+                wanted = self._o4(vectors[self._o1])
+            rate = wanted[0]
+            if rate > self._k15:
+                demand, rate = (rate, self._k16)
+            elif rate < self._k17:
+                demand, rate = (-rate, self._k18)
+            else:
+                demand = None
+            target = last + rate * self._k19
+        step = _pymod(target - last, self._k20)
+        if step > self._k21:
+            step -= self._k22
+        if step > self._k23 or step < self._k24:
+            angle = last + self._k26 if step > self._k25 else last - self._k27
+            limited = (limited or []) + [(0, self._k28 if demand is None else demand, step)]
+        else:
+            angle = last + step
+            if demand is not None:
+                limited = (limited or []) + [(0, demand, step)]
+        rate0, angle0 = (rate, angle)
+        ux, uy = (nx - nw * self._k29, ny + nw * self._k30)
+        last = previous[1]
+        if follow and ux * ux + uy * uy > self._k31:
+            b = values[4]
+            change = _pymod(_atan2(uy, ux) - b, self._k32)
+            if change > self._k33:
+                change -= self._k34
+            rate = change / self._k35
+            if rate > self._k36:
+                demand, rate = (rate, self._k37)
+            elif rate < self._k38:
+                demand, rate = (-rate, self._k39)
+            else:
+                demand = None
+            target = b + change
+        else:
+            if wanted is None:
+                wanted = self._o4(vectors[self._o1])
+            rate = wanted[1]
+            if rate > self._k40:
+                demand, rate = (rate, self._k41)
+            elif rate < self._k42:
+                demand, rate = (-rate, self._k43)
+            else:
+                demand = None
+            target = last + rate * self._k44
+        step = _pymod(target - last, self._k45)
+        if step > self._k46:
+            step -= self._k47
+        if step > self._k48 or step < self._k49:
+            angle = last + self._k51 if step > self._k50 else last - self._k52
+            limited = (limited or []) + [(1, self._k53 if demand is None else demand, step)]
+        else:
+            angle = last + step
+            if demand is not None:
+                limited = (limited or []) + [(1, demand, step)]
+        rate1, angle1 = (rate, angle)
+        ux, uy = (nx - nw * self._k54, ny + nw * self._k55)
+        last = previous[2]
+        if follow and ux * ux + uy * uy > self._k56:
+            b = values[5]
+            change = _pymod(_atan2(uy, ux) - b, self._k57)
+            if change > self._k58:
+                change -= self._k59
+            rate = change / self._k60
+            if rate > self._k61:
+                demand, rate = (rate, self._k62)
+            elif rate < self._k63:
+                demand, rate = (-rate, self._k64)
+            else:
+                demand = None
+            target = b + change
+        else:
+            if wanted is None:
+                wanted = self._o4(vectors[self._o1])
+            rate = wanted[2]
+            if rate > self._k65:
+                demand, rate = (rate, self._k66)
+            elif rate < self._k67:
+                demand, rate = (-rate, self._k68)
+            else:
+                demand = None
+            target = last + rate * self._k69
+        step = _pymod(target - last, self._k70)
+        if step > self._k71:
+            step -= self._k72
+        if step > self._k73 or step < self._k74:
+            angle = last + self._k76 if step > self._k75 else last - self._k77
+            limited = (limited or []) + [(2, self._k78 if demand is None else demand, step)]
+        else:
+            angle = last + step
+            if demand is not None:
+                limited = (limited or []) + [(2, demand, step)]
+        rate2, angle2 = (rate, angle)
+        ux, uy = (nx - nw * self._k79, ny + nw * self._k80)
+        last = previous[3]
+        if follow and ux * ux + uy * uy > self._k81:
+            b = values[6]
+            change = _pymod(_atan2(uy, ux) - b, self._k82)
+            if change > self._k83:
+                change -= self._k84
+            rate = change / self._k85
+            if rate > self._k86:
+                demand, rate = (rate, self._k87)
+            elif rate < self._k88:
+                demand, rate = (-rate, self._k89)
+            else:
+                demand = None
+            target = b + change
+        else:
+            if wanted is None:
+                wanted = self._o4(vectors[self._o1])
+            rate = wanted[3]
+            if rate > self._k90:
+                demand, rate = (rate, self._k91)
+            elif rate < self._k92:
+                demand, rate = (-rate, self._k93)
+            else:
+                demand = None
+            target = last + rate * self._k94
+        step = _pymod(target - last, self._k95)
+        if step > self._k96:
+            step -= self._k97
+        if step > self._k98 or step < self._k99:
+            angle = last + self._k101 if step > self._k100 else last - self._k102
+            limited = (limited or []) + [(3, self._k103 if demand is None else demand, step)]
+        else:
+            angle = last + step
+            if demand is not None:
+                limited = (limited or []) + [(3, demand, step)]
+        rate3, angle3 = (rate, angle)
+        rates, command = ([rate0, rate1, rate2, rate3], [angle0, angle1, angle2, angle3])
+        if limited:
+            saturation += self._o10(limited)
+        torques = self._o6(values, out, rates, (ax, ay, aw), saturation)
+        angles = command
+        return (rates, command, angles, self._o8(self._o9, command, nx, ny, nw), (ax, ay, aw), torques, saturation)
+
+
+cdef class K0cc5bd19ea4c2ca7:
+    """The kernel of ``error_values`` (shape 0cc5bd19ea4c2ca7)."""
+    cdef double _k0, _k1, _k2
+    cdef object _o0, _o1, _o2
+
+    def __init__(self, constants, objects):
+        self._k0 = constants[0]
+        self._k1 = constants[1]
+        self._k2 = constants[2]
+        self._o0 = objects[0]
+        self._o1 = objects[1]
+        self._o2 = objects[2]
+
+    def error_values(self, index, pose, velocity, ref_pose, ref_velocity):
+        cdef double e0, e1, e2, e3, e4, e5
+        if index == self._o1:
+            e0 = ref_pose[0] - pose[0]
+            e1 = ref_pose[1] - pose[1]
+            e2 = _pymod(ref_pose[2] - pose[2], self._k0)
+            e2 = e2 - self._k2 if e2 > self._k1 else e2
+            e3 = ref_velocity[0] - velocity[0]
+            e4 = ref_velocity[1] - velocity[1]
+            e5 = ref_velocity[2] - velocity[2]
+            return [e0, e1, e2, e3, e4, e5]
+        if index == self._o0:
+            e0 = ref_pose[0] - pose[0]
+            e1 = ref_pose[1] - pose[1]
+            e2 = ref_velocity[0] - velocity[0]
+            e3 = ref_velocity[1] - velocity[1]
+            return [e0, e1, e2, e3]
+        return self._o2(tuple(index))(pose, velocity, ref_pose, ref_velocity)
+
+
+cdef class K337f3bc08539b658:
+    """The kernel of ``hold`` (shape 337f3bc08539b658)."""
+    cdef double _k0, _k1, _k2, _k3, _k4, _k5, _k6, _k7, _k8, _k9, _k10, _k11, _k12, _k13, _k14, _k15, _k16, _k17, _k18, _k19, _k20, _k21, _k22, _k23, _k24, _k25, _k26, _k27, _k28, _k29, _k30, _k31, _k32, _k33, _k34, _k35, _k36, _k37, _k38, _k39, _k40, _k41, _k42, _k43, _k44, _k45, _k46, _k47, _k48, _k49, _k50, _k51, _k52, _k53, _k54, _k55, _k56, _k57, _k58, _k59, _k60, _k61, _k62, _k63, _k64, _k65, _k66, _k67, _k68, _k69, _k70, _k71, _k72, _k73, _k74, _k75, _k76, _k77, _k78, _k79, _k80, _k81, _k82, _k83, _k84, _k85, _k86, _k87, _k88, _k89, _k90, _k91, _k92, _k93, _k94, _k95, _k96, _k97, _k98, _k99, _k100, _k101, _k102, _k103, _k104, _k105, _k106, _k107, _k108, _k109, _k110, _k111, _k112, _k113, _k114, _k115, _k116, _k117, _k118, _k119, _k120, _k121, _k122, _k123, _k124, _k125, _k126, _k127, _k128, _k129, _k130, _k131, _k132, _k133, _k134, _k135, _k136, _k137, _k138, _k139, _k140, _k141, _k142
+
+    def __init__(self, constants, objects):
+        self._k0 = constants[0]
+        self._k1 = constants[1]
+        self._k2 = constants[2]
+        self._k3 = constants[3]
+        self._k4 = constants[4]
+        self._k5 = constants[5]
+        self._k6 = constants[6]
+        self._k7 = constants[7]
+        self._k8 = constants[8]
+        self._k9 = constants[9]
+        self._k10 = constants[10]
+        self._k11 = constants[11]
+        self._k12 = constants[12]
+        self._k13 = constants[13]
+        self._k14 = constants[14]
+        self._k15 = constants[15]
+        self._k16 = constants[16]
+        self._k17 = constants[17]
+        self._k18 = constants[18]
+        self._k19 = constants[19]
+        self._k20 = constants[20]
+        self._k21 = constants[21]
+        self._k22 = constants[22]
+        self._k23 = constants[23]
+        self._k24 = constants[24]
+        self._k25 = constants[25]
+        self._k26 = constants[26]
+        self._k27 = constants[27]
+        self._k28 = constants[28]
+        self._k29 = constants[29]
+        self._k30 = constants[30]
+        self._k31 = constants[31]
+        self._k32 = constants[32]
+        self._k33 = constants[33]
+        self._k34 = constants[34]
+        self._k35 = constants[35]
+        self._k36 = constants[36]
+        self._k37 = constants[37]
+        self._k38 = constants[38]
+        self._k39 = constants[39]
+        self._k40 = constants[40]
+        self._k41 = constants[41]
+        self._k42 = constants[42]
+        self._k43 = constants[43]
+        self._k44 = constants[44]
+        self._k45 = constants[45]
+        self._k46 = constants[46]
+        self._k47 = constants[47]
+        self._k48 = constants[48]
+        self._k49 = constants[49]
+        self._k50 = constants[50]
+        self._k51 = constants[51]
+        self._k52 = constants[52]
+        self._k53 = constants[53]
+        self._k54 = constants[54]
+        self._k55 = constants[55]
+        self._k56 = constants[56]
+        self._k57 = constants[57]
+        self._k58 = constants[58]
+        self._k59 = constants[59]
+        self._k60 = constants[60]
+        self._k61 = constants[61]
+        self._k62 = constants[62]
+        self._k63 = constants[63]
+        self._k64 = constants[64]
+        self._k65 = constants[65]
+        self._k66 = constants[66]
+        self._k67 = constants[67]
+        self._k68 = constants[68]
+        self._k69 = constants[69]
+        self._k70 = constants[70]
+        self._k71 = constants[71]
+        self._k72 = constants[72]
+        self._k73 = constants[73]
+        self._k74 = constants[74]
+        self._k75 = constants[75]
+        self._k76 = constants[76]
+        self._k77 = constants[77]
+        self._k78 = constants[78]
+        self._k79 = constants[79]
+        self._k80 = constants[80]
+        self._k81 = constants[81]
+        self._k82 = constants[82]
+        self._k83 = constants[83]
+        self._k84 = constants[84]
+        self._k85 = constants[85]
+        self._k86 = constants[86]
+        self._k87 = constants[87]
+        self._k88 = constants[88]
+        self._k89 = constants[89]
+        self._k90 = constants[90]
+        self._k91 = constants[91]
+        self._k92 = constants[92]
+        self._k93 = constants[93]
+        self._k94 = constants[94]
+        self._k95 = constants[95]
+        self._k96 = constants[96]
+        self._k97 = constants[97]
+        self._k98 = constants[98]
+        self._k99 = constants[99]
+        self._k100 = constants[100]
+        self._k101 = constants[101]
+        self._k102 = constants[102]
+        self._k103 = constants[103]
+        self._k104 = constants[104]
+        self._k105 = constants[105]
+        self._k106 = constants[106]
+        self._k107 = constants[107]
+        self._k108 = constants[108]
+        self._k109 = constants[109]
+        self._k110 = constants[110]
+        self._k111 = constants[111]
+        self._k112 = constants[112]
+        self._k113 = constants[113]
+        self._k114 = constants[114]
+        self._k115 = constants[115]
+        self._k116 = constants[116]
+        self._k117 = constants[117]
+        self._k118 = constants[118]
+        self._k119 = constants[119]
+        self._k120 = constants[120]
+        self._k121 = constants[121]
+        self._k122 = constants[122]
+        self._k123 = constants[123]
+        self._k124 = constants[124]
+        self._k125 = constants[125]
+        self._k126 = constants[126]
+        self._k127 = constants[127]
+        self._k128 = constants[128]
+        self._k129 = constants[129]
+        self._k130 = constants[130]
+        self._k131 = constants[131]
+        self._k132 = constants[132]
+        self._k133 = constants[133]
+        self._k134 = constants[134]
+        self._k135 = constants[135]
+        self._k136 = constants[136]
+        self._k137 = constants[137]
+        self._k138 = constants[138]
+        self._k139 = constants[139]
+        self._k140 = constants[140]
+        self._k141 = constants[141]
+        self._k142 = constants[142]
+
+    def hold(self, s0, rates, twist_rate):
+        cdef double a1, a2, a3, a4, aw, ax, ay, b1, b2, b3, b4, bw, bx, by, c, c1, c2, c3, c4, om, om1, om2, om3, px1, px2, px3, px4, py1, py2, py3, py4, r1, r2, r3, r4, rw, rx, ry, s, s1, s2, s3, s4, speed, th, th0, vx, vx0, vx1, vx2, vx3, vy, vy0, vy1, vy2, vy3, w0, x, y
+        r1, r2, r3, r4 = rates
+        r1 = self._k1 if r1 > self._k0 else self._k3 if r1 < self._k2 else r1
+        r2 = self._k5 if r2 > self._k4 else self._k7 if r2 < self._k6 else r2
+        r3 = self._k9 if r3 > self._k8 else self._k11 if r3 < self._k10 else r3
+        r4 = self._k13 if r4 > self._k12 else self._k15 if r4 < self._k14 else r4
+        x, y, th0, b1, b2, b3, b4, vx0, vy0, w0 = s0
+        ax, ay, aw = twist_rate
+        a1, a2, a3, a4 = (b1 + self._k16 * r1, b2 + self._k17 * r2, b3 + self._k18 * r3, b4 + self._k19 * r4)
+        c1, c2, c3, c4, s1, s2, s3, s4 = (_cos(a1), _cos(a2), _cos(a3), _cos(a4), _sin(a1), _sin(a2), _sin(a3), _sin(a4))
+        vx, vy, om = (vx0 + ax * self._k20, vy0 + ay * self._k21, w0 + aw * self._k22)
+        speed = c1 * (vx - om * self._k23) + s1 * (vy + om * self._k24)
+        px1, py1 = (speed * c1, speed * s1)
+        speed = c2 * (vx - om * self._k25) + s2 * (vy + om * self._k26)
+        px2, py2 = (speed * c2, speed * s2)
+        speed = c3 * (vx - om * self._k27) + s3 * (vy + om * self._k28)
+        px3, py3 = (speed * c3, speed * s3)
+        speed = c4 * (vx - om * self._k29) + s4 * (vy + om * self._k30)
+        px4, py4 = (speed * c4, speed * s4)
+        bx = self._k31 + px1 + px2 + px3 + px4
+        by = self._k32 + py1 + py2 + py3 + py4
+        bw = self._k33 + (self._k34 * py1 - self._k35 * px1) + (self._k36 * py2 - self._k37 * px2) + (self._k38 * py3 - self._k39 * px3) + (self._k40 * py4 - self._k41 * px4)
+        rx = self._k42 * bx + self._k43 * by + self._k44 * bw
+        ry = self._k45 * bx + self._k46 * by + self._k47 * bw
+        rw = self._k48 * bx + self._k49 * by + self._k50 * bw
+        vx1, vy1, om1 = (rx, ry, rw)
+        a1, a2, a3, a4 = (b1 + self._k51 * r1, b2 + self._k52 * r2, b3 + self._k53 * r3, b4 + self._k54 * r4)
+        c1, c2, c3, c4, s1, s2, s3, s4 = (_cos(a1), _cos(a2), _cos(a3), _cos(a4), _sin(a1), _sin(a2), _sin(a3), _sin(a4))
+        vx, vy, om = (vx0 + ax * self._k55, vy0 + ay * self._k56, w0 + aw * self._k57)
+        speed = c1 * (vx - om * self._k58) + s1 * (vy + om * self._k59)
+        px1, py1 = (speed * c1, speed * s1)
+        speed = c2 * (vx - om * self._k60) + s2 * (vy + om * self._k61)
+        px2, py2 = (speed * c2, speed * s2)
+        speed = c3 * (vx - om * self._k62) + s3 * (vy + om * self._k63)
+        px3, py3 = (speed * c3, speed * s3)
+        speed = c4 * (vx - om * self._k64) + s4 * (vy + om * self._k65)
+        px4, py4 = (speed * c4, speed * s4)
+        bx = self._k66 + px1 + px2 + px3 + px4
+        by = self._k67 + py1 + py2 + py3 + py4
+        bw = self._k68 + (self._k69 * py1 - self._k70 * px1) + (self._k71 * py2 - self._k72 * px2) + (self._k73 * py3 - self._k74 * px3) + (self._k75 * py4 - self._k76 * px4)
+        rx = self._k77 * bx + self._k78 * by + self._k79 * bw
+        ry = self._k80 * bx + self._k81 * by + self._k82 * bw
+        rw = self._k83 * bx + self._k84 * by + self._k85 * bw
+        vx2, vy2, om2 = (rx, ry, rw)
+        a1, a2, a3, a4 = (b1 + self._k86 * r1, b2 + self._k87 * r2, b3 + self._k88 * r3, b4 + self._k89 * r4)
+        c1, c2, c3, c4, s1, s2, s3, s4 = (_cos(a1), _cos(a2), _cos(a3), _cos(a4), _sin(a1), _sin(a2), _sin(a3), _sin(a4))
+        vx, vy, om = (vx0 + ax * self._k90, vy0 + ay * self._k91, w0 + aw * self._k92)
+        speed = c1 * (vx - om * self._k93) + s1 * (vy + om * self._k94)
+        px1, py1 = (speed * c1, speed * s1)
+        speed = c2 * (vx - om * self._k95) + s2 * (vy + om * self._k96)
+        px2, py2 = (speed * c2, speed * s2)
+        speed = c3 * (vx - om * self._k97) + s3 * (vy + om * self._k98)
+        px3, py3 = (speed * c3, speed * s3)
+        speed = c4 * (vx - om * self._k99) + s4 * (vy + om * self._k100)
+        px4, py4 = (speed * c4, speed * s4)
+        bx = self._k101 + px1 + px2 + px3 + px4
+        by = self._k102 + py1 + py2 + py3 + py4
+        bw = self._k103 + (self._k104 * py1 - self._k105 * px1) + (self._k106 * py2 - self._k107 * px2) + (self._k108 * py3 - self._k109 * px3) + (self._k110 * py4 - self._k111 * px4)
+        rx = self._k112 * bx + self._k113 * by + self._k114 * bw
+        ry = self._k115 * bx + self._k116 * by + self._k117 * bw
+        rw = self._k118 * bx + self._k119 * by + self._k120 * bw
+        vx3, vy3, om3 = (rx, ry, rw)
+        th = th0 + self._k121 * (self._k122 * om1 + self._k123 * om2 + self._k124 * om3)
+        c, s = (_cos(th), _sin(th))
+        x += self._k125 * (c * vx1 - s * vy1)
+        y += self._k126 * (s * vx1 + c * vy1)
+        th = th0 + self._k127 * (self._k128 * om1 + self._k129 * om2 + self._k130 * om3)
+        c, s = (_cos(th), _sin(th))
+        x += self._k131 * (c * vx2 - s * vy2)
+        y += self._k132 * (s * vx2 + c * vy2)
+        th = th0 + self._k133 * (self._k134 * om1 + self._k135 * om2 + self._k136 * om3)
+        c, s = (_cos(th), _sin(th))
+        x += self._k137 * (c * vx3 - s * vy3)
+        y += self._k138 * (s * vx3 + c * vy3)
+        return [x, y, th, b1 + self._k139 * r1, b2 + self._k140 * r2, b3 + self._k141 * r3, b4 + self._k142 * r4, vx3, vy3, om3]
+
+
+cdef class K40754cfd799b2ba8:
+    """The kernel of ``form`` (shape 40754cfd799b2ba8)."""
+    cdef double _k0, _k1, _k2, _k3, _k4, _k5, _k6, _k7, _k8, _k9, _k10, _k11, _k12, _k13, _k14, _k15, _k16, _k17, _k18, _k19, _k20
+
+    def __init__(self, constants, objects):
+        self._k0 = constants[0]
+        self._k1 = constants[1]
+        self._k2 = constants[2]
+        self._k3 = constants[3]
+        self._k4 = constants[4]
+        self._k5 = constants[5]
+        self._k6 = constants[6]
+        self._k7 = constants[7]
+        self._k8 = constants[8]
+        self._k9 = constants[9]
+        self._k10 = constants[10]
+        self._k11 = constants[11]
+        self._k12 = constants[12]
+        self._k13 = constants[13]
+        self._k14 = constants[14]
+        self._k15 = constants[15]
+        self._k16 = constants[16]
+        self._k17 = constants[17]
+        self._k18 = constants[18]
+        self._k19 = constants[19]
+        self._k20 = constants[20]
+
+    def form(self, x):
+        cdef double v, x0, x1, x2, x3, x4, x5
+        x0, x1, x2, x3, x4, x5 = x
+        v = (self._k0 * x0 + self._k1 * x1 + self._k2 * x2 + self._k3 * x3 + self._k4 * x4 + self._k5 * x5) * x0 + (self._k6 * x1 + self._k7 * x2 + self._k8 * x3 + self._k9 * x4 + self._k10 * x5) * x1 + (self._k11 * x2 + self._k12 * x3 + self._k13 * x4 + self._k14 * x5) * x2 + (self._k15 * x3 + self._k16 * x4 + self._k17 * x5) * x3 + (self._k18 * x4 + self._k19 * x5) * x4 + self._k20 * x5 * x5
+        return v
+
+
+cdef class K4212c51b40c16145:
+    """The kernel of ``field_velocity`` (shape 4212c51b40c16145)."""
+
+    def __init__(self, constants, objects):
+        pass
+
+    def field_velocity(self, values):
+        cdef double c, s, theta, v0, v1, vx, vy, w
+        theta, vx, vy, w = (values[2], values[7], values[8], values[9])
+        c, s = (_cos(theta), _sin(theta))
+        v0, v1 = (c * vx - s * vy, s * vx + c * vy)
+        return (v0, v1, w)
+
+
+cdef class K4d463dc6990c2658:
+    """The kernel of ``law`` (shape 4d463dc6990c2658)."""
+    cdef double _k0, _k1, _k2, _k3, _k4, _k5, _k6, _k7, _k8, _k9, _k10, _k11, _k12, _k13, _k14, _k15, _k16, _k17, _k18, _k19, _k20, _k21, _k22, _k23, _k24, _k25, _k26, _k27, _k28, _k29, _k30, _k31, _k32, _k33, _k34, _k35, _k36, _k37, _k38, _k39, _k40, _k41, _k42, _k43, _k44, _k45, _k46, _k47, _k48, _k49
+    cdef object _o0, _o1
+
+    def __init__(self, constants, objects):
+        self._k0 = constants[0]
+        self._k1 = constants[1]
+        self._k2 = constants[2]
+        self._k3 = constants[3]
+        self._k4 = constants[4]
+        self._k5 = constants[5]
+        self._k6 = constants[6]
+        self._k7 = constants[7]
+        self._k8 = constants[8]
+        self._k9 = constants[9]
+        self._k10 = constants[10]
+        self._k11 = constants[11]
+        self._k12 = constants[12]
+        self._k13 = constants[13]
+        self._k14 = constants[14]
+        self._k15 = constants[15]
+        self._k16 = constants[16]
+        self._k17 = constants[17]
+        self._k18 = constants[18]
+        self._k19 = constants[19]
+        self._k20 = constants[20]
+        self._k21 = constants[21]
+        self._k22 = constants[22]
+        self._k23 = constants[23]
+        self._k24 = constants[24]
+        self._k25 = constants[25]
+        self._k26 = constants[26]
+        self._k27 = constants[27]
+        self._k28 = constants[28]
+        self._k29 = constants[29]
+        self._k30 = constants[30]
+        self._k31 = constants[31]
+        self._k32 = constants[32]
+        self._k33 = constants[33]
+        self._k34 = constants[34]
+        self._k35 = constants[35]
+        self._k36 = constants[36]
+        self._k37 = constants[37]
+        self._k38 = constants[38]
+        self._k39 = constants[39]
+        self._k40 = constants[40]
+        self._k41 = constants[41]
+        self._k42 = constants[42]
+        self._k43 = constants[43]
+        self._k44 = constants[44]
+        self._k45 = constants[45]
+        self._k46 = constants[46]
+        self._k47 = constants[47]
+        self._k48 = constants[48]
+        self._k49 = constants[49]
+        self._o0 = objects[0]
+        self._o1 = objects[1]
+
+    def law(self, values, ref, error):
+        cdef double along, aw, ax, ay, c, dx, dy, e0, e1, e2, e3, e4, e5, floor, ft, fx, fy, kt, kx, ky, rate, rate0, rate1, rate2, rate3, s, speed, theta, ux, uy, v, vx, vy, w, x, y
+        e0, e1, e2, e3, e4, e5 = error
+        kx = self._k0 * e0 + self._k1 * e1 + self._k2 * e2 + self._k3 * e3 + self._k4 * e4 + self._k5 * e5
+        ky = self._k6 * e0 + self._k7 * e1 + self._k8 * e2 + self._k9 * e3 + self._k10 * e4 + self._k11 * e5
+        kt = self._k12 * e0 + self._k13 * e1 + self._k14 * e2 + self._k15 * e3 + self._k16 * e4 + self._k17 * e5
+        fx, fy, ft = (ref[6] + kx, ref[7] + ky, ref[8] + kt)
+        theta, vx, vy, w = (values[2], values[7], values[8], values[9])
+        c, s = (_cos(theta), _sin(theta))
+        ax = c * fx + s * fy + w * vy
+        ay = -s * fx + c * fy - w * vx
+        aw = ft
+        floor = self._k18
+        x, y = (self._k19, self._k20)
+        ux, uy = (vx - w * y, vy + w * x)
+        dx, dy = (ax - aw * y, ay + aw * x)
+        rate = (ux * dy - uy * dx) / (ux * ux + uy * uy + floor)
+        rate0 = rate
+        x, y = (self._k21, self._k22)
+        ux, uy = (vx - w * y, vy + w * x)
+        dx, dy = (ax - aw * y, ay + aw * x)
+        rate = (ux * dy - uy * dx) / (ux * ux + uy * uy + floor)
+        rate1 = rate
+        x, y = (self._k23, self._k24)
+        ux, uy = (vx - w * y, vy + w * x)
+        dx, dy = (ax - aw * y, ay + aw * x)
+        rate = (ux * dy - uy * dx) / (ux * ux + uy * uy + floor)
+        rate2 = rate
+        x, y = (self._k25, self._k26)
+        ux, uy = (vx - w * y, vy + w * x)
+        dx, dy = (ax - aw * y, ay + aw * x)
+        rate = (ux * dy - uy * dx) / (ux * ux + uy * uy + floor)
+        rate3 = rate
+        speed = _hypot(vx, vy)
+        along = (ax * vx + ay * vy) / speed if speed > self._k27 else self._k28
+        v = (self._k29 * e0 + self._k30 * e1 + self._k31 * e2 + self._k32 * e3 + self._k33 * e4 + self._k34 * e5) * e0 + (self._k35 * e1 + self._k36 * e2 + self._k37 * e3 + self._k38 * e4 + self._k39 * e5) * e1 + (self._k40 * e2 + self._k41 * e3 + self._k42 * e4 + self._k43 * e5) * e2 + (self._k44 * e3 + self._k45 * e4 + self._k46 * e5) * e3 + (self._k47 * e4 + self._k48 * e5) * e4 + self._k49 * e5 * e5
+        return self._o0((ax, ay, aw), [rate0, rate1, rate2, rate3], error, along, lyapunov=v)
+
+
+cdef class K589d14d011bd7dfd:
+    """The kernel of ``law`` (shape 589d14d011bd7dfd)."""
+    cdef double _k0, _k1, _k2, _k3, _k4, _k5, _k6, _k7, _k8, _k9, _k10, _k11, _k12, _k13, _k14, _k15, _k16, _k17, _k18, _k19, _k20, _k21, _k22, _k23, _k24, _k25, _k26, _k27, _k28, _k29, _k30, _k31, _k32, _k33, _k34, _k35, _k36, _k37, _k38, _k39, _k40, _k41, _k42, _k43, _k44, _k45, _k46, _k47, _k48, _k49, _k50, _k51, _k52, _k53, _k54, _k55, _k56
+    cdef object _o0, _o1, _o2
+
+    def __init__(self, constants, objects):
+        self._k0 = constants[0]
+        self._k1 = constants[1]
+        self._k2 = constants[2]
+        self._k3 = constants[3]
+        self._k4 = constants[4]
+        self._k5 = constants[5]
+        self._k6 = constants[6]
+        self._k7 = constants[7]
+        self._k8 = constants[8]
+        self._k9 = constants[9]
+        self._k10 = constants[10]
+        self._k11 = constants[11]
+        self._k12 = constants[12]
+        self._k13 = constants[13]
+        self._k14 = constants[14]
+        self._k15 = constants[15]
+        self._k16 = constants[16]
+        self._k17 = constants[17]
+        self._k18 = constants[18]
+        self._k19 = constants[19]
+        self._k20 = constants[20]
+        self._k21 = constants[21]
+        self._k22 = constants[22]
+        self._k23 = constants[23]
+        self._k24 = constants[24]
+        self._k25 = constants[25]
+        self._k26 = constants[26]
+        self._k27 = constants[27]
+        self._k28 = constants[28]
+        self._k29 = constants[29]
+        self._k30 = constants[30]
+        self._k31 = constants[31]
+        self._k32 = constants[32]
+        self._k33 = constants[33]
+        self._k34 = constants[34]
+        self._k35 = constants[35]
+        self._k36 = constants[36]
+        self._k37 = constants[37]
+        self._k38 = constants[38]
+        self._k39 = constants[39]
+        self._k40 = constants[40]
+        self._k41 = constants[41]
+        self._k42 = constants[42]
+        self._k43 = constants[43]
+        self._k44 = constants[44]
+        self._k45 = constants[45]
+        self._k46 = constants[46]
+        self._k47 = constants[47]
+        self._k48 = constants[48]
+        self._k49 = constants[49]
+        self._k50 = constants[50]
+        self._k51 = constants[51]
+        self._k52 = constants[52]
+        self._k53 = constants[53]
+        self._k54 = constants[54]
+        self._k55 = constants[55]
+        self._k56 = constants[56]
+        self._o0 = objects[0]
+        self._o1 = objects[1]
+        self._o2 = objects[2]
+
+    def law(self, t, measurement, reference, memory):
+        cdef double a0, a1, a2, aw, ax, ay, b0, b1, b2, c, c1, c2, cos12, d1, d2, det, dx, dy, e0, e1, e2, e3, e4, e5, eta, ft, fx, fy, g0, g1, g2, ga, gb, gr, k, k1, k2, kt, kx, ky, minor, n00, n01, n10, n11, n20, n21, norm2, nu, om, r0, r1, r2, rate, rate2, rate3, rb, s, s1, s2, scale, sq, t0, t1, t2, theta, ux, uy, v, v0, v1, vx, vy, w, x, x1, x2, y, y1, y2, z1, z2
+        values, reference = (measurement.values, reference.values)
+        b1, b2 = (values[3], values[4])
+        x1, y1, x2, y2 = (self._k0, self._k1, self._k2, self._k3)
+        c1, s1, c2, s2 = (_cos(b1), _sin(b1), _cos(b2), _sin(b2))
+        k1 = x1 * c1 + y1 * s1
+        k2 = x2 * c2 + y2 * s2
+        g0, g1, g2 = (k1 * c2 - k2 * c1, k1 * s2 - k2 * s1, s1 * c2 - c1 * s2)
+        d1 = y1 * c1 - x1 * s1
+        d2 = y2 * c2 - x2 * s2
+        cos12 = c1 * c2 + s1 * s2
+        n00, n01 = (d1 * c2 + k2 * s1, -k1 * s2 - d2 * c1)
+        n10, n11 = (d1 * s2 - k2 * c1, k1 * c2 - d2 * s1)
+        n20, n21 = (cos12, -cos12)
+        theta, vx, vy, w = (values[2], values[7], values[8], values[9])
+        c, s = (_cos(theta), _sin(theta))
+        v0, v1 = (c * vx - s * vy, s * vx + c * vy)
+        norm2 = g0 * g0 + g1 * g1 + g2 * g2
+        eta = (vx * g0 + vy * g1 + w * g2) / norm2 if norm2 > self._k4 else self._k5
+        e0 = reference[0] - values[0]
+        e1 = reference[1] - values[1]
+        e2 = _pymod(reference[2] - values[2], self._k6)
+        e2 = e2 - self._k8 if e2 > self._k7 else e2
+        e3 = reference[3] - v0
+        e4 = reference[4] - v1
+        e5 = reference[5] - w
+        kx = self._k9 * e0 + self._k10 * e1 + self._k11 * e2 + self._k12 * e3 + self._k13 * e4 + self._k14 * e5
+        ky = self._k15 * e0 + self._k16 * e1 + self._k17 * e2 + self._k18 * e3 + self._k19 * e4 + self._k20 * e5
+        kt = self._k21 * e0 + self._k22 * e1 + self._k23 * e2 + self._k24 * e3 + self._k25 * e4 + self._k26 * e5
+        fx, fy, ft = (reference[6] + kx, reference[7] + ky, reference[8] + kt)
+        k = g2 * eta * eta
+        r0, r1, r2 = (c * fx + s * fy + k * g1, -s * fx + c * fy - k * g0, ft)
+        a0, a1, a2 = (n00 * eta, n10 * eta, n20 * eta)
+        b0, b1, b2 = (n01 * eta, n11 * eta, n21 * eta)
+        minor, gb, ga = (a1 * b2 - a2 * b1, g1 * b2 - g2 * b1, g1 * a2 - g2 * a1)
+        det = g0 * minor - a0 * gb + b0 * ga
+        scale = _sqrt(norm2) * _hypot(a0, a1, a2) * _hypot(b0, b1, b2)
+        singular = not scale > self._k27 or abs(det) <= self._k55 * scale
+        if singular:
+            nu, z1, z2 = self._o2(((g0, a0, b0), (g1, a1, b1), (g2, a2, b2)), (r0, r1, r2))
+        else:
+            rb, gr = (r1 * b2 - r2 * b1, g1 * r2 - g2 * r1)
+            nu = (r0 * minor - a0 * rb + b0 * (r1 * a2 - r2 * a1)) / det
+            z1 = (g0 * rb - r0 * gb + b0 * gr) / det
+            z2 = (g0 * (a1 * r2 - a2 * r1) - a0 * gr + r0 * ga) / det
+        t0, t1, t2 = (g0 * nu + a0 * z1 + b0 * z2, g1 * nu + a1 * z1 + b1 * z2, g2 * nu + a2 * z1 + b2 * z2)
+        om, ax, ay, aw = (w, t0, t1, t2)
+        x, y = (self._k28, self._k29)
+        ux, uy = (vx - om * y, vy + om * x)
+        dx, dy = (ax - aw * y, ay + aw * x)
+        sq = ux * ux + uy * uy
+        rate = self._k30 if sq <= self._k56 else (ux * dy - uy * dx) / sq
+        rate2 = rate
+        x, y = (self._k31, self._k32)
+        ux, uy = (vx - om * y, vy + om * x)
+        dx, dy = (ax - aw * y, ay + aw * x)
+        sq = ux * ux + uy * uy
+        rate = self._k33 if sq <= self._k56 else (ux * dy - uy * dx) / sq
+        rate3 = rate
+        v = (self._k34 * e0 + self._k35 * e1 + self._k36 * e2 + self._k37 * e3 + self._k38 * e4 + self._k39 * e5) * e0 + (self._k40 * e1 + self._k41 * e2 + self._k42 * e3 + self._k43 * e4 + self._k44 * e5) * e1 + (self._k45 * e2 + self._k46 * e3 + self._k47 * e4 + self._k48 * e5) * e2 + (self._k49 * e3 + self._k50 * e4 + self._k51 * e5) * e3 + (self._k52 * e4 + self._k53 * e5) * e4 + self._k54 * e5 * e5
+        return self._o0((t0, t1, t2), [z1, z2, rate2, rate3], [e0, e1, e2, e3, e4, e5], nu, (z1, z2), singular, True, (1, 2), eta, v)
+
+
+cdef class K992b6c8bb378747b:
+    """The kernel of ``form`` (shape 992b6c8bb378747b)."""
+    cdef double _k0, _k1, _k2, _k3, _k4, _k5, _k6, _k7, _k8, _k9
+
+    def __init__(self, constants, objects):
+        self._k0 = constants[0]
+        self._k1 = constants[1]
+        self._k2 = constants[2]
+        self._k3 = constants[3]
+        self._k4 = constants[4]
+        self._k5 = constants[5]
+        self._k6 = constants[6]
+        self._k7 = constants[7]
+        self._k8 = constants[8]
+        self._k9 = constants[9]
+
+    def form(self, x):
+        cdef double v, x0, x1, x2, x3
+        x0, x1, x2, x3 = x
+        v = (self._k0 * x0 + self._k1 * x1 + self._k2 * x2 + self._k3 * x3) * x0 + (self._k4 * x1 + self._k5 * x2 + self._k6 * x3) * x1 + (self._k7 * x2 + self._k8 * x3) * x2 + self._k9 * x3 * x3
+        return v
+
+
+cdef class Ka18d45faec48acab:
+    """The kernel of ``measure`` (shape a18d45faec48acab)."""
+    cdef double _k0, _k1, _k2, _k3, _k4, _k5, _k6, _k7, _k8, _k9, _k10, _k11, _k12, _k13, _k14, _k15, _k16, _k17, _k18, _k19, _k20, _k21, _k22, _k23, _k24, _k25, _k26, _k27, _k28, _k29, _k30, _k31, _k32, _k33, _k34, _k35, _k36, _k37, _k38, _k39
+    cdef object _o0, _o1
+
+    def __init__(self, constants, objects):
+        self._k0 = constants[0]
+        self._k1 = constants[1]
+        self._k2 = constants[2]
+        self._k3 = constants[3]
+        self._k4 = constants[4]
+        self._k5 = constants[5]
+        self._k6 = constants[6]
+        self._k7 = constants[7]
+        self._k8 = constants[8]
+        self._k9 = constants[9]
+        self._k10 = constants[10]
+        self._k11 = constants[11]
+        self._k12 = constants[12]
+        self._k13 = constants[13]
+        self._k14 = constants[14]
+        self._k15 = constants[15]
+        self._k16 = constants[16]
+        self._k17 = constants[17]
+        self._k18 = constants[18]
+        self._k19 = constants[19]
+        self._k20 = constants[20]
+        self._k21 = constants[21]
+        self._k22 = constants[22]
+        self._k23 = constants[23]
+        self._k24 = constants[24]
+        self._k25 = constants[25]
+        self._k26 = constants[26]
+        self._k27 = constants[27]
+        self._k28 = constants[28]
+        self._k29 = constants[29]
+        self._k30 = constants[30]
+        self._k31 = constants[31]
+        self._k32 = constants[32]
+        self._k33 = constants[33]
+        self._k34 = constants[34]
+        self._k35 = constants[35]
+        self._k36 = constants[36]
+        self._k37 = constants[37]
+        self._k38 = constants[38]
+        self._k39 = constants[39]
+        self._o0 = objects[0]
+        self._o1 = objects[1]
+
+    def measure(self, values, reference):
+        cdef double b1, b2, beta1, beta2, beta3, beta4, c1, c2, e, eta, eta12, eta34, g0, g1, g2, heading, k1, k2, m1, m2, m3, m4, norm2, s1, s2, vx, vy, w, worst, x1, x2, y1, y2
+        vx, vy, w = (values[7], values[8], values[9])
+        m1 = _pymod(values[3], self._k0)
+        m2 = _pymod(values[4], self._k1)
+        m3 = _pymod(values[5], self._k2)
+        m4 = _pymod(values[6], self._k3)
+        beta1 = m1 - self._k5 if m1 > self._k4 else m1
+        beta2 = m2 - self._k7 if m2 > self._k6 else m2
+        beta3 = m3 - self._k9 if m3 > self._k8 else m3
+        beta4 = m4 - self._k11 if m4 > self._k10 else m4
+        b1, b2 = (values[3], values[4])
+        x1, y1, x2, y2 = (self._k12, self._k13, self._k14, self._k15)
+        c1, s1, c2, s2 = (_cos(b1), _sin(b1), _cos(b2), _sin(b2))
+        k1 = x1 * c1 + y1 * s1
+        k2 = x2 * c2 + y2 * s2
+        g0, g1, g2 = (k1 * c2 - k2 * c1, k1 * s2 - k2 * s1, s1 * c2 - c1 * s2)
+        norm2 = g0 * g0 + g1 * g1 + g2 * g2
+        eta = self._k17 if norm2 <= self._k16 else (vx * g0 + vy * g1 + w * g2) / norm2
+        eta12 = eta
+        b1, b2 = (values[5], values[6])
+        x1, y1, x2, y2 = (self._k18, self._k19, self._k20, self._k21)
+        c1, s1, c2, s2 = (_cos(b1), _sin(b1), _cos(b2), _sin(b2))
+        k1 = x1 * c1 + y1 * s1
+        k2 = x2 * c2 + y2 * s2
+        g0, g1, g2 = (k1 * c2 - k2 * c1, k1 * s2 - k2 * s1, s1 * c2 - c1 * s2)
+        norm2 = g0 * g0 + g1 * g1 + g2 * g2
+        eta = self._k23 if norm2 <= self._k22 else (vx * g0 + vy * g1 + w * g2) / norm2
+        eta34 = eta
+        heading = _pymod(reference.values[2] - values[2], self._k24)
+        heading = heading - self._k26 if heading > self._k25 else heading
+        worst = self._k27
+        e = abs(m1 - m2)
+        if e > self._k28:
+            e = self._k29 - e
+        if e > worst:
+            worst = e
+        e = abs(m1 - m3)
+        if e > self._k30:
+            e = self._k31 - e
+        if e > worst:
+            worst = e
+        e = abs(m1 - m4)
+        if e > self._k32:
+            e = self._k33 - e
+        if e > worst:
+            worst = e
+        e = abs(m2 - m3)
+        if e > self._k34:
+            e = self._k35 - e
+        if e > worst:
+            worst = e
+        e = abs(m2 - m4)
+        if e > self._k36:
+            e = self._k37 - e
+        if e > worst:
+            worst = e
+        e = abs(m3 - m4)
+        if e > self._k38:
+            e = self._k39 - e
+        if e > worst:
+            worst = e
+        return self._o1(values, {'beta1': beta1, 'beta2': beta2, 'beta3': beta3, 'beta4': beta4, 'eta12': eta12, 'eta34': eta34, 'speed': _hypot(vx, vy), 'heading_error': heading, 'beta_spread': worst})
+
+
+cdef class Kaac2b6b584e57fe1:
+    """The kernel of ``law`` (shape aac2b6b584e57fe1)."""
+    cdef double _k0, _k1, _k2, _k3, _k4, _k5, _k6, _k7, _k8, _k9, _k10, _k11, _k12, _k13, _k14, _k15, _k16, _k17, _k18, _k19, _k20, _k21, _k22, _k23, _k24, _k25, _k26, _k27, _k28, _k29, _k30, _k31, _k32, _k33, _k34, _k35, _k36, _k37, _k38, _k39, _k40, _k41, _k42, _k43, _k44, _k45, _k46, _k47, _k48, _k49, _k50, _k51, _k52, _k53, _k54, _k55, _k56
+    cdef object _o0, _o1, _o2
+
+    def __init__(self, constants, objects):
+        self._k0 = constants[0]
+        self._k1 = constants[1]
+        self._k2 = constants[2]
+        self._k3 = constants[3]
+        self._k4 = constants[4]
+        self._k5 = constants[5]
+        self._k6 = constants[6]
+        self._k7 = constants[7]
+        self._k8 = constants[8]
+        self._k9 = constants[9]
+        self._k10 = constants[10]
+        self._k11 = constants[11]
+        self._k12 = constants[12]
+        self._k13 = constants[13]
+        self._k14 = constants[14]
+        self._k15 = constants[15]
+        self._k16 = constants[16]
+        self._k17 = constants[17]
+        self._k18 = constants[18]
+        self._k19 = constants[19]
+        self._k20 = constants[20]
+        self._k21 = constants[21]
+        self._k22 = constants[22]
+        self._k23 = constants[23]
+        self._k24 = constants[24]
+        self._k25 = constants[25]
+        self._k26 = constants[26]
+        self._k27 = constants[27]
+        self._k28 = constants[28]
+        self._k29 = constants[29]
+        self._k30 = constants[30]
+        self._k31 = constants[31]
+        self._k32 = constants[32]
+        self._k33 = constants[33]
+        self._k34 = constants[34]
+        self._k35 = constants[35]
+        self._k36 = constants[36]
+        self._k37 = constants[37]
+        self._k38 = constants[38]
+        self._k39 = constants[39]
+        self._k40 = constants[40]
+        self._k41 = constants[41]
+        self._k42 = constants[42]
+        self._k43 = constants[43]
+        self._k44 = constants[44]
+        self._k45 = constants[45]
+        self._k46 = constants[46]
+        self._k47 = constants[47]
+        self._k48 = constants[48]
+        self._k49 = constants[49]
+        self._k50 = constants[50]
+        self._k51 = constants[51]
+        self._k52 = constants[52]
+        self._k53 = constants[53]
+        self._k54 = constants[54]
+        self._k55 = constants[55]
+        self._k56 = constants[56]
+        self._o0 = objects[0]
+        self._o1 = objects[1]
+        self._o2 = objects[2]
+
+    def law(self, t, measurement, reference, memory):
+        cdef double a0, a1, a2, aw, ax, ay, b0, b1, b2, c, c1, c2, cos12, d1, d2, det, dx, dy, e0, e1, e2, e3, e4, e5, eta, ft, fx, fy, g0, g1, g2, ga, gb, gr, k, k1, k2, kt, kx, ky, minor, n00, n01, n10, n11, n20, n21, norm2, nu, om, r0, r1, r2, rate, rate0, rate1, rb, s, s1, s2, scale, sq, t0, t1, t2, theta, ux, uy, v, v0, v1, vx, vy, w, x, x1, x2, y, y1, y2, z1, z2
+        values, reference = (measurement.values, reference.values)
+        b1, b2 = (values[5], values[6])
+        x1, y1, x2, y2 = (self._k0, self._k1, self._k2, self._k3)
+        c1, s1, c2, s2 = (_cos(b1), _sin(b1), _cos(b2), _sin(b2))
+        k1 = x1 * c1 + y1 * s1
+        k2 = x2 * c2 + y2 * s2
+        g0, g1, g2 = (k1 * c2 - k2 * c1, k1 * s2 - k2 * s1, s1 * c2 - c1 * s2)
+        d1 = y1 * c1 - x1 * s1
+        d2 = y2 * c2 - x2 * s2
+        cos12 = c1 * c2 + s1 * s2
+        n00, n01 = (d1 * c2 + k2 * s1, -k1 * s2 - d2 * c1)
+        n10, n11 = (d1 * s2 - k2 * c1, k1 * c2 - d2 * s1)
+        n20, n21 = (cos12, -cos12)
+        theta, vx, vy, w = (values[2], values[7], values[8], values[9])
+        c, s = (_cos(theta), _sin(theta))
+        v0, v1 = (c * vx - s * vy, s * vx + c * vy)
+        norm2 = g0 * g0 + g1 * g1 + g2 * g2
+        eta = (vx * g0 + vy * g1 + w * g2) / norm2 if norm2 > self._k4 else self._k5
+        e0 = reference[0] - values[0]
+        e1 = reference[1] - values[1]
+        e2 = _pymod(reference[2] - values[2], self._k6)
+        e2 = e2 - self._k8 if e2 > self._k7 else e2
+        e3 = reference[3] - v0
+        e4 = reference[4] - v1
+        e5 = reference[5] - w
+        kx = self._k9 * e0 + self._k10 * e1 + self._k11 * e2 + self._k12 * e3 + self._k13 * e4 + self._k14 * e5
+        ky = self._k15 * e0 + self._k16 * e1 + self._k17 * e2 + self._k18 * e3 + self._k19 * e4 + self._k20 * e5
+        kt = self._k21 * e0 + self._k22 * e1 + self._k23 * e2 + self._k24 * e3 + self._k25 * e4 + self._k26 * e5
+        fx, fy, ft = (reference[6] + kx, reference[7] + ky, reference[8] + kt)
+        k = g2 * eta * eta
+        r0, r1, r2 = (c * fx + s * fy + k * g1, -s * fx + c * fy - k * g0, ft)
+        a0, a1, a2 = (n00 * eta, n10 * eta, n20 * eta)
+        b0, b1, b2 = (n01 * eta, n11 * eta, n21 * eta)
+        minor, gb, ga = (a1 * b2 - a2 * b1, g1 * b2 - g2 * b1, g1 * a2 - g2 * a1)
+        det = g0 * minor - a0 * gb + b0 * ga
+        scale = _sqrt(norm2) * _hypot(a0, a1, a2) * _hypot(b0, b1, b2)
+        singular = not scale > self._k27 or abs(det) <= self._k55 * scale
+        if singular:
+            nu, z1, z2 = self._o2(((g0, a0, b0), (g1, a1, b1), (g2, a2, b2)), (r0, r1, r2))
+        else:
+            rb, gr = (r1 * b2 - r2 * b1, g1 * r2 - g2 * r1)
+            nu = (r0 * minor - a0 * rb + b0 * (r1 * a2 - r2 * a1)) / det
+            z1 = (g0 * rb - r0 * gb + b0 * gr) / det
+            z2 = (g0 * (a1 * r2 - a2 * r1) - a0 * gr + r0 * ga) / det
+        t0, t1, t2 = (g0 * nu + a0 * z1 + b0 * z2, g1 * nu + a1 * z1 + b1 * z2, g2 * nu + a2 * z1 + b2 * z2)
+        om, ax, ay, aw = (w, t0, t1, t2)
+        x, y = (self._k28, self._k29)
+        ux, uy = (vx - om * y, vy + om * x)
+        dx, dy = (ax - aw * y, ay + aw * x)
+        sq = ux * ux + uy * uy
+        rate = self._k30 if sq <= self._k56 else (ux * dy - uy * dx) / sq
+        rate0 = rate
+        x, y = (self._k31, self._k32)
+        ux, uy = (vx - om * y, vy + om * x)
+        dx, dy = (ax - aw * y, ay + aw * x)
+        sq = ux * ux + uy * uy
+        rate = self._k33 if sq <= self._k56 else (ux * dy - uy * dx) / sq
+        rate1 = rate
+        v = (self._k34 * e0 + self._k35 * e1 + self._k36 * e2 + self._k37 * e3 + self._k38 * e4 + self._k39 * e5) * e0 + (self._k40 * e1 + self._k41 * e2 + self._k42 * e3 + self._k43 * e4 + self._k44 * e5) * e1 + (self._k45 * e2 + self._k46 * e3 + self._k47 * e4 + self._k48 * e5) * e2 + (self._k49 * e3 + self._k50 * e4 + self._k51 * e5) * e3 + (self._k52 * e4 + self._k53 * e5) * e4 + self._k54 * e5 * e5
+        return self._o0((t0, t1, t2), [rate0, rate1, z1, z2], [e0, e1, e2, e3, e4, e5], nu, (z1, z2), singular, True, (3, 4), eta, v)
+
+
+cdef class Kdf182702eab27510:
+    """The kernel of ``holonomic_values`` (shape df182702eab27510)."""
+
+    def __init__(self, constants, objects):
+        pass
+
+    def holonomic_values(self, robot, theta, twist, accel, speed_floor):
+        cdef double aw, ft, fx, fy, vx, vy, w
+        vx, vy, w = twist
+        fx, fy, ft = accel
+        c, s = (math.cos(theta), math.sin(theta))
+        ax = c * fx + s * fy + w * vy
+        ay = -s * fx + c * fy - w * vx
+        aw = ft
+        floor = speed_floor * speed_floor
+        rates = []
+        for x, y in zip(robot.xs, robot.ys):
+            ux, uy = (vx - w * y, vy + w * x)
+            dx, dy = (ax - aw * y, ay + aw * x)
+            rate = (ux * dy - uy * dx) / (ux * ux + uy * uy + floor)
+            rates.append(rate)
+        return ((ax, ay, aw), rates)
+
+
+cdef class Kdf832aae5589a08a:
+    """The kernel of ``_spread4`` (shape df832aae5589a08a)."""
+    cdef double _k0, _k1, _k2, _k3, _k4, _k5, _k6, _k7, _k8, _k9, _k10, _k11, _k12
+
+    def __init__(self, constants, objects):
+        self._k0 = constants[0]
+        self._k1 = constants[1]
+        self._k2 = constants[2]
+        self._k3 = constants[3]
+        self._k4 = constants[4]
+        self._k5 = constants[5]
+        self._k6 = constants[6]
+        self._k7 = constants[7]
+        self._k8 = constants[8]
+        self._k9 = constants[9]
+        self._k10 = constants[10]
+        self._k11 = constants[11]
+        self._k12 = constants[12]
+
+    def _spread4(self, m1, m2, m3, m4):
+        worst = self._k0
+        e = abs(m1 - m2)
+        if e > self._k1:
+            e = self._k2 - e
+        if e > worst:
+            worst = e
+        e = abs(m1 - m3)
+        if e > self._k3:
+            e = self._k4 - e
+        if e > worst:
+            worst = e
+        e = abs(m1 - m4)
+        if e > self._k5:
+            e = self._k6 - e
+        if e > worst:
+            worst = e
+        e = abs(m2 - m3)
+        if e > self._k7:
+            e = self._k8 - e
+        if e > worst:
+            worst = e
+        e = abs(m2 - m4)
+        if e > self._k9:
+            e = self._k10 - e
+        if e > worst:
+            worst = e
+        e = abs(m3 - m4)
+        if e > self._k11:
+            e = self._k12 - e
+        if e > worst:
+            worst = e
+        return worst
+
+
+cdef class Kefaeff5348776a82:
+    """The kernel of ``form`` (shape efaeff5348776a82)."""
+    cdef double _k0, _k1, _k2
+
+    def __init__(self, constants, objects):
+        self._k0 = constants[0]
+        self._k1 = constants[1]
+        self._k2 = constants[2]
+
+    def form(self, x):
+        cdef double v, x0, x1
+        x0, x1 = x
+        v = (self._k0 * x0 + self._k1 * x1) * x0 + self._k2 * x1 * x1
+        return v
+
+
+cdef class Kf86b789988e264b0:
+    """The kernel of ``apply`` (shape f86b789988e264b0)."""
+    cdef double _k0, _k1, _k2, _k3, _k4, _k5, _k6, _k7, _k8, _k9, _k10, _k11, _k12, _k13, _k14, _k15, _k16, _k17, _k18, _k19, _k20, _k21, _k22, _k23, _k24, _k25, _k26, _k27, _k28, _k29, _k30, _k31, _k32, _k33, _k34, _k35, _k36, _k37, _k38, _k39, _k40, _k41, _k42, _k43, _k44, _k45, _k46, _k47, _k48, _k49, _k50, _k51, _k52, _k53, _k54, _k55, _k56, _k57, _k58, _k59, _k60, _k61, _k62, _k63, _k64, _k65, _k66, _k67, _k68, _k69, _k70, _k71, _k72, _k73, _k74, _k75, _k76, _k77, _k78, _k79, _k80, _k81, _k82, _k83, _k84, _k85, _k86, _k87, _k88, _k89, _k90, _k91, _k92, _k93, _k94, _k95, _k96, _k97, _k98, _k99, _k100, _k101, _k102, _k103, _k104, _k105, _k106
+    cdef object _o0, _o1, _o2, _o3, _o4, _o5, _o6, _o7, _o8, _o9
+
+    def __init__(self, constants, objects):
+        self._k0 = constants[0]
+        self._k1 = constants[1]
+        self._k2 = constants[2]
+        self._k3 = constants[3]
+        self._k4 = constants[4]
+        self._k5 = constants[5]
+        self._k6 = constants[6]
+        self._k7 = constants[7]
+        self._k8 = constants[8]
+        self._k9 = constants[9]
+        self._k10 = constants[10]
+        self._k11 = constants[11]
+        self._k12 = constants[12]
+        self._k13 = constants[13]
+        self._k14 = constants[14]
+        self._k15 = constants[15]
+        self._k16 = constants[16]
+        self._k17 = constants[17]
+        self._k18 = constants[18]
+        self._k19 = constants[19]
+        self._k20 = constants[20]
+        self._k21 = constants[21]
+        self._k22 = constants[22]
+        self._k23 = constants[23]
+        self._k24 = constants[24]
+        self._k25 = constants[25]
+        self._k26 = constants[26]
+        self._k27 = constants[27]
+        self._k28 = constants[28]
+        self._k29 = constants[29]
+        self._k30 = constants[30]
+        self._k31 = constants[31]
+        self._k32 = constants[32]
+        self._k33 = constants[33]
+        self._k34 = constants[34]
+        self._k35 = constants[35]
+        self._k36 = constants[36]
+        self._k37 = constants[37]
+        self._k38 = constants[38]
+        self._k39 = constants[39]
+        self._k40 = constants[40]
+        self._k41 = constants[41]
+        self._k42 = constants[42]
+        self._k43 = constants[43]
+        self._k44 = constants[44]
+        self._k45 = constants[45]
+        self._k46 = constants[46]
+        self._k47 = constants[47]
+        self._k48 = constants[48]
+        self._k49 = constants[49]
+        self._k50 = constants[50]
+        self._k51 = constants[51]
+        self._k52 = constants[52]
+        self._k53 = constants[53]
+        self._k54 = constants[54]
+        self._k55 = constants[55]
+        self._k56 = constants[56]
+        self._k57 = constants[57]
+        self._k58 = constants[58]
+        self._k59 = constants[59]
+        self._k60 = constants[60]
+        self._k61 = constants[61]
+        self._k62 = constants[62]
+        self._k63 = constants[63]
+        self._k64 = constants[64]
+        self._k65 = constants[65]
+        self._k66 = constants[66]
+        self._k67 = constants[67]
+        self._k68 = constants[68]
+        self._k69 = constants[69]
+        self._k70 = constants[70]
+        self._k71 = constants[71]
+        self._k72 = constants[72]
+        self._k73 = constants[73]
+        self._k74 = constants[74]
+        self._k75 = constants[75]
+        self._k76 = constants[76]
+        self._k77 = constants[77]
+        self._k78 = constants[78]
+        self._k79 = constants[79]
+        self._k80 = constants[80]
+        self._k81 = constants[81]
+        self._k82 = constants[82]
+        self._k83 = constants[83]
+        self._k84 = constants[84]
+        self._k85 = constants[85]
+        self._k86 = constants[86]
+        self._k87 = constants[87]
+        self._k88 = constants[88]
+        self._k89 = constants[89]
+        self._k90 = constants[90]
+        self._k91 = constants[91]
+        self._k92 = constants[92]
+        self._k93 = constants[93]
+        self._k94 = constants[94]
+        self._k95 = constants[95]
+        self._k96 = constants[96]
+        self._k97 = constants[97]
+        self._k98 = constants[98]
+        self._k99 = constants[99]
+        self._k100 = constants[100]
+        self._k101 = constants[101]
+        self._k102 = constants[102]
+        self._k103 = constants[103]
+        self._k104 = constants[104]
+        self._k105 = constants[105]
+        self._k106 = constants[106]
+        self._o0 = objects[0]
+        self._o1 = objects[1]
+        self._o2 = objects[2]
+        self._o3 = objects[3]
+        self._o4 = objects[4]
+        self._o5 = objects[5]
+        self._o6 = objects[6]
+        self._o7 = objects[7]
+        self._o8 = objects[8]
+        self._o9 = objects[9]
+
+    def apply(self, values, out, previous):
+        cdef double along, angle, angle0, angle1, angle2, angle3, aw, ax, ay, b, change, last, nw, nx, ny, rate, rate0, rate1, rate2, rate3, sq, step, target, ux, uy, vx, vy, w
+        vectors = out.__dict__
+        follow = out.follow_twist
+        wanted = limited = None
+        twist_rate = vectors[self._o3]
+        ax, ay, aw = twist_rate if twist_rate.__class__ is tuple else self._o4(twist_rate)
+        vx, vy, w = (values[7], values[8], values[9])
+        saturation = []
+        sq = vx * vx + vy * vy + w * w
+        along = ax * vx + ay * vy + aw * w
+        nx, ny, nw = (vx + self._k104 * ax, vy + self._k104 * ay, w + self._k104 * aw)
+        if sq > self._k0 and along > self._k1:
+            if (_hypot(nx, ny) + abs(nw) * self._k105) * (self._k2 + self._k3) > self._k106:
+                demanded = [self._o6(nx - nw * y, ny + nw * x) for x, y in self._o0]
+                if max(demanded) > self._k106:
+                    ax, ay, aw = (ax - along / sq * vx, ay - along / sq * vy, aw - along / sq * w)
+                    nx, ny, nw = (vx + self._k104 * ax, vy + self._k104 * ay, w + self._k104 * aw)
+                    saturation += [self._o2('wheel_speed', i, v, self._k106) for i, v in enumerate(demanded) if self._o5(v, self._k106)]
+        ux, uy = (nx - nw * self._k4, ny + nw * self._k5)
+        last = previous[0]
+        if follow and ux * ux + uy * uy > self._k6:
+            b = values[3]
+            change = _pymod(_atan2(uy, ux) - b, self._k7)
+            if change > self._k8:
+                change -= self._k9
+            rate = change / self._k10
+            if rate > self._k11:
+                demand, rate = (rate, self._k12)
+            elif rate < self._k13:
+                demand, rate = (-rate, self._k14)
+            else:
+                demand = None
+            target = b + change
+        else:
+            if wanted is None:
+                wanted = self._o4(vectors[self._o1])
+            rate = wanted[0]
+            if rate > self._k15:
+                demand, rate = (rate, self._k16)
+            elif rate < self._k17:
+                demand, rate = (-rate, self._k18)
+            else:
+                demand = None
+            target = last + rate * self._k19
+        step = _pymod(target - last, self._k20)
+        if step > self._k21:
+            step -= self._k22
+        if step > self._k23 or step < self._k24:
+            angle = last + self._k26 if step > self._k25 else last - self._k27
+            limited = (limited or []) + [(0, self._k28 if demand is None else demand, step)]
+        else:
+            angle = last + step
+            if demand is not None:
+                limited = (limited or []) + [(0, demand, step)]
+        rate0, angle0 = (rate, angle)
+        ux, uy = (nx - nw * self._k29, ny + nw * self._k30)
+        last = previous[1]
+        if follow and ux * ux + uy * uy > self._k31:
+            b = values[4]
+            change = _pymod(_atan2(uy, ux) - b, self._k32)
+            if change > self._k33:
+                change -= self._k34
+            rate = change / self._k35
+            if rate > self._k36:
+                demand, rate = (rate, self._k37)
+            elif rate < self._k38:
+                demand, rate = (-rate, self._k39)
+            else:
+                demand = None
+            target = b + change
+        else:
+            if wanted is None:
+                wanted = self._o4(vectors[self._o1])
+            rate = wanted[1]
+            if rate > self._k40:
+                demand, rate = (rate, self._k41)
+            elif rate < self._k42:
+                demand, rate = (-rate, self._k43)
+            else:
+                demand = None
+            target = last + rate * self._k44
+        step = _pymod(target - last, self._k45)
+        if step > self._k46:
+            step -= self._k47
+        if step > self._k48 or step < self._k49:
+            angle = last + self._k51 if step > self._k50 else last - self._k52
+            limited = (limited or []) + [(1, self._k53 if demand is None else demand, step)]
+        else:
+            angle = last + step
+            if demand is not None:
+                limited = (limited or []) + [(1, demand, step)]
+        rate1, angle1 = (rate, angle)
+        ux, uy = (nx - nw * self._k54, ny + nw * self._k55)
+        last = previous[2]
+        if follow and ux * ux + uy * uy > self._k56:
+            b = values[5]
+            change = _pymod(_atan2(uy, ux) - b, self._k57)
+            if change > self._k58:
+                change -= self._k59
+            rate = change / self._k60
+            if rate > self._k61:
+                demand, rate = (rate, self._k62)
+            elif rate < self._k63:
+                demand, rate = (-rate, self._k64)
+            else:
+                demand = None
+            target = b + change
+        else:
+            if wanted is None:
+                wanted = self._o4(vectors[self._o1])
+            rate = wanted[2]
+            if rate > self._k65:
+                demand, rate = (rate, self._k66)
+            elif rate < self._k67:
+                demand, rate = (-rate, self._k68)
+            else:
+                demand = None
+            target = last + rate * self._k69
+        step = _pymod(target - last, self._k70)
+        if step > self._k71:
+            step -= self._k72
+        if step > self._k73 or step < self._k74:
+            angle = last + self._k76 if step > self._k75 else last - self._k77
+            limited = (limited or []) + [(2, self._k78 if demand is None else demand, step)]
+        else:
+            angle = last + step
+            if demand is not None:
+                limited = (limited or []) + [(2, demand, step)]
+        rate2, angle2 = (rate, angle)
+        ux, uy = (nx - nw * self._k79, ny + nw * self._k80)
+        last = previous[3]
+        if follow and ux * ux + uy * uy > self._k81:
+            b = values[6]
+            change = _pymod(_atan2(uy, ux) - b, self._k82)
+            if change > self._k83:
+                change -= self._k84
+            rate = change / self._k85
+            if rate > self._k86:
+                demand, rate = (rate, self._k87)
+            elif rate < self._k88:
+                demand, rate = (-rate, self._k89)
+            else:
+                demand = None
+            target = b + change
+        else:
+            if wanted is None:
+                wanted = self._o4(vectors[self._o1])
+            rate = wanted[3]
+            if rate > self._k90:
+                demand, rate = (rate, self._k91)
+            elif rate < self._k92:
+                demand, rate = (-rate, self._k93)
+            else:
+                demand = None
+            target = last + rate * self._k94
+        step = _pymod(target - last, self._k95)
+        if step > self._k96:
+            step -= self._k97
+        if step > self._k98 or step < self._k99:
+            angle = last + self._k101 if step > self._k100 else last - self._k102
+            limited = (limited or []) + [(3, self._k103 if demand is None else demand, step)]
+        else:
+            angle = last + step
+            if demand is not None:
+                limited = (limited or []) + [(3, demand, step)]
+        rate3, angle3 = (rate, angle)
+        rates, command = ([rate0, rate1, rate2, rate3], [angle0, angle1, angle2, angle3])
+        if limited:
+            saturation += self._o9(limited)
+        torques = None
+        angles = command
+        return (rates, command, angles, self._o7(self._o8, command, nx, ny, nw), (ax, ay, aw), torques, saturation)
+
+
+KERNELS = {
+    "06d599ba2c0571af": (K06d599ba2c0571af, "posture_error"),
+    "09ee15afea138b7b": (K09ee15afea138b7b, "apply"),
+    "0cc5bd19ea4c2ca7": (K0cc5bd19ea4c2ca7, "error_values"),
+    "337f3bc08539b658": (K337f3bc08539b658, "hold"),
+    "40754cfd799b2ba8": (K40754cfd799b2ba8, "form"),
+    "4212c51b40c16145": (K4212c51b40c16145, "field_velocity"),
+    "4d463dc6990c2658": (K4d463dc6990c2658, "law"),
+    "589d14d011bd7dfd": (K589d14d011bd7dfd, "law"),
+    "992b6c8bb378747b": (K992b6c8bb378747b, "form"),
+    "a18d45faec48acab": (Ka18d45faec48acab, "measure"),
+    "aac2b6b584e57fe1": (Kaac2b6b584e57fe1, "law"),
+    "df182702eab27510": (Kdf182702eab27510, "holonomic_values"),
+    "df832aae5589a08a": (Kdf832aae5589a08a, "_spread4"),
+    "efaeff5348776a82": (Kefaeff5348776a82, "form"),
+    "f86b789988e264b0": (Kf86b789988e264b0, "apply"),
+}
