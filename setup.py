@@ -27,8 +27,8 @@ from setuptools.command.build_ext import build_ext
 
 ROOT = Path(__file__).resolve().parent
 #: The compiled kernels of the generated functions (written by ``python -m tools.kernels --write``; only
-#: a compiled install has them, hybrid/robot/kernels.py).
-KERNELS = "hybrid/robot/_kernels.pyx"
+#: a compiled install has them, automata/kernels.py).
+KERNELS = "automata/_kernels.pyx"
 
 
 def tick_path() -> list[str]:
@@ -90,7 +90,7 @@ def extensions() -> list[Extension]:
         print("hybridctl: Cython not found, the tick path stays pure Python", file=sys.stderr)
         return []
     return [Extension(source[:-3].replace("/", "."), [source]) for source in tick_path()] + [
-        Extension("hybrid.robot._kernels", [KERNELS])]
+        Extension("automata._kernels", [KERNELS])]
 
 
 setup(ext_modules=extensions(), cmdclass={"build_ext": TickPathBuild},

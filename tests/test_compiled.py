@@ -5,7 +5,7 @@ The suite itself imports the source tree. The installed package (``pip install .
 compiled by Cython from the same sources; a child interpreter in isolated mode (``-I``: no current
 directory, no ``PYTHONPATH``) imports that installed package, and every shipped trace it simulates
 must have the stored digest (``tests/data/trace_digests.json``, the interpreted loop's), and every
-compiled kernel of a generated function (hybrid/robot/kernels.py) must give its Python function's
+compiled kernel of a generated function (automata/kernels.py) must give its Python function's
 results bit for bit (``tools/kernels.py`` ``compare``). Where no
 compiled build is installed the check is skipped, unless ``HYBRIDCTL_REQUIRE_COMPILED`` is set
 (``.ci/run`` sets it: there the build must have compiled every listed module).
@@ -66,7 +66,7 @@ def test_the_tick_path_names_modules_of_the_packages():
 def _probe(tmp_path, tool: str) -> dict:
     """What the installed build's child reports (PROBE) with ``tool``'s check; skips where no compiled
     build is installed unless ``HYBRIDCTL_REQUIRE_COMPILED`` is set."""
-    names = [source[:-3].replace("/", ".") for source in tick_path()] + ["hybrid.robot._kernels"]
+    names = [source[:-3].replace("/", ".") for source in tick_path()] + ["automata._kernels"]
     done = subprocess.run([sys.executable, "-I", "-c", PROBE, json.dumps(names), str(ROOT / "tools"), tool],
                           cwd=tmp_path, env=_env(), capture_output=True, text=True, timeout=600)
     required = bool(os.environ.get("HYBRIDCTL_REQUIRE_COMPILED"))

@@ -1,4 +1,4 @@
-"""The compiled kernels of the generated functions (hybrid/robot/kernels.py, tools/kernels.py): shapes,
+"""The compiled kernels of the generated functions (automata/kernels.py, tools/kernels.py): shapes,
 the typing of their floats, the binding of constants, and the committed ``_kernels.pyx`` being current.
 
 Whether a compiled kernel gives its Python function's results bit for bit is checked on the installed
@@ -15,10 +15,10 @@ import sys
 
 import pytest
 
-from automata import load_spec
+from automata import kernels, load_spec
 from hybrid.loop import ClosedLoop
 from hybrid.plan.format import load_trajectory
-from hybrid.robot import kernels, kinematics
+from hybrid.robot import kinematics
 from tools import kernels as emitter
 from tools.kernels import FILE, ROOT
 
@@ -29,17 +29,17 @@ PLAN = ROOT / "specs" / "trajectories" / "via_points.yaml"
 def generated(spec, plant="kinematic") -> list[tuple[str, dict]]:
     """``(source, namespace)`` of every function a closed loop of ``spec`` generates."""
     seen: list[tuple[str, dict]] = []
-    original = kinematics.kernel
+    original = kernels.kernel
 
     def record(source, namespace):
         seen.append((source, dict(namespace)))
         return None
 
-    kinematics.kernel = record
+    kernels.kernel = record
     try:
         ClosedLoop(spec, load_trajectory(PLAN), plant=plant)
     finally:
-        kinematics.kernel = original
+        kernels.kernel = original
     return seen
 
 

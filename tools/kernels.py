@@ -1,8 +1,8 @@
-"""The compiled kernels of the generated functions: ``hybrid/robot/_kernels.pyx``.
+"""The compiled kernels of the generated functions: ``automata/_kernels.pyx``.
 
 ``python -m tools.kernels [--write]``
 
-Records the shape (:func:`hybrid.robot.kernels.shape_of`) of every function the tick path
+Records the shape (:func:`automata.kernels.shape_of`) of every function the tick path
 generates while the default spec runs every shipped trajectory on both plants (as the trace
 digests do), with and without the simulator's realism, and the verifier's nominal run; writes per
 shape a Cython class: the same source, its float locals ``cdef double`` (:func:`float_locals`), the
@@ -25,15 +25,15 @@ import sys
 import warnings
 from pathlib import Path
 
-from hybrid.robot import kernels, kinematics
+from automata import kernels
 
 ROOT = Path(__file__).resolve().parent.parent
-FILE = ROOT / "hybrid" / "robot" / "_kernels.pyx"
+FILE = ROOT / "automata" / "_kernels.pyx"
 
 PRELUDE = '''\
 # cython: language_level=3, binding=True, annotation_typing=False, auto_pickle=False
 """Written by ``python -m tools.kernels --write`` from the shapes of the generated functions
-(hybrid/robot/kernels.py): do not edit."""
+(automata/kernels.py): do not edit."""
 
 import math
 
@@ -82,7 +82,7 @@ cdef inline double _pymod(double vx, double wx) except? -1.0:
 
 '''
 
-#: The kinds of :data:`hybrid.robot.kernels.LIBM` called in C, and ``math.hypot`` (a Python call, a float).
+#: The kinds of :data:`automata.kernels.LIBM` called in C, and ``math.hypot`` (a Python call, a float).
 _C_CALLS = {"cos": "_cos", "sin": "_sin", "sqrt": "_sqrt", "atan2": "_atan2"}
 _ARITHMETIC = (ast.Add, ast.Sub, ast.Mult, ast.Div, ast.Mod)
 _REFUSED = (ast.Pow, ast.FloorDiv, ast.MatMult, ast.LShift, ast.RShift, ast.BitAnd, ast.BitOr, ast.BitXor,
@@ -255,7 +255,7 @@ def emit(shape: kernels.Shape) -> str | None:
 def recording():
     """Collect the shape of every function :func:`hybrid.robot.kinematics.compile_function` generates."""
     shapes: dict[str, kernels.Shape] = {}
-    original = kinematics.kernel
+    original = kernels.kernel
 
     def record(source, namespace):
         shape = kernels.shape_of(source, namespace)
@@ -263,11 +263,11 @@ def recording():
             shapes.setdefault(shape.key, shape)
         return None
 
-    kinematics.kernel = record
+    kernels.kernel = record
     try:
         yield shapes
     finally:
-        kinematics.kernel = original
+        kernels.kernel = original
 
 
 def workload() -> None:
@@ -349,7 +349,7 @@ def compare(edge_calls: int = 2) -> dict[str, dict]:
     sequence argument replaced by :data:`EDGES`; per kernel key: its name, the calls compared, and the
     mismatches (the first few, as text). The loop goes on with the Python function's results."""
     found: dict[str, dict] = {}
-    original = kinematics.kernel
+    original = kernels.kernel
 
     def checking(source, namespace):
         fast = original(source, namespace)
@@ -376,11 +376,11 @@ def compare(edge_calls: int = 2) -> dict[str, dict]:
 
         return both
 
-    kinematics.kernel = checking
+    kernels.kernel = checking
     try:
         workload()
     finally:
-        kinematics.kernel = original
+        kernels.kernel = original
     return found
 
 

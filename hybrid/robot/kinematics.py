@@ -22,8 +22,8 @@ from collections.abc import Sequence
 
 import numpy as np
 
+from automata import kernels
 from automata.expressions import compiled
-from hybrid.robot.kernels import kernel
 
 __all__ = [
     "as_floats",
@@ -172,11 +172,11 @@ def compile_function(name: str, parameters: str, body: str, namespace: dict, doc
     """A function ``name(parameters)`` generated from the statements ``body`` (its last one a ``return``),
     its free names looked up in ``namespace``: formula statements (:data:`SIGMA_CODE`, ...) spliced into
     one function, without calls between them (the tick path). In a compiled install, the function is its
-    compiled kernel when there is one for its shape (:mod:`hybrid.robot.kernels`): the same statements,
+    compiled kernel when there is one for its shape (:mod:`automata.kernels`): the same statements,
     typed floats, the same results."""
     lines = "".join(f"    {line}\n" for line in body.splitlines())
     source = f"def {name}({parameters}):\n{lines}"
-    compiled_kernel = kernel(source, namespace)
+    compiled_kernel = kernels.kernel(source, namespace)
     if compiled_kernel is not None:
         return compiled_kernel
     scope = dict(namespace)

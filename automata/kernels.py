@@ -4,7 +4,7 @@ The tick path's formulas are generated at run time as Python functions
 (:func:`hybrid.robot.kinematics.compile_function`) with the spec's numbers written in as exact
 literals. A function's *shape* is its source with every float literal replaced by a slot
 (``_k0``, ``_k1``, ...) and its free names by their kind (:func:`shape_of`): every spec of one
-structure generates the same shapes, whatever its numbers. ``hybrid/robot/_kernels.pyx`` is
+structure generates the same shapes, whatever its numbers. ``automata/_kernels.pyx`` is
 written from the shapes of the shipped specs by ``python -m tools.kernels --write`` (the one
 definition stays the formula statements): per shape a Cython class whose method is that same
 source with its float locals typed as C doubles, the slots and float names as fields; it exists
@@ -30,7 +30,7 @@ def _compiled() -> dict[str, tuple[type, str]]:
     """The table of ``_kernels.pyx``: shape key to the kernel class and its method's name; empty where the
     module is not compiled (a pure-Python install)."""
     try:
-        return importlib.import_module("hybrid.robot._kernels").KERNELS
+        return importlib.import_module("automata._kernels").KERNELS
     except ImportError:
         return {}
 
@@ -106,6 +106,12 @@ def _abstracted(source: str) -> tuple[str, ast.Module, tuple[float, ...], tuple[
     return ast.unparse(tree), tree, tuple(slots.values), tuple(free), tuple(used)
 
 
+@lru_cache(maxsize=1024)
+def _key(text: str, kinds: tuple[tuple[str, str], ...]) -> str:
+    """The shape's key: a digest of its text and its names' kinds."""
+    return hashlib.sha256(f"{text}\n{kinds!r}".encode()).hexdigest()[:16]
+
+
 def _kind(value: Any) -> str:
     """A free name's kind: ``"double"`` for a float, the libm name of a :data:`LIBM` function, else
     ``"object"``."""
@@ -124,7 +130,7 @@ def shape_of(source: str, namespace: dict) -> Shape | None:
     if any(name not in namespace for name in free) or any(name in namespace for name in used):
         return None
     kinds = tuple((name, _kind(namespace[name])) for name in free)
-    key = hashlib.sha256(f"{text}\n{kinds!r}".encode()).hexdigest()[:16]
+    key = _key(text, kinds)
     floats = tuple(namespace[name] for name, kind in kinds if kind == "double")
     objects = tuple(namespace[name] for name, kind in kinds if kind == "object")
     return Shape(key, tree, literals + floats, kinds, objects)

@@ -1,6 +1,6 @@
 # cython: language_level=3, binding=True, annotation_typing=False, auto_pickle=False
 """Written by ``python -m tools.kernels --write`` from the shapes of the generated functions
-(hybrid/robot/kernels.py): do not edit."""
+(automata/kernels.py): do not edit."""
 
 import math
 
@@ -666,6 +666,31 @@ cdef class K40754cfd799b2ba8:
         return v
 
 
+cdef class K40c20df67fd8cdb3:
+    """The kernel of ``sigma_terms`` (shape 40c20df67fd8cdb3)."""
+
+    def __init__(self, constants, objects):
+        pass
+
+    def sigma_terms(self, b1, b2, p1, p2, *, derivative=True):
+        cdef double x1, x2, y1, y2
+        x1, y1 = p1
+        x2, y2 = p2
+        c1, s1, c2, s2 = (math.cos(b1), math.sin(b1), math.cos(b2), math.sin(b2))
+        k1 = x1 * c1 + y1 * s1
+        k2 = x2 * c2 + y2 * s2
+        g0, g1, g2 = (k1 * c2 - k2 * c1, k1 * s2 - k2 * s1, s1 * c2 - c1 * s2)
+        if not derivative:
+            return ((g0, g1, g2), None)
+        d1 = y1 * c1 - x1 * s1
+        d2 = y2 * c2 - x2 * s2
+        cos12 = c1 * c2 + s1 * s2
+        n00, n01 = (d1 * c2 + k2 * s1, -k1 * s2 - d2 * c1)
+        n10, n11 = (d1 * s2 - k2 * c1, k1 * c2 - d2 * s1)
+        n20, n21 = (cos12, -cos12)
+        return ((g0, g1, g2), ((n00, n01), (n10, n11), (n20, n21)))
+
+
 cdef class K4212c51b40c16145:
     """The kernel of ``field_velocity`` (shape 4212c51b40c16145)."""
 
@@ -1177,6 +1202,28 @@ cdef class Kaac2b6b584e57fe1:
         return self._o0((t0, t1, t2), [rate0, rate1, z1, z2], [e0, e1, e2, e3, e4, e5], nu, (z1, z2), singular, True, (3, 4), eta, v)
 
 
+cdef class Kd7f32fe8c19887c9:
+    """The kernel of ``wheel_angle_rate_values`` (shape d7f32fe8c19887c9)."""
+    cdef double _k0, _k1
+
+    def __init__(self, constants, objects):
+        self._k0 = constants[0]
+        self._k1 = constants[1]
+
+    def wheel_angle_rate_values(self, twist, twist_rate, xs, ys):
+        cdef double aw, ax, ay, om, vx, vy
+        vx, vy, om = twist
+        ax, ay, aw = twist_rate
+        rates = []
+        for x, y in zip(xs, ys):
+            ux, uy = (vx - om * y, vy + om * x)
+            dx, dy = (ax - aw * y, ay + aw * x)
+            sq = ux * ux + uy * uy
+            rate = self._k0 if sq <= self._k1 else (ux * dy - uy * dx) / sq
+            rates.append(rate)
+        return rates
+
+
 cdef class Kdf182702eab27510:
     """The kernel of ``holonomic_values`` (shape df182702eab27510)."""
 
@@ -1576,12 +1623,14 @@ KERNELS = {
     "0cc5bd19ea4c2ca7": (K0cc5bd19ea4c2ca7, "error_values"),
     "337f3bc08539b658": (K337f3bc08539b658, "hold"),
     "40754cfd799b2ba8": (K40754cfd799b2ba8, "form"),
+    "40c20df67fd8cdb3": (K40c20df67fd8cdb3, "sigma_terms"),
     "4212c51b40c16145": (K4212c51b40c16145, "field_velocity"),
     "4d463dc6990c2658": (K4d463dc6990c2658, "law"),
     "589d14d011bd7dfd": (K589d14d011bd7dfd, "law"),
     "992b6c8bb378747b": (K992b6c8bb378747b, "form"),
     "a18d45faec48acab": (Ka18d45faec48acab, "measure"),
     "aac2b6b584e57fe1": (Kaac2b6b584e57fe1, "law"),
+    "d7f32fe8c19887c9": (Kd7f32fe8c19887c9, "wheel_angle_rate_values"),
     "df182702eab27510": (Kdf182702eab27510, "holonomic_values"),
     "df832aae5589a08a": (Kdf832aae5589a08a, "_spread4"),
     "efaeff5348776a82": (Kefaeff5348776a82, "form"),
