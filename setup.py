@@ -7,6 +7,11 @@ C compiler runs with ``-ffp-contract=off``, so no multiply-add is fused and ever
 rounds as CPython's does: the compiled loop's traces are bit for bit the interpreted loop's
 (``tests/test_compiled.py`` checks the installed build against the stored trace digests).
 
+``automata/_kernels.pyx`` is compiled too: the kernels of the functions the tick path generates at run
+time (``automata/kernels.py``), written from their formula statements by ``python -m tools.kernels
+--write``, their float locals C doubles; ``tests/test_compiled.py`` checks each against its generated
+Python function bit for bit.
+
 Pure Python instead, with the same behaviour:
 
 * ``HYBRIDCTL_PURE=1`` at install time;
