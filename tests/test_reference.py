@@ -340,3 +340,150 @@ def test_a_tick_reads_pose_and_velocity_at_t_and_the_acceleration_at_the_mid_hol
             full = segment.path.evaluate(u)
             assert segment.path.motion(u) == full[:6] and segment.path.bending(u)[3:] == full[6:]
             assert segment.path.bending(u)[:3] == full[3:6]
+
+
+# --- the tick's evaluation, bit for bit --------------------------------------------------------------------
+# Reference.values / SegmentPath.motion, bending inline the Horner forms and the piece lookup (the tick path).
+# Two oracles: the step-by-step composition of the public pieces (bisect, _Segment.warp, value_slopes, slopes),
+# which must agree to the bit, and numpy's polyval of the stored coefficients with the documented time law
+# (a different order of operations: to 1e-9).
+
+
+def _bits(values) -> list[str]:
+    return [float(v).hex() for v in values]          # tells -0.0 from 0.0
+
+
+def _stepwise_path(path, u: float) -> tuple[float, ...]:
+    """``x, y, θ, x', y', θ', x'', y'', θ''`` of ``path`` at ``u`` from value_slopes and slopes, piece by bisect."""
+    from bisect import bisect_right
+
+    from hybrid.plan.path import horner, slopes, value_slopes
+
+    knots = path.knots
+    u = min(max(u, 0.0), knots[-1])
+    j = min(bisect_right(knots, u) - 1, len(path.x) - 1)
+    s = u - knots[j]
+    (x, dx, ddx), (y, dy, ddy), (d, dd, _) = (value_slopes(horner(c[j]), s) for c in (path.x, path.y, path.offset))
+    (_, _, dddx), (_, _, dddy), (_, ddd, _) = (slopes(horner(c[j]), s) for c in (path.x, path.y, path.offset))
+    if not path.tangent:
+        return x, y, d, dx, dy, dd, ddx, ddy, ddd
+    near = path.unwrap[j][min(int(s / (knots[j + 1] - knots[j]) * 15 + 0.5), 15)]
+    raw = math.atan2(dy, dx)
+    phi = raw + 2.0 * math.pi * round((near - raw) / (2.0 * math.pi))
+    den, num = dx * dx + dy * dy, dx * ddy - dy * ddx
+    ddphi = ((dx * dddy - dy * dddx) * den - num * 2.0 * (dx * ddx + dy * ddy)) / (den * den)
+    return x, y, phi + d + path.shift, dx, dy, (dx * ddy - dy * ddx) / (dx * dx + dy * dy) + dd, ddx, ddy, ddphi + ddd
+
+
+def _stepwise(ref: Reference, t: float) -> tuple[float, ...]:
+    """The reference's 9 floats at ``t``, step by step from the public pieces."""
+    from bisect import bisect_right
+
+    from hybrid.plan.path import horner, value_slopes
+
+    i = bisect_right([s.t0 for s in ref._segments], t) - 1
+    if i < 0 or t - ref._segments[i].t0 >= ref._segments[i].duration:
+        seg = ref._segments[max(i, 0)]
+        return (*_stepwise_path(seg.path, 0.0 if i < 0 else seg.path.length)[:3], *[0.0] * 6)
+    seg = ref._segments[i]
+    tau, dtau, ddtau = seg.warp(t - seg.t0)
+    k = min(bisect_right(seg.taus, tau) - 1, len(seg.cruise) - 1)
+    width = seg.taus[k + 1] - seg.taus[k]
+    big_u, d1, d2 = value_slopes(horner(seg.cruise[k]), (tau - seg.taus[k]) / width)
+    d1 /= width
+    d2 /= width * width
+    du, ddu = d1 * dtau, d2 * dtau * dtau + d1 * ddtau
+    x, y, th, dx, dy, dth, ddx, ddy, ddth = _stepwise_path(seg.path, big_u)
+    du2 = du * du
+    return (x, y, th, dx * du, dy * du, dth * du, ddx * du2 + dx * ddu, ddy * du2 + dy * ddu, ddth * du2 + dth * ddu)
+
+
+def _polyval_path(path, u: float) -> np.ndarray:
+    """The 9 floats of :func:`_stepwise_path` from numpy's polyval and polyder; θ up to a multiple of 2π."""
+    u = float(np.clip(u, 0.0, path.length))
+    j = int(np.clip(np.searchsorted(path.knots, u, side="right") - 1, 0, len(path.x) - 1))
+    s = u - path.knots[j]
+    (x, x1, x2, x3), (y, y1, y2, y3), (d, d1, d2, _) = (
+        [np.polyval(np.polyder(np.asarray(c[j])[::-1], n), s) for n in range(4)] for c in (path.x, path.y, path.offset))
+    if not path.tangent:
+        return np.array([x, y, d, x1, y1, d1, x2, y2, d2])
+    speed2 = x1 * x1 + y1 * y1
+    rate = (x1 * y2 - y1 * x2) / speed2
+    bend = (x1 * y3 - y1 * x3) / speed2 - 2.0 * rate * (x1 * x2 + y1 * y2) / speed2
+    return np.array([x, y, np.arctan2(y1, x1) + d + path.shift, x1, y1, rate + d1, x2, y2, bend + d2])
+
+
+def _polyval(ref: Reference, t: float) -> np.ndarray:
+    """The reference's 9 floats at ``t`` from the stored coefficients and the documented time law (numpy)."""
+    starts = [s.t0 for s in ref._segments]
+    i = int(np.searchsorted(starts, t, side="right")) - 1
+    seg = ref._segments[max(i, 0)]
+    s = t - seg.t0
+    if i < 0 or s >= seg.duration:
+        pose = _polyval_path(seg.path, 0.0 if i < 0 else seg.path.length)[:3]
+        return np.concatenate([pose, np.zeros(6)])
+    rise = np.array([6.0, -15.0, 10.0, 0.0, 0.0, 0.0])               # the smootherstep rate S(x)
+    integral = np.polyint(rise)
+    ts, td, total = seg.startup, seg.stop, seg.duration
+    if s < ts:
+        x = s / ts
+        tau, dtau, ddtau = ts * np.polyval(integral, x), np.polyval(rise, x), np.polyval(np.polyder(rise), x) / ts
+    elif s > total - td:
+        x = (total - s) / td
+        tau = total - 0.5 * ts - 0.5 * td - td * np.polyval(integral, x)
+        dtau, ddtau = np.polyval(rise, x), -np.polyval(np.polyder(rise), x) / td
+    else:
+        tau, dtau, ddtau = s - 0.5 * ts, 1.0, 0.0
+    k = int(np.clip(np.searchsorted(seg.taus, tau, side="right") - 1, 0, len(seg.cruise) - 1))
+    width = seg.taus[k + 1] - seg.taus[k]
+    sigma = (tau - seg.taus[k]) / width
+    c = np.asarray(seg.cruise[k])[::-1]
+    big_u = np.polyval(c, sigma)
+    u1, u2 = np.polyval(np.polyder(c), sigma) / width, np.polyval(np.polyder(c, 2), sigma) / width ** 2
+    du, ddu = u1 * dtau, u2 * dtau ** 2 + u1 * ddtau
+    p = _polyval_path(seg.path, big_u)
+    return np.concatenate([p[:3], p[3:6] * du, p[6:9] * du ** 2 + p[3:6] * ddu])
+
+
+def _probe_times(ref: Reference) -> list[float]:
+    """Random times and every boundary of the time law (starts, startup and stop phase ends, arrivals, ends),
+    each with its neighbouring floats; before the start and after the end."""
+    rng = np.random.default_rng(5)
+    marks = [-1.0, -1e-300, -0.0, 0.0, ref.duration, ref.duration + 5.0, *ref.arrivals]
+    for seg in ref._segments:
+        marks += [seg.t0, seg.t0 + seg.startup, seg.t0 + seg.duration - seg.stop, seg.t0 + seg.duration]
+    times = [float(t) for t in rng.uniform(-1.0, ref.duration + 1.0, 300)]
+    for t in marks:
+        times += [math.nextafter(t, -math.inf), t, math.nextafter(t, math.inf)]
+    return times
+
+
+@pytest.mark.parametrize("name", [p.stem for p in EXAMPLES])
+def test_the_tick_evaluation_is_the_stepwise_one_to_the_bit(refs, name):
+    ref = refs[name]
+    times = _probe_times(ref)
+    for t, at in zip(times, times[1:] + times[:1]):          # ``at`` elsewhere, later or earlier
+        expected = _stepwise(ref, t)
+        assert _bits(ref.values(t)) == _bits(expected), t
+        assert _bits(ref.motion(t)) == _bits(expected[:6]) and _bits(ref.acceleration_values(t)) == _bits(expected[6:])
+        assert _bits(ref.values(t, at)) == _bits(expected[:6] + _stepwise(ref, at)[6:]), (t, at)
+    rng = np.random.default_rng(6)
+    for seg in ref._segments:
+        path, knots = seg.path, seg.path.knots
+        us = [-1.0, -0.0, path.length + 1.0, *rng.uniform(0.0, path.length, 100)]
+        us += [v for k in knots for v in (math.nextafter(k, -math.inf), k, math.nextafter(k, math.inf))]
+        for u in map(float, us):
+            expected = _stepwise_path(path, u)
+            assert _bits(path.motion(u)) == _bits(expected[:6]), u
+            assert _bits(path.bending(u)) == _bits(expected[3:]), u
+            assert _bits(path.evaluate(u)) == _bits(expected), u
+
+
+@pytest.mark.parametrize("name", [p.stem for p in EXAMPLES])
+def test_the_tick_evaluation_matches_numpy_polyval_and_the_time_law(refs, name):
+    ref = refs[name]
+    for t in _probe_times(ref):
+        found, expected = np.array(ref.values(t)), _polyval(ref, t)
+        assert wrap_angle(found[2] - expected[2]) == pytest.approx(0.0, abs=1e-9), t
+        found[2] = expected[2]
+        assert np.allclose(found, expected, rtol=1e-9, atol=1e-9), (t, found - expected)

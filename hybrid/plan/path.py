@@ -337,12 +337,11 @@ class SegmentPath:
         """:func:`horner` of every piece of ``x``, ``y`` and ``offset``."""
         return tuple(tuple(horner(c) for c in pieces) for pieces in (self.x, self.y, self.offset))
 
-    def _piece(self, u: float) -> tuple[int, float]:
-        """The piece ``j`` holding ``u`` (clamped to ``[0, length]``) and the offset ``u - knots[j]``."""
-        knots = self.knots
-        u = min(max(u, 0.0), knots[-1])
-        j = min(bisect_right(knots, u) - 1, len(self.x) - 1)
-        return j, u - knots[j]
+    @cached_property
+    def _table(self) -> tuple:
+        """What :meth:`motion` and :meth:`bending` read: ``knots``, the length, the last piece's index,
+        :attr:`_horner`'s three, ``tangent``, ``unwrap`` and ``shift``."""
+        return (self.knots, self.knots[-1], len(self.x) - 1, *self._horner, self.tangent, self.unwrap, self.shift)
 
     def motion(self, u: float) -> tuple[float, float, float, float, float, float]:
         """Pose and its first derivative in ``u``: ``x, y, θ, x', y', θ'`` (the first six of :meth:`evaluate`).
@@ -350,29 +349,53 @@ class SegmentPath:
         The reference's pose and velocity at a tick (the tangent heading's branch of
         ``atan2`` is chosen here; no third derivative is computed).
         """
-        j, s = self._piece(u)
-        hx, hy, hd = self._horner
-        x, dx, ddx = value_slopes(hx[j], s)
-        y, dy, ddy = value_slopes(hy[j], s)
-        d, dd, _ = value_slopes(hd[j], s)
-        if not self.tangent:
+        knots, end, last, hx, hy, hd, tangent, unwrap, shift = self._table
+        u = 0.0 if 0.0 > u else end if end < u else u        # the piece of u clamped to [0, end]
+        j = bisect_right(knots, u) - 1
+        if last < j:
+            j = last
+        s = u - knots[j]
+        c0, c1, c2, c3, c4, c5, d2, d3, d4, e3, e4, _ = hx[j]         # value_slopes of x, y, offset, inlined
+        x = c0 + s * (c1 + s * (c2 + s * (c3 + s * (c4 + s * c5))))
+        dx = c1 + s * (d2 + s * (d3 + s * (d4 + s * 5 * c5)))
+        ddx = d2 + s * (e3 + s * (e4 + s * 20 * c5))
+        c0, c1, c2, c3, c4, c5, d2, d3, d4, e3, e4, _ = hy[j]
+        y = c0 + s * (c1 + s * (c2 + s * (c3 + s * (c4 + s * c5))))
+        dy = c1 + s * (d2 + s * (d3 + s * (d4 + s * 5 * c5)))
+        ddy = d2 + s * (e3 + s * (e4 + s * 20 * c5))
+        c0, c1, c2, c3, c4, c5, d2, d3, d4, e3, e4, _ = hd[j]
+        d = c0 + s * (c1 + s * (c2 + s * (c3 + s * (c4 + s * c5))))
+        dd = c1 + s * (d2 + s * (d3 + s * (d4 + s * 5 * c5)))
+        if not tangent:
             return x, y, d, dx, dy, dd
-        knots = self.knots
         h = knots[j + 1] - knots[j]
-        near = self.unwrap[j][min(int(s / h * (_SAMPLES - 1) + 0.5), _SAMPLES - 1)]
+        sample = int(s / h * (_SAMPLES - 1) + 0.5)
+        near = unwrap[j][_SAMPLES - 1 if _SAMPLES - 1 < sample else sample]
         raw = math.atan2(dy, dx)
         phi = raw + _TWO_PI * round((near - raw) / _TWO_PI)
-        return x, y, phi + d + self.shift, dx, dy, (dx * ddy - dy * ddx) / (dx * dx + dy * dy) + dd
+        return x, y, phi + d + shift, dx, dy, (dx * ddy - dy * ddx) / (dx * dx + dy * dy) + dd
 
     def bending(self, u: float) -> tuple[float, float, float, float, float, float]:
         """The first two derivatives of the pose in ``u``: ``x', y', θ', x'', y'', θ''`` (the last six of
         :meth:`evaluate`; what the reference's acceleration needs, without the pose)."""
-        j, s = self._piece(u)
-        hx, hy, hd = self._horner
-        dx, ddx, dddx = slopes(hx[j], s)
-        dy, ddy, dddy = slopes(hy[j], s)
-        dd, ddd, _ = slopes(hd[j], s)
-        if not self.tangent:
+        knots, end, last, hx, hy, hd, tangent, unwrap, shift = self._table
+        u = 0.0 if 0.0 > u else end if end < u else u        # the piece of u clamped to [0, end]
+        j = bisect_right(knots, u) - 1
+        if last < j:
+            j = last
+        s = u - knots[j]
+        _, c1, _, _, _, c5, d2, d3, d4, e3, e4, f4 = hx[j]          # slopes of x, y, offset, inlined
+        dx = c1 + s * (d2 + s * (d3 + s * (d4 + s * 5 * c5)))
+        ddx = d2 + s * (e3 + s * (e4 + s * 20 * c5))
+        dddx = e3 + s * (f4 + s * 60 * c5)
+        _, c1, _, _, _, c5, d2, d3, d4, e3, e4, f4 = hy[j]
+        dy = c1 + s * (d2 + s * (d3 + s * (d4 + s * 5 * c5)))
+        ddy = d2 + s * (e3 + s * (e4 + s * 20 * c5))
+        dddy = e3 + s * (f4 + s * 60 * c5)
+        _, c1, _, _, _, c5, d2, d3, d4, e3, e4, f4 = hd[j]
+        dd = c1 + s * (d2 + s * (d3 + s * (d4 + s * 5 * c5)))
+        ddd = d2 + s * (e3 + s * (e4 + s * 20 * c5))
+        if not tangent:
             return dx, dy, dd, ddx, ddy, ddd
         den = dx * dx + dy * dy
         num = dx * ddy - dy * ddx

@@ -30,7 +30,7 @@ from typing import TYPE_CHECKING
 import numpy as np
 
 from hybrid.errors import TrajectoryError
-from hybrid.plan.path import SegmentPath, horner, value_slopes
+from hybrid.plan.path import SegmentPath, horner
 
 if TYPE_CHECKING:
     from hybrid.plan.trajectory import Interval, Phase, TrajectoryPlan
@@ -65,6 +65,12 @@ class _Segment:
     def cruise_horner(self) -> tuple[tuple[float, ...], ...]:
         """:func:`hybrid.plan.path.horner` of each leg's cruise law."""
         return tuple(horner(c) for c in self.cruise)
+
+    @cached_property
+    def table(self) -> tuple:
+        """What :meth:`Reference._law` reads, in one tuple: ``t0``, ``duration``, ``taus``, the last leg's
+        index, :attr:`cruise_horner`, ``path``."""
+        return self.t0, self.duration, self.taus, len(self.taus) - 2, self.cruise_horner, self.path
 
     def warp(self, s: float) -> tuple[float, float, float]:
         """τ, τ̇, τ̈ at local time ``s`` in [0, duration]."""
@@ -188,17 +194,21 @@ class Reference:
         if i < 0:
             return self._first
         seg = self._segments[i]
-        s = t - seg.t0
-        if s >= seg.duration:
+        t0, duration, taus, last, cruise, path = seg.table
+        s = t - t0
+        if s >= duration:
             return self._holds[i]
         tau, dtau, ddtau = seg.warp(s)
-        taus = seg.taus
-        k = min(bisect_right(taus, tau) - 1, len(seg.cruise) - 1)
+        k = bisect_right(taus, tau) - 1
+        if last < k:
+            k = last
         width = taus[k + 1] - taus[k]
-        big_u, d1, d2 = value_slopes(seg.cruise_horner[k], (tau - taus[k]) / width)
-        d1 /= width
-        d2 /= width * width
-        return seg.path, big_u, d1 * dtau, d2 * dtau * dtau + d1 * ddtau
+        x = (tau - taus[k]) / width
+        c0, c1, c2, c3, c4, c5, d2, d3, d4, e3, e4, _ = cruise[k]        # value_slopes, inlined
+        big_u = c0 + x * (c1 + x * (c2 + x * (c3 + x * (c4 + x * c5))))
+        u1 = (c1 + x * (d2 + x * (d3 + x * (d4 + x * 5 * c5)))) / width
+        u2 = (d2 + x * (e3 + x * (e4 + x * 20 * c5))) / (width * width)
+        return path, big_u, u1 * dtau, u2 * dtau * dtau + u1 * ddtau
 
     def motion(self, t: float) -> tuple[float, float, float, float, float, float]:
         """ξ_ref(t) and ξ̇_ref(t) as 6 floats (the first six of :meth:`values`; a tick's pose and velocity)."""
