@@ -4,7 +4,8 @@
 
 import math
 
-from libc.math cimport atan2 as c_atan2, copysign, cos as c_cos, fmod, isnan, sin as c_sin, sqrt as c_sqrt
+from libc.math cimport atan2 as c_atan2, copysign, cos as c_cos, fmod, isfinite, isnan, pow as c_pow
+from libc.math cimport sin as c_sin, sqrt as c_sqrt
 
 cdef object _hypot = math.hypot
 
@@ -32,6 +33,18 @@ cdef inline double _sqrt(double x) except? -2.0:
 
 cdef inline double _atan2(double y, double x):
     return c_atan2(y, x)
+
+
+cdef inline double _pypow(double x, double y) except? -1.0:
+    """Python's float power: libm's where it is finite for a positive finite base, Python's own otherwise."""
+    cdef double r
+    cdef object base, exponent
+    if x > 0.0 and isfinite(x) and isfinite(y):
+        r = c_pow(x, y)
+        if isfinite(r):
+            return r
+    base, exponent = x, y                               # boxed: Python's own power, its errors
+    return base ** exponent
 
 
 cdef inline double _pymod(double vx, double wx) except? -1.0:
@@ -405,6 +418,21 @@ cdef class K0cc5bd19ea4c2ca7:
         return self._o2(tuple(index))(pose, velocity, ref_pose, ref_velocity)
 
 
+cdef class K3079584d1037e7b4:
+    """The kernel of ``value_slopes`` (shape 3079584d1037e7b4)."""
+
+    def __init__(self, constants, objects):
+        pass
+
+    def value_slopes(self, h, double s):
+        cdef double c0, c1, c2, c3, c4, c5, d1, d2, k2, k3, k4, l3, l4, v
+        c0, c1, c2, c3, c4, c5, k2, k3, k4, l3, l4, _ = h
+        v = c0 + s * (c1 + s * (c2 + s * (c3 + s * (c4 + s * c5))))
+        d1 = c1 + s * (k2 + s * (k3 + s * (k4 + s * 5 * c5)))
+        d2 = k2 + s * (l3 + s * (l4 + s * 20 * c5))
+        return (v, d1, d2)
+
+
 cdef class K337f3bc08539b658:
     """The kernel of ``hold`` (shape 337f3bc08539b658)."""
     cdef double _k0, _k1, _k2, _k3, _k4, _k5, _k6, _k7, _k8, _k9, _k10, _k11, _k12, _k13, _k14, _k15, _k16, _k17, _k18, _k19, _k20, _k21, _k22, _k23, _k24, _k25, _k26, _k27, _k28, _k29, _k30, _k31, _k32, _k33, _k34, _k35, _k36, _k37, _k38, _k39, _k40, _k41, _k42, _k43, _k44, _k45, _k46, _k47, _k48, _k49, _k50, _k51, _k52, _k53, _k54, _k55, _k56, _k57, _k58, _k59, _k60, _k61, _k62, _k63, _k64, _k65, _k66, _k67, _k68, _k69, _k70, _k71, _k72, _k73, _k74, _k75, _k76, _k77, _k78, _k79, _k80, _k81, _k82, _k83, _k84, _k85, _k86, _k87, _k88, _k89, _k90, _k91, _k92, _k93, _k94, _k95, _k96, _k97, _k98, _k99, _k100, _k101, _k102, _k103, _k104, _k105, _k106, _k107, _k108, _k109, _k110, _k111, _k112, _k113, _k114, _k115, _k116, _k117, _k118, _k119, _k120, _k121, _k122, _k123, _k124, _k125, _k126, _k127, _k128, _k129, _k130, _k131, _k132, _k133, _k134, _k135, _k136, _k137, _k138, _k139, _k140, _k141, _k142
@@ -698,7 +726,7 @@ cdef class K4212c51b40c16145:
         pass
 
     def field_velocity(self, values):
-        cdef double c, s, theta, v0, v1, vx, vy, w
+        cdef double c, s, theta, v0, v1, vx, vy
         theta, vx, vy, w = (values[2], values[7], values[8], values[9])
         c, s = (_cos(theta), _sin(theta))
         v0, v1 = (c * vx - s * vy, s * vx + c * vy)
@@ -801,6 +829,28 @@ cdef class K4d463dc6990c2658:
         along = (ax * vx + ay * vy) / speed if speed > self._k27 else self._k28
         v = (self._k29 * e0 + self._k30 * e1 + self._k31 * e2 + self._k32 * e3 + self._k33 * e4 + self._k34 * e5) * e0 + (self._k35 * e1 + self._k36 * e2 + self._k37 * e3 + self._k38 * e4 + self._k39 * e5) * e1 + (self._k40 * e2 + self._k41 * e3 + self._k42 * e4 + self._k43 * e5) * e2 + (self._k44 * e3 + self._k45 * e4 + self._k46 * e5) * e3 + (self._k47 * e4 + self._k48 * e5) * e4 + self._k49 * e5 * e5
         return self._o0((ax, ay, aw), [rate0, rate1, rate2, rate3], error, along, lyapunov=v)
+
+
+cdef class K5499220879551f8c:
+    """The kernel of ``smootherstep`` (shape 5499220879551f8c)."""
+    cdef double _k0, _k1, _k2, _k3, _k4, _k5, _k6
+
+    def __init__(self, constants, objects):
+        self._k0 = constants[0]
+        self._k1 = constants[1]
+        self._k2 = constants[2]
+        self._k3 = constants[3]
+        self._k4 = constants[4]
+        self._k5 = constants[5]
+        self._k6 = constants[6]
+
+    def smootherstep(self, double sx):
+        cdef double sdr, si, sr, x2
+        x2 = sx * sx
+        si = x2 * x2 * (self._k0 - self._k1 * sx + x2)
+        sr = x2 * sx * (self._k2 - self._k3 * sx + self._k4 * x2)
+        sdr = self._k5 * x2 * _pypow(self._k6 - sx, 2)
+        return (si, sr, sdr)
 
 
 cdef class K589d14d011bd7dfd:
@@ -932,6 +982,93 @@ cdef class K589d14d011bd7dfd:
         rate3 = rate
         v = (self._k34 * e0 + self._k35 * e1 + self._k36 * e2 + self._k37 * e3 + self._k38 * e4 + self._k39 * e5) * e0 + (self._k40 * e1 + self._k41 * e2 + self._k42 * e3 + self._k43 * e4 + self._k44 * e5) * e1 + (self._k45 * e2 + self._k46 * e3 + self._k47 * e4 + self._k48 * e5) * e2 + (self._k49 * e3 + self._k50 * e4 + self._k51 * e5) * e3 + (self._k52 * e4 + self._k53 * e5) * e4 + self._k54 * e5 * e5
         return self._o0((t0, t1, t2), [z1, z2, rate2, rate3], [e0, e1, e2, e3, e4, e5], nu, (z1, z2), singular, True, (1, 2), eta, v)
+
+
+cdef class K7b43b95eeaab695a:
+    """The kernel of ``path_bending`` (shape 7b43b95eeaab695a)."""
+    cdef double _k0, _k1, _k2
+    cdef object _o0
+
+    def __init__(self, constants, objects):
+        self._k0 = constants[0]
+        self._k1 = constants[1]
+        self._k2 = constants[2]
+        self._o0 = objects[0]
+
+    def path_bending(self, table, double u):
+        cdef double c1, c5, dd, ddd, dddx, dddy, ddth, ddx, ddy, den, dth, dx, dy, end, h, k2, k3, k4, l3, l4, m4, near, num, raw, s, shift
+        knots, end, last, hx, hy, hd, tangent, unwrap, shift = table
+        u = self._k1 if self._k0 > u else end if end < u else u
+        j = self._o0(knots, u) - 1
+        if last < j:
+            j = last
+        s = u - knots[j]
+        _, c1, _, _, _, c5, k2, k3, k4, l3, l4, m4 = hx[j]
+        dx = c1 + s * (k2 + s * (k3 + s * (k4 + s * 5 * c5)))
+        ddx = k2 + s * (l3 + s * (l4 + s * 20 * c5))
+        dddx = l3 + s * (m4 + s * 60 * c5)
+        _, c1, _, _, _, c5, k2, k3, k4, l3, l4, m4 = hy[j]
+        dy = c1 + s * (k2 + s * (k3 + s * (k4 + s * 5 * c5)))
+        ddy = k2 + s * (l3 + s * (l4 + s * 20 * c5))
+        dddy = l3 + s * (m4 + s * 60 * c5)
+        _, c1, _, _, _, c5, k2, k3, k4, l3, l4, m4 = hd[j]
+        dd = c1 + s * (k2 + s * (k3 + s * (k4 + s * 5 * c5)))
+        ddd = k2 + s * (l3 + s * (l4 + s * 20 * c5))
+        _ = l3 + s * (m4 + s * 60 * c5)
+        if not tangent:
+            dth, ddth = (dd, ddd)
+        else:
+            den = dx * dx + dy * dy
+            num = dx * ddy - dy * ddx
+            dth = num / den + dd
+            ddth = ((dx * dddy - dy * dddx) * den - num * self._k2 * (dx * ddx + dy * ddy)) / (den * den) + ddd
+        return (dx, dy, dth, ddx, ddy, ddth)
+
+
+cdef class K95ff7a11f5a3dc16:
+    """The kernel of ``warp`` (shape 95ff7a11f5a3dc16)."""
+    cdef double _k0, _k1, _k2, _k3, _k4, _k5, _k6, _k7, _k8, _k9, _k10, _k11, _k12, _k13, _k14, _k15, _k16, _k17, _k18
+
+    def __init__(self, constants, objects):
+        self._k0 = constants[0]
+        self._k1 = constants[1]
+        self._k2 = constants[2]
+        self._k3 = constants[3]
+        self._k4 = constants[4]
+        self._k5 = constants[5]
+        self._k6 = constants[6]
+        self._k7 = constants[7]
+        self._k8 = constants[8]
+        self._k9 = constants[9]
+        self._k10 = constants[10]
+        self._k11 = constants[11]
+        self._k12 = constants[12]
+        self._k13 = constants[13]
+        self._k14 = constants[14]
+        self._k15 = constants[15]
+        self._k16 = constants[16]
+        self._k17 = constants[17]
+        self._k18 = constants[18]
+
+    def warp(self, double s, double ts, double td, double total):
+        cdef double ddtau, dtau, sdr, si, sr, sx, tau, x2
+        if s < ts:
+            sx = s / ts
+            x2 = sx * sx
+            si = x2 * x2 * (self._k0 - self._k1 * sx + x2)
+            sr = x2 * sx * (self._k2 - self._k3 * sx + self._k4 * x2)
+            sdr = self._k5 * x2 * _pypow(self._k6 - sx, 2)
+            tau, dtau, ddtau = (ts * si, sr, sdr / ts)
+        elif s > total - td:
+            sx = (total - s) / td
+            x2 = sx * sx
+            si = x2 * x2 * (self._k7 - self._k8 * sx + x2)
+            sr = x2 * sx * (self._k9 - self._k10 * sx + self._k11 * x2)
+            sdr = self._k12 * x2 * _pypow(self._k13 - sx, 2)
+            tau, dtau, ddtau = (total - self._k14 * ts - self._k15 * td - td * si, sr, -sdr / td)
+        else:
+            tau, dtau, ddtau = (s - self._k16 * ts, self._k17, self._k18)
+        return (tau, dtau, ddtau)
 
 
 cdef class K992b6c8bb378747b:
@@ -1071,6 +1208,21 @@ cdef class Ka18d45faec48acab:
         return self._o1(values, {'beta1': beta1, 'beta2': beta2, 'beta3': beta3, 'beta4': beta4, 'eta12': eta12, 'eta34': eta34, 'speed': _hypot(vx, vy), 'heading_error': heading, 'beta_spread': worst})
 
 
+cdef class Ka41dafbaf320fb5e:
+    """The kernel of ``slopes`` (shape a41dafbaf320fb5e)."""
+
+    def __init__(self, constants, objects):
+        pass
+
+    def slopes(self, h, double s):
+        cdef double c1, c5, d1, d2, d3, k2, k3, k4, l3, l4, m4
+        _, c1, _, _, _, c5, k2, k3, k4, l3, l4, m4 = h
+        d1 = c1 + s * (k2 + s * (k3 + s * (k4 + s * 5 * c5)))
+        d2 = k2 + s * (l3 + s * (l4 + s * 20 * c5))
+        d3 = l3 + s * (m4 + s * 60 * c5)
+        return (d1, d2, d3)
+
+
 cdef class Kaac2b6b584e57fe1:
     """The kernel of ``law`` (shape aac2b6b584e57fe1)."""
     cdef double _k0, _k1, _k2, _k3, _k4, _k5, _k6, _k7, _k8, _k9, _k10, _k11, _k12, _k13, _k14, _k15, _k16, _k17, _k18, _k19, _k20, _k21, _k22, _k23, _k24, _k25, _k26, _k27, _k28, _k29, _k30, _k31, _k32, _k33, _k34, _k35, _k36, _k37, _k38, _k39, _k40, _k41, _k42, _k43, _k44, _k45, _k46, _k47, _k48, _k49, _k50, _k51, _k52, _k53, _k54, _k55, _k56
@@ -1200,6 +1352,249 @@ cdef class Kaac2b6b584e57fe1:
         rate1 = rate
         v = (self._k34 * e0 + self._k35 * e1 + self._k36 * e2 + self._k37 * e3 + self._k38 * e4 + self._k39 * e5) * e0 + (self._k40 * e1 + self._k41 * e2 + self._k42 * e3 + self._k43 * e4 + self._k44 * e5) * e1 + (self._k45 * e2 + self._k46 * e3 + self._k47 * e4 + self._k48 * e5) * e2 + (self._k49 * e3 + self._k50 * e4 + self._k51 * e5) * e3 + (self._k52 * e4 + self._k53 * e5) * e4 + self._k54 * e5 * e5
         return self._o0((t0, t1, t2), [rate0, rate1, z1, z2], [e0, e1, e2, e3, e4, e5], nu, (z1, z2), singular, True, (3, 4), eta, v)
+
+
+cdef class Kb17479de7ed38b38:
+    """The kernel of ``path_motion`` (shape b17479de7ed38b38)."""
+    cdef double _k0, _k1, _k2, _k3, _k4
+    cdef object _o0
+
+    def __init__(self, constants, objects):
+        self._k0 = constants[0]
+        self._k1 = constants[1]
+        self._k2 = constants[2]
+        self._k3 = constants[3]
+        self._k4 = constants[4]
+        self._o0 = objects[0]
+
+    def path_motion(self, table, double u):
+        cdef double c0, c1, c2, c3, c4, c5, d, dd, ddd, ddx, ddy, dth, dx, dy, end, h, k2, k3, k4, l3, l4, near, raw, s, shift, x, y
+        knots, end, last, hx, hy, hd, tangent, unwrap, shift = table
+        u = self._k1 if self._k0 > u else end if end < u else u
+        j = self._o0(knots, u) - 1
+        if last < j:
+            j = last
+        s = u - knots[j]
+        c0, c1, c2, c3, c4, c5, k2, k3, k4, l3, l4, _ = hx[j]
+        x = c0 + s * (c1 + s * (c2 + s * (c3 + s * (c4 + s * c5))))
+        dx = c1 + s * (k2 + s * (k3 + s * (k4 + s * 5 * c5)))
+        ddx = k2 + s * (l3 + s * (l4 + s * 20 * c5))
+        c0, c1, c2, c3, c4, c5, k2, k3, k4, l3, l4, _ = hy[j]
+        y = c0 + s * (c1 + s * (c2 + s * (c3 + s * (c4 + s * c5))))
+        dy = c1 + s * (k2 + s * (k3 + s * (k4 + s * 5 * c5)))
+        ddy = k2 + s * (l3 + s * (l4 + s * 20 * c5))
+        c0, c1, c2, c3, c4, c5, k2, k3, k4, l3, l4, _ = hd[j]
+        d = c0 + s * (c1 + s * (c2 + s * (c3 + s * (c4 + s * c5))))
+        dd = c1 + s * (k2 + s * (k3 + s * (k4 + s * 5 * c5)))
+        ddd = k2 + s * (l3 + s * (l4 + s * 20 * c5))
+        if not tangent:
+            th, dth = (d, dd)
+        else:
+            h = knots[j + 1] - knots[j]
+            sample = int(s / h * 15 + self._k2)
+            near = unwrap[j][15 if 15 < sample else sample]
+            raw = _atan2(dy, dx)
+            th = raw + self._k3 * round((near - raw) / self._k4) + d + shift
+            dth = (dx * ddy - dy * ddx) / (dx * dx + dy * dy) + dd
+        return (x, y, th, dx, dy, dth)
+
+
+cdef class Kd2431ac6ddcb592b:
+    """The kernel of ``values`` (shape d2431ac6ddcb592b)."""
+    cdef double _k0, _k1, _k2, _k3, _k4, _k5, _k6, _k7, _k8, _k9, _k10, _k11, _k12, _k13, _k14, _k15, _k16, _k17, _k18, _k19, _k20, _k21, _k22, _k23, _k24, _k25, _k26, _k27, _k28, _k29, _k30, _k31, _k32, _k33, _k34, _k35, _k36, _k37, _k38, _k39, _k40, _k41, _k42, _k43, _k44, _k45
+    cdef object _o0, _o1, _o2, _o3, _o4
+
+    def __init__(self, constants, objects):
+        self._k0 = constants[0]
+        self._k1 = constants[1]
+        self._k2 = constants[2]
+        self._k3 = constants[3]
+        self._k4 = constants[4]
+        self._k5 = constants[5]
+        self._k6 = constants[6]
+        self._k7 = constants[7]
+        self._k8 = constants[8]
+        self._k9 = constants[9]
+        self._k10 = constants[10]
+        self._k11 = constants[11]
+        self._k12 = constants[12]
+        self._k13 = constants[13]
+        self._k14 = constants[14]
+        self._k15 = constants[15]
+        self._k16 = constants[16]
+        self._k17 = constants[17]
+        self._k18 = constants[18]
+        self._k19 = constants[19]
+        self._k20 = constants[20]
+        self._k21 = constants[21]
+        self._k22 = constants[22]
+        self._k23 = constants[23]
+        self._k24 = constants[24]
+        self._k25 = constants[25]
+        self._k26 = constants[26]
+        self._k27 = constants[27]
+        self._k28 = constants[28]
+        self._k29 = constants[29]
+        self._k30 = constants[30]
+        self._k31 = constants[31]
+        self._k32 = constants[32]
+        self._k33 = constants[33]
+        self._k34 = constants[34]
+        self._k35 = constants[35]
+        self._k36 = constants[36]
+        self._k37 = constants[37]
+        self._k38 = constants[38]
+        self._k39 = constants[39]
+        self._k40 = constants[40]
+        self._k41 = constants[41]
+        self._k42 = constants[42]
+        self._k43 = constants[43]
+        self._k44 = constants[44]
+        self._k45 = constants[45]
+        self._o0 = objects[0]
+        self._o1 = objects[1]
+        self._o2 = objects[2]
+        self._o3 = objects[3]
+        self._o4 = objects[4]
+
+    def values(self, double t, double at):
+        cdef double c0, c1, c2, c3, c4, c5, d, dd, ddd, dddx, dddy, ddtau, ddth, ddu, ddx, ddy, den, dtau, dth, du, du2, dx, dy, end, h, k2, k3, k4, l3, l4, m4, near, num, raw, s, sdr, shift, si, sr, sx, t0, tau, td, total, ts, u, u1, u2, width, x2
+        i = self._o4(self._o3, t) - 1
+        if i < 0:
+            held = self._o0
+        else:
+            t0, total, ts, td, taus, last, cruise, table = self._o2[i]
+            s = t - t0
+            held = self._o1[i] if s >= total else None
+        if held is None:
+            if s < ts:
+                sx = s / ts
+                x2 = sx * sx
+                si = x2 * x2 * (self._k0 - self._k1 * sx + x2)
+                sr = x2 * sx * (self._k2 - self._k3 * sx + self._k4 * x2)
+                sdr = self._k5 * x2 * _pypow(self._k6 - sx, 2)
+                tau, dtau, ddtau = (ts * si, sr, sdr / ts)
+            elif s > total - td:
+                sx = (total - s) / td
+                x2 = sx * sx
+                si = x2 * x2 * (self._k7 - self._k8 * sx + x2)
+                sr = x2 * sx * (self._k9 - self._k10 * sx + self._k11 * x2)
+                sdr = self._k12 * x2 * _pypow(self._k13 - sx, 2)
+                tau, dtau, ddtau = (total - self._k14 * ts - self._k15 * td - td * si, sr, -sdr / td)
+            else:
+                tau, dtau, ddtau = (s - self._k16 * ts, self._k17, self._k18)
+            k = self._o4(taus, tau) - 1
+            if last < k:
+                k = last
+            width = taus[k + 1] - taus[k]
+            s = (tau - taus[k]) / width
+            c0, c1, c2, c3, c4, c5, k2, k3, k4, l3, l4, _ = cruise[k]
+            u = c0 + s * (c1 + s * (c2 + s * (c3 + s * (c4 + s * c5))))
+            u1 = c1 + s * (k2 + s * (k3 + s * (k4 + s * 5 * c5)))
+            u2 = k2 + s * (l3 + s * (l4 + s * 20 * c5))
+            u1 = u1 / width
+            u2 = u2 / (width * width)
+            du = u1 * dtau
+            ddu = u2 * dtau * dtau + u1 * ddtau
+        if held is not None:
+            x, y, th, vx, vy, w = (held[0], held[1], held[2], held[3], held[4], held[5])
+        else:
+            knots, end, last, hx, hy, hd, tangent, unwrap, shift = table
+            u = self._k20 if self._k19 > u else end if end < u else u
+            j = self._o4(knots, u) - 1
+            if last < j:
+                j = last
+            s = u - knots[j]
+            c0, c1, c2, c3, c4, c5, k2, k3, k4, l3, l4, _ = hx[j]
+            x = c0 + s * (c1 + s * (c2 + s * (c3 + s * (c4 + s * c5))))
+            dx = c1 + s * (k2 + s * (k3 + s * (k4 + s * 5 * c5)))
+            ddx = k2 + s * (l3 + s * (l4 + s * 20 * c5))
+            c0, c1, c2, c3, c4, c5, k2, k3, k4, l3, l4, _ = hy[j]
+            y = c0 + s * (c1 + s * (c2 + s * (c3 + s * (c4 + s * c5))))
+            dy = c1 + s * (k2 + s * (k3 + s * (k4 + s * 5 * c5)))
+            ddy = k2 + s * (l3 + s * (l4 + s * 20 * c5))
+            c0, c1, c2, c3, c4, c5, k2, k3, k4, l3, l4, _ = hd[j]
+            d = c0 + s * (c1 + s * (c2 + s * (c3 + s * (c4 + s * c5))))
+            dd = c1 + s * (k2 + s * (k3 + s * (k4 + s * 5 * c5)))
+            ddd = k2 + s * (l3 + s * (l4 + s * 20 * c5))
+            if not tangent:
+                th, dth = (d, dd)
+            else:
+                h = knots[j + 1] - knots[j]
+                sample = int(s / h * 15 + self._k21)
+                near = unwrap[j][15 if 15 < sample else sample]
+                raw = _atan2(dy, dx)
+                th = raw + self._k22 * round((near - raw) / self._k23) + d + shift
+                dth = (dx * ddy - dy * ddx) / (dx * dx + dy * dy) + dd
+            vx, vy, w = (dx * du, dy * du, dth * du)
+        i = self._o4(self._o3, at) - 1
+        if i < 0:
+            held = self._o0
+        else:
+            t0, total, ts, td, taus, last, cruise, table = self._o2[i]
+            s = at - t0
+            held = self._o1[i] if s >= total else None
+        if held is None:
+            if s < ts:
+                sx = s / ts
+                x2 = sx * sx
+                si = x2 * x2 * (self._k24 - self._k25 * sx + x2)
+                sr = x2 * sx * (self._k26 - self._k27 * sx + self._k28 * x2)
+                sdr = self._k29 * x2 * _pypow(self._k30 - sx, 2)
+                tau, dtau, ddtau = (ts * si, sr, sdr / ts)
+            elif s > total - td:
+                sx = (total - s) / td
+                x2 = sx * sx
+                si = x2 * x2 * (self._k31 - self._k32 * sx + x2)
+                sr = x2 * sx * (self._k33 - self._k34 * sx + self._k35 * x2)
+                sdr = self._k36 * x2 * _pypow(self._k37 - sx, 2)
+                tau, dtau, ddtau = (total - self._k38 * ts - self._k39 * td - td * si, sr, -sdr / td)
+            else:
+                tau, dtau, ddtau = (s - self._k40 * ts, self._k41, self._k42)
+            k = self._o4(taus, tau) - 1
+            if last < k:
+                k = last
+            width = taus[k + 1] - taus[k]
+            s = (tau - taus[k]) / width
+            c0, c1, c2, c3, c4, c5, k2, k3, k4, l3, l4, _ = cruise[k]
+            u = c0 + s * (c1 + s * (c2 + s * (c3 + s * (c4 + s * c5))))
+            u1 = c1 + s * (k2 + s * (k3 + s * (k4 + s * 5 * c5)))
+            u2 = k2 + s * (l3 + s * (l4 + s * 20 * c5))
+            u1 = u1 / width
+            u2 = u2 / (width * width)
+            du = u1 * dtau
+            ddu = u2 * dtau * dtau + u1 * ddtau
+        if held is not None:
+            ax, ay, aw = (held[6], held[7], held[8])
+        else:
+            knots, end, last, hx, hy, hd, tangent, unwrap, shift = table
+            u = self._k44 if self._k43 > u else end if end < u else u
+            j = self._o4(knots, u) - 1
+            if last < j:
+                j = last
+            s = u - knots[j]
+            _, c1, _, _, _, c5, k2, k3, k4, l3, l4, m4 = hx[j]
+            dx = c1 + s * (k2 + s * (k3 + s * (k4 + s * 5 * c5)))
+            ddx = k2 + s * (l3 + s * (l4 + s * 20 * c5))
+            dddx = l3 + s * (m4 + s * 60 * c5)
+            _, c1, _, _, _, c5, k2, k3, k4, l3, l4, m4 = hy[j]
+            dy = c1 + s * (k2 + s * (k3 + s * (k4 + s * 5 * c5)))
+            ddy = k2 + s * (l3 + s * (l4 + s * 20 * c5))
+            dddy = l3 + s * (m4 + s * 60 * c5)
+            _, c1, _, _, _, c5, k2, k3, k4, l3, l4, m4 = hd[j]
+            dd = c1 + s * (k2 + s * (k3 + s * (k4 + s * 5 * c5)))
+            ddd = k2 + s * (l3 + s * (l4 + s * 20 * c5))
+            _ = l3 + s * (m4 + s * 60 * c5)
+            if not tangent:
+                dth, ddth = (dd, ddd)
+            else:
+                den = dx * dx + dy * dy
+                num = dx * ddy - dy * ddx
+                dth = num / den + dd
+                ddth = ((dx * dddy - dy * dddx) * den - num * self._k45 * (dx * ddx + dy * ddy)) / (den * den) + ddd
+            du2 = du * du
+            ax, ay, aw = (ddx * du2 + dx * ddu, ddy * du2 + dy * ddu, ddth * du2 + dth * ddu)
+        return (x, y, th, vx, vy, w, ax, ay, aw)
 
 
 cdef class Kd7f32fe8c19887c9:
@@ -1621,15 +2016,22 @@ KERNELS = {
     "06d599ba2c0571af": (K06d599ba2c0571af, "posture_error"),
     "09ee15afea138b7b": (K09ee15afea138b7b, "apply"),
     "0cc5bd19ea4c2ca7": (K0cc5bd19ea4c2ca7, "error_values"),
+    "3079584d1037e7b4": (K3079584d1037e7b4, "value_slopes"),
     "337f3bc08539b658": (K337f3bc08539b658, "hold"),
     "40754cfd799b2ba8": (K40754cfd799b2ba8, "form"),
     "40c20df67fd8cdb3": (K40c20df67fd8cdb3, "sigma_terms"),
     "4212c51b40c16145": (K4212c51b40c16145, "field_velocity"),
     "4d463dc6990c2658": (K4d463dc6990c2658, "law"),
+    "5499220879551f8c": (K5499220879551f8c, "smootherstep"),
     "589d14d011bd7dfd": (K589d14d011bd7dfd, "law"),
+    "7b43b95eeaab695a": (K7b43b95eeaab695a, "path_bending"),
+    "95ff7a11f5a3dc16": (K95ff7a11f5a3dc16, "warp"),
     "992b6c8bb378747b": (K992b6c8bb378747b, "form"),
     "a18d45faec48acab": (Ka18d45faec48acab, "measure"),
+    "a41dafbaf320fb5e": (Ka41dafbaf320fb5e, "slopes"),
     "aac2b6b584e57fe1": (Kaac2b6b584e57fe1, "law"),
+    "b17479de7ed38b38": (Kb17479de7ed38b38, "path_motion"),
+    "d2431ac6ddcb592b": (Kd2431ac6ddcb592b, "values"),
     "d7f32fe8c19887c9": (Kd7f32fe8c19887c9, "wheel_angle_rate_values"),
     "df182702eab27510": (Kdf182702eab27510, "holonomic_values"),
     "df832aae5589a08a": (Kdf832aae5589a08a, "_spread4"),

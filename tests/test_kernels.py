@@ -122,22 +122,49 @@ def _method(source: str, namespace: dict | None = None) -> str | None:
     return emitter.emit(kernels.shape_of(source, namespace or {}))
 
 
+def _declared(text: str, name: str = "f") -> list[str]:
+    found = re.search(r"cdef double (.*)", text.split(f"def {name}(")[1])
+    return found.group(1).split(", ") if found else []
+
+
 def test_typed_floats_are_the_locals_every_assignment_of_which_is_a_float():
     text = _method("def f(values, out):\n"
-                   "    a = values[0]\n"            # an element at a constant index: a float
-                   "    b = None\n"
-                   "    b = a\n"                    # also None: an object
+                   "    a = values[0]\n"            # an element at a constant index, read as a float
                    "    c = a * 2 + 0.5\n"
+                   "    b = None\n"
+                   "    b = c\n"                    # also None: an object
                    "    d = out.speed\n"            # an attribute: an object
                    "    e = -c if c > 0.0 else a\n"
-                   "    p, q = values\n"            # unpacked from a sequence: floats
+                   "    p, q = values\n"            # unpacked from a sequence, read as floats
                    "    r, s = out, a\n"            # a tuple display: element by element
                    "    n = [x * 2.0 for x in values]\n"
                    "    x = 1.0\n"                  # also a comprehension's name: an object
                    "    k = values[a]\n"            # an index that is not a constant: an object
-                   "    return a, b, c, d, e, p, q, r, s, n, x, k\n")
-    declared = re.search(r"cdef double (.*)", text.split("def f(")[1]).group(1).split(", ")
-    assert declared == ["a", "c", "e", "p", "q", "s"]
+                   "    return a, b, c, d, e, p + q, r, s, n, x, k\n")
+    assert _declared(text) == ["a", "c", "e", "p", "q", "s"]
+
+
+def test_a_name_read_from_a_sequence_is_a_float_only_where_it_is_read_as_one():
+    text = _method("def f(table, u):\n"
+                   "    knots, end, last, unused, flag, scale = table\n"
+                   "    j = bisect_right(knots, u) - 1\n"     # knots: an argument and indexed below
+                   "    if last < j:\n"                       # compared with an object (an int)
+                   "        j = last\n"                       # and assigned to an object
+                   "    if not flag:\n"                       # a truth value
+                   "        return knots[j]\n"
+                   "    return scale * end, unused\n",        # unused: only returned
+                   {"bisect_right": abs})
+    assert _declared(text) == ["end", "scale"]
+
+
+def test_a_declared_float_is_a_typed_local_or_argument_and_no_code():
+    text = _method("def f(table, u):\n    u: float\n    s: float\n    s = table[u]\n    return s * u\n")
+    assert "def f(self, table, double u):" in text and _declared(text) == ["s"]
+    assert "u: float" not in text and "s: float" not in text
+    source = "def f(u):\n    u: float\n    return u\n"
+    scope: dict = {}
+    exec(source, scope)
+    assert scope["f"](3) == 3 and type(scope["f"](3)) is int       # Python: a declaration, no conversion
 
 
 def test_the_kernel_calls_libm_with_python_domain_errors_and_python_remainder():
@@ -150,7 +177,13 @@ def test_the_kernel_calls_libm_with_python_domain_errors_and_python_remainder():
     assert "raise ValueError(\"math domain error\")" in emitter.PRELUDE
 
 
-@pytest.mark.parametrize("body", ["return x ** 2.0", "return x // 2.0", "return (lambda: x)()",
+def test_a_float_power_is_python_s():
+    text = _method("def f(v):\n    a = v[0] * 1.0\n    return a ** 2, v ** 2\n")
+    assert "return (_pypow(a, 2), v ** 2)" in text
+    assert "return base ** exponent" in emitter.PRELUDE          # beyond libm's finite range: Python's
+
+
+@pytest.mark.parametrize("body", ["return x // 2.0", "return (lambda: x)()",
                                   "global y\n    return x", "return (y := x)"])
 def test_a_construct_the_kernels_do_not_type_stays_python(body):
     assert _method(f"def f(x):\n    {body}\n") is None

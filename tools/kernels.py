@@ -7,8 +7,10 @@ generates while the default spec runs every shipped trajectory on both plants (a
 digests do), with and without the simulator's realism, and the verifier's nominal run; writes per
 shape a Cython class: the same source, its float locals ``cdef double`` (:func:`float_locals`), the
 slots and float names C fields, ``cos``/``sin``/``sqrt``/``atan2`` the libm functions with Python's
-domain errors and ``%`` Python's float remainder (:data:`PRELUDE`). Without ``--write`` it exits 1
-when the file differs from what it would write (a template changed: rewrite and commit it).
+domain errors, ``%`` Python's float remainder and ``**`` Python's float power (:data:`PRELUDE`); a
+generator declares what it knows of its inputs with ``name: float`` (no value, no code in Python).
+Without ``--write`` it exits 1 when the file differs from what it would write (a template changed:
+rewrite and commit it).
 """
 
 from __future__ import annotations
@@ -20,6 +22,7 @@ import copy
 import difflib
 import functools
 import math
+import re
 import struct
 import sys
 import warnings
@@ -37,7 +40,8 @@ PRELUDE = '''\
 
 import math
 
-from libc.math cimport atan2 as c_atan2, copysign, cos as c_cos, fmod, isnan, sin as c_sin, sqrt as c_sqrt
+from libc.math cimport atan2 as c_atan2, copysign, cos as c_cos, fmod, isfinite, isnan, pow as c_pow
+from libc.math cimport sin as c_sin, sqrt as c_sqrt
 
 cdef object _hypot = math.hypot
 
@@ -67,6 +71,18 @@ cdef inline double _atan2(double y, double x):
     return c_atan2(y, x)
 
 
+cdef inline double _pypow(double x, double y) except? -1.0:
+    """Python's float power: libm's where it is finite for a positive finite base, Python's own otherwise."""
+    cdef double r
+    cdef object base, exponent
+    if x > 0.0 and isfinite(x) and isfinite(y):
+        r = c_pow(x, y)
+        if isfinite(r):
+            return r
+    base, exponent = x, y                               # boxed: Python's own power, its errors
+    return base ** exponent
+
+
 cdef inline double _pymod(double vx, double wx) except? -1.0:
     """Python's float remainder (the sign of the divisor, a zero remainder signed as the divisor)."""
     cdef double mod
@@ -84,8 +100,8 @@ cdef inline double _pymod(double vx, double wx) except? -1.0:
 
 #: The kinds of :data:`automata.kernels.LIBM` called in C, and ``math.hypot`` (a Python call, a float).
 _C_CALLS = {"cos": "_cos", "sin": "_sin", "sqrt": "_sqrt", "atan2": "_atan2"}
-_ARITHMETIC = (ast.Add, ast.Sub, ast.Mult, ast.Div, ast.Mod)
-_REFUSED = (ast.Pow, ast.FloorDiv, ast.MatMult, ast.LShift, ast.RShift, ast.BitAnd, ast.BitOr, ast.BitXor,
+_ARITHMETIC = (ast.Add, ast.Sub, ast.Mult, ast.Div, ast.Mod, ast.Pow)
+_REFUSED = (ast.FloorDiv, ast.MatMult, ast.LShift, ast.RShift, ast.BitAnd, ast.BitOr, ast.BitXor,
             ast.Lambda, ast.FunctionDef, ast.AsyncFunctionDef, ast.ClassDef, ast.Yield, ast.YieldFrom,
             ast.Await, ast.Global, ast.Nonlocal, ast.Try, ast.With, ast.NamedExpr, ast.Starred)
 _SCOPES = (ast.ListComp, ast.SetComp, ast.DictComp, ast.GeneratorExp)
@@ -96,21 +112,76 @@ class _Typing:
 
     def __init__(self, function: ast.FunctionDef, kinds: dict[str, str]) -> None:
         self.kinds = kinds
+        #: the names the generator declares floats (``name: float``, no value): what it knows of its inputs
+        self.declared = {n.target.id for n in ast.walk(function) if isinstance(n, ast.AnnAssign)
+                         and n.value is None and isinstance(n.target, ast.Name)
+                         and isinstance(n.annotation, ast.Name) and n.annotation.id == "float"}
         params = {a.arg for a in ast.walk(function.args) if isinstance(a, ast.arg)}
+        self.parameters = params & self.declared
         scoped = {n.id for c in ast.walk(function) if isinstance(c, _SCOPES) for g in c.generators
                   for n in ast.walk(g.target) if isinstance(n, ast.Name)}
         looped = {n.id for f in ast.walk(function) if isinstance(f, ast.For)
                   for n in ast.walk(f.target) if isinstance(n, ast.Name)}
         self.pairs = list(_assignments(function))
         names = {name for name, _ in self.pairs}
-        self.floats = names - params - scoped - looped
+        # read from a sequence (unpacked, or at a constant index): a float only where it is read as one,
+        # and never as something else
+        unknown = {name for name, value in self.pairs if value is None or isinstance(value, ast.Subscript)}
+        parents = {id(child): node for node in ast.walk(function) for child in ast.iter_child_nodes(node)}
+        reads = [(n, parents.get(id(n))) for n in ast.walk(function)
+                 if isinstance(n, ast.Name) and isinstance(n.ctx, ast.Load)]
+        self.floats = (names | self.declared) - params - scoped - looped
         changed = True
         while changed:
             changed = False
             for name, value in self.pairs:
-                if name in self.floats and not self.is_float(value):
+                if name in self.floats and name not in self.declared and not self.is_float(value):
                     self.floats.discard(name)
                     changed = True
+            read_as_float = {node.id for node, parent in reads if self._float_use(node, parent)} | {
+                node.target.id for node in ast.walk(function) if isinstance(node, ast.AugAssign)
+                and isinstance(node.target, ast.Name) and isinstance(node.op, _ARITHMETIC)}
+            for name in unknown - self.declared:
+                if name in self.floats and (name not in read_as_float or any(
+                        node.id == name and self._object_use(node, parent) for node, parent in reads)):
+                    self.floats.discard(name)
+                    changed = True
+
+    def _float_use(self, node: ast.Name, parent: ast.AST | None) -> bool:
+        """Whether ``node`` is read as a float: an operand of arithmetic, of a float call or of a comparison
+        of floats, a branch of a conditional, assigned to float names."""
+        if isinstance(parent, ast.BinOp):
+            return isinstance(parent.op, _ARITHMETIC)
+        if isinstance(parent, ast.UnaryOp):
+            return isinstance(parent.op, (ast.USub, ast.UAdd))
+        if isinstance(parent, ast.IfExp):
+            return parent.test is not node
+        if isinstance(parent, ast.Compare):
+            return all(self.is_float(o) for o in (parent.left, *parent.comparators))
+        if isinstance(parent, ast.Call):
+            return parent.func is not node and self.is_float(parent)
+        if isinstance(parent, ast.Assign):
+            return all(isinstance(t, ast.Name) and t.id in self.floats for t in parent.targets)
+        return False
+
+    def _object_use(self, node: ast.Name, parent: ast.AST | None) -> bool:
+        """Whether ``node`` is read as something else than a float: indexed, called, an attribute's
+        owner, iterated, a truth value, compared with a non-float, or assigned to a name that is not a
+        float (an argument of a call, returned or put in a display: either)."""
+        if isinstance(parent, (ast.Subscript, ast.Attribute, ast.comprehension, ast.For, ast.BoolOp,
+                               ast.If, ast.While)):
+            return not (isinstance(parent, ast.Subscript) and parent.slice is node)
+        if isinstance(parent, ast.UnaryOp):
+            return isinstance(parent.op, ast.Not)
+        if isinstance(parent, ast.IfExp):
+            return parent.test is node
+        if isinstance(parent, ast.Compare):
+            return not all(self.is_float(o) for o in (parent.left, *parent.comparators))
+        if isinstance(parent, ast.Call):
+            return parent.func is node
+        if isinstance(parent, ast.Assign):
+            return not all(isinstance(t, ast.Name) and t.id in self.floats for t in parent.targets)
+        return False
 
     def _numeric(self, node: ast.AST) -> bool:
         return self.is_float(node) or (isinstance(node, ast.Constant) and type(node.value) is int)
@@ -122,7 +193,8 @@ class _Typing:
         if node is None:                                  # an unpacked element: the sequence's float
             return True
         if isinstance(node, ast.Name):
-            return (node.id in self.floats or (node.id.startswith("_k") and node.id[2:].isdigit())
+            return (node.id in self.floats or node.id in self.parameters
+                    or (node.id.startswith("_k") and node.id[2:].isdigit())
                     or self.kinds.get(node.id) == "double")
         if isinstance(node, ast.Constant):
             return type(node.value) is float
@@ -198,11 +270,14 @@ class _Emit(ast.NodeTransformer):
         return node
 
     def visit_BinOp(self, node: ast.BinOp) -> ast.AST:
-        float_mod = isinstance(node.op, ast.Mod) and self.typing.is_float(node)
+        helper = {ast.Mod: "_pymod", ast.Pow: "_pypow"}.get(type(node.op)) if self.typing.is_float(node) else None
         self.generic_visit(node)
-        if float_mod:
-            return ast.copy_location(ast.Call(ast.Name("_pymod", ast.Load()), [node.left, node.right], []), node)
+        if helper:
+            return ast.copy_location(ast.Call(ast.Name(helper, ast.Load()), [node.left, node.right], []), node)
         return node
+
+    def visit_AnnAssign(self, node: ast.AnnAssign) -> ast.AST | None:
+        return None if node.value is None else self.generic_visit(node)     # a declaration: the cdef line
 
 
 def _hypot_kind(shape: kernels.Shape) -> dict[str, str]:
@@ -231,7 +306,11 @@ def emit(shape: kernels.Shape) -> str | None:
     fields.update({name: f"_o{j}" for j, name in enumerate(objects)})
     method = _Emit(typing, fields).visit(ast.parse(ast.unparse(function)).body[0])
     method.args.args.insert(0, ast.arg("self"))
+    for arg in method.args.args + method.args.kwonlyargs:
+        if arg.arg in typing.parameters:
+            arg.annotation = ast.Name("double", ast.Load())           # a declared float parameter
     lines = ast.unparse(method).splitlines()
+    lines[0] = re.sub(r"(\w+): double", r"double \1", lines[0])
     declared = sorted(typing.floats)
     body = [lines[0]] + ([f"    cdef double {', '.join(declared)}"] if declared else []) + lines[1:]
     names = [f"_k{i}" for i in range(len(shape.constants))]
@@ -325,9 +404,13 @@ def _replaced(sequence, j, edge):
 
 
 def _edges(args):
-    """``args`` with one float of a list or tuple argument, or of a list or tuple attribute of an argument,
-    replaced by each of :data:`EDGES`."""
+    """``args`` with one float argument, or one float of a list or tuple argument or of a list or tuple
+    attribute of an argument, replaced by each of :data:`EDGES`."""
     for i, arg in enumerate(args):
+        if type(arg) is float:
+            for edge in EDGES:
+                yield args[:i] + (edge,) + args[i + 1:]
+            continue
         places = [(None, arg)] if isinstance(arg, (list, tuple)) else [
             (name, value) for name, value in getattr(arg, "__dict__", {}).items() if isinstance(value, (list, tuple))]
         for name, sequence in places:

@@ -31,7 +31,7 @@ from functools import cached_property
 
 import numpy as np
 
-from hybrid.robot.kinematics import wrap_angle
+from hybrid.robot.kinematics import compile_function, float_literal, wrap_angle
 
 __all__ = ["SegmentPath", "fit_segment", "quintic", "cubic_pieces", "PATH_KINDS"]
 
@@ -243,20 +243,89 @@ def horner(c: Sequence[float]) -> tuple[float, ...]:
     return (c0, c1, c2, c3, c4, c5, 2 * c2, 3 * c3, 4 * c4, 6 * c3, 12 * c4, 24 * c4)
 
 
-def value_slopes(h: Sequence[float], s: float) -> tuple[float, float, float]:
-    """Value and first two derivatives at ``s`` of the quintic of :func:`horner` coefficients ``h``."""
-    c0, c1, c2, c3, c4, c5, d2, d3, d4, e3, e4, _ = h
-    return (c0 + s * (c1 + s * (c2 + s * (c3 + s * (c4 + s * c5)))),
-            c1 + s * (d2 + s * (d3 + s * (d4 + s * 5 * c5))),
-            d2 + s * (e3 + s * (e4 + s * 20 * c5)))
+#: The value and first two derivatives at ``s`` of the quintic of :func:`horner` coefficients ``{h}``, as
+#: statements setting ``{v}``, ``{d1}``, ``{d2}`` (Horner forms, ``s`` in scope): compiled into
+#: :func:`value_slopes`, into :meth:`SegmentPath.motion` and into the reference's time law.
+VALUE_SLOPES_CODE = """\
+c0, c1, c2, c3, c4, c5, k2, k3, k4, l3, l4, _ = {h}
+{v} = c0 + s * (c1 + s * (c2 + s * (c3 + s * (c4 + s * c5))))
+{d1} = c1 + s * (k2 + s * (k3 + s * (k4 + s * 5 * c5)))
+{d2} = k2 + s * (l3 + s * (l4 + s * 20 * c5))
+"""
+#: The first three derivatives at ``s`` of the quintic of :func:`horner` coefficients ``{h}``, as statements
+#: setting ``{d1}``, ``{d2}``, ``{d3}``: compiled into :func:`slopes` and :meth:`SegmentPath.bending`.
+SLOPES_CODE = """\
+_, c1, _, _, _, c5, k2, k3, k4, l3, l4, m4 = {h}
+{d1} = c1 + s * (k2 + s * (k3 + s * (k4 + s * 5 * c5)))
+{d2} = k2 + s * (l3 + s * (l4 + s * 20 * c5))
+{d3} = l3 + s * (m4 + s * 60 * c5)
+"""
 
+value_slopes = compile_function(
+    "value_slopes", "h, s", "s: float\n" + VALUE_SLOPES_CODE.format(h="h", v="v", d1="d1", d2="d2")
+    + "return v, d1, d2", {},
+    """Value and first two derivatives at ``s`` of the quintic of :func:`horner` coefficients ``h``
+(:data:`VALUE_SLOPES_CODE`).""")
 
-def slopes(h: Sequence[float], s: float) -> tuple[float, float, float]:
-    """First three derivatives at ``s`` of the quintic of :func:`horner` coefficients ``h``."""
-    _, c1, _, _, _, c5, d2, d3, d4, e3, e4, f4 = h
-    return (c1 + s * (d2 + s * (d3 + s * (d4 + s * 5 * c5))),
-            d2 + s * (e3 + s * (e4 + s * 20 * c5)),
-            e3 + s * (f4 + s * 60 * c5))
+slopes = compile_function(
+    "slopes", "h, s", "s: float\n" + SLOPES_CODE.format(h="h", d1="d1", d2="d2", d3="d3")
+    + "return d1, d2, d3", {},
+    """First three derivatives at ``s`` of the quintic of :func:`horner` coefficients ``h``
+(:data:`SLOPES_CODE`).""")
+
+#: The piece of ``u`` of a path's :attr:`SegmentPath.table` (``knots, end, last, hx, hy, hd, tangent,
+#: unwrap, shift``): ``u`` clamped to ``[0, end]``, its piece ``j`` (the last one at the end) and the
+#: offset ``s`` in it, as statements.
+PIECE_CODE = """\
+knots, end, last, hx, hy, hd, tangent, unwrap, shift = table
+u = 0.0 if 0.0 > u else end if end < u else u
+j = bisect_right(knots, u) - 1
+if last < j:
+    j = last
+s = u - knots[j]
+"""
+#: :meth:`SegmentPath.motion` at ``u`` as statements (after :data:`PIECE_CODE`): the pose and its first
+#: derivative ``x, y, th, dx, dy, dth`` (the tangent heading's branch of ``atan2`` chosen by the stored
+#: unwrapped samples).
+MOTION_CODE = PIECE_CODE + VALUE_SLOPES_CODE.format(h="hx[j]", v="x", d1="dx", d2="ddx") \
+    + VALUE_SLOPES_CODE.format(h="hy[j]", v="y", d1="dy", d2="ddy") \
+    + VALUE_SLOPES_CODE.format(h="hd[j]", v="d", d1="dd", d2="ddd") + f"""\
+if not tangent:
+    th, dth = d, dd
+else:
+    h = knots[j + 1] - knots[j]
+    sample = int(s / h * {_SAMPLES - 1} + 0.5)
+    near = unwrap[j][{_SAMPLES - 1} if {_SAMPLES - 1} < sample else sample]
+    raw = atan2(dy, dx)
+    th = raw + {float_literal(_TWO_PI)} * round((near - raw) / {float_literal(_TWO_PI)}) + d + shift
+    dth = (dx * ddy - dy * ddx) / (dx * dx + dy * dy) + dd
+"""
+#: :meth:`SegmentPath.bending` at ``u`` as statements (after :data:`PIECE_CODE`): ``dx, dy, dth, ddx, ddy,
+#: ddth``.
+BENDING_CODE = PIECE_CODE + SLOPES_CODE.format(h="hx[j]", d1="dx", d2="ddx", d3="dddx") \
+    + SLOPES_CODE.format(h="hy[j]", d1="dy", d2="ddy", d3="dddy") \
+    + SLOPES_CODE.format(h="hd[j]", d1="dd", d2="ddd", d3="_") + """\
+if not tangent:
+    dth, ddth = dd, ddd
+else:
+    den = dx * dx + dy * dy
+    num = dx * ddy - dy * ddx
+    dth = num / den + dd
+    ddth = ((dx * dddy - dy * dddx) * den - num * 2.0 * (dx * ddx + dy * ddy)) / (den * den) + ddd
+"""
+#: The float locals of :data:`PIECE_CODE`, :data:`MOTION_CODE`, :data:`BENDING_CODE` (declarations: no
+#: code in Python; the compiled kernels' C doubles).
+PATH_FLOATS = "u: float\nend: float\ns: float\nshift: float\nh: float\nnear: float\nraw: float\n"
+#: The names the path statements read besides their inputs.
+PATH_NAMES = {"bisect_right": bisect_right, "atan2": math.atan2}
+
+path_motion = compile_function("path_motion", "table, u", PATH_FLOATS + MOTION_CODE
+                               + "return x, y, th, dx, dy, dth", PATH_NAMES,
+                               ":meth:`SegmentPath.motion` of a path's table (:data:`MOTION_CODE`).")
+
+path_bending = compile_function("path_bending", "table, u", PATH_FLOATS + BENDING_CODE
+                                + "return dx, dy, dth, ddx, ddy, ddth", PATH_NAMES,
+                                ":meth:`SegmentPath.bending` of a path's table (:data:`BENDING_CODE`).")
 
 
 def _derivative_at(coefficients: Sequence[Sequence[float]] | np.ndarray, s: np.ndarray) -> np.ndarray:
@@ -338,69 +407,23 @@ class SegmentPath:
         return tuple(tuple(horner(c) for c in pieces) for pieces in (self.x, self.y, self.offset))
 
     @cached_property
-    def _table(self) -> tuple:
-        """What :meth:`motion` and :meth:`bending` read: ``knots``, the length, the last piece's index,
-        :attr:`_horner`'s three, ``tangent``, ``unwrap`` and ``shift``."""
+    def table(self) -> tuple:
+        """What the path statements read (:data:`PIECE_CODE`): ``knots``, the length, the last piece's
+        index, :attr:`_horner`'s three, ``tangent``, ``unwrap`` and ``shift``."""
         return (self.knots, self.knots[-1], len(self.x) - 1, *self._horner, self.tangent, self.unwrap, self.shift)
 
     def motion(self, u: float) -> tuple[float, float, float, float, float, float]:
         """Pose and its first derivative in ``u``: ``x, y, θ, x', y', θ'`` (the first six of :meth:`evaluate`).
 
         The reference's pose and velocity at a tick (the tangent heading's branch of
-        ``atan2`` is chosen here; no third derivative is computed).
+        ``atan2`` is chosen here; no third derivative is computed; :data:`MOTION_CODE`).
         """
-        knots, end, last, hx, hy, hd, tangent, unwrap, shift = self._table
-        u = 0.0 if 0.0 > u else end if end < u else u        # the piece of u clamped to [0, end]
-        j = bisect_right(knots, u) - 1
-        if last < j:
-            j = last
-        s = u - knots[j]
-        c0, c1, c2, c3, c4, c5, d2, d3, d4, e3, e4, _ = hx[j]         # value_slopes of x, y, offset, inlined
-        x = c0 + s * (c1 + s * (c2 + s * (c3 + s * (c4 + s * c5))))
-        dx = c1 + s * (d2 + s * (d3 + s * (d4 + s * 5 * c5)))
-        ddx = d2 + s * (e3 + s * (e4 + s * 20 * c5))
-        c0, c1, c2, c3, c4, c5, d2, d3, d4, e3, e4, _ = hy[j]
-        y = c0 + s * (c1 + s * (c2 + s * (c3 + s * (c4 + s * c5))))
-        dy = c1 + s * (d2 + s * (d3 + s * (d4 + s * 5 * c5)))
-        ddy = d2 + s * (e3 + s * (e4 + s * 20 * c5))
-        c0, c1, c2, c3, c4, c5, d2, d3, d4, e3, e4, _ = hd[j]
-        d = c0 + s * (c1 + s * (c2 + s * (c3 + s * (c4 + s * c5))))
-        dd = c1 + s * (d2 + s * (d3 + s * (d4 + s * 5 * c5)))
-        if not tangent:
-            return x, y, d, dx, dy, dd
-        h = knots[j + 1] - knots[j]
-        sample = int(s / h * (_SAMPLES - 1) + 0.5)
-        near = unwrap[j][_SAMPLES - 1 if _SAMPLES - 1 < sample else sample]
-        raw = math.atan2(dy, dx)
-        phi = raw + _TWO_PI * round((near - raw) / _TWO_PI)
-        return x, y, phi + d + shift, dx, dy, (dx * ddy - dy * ddx) / (dx * dx + dy * dy) + dd
+        return path_motion(self.table, u)
 
     def bending(self, u: float) -> tuple[float, float, float, float, float, float]:
         """The first two derivatives of the pose in ``u``: ``x', y', θ', x'', y'', θ''`` (the last six of
-        :meth:`evaluate`; what the reference's acceleration needs, without the pose)."""
-        knots, end, last, hx, hy, hd, tangent, unwrap, shift = self._table
-        u = 0.0 if 0.0 > u else end if end < u else u        # the piece of u clamped to [0, end]
-        j = bisect_right(knots, u) - 1
-        if last < j:
-            j = last
-        s = u - knots[j]
-        _, c1, _, _, _, c5, d2, d3, d4, e3, e4, f4 = hx[j]          # slopes of x, y, offset, inlined
-        dx = c1 + s * (d2 + s * (d3 + s * (d4 + s * 5 * c5)))
-        ddx = d2 + s * (e3 + s * (e4 + s * 20 * c5))
-        dddx = e3 + s * (f4 + s * 60 * c5)
-        _, c1, _, _, _, c5, d2, d3, d4, e3, e4, f4 = hy[j]
-        dy = c1 + s * (d2 + s * (d3 + s * (d4 + s * 5 * c5)))
-        ddy = d2 + s * (e3 + s * (e4 + s * 20 * c5))
-        dddy = e3 + s * (f4 + s * 60 * c5)
-        _, c1, _, _, _, c5, d2, d3, d4, e3, e4, f4 = hd[j]
-        dd = c1 + s * (d2 + s * (d3 + s * (d4 + s * 5 * c5)))
-        ddd = d2 + s * (e3 + s * (e4 + s * 20 * c5))
-        if not tangent:
-            return dx, dy, dd, ddx, ddy, ddd
-        den = dx * dx + dy * dy
-        num = dx * ddy - dy * ddx
-        ddphi = ((dx * dddy - dy * dddx) * den - num * 2.0 * (dx * ddx + dy * ddy)) / (den * den)
-        return dx, dy, num / den + dd, ddx, ddy, ddphi + ddd
+        :meth:`evaluate`; what the reference's acceleration needs, without the pose; :data:`BENDING_CODE`)."""
+        return path_bending(self.table, u)
 
 
 def fit_segment(points: np.ndarray, headings: Sequence[float | None], *,

@@ -21,6 +21,7 @@ rests (and before t = 0, after the end) the reference holds its pose.
 from __future__ import annotations
 
 import math
+import textwrap
 from bisect import bisect_right
 from collections.abc import Callable, Mapping
 from dataclasses import dataclass
@@ -30,7 +31,8 @@ from typing import TYPE_CHECKING
 import numpy as np
 
 from hybrid.errors import TrajectoryError
-from hybrid.plan.path import SegmentPath, horner
+from hybrid.plan.path import BENDING_CODE, MOTION_CODE, PATH_FLOATS, PATH_NAMES, VALUE_SLOPES_CODE, SegmentPath, horner
+from hybrid.robot.kinematics import compile_function
 
 if TYPE_CHECKING:
     from hybrid.plan.trajectory import Interval, Phase, TrajectoryPlan
@@ -42,11 +44,81 @@ _H0 = (0.0, 1.0, 0.0, -6.0, 8.0, -3.0)       # unit slope at the start
 _H1 = (0.0, 0.0, 0.0, -4.0, 7.0, -3.0)       # unit slope at the end
 
 
-def smootherstep(x: float) -> tuple[float, float, float]:
-    """``S(x) = 6x⁵ − 15x⁴ + 10x³`` on [0, 1]: its integral from 0, value, derivative."""
-    x2 = x * x
-    return (x2 * x2 * (2.5 - 3.0 * x + x2), x2 * x * (10.0 - 15.0 * x + 6.0 * x2),
-            30.0 * x2 * (1.0 - x) ** 2)
+#: ``S(x) = 6x⁵ − 15x⁴ + 10x³`` at ``x = sx`` as statements: its integral from 0 ``si``, value ``sr``,
+#: derivative ``sdr``. Compiled into :func:`smootherstep` and into the time law (:data:`WARP_CODE`).
+SMOOTHERSTEP_CODE = """\
+x2 = sx * sx
+si = x2 * x2 * (2.5 - 3.0 * sx + x2)
+sr = x2 * sx * (10.0 - 15.0 * sx + 6.0 * x2)
+sdr = 30.0 * x2 * (1.0 - sx) ** 2
+"""
+#: A segment's virtual time ``tau`` and its first two derivatives at local time ``s`` (start-up ``ts`` and
+#: stop ``td`` ramps of a segment lasting ``total``), as statements: compiled into :meth:`_Segment.warp`
+#: and into the reference's evaluation.
+WARP_CODE = f"""\
+if s < ts:
+    sx = s / ts
+{textwrap.indent(SMOOTHERSTEP_CODE, "    ")}\
+    tau, dtau, ddtau = ts * si, sr, sdr / ts
+elif s > total - td:
+    sx = (total - s) / td
+{textwrap.indent(SMOOTHERSTEP_CODE, "    ")}\
+    tau, dtau, ddtau = total - 0.5 * ts - 0.5 * td - td * si, sr, -sdr / td
+else:
+    tau, dtau, ddtau = s - 0.5 * ts, 1.0, 0.0
+"""
+_WARP_FLOATS = "s: float\nts: float\ntd: float\ntotal: float\nsx: float\n"
+
+smootherstep = compile_function("smootherstep", "sx", "sx: float\n" + SMOOTHERSTEP_CODE + "return si, sr, sdr", {},
+                                """``S(x) = 6x⁵ − 15x⁴ + 10x³`` on [0, 1]: its integral from 0, value, derivative
+(:data:`SMOOTHERSTEP_CODE`).""")
+
+_warp = compile_function("warp", "s, ts, td, total", _WARP_FLOATS + WARP_CODE + "return tau, dtau, ddtau", {},
+                         "τ, τ̇, τ̈ at local time ``s`` (:data:`WARP_CODE`).")
+
+#: The time law at ``{t}`` as statements: ``held``, the 9 held floats of a rest (before the first segment,
+#: or after a segment's end), else None and the segment's path table ``table`` at its arc length ``u`` with
+#: ``du``, ``ddu`` its first two time derivatives (``STARTS``, ``SEGMENTS``, ``HOLDS``, ``FIRST``: the
+#: reference's segment starts, :attr:`_Segment.table` of each, the holds at their ends, the start's hold).
+LAW_CODE = f"""\
+i = bisect_right(STARTS, {{t}}) - 1
+if i < 0:
+    held = FIRST
+else:
+    t0, total, ts, td, taus, last, cruise, table = SEGMENTS[i]
+    s = {{t}} - t0
+    held = HOLDS[i] if s >= total else None
+if held is None:
+{textwrap.indent(WARP_CODE, "    ")}\
+    k = bisect_right(taus, tau) - 1
+    if last < k:
+        k = last
+    width = taus[k + 1] - taus[k]
+    s = (tau - taus[k]) / width
+{textwrap.indent(VALUE_SLOPES_CODE.format(h="cruise[k]", v="u", d1="u1", d2="u2"), "    ")}\
+    u1 = u1 / width
+    u2 = u2 / (width * width)
+    du = u1 * dtau
+    ddu = u2 * dtau * dtau + u1 * ddtau
+"""
+#: :meth:`Reference.values` ``(t, at)`` as statements: the pose and velocity at ``t``
+#: (:data:`LAW_CODE`, :data:`hybrid.plan.path.MOTION_CODE`), the acceleration at ``at``
+#: (:data:`hybrid.plan.path.BENDING_CODE`).
+VALUES_CODE = LAW_CODE.format(t="t") + f"""\
+if held is not None:
+    x, y, th, vx, vy, w = held[0], held[1], held[2], held[3], held[4], held[5]
+else:
+{textwrap.indent(MOTION_CODE, "    ")}\
+    vx, vy, w = dx * du, dy * du, dth * du
+""" + LAW_CODE.format(t="at") + f"""\
+if held is not None:
+    ax, ay, aw = held[6], held[7], held[8]
+else:
+{textwrap.indent(BENDING_CODE, "    ")}\
+    du2 = du * du
+    ax, ay, aw = ddx * du2 + dx * ddu, ddy * du2 + dy * ddu, ddth * du2 + dth * ddu
+"""
+_VALUES_FLOATS = "t: float\nat: float\nt0: float\nwidth: float\n" + _WARP_FLOATS + PATH_FLOATS
 
 
 @dataclass(frozen=True)
@@ -68,20 +140,14 @@ class _Segment:
 
     @cached_property
     def table(self) -> tuple:
-        """What :meth:`Reference._law` reads, in one tuple: ``t0``, ``duration``, ``taus``, the last leg's
-        index, :attr:`cruise_horner`, ``path``."""
-        return self.t0, self.duration, self.taus, len(self.taus) - 2, self.cruise_horner, self.path
+        """What the time law reads (:data:`LAW_CODE`): ``t0``, ``duration``, ``startup``, ``stop``, ``taus``,
+        the last leg's index, :attr:`cruise_horner`, the path's :attr:`~hybrid.plan.path.SegmentPath.table`."""
+        return (self.t0, self.duration, self.startup, self.stop, self.taus, len(self.taus) - 2,
+                self.cruise_horner, self.path.table)
 
     def warp(self, s: float) -> tuple[float, float, float]:
-        """τ, τ̇, τ̈ at local time ``s`` in [0, duration]."""
-        ts, td, total = self.startup, self.stop, self.duration
-        if s < ts:
-            i, r, dr = smootherstep(s / ts)
-            return ts * i, r, dr / ts
-        if s > total - td:
-            i, r, dr = smootherstep((total - s) / td)
-            return total - 0.5 * ts - 0.5 * td - td * i, r, -dr / td
-        return s - 0.5 * ts, 1.0, 0.0
+        """τ, τ̇, τ̈ at local time ``s`` in [0, duration] (:data:`WARP_CODE`)."""
+        return _warp(s, self.startup, self.stop, self.duration)
 
 
 def _build_segment(t0: float, path: SegmentPath, leg_times: list[float], startup: float,
@@ -182,58 +248,24 @@ class Reference:
         self._stops = tuple(np.array([plan.waypoints[last].x, plan.waypoints[last].y, hold[2]])
                             for (_, last), hold in zip(plan.segments, self._holds))
         self._last: tuple[float, tuple[float, ...]] = (math.nan, self._first)
+        self._values = compile_function(
+            "values", "t, at", _VALUES_FLOATS + VALUES_CODE + "return x, y, th, vx, vy, w, ax, ay, aw",
+            {**PATH_NAMES, "STARTS": self._starts, "SEGMENTS": tuple(s.table for s in segments),
+             "HOLDS": self._holds, "FIRST": self._first},
+            ":meth:`values` at ``t``, the acceleration at ``at`` (:data:`VALUES_CODE`).")
 
     @staticmethod
     def _hold(segment: _Segment, u: float) -> tuple[float, ...]:
         x, y, th = segment.path.motion(u)[:3]
         return (x, y, th, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
 
-    def _law(self, t: float):
-        """The time law at ``t``: ``(path, U, U̇, Ü)`` while a segment drives, else the held 9 floats."""
-        i = bisect_right(self._starts, t) - 1
-        if i < 0:
-            return self._first
-        seg = self._segments[i]
-        t0, duration, taus, last, cruise, path = seg.table
-        s = t - t0
-        if s >= duration:
-            return self._holds[i]
-        tau, dtau, ddtau = seg.warp(s)
-        k = bisect_right(taus, tau) - 1
-        if last < k:
-            k = last
-        width = taus[k + 1] - taus[k]
-        x = (tau - taus[k]) / width
-        c0, c1, c2, c3, c4, c5, d2, d3, d4, e3, e4, _ = cruise[k]        # value_slopes, inlined
-        big_u = c0 + x * (c1 + x * (c2 + x * (c3 + x * (c4 + x * c5))))
-        u1 = (c1 + x * (d2 + x * (d3 + x * (d4 + x * 5 * c5)))) / width
-        u2 = (d2 + x * (e3 + x * (e4 + x * 20 * c5))) / (width * width)
-        return path, big_u, u1 * dtau, u2 * dtau * dtau + u1 * ddtau
-
-    def motion(self, t: float) -> tuple[float, float, float, float, float, float]:
+    def motion(self, t: float) -> tuple[float, ...]:
         """ξ_ref(t) and ξ̇_ref(t) as 6 floats (the first six of :meth:`values`; a tick's pose and velocity)."""
-        return self._motion_of(self._law(t))
+        return self.values(t)[0:6]
 
-    def acceleration_values(self, t: float) -> tuple[float, float, float]:
+    def acceleration_values(self, t: float) -> tuple[float, ...]:
         """ξ̈_ref(t) as 3 floats (the last three of :meth:`values`)."""
-        return self._acceleration_of(self._law(t))
-
-    @staticmethod
-    def _motion_of(law) -> tuple[float, float, float, float, float, float]:
-        if len(law) != 4:
-            return law[0:6]
-        path, big_u, du, _ = law
-        x, y, th, dx, dy, dth = path.motion(big_u)
-        return (x, y, th, dx * du, dy * du, dth * du)
-
-    @staticmethod
-    def _acceleration_of(law) -> tuple[float, float, float]:
-        if len(law) != 4:
-            return law[6:9]
-        path, big_u, du, ddu = law
-        dx, dy, dth, ddx, ddy, ddth = path.bending(big_u)
-        du2 = du * du
-        return (ddx * du2 + dx * ddu, ddy * du2 + dy * ddu, ddth * du2 + dth * ddu)
+        return self.values(t)[6:9]
 
     def pose(self, t: float) -> np.ndarray:
         """ξ_ref(t) = (x, y, θ): m, m, rad (θ unwrapped: continuous in t)."""
@@ -258,11 +290,10 @@ class Reference:
         the one at ``at`` (a hold's mid-point acceleration, :class:`hybrid.control.measurement.ReferenceSampler`).
         The last ``t`` without ``at`` is remembered (``pose``, ``velocity``, ``acceleration`` of one time
         evaluate once)."""
-        if at is not None:                       # motion(t) + acceleration_values(at), without their calls
-            return self._motion_of(self._law(t)) + self._acceleration_of(self._law(at))
+        if at is not None:                       # one generated function (VALUES_CODE)
+            return self._values(t, at)
         if t != self._last[0]:
-            law = self._law(t)
-            self._last = (t, self._motion_of(law) + self._acceleration_of(law))
+            self._last = (t, self._values(t, t))
         return self._last[1]
 
     def phase_at(self, t: float) -> Phase:
