@@ -114,13 +114,13 @@ def _key(text: str, kinds: tuple[tuple[str, str], ...]) -> str:
 
 def _kind(value: Any) -> str:
     """A free name's kind: ``"double"`` for a float, the libm name of a :data:`LIBM` function, else
-    ``"object"``."""
+    ``"object"`` (by identity: a table is not hashed)."""
     if type(value) is float:
         return "double"
-    try:
-        return LIBM.get(value, "object")
-    except TypeError:                                   # unhashable: an object
-        return "object"
+    return _LIBM_BY_ID.get(id(value), "object")
+
+
+_LIBM_BY_ID = {id(function): name for function, name in LIBM.items()}
 
 
 def shape_of(source: str, namespace: dict) -> Shape | None:
