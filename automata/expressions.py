@@ -13,9 +13,10 @@ from collections.abc import Callable, Mapping, Sequence
 from collections.abc import Set as AbstractSet
 from dataclasses import dataclass
 from fractions import Fraction
-from functools import lru_cache
 from operator import itemgetter
 from typing import Any
+
+from automata.kernels import compiled
 
 __all__ = ["Num", "Var", "Arith", "Call", "Compare", "Junction", "Truth", "Expr", "Cond",
            "ARITH", "CMP", "CALL", "junction", "evaluate_number",
@@ -238,14 +239,6 @@ def _source(node: Expr | Cond, constants: list[float]) -> str:
         return repr(bool(node.value))
     raise ValueError(f"found the expression node {node!r}; expected one of the guard language's operators "
                      f"({', '.join([*ARITH, *CMP, 'and', 'or'])}) or functions ({', '.join(CALL)})")
-
-
-@lru_cache(maxsize=4096)
-def compiled(source: str, filename: str):
-    """The code object of the Python module ``source`` (``compile(source, filename, "exec")``), compiled
-    once per distinct text: generated functions of equal source (every supervisor of a spec builds the
-    same ones) share it, and ``exec`` of it in a fresh namespace makes the function."""
-    return compile(source, filename, "exec")
 
 
 def _generated(cond: Cond) -> _Test:

@@ -1,9 +1,10 @@
-"""Compiled kernels of the generated functions: the same statements, typed floats.
+"""Generated functions and their compiled kernels: the same statements, typed floats.
 
-The tick path's formulas are generated at run time as Python functions
-(:func:`hybrid.robot.kinematics.compile_function`) with the spec's numbers written in as exact
-literals. A function's *shape* is its source with every float literal replaced by a slot
-(``_k0``, ``_k1``, ...) and its free names by their kind (:func:`shape_of`): every spec of one
+The tick path's formulas and guards are generated at run time as Python functions
+(:func:`compile_function`) with the spec's numbers written in as exact literals
+(:func:`float_literal`), each text compiled once (:func:`compiled`). A function's *shape* is
+its source with every float literal replaced by a slot (``_k0``, ``_k1``, ...) and its free names
+by their kind (:func:`shape_of`): every spec of one
 structure generates the same shapes, whatever its numbers. ``automata/_kernels.pyx`` is
 written from the shapes of the shipped specs by ``python -m tools.kernels --write`` (the one
 definition stays the formula statements): per shape a Cython class whose method is that same
@@ -24,7 +25,8 @@ from collections.abc import Callable
 from functools import lru_cache
 from typing import Any, NamedTuple
 
-__all__ = ["Shape", "shape_of", "kernel", "LIBM", "KERNELS"]
+__all__ = ["Shape", "shape_of", "kernel", "compile_function", "float_literal", "compiled", "LIBM", "KERNELS"]
+
 
 def _compiled() -> dict[str, tuple[type, str]]:
     """The table of ``_kernels.pyx``: shape key to the kernel class and its method's name; empty where the
@@ -69,7 +71,7 @@ class Shape(NamedTuple):
 
 class _Slots(ast.NodeTransformer):
     """Float literals to the names ``_k0``, ``_k1``, ... (in source order), collected in ``values``; a
-    negated literal (``(-0.5)``, how :func:`~hybrid.robot.kinematics.float_literal` writes it) is one
+    negated literal (``(-0.5)``, how :func:`float_literal` writes it) is one
     negative constant, as Python's compiler folds it, so that a sign is a number, not a shape."""
 
     def __init__(self) -> None:
@@ -148,3 +150,39 @@ def kernel(source: str, namespace: dict) -> Callable | None:
         return None
     cls, name = entry
     return getattr(cls(shape.constants, shape.objects), name)
+
+
+@lru_cache(maxsize=4096)
+def compiled(source: str, filename: str):
+    """The code object of the Python module ``source`` (``compile(source, filename, "exec")``), compiled
+    once per distinct text: generated functions of equal source (every supervisor of a spec builds the
+    same ones) share it, and ``exec`` of it in a fresh namespace makes the function."""
+    return compile(source, filename, "exec")
+
+
+def compile_function(name: str, parameters: str, body: str, namespace: dict, doc: str | None = None):
+    """A function ``name(parameters)`` generated from the statements ``body`` (its last one a ``return``),
+    its free names looked up in ``namespace``: formula statements spliced into one function, without
+    calls between them (the tick path). In a compiled install, the function is its compiled kernel when
+    there is one for its shape (:func:`kernel`): the same statements, typed floats, the same results."""
+    lines = "".join(f"    {line}\n" for line in body.splitlines())
+    source = f"def {name}({parameters}):\n{lines}"
+    compiled_kernel = kernel(source, namespace)
+    if compiled_kernel is not None:
+        return compiled_kernel
+    scope = dict(namespace)
+    exec(compiled(source, f"<{name}>"), scope)      # compiled once per text
+    function = scope[name]
+    function.__doc__ = doc
+    return function
+
+
+def float_literal(value: float) -> str:
+    """Python source of the float ``value`` exactly (``repr`` round-trips; parenthesized when negative,
+    ``1e999``, ``(-1e999)``, ``(1e999 - 1e999)`` when not finite, which the compiler folds to constants): a
+    constant bound into :func:`compile_function` code."""
+    value = float(value)
+    if not math.isfinite(value):                # folded to a constant by the compiler (no call per evaluation)
+        return "(1e999 - 1e999)" if math.isnan(value) else "1e999" if value > 0 else "(-1e999)"
+    text = repr(value)
+    return f"({text})" if text.startswith("-") else text

@@ -22,8 +22,7 @@ from collections.abc import Sequence
 
 import numpy as np
 
-from automata import kernels
-from automata.expressions import compiled
+from automata.kernels import compile_function, float_literal
 
 __all__ = [
     "as_floats",
@@ -166,35 +165,6 @@ rx = {g00} * bx + {g01} * by + {g02} * bw
 ry = {g10} * bx + {g11} * by + {g12} * bw
 rw = {g20} * bx + {g21} * by + {g22} * bw
 """
-
-
-def compile_function(name: str, parameters: str, body: str, namespace: dict, doc: str | None = None):
-    """A function ``name(parameters)`` generated from the statements ``body`` (its last one a ``return``),
-    its free names looked up in ``namespace``: formula statements (:data:`SIGMA_CODE`, ...) spliced into
-    one function, without calls between them (the tick path). In a compiled install, the function is its
-    compiled kernel when there is one for its shape (:mod:`automata.kernels`): the same statements,
-    typed floats, the same results."""
-    lines = "".join(f"    {line}\n" for line in body.splitlines())
-    source = f"def {name}({parameters}):\n{lines}"
-    compiled_kernel = kernels.kernel(source, namespace)
-    if compiled_kernel is not None:
-        return compiled_kernel
-    scope = dict(namespace)
-    exec(compiled(source, f"<{name}>"), scope)      # compiled once per text
-    function = scope[name]
-    function.__doc__ = doc
-    return function
-
-
-def float_literal(value: float) -> str:
-    """Python source of the float ``value`` exactly (``repr`` round-trips; parenthesized when negative,
-    ``1e999``, ``(-1e999)``, ``(1e999 - 1e999)`` when not finite, which the compiler folds to constants): a
-    constant bound into :func:`compile_function` code."""
-    value = float(value)
-    if not math.isfinite(value):                # folded to a constant by the compiler (no call per evaluation)
-        return "(1e999 - 1e999)" if math.isnan(value) else "1e999" if value > 0 else "(-1e999)"
-    text = repr(value)
-    return f"({text})" if text.startswith("-") else text
 
 
 #: The names the formula statements read besides their inputs (a namespace for :func:`compile_function`).
