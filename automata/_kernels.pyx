@@ -405,6 +405,57 @@ cdef class K0cc5bd19ea4c2ca7:
         return self._o2(tuple(index))(pose, velocity, ref_pose, ref_velocity)
 
 
+cdef class K14077317fd98eb49:
+    """The kernel of ``guard`` (shape 14077317fd98eb49)."""
+    cdef double _k0, _k1, _k2
+
+    def __init__(self, constants, objects):
+        self._k0 = constants[0]
+        self._k1 = constants[1]
+        self._k2 = constants[2]
+
+    def guard(self, v):
+        return abs(v['eta34']) >= self._k0 and abs(v['beta3']) < self._k1 and (abs(v['beta4']) < self._k2)
+
+
+cdef class K19206c20ce07d731:
+    """The kernel of ``guard`` (shape 19206c20ce07d731)."""
+    cdef double _k0, _k1, _k2
+
+    def __init__(self, constants, objects):
+        self._k0 = constants[0]
+        self._k1 = constants[1]
+        self._k2 = constants[2]
+
+    def guard(self, v):
+        return (abs(v['beta3']) >= self._k0 or abs(v['beta4']) >= self._k1) and abs(v['heading_error']) < self._k2
+
+
+cdef class K24d93ee33ae73312:
+    """The kernel of ``guard`` (shape 24d93ee33ae73312)."""
+    cdef double _k0
+
+    def __init__(self, constants, objects):
+        self._k0 = constants[0]
+
+    def guard(self, v):
+        return abs(v['heading_error']) < self._k0
+
+
+cdef class K2a2892abdf67c9f4:
+    """The kernel of ``guard`` (shape 2a2892abdf67c9f4)."""
+    cdef double _k0, _k1, _k2, _k3
+
+    def __init__(self, constants, objects):
+        self._k0 = constants[0]
+        self._k1 = constants[1]
+        self._k2 = constants[2]
+        self._k3 = constants[3]
+
+    def guard(self, v):
+        return (abs(v['beta3']) >= self._k0 or abs(v['beta4']) >= self._k1) and abs(v['beta1']) < self._k2 and (abs(v['beta2']) < self._k3)
+
+
 cdef class K337f3bc08539b658:
     """The kernel of ``hold`` (shape 337f3bc08539b658)."""
     cdef double _k0, _k1, _k2, _k3, _k4, _k5, _k6, _k7, _k8, _k9, _k10, _k11, _k12, _k13, _k14, _k15, _k16, _k17, _k18, _k19, _k20, _k21, _k22, _k23, _k24, _k25, _k26, _k27, _k28, _k29, _k30, _k31, _k32, _k33, _k34, _k35, _k36, _k37, _k38, _k39, _k40, _k41, _k42, _k43, _k44, _k45, _k46, _k47, _k48, _k49, _k50, _k51, _k52, _k53, _k54, _k55, _k56, _k57, _k58, _k59, _k60, _k61, _k62, _k63, _k64, _k65, _k66, _k67, _k68, _k69, _k70, _k71, _k72, _k73, _k74, _k75, _k76, _k77, _k78, _k79, _k80, _k81, _k82, _k83, _k84, _k85, _k86, _k87, _k88, _k89, _k90, _k91, _k92, _k93, _k94, _k95, _k96, _k97, _k98, _k99, _k100, _k101, _k102, _k103, _k104, _k105, _k106, _k107, _k108, _k109, _k110, _k111, _k112, _k113, _k114, _k115, _k116, _k117, _k118, _k119, _k120, _k121, _k122, _k123, _k124, _k125, _k126, _k127, _k128, _k129, _k130, _k131, _k132, _k133, _k134, _k135, _k136, _k137, _k138, _k139, _k140, _k141, _k142
@@ -691,6 +742,35 @@ cdef class K40c20df67fd8cdb3:
         return ((g0, g1, g2), ((n00, n01), (n10, n11), (n20, n21)))
 
 
+cdef class K4121f61a906b05bf:
+    """The kernel of ``first`` (shape 4121f61a906b05bf)."""
+    cdef double _k0, _k1, _k2, _k3, _k4, _k5, _k6, _k7
+    cdef object _o0
+
+    def __init__(self, constants, objects):
+        self._k0 = constants[0]
+        self._k1 = constants[1]
+        self._k2 = constants[2]
+        self._k3 = constants[3]
+        self._k4 = constants[4]
+        self._k5 = constants[5]
+        self._k6 = constants[6]
+        self._k7 = constants[7]
+        self._o0 = objects[0]
+
+    def first(self, v, labels):
+        if self._o0 in labels:
+            return 0
+        t0 = abs(v['beta3']) >= self._k0 or abs(v['beta4']) >= self._k1
+        if t0 and abs(v['beta1']) < self._k2 and (abs(v['beta2']) < self._k3):
+            return 1
+        if t0 and abs(v['heading_error']) < self._k4:
+            return 2
+        if t0 and (abs(v['beta1']) >= self._k5 or abs(v['beta2']) >= self._k6) and (abs(v['heading_error']) >= self._k7):
+            return 3
+        return -1
+
+
 cdef class K4212c51b40c16145:
     """The kernel of ``field_velocity`` (shape 4212c51b40c16145)."""
 
@@ -703,6 +783,20 @@ cdef class K4212c51b40c16145:
         c, s = (_cos(theta), _sin(theta))
         v0, v1 = (c * vx - s * vy, s * vx + c * vy)
         return (v0, v1, w)
+
+
+cdef class K479af54ace3eabdc:
+    """The kernel of ``guard`` (shape 479af54ace3eabdc)."""
+    cdef double _k0, _k1, _k2, _k3
+
+    def __init__(self, constants, objects):
+        self._k0 = constants[0]
+        self._k1 = constants[1]
+        self._k2 = constants[2]
+        self._k3 = constants[3]
+
+    def guard(self, v):
+        return abs(v['heading_error']) < self._k0 and abs(v['eta12']) >= self._k1 and (abs(v['beta1']) < self._k2) and (abs(v['beta2']) < self._k3)
 
 
 cdef class K4d463dc6990c2658:
@@ -801,6 +895,17 @@ cdef class K4d463dc6990c2658:
         along = (ax * vx + ay * vy) / speed if speed > self._k27 else self._k28
         v = (self._k29 * e0 + self._k30 * e1 + self._k31 * e2 + self._k32 * e3 + self._k33 * e4 + self._k34 * e5) * e0 + (self._k35 * e1 + self._k36 * e2 + self._k37 * e3 + self._k38 * e4 + self._k39 * e5) * e1 + (self._k40 * e2 + self._k41 * e3 + self._k42 * e4 + self._k43 * e5) * e2 + (self._k44 * e3 + self._k45 * e4 + self._k46 * e5) * e3 + (self._k47 * e4 + self._k48 * e5) * e4 + self._k49 * e5 * e5
         return self._o0((ax, ay, aw), [rate0, rate1, rate2, rate3], error, along, lyapunov=v)
+
+
+cdef class K56075e965488fba4:
+    """The kernel of ``guard`` (shape 56075e965488fba4)."""
+    cdef double _k0
+
+    def __init__(self, constants, objects):
+        self._k0 = constants[0]
+
+    def guard(self, v):
+        return v['beta_spread'] <= self._k0
 
 
 cdef class K589d14d011bd7dfd:
@@ -934,6 +1039,89 @@ cdef class K589d14d011bd7dfd:
         return self._o0((t0, t1, t2), [z1, z2, rate2, rate3], [e0, e1, e2, e3, e4, e5], nu, (z1, z2), singular, True, (1, 2), eta, v)
 
 
+cdef class K64b20fccb5a3810e:
+    """The kernel of ``guard`` (shape 64b20fccb5a3810e)."""
+    cdef double _k0, _k1, _k2, _k3, _k4
+
+    def __init__(self, constants, objects):
+        self._k0 = constants[0]
+        self._k1 = constants[1]
+        self._k2 = constants[2]
+        self._k3 = constants[3]
+        self._k4 = constants[4]
+
+    def guard(self, v):
+        return (abs(v['beta3']) >= self._k0 or abs(v['beta4']) >= self._k1) and (abs(v['beta1']) >= self._k2 or abs(v['beta2']) >= self._k3) and (abs(v['heading_error']) >= self._k4)
+
+
+cdef class K670cf3b2723f154c:
+    """The kernel of ``guard`` (shape 670cf3b2723f154c)."""
+    cdef double _k0, _k1, _k2, _k3
+
+    def __init__(self, constants, objects):
+        self._k0 = constants[0]
+        self._k1 = constants[1]
+        self._k2 = constants[2]
+        self._k3 = constants[3]
+
+    def guard(self, v):
+        return abs(v['heading_error']) < self._k0 and abs(v['eta34']) >= self._k1 and (abs(v['beta3']) < self._k2) and (abs(v['beta4']) < self._k3)
+
+
+cdef class K74a7c8bf98aeea78:
+    """The kernel of ``first`` (shape 74a7c8bf98aeea78)."""
+    cdef double _k0
+    cdef object _o0
+
+    def __init__(self, constants, objects):
+        self._k0 = constants[0]
+        self._o0 = objects[0]
+
+    def first(self, v, labels):
+        if self._o0 in labels and v['beta_spread'] <= self._k0:
+            return 0
+        return -1
+
+
+cdef class K78a228f3483332f9:
+    """The kernel of ``first`` (shape 78a228f3483332f9)."""
+    cdef double _k0, _k1, _k2, _k3, _k4, _k5
+    cdef object _o0
+
+    def __init__(self, constants, objects):
+        self._k0 = constants[0]
+        self._k1 = constants[1]
+        self._k2 = constants[2]
+        self._k3 = constants[3]
+        self._k4 = constants[4]
+        self._k5 = constants[5]
+        self._o0 = objects[0]
+
+    def first(self, v, labels):
+        if self._o0 in labels:
+            return 0
+        t0 = abs(v['eta12']) >= self._k0
+        if t0 and abs(v['beta1']) < self._k1 and (abs(v['beta2']) < self._k2):
+            return 1
+        t1 = abs(v['eta34']) >= self._k3
+        if t1 and abs(v['beta3']) < self._k4 and (abs(v['beta4']) < self._k5):
+            return 2
+        return -1
+
+
+cdef class K8dc3a9e5f31a4428:
+    """The kernel of ``guard`` (shape 8dc3a9e5f31a4428)."""
+    cdef double _k0, _k1, _k2
+
+    def __init__(self, constants, objects):
+        self._k0 = constants[0]
+        self._k1 = constants[1]
+        self._k2 = constants[2]
+
+    def guard(self, v):
+        return (abs(v['beta1']) >= self._k0 or abs(v['beta2']) >= self._k1) and abs(v['heading_error']) < self._k2
+
+
 cdef class K992b6c8bb378747b:
     """The kernel of ``form`` (shape 992b6c8bb378747b)."""
     cdef double _k0, _k1, _k2, _k3, _k4, _k5, _k6, _k7, _k8, _k9
@@ -955,6 +1143,21 @@ cdef class K992b6c8bb378747b:
         x0, x1, x2, x3 = x
         v = (self._k0 * x0 + self._k1 * x1 + self._k2 * x2 + self._k3 * x3) * x0 + (self._k4 * x1 + self._k5 * x2 + self._k6 * x3) * x1 + (self._k7 * x2 + self._k8 * x3) * x2 + self._k9 * x3 * x3
         return v
+
+
+cdef class K9aeb52750eb3f74e:
+    """The kernel of ``guard`` (shape 9aeb52750eb3f74e)."""
+    cdef double _k0, _k1, _k2, _k3, _k4
+
+    def __init__(self, constants, objects):
+        self._k0 = constants[0]
+        self._k1 = constants[1]
+        self._k2 = constants[2]
+        self._k3 = constants[3]
+        self._k4 = constants[4]
+
+    def guard(self, v):
+        return (abs(v['beta1']) >= self._k0 or abs(v['beta2']) >= self._k1) and (abs(v['beta3']) >= self._k2 or abs(v['beta4']) >= self._k3) and (abs(v['heading_error']) >= self._k4)
 
 
 cdef class Ka18d45faec48acab:
@@ -1069,6 +1272,34 @@ cdef class Ka18d45faec48acab:
         if e > worst:
             worst = e
         return self._o1(values, {'beta1': beta1, 'beta2': beta2, 'beta3': beta3, 'beta4': beta4, 'eta12': eta12, 'eta34': eta34, 'speed': _hypot(vx, vy), 'heading_error': heading, 'beta_spread': worst})
+
+
+cdef class Ka2872644ec4c9bd1:
+    """The kernel of ``first`` (shape a2872644ec4c9bd1)."""
+    cdef double _k0, _k1, _k2, _k3, _k4, _k5, _k6
+    cdef object _o0
+
+    def __init__(self, constants, objects):
+        self._k0 = constants[0]
+        self._k1 = constants[1]
+        self._k2 = constants[2]
+        self._k3 = constants[3]
+        self._k4 = constants[4]
+        self._k5 = constants[5]
+        self._k6 = constants[6]
+        self._o0 = objects[0]
+
+    def first(self, v, labels):
+        if self._o0 in labels:
+            return 0
+        t0 = abs(v['heading_error']) < self._k0
+        if t0 and abs(v['eta12']) >= self._k1 and (abs(v['beta1']) < self._k2) and (abs(v['beta2']) < self._k3):
+            return 1
+        if t0 and abs(v['eta34']) >= self._k4 and (abs(v['beta3']) < self._k5) and (abs(v['beta4']) < self._k6):
+            return 2
+        if t0:
+            return 3
+        return -1
 
 
 cdef class Kaac2b6b584e57fe1:
@@ -1202,6 +1433,22 @@ cdef class Kaac2b6b584e57fe1:
         return self._o0((t0, t1, t2), [rate0, rate1, z1, z2], [e0, e1, e2, e3, e4, e5], nu, (z1, z2), singular, True, (3, 4), eta, v)
 
 
+cdef class Kc1e20ea02dcc6773:
+    """The kernel of ``guard`` (shape c1e20ea02dcc6773)."""
+    cdef double _k0, _k1, _k2, _k3, _k4, _k5
+
+    def __init__(self, constants, objects):
+        self._k0 = constants[0]
+        self._k1 = constants[1]
+        self._k2 = constants[2]
+        self._k3 = constants[3]
+        self._k4 = constants[4]
+        self._k5 = constants[5]
+
+    def guard(self, v):
+        return v['speed'] >= self._k0 and (abs(v['beta1']) >= self._k1 or abs(v['beta2']) >= self._k2) and (abs(v['beta3']) >= self._k3 or abs(v['beta4']) >= self._k4) and (abs(v['heading_error']) < self._k5)
+
+
 cdef class Kd7f32fe8c19887c9:
     """The kernel of ``wheel_angle_rate_values`` (shape d7f32fe8c19887c9)."""
     cdef double _k0, _k1
@@ -1222,6 +1469,19 @@ cdef class Kd7f32fe8c19887c9:
             rate = self._k0 if sq <= self._k1 else (ux * dy - uy * dx) / sq
             rates.append(rate)
         return rates
+
+
+cdef class Kdb80bf9aa5161fce:
+    """The kernel of ``guard`` (shape db80bf9aa5161fce)."""
+    cdef double _k0, _k1, _k2
+
+    def __init__(self, constants, objects):
+        self._k0 = constants[0]
+        self._k1 = constants[1]
+        self._k2 = constants[2]
+
+    def guard(self, v):
+        return abs(v['eta12']) >= self._k0 and abs(v['beta1']) < self._k1 and (abs(v['beta2']) < self._k2)
 
 
 cdef class Kdf182702eab27510:
@@ -1302,6 +1562,35 @@ cdef class Kdf832aae5589a08a:
         return worst
 
 
+cdef class Ke4b56618a2d9b975:
+    """The kernel of ``first`` (shape e4b56618a2d9b975)."""
+    cdef double _k0, _k1, _k2, _k3, _k4, _k5, _k6, _k7
+    cdef object _o0
+
+    def __init__(self, constants, objects):
+        self._k0 = constants[0]
+        self._k1 = constants[1]
+        self._k2 = constants[2]
+        self._k3 = constants[3]
+        self._k4 = constants[4]
+        self._k5 = constants[5]
+        self._k6 = constants[6]
+        self._k7 = constants[7]
+        self._o0 = objects[0]
+
+    def first(self, v, labels):
+        if self._o0 in labels:
+            return 0
+        t0 = abs(v['beta1']) >= self._k0 or abs(v['beta2']) >= self._k1
+        if t0 and abs(v['beta3']) < self._k2 and (abs(v['beta4']) < self._k3):
+            return 1
+        if t0 and abs(v['heading_error']) < self._k4:
+            return 2
+        if t0 and (abs(v['beta3']) >= self._k5 or abs(v['beta4']) >= self._k6) and (abs(v['heading_error']) >= self._k7):
+            return 3
+        return -1
+
+
 cdef class Kefaeff5348776a82:
     """The kernel of ``form`` (shape efaeff5348776a82)."""
     cdef double _k0, _k1, _k2
@@ -1316,6 +1605,51 @@ cdef class Kefaeff5348776a82:
         x0, x1 = x
         v = (self._k0 * x0 + self._k1 * x1) * x0 + self._k2 * x1 * x1
         return v
+
+
+cdef class Kf1f245710027f074:
+    """The kernel of ``guard`` (shape f1f245710027f074)."""
+    cdef double _k0, _k1, _k2, _k3
+
+    def __init__(self, constants, objects):
+        self._k0 = constants[0]
+        self._k1 = constants[1]
+        self._k2 = constants[2]
+        self._k3 = constants[3]
+
+    def guard(self, v):
+        return (abs(v['beta1']) >= self._k0 or abs(v['beta2']) >= self._k1) and abs(v['beta3']) < self._k2 and (abs(v['beta4']) < self._k3)
+
+
+cdef class Kf1fbea6ef6d87bac:
+    """The kernel of ``first`` (shape f1fbea6ef6d87bac)."""
+    cdef double _k0, _k1, _k2, _k3, _k4, _k5, _k6, _k7, _k8, _k9, _k10, _k11
+
+    def __init__(self, constants, objects):
+        self._k0 = constants[0]
+        self._k1 = constants[1]
+        self._k2 = constants[2]
+        self._k3 = constants[3]
+        self._k4 = constants[4]
+        self._k5 = constants[5]
+        self._k6 = constants[6]
+        self._k7 = constants[7]
+        self._k8 = constants[8]
+        self._k9 = constants[9]
+        self._k10 = constants[10]
+        self._k11 = constants[11]
+
+    def first(self, v, labels):
+        t0 = v['speed'] >= self._k0
+        if t0 and (abs(v['beta1']) >= self._k1 or abs(v['beta2']) >= self._k2) and (abs(v['beta3']) >= self._k3 or abs(v['beta4']) >= self._k4) and (abs(v['heading_error']) < self._k5):
+            return 0
+        t1 = abs(v['eta12']) >= self._k6
+        if t1 and abs(v['beta1']) < self._k7 and (abs(v['beta2']) < self._k8):
+            return 1
+        t2 = abs(v['eta34']) >= self._k9
+        if t2 and abs(v['beta3']) < self._k10 and (abs(v['beta4']) < self._k11):
+            return 2
+        return -1
 
 
 cdef class Kf86b789988e264b0:
@@ -1621,18 +1955,37 @@ KERNELS = {
     "06d599ba2c0571af": (K06d599ba2c0571af, "posture_error"),
     "09ee15afea138b7b": (K09ee15afea138b7b, "apply"),
     "0cc5bd19ea4c2ca7": (K0cc5bd19ea4c2ca7, "error_values"),
+    "14077317fd98eb49": (K14077317fd98eb49, "guard"),
+    "19206c20ce07d731": (K19206c20ce07d731, "guard"),
+    "24d93ee33ae73312": (K24d93ee33ae73312, "guard"),
+    "2a2892abdf67c9f4": (K2a2892abdf67c9f4, "guard"),
     "337f3bc08539b658": (K337f3bc08539b658, "hold"),
     "40754cfd799b2ba8": (K40754cfd799b2ba8, "form"),
     "40c20df67fd8cdb3": (K40c20df67fd8cdb3, "sigma_terms"),
+    "4121f61a906b05bf": (K4121f61a906b05bf, "first"),
     "4212c51b40c16145": (K4212c51b40c16145, "field_velocity"),
+    "479af54ace3eabdc": (K479af54ace3eabdc, "guard"),
     "4d463dc6990c2658": (K4d463dc6990c2658, "law"),
+    "56075e965488fba4": (K56075e965488fba4, "guard"),
     "589d14d011bd7dfd": (K589d14d011bd7dfd, "law"),
+    "64b20fccb5a3810e": (K64b20fccb5a3810e, "guard"),
+    "670cf3b2723f154c": (K670cf3b2723f154c, "guard"),
+    "74a7c8bf98aeea78": (K74a7c8bf98aeea78, "first"),
+    "78a228f3483332f9": (K78a228f3483332f9, "first"),
+    "8dc3a9e5f31a4428": (K8dc3a9e5f31a4428, "guard"),
     "992b6c8bb378747b": (K992b6c8bb378747b, "form"),
+    "9aeb52750eb3f74e": (K9aeb52750eb3f74e, "guard"),
     "a18d45faec48acab": (Ka18d45faec48acab, "measure"),
+    "a2872644ec4c9bd1": (Ka2872644ec4c9bd1, "first"),
     "aac2b6b584e57fe1": (Kaac2b6b584e57fe1, "law"),
+    "c1e20ea02dcc6773": (Kc1e20ea02dcc6773, "guard"),
     "d7f32fe8c19887c9": (Kd7f32fe8c19887c9, "wheel_angle_rate_values"),
+    "db80bf9aa5161fce": (Kdb80bf9aa5161fce, "guard"),
     "df182702eab27510": (Kdf182702eab27510, "holonomic_values"),
     "df832aae5589a08a": (Kdf832aae5589a08a, "_spread4"),
+    "e4b56618a2d9b975": (Ke4b56618a2d9b975, "first"),
     "efaeff5348776a82": (Kefaeff5348776a82, "form"),
+    "f1f245710027f074": (Kf1f245710027f074, "guard"),
+    "f1fbea6ef6d87bac": (Kf1fbea6ef6d87bac, "first"),
     "f86b789988e264b0": (Kf86b789988e264b0, "apply"),
 }

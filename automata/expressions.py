@@ -16,7 +16,7 @@ from fractions import Fraction
 from operator import itemgetter
 from typing import Any
 
-from automata.kernels import compiled
+from automata.kernels import compile_function, compiled, float_literal
 
 __all__ = ["Num", "Var", "Arith", "Call", "Compare", "Junction", "Truth", "Expr", "Cond",
            "ARITH", "CMP", "CALL", "junction", "evaluate_number",
@@ -216,47 +216,51 @@ def _closures(cond: Cond) -> _Test:
     return _all(parts) if cond.op == "and" else _any(parts)
 
 
-def _source(node: Expr | Cond, constants: list[float]) -> str:
-    """Python source of a tree over the valuation ``v``: each constant a name ``c<k>`` bound to
-    ``constants[k]``, every operation parenthesized, and/or short-circuiting as in the closures."""
+def _source(node: Expr | Cond) -> str:
+    """Python source of a tree over the valuation ``v``: each constant an exact literal
+    (:func:`~automata.kernels.float_literal`), every operation parenthesized, and/or short-circuiting as in
+    the closures."""
     if isinstance(node, Num):
-        constants.append(float(node.value))
-        return f"c{len(constants) - 1}"
+        return float_literal(node.value)
     if isinstance(node, Var):
         return f"v[{str(node.name)!r}]"
     # only the fixed vocabulary of the tree reaches the source: an operator or function outside it
     # (a tree built by hand) is refused, as the closures refuse it
     if isinstance(node, Arith) and node.op in ARITH:
-        return f"({_source(node.left, constants)} {node.op} {_source(node.right, constants)})"
+        return f"({_source(node.left)} {node.op} {_source(node.right)})"
     if isinstance(node, Call) and node.function in CALL:
-        args = ", ".join(_source(a, constants) for a in node.args)
-        return f"_abs({args})" if node.function == "abs" else f"_{node.function}([{args}])"
+        args = ", ".join(_source(a) for a in node.args)
+        # min and max of one argument (a tree built by hand; the parser asks for two) as the closures take it
+        return f"{node.function}([{args}])" if node.function != "abs" and len(node.args) == 1 else \
+            f"{node.function}({args})"
     if isinstance(node, Compare) and node.op in CMP:
-        return f"({_source(node.left, constants)} {node.op} {_source(node.right, constants)})"
+        return f"({_source(node.left)} {node.op} {_source(node.right)})"
     if isinstance(node, Junction) and node.op in ("and", "or"):
-        return "(" + f" {node.op} ".join(_source(c, constants) for c in node.items) + ")"
+        return "(" + f" {node.op} ".join(_source(c) for c in node.items) + ")"
     if isinstance(node, Truth):
         return repr(bool(node.value))
     raise ValueError(f"found the expression node {node!r}; expected one of the guard language's operators "
                      f"({', '.join([*ARITH, *CMP, 'and', 'or'])}) or functions ({', '.join(CALL)})")
 
 
+def _sandbox(**names: Any) -> dict[str, Any]:
+    """The namespace of a generated guard function: ``names`` and, of the builtins, ``abs``, ``min`` and
+    ``max`` only."""
+    return {"__builtins__": {"abs": abs, "min": min, "max": max}, **names}
+
+
 def _generated(cond: Cond) -> _Test:
-    """A condition as one generated function (one call per evaluation: the supervisor's tick)."""
-    constants: list[float] = []
-    body = _source(cond, constants)
-    names = "".join(f", c{k}" for k in range(len(constants)))
-    namespace: dict[str, Any] = {"__builtins__": {}}
-    exec(compiled(f"def make(_abs, _min, _max{names}):\n    return lambda v: {body}\n", "<guard>"), namespace)
-    return namespace["make"](abs, min, max, *constants)
+    """A condition as one generated function (one call per evaluation), a compiled kernel where the
+    install has one of its shape (:func:`~automata.kernels.compile_function`)."""
+    return compile_function("guard", "v", f"return {_source(cond)}", _sandbox())
 
 
 def closure(cond: Cond) -> _Test:
     """Compile a condition to a function ``f(valuation) -> bool`` (the fast path).
 
-    One generated function of the whole tree (constants bound as exact floats, the
-    same operations in the same order as the tree); a tree too deep for Python's
-    compiler becomes nested closures instead.
+    One generated function of the whole tree (constants written as exact float
+    literals, the same operations in the same order as the tree); a tree too deep
+    for Python's compiler becomes nested closures instead.
     """
     try:
         return _generated(cond)
@@ -273,34 +277,32 @@ def first_holding(choices: Sequence[tuple[str | None, Cond | None]]) -> _Choice:
     ``f(valuation, labels) -> k``: the position of the first pair whose label is None or in
     ``labels`` and whose condition is None or holds, -1 if none.
 
-    One generated function of all the pairs (each condition as :func:`closure` generates it; a
-    supervisor's transitions out of one mode, tried in one call per tick). A pair whose condition
-    begins with the same test as that of an earlier pair without a label reuses its value (the
-    test has been evaluated whenever the later pair is reached; guards have no side effects).
-    Conditions too deep for Python's compiler are tried as nested closures instead.
+    One generated function ``first`` of all the pairs (each condition as :func:`closure` writes it; a
+    supervisor's transitions out of one mode, tried in one call per tick; a compiled kernel where the
+    install has one of its shape). A pair whose condition begins with the same test as that of an earlier
+    pair without a label reuses its value (the test is evaluated into a local right before that earlier
+    pair, whenever it is reached; guards have no side effects). Conditions too deep for Python's compiler
+    are tried as nested closures instead.
     """
-    constants: list[float] = []
-    labels = [label for label, _ in choices]
     lines = []
     known: dict[str, str] = {}      # a condition's first conjunct, met where it is always evaluated -> its local
     for k, (label, cond) in enumerate(choices):
         parts = [] if label is None else [f"l{k} in labels"]
         if cond is not None:
             items = list(cond.items) if isinstance(cond, Junction) and cond.op == "and" else [cond]
-            head = [_source(item, constants) for item in items]
+            head = [_source(item) for item in items]
             key = repr(items[0])
             if key in known:                                  # the same test as before: its value, not again
                 head[0] = known[key]
             elif label is None:                               # evaluated whenever this pair is reached
                 known[key] = f"t{len(known)}"
-                head[0] = f"({known[key]} := {head[0]})"
+                lines.append(f"{known[key]} = {head[0]}")
+                head[0] = known[key]
             parts.append(head[0] if len(head) == 1 else "(" + " and ".join(head) + ")")
-        lines.append(f"        if {' and '.join(parts) or 'True'}:\n            return {k}\n")
-    names = "".join(f", c{k}" for k in range(len(constants))) + "".join(f", l{k}" for k in range(len(labels)))
-    namespace: dict[str, Any] = {"__builtins__": {}}
+        lines.append(f"if {' and '.join(parts) or 'True'}:\n    return {k}")
+    labels = {f"l{k}": label for k, (label, _) in enumerate(choices) if label is not None}
     try:
-        exec(compiled(f"def make(_abs, _min, _max{names}):\n    def first(v, labels):\n{''.join(lines)}"
-                      "        return -1\n    return first\n", "<transitions>"), namespace)
+        return compile_function("first", "v, labels", "\n".join([*lines, "return -1"]), _sandbox(**labels))
     except (SyntaxError, RecursionError, MemoryError):
         tests = [(label, None if cond is None else _closures(cond)) for label, cond in choices]
 
@@ -310,7 +312,6 @@ def first_holding(choices: Sequence[tuple[str | None, Cond | None]]) -> _Choice:
                     return k
             return -1
         return first
-    return namespace["make"](abs, min, max, *constants, *labels)
 
 
 # -- z3 -----------------------------------------------------------------------

@@ -333,11 +333,11 @@ def test_choices_too_deep_for_the_generated_function_are_tried_by_closures():
 
     deep = guard(" + ".join(["x"] * 300) + " < 1")
     first = first_holding([("stop", guard("x > 0").tree), (None, deep.tree), (None, None)])
-    assert first.__code__.co_filename != "<transitions>"
+    assert first.__code__.co_filename != "<first>"
     assert first({"x": 0.5}, frozenset({"stop"})) == 0
     assert first({"x": 1.0 / 300.0 - 1e-6}, frozenset()) == 1
     assert first({"x": 0.01}, frozenset()) == 2
-    assert first_holding([(None, guard("x > 0").tree)]).__code__.co_filename == "<transitions>"
+    assert first_holding([(None, guard("x > 0").tree)]).__code__.co_filename == "<first>"
     assert first_holding([])({"x": 0.0}, frozenset()) == -1
 
 
