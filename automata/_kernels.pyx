@@ -1160,6 +1160,45 @@ cdef class K9aeb52750eb3f74e:
         return (abs(v['beta1']) >= self._k0 or abs(v['beta2']) >= self._k1) and (abs(v['beta3']) >= self._k2 or abs(v['beta4']) >= self._k3) and (abs(v['heading_error']) >= self._k4)
 
 
+cdef class K9b527aa1fad9c7bd:
+    """The kernel of ``wrap_wheel_angles`` (shape 9b527aa1fad9c7bd)."""
+    cdef double _k0, _k1, _k2, _k3, _k4, _k5, _k6, _k7, _k8, _k9, _k10, _k11, _k12, _k13, _k14, _k15, _k16, _k17, _k18, _k19
+
+    def __init__(self, constants, objects):
+        self._k0 = constants[0]
+        self._k1 = constants[1]
+        self._k2 = constants[2]
+        self._k3 = constants[3]
+        self._k4 = constants[4]
+        self._k5 = constants[5]
+        self._k6 = constants[6]
+        self._k7 = constants[7]
+        self._k8 = constants[8]
+        self._k9 = constants[9]
+        self._k10 = constants[10]
+        self._k11 = constants[11]
+        self._k12 = constants[12]
+        self._k13 = constants[13]
+        self._k14 = constants[14]
+        self._k15 = constants[15]
+        self._k16 = constants[16]
+        self._k17 = constants[17]
+        self._k18 = constants[18]
+        self._k19 = constants[19]
+
+    def wrap_wheel_angles(self, values):
+        cdef double b
+        b = _pymod(values[3] + self._k0, self._k1) - self._k2
+        values[3] = self._k4 if b == self._k3 else b
+        b = _pymod(values[4] + self._k5, self._k6) - self._k7
+        values[4] = self._k9 if b == self._k8 else b
+        b = _pymod(values[5] + self._k10, self._k11) - self._k12
+        values[5] = self._k14 if b == self._k13 else b
+        b = _pymod(values[6] + self._k15, self._k16) - self._k17
+        values[6] = self._k19 if b == self._k18 else b
+        return values
+
+
 cdef class Ka18d45faec48acab:
     """The kernel of ``measure`` (shape a18d45faec48acab)."""
     cdef double _k0, _k1, _k2, _k3, _k4, _k5, _k6, _k7, _k8, _k9, _k10, _k11, _k12, _k13, _k14, _k15, _k16, _k17, _k18, _k19, _k20, _k21, _k22, _k23, _k24, _k25, _k26, _k27, _k28, _k29, _k30, _k31, _k32, _k33, _k34, _k35, _k36, _k37, _k38, _k39
@@ -1975,6 +2014,7 @@ KERNELS = {
     "8dc3a9e5f31a4428": (K8dc3a9e5f31a4428, "guard"),
     "992b6c8bb378747b": (K992b6c8bb378747b, "form"),
     "9aeb52750eb3f74e": (K9aeb52750eb3f74e, "guard"),
+    "9b527aa1fad9c7bd": (K9b527aa1fad9c7bd, "wrap_wheel_angles"),
     "a18d45faec48acab": (Ka18d45faec48acab, "measure"),
     "a2872644ec4c9bd1": (Ka2872644ec4c9bd1, "first"),
     "aac2b6b584e57fe1": (Kaac2b6b584e57fe1, "law"),

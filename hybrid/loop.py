@@ -80,8 +80,12 @@ class Tick(FrozenRecord):
 
     def __init__(self, time: float, state, reference: ReferenceSample, measured: Measurement,
                  command: Command) -> None:
-        self.__dict__.update({"time": time, "_state": state, "reference": reference, "measured": measured,
-                              "command": command})
+        d = self.__dict__              # one statement per field: no dict built (every tick)
+        d["time"] = time
+        d["_state"] = state
+        d["reference"] = reference
+        d["measured"] = measured
+        d["command"] = command
 
 
 def rk4_segment(rhs, t0: float, s0: np.ndarray, dt: float, substeps: int) -> np.ndarray:

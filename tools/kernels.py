@@ -325,9 +325,14 @@ def _replaced(sequence, j, edge):
 
 
 def _edges(args):
-    """``args`` with one float of a list or tuple argument, or of a list or tuple attribute of an argument,
-    replaced by each of :data:`EDGES`."""
+    """``args`` with one float of a list or tuple argument, of a list or tuple attribute of an argument, or
+    of a dict argument (a guard's valuation) replaced by each of :data:`EDGES`."""
     for i, arg in enumerate(args):
+        if isinstance(arg, dict):
+            for key in [key for key, item in arg.items() if type(item) is float]:
+                for edge in EDGES:
+                    yield args[:i] + ({**arg, key: edge},) + args[i + 1:]
+            continue
         places = [(None, arg)] if isinstance(arg, (list, tuple)) else [
             (name, value) for name, value in getattr(arg, "__dict__", {}).items() if isinstance(value, (list, tuple))]
         for name, sequence in places:

@@ -103,20 +103,22 @@ def nominal_run(spec, plan, *, plant: str = "kinematic") -> NominalRun:
         Unknown plant, or the run diverged (non-finite state).
     """
     from hybrid.loop import SETTLE_SPEED, ClosedLoop
-    from hybrid.records import floats_of
+    from hybrid.records import floats_of, storage_name
 
     loop = ClosedLoop(spec, plan, plant=plant)
     supervisor = loop.supervisor
     supervisor.decisions = []
     times, modes, values, errors = [], [], [], []
     saturation: list[tuple] = []
+    error_of = storage_name("error")
     for tick in loop.ticks(loop.sampler.duration + SETTLE_ALLOWANCE):
         command = tick.command
-        times.append(tick.time)
-        modes.append(command.mode)
-        values.append(command.lyapunov)
-        errors.append(floats_of(command, "error"))
-        if command.saturation:
+        record = command.__dict__              # the command's fields and stored floats (hybrid.records)
+        times.append(record["time"])
+        modes.append(record["mode"])
+        values.append(record["lyapunov"])
+        errors.append(record[error_of])        # floats or an array: one array per visit (_vectors)
+        if record["saturation"]:
             state = floats_of(tick, "state")
             moving = math.hypot(state[7], state[8]) >= SETTLE_SPEED or abs(state[9]) >= SETTLE_SPEED
             saturation.extend((tick.time, command.mode, limit, moving) for limit in command.saturation)
@@ -131,8 +133,8 @@ def nominal_run(spec, plan, *, plant: str = "kinematic") -> NominalRun:
 
 
 def _vectors(rows) -> tuple[np.ndarray, ...]:
-    """Sequences of floats as read-only float arrays: one 2-D array per run of rows of one length, split
-    into its rows (views; one array per mode visit rather than one per tick)."""
+    """Sequences of floats (or float arrays) as read-only float arrays: one 2-D array per run of rows of one
+    length, split into its rows (views; one array per mode visit rather than one per tick)."""
     out: list[np.ndarray] = []
     for _, group in groupby(rows, key=len):
         block = np.array(list(group), dtype=float)

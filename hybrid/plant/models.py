@@ -48,6 +48,14 @@ BETA = slice(3, 7)
 TWIST = slice(7, 10)
 STATE_SIZE = 10
 _TWO_PI = 2.0 * math.pi
+
+#: The measured wheel angles (state entries 3 to 6) wrapped to (−π, π] in place, as
+#: ``(b + π) % 2π − π`` with −π taken as π: one generated function (a kernel in a compiled install).
+_wrap_wheel_angles = kin.compile_function("wrap_wheel_angles", "values", "".join(f"""\
+b = (values[{k}] + {kin.float_literal(math.pi)}) % {kin.float_literal(_TWO_PI)} - {kin.float_literal(math.pi)}
+values[{k}] = {kin.float_literal(math.pi)} if b == {kin.float_literal(-math.pi)} else b
+""" for k in range(BETA.start, BETA.stop)) + "return values", {},
+    """The wheel angles of a state (a list of 10 floats) wrapped to (−π, π] in place; the list.""")
 _cos, _sin = math.cos, math.sin
 
 
@@ -238,9 +246,7 @@ class _Plant(abc.ABC):
             values[1] += self.realism.position_noise * z[1]
         if self.realism.heading_noise > 0.0:
             values[2] += self.realism.heading_noise * float(rng.standard_normal())
-        wrapped = [(b + math.pi) % _TWO_PI - math.pi for b in values[BETA]]
-        values[BETA] = [math.pi if b == -math.pi else b for b in wrapped]
-        return values
+        return _wrap_wheel_angles(values)
 
     def no_slip_residual(self, s: np.ndarray) -> float:
         """Largest lateral wheel velocity (m/s) at state ``s``: 0 when no wheel slides."""
