@@ -1039,6 +1039,53 @@ cdef class K589d14d011bd7dfd:
         return self._o0((t0, t1, t2), [z1, z2, rate2, rate3], [e0, e1, e2, e3, e4, e5], nu, (z1, z2), singular, True, (1, 2), eta, v)
 
 
+cdef class K5ac186d118a862a0:
+    """The kernel of ``plausible`` (shape 5ac186d118a862a0)."""
+    cdef double _k0, _k1, _k2, _k3, _k4, _k5, _k6, _k7, _k8, _k9, _k10, _k11, _k12, _k13, _k14, _k15, _k16, _k17, _k18, _k19, _k20, _k21, _k22, _k23, _k24, _k25, _k26, _k27, _k28
+    cdef object _o0
+
+    def __init__(self, constants, objects):
+        self._k0 = constants[0]
+        self._k1 = constants[1]
+        self._k2 = constants[2]
+        self._k3 = constants[3]
+        self._k4 = constants[4]
+        self._k5 = constants[5]
+        self._k6 = constants[6]
+        self._k7 = constants[7]
+        self._k8 = constants[8]
+        self._k9 = constants[9]
+        self._k10 = constants[10]
+        self._k11 = constants[11]
+        self._k12 = constants[12]
+        self._k13 = constants[13]
+        self._k14 = constants[14]
+        self._k15 = constants[15]
+        self._k16 = constants[16]
+        self._k17 = constants[17]
+        self._k18 = constants[18]
+        self._k19 = constants[19]
+        self._k20 = constants[20]
+        self._k21 = constants[21]
+        self._k22 = constants[22]
+        self._k23 = constants[23]
+        self._k24 = constants[24]
+        self._k25 = constants[25]
+        self._k26 = constants[26]
+        self._k27 = constants[27]
+        self._k28 = constants[28]
+        self._o0 = objects[0]
+
+    def plausible(self, t, values, ref_values, variables):
+        cdef double r0, r1, r2, r3, r4, r5, r6, r7, r8, v0, v1, v2, v3, v4, v5, v6, v7, v8, x0, x1, x2, x3, x4, x5, x6, x7, x8, x9
+        if len(values) != 10 or len(ref_values) != 9 or len(variables) != 9:
+            return self._o0(t, values, ref_values, variables)
+        x0, x1, x2, x3, x4, x5, x6, x7, x8, x9 = values
+        r0, r1, r2, r3, r4, r5, r6, r7, r8 = ref_values
+        v0, v1, v2, v3, v4, v5, v6, v7, v8 = variables.values()
+        return abs(t) <= self._k0 and abs(x0) <= self._k1 and (abs(x1) <= self._k2) and (abs(x2) <= self._k3) and (abs(x3) <= self._k4) and (abs(x4) <= self._k5) and (abs(x5) <= self._k6) and (abs(x6) <= self._k7) and (abs(x7) <= self._k8) and (abs(x8) <= self._k9) and (abs(x9) <= self._k10) and (abs(r0) <= self._k11) and (abs(r1) <= self._k12) and (abs(r2) <= self._k13) and (abs(r3) <= self._k14) and (abs(r4) <= self._k15) and (abs(r5) <= self._k16) and (abs(r6) <= self._k17) and (abs(r7) <= self._k18) and (abs(r8) <= self._k19) and (abs(v0) <= self._k20) and (abs(v1) <= self._k21) and (abs(v2) <= self._k22) and (abs(v3) <= self._k23) and (abs(v4) <= self._k24) and (abs(v5) <= self._k25) and (abs(v6) <= self._k26) and (abs(v7) <= self._k27) and (abs(v8) <= self._k28)
+
+
 cdef class K64b20fccb5a3810e:
     """The kernel of ``guard`` (shape 64b20fccb5a3810e)."""
     cdef double _k0, _k1, _k2, _k3, _k4
@@ -2007,6 +2054,7 @@ KERNELS = {
     "4d463dc6990c2658": (K4d463dc6990c2658, "law"),
     "56075e965488fba4": (K56075e965488fba4, "guard"),
     "589d14d011bd7dfd": (K589d14d011bd7dfd, "law"),
+    "5ac186d118a862a0": (K5ac186d118a862a0, "plausible"),
     "64b20fccb5a3810e": (K64b20fccb5a3810e, "guard"),
     "670cf3b2723f154c": (K670cf3b2723f154c, "guard"),
     "74a7c8bf98aeea78": (K74a7c8bf98aeea78, "first"),

@@ -11,8 +11,8 @@ from __future__ import annotations
 
 import math
 
-from hybrid.control.measurement import Measurement, ReferenceSample
-from hybrid.robot.kinematics import as_floats
+from hybrid.control.measurement import VARIABLES, Measurement, ReferenceSample
+from hybrid.robot.kinematics import as_floats, compile_function, float_literal
 
 __all__ = ["InputError", "MAX_INPUT", "plausible", "check_inputs", "check_poses"]
 
@@ -44,11 +44,34 @@ class InputError(ValueError):
         super().__init__(f"{where}: {message}")
 
 
-def plausible(t: float, values, ref_values, variables) -> bool:
-    """Whether ``t``, the measured ``values``, the reference ``ref_values`` and the guard valuation
-    ``variables`` are all finite and at most :data:`MAX_INPUT` in magnitude (one call: the hypot of
-    them all is not ``<=`` the bound for NaN, inf or any component beyond it)."""
+def _plausible_any(t: float, values, ref_values, variables) -> bool:
+    """:func:`plausible` of inputs of any lengths: the hypot of them all is not ``<=`` the bound for NaN, inf
+    or a component beyond it (nor for some sets of plausible components: then :func:`check_inputs` passes)."""
     return _hypot(t, *values, *ref_values, *variables.values()) <= MAX_INPUT
+
+
+def _plausible_code(measured: int, referenced: int, variables: int) -> str:
+    """The statements of :func:`plausible` for inputs of these lengths (another length: :func:`_plausible_any`):
+    each component unpacked into a local and compared with the bound (false for NaN)."""
+    names = (["t"] + [f"x{k}" for k in range(measured)] + [f"r{k}" for k in range(referenced)]
+             + [f"v{k}" for k in range(variables)])
+    bound = float_literal(MAX_INPUT)
+    return (f"if len(values) != {measured} or len(ref_values) != {referenced} or len(variables) != {variables}:\n"
+            "    return plausible_any(t, values, ref_values, variables)\n"
+            f"{', '.join(names[1:1 + measured])} = values\n"
+            f"{', '.join(names[1 + measured:1 + measured + referenced])} = ref_values\n"
+            f"{', '.join(names[1 + measured + referenced:])} = variables.values()\n"
+            "return " + " and ".join(f"abs({name}) <= {bound}" for name in names))
+
+
+plausible = compile_function(
+    "plausible", "t, values, ref_values, variables",
+    _plausible_code(sum(len(n) for _, n in _MEASURED), sum(len(n) for _, n in _REFERENCED), len(VARIABLES)),
+    {"plausible_any": _plausible_any},
+    """Whether ``t``, the measured ``values``, the reference ``ref_values`` and the guard valuation
+    ``variables`` (a mapping) are all finite and at most :data:`MAX_INPUT` in magnitude (one call; False
+    only when :func:`check_inputs` may find one that is not). One generated function for the tick's
+    inputs (a kernel in a compiled install), :func:`_plausible_any` for inputs of other lengths.""")
 
 
 def check_inputs(t: float, measurement: Measurement, reference: ReferenceSample) -> None:

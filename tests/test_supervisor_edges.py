@@ -113,3 +113,34 @@ def test_a_bad_time_is_refused(spec, robot, t):
     sup = settled_in(spec, robot, "q1")
     with pytest.raises(InputError, match=r"^Supervisor\.step: t: found "):
         sup.step(t, measure(driving_state(robot), sample(), robot), sample())
+
+
+_EDGES = (0.0, -0.0, 1e-300, 1.0, -1e12, 1e12, 1.0000000000000002e12, -1.0000000000000002e12, 1e300, math.inf,
+          -math.inf, math.nan)
+
+
+def _refused(t, values, ref_values, variables) -> bool:
+    """The independent rule: some component is not finite or beyond the bound."""
+    return any(not math.isfinite(x) or abs(x) > 1e12 for x in (t, *values, *ref_values, *variables.values()))
+
+
+@pytest.mark.parametrize("where", range(29))
+def test_the_one_call_input_check_passes_exactly_the_plausible_inputs(where):
+    """hybrid.inputs.plausible (the tick's generated check) is True only when no component is refused,
+    and False for every refused one, whichever component and edge value (and the other lengths' form too)."""
+    from hybrid.control.measurement import VARIABLES
+    from hybrid.inputs import plausible
+
+    rng = np.random.default_rng(where)
+    for edge in _EDGES:
+        parts = [rng.uniform(-5.0, 5.0, 29).tolist() for _ in range(2)]
+        for base in parts:
+            base[where] = edge
+            t, values, ref_values = base[0], base[1:11], tuple(base[11:20])
+            variables = dict(zip(VARIABLES, base[20:29]))
+            assert bool(plausible(t, values, ref_values, variables)) is not _refused(t, values, ref_values,
+                                                                                    variables)
+            # other lengths: the hypot of them all, False for any refused component
+            short = values[:9]
+            if _refused(t, short, ref_values, variables):
+                assert not plausible(t, short, ref_values, variables)

@@ -29,7 +29,7 @@ import numpy as np
 from hybrid.records import FloatVector, FrozenRecord
 from hybrid.robot import kinematics as kin
 
-__all__ = ["Measurement", "ReferenceSample", "ReferenceSampler", "measure", "measure_values", "wrap_pi",
+__all__ = ["Measurement", "ReferenceSample", "ReferenceSampler", "measure", "measure_values", "VARIABLES", "wrap_pi",
            "wrap_half_pi", "beta_spread"]
 
 _TINY = 1e-9
@@ -321,6 +321,13 @@ def measure(state, reference: ReferenceSample, robot) -> Measurement:
     return measure_values(values, reference, robot)
 
 
+#: The guard valuation of a measurement: each variable and the local of :func:`measure_values` it is.
+_VALUATION = {"beta1": "beta1", "beta2": "beta2", "beta3": "beta3", "beta4": "beta4", "eta12": "eta12",
+              "eta34": "eta34", "speed": "hypot(vx, vy)", "heading_error": "heading", "beta_spread": "worst"}
+#: The variables of the guard valuation :func:`measure` gives, in order.
+VARIABLES = tuple(_VALUATION)
+
+
 @functools.cache
 def _measurer(xs: tuple[float, ...], ys: tuple[float, ...]):
     """:func:`measure_values` of the robot with wheels at ``xs``, ``ys``: one generated function
@@ -336,8 +343,7 @@ def _measurer(xs: tuple[float, ...], ys: tuple[float, ...]):
     two_pi = kin.float_literal(_TWO_PI)
     body += [f"heading = (reference.values[2] - values[2]) % {two_pi}",      # wrap_pi, inlined
              f"heading = heading - {two_pi} if heading > {pi} else heading", SPREAD4_CODE,
-             'return of_values(values, {"beta1": beta1, "beta2": beta2, "beta3": beta3, "beta4": beta4, '
-             '"eta12": eta12, "eta34": eta34, "speed": hypot(vx, vy), "heading_error": heading, "beta_spread": worst})']
+             "return of_values(values, {" + ", ".join(f"{n!r}: {value}" for n, value in _VALUATION.items()) + "})"]
     return kin.compile_function("measure", "values, reference", "\n".join(line.rstrip("\n") for line in body),
                                 {**kin.FORMULA_NAMES, "hypot": math.hypot, "of_values": Measurement.of_values},
                                 "The measurement of one robot (:func:`measure_values`).")
