@@ -128,7 +128,9 @@ class Measurement(FrozenRecord):
     def of_values(cls, values, variables: Mapping[str, float]) -> Measurement:
         """A measurement from the 10 floats of :attr:`values` and the guard valuation."""
         out = cls.__new__(cls)
-        out.__dict__.update({"values": values, "variables": variables})      # the vectors: sliced when read
+        d = out.__dict__                 # the vectors: sliced when read; no dict built (every tick)
+        d["values"] = values
+        d["variables"] = variables
         return out
 
     @cached_property
