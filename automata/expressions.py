@@ -272,6 +272,12 @@ def closure(cond: Cond) -> _Test:
 _Choice = Callable[[Mapping[str, float], AbstractSet[str]], int]
 
 
+#: :func:`first_holding`'s functions by their pairs' labels and conditions' identities (each entry holds its
+#: conditions, so that no identity is reused while it is cached): every supervisor of a spec tries the same
+#: tree objects, generated once.
+_FIRST: dict[tuple, tuple[tuple, _Choice]] = {}
+
+
 def first_holding(choices: Sequence[tuple[str | None, Cond | None]]) -> _Choice:
     """The choice among ``(label, condition)`` pairs that is taken first, as one function
     ``f(valuation, labels) -> k``: the position of the first pair whose label is None or in
@@ -284,6 +290,17 @@ def first_holding(choices: Sequence[tuple[str | None, Cond | None]]) -> _Choice:
     pair, whenever it is reached; guards have no side effects). Conditions too deep for Python's compiler
     are tried as nested closures instead.
     """
+    key = tuple((label, id(cond)) for label, cond in choices)
+    found = _FIRST.get(key)
+    if found is None:
+        if len(_FIRST) >= 1024:
+            _FIRST.clear()
+        found = _FIRST[key] = (tuple(cond for _, cond in choices), _first_holding(choices))
+    return found[1]
+
+
+def _first_holding(choices: Sequence[tuple[str | None, Cond | None]]) -> _Choice:
+    """:func:`first_holding`, generated."""
     lines = []
     known: dict[str, str] = {}      # a condition's first conjunct, met where it is always evaluated -> its local
     for k, (label, cond) in enumerate(choices):
