@@ -33,7 +33,7 @@ from collections.abc import Iterator
 import numpy as np
 
 from hybrid.control.kinds import KINDS
-from hybrid.control.measurement import Measurement, ReferenceSample, ReferenceSampler, measure_values
+from hybrid.control.measurement import Measurement, ReferenceSample, ReferenceSampler, measurer
 from hybrid.control.mode_reference import approach_tolerance, initial_wheels
 from hybrid.errors import SimulationError
 from hybrid.inputs import InputError
@@ -300,22 +300,23 @@ class ClosedLoop:
         self.supervisor.reset()
         self.completed = False
         state = self.initial_state().tolist()          # the state as 10 floats from tick to tick
-        model, supervisor, sampler, robot = self.model, self.supervisor, self.sampler, self.robot
+        sampler, measure, step, advance = self.sampler, measurer(self.robot), self.supervisor.step, self._advance
+        plant_measure = self.model.measure_values
+        duration, stop_modes, last = sampler.duration, self._stop_modes, limit - 1e-9
         t, t_prev, n, dt = 0.0, None, 0, self.dt
         while True:
             sample = sampler.sample(t, t_prev)
-            measured = measure_values(model.measure_values(list(state)), sample, robot)
+            measured = measure(plant_measure(list(state)), sample)
             try:
-                command = supervisor.step(t, measured, sample)
+                command = step(t, measured, sample)
             except InputError as err:       # a non-finite or absurd state: the closed loop has diverged
                 raise SimulationError(f"the simulation diverged at t = {t:.3f} s ({err})",
                                       where=self.plan.source) from err
             yield Tick(t, state, sample, measured, command)
-            self.completed = (t >= sampler.duration and command.mode in self._stop_modes
-                              and _at_rest(state))
-            if self.completed or t >= limit - 1e-9:
+            self.completed = t >= duration and command.mode in stop_modes and _at_rest(state)
+            if self.completed or t >= last:
                 return
-            state = self._advance(t, state, command)
+            state = advance(t, state, command)
             t_prev = t
             n += 1
             t = n * dt

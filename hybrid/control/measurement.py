@@ -29,7 +29,8 @@ import numpy as np
 from hybrid.records import FloatVector, FrozenRecord
 from hybrid.robot import kinematics as kin
 
-__all__ = ["Measurement", "ReferenceSample", "ReferenceSampler", "measure", "measure_values", "VARIABLES", "wrap_pi",
+__all__ = ["Measurement", "ReferenceSample", "ReferenceSampler", "measure", "measure_values", "measurer", "VARIABLES",
+           "wrap_pi",
            "wrap_half_pi", "beta_spread"]
 
 _TINY = 1e-9
@@ -362,5 +363,11 @@ def measure_values(values: list[float], reference: ReferenceSample, robot) -> Me
     global _last_measurer
     last = _last_measurer
     if last[0] is not robot:
-        last = _last_measurer = (robot, _measurer(tuple(map(float, robot.xs)), tuple(map(float, robot.ys))))
+        last = _last_measurer = (robot, measurer(robot))
     return last[1](values, reference)
+
+
+def measurer(robot):
+    """:func:`measure_values` of one robot as a function ``measure(values, reference) -> Measurement`` (the
+    generated function itself: a loop calls it every tick)."""
+    return _measurer(tuple(map(float, robot.xs)), tuple(map(float, robot.ys)))
