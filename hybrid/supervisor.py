@@ -237,7 +237,7 @@ class Supervisor:
             self._outgoing[name] = (mode.min_dwell - 1e-9, outgoing, first_holding(
                 [(tr.event, None if tr.guard is None else tr.guard.tree) for tr in outgoing]),
                 self._commands[name], self._lyapunov[name])
-        self._tried: dict = {}                   # (mode, k, pending) -> the transitions tried (decisions)
+        self._tried_of: dict = {}                # (mode, k, pending) -> the transitions tried (decisions)
         self._events = frozenset(self.automaton.events)
         #: When a list, every tick whose guards were tried appends ``(t, transitions tried, valuation)``.
         self.decisions: list | None = None
@@ -293,21 +293,17 @@ class Supervisor:
         """The measurement of a plant state (see :func:`hybrid.control.measurement.measure`)."""
         return measure(state, reference, self.robot)
 
-    def _switch(self, t: float, k: int, measurement: Measurement, reference: ReferenceSample) -> SwitchEvent | None:
-        """The switch of this tick: the ``k``-th transition out of the active mode (none if ``k < 0``), the
-        transitions tried recorded in :attr:`decisions` when it is a list."""
+    def _tried(self, k: int) -> tuple:
+        """The transitions out of the active mode tried at a tick whose choice is the ``k``-th (none: -1): those
+        up to the one taken whose event is pending (:attr:`decisions`), kept per mode, choice and events."""
         outgoing, pending = self._outgoing[self._mode][1], self._pending
-        if self.decisions is not None:           # tried: those up to the one taken whose event is pending
-            key = (self._mode, k, pending)
-            tried = self._tried.get(key)
-            if tried is None:
-                tried = self._tried[key] = tuple(tr for tr in (outgoing if k < 0 else outgoing[:k + 1])
-                                                 if tr.event is None or tr.event in pending)
-            if tried:
-                self.decisions.append((float(t), tried, measurement.variables))
-        if k < 0:
-            return None
-        tr = outgoing[k]
+        tried = self._tried_of[(self._mode, k, pending)] = tuple(
+            tr for tr in (outgoing if k < 0 else outgoing[:k + 1]) if tr.event is None or tr.event in pending)
+        return tried
+
+    def _switch(self, t: float, k: int, measurement: Measurement, reference: ReferenceSample) -> SwitchEvent:
+        """The switch of this tick: the ``k``-th transition out of the active mode."""
+        tr = self._outgoing[self._mode][1][k]
         x = self._controllers[self._mode].error(t, measurement, reference, self._memory)
         return SwitchEvent(float(t), tr.source, tr.target, tr.index, "" if tr.guard is None else tr.guard.text,
                            tr.event, tr.where, tuple(x.tolist()), self._v(x))
@@ -363,7 +359,14 @@ class Supervisor:
         dwell, _, first, command, form = self._outgoing[self._mode]
         if t - self._entered >= dwell:           # the transitions out of the mode: one call
             k = first(measurement.variables, self._pending)
-            if k >= 0 or self.decisions is not None:
+            decisions = self.decisions
+            if decisions is not None:            # the transitions tried, found once per mode, choice and events
+                tried = self._tried_of.get((self._mode, k, self._pending))
+                if tried is None:
+                    tried = self._tried(k)
+                if tried:
+                    decisions.append((float(t), tried, measurement.variables))
+            if k >= 0:
                 switch = self._switch(t, k, measurement, reference)
         if switch is not None:
             self._switches.append(switch)
