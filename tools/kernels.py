@@ -253,7 +253,7 @@ def emit(shape: kernels.Shape) -> str | None:
 
 @contextlib.contextmanager
 def recording():
-    """Collect the shape of every function :func:`hybrid.robot.kinematics.compile_function` generates."""
+    """Collect the shape of every function :func:`automata.kernels.compile_function` generates."""
     shapes: dict[str, kernels.Shape] = {}
     original = kernels.kernel
 
