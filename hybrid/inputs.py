@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import math
 
+from automata import kernels
 from hybrid.control.measurement import VARIABLES, Measurement, ReferenceSample
 from hybrid.robot.kinematics import as_floats, compile_function, float_literal
 
@@ -64,14 +65,20 @@ def _plausible_code(measured: int, referenced: int, variables: int) -> str:
             "return " + " and ".join(f"abs({name}) <= {bound}" for name in names))
 
 
-plausible = compile_function(
+#: :func:`plausible` for the tick's inputs as one generated function: its compiled kernel compares 29 typed
+#: floats (a compiled install); interpreted, the comparisons cost more than one hypot call.
+_plausible_unpacked = compile_function(
     "plausible", "t, values, ref_values, variables",
     _plausible_code(sum(len(n) for _, n in _MEASURED), sum(len(n) for _, n in _REFERENCED), len(VARIABLES)),
     {"plausible_any": _plausible_any},
-    """Whether ``t``, the measured ``values``, the reference ``ref_values`` and the guard valuation
-    ``variables`` (a mapping) are all finite and at most :data:`MAX_INPUT` in magnitude (one call; False
-    only when :func:`check_inputs` may find one that is not). One generated function for the tick's
-    inputs (a kernel in a compiled install), :func:`_plausible_any` for inputs of other lengths.""")
+    """:func:`plausible` of the tick's inputs (:func:`_plausible_code`).""")
+
+#: ``plausible(t, values, ref_values, variables)``: whether ``t``, the measured ``values``, the reference
+#: ``ref_values`` and the guard valuation ``variables`` (a mapping) are all finite and at most
+#: :data:`MAX_INPUT` in magnitude (one call; False only when :func:`check_inputs` may find one that is not):
+#: the kernel of the unpacked comparisons in a compiled install (:data:`automata.kernels.KERNELS`), else the
+#: hypot of them all (:func:`_plausible_any`).
+plausible = _plausible_unpacked if kernels.KERNELS else _plausible_any
 
 
 def check_inputs(t: float, measurement: Measurement, reference: ReferenceSample) -> None:

@@ -124,12 +124,16 @@ def _refused(t, values, ref_values, variables) -> bool:
     return any(not math.isfinite(x) or abs(x) > 1e12 for x in (t, *values, *ref_values, *variables.values()))
 
 
+@pytest.mark.parametrize("form", ["plausible", "_plausible_unpacked", "_plausible_any"])
 @pytest.mark.parametrize("where", range(29))
-def test_the_one_call_input_check_passes_exactly_the_plausible_inputs(where):
-    """hybrid.inputs.plausible (the tick's generated check) is True only when no component is refused,
-    and False for every refused one, whichever component and edge value (and the other lengths' form too)."""
+def test_the_one_call_input_check_passes_exactly_the_plausible_inputs(where, form):
+    """hybrid.inputs.plausible (the generated comparisons, a kernel in a compiled install, or the hypot of the
+    inputs) is False for every refused component, whichever component and edge value, and True when none
+    is (one edge among ordinary values; also for inputs of other lengths)."""
+    from hybrid import inputs
     from hybrid.control.measurement import VARIABLES
-    from hybrid.inputs import plausible
+
+    plausible = getattr(inputs, form)
 
     rng = np.random.default_rng(where)
     for edge in _EDGES:
