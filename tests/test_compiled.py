@@ -102,7 +102,8 @@ def test_every_compiled_kernel_gives_its_python_function_s_results(tmp_path):
     kernels = _probe(tmp_path, "kernels")["kernels"]
     assert not {key: k["mismatches"] for key, k in kernels.items() if k["mismatches"]}
     used = {k["name"] for k in kernels.values() if k["calls"] and k["edges"]}
-    assert used >= {"hold", "law", "measure", "apply", "error_values", "form", "first", "wrap_wheel_angles"}, used
+    assert used >= {"hold", "law", "measure", "apply", "error_values", "form", "first", "wrap_wheel_angles",
+                    "plausible"}, used
     assert sum(k["calls"] for k in kernels.values()) > 100_000
 
 
