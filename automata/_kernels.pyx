@@ -418,6 +418,57 @@ cdef class K0cc5bd19ea4c2ca7:
         return self._o2(tuple(index))(pose, velocity, ref_pose, ref_velocity)
 
 
+cdef class K14077317fd98eb49:
+    """The kernel of ``guard`` (shape 14077317fd98eb49)."""
+    cdef double _k0, _k1, _k2
+
+    def __init__(self, constants, objects):
+        self._k0 = constants[0]
+        self._k1 = constants[1]
+        self._k2 = constants[2]
+
+    def guard(self, v):
+        return abs(v['eta34']) >= self._k0 and abs(v['beta3']) < self._k1 and (abs(v['beta4']) < self._k2)
+
+
+cdef class K19206c20ce07d731:
+    """The kernel of ``guard`` (shape 19206c20ce07d731)."""
+    cdef double _k0, _k1, _k2
+
+    def __init__(self, constants, objects):
+        self._k0 = constants[0]
+        self._k1 = constants[1]
+        self._k2 = constants[2]
+
+    def guard(self, v):
+        return (abs(v['beta3']) >= self._k0 or abs(v['beta4']) >= self._k1) and abs(v['heading_error']) < self._k2
+
+
+cdef class K24d93ee33ae73312:
+    """The kernel of ``guard`` (shape 24d93ee33ae73312)."""
+    cdef double _k0
+
+    def __init__(self, constants, objects):
+        self._k0 = constants[0]
+
+    def guard(self, v):
+        return abs(v['heading_error']) < self._k0
+
+
+cdef class K2a2892abdf67c9f4:
+    """The kernel of ``guard`` (shape 2a2892abdf67c9f4)."""
+    cdef double _k0, _k1, _k2, _k3
+
+    def __init__(self, constants, objects):
+        self._k0 = constants[0]
+        self._k1 = constants[1]
+        self._k2 = constants[2]
+        self._k3 = constants[3]
+
+    def guard(self, v):
+        return (abs(v['beta3']) >= self._k0 or abs(v['beta4']) >= self._k1) and abs(v['beta1']) < self._k2 and (abs(v['beta2']) < self._k3)
+
+
 cdef class K3079584d1037e7b4:
     """The kernel of ``value_slopes`` (shape 3079584d1037e7b4)."""
 
@@ -719,6 +770,35 @@ cdef class K40c20df67fd8cdb3:
         return ((g0, g1, g2), ((n00, n01), (n10, n11), (n20, n21)))
 
 
+cdef class K4121f61a906b05bf:
+    """The kernel of ``first`` (shape 4121f61a906b05bf)."""
+    cdef double _k0, _k1, _k2, _k3, _k4, _k5, _k6, _k7
+    cdef object _o0
+
+    def __init__(self, constants, objects):
+        self._k0 = constants[0]
+        self._k1 = constants[1]
+        self._k2 = constants[2]
+        self._k3 = constants[3]
+        self._k4 = constants[4]
+        self._k5 = constants[5]
+        self._k6 = constants[6]
+        self._k7 = constants[7]
+        self._o0 = objects[0]
+
+    def first(self, v, labels):
+        if self._o0 in labels:
+            return 0
+        t0 = abs(v['beta3']) >= self._k0 or abs(v['beta4']) >= self._k1
+        if t0 and abs(v['beta1']) < self._k2 and (abs(v['beta2']) < self._k3):
+            return 1
+        if t0 and abs(v['heading_error']) < self._k4:
+            return 2
+        if t0 and (abs(v['beta1']) >= self._k5 or abs(v['beta2']) >= self._k6) and (abs(v['heading_error']) >= self._k7):
+            return 3
+        return -1
+
+
 cdef class K4212c51b40c16145:
     """The kernel of ``field_velocity`` (shape 4212c51b40c16145)."""
 
@@ -731,6 +811,20 @@ cdef class K4212c51b40c16145:
         c, s = (_cos(theta), _sin(theta))
         v0, v1 = (c * vx - s * vy, s * vx + c * vy)
         return (v0, v1, w)
+
+
+cdef class K479af54ace3eabdc:
+    """The kernel of ``guard`` (shape 479af54ace3eabdc)."""
+    cdef double _k0, _k1, _k2, _k3
+
+    def __init__(self, constants, objects):
+        self._k0 = constants[0]
+        self._k1 = constants[1]
+        self._k2 = constants[2]
+        self._k3 = constants[3]
+
+    def guard(self, v):
+        return abs(v['heading_error']) < self._k0 and abs(v['eta12']) >= self._k1 and (abs(v['beta1']) < self._k2) and (abs(v['beta2']) < self._k3)
 
 
 cdef class K4d463dc6990c2658:
@@ -851,6 +945,17 @@ cdef class K5499220879551f8c:
         sr = x2 * sx * (self._k2 - self._k3 * sx + self._k4 * x2)
         sdr = self._k5 * x2 * _pypow(self._k6 - sx, 2)
         return (si, sr, sdr)
+
+
+cdef class K56075e965488fba4:
+    """The kernel of ``guard`` (shape 56075e965488fba4)."""
+    cdef double _k0
+
+    def __init__(self, constants, objects):
+        self._k0 = constants[0]
+
+    def guard(self, v):
+        return v['beta_spread'] <= self._k0
 
 
 cdef class K589d14d011bd7dfd:
@@ -984,6 +1089,123 @@ cdef class K589d14d011bd7dfd:
         return self._o0((t0, t1, t2), [z1, z2, rate2, rate3], [e0, e1, e2, e3, e4, e5], nu, (z1, z2), singular, True, (1, 2), eta, v)
 
 
+cdef class K5ac186d118a862a0:
+    """The kernel of ``plausible`` (shape 5ac186d118a862a0)."""
+    cdef double _k0, _k1, _k2, _k3, _k4, _k5, _k6, _k7, _k8, _k9, _k10, _k11, _k12, _k13, _k14, _k15, _k16, _k17, _k18, _k19, _k20, _k21, _k22, _k23, _k24, _k25, _k26, _k27, _k28
+    cdef object _o0
+
+    def __init__(self, constants, objects):
+        self._k0 = constants[0]
+        self._k1 = constants[1]
+        self._k2 = constants[2]
+        self._k3 = constants[3]
+        self._k4 = constants[4]
+        self._k5 = constants[5]
+        self._k6 = constants[6]
+        self._k7 = constants[7]
+        self._k8 = constants[8]
+        self._k9 = constants[9]
+        self._k10 = constants[10]
+        self._k11 = constants[11]
+        self._k12 = constants[12]
+        self._k13 = constants[13]
+        self._k14 = constants[14]
+        self._k15 = constants[15]
+        self._k16 = constants[16]
+        self._k17 = constants[17]
+        self._k18 = constants[18]
+        self._k19 = constants[19]
+        self._k20 = constants[20]
+        self._k21 = constants[21]
+        self._k22 = constants[22]
+        self._k23 = constants[23]
+        self._k24 = constants[24]
+        self._k25 = constants[25]
+        self._k26 = constants[26]
+        self._k27 = constants[27]
+        self._k28 = constants[28]
+        self._o0 = objects[0]
+
+    def plausible(self, t, values, ref_values, variables):
+        cdef double r0, r1, r2, r3, r4, r5, r6, r7, r8, v0, v1, v2, v3, v4, v5, v6, v7, v8, x0, x1, x2, x3, x4, x5, x6, x7, x8, x9
+        if len(values) != 10 or len(ref_values) != 9 or len(variables) != 9:
+            return self._o0(t, values, ref_values, variables)
+        x0, x1, x2, x3, x4, x5, x6, x7, x8, x9 = values
+        r0, r1, r2, r3, r4, r5, r6, r7, r8 = ref_values
+        v0, v1, v2, v3, v4, v5, v6, v7, v8 = variables.values()
+        return abs(t) <= self._k0 and abs(x0) <= self._k1 and (abs(x1) <= self._k2) and (abs(x2) <= self._k3) and (abs(x3) <= self._k4) and (abs(x4) <= self._k5) and (abs(x5) <= self._k6) and (abs(x6) <= self._k7) and (abs(x7) <= self._k8) and (abs(x8) <= self._k9) and (abs(x9) <= self._k10) and (abs(r0) <= self._k11) and (abs(r1) <= self._k12) and (abs(r2) <= self._k13) and (abs(r3) <= self._k14) and (abs(r4) <= self._k15) and (abs(r5) <= self._k16) and (abs(r6) <= self._k17) and (abs(r7) <= self._k18) and (abs(r8) <= self._k19) and (abs(v0) <= self._k20) and (abs(v1) <= self._k21) and (abs(v2) <= self._k22) and (abs(v3) <= self._k23) and (abs(v4) <= self._k24) and (abs(v5) <= self._k25) and (abs(v6) <= self._k26) and (abs(v7) <= self._k27) and (abs(v8) <= self._k28)
+
+
+cdef class K64b20fccb5a3810e:
+    """The kernel of ``guard`` (shape 64b20fccb5a3810e)."""
+    cdef double _k0, _k1, _k2, _k3, _k4
+
+    def __init__(self, constants, objects):
+        self._k0 = constants[0]
+        self._k1 = constants[1]
+        self._k2 = constants[2]
+        self._k3 = constants[3]
+        self._k4 = constants[4]
+
+    def guard(self, v):
+        return (abs(v['beta3']) >= self._k0 or abs(v['beta4']) >= self._k1) and (abs(v['beta1']) >= self._k2 or abs(v['beta2']) >= self._k3) and (abs(v['heading_error']) >= self._k4)
+
+
+cdef class K670cf3b2723f154c:
+    """The kernel of ``guard`` (shape 670cf3b2723f154c)."""
+    cdef double _k0, _k1, _k2, _k3
+
+    def __init__(self, constants, objects):
+        self._k0 = constants[0]
+        self._k1 = constants[1]
+        self._k2 = constants[2]
+        self._k3 = constants[3]
+
+    def guard(self, v):
+        return abs(v['heading_error']) < self._k0 and abs(v['eta34']) >= self._k1 and (abs(v['beta3']) < self._k2) and (abs(v['beta4']) < self._k3)
+
+
+cdef class K74a7c8bf98aeea78:
+    """The kernel of ``first`` (shape 74a7c8bf98aeea78)."""
+    cdef double _k0
+    cdef object _o0
+
+    def __init__(self, constants, objects):
+        self._k0 = constants[0]
+        self._o0 = objects[0]
+
+    def first(self, v, labels):
+        if self._o0 in labels and v['beta_spread'] <= self._k0:
+            return 0
+        return -1
+
+
+cdef class K78a228f3483332f9:
+    """The kernel of ``first`` (shape 78a228f3483332f9)."""
+    cdef double _k0, _k1, _k2, _k3, _k4, _k5
+    cdef object _o0
+
+    def __init__(self, constants, objects):
+        self._k0 = constants[0]
+        self._k1 = constants[1]
+        self._k2 = constants[2]
+        self._k3 = constants[3]
+        self._k4 = constants[4]
+        self._k5 = constants[5]
+        self._o0 = objects[0]
+
+    def first(self, v, labels):
+        if self._o0 in labels:
+            return 0
+        t0 = abs(v['eta12']) >= self._k0
+        if t0 and abs(v['beta1']) < self._k1 and (abs(v['beta2']) < self._k2):
+            return 1
+        t1 = abs(v['eta34']) >= self._k3
+        if t1 and abs(v['beta3']) < self._k4 and (abs(v['beta4']) < self._k5):
+            return 2
+        return -1
+
+
 cdef class K7b43b95eeaab695a:
     """The kernel of ``path_bending`` (shape 7b43b95eeaab695a)."""
     cdef double _k0, _k1, _k2
@@ -1023,6 +1245,19 @@ cdef class K7b43b95eeaab695a:
             dth = num / den + dd
             ddth = ((dx * dddy - dy * dddx) * den - num * self._k2 * (dx * ddx + dy * ddy)) / (den * den) + ddd
         return (dx, dy, dth, ddx, ddy, ddth)
+
+
+cdef class K8dc3a9e5f31a4428:
+    """The kernel of ``guard`` (shape 8dc3a9e5f31a4428)."""
+    cdef double _k0, _k1, _k2
+
+    def __init__(self, constants, objects):
+        self._k0 = constants[0]
+        self._k1 = constants[1]
+        self._k2 = constants[2]
+
+    def guard(self, v):
+        return (abs(v['beta1']) >= self._k0 or abs(v['beta2']) >= self._k1) and abs(v['heading_error']) < self._k2
 
 
 cdef class K95ff7a11f5a3dc16:
@@ -1092,6 +1327,60 @@ cdef class K992b6c8bb378747b:
         x0, x1, x2, x3 = x
         v = (self._k0 * x0 + self._k1 * x1 + self._k2 * x2 + self._k3 * x3) * x0 + (self._k4 * x1 + self._k5 * x2 + self._k6 * x3) * x1 + (self._k7 * x2 + self._k8 * x3) * x2 + self._k9 * x3 * x3
         return v
+
+
+cdef class K9aeb52750eb3f74e:
+    """The kernel of ``guard`` (shape 9aeb52750eb3f74e)."""
+    cdef double _k0, _k1, _k2, _k3, _k4
+
+    def __init__(self, constants, objects):
+        self._k0 = constants[0]
+        self._k1 = constants[1]
+        self._k2 = constants[2]
+        self._k3 = constants[3]
+        self._k4 = constants[4]
+
+    def guard(self, v):
+        return (abs(v['beta1']) >= self._k0 or abs(v['beta2']) >= self._k1) and (abs(v['beta3']) >= self._k2 or abs(v['beta4']) >= self._k3) and (abs(v['heading_error']) >= self._k4)
+
+
+cdef class K9b527aa1fad9c7bd:
+    """The kernel of ``wrap_wheel_angles`` (shape 9b527aa1fad9c7bd)."""
+    cdef double _k0, _k1, _k2, _k3, _k4, _k5, _k6, _k7, _k8, _k9, _k10, _k11, _k12, _k13, _k14, _k15, _k16, _k17, _k18, _k19
+
+    def __init__(self, constants, objects):
+        self._k0 = constants[0]
+        self._k1 = constants[1]
+        self._k2 = constants[2]
+        self._k3 = constants[3]
+        self._k4 = constants[4]
+        self._k5 = constants[5]
+        self._k6 = constants[6]
+        self._k7 = constants[7]
+        self._k8 = constants[8]
+        self._k9 = constants[9]
+        self._k10 = constants[10]
+        self._k11 = constants[11]
+        self._k12 = constants[12]
+        self._k13 = constants[13]
+        self._k14 = constants[14]
+        self._k15 = constants[15]
+        self._k16 = constants[16]
+        self._k17 = constants[17]
+        self._k18 = constants[18]
+        self._k19 = constants[19]
+
+    def wrap_wheel_angles(self, values):
+        cdef double b
+        b = _pymod(values[3] + self._k0, self._k1) - self._k2
+        values[3] = self._k4 if b == self._k3 else b
+        b = _pymod(values[4] + self._k5, self._k6) - self._k7
+        values[4] = self._k9 if b == self._k8 else b
+        b = _pymod(values[5] + self._k10, self._k11) - self._k12
+        values[5] = self._k14 if b == self._k13 else b
+        b = _pymod(values[6] + self._k15, self._k16) - self._k17
+        values[6] = self._k19 if b == self._k18 else b
+        return values
 
 
 cdef class Ka18d45faec48acab:
@@ -1206,6 +1495,34 @@ cdef class Ka18d45faec48acab:
         if e > worst:
             worst = e
         return self._o1(values, {'beta1': beta1, 'beta2': beta2, 'beta3': beta3, 'beta4': beta4, 'eta12': eta12, 'eta34': eta34, 'speed': _hypot(vx, vy), 'heading_error': heading, 'beta_spread': worst})
+
+
+cdef class Ka2872644ec4c9bd1:
+    """The kernel of ``first`` (shape a2872644ec4c9bd1)."""
+    cdef double _k0, _k1, _k2, _k3, _k4, _k5, _k6
+    cdef object _o0
+
+    def __init__(self, constants, objects):
+        self._k0 = constants[0]
+        self._k1 = constants[1]
+        self._k2 = constants[2]
+        self._k3 = constants[3]
+        self._k4 = constants[4]
+        self._k5 = constants[5]
+        self._k6 = constants[6]
+        self._o0 = objects[0]
+
+    def first(self, v, labels):
+        if self._o0 in labels:
+            return 0
+        t0 = abs(v['heading_error']) < self._k0
+        if t0 and abs(v['eta12']) >= self._k1 and (abs(v['beta1']) < self._k2) and (abs(v['beta2']) < self._k3):
+            return 1
+        if t0 and abs(v['eta34']) >= self._k4 and (abs(v['beta3']) < self._k5) and (abs(v['beta4']) < self._k6):
+            return 2
+        if t0:
+            return 3
+        return -1
 
 
 cdef class Ka41dafbaf320fb5e:
@@ -1397,6 +1714,22 @@ cdef class Kb17479de7ed38b38:
             th = raw + self._k3 * round((near - raw) / self._k4) + d + shift
             dth = (dx * ddy - dy * ddx) / (dx * dx + dy * dy) + dd
         return (x, y, th, dx, dy, dth)
+
+
+cdef class Kc1e20ea02dcc6773:
+    """The kernel of ``guard`` (shape c1e20ea02dcc6773)."""
+    cdef double _k0, _k1, _k2, _k3, _k4, _k5
+
+    def __init__(self, constants, objects):
+        self._k0 = constants[0]
+        self._k1 = constants[1]
+        self._k2 = constants[2]
+        self._k3 = constants[3]
+        self._k4 = constants[4]
+        self._k5 = constants[5]
+
+    def guard(self, v):
+        return v['speed'] >= self._k0 and (abs(v['beta1']) >= self._k1 or abs(v['beta2']) >= self._k2) and (abs(v['beta3']) >= self._k3 or abs(v['beta4']) >= self._k4) and (abs(v['heading_error']) < self._k5)
 
 
 cdef class Kd2431ac6ddcb592b:
@@ -1619,6 +1952,19 @@ cdef class Kd7f32fe8c19887c9:
         return rates
 
 
+cdef class Kdb80bf9aa5161fce:
+    """The kernel of ``guard`` (shape db80bf9aa5161fce)."""
+    cdef double _k0, _k1, _k2
+
+    def __init__(self, constants, objects):
+        self._k0 = constants[0]
+        self._k1 = constants[1]
+        self._k2 = constants[2]
+
+    def guard(self, v):
+        return abs(v['eta12']) >= self._k0 and abs(v['beta1']) < self._k1 and (abs(v['beta2']) < self._k2)
+
+
 cdef class Kdf182702eab27510:
     """The kernel of ``holonomic_values`` (shape df182702eab27510)."""
 
@@ -1697,6 +2043,35 @@ cdef class Kdf832aae5589a08a:
         return worst
 
 
+cdef class Ke4b56618a2d9b975:
+    """The kernel of ``first`` (shape e4b56618a2d9b975)."""
+    cdef double _k0, _k1, _k2, _k3, _k4, _k5, _k6, _k7
+    cdef object _o0
+
+    def __init__(self, constants, objects):
+        self._k0 = constants[0]
+        self._k1 = constants[1]
+        self._k2 = constants[2]
+        self._k3 = constants[3]
+        self._k4 = constants[4]
+        self._k5 = constants[5]
+        self._k6 = constants[6]
+        self._k7 = constants[7]
+        self._o0 = objects[0]
+
+    def first(self, v, labels):
+        if self._o0 in labels:
+            return 0
+        t0 = abs(v['beta1']) >= self._k0 or abs(v['beta2']) >= self._k1
+        if t0 and abs(v['beta3']) < self._k2 and (abs(v['beta4']) < self._k3):
+            return 1
+        if t0 and abs(v['heading_error']) < self._k4:
+            return 2
+        if t0 and (abs(v['beta3']) >= self._k5 or abs(v['beta4']) >= self._k6) and (abs(v['heading_error']) >= self._k7):
+            return 3
+        return -1
+
+
 cdef class Kefaeff5348776a82:
     """The kernel of ``form`` (shape efaeff5348776a82)."""
     cdef double _k0, _k1, _k2
@@ -1711,6 +2086,51 @@ cdef class Kefaeff5348776a82:
         x0, x1 = x
         v = (self._k0 * x0 + self._k1 * x1) * x0 + self._k2 * x1 * x1
         return v
+
+
+cdef class Kf1f245710027f074:
+    """The kernel of ``guard`` (shape f1f245710027f074)."""
+    cdef double _k0, _k1, _k2, _k3
+
+    def __init__(self, constants, objects):
+        self._k0 = constants[0]
+        self._k1 = constants[1]
+        self._k2 = constants[2]
+        self._k3 = constants[3]
+
+    def guard(self, v):
+        return (abs(v['beta1']) >= self._k0 or abs(v['beta2']) >= self._k1) and abs(v['beta3']) < self._k2 and (abs(v['beta4']) < self._k3)
+
+
+cdef class Kf1fbea6ef6d87bac:
+    """The kernel of ``first`` (shape f1fbea6ef6d87bac)."""
+    cdef double _k0, _k1, _k2, _k3, _k4, _k5, _k6, _k7, _k8, _k9, _k10, _k11
+
+    def __init__(self, constants, objects):
+        self._k0 = constants[0]
+        self._k1 = constants[1]
+        self._k2 = constants[2]
+        self._k3 = constants[3]
+        self._k4 = constants[4]
+        self._k5 = constants[5]
+        self._k6 = constants[6]
+        self._k7 = constants[7]
+        self._k8 = constants[8]
+        self._k9 = constants[9]
+        self._k10 = constants[10]
+        self._k11 = constants[11]
+
+    def first(self, v, labels):
+        t0 = v['speed'] >= self._k0
+        if t0 and (abs(v['beta1']) >= self._k1 or abs(v['beta2']) >= self._k2) and (abs(v['beta3']) >= self._k3 or abs(v['beta4']) >= self._k4) and (abs(v['heading_error']) < self._k5):
+            return 0
+        t1 = abs(v['eta12']) >= self._k6
+        if t1 and abs(v['beta1']) < self._k7 and (abs(v['beta2']) < self._k8):
+            return 1
+        t2 = abs(v['eta34']) >= self._k9
+        if t2 and abs(v['beta3']) < self._k10 and (abs(v['beta4']) < self._k11):
+            return 2
+        return -1
 
 
 cdef class Kf86b789988e264b0:
@@ -2016,25 +2436,46 @@ KERNELS = {
     "06d599ba2c0571af": (K06d599ba2c0571af, "posture_error"),
     "09ee15afea138b7b": (K09ee15afea138b7b, "apply"),
     "0cc5bd19ea4c2ca7": (K0cc5bd19ea4c2ca7, "error_values"),
+    "14077317fd98eb49": (K14077317fd98eb49, "guard"),
+    "19206c20ce07d731": (K19206c20ce07d731, "guard"),
+    "24d93ee33ae73312": (K24d93ee33ae73312, "guard"),
+    "2a2892abdf67c9f4": (K2a2892abdf67c9f4, "guard"),
     "3079584d1037e7b4": (K3079584d1037e7b4, "value_slopes"),
     "337f3bc08539b658": (K337f3bc08539b658, "hold"),
     "40754cfd799b2ba8": (K40754cfd799b2ba8, "form"),
     "40c20df67fd8cdb3": (K40c20df67fd8cdb3, "sigma_terms"),
+    "4121f61a906b05bf": (K4121f61a906b05bf, "first"),
     "4212c51b40c16145": (K4212c51b40c16145, "field_velocity"),
+    "479af54ace3eabdc": (K479af54ace3eabdc, "guard"),
     "4d463dc6990c2658": (K4d463dc6990c2658, "law"),
     "5499220879551f8c": (K5499220879551f8c, "smootherstep"),
+    "56075e965488fba4": (K56075e965488fba4, "guard"),
     "589d14d011bd7dfd": (K589d14d011bd7dfd, "law"),
+    "5ac186d118a862a0": (K5ac186d118a862a0, "plausible"),
+    "64b20fccb5a3810e": (K64b20fccb5a3810e, "guard"),
+    "670cf3b2723f154c": (K670cf3b2723f154c, "guard"),
+    "74a7c8bf98aeea78": (K74a7c8bf98aeea78, "first"),
+    "78a228f3483332f9": (K78a228f3483332f9, "first"),
     "7b43b95eeaab695a": (K7b43b95eeaab695a, "path_bending"),
+    "8dc3a9e5f31a4428": (K8dc3a9e5f31a4428, "guard"),
     "95ff7a11f5a3dc16": (K95ff7a11f5a3dc16, "warp"),
     "992b6c8bb378747b": (K992b6c8bb378747b, "form"),
+    "9aeb52750eb3f74e": (K9aeb52750eb3f74e, "guard"),
+    "9b527aa1fad9c7bd": (K9b527aa1fad9c7bd, "wrap_wheel_angles"),
     "a18d45faec48acab": (Ka18d45faec48acab, "measure"),
+    "a2872644ec4c9bd1": (Ka2872644ec4c9bd1, "first"),
     "a41dafbaf320fb5e": (Ka41dafbaf320fb5e, "slopes"),
     "aac2b6b584e57fe1": (Kaac2b6b584e57fe1, "law"),
     "b17479de7ed38b38": (Kb17479de7ed38b38, "path_motion"),
+    "c1e20ea02dcc6773": (Kc1e20ea02dcc6773, "guard"),
     "d2431ac6ddcb592b": (Kd2431ac6ddcb592b, "values"),
     "d7f32fe8c19887c9": (Kd7f32fe8c19887c9, "wheel_angle_rate_values"),
+    "db80bf9aa5161fce": (Kdb80bf9aa5161fce, "guard"),
     "df182702eab27510": (Kdf182702eab27510, "holonomic_values"),
     "df832aae5589a08a": (Kdf832aae5589a08a, "_spread4"),
+    "e4b56618a2d9b975": (Ke4b56618a2d9b975, "first"),
     "efaeff5348776a82": (Kefaeff5348776a82, "form"),
+    "f1f245710027f074": (Kf1f245710027f074, "guard"),
+    "f1fbea6ef6d87bac": (Kf1fbea6ef6d87bac, "first"),
     "f86b789988e264b0": (Kf86b789988e264b0, "apply"),
 }

@@ -11,8 +11,9 @@ from __future__ import annotations
 
 import math
 
-from hybrid.control.measurement import Measurement, ReferenceSample
-from hybrid.robot.kinematics import as_floats
+from automata import kernels
+from hybrid.control.measurement import VARIABLES, Measurement, ReferenceSample
+from hybrid.robot.kinematics import as_floats, compile_function, float_literal
 
 __all__ = ["InputError", "MAX_INPUT", "plausible", "check_inputs", "check_poses"]
 
@@ -44,11 +45,40 @@ class InputError(ValueError):
         super().__init__(f"{where}: {message}")
 
 
-def plausible(t: float, values, ref_values, variables) -> bool:
-    """Whether ``t``, the measured ``values``, the reference ``ref_values`` and the guard valuation
-    ``variables`` are all finite and at most :data:`MAX_INPUT` in magnitude (one call: the hypot of
-    them all is not ``<=`` the bound for NaN, inf or any component beyond it)."""
+def _plausible_any(t: float, values, ref_values, variables) -> bool:
+    """:func:`plausible` of inputs of any lengths: the hypot of them all is not ``<=`` the bound for NaN, inf
+    or a component beyond it (nor for some sets of plausible components: then :func:`check_inputs` passes)."""
     return _hypot(t, *values, *ref_values, *variables.values()) <= MAX_INPUT
+
+
+def _plausible_code(measured: int, referenced: int, variables: int) -> str:
+    """The statements of :func:`plausible` for inputs of these lengths (another length: :func:`_plausible_any`):
+    each component unpacked into a local and compared with the bound (false for NaN)."""
+    names = (["t"] + [f"x{k}" for k in range(measured)] + [f"r{k}" for k in range(referenced)]
+             + [f"v{k}" for k in range(variables)])
+    bound = float_literal(MAX_INPUT)
+    return (f"if len(values) != {measured} or len(ref_values) != {referenced} or len(variables) != {variables}:\n"
+            "    return plausible_any(t, values, ref_values, variables)\n"
+            f"{', '.join(names[1:1 + measured])} = values\n"
+            f"{', '.join(names[1 + measured:1 + measured + referenced])} = ref_values\n"
+            f"{', '.join(names[1 + measured + referenced:])} = variables.values()\n"
+            "return " + " and ".join(f"abs({name}) <= {bound}" for name in names))
+
+
+#: :func:`plausible` for the tick's inputs as one generated function: its compiled kernel compares 29 typed
+#: floats (a compiled install); interpreted, the comparisons cost more than one hypot call.
+_plausible_unpacked = compile_function(
+    "plausible", "t, values, ref_values, variables",
+    _plausible_code(sum(len(n) for _, n in _MEASURED), sum(len(n) for _, n in _REFERENCED), len(VARIABLES)),
+    {"plausible_any": _plausible_any},
+    """:func:`plausible` of the tick's inputs (:func:`_plausible_code`).""")
+
+#: ``plausible(t, values, ref_values, variables)``: whether ``t``, the measured ``values``, the reference
+#: ``ref_values`` and the guard valuation ``variables`` (a mapping) are all finite and at most
+#: :data:`MAX_INPUT` in magnitude (one call; False only when :func:`check_inputs` may find one that is not):
+#: the kernel of the unpacked comparisons in a compiled install (:data:`automata.kernels.KERNELS`), else the
+#: hypot of them all (:func:`_plausible_any`).
+plausible = _plausible_unpacked if kernels.KERNELS else _plausible_any
 
 
 def check_inputs(t: float, measurement: Measurement, reference: ReferenceSample) -> None:

@@ -332,7 +332,7 @@ def emit(shape: kernels.Shape) -> str | None:
 
 @contextlib.contextmanager
 def recording():
-    """Collect the shape of every function :func:`hybrid.robot.kinematics.compile_function` generates."""
+    """Collect the shape of every function :func:`automata.kernels.compile_function` generates."""
     shapes: dict[str, kernels.Shape] = {}
     original = kernels.kernel
 
@@ -404,12 +404,18 @@ def _replaced(sequence, j, edge):
 
 
 def _edges(args):
-    """``args`` with one float argument, or one float of a list or tuple argument or of a list or tuple
-    attribute of an argument, replaced by each of :data:`EDGES`."""
+    """``args`` with one float argument, or one float of a list or tuple argument, of a list or tuple
+    attribute of an argument or of a dict argument (a guard's valuation), replaced by each of
+    :data:`EDGES`."""
     for i, arg in enumerate(args):
         if type(arg) is float:
             for edge in EDGES:
                 yield args[:i] + (edge,) + args[i + 1:]
+            continue
+        if isinstance(arg, dict):
+            for key in [key for key, item in arg.items() if type(item) is float]:
+                for edge in EDGES:
+                    yield args[:i] + ({**arg, key: edge},) + args[i + 1:]
             continue
         places = [(None, arg)] if isinstance(arg, (list, tuple)) else [
             (name, value) for name, value in getattr(arg, "__dict__", {}).items() if isinstance(value, (list, tuple))]

@@ -29,7 +29,8 @@ import numpy as np
 from hybrid.records import FloatVector, FrozenRecord
 from hybrid.robot import kinematics as kin
 
-__all__ = ["Measurement", "ReferenceSample", "ReferenceSampler", "measure", "measure_values", "wrap_pi",
+__all__ = ["Measurement", "ReferenceSample", "ReferenceSampler", "measure", "measure_values", "measurer", "VARIABLES",
+           "wrap_pi",
            "wrap_half_pi", "beta_spread"]
 
 _TINY = 1e-9
@@ -128,7 +129,9 @@ class Measurement(FrozenRecord):
     def of_values(cls, values, variables: Mapping[str, float]) -> Measurement:
         """A measurement from the 10 floats of :attr:`values` and the guard valuation."""
         out = cls.__new__(cls)
-        out.__dict__.update({"values": values, "variables": variables})      # the vectors: sliced when read
+        d = out.__dict__                 # the vectors: sliced when read; no dict built (every tick)
+        d["values"] = values
+        d["variables"] = variables
         return out
 
     @cached_property
@@ -321,6 +324,13 @@ def measure(state, reference: ReferenceSample, robot) -> Measurement:
     return measure_values(values, reference, robot)
 
 
+#: The guard valuation of a measurement: each variable and the local of :func:`measure_values` it is.
+_VALUATION = {"beta1": "beta1", "beta2": "beta2", "beta3": "beta3", "beta4": "beta4", "eta12": "eta12",
+              "eta34": "eta34", "speed": "hypot(vx, vy)", "heading_error": "heading", "beta_spread": "worst"}
+#: The variables of the guard valuation :func:`measure` gives, in order.
+VARIABLES = tuple(_VALUATION)
+
+
 @functools.cache
 def _measurer(xs: tuple[float, ...], ys: tuple[float, ...]):
     """:func:`measure_values` of the robot with wheels at ``xs``, ``ys``: one generated function
@@ -336,8 +346,7 @@ def _measurer(xs: tuple[float, ...], ys: tuple[float, ...]):
     two_pi = kin.float_literal(_TWO_PI)
     body += [f"heading = (reference.values[2] - values[2]) % {two_pi}",      # wrap_pi, inlined
              f"heading = heading - {two_pi} if heading > {pi} else heading", SPREAD4_CODE,
-             'return of_values(values, {"beta1": beta1, "beta2": beta2, "beta3": beta3, "beta4": beta4, '
-             '"eta12": eta12, "eta34": eta34, "speed": hypot(vx, vy), "heading_error": heading, "beta_spread": worst})']
+             "return of_values(values, {" + ", ".join(f"{n!r}: {value}" for n, value in _VALUATION.items()) + "})"]
     return kin.compile_function("measure", "values, reference", "\n".join(line.rstrip("\n") for line in body),
                                 {**kin.FORMULA_NAMES, "hypot": math.hypot, "of_values": Measurement.of_values},
                                 "The measurement of one robot (:func:`measure_values`).")
@@ -354,5 +363,11 @@ def measure_values(values: list[float], reference: ReferenceSample, robot) -> Me
     global _last_measurer
     last = _last_measurer
     if last[0] is not robot:
-        last = _last_measurer = (robot, _measurer(tuple(map(float, robot.xs)), tuple(map(float, robot.ys))))
+        last = _last_measurer = (robot, measurer(robot))
     return last[1](values, reference)
+
+
+def measurer(robot):
+    """:func:`measure_values` of one robot as a function ``measure(values, reference) -> Measurement`` (the
+    generated function itself: a loop calls it every tick)."""
+    return _measurer(tuple(map(float, robot.xs)), tuple(map(float, robot.ys)))

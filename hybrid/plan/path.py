@@ -31,7 +31,8 @@ from functools import cached_property
 
 import numpy as np
 
-from hybrid.robot.kinematics import compile_function, float_literal, wrap_angle
+from automata.kernels import compile_function, float_literal
+from hybrid.robot.kinematics import wrap_angle
 
 __all__ = ["SegmentPath", "fit_segment", "quintic", "cubic_pieces", "PATH_KINDS"]
 

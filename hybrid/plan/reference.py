@@ -30,9 +30,9 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
+from automata.kernels import compile_function
 from hybrid.errors import TrajectoryError
 from hybrid.plan.path import BENDING_CODE, MOTION_CODE, PATH_FLOATS, PATH_NAMES, VALUE_SLOPES_CODE, SegmentPath, horner
-from hybrid.robot.kinematics import compile_function
 
 if TYPE_CHECKING:
     from hybrid.plan.trajectory import Interval, Phase, TrajectoryPlan
