@@ -61,32 +61,67 @@ cdef inline double _pymod(double vx, double wx) except? -1.0:
     return mod
 
 
-cdef class K06d599ba2c0571af:
-    """The kernel of ``posture_error`` (shape 06d599ba2c0571af)."""
-    cdef double _k0, _k1, _k2
+cdef class K00a041092b5b7585:
+    """The kernel of ``field_velocity`` (shape 00a041092b5b7585)."""
+
+    def __init__(self, constants, objects):
+        pass
+
+    def field_velocity(self, values):
+        cdef double c, s, theta, v0, v1, vx, vy
+        theta, vx, vy, w = (values[2], values[7], values[8], values[9])
+        c, s = (_cos(theta), _sin(theta))
+        v0, v1 = (c * vx - s * vy, s * vx + c * vy)
+        return (v0, v1, w)
+
+
+cdef class K0445dbaf6ec3c632:
+    """The kernel of ``value_slopes`` (shape 0445dbaf6ec3c632)."""
+
+    def __init__(self, constants, objects):
+        pass
+
+    def value_slopes(self, h, double s):
+        cdef double c0, c1, c2, c3, c4, c5, d1, d2, k2, k3, k4, l3, l4, v
+        c0, c1, c2, c3, c4, c5, k2, k3, k4, l3, l4, _ = h
+        v = c0 + s * (c1 + s * (c2 + s * (c3 + s * (c4 + s * c5))))
+        d1 = c1 + s * (k2 + s * (k3 + s * (k4 + s * 5 * c5)))
+        d2 = k2 + s * (l3 + s * (l4 + s * 20 * c5))
+        return (v, d1, d2)
+
+
+cdef class K05f4c5ecc406e139:
+    """The kernel of ``first`` (shape 05f4c5ecc406e139)."""
+    cdef double _k0
+    cdef object _o0
+
+    def __init__(self, constants, objects):
+        self._k0 = constants[0]
+        self._o0 = objects[0]
+
+    def first(self, v, labels):
+        if self._o0 in labels and v['beta_spread'] <= self._k0:
+            return 0
+        return -1
+
+
+cdef class K061701aa39a56e2e:
+    """The kernel of ``guard`` (shape 061701aa39a56e2e)."""
+    cdef double _k0, _k1, _k2, _k3, _k4
 
     def __init__(self, constants, objects):
         self._k0 = constants[0]
         self._k1 = constants[1]
         self._k2 = constants[2]
+        self._k3 = constants[3]
+        self._k4 = constants[4]
 
-    def posture_error(self, values, ref):
-        cdef double c, e0, e1, e2, e3, e4, e5, s, theta, v0, v1, vx, vy, w
-        theta, vx, vy, w = (values[2], values[7], values[8], values[9])
-        c, s = (_cos(theta), _sin(theta))
-        v0, v1 = (c * vx - s * vy, s * vx + c * vy)
-        e0 = ref[0] - values[0]
-        e1 = ref[1] - values[1]
-        e2 = _pymod(ref[2] - values[2], self._k0)
-        e2 = e2 - self._k2 if e2 > self._k1 else e2
-        e3 = ref[3] - v0
-        e4 = ref[4] - v1
-        e5 = ref[5] - w
-        return [e0, e1, e2, e3, e4, e5]
+    def guard(self, v):
+        return (abs(v['beta1']) >= self._k0 or abs(v['beta2']) >= self._k1) and (abs(v['beta3']) >= self._k2 or abs(v['beta4']) >= self._k3) and (abs(v['heading_error']) >= self._k4)
 
 
-cdef class K09ee15afea138b7b:
-    """The kernel of ``apply`` (shape 09ee15afea138b7b)."""
+cdef class K08ca4f53a56588ae:
+    """The kernel of ``apply`` (shape 08ca4f53a56588ae)."""
     cdef double _k0, _k1, _k2, _k3, _k4, _k5, _k6, _k7, _k8, _k9, _k10, _k11, _k12, _k13, _k14, _k15, _k16, _k17, _k18, _k19, _k20, _k21, _k22, _k23, _k24, _k25, _k26, _k27, _k28, _k29, _k30, _k31, _k32, _k33, _k34, _k35, _k36, _k37, _k38, _k39, _k40, _k41, _k42, _k43, _k44, _k45, _k46, _k47, _k48, _k49, _k50, _k51, _k52, _k53, _k54, _k55, _k56, _k57, _k58, _k59, _k60, _k61, _k62, _k63, _k64, _k65, _k66, _k67, _k68, _k69, _k70, _k71, _k72, _k73, _k74, _k75, _k76, _k77, _k78, _k79, _k80, _k81, _k82, _k83, _k84, _k85, _k86, _k87, _k88, _k89, _k90, _k91, _k92, _k93, _k94, _k95, _k96, _k97, _k98, _k99, _k100, _k101, _k102, _k103, _k104, _k105, _k106
     cdef object _o0, _o1, _o2, _o3, _o4, _o5, _o6, _o7, _o8, _o9, _o10
 
@@ -259,7 +294,7 @@ cdef class K09ee15afea138b7b:
         if step > self._k21:
             step -= self._k22
         if step > self._k23 or step < self._k24:
-            angle = last + self._k26 if step > self._k25 else last - self._k27
+            angle = last + self._k25 if step > self._k26 else last - self._k27
             limited = (limited or []) + [(0, self._k28 if demand is None else demand, step)]
         else:
             angle = last + step
@@ -296,7 +331,7 @@ cdef class K09ee15afea138b7b:
         if step > self._k46:
             step -= self._k47
         if step > self._k48 or step < self._k49:
-            angle = last + self._k51 if step > self._k50 else last - self._k52
+            angle = last + self._k50 if step > self._k51 else last - self._k52
             limited = (limited or []) + [(1, self._k53 if demand is None else demand, step)]
         else:
             angle = last + step
@@ -333,7 +368,7 @@ cdef class K09ee15afea138b7b:
         if step > self._k71:
             step -= self._k72
         if step > self._k73 or step < self._k74:
-            angle = last + self._k76 if step > self._k75 else last - self._k77
+            angle = last + self._k75 if step > self._k76 else last - self._k77
             limited = (limited or []) + [(2, self._k78 if demand is None else demand, step)]
         else:
             angle = last + step
@@ -370,7 +405,7 @@ cdef class K09ee15afea138b7b:
         if step > self._k96:
             step -= self._k97
         if step > self._k98 or step < self._k99:
-            angle = last + self._k101 if step > self._k100 else last - self._k102
+            angle = last + self._k100 if step > self._k101 else last - self._k102
             limited = (limited or []) + [(3, self._k103 if demand is None else demand, step)]
         else:
             angle = last + step
@@ -385,107 +420,76 @@ cdef class K09ee15afea138b7b:
         return (rates, command, angles, self._o8(self._o9, command, nx, ny, nw), (ax, ay, aw), torques, saturation)
 
 
-cdef class K0cc5bd19ea4c2ca7:
-    """The kernel of ``error_values`` (shape 0cc5bd19ea4c2ca7)."""
-    cdef double _k0, _k1, _k2
-    cdef object _o0, _o1, _o2
-
-    def __init__(self, constants, objects):
-        self._k0 = constants[0]
-        self._k1 = constants[1]
-        self._k2 = constants[2]
-        self._o0 = objects[0]
-        self._o1 = objects[1]
-        self._o2 = objects[2]
-
-    def error_values(self, index, pose, velocity, ref_pose, ref_velocity):
-        cdef double e0, e1, e2, e3, e4, e5
-        if index == self._o1:
-            e0 = ref_pose[0] - pose[0]
-            e1 = ref_pose[1] - pose[1]
-            e2 = _pymod(ref_pose[2] - pose[2], self._k0)
-            e2 = e2 - self._k2 if e2 > self._k1 else e2
-            e3 = ref_velocity[0] - velocity[0]
-            e4 = ref_velocity[1] - velocity[1]
-            e5 = ref_velocity[2] - velocity[2]
-            return [e0, e1, e2, e3, e4, e5]
-        if index == self._o0:
-            e0 = ref_pose[0] - pose[0]
-            e1 = ref_pose[1] - pose[1]
-            e2 = ref_velocity[0] - velocity[0]
-            e3 = ref_velocity[1] - velocity[1]
-            return [e0, e1, e2, e3]
-        return self._o2(tuple(index))(pose, velocity, ref_pose, ref_velocity)
-
-
-cdef class K14077317fd98eb49:
-    """The kernel of ``guard`` (shape 14077317fd98eb49)."""
-    cdef double _k0, _k1, _k2
-
-    def __init__(self, constants, objects):
-        self._k0 = constants[0]
-        self._k1 = constants[1]
-        self._k2 = constants[2]
-
-    def guard(self, v):
-        return abs(v['eta34']) >= self._k0 and abs(v['beta3']) < self._k1 and (abs(v['beta4']) < self._k2)
-
-
-cdef class K19206c20ce07d731:
-    """The kernel of ``guard`` (shape 19206c20ce07d731)."""
-    cdef double _k0, _k1, _k2
-
-    def __init__(self, constants, objects):
-        self._k0 = constants[0]
-        self._k1 = constants[1]
-        self._k2 = constants[2]
-
-    def guard(self, v):
-        return (abs(v['beta3']) >= self._k0 or abs(v['beta4']) >= self._k1) and abs(v['heading_error']) < self._k2
-
-
-cdef class K24d93ee33ae73312:
-    """The kernel of ``guard`` (shape 24d93ee33ae73312)."""
-    cdef double _k0
-
-    def __init__(self, constants, objects):
-        self._k0 = constants[0]
-
-    def guard(self, v):
-        return abs(v['heading_error']) < self._k0
-
-
-cdef class K2a2892abdf67c9f4:
-    """The kernel of ``guard`` (shape 2a2892abdf67c9f4)."""
-    cdef double _k0, _k1, _k2, _k3
+cdef class K0bebf3734e9c143b:
+    """The kernel of ``wrap_wheel_angles`` (shape 0bebf3734e9c143b)."""
+    cdef double _k0, _k1, _k2, _k3, _k4, _k5, _k6, _k7, _k8, _k9, _k10, _k11, _k12, _k13, _k14, _k15, _k16, _k17, _k18, _k19
 
     def __init__(self, constants, objects):
         self._k0 = constants[0]
         self._k1 = constants[1]
         self._k2 = constants[2]
         self._k3 = constants[3]
+        self._k4 = constants[4]
+        self._k5 = constants[5]
+        self._k6 = constants[6]
+        self._k7 = constants[7]
+        self._k8 = constants[8]
+        self._k9 = constants[9]
+        self._k10 = constants[10]
+        self._k11 = constants[11]
+        self._k12 = constants[12]
+        self._k13 = constants[13]
+        self._k14 = constants[14]
+        self._k15 = constants[15]
+        self._k16 = constants[16]
+        self._k17 = constants[17]
+        self._k18 = constants[18]
+        self._k19 = constants[19]
 
-    def guard(self, v):
-        return (abs(v['beta3']) >= self._k0 or abs(v['beta4']) >= self._k1) and abs(v['beta1']) < self._k2 and (abs(v['beta2']) < self._k3)
+    def wrap_wheel_angles(self, values):
+        cdef double b
+        b = _pymod(values[3] + self._k0, self._k1) - self._k2
+        values[3] = self._k3 if b == self._k4 else b
+        b = _pymod(values[4] + self._k5, self._k6) - self._k7
+        values[4] = self._k8 if b == self._k9 else b
+        b = _pymod(values[5] + self._k10, self._k11) - self._k12
+        values[5] = self._k13 if b == self._k14 else b
+        b = _pymod(values[6] + self._k15, self._k16) - self._k17
+        values[6] = self._k18 if b == self._k19 else b
+        return values
 
 
-cdef class K3079584d1037e7b4:
-    """The kernel of ``value_slopes`` (shape 3079584d1037e7b4)."""
+cdef class K0f4472735bc62195:
+    """The kernel of ``first`` (shape 0f4472735bc62195)."""
+    cdef double _k0, _k1, _k2, _k3, _k4, _k5, _k6, _k7
+    cdef object _o0
 
     def __init__(self, constants, objects):
-        pass
+        self._k0 = constants[0]
+        self._k1 = constants[1]
+        self._k2 = constants[2]
+        self._k3 = constants[3]
+        self._k4 = constants[4]
+        self._k5 = constants[5]
+        self._k6 = constants[6]
+        self._k7 = constants[7]
+        self._o0 = objects[0]
 
-    def value_slopes(self, h, double s):
-        cdef double c0, c1, c2, c3, c4, c5, d1, d2, k2, k3, k4, l3, l4, v
-        c0, c1, c2, c3, c4, c5, k2, k3, k4, l3, l4, _ = h
-        v = c0 + s * (c1 + s * (c2 + s * (c3 + s * (c4 + s * c5))))
-        d1 = c1 + s * (k2 + s * (k3 + s * (k4 + s * 5 * c5)))
-        d2 = k2 + s * (l3 + s * (l4 + s * 20 * c5))
-        return (v, d1, d2)
+    def first(self, v, labels):
+        if self._o0 in labels:
+            return 0
+        t0 = abs(v['beta1']) >= self._k0 or abs(v['beta2']) >= self._k1
+        if t0 and abs(v['beta3']) < self._k2 and (abs(v['beta4']) < self._k3):
+            return 1
+        if t0 and abs(v['heading_error']) < self._k4:
+            return 2
+        if t0 and (abs(v['beta3']) >= self._k5 or abs(v['beta4']) >= self._k6) and (abs(v['heading_error']) >= self._k7):
+            return 3
+        return -1
 
 
-cdef class K337f3bc08539b658:
-    """The kernel of ``hold`` (shape 337f3bc08539b658)."""
+cdef class K190dfedcda0b5213:
+    """The kernel of ``hold`` (shape 190dfedcda0b5213)."""
     cdef double _k0, _k1, _k2, _k3, _k4, _k5, _k6, _k7, _k8, _k9, _k10, _k11, _k12, _k13, _k14, _k15, _k16, _k17, _k18, _k19, _k20, _k21, _k22, _k23, _k24, _k25, _k26, _k27, _k28, _k29, _k30, _k31, _k32, _k33, _k34, _k35, _k36, _k37, _k38, _k39, _k40, _k41, _k42, _k43, _k44, _k45, _k46, _k47, _k48, _k49, _k50, _k51, _k52, _k53, _k54, _k55, _k56, _k57, _k58, _k59, _k60, _k61, _k62, _k63, _k64, _k65, _k66, _k67, _k68, _k69, _k70, _k71, _k72, _k73, _k74, _k75, _k76, _k77, _k78, _k79, _k80, _k81, _k82, _k83, _k84, _k85, _k86, _k87, _k88, _k89, _k90, _k91, _k92, _k93, _k94, _k95, _k96, _k97, _k98, _k99, _k100, _k101, _k102, _k103, _k104, _k105, _k106, _k107, _k108, _k109, _k110, _k111, _k112, _k113, _k114, _k115, _k116, _k117, _k118, _k119, _k120, _k121, _k122, _k123, _k124, _k125, _k126, _k127, _k128, _k129, _k130, _k131, _k132, _k133, _k134, _k135, _k136, _k137, _k138, _k139, _k140, _k141, _k142
 
     def __init__(self, constants, objects):
@@ -636,10 +640,10 @@ cdef class K337f3bc08539b658:
     def hold(self, s0, rates, twist_rate):
         cdef double a1, a2, a3, a4, aw, ax, ay, b1, b2, b3, b4, bw, bx, by, c, c1, c2, c3, c4, om, om1, om2, om3, px1, px2, px3, px4, py1, py2, py3, py4, r1, r2, r3, r4, rw, rx, ry, s, s1, s2, s3, s4, speed, th, th0, vx, vx0, vx1, vx2, vx3, vy, vy0, vy1, vy2, vy3, w0, x, y
         r1, r2, r3, r4 = rates
-        r1 = self._k1 if r1 > self._k0 else self._k3 if r1 < self._k2 else r1
-        r2 = self._k5 if r2 > self._k4 else self._k7 if r2 < self._k6 else r2
-        r3 = self._k9 if r3 > self._k8 else self._k11 if r3 < self._k10 else r3
-        r4 = self._k13 if r4 > self._k12 else self._k15 if r4 < self._k14 else r4
+        r1 = self._k0 if r1 > self._k1 else self._k2 if r1 < self._k3 else r1
+        r2 = self._k4 if r2 > self._k5 else self._k6 if r2 < self._k7 else r2
+        r3 = self._k8 if r3 > self._k9 else self._k10 if r3 < self._k11 else r3
+        r4 = self._k12 if r4 > self._k13 else self._k14 if r4 < self._k15 else r4
         x, y, th0, b1, b2, b3, b4, vx0, vy0, w0 = s0
         ax, ay, aw = twist_rate
         a1, a2, a3, a4 = (b1 + self._k16 * r1, b2 + self._k17 * r2, b3 + self._k18 * r3, b4 + self._k19 * r4)
@@ -711,110 +715,8 @@ cdef class K337f3bc08539b658:
         return [x, y, th, b1 + self._k139 * r1, b2 + self._k140 * r2, b3 + self._k141 * r3, b4 + self._k142 * r4, vx3, vy3, om3]
 
 
-cdef class K40754cfd799b2ba8:
-    """The kernel of ``form`` (shape 40754cfd799b2ba8)."""
-    cdef double _k0, _k1, _k2, _k3, _k4, _k5, _k6, _k7, _k8, _k9, _k10, _k11, _k12, _k13, _k14, _k15, _k16, _k17, _k18, _k19, _k20
-
-    def __init__(self, constants, objects):
-        self._k0 = constants[0]
-        self._k1 = constants[1]
-        self._k2 = constants[2]
-        self._k3 = constants[3]
-        self._k4 = constants[4]
-        self._k5 = constants[5]
-        self._k6 = constants[6]
-        self._k7 = constants[7]
-        self._k8 = constants[8]
-        self._k9 = constants[9]
-        self._k10 = constants[10]
-        self._k11 = constants[11]
-        self._k12 = constants[12]
-        self._k13 = constants[13]
-        self._k14 = constants[14]
-        self._k15 = constants[15]
-        self._k16 = constants[16]
-        self._k17 = constants[17]
-        self._k18 = constants[18]
-        self._k19 = constants[19]
-        self._k20 = constants[20]
-
-    def form(self, x):
-        cdef double v, x0, x1, x2, x3, x4, x5
-        x0, x1, x2, x3, x4, x5 = x
-        v = (self._k0 * x0 + self._k1 * x1 + self._k2 * x2 + self._k3 * x3 + self._k4 * x4 + self._k5 * x5) * x0 + (self._k6 * x1 + self._k7 * x2 + self._k8 * x3 + self._k9 * x4 + self._k10 * x5) * x1 + (self._k11 * x2 + self._k12 * x3 + self._k13 * x4 + self._k14 * x5) * x2 + (self._k15 * x3 + self._k16 * x4 + self._k17 * x5) * x3 + (self._k18 * x4 + self._k19 * x5) * x4 + self._k20 * x5 * x5
-        return v
-
-
-cdef class K40c20df67fd8cdb3:
-    """The kernel of ``sigma_terms`` (shape 40c20df67fd8cdb3)."""
-
-    def __init__(self, constants, objects):
-        pass
-
-    def sigma_terms(self, b1, b2, p1, p2, *, derivative=True):
-        cdef double x1, x2, y1, y2
-        x1, y1 = p1
-        x2, y2 = p2
-        c1, s1, c2, s2 = (math.cos(b1), math.sin(b1), math.cos(b2), math.sin(b2))
-        k1 = x1 * c1 + y1 * s1
-        k2 = x2 * c2 + y2 * s2
-        g0, g1, g2 = (k1 * c2 - k2 * c1, k1 * s2 - k2 * s1, s1 * c2 - c1 * s2)
-        if not derivative:
-            return ((g0, g1, g2), None)
-        d1 = y1 * c1 - x1 * s1
-        d2 = y2 * c2 - x2 * s2
-        cos12 = c1 * c2 + s1 * s2
-        n00, n01 = (d1 * c2 + k2 * s1, -k1 * s2 - d2 * c1)
-        n10, n11 = (d1 * s2 - k2 * c1, k1 * c2 - d2 * s1)
-        n20, n21 = (cos12, -cos12)
-        return ((g0, g1, g2), ((n00, n01), (n10, n11), (n20, n21)))
-
-
-cdef class K4121f61a906b05bf:
-    """The kernel of ``first`` (shape 4121f61a906b05bf)."""
-    cdef double _k0, _k1, _k2, _k3, _k4, _k5, _k6, _k7
-    cdef object _o0
-
-    def __init__(self, constants, objects):
-        self._k0 = constants[0]
-        self._k1 = constants[1]
-        self._k2 = constants[2]
-        self._k3 = constants[3]
-        self._k4 = constants[4]
-        self._k5 = constants[5]
-        self._k6 = constants[6]
-        self._k7 = constants[7]
-        self._o0 = objects[0]
-
-    def first(self, v, labels):
-        if self._o0 in labels:
-            return 0
-        t0 = abs(v['beta3']) >= self._k0 or abs(v['beta4']) >= self._k1
-        if t0 and abs(v['beta1']) < self._k2 and (abs(v['beta2']) < self._k3):
-            return 1
-        if t0 and abs(v['heading_error']) < self._k4:
-            return 2
-        if t0 and (abs(v['beta1']) >= self._k5 or abs(v['beta2']) >= self._k6) and (abs(v['heading_error']) >= self._k7):
-            return 3
-        return -1
-
-
-cdef class K4212c51b40c16145:
-    """The kernel of ``field_velocity`` (shape 4212c51b40c16145)."""
-
-    def __init__(self, constants, objects):
-        pass
-
-    def field_velocity(self, values):
-        cdef double c, s, theta, v0, v1, vx, vy
-        theta, vx, vy, w = (values[2], values[7], values[8], values[9])
-        c, s = (_cos(theta), _sin(theta))
-        v0, v1 = (c * vx - s * vy, s * vx + c * vy)
-        return (v0, v1, w)
-
-
-cdef class K479af54ace3eabdc:
-    """The kernel of ``guard`` (shape 479af54ace3eabdc)."""
+cdef class K1e8bda79c41cba06:
+    """The kernel of ``guard`` (shape 1e8bda79c41cba06)."""
     cdef double _k0, _k1, _k2, _k3
 
     def __init__(self, constants, objects):
@@ -827,428 +729,8 @@ cdef class K479af54ace3eabdc:
         return abs(v['heading_error']) < self._k0 and abs(v['eta12']) >= self._k1 and (abs(v['beta1']) < self._k2) and (abs(v['beta2']) < self._k3)
 
 
-cdef class K4d463dc6990c2658:
-    """The kernel of ``law`` (shape 4d463dc6990c2658)."""
-    cdef double _k0, _k1, _k2, _k3, _k4, _k5, _k6, _k7, _k8, _k9, _k10, _k11, _k12, _k13, _k14, _k15, _k16, _k17, _k18, _k19, _k20, _k21, _k22, _k23, _k24, _k25, _k26, _k27, _k28, _k29, _k30, _k31, _k32, _k33, _k34, _k35, _k36, _k37, _k38, _k39, _k40, _k41, _k42, _k43, _k44, _k45, _k46, _k47, _k48, _k49
-    cdef object _o0, _o1
-
-    def __init__(self, constants, objects):
-        self._k0 = constants[0]
-        self._k1 = constants[1]
-        self._k2 = constants[2]
-        self._k3 = constants[3]
-        self._k4 = constants[4]
-        self._k5 = constants[5]
-        self._k6 = constants[6]
-        self._k7 = constants[7]
-        self._k8 = constants[8]
-        self._k9 = constants[9]
-        self._k10 = constants[10]
-        self._k11 = constants[11]
-        self._k12 = constants[12]
-        self._k13 = constants[13]
-        self._k14 = constants[14]
-        self._k15 = constants[15]
-        self._k16 = constants[16]
-        self._k17 = constants[17]
-        self._k18 = constants[18]
-        self._k19 = constants[19]
-        self._k20 = constants[20]
-        self._k21 = constants[21]
-        self._k22 = constants[22]
-        self._k23 = constants[23]
-        self._k24 = constants[24]
-        self._k25 = constants[25]
-        self._k26 = constants[26]
-        self._k27 = constants[27]
-        self._k28 = constants[28]
-        self._k29 = constants[29]
-        self._k30 = constants[30]
-        self._k31 = constants[31]
-        self._k32 = constants[32]
-        self._k33 = constants[33]
-        self._k34 = constants[34]
-        self._k35 = constants[35]
-        self._k36 = constants[36]
-        self._k37 = constants[37]
-        self._k38 = constants[38]
-        self._k39 = constants[39]
-        self._k40 = constants[40]
-        self._k41 = constants[41]
-        self._k42 = constants[42]
-        self._k43 = constants[43]
-        self._k44 = constants[44]
-        self._k45 = constants[45]
-        self._k46 = constants[46]
-        self._k47 = constants[47]
-        self._k48 = constants[48]
-        self._k49 = constants[49]
-        self._o0 = objects[0]
-        self._o1 = objects[1]
-
-    def law(self, values, ref, error):
-        cdef double along, aw, ax, ay, c, dx, dy, e0, e1, e2, e3, e4, e5, floor, ft, fx, fy, kt, kx, ky, rate, rate0, rate1, rate2, rate3, s, speed, theta, ux, uy, v, vx, vy, w, x, y
-        e0, e1, e2, e3, e4, e5 = error
-        kx = self._k0 * e0 + self._k1 * e1 + self._k2 * e2 + self._k3 * e3 + self._k4 * e4 + self._k5 * e5
-        ky = self._k6 * e0 + self._k7 * e1 + self._k8 * e2 + self._k9 * e3 + self._k10 * e4 + self._k11 * e5
-        kt = self._k12 * e0 + self._k13 * e1 + self._k14 * e2 + self._k15 * e3 + self._k16 * e4 + self._k17 * e5
-        fx, fy, ft = (ref[6] + kx, ref[7] + ky, ref[8] + kt)
-        theta, vx, vy, w = (values[2], values[7], values[8], values[9])
-        c, s = (_cos(theta), _sin(theta))
-        ax = c * fx + s * fy + w * vy
-        ay = -s * fx + c * fy - w * vx
-        aw = ft
-        floor = self._k18
-        x, y = (self._k19, self._k20)
-        ux, uy = (vx - w * y, vy + w * x)
-        dx, dy = (ax - aw * y, ay + aw * x)
-        rate = (ux * dy - uy * dx) / (ux * ux + uy * uy + floor)
-        rate0 = rate
-        x, y = (self._k21, self._k22)
-        ux, uy = (vx - w * y, vy + w * x)
-        dx, dy = (ax - aw * y, ay + aw * x)
-        rate = (ux * dy - uy * dx) / (ux * ux + uy * uy + floor)
-        rate1 = rate
-        x, y = (self._k23, self._k24)
-        ux, uy = (vx - w * y, vy + w * x)
-        dx, dy = (ax - aw * y, ay + aw * x)
-        rate = (ux * dy - uy * dx) / (ux * ux + uy * uy + floor)
-        rate2 = rate
-        x, y = (self._k25, self._k26)
-        ux, uy = (vx - w * y, vy + w * x)
-        dx, dy = (ax - aw * y, ay + aw * x)
-        rate = (ux * dy - uy * dx) / (ux * ux + uy * uy + floor)
-        rate3 = rate
-        speed = _hypot(vx, vy)
-        along = (ax * vx + ay * vy) / speed if speed > self._k27 else self._k28
-        v = (self._k29 * e0 + self._k30 * e1 + self._k31 * e2 + self._k32 * e3 + self._k33 * e4 + self._k34 * e5) * e0 + (self._k35 * e1 + self._k36 * e2 + self._k37 * e3 + self._k38 * e4 + self._k39 * e5) * e1 + (self._k40 * e2 + self._k41 * e3 + self._k42 * e4 + self._k43 * e5) * e2 + (self._k44 * e3 + self._k45 * e4 + self._k46 * e5) * e3 + (self._k47 * e4 + self._k48 * e5) * e4 + self._k49 * e5 * e5
-        return self._o0((ax, ay, aw), [rate0, rate1, rate2, rate3], error, along, lyapunov=v)
-
-
-cdef class K5499220879551f8c:
-    """The kernel of ``smootherstep`` (shape 5499220879551f8c)."""
-    cdef double _k0, _k1, _k2, _k3, _k4, _k5, _k6
-
-    def __init__(self, constants, objects):
-        self._k0 = constants[0]
-        self._k1 = constants[1]
-        self._k2 = constants[2]
-        self._k3 = constants[3]
-        self._k4 = constants[4]
-        self._k5 = constants[5]
-        self._k6 = constants[6]
-
-    def smootherstep(self, double sx):
-        cdef double sdr, si, sr, x2
-        x2 = sx * sx
-        si = x2 * x2 * (self._k0 - self._k1 * sx + x2)
-        sr = x2 * sx * (self._k2 - self._k3 * sx + self._k4 * x2)
-        sdr = self._k5 * x2 * _pypow(self._k6 - sx, 2)
-        return (si, sr, sdr)
-
-
-cdef class K56075e965488fba4:
-    """The kernel of ``guard`` (shape 56075e965488fba4)."""
-    cdef double _k0
-
-    def __init__(self, constants, objects):
-        self._k0 = constants[0]
-
-    def guard(self, v):
-        return v['beta_spread'] <= self._k0
-
-
-cdef class K589d14d011bd7dfd:
-    """The kernel of ``law`` (shape 589d14d011bd7dfd)."""
-    cdef double _k0, _k1, _k2, _k3, _k4, _k5, _k6, _k7, _k8, _k9, _k10, _k11, _k12, _k13, _k14, _k15, _k16, _k17, _k18, _k19, _k20, _k21, _k22, _k23, _k24, _k25, _k26, _k27, _k28, _k29, _k30, _k31, _k32, _k33, _k34, _k35, _k36, _k37, _k38, _k39, _k40, _k41, _k42, _k43, _k44, _k45, _k46, _k47, _k48, _k49, _k50, _k51, _k52, _k53, _k54, _k55, _k56
-    cdef object _o0, _o1, _o2
-
-    def __init__(self, constants, objects):
-        self._k0 = constants[0]
-        self._k1 = constants[1]
-        self._k2 = constants[2]
-        self._k3 = constants[3]
-        self._k4 = constants[4]
-        self._k5 = constants[5]
-        self._k6 = constants[6]
-        self._k7 = constants[7]
-        self._k8 = constants[8]
-        self._k9 = constants[9]
-        self._k10 = constants[10]
-        self._k11 = constants[11]
-        self._k12 = constants[12]
-        self._k13 = constants[13]
-        self._k14 = constants[14]
-        self._k15 = constants[15]
-        self._k16 = constants[16]
-        self._k17 = constants[17]
-        self._k18 = constants[18]
-        self._k19 = constants[19]
-        self._k20 = constants[20]
-        self._k21 = constants[21]
-        self._k22 = constants[22]
-        self._k23 = constants[23]
-        self._k24 = constants[24]
-        self._k25 = constants[25]
-        self._k26 = constants[26]
-        self._k27 = constants[27]
-        self._k28 = constants[28]
-        self._k29 = constants[29]
-        self._k30 = constants[30]
-        self._k31 = constants[31]
-        self._k32 = constants[32]
-        self._k33 = constants[33]
-        self._k34 = constants[34]
-        self._k35 = constants[35]
-        self._k36 = constants[36]
-        self._k37 = constants[37]
-        self._k38 = constants[38]
-        self._k39 = constants[39]
-        self._k40 = constants[40]
-        self._k41 = constants[41]
-        self._k42 = constants[42]
-        self._k43 = constants[43]
-        self._k44 = constants[44]
-        self._k45 = constants[45]
-        self._k46 = constants[46]
-        self._k47 = constants[47]
-        self._k48 = constants[48]
-        self._k49 = constants[49]
-        self._k50 = constants[50]
-        self._k51 = constants[51]
-        self._k52 = constants[52]
-        self._k53 = constants[53]
-        self._k54 = constants[54]
-        self._k55 = constants[55]
-        self._k56 = constants[56]
-        self._o0 = objects[0]
-        self._o1 = objects[1]
-        self._o2 = objects[2]
-
-    def law(self, t, measurement, reference, memory):
-        cdef double a0, a1, a2, aw, ax, ay, b0, b1, b2, c, c1, c2, cos12, d1, d2, det, dx, dy, e0, e1, e2, e3, e4, e5, eta, ft, fx, fy, g0, g1, g2, ga, gb, gr, k, k1, k2, kt, kx, ky, minor, n00, n01, n10, n11, n20, n21, norm2, nu, om, r0, r1, r2, rate, rate2, rate3, rb, s, s1, s2, scale, sq, t0, t1, t2, theta, ux, uy, v, v0, v1, vx, vy, w, x, x1, x2, y, y1, y2, z1, z2
-        values, reference = (measurement.values, reference.values)
-        b1, b2 = (values[3], values[4])
-        x1, y1, x2, y2 = (self._k0, self._k1, self._k2, self._k3)
-        c1, s1, c2, s2 = (_cos(b1), _sin(b1), _cos(b2), _sin(b2))
-        k1 = x1 * c1 + y1 * s1
-        k2 = x2 * c2 + y2 * s2
-        g0, g1, g2 = (k1 * c2 - k2 * c1, k1 * s2 - k2 * s1, s1 * c2 - c1 * s2)
-        d1 = y1 * c1 - x1 * s1
-        d2 = y2 * c2 - x2 * s2
-        cos12 = c1 * c2 + s1 * s2
-        n00, n01 = (d1 * c2 + k2 * s1, -k1 * s2 - d2 * c1)
-        n10, n11 = (d1 * s2 - k2 * c1, k1 * c2 - d2 * s1)
-        n20, n21 = (cos12, -cos12)
-        theta, vx, vy, w = (values[2], values[7], values[8], values[9])
-        c, s = (_cos(theta), _sin(theta))
-        v0, v1 = (c * vx - s * vy, s * vx + c * vy)
-        norm2 = g0 * g0 + g1 * g1 + g2 * g2
-        eta = (vx * g0 + vy * g1 + w * g2) / norm2 if norm2 > self._k4 else self._k5
-        e0 = reference[0] - values[0]
-        e1 = reference[1] - values[1]
-        e2 = _pymod(reference[2] - values[2], self._k6)
-        e2 = e2 - self._k8 if e2 > self._k7 else e2
-        e3 = reference[3] - v0
-        e4 = reference[4] - v1
-        e5 = reference[5] - w
-        kx = self._k9 * e0 + self._k10 * e1 + self._k11 * e2 + self._k12 * e3 + self._k13 * e4 + self._k14 * e5
-        ky = self._k15 * e0 + self._k16 * e1 + self._k17 * e2 + self._k18 * e3 + self._k19 * e4 + self._k20 * e5
-        kt = self._k21 * e0 + self._k22 * e1 + self._k23 * e2 + self._k24 * e3 + self._k25 * e4 + self._k26 * e5
-        fx, fy, ft = (reference[6] + kx, reference[7] + ky, reference[8] + kt)
-        k = g2 * eta * eta
-        r0, r1, r2 = (c * fx + s * fy + k * g1, -s * fx + c * fy - k * g0, ft)
-        a0, a1, a2 = (n00 * eta, n10 * eta, n20 * eta)
-        b0, b1, b2 = (n01 * eta, n11 * eta, n21 * eta)
-        minor, gb, ga = (a1 * b2 - a2 * b1, g1 * b2 - g2 * b1, g1 * a2 - g2 * a1)
-        det = g0 * minor - a0 * gb + b0 * ga
-        scale = _sqrt(norm2) * _hypot(a0, a1, a2) * _hypot(b0, b1, b2)
-        singular = not scale > self._k27 or abs(det) <= self._k55 * scale
-        if singular:
-            nu, z1, z2 = self._o2(((g0, a0, b0), (g1, a1, b1), (g2, a2, b2)), (r0, r1, r2))
-        else:
-            rb, gr = (r1 * b2 - r2 * b1, g1 * r2 - g2 * r1)
-            nu = (r0 * minor - a0 * rb + b0 * (r1 * a2 - r2 * a1)) / det
-            z1 = (g0 * rb - r0 * gb + b0 * gr) / det
-            z2 = (g0 * (a1 * r2 - a2 * r1) - a0 * gr + r0 * ga) / det
-        t0, t1, t2 = (g0 * nu + a0 * z1 + b0 * z2, g1 * nu + a1 * z1 + b1 * z2, g2 * nu + a2 * z1 + b2 * z2)
-        om, ax, ay, aw = (w, t0, t1, t2)
-        x, y = (self._k28, self._k29)
-        ux, uy = (vx - om * y, vy + om * x)
-        dx, dy = (ax - aw * y, ay + aw * x)
-        sq = ux * ux + uy * uy
-        rate = self._k30 if sq <= self._k56 else (ux * dy - uy * dx) / sq
-        rate2 = rate
-        x, y = (self._k31, self._k32)
-        ux, uy = (vx - om * y, vy + om * x)
-        dx, dy = (ax - aw * y, ay + aw * x)
-        sq = ux * ux + uy * uy
-        rate = self._k33 if sq <= self._k56 else (ux * dy - uy * dx) / sq
-        rate3 = rate
-        v = (self._k34 * e0 + self._k35 * e1 + self._k36 * e2 + self._k37 * e3 + self._k38 * e4 + self._k39 * e5) * e0 + (self._k40 * e1 + self._k41 * e2 + self._k42 * e3 + self._k43 * e4 + self._k44 * e5) * e1 + (self._k45 * e2 + self._k46 * e3 + self._k47 * e4 + self._k48 * e5) * e2 + (self._k49 * e3 + self._k50 * e4 + self._k51 * e5) * e3 + (self._k52 * e4 + self._k53 * e5) * e4 + self._k54 * e5 * e5
-        return self._o0((t0, t1, t2), [z1, z2, rate2, rate3], [e0, e1, e2, e3, e4, e5], nu, (z1, z2), singular, True, (1, 2), eta, v)
-
-
-cdef class K5ac186d118a862a0:
-    """The kernel of ``plausible`` (shape 5ac186d118a862a0)."""
-    cdef double _k0, _k1, _k2, _k3, _k4, _k5, _k6, _k7, _k8, _k9, _k10, _k11, _k12, _k13, _k14, _k15, _k16, _k17, _k18, _k19, _k20, _k21, _k22, _k23, _k24, _k25, _k26, _k27, _k28
-    cdef object _o0
-
-    def __init__(self, constants, objects):
-        self._k0 = constants[0]
-        self._k1 = constants[1]
-        self._k2 = constants[2]
-        self._k3 = constants[3]
-        self._k4 = constants[4]
-        self._k5 = constants[5]
-        self._k6 = constants[6]
-        self._k7 = constants[7]
-        self._k8 = constants[8]
-        self._k9 = constants[9]
-        self._k10 = constants[10]
-        self._k11 = constants[11]
-        self._k12 = constants[12]
-        self._k13 = constants[13]
-        self._k14 = constants[14]
-        self._k15 = constants[15]
-        self._k16 = constants[16]
-        self._k17 = constants[17]
-        self._k18 = constants[18]
-        self._k19 = constants[19]
-        self._k20 = constants[20]
-        self._k21 = constants[21]
-        self._k22 = constants[22]
-        self._k23 = constants[23]
-        self._k24 = constants[24]
-        self._k25 = constants[25]
-        self._k26 = constants[26]
-        self._k27 = constants[27]
-        self._k28 = constants[28]
-        self._o0 = objects[0]
-
-    def plausible(self, t, values, ref_values, variables):
-        cdef double r0, r1, r2, r3, r4, r5, r6, r7, r8, v0, v1, v2, v3, v4, v5, v6, v7, v8, x0, x1, x2, x3, x4, x5, x6, x7, x8, x9
-        if len(values) != 10 or len(ref_values) != 9 or len(variables) != 9:
-            return self._o0(t, values, ref_values, variables)
-        x0, x1, x2, x3, x4, x5, x6, x7, x8, x9 = values
-        r0, r1, r2, r3, r4, r5, r6, r7, r8 = ref_values
-        v0, v1, v2, v3, v4, v5, v6, v7, v8 = variables.values()
-        return abs(t) <= self._k0 and abs(x0) <= self._k1 and (abs(x1) <= self._k2) and (abs(x2) <= self._k3) and (abs(x3) <= self._k4) and (abs(x4) <= self._k5) and (abs(x5) <= self._k6) and (abs(x6) <= self._k7) and (abs(x7) <= self._k8) and (abs(x8) <= self._k9) and (abs(x9) <= self._k10) and (abs(r0) <= self._k11) and (abs(r1) <= self._k12) and (abs(r2) <= self._k13) and (abs(r3) <= self._k14) and (abs(r4) <= self._k15) and (abs(r5) <= self._k16) and (abs(r6) <= self._k17) and (abs(r7) <= self._k18) and (abs(r8) <= self._k19) and (abs(v0) <= self._k20) and (abs(v1) <= self._k21) and (abs(v2) <= self._k22) and (abs(v3) <= self._k23) and (abs(v4) <= self._k24) and (abs(v5) <= self._k25) and (abs(v6) <= self._k26) and (abs(v7) <= self._k27) and (abs(v8) <= self._k28)
-
-
-cdef class K64b20fccb5a3810e:
-    """The kernel of ``guard`` (shape 64b20fccb5a3810e)."""
-    cdef double _k0, _k1, _k2, _k3, _k4
-
-    def __init__(self, constants, objects):
-        self._k0 = constants[0]
-        self._k1 = constants[1]
-        self._k2 = constants[2]
-        self._k3 = constants[3]
-        self._k4 = constants[4]
-
-    def guard(self, v):
-        return (abs(v['beta3']) >= self._k0 or abs(v['beta4']) >= self._k1) and (abs(v['beta1']) >= self._k2 or abs(v['beta2']) >= self._k3) and (abs(v['heading_error']) >= self._k4)
-
-
-cdef class K670cf3b2723f154c:
-    """The kernel of ``guard`` (shape 670cf3b2723f154c)."""
-    cdef double _k0, _k1, _k2, _k3
-
-    def __init__(self, constants, objects):
-        self._k0 = constants[0]
-        self._k1 = constants[1]
-        self._k2 = constants[2]
-        self._k3 = constants[3]
-
-    def guard(self, v):
-        return abs(v['heading_error']) < self._k0 and abs(v['eta34']) >= self._k1 and (abs(v['beta3']) < self._k2) and (abs(v['beta4']) < self._k3)
-
-
-cdef class K74a7c8bf98aeea78:
-    """The kernel of ``first`` (shape 74a7c8bf98aeea78)."""
-    cdef double _k0
-    cdef object _o0
-
-    def __init__(self, constants, objects):
-        self._k0 = constants[0]
-        self._o0 = objects[0]
-
-    def first(self, v, labels):
-        if self._o0 in labels and v['beta_spread'] <= self._k0:
-            return 0
-        return -1
-
-
-cdef class K78a228f3483332f9:
-    """The kernel of ``first`` (shape 78a228f3483332f9)."""
-    cdef double _k0, _k1, _k2, _k3, _k4, _k5
-    cdef object _o0
-
-    def __init__(self, constants, objects):
-        self._k0 = constants[0]
-        self._k1 = constants[1]
-        self._k2 = constants[2]
-        self._k3 = constants[3]
-        self._k4 = constants[4]
-        self._k5 = constants[5]
-        self._o0 = objects[0]
-
-    def first(self, v, labels):
-        if self._o0 in labels:
-            return 0
-        t0 = abs(v['eta12']) >= self._k0
-        if t0 and abs(v['beta1']) < self._k1 and (abs(v['beta2']) < self._k2):
-            return 1
-        t1 = abs(v['eta34']) >= self._k3
-        if t1 and abs(v['beta3']) < self._k4 and (abs(v['beta4']) < self._k5):
-            return 2
-        return -1
-
-
-cdef class K7b43b95eeaab695a:
-    """The kernel of ``path_bending`` (shape 7b43b95eeaab695a)."""
-    cdef double _k0, _k1, _k2
-    cdef object _o0
-
-    def __init__(self, constants, objects):
-        self._k0 = constants[0]
-        self._k1 = constants[1]
-        self._k2 = constants[2]
-        self._o0 = objects[0]
-
-    def path_bending(self, table, double u):
-        cdef double c1, c5, dd, ddd, dddx, dddy, ddth, ddx, ddy, den, dth, dx, dy, end, h, k2, k3, k4, l3, l4, m4, near, num, raw, s, shift
-        knots, end, last, hx, hy, hd, tangent, unwrap, shift = table
-        u = self._k1 if self._k0 > u else end if end < u else u
-        j = self._o0(knots, u) - 1
-        if last < j:
-            j = last
-        s = u - knots[j]
-        _, c1, _, _, _, c5, k2, k3, k4, l3, l4, m4 = hx[j]
-        dx = c1 + s * (k2 + s * (k3 + s * (k4 + s * 5 * c5)))
-        ddx = k2 + s * (l3 + s * (l4 + s * 20 * c5))
-        dddx = l3 + s * (m4 + s * 60 * c5)
-        _, c1, _, _, _, c5, k2, k3, k4, l3, l4, m4 = hy[j]
-        dy = c1 + s * (k2 + s * (k3 + s * (k4 + s * 5 * c5)))
-        ddy = k2 + s * (l3 + s * (l4 + s * 20 * c5))
-        dddy = l3 + s * (m4 + s * 60 * c5)
-        _, c1, _, _, _, c5, k2, k3, k4, l3, l4, m4 = hd[j]
-        dd = c1 + s * (k2 + s * (k3 + s * (k4 + s * 5 * c5)))
-        ddd = k2 + s * (l3 + s * (l4 + s * 20 * c5))
-        _ = l3 + s * (m4 + s * 60 * c5)
-        if not tangent:
-            dth, ddth = (dd, ddd)
-        else:
-            den = dx * dx + dy * dy
-            num = dx * ddy - dy * ddx
-            dth = num / den + dd
-            ddth = ((dx * dddy - dy * dddx) * den - num * self._k2 * (dx * ddx + dy * ddy)) / (den * den) + ddd
-        return (dx, dy, dth, ddx, ddy, ddth)
-
-
-cdef class K8dc3a9e5f31a4428:
-    """The kernel of ``guard`` (shape 8dc3a9e5f31a4428)."""
+cdef class K360b061907b43bdd:
+    """The kernel of ``guard`` (shape 360b061907b43bdd)."""
     cdef double _k0, _k1, _k2
 
     def __init__(self, constants, objects):
@@ -1257,884 +739,11 @@ cdef class K8dc3a9e5f31a4428:
         self._k2 = constants[2]
 
     def guard(self, v):
-        return (abs(v['beta1']) >= self._k0 or abs(v['beta2']) >= self._k1) and abs(v['heading_error']) < self._k2
+        return (abs(v['beta3']) >= self._k0 or abs(v['beta4']) >= self._k1) and abs(v['heading_error']) < self._k2
 
 
-cdef class K95ff7a11f5a3dc16:
-    """The kernel of ``warp`` (shape 95ff7a11f5a3dc16)."""
-    cdef double _k0, _k1, _k2, _k3, _k4, _k5, _k6, _k7, _k8, _k9, _k10, _k11, _k12, _k13, _k14, _k15, _k16, _k17, _k18
-
-    def __init__(self, constants, objects):
-        self._k0 = constants[0]
-        self._k1 = constants[1]
-        self._k2 = constants[2]
-        self._k3 = constants[3]
-        self._k4 = constants[4]
-        self._k5 = constants[5]
-        self._k6 = constants[6]
-        self._k7 = constants[7]
-        self._k8 = constants[8]
-        self._k9 = constants[9]
-        self._k10 = constants[10]
-        self._k11 = constants[11]
-        self._k12 = constants[12]
-        self._k13 = constants[13]
-        self._k14 = constants[14]
-        self._k15 = constants[15]
-        self._k16 = constants[16]
-        self._k17 = constants[17]
-        self._k18 = constants[18]
-
-    def warp(self, double s, double ts, double td, double total):
-        cdef double ddtau, dtau, sdr, si, sr, sx, tau, x2
-        if s < ts:
-            sx = s / ts
-            x2 = sx * sx
-            si = x2 * x2 * (self._k0 - self._k1 * sx + x2)
-            sr = x2 * sx * (self._k2 - self._k3 * sx + self._k4 * x2)
-            sdr = self._k5 * x2 * _pypow(self._k6 - sx, 2)
-            tau, dtau, ddtau = (ts * si, sr, sdr / ts)
-        elif s > total - td:
-            sx = (total - s) / td
-            x2 = sx * sx
-            si = x2 * x2 * (self._k7 - self._k8 * sx + x2)
-            sr = x2 * sx * (self._k9 - self._k10 * sx + self._k11 * x2)
-            sdr = self._k12 * x2 * _pypow(self._k13 - sx, 2)
-            tau, dtau, ddtau = (total - self._k14 * ts - self._k15 * td - td * si, sr, -sdr / td)
-        else:
-            tau, dtau, ddtau = (s - self._k16 * ts, self._k17, self._k18)
-        return (tau, dtau, ddtau)
-
-
-cdef class K992b6c8bb378747b:
-    """The kernel of ``form`` (shape 992b6c8bb378747b)."""
-    cdef double _k0, _k1, _k2, _k3, _k4, _k5, _k6, _k7, _k8, _k9
-
-    def __init__(self, constants, objects):
-        self._k0 = constants[0]
-        self._k1 = constants[1]
-        self._k2 = constants[2]
-        self._k3 = constants[3]
-        self._k4 = constants[4]
-        self._k5 = constants[5]
-        self._k6 = constants[6]
-        self._k7 = constants[7]
-        self._k8 = constants[8]
-        self._k9 = constants[9]
-
-    def form(self, x):
-        cdef double v, x0, x1, x2, x3
-        x0, x1, x2, x3 = x
-        v = (self._k0 * x0 + self._k1 * x1 + self._k2 * x2 + self._k3 * x3) * x0 + (self._k4 * x1 + self._k5 * x2 + self._k6 * x3) * x1 + (self._k7 * x2 + self._k8 * x3) * x2 + self._k9 * x3 * x3
-        return v
-
-
-cdef class K9aeb52750eb3f74e:
-    """The kernel of ``guard`` (shape 9aeb52750eb3f74e)."""
-    cdef double _k0, _k1, _k2, _k3, _k4
-
-    def __init__(self, constants, objects):
-        self._k0 = constants[0]
-        self._k1 = constants[1]
-        self._k2 = constants[2]
-        self._k3 = constants[3]
-        self._k4 = constants[4]
-
-    def guard(self, v):
-        return (abs(v['beta1']) >= self._k0 or abs(v['beta2']) >= self._k1) and (abs(v['beta3']) >= self._k2 or abs(v['beta4']) >= self._k3) and (abs(v['heading_error']) >= self._k4)
-
-
-cdef class K9b527aa1fad9c7bd:
-    """The kernel of ``wrap_wheel_angles`` (shape 9b527aa1fad9c7bd)."""
-    cdef double _k0, _k1, _k2, _k3, _k4, _k5, _k6, _k7, _k8, _k9, _k10, _k11, _k12, _k13, _k14, _k15, _k16, _k17, _k18, _k19
-
-    def __init__(self, constants, objects):
-        self._k0 = constants[0]
-        self._k1 = constants[1]
-        self._k2 = constants[2]
-        self._k3 = constants[3]
-        self._k4 = constants[4]
-        self._k5 = constants[5]
-        self._k6 = constants[6]
-        self._k7 = constants[7]
-        self._k8 = constants[8]
-        self._k9 = constants[9]
-        self._k10 = constants[10]
-        self._k11 = constants[11]
-        self._k12 = constants[12]
-        self._k13 = constants[13]
-        self._k14 = constants[14]
-        self._k15 = constants[15]
-        self._k16 = constants[16]
-        self._k17 = constants[17]
-        self._k18 = constants[18]
-        self._k19 = constants[19]
-
-    def wrap_wheel_angles(self, values):
-        cdef double b
-        b = _pymod(values[3] + self._k0, self._k1) - self._k2
-        values[3] = self._k4 if b == self._k3 else b
-        b = _pymod(values[4] + self._k5, self._k6) - self._k7
-        values[4] = self._k9 if b == self._k8 else b
-        b = _pymod(values[5] + self._k10, self._k11) - self._k12
-        values[5] = self._k14 if b == self._k13 else b
-        b = _pymod(values[6] + self._k15, self._k16) - self._k17
-        values[6] = self._k19 if b == self._k18 else b
-        return values
-
-
-cdef class Ka18d45faec48acab:
-    """The kernel of ``measure`` (shape a18d45faec48acab)."""
-    cdef double _k0, _k1, _k2, _k3, _k4, _k5, _k6, _k7, _k8, _k9, _k10, _k11, _k12, _k13, _k14, _k15, _k16, _k17, _k18, _k19, _k20, _k21, _k22, _k23, _k24, _k25, _k26, _k27, _k28, _k29, _k30, _k31, _k32, _k33, _k34, _k35, _k36, _k37, _k38, _k39
-    cdef object _o0, _o1
-
-    def __init__(self, constants, objects):
-        self._k0 = constants[0]
-        self._k1 = constants[1]
-        self._k2 = constants[2]
-        self._k3 = constants[3]
-        self._k4 = constants[4]
-        self._k5 = constants[5]
-        self._k6 = constants[6]
-        self._k7 = constants[7]
-        self._k8 = constants[8]
-        self._k9 = constants[9]
-        self._k10 = constants[10]
-        self._k11 = constants[11]
-        self._k12 = constants[12]
-        self._k13 = constants[13]
-        self._k14 = constants[14]
-        self._k15 = constants[15]
-        self._k16 = constants[16]
-        self._k17 = constants[17]
-        self._k18 = constants[18]
-        self._k19 = constants[19]
-        self._k20 = constants[20]
-        self._k21 = constants[21]
-        self._k22 = constants[22]
-        self._k23 = constants[23]
-        self._k24 = constants[24]
-        self._k25 = constants[25]
-        self._k26 = constants[26]
-        self._k27 = constants[27]
-        self._k28 = constants[28]
-        self._k29 = constants[29]
-        self._k30 = constants[30]
-        self._k31 = constants[31]
-        self._k32 = constants[32]
-        self._k33 = constants[33]
-        self._k34 = constants[34]
-        self._k35 = constants[35]
-        self._k36 = constants[36]
-        self._k37 = constants[37]
-        self._k38 = constants[38]
-        self._k39 = constants[39]
-        self._o0 = objects[0]
-        self._o1 = objects[1]
-
-    def measure(self, values, reference):
-        cdef double b1, b2, beta1, beta2, beta3, beta4, c1, c2, e, eta, eta12, eta34, g0, g1, g2, heading, k1, k2, m1, m2, m3, m4, norm2, s1, s2, vx, vy, w, worst, x1, x2, y1, y2
-        vx, vy, w = (values[7], values[8], values[9])
-        m1 = _pymod(values[3], self._k0)
-        m2 = _pymod(values[4], self._k1)
-        m3 = _pymod(values[5], self._k2)
-        m4 = _pymod(values[6], self._k3)
-        beta1 = m1 - self._k5 if m1 > self._k4 else m1
-        beta2 = m2 - self._k7 if m2 > self._k6 else m2
-        beta3 = m3 - self._k9 if m3 > self._k8 else m3
-        beta4 = m4 - self._k11 if m4 > self._k10 else m4
-        b1, b2 = (values[3], values[4])
-        x1, y1, x2, y2 = (self._k12, self._k13, self._k14, self._k15)
-        c1, s1, c2, s2 = (_cos(b1), _sin(b1), _cos(b2), _sin(b2))
-        k1 = x1 * c1 + y1 * s1
-        k2 = x2 * c2 + y2 * s2
-        g0, g1, g2 = (k1 * c2 - k2 * c1, k1 * s2 - k2 * s1, s1 * c2 - c1 * s2)
-        norm2 = g0 * g0 + g1 * g1 + g2 * g2
-        eta = self._k17 if norm2 <= self._k16 else (vx * g0 + vy * g1 + w * g2) / norm2
-        eta12 = eta
-        b1, b2 = (values[5], values[6])
-        x1, y1, x2, y2 = (self._k18, self._k19, self._k20, self._k21)
-        c1, s1, c2, s2 = (_cos(b1), _sin(b1), _cos(b2), _sin(b2))
-        k1 = x1 * c1 + y1 * s1
-        k2 = x2 * c2 + y2 * s2
-        g0, g1, g2 = (k1 * c2 - k2 * c1, k1 * s2 - k2 * s1, s1 * c2 - c1 * s2)
-        norm2 = g0 * g0 + g1 * g1 + g2 * g2
-        eta = self._k23 if norm2 <= self._k22 else (vx * g0 + vy * g1 + w * g2) / norm2
-        eta34 = eta
-        heading = _pymod(reference.values[2] - values[2], self._k24)
-        heading = heading - self._k26 if heading > self._k25 else heading
-        worst = self._k27
-        e = abs(m1 - m2)
-        if e > self._k28:
-            e = self._k29 - e
-        if e > worst:
-            worst = e
-        e = abs(m1 - m3)
-        if e > self._k30:
-            e = self._k31 - e
-        if e > worst:
-            worst = e
-        e = abs(m1 - m4)
-        if e > self._k32:
-            e = self._k33 - e
-        if e > worst:
-            worst = e
-        e = abs(m2 - m3)
-        if e > self._k34:
-            e = self._k35 - e
-        if e > worst:
-            worst = e
-        e = abs(m2 - m4)
-        if e > self._k36:
-            e = self._k37 - e
-        if e > worst:
-            worst = e
-        e = abs(m3 - m4)
-        if e > self._k38:
-            e = self._k39 - e
-        if e > worst:
-            worst = e
-        return self._o1(values, {'beta1': beta1, 'beta2': beta2, 'beta3': beta3, 'beta4': beta4, 'eta12': eta12, 'eta34': eta34, 'speed': _hypot(vx, vy), 'heading_error': heading, 'beta_spread': worst})
-
-
-cdef class Ka2872644ec4c9bd1:
-    """The kernel of ``first`` (shape a2872644ec4c9bd1)."""
-    cdef double _k0, _k1, _k2, _k3, _k4, _k5, _k6
-    cdef object _o0
-
-    def __init__(self, constants, objects):
-        self._k0 = constants[0]
-        self._k1 = constants[1]
-        self._k2 = constants[2]
-        self._k3 = constants[3]
-        self._k4 = constants[4]
-        self._k5 = constants[5]
-        self._k6 = constants[6]
-        self._o0 = objects[0]
-
-    def first(self, v, labels):
-        if self._o0 in labels:
-            return 0
-        t0 = abs(v['heading_error']) < self._k0
-        if t0 and abs(v['eta12']) >= self._k1 and (abs(v['beta1']) < self._k2) and (abs(v['beta2']) < self._k3):
-            return 1
-        if t0 and abs(v['eta34']) >= self._k4 and (abs(v['beta3']) < self._k5) and (abs(v['beta4']) < self._k6):
-            return 2
-        if t0:
-            return 3
-        return -1
-
-
-cdef class Ka41dafbaf320fb5e:
-    """The kernel of ``slopes`` (shape a41dafbaf320fb5e)."""
-
-    def __init__(self, constants, objects):
-        pass
-
-    def slopes(self, h, double s):
-        cdef double c1, c5, d1, d2, d3, k2, k3, k4, l3, l4, m4
-        _, c1, _, _, _, c5, k2, k3, k4, l3, l4, m4 = h
-        d1 = c1 + s * (k2 + s * (k3 + s * (k4 + s * 5 * c5)))
-        d2 = k2 + s * (l3 + s * (l4 + s * 20 * c5))
-        d3 = l3 + s * (m4 + s * 60 * c5)
-        return (d1, d2, d3)
-
-
-cdef class Kaac2b6b584e57fe1:
-    """The kernel of ``law`` (shape aac2b6b584e57fe1)."""
-    cdef double _k0, _k1, _k2, _k3, _k4, _k5, _k6, _k7, _k8, _k9, _k10, _k11, _k12, _k13, _k14, _k15, _k16, _k17, _k18, _k19, _k20, _k21, _k22, _k23, _k24, _k25, _k26, _k27, _k28, _k29, _k30, _k31, _k32, _k33, _k34, _k35, _k36, _k37, _k38, _k39, _k40, _k41, _k42, _k43, _k44, _k45, _k46, _k47, _k48, _k49, _k50, _k51, _k52, _k53, _k54, _k55, _k56
-    cdef object _o0, _o1, _o2
-
-    def __init__(self, constants, objects):
-        self._k0 = constants[0]
-        self._k1 = constants[1]
-        self._k2 = constants[2]
-        self._k3 = constants[3]
-        self._k4 = constants[4]
-        self._k5 = constants[5]
-        self._k6 = constants[6]
-        self._k7 = constants[7]
-        self._k8 = constants[8]
-        self._k9 = constants[9]
-        self._k10 = constants[10]
-        self._k11 = constants[11]
-        self._k12 = constants[12]
-        self._k13 = constants[13]
-        self._k14 = constants[14]
-        self._k15 = constants[15]
-        self._k16 = constants[16]
-        self._k17 = constants[17]
-        self._k18 = constants[18]
-        self._k19 = constants[19]
-        self._k20 = constants[20]
-        self._k21 = constants[21]
-        self._k22 = constants[22]
-        self._k23 = constants[23]
-        self._k24 = constants[24]
-        self._k25 = constants[25]
-        self._k26 = constants[26]
-        self._k27 = constants[27]
-        self._k28 = constants[28]
-        self._k29 = constants[29]
-        self._k30 = constants[30]
-        self._k31 = constants[31]
-        self._k32 = constants[32]
-        self._k33 = constants[33]
-        self._k34 = constants[34]
-        self._k35 = constants[35]
-        self._k36 = constants[36]
-        self._k37 = constants[37]
-        self._k38 = constants[38]
-        self._k39 = constants[39]
-        self._k40 = constants[40]
-        self._k41 = constants[41]
-        self._k42 = constants[42]
-        self._k43 = constants[43]
-        self._k44 = constants[44]
-        self._k45 = constants[45]
-        self._k46 = constants[46]
-        self._k47 = constants[47]
-        self._k48 = constants[48]
-        self._k49 = constants[49]
-        self._k50 = constants[50]
-        self._k51 = constants[51]
-        self._k52 = constants[52]
-        self._k53 = constants[53]
-        self._k54 = constants[54]
-        self._k55 = constants[55]
-        self._k56 = constants[56]
-        self._o0 = objects[0]
-        self._o1 = objects[1]
-        self._o2 = objects[2]
-
-    def law(self, t, measurement, reference, memory):
-        cdef double a0, a1, a2, aw, ax, ay, b0, b1, b2, c, c1, c2, cos12, d1, d2, det, dx, dy, e0, e1, e2, e3, e4, e5, eta, ft, fx, fy, g0, g1, g2, ga, gb, gr, k, k1, k2, kt, kx, ky, minor, n00, n01, n10, n11, n20, n21, norm2, nu, om, r0, r1, r2, rate, rate0, rate1, rb, s, s1, s2, scale, sq, t0, t1, t2, theta, ux, uy, v, v0, v1, vx, vy, w, x, x1, x2, y, y1, y2, z1, z2
-        values, reference = (measurement.values, reference.values)
-        b1, b2 = (values[5], values[6])
-        x1, y1, x2, y2 = (self._k0, self._k1, self._k2, self._k3)
-        c1, s1, c2, s2 = (_cos(b1), _sin(b1), _cos(b2), _sin(b2))
-        k1 = x1 * c1 + y1 * s1
-        k2 = x2 * c2 + y2 * s2
-        g0, g1, g2 = (k1 * c2 - k2 * c1, k1 * s2 - k2 * s1, s1 * c2 - c1 * s2)
-        d1 = y1 * c1 - x1 * s1
-        d2 = y2 * c2 - x2 * s2
-        cos12 = c1 * c2 + s1 * s2
-        n00, n01 = (d1 * c2 + k2 * s1, -k1 * s2 - d2 * c1)
-        n10, n11 = (d1 * s2 - k2 * c1, k1 * c2 - d2 * s1)
-        n20, n21 = (cos12, -cos12)
-        theta, vx, vy, w = (values[2], values[7], values[8], values[9])
-        c, s = (_cos(theta), _sin(theta))
-        v0, v1 = (c * vx - s * vy, s * vx + c * vy)
-        norm2 = g0 * g0 + g1 * g1 + g2 * g2
-        eta = (vx * g0 + vy * g1 + w * g2) / norm2 if norm2 > self._k4 else self._k5
-        e0 = reference[0] - values[0]
-        e1 = reference[1] - values[1]
-        e2 = _pymod(reference[2] - values[2], self._k6)
-        e2 = e2 - self._k8 if e2 > self._k7 else e2
-        e3 = reference[3] - v0
-        e4 = reference[4] - v1
-        e5 = reference[5] - w
-        kx = self._k9 * e0 + self._k10 * e1 + self._k11 * e2 + self._k12 * e3 + self._k13 * e4 + self._k14 * e5
-        ky = self._k15 * e0 + self._k16 * e1 + self._k17 * e2 + self._k18 * e3 + self._k19 * e4 + self._k20 * e5
-        kt = self._k21 * e0 + self._k22 * e1 + self._k23 * e2 + self._k24 * e3 + self._k25 * e4 + self._k26 * e5
-        fx, fy, ft = (reference[6] + kx, reference[7] + ky, reference[8] + kt)
-        k = g2 * eta * eta
-        r0, r1, r2 = (c * fx + s * fy + k * g1, -s * fx + c * fy - k * g0, ft)
-        a0, a1, a2 = (n00 * eta, n10 * eta, n20 * eta)
-        b0, b1, b2 = (n01 * eta, n11 * eta, n21 * eta)
-        minor, gb, ga = (a1 * b2 - a2 * b1, g1 * b2 - g2 * b1, g1 * a2 - g2 * a1)
-        det = g0 * minor - a0 * gb + b0 * ga
-        scale = _sqrt(norm2) * _hypot(a0, a1, a2) * _hypot(b0, b1, b2)
-        singular = not scale > self._k27 or abs(det) <= self._k55 * scale
-        if singular:
-            nu, z1, z2 = self._o2(((g0, a0, b0), (g1, a1, b1), (g2, a2, b2)), (r0, r1, r2))
-        else:
-            rb, gr = (r1 * b2 - r2 * b1, g1 * r2 - g2 * r1)
-            nu = (r0 * minor - a0 * rb + b0 * (r1 * a2 - r2 * a1)) / det
-            z1 = (g0 * rb - r0 * gb + b0 * gr) / det
-            z2 = (g0 * (a1 * r2 - a2 * r1) - a0 * gr + r0 * ga) / det
-        t0, t1, t2 = (g0 * nu + a0 * z1 + b0 * z2, g1 * nu + a1 * z1 + b1 * z2, g2 * nu + a2 * z1 + b2 * z2)
-        om, ax, ay, aw = (w, t0, t1, t2)
-        x, y = (self._k28, self._k29)
-        ux, uy = (vx - om * y, vy + om * x)
-        dx, dy = (ax - aw * y, ay + aw * x)
-        sq = ux * ux + uy * uy
-        rate = self._k30 if sq <= self._k56 else (ux * dy - uy * dx) / sq
-        rate0 = rate
-        x, y = (self._k31, self._k32)
-        ux, uy = (vx - om * y, vy + om * x)
-        dx, dy = (ax - aw * y, ay + aw * x)
-        sq = ux * ux + uy * uy
-        rate = self._k33 if sq <= self._k56 else (ux * dy - uy * dx) / sq
-        rate1 = rate
-        v = (self._k34 * e0 + self._k35 * e1 + self._k36 * e2 + self._k37 * e3 + self._k38 * e4 + self._k39 * e5) * e0 + (self._k40 * e1 + self._k41 * e2 + self._k42 * e3 + self._k43 * e4 + self._k44 * e5) * e1 + (self._k45 * e2 + self._k46 * e3 + self._k47 * e4 + self._k48 * e5) * e2 + (self._k49 * e3 + self._k50 * e4 + self._k51 * e5) * e3 + (self._k52 * e4 + self._k53 * e5) * e4 + self._k54 * e5 * e5
-        return self._o0((t0, t1, t2), [rate0, rate1, z1, z2], [e0, e1, e2, e3, e4, e5], nu, (z1, z2), singular, True, (3, 4), eta, v)
-
-
-cdef class Kb17479de7ed38b38:
-    """The kernel of ``path_motion`` (shape b17479de7ed38b38)."""
-    cdef double _k0, _k1, _k2, _k3, _k4
-    cdef object _o0
-
-    def __init__(self, constants, objects):
-        self._k0 = constants[0]
-        self._k1 = constants[1]
-        self._k2 = constants[2]
-        self._k3 = constants[3]
-        self._k4 = constants[4]
-        self._o0 = objects[0]
-
-    def path_motion(self, table, double u):
-        cdef double c0, c1, c2, c3, c4, c5, d, dd, ddd, ddx, ddy, dth, dx, dy, end, h, k2, k3, k4, l3, l4, near, raw, s, shift, x, y
-        knots, end, last, hx, hy, hd, tangent, unwrap, shift = table
-        u = self._k1 if self._k0 > u else end if end < u else u
-        j = self._o0(knots, u) - 1
-        if last < j:
-            j = last
-        s = u - knots[j]
-        c0, c1, c2, c3, c4, c5, k2, k3, k4, l3, l4, _ = hx[j]
-        x = c0 + s * (c1 + s * (c2 + s * (c3 + s * (c4 + s * c5))))
-        dx = c1 + s * (k2 + s * (k3 + s * (k4 + s * 5 * c5)))
-        ddx = k2 + s * (l3 + s * (l4 + s * 20 * c5))
-        c0, c1, c2, c3, c4, c5, k2, k3, k4, l3, l4, _ = hy[j]
-        y = c0 + s * (c1 + s * (c2 + s * (c3 + s * (c4 + s * c5))))
-        dy = c1 + s * (k2 + s * (k3 + s * (k4 + s * 5 * c5)))
-        ddy = k2 + s * (l3 + s * (l4 + s * 20 * c5))
-        c0, c1, c2, c3, c4, c5, k2, k3, k4, l3, l4, _ = hd[j]
-        d = c0 + s * (c1 + s * (c2 + s * (c3 + s * (c4 + s * c5))))
-        dd = c1 + s * (k2 + s * (k3 + s * (k4 + s * 5 * c5)))
-        ddd = k2 + s * (l3 + s * (l4 + s * 20 * c5))
-        if not tangent:
-            th, dth = (d, dd)
-        else:
-            h = knots[j + 1] - knots[j]
-            sample = int(s / h * 15 + self._k2)
-            near = unwrap[j][15 if 15 < sample else sample]
-            raw = _atan2(dy, dx)
-            th = raw + self._k3 * round((near - raw) / self._k4) + d + shift
-            dth = (dx * ddy - dy * ddx) / (dx * dx + dy * dy) + dd
-        return (x, y, th, dx, dy, dth)
-
-
-cdef class Kc1e20ea02dcc6773:
-    """The kernel of ``guard`` (shape c1e20ea02dcc6773)."""
-    cdef double _k0, _k1, _k2, _k3, _k4, _k5
-
-    def __init__(self, constants, objects):
-        self._k0 = constants[0]
-        self._k1 = constants[1]
-        self._k2 = constants[2]
-        self._k3 = constants[3]
-        self._k4 = constants[4]
-        self._k5 = constants[5]
-
-    def guard(self, v):
-        return v['speed'] >= self._k0 and (abs(v['beta1']) >= self._k1 or abs(v['beta2']) >= self._k2) and (abs(v['beta3']) >= self._k3 or abs(v['beta4']) >= self._k4) and (abs(v['heading_error']) < self._k5)
-
-
-cdef class Kd2431ac6ddcb592b:
-    """The kernel of ``values`` (shape d2431ac6ddcb592b)."""
-    cdef double _k0, _k1, _k2, _k3, _k4, _k5, _k6, _k7, _k8, _k9, _k10, _k11, _k12, _k13, _k14, _k15, _k16, _k17, _k18, _k19, _k20, _k21, _k22, _k23, _k24, _k25, _k26, _k27, _k28, _k29, _k30, _k31, _k32, _k33, _k34, _k35, _k36, _k37, _k38, _k39, _k40, _k41, _k42, _k43, _k44, _k45
-    cdef object _o0, _o1, _o2, _o3, _o4
-
-    def __init__(self, constants, objects):
-        self._k0 = constants[0]
-        self._k1 = constants[1]
-        self._k2 = constants[2]
-        self._k3 = constants[3]
-        self._k4 = constants[4]
-        self._k5 = constants[5]
-        self._k6 = constants[6]
-        self._k7 = constants[7]
-        self._k8 = constants[8]
-        self._k9 = constants[9]
-        self._k10 = constants[10]
-        self._k11 = constants[11]
-        self._k12 = constants[12]
-        self._k13 = constants[13]
-        self._k14 = constants[14]
-        self._k15 = constants[15]
-        self._k16 = constants[16]
-        self._k17 = constants[17]
-        self._k18 = constants[18]
-        self._k19 = constants[19]
-        self._k20 = constants[20]
-        self._k21 = constants[21]
-        self._k22 = constants[22]
-        self._k23 = constants[23]
-        self._k24 = constants[24]
-        self._k25 = constants[25]
-        self._k26 = constants[26]
-        self._k27 = constants[27]
-        self._k28 = constants[28]
-        self._k29 = constants[29]
-        self._k30 = constants[30]
-        self._k31 = constants[31]
-        self._k32 = constants[32]
-        self._k33 = constants[33]
-        self._k34 = constants[34]
-        self._k35 = constants[35]
-        self._k36 = constants[36]
-        self._k37 = constants[37]
-        self._k38 = constants[38]
-        self._k39 = constants[39]
-        self._k40 = constants[40]
-        self._k41 = constants[41]
-        self._k42 = constants[42]
-        self._k43 = constants[43]
-        self._k44 = constants[44]
-        self._k45 = constants[45]
-        self._o0 = objects[0]
-        self._o1 = objects[1]
-        self._o2 = objects[2]
-        self._o3 = objects[3]
-        self._o4 = objects[4]
-
-    def values(self, double t, double at):
-        cdef double c0, c1, c2, c3, c4, c5, d, dd, ddd, dddx, dddy, ddtau, ddth, ddu, ddx, ddy, den, dtau, dth, du, du2, dx, dy, end, h, k2, k3, k4, l3, l4, m4, near, num, raw, s, sdr, shift, si, sr, sx, t0, tau, td, total, ts, u, u1, u2, width, x2
-        i = self._o4(self._o3, t) - 1
-        if i < 0:
-            held = self._o0
-        else:
-            t0, total, ts, td, taus, last, cruise, table = self._o2[i]
-            s = t - t0
-            held = self._o1[i] if s >= total else None
-        if held is None:
-            if s < ts:
-                sx = s / ts
-                x2 = sx * sx
-                si = x2 * x2 * (self._k0 - self._k1 * sx + x2)
-                sr = x2 * sx * (self._k2 - self._k3 * sx + self._k4 * x2)
-                sdr = self._k5 * x2 * _pypow(self._k6 - sx, 2)
-                tau, dtau, ddtau = (ts * si, sr, sdr / ts)
-            elif s > total - td:
-                sx = (total - s) / td
-                x2 = sx * sx
-                si = x2 * x2 * (self._k7 - self._k8 * sx + x2)
-                sr = x2 * sx * (self._k9 - self._k10 * sx + self._k11 * x2)
-                sdr = self._k12 * x2 * _pypow(self._k13 - sx, 2)
-                tau, dtau, ddtau = (total - self._k14 * ts - self._k15 * td - td * si, sr, -sdr / td)
-            else:
-                tau, dtau, ddtau = (s - self._k16 * ts, self._k17, self._k18)
-            k = self._o4(taus, tau) - 1
-            if last < k:
-                k = last
-            width = taus[k + 1] - taus[k]
-            s = (tau - taus[k]) / width
-            c0, c1, c2, c3, c4, c5, k2, k3, k4, l3, l4, _ = cruise[k]
-            u = c0 + s * (c1 + s * (c2 + s * (c3 + s * (c4 + s * c5))))
-            u1 = c1 + s * (k2 + s * (k3 + s * (k4 + s * 5 * c5)))
-            u2 = k2 + s * (l3 + s * (l4 + s * 20 * c5))
-            u1 = u1 / width
-            u2 = u2 / (width * width)
-            du = u1 * dtau
-            ddu = u2 * dtau * dtau + u1 * ddtau
-        if held is not None:
-            x, y, th, vx, vy, w = (held[0], held[1], held[2], held[3], held[4], held[5])
-        else:
-            knots, end, last, hx, hy, hd, tangent, unwrap, shift = table
-            u = self._k20 if self._k19 > u else end if end < u else u
-            j = self._o4(knots, u) - 1
-            if last < j:
-                j = last
-            s = u - knots[j]
-            c0, c1, c2, c3, c4, c5, k2, k3, k4, l3, l4, _ = hx[j]
-            x = c0 + s * (c1 + s * (c2 + s * (c3 + s * (c4 + s * c5))))
-            dx = c1 + s * (k2 + s * (k3 + s * (k4 + s * 5 * c5)))
-            ddx = k2 + s * (l3 + s * (l4 + s * 20 * c5))
-            c0, c1, c2, c3, c4, c5, k2, k3, k4, l3, l4, _ = hy[j]
-            y = c0 + s * (c1 + s * (c2 + s * (c3 + s * (c4 + s * c5))))
-            dy = c1 + s * (k2 + s * (k3 + s * (k4 + s * 5 * c5)))
-            ddy = k2 + s * (l3 + s * (l4 + s * 20 * c5))
-            c0, c1, c2, c3, c4, c5, k2, k3, k4, l3, l4, _ = hd[j]
-            d = c0 + s * (c1 + s * (c2 + s * (c3 + s * (c4 + s * c5))))
-            dd = c1 + s * (k2 + s * (k3 + s * (k4 + s * 5 * c5)))
-            ddd = k2 + s * (l3 + s * (l4 + s * 20 * c5))
-            if not tangent:
-                th, dth = (d, dd)
-            else:
-                h = knots[j + 1] - knots[j]
-                sample = int(s / h * 15 + self._k21)
-                near = unwrap[j][15 if 15 < sample else sample]
-                raw = _atan2(dy, dx)
-                th = raw + self._k22 * round((near - raw) / self._k23) + d + shift
-                dth = (dx * ddy - dy * ddx) / (dx * dx + dy * dy) + dd
-            vx, vy, w = (dx * du, dy * du, dth * du)
-        i = self._o4(self._o3, at) - 1
-        if i < 0:
-            held = self._o0
-        else:
-            t0, total, ts, td, taus, last, cruise, table = self._o2[i]
-            s = at - t0
-            held = self._o1[i] if s >= total else None
-        if held is None:
-            if s < ts:
-                sx = s / ts
-                x2 = sx * sx
-                si = x2 * x2 * (self._k24 - self._k25 * sx + x2)
-                sr = x2 * sx * (self._k26 - self._k27 * sx + self._k28 * x2)
-                sdr = self._k29 * x2 * _pypow(self._k30 - sx, 2)
-                tau, dtau, ddtau = (ts * si, sr, sdr / ts)
-            elif s > total - td:
-                sx = (total - s) / td
-                x2 = sx * sx
-                si = x2 * x2 * (self._k31 - self._k32 * sx + x2)
-                sr = x2 * sx * (self._k33 - self._k34 * sx + self._k35 * x2)
-                sdr = self._k36 * x2 * _pypow(self._k37 - sx, 2)
-                tau, dtau, ddtau = (total - self._k38 * ts - self._k39 * td - td * si, sr, -sdr / td)
-            else:
-                tau, dtau, ddtau = (s - self._k40 * ts, self._k41, self._k42)
-            k = self._o4(taus, tau) - 1
-            if last < k:
-                k = last
-            width = taus[k + 1] - taus[k]
-            s = (tau - taus[k]) / width
-            c0, c1, c2, c3, c4, c5, k2, k3, k4, l3, l4, _ = cruise[k]
-            u = c0 + s * (c1 + s * (c2 + s * (c3 + s * (c4 + s * c5))))
-            u1 = c1 + s * (k2 + s * (k3 + s * (k4 + s * 5 * c5)))
-            u2 = k2 + s * (l3 + s * (l4 + s * 20 * c5))
-            u1 = u1 / width
-            u2 = u2 / (width * width)
-            du = u1 * dtau
-            ddu = u2 * dtau * dtau + u1 * ddtau
-        if held is not None:
-            ax, ay, aw = (held[6], held[7], held[8])
-        else:
-            knots, end, last, hx, hy, hd, tangent, unwrap, shift = table
-            u = self._k44 if self._k43 > u else end if end < u else u
-            j = self._o4(knots, u) - 1
-            if last < j:
-                j = last
-            s = u - knots[j]
-            _, c1, _, _, _, c5, k2, k3, k4, l3, l4, m4 = hx[j]
-            dx = c1 + s * (k2 + s * (k3 + s * (k4 + s * 5 * c5)))
-            ddx = k2 + s * (l3 + s * (l4 + s * 20 * c5))
-            dddx = l3 + s * (m4 + s * 60 * c5)
-            _, c1, _, _, _, c5, k2, k3, k4, l3, l4, m4 = hy[j]
-            dy = c1 + s * (k2 + s * (k3 + s * (k4 + s * 5 * c5)))
-            ddy = k2 + s * (l3 + s * (l4 + s * 20 * c5))
-            dddy = l3 + s * (m4 + s * 60 * c5)
-            _, c1, _, _, _, c5, k2, k3, k4, l3, l4, m4 = hd[j]
-            dd = c1 + s * (k2 + s * (k3 + s * (k4 + s * 5 * c5)))
-            ddd = k2 + s * (l3 + s * (l4 + s * 20 * c5))
-            _ = l3 + s * (m4 + s * 60 * c5)
-            if not tangent:
-                dth, ddth = (dd, ddd)
-            else:
-                den = dx * dx + dy * dy
-                num = dx * ddy - dy * ddx
-                dth = num / den + dd
-                ddth = ((dx * dddy - dy * dddx) * den - num * self._k45 * (dx * ddx + dy * ddy)) / (den * den) + ddd
-            du2 = du * du
-            ax, ay, aw = (ddx * du2 + dx * ddu, ddy * du2 + dy * ddu, ddth * du2 + dth * ddu)
-        return (x, y, th, vx, vy, w, ax, ay, aw)
-
-
-cdef class Kd7f32fe8c19887c9:
-    """The kernel of ``wheel_angle_rate_values`` (shape d7f32fe8c19887c9)."""
-    cdef double _k0, _k1
-
-    def __init__(self, constants, objects):
-        self._k0 = constants[0]
-        self._k1 = constants[1]
-
-    def wheel_angle_rate_values(self, twist, twist_rate, xs, ys):
-        cdef double aw, ax, ay, om, vx, vy
-        vx, vy, om = twist
-        ax, ay, aw = twist_rate
-        rates = []
-        for x, y in zip(xs, ys):
-            ux, uy = (vx - om * y, vy + om * x)
-            dx, dy = (ax - aw * y, ay + aw * x)
-            sq = ux * ux + uy * uy
-            rate = self._k0 if sq <= self._k1 else (ux * dy - uy * dx) / sq
-            rates.append(rate)
-        return rates
-
-
-cdef class Kdb80bf9aa5161fce:
-    """The kernel of ``guard`` (shape db80bf9aa5161fce)."""
-    cdef double _k0, _k1, _k2
-
-    def __init__(self, constants, objects):
-        self._k0 = constants[0]
-        self._k1 = constants[1]
-        self._k2 = constants[2]
-
-    def guard(self, v):
-        return abs(v['eta12']) >= self._k0 and abs(v['beta1']) < self._k1 and (abs(v['beta2']) < self._k2)
-
-
-cdef class Kdf182702eab27510:
-    """The kernel of ``holonomic_values`` (shape df182702eab27510)."""
-
-    def __init__(self, constants, objects):
-        pass
-
-    def holonomic_values(self, robot, theta, twist, accel, speed_floor):
-        cdef double aw, ft, fx, fy, vx, vy, w
-        vx, vy, w = twist
-        fx, fy, ft = accel
-        c, s = (math.cos(theta), math.sin(theta))
-        ax = c * fx + s * fy + w * vy
-        ay = -s * fx + c * fy - w * vx
-        aw = ft
-        floor = speed_floor * speed_floor
-        rates = []
-        for x, y in zip(robot.xs, robot.ys):
-            ux, uy = (vx - w * y, vy + w * x)
-            dx, dy = (ax - aw * y, ay + aw * x)
-            rate = (ux * dy - uy * dx) / (ux * ux + uy * uy + floor)
-            rates.append(rate)
-        return ((ax, ay, aw), rates)
-
-
-cdef class Kdf832aae5589a08a:
-    """The kernel of ``_spread4`` (shape df832aae5589a08a)."""
-    cdef double _k0, _k1, _k2, _k3, _k4, _k5, _k6, _k7, _k8, _k9, _k10, _k11, _k12
-
-    def __init__(self, constants, objects):
-        self._k0 = constants[0]
-        self._k1 = constants[1]
-        self._k2 = constants[2]
-        self._k3 = constants[3]
-        self._k4 = constants[4]
-        self._k5 = constants[5]
-        self._k6 = constants[6]
-        self._k7 = constants[7]
-        self._k8 = constants[8]
-        self._k9 = constants[9]
-        self._k10 = constants[10]
-        self._k11 = constants[11]
-        self._k12 = constants[12]
-
-    def _spread4(self, m1, m2, m3, m4):
-        worst = self._k0
-        e = abs(m1 - m2)
-        if e > self._k1:
-            e = self._k2 - e
-        if e > worst:
-            worst = e
-        e = abs(m1 - m3)
-        if e > self._k3:
-            e = self._k4 - e
-        if e > worst:
-            worst = e
-        e = abs(m1 - m4)
-        if e > self._k5:
-            e = self._k6 - e
-        if e > worst:
-            worst = e
-        e = abs(m2 - m3)
-        if e > self._k7:
-            e = self._k8 - e
-        if e > worst:
-            worst = e
-        e = abs(m2 - m4)
-        if e > self._k9:
-            e = self._k10 - e
-        if e > worst:
-            worst = e
-        e = abs(m3 - m4)
-        if e > self._k11:
-            e = self._k12 - e
-        if e > worst:
-            worst = e
-        return worst
-
-
-cdef class Ke4b56618a2d9b975:
-    """The kernel of ``first`` (shape e4b56618a2d9b975)."""
-    cdef double _k0, _k1, _k2, _k3, _k4, _k5, _k6, _k7
-    cdef object _o0
-
-    def __init__(self, constants, objects):
-        self._k0 = constants[0]
-        self._k1 = constants[1]
-        self._k2 = constants[2]
-        self._k3 = constants[3]
-        self._k4 = constants[4]
-        self._k5 = constants[5]
-        self._k6 = constants[6]
-        self._k7 = constants[7]
-        self._o0 = objects[0]
-
-    def first(self, v, labels):
-        if self._o0 in labels:
-            return 0
-        t0 = abs(v['beta1']) >= self._k0 or abs(v['beta2']) >= self._k1
-        if t0 and abs(v['beta3']) < self._k2 and (abs(v['beta4']) < self._k3):
-            return 1
-        if t0 and abs(v['heading_error']) < self._k4:
-            return 2
-        if t0 and (abs(v['beta3']) >= self._k5 or abs(v['beta4']) >= self._k6) and (abs(v['heading_error']) >= self._k7):
-            return 3
-        return -1
-
-
-cdef class Kefaeff5348776a82:
-    """The kernel of ``form`` (shape efaeff5348776a82)."""
-    cdef double _k0, _k1, _k2
-
-    def __init__(self, constants, objects):
-        self._k0 = constants[0]
-        self._k1 = constants[1]
-        self._k2 = constants[2]
-
-    def form(self, x):
-        cdef double v, x0, x1
-        x0, x1 = x
-        v = (self._k0 * x0 + self._k1 * x1) * x0 + self._k2 * x1 * x1
-        return v
-
-
-cdef class Kf1f245710027f074:
-    """The kernel of ``guard`` (shape f1f245710027f074)."""
-    cdef double _k0, _k1, _k2, _k3
-
-    def __init__(self, constants, objects):
-        self._k0 = constants[0]
-        self._k1 = constants[1]
-        self._k2 = constants[2]
-        self._k3 = constants[3]
-
-    def guard(self, v):
-        return (abs(v['beta1']) >= self._k0 or abs(v['beta2']) >= self._k1) and abs(v['beta3']) < self._k2 and (abs(v['beta4']) < self._k3)
-
-
-cdef class Kf1fbea6ef6d87bac:
-    """The kernel of ``first`` (shape f1fbea6ef6d87bac)."""
-    cdef double _k0, _k1, _k2, _k3, _k4, _k5, _k6, _k7, _k8, _k9, _k10, _k11
-
-    def __init__(self, constants, objects):
-        self._k0 = constants[0]
-        self._k1 = constants[1]
-        self._k2 = constants[2]
-        self._k3 = constants[3]
-        self._k4 = constants[4]
-        self._k5 = constants[5]
-        self._k6 = constants[6]
-        self._k7 = constants[7]
-        self._k8 = constants[8]
-        self._k9 = constants[9]
-        self._k10 = constants[10]
-        self._k11 = constants[11]
-
-    def first(self, v, labels):
-        t0 = v['speed'] >= self._k0
-        if t0 and (abs(v['beta1']) >= self._k1 or abs(v['beta2']) >= self._k2) and (abs(v['beta3']) >= self._k3 or abs(v['beta4']) >= self._k4) and (abs(v['heading_error']) < self._k5):
-            return 0
-        t1 = abs(v['eta12']) >= self._k6
-        if t1 and abs(v['beta1']) < self._k7 and (abs(v['beta2']) < self._k8):
-            return 1
-        t2 = abs(v['eta34']) >= self._k9
-        if t2 and abs(v['beta3']) < self._k10 and (abs(v['beta4']) < self._k11):
-            return 2
-        return -1
-
-
-cdef class Kf86b789988e264b0:
-    """The kernel of ``apply`` (shape f86b789988e264b0)."""
+cdef class K3d98644e616593b8:
+    """The kernel of ``apply`` (shape 3d98644e616593b8)."""
     cdef double _k0, _k1, _k2, _k3, _k4, _k5, _k6, _k7, _k8, _k9, _k10, _k11, _k12, _k13, _k14, _k15, _k16, _k17, _k18, _k19, _k20, _k21, _k22, _k23, _k24, _k25, _k26, _k27, _k28, _k29, _k30, _k31, _k32, _k33, _k34, _k35, _k36, _k37, _k38, _k39, _k40, _k41, _k42, _k43, _k44, _k45, _k46, _k47, _k48, _k49, _k50, _k51, _k52, _k53, _k54, _k55, _k56, _k57, _k58, _k59, _k60, _k61, _k62, _k63, _k64, _k65, _k66, _k67, _k68, _k69, _k70, _k71, _k72, _k73, _k74, _k75, _k76, _k77, _k78, _k79, _k80, _k81, _k82, _k83, _k84, _k85, _k86, _k87, _k88, _k89, _k90, _k91, _k92, _k93, _k94, _k95, _k96, _k97, _k98, _k99, _k100, _k101, _k102, _k103, _k104, _k105, _k106
     cdef object _o0, _o1, _o2, _o3, _o4, _o5, _o6, _o7, _o8, _o9
 
@@ -2306,7 +915,7 @@ cdef class Kf86b789988e264b0:
         if step > self._k21:
             step -= self._k22
         if step > self._k23 or step < self._k24:
-            angle = last + self._k26 if step > self._k25 else last - self._k27
+            angle = last + self._k25 if step > self._k26 else last - self._k27
             limited = (limited or []) + [(0, self._k28 if demand is None else demand, step)]
         else:
             angle = last + step
@@ -2343,7 +952,7 @@ cdef class Kf86b789988e264b0:
         if step > self._k46:
             step -= self._k47
         if step > self._k48 or step < self._k49:
-            angle = last + self._k51 if step > self._k50 else last - self._k52
+            angle = last + self._k50 if step > self._k51 else last - self._k52
             limited = (limited or []) + [(1, self._k53 if demand is None else demand, step)]
         else:
             angle = last + step
@@ -2380,7 +989,7 @@ cdef class Kf86b789988e264b0:
         if step > self._k71:
             step -= self._k72
         if step > self._k73 or step < self._k74:
-            angle = last + self._k76 if step > self._k75 else last - self._k77
+            angle = last + self._k75 if step > self._k76 else last - self._k77
             limited = (limited or []) + [(2, self._k78 if demand is None else demand, step)]
         else:
             angle = last + step
@@ -2417,7 +1026,7 @@ cdef class Kf86b789988e264b0:
         if step > self._k96:
             step -= self._k97
         if step > self._k98 or step < self._k99:
-            angle = last + self._k101 if step > self._k100 else last - self._k102
+            angle = last + self._k100 if step > self._k101 else last - self._k102
             limited = (limited or []) + [(3, self._k103 if demand is None else demand, step)]
         else:
             angle = last + step
@@ -2432,50 +1041,1441 @@ cdef class Kf86b789988e264b0:
         return (rates, command, angles, self._o7(self._o8, command, nx, ny, nw), (ax, ay, aw), torques, saturation)
 
 
+cdef class K3e196c8e04ab440b:
+    """The kernel of ``form`` (shape 3e196c8e04ab440b)."""
+    cdef double _k0, _k1, _k2
+
+    def __init__(self, constants, objects):
+        self._k0 = constants[0]
+        self._k1 = constants[1]
+        self._k2 = constants[2]
+
+    def form(self, x):
+        cdef double v, x0, x1
+        x0, x1 = x
+        v = (self._k0 * x0 + self._k1 * x1) * x0 + self._k2 * x1 * x1
+        return v
+
+
+cdef class K52f3089c70c05d14:
+    """The kernel of ``law`` (shape 52f3089c70c05d14)."""
+    cdef double _k0, _k1, _k2, _k3, _k4, _k5, _k6, _k7, _k8, _k9, _k10, _k11, _k12, _k13, _k14, _k15, _k16, _k17, _k18, _k19, _k20, _k21, _k22, _k23, _k24, _k25, _k26, _k27, _k28, _k29, _k30, _k31, _k32, _k33, _k34, _k35, _k36, _k37, _k38, _k39, _k40, _k41, _k42, _k43, _k44, _k45, _k46, _k47, _k48, _k49
+    cdef object _o0, _o1
+
+    def __init__(self, constants, objects):
+        self._k0 = constants[0]
+        self._k1 = constants[1]
+        self._k2 = constants[2]
+        self._k3 = constants[3]
+        self._k4 = constants[4]
+        self._k5 = constants[5]
+        self._k6 = constants[6]
+        self._k7 = constants[7]
+        self._k8 = constants[8]
+        self._k9 = constants[9]
+        self._k10 = constants[10]
+        self._k11 = constants[11]
+        self._k12 = constants[12]
+        self._k13 = constants[13]
+        self._k14 = constants[14]
+        self._k15 = constants[15]
+        self._k16 = constants[16]
+        self._k17 = constants[17]
+        self._k18 = constants[18]
+        self._k19 = constants[19]
+        self._k20 = constants[20]
+        self._k21 = constants[21]
+        self._k22 = constants[22]
+        self._k23 = constants[23]
+        self._k24 = constants[24]
+        self._k25 = constants[25]
+        self._k26 = constants[26]
+        self._k27 = constants[27]
+        self._k28 = constants[28]
+        self._k29 = constants[29]
+        self._k30 = constants[30]
+        self._k31 = constants[31]
+        self._k32 = constants[32]
+        self._k33 = constants[33]
+        self._k34 = constants[34]
+        self._k35 = constants[35]
+        self._k36 = constants[36]
+        self._k37 = constants[37]
+        self._k38 = constants[38]
+        self._k39 = constants[39]
+        self._k40 = constants[40]
+        self._k41 = constants[41]
+        self._k42 = constants[42]
+        self._k43 = constants[43]
+        self._k44 = constants[44]
+        self._k45 = constants[45]
+        self._k46 = constants[46]
+        self._k47 = constants[47]
+        self._k48 = constants[48]
+        self._k49 = constants[49]
+        self._o0 = objects[0]
+        self._o1 = objects[1]
+
+    def law(self, values, ref, error):
+        cdef double along, aw, ax, ay, c, dx, dy, e0, e1, e2, e3, e4, e5, floor, ft, fx, fy, kt, kx, ky, rate, rate0, rate1, rate2, rate3, s, speed, theta, ux, uy, v, vx, vy, w, x, y
+        e0, e1, e2, e3, e4, e5 = error
+        kx = self._k0 * e0 + self._k1 * e1 + self._k2 * e2 + self._k3 * e3 + self._k4 * e4 + self._k5 * e5
+        ky = self._k6 * e0 + self._k7 * e1 + self._k8 * e2 + self._k9 * e3 + self._k10 * e4 + self._k11 * e5
+        kt = self._k12 * e0 + self._k13 * e1 + self._k14 * e2 + self._k15 * e3 + self._k16 * e4 + self._k17 * e5
+        fx, fy, ft = (ref[6] + kx, ref[7] + ky, ref[8] + kt)
+        theta, vx, vy, w = (values[2], values[7], values[8], values[9])
+        c, s = (_cos(theta), _sin(theta))
+        ax = c * fx + s * fy + w * vy
+        ay = -s * fx + c * fy - w * vx
+        aw = ft
+        floor = self._k18
+        x, y = (self._k19, self._k20)
+        ux, uy = (vx - w * y, vy + w * x)
+        dx, dy = (ax - aw * y, ay + aw * x)
+        rate = (ux * dy - uy * dx) / (ux * ux + uy * uy + floor)
+        rate0 = rate
+        x, y = (self._k21, self._k22)
+        ux, uy = (vx - w * y, vy + w * x)
+        dx, dy = (ax - aw * y, ay + aw * x)
+        rate = (ux * dy - uy * dx) / (ux * ux + uy * uy + floor)
+        rate1 = rate
+        x, y = (self._k23, self._k24)
+        ux, uy = (vx - w * y, vy + w * x)
+        dx, dy = (ax - aw * y, ay + aw * x)
+        rate = (ux * dy - uy * dx) / (ux * ux + uy * uy + floor)
+        rate2 = rate
+        x, y = (self._k25, self._k26)
+        ux, uy = (vx - w * y, vy + w * x)
+        dx, dy = (ax - aw * y, ay + aw * x)
+        rate = (ux * dy - uy * dx) / (ux * ux + uy * uy + floor)
+        rate3 = rate
+        speed = _hypot(vx, vy)
+        along = (ax * vx + ay * vy) / speed if speed > self._k27 else self._k28
+        v = (self._k29 * e0 + self._k30 * e1 + self._k31 * e2 + self._k32 * e3 + self._k33 * e4 + self._k34 * e5) * e0 + (self._k35 * e1 + self._k36 * e2 + self._k37 * e3 + self._k38 * e4 + self._k39 * e5) * e1 + (self._k40 * e2 + self._k41 * e3 + self._k42 * e4 + self._k43 * e5) * e2 + (self._k44 * e3 + self._k45 * e4 + self._k46 * e5) * e3 + (self._k47 * e4 + self._k48 * e5) * e4 + self._k49 * e5 * e5
+        return self._o0((ax, ay, aw), [rate0, rate1, rate2, rate3], error, along, lyapunov=v)
+
+
+cdef class K59e0de51e1549051:
+    """The kernel of ``guard`` (shape 59e0de51e1549051)."""
+    cdef double _k0
+
+    def __init__(self, constants, objects):
+        self._k0 = constants[0]
+
+    def guard(self, v):
+        return abs(v['heading_error']) < self._k0
+
+
+cdef class K67e6879aee4fa540:
+    """The kernel of ``guard`` (shape 67e6879aee4fa540)."""
+    cdef double _k0, _k1, _k2, _k3, _k4
+
+    def __init__(self, constants, objects):
+        self._k0 = constants[0]
+        self._k1 = constants[1]
+        self._k2 = constants[2]
+        self._k3 = constants[3]
+        self._k4 = constants[4]
+
+    def guard(self, v):
+        return (abs(v['beta3']) >= self._k0 or abs(v['beta4']) >= self._k1) and (abs(v['beta1']) >= self._k2 or abs(v['beta2']) >= self._k3) and (abs(v['heading_error']) >= self._k4)
+
+
+cdef class K6d0bdcf9fbb7de81:
+    """The kernel of ``first`` (shape 6d0bdcf9fbb7de81)."""
+    cdef double _k0, _k1, _k2, _k3, _k4, _k5, _k6, _k7
+    cdef object _o0
+
+    def __init__(self, constants, objects):
+        self._k0 = constants[0]
+        self._k1 = constants[1]
+        self._k2 = constants[2]
+        self._k3 = constants[3]
+        self._k4 = constants[4]
+        self._k5 = constants[5]
+        self._k6 = constants[6]
+        self._k7 = constants[7]
+        self._o0 = objects[0]
+
+    def first(self, v, labels):
+        if self._o0 in labels:
+            return 0
+        t0 = abs(v['beta3']) >= self._k0 or abs(v['beta4']) >= self._k1
+        if t0 and abs(v['beta1']) < self._k2 and (abs(v['beta2']) < self._k3):
+            return 1
+        if t0 and abs(v['heading_error']) < self._k4:
+            return 2
+        if t0 and (abs(v['beta1']) >= self._k5 or abs(v['beta2']) >= self._k6) and (abs(v['heading_error']) >= self._k7):
+            return 3
+        return -1
+
+
+cdef class K6d27ec3ffcf12615:
+    """The kernel of ``form`` (shape 6d27ec3ffcf12615)."""
+    cdef double _k0, _k1, _k2, _k3, _k4, _k5, _k6, _k7, _k8, _k9
+
+    def __init__(self, constants, objects):
+        self._k0 = constants[0]
+        self._k1 = constants[1]
+        self._k2 = constants[2]
+        self._k3 = constants[3]
+        self._k4 = constants[4]
+        self._k5 = constants[5]
+        self._k6 = constants[6]
+        self._k7 = constants[7]
+        self._k8 = constants[8]
+        self._k9 = constants[9]
+
+    def form(self, x):
+        cdef double v, x0, x1, x2, x3
+        x0, x1, x2, x3 = x
+        v = (self._k0 * x0 + self._k1 * x1 + self._k2 * x2 + self._k3 * x3) * x0 + (self._k4 * x1 + self._k5 * x2 + self._k6 * x3) * x1 + (self._k7 * x2 + self._k8 * x3) * x2 + self._k9 * x3 * x3
+        return v
+
+
+cdef class K703f7c07475a394f:
+    """The kernel of ``form`` (shape 703f7c07475a394f)."""
+    cdef double _k0, _k1, _k2, _k3, _k4, _k5, _k6, _k7, _k8, _k9, _k10, _k11, _k12, _k13, _k14, _k15, _k16, _k17, _k18, _k19, _k20
+
+    def __init__(self, constants, objects):
+        self._k0 = constants[0]
+        self._k1 = constants[1]
+        self._k2 = constants[2]
+        self._k3 = constants[3]
+        self._k4 = constants[4]
+        self._k5 = constants[5]
+        self._k6 = constants[6]
+        self._k7 = constants[7]
+        self._k8 = constants[8]
+        self._k9 = constants[9]
+        self._k10 = constants[10]
+        self._k11 = constants[11]
+        self._k12 = constants[12]
+        self._k13 = constants[13]
+        self._k14 = constants[14]
+        self._k15 = constants[15]
+        self._k16 = constants[16]
+        self._k17 = constants[17]
+        self._k18 = constants[18]
+        self._k19 = constants[19]
+        self._k20 = constants[20]
+
+    def form(self, x):
+        cdef double v, x0, x1, x2, x3, x4, x5
+        x0, x1, x2, x3, x4, x5 = x
+        v = (self._k0 * x0 + self._k1 * x1 + self._k2 * x2 + self._k3 * x3 + self._k4 * x4 + self._k5 * x5) * x0 + (self._k6 * x1 + self._k7 * x2 + self._k8 * x3 + self._k9 * x4 + self._k10 * x5) * x1 + (self._k11 * x2 + self._k12 * x3 + self._k13 * x4 + self._k14 * x5) * x2 + (self._k15 * x3 + self._k16 * x4 + self._k17 * x5) * x3 + (self._k18 * x4 + self._k19 * x5) * x4 + self._k20 * x5 * x5
+        return v
+
+
+cdef class K7dcfef0ba671eba1:
+    """The kernel of ``first`` (shape 7dcfef0ba671eba1)."""
+    cdef double _k0, _k1, _k2, _k3, _k4, _k5, _k6, _k7, _k8, _k9, _k10, _k11
+
+    def __init__(self, constants, objects):
+        self._k0 = constants[0]
+        self._k1 = constants[1]
+        self._k2 = constants[2]
+        self._k3 = constants[3]
+        self._k4 = constants[4]
+        self._k5 = constants[5]
+        self._k6 = constants[6]
+        self._k7 = constants[7]
+        self._k8 = constants[8]
+        self._k9 = constants[9]
+        self._k10 = constants[10]
+        self._k11 = constants[11]
+
+    def first(self, v, labels):
+        t0 = v['speed'] >= self._k0
+        if t0 and (abs(v['beta1']) >= self._k1 or abs(v['beta2']) >= self._k2) and (abs(v['beta3']) >= self._k3 or abs(v['beta4']) >= self._k4) and (abs(v['heading_error']) < self._k5):
+            return 0
+        t1 = abs(v['eta12']) >= self._k6
+        if t1 and abs(v['beta1']) < self._k7 and (abs(v['beta2']) < self._k8):
+            return 1
+        t2 = abs(v['eta34']) >= self._k9
+        if t2 and abs(v['beta3']) < self._k10 and (abs(v['beta4']) < self._k11):
+            return 2
+        return -1
+
+
+cdef class K801585e5a8e3f680:
+    """The kernel of ``guard`` (shape 801585e5a8e3f680)."""
+    cdef double _k0, _k1, _k2
+
+    def __init__(self, constants, objects):
+        self._k0 = constants[0]
+        self._k1 = constants[1]
+        self._k2 = constants[2]
+
+    def guard(self, v):
+        return (abs(v['beta1']) >= self._k0 or abs(v['beta2']) >= self._k1) and abs(v['heading_error']) < self._k2
+
+
+cdef class K818089612ed2f6ae:
+    """The kernel of ``path_bending`` (shape 818089612ed2f6ae)."""
+    cdef double _k0, _k1, _k2
+    cdef object _o0
+
+    def __init__(self, constants, objects):
+        self._k0 = constants[0]
+        self._k1 = constants[1]
+        self._k2 = constants[2]
+        self._o0 = objects[0]
+
+    def path_bending(self, table, double u):
+        cdef double c1, c5, dd, ddd, dddx, dddy, ddth, ddx, ddy, den, dth, dx, dy, end, h, k2, k3, k4, l3, l4, m4, near, num, raw, s, shift
+        knots, end, last, hx, hy, hd, tangent, unwrap, shift = table
+        u = self._k0 if self._k1 > u else end if end < u else u
+        j = self._o0(knots, u) - 1
+        if last < j:
+            j = last
+        s = u - knots[j]
+        _, c1, _, _, _, c5, k2, k3, k4, l3, l4, m4 = hx[j]
+        dx = c1 + s * (k2 + s * (k3 + s * (k4 + s * 5 * c5)))
+        ddx = k2 + s * (l3 + s * (l4 + s * 20 * c5))
+        dddx = l3 + s * (m4 + s * 60 * c5)
+        _, c1, _, _, _, c5, k2, k3, k4, l3, l4, m4 = hy[j]
+        dy = c1 + s * (k2 + s * (k3 + s * (k4 + s * 5 * c5)))
+        ddy = k2 + s * (l3 + s * (l4 + s * 20 * c5))
+        dddy = l3 + s * (m4 + s * 60 * c5)
+        _, c1, _, _, _, c5, k2, k3, k4, l3, l4, m4 = hd[j]
+        dd = c1 + s * (k2 + s * (k3 + s * (k4 + s * 5 * c5)))
+        ddd = k2 + s * (l3 + s * (l4 + s * 20 * c5))
+        _ = l3 + s * (m4 + s * 60 * c5)
+        if not tangent:
+            dth, ddth = (dd, ddd)
+        else:
+            den = dx * dx + dy * dy
+            num = dx * ddy - dy * ddx
+            dth = num / den + dd
+            ddth = ((dx * dddy - dy * dddx) * den - num * self._k2 * (dx * ddx + dy * ddy)) / (den * den) + ddd
+        return (dx, dy, dth, ddx, ddy, ddth)
+
+
+cdef class K84028bca83680877:
+    """The kernel of ``sigma_terms`` (shape 84028bca83680877)."""
+
+    def __init__(self, constants, objects):
+        pass
+
+    def sigma_terms(self, b1, b2, p1, p2, *, derivative=True):
+        cdef double x1, x2, y1, y2
+        x1, y1 = p1
+        x2, y2 = p2
+        c1, s1, c2, s2 = (math.cos(b1), math.sin(b1), math.cos(b2), math.sin(b2))
+        k1 = x1 * c1 + y1 * s1
+        k2 = x2 * c2 + y2 * s2
+        g0, g1, g2 = (k1 * c2 - k2 * c1, k1 * s2 - k2 * s1, s1 * c2 - c1 * s2)
+        if not derivative:
+            return ((g0, g1, g2), None)
+        d1 = y1 * c1 - x1 * s1
+        d2 = y2 * c2 - x2 * s2
+        cos12 = c1 * c2 + s1 * s2
+        n00, n01 = (d1 * c2 + k2 * s1, -k1 * s2 - d2 * c1)
+        n10, n11 = (d1 * s2 - k2 * c1, k1 * c2 - d2 * s1)
+        n20, n21 = (cos12, -cos12)
+        return ((g0, g1, g2), ((n00, n01), (n10, n11), (n20, n21)))
+
+
+cdef class K86e99c6451eaa07d:
+    """The kernel of ``measure`` (shape 86e99c6451eaa07d)."""
+    cdef double _k0, _k1, _k2, _k3, _k4, _k5, _k6, _k7, _k8, _k9, _k10, _k11, _k12, _k13, _k14, _k15, _k16, _k17, _k18, _k19, _k20, _k21, _k22, _k23, _k24, _k25, _k26, _k27, _k28, _k29, _k30, _k31, _k32, _k33, _k34, _k35, _k36, _k37, _k38, _k39
+    cdef object _o0, _o1
+
+    def __init__(self, constants, objects):
+        self._k0 = constants[0]
+        self._k1 = constants[1]
+        self._k2 = constants[2]
+        self._k3 = constants[3]
+        self._k4 = constants[4]
+        self._k5 = constants[5]
+        self._k6 = constants[6]
+        self._k7 = constants[7]
+        self._k8 = constants[8]
+        self._k9 = constants[9]
+        self._k10 = constants[10]
+        self._k11 = constants[11]
+        self._k12 = constants[12]
+        self._k13 = constants[13]
+        self._k14 = constants[14]
+        self._k15 = constants[15]
+        self._k16 = constants[16]
+        self._k17 = constants[17]
+        self._k18 = constants[18]
+        self._k19 = constants[19]
+        self._k20 = constants[20]
+        self._k21 = constants[21]
+        self._k22 = constants[22]
+        self._k23 = constants[23]
+        self._k24 = constants[24]
+        self._k25 = constants[25]
+        self._k26 = constants[26]
+        self._k27 = constants[27]
+        self._k28 = constants[28]
+        self._k29 = constants[29]
+        self._k30 = constants[30]
+        self._k31 = constants[31]
+        self._k32 = constants[32]
+        self._k33 = constants[33]
+        self._k34 = constants[34]
+        self._k35 = constants[35]
+        self._k36 = constants[36]
+        self._k37 = constants[37]
+        self._k38 = constants[38]
+        self._k39 = constants[39]
+        self._o0 = objects[0]
+        self._o1 = objects[1]
+
+    def measure(self, values, reference):
+        cdef double b1, b2, beta1, beta2, beta3, beta4, c1, c2, e, eta, eta12, eta34, g0, g1, g2, heading, k1, k2, m1, m2, m3, m4, norm2, s1, s2, vx, vy, w, worst, x1, x2, y1, y2
+        vx, vy, w = (values[7], values[8], values[9])
+        m1 = _pymod(values[3], self._k0)
+        m2 = _pymod(values[4], self._k1)
+        m3 = _pymod(values[5], self._k2)
+        m4 = _pymod(values[6], self._k3)
+        beta1 = m1 - self._k4 if m1 > self._k5 else m1
+        beta2 = m2 - self._k6 if m2 > self._k7 else m2
+        beta3 = m3 - self._k8 if m3 > self._k9 else m3
+        beta4 = m4 - self._k10 if m4 > self._k11 else m4
+        b1, b2 = (values[3], values[4])
+        x1, y1, x2, y2 = (self._k12, self._k13, self._k14, self._k15)
+        c1, s1, c2, s2 = (_cos(b1), _sin(b1), _cos(b2), _sin(b2))
+        k1 = x1 * c1 + y1 * s1
+        k2 = x2 * c2 + y2 * s2
+        g0, g1, g2 = (k1 * c2 - k2 * c1, k1 * s2 - k2 * s1, s1 * c2 - c1 * s2)
+        norm2 = g0 * g0 + g1 * g1 + g2 * g2
+        eta = self._k16 if norm2 <= self._k17 else (vx * g0 + vy * g1 + w * g2) / norm2
+        eta12 = eta
+        b1, b2 = (values[5], values[6])
+        x1, y1, x2, y2 = (self._k18, self._k19, self._k20, self._k21)
+        c1, s1, c2, s2 = (_cos(b1), _sin(b1), _cos(b2), _sin(b2))
+        k1 = x1 * c1 + y1 * s1
+        k2 = x2 * c2 + y2 * s2
+        g0, g1, g2 = (k1 * c2 - k2 * c1, k1 * s2 - k2 * s1, s1 * c2 - c1 * s2)
+        norm2 = g0 * g0 + g1 * g1 + g2 * g2
+        eta = self._k22 if norm2 <= self._k23 else (vx * g0 + vy * g1 + w * g2) / norm2
+        eta34 = eta
+        heading = _pymod(reference.values[2] - values[2], self._k24)
+        heading = heading - self._k25 if heading > self._k26 else heading
+        worst = self._k27
+        e = abs(m1 - m2)
+        if e > self._k28:
+            e = self._k29 - e
+        if e > worst:
+            worst = e
+        e = abs(m1 - m3)
+        if e > self._k30:
+            e = self._k31 - e
+        if e > worst:
+            worst = e
+        e = abs(m1 - m4)
+        if e > self._k32:
+            e = self._k33 - e
+        if e > worst:
+            worst = e
+        e = abs(m2 - m3)
+        if e > self._k34:
+            e = self._k35 - e
+        if e > worst:
+            worst = e
+        e = abs(m2 - m4)
+        if e > self._k36:
+            e = self._k37 - e
+        if e > worst:
+            worst = e
+        e = abs(m3 - m4)
+        if e > self._k38:
+            e = self._k39 - e
+        if e > worst:
+            worst = e
+        return self._o1(values, {'beta1': beta1, 'beta2': beta2, 'beta3': beta3, 'beta4': beta4, 'eta12': eta12, 'eta34': eta34, 'speed': _hypot(vx, vy), 'heading_error': heading, 'beta_spread': worst})
+
+
+cdef class K8bb5e1191b62a592:
+    """The kernel of ``warp`` (shape 8bb5e1191b62a592)."""
+    cdef double _k0, _k1, _k2, _k3, _k4, _k5, _k6, _k7, _k8, _k9, _k10, _k11, _k12, _k13, _k14, _k15, _k16, _k17, _k18
+
+    def __init__(self, constants, objects):
+        self._k0 = constants[0]
+        self._k1 = constants[1]
+        self._k2 = constants[2]
+        self._k3 = constants[3]
+        self._k4 = constants[4]
+        self._k5 = constants[5]
+        self._k6 = constants[6]
+        self._k7 = constants[7]
+        self._k8 = constants[8]
+        self._k9 = constants[9]
+        self._k10 = constants[10]
+        self._k11 = constants[11]
+        self._k12 = constants[12]
+        self._k13 = constants[13]
+        self._k14 = constants[14]
+        self._k15 = constants[15]
+        self._k16 = constants[16]
+        self._k17 = constants[17]
+        self._k18 = constants[18]
+
+    def warp(self, double s, double ts, double td, double total):
+        cdef double ddtau, dtau, sdr, si, sr, sx, tau, x2
+        if s < ts:
+            sx = s / ts
+            x2 = sx * sx
+            si = x2 * x2 * (self._k0 - self._k1 * sx + x2)
+            sr = x2 * sx * (self._k2 - self._k3 * sx + self._k4 * x2)
+            sdr = self._k5 * x2 * _pypow(self._k6 - sx, 2)
+            tau, dtau, ddtau = (ts * si, sr, sdr / ts)
+        elif s > total - td:
+            sx = (total - s) / td
+            x2 = sx * sx
+            si = x2 * x2 * (self._k7 - self._k8 * sx + x2)
+            sr = x2 * sx * (self._k9 - self._k10 * sx + self._k11 * x2)
+            sdr = self._k12 * x2 * _pypow(self._k13 - sx, 2)
+            tau, dtau, ddtau = (total - self._k14 * ts - self._k15 * td - td * si, sr, -sdr / td)
+        else:
+            tau, dtau, ddtau = (s - self._k16 * ts, self._k17, self._k18)
+        return (tau, dtau, ddtau)
+
+
+cdef class K940bea56d43588eb:
+    """The kernel of ``values`` (shape 940bea56d43588eb)."""
+    cdef double _k0, _k1, _k2, _k3, _k4, _k5, _k6, _k7, _k8, _k9, _k10, _k11, _k12, _k13, _k14, _k15, _k16, _k17, _k18, _k19, _k20, _k21, _k22, _k23, _k24, _k25, _k26, _k27, _k28, _k29, _k30, _k31, _k32, _k33, _k34, _k35, _k36, _k37, _k38, _k39, _k40, _k41, _k42, _k43, _k44, _k45
+    cdef object _o0, _o1, _o2, _o3, _o4
+
+    def __init__(self, constants, objects):
+        self._k0 = constants[0]
+        self._k1 = constants[1]
+        self._k2 = constants[2]
+        self._k3 = constants[3]
+        self._k4 = constants[4]
+        self._k5 = constants[5]
+        self._k6 = constants[6]
+        self._k7 = constants[7]
+        self._k8 = constants[8]
+        self._k9 = constants[9]
+        self._k10 = constants[10]
+        self._k11 = constants[11]
+        self._k12 = constants[12]
+        self._k13 = constants[13]
+        self._k14 = constants[14]
+        self._k15 = constants[15]
+        self._k16 = constants[16]
+        self._k17 = constants[17]
+        self._k18 = constants[18]
+        self._k19 = constants[19]
+        self._k20 = constants[20]
+        self._k21 = constants[21]
+        self._k22 = constants[22]
+        self._k23 = constants[23]
+        self._k24 = constants[24]
+        self._k25 = constants[25]
+        self._k26 = constants[26]
+        self._k27 = constants[27]
+        self._k28 = constants[28]
+        self._k29 = constants[29]
+        self._k30 = constants[30]
+        self._k31 = constants[31]
+        self._k32 = constants[32]
+        self._k33 = constants[33]
+        self._k34 = constants[34]
+        self._k35 = constants[35]
+        self._k36 = constants[36]
+        self._k37 = constants[37]
+        self._k38 = constants[38]
+        self._k39 = constants[39]
+        self._k40 = constants[40]
+        self._k41 = constants[41]
+        self._k42 = constants[42]
+        self._k43 = constants[43]
+        self._k44 = constants[44]
+        self._k45 = constants[45]
+        self._o0 = objects[0]
+        self._o1 = objects[1]
+        self._o2 = objects[2]
+        self._o3 = objects[3]
+        self._o4 = objects[4]
+
+    def values(self, double t, double at):
+        cdef double c0, c1, c2, c3, c4, c5, d, dd, ddd, dddx, dddy, ddtau, ddth, ddu, ddx, ddy, den, dtau, dth, du, du2, dx, dy, end, h, k2, k3, k4, l3, l4, m4, near, num, raw, s, sdr, shift, si, sr, sx, t0, tau, td, total, ts, u, u1, u2, width, x2
+        i = self._o4(self._o3, t) - 1
+        if i < 0:
+            held = self._o0
+        else:
+            t0, total, ts, td, taus, last, cruise, table = self._o2[i]
+            s = t - t0
+            held = self._o1[i] if s >= total else None
+        if held is None:
+            if s < ts:
+                sx = s / ts
+                x2 = sx * sx
+                si = x2 * x2 * (self._k0 - self._k1 * sx + x2)
+                sr = x2 * sx * (self._k2 - self._k3 * sx + self._k4 * x2)
+                sdr = self._k5 * x2 * _pypow(self._k6 - sx, 2)
+                tau, dtau, ddtau = (ts * si, sr, sdr / ts)
+            elif s > total - td:
+                sx = (total - s) / td
+                x2 = sx * sx
+                si = x2 * x2 * (self._k7 - self._k8 * sx + x2)
+                sr = x2 * sx * (self._k9 - self._k10 * sx + self._k11 * x2)
+                sdr = self._k12 * x2 * _pypow(self._k13 - sx, 2)
+                tau, dtau, ddtau = (total - self._k14 * ts - self._k15 * td - td * si, sr, -sdr / td)
+            else:
+                tau, dtau, ddtau = (s - self._k16 * ts, self._k17, self._k18)
+            k = self._o4(taus, tau) - 1
+            if last < k:
+                k = last
+            width = taus[k + 1] - taus[k]
+            s = (tau - taus[k]) / width
+            c0, c1, c2, c3, c4, c5, k2, k3, k4, l3, l4, _ = cruise[k]
+            u = c0 + s * (c1 + s * (c2 + s * (c3 + s * (c4 + s * c5))))
+            u1 = c1 + s * (k2 + s * (k3 + s * (k4 + s * 5 * c5)))
+            u2 = k2 + s * (l3 + s * (l4 + s * 20 * c5))
+            u1 = u1 / width
+            u2 = u2 / (width * width)
+            du = u1 * dtau
+            ddu = u2 * dtau * dtau + u1 * ddtau
+        if held is not None:
+            x, y, th, vx, vy, w = (held[0], held[1], held[2], held[3], held[4], held[5])
+        else:
+            knots, end, last, hx, hy, hd, tangent, unwrap, shift = table
+            u = self._k19 if self._k20 > u else end if end < u else u
+            j = self._o4(knots, u) - 1
+            if last < j:
+                j = last
+            s = u - knots[j]
+            c0, c1, c2, c3, c4, c5, k2, k3, k4, l3, l4, _ = hx[j]
+            x = c0 + s * (c1 + s * (c2 + s * (c3 + s * (c4 + s * c5))))
+            dx = c1 + s * (k2 + s * (k3 + s * (k4 + s * 5 * c5)))
+            ddx = k2 + s * (l3 + s * (l4 + s * 20 * c5))
+            c0, c1, c2, c3, c4, c5, k2, k3, k4, l3, l4, _ = hy[j]
+            y = c0 + s * (c1 + s * (c2 + s * (c3 + s * (c4 + s * c5))))
+            dy = c1 + s * (k2 + s * (k3 + s * (k4 + s * 5 * c5)))
+            ddy = k2 + s * (l3 + s * (l4 + s * 20 * c5))
+            c0, c1, c2, c3, c4, c5, k2, k3, k4, l3, l4, _ = hd[j]
+            d = c0 + s * (c1 + s * (c2 + s * (c3 + s * (c4 + s * c5))))
+            dd = c1 + s * (k2 + s * (k3 + s * (k4 + s * 5 * c5)))
+            ddd = k2 + s * (l3 + s * (l4 + s * 20 * c5))
+            if not tangent:
+                th, dth = (d, dd)
+            else:
+                h = knots[j + 1] - knots[j]
+                sample = int(s / h * 15 + self._k21)
+                near = unwrap[j][15 if 15 < sample else sample]
+                raw = _atan2(dy, dx)
+                th = raw + self._k22 * round((near - raw) / self._k23) + d + shift
+                dth = (dx * ddy - dy * ddx) / (dx * dx + dy * dy) + dd
+            vx, vy, w = (dx * du, dy * du, dth * du)
+        i = self._o4(self._o3, at) - 1
+        if i < 0:
+            held = self._o0
+        else:
+            t0, total, ts, td, taus, last, cruise, table = self._o2[i]
+            s = at - t0
+            held = self._o1[i] if s >= total else None
+        if held is None:
+            if s < ts:
+                sx = s / ts
+                x2 = sx * sx
+                si = x2 * x2 * (self._k24 - self._k25 * sx + x2)
+                sr = x2 * sx * (self._k26 - self._k27 * sx + self._k28 * x2)
+                sdr = self._k29 * x2 * _pypow(self._k30 - sx, 2)
+                tau, dtau, ddtau = (ts * si, sr, sdr / ts)
+            elif s > total - td:
+                sx = (total - s) / td
+                x2 = sx * sx
+                si = x2 * x2 * (self._k31 - self._k32 * sx + x2)
+                sr = x2 * sx * (self._k33 - self._k34 * sx + self._k35 * x2)
+                sdr = self._k36 * x2 * _pypow(self._k37 - sx, 2)
+                tau, dtau, ddtau = (total - self._k38 * ts - self._k39 * td - td * si, sr, -sdr / td)
+            else:
+                tau, dtau, ddtau = (s - self._k40 * ts, self._k41, self._k42)
+            k = self._o4(taus, tau) - 1
+            if last < k:
+                k = last
+            width = taus[k + 1] - taus[k]
+            s = (tau - taus[k]) / width
+            c0, c1, c2, c3, c4, c5, k2, k3, k4, l3, l4, _ = cruise[k]
+            u = c0 + s * (c1 + s * (c2 + s * (c3 + s * (c4 + s * c5))))
+            u1 = c1 + s * (k2 + s * (k3 + s * (k4 + s * 5 * c5)))
+            u2 = k2 + s * (l3 + s * (l4 + s * 20 * c5))
+            u1 = u1 / width
+            u2 = u2 / (width * width)
+            du = u1 * dtau
+            ddu = u2 * dtau * dtau + u1 * ddtau
+        if held is not None:
+            ax, ay, aw = (held[6], held[7], held[8])
+        else:
+            knots, end, last, hx, hy, hd, tangent, unwrap, shift = table
+            u = self._k43 if self._k44 > u else end if end < u else u
+            j = self._o4(knots, u) - 1
+            if last < j:
+                j = last
+            s = u - knots[j]
+            _, c1, _, _, _, c5, k2, k3, k4, l3, l4, m4 = hx[j]
+            dx = c1 + s * (k2 + s * (k3 + s * (k4 + s * 5 * c5)))
+            ddx = k2 + s * (l3 + s * (l4 + s * 20 * c5))
+            dddx = l3 + s * (m4 + s * 60 * c5)
+            _, c1, _, _, _, c5, k2, k3, k4, l3, l4, m4 = hy[j]
+            dy = c1 + s * (k2 + s * (k3 + s * (k4 + s * 5 * c5)))
+            ddy = k2 + s * (l3 + s * (l4 + s * 20 * c5))
+            dddy = l3 + s * (m4 + s * 60 * c5)
+            _, c1, _, _, _, c5, k2, k3, k4, l3, l4, m4 = hd[j]
+            dd = c1 + s * (k2 + s * (k3 + s * (k4 + s * 5 * c5)))
+            ddd = k2 + s * (l3 + s * (l4 + s * 20 * c5))
+            _ = l3 + s * (m4 + s * 60 * c5)
+            if not tangent:
+                dth, ddth = (dd, ddd)
+            else:
+                den = dx * dx + dy * dy
+                num = dx * ddy - dy * ddx
+                dth = num / den + dd
+                ddth = ((dx * dddy - dy * dddx) * den - num * self._k45 * (dx * ddx + dy * ddy)) / (den * den) + ddd
+            du2 = du * du
+            ax, ay, aw = (ddx * du2 + dx * ddu, ddy * du2 + dy * ddu, ddth * du2 + dth * ddu)
+        return (x, y, th, vx, vy, w, ax, ay, aw)
+
+
+cdef class K980190d037b8a781:
+    """The kernel of ``smootherstep`` (shape 980190d037b8a781)."""
+    cdef double _k0, _k1, _k2, _k3, _k4, _k5, _k6
+
+    def __init__(self, constants, objects):
+        self._k0 = constants[0]
+        self._k1 = constants[1]
+        self._k2 = constants[2]
+        self._k3 = constants[3]
+        self._k4 = constants[4]
+        self._k5 = constants[5]
+        self._k6 = constants[6]
+
+    def smootherstep(self, double sx):
+        cdef double sdr, si, sr, x2
+        x2 = sx * sx
+        si = x2 * x2 * (self._k0 - self._k1 * sx + x2)
+        sr = x2 * sx * (self._k2 - self._k3 * sx + self._k4 * x2)
+        sdr = self._k5 * x2 * _pypow(self._k6 - sx, 2)
+        return (si, sr, sdr)
+
+
+cdef class K9a3c25128699c5e2:
+    """The kernel of ``law`` (shape 9a3c25128699c5e2)."""
+    cdef double _k0, _k1, _k2, _k3, _k4, _k5, _k6, _k7, _k8, _k9, _k10, _k11, _k12, _k13, _k14, _k15, _k16, _k17, _k18, _k19, _k20, _k21, _k22, _k23, _k24, _k25, _k26, _k27, _k28, _k29, _k30, _k31, _k32, _k33, _k34, _k35, _k36, _k37, _k38, _k39, _k40, _k41, _k42, _k43, _k44, _k45, _k46, _k47, _k48, _k49, _k50, _k51, _k52, _k53, _k54, _k55, _k56
+    cdef object _o0, _o1, _o2
+
+    def __init__(self, constants, objects):
+        self._k0 = constants[0]
+        self._k1 = constants[1]
+        self._k2 = constants[2]
+        self._k3 = constants[3]
+        self._k4 = constants[4]
+        self._k5 = constants[5]
+        self._k6 = constants[6]
+        self._k7 = constants[7]
+        self._k8 = constants[8]
+        self._k9 = constants[9]
+        self._k10 = constants[10]
+        self._k11 = constants[11]
+        self._k12 = constants[12]
+        self._k13 = constants[13]
+        self._k14 = constants[14]
+        self._k15 = constants[15]
+        self._k16 = constants[16]
+        self._k17 = constants[17]
+        self._k18 = constants[18]
+        self._k19 = constants[19]
+        self._k20 = constants[20]
+        self._k21 = constants[21]
+        self._k22 = constants[22]
+        self._k23 = constants[23]
+        self._k24 = constants[24]
+        self._k25 = constants[25]
+        self._k26 = constants[26]
+        self._k27 = constants[27]
+        self._k28 = constants[28]
+        self._k29 = constants[29]
+        self._k30 = constants[30]
+        self._k31 = constants[31]
+        self._k32 = constants[32]
+        self._k33 = constants[33]
+        self._k34 = constants[34]
+        self._k35 = constants[35]
+        self._k36 = constants[36]
+        self._k37 = constants[37]
+        self._k38 = constants[38]
+        self._k39 = constants[39]
+        self._k40 = constants[40]
+        self._k41 = constants[41]
+        self._k42 = constants[42]
+        self._k43 = constants[43]
+        self._k44 = constants[44]
+        self._k45 = constants[45]
+        self._k46 = constants[46]
+        self._k47 = constants[47]
+        self._k48 = constants[48]
+        self._k49 = constants[49]
+        self._k50 = constants[50]
+        self._k51 = constants[51]
+        self._k52 = constants[52]
+        self._k53 = constants[53]
+        self._k54 = constants[54]
+        self._k55 = constants[55]
+        self._k56 = constants[56]
+        self._o0 = objects[0]
+        self._o1 = objects[1]
+        self._o2 = objects[2]
+
+    def law(self, t, measurement, reference, memory):
+        cdef double a0, a1, a2, aw, ax, ay, b0, b1, b2, c, c1, c2, cos12, d1, d2, det, dx, dy, e0, e1, e2, e3, e4, e5, eta, ft, fx, fy, g0, g1, g2, ga, gb, gr, k, k1, k2, kt, kx, ky, minor, n00, n01, n10, n11, n20, n21, norm2, nu, om, r0, r1, r2, rate, rate0, rate1, rb, s, s1, s2, scale, sq, t0, t1, t2, theta, ux, uy, v, v0, v1, vx, vy, w, x, x1, x2, y, y1, y2, z1, z2
+        values, reference = (measurement.values, reference.values)
+        b1, b2 = (values[5], values[6])
+        x1, y1, x2, y2 = (self._k0, self._k1, self._k2, self._k3)
+        c1, s1, c2, s2 = (_cos(b1), _sin(b1), _cos(b2), _sin(b2))
+        k1 = x1 * c1 + y1 * s1
+        k2 = x2 * c2 + y2 * s2
+        g0, g1, g2 = (k1 * c2 - k2 * c1, k1 * s2 - k2 * s1, s1 * c2 - c1 * s2)
+        d1 = y1 * c1 - x1 * s1
+        d2 = y2 * c2 - x2 * s2
+        cos12 = c1 * c2 + s1 * s2
+        n00, n01 = (d1 * c2 + k2 * s1, -k1 * s2 - d2 * c1)
+        n10, n11 = (d1 * s2 - k2 * c1, k1 * c2 - d2 * s1)
+        n20, n21 = (cos12, -cos12)
+        theta, vx, vy, w = (values[2], values[7], values[8], values[9])
+        c, s = (_cos(theta), _sin(theta))
+        v0, v1 = (c * vx - s * vy, s * vx + c * vy)
+        norm2 = g0 * g0 + g1 * g1 + g2 * g2
+        eta = (vx * g0 + vy * g1 + w * g2) / norm2 if norm2 > self._k4 else self._k5
+        e0 = reference[0] - values[0]
+        e1 = reference[1] - values[1]
+        e2 = _pymod(reference[2] - values[2], self._k6)
+        e2 = e2 - self._k7 if e2 > self._k8 else e2
+        e3 = reference[3] - v0
+        e4 = reference[4] - v1
+        e5 = reference[5] - w
+        kx = self._k9 * e0 + self._k10 * e1 + self._k11 * e2 + self._k12 * e3 + self._k13 * e4 + self._k14 * e5
+        ky = self._k15 * e0 + self._k16 * e1 + self._k17 * e2 + self._k18 * e3 + self._k19 * e4 + self._k20 * e5
+        kt = self._k21 * e0 + self._k22 * e1 + self._k23 * e2 + self._k24 * e3 + self._k25 * e4 + self._k26 * e5
+        fx, fy, ft = (reference[6] + kx, reference[7] + ky, reference[8] + kt)
+        k = g2 * eta * eta
+        r0, r1, r2 = (c * fx + s * fy + k * g1, -s * fx + c * fy - k * g0, ft)
+        a0, a1, a2 = (n00 * eta, n10 * eta, n20 * eta)
+        b0, b1, b2 = (n01 * eta, n11 * eta, n21 * eta)
+        minor, gb, ga = (a1 * b2 - a2 * b1, g1 * b2 - g2 * b1, g1 * a2 - g2 * a1)
+        det = g0 * minor - a0 * gb + b0 * ga
+        scale = _sqrt(norm2) * _hypot(a0, a1, a2) * _hypot(b0, b1, b2)
+        singular = not scale > self._k27 or abs(det) <= self._k55 * scale
+        if singular:
+            nu, z1, z2 = self._o2(((g0, a0, b0), (g1, a1, b1), (g2, a2, b2)), (r0, r1, r2))
+        else:
+            rb, gr = (r1 * b2 - r2 * b1, g1 * r2 - g2 * r1)
+            nu = (r0 * minor - a0 * rb + b0 * (r1 * a2 - r2 * a1)) / det
+            z1 = (g0 * rb - r0 * gb + b0 * gr) / det
+            z2 = (g0 * (a1 * r2 - a2 * r1) - a0 * gr + r0 * ga) / det
+        t0, t1, t2 = (g0 * nu + a0 * z1 + b0 * z2, g1 * nu + a1 * z1 + b1 * z2, g2 * nu + a2 * z1 + b2 * z2)
+        om, ax, ay, aw = (w, t0, t1, t2)
+        x, y = (self._k28, self._k29)
+        ux, uy = (vx - om * y, vy + om * x)
+        dx, dy = (ax - aw * y, ay + aw * x)
+        sq = ux * ux + uy * uy
+        rate = self._k30 if sq <= self._k56 else (ux * dy - uy * dx) / sq
+        rate0 = rate
+        x, y = (self._k31, self._k32)
+        ux, uy = (vx - om * y, vy + om * x)
+        dx, dy = (ax - aw * y, ay + aw * x)
+        sq = ux * ux + uy * uy
+        rate = self._k33 if sq <= self._k56 else (ux * dy - uy * dx) / sq
+        rate1 = rate
+        v = (self._k34 * e0 + self._k35 * e1 + self._k36 * e2 + self._k37 * e3 + self._k38 * e4 + self._k39 * e5) * e0 + (self._k40 * e1 + self._k41 * e2 + self._k42 * e3 + self._k43 * e4 + self._k44 * e5) * e1 + (self._k45 * e2 + self._k46 * e3 + self._k47 * e4 + self._k48 * e5) * e2 + (self._k49 * e3 + self._k50 * e4 + self._k51 * e5) * e3 + (self._k52 * e4 + self._k53 * e5) * e4 + self._k54 * e5 * e5
+        return self._o0((t0, t1, t2), [rate0, rate1, z1, z2], [e0, e1, e2, e3, e4, e5], nu, (z1, z2), singular, True, (3, 4), eta, v)
+
+
+cdef class Ka26ef287034f71aa:
+    """The kernel of ``guard`` (shape a26ef287034f71aa)."""
+    cdef double _k0, _k1, _k2
+
+    def __init__(self, constants, objects):
+        self._k0 = constants[0]
+        self._k1 = constants[1]
+        self._k2 = constants[2]
+
+    def guard(self, v):
+        return abs(v['eta12']) >= self._k0 and abs(v['beta1']) < self._k1 and (abs(v['beta2']) < self._k2)
+
+
+cdef class Ka496eb3ac3f483fc:
+    """The kernel of ``guard`` (shape a496eb3ac3f483fc)."""
+    cdef double _k0, _k1, _k2, _k3
+
+    def __init__(self, constants, objects):
+        self._k0 = constants[0]
+        self._k1 = constants[1]
+        self._k2 = constants[2]
+        self._k3 = constants[3]
+
+    def guard(self, v):
+        return (abs(v['beta3']) >= self._k0 or abs(v['beta4']) >= self._k1) and abs(v['beta1']) < self._k2 and (abs(v['beta2']) < self._k3)
+
+
+cdef class Ka4bfce894eda6fb8:
+    """The kernel of ``law`` (shape a4bfce894eda6fb8)."""
+    cdef double _k0, _k1, _k2, _k3, _k4, _k5, _k6, _k7, _k8, _k9, _k10, _k11, _k12, _k13, _k14, _k15, _k16, _k17, _k18, _k19, _k20, _k21, _k22, _k23, _k24, _k25, _k26, _k27, _k28, _k29, _k30, _k31, _k32, _k33, _k34, _k35, _k36, _k37, _k38, _k39, _k40, _k41, _k42, _k43, _k44, _k45, _k46, _k47, _k48, _k49, _k50, _k51, _k52, _k53, _k54, _k55, _k56
+    cdef object _o0, _o1, _o2
+
+    def __init__(self, constants, objects):
+        self._k0 = constants[0]
+        self._k1 = constants[1]
+        self._k2 = constants[2]
+        self._k3 = constants[3]
+        self._k4 = constants[4]
+        self._k5 = constants[5]
+        self._k6 = constants[6]
+        self._k7 = constants[7]
+        self._k8 = constants[8]
+        self._k9 = constants[9]
+        self._k10 = constants[10]
+        self._k11 = constants[11]
+        self._k12 = constants[12]
+        self._k13 = constants[13]
+        self._k14 = constants[14]
+        self._k15 = constants[15]
+        self._k16 = constants[16]
+        self._k17 = constants[17]
+        self._k18 = constants[18]
+        self._k19 = constants[19]
+        self._k20 = constants[20]
+        self._k21 = constants[21]
+        self._k22 = constants[22]
+        self._k23 = constants[23]
+        self._k24 = constants[24]
+        self._k25 = constants[25]
+        self._k26 = constants[26]
+        self._k27 = constants[27]
+        self._k28 = constants[28]
+        self._k29 = constants[29]
+        self._k30 = constants[30]
+        self._k31 = constants[31]
+        self._k32 = constants[32]
+        self._k33 = constants[33]
+        self._k34 = constants[34]
+        self._k35 = constants[35]
+        self._k36 = constants[36]
+        self._k37 = constants[37]
+        self._k38 = constants[38]
+        self._k39 = constants[39]
+        self._k40 = constants[40]
+        self._k41 = constants[41]
+        self._k42 = constants[42]
+        self._k43 = constants[43]
+        self._k44 = constants[44]
+        self._k45 = constants[45]
+        self._k46 = constants[46]
+        self._k47 = constants[47]
+        self._k48 = constants[48]
+        self._k49 = constants[49]
+        self._k50 = constants[50]
+        self._k51 = constants[51]
+        self._k52 = constants[52]
+        self._k53 = constants[53]
+        self._k54 = constants[54]
+        self._k55 = constants[55]
+        self._k56 = constants[56]
+        self._o0 = objects[0]
+        self._o1 = objects[1]
+        self._o2 = objects[2]
+
+    def law(self, t, measurement, reference, memory):
+        cdef double a0, a1, a2, aw, ax, ay, b0, b1, b2, c, c1, c2, cos12, d1, d2, det, dx, dy, e0, e1, e2, e3, e4, e5, eta, ft, fx, fy, g0, g1, g2, ga, gb, gr, k, k1, k2, kt, kx, ky, minor, n00, n01, n10, n11, n20, n21, norm2, nu, om, r0, r1, r2, rate, rate2, rate3, rb, s, s1, s2, scale, sq, t0, t1, t2, theta, ux, uy, v, v0, v1, vx, vy, w, x, x1, x2, y, y1, y2, z1, z2
+        values, reference = (measurement.values, reference.values)
+        b1, b2 = (values[3], values[4])
+        x1, y1, x2, y2 = (self._k0, self._k1, self._k2, self._k3)
+        c1, s1, c2, s2 = (_cos(b1), _sin(b1), _cos(b2), _sin(b2))
+        k1 = x1 * c1 + y1 * s1
+        k2 = x2 * c2 + y2 * s2
+        g0, g1, g2 = (k1 * c2 - k2 * c1, k1 * s2 - k2 * s1, s1 * c2 - c1 * s2)
+        d1 = y1 * c1 - x1 * s1
+        d2 = y2 * c2 - x2 * s2
+        cos12 = c1 * c2 + s1 * s2
+        n00, n01 = (d1 * c2 + k2 * s1, -k1 * s2 - d2 * c1)
+        n10, n11 = (d1 * s2 - k2 * c1, k1 * c2 - d2 * s1)
+        n20, n21 = (cos12, -cos12)
+        theta, vx, vy, w = (values[2], values[7], values[8], values[9])
+        c, s = (_cos(theta), _sin(theta))
+        v0, v1 = (c * vx - s * vy, s * vx + c * vy)
+        norm2 = g0 * g0 + g1 * g1 + g2 * g2
+        eta = (vx * g0 + vy * g1 + w * g2) / norm2 if norm2 > self._k4 else self._k5
+        e0 = reference[0] - values[0]
+        e1 = reference[1] - values[1]
+        e2 = _pymod(reference[2] - values[2], self._k6)
+        e2 = e2 - self._k7 if e2 > self._k8 else e2
+        e3 = reference[3] - v0
+        e4 = reference[4] - v1
+        e5 = reference[5] - w
+        kx = self._k9 * e0 + self._k10 * e1 + self._k11 * e2 + self._k12 * e3 + self._k13 * e4 + self._k14 * e5
+        ky = self._k15 * e0 + self._k16 * e1 + self._k17 * e2 + self._k18 * e3 + self._k19 * e4 + self._k20 * e5
+        kt = self._k21 * e0 + self._k22 * e1 + self._k23 * e2 + self._k24 * e3 + self._k25 * e4 + self._k26 * e5
+        fx, fy, ft = (reference[6] + kx, reference[7] + ky, reference[8] + kt)
+        k = g2 * eta * eta
+        r0, r1, r2 = (c * fx + s * fy + k * g1, -s * fx + c * fy - k * g0, ft)
+        a0, a1, a2 = (n00 * eta, n10 * eta, n20 * eta)
+        b0, b1, b2 = (n01 * eta, n11 * eta, n21 * eta)
+        minor, gb, ga = (a1 * b2 - a2 * b1, g1 * b2 - g2 * b1, g1 * a2 - g2 * a1)
+        det = g0 * minor - a0 * gb + b0 * ga
+        scale = _sqrt(norm2) * _hypot(a0, a1, a2) * _hypot(b0, b1, b2)
+        singular = not scale > self._k27 or abs(det) <= self._k55 * scale
+        if singular:
+            nu, z1, z2 = self._o2(((g0, a0, b0), (g1, a1, b1), (g2, a2, b2)), (r0, r1, r2))
+        else:
+            rb, gr = (r1 * b2 - r2 * b1, g1 * r2 - g2 * r1)
+            nu = (r0 * minor - a0 * rb + b0 * (r1 * a2 - r2 * a1)) / det
+            z1 = (g0 * rb - r0 * gb + b0 * gr) / det
+            z2 = (g0 * (a1 * r2 - a2 * r1) - a0 * gr + r0 * ga) / det
+        t0, t1, t2 = (g0 * nu + a0 * z1 + b0 * z2, g1 * nu + a1 * z1 + b1 * z2, g2 * nu + a2 * z1 + b2 * z2)
+        om, ax, ay, aw = (w, t0, t1, t2)
+        x, y = (self._k28, self._k29)
+        ux, uy = (vx - om * y, vy + om * x)
+        dx, dy = (ax - aw * y, ay + aw * x)
+        sq = ux * ux + uy * uy
+        rate = self._k30 if sq <= self._k56 else (ux * dy - uy * dx) / sq
+        rate2 = rate
+        x, y = (self._k31, self._k32)
+        ux, uy = (vx - om * y, vy + om * x)
+        dx, dy = (ax - aw * y, ay + aw * x)
+        sq = ux * ux + uy * uy
+        rate = self._k33 if sq <= self._k56 else (ux * dy - uy * dx) / sq
+        rate3 = rate
+        v = (self._k34 * e0 + self._k35 * e1 + self._k36 * e2 + self._k37 * e3 + self._k38 * e4 + self._k39 * e5) * e0 + (self._k40 * e1 + self._k41 * e2 + self._k42 * e3 + self._k43 * e4 + self._k44 * e5) * e1 + (self._k45 * e2 + self._k46 * e3 + self._k47 * e4 + self._k48 * e5) * e2 + (self._k49 * e3 + self._k50 * e4 + self._k51 * e5) * e3 + (self._k52 * e4 + self._k53 * e5) * e4 + self._k54 * e5 * e5
+        return self._o0((t0, t1, t2), [z1, z2, rate2, rate3], [e0, e1, e2, e3, e4, e5], nu, (z1, z2), singular, True, (1, 2), eta, v)
+
+
+cdef class Kab65b915a74b2937:
+    """The kernel of ``slopes`` (shape ab65b915a74b2937)."""
+
+    def __init__(self, constants, objects):
+        pass
+
+    def slopes(self, h, double s):
+        cdef double c1, c5, d1, d2, d3, k2, k3, k4, l3, l4, m4
+        _, c1, _, _, _, c5, k2, k3, k4, l3, l4, m4 = h
+        d1 = c1 + s * (k2 + s * (k3 + s * (k4 + s * 5 * c5)))
+        d2 = k2 + s * (l3 + s * (l4 + s * 20 * c5))
+        d3 = l3 + s * (m4 + s * 60 * c5)
+        return (d1, d2, d3)
+
+
+cdef class Kade48927daad3ccb:
+    """The kernel of ``path_motion`` (shape ade48927daad3ccb)."""
+    cdef double _k0, _k1, _k2, _k3, _k4
+    cdef object _o0
+
+    def __init__(self, constants, objects):
+        self._k0 = constants[0]
+        self._k1 = constants[1]
+        self._k2 = constants[2]
+        self._k3 = constants[3]
+        self._k4 = constants[4]
+        self._o0 = objects[0]
+
+    def path_motion(self, table, double u):
+        cdef double c0, c1, c2, c3, c4, c5, d, dd, ddd, ddx, ddy, dth, dx, dy, end, h, k2, k3, k4, l3, l4, near, raw, s, shift, x, y
+        knots, end, last, hx, hy, hd, tangent, unwrap, shift = table
+        u = self._k0 if self._k1 > u else end if end < u else u
+        j = self._o0(knots, u) - 1
+        if last < j:
+            j = last
+        s = u - knots[j]
+        c0, c1, c2, c3, c4, c5, k2, k3, k4, l3, l4, _ = hx[j]
+        x = c0 + s * (c1 + s * (c2 + s * (c3 + s * (c4 + s * c5))))
+        dx = c1 + s * (k2 + s * (k3 + s * (k4 + s * 5 * c5)))
+        ddx = k2 + s * (l3 + s * (l4 + s * 20 * c5))
+        c0, c1, c2, c3, c4, c5, k2, k3, k4, l3, l4, _ = hy[j]
+        y = c0 + s * (c1 + s * (c2 + s * (c3 + s * (c4 + s * c5))))
+        dy = c1 + s * (k2 + s * (k3 + s * (k4 + s * 5 * c5)))
+        ddy = k2 + s * (l3 + s * (l4 + s * 20 * c5))
+        c0, c1, c2, c3, c4, c5, k2, k3, k4, l3, l4, _ = hd[j]
+        d = c0 + s * (c1 + s * (c2 + s * (c3 + s * (c4 + s * c5))))
+        dd = c1 + s * (k2 + s * (k3 + s * (k4 + s * 5 * c5)))
+        ddd = k2 + s * (l3 + s * (l4 + s * 20 * c5))
+        if not tangent:
+            th, dth = (d, dd)
+        else:
+            h = knots[j + 1] - knots[j]
+            sample = int(s / h * 15 + self._k2)
+            near = unwrap[j][15 if 15 < sample else sample]
+            raw = _atan2(dy, dx)
+            th = raw + self._k3 * round((near - raw) / self._k4) + d + shift
+            dth = (dx * ddy - dy * ddx) / (dx * dx + dy * dy) + dd
+        return (x, y, th, dx, dy, dth)
+
+
+cdef class Kb06159b126f4ba87:
+    """The kernel of ``holonomic_values`` (shape b06159b126f4ba87)."""
+
+    def __init__(self, constants, objects):
+        pass
+
+    def holonomic_values(self, robot, theta, twist, accel, speed_floor):
+        cdef double aw, ft, fx, fy, vx, vy, w
+        vx, vy, w = twist
+        fx, fy, ft = accel
+        c, s = (math.cos(theta), math.sin(theta))
+        ax = c * fx + s * fy + w * vy
+        ay = -s * fx + c * fy - w * vx
+        aw = ft
+        floor = speed_floor * speed_floor
+        rates = []
+        for x, y in zip(robot.xs, robot.ys):
+            ux, uy = (vx - w * y, vy + w * x)
+            dx, dy = (ax - aw * y, ay + aw * x)
+            rate = (ux * dy - uy * dx) / (ux * ux + uy * uy + floor)
+            rates.append(rate)
+        return ((ax, ay, aw), rates)
+
+
+cdef class Kb148de16bfdbb8b0:
+    """The kernel of ``wheel_angle_rate_values`` (shape b148de16bfdbb8b0)."""
+    cdef double _k0, _k1
+
+    def __init__(self, constants, objects):
+        self._k0 = constants[0]
+        self._k1 = constants[1]
+
+    def wheel_angle_rate_values(self, twist, twist_rate, xs, ys):
+        cdef double aw, ax, ay, om, vx, vy
+        vx, vy, om = twist
+        ax, ay, aw = twist_rate
+        rates = []
+        for x, y in zip(xs, ys):
+            ux, uy = (vx - om * y, vy + om * x)
+            dx, dy = (ax - aw * y, ay + aw * x)
+            sq = ux * ux + uy * uy
+            rate = self._k0 if sq <= self._k1 else (ux * dy - uy * dx) / sq
+            rates.append(rate)
+        return rates
+
+
+cdef class Kce8bad9b7f3a80c6:
+    """The kernel of ``first`` (shape ce8bad9b7f3a80c6)."""
+    cdef double _k0, _k1, _k2, _k3, _k4, _k5, _k6
+    cdef object _o0
+
+    def __init__(self, constants, objects):
+        self._k0 = constants[0]
+        self._k1 = constants[1]
+        self._k2 = constants[2]
+        self._k3 = constants[3]
+        self._k4 = constants[4]
+        self._k5 = constants[5]
+        self._k6 = constants[6]
+        self._o0 = objects[0]
+
+    def first(self, v, labels):
+        if self._o0 in labels:
+            return 0
+        t0 = abs(v['heading_error']) < self._k0
+        if t0 and abs(v['eta12']) >= self._k1 and (abs(v['beta1']) < self._k2) and (abs(v['beta2']) < self._k3):
+            return 1
+        if t0 and abs(v['eta34']) >= self._k4 and (abs(v['beta3']) < self._k5) and (abs(v['beta4']) < self._k6):
+            return 2
+        if t0:
+            return 3
+        return -1
+
+
+cdef class Kd0683ee526f35d32:
+    """The kernel of ``guard`` (shape d0683ee526f35d32)."""
+    cdef double _k0, _k1, _k2, _k3
+
+    def __init__(self, constants, objects):
+        self._k0 = constants[0]
+        self._k1 = constants[1]
+        self._k2 = constants[2]
+        self._k3 = constants[3]
+
+    def guard(self, v):
+        return (abs(v['beta1']) >= self._k0 or abs(v['beta2']) >= self._k1) and abs(v['beta3']) < self._k2 and (abs(v['beta4']) < self._k3)
+
+
+cdef class Kd8970abef9f5b9be:
+    """The kernel of ``_spread4`` (shape d8970abef9f5b9be)."""
+    cdef double _k0, _k1, _k2, _k3, _k4, _k5, _k6, _k7, _k8, _k9, _k10, _k11, _k12
+
+    def __init__(self, constants, objects):
+        self._k0 = constants[0]
+        self._k1 = constants[1]
+        self._k2 = constants[2]
+        self._k3 = constants[3]
+        self._k4 = constants[4]
+        self._k5 = constants[5]
+        self._k6 = constants[6]
+        self._k7 = constants[7]
+        self._k8 = constants[8]
+        self._k9 = constants[9]
+        self._k10 = constants[10]
+        self._k11 = constants[11]
+        self._k12 = constants[12]
+
+    def _spread4(self, m1, m2, m3, m4):
+        worst = self._k0
+        e = abs(m1 - m2)
+        if e > self._k1:
+            e = self._k2 - e
+        if e > worst:
+            worst = e
+        e = abs(m1 - m3)
+        if e > self._k3:
+            e = self._k4 - e
+        if e > worst:
+            worst = e
+        e = abs(m1 - m4)
+        if e > self._k5:
+            e = self._k6 - e
+        if e > worst:
+            worst = e
+        e = abs(m2 - m3)
+        if e > self._k7:
+            e = self._k8 - e
+        if e > worst:
+            worst = e
+        e = abs(m2 - m4)
+        if e > self._k9:
+            e = self._k10 - e
+        if e > worst:
+            worst = e
+        e = abs(m3 - m4)
+        if e > self._k11:
+            e = self._k12 - e
+        if e > worst:
+            worst = e
+        return worst
+
+
+cdef class Ke4b35012e556848f:
+    """The kernel of ``guard`` (shape e4b35012e556848f)."""
+    cdef double _k0, _k1, _k2, _k3, _k4, _k5
+
+    def __init__(self, constants, objects):
+        self._k0 = constants[0]
+        self._k1 = constants[1]
+        self._k2 = constants[2]
+        self._k3 = constants[3]
+        self._k4 = constants[4]
+        self._k5 = constants[5]
+
+    def guard(self, v):
+        return v['speed'] >= self._k0 and (abs(v['beta1']) >= self._k1 or abs(v['beta2']) >= self._k2) and (abs(v['beta3']) >= self._k3 or abs(v['beta4']) >= self._k4) and (abs(v['heading_error']) < self._k5)
+
+
+cdef class Ke5073350d5fb6986:
+    """The kernel of ``guard`` (shape e5073350d5fb6986)."""
+    cdef double _k0, _k1, _k2
+
+    def __init__(self, constants, objects):
+        self._k0 = constants[0]
+        self._k1 = constants[1]
+        self._k2 = constants[2]
+
+    def guard(self, v):
+        return abs(v['eta34']) >= self._k0 and abs(v['beta3']) < self._k1 and (abs(v['beta4']) < self._k2)
+
+
+cdef class Ke7242b5167464038:
+    """The kernel of ``plausible`` (shape e7242b5167464038)."""
+    cdef double _k0, _k1, _k2, _k3, _k4, _k5, _k6, _k7, _k8, _k9, _k10, _k11, _k12, _k13, _k14, _k15, _k16, _k17, _k18, _k19, _k20, _k21, _k22, _k23, _k24, _k25, _k26, _k27, _k28
+    cdef object _o0
+
+    def __init__(self, constants, objects):
+        self._k0 = constants[0]
+        self._k1 = constants[1]
+        self._k2 = constants[2]
+        self._k3 = constants[3]
+        self._k4 = constants[4]
+        self._k5 = constants[5]
+        self._k6 = constants[6]
+        self._k7 = constants[7]
+        self._k8 = constants[8]
+        self._k9 = constants[9]
+        self._k10 = constants[10]
+        self._k11 = constants[11]
+        self._k12 = constants[12]
+        self._k13 = constants[13]
+        self._k14 = constants[14]
+        self._k15 = constants[15]
+        self._k16 = constants[16]
+        self._k17 = constants[17]
+        self._k18 = constants[18]
+        self._k19 = constants[19]
+        self._k20 = constants[20]
+        self._k21 = constants[21]
+        self._k22 = constants[22]
+        self._k23 = constants[23]
+        self._k24 = constants[24]
+        self._k25 = constants[25]
+        self._k26 = constants[26]
+        self._k27 = constants[27]
+        self._k28 = constants[28]
+        self._o0 = objects[0]
+
+    def plausible(self, t, values, ref_values, variables):
+        cdef double r0, r1, r2, r3, r4, r5, r6, r7, r8, v0, v1, v2, v3, v4, v5, v6, v7, v8, x0, x1, x2, x3, x4, x5, x6, x7, x8, x9
+        if len(values) != 10 or len(ref_values) != 9 or len(variables) != 9:
+            return self._o0(t, values, ref_values, variables)
+        x0, x1, x2, x3, x4, x5, x6, x7, x8, x9 = values
+        r0, r1, r2, r3, r4, r5, r6, r7, r8 = ref_values
+        v0, v1, v2, v3, v4, v5, v6, v7, v8 = variables.values()
+        return abs(t) <= self._k0 and abs(x0) <= self._k1 and (abs(x1) <= self._k2) and (abs(x2) <= self._k3) and (abs(x3) <= self._k4) and (abs(x4) <= self._k5) and (abs(x5) <= self._k6) and (abs(x6) <= self._k7) and (abs(x7) <= self._k8) and (abs(x8) <= self._k9) and (abs(x9) <= self._k10) and (abs(r0) <= self._k11) and (abs(r1) <= self._k12) and (abs(r2) <= self._k13) and (abs(r3) <= self._k14) and (abs(r4) <= self._k15) and (abs(r5) <= self._k16) and (abs(r6) <= self._k17) and (abs(r7) <= self._k18) and (abs(r8) <= self._k19) and (abs(v0) <= self._k20) and (abs(v1) <= self._k21) and (abs(v2) <= self._k22) and (abs(v3) <= self._k23) and (abs(v4) <= self._k24) and (abs(v5) <= self._k25) and (abs(v6) <= self._k26) and (abs(v7) <= self._k27) and (abs(v8) <= self._k28)
+
+
+cdef class Ke96f983a7f3b0a3e:
+    """The kernel of ``first`` (shape e96f983a7f3b0a3e)."""
+    cdef double _k0, _k1, _k2, _k3, _k4, _k5
+    cdef object _o0
+
+    def __init__(self, constants, objects):
+        self._k0 = constants[0]
+        self._k1 = constants[1]
+        self._k2 = constants[2]
+        self._k3 = constants[3]
+        self._k4 = constants[4]
+        self._k5 = constants[5]
+        self._o0 = objects[0]
+
+    def first(self, v, labels):
+        if self._o0 in labels:
+            return 0
+        t0 = abs(v['eta12']) >= self._k0
+        if t0 and abs(v['beta1']) < self._k1 and (abs(v['beta2']) < self._k2):
+            return 1
+        t1 = abs(v['eta34']) >= self._k3
+        if t1 and abs(v['beta3']) < self._k4 and (abs(v['beta4']) < self._k5):
+            return 2
+        return -1
+
+
+cdef class Kef9ebe1a0dd42896:
+    """The kernel of ``posture_error`` (shape ef9ebe1a0dd42896)."""
+    cdef double _k0, _k1, _k2
+
+    def __init__(self, constants, objects):
+        self._k0 = constants[0]
+        self._k1 = constants[1]
+        self._k2 = constants[2]
+
+    def posture_error(self, values, ref):
+        cdef double c, e0, e1, e2, e3, e4, e5, s, theta, v0, v1, vx, vy, w
+        theta, vx, vy, w = (values[2], values[7], values[8], values[9])
+        c, s = (_cos(theta), _sin(theta))
+        v0, v1 = (c * vx - s * vy, s * vx + c * vy)
+        e0 = ref[0] - values[0]
+        e1 = ref[1] - values[1]
+        e2 = _pymod(ref[2] - values[2], self._k0)
+        e2 = e2 - self._k1 if e2 > self._k2 else e2
+        e3 = ref[3] - v0
+        e4 = ref[4] - v1
+        e5 = ref[5] - w
+        return [e0, e1, e2, e3, e4, e5]
+
+
+cdef class Kf092db9899a3a083:
+    """The kernel of ``guard`` (shape f092db9899a3a083)."""
+    cdef double _k0
+
+    def __init__(self, constants, objects):
+        self._k0 = constants[0]
+
+    def guard(self, v):
+        return v['beta_spread'] <= self._k0
+
+
+cdef class Kf3e498bcdf98d147:
+    """The kernel of ``guard`` (shape f3e498bcdf98d147)."""
+    cdef double _k0, _k1, _k2, _k3
+
+    def __init__(self, constants, objects):
+        self._k0 = constants[0]
+        self._k1 = constants[1]
+        self._k2 = constants[2]
+        self._k3 = constants[3]
+
+    def guard(self, v):
+        return abs(v['heading_error']) < self._k0 and abs(v['eta34']) >= self._k1 and (abs(v['beta3']) < self._k2) and (abs(v['beta4']) < self._k3)
+
+
+cdef class Kff7c2ec5435a1ed0:
+    """The kernel of ``error_values`` (shape ff7c2ec5435a1ed0)."""
+    cdef double _k0, _k1, _k2
+    cdef object _o0, _o1, _o2
+
+    def __init__(self, constants, objects):
+        self._k0 = constants[0]
+        self._k1 = constants[1]
+        self._k2 = constants[2]
+        self._o0 = objects[0]
+        self._o1 = objects[1]
+        self._o2 = objects[2]
+
+    def error_values(self, index, pose, velocity, ref_pose, ref_velocity):
+        cdef double e0, e1, e2, e3, e4, e5
+        if index == self._o1:
+            e0 = ref_pose[0] - pose[0]
+            e1 = ref_pose[1] - pose[1]
+            e2 = _pymod(ref_pose[2] - pose[2], self._k0)
+            e2 = e2 - self._k1 if e2 > self._k2 else e2
+            e3 = ref_velocity[0] - velocity[0]
+            e4 = ref_velocity[1] - velocity[1]
+            e5 = ref_velocity[2] - velocity[2]
+            return [e0, e1, e2, e3, e4, e5]
+        if index == self._o0:
+            e0 = ref_pose[0] - pose[0]
+            e1 = ref_pose[1] - pose[1]
+            e2 = ref_velocity[0] - velocity[0]
+            e3 = ref_velocity[1] - velocity[1]
+            return [e0, e1, e2, e3]
+        return self._o2(tuple(index))(pose, velocity, ref_pose, ref_velocity)
+
+
 KERNELS = {
-    "06d599ba2c0571af": (K06d599ba2c0571af, "posture_error"),
-    "09ee15afea138b7b": (K09ee15afea138b7b, "apply"),
-    "0cc5bd19ea4c2ca7": (K0cc5bd19ea4c2ca7, "error_values"),
-    "14077317fd98eb49": (K14077317fd98eb49, "guard"),
-    "19206c20ce07d731": (K19206c20ce07d731, "guard"),
-    "24d93ee33ae73312": (K24d93ee33ae73312, "guard"),
-    "2a2892abdf67c9f4": (K2a2892abdf67c9f4, "guard"),
-    "3079584d1037e7b4": (K3079584d1037e7b4, "value_slopes"),
-    "337f3bc08539b658": (K337f3bc08539b658, "hold"),
-    "40754cfd799b2ba8": (K40754cfd799b2ba8, "form"),
-    "40c20df67fd8cdb3": (K40c20df67fd8cdb3, "sigma_terms"),
-    "4121f61a906b05bf": (K4121f61a906b05bf, "first"),
-    "4212c51b40c16145": (K4212c51b40c16145, "field_velocity"),
-    "479af54ace3eabdc": (K479af54ace3eabdc, "guard"),
-    "4d463dc6990c2658": (K4d463dc6990c2658, "law"),
-    "5499220879551f8c": (K5499220879551f8c, "smootherstep"),
-    "56075e965488fba4": (K56075e965488fba4, "guard"),
-    "589d14d011bd7dfd": (K589d14d011bd7dfd, "law"),
-    "5ac186d118a862a0": (K5ac186d118a862a0, "plausible"),
-    "64b20fccb5a3810e": (K64b20fccb5a3810e, "guard"),
-    "670cf3b2723f154c": (K670cf3b2723f154c, "guard"),
-    "74a7c8bf98aeea78": (K74a7c8bf98aeea78, "first"),
-    "78a228f3483332f9": (K78a228f3483332f9, "first"),
-    "7b43b95eeaab695a": (K7b43b95eeaab695a, "path_bending"),
-    "8dc3a9e5f31a4428": (K8dc3a9e5f31a4428, "guard"),
-    "95ff7a11f5a3dc16": (K95ff7a11f5a3dc16, "warp"),
-    "992b6c8bb378747b": (K992b6c8bb378747b, "form"),
-    "9aeb52750eb3f74e": (K9aeb52750eb3f74e, "guard"),
-    "9b527aa1fad9c7bd": (K9b527aa1fad9c7bd, "wrap_wheel_angles"),
-    "a18d45faec48acab": (Ka18d45faec48acab, "measure"),
-    "a2872644ec4c9bd1": (Ka2872644ec4c9bd1, "first"),
-    "a41dafbaf320fb5e": (Ka41dafbaf320fb5e, "slopes"),
-    "aac2b6b584e57fe1": (Kaac2b6b584e57fe1, "law"),
-    "b17479de7ed38b38": (Kb17479de7ed38b38, "path_motion"),
-    "c1e20ea02dcc6773": (Kc1e20ea02dcc6773, "guard"),
-    "d2431ac6ddcb592b": (Kd2431ac6ddcb592b, "values"),
-    "d7f32fe8c19887c9": (Kd7f32fe8c19887c9, "wheel_angle_rate_values"),
-    "db80bf9aa5161fce": (Kdb80bf9aa5161fce, "guard"),
-    "df182702eab27510": (Kdf182702eab27510, "holonomic_values"),
-    "df832aae5589a08a": (Kdf832aae5589a08a, "_spread4"),
-    "e4b56618a2d9b975": (Ke4b56618a2d9b975, "first"),
-    "efaeff5348776a82": (Kefaeff5348776a82, "form"),
-    "f1f245710027f074": (Kf1f245710027f074, "guard"),
-    "f1fbea6ef6d87bac": (Kf1fbea6ef6d87bac, "first"),
-    "f86b789988e264b0": (Kf86b789988e264b0, "apply"),
+    "00a041092b5b7585": (K00a041092b5b7585, "field_velocity"),
+    "0445dbaf6ec3c632": (K0445dbaf6ec3c632, "value_slopes"),
+    "05f4c5ecc406e139": (K05f4c5ecc406e139, "first"),
+    "061701aa39a56e2e": (K061701aa39a56e2e, "guard"),
+    "08ca4f53a56588ae": (K08ca4f53a56588ae, "apply"),
+    "0bebf3734e9c143b": (K0bebf3734e9c143b, "wrap_wheel_angles"),
+    "0f4472735bc62195": (K0f4472735bc62195, "first"),
+    "190dfedcda0b5213": (K190dfedcda0b5213, "hold"),
+    "1e8bda79c41cba06": (K1e8bda79c41cba06, "guard"),
+    "360b061907b43bdd": (K360b061907b43bdd, "guard"),
+    "3d98644e616593b8": (K3d98644e616593b8, "apply"),
+    "3e196c8e04ab440b": (K3e196c8e04ab440b, "form"),
+    "52f3089c70c05d14": (K52f3089c70c05d14, "law"),
+    "59e0de51e1549051": (K59e0de51e1549051, "guard"),
+    "67e6879aee4fa540": (K67e6879aee4fa540, "guard"),
+    "6d0bdcf9fbb7de81": (K6d0bdcf9fbb7de81, "first"),
+    "6d27ec3ffcf12615": (K6d27ec3ffcf12615, "form"),
+    "703f7c07475a394f": (K703f7c07475a394f, "form"),
+    "7dcfef0ba671eba1": (K7dcfef0ba671eba1, "first"),
+    "801585e5a8e3f680": (K801585e5a8e3f680, "guard"),
+    "818089612ed2f6ae": (K818089612ed2f6ae, "path_bending"),
+    "84028bca83680877": (K84028bca83680877, "sigma_terms"),
+    "86e99c6451eaa07d": (K86e99c6451eaa07d, "measure"),
+    "8bb5e1191b62a592": (K8bb5e1191b62a592, "warp"),
+    "940bea56d43588eb": (K940bea56d43588eb, "values"),
+    "980190d037b8a781": (K980190d037b8a781, "smootherstep"),
+    "9a3c25128699c5e2": (K9a3c25128699c5e2, "law"),
+    "a26ef287034f71aa": (Ka26ef287034f71aa, "guard"),
+    "a496eb3ac3f483fc": (Ka496eb3ac3f483fc, "guard"),
+    "a4bfce894eda6fb8": (Ka4bfce894eda6fb8, "law"),
+    "ab65b915a74b2937": (Kab65b915a74b2937, "slopes"),
+    "ade48927daad3ccb": (Kade48927daad3ccb, "path_motion"),
+    "b06159b126f4ba87": (Kb06159b126f4ba87, "holonomic_values"),
+    "b148de16bfdbb8b0": (Kb148de16bfdbb8b0, "wheel_angle_rate_values"),
+    "ce8bad9b7f3a80c6": (Kce8bad9b7f3a80c6, "first"),
+    "d0683ee526f35d32": (Kd0683ee526f35d32, "guard"),
+    "d8970abef9f5b9be": (Kd8970abef9f5b9be, "_spread4"),
+    "e4b35012e556848f": (Ke4b35012e556848f, "guard"),
+    "e5073350d5fb6986": (Ke5073350d5fb6986, "guard"),
+    "e7242b5167464038": (Ke7242b5167464038, "plausible"),
+    "e96f983a7f3b0a3e": (Ke96f983a7f3b0a3e, "first"),
+    "ef9ebe1a0dd42896": (Kef9ebe1a0dd42896, "posture_error"),
+    "f092db9899a3a083": (Kf092db9899a3a083, "guard"),
+    "f3e498bcdf98d147": (Kf3e498bcdf98d147, "guard"),
+    "ff7c2ec5435a1ed0": (Kff7c2ec5435a1ed0, "error_values"),
 }

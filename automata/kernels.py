@@ -16,11 +16,12 @@ for bit (``tests/test_compiled.py`` checks every kernel against it).
 
 from __future__ import annotations
 
-import ast
 import builtins
 import hashlib
 import importlib
 import math
+import re
+import types
 from collections.abc import Callable
 from functools import lru_cache
 from typing import Any, NamedTuple
@@ -52,60 +53,51 @@ class Shape(NamedTuple):
     ----------
     key : str
         Digest of ``text`` and ``kinds``: the kernel's name in ``KERNELS``.
-    tree : ast.Module
-        The source's tree, float literals replaced by the names ``_k0``, ``_k1``, ...
+    text : str
+        The source, its float literals replaced by the names ``_k0``, ``_k1``, ...
     constants : tuple of float
         The literals, in slot order, then the values of the float names.
     kinds : tuple of (str, str)
-        Each free name and its kind: ``"double"`` (a float), a :data:`LIBM` name, or ``"object"``.
+        Each free name (a name of the namespace the function reads) and its kind: ``"double"`` (a
+        float), a :data:`LIBM` name, or ``"object"``.
     objects : tuple
         The values of the ``"object"`` names, in order.
     """
 
     key: str
-    tree: ast.Module
+    text: str
     constants: tuple[float, ...]
     kinds: tuple[tuple[str, str], ...]
     objects: tuple
 
 
-class _Slots(ast.NodeTransformer):
-    """Float literals to the names ``_k0``, ``_k1``, ... (in source order), collected in ``values``; a
-    negated literal (``(-0.5)``, how :func:`float_literal` writes it) is one
-    negative constant, as Python's compiler folds it, so that a sign is a number, not a shape."""
-
-    def __init__(self) -> None:
-        self.values: list[float] = []
-
-    def _slot(self, value: float, node: ast.AST) -> ast.AST:
-        self.values.append(value)
-        return ast.copy_location(ast.Name(f"_k{len(self.values) - 1}", ast.Load()), node)
-
-    def visit_UnaryOp(self, node: ast.UnaryOp) -> ast.AST:
-        operand = node.operand
-        if isinstance(node.op, ast.USub) and isinstance(operand, ast.Constant) and type(operand.value) is float:
-            return self._slot(-operand.value, node)
-        return self.generic_visit(node)
-
-    def visit_Constant(self, node: ast.Constant) -> ast.AST:
-        return self._slot(node.value, node) if type(node.value) is float else node
+_NUMBER = r"(?:\d+\.\d*(?:e[+-]?\d+)?|\d+e[+-]?\d+)"
+#: A float literal as :func:`float_literal` and the formula statements write it, not part of a name or of a
+#: longer number; ``(-x)`` is one negative literal (as Python's compiler folds it), so that a sign is a
+#: number, not a shape.
+_LITERAL = re.compile(rf"\(-({_NUMBER})\)|(?<![\w.])({_NUMBER})(?![\w.])")
 
 
 @lru_cache(maxsize=1024)
-def _abstracted(source: str) -> tuple[str, ast.Module, tuple[float, ...], tuple[str, ...], tuple[str, ...]]:
-    """``source`` without its float literals: the text of its shape, its tree, the literals, the free
-    names (read, never bound in the function, not builtins; sorted) and the builtins it reads."""
-    tree = ast.parse(source)
-    (function,) = tree.body
-    assert isinstance(function, ast.FunctionDef), source
-    bound = {a.arg for a in ast.walk(function.args) if isinstance(a, ast.arg)}
-    bound |= {n.id for n in ast.walk(function) if isinstance(n, ast.Name) and not isinstance(n.ctx, ast.Load)}
-    read = {n.id for n in ast.walk(function) if isinstance(n, ast.Name) and isinstance(n.ctx, ast.Load)}
-    free = sorted(name for name in read - bound if not hasattr(builtins, name))
-    used = sorted(name for name in read - bound if hasattr(builtins, name))
-    slots = _Slots()
-    tree = slots.visit(tree)
-    return ast.unparse(tree), tree, tuple(slots.values), tuple(free), tuple(used)
+def _slotted(source: str) -> tuple[str, tuple[float, ...]]:
+    """``source`` with its float literals replaced by slots, and the literals in slot order."""
+    literals: list[float] = []
+
+    def slot(match: re.Match) -> str:
+        negative, positive = match.groups()
+        literals.append(-float(negative) if negative is not None else float(positive))
+        return f"_k{len(literals) - 1}"
+
+    return _LITERAL.sub(slot, source), tuple(literals)
+
+
+def _names(code: types.CodeType) -> set[str]:
+    """The global and attribute names a code object and the code it holds (comprehensions) read."""
+    names = set(code.co_names)
+    for constant in code.co_consts:
+        if isinstance(constant, types.CodeType):
+            names |= _names(constant)
+    return names
 
 
 @lru_cache(maxsize=1024)
@@ -126,16 +118,21 @@ _LIBM_BY_ID = {id(function): name for function, name in LIBM.items()}
 
 
 def shape_of(source: str, namespace: dict) -> Shape | None:
-    """The shape of the function ``source`` whose free names are looked up in ``namespace``; None when
-    a name is missing there or shadows a builtin (no kernel: the Python function keeps its lookups)."""
-    text, tree, literals, free, used = _abstracted(source)
-    if any(name not in namespace for name in free) or any(name in namespace for name in used):
+    """The shape of the function ``source`` whose free names are looked up in ``namespace``; None where it
+    reads a builtin that the namespace's ``__builtins__`` does not give as it is (no kernel: Python's
+    ``NameError`` or the namespace's own function)."""
+    text, literals = _slotted(source)
+    names = _names(compiled(source, f"<{source[4:source.index('(')]}>"))
+    sandbox = namespace.get("__builtins__", builtins.__dict__)
+    sandbox = vars(sandbox) if isinstance(sandbox, types.ModuleType) else sandbox
+    real = builtins.__dict__
+    if any(n in real and n not in namespace and sandbox.get(n) is not real[n] for n in names):
         return None
-    kinds = tuple((name, _kind(namespace[name])) for name in free)
-    key = _key(text, kinds)
+    kinds = tuple((name, _kind(namespace[name])) for name in sorted(names) if name in namespace
+                  and not name.startswith("__"))
     floats = tuple(namespace[name] for name, kind in kinds if kind == "double")
     objects = tuple(namespace[name] for name, kind in kinds if kind == "object")
-    return Shape(key, tree, literals + floats, kinds, objects)
+    return Shape(_key(text, kinds), text, literals + floats, kinds, objects)
 
 
 def kernel(source: str, namespace: dict) -> Callable | None:

@@ -69,7 +69,7 @@ def test_a_shape_with_its_constants_put_back_is_the_source(default_functions):
     for source, namespace in default_functions:
         shape = kernels.shape_of(source, namespace)
         assert shape is not None, source
-        back = _Back(shape.constants).visit(shape.tree)
+        back = _Back(shape.constants).visit(ast.parse(shape.text))
         assert ast.dump(back) == ast.dump(ast.parse(source)), source
 
 

@@ -291,14 +291,18 @@ def _hypot_kind(shape: kernels.Shape) -> dict[str, str]:
 
 def emit(shape: kernels.Shape) -> str | None:
     """The Cython class of one shape, or None when the shape has a construct a kernel does not type
-    (``**``, ``//``, nested functions, ...): it stays the generated Python function."""
-    (function,) = shape.tree.body
+    (``//``, nested functions, ...): it stays the generated Python function."""
+    (function,) = ast.parse(shape.text).body
+    slots = {n.id for n in ast.walk(function) if isinstance(n, ast.Name) and re.fullmatch(r"_k\d+", n.id)}
+    literals = len(shape.constants) - sum(1 for _, k in shape.kinds if k == "double")
+    if slots != {f"_k{i}" for i in range(literals)} or "_k" in "".join(
+            n.value for n in ast.walk(function) if isinstance(n, ast.Constant) and isinstance(n.value, str)):
+        return None                                 # a literal in a string, or a name like a slot: Python
     if not isinstance(function, ast.FunctionDef) or any(isinstance(n, _REFUSED) for n in ast.walk(function)
                                                         if n is not function):
         return None
     kinds = _hypot_kind(shape)
     typing = _Typing(function, kinds)
-    literals = len(shape.constants) - sum(1 for _, k in shape.kinds if k == "double")
     fields = {f"_k{i}": f"_k{i}" for i in range(literals)}
     doubles = [name for name, kind in shape.kinds if kind == "double"]
     objects = [name for name, kind in shape.kinds if kind == "object"]
@@ -473,12 +477,16 @@ def compare(edge_calls: int = 2) -> dict[str, dict]:
     return found
 
 
+def _name(shape: kernels.Shape) -> str:
+    return shape.text[4:shape.text.index("(")]
+
+
 def source() -> str:
     """The text of ``_kernels.pyx``: :data:`PRELUDE`, a class per shape of :func:`workload`, the table."""
     with recording() as shapes:
         workload()
     classes = {key: emit(shape) for key, shape in sorted(shapes.items())}
-    table = [f'    "{key}": (K{key}, "{shapes[key].tree.body[0].name}"),'
+    table = [f'    "{key}": (K{key}, "{_name(shapes[key])}"),'
              for key, text in classes.items() if text is not None]
     return (PRELUDE + "\n".join(f"\n{text}" for text in classes.values() if text is not None)
             + "\n\nKERNELS = {\n" + "\n".join(table) + "\n}\n")
