@@ -4,7 +4,7 @@
 
 import math
 
-from libc.math cimport atan2 as c_atan2, copysign, cos as c_cos, fmod, isfinite, isnan, pow as c_pow
+from libc.math cimport atan2 as c_atan2, copysign, cos as c_cos, fmod, isnan
 from libc.math cimport sin as c_sin, sqrt as c_sqrt
 
 cdef object _hypot = math.hypot
@@ -36,14 +36,9 @@ cdef inline double _atan2(double y, double x):
 
 
 cdef inline double _pypow(double x, double y) except? -1.0:
-    """Python's float power: libm's where it is finite for a positive finite base, Python's own otherwise."""
-    cdef double r
-    cdef object base, exponent
-    if x > 0.0 and isfinite(x) and isfinite(y):
-        r = c_pow(x, y)
-        if isfinite(r):
-            return r
-    base, exponent = x, y                               # boxed: Python's own power, its errors
+    """Python's float power, boxed: a C compiler turns ``pow(x, 2.0)`` into ``x * x``, which libm's
+    ``pow`` (what Python calls) need not equal in the last bit."""
+    cdef object base = x, exponent = y
     return base ** exponent
 
 

@@ -22,6 +22,7 @@ import copy
 import difflib
 import functools
 import math
+import random
 import re
 import struct
 import sys
@@ -40,7 +41,7 @@ PRELUDE = '''\
 
 import math
 
-from libc.math cimport atan2 as c_atan2, copysign, cos as c_cos, fmod, isfinite, isnan, pow as c_pow
+from libc.math cimport atan2 as c_atan2, copysign, cos as c_cos, fmod, isnan
 from libc.math cimport sin as c_sin, sqrt as c_sqrt
 
 cdef object _hypot = math.hypot
@@ -72,14 +73,9 @@ cdef inline double _atan2(double y, double x):
 
 
 cdef inline double _pypow(double x, double y) except? -1.0:
-    """Python's float power: libm's where it is finite for a positive finite base, Python's own otherwise."""
-    cdef double r
-    cdef object base, exponent
-    if x > 0.0 and isfinite(x) and isfinite(y):
-        r = c_pow(x, y)
-        if isfinite(r):
-            return r
-    base, exponent = x, y                               # boxed: Python's own power, its errors
+    """Python's float power, boxed: a C compiler turns ``pow(x, 2.0)`` into ``x * x``, which libm's
+    ``pow`` (what Python calls) need not equal in the last bit."""
+    cdef object base = x, exponent = y
     return base ** exponent
 
 
@@ -436,13 +432,29 @@ def _edges(args):
                     yield args[:i] + (changed,) + args[i + 1:]
 
 
-def compare(edge_calls: int = 2) -> dict[str, dict]:
-    """Run :func:`workload` in this interpreter with every kernel called beside its generated Python
-    function on the same arguments, and the first ``edge_calls`` calls of each also with each float of a
-    sequence argument replaced by :data:`EDGES`; per kernel key: its name, the calls compared, and the
-    mismatches (the first few, as text). The loop goes on with the Python function's results."""
+def _shaken(args, rng: random.Random):
+    """``args`` with every float argument and every float of a list or tuple argument scaled by its own
+    random factor in [0.5, 1.5] (the neighbourhood of a call: where a last bit may differ)."""
+    def shake(value):
+        if type(value) is float:
+            return value * rng.uniform(0.5, 1.5)
+        if isinstance(value, (list, tuple)):
+            return type(value)(map(shake, value))
+        return value
+
+    return tuple(map(shake, args))
+
+
+def compare(edge_calls: int = 2, run=None, shaken: int = 3000) -> dict[str, dict]:
+    """Run :func:`workload` (or ``run()``) in this interpreter with every kernel called beside its generated
+    Python function on the same arguments; the first ``edge_calls`` calls of each also with each float
+    replaced by :data:`EDGES`, and the first also ``shaken`` times with its floats scaled at random
+    (seeded; a C compiler's rewrite of a libm call, ``pow(x, 2.0)`` into ``x * x``, differs in the last
+    bit once in about a thousand). Per kernel key: its name, the calls compared, and the mismatches
+    (the first few, as text). The loop goes on with the Python function's results."""
     found: dict[str, dict] = {}
     original = kernels.kernel
+    rng = random.Random(0)
 
     def checking(source, namespace):
         fast = original(source, namespace)
@@ -457,6 +469,8 @@ def compare(edge_calls: int = 2) -> dict[str, dict]:
 
         def both(*args, **keywords):
             cases = [args] + (list(_edges(args)) if entry["calls"] < edge_calls else [])
+            if entry["calls"] == 0:
+                cases += [_shaken(args, rng) for _ in range(shaken)]
             entry["calls"] += 1
             entry["edges"] += len(cases) - 1
             for case in cases:
@@ -471,7 +485,7 @@ def compare(edge_calls: int = 2) -> dict[str, dict]:
 
     kernels.kernel = checking
     try:
-        workload()
+        (run or workload)()
     finally:
         kernels.kernel = original
     return found
