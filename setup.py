@@ -9,8 +9,9 @@ rounds as CPython's does: the compiled loop's traces are bit for bit the interpr
 
 ``automata/_kernels.pyx`` is compiled too: the kernels of the functions the tick path generates at run
 time (``automata/kernels.py``), written from their formula statements by ``python -m tools.kernels
---write``, their float locals C doubles; ``tests/test_compiled.py`` checks each against its generated
-Python function bit for bit.
+--write``, their float locals C doubles, compiled with ``-fno-builtin`` as well (the C compiler may not
+replace a libm call by its own arithmetic); ``tests/test_compiled.py`` checks each against its
+generated Python function bit for bit.
 
 Pure Python instead, with the same behaviour:
 
@@ -34,6 +35,7 @@ ROOT = Path(__file__).resolve().parent
 #: The compiled kernels of the generated functions (written by ``python -m tools.kernels --write``; only
 #: a compiled install has them, automata/kernels.py).
 KERNELS = "automata/_kernels.pyx"
+KERNELS_MODULE = "automata._kernels"
 
 
 def tick_path() -> list[str]:
@@ -81,6 +83,8 @@ def _translate(module: Extension, build_temp: str) -> bool:
     module.optional = True                                      # no C compiler: that module stays Python
     if os.name == "posix":
         module.extra_compile_args = ["-ffp-contract=off"]          # Python's own -O level stays
+        if module.name == KERNELS_MODULE:       # libm called as Python calls it: no pow(x, 2) -> x * x,
+            module.extra_compile_args.append("-fno-builtin")         # no sin + cos -> sincos
     return True
 
 
@@ -95,7 +99,7 @@ def extensions() -> list[Extension]:
         print("hybridctl: Cython not found, the tick path stays pure Python", file=sys.stderr)
         return []
     return [Extension(source[:-3].replace("/", "."), [source]) for source in tick_path()] + [
-        Extension("automata._kernels", [KERNELS])]
+        Extension(KERNELS_MODULE, [KERNELS])]
 
 
 setup(ext_modules=extensions(), cmdclass={"build_ext": TickPathBuild},
