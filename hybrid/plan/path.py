@@ -244,15 +244,15 @@ def horner(c: Sequence[float]) -> tuple[float, ...]:
     return (c0, c1, c2, c3, c4, c5, 2 * c2, 3 * c3, 4 * c4, 6 * c3, 12 * c4, 24 * c4)
 
 
-#: The value and first two derivatives at ``s`` of the quintic of :func:`horner` coefficients ``{h}``, as
-#: statements setting ``{v}``, ``{d1}``, ``{d2}`` (Horner forms, ``s`` in scope): compiled into
-#: :func:`value_slopes`, into :meth:`SegmentPath.motion` and into the reference's time law.
 #: The first two derivatives of the quintic, the statements :data:`VALUE_SLOPES_CODE` and :data:`SLOPES_CODE`
 #: share (written once).
 _DERIVATIVES_CODE = """\
 {d1} = c1 + s * (k2 + s * (k3 + s * (k4 + s * 5 * c5)))
 {d2} = k2 + s * (l3 + s * (l4 + s * 20 * c5))
 """
+#: The value and first two derivatives at ``s`` of the quintic of :func:`horner` coefficients ``{h}``, as
+#: statements setting ``{v}``, ``{d1}``, ``{d2}`` (Horner forms, ``s`` in scope): compiled into
+#: :func:`value_slopes`, into :meth:`SegmentPath.motion` and into the reference's time law.
 VALUE_SLOPES_CODE = """\
 c0, c1, c2, c3, c4, c5, k2, k3, k4, l3, l4, _ = {h}
 {v} = c0 + s * (c1 + s * (c2 + s * (c3 + s * (c4 + s * c5))))
